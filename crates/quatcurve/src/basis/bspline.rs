@@ -1,0 +1,462 @@
+//! Cumulative B-spline bases (paper §5.3): any order `k ≥ 2`, any non-decreasing knots, and the
+//! uniform fast path.
+
+use super::{ActiveSpan, CumulativeBasis};
+use crate::error::{check_times, Error, Result};
+
+/// Largest supported order `k` (degree `k − 1`).
+pub const MAX_ORDER: usize = 16;
+
+/// Cumulative B-spline basis of order `k` (degree `k − 1`) on knots `t_0 ≤ … ≤ t_{n+k}` for
+/// control rotations `q_0 .. q_n`; domain `[t_{k−1}, t_{n+1}]`.
+///
+/// `B̃_{i,k}(t) = Σ_{j≥i} B_{j,k}(t)`, so on span `t_l ≤ t < t_{l+1}` the factors
+/// `l−k+2 ..= l` are active and `q_{l−k+1}` is the stored prefix. Basis values and derivatives
+/// come from de Boor's recurrence (Piegl & Tiller, *The NURBS Book*, A2.3); derivatives are per
+/// unit of the knots' time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct KnotBasis {
+    order: usize,
+    knots: Vec<f64>,
+    first_span: usize,
+    last_span: usize,
+}
+
+impl KnotBasis {
+    /// Order `k` in `2..=16`, `num_controls = n + 1 ≥ k`, knots `n + k + 1` finite non-decreasing
+    /// values with `t_{k−1} < t_{n+1}`; no knot may repeat more than `k` times, and none strictly
+    /// inside the domain `k` or more times (that would break the curve).
+    pub fn new(order: usize, knots: &[f64], num_controls: usize) -> Result<Self> {
+        if !(2..=MAX_ORDER).contains(&order) {
+            return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 2, max: MAX_ORDER });
+        }
+        if num_controls < order {
+            return Err(Error::TooFew { arg: "rotations", got: num_controls, need: order });
+        }
+        let expected = num_controls + order;
+        if knots.len() != expected {
+            return Err(Error::WrongCount { arg: "knots", got: knots.len(), expected });
+        }
+        check_times("knots", knots, false)?;
+        let n = num_controls - 1;
+        let (a, b) = (knots[order - 1], knots[n + 1]);
+        if !(b > a) {
+            return Err(Error::InvalidValue {
+                arg: "knots",
+                index: Some(n + 1),
+                reason: "the domain [t_{k-1}, t_{n+1}] is empty",
+            });
+        }
+        let mut run = 1;
+        for i in 1..knots.len() {
+            run = if knots[i] == knots[i - 1] { run + 1 } else { 1 };
+            let interior = knots[i] > a && knots[i] < b;
+            if run > order || (interior && run >= order) {
+                return Err(Error::InvalidValue {
+                    arg: "knots",
+                    index: Some(i),
+                    reason: "knot repeated too often for the order (at most k at the ends, k-1 inside)",
+                });
+            }
+        }
+        let first_span = (order - 1..=n).find(|&l| knots[l] < knots[l + 1]).unwrap_or(order - 1);
+        let last_span = (order - 1..=n).rev().find(|&l| knots[l] < knots[l + 1]).unwrap_or(n);
+        Ok(KnotBasis { order, knots: knots.to_vec(), first_span, last_span })
+    }
+
+    /// The order `k`.
+    pub fn order(&self) -> usize {
+        self.order
+    }
+
+    /// The knots `t_0 ..= t_{n+k}`.
+    pub fn knots(&self) -> &[f64] {
+        &self.knots
+    }
+
+    /// Values and derivatives (up to `nd ≤ 3`) of the `k` non-zero B-splines on span `l`:
+    /// `ders[d][j] = d^d/dt^d B_{l−k+1+j, k}(t)`.
+    fn basis_derivatives(&self, l: usize, t: f64, nd: usize, ders: &mut [[f64; MAX_ORDER]; 4]) {
+        let p = self.order - 1;
+        let u = &self.knots;
+        let mut ndu = [[0.0f64; MAX_ORDER]; MAX_ORDER];
+        let mut left = [0.0f64; MAX_ORDER];
+        let mut right = [0.0f64; MAX_ORDER];
+        ndu[0][0] = 1.0;
+        for j in 1..=p {
+            left[j] = t - u[l + 1 - j];
+            right[j] = u[l + j] - t;
+            let mut saved = 0.0;
+            for r in 0..j {
+                ndu[j][r] = right[r + 1] + left[j - r];
+                let temp = if ndu[j][r] != 0.0 { ndu[r][j - 1] / ndu[j][r] } else { 0.0 };
+                ndu[r][j] = saved + right[r + 1] * temp;
+                saved = left[j - r] * temp;
+            }
+            ndu[j][j] = saved;
+        }
+        for j in 0..=p {
+            ders[0][j] = ndu[j][p];
+        }
+        let nd = nd.min(p).min(3);
+        for d in ders.iter_mut().skip(nd + 1) {
+            d[..=p].fill(0.0);
+        }
+        if nd == 0 {
+            return;
+        }
+        let div = |a: f64, b: f64| if b != 0.0 { a / b } else { 0.0 };
+        let mut a = [[0.0f64; MAX_ORDER]; 2];
+        for r in 0..=p {
+            let (mut s1, mut s2) = (0usize, 1usize);
+            a[0][0] = 1.0;
+            for k in 1..=nd {
+                let mut d = 0.0;
+                let rk = r as isize - k as isize;
+                let pk = p - k;
+                if r >= k {
+                    let rk = rk as usize;
+                    a[s2][0] = div(a[s1][0], ndu[pk + 1][rk]);
+                    d = a[s2][0] * ndu[rk][pk];
+                }
+                let j1: usize = if rk >= -1 { 1 } else { (-rk) as usize };
+                let j2: usize = if r as isize - 1 <= pk as isize { k - 1 } else { p - r };
+                for j in j1..=j2 {
+                    let idx = (rk + j as isize) as usize;
+                    a[s2][j] = div(a[s1][j] - a[s1][j - 1], ndu[pk + 1][idx]);
+                    d += a[s2][j] * ndu[idx][pk];
+                }
+                if r <= pk {
+                    a[s2][k] = div(-a[s1][k - 1], ndu[pk + 1][r]);
+                    d += a[s2][k] * ndu[r][pk];
+                }
+                ders[k][r] = d;
+                core::mem::swap(&mut s1, &mut s2);
+            }
+        }
+        let mut f = p as f64;
+        for (k, dk) in ders.iter_mut().enumerate().take(nd + 1).skip(1) {
+            for v in dk[..=p].iter_mut() {
+                *v *= f;
+            }
+            f *= (p - k) as f64;
+        }
+    }
+}
+
+impl CumulativeBasis for KnotBasis {
+    fn num_controls(&self) -> usize {
+        self.knots.len() - self.order
+    }
+
+    fn domain(&self) -> (f64, f64) {
+        (self.knots[self.order - 1], self.knots[self.num_controls()])
+    }
+
+    fn max_active(&self) -> usize {
+        self.order - 1
+    }
+
+    fn locate(&self, t: f64, hint: usize) -> usize {
+        let kn = &self.knots;
+        let (lo, hi) = (self.first_span, self.last_span);
+        if hint >= lo && hint <= hi {
+            if kn[hint] <= t && t < kn[hint + 1] {
+                return hint;
+            }
+            if hint < hi && kn[hint + 1] <= t && t < kn[hint + 2] {
+                return hint + 1;
+            }
+        }
+        if t >= kn[hi + 1] || t >= kn[hi] {
+            return hi;
+        }
+        if t < kn[lo + 1] {
+            return lo;
+        }
+        // largest l in [lo, hi] with kn[l] <= t; it is a non-empty span because kn[l+1] > t.
+        lo + kn[lo..=hi].partition_point(|&x| x <= t) - 1
+    }
+
+    fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
+        let k = self.order;
+        let mut ders = [[0.0f64; MAX_ORDER]; 4];
+        self.basis_derivatives(span, t, order, &mut ders);
+        // B̃ of factor l−k+1+r is Σ_{j=r}^{k−1} B_{l−k+1+j}; suffix sums for r = k−1 down to 1.
+        let mut acc = [0.0f64; 4];
+        for r in (1..k).rev() {
+            for d in 0..4 {
+                acc[d] += ders[d][r];
+            }
+            out[r - 1] = acc;
+        }
+        ActiveSpan { first: span + 2 - k, count: k - 1 }
+    }
+}
+
+/// Uniform cumulative B-spline basis of order `k` with `m = ⌊(k−1)/2⌋` phantom control rotations
+/// at each end, over `[t0, t0 + n·dt]` for `n + 1` real control rotations.
+///
+/// Knots are `τ_j = t0 + dt·(j − (k−1) − e/2)`, `e = k mod 2`, for the extended controls
+/// `c_0 .. c_{n+2m}` (`c_{m+i} = q_i`), so that for even `k` real control `q_i` sits at a knot
+/// (`t = t0 + i·dt`) and for odd `k` at a span midpoint. On each span the `k − 1` active factors
+/// are polynomials in `u ∈ [0, 1)` with coefficients from the cardinal B-spline
+/// `N(x) = 1/(k−1)! Σ_s (−1)^s C(k, s) (x − s)_+^{k−1}`; for the cubic
+/// `B̃ = (1/6)[[5,3,−3,1],[1,3,3,−2],[0,0,0,1]]·[1,u,u²,u³]` as in the paper's appendix.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UniformBasis {
+    order: usize,
+    n: usize,
+    phantoms: usize,
+    t0: f64,
+    dt: f64,
+    shift: f64,
+    /// `coef[r][d][e]`: coefficient of `u^e` in the `d`-th `u`-derivative of active factor `r`.
+    coef: Vec<[[f64; MAX_ORDER]; 4]>,
+}
+
+impl UniformBasis {
+    /// Order `k` in `2..=16`, `n + 1 ≥ 2` real control rotations, time origin `t0` and knot
+    /// spacing `dt > 0`.
+    pub fn new(order: usize, num_real_controls: usize, t0: f64, dt: f64) -> Result<Self> {
+        if !(2..=MAX_ORDER).contains(&order) {
+            return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 2, max: MAX_ORDER });
+        }
+        if num_real_controls < 2 {
+            return Err(Error::TooFew { arg: "rotations", got: num_real_controls, need: 2 });
+        }
+        if !t0.is_finite() || !dt.is_finite() || !(dt > 0.0) {
+            return Err(Error::InvalidValue { arg: "dt", index: None, reason: "must be finite and positive" });
+        }
+        let k = order;
+        let binom = |n: usize, r: usize| (0..r).fold(1.0, |acc: f64, j| acc * (n - j) as f64 / (j + 1) as f64);
+        let fact: f64 = (1..k).map(|j| j as f64).product();
+        // m_{j,d}: coefficient of u^d of the basis function of relative control j on a span.
+        let mut m = vec![[0.0f64; MAX_ORDER]; k];
+        for (j, row) in m.iter_mut().enumerate() {
+            for (d, c) in row.iter_mut().enumerate().take(k) {
+                let mut s = 0.0;
+                for sgn in 0..k - j {
+                    let a = (k - 1 - j - sgn) as f64;
+                    let term = binom(k, sgn) * a.powi((k - 1 - d) as i32);
+                    s += if sgn % 2 == 0 { term } else { -term };
+                }
+                *c = binom(k - 1, d) / fact * s;
+            }
+        }
+        let mut coef = vec![[[0.0f64; MAX_ORDER]; 4]; k - 1];
+        let mut acc = [0.0f64; MAX_ORDER];
+        for r in (1..k).rev() {
+            for e in 0..k {
+                acc[e] += m[r][e];
+            }
+            coef[r - 1][0] = acc;
+            for d in 1..4 {
+                for e in 0..k - 1 {
+                    coef[r - 1][d][e] = coef[r - 1][d - 1][e + 1] * (e + 1) as f64;
+                }
+            }
+        }
+        let phantoms = (k - 1) / 2;
+        let shift = (k - 1) as f64 + if k % 2 == 1 { 0.5 } else { 0.0 };
+        Ok(UniformBasis { order, n: num_real_controls - 1, phantoms, t0, dt, shift, coef })
+    }
+
+    /// The order `k`.
+    pub fn order(&self) -> usize {
+        self.order
+    }
+
+    /// Phantom control rotations at each end (`⌊(k−1)/2⌋`).
+    pub fn phantoms(&self) -> usize {
+        self.phantoms
+    }
+
+    /// The equivalent knot vector `τ_0 ..= τ_{N+k}` for the extended controls.
+    pub fn knots(&self) -> Vec<f64> {
+        let total = self.num_controls() + self.order;
+        (0..total).map(|j| self.t0 + self.dt * (j as f64 - self.shift)).collect()
+    }
+
+    fn last_span(&self) -> usize {
+        self.num_controls() - 1
+    }
+}
+
+impl CumulativeBasis for UniformBasis {
+    fn num_controls(&self) -> usize {
+        self.n + 1 + 2 * self.phantoms
+    }
+
+    fn domain(&self) -> (f64, f64) {
+        (self.t0, self.t0 + self.dt * self.n as f64)
+    }
+
+    fn max_active(&self) -> usize {
+        self.order - 1
+    }
+
+    #[inline]
+    fn locate(&self, t: f64, _hint: usize) -> usize {
+        let s = (t - self.t0) / self.dt + self.shift;
+        let l = if s > 0.0 { s as usize } else { 0 };
+        l.clamp(self.order - 1, self.last_span())
+    }
+
+    #[inline]
+    fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
+        let k = self.order;
+        let u = (t - self.t0) / self.dt + self.shift - span as f64;
+        let inv = 1.0 / self.dt;
+        let scale = [1.0, inv, inv * inv, inv * inv * inv];
+        for (o, c) in out.iter_mut().zip(&self.coef) {
+            for d in 0..=order.min(3) {
+                let mut acc = 0.0;
+                for e in (0..k.saturating_sub(d)).rev() {
+                    acc = acc * u + c[d][e];
+                }
+                o[d] = acc * scale[d];
+            }
+        }
+        ActiveSpan { first: span + 2 - k, count: k - 1 }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Cox–de Boor recursion written plainly (the paper's §5.3 definition), right-continuous.
+    fn cox_de_boor(kn: &[f64], i: usize, k: usize, t: f64) -> f64 {
+        if k == 1 {
+            return if kn[i] <= t && t < kn[i + 1] { 1.0 } else { 0.0 };
+        }
+        let mut v = 0.0;
+        if kn[i + k - 1] > kn[i] {
+            v += (t - kn[i]) / (kn[i + k - 1] - kn[i]) * cox_de_boor(kn, i, k - 1, t);
+        }
+        if kn[i + k] > kn[i + 1] {
+            v += (kn[i + k] - t) / (kn[i + k] - kn[i + 1]) * cox_de_boor(kn, i + 1, k - 1, t);
+        }
+        v
+    }
+
+    fn cumulative_plain(kn: &[f64], n: usize, i: usize, k: usize, t: f64) -> f64 {
+        (i..=n).map(|j| cox_de_boor(kn, j, k, t)).sum()
+    }
+
+    #[test]
+    fn knot_basis_matches_cox_de_boor_and_differences() {
+        let clamped = [0.0, 0.0, 0.0, 0.5, 1.1, 1.7, 2.0, 3.2, 3.2, 4.0, 4.5, 4.5, 4.5];
+        let simple = [0.0, 0.0, 0.5, 1.1, 1.7, 2.0, 3.2, 4.0, 4.5, 4.5];
+        for k in 2..=6 {
+            let knots: &[f64] = if k == 2 { &simple } else { &clamped };
+            let n = knots.len() - k - 1;
+            let b = KnotBasis::new(k, knots, n + 1).unwrap();
+            let (a, e) = b.domain();
+            let mut out = vec![[0.0; 4]; k];
+            for s in 0..40 {
+                let t = a + (e - a) * (s as f64 + 0.37) / 40.0;
+                let l = b.locate(t, 0);
+                assert!(knots[l] <= t && t < knots[l + 1]);
+                let w = b.eval(l, t, 3, &mut out);
+                for i in 1..=n {
+                    let plain = cumulative_plain(knots, n, i, k, t);
+                    let got = if i < w.first {
+                        1.0
+                    } else if i >= w.first + w.count {
+                        0.0
+                    } else {
+                        out[i - w.first][0]
+                    };
+                    assert!((got - plain).abs() < 1e-13, "k={k} i={i} t={t}: {got} vs {plain}");
+                }
+                // derivatives by central differences of the plain sum within the span
+                let h = 1e-5;
+                if t - h > knots[l] && t + h < knots[l + 1] {
+                    for j in 0..w.count {
+                        let i = w.first + j;
+                        let f = |t| cumulative_plain(knots, n, i, k, t);
+                        let d1 = (f(t + h) - f(t - h)) / (2.0 * h);
+                        assert!((out[j][1] - d1).abs() < 1e-6 * (1.0 + d1.abs()), "k={k} i={i} t={t}");
+                        let d2 = (f(t + h) - 2.0 * f(t) + f(t - h)) / (h * h);
+                        assert!((out[j][2] - d2).abs() < 2e-3 * (1.0 + d2.abs()), "k={k} i={i} t={t}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn knot_basis_third_derivative() {
+        let knots = [0.0, 0.3, 0.9, 1.0, 1.8, 2.5, 2.6, 3.9, 4.4, 5.0];
+        for k in 3..=5 {
+            let n = knots.len() - k - 1;
+            let b = KnotBasis::new(k, &knots, n + 1).unwrap();
+            let (a, e) = b.domain();
+            let t = a + 0.43 * (e - a);
+            let l = b.locate(t, 0);
+            let (mut o, mut lo, mut hi) = (vec![[0.0; 4]; k], vec![[0.0; 4]; k], vec![[0.0; 4]; k]);
+            let h = 1e-6;
+            b.eval(l, t, 3, &mut o);
+            b.eval(l, t - h, 3, &mut lo);
+            let w = b.eval(l, t + h, 3, &mut hi);
+            for j in 0..w.count {
+                let fd = (hi[j][2] - lo[j][2]) / (2.0 * h);
+                assert!((o[j][3] - fd).abs() < 1e-5 * (1.0 + fd.abs()), "k={k} j={j}");
+            }
+        }
+    }
+
+    #[test]
+    fn uniform_matches_knot_basis() {
+        for k in 2..=7 {
+            let nreal = 6;
+            let u = UniformBasis::new(k, nreal, 0.5, 0.25).unwrap();
+            let kb = KnotBasis::new(k, &u.knots(), u.num_controls()).unwrap();
+            let (a, e) = u.domain();
+            let (mut o1, mut o2) = (vec![[0.0; 4]; k], vec![[0.0; 4]; k]);
+            for s in 0..=50 {
+                let t = a + (e - a) * s as f64 / 50.0;
+                let w1 = u.eval(u.locate(t, 0), t, 3, &mut o1);
+                let w2 = kb.eval(kb.locate(t, 0), t, 3, &mut o2);
+                // windows can differ only at a knot (left/right span); compare B̃ as functions
+                let get = |w: ActiveSpan, o: &[[f64; 4]], i: usize, d: usize| {
+                    if i < w.first {
+                        if d == 0 { 1.0 } else { 0.0 }
+                    } else if i >= w.first + w.count {
+                        0.0
+                    } else {
+                        o[i - w.first][d]
+                    }
+                };
+                for i in 1..u.num_controls() {
+                    for d in 0..=(k - 2).min(3) {
+                        let (x, y) = (get(w1, &o1, i, d), get(w2, &o2, i, d));
+                        assert!((x - y).abs() < 1e-9 * (1.0 + y.abs()), "k={k} t={t} i={i} d={d}: {x} vs {y}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rejects_bad_knots() {
+        let good = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
+        assert!(KnotBasis::new(4, &good, 4).is_ok());
+        assert!(matches!(KnotBasis::new(4, &good[..7], 4), Err(Error::WrongCount { arg: "knots", .. })));
+        assert!(matches!(KnotBasis::new(1, &good, 7), Err(Error::OrderOutOfRange { .. })));
+        assert!(matches!(KnotBasis::new(17, &good, 4), Err(Error::OrderOutOfRange { .. })));
+        assert!(matches!(KnotBasis::new(4, &good, 3), Err(Error::TooFew { .. })));
+        let mut dec = good;
+        dec[5] = 2.5;
+        assert!(matches!(KnotBasis::new(4, &dec, 4), Err(Error::NotIncreasing { arg: "knots", index: 5, .. })));
+        let mut nan = good;
+        nan[2] = f64::NAN;
+        assert!(matches!(KnotBasis::new(4, &nan, 4), Err(Error::NonFinite { arg: "knots", index: 2 })));
+        let rep = [0.0, 1.0, 2.0, 3.0, 3.0, 3.0, 3.0, 3.0, 4.0];
+        assert!(matches!(KnotBasis::new(4, &rep, 5), Err(Error::InvalidValue { arg: "knots", .. })));
+        assert!(UniformBasis::new(4, 1, 0.0, 1.0).is_err());
+        assert!(UniformBasis::new(4, 5, 0.0, 0.0).is_err());
+    }
+}

@@ -1,0 +1,109 @@
+//! Cumulative bases `B̃_i(t) = Σ_{j≥i} B_j(t)` (Kim, Kim & Shin 1995, §4.2).
+//!
+//! A [`CumulativeBasis`] tells the engine, for a time `t`, which factors of the product
+//! `q_0 · Π_{i=1..n} exp(ω_i B̃_i(t))` are *active* (`0 < B̃_i(t) < 1` somewhere on the span) and
+//! their values with the first three time derivatives. Factors before the active window have
+//! `B̃_i = 1` and fold into the stored control rotation `q_{first−1}`; factors after it are 0.
+//!
+//! Implementing the trait for a basis of your own is all it takes to get a quaternion curve with
+//! exact angular velocity, acceleration and jerk. Here is the uniform Catmull-Rom basis, which
+//! gives a C¹ curve through every control rotation `q_1 .. q_{n−1}` at `t = 0, 1, …` (the first and
+//! last control rotations only shape the ends):
+//!
+//! ```
+//! use quatcurve::{CumulativeBasis, CumulativeCurve, Curve, Quat, Vec3, ActiveSpan};
+//!
+//! /// Uniform Catmull-Rom: on span `s` (t = s + u), control points s..s+3 with weights
+//! /// B = ½[−u+2u²−u³, 2−5u²+3u³, u+4u²−3u³, −u²+u³].
+//! struct CatmullRom { n: usize } // n + 1 control rotations, domain [0, n − 2]
+//!
+//! impl CumulativeBasis for CatmullRom {
+//!     fn num_controls(&self) -> usize { self.n + 1 }
+//!     fn domain(&self) -> (f64, f64) { (0.0, (self.n - 2) as f64) }
+//!     fn max_active(&self) -> usize { 3 }
+//!     fn locate(&self, t: f64, _hint: usize) -> usize {
+//!         (t.floor().max(0.0) as usize).min(self.n - 3)
+//!     }
+//!     fn eval(&self, span: usize, t: f64, _order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
+//!         let u = t - span as f64;
+//!         // Cumulative sums of the weights of control points 3, 2..3, 1..3 (polynomials in u).
+//!         let b3 = [0.0, 0.0, -0.5, 0.5];           // −u²/2 + u³/2
+//!         let b2 = [0.0, 0.5, 1.5, -1.0];           // b3 + (u + 4u² − 3u³)/2
+//!         let b1 = [1.0, 0.5, -1.0, 0.5];           // b2 + (2 − 5u² + 3u³)/2
+//!         for (o, c) in out.iter_mut().zip([b1, b2, b3]) {
+//!             *o = [
+//!                 c[0] + u * (c[1] + u * (c[2] + u * c[3])),
+//!                 c[1] + u * (2.0 * c[2] + 3.0 * u * c[3]),
+//!                 2.0 * c[2] + 6.0 * u * c[3],
+//!                 6.0 * c[3],
+//!             ];
+//!         }
+//!         ActiveSpan { first: span + 1, count: 3 }
+//!     }
+//! }
+//!
+//! let rots: Vec<Quat> = (0..6)
+//!     .map(|i| Quat::from_rotation_vector(Vec3::new(0.3 * i as f64, 0.1 * (i * i) as f64, 0.0)))
+//!     .collect();
+//! let curve = CumulativeCurve::from_rotations(CatmullRom { n: 5 }, &rots, Default::default()).unwrap();
+//! // Interpolates q_1 at t = 0 and q_2 at t = 1 (up to the sign chosen for the short way).
+//! assert!(curve.eval(0.0).unwrap().dot(rots[1]).abs() > 1.0 - 1e-12);
+//! assert!(curve.eval(1.0).unwrap().dot(rots[2]).abs() > 1.0 - 1e-12);
+//! let k = curve.kinematics(0.5, 2).unwrap();
+//! assert!(k.omega.norm() > 0.0);
+//! ```
+
+mod bernstein;
+mod bspline;
+
+pub use bernstein::BernsteinBasis;
+pub use bspline::{KnotBasis, UniformBasis};
+
+/// The window of active factors returned by [`CumulativeBasis::eval`]: factors
+/// `first .. first + count` (1-based factor indices, `first ≥ 1`). Factors `i < first` have
+/// `B̃_i(t) = 1`; factors `i ≥ first + count` have `B̃_i(t) = 0`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ActiveSpan {
+    pub first: usize,
+    pub count: usize,
+}
+
+/// A cumulative basis over a time domain. See the [module docs](self) for a user-defined example.
+pub trait CumulativeBasis {
+    /// Number of control rotations `n + 1` (the curve has factors `ω_1 .. ω_n`).
+    fn num_controls(&self) -> usize;
+
+    /// The time domain `(t_start, t_end)` in the user's time units.
+    fn domain(&self) -> (f64, f64);
+
+    /// Upper bound on `count` of any [`ActiveSpan`] this basis returns.
+    fn max_active(&self) -> usize;
+
+    /// The span containing `t` (`t` within the domain). `hint` is a span returned before; a
+    /// basis with many spans starts its search there, so sorted batches cost amortised O(1).
+    fn locate(&self, t: f64, hint: usize) -> usize;
+
+    /// For `t` in span `span`, writes `out[j] = [B̃, dB̃/dt, d²B̃/dt², d³B̃/dt³]` of factor
+    /// `first + j` for `j < count`, and returns the window. Derivatives above `order` may be left
+    /// unset. Derivatives are with respect to the user's time (units 1/time^k).
+    /// `out.len() ≥ max_active()`.
+    fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan;
+}
+
+impl<B: CumulativeBasis + ?Sized> CumulativeBasis for &B {
+    fn num_controls(&self) -> usize {
+        (**self).num_controls()
+    }
+    fn domain(&self) -> (f64, f64) {
+        (**self).domain()
+    }
+    fn max_active(&self) -> usize {
+        (**self).max_active()
+    }
+    fn locate(&self, t: f64, hint: usize) -> usize {
+        (**self).locate(t, hint)
+    }
+    fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
+        (**self).eval(span, t, order, out)
+    }
+}

@@ -1,0 +1,162 @@
+//! B-spline quaternion curves (paper §5.3 and appendix): any order, any knots, and the uniform
+//! default with phantom end rotations.
+
+use crate::basis::{ActiveSpan, CumulativeBasis, KnotBasis, UniformBasis};
+use crate::curve::{normalize_rotations, CumulativeCurve, CurveOptions, Frame};
+use crate::error::{check_times, Error, Result};
+use crate::quat::{Quat, Vec3};
+
+/// `q(t) = q_0 Π_{i=1..n} exp(ω_i B̃_{i,k}(t))` on arbitrary non-decreasing knots.
+pub type BSpline = CumulativeCurve<KnotBasis>;
+
+/// The uniform B-spline with phantom end rotations (the paper's appendix for `k = 4`).
+pub type UniformBSpline = CumulativeCurve<UniformBasis>;
+
+/// Piecewise slerp through timed keyframes: the order-2 B-spline (paper §4.1, α_i fixed).
+pub type PiecewiseSlerp = BSpline;
+
+impl CumulativeCurve<KnotBasis> {
+    /// The B-spline quaternion curve of order `k` (degree `k − 1`) with control rotations
+    /// `q_0 .. q_n` and knots `t_0 ≤ … ≤ t_{n+k}`; domain `[t_{k−1}, t_{n+1}]`. C^{k−2} wherever
+    /// knots are simple; moving `q_l` changes the curve only on `[t_l, t_{l+k}]`.
+    ///
+    /// ```
+    /// use quatcurve::{BSpline, Curve, Quat, Vec3};
+    /// let q: Vec<Quat> = (0..5).map(|i| Quat::from_rotation_vector(Vec3::new(0.2 * i as f64, 0.0, 0.1))).collect();
+    /// // clamped cubic: the curve starts at q_0 and ends at q_4
+    /// let knots = [0.0, 0.0, 0.0, 0.0, 0.7, 2.0, 2.0, 2.0, 2.0];
+    /// let c = BSpline::new(4, &knots, &q, Default::default()).unwrap();
+    /// assert_eq!(c.domain(), (0.0, 2.0));
+    /// assert!(c.eval(2.0).unwrap().dot(q[4]) > 1.0 - 1e-14);
+    /// ```
+    pub fn new(order: usize, knots: &[f64], rotations: &[Quat], opts: CurveOptions) -> Result<Self> {
+        let basis = KnotBasis::new(order, knots, rotations.len())?;
+        CumulativeCurve::from_rotations(basis, rotations, opts)
+    }
+
+    /// Piecewise slerp through `rotations[i]` at `times[i]` (strictly increasing, at least two):
+    /// on `[t_{i−1}, t_i]`, `q(t) = q_{i−1} exp(ω_i (t − t_{i−1})/(t_i − t_{i−1}))`.
+    ///
+    /// ```
+    /// use quatcurve::{PiecewiseSlerp, Curve, Quat, Vec3};
+    /// let q = [Quat::IDENTITY, Quat::from_rotation_vector(Vec3::new(1.0, 0.0, 0.0))];
+    /// let c = PiecewiseSlerp::piecewise_slerp(&[0.0, 2.0], &q, Default::default()).unwrap();
+    /// let k = c.kinematics(0.5, 1).unwrap();
+    /// assert!((k.omega - Vec3::new(0.5, 0.0, 0.0)).norm() < 1e-14);
+    /// ```
+    pub fn piecewise_slerp(times: &[f64], rotations: &[Quat], opts: CurveOptions) -> Result<Self> {
+        if times.len() < 2 {
+            return Err(Error::TooFew { arg: "times", got: times.len(), need: 2 });
+        }
+        if times.len() != rotations.len() {
+            return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: times.len() });
+        }
+        check_times("times", times, true)?;
+        let mut knots = Vec::with_capacity(times.len() + 2);
+        knots.push(times[0]);
+        knots.extend_from_slice(times);
+        knots.push(times[times.len() - 1]);
+        Self::new(2, &knots, rotations, opts)
+    }
+}
+
+impl CumulativeCurve<UniformBasis> {
+    /// The uniform B-spline of order `k` through `q_0` at `t = 0` and `q_n` at `t = n`, domain
+    /// `[0, n]`. See [`UniformBSpline::with_times`].
+    ///
+    /// ```
+    /// use quatcurve::{UniformBSpline, Curve, Quat, Vec3};
+    /// let q: Vec<Quat> = (0..6).map(|i| Quat::from_rotation_vector(Vec3::new(0.0, 0.3 * i as f64, 0.0))).collect();
+    /// let c = UniformBSpline::new(4, &q, Default::default()).unwrap();
+    /// assert_eq!(c.domain(), (0.0, 5.0));
+    /// assert!(c.eval(0.0).unwrap().dot(q[0]) > 1.0 - 1e-14);
+    /// assert!(c.eval(5.0).unwrap().dot(q[5]) > 1.0 - 1e-14);
+    /// ```
+    pub fn new(order: usize, rotations: &[Quat], opts: CurveOptions) -> Result<Self> {
+        Self::with_times(order, rotations, 0.0, 1.0, opts)
+    }
+
+    /// The uniform B-spline of order `k` over `[t0, t0 + n·dt]` with control rotation `q_i`
+    /// placed at `t0 + i·dt`, and `m = ⌊(k−1)/2⌋` phantom rotations at each end chosen so that the
+    /// curve starts exactly at `q_0` and ends exactly at `q_n`.
+    ///
+    /// The phantoms continue the geodesic: `q_{−r} = q_0 exp(−r v)`, `q_{n+r} = q_n exp(r v')`,
+    /// with `v` solving `exp((P − S) v) = R` at `t0` (`R` the product of the real active factors
+    /// there, `S` the sum of the phantom factors' `B̃`, `P` the phantom steps folded into the
+    /// prefix), and `v'` likewise at the end. For `k = 4` this gives `v = ω_1`, i.e. the appendix's
+    /// `q_{−1} = q_0 q_1⁻¹ q_0` and `q_{n+1} = q_n q_{n−1}⁻¹ q_n`; for `k = 2` there are none.
+    pub fn with_times(order: usize, rotations: &[Quat], t0: f64, dt: f64, opts: CurveOptions) -> Result<Self> {
+        let basis = UniformBasis::new(order, rotations.len(), t0, dt)?;
+        let mut qs = normalize_rotations("rotations", rotations, opts.keep_signs)?;
+        if opts.frame == Frame::Global {
+            // Work on the local curve of the inverses; the engine inverts back.
+            qs.iter_mut().for_each(|q| *q = q.conj());
+        }
+        let ext = with_phantoms(&basis, &qs)?;
+        let ext: Vec<Quat> = match opts.frame {
+            Frame::Local => ext,
+            Frame::Global => ext.iter().map(|q| q.conj()).collect(),
+        };
+        CumulativeCurve::from_rotations(basis, &ext, CurveOptions { keep_signs: true, ..opts })
+    }
+}
+
+/// Extends `qs` (local frame) by the phantom rotations that make the uniform curve interpolate
+/// its end rotations.
+fn with_phantoms(basis: &UniformBasis, qs: &[Quat]) -> Result<Vec<Quat>> {
+    let m = basis.phantoms();
+    let n = qs.len() - 1;
+    let step = |a: Quat, b: Quat| (a.conj() * b).log();
+    let (mut v, mut vr) = (step(qs[0], qs[1]), step(qs[n - 1], qs[n]));
+    let build = |v: Vec3, vr: Vec3| -> Vec<Quat> {
+        let mut ext = Vec::with_capacity(n + 1 + 2 * m);
+        ext.extend((0..m).map(|j| qs[0] * Quat::exp(v * -((m - j) as f64))));
+        ext.extend_from_slice(qs);
+        ext.extend((1..=m).map(|r| qs[n] * Quat::exp(vr * r as f64)));
+        ext
+    };
+    if m == 0 {
+        return Ok(build(v, vr));
+    }
+    let (a, b) = basis.domain();
+    let mut buf = [[0.0f64; 4]; 16];
+    for iter in 0..100 {
+        let ext = build(v, vr);
+        let omega = |j: usize| step(ext[j - 1], ext[j]);
+        // Left end: factors j ≤ m are phantoms (ω_j = v).
+        let ActiveSpan { first, count } = basis.eval(basis.locate(a, 0), a, 0, &mut buf);
+        let (mut s, mut r) = (0.0, Quat::IDENTITY);
+        for (jj, bv) in buf[..count].iter().enumerate() {
+            let j = first + jj;
+            if j <= m {
+                s += bv[0];
+            } else {
+                r = r * Quat::exp(omega(j) * bv[0]);
+            }
+        }
+        let p = (m + 1 - first) as f64;
+        let v_new = r.log() / (p - s);
+        // Right end: factors j > m + n are phantoms (ω_j = v').
+        let ActiveSpan { first, count } = basis.eval(basis.locate(b, 0), b, 0, &mut buf);
+        let (mut s, mut pr) = (0.0, ext[first - 1]);
+        for (jj, bv) in buf[..count].iter().enumerate() {
+            let j = first + jj;
+            if j > m + n {
+                s += bv[0];
+            } else {
+                pr = pr * Quat::exp(omega(j) * bv[0]);
+            }
+        }
+        let vr_new = (pr.conj() * qs[n]).log() / s;
+        let change = (v_new - v).norm() + (vr_new - vr).norm();
+        v = v_new;
+        vr = vr_new;
+        if change <= 1e-14 * (1.0 + v.norm() + vr.norm()) && iter > 0 {
+            return Ok(build(v, vr));
+        }
+        if !v.is_finite() || !vr.is_finite() {
+            break;
+        }
+    }
+    Err(Error::NoConvergence { what: "phantom end rotations", iterations: 100, residual: f64::NAN })
+}

@@ -1,0 +1,457 @@
+//! The one cumulative-form engine: value and derivatives of every cumulative curve.
+//!
+//! `q(t) = q_0 · Π_{i=1..n} exp(ω_i B̃_i(t))` with `ω_i = log(q_{i−1}⁻¹ q_i)` (local frame).
+//! Factors before the active window are folded into the stored control rotation `q_{first−1}`;
+//! the active ones are multiplied in, and the body angular velocity and its derivatives are
+//! carried along by the recursion (S³ units, `w_j = ω_j`, `E_j = exp(β_j w_j)`,
+//! `u = E_j⁻¹ ω_{j−1} E_j`, `a = E_j⁻¹ ω'_{j−1} E_j`):
+//!
+//! ```text
+//! ω_j   = u + β'_j w_j
+//! ω'_j  = a + 2β'_j (u × w_j) + β''_j w_j
+//! ω''_j = E_j⁻¹ ω''_{j−1} E_j + 4β'_j (a × w_j) + 2β''_j (u × w_j) + 4β'_j² ((u × w_j) × w_j) + β'''_j w_j
+//! ```
+//!
+//! Public results are physical: `Ω = 2ω` (rad/s), `Ω̇ = 2ω'` (rad/s²), `Ω̈ = 2ω''` (rad/s³),
+//! in the body frame. O(k) per point for `k` active factors, no allocation for `k ≤ 16`.
+
+use crate::basis::{ActiveSpan, CumulativeBasis};
+use crate::error::{Error, Result};
+use crate::quat::{Quat, Vec3};
+
+/// Which way the product of exponentials is written.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Frame {
+    /// `q_0 · Π exp(ω_i B̃_i)`, `ω_i = log(q_{i−1}⁻¹ q_i)` (increments in the body frame).
+    #[default]
+    Local,
+    /// `Π_{reversed} exp(ω_i B̃_i) · q_0`, `ω_i = log(q_i q_{i−1}⁻¹)` (increments in the world frame).
+    Global,
+}
+
+/// What happens at a time outside the domain.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Extrapolate {
+    /// Return [`Error::OutOfDomain`].
+    #[default]
+    Error,
+    /// Hold the end orientation: `q` at the nearer end, all derivatives zero.
+    Clamp,
+}
+
+/// How rotations are read when a curve is built.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CurveOptions {
+    pub frame: Frame,
+    pub extrapolate: Extrapolate,
+    /// Keep quaternion signs as given. By default each control rotation is flipped, if needed, so
+    /// that `q_i · q_{i−1} ≥ 0` (the shorter way in SO(3)).
+    pub keep_signs: bool,
+}
+
+/// Orientation and its physical body-frame derivatives at one time.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Kinematics {
+    /// Unit quaternion `q(t)`.
+    pub q: Quat,
+    /// Body angular velocity `Ω = 2 q⁻¹ q'` (rad/s).
+    pub omega: Vec3,
+    /// Body angular acceleration `Ω̇` (rad/s²).
+    pub alpha: Vec3,
+    /// Body angular jerk `Ω̈` (rad/s³).
+    pub jerk: Vec3,
+}
+
+impl Kinematics {
+    /// The same motion in the world frame: `Ω_w = R Ω`, `Ω̇_w = R Ω̇`, `Ω̈_w = R(Ω̈ + Ω × Ω̇)`.
+    pub fn to_world(&self) -> Kinematics {
+        let r = |v| self.q.rotate(v);
+        Kinematics {
+            q: self.q,
+            omega: r(self.omega),
+            alpha: r(self.alpha),
+            jerk: r(self.jerk + self.omega.cross(self.alpha)),
+        }
+    }
+
+    /// From world-frame derivatives: `Ω = Rᵀ Ω_w`, `Ω̇ = Rᵀ Ω̇_w`, `Ω̈ = Rᵀ Ω̈_w − Ω × Ω̇`.
+    pub fn from_world(q: Quat, omega_w: Vec3, alpha_w: Vec3, jerk_w: Vec3) -> Kinematics {
+        let omega = q.rotate_inv(omega_w);
+        let alpha = q.rotate_inv(alpha_w);
+        Kinematics { q, omega, alpha, jerk: q.rotate_inv(jerk_w) - omega.cross(alpha) }
+    }
+
+    /// `d^k q / dt^k` of the unit quaternion for `k = 0..=3`, from `q' = q ω`, `ω = Ω/2`:
+    /// `q'' = q(ω² + ω')`, `q''' = q(ω³ + 2ωω' + ω'ω + ω'')` (quaternion products).
+    pub fn quat_derivative(&self, order: usize) -> Quat {
+        let w = Quat::pure(self.omega * 0.5);
+        let wd = Quat::pure(self.alpha * 0.5);
+        let wdd = Quat::pure(self.jerk * 0.5);
+        match order {
+            0 => self.q,
+            1 => self.q * w,
+            2 => self.q * (w * w + wd),
+            _ => self.q * (w * w * w + w * wd * 2.0 + wd * w + wdd),
+        }
+    }
+}
+
+/// A time-parametrised orientation curve. Every curve in the crate implements it: the cumulative
+/// curves through [`CumulativeCurve`], and the comparison baselines.
+pub trait Curve {
+    /// The domain `(t_start, t_end)`.
+    fn domain(&self) -> (f64, f64);
+
+    /// What happens outside the domain.
+    fn extrapolate(&self) -> Extrapolate;
+
+    /// Kinematics up to `order` (0..=3; higher fields are zero) at `t` inside the domain.
+    /// `hint` carries span-search state between calls (start with 0).
+    fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> Kinematics;
+
+    /// Orientation at `t` inside the domain (may be faster than order-0 kinematics).
+    fn eval_in_domain(&self, t: f64, hint: &mut usize) -> Quat {
+        self.kinematics_in_domain(t, 0, hint).q
+    }
+
+    /// Checks `t` (index `index` of argument `t`) against the domain; returns the time to
+    /// evaluate at and whether it was clamped.
+    fn resolve_time(&self, t: f64, index: usize) -> Result<(f64, bool)> {
+        if !t.is_finite() {
+            return Err(Error::NonFinite { arg: "t", index });
+        }
+        let (a, b) = self.domain();
+        if t >= a && t <= b {
+            return Ok((t, false));
+        }
+        match self.extrapolate() {
+            Extrapolate::Clamp => Ok((t.clamp(a, b), true)),
+            Extrapolate::Error => Err(Error::OutOfDomain { arg: "t", index, t, start: a, end: b }),
+        }
+    }
+
+    /// Orientation `q(t)`.
+    fn eval(&self, t: f64) -> Result<Quat> {
+        let (t, _) = self.resolve_time(t, 0)?;
+        Ok(self.eval_in_domain(t, &mut 0))
+    }
+
+    /// Orientation and physical body derivatives up to `order` (0..=3).
+    fn kinematics(&self, t: f64, order: usize) -> Result<Kinematics> {
+        check_order(order)?;
+        let (t, clamped) = self.resolve_time(t, 0)?;
+        let k = self.kinematics_in_domain(t, order, &mut 0);
+        Ok(if clamped { Kinematics { q: k.q, ..Default::default() } } else { k })
+    }
+
+    /// Orientations at many times into `out` (same length). Sorted times cost amortised O(1)
+    /// span search each; unsorted ones a binary search. Times are all checked before anything is
+    /// written.
+    fn eval_many(&self, ts: &[f64], out: &mut [Quat]) -> Result<()> {
+        check_batch(self, ts, out.len())?;
+        let mut hint = 0;
+        for (o, &t) in out.iter_mut().zip(ts) {
+            let (t, _) = self.resolve_time(t, 0).unwrap_or((t, false));
+            *o = self.eval_in_domain(t, &mut hint);
+        }
+        Ok(())
+    }
+
+    /// Kinematics up to `order` at many times into `out` (same length); see [`Curve::eval_many`].
+    fn kinematics_many(&self, ts: &[f64], order: usize, out: &mut [Kinematics]) -> Result<()> {
+        if ts.len() != out.len() {
+            return Err(Error::WrongCount { arg: "out", got: out.len(), expected: ts.len() });
+        }
+        self.for_each_kinematics(ts, order, &mut |i, k| out[i] = *k)
+    }
+
+    /// Calls `f(i, kinematics(ts[i]))` for every time; the batch form bindings use to write
+    /// straight into their own buffers. Times are all checked first.
+    fn for_each_kinematics(&self, ts: &[f64], order: usize, f: &mut dyn FnMut(usize, &Kinematics)) -> Result<()> {
+        check_order(order)?;
+        check_batch(self, ts, ts.len())?;
+        let mut hint = 0;
+        for (i, &t) in ts.iter().enumerate() {
+            let (t, clamped) = self.resolve_time(t, i).unwrap_or((t, false));
+            let k = self.kinematics_in_domain(t, order, &mut hint);
+            let k = if clamped { Kinematics { q: k.q, ..Default::default() } } else { k };
+            f(i, &k);
+        }
+        Ok(())
+    }
+}
+
+fn check_order(order: usize) -> Result<()> {
+    if order > 3 {
+        return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max: 3 });
+    }
+    Ok(())
+}
+
+fn check_batch<C: Curve + ?Sized>(c: &C, ts: &[f64], out_len: usize) -> Result<()> {
+    if ts.len() != out_len {
+        return Err(Error::WrongCount { arg: "out", got: out_len, expected: ts.len() });
+    }
+    for (i, &t) in ts.iter().enumerate() {
+        c.resolve_time(t, i)?;
+    }
+    Ok(())
+}
+
+/// Evaluates a curve over many times on all threads (feature `rayon`); same results as
+/// [`Curve::eval_many`].
+#[cfg(feature = "rayon")]
+pub fn par_eval_many<C: Curve + Sync + ?Sized>(c: &C, ts: &[f64], out: &mut [Quat]) -> Result<()> {
+    use rayon::prelude::*;
+    check_batch(c, ts, out.len())?;
+    const CHUNK: usize = 4096;
+    out.par_chunks_mut(CHUNK).zip(ts.par_chunks(CHUNK)).for_each(|(o, t)| {
+        let mut hint = 0;
+        for (o, &t) in o.iter_mut().zip(t) {
+            let (t, _) = c.resolve_time(t, 0).unwrap_or((t, false));
+            *o = c.eval_in_domain(t, &mut hint);
+        }
+    });
+    Ok(())
+}
+
+/// Kinematics over many times on all threads (feature `rayon`).
+#[cfg(feature = "rayon")]
+pub fn par_kinematics_many<C: Curve + Sync + ?Sized>(
+    c: &C,
+    ts: &[f64],
+    order: usize,
+    out: &mut [Kinematics],
+) -> Result<()> {
+    use rayon::prelude::*;
+    check_order(order)?;
+    check_batch(c, ts, out.len())?;
+    const CHUNK: usize = 4096;
+    out.par_chunks_mut(CHUNK).zip(ts.par_chunks(CHUNK)).for_each(|(o, t)| {
+        let mut hint = 0;
+        for (o, &t) in o.iter_mut().zip(t) {
+            let (t, clamped) = c.resolve_time(t, 0).unwrap_or((t, false));
+            let k = c.kinematics_in_domain(t, order, &mut hint);
+            *o = if clamped { Kinematics { q: k.q, ..Default::default() } } else { k };
+        }
+    });
+    Ok(())
+}
+
+/// A quaternion curve in cumulative form over any [`CumulativeBasis`].
+///
+/// Stores the control rotations `q_i` (sign-aligned; for [`Frame::Global`] their inverses) and
+/// each `ω_i` as a unit axis and an angle, computed once at construction: O(n) numbers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CumulativeCurve<B> {
+    basis: B,
+    controls: Vec<Quat>,
+    axes: Vec<Vec3>,
+    angles: Vec<f64>,
+    frame: Frame,
+    extrapolate: Extrapolate,
+}
+
+/// Reads `rotations` as unit quaternions: normalised, non-zero, finite, sign-aligned unless asked.
+pub fn normalize_rotations(arg: &'static str, rotations: &[Quat], keep_signs: bool) -> Result<Vec<Quat>> {
+    let mut out: Vec<Quat> = Vec::with_capacity(rotations.len());
+    for (i, q) in rotations.iter().enumerate() {
+        if !q.is_finite() {
+            return Err(Error::NonFinite { arg, index: i });
+        }
+        let mut u = q.try_normalize().ok_or(Error::ZeroQuaternion { arg, index: i })?;
+        if !keep_signs {
+            if let Some(p) = out.last() {
+                if u.dot(*p) < 0.0 {
+                    u = -u;
+                }
+            }
+        }
+        out.push(u);
+    }
+    Ok(out)
+}
+
+impl<B: CumulativeBasis> CumulativeCurve<B> {
+    /// The curve with control rotations `rotations` (`basis.num_controls()` of them, any
+    /// non-zero norm: they are normalised) and `ω_i = log(q_{i−1}⁻¹ q_i)`.
+    pub fn from_rotations(basis: B, rotations: &[Quat], opts: CurveOptions) -> Result<Self> {
+        let need = basis.num_controls();
+        if rotations.len() != need {
+            return Err(if rotations.len() < need {
+                Error::TooFew { arg: "rotations", got: rotations.len(), need }
+            } else {
+                Error::WrongCount { arg: "rotations", got: rotations.len(), expected: need }
+            });
+        }
+        let qs = normalize_rotations("rotations", rotations, opts.keep_signs)?;
+        let omegas: Vec<Vec3> = (1..qs.len())
+            .map(|i| match opts.frame {
+                Frame::Local => (qs[i - 1].conj() * qs[i]).log(),
+                Frame::Global => (qs[i] * qs[i - 1].conj()).log(),
+            })
+            .collect();
+        Ok(Self::from_increments_unchecked(basis, qs[0], &omegas, qs, opts))
+    }
+
+    /// The curve `q_0 · Π exp(ω_i B̃_i)` from its start rotation and increments `ω_i` (S³ units,
+    /// any length: several turns are fine). With [`Frame::Global`] the product is reversed.
+    pub fn from_increments(basis: B, q0: Quat, omegas: &[Vec3], opts: CurveOptions) -> Result<Self> {
+        let need = basis.num_controls();
+        if omegas.len() + 1 != need {
+            return Err(Error::WrongCount { arg: "omegas", got: omegas.len(), expected: need - 1 });
+        }
+        let q0 = normalize_rotations("q0", &[q0], true)?[0];
+        if let Some(i) = omegas.iter().position(|w| !w.is_finite()) {
+            return Err(Error::NonFinite { arg: "omegas", index: i });
+        }
+        let mut qs = Vec::with_capacity(need);
+        qs.push(q0);
+        for w in omegas {
+            let p = *qs.last().unwrap();
+            qs.push(match opts.frame {
+                Frame::Local => p * Quat::exp(*w),
+                Frame::Global => Quat::exp(*w) * p,
+            });
+        }
+        Ok(Self::from_increments_unchecked(basis, q0, omegas, qs, opts))
+    }
+
+    fn from_increments_unchecked(basis: B, _q0: Quat, omegas: &[Vec3], qs: Vec<Quat>, opts: CurveOptions) -> Self {
+        // Global: the curve of {q_i} is the inverse of the local curve of {q_i⁻¹}, whose
+        // increments are log(q_{i-1} q_i⁻¹) = −ω_i^global.
+        let (controls, sign) = match opts.frame {
+            Frame::Local => (qs, 1.0),
+            Frame::Global => (qs.iter().map(|q| q.conj()).collect(), -1.0),
+        };
+        let mut axes = Vec::with_capacity(controls.len());
+        let mut angles = Vec::with_capacity(controls.len());
+        axes.push(Vec3::ZERO);
+        angles.push(0.0);
+        for w in omegas {
+            let w = *w * sign;
+            let th = w.norm();
+            axes.push(if th > 0.0 { w / th } else { Vec3::ZERO });
+            angles.push(th);
+        }
+        CumulativeCurve { basis, controls, axes, angles, frame: opts.frame, extrapolate: opts.extrapolate }
+    }
+
+    /// The basis.
+    pub fn basis(&self) -> &B {
+        &self.basis
+    }
+
+    /// The frame the product is written in.
+    pub fn frame(&self) -> Frame {
+        self.frame
+    }
+
+    /// Sets what happens outside the domain.
+    pub fn with_extrapolate(mut self, e: Extrapolate) -> Self {
+        self.extrapolate = e;
+        self
+    }
+
+    /// The control rotations `q_0 .. q_n` as used (normalised, sign-aligned).
+    pub fn control_rotations(&self) -> Vec<Quat> {
+        match self.frame {
+            Frame::Local => self.controls.clone(),
+            Frame::Global => self.controls.iter().map(|q| q.conj()).collect(),
+        }
+    }
+
+    /// The increments `ω_1 .. ω_n` (S³ units) in the curve's frame.
+    pub fn increments(&self) -> Vec<Vec3> {
+        let sign = if self.frame == Frame::Global { -1.0 } else { 1.0 };
+        (1..self.axes.len()).map(|i| self.axes[i] * (self.angles[i] * sign)).collect()
+    }
+
+    /// The local-form product and its body derivatives in S³ units (ω, ω', ω'').
+    #[inline(always)]
+    fn local_product<const ORDER: usize>(&self, t: f64, hint: &mut usize) -> (Quat, Vec3, Vec3, Vec3) {
+        let span = self.basis.locate(t, *hint);
+        *hint = span;
+        let mut stack = [[0.0f64; 4]; 16];
+        let mut heap;
+        let buf: &mut [[f64; 4]] = if self.basis.max_active() <= stack.len() {
+            &mut stack
+        } else {
+            heap = vec![[0.0f64; 4]; self.basis.max_active()];
+            &mut heap
+        };
+        let ActiveSpan { first, count } = self.basis.eval(span, t, ORDER, buf);
+        let mut q = self.controls[first - 1];
+        let (mut w, mut wd, mut wdd) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
+        for (j, b) in buf[..count].iter().enumerate() {
+            let i = first + j;
+            let (ax, th) = (self.axes[i], self.angles[i]);
+            let (s, c) = (th * b[0]).sin_cos();
+            q = q * Quat::new(c, ax.x * s, ax.y * s, ax.z * s);
+            if ORDER >= 1 {
+                // Rotation by E⁻¹ = rotation about `ax` by −2φ: with cos 2φ = 1 − 2s², sin 2φ = 2sc,
+                // v ↦ v − 2sc (ax × v) + 2s² (ax × (ax × v)).
+                let rot = |v: Vec3| {
+                    let x = ax.cross(v);
+                    v - x * (2.0 * s * c) + ax.cross(x) * (2.0 * s * s)
+                };
+                let wv = ax * th;
+                let u = rot(w);
+                let (b1, b2, b3) = (b[1], b[2], b[3]);
+                if ORDER >= 2 {
+                    let a = rot(wd);
+                    let uxw = u.cross(wv);
+                    if ORDER >= 3 {
+                        wdd = rot(wdd) + a.cross(wv) * (4.0 * b1) + uxw * (2.0 * b2)
+                            + uxw.cross(wv) * (4.0 * b1 * b1)
+                            + wv * b3;
+                    }
+                    wd = a + uxw * (2.0 * b1) + wv * b2;
+                }
+                w = u + wv * b1;
+            }
+        }
+        (q, w, wd, wdd)
+    }
+
+    #[inline(always)]
+    fn kinematics_const<const ORDER: usize>(&self, t: f64, hint: &mut usize) -> Kinematics {
+        let (p, w, wd, wdd) = self.local_product::<ORDER>(t, hint);
+        match self.frame {
+            Frame::Local => Kinematics { q: p, omega: w * 2.0, alpha: wd * 2.0, jerk: wdd * 2.0 },
+            Frame::Global => {
+                // q = p⁻¹: world derivatives of q are minus the body derivatives of p.
+                let q = p.conj();
+                if ORDER == 0 {
+                    return Kinematics { q, ..Default::default() };
+                }
+                Kinematics::from_world(q, w * -2.0, wd * -2.0, wdd * -2.0)
+            }
+        }
+    }
+}
+
+impl<B: CumulativeBasis> Curve for CumulativeCurve<B> {
+    fn domain(&self) -> (f64, f64) {
+        self.basis.domain()
+    }
+
+    fn extrapolate(&self) -> Extrapolate {
+        self.extrapolate
+    }
+
+    #[inline]
+    fn eval_in_domain(&self, t: f64, hint: &mut usize) -> Quat {
+        self.kinematics_const::<0>(t, hint).q
+    }
+
+    #[inline]
+    fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> Kinematics {
+        match order {
+            0 => self.kinematics_const::<0>(t, hint),
+            1 => self.kinematics_const::<1>(t, hint),
+            2 => self.kinematics_const::<2>(t, hint),
+            _ => self.kinematics_const::<3>(t, hint),
+        }
+    }
+}

@@ -1,0 +1,76 @@
+//! The crate's one error type. Every variant names the argument and, where there is one, the
+//! first offending index, so bindings can pass the message on unchanged.
+
+use core::fmt;
+
+/// What went wrong, with the argument name and first bad index.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Error {
+    /// An element of `arg` is NaN or infinite.
+    NonFinite { arg: &'static str, index: usize },
+    /// A quaternion in `arg` has zero norm.
+    ZeroQuaternion { arg: &'static str, index: usize },
+    /// `arg` has `got` elements but at least `need` are required.
+    TooFew { arg: &'static str, got: usize, need: usize },
+    /// `arg` has the wrong number of elements.
+    WrongCount { arg: &'static str, got: usize, expected: usize },
+    /// `arg[index] < arg[index - 1]` (or `<=` where strictly increasing values are required).
+    NotIncreasing { arg: &'static str, index: usize, strict: bool },
+    /// An order or degree outside the supported range.
+    OrderOutOfRange { arg: &'static str, got: usize, min: usize, max: usize },
+    /// A time outside the curve's domain (and extrapolation was not asked for).
+    OutOfDomain { arg: &'static str, index: usize, t: f64, start: f64, end: f64 },
+    /// A numeric argument outside its allowed range (a message says which).
+    InvalidValue { arg: &'static str, index: Option<usize>, reason: &'static str },
+    /// An iterative solver stopped before reaching its tolerance.
+    NoConvergence { what: &'static str, iterations: usize, residual: f64 },
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Error::NonFinite { arg, index } => write!(f, "{arg}[{index}] is not finite (NaN or infinity)"),
+            Error::ZeroQuaternion { arg, index } => write!(f, "{arg}[{index}] is a zero quaternion"),
+            Error::TooFew { arg, got, need } => write!(f, "{arg} has {got} elements, at least {need} are needed"),
+            Error::WrongCount { arg, got, expected } => write!(f, "{arg} has {got} elements, expected {expected}"),
+            Error::NotIncreasing { arg, index, strict: true } => {
+                write!(f, "{arg} must be strictly increasing: {arg}[{index}] <= {arg}[{}]", index.saturating_sub(1))
+            }
+            Error::NotIncreasing { arg, index, strict: false } => {
+                write!(f, "{arg} must be non-decreasing: {arg}[{index}] < {arg}[{}]", index.saturating_sub(1))
+            }
+            Error::OrderOutOfRange { arg, got, min, max } => {
+                write!(f, "{arg} = {got} is out of range [{min}, {max}]")
+            }
+            Error::OutOfDomain { arg, index, t, start, end } => {
+                write!(f, "{arg}[{index}] = {t} is outside the domain [{start}, {end}]")
+            }
+            Error::InvalidValue { arg, index: Some(i), reason } => write!(f, "{arg}[{i}]: {reason}"),
+            Error::InvalidValue { arg, index: None, reason } => write!(f, "{arg}: {reason}"),
+            Error::NoConvergence { what, iterations, residual } => {
+                write!(f, "{what} did not converge after {iterations} iterations (residual {residual:e})")
+            }
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// Shorthand for results of this crate.
+pub type Result<T> = core::result::Result<T, Error>;
+
+/// Checks that `values` are finite and non-decreasing (`strict`: increasing).
+pub(crate) fn check_times(arg: &'static str, values: &[f64], strict: bool) -> Result<()> {
+    for (i, &v) in values.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(Error::NonFinite { arg, index: i });
+        }
+        if i > 0 {
+            let p = values[i - 1];
+            if v < p || (strict && v == p) {
+                return Err(Error::NotIncreasing { arg, index: i, strict });
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,75 @@
+//! # quatcurve
+//!
+//! Smooth unit-quaternion curves with exact derivatives, in the *cumulative form* of
+//! Kim, Kim & Shin, "A General Construction Scheme for Unit Quaternion Curves with Simple High
+//! Order Derivatives" (SIGGRAPH 1995):
+//!
+//! `q(t) = q_0 · Π_{i=1..n} exp(ω_i B̃_i(t))`, `ω_i = log(q_{i−1}⁻¹ q_i)`, `B̃_i = Σ_{j≥i} B_j`,
+//!
+//! which turns any weighted-sum basis (Bézier, Hermite, B-spline, your own) into an orientation
+//! curve that keeps the basis' continuity and locality. One engine ([`CumulativeCurve`])
+//! evaluates orientation, body angular velocity, acceleration and jerk for every basis.
+//!
+//! Conventions: Hamilton quaternions, `q v q⁻¹` rotates `v`; every public angular
+//! velocity/acceleration/jerk is *physical* and in the *body* frame (rad/s, rad/s², rad/s³):
+//! `Ω = 2 q⁻¹ q'`. [`Kinematics::to_world`] gives world-frame values.
+//!
+//! ## Bézier
+//! ```
+//! use quatcurve::{Bezier, Curve, Quat, Vec3};
+//! let q: Vec<Quat> = [[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.5, 0.5, 0.0], [0.0, 1.0, 0.5]]
+//!     .iter().map(|r| Quat::from_rotation_vector(Vec3::from_array(*r))).collect();
+//! let c = Bezier::new(&q, (0.0, 1.0), Default::default()).unwrap();
+//! let k = c.kinematics(0.25, 2).unwrap(); // q, Ω (rad/s), Ω̇ (rad/s²), body frame
+//! assert!((k.q.norm() - 1.0).abs() < 1e-15);
+//! ```
+//!
+//! ## Hermite (end rotations, end angular velocities, extra turns)
+//! ```
+//! use quatcurve::{Hermite, Curve, Quat, Vec3};
+//! let c = Hermite::hermite(Quat::IDENTITY, Quat::IDENTITY, Vec3::new(0.0, 0.0, 30.0),
+//!     Vec3::new(0.0, 0.0, 30.0), (0.0, 1.0), 4, Default::default()).unwrap();
+//! assert!((c.kinematics(1.0, 1).unwrap().omega.z - 30.0).abs() < 1e-10);
+//! ```
+//!
+//! ## B-spline (any order, any knots) and the uniform default
+//! ```
+//! use quatcurve::{BSpline, UniformBSpline, Curve, Quat, Vec3};
+//! let q: Vec<Quat> = (0..8).map(|i| Quat::from_rotation_vector(
+//!     Vec3::new((i as f64).sin(), 0.3 * i as f64, 0.0))).collect();
+//! let uniform = UniformBSpline::new(4, &q, Default::default()).unwrap(); // domain [0, 7]
+//! let mut out = vec![Quat::IDENTITY; 100];
+//! let ts: Vec<f64> = (0..100).map(|i| 7.0 * i as f64 / 99.0).collect();
+//! uniform.eval_many(&ts, &mut out).unwrap();
+//! let knots = [0.0, 0.0, 0.0, 1.0, 1.5, 3.0, 3.5, 4.0, 6.0, 6.0, 6.0];
+//! let general = BSpline::new(3, &knots, &q, Default::default()).unwrap();
+//! assert_eq!(general.domain(), (0.0, 6.0));
+//! ```
+//!
+//! ## Piecewise slerp
+//! ```
+//! use quatcurve::{PiecewiseSlerp, Curve, Quat, Vec3};
+//! let q = [Quat::IDENTITY, Quat::from_rotation_vector(Vec3::new(0.0, 0.0, 1.0)), Quat::IDENTITY];
+//! let c = PiecewiseSlerp::piecewise_slerp(&[0.0, 1.0, 3.0], &q, Default::default()).unwrap();
+//! assert!((c.kinematics(2.0, 1).unwrap().omega.z + 0.5).abs() < 1e-14);
+//! ```
+//!
+//! Your own basis: implement [`CumulativeBasis`] (see the Catmull-Rom example in [`basis`]).
+
+pub mod basis;
+pub mod bezier;
+pub mod bspline;
+pub mod curve;
+pub mod error;
+pub mod hermite;
+pub mod quat;
+
+pub use basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, UniformBasis};
+pub use bezier::Bezier;
+pub use bspline::{BSpline, PiecewiseSlerp, UniformBSpline};
+pub use curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extrapolate, Frame, Kinematics};
+#[cfg(feature = "rayon")]
+pub use curve::{par_eval_many, par_kinematics_many};
+pub use error::{Error, Result};
+pub use hermite::Hermite;
+pub use quat::{Quat, Vec3};
