@@ -149,10 +149,10 @@ pub trait Curve {
     /// written.
     fn eval_many(&self, ts: &[f64], out: &mut [Quat]) -> Result<()> {
         check_batch(self, ts, out.len())?;
+        let (a, b) = self.domain();
         let mut hint = 0;
         for (o, &t) in out.iter_mut().zip(ts) {
-            let (t, _) = self.resolve_time(t, 0).unwrap_or((t, false));
-            *o = self.eval_in_domain(t, &mut hint);
+            *o = self.eval_in_domain(t.clamp(a, b), &mut hint);
         }
         Ok(())
     }
@@ -170,12 +170,13 @@ pub trait Curve {
     fn for_each_kinematics(&self, ts: &[f64], order: usize, f: &mut dyn FnMut(usize, &Kinematics)) -> Result<()> {
         check_order(order)?;
         check_batch(self, ts, ts.len())?;
+        let (a, b) = self.domain();
         let mut hint = 0;
         for (i, &t) in ts.iter().enumerate() {
-            let (t, clamped) = self.resolve_time(t, i).unwrap_or((t, false));
-            let k = self.kinematics_in_domain(t, order, &mut hint);
-            let k = if clamped { Kinematics { q: k.q, ..Default::default() } } else { k };
-            f(i, &k);
+            let tc = t.clamp(a, b);
+            let k = self.kinematics_in_domain(tc, order, &mut hint);
+            // Clamped times hold the end orientation with zero derivatives.
+            f(i, &if tc != t { Kinematics { q: k.q, ..Default::default() } } else { k });
         }
         Ok(())
     }
@@ -370,23 +371,34 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     /// The local-form product and its body derivatives in S³ units (ω, ω', ω'').
     #[inline(always)]
     fn local_product<const ORDER: usize>(&self, t: f64, hint: &mut usize) -> (Quat, Vec3, Vec3, Vec3) {
+        // A scratch row per active factor: on the stack, sized to the basis (the zeroing shows
+        // up in profiles otherwise); on the heap only beyond 16 active factors.
+        let m = self.basis.max_active();
+        if m <= 4 {
+            self.local_product_in::<ORDER>(t, hint, &mut [[0.0f64; 4]; 4])
+        } else if m <= 16 {
+            self.local_product_in::<ORDER>(t, hint, &mut [[0.0f64; 4]; 16])
+        } else {
+            self.local_product_in::<ORDER>(t, hint, &mut vec![[0.0f64; 4]; m])
+        }
+    }
+
+    #[inline(always)]
+    fn local_product_in<const ORDER: usize>(
+        &self,
+        t: f64,
+        hint: &mut usize,
+        buf: &mut [[f64; 4]],
+    ) -> (Quat, Vec3, Vec3, Vec3) {
         let span = self.basis.locate(t, *hint);
         *hint = span;
-        let mut stack = [[0.0f64; 4]; 16];
-        let mut heap;
-        let buf: &mut [[f64; 4]] = if self.basis.max_active() <= stack.len() {
-            &mut stack
-        } else {
-            heap = vec![[0.0f64; 4]; self.basis.max_active()];
-            &mut heap
-        };
         let ActiveSpan { first, count } = self.basis.eval(span, t, ORDER, buf);
         let mut q = self.controls[first - 1];
         let (mut w, mut wd, mut wdd) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
         for (j, b) in buf[..count].iter().enumerate() {
             let i = first + j;
             let (ax, th) = (self.axes[i], self.angles[i]);
-            let (s, c) = (th * b[0]).sin_cos();
+            let (s, c) = crate::trig::sin_cos(th * b[0]);
             q = q * Quat::new(c, ax.x * s, ax.y * s, ax.z * s);
             if ORDER >= 1 {
                 // Rotation by E⁻¹ = rotation about `ax` by −2φ: with cos 2φ = 1 − 2s², sin 2φ = 2sc,

@@ -63,6 +63,7 @@ pub mod curve;
 pub mod error;
 pub mod hermite;
 pub mod quat;
+mod trig;
 
 pub use basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, UniformBasis};
 pub use bezier::Bezier;

@@ -210,6 +210,7 @@ pub struct UniformBasis {
     phantoms: usize,
     t0: f64,
     dt: f64,
+    inv_dt: f64,
     shift: f64,
     /// `coef[r][d][e]`: coefficient of `u^e` in the `d`-th `u`-derivative of active factor `r`.
     coef: Vec<[[f64; MAX_ORDER]; 4]>,
@@ -259,7 +260,7 @@ impl UniformBasis {
         }
         let phantoms = (k - 1) / 2;
         let shift = (k - 1) as f64 + if k % 2 == 1 { 0.5 } else { 0.0 };
-        Ok(UniformBasis { order, n: num_real_controls - 1, phantoms, t0, dt, shift, coef })
+        Ok(UniformBasis { order, n: num_real_controls - 1, phantoms, t0, dt, inv_dt: 1.0 / dt, shift, coef })
     }
 
     /// The order `k`.
@@ -276,6 +277,38 @@ impl UniformBasis {
     pub fn knots(&self) -> Vec<f64> {
         let total = self.num_controls() + self.order;
         (0..total).map(|j| self.t0 + self.dt * (j as f64 - self.shift)).collect()
+    }
+
+    #[inline(always)]
+    fn horner<const K: usize>(&self, u: f64, order: usize, out: &mut [[f64; 4]]) {
+        let inv = self.inv_dt;
+        let scale = [1.0, inv, inv * inv, inv * inv * inv];
+        for (o, c) in out[..K - 1].iter_mut().zip(&self.coef[..K - 1]) {
+            for d in 0..4 {
+                if d > order || d >= K {
+                    break;
+                }
+                let mut acc = 0.0;
+                for e in (0..K - d).rev() {
+                    acc = acc * u + c[d][e];
+                }
+                o[d] = acc * scale[d];
+            }
+        }
+    }
+
+    fn horner_dyn(&self, k: usize, u: f64, order: usize, out: &mut [[f64; 4]]) {
+        let inv = self.inv_dt;
+        let scale = [1.0, inv, inv * inv, inv * inv * inv];
+        for (o, c) in out.iter_mut().zip(&self.coef) {
+            for d in 0..=order.min(3) {
+                let mut acc = 0.0;
+                for e in (0..k - d).rev() {
+                    acc = acc * u + c[d][e];
+                }
+                o[d] = acc * scale[d];
+            }
+        }
     }
 
     fn last_span(&self) -> usize {
@@ -296,29 +329,26 @@ impl CumulativeBasis for UniformBasis {
         self.order - 1
     }
 
-    #[inline]
+    #[inline(always)]
     fn locate(&self, t: f64, _hint: usize) -> usize {
-        let s = (t - self.t0) / self.dt + self.shift;
+        let s = (t - self.t0) * self.inv_dt + self.shift;
         let l = if s > 0.0 { s as usize } else { 0 };
         l.clamp(self.order - 1, self.last_span())
     }
 
-    #[inline]
+    #[inline(always)]
     fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
-        let k = self.order;
-        let u = (t - self.t0) / self.dt + self.shift - span as f64;
-        let inv = 1.0 / self.dt;
-        let scale = [1.0, inv, inv * inv, inv * inv * inv];
-        for (o, c) in out.iter_mut().zip(&self.coef) {
-            for d in 0..=order.min(3) {
-                let mut acc = 0.0;
-                for e in (0..k.saturating_sub(d)).rev() {
-                    acc = acc * u + c[d][e];
-                }
-                o[d] = acc * scale[d];
-            }
+        let u = (t - self.t0) * self.inv_dt + self.shift - span as f64;
+        // Constant k for the common orders lets the Horner loops unroll.
+        match self.order {
+            2 => self.horner::<2>(u, order, out),
+            3 => self.horner::<3>(u, order, out),
+            4 => self.horner::<4>(u, order, out),
+            5 => self.horner::<5>(u, order, out),
+            6 => self.horner::<6>(u, order, out),
+            k => self.horner_dyn(k, u, order, out),
         }
-        ActiveSpan { first: span + 2 - k, count: k - 1 }
+        ActiveSpan { first: span + 2 - self.order, count: self.order - 1 }
     }
 }
 
