@@ -338,6 +338,11 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         CumulativeCurve { basis, controls, axes, angles, frame: opts.frame, extrapolate: opts.extrapolate }
     }
 
+    /// Engine internals for the Jacobians: stored controls (local form), unit axes and S³ angles.
+    pub(crate) fn raw_parts(&self) -> (&[Quat], &[Vec3], &[f64]) {
+        (&self.controls, &self.axes, &self.angles)
+    }
+
     /// The basis.
     pub fn basis(&self) -> &B {
         &self.basis

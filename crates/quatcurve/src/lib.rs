@@ -56,12 +56,14 @@
 //!
 //! Your own basis: implement [`CumulativeBasis`] (see the Catmull-Rom example in [`basis`]).
 
+mod banded;
 pub mod basis;
 pub mod bezier;
 pub mod bspline;
 pub mod curve;
 pub mod error;
 pub mod hermite;
+pub mod jacobian;
 pub mod quat;
 mod trig;
 
@@ -73,4 +75,6 @@ pub use curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extra
 pub use curve::{par_eval_many, par_kinematics_many};
 pub use error::{Error, Result};
 pub use hermite::Hermite;
+pub use banded::Mat3;
+pub use jacobian::Jacobian;
 pub use quat::{Quat, Vec3};

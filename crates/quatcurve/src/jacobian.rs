@@ -1,0 +1,422 @@
+//! Jacobians of any cumulative curve with respect to its control rotations.
+//!
+//! Perturb control `q_i ← q_i · exp(δ_i/2)` (`δ_i` a *physical* rotation vector, body side). At a
+//! time `t` only the active controls `first .. first + count` matter. For each of them this
+//! module returns the 3×3 blocks
+//!
+//! * `∂θ/∂δ_i` — the orientation change as a body rotation vector: `q(t) ← q(t) · exp(θ/2)`,
+//! * `∂Ω/∂δ_i`, `∂Ω̇/∂δ_i` (and `∂Ω̈/∂δ_i` in the local frame) — physical body angular velocity,
+//!   acceleration (and jerk).
+//!
+//! Math (local frame, physical units). With `φ_j = 2ω_j` the physical increments, `λ_j = B̃_j(t)`,
+//! `A_j = Exp(λ_j φ_j)` and the running body rates `Ω_j = U_j + λ'_j φ_j`, `U_j = A_jᵀ Ω_{j−1}`,
+//! `V_j = A_jᵀ Ω̇_{j−1}` (the engine's recursion), a change `dφ_j` acts on factor `j` as
+//! `A_j ← A_j Exp(ρ)`, `ρ = λ_j J_r(λ_j φ_j) dφ_j`, and then
+//!
+//! ```text
+//! dθ_j = ρ,   dΩ_j = U_j × ρ + λ'_j dφ_j,
+//! dΩ̇_j = V_j × ρ + λ'_j ((U_j × ρ) × φ_j + U_j × dφ_j) + λ''_j dφ_j
+//! ```
+//!
+//! which later factors `i > j` carry forward linearly (`dθ ← A_iᵀ dθ`, `dΩ ← A_iᵀ dΩ`,
+//! `dΩ̇ ← A_iᵀ dΩ̇ − λ'_i φ_i × A_iᵀ dΩ`); the stored prefix control moves `θ` by `(Π A_j)ᵀ δ`.
+//! Finally `φ_j = Log(q_{j−1}⁻¹ q_j)` changes by `J_r⁻¹(φ_j) δ_j − J_l⁻¹(φ_j) δ_{j−1}`
+//! (`J_l⁻¹ = J_r⁻¹ᵀ`). `J_r(x) = I − (1−cos|x|)/|x|² [x]× + (|x|−sin|x|)/|x|³ [x]×²` and
+//! `J_r⁻¹(φ) = I + ½[φ]× + (1 − (|φ|/2)cot(|φ|/2)) [φ̂]×²`. The global frame follows from
+//! `q = p⁻¹` (p the local curve of the inverses). Cost O(k²) 3×3 products for `k` active factors,
+//! no allocation once the output has been sized.
+
+use crate::banded::{self as m3, Mat3};
+use crate::basis::{ActiveSpan, CumulativeBasis};
+use crate::curve::{CumulativeCurve, Curve, Frame};
+use crate::error::{Error, Result};
+use crate::quat::{Quat, Vec3};
+
+/// Jacobian blocks of one evaluation (see the [module docs](self)).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Jacobian {
+    /// Index of the first active control rotation.
+    pub first: usize,
+    /// Derivative order computed (0: orientation only, 1: + Ω, 2: + Ω̇, 3: + Ω̈).
+    pub order: usize,
+    /// `blocks[a][d]` for control `first + a`: `d = 0` `∂θ/∂δ` (rad/rad), `1` `∂Ω/∂δ` (1/s),
+    /// `2` `∂Ω̇/∂δ` (1/s²), `3` `∂Ω̈/∂δ` (1/s³); blocks above `order` are zero.
+    pub blocks: Vec<[Mat3; 4]>,
+}
+
+impl Jacobian {
+    /// The active control indices `first .. first + blocks.len()`.
+    pub fn indices(&self) -> core::ops::Range<usize> {
+        self.first..self.first + self.blocks.len()
+    }
+}
+
+#[derive(Clone, Copy, Default)]
+struct Factor {
+    a: Mat3,
+    phi: Vec3,
+    b: [f64; 4],
+    rj: Mat3,
+    jri: Mat3,
+    u: Vec3,
+    v: Vec3,
+    w: Vec3,
+}
+
+/// `(s²/h, 1 − s c/h)` with `s, c = sin h, cos h`: the `[x̂]×` and `[x̂]×²` coefficients of
+/// `J_r(x)` for `|x| = 2h` (signed `h` allowed).
+#[inline(always)]
+fn jr_coeffs(h: f64, s: f64, c: f64) -> (f64, f64) {
+    if h.abs() < 0.02 {
+        let h2 = h * h;
+        (h * (1.0 - h2 / 3.0 * (1.0 - 2.0 * h2 / 15.0)), h2 * (2.0 / 3.0 - h2 * (2.0 / 15.0 - h2 * 4.0 / 315.0)))
+    } else {
+        (s * s / h, 1.0 - s * c / h)
+    }
+}
+
+/// `I + p [a]× + q [a]×²` for a unit axis `a` (`[a]×² = a aᵀ − I`).
+#[inline(always)]
+fn axis_poly(ax: Vec3, p: f64, q: f64) -> Mat3 {
+    let (x, y, z) = (ax.x, ax.y, ax.z);
+    [
+        [1.0 + q * (x * x - 1.0), q * x * y - p * z, q * x * z + p * y],
+        [q * x * y + p * z, 1.0 + q * (y * y - 1.0), q * y * z - p * x],
+        [q * x * z - p * y, q * y * z + p * x, 1.0 + q * (z * z - 1.0)],
+    ]
+}
+
+/// `J_r⁻¹(φ)` for `φ = 2 th · ax` (`th ≥ 0` the S³ angle).
+#[inline(always)]
+pub(crate) fn jr_inv(ax: Vec3, th: f64) -> Mat3 {
+    let q = if th < 0.05 {
+        let t2 = th * th;
+        t2 * (1.0 / 3.0 + t2 * (1.0 / 45.0 + t2 * 2.0 / 945.0))
+    } else {
+        let (s, c) = th.sin_cos();
+        1.0 - th * c / s
+    };
+    axis_poly(ax, th, q)
+}
+
+impl<B: CumulativeBasis> CumulativeCurve<B> {
+    /// The Jacobian blocks at `t` up to `order` (0..=2 in either frame; 3 in the local frame).
+    /// See [`CumulativeCurve::jacobian_into`].
+    ///
+    /// ```
+    /// use quatcurve::{BSpline, Quat, Vec3};
+    /// let q: Vec<Quat> = (0..6).map(|i| Quat::from_rotation_vector(Vec3::new(0.3 * i as f64, 0.1, 0.0))).collect();
+    /// let knots = [0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 3.0, 3.0, 3.0, 3.0];
+    /// let c = BSpline::new(4, &knots, &q, Default::default()).unwrap();
+    /// let j = c.jacobian(1.5, 2).unwrap();
+    /// assert_eq!(j.indices(), 1..5); // a cubic has 4 active control rotations
+    /// ```
+    pub fn jacobian(&self, t: f64, order: usize) -> Result<Jacobian> {
+        let mut out = Jacobian::default();
+        self.jacobian_into(t, order, &mut 0, &mut out)?;
+        Ok(out)
+    }
+
+    /// Writes the Jacobian blocks at `t` into `out` (its buffer is reused: no allocation once it
+    /// has held this many blocks). `hint` is the span-search state as in
+    /// [`Curve::kinematics_in_domain`]. Outside the domain with [`crate::Extrapolate::Clamp`] the
+    /// end orientation's blocks are returned and the rate blocks are zero.
+    pub fn jacobian_into(&self, t: f64, order: usize, hint: &mut usize, out: &mut Jacobian) -> Result<()> {
+        let max = if self.frame() == Frame::Local { 3 } else { 2 };
+        if order > max {
+            return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max });
+        }
+        let (t, clamped) = self.resolve_time(t, 0)?;
+        match order {
+            0 => self.jacobian_in::<0>(t, hint, out),
+            1 => self.jacobian_in::<1>(t, hint, out),
+            2 => self.jacobian_in::<2>(t, hint, out),
+            _ => self.jacobian_in::<3>(t, hint, out),
+        }
+        out.order = order;
+        if clamped {
+            for b in out.blocks.iter_mut() {
+                b[1] = m3::ZERO;
+                b[2] = m3::ZERO;
+                b[3] = m3::ZERO;
+            }
+        }
+        Ok(())
+    }
+
+    /// Jacobian at `t` inside the domain (no checks), for the crate's solvers.
+    pub(crate) fn jacobian_in<const ORDER: usize>(&self, t: f64, hint: &mut usize, out: &mut Jacobian) {
+        let m = self.basis().max_active();
+        if m <= 4 {
+            self.jacobian_scratch::<ORDER>(t, hint, out, &mut [Factor::default(); 4], &mut [[0.0; 4]; 4]);
+        } else if m <= 16 {
+            self.jacobian_scratch::<ORDER>(t, hint, out, &mut [Factor::default(); 16], &mut [[0.0; 4]; 16]);
+        } else {
+            self.jacobian_scratch::<ORDER>(t, hint, out, &mut vec![Factor::default(); m], &mut vec![[0.0; 4]; m]);
+        }
+    }
+
+    #[inline(always)]
+    fn jacobian_scratch<const ORDER: usize>(
+        &self,
+        t: f64,
+        hint: &mut usize,
+        out: &mut Jacobian,
+        fs: &mut [Factor],
+        buf: &mut [[f64; 4]],
+    ) {
+        let basis = self.basis();
+        let span = basis.locate(t, *hint);
+        *hint = span;
+        let ActiveSpan { first, count } = basis.eval(span, t, ORDER, buf);
+        let (controls, axes, angles) = self.raw_parts();
+        let fs = &mut fs[..count];
+        // Forward pass: factor matrices and the running body rates (physical units).
+        let (mut om, mut omd, mut omdd) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
+        let mut p = Quat::IDENTITY; // product of the active factors
+        for (j, f) in fs.iter_mut().enumerate() {
+            let (ax, th) = (axes[first + j], angles[first + j]);
+            let b = buf[j];
+            let h = th * b[0];
+            let (s, c) = h.sin_cos();
+            let e = Quat::new(c, ax.x * s, ax.y * s, ax.z * s);
+            p = p * e;
+            f.a = e.to_rotation_matrix();
+            f.phi = ax * (2.0 * th);
+            f.b = b;
+            let (cp, cq) = jr_coeffs(h, s, c);
+            f.rj = m3::scale(&axis_poly(ax, -cp, cq), b[0]);
+            f.jri = jr_inv(ax, th);
+            if ORDER >= 1 {
+                f.u = m3::mat_t_vec(&f.a, om);
+                if ORDER >= 2 {
+                    f.v = m3::mat_t_vec(&f.a, omd);
+                    let uxp = f.u.cross(f.phi);
+                    if ORDER >= 3 {
+                        f.w = m3::mat_t_vec(&f.a, omdd);
+                        omdd = f.w + f.v.cross(f.phi) * (2.0 * b[1]) + uxp * b[2] + uxp.cross(f.phi) * (b[1] * b[1])
+                            + f.phi * b[3];
+                    }
+                    omd = f.v + uxp * b[1] + f.phi * b[2];
+                }
+                om = f.u + f.phi * b[1];
+            }
+        }
+        out.first = first - 1;
+        out.blocks.clear();
+        out.blocks.resize(count + 1, [m3::ZERO; 4]);
+        // Prefix control: θ moves by (Π A_j)ᵀ δ; the rates do not depend on it.
+        out.blocks[0][0] = m3::transpose(&p.to_rotation_matrix());
+        for j in 0..count {
+            let f = fs[j];
+            let mut d = [m3::ZERO; 4];
+            d[0] = f.rj;
+            if ORDER >= 1 {
+                let du = m3::cross_m(f.u, &f.rj);
+                d[1] = m3::add(&du, &m3::diag(f.b[1]));
+                if ORDER >= 2 {
+                    let dv = m3::cross_m(f.v, &f.rj);
+                    let su = m3::skew(f.u);
+                    let pdu = m3::cross_m(f.phi, &du);
+                    d[2] = m3::add(
+                        &m3::add(&dv, &m3::scale(&m3::sub(&su, &pdu), f.b[1])),
+                        &m3::diag(f.b[2]),
+                    );
+                    if ORDER >= 3 {
+                        let dw = m3::cross_m(f.w, &f.rj);
+                        let sv = m3::skew(f.v);
+                        let pdv = m3::cross_m(f.phi, &dv);
+                        let t1 = m3::scale(&m3::sub(&sv, &pdv), 2.0 * f.b[1]);
+                        let t2 = m3::scale(&m3::sub(&su, &pdu), f.b[2]);
+                        let t3 = m3::add(
+                            &m3::sub(&m3::cross_m(f.phi, &pdu), &m3::cross_m(f.phi, &su)),
+                            &m3::skew(f.u.cross(f.phi)),
+                        );
+                        d[3] = m3::add(
+                            &m3::add(&dw, &m3::add(&t1, &t2)),
+                            &m3::add(&m3::scale(&t3, f.b[1] * f.b[1]), &m3::diag(f.b[3])),
+                        );
+                    }
+                }
+            }
+            for g in &fs[j + 1..] {
+                d[0] = m3::mul_tn(&g.a, &d[0]);
+                if ORDER >= 1 {
+                    let du = m3::mul_tn(&g.a, &d[1]);
+                    if ORDER >= 2 {
+                        let dv = m3::mul_tn(&g.a, &d[2]);
+                        let pdu = m3::cross_m(g.phi, &du);
+                        if ORDER >= 3 {
+                            let dw = m3::mul_tn(&g.a, &d[3]);
+                            let pdv = m3::cross_m(g.phi, &dv);
+                            d[3] = m3::add(
+                                &m3::sub(&dw, &m3::scale(&pdv, 2.0 * g.b[1])),
+                                &m3::sub(&m3::scale(&m3::cross_m(g.phi, &pdu), g.b[1] * g.b[1]), &m3::scale(&pdu, g.b[2])),
+                            );
+                        }
+                        d[2] = m3::sub(&dv, &m3::scale(&pdu, g.b[1]));
+                    }
+                    d[1] = du;
+                }
+            }
+            // dφ_j = J_r⁻¹ δ_{first+j} − J_r⁻¹ᵀ δ_{first+j−1}
+            for (k, dk) in d.iter().enumerate().take(ORDER + 1) {
+                let plus = m3::mul(dk, &f.jri);
+                let minus = m3::mul_nt(dk, &f.jri);
+                out.blocks[j + 1][k] = m3::add(&out.blocks[j + 1][k], &plus);
+                out.blocks[j][k] = m3::sub(&out.blocks[j][k], &minus);
+            }
+        }
+        if self.frame() == Frame::Global {
+            // q = p⁻¹, controls stored as c_i = q_i⁻¹: δ_c = −R(c_i)ᵀ δ, θ_q = −R(p) θ_p,
+            // Ω_q = −R(p) Ω_p, and R(q)ᵀ in Ω_q = R(q)ᵀ Ω_w rotates with θ_q.
+            let mm = p_rot_of(controls[first - 1], p);
+            let om_q = m3::mat_vec(&mm, om) * -1.0;
+            let omd_q = m3::mat_vec(&mm, omd) * -1.0;
+            for (a, blk) in out.blocks.iter_mut().enumerate() {
+                let ct = m3::transpose(&controls[first - 1 + a].to_rotation_matrix());
+                let jt = m3::mul(&m3::mul(&mm, &blk[0]), &ct);
+                if ORDER >= 1 {
+                    blk[1] = m3::add(&m3::mul(&m3::mul(&mm, &blk[1]), &ct), &m3::cross_m(om_q, &jt));
+                }
+                if ORDER >= 2 {
+                    blk[2] = m3::add(&m3::mul(&m3::mul(&mm, &blk[2]), &ct), &m3::cross_m(omd_q, &jt));
+                }
+                blk[0] = jt;
+            }
+        }
+    }
+}
+
+/// `R(p)` of the full local product `c_{first−1} · Π` (the global curve's `R(q)ᵀ`).
+fn p_rot_of(prefix: Quat, active: Quat) -> Mat3 {
+    (prefix * active).to_rotation_matrix()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{BSpline, Bezier, CurveOptions, Hermite, Kinematics, UniformBSpline};
+
+    fn rots(n: usize, step: f64) -> Vec<Quat> {
+        let mut q = Quat::IDENTITY;
+        (0..n)
+            .map(|i| {
+                let f = i as f64;
+                q = q * Quat::from_rotation_vector(Vec3::new((1.3 * f).sin(), (0.7 * f).cos(), 0.5) * step);
+                q
+            })
+            .collect()
+    }
+
+    /// Finite-difference Jacobian of (θ, Ω, Ω̇, Ω̈) at t w.r.t. control a's body perturbation.
+    fn fd_blocks<Bs: CumulativeBasis + Clone>(
+        basis: &Bs,
+        qs: &[Quat],
+        opts: CurveOptions,
+        t: f64,
+        ctrl: usize,
+        order: usize,
+    ) -> [Mat3; 4] {
+        let h = 1e-6;
+        let mut out = [m3::ZERO; 4];
+        let c0 = CumulativeCurve::from_rotations(basis.clone(), qs, opts).unwrap();
+        let k0 = c0.kinematics(t, order.min(3)).unwrap();
+        for col in 0..3 {
+            let mut e = Vec3::ZERO;
+            match col {
+                0 => e.x = h,
+                1 => e.y = h,
+                _ => e.z = h,
+            }
+            let eval = |sgn: f64| -> Kinematics {
+                let mut qp = qs.to_vec();
+                qp[ctrl] = qp[ctrl] * Quat::from_rotation_vector(e * sgn);
+                let c = CumulativeCurve::from_rotations(basis.clone(), &qp, CurveOptions { keep_signs: true, ..opts })
+                    .unwrap();
+                c.kinematics(t, order.min(3)).unwrap()
+            };
+            let (kp, km) = (eval(1.0), eval(-1.0));
+            let dth = ((k0.q.conj() * kp.q).log() - (k0.q.conj() * km.q).log()) * (2.0 / (2.0 * h));
+            let cols = [dth, (kp.omega - km.omega) / (2.0 * h), (kp.alpha - km.alpha) / (2.0 * h), (kp.jerk - km.jerk) / (2.0 * h)];
+            for d in 0..4 {
+                out[d][0][col] = cols[d].x;
+                out[d][1][col] = cols[d].y;
+                out[d][2][col] = cols[d].z;
+            }
+        }
+        out
+    }
+
+    fn check<Bs: CumulativeBasis + Clone>(basis: Bs, qs: &[Quat], opts: CurveOptions, ts: &[f64], order: usize) {
+        let qs = crate::curve::normalize_rotations("r", qs, false).unwrap();
+        let c = CumulativeCurve::from_rotations(basis.clone(), &qs, opts).unwrap();
+        let mut checked = 0;
+        for &t in ts {
+            let j = c.jacobian(t, order).unwrap();
+            for (a, idx) in j.indices().enumerate() {
+                let fd = fd_blocks(&basis, &qs, opts, t, idx, order);
+                for d in 0..=order {
+                    let scale = 1.0 + fd[d].iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+                    for r in 0..3 {
+                        for col in 0..3 {
+                            let (x, y) = (j.blocks[a][d][r][col], fd[d][r][col]);
+                            assert!(
+                                (x - y).abs() < 2e-5 * scale,
+                                "t={t} ctrl={idx} d={d} ({r},{col}): analytic {x} vs fd {y}"
+                            );
+                        }
+                    }
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 0);
+    }
+
+    #[test]
+    fn bspline_jacobians_match_finite_differences_local_and_global() {
+        let qs = rots(8, 0.9);
+        let knots = [0.0, 0.0, 0.0, 0.0, 0.6, 1.1, 2.0, 2.4, 3.0, 3.0, 3.0, 3.0];
+        for frame in [Frame::Local, Frame::Global] {
+            let opts = CurveOptions { frame, ..Default::default() };
+            let basis = crate::KnotBasis::new(4, &knots, 8).unwrap();
+            let order = if frame == Frame::Local { 3 } else { 2 };
+            check(basis, &qs, opts, &[0.0, 0.3, 1.1, 1.7, 2.9, 3.0], order);
+        }
+        let knots5 = [0.0, 0.0, 0.0, 0.0, 0.0, 0.8, 1.5, 2.2, 3.0, 3.0, 3.0, 3.0, 3.0];
+        let basis = crate::KnotBasis::new(5, &knots5, 8).unwrap();
+        check(basis, &qs, Default::default(), &[0.2, 1.0, 2.6], 3);
+    }
+
+    #[test]
+    fn bezier_and_uniform_jacobians_match_finite_differences() {
+        let qs = rots(4, 1.2);
+        let c = Bezier::new(&qs, (0.0, 2.0), Default::default()).unwrap();
+        check(c.basis().clone(), &qs, Default::default(), &[0.0, 0.7, 1.9], 3);
+        let qs = rots(7, 0.7);
+        let u = UniformBSpline::new(4, &qs, Default::default()).unwrap();
+        let full = u.control_rotations();
+        check(u.basis().clone(), &full, Default::default(), &[0.5, 2.5, 4.1], 2);
+        let _ = (BSpline::new, Hermite::hermite);
+    }
+
+    #[test]
+    fn jacobian_errors_and_clamp() {
+        let qs = rots(4, 0.5);
+        let c = Bezier::new(&qs, (0.0, 1.0), Default::default()).unwrap();
+        assert!(matches!(c.jacobian(2.0, 1), Err(Error::OutOfDomain { .. })));
+        assert!(matches!(c.jacobian(0.5, 4), Err(Error::OrderOutOfRange { .. })));
+        assert!(matches!(c.jacobian(f64::NAN, 1), Err(Error::NonFinite { .. })));
+        let g = Bezier::new(&qs, (0.0, 1.0), CurveOptions { frame: Frame::Global, ..Default::default() }).unwrap();
+        assert!(matches!(g.jacobian(0.5, 3), Err(Error::OrderOutOfRange { .. })));
+        let cl = c.clone().with_extrapolate(crate::Extrapolate::Clamp);
+        let j = cl.jacobian(5.0, 2).unwrap();
+        let j1 = c.jacobian(1.0, 2).unwrap();
+        assert_eq!(j.blocks.len(), j1.blocks.len());
+        for (a, b) in j.blocks.iter().zip(&j1.blocks) {
+            assert_eq!(a[0], b[0]);
+            assert_eq!(a[1], m3::ZERO);
+        }
+    }
+}
