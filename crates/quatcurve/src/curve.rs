@@ -318,7 +318,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         Ok(Self::from_increments_unchecked(basis, q0, omegas, qs, opts))
     }
 
-    fn from_increments_unchecked(basis: B, _q0: Quat, omegas: &[Vec3], qs: Vec<Quat>, opts: CurveOptions) -> Self {
+    pub(crate) fn from_increments_unchecked(basis: B, _q0: Quat, omegas: &[Vec3], qs: Vec<Quat>, opts: CurveOptions) -> Self {
         // Global: the curve of {q_i} is the inverse of the local curve of {q_i⁻¹}, whose
         // increments are log(q_{i-1} q_i⁻¹) = −ω_i^global.
         let (controls, sign) = match opts.frame {

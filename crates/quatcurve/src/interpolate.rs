@@ -1,0 +1,636 @@
+//! B-spline quaternion curves through timed keyframes (`BSpline::interpolate`).
+//!
+//! For keyframes `(t_j, r_j)`, `j = 0..m`, and order `k ∈ 3..=6` the curve is the cumulative
+//! B-spline `q(t) = c_0 Π exp(ω_i B̃_{i,k}(t))` (a [`BSpline`]) with `q(t_j) = r_j` (as rotations)
+//! and `e = ⌊(k−1)/2⌋` end conditions at each end. It is C^{k−2}.
+//!
+//! **Knots** (the standard choice for interpolation, cf. de Boor): `k`-fold end knots at `t_0` and
+//! `t_m`; interior knots at the keyframe times `t_1 .. t_{m−1}` for even `k` and at the midpoints
+//! `(t_j + t_{j+1})/2` for odd `k` (so keyframes sit mid-span). That gives `m + 1 + 2e` control
+//! rotations. Periodic curves (even `k` only) use the keyframe times continued by the period
+//! `T = t_m − t_0` on both sides and `m + k − 1` controls, the last `k − 1` repeating the first.
+//!
+//! **End conditions** ([`EndCondition`]; rates are physical, body frame): `Natural` — zero angular
+//! acceleration `Ω̇` (and, for `k = 5, 6`, zero jerk `Ω̈`); `Clamped(Ω)` — the body angular velocity
+//! `Ω` (and, for `k = 5, 6`, zero `Ω̇`); `Periodic` — both ends, first and last keyframe the same
+//! rotation, the curve C^{k−2} across the seam.
+//!
+//! **Solver.** In the commutative (single-axis) case the conditions are the linear scalar spline
+//! interpolation problem; that solve on the unwrapped rotation vectors `v_j = Σ Log(r_{i−1}⁻¹ r_i)`
+//! gives the start. Then Newton's method on the residuals `Log(q(t_j)⁻¹ r_j)` (and the rate
+//! residuals) with respect to local perturbations `c_i ← c_i Exp(δ_i)` of the controls, using the
+//! analytic [`crate::Jacobian`] blocks: a block-banded system (cyclic ones are interleaved into a
+//! band) solved by block LU in O(n) per iteration, with a backtracking line search. Control
+//! quaternion signs are carried continuously, so a control step may exceed 180°.
+//!
+//! Keyframes `q` and `−q` are the same rotation: neighbours are sign-aligned (the short way) unless
+//! `keep_signs`, in which case the S³ path the signs describe is followed.
+
+use crate::banded::{self as m3, BlockBand};
+use crate::basis::KnotBasis;
+use crate::bspline::BSpline;
+use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Frame};
+use crate::error::{check_times, Error, Result};
+use crate::jacobian::Jacobian;
+use crate::quat::{Quat, Vec3};
+
+/// A condition at one end of an interpolating B-spline (see the [module docs](self)).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum EndCondition {
+    /// Zero body angular acceleration `Ω̇` at the end (orders 5, 6: and zero angular jerk).
+    #[default]
+    Natural,
+    /// The given physical body angular velocity (rad/s) at the end (orders 5, 6: and `Ω̇ = 0`).
+    Clamped(Vec3),
+    /// A closed curve: must be given for both ends; first and last keyframes the same rotation.
+    Periodic,
+}
+
+/// Solver settings for [`BSpline::interpolate_with`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InterpolateOptions {
+    /// Frame, extrapolation and sign handling of the keyframes and the result.
+    pub curve: CurveOptions,
+    /// Newton iterations before [`Error::NoConvergence`] (default 50).
+    pub max_iterations: usize,
+    /// Largest keyframe error accepted, radians (default 1e-13).
+    pub tolerance: f64,
+}
+
+impl Default for InterpolateOptions {
+    fn default() -> Self {
+        InterpolateOptions { curve: CurveOptions::default(), max_iterations: 50, tolerance: 1e-13 }
+    }
+}
+
+/// What the solver did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SolveReport {
+    /// Newton iterations after the initial linear solve.
+    pub iterations: usize,
+    /// Largest keyframe error `|Log(q(t_j)⁻¹ r_j)|` at the end, radians.
+    pub max_keyframe_error: f64,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Kind {
+    Key(usize),
+    Rate(usize, Vec3),
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Row {
+    t: f64,
+    kind: Kind,
+    /// The unknown this row is the diagonal of.
+    diag: usize,
+}
+
+/// A square nonlinear system: rows (conditions) and the map from the B-spline's controls to the
+/// unknown control rotations (periodic curves repeat unknowns).
+struct System {
+    basis: KnotBasis,
+    periodic: bool,
+    /// periodic: sign relating the last keyframe quaternion to the first (±1)
+    wrap_sign: f64,
+    rows: Vec<Row>,
+    unknown_of: Vec<usize>,
+    sign_of: Vec<f64>,
+    n_unknowns: usize,
+    /// matrix position of each unknown (interleaved for cyclic systems)
+    pos: Vec<usize>,
+}
+
+impl System {
+    fn basis_domain(&self) -> (f64, f64) {
+        crate::basis::CumulativeBasis::domain(&self.basis)
+    }
+}
+
+impl CumulativeCurve<KnotBasis> {
+    /// The order-`k` B-spline quaternion curve through `rotations[j]` at `times[j]` (strictly
+    /// increasing, at least 2; 3 for periodic curves) with end conditions `start`, `end`; see the
+    /// [module docs](crate::interpolate) for knots, conditions and solver.
+    ///
+    /// ```
+    /// use quatcurve::{BSpline, Curve, EndCondition, Quat, Vec3};
+    /// let times = [0.0, 0.5, 1.7, 2.0, 3.1];
+    /// let keys: Vec<Quat> = (0..5).map(|i| Quat::from_rotation_vector(
+    ///     Vec3::new(0.4 * i as f64, (i as f64).sin(), 0.2))).collect();
+    /// let c = BSpline::interpolate(&times, &keys, 4, EndCondition::Natural, EndCondition::Natural,
+    ///     Default::default()).unwrap();
+    /// for (t, k) in times.iter().zip(&keys) {
+    ///     assert!(c.eval(*t).unwrap().dot(*k).abs() > 1.0 - 1e-15);
+    /// }
+    /// assert!(c.kinematics(0.0, 2).unwrap().alpha.norm() < 1e-9);
+    /// ```
+    pub fn interpolate(
+        times: &[f64],
+        rotations: &[Quat],
+        order: usize,
+        start: EndCondition,
+        end: EndCondition,
+        opts: CurveOptions,
+    ) -> Result<Self> {
+        let o = InterpolateOptions { curve: opts, ..Default::default() };
+        Self::interpolate_with(times, rotations, order, start, end, &o).map(|(c, _)| c)
+    }
+
+    /// [`BSpline::interpolate`] with solver settings; also returns a [`SolveReport`].
+    pub fn interpolate_with(
+        times: &[f64],
+        rotations: &[Quat],
+        order: usize,
+        start: EndCondition,
+        end: EndCondition,
+        opts: &InterpolateOptions,
+    ) -> Result<(Self, SolveReport)> {
+        if !(3..=6).contains(&order) {
+            return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 3, max: 6 });
+        }
+        let periodic = start == EndCondition::Periodic || end == EndCondition::Periodic;
+        let need = if periodic { 3 } else { 2 };
+        if times.len() < need {
+            return Err(Error::TooFew { arg: "times", got: times.len(), need });
+        }
+        if rotations.len() != times.len() {
+            return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: times.len() });
+        }
+        check_times("times", times, true)?;
+        if !(opts.tolerance > 0.0) || !opts.tolerance.is_finite() {
+            return Err(Error::InvalidValue { arg: "tolerance", index: None, reason: "must be positive and finite" });
+        }
+        let mut keys = normalize_rotations("rotations", rotations, opts.curve.keep_signs)?;
+        let global = opts.curve.frame == Frame::Global;
+        if global {
+            // The global curve of {r_j} is the inverse of the local curve of {r_j⁻¹}.
+            keys.iter_mut().for_each(|q| *q = q.conj());
+        }
+        let mut conds = [start, end];
+        for (c, arg) in conds.iter_mut().zip(["start", "end"]) {
+            match *c {
+                EndCondition::Periodic if !(start == end) => {
+                    return Err(Error::InvalidValue {
+                        arg,
+                        index: None,
+                        reason: "periodic must be given for both start and end",
+                    });
+                }
+                EndCondition::Clamped(w) => {
+                    if !w.is_finite() {
+                        return Err(Error::NonFinite { arg, index: 0 });
+                    }
+                    if global {
+                        // Body rate of the inverse curve: −(world rate) = −R(r) Ω.
+                        let r = if arg == "start" { keys[0] } else { keys[keys.len() - 1] };
+                        *c = EndCondition::Clamped(-(r.conj().rotate(w)));
+                    }
+                }
+                _ => {}
+            }
+        }
+        let sys = if periodic {
+            if order % 2 == 1 {
+                return Err(Error::InvalidValue {
+                    arg: "order",
+                    index: None,
+                    reason: "periodic interpolation needs an even order (4 or 6)",
+                });
+            }
+            let m = keys.len() - 1;
+            if keys[0].dot(keys[m]).abs() < 1.0 - 1e-9 {
+                return Err(Error::InvalidValue {
+                    arg: "rotations",
+                    index: Some(m),
+                    reason: "periodic: the last keyframe must be the same rotation as the first",
+                });
+            }
+            periodic_system(times, &keys, order)?
+        } else {
+            open_system(times, order, conds[0], conds[1])?
+        };
+        solve(&sys, &keys, opts)
+    }
+}
+
+/// Derivative orders imposed at one end: `e` conditions.
+fn end_rows(c: EndCondition, e: usize) -> Vec<Kind> {
+    let list = match c {
+        EndCondition::Clamped(w) => [Kind::Rate(1, w), Kind::Rate(2, Vec3::ZERO)],
+        _ => [Kind::Rate(2, Vec3::ZERO), Kind::Rate(3, Vec3::ZERO)],
+    };
+    list[..e].to_vec()
+}
+
+fn open_system(times: &[f64], k: usize, start: EndCondition, end: EndCondition) -> Result<System> {
+    let m = times.len() - 1;
+    let e = (k - 1) / 2;
+    let n = m + 1 + 2 * e;
+    let (t0, tm) = (times[0], times[m]);
+    let mut knots = Vec::with_capacity(n + k);
+    knots.extend(std::iter::repeat(t0).take(k));
+    if k % 2 == 0 {
+        knots.extend_from_slice(&times[1..m]);
+    } else {
+        knots.extend(times.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+    }
+    knots.extend(std::iter::repeat(tm).take(k));
+    let basis = KnotBasis::new(k, &knots, n)?;
+    let mut rows = Vec::with_capacity(n);
+    rows.push(Row { t: t0, kind: Kind::Key(0), diag: 0 });
+    for (c, kind) in end_rows(start, e).into_iter().enumerate() {
+        rows.push(Row { t: t0, kind, diag: 1 + c });
+    }
+    for j in 1..m {
+        rows.push(Row { t: times[j], kind: Kind::Key(j), diag: j + e });
+    }
+    for (c, kind) in end_rows(end, e).into_iter().enumerate() {
+        rows.push(Row { t: tm, kind, diag: n - 2 - c });
+    }
+    rows.push(Row { t: tm, kind: Kind::Key(m), diag: n - 1 });
+    Ok(System {
+        basis,
+        periodic: false,
+        wrap_sign: 1.0,
+        rows,
+        unknown_of: (0..n).collect(),
+        sign_of: vec![1.0; n],
+        n_unknowns: n,
+        pos: (0..n).collect(),
+    })
+}
+
+fn periodic_system(times: &[f64], keys: &[Quat], k: usize) -> Result<System> {
+    let m = times.len() - 1;
+    let n = m + k - 1;
+    let period = times[m] - times[0];
+    // knot kk is τ(kk − (k−1)) with τ(i) = t_{i mod m} + T·⌊i/m⌋ (the times continued periodically)
+    let knots: Vec<f64> = (0..n + k)
+        .map(|kk| {
+            let i = kk as isize - (k as isize - 1);
+            let (w, r) = (i.div_euclid(m as isize), i.rem_euclid(m as isize) as usize);
+            times[r] + period * w as f64
+        })
+        .collect();
+    let basis = KnotBasis::new(k, &knots, n)?;
+    let s: f64 = if keys[0].dot(keys[m]) < 0.0 { -1.0 } else { 1.0 };
+    let unknown_of: Vec<usize> = (0..n).map(|i| i % m).collect();
+    let sign_of: Vec<f64> = (0..n).map(|i| if i >= m { s.powi((i / m) as i32) } else { 1.0 }).collect();
+    let half = k / 2 - 1;
+    let rows = (0..m).map(|j| Row { t: times[j], kind: Kind::Key(j), diag: (j + half) % m }).collect();
+    // Interleave 0, m−1, 1, m−2, … so that the cyclic band becomes a band.
+    let mut pos = vec![0; m];
+    let (mut lo, mut hi, mut p) = (0usize, m - 1, 0usize);
+    while lo <= hi {
+        pos[lo] = p;
+        p += 1;
+        if hi != lo {
+            pos[hi] = p;
+            p += 1;
+        }
+        lo += 1;
+        if hi == 0 {
+            break;
+        }
+        hi -= 1;
+    }
+    Ok(System { basis, periodic: true, wrap_sign: s, rows, unknown_of, sign_of, n_unknowns: m, pos })
+}
+
+#[inline]
+fn jac_for(curve: &BSpline, row: &Row, hint: &mut usize, jac: &mut Jacobian) -> usize {
+    match row.kind {
+        Kind::Key(_) => {
+            curve.jacobian_in::<0>(row.t, hint, jac);
+            0
+        }
+        Kind::Rate(1, _) => {
+            curve.jacobian_in::<1>(row.t, hint, jac);
+            1
+        }
+        Kind::Rate(2, _) => {
+            curve.jacobian_in::<2>(row.t, hint, jac);
+            2
+        }
+        Kind::Rate(_, _) => {
+            curve.jacobian_in::<3>(row.t, hint, jac);
+            3
+        }
+    }
+}
+
+fn controls_from(sys: &System, u: &[Quat]) -> Vec<Quat> {
+    (0..sys.unknown_of.len()).map(|i| u[sys.unknown_of[i]] * sys.sign_of[i]).collect()
+}
+
+/// Index into the distinct increments `ψ` of the curve's increment `i ≥ 1` (periodic curves
+/// repeat them with period `m`).
+#[inline]
+fn psi_of(sys: &System, i: usize) -> usize {
+    (i - 1) % sys.n_unknowns + 1
+}
+
+/// The curve of unknown controls `u` and distinct physical increments `psi[1..]` (`psi[0]` unused):
+/// control quaternions and increments are both given, so increments may exceed 2π.
+fn build(sys: &System, u: &[Quat], psi: &[Vec3], opts: CurveOptions) -> BSpline {
+    let controls = controls_from(sys, u);
+    let n = controls.len();
+    let omegas: Vec<Vec3> = (1..n).map(|i| psi[psi_of(sys, i)] * 0.5).collect();
+    match opts.frame {
+        Frame::Local => CumulativeCurve::from_increments_unchecked(sys.basis.clone(), controls[0], &omegas, controls, opts),
+        Frame::Global => {
+            let inv: Vec<Quat> = controls.iter().map(|q| q.conj()).collect();
+            let neg: Vec<Vec3> = omegas.iter().map(|w| -*w).collect();
+            CumulativeCurve::from_increments_unchecked(sys.basis.clone(), inv[0], &neg, inv, opts)
+        }
+    }
+}
+
+/// The quaternions an increment `ψ_s` joins: `(u_{s−1}, u_s)`, or `(u_{m−1}, ±u_0)` for the
+/// closing increment of a periodic curve.
+#[inline]
+fn psi_ends(sys: &System, u: &[Quat], s: usize) -> (Quat, Quat) {
+    if s == u.len() {
+        (u[s - 1], u[0] * sys.wrap_sign)
+    } else {
+        (u[s - 1], u[s])
+    }
+}
+
+/// The increment `φ'` with `Exp(φ'/2) = a⁻¹ b` (as quaternions) on the branch nearest `φ`.
+fn increment_near(a: Quat, b: Quat, phi: Vec3) -> Vec3 {
+    let l = (a.conj() * b).log();
+    let half = phi * 0.5;
+    let th = l.norm();
+    let axis = if th > 1e-300 { l / th } else { half.normalized_or_zero() };
+    let along = half.dot(axis);
+    let n = ((along - th) / (2.0 * core::f64::consts::PI)).round();
+    (l + axis * (2.0 * core::f64::consts::PI * n)) * 2.0
+}
+
+/// Residuals (keyframe errors as rotation vectors, rate errors target − value) and their
+/// weighted merit `Σ |F|²` (rates weighted by `h^d`, `h` the mean keyframe spacing).
+fn residuals(sys: &System, curve: &BSpline, keys: &[Quat], rs: f64, h: f64, f: &mut [Vec3]) -> (f64, f64, f64) {
+    let (mut merit, mut key_max, mut rate_max) = (0.0, 0.0f64, 0.0f64);
+    let mut hint = 0;
+    for row in &sys.rows {
+        let r = match row.kind {
+            Kind::Key(j) => {
+                let q = curve.eval_in_domain(row.t, &mut hint);
+                let r = (q.conj() * keys[j]).to_rotation_vector();
+                key_max = key_max.max(r.norm());
+                r
+            }
+            Kind::Rate(d, target) => {
+                let k = curve.kinematics_in_domain(row.t, d, &mut hint);
+                let v = [k.omega, k.omega, k.alpha, k.jerk][d];
+                let r = (target * rs - v) * h.powi(d as i32);
+                rate_max = rate_max.max(r.norm());
+                r
+            }
+        };
+        merit += r.norm_squared();
+        f[sys.pos[row.diag]] = r;
+    }
+    (merit, key_max, rate_max)
+}
+
+/// Number of distinct increments plus one (index 0 unused).
+fn psi_len(sys: &System) -> usize {
+    if sys.periodic { sys.n_unknowns + 1 } else { sys.n_unknowns }
+}
+
+/// Keyframes part-way along the homotopy `s ∈ (0, 1]`: every step `Log(r_{j−1}⁻¹ r_j)` scaled by
+/// `s` (exactly the keyframes at `s = 1`).
+fn scaled_keys(keys: &[Quat], s: f64) -> Vec<Quat> {
+    let mut out = Vec::with_capacity(keys.len());
+    out.push(keys[0]);
+    for j in 1..keys.len() {
+        let d = (keys[j - 1].conj() * keys[j]).log();
+        let p = out[j - 1];
+        out.push(p * Quat::exp(d * s));
+    }
+    out
+}
+
+/// Moves a solution for keyframes `from` towards keyframes `to`: each control is carried by the
+/// rotation `to_j from_j⁻¹` of the keyframe it belongs to (the curve near a keyframe moves with it).
+fn transport(sys: &System, st: State, from: &[Quat], to: &[Quat]) -> State {
+    let m = from.len() - 1;
+    let (t0, _) = sys.basis_domain();
+    let mut key_of = vec![usize::MAX; sys.n_unknowns];
+    for row in &sys.rows {
+        key_of[row.diag] = match row.kind {
+            Kind::Key(j) => j,
+            Kind::Rate(..) => if row.t == t0 { 0 } else { m },
+        };
+    }
+    let (mut u, mut psi) = st;
+    for (s, q) in u.iter_mut().enumerate() {
+        let j = key_of[s].min(m);
+        *q = to[j] * from[j].conj() * *q;
+    }
+    for s in 1..psi.len() {
+        let (a, b) = psi_ends(sys, &u, s);
+        psi[s] = increment_near(a, b, psi[s]);
+    }
+    (u, psi)
+}
+
+struct Solver<'a> {
+    sys: &'a System,
+    band: BlockBand,
+    jac: Jacobian,
+    h: f64,
+    plain: CurveOptions,
+}
+
+type State = (Vec<Quat>, Vec<Vec3>);
+
+fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpline, SolveReport)> {
+    let m = keys.len() - 1;
+    let h = (sys.rows.iter().map(|r| r.t).fold(f64::NEG_INFINITY, f64::max)
+        - sys.rows.iter().map(|r| r.t).fold(f64::INFINITY, f64::min))
+        / m as f64;
+    let plain = CurveOptions { frame: Frame::Local, keep_signs: true, ..Default::default() };
+    let mut jac = Jacobian::default();
+    // Profile of the matrix (in matrix positions).
+    let id_curve = build(sys, &vec![Quat::IDENTITY; sys.n_unknowns], &vec![Vec3::ZERO; psi_len(sys)], plain);
+    let mut prof: Vec<(usize, usize)> = (0..sys.n_unknowns).map(|p| (p, p)).collect();
+    let mut hint = 0;
+    for row in &sys.rows {
+        jac_for(&id_curve, row, &mut hint, &mut jac);
+        let r = sys.pos[row.diag];
+        for i in jac.indices() {
+            let c = sys.pos[sys.unknown_of[i]];
+            prof[r].0 = prof[r].0.min(c);
+            prof[r].1 = prof[r].1.max(c);
+        }
+    }
+    let mut sv = Solver { sys, band: BlockBand::new(&prof), jac, h, plain };
+    let finish = |st: State, it: usize, key_max: f64| {
+        let c = build(sys, &st.0, &st.1, CurveOptions { keep_signs: true, ..opts.curve });
+        Ok((c, SolveReport { iterations: it, max_keyframe_error: key_max }))
+    };
+    let start = sv.initial(&id_curve, keys, 1.0)?;
+    let (direct_it, direct_res) = match sv.newton(keys, 1.0, start, opts.max_iterations, opts.tolerance)? {
+        Ok((st, it, km)) => return finish(st, it, km),
+        Err(fail) => fail,
+    };
+    // Fallback for large steps: continuation from (nearly) commutative keyframes to the real ones.
+    if !sys.periodic {
+        'stages: for stages in [8usize, 32] {
+            let mut total = direct_it;
+            let s1 = 1.0 / stages as f64;
+            let k1 = scaled_keys(keys, s1);
+            let mut st = sv.initial(&id_curve, &k1, s1)?;
+            let mut prev = k1.clone();
+            for stage in 1..=stages {
+                let last = stage == stages;
+                let s = stage as f64 / stages as f64;
+                let ks = if last { keys.to_vec() } else { scaled_keys(keys, s) };
+                if stage > 1 {
+                    st = transport(sys, st, &prev, &ks);
+                }
+                let tol = if last { opts.tolerance } else { 1e-6 };
+                match sv.newton(&ks, s, st, opts.max_iterations, tol)? {
+                    Ok((next, it, km)) => {
+                        total += it;
+                        if last {
+                            return finish(next, total, km);
+                        }
+                        st = next;
+                        prev = ks;
+                    }
+                    Err(_) => continue 'stages,
+                }
+            }
+        }
+    }
+    Err(Error::NoConvergence { what: "B-spline interpolation", iterations: direct_it, residual: direct_res })
+}
+
+impl Solver<'_> {
+    /// The commutative start: scalar collocation solve on the unwrapped rotation vectors.
+    fn initial(&mut self, id_curve: &BSpline, keys: &[Quat], rs: f64) -> Result<State> {
+        let sys = self.sys;
+        let (nu, np, m) = (sys.n_unknowns, psi_len(sys), keys.len() - 1);
+        let mut v = Vec::with_capacity(keys.len());
+        v.push(Vec3::ZERO);
+        for j in 1..keys.len() {
+            v.push(v[j - 1] + (keys[j - 1].conj() * keys[j]).log() * 2.0);
+        }
+        let wrap = v[m];
+        let mut rhs = vec![Vec3::ZERO; nu];
+        let mut hint = 0;
+        self.band.clear();
+        for row in &sys.rows {
+            let d = jac_for(id_curve, row, &mut hint, &mut self.jac);
+            let r = sys.pos[row.diag];
+            let mut b = match row.kind {
+                Kind::Key(j) => v[j],
+                Kind::Rate(_, w) => w * rs,
+            };
+            for (a, i) in self.jac.indices().enumerate() {
+                self.band.add(r, sys.pos[sys.unknown_of[i]], &self.jac.blocks[a][d]);
+                if sys.periodic && i >= nu {
+                    b -= wrap * (self.jac.blocks[a][d][0][0] * (i / nu) as f64);
+                }
+            }
+            rhs[r] = b;
+        }
+        self.band.factor("B-spline interpolation (collocation matrix)")?;
+        self.band.solve(&mut rhs);
+        let p: Vec<Vec3> = (0..nu).map(|s| rhs[sys.pos[s]]).collect();
+        let mut psi = vec![Vec3::ZERO; np];
+        for s in 1..nu {
+            psi[s] = p[s] - p[s - 1];
+        }
+        if sys.periodic {
+            psi[nu] = p[0] + wrap - p[nu - 1];
+        }
+        let mut u = Vec::with_capacity(nu);
+        u.push(keys[0] * Quat::from_rotation_vector(p[0]));
+        for s in 1..nu {
+            u.push(u[s - 1] * Quat::from_rotation_vector(psi[s]));
+        }
+        Ok((u, psi))
+    }
+
+    /// Newton on the controls (increments follow on their continuous branch) with backtracking.
+    /// `Ok(Ok((state, iterations, key error)))` on convergence, `Ok(Err((iterations, key error)))`
+    /// when stuck or out of iterations.
+    #[allow(clippy::type_complexity)]
+    fn newton(
+        &mut self,
+        keys: &[Quat],
+        rs: f64,
+        st: State,
+        max_iterations: usize,
+        tol: f64,
+    ) -> Result<core::result::Result<(State, usize, f64), (usize, f64)>> {
+        let sys = self.sys;
+        let (nu, h, plain) = (sys.n_unknowns, self.h, self.plain);
+        let (mut u, mut psi) = st;
+        let mut curve = build(sys, &u, &psi, plain);
+        let mut f = vec![Vec3::ZERO; nu];
+        let mut fnew = vec![Vec3::ZERO; nu];
+        let (mut merit, mut key_max, mut rate_max) = residuals(sys, &curve, keys, rs, h, &mut f);
+        for it in 0..=max_iterations {
+            if key_max <= tol && rate_max <= tol {
+                return Ok(Ok(((u, psi), it, key_max)));
+            }
+            if it == max_iterations || !merit.is_finite() {
+                return Ok(Err((it, key_max)));
+            }
+            self.band.clear();
+            let mut hint = 0;
+            for row in &sys.rows {
+                let d = jac_for(&curve, row, &mut hint, &mut self.jac);
+                let r = sys.pos[row.diag];
+                let hd = h.powi(d as i32);
+                for (a, i) in self.jac.indices().enumerate() {
+                    self.band.add(r, sys.pos[sys.unknown_of[i]], &m3::scale(&self.jac.blocks[a][d], hd));
+                }
+            }
+            if self.band.factor("B-spline interpolation (Newton step)").is_err() {
+                return Ok(Err((it + 1, key_max)));
+            }
+            let mut delta = f.clone();
+            self.band.solve(&mut delta);
+            let mut lambda = 1.0;
+            let mut accepted = false;
+            for _ in 0..12 {
+                let un: Vec<Quat> =
+                    (0..nu).map(|s| u[s] * Quat::from_rotation_vector(delta[sys.pos[s]] * lambda)).collect();
+                let mut pn = psi.clone();
+                for (s, ps) in pn.iter_mut().enumerate().skip(1) {
+                    let (a, b) = psi_ends(sys, &un, s);
+                    *ps = increment_near(a, b, *ps);
+                }
+                let cn = build(sys, &un, &pn, plain);
+                let (mn, kn, rn) = residuals(sys, &cn, keys, rs, h, &mut fnew);
+                if mn.is_finite() && mn < merit {
+                    u = un;
+                    psi = pn;
+                    curve = cn;
+                    core::mem::swap(&mut f, &mut fnew);
+                    merit = mn;
+                    key_max = kn;
+                    rate_max = rn;
+                    accepted = true;
+                    break;
+                }
+                lambda *= 0.5;
+            }
+            if !accepted {
+                // No decrease possible: at the round-off floor, or stuck.
+                if key_max <= tol && rate_max <= 1e3 * tol {
+                    return Ok(Ok(((u, psi), it + 1, key_max)));
+                }
+                return Ok(Err((it + 1, key_max)));
+            }
+        }
+        Ok(Err((max_iterations, key_max)))
+    }
+}
