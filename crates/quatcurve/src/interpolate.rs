@@ -27,7 +27,7 @@
 //! `keep_signs`, in which case the S³ path the signs describe is followed.
 
 use crate::banded::{self as m3, BlockBand};
-use crate::basis::KnotBasis;
+use crate::basis::{ActiveSpan, CumulativeBasis, KnotBasis};
 use crate::bspline::BSpline;
 use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Frame};
 use crate::error::{check_times, Error, Result};
@@ -86,6 +86,87 @@ struct Row {
     diag: usize,
 }
 
+/// The B-spline basis tabulated at the rows' times: the solver evaluates the curve only there, and
+/// the basis values do not change between Newton iterations.
+struct RowBasis {
+    num_controls: usize,
+    max_active: usize,
+    domain: (f64, f64),
+    times: Vec<f64>,
+    spans: Vec<ActiveSpan>,
+    vals: Vec<[[f64; 4]; 5]>,
+}
+
+impl RowBasis {
+    fn new(basis: &KnotBasis, rows: &[Row]) -> Self {
+        let mut times: Vec<f64> = rows.iter().map(|r| r.t).collect();
+        times.sort_by(f64::total_cmp);
+        times.dedup();
+        let mut spans = Vec::with_capacity(times.len());
+        let mut vals = Vec::with_capacity(times.len());
+        let mut hint = 0;
+        let mut buf = [[0.0f64; 4]; 16];
+        for &t in &times {
+            hint = basis.locate(t, hint);
+            let sp = basis.eval(hint, t, 3, &mut buf);
+            let mut v = [[0.0f64; 4]; 5];
+            v[..sp.count].copy_from_slice(&buf[..sp.count]);
+            spans.push(sp);
+            vals.push(v);
+        }
+        RowBasis { num_controls: basis.num_controls(), max_active: basis.max_active(), domain: basis.domain(), times, spans, vals }
+    }
+}
+
+impl RowBasis {
+    /// The scalar B-spline weights `d^d B_i/dt^d` at `t` of the controls `first .. first + count`
+    /// (differences of the cumulative values): the collocation row of the commutative problem.
+    fn weights(&self, t: f64, hint: &mut usize, d: usize) -> (usize, [f64; 6], usize) {
+        let span = self.locate(t, *hint);
+        *hint = span;
+        let sp = self.spans[span];
+        let mut cum = [0.0f64; 8];
+        cum[0] = if d == 0 { 1.0 } else { 0.0 };
+        for a in 0..sp.count {
+            cum[a + 1] = self.vals[span][a][d];
+        }
+        let mut w = [0.0f64; 6];
+        for a in 0..=sp.count {
+            w[a] = cum[a] - cum[a + 1];
+        }
+        (sp.first - 1, w, sp.count + 1)
+    }
+}
+
+impl CumulativeBasis for RowBasis {
+    fn num_controls(&self) -> usize {
+        self.num_controls
+    }
+    fn domain(&self) -> (f64, f64) {
+        self.domain
+    }
+    fn max_active(&self) -> usize {
+        self.max_active
+    }
+    #[inline]
+    fn locate(&self, t: f64, hint: usize) -> usize {
+        for h in [hint, hint + 1] {
+            if self.times.get(h) == Some(&t) {
+                return h;
+            }
+        }
+        self.times.partition_point(|&x| x < t).min(self.times.len() - 1)
+    }
+    #[inline]
+    fn eval(&self, span: usize, _t: f64, _order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
+        let sp = self.spans[span];
+        out[..sp.count].copy_from_slice(&self.vals[span][..sp.count]);
+        sp
+    }
+}
+
+type Work<'a> = CumulativeCurve<&'a RowBasis>;
+
 /// A square nonlinear system: rows (conditions) and the map from the B-spline's controls to the
 /// unknown control rotations (periodic curves repeat unknowns).
 struct System {
@@ -102,8 +183,18 @@ struct System {
 }
 
 impl System {
-    fn basis_domain(&self) -> (f64, f64) {
-        crate::basis::CumulativeBasis::domain(&self.basis)
+    /// The keyframe each unknown control belongs to (the one of its diagonal row; the end
+    /// keyframe for end-condition rows).
+    fn key_of(&self, m: usize) -> Vec<usize> {
+        let t0 = crate::basis::CumulativeBasis::domain(&self.basis).0;
+        let mut key_of = vec![0; self.n_unknowns];
+        for row in &self.rows {
+            key_of[row.diag] = match row.kind {
+                Kind::Key(j) => j,
+                Kind::Rate(..) => if row.t == t0 { 0 } else { m },
+            };
+        }
+        key_of
     }
 }
 
@@ -298,7 +389,7 @@ fn periodic_system(times: &[f64], keys: &[Quat], k: usize) -> Result<System> {
 }
 
 #[inline]
-fn jac_for(curve: &BSpline, row: &Row, hint: &mut usize, jac: &mut Jacobian) -> usize {
+fn jac_for(curve: &Work<'_>, row: &Row, hint: &mut usize, jac: &mut Jacobian) -> usize {
     match row.kind {
         Kind::Key(_) => {
             curve.jacobian_in::<0>(row.t, hint, jac);
@@ -332,16 +423,16 @@ fn psi_of(sys: &System, i: usize) -> usize {
 
 /// The curve of unknown controls `u` and distinct physical increments `psi[1..]` (`psi[0]` unused):
 /// control quaternions and increments are both given, so increments may exceed 2π.
-fn build(sys: &System, u: &[Quat], psi: &[Vec3], opts: CurveOptions) -> BSpline {
+fn build<B: CumulativeBasis>(sys: &System, basis: B, u: &[Quat], psi: &[Vec3], opts: CurveOptions) -> CumulativeCurve<B> {
     let controls = controls_from(sys, u);
     let n = controls.len();
     let omegas: Vec<Vec3> = (1..n).map(|i| psi[psi_of(sys, i)] * 0.5).collect();
     match opts.frame {
-        Frame::Local => CumulativeCurve::from_increments_unchecked(sys.basis.clone(), controls[0], &omegas, controls, opts),
+        Frame::Local => CumulativeCurve::from_increments_unchecked(basis, controls[0], &omegas, controls, opts),
         Frame::Global => {
             let inv: Vec<Quat> = controls.iter().map(|q| q.conj()).collect();
             let neg: Vec<Vec3> = omegas.iter().map(|w| -*w).collect();
-            CumulativeCurve::from_increments_unchecked(sys.basis.clone(), inv[0], &neg, inv, opts)
+            CumulativeCurve::from_increments_unchecked(basis, inv[0], &neg, inv, opts)
         }
     }
 }
@@ -370,7 +461,7 @@ fn increment_near(a: Quat, b: Quat, phi: Vec3) -> Vec3 {
 
 /// Residuals (keyframe errors as rotation vectors, rate errors target − value) and their
 /// weighted merit `Σ |F|²` (rates weighted by `h^d`, `h` the mean keyframe spacing).
-fn residuals(sys: &System, curve: &BSpline, keys: &[Quat], rs: f64, h: f64, f: &mut [Vec3]) -> (f64, f64, f64) {
+fn residuals(sys: &System, curve: &Work<'_>, keys: &[Quat], rs: f64, h: f64, f: &mut [Vec3]) -> (f64, f64, f64) {
     let (mut merit, mut key_max, mut rate_max) = (0.0, 0.0f64, 0.0f64);
     let mut hint = 0;
     for row in &sys.rows {
@@ -416,18 +507,10 @@ fn scaled_keys(keys: &[Quat], s: f64) -> Vec<Quat> {
 /// Moves a solution for keyframes `from` towards keyframes `to`: each control is carried by the
 /// rotation `to_j from_j⁻¹` of the keyframe it belongs to (the curve near a keyframe moves with it).
 fn transport(sys: &System, st: State, from: &[Quat], to: &[Quat]) -> State {
-    let m = from.len() - 1;
-    let (t0, _) = sys.basis_domain();
-    let mut key_of = vec![usize::MAX; sys.n_unknowns];
-    for row in &sys.rows {
-        key_of[row.diag] = match row.kind {
-            Kind::Key(j) => j,
-            Kind::Rate(..) => if row.t == t0 { 0 } else { m },
-        };
-    }
+    let key_of = sys.key_of(from.len() - 1);
     let (mut u, mut psi) = st;
     for (s, q) in u.iter_mut().enumerate() {
-        let j = key_of[s].min(m);
+        let j = key_of[s];
         *q = to[j] * from[j].conj() * *q;
     }
     for s in 1..psi.len() {
@@ -439,6 +522,7 @@ fn transport(sys: &System, st: State, from: &[Quat], to: &[Quat]) -> State {
 
 struct Solver<'a> {
     sys: &'a System,
+    rb: &'a RowBasis,
     band: BlockBand,
     jac: Jacobian,
     h: f64,
@@ -453,26 +537,26 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
         - sys.rows.iter().map(|r| r.t).fold(f64::INFINITY, f64::min))
         / m as f64;
     let plain = CurveOptions { frame: Frame::Local, keep_signs: true, ..Default::default() };
-    let mut jac = Jacobian::default();
+    let jac = Jacobian::default();
     // Profile of the matrix (in matrix positions).
-    let id_curve = build(sys, &vec![Quat::IDENTITY; sys.n_unknowns], &vec![Vec3::ZERO; psi_len(sys)], plain);
+    let rb = RowBasis::new(&sys.basis, &sys.rows);
     let mut prof: Vec<(usize, usize)> = (0..sys.n_unknowns).map(|p| (p, p)).collect();
     let mut hint = 0;
     for row in &sys.rows {
-        jac_for(&id_curve, row, &mut hint, &mut jac);
+        let (first, _, count) = rb.weights(row.t, &mut hint, 0);
         let r = sys.pos[row.diag];
-        for i in jac.indices() {
+        for i in first..first + count {
             let c = sys.pos[sys.unknown_of[i]];
             prof[r].0 = prof[r].0.min(c);
             prof[r].1 = prof[r].1.max(c);
         }
     }
-    let mut sv = Solver { sys, band: BlockBand::new(&prof), jac, h, plain };
+    let mut sv = Solver { sys, rb: &rb, band: BlockBand::new(&prof), jac, h, plain };
     let finish = |st: State, it: usize, key_max: f64| {
-        let c = build(sys, &st.0, &st.1, CurveOptions { keep_signs: true, ..opts.curve });
+        let c = build(sys, sys.basis.clone(), &st.0, &st.1, CurveOptions { keep_signs: true, ..opts.curve });
         Ok((c, SolveReport { iterations: it, max_keyframe_error: key_max }))
     };
-    let start = sv.initial(&id_curve, keys, 1.0)?;
+    let start = sv.initial(keys, 1.0)?;
     let (direct_it, direct_res) = match sv.newton(keys, 1.0, start, opts.max_iterations, opts.tolerance)? {
         Ok((st, it, km)) => return finish(st, it, km),
         Err(fail) => fail,
@@ -483,7 +567,7 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
             let mut total = direct_it;
             let s1 = 1.0 / stages as f64;
             let k1 = scaled_keys(keys, s1);
-            let mut st = sv.initial(&id_curve, &k1, s1)?;
+            let mut st = sv.initial(&k1, s1)?;
             let mut prev = k1.clone();
             for stage in 1..=stages {
                 let last = stage == stages;
@@ -512,7 +596,7 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
 
 impl Solver<'_> {
     /// The commutative start: scalar collocation solve on the unwrapped rotation vectors.
-    fn initial(&mut self, id_curve: &BSpline, keys: &[Quat], rs: f64) -> Result<State> {
+    fn initial(&mut self, keys: &[Quat], rs: f64) -> Result<State> {
         let sys = self.sys;
         let (nu, np, m) = (sys.n_unknowns, psi_len(sys), keys.len() - 1);
         let mut v = Vec::with_capacity(keys.len());
@@ -525,16 +609,16 @@ impl Solver<'_> {
         let mut hint = 0;
         self.band.clear();
         for row in &sys.rows {
-            let d = jac_for(id_curve, row, &mut hint, &mut self.jac);
-            let r = sys.pos[row.diag];
-            let mut b = match row.kind {
-                Kind::Key(j) => v[j],
-                Kind::Rate(_, w) => w * rs,
+            let (d, mut b) = match row.kind {
+                Kind::Key(j) => (0, v[j]),
+                Kind::Rate(d, w) => (d, w * rs),
             };
-            for (a, i) in self.jac.indices().enumerate() {
-                self.band.add(r, sys.pos[sys.unknown_of[i]], &self.jac.blocks[a][d]);
+            let (first, wts, count) = self.rb.weights(row.t, &mut hint, d);
+            let r = sys.pos[row.diag];
+            for (a, i) in (first..first + count).enumerate() {
+                self.band.add(r, sys.pos[sys.unknown_of[i]], &m3::diag(wts[a]));
                 if sys.periodic && i >= nu {
-                    b -= wrap * (self.jac.blocks[a][d][0][0] * (i / nu) as f64);
+                    b -= wrap * (wts[a] * (i / nu) as f64);
                 }
             }
             rhs[r] = b;
@@ -549,10 +633,14 @@ impl Solver<'_> {
         if sys.periodic {
             psi[nu] = p[0] + wrap - p[nu - 1];
         }
-        let mut u = Vec::with_capacity(nu);
-        u.push(keys[0] * Quat::from_rotation_vector(p[0]));
-        for s in 1..nu {
-            u.push(u[s - 1] * Quat::from_rotation_vector(psi[s]));
+        // Each control relative to its own keyframe (c_s = r_j Exp(P_s − v_j) in the commutative
+        // picture), so approximation errors stay local instead of accumulating along the curve;
+        // increments on the branch the linear solve suggests (they may exceed 2π).
+        let key_of = sys.key_of(m);
+        let u: Vec<Quat> = (0..nu).map(|s| keys[key_of[s]] * Quat::from_rotation_vector(p[s] - v[key_of[s]])).collect();
+        for s in 1..np {
+            let (a, b) = psi_ends(sys, &u, s);
+            psi[s] = increment_near(a, b, psi[s]);
         }
         Ok((u, psi))
     }
@@ -572,10 +660,12 @@ impl Solver<'_> {
         let sys = self.sys;
         let (nu, h, plain) = (sys.n_unknowns, self.h, self.plain);
         let (mut u, mut psi) = st;
-        let mut curve = build(sys, &u, &psi, plain);
+        let mut curve = build(sys, self.rb, &u, &psi, plain);
         let mut f = vec![Vec3::ZERO; nu];
         let mut fnew = vec![Vec3::ZERO; nu];
         let (mut merit, mut key_max, mut rate_max) = residuals(sys, &curve, keys, rs, h, &mut f);
+        let mut nonmono = 0;
+        let mut factored = false;
         for it in 0..=max_iterations {
             if key_max <= tol && rate_max <= tol {
                 return Ok(Ok(((u, psi), it, key_max)));
@@ -583,21 +673,33 @@ impl Solver<'_> {
             if it == max_iterations || !merit.is_finite() {
                 return Ok(Err((it, key_max)));
             }
-            self.band.clear();
-            let mut hint = 0;
-            for row in &sys.rows {
-                let d = jac_for(&curve, row, &mut hint, &mut self.jac);
-                let r = sys.pos[row.diag];
-                let hd = h.powi(d as i32);
-                for (a, i) in self.jac.indices().enumerate() {
-                    self.band.add(r, sys.pos[sys.unknown_of[i]], &m3::scale(&self.jac.blocks[a][d], hd));
+            // Near the solution the Jacobian hardly changes: reuse the factorisation (chord step).
+            if !(factored && key_max < 1e-6 && rate_max < 1e-6) {
+                self.band.clear();
+                let mut hint = 0;
+                for row in &sys.rows {
+                    let d = jac_for(&curve, row, &mut hint, &mut self.jac);
+                    let r = sys.pos[row.diag];
+                    let hd = h.powi(d as i32);
+                    for (a, i) in self.jac.indices().enumerate() {
+                        self.band.add(r, sys.pos[sys.unknown_of[i]], &m3::scale(&self.jac.blocks[a][d], hd));
+                    }
                 }
-            }
-            if self.band.factor("B-spline interpolation (Newton step)").is_err() {
-                return Ok(Err((it + 1, key_max)));
+                if self.band.factor("B-spline interpolation (Newton step)").is_err() {
+                    return Ok(Err((it + 1, key_max)));
+                }
+                factored = true;
             }
             let mut delta = f.clone();
             self.band.solve(&mut delta);
+            // Trust region per control: no control turns by more than `CLIP` radians per step.
+            const CLIP: f64 = 1.0;
+            for d in delta.iter_mut() {
+                let n = d.norm();
+                if n > CLIP {
+                    *d = *d * (CLIP / n);
+                }
+            }
             let mut lambda = 1.0;
             let mut accepted = false;
             for _ in 0..12 {
@@ -608,9 +710,15 @@ impl Solver<'_> {
                     let (a, b) = psi_ends(sys, &un, s);
                     *ps = increment_near(a, b, *ps);
                 }
-                let cn = build(sys, &un, &pn, plain);
+                let cn = build(sys, self.rb, &un, &pn, plain);
                 let (mn, kn, rn) = residuals(sys, &cn, keys, rs, h, &mut fnew);
-                if mn.is_finite() && mn < merit {
+                // Non-monotone acceptance of the full step (a global merit would let one hard
+                // region stall the whole curve); backtrack only when it grows a lot.
+                let allow = if lambda == 1.0 { 4.0 } else { 1.0 };
+                if mn.is_finite() && mn < merit * allow && (nonmono < 5 || mn < merit) {
+                    if mn >= merit {
+                        nonmono += 1;
+                    }
                     u = un;
                     psi = pn;
                     curve = cn;

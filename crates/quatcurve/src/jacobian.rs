@@ -54,10 +54,11 @@ impl Jacobian {
 #[derive(Clone, Copy, Default)]
 struct Factor {
     a: Mat3,
-    phi: Vec3,
+    ax: Vec3,
+    th: f64,
+    /// sin, cos of `th · B̃`
+    sc: (f64, f64),
     b: [f64; 4],
-    rj: Mat3,
-    jri: Mat3,
     u: Vec3,
     v: Vec3,
     w: Vec3,
@@ -93,7 +94,7 @@ pub(crate) fn jr_inv(ax: Vec3, th: f64) -> Mat3 {
         let t2 = th * th;
         t2 * (1.0 / 3.0 + t2 * (1.0 / 45.0 + t2 * 2.0 / 945.0))
     } else {
-        let (s, c) = th.sin_cos();
+        let (s, c) = crate::trig::sin_cos(th);
         1.0 - th * c / s
     };
     axis_poly(ax, th, q)
@@ -178,28 +179,28 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
             let (ax, th) = (axes[first + j], angles[first + j]);
             let b = buf[j];
             let h = th * b[0];
-            let (s, c) = h.sin_cos();
+            let (s, c) = crate::trig::sin_cos(h);
             let e = Quat::new(c, ax.x * s, ax.y * s, ax.z * s);
             p = p * e;
             f.a = e.to_rotation_matrix();
-            f.phi = ax * (2.0 * th);
+            f.ax = ax;
+            f.th = th;
+            f.sc = (s, c);
             f.b = b;
-            let (cp, cq) = jr_coeffs(h, s, c);
-            f.rj = m3::scale(&axis_poly(ax, -cp, cq), b[0]);
-            f.jri = jr_inv(ax, th);
+            let phi = ax * (2.0 * th);
             if ORDER >= 1 {
                 f.u = m3::mat_t_vec(&f.a, om);
                 if ORDER >= 2 {
                     f.v = m3::mat_t_vec(&f.a, omd);
-                    let uxp = f.u.cross(f.phi);
+                    let uxp = f.u.cross(phi);
                     if ORDER >= 3 {
                         f.w = m3::mat_t_vec(&f.a, omdd);
-                        omdd = f.w + f.v.cross(f.phi) * (2.0 * b[1]) + uxp * b[2] + uxp.cross(f.phi) * (b[1] * b[1])
-                            + f.phi * b[3];
+                        omdd = f.w + f.v.cross(phi) * (2.0 * b[1]) + uxp * b[2] + uxp.cross(phi) * (b[1] * b[1])
+                            + phi * b[3];
                     }
-                    omd = f.v + uxp * b[1] + f.phi * b[2];
+                    omd = f.v + uxp * b[1] + phi * b[2];
                 }
-                om = f.u + f.phi * b[1];
+                om = f.u + phi * b[1];
             }
         }
         out.first = first - 1;
@@ -209,28 +210,37 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         out.blocks[0][0] = m3::transpose(&p.to_rotation_matrix());
         for j in 0..count {
             let f = fs[j];
+            if ORDER == 0 && f.b[0] == 0.0 {
+                continue; // an inactive factor (B̃ = 0 at this t) moves nothing
+            }
+            let phi = f.ax * (2.0 * f.th);
+            let rj = {
+                let (cp, cq) = jr_coeffs(f.th * f.b[0], f.sc.0, f.sc.1);
+                m3::scale(&axis_poly(f.ax, -cp, cq), f.b[0])
+            };
+            let jri = jr_inv(f.ax, f.th);
             let mut d = [m3::ZERO; 4];
-            d[0] = f.rj;
+            d[0] = rj;
             if ORDER >= 1 {
-                let du = m3::cross_m(f.u, &f.rj);
+                let du = m3::cross_m(f.u, &rj);
                 d[1] = m3::add(&du, &m3::diag(f.b[1]));
                 if ORDER >= 2 {
-                    let dv = m3::cross_m(f.v, &f.rj);
+                    let dv = m3::cross_m(f.v, &rj);
                     let su = m3::skew(f.u);
-                    let pdu = m3::cross_m(f.phi, &du);
+                    let pdu = m3::cross_m(phi, &du);
                     d[2] = m3::add(
                         &m3::add(&dv, &m3::scale(&m3::sub(&su, &pdu), f.b[1])),
                         &m3::diag(f.b[2]),
                     );
                     if ORDER >= 3 {
-                        let dw = m3::cross_m(f.w, &f.rj);
+                        let dw = m3::cross_m(f.w, &rj);
                         let sv = m3::skew(f.v);
-                        let pdv = m3::cross_m(f.phi, &dv);
+                        let pdv = m3::cross_m(phi, &dv);
                         let t1 = m3::scale(&m3::sub(&sv, &pdv), 2.0 * f.b[1]);
                         let t2 = m3::scale(&m3::sub(&su, &pdu), f.b[2]);
                         let t3 = m3::add(
-                            &m3::sub(&m3::cross_m(f.phi, &pdu), &m3::cross_m(f.phi, &su)),
-                            &m3::skew(f.u.cross(f.phi)),
+                            &m3::sub(&m3::cross_m(phi, &pdu), &m3::cross_m(phi, &su)),
+                            &m3::skew(f.u.cross(phi)),
                         );
                         d[3] = m3::add(
                             &m3::add(&dw, &m3::add(&t1, &t2)),
@@ -240,18 +250,19 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
                 }
             }
             for g in &fs[j + 1..] {
+                let gphi = g.ax * (2.0 * g.th);
                 d[0] = m3::mul_tn(&g.a, &d[0]);
                 if ORDER >= 1 {
                     let du = m3::mul_tn(&g.a, &d[1]);
                     if ORDER >= 2 {
                         let dv = m3::mul_tn(&g.a, &d[2]);
-                        let pdu = m3::cross_m(g.phi, &du);
+                        let pdu = m3::cross_m(gphi, &du);
                         if ORDER >= 3 {
                             let dw = m3::mul_tn(&g.a, &d[3]);
-                            let pdv = m3::cross_m(g.phi, &dv);
+                            let pdv = m3::cross_m(gphi, &dv);
                             d[3] = m3::add(
                                 &m3::sub(&dw, &m3::scale(&pdv, 2.0 * g.b[1])),
-                                &m3::sub(&m3::scale(&m3::cross_m(g.phi, &pdu), g.b[1] * g.b[1]), &m3::scale(&pdu, g.b[2])),
+                                &m3::sub(&m3::scale(&m3::cross_m(gphi, &pdu), g.b[1] * g.b[1]), &m3::scale(&pdu, g.b[2])),
                             );
                         }
                         d[2] = m3::sub(&dv, &m3::scale(&pdu, g.b[1]));
@@ -261,8 +272,8 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
             }
             // dφ_j = J_r⁻¹ δ_{first+j} − J_r⁻¹ᵀ δ_{first+j−1}
             for (k, dk) in d.iter().enumerate().take(ORDER + 1) {
-                let plus = m3::mul(dk, &f.jri);
-                let minus = m3::mul_nt(dk, &f.jri);
+                let plus = m3::mul(dk, &jri);
+                let minus = m3::mul_nt(dk, &jri);
                 out.blocks[j + 1][k] = m3::add(&out.blocks[j + 1][k], &plus);
                 out.blocks[j][k] = m3::sub(&out.blocks[j][k], &minus);
             }
