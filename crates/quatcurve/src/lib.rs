@@ -63,12 +63,13 @@ pub mod bspline;
 pub mod curve;
 pub mod error;
 pub mod hermite;
+pub mod hermite_spline;
 pub mod interpolate;
 pub mod jacobian;
 pub mod quat;
 mod trig;
 
-pub use basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, UniformBasis};
+pub use basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, PiecewiseHermiteBasis, UniformBasis};
 pub use bezier::Bezier;
 pub use bspline::{BSpline, PiecewiseSlerp, UniformBSpline};
 pub use curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extrapolate, Frame, Kinematics};
@@ -76,6 +77,7 @@ pub use curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extra
 pub use curve::{par_eval_many, par_kinematics_many};
 pub use error::{Error, Result};
 pub use hermite::Hermite;
+pub use hermite_spline::{catmull_rom_velocities, HermiteSpline};
 pub use banded::Mat3;
 pub use interpolate::{EndCondition, InterpolateOptions, SolveReport};
 pub use jacobian::Jacobian;

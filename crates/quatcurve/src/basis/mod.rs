@@ -55,9 +55,11 @@
 
 mod bernstein;
 mod bspline;
+mod piecewise_hermite;
 
 pub use bernstein::BernsteinBasis;
 pub use bspline::{KnotBasis, UniformBasis};
+pub use piecewise_hermite::PiecewiseHermiteBasis;
 
 /// The window of active factors returned by [`CumulativeBasis::eval`]: factors
 /// `first .. first + count` (1-based factor indices, `first ≥ 1`). Factors `i < first` have

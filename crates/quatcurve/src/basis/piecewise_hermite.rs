@@ -1,0 +1,105 @@
+//! Piecewise cubic Bernstein basis on keyframe intervals (the basis of [`crate::HermiteSpline`]).
+
+use super::{ActiveSpan, CumulativeBasis};
+use crate::error::{check_times, Error, Result};
+
+/// Cumulative cubic Bernstein basis on each interval `[t_i, t_{i+1}]` of the keyframe times
+/// `t_0 < … < t_m`, three factors per interval: `3m + 1` control rotations (control `3i` sits at
+/// `t_i`). On interval `i` with `u = (t − t_i)/h_i`, factors `3i+1, 3i+2, 3i+3` have
+/// `β̃_1 = 1 − (1−u)³`, `β̃_2 = 3u² − 2u³`, `β̃_3 = u³` (time derivatives divide by `h_i^k`);
+/// earlier factors are 1, later ones 0.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PiecewiseHermiteBasis {
+    times: Vec<f64>,
+}
+
+impl PiecewiseHermiteBasis {
+    /// At least two finite, strictly increasing times.
+    pub fn new(times: &[f64]) -> Result<Self> {
+        if times.len() < 2 {
+            return Err(Error::TooFew { arg: "times", got: times.len(), need: 2 });
+        }
+        check_times("times", times, true)?;
+        Ok(PiecewiseHermiteBasis { times: times.to_vec() })
+    }
+
+    /// The keyframe times.
+    pub fn times(&self) -> &[f64] {
+        &self.times
+    }
+}
+
+impl CumulativeBasis for PiecewiseHermiteBasis {
+    fn num_controls(&self) -> usize {
+        3 * (self.times.len() - 1) + 1
+    }
+
+    fn domain(&self) -> (f64, f64) {
+        (self.times[0], self.times[self.times.len() - 1])
+    }
+
+    fn max_active(&self) -> usize {
+        3
+    }
+
+    fn locate(&self, t: f64, hint: usize) -> usize {
+        let ts = &self.times;
+        let last = ts.len() - 2;
+        if hint <= last && ts[hint] <= t && (t < ts[hint + 1] || hint == last) {
+            return hint;
+        }
+        if hint < last && ts[hint + 1] <= t && (t < ts[hint + 2] || hint + 1 == last) {
+            return hint + 1;
+        }
+        ts[1..=last].partition_point(|&x| x <= t).min(last)
+    }
+
+    fn eval(&self, span: usize, t: f64, _order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
+        let (t0, t1) = (self.times[span], self.times[span + 1]);
+        let h = t1 - t0;
+        let u = ((t - t0) / h).clamp(0.0, 1.0);
+        let v = 1.0 - u;
+        let s = 1.0 / h;
+        out[0] = [1.0 - v * v * v, 3.0 * v * v * s, -6.0 * v * s * s, 6.0 * s * s * s];
+        out[1] = [u * u * (3.0 - 2.0 * u), 6.0 * u * v * s, (6.0 - 12.0 * u) * s * s, -12.0 * s * s * s];
+        out[2] = [u * u * u, 3.0 * u * u * s, 6.0 * u * s * s, 6.0 * s * s * s];
+        ActiveSpan { first: 3 * span + 1, count: 3 }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn locate_and_values() {
+        let b = PiecewiseHermiteBasis::new(&[0.0, 1.0, 3.0, 3.5]).unwrap();
+        assert_eq!(b.num_controls(), 10);
+        assert_eq!(b.domain(), (0.0, 3.5));
+        for (t, want) in [(0.0, 0), (0.99, 0), (1.0, 1), (2.9, 1), (3.0, 2), (3.5, 2)] {
+            assert_eq!(b.locate(t, 0), want, "t={t}");
+            assert_eq!(b.locate(t, 2), want, "t={t}");
+        }
+        let mut out = [[0.0; 4]; 3];
+        let sp = b.eval(1, 2.0, 3, &mut out);
+        assert_eq!(sp, ActiveSpan { first: 4, count: 3 });
+        // u = 0.5, h = 2: β̃ = [7/8, 1/2, 1/8], dβ̃/dt = [3/4·1/2, 3/2·1/2, 3/4·1/2]
+        let want = [[0.875, 0.375], [0.5, 0.75], [0.125, 0.375]];
+        for (o, w) in out.iter().zip(want) {
+            assert!((o[0] - w[0]).abs() < 1e-15 && (o[1] - w[1]).abs() < 1e-15);
+        }
+        // finite-difference check of the derivatives
+        let mut p = [[0.0; 4]; 3];
+        let mut m = [[0.0; 4]; 3];
+        b.eval(1, 2.0 + 1e-6, 3, &mut p);
+        b.eval(1, 2.0 - 1e-6, 3, &mut m);
+        for j in 0..3 {
+            for d in 0..3 {
+                let fd = (p[j][d] - m[j][d]) / 2e-6;
+                assert!((fd - out[j][d + 1]).abs() < 1e-6, "j={j} d={d}");
+            }
+        }
+        assert!(PiecewiseHermiteBasis::new(&[0.0]).is_err());
+        assert!(PiecewiseHermiteBasis::new(&[0.0, 0.0]).is_err());
+    }
+}

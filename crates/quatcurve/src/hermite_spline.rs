@@ -1,0 +1,125 @@
+//! Piecewise cubic Hermite quaternion splines through keyframes (C¹).
+
+use crate::basis::PiecewiseHermiteBasis;
+use crate::curve::{normalize_rotations, CumulativeCurve, CurveOptions, Frame};
+use crate::error::{Error, Result};
+use crate::quat::{Quat, Vec3};
+
+/// A C¹ quaternion curve through keyframes with given (or estimated) body angular velocities:
+/// on each keyframe interval the cumulative cubic Hermite curve of paper §5.2 (see
+/// [`crate::Hermite::hermite`]), all over one [`PiecewiseHermiteBasis`] and the one engine.
+pub type HermiteSpline = CumulativeCurve<PiecewiseHermiteBasis>;
+
+/// Catmull-Rom-like estimate of the body angular velocity at every keyframe (physical, rad/s):
+/// with chord rates `v_i = Log(q_{i−1}⁻¹ q_i)/h_{i−1}` (`h_{i−1} = t_i − t_{i−1}`, `Log` the
+/// physical rotation vector, short way), interior keyframes get the three-point weighted average
+/// `Ω_i = (h_i v_i + h_{i−1} v_{i+1}) / (h_{i−1} + h_i)` (exact for a quadratic angle about a fixed
+/// axis), the ends their chord rate `Ω_0 = v_1`, `Ω_m = v_m`. Two keyframes thus give the slerp.
+pub fn catmull_rom_velocities(times: &[f64], rotations: &[Quat]) -> Vec<Vec3> {
+    let m = times.len() - 1;
+    let v: Vec<Vec3> = (1..=m)
+        .map(|i| (rotations[i - 1].conj() * rotations[i]).log() * (2.0 / (times[i] - times[i - 1])))
+        .collect();
+    (0..=m)
+        .map(|i| {
+            if i == 0 {
+                v[0]
+            } else if i == m {
+                v[m - 1]
+            } else {
+                let (hl, hr) = (times[i] - times[i - 1], times[i + 1] - times[i]);
+                (v[i - 1] * hr + v[i] * hl) / (hl + hr)
+            }
+        })
+        .collect()
+}
+
+impl CumulativeCurve<PiecewiseHermiteBasis> {
+    /// The Hermite spline through `rotations[i]` at `times[i]` (strictly increasing, at least 2)
+    /// with body angular velocity `angular_velocities[i]` (physical, rad/s) at every keyframe, or
+    /// the [`catmull_rom_velocities`] estimate when `None`.
+    ///
+    /// On `[t_i, t_{i+1}]`, `h = t_{i+1} − t_i`: `ω_1 = Ω_i h/6`, `ω_3 = Ω_{i+1} h/6`,
+    /// `ω_2 = log(exp(ω_1)⁻¹ q_i⁻¹ q_{i+1} exp(ω_3)⁻¹)` (S³ units, short way unless
+    /// `opts.keep_signs`). The curve passes through every keyframe with the given body rate on
+    /// both sides (C¹). With [`Frame::Global`] the product is mirrored (built as the inverse of the
+    /// local spline of the inverse keyframes); rates are body rates either way.
+    ///
+    /// ```
+    /// use quatcurve::{Curve, HermiteSpline, Quat, Vec3};
+    /// let times = [0.0, 1.0, 2.5];
+    /// let keys = [Quat::IDENTITY, Quat::from_rotation_vector(Vec3::new(0.0, 0.0, 1.0)),
+    ///     Quat::from_rotation_vector(Vec3::new(1.0, 0.0, 1.0))];
+    /// let w = [Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.5, 0.0, 0.5), Vec3::ZERO];
+    /// let c = HermiteSpline::new(&times, &keys, Some(&w), Default::default()).unwrap();
+    /// let k = c.kinematics(1.0, 1).unwrap();
+    /// assert!(k.q.dot(keys[1]).abs() > 1.0 - 1e-14 && (k.omega - w[1]).norm() < 1e-12);
+    /// ```
+    pub fn new(
+        times: &[f64],
+        rotations: &[Quat],
+        angular_velocities: Option<&[Vec3]>,
+        opts: CurveOptions,
+    ) -> Result<Self> {
+        let basis = PiecewiseHermiteBasis::new(times)?;
+        if rotations.len() != times.len() {
+            return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: times.len() });
+        }
+        let mut keys = normalize_rotations("rotations", rotations, opts.keep_signs)?;
+        let global = opts.frame == Frame::Global;
+        let mut rates = match angular_velocities {
+            Some(w) => {
+                if w.len() != times.len() {
+                    return Err(Error::WrongCount { arg: "angular_velocities", got: w.len(), expected: times.len() });
+                }
+                if let Some(i) = w.iter().position(|v| !v.is_finite()) {
+                    return Err(Error::NonFinite { arg: "angular_velocities", index: i });
+                }
+                w.to_vec()
+            }
+            None => Vec::new(),
+        };
+        if global {
+            // Global curve of {q_i} = inverse of the local curve of {q_i⁻¹}; body rate of the
+            // inverse is −R(q)Ω.
+            for (q, w) in keys.iter_mut().zip(rates.iter_mut()) {
+                *w = -q.rotate(*w);
+            }
+            keys.iter_mut().for_each(|q| *q = q.conj());
+        }
+        if angular_velocities.is_none() {
+            rates = catmull_rom_velocities(times, &keys);
+        }
+        let m = times.len() - 1;
+        let mut controls = Vec::with_capacity(3 * m + 1);
+        let mut omegas = Vec::with_capacity(3 * m);
+        controls.push(keys[0]);
+        for i in 0..m {
+            let h = times[i + 1] - times[i];
+            let (qa, qb) = (keys[i], keys[i + 1]);
+            let w1 = rates[i] * (h / 6.0);
+            let w3 = rates[i + 1] * (h / 6.0);
+            let mut mid = Quat::exp(-w1) * qa.conj() * qb * Quat::exp(-w3);
+            if !opts.keep_signs && mid.w < 0.0 {
+                mid = -mid;
+            }
+            let w2 = mid.log();
+            // Controls exact at keyframes (sign carried along so the product stays continuous).
+            let c0 = controls[3 * i];
+            let c1 = c0 * Quat::exp(w1);
+            let c2 = c1 * Quat::exp(w2);
+            let end = c2 * Quat::exp(w3);
+            let c3 = if end.dot(qb) < 0.0 { -qb } else { qb };
+            controls.extend([c1, c2, c3]);
+            omegas.extend([w1, w2, w3]);
+        }
+        Ok(match opts.frame {
+            Frame::Local => CumulativeCurve::from_increments_unchecked(basis, controls[0], &omegas, controls, opts),
+            Frame::Global => {
+                let inv: Vec<Quat> = controls.iter().map(|q| q.conj()).collect();
+                let neg: Vec<Vec3> = omegas.iter().map(|w| -*w).collect();
+                CumulativeCurve::from_increments_unchecked(basis, inv[0], &neg, inv, opts)
+            }
+        })
+    }
+}
