@@ -3,7 +3,7 @@
 //! rotations < 1 s; one Jacobian evaluation (value, Ω, Ω̇ blocks of a cubic) ≤ 300 ns.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use quatcurve::{BSpline, EndCondition, Jacobian, Quat, Vec3};
+use quatcurve::{BSpline, Curve, EndCondition, FitKnots, FitOptions, Jacobian, Quat, UniformBSpline, Vec3};
 use std::hint::black_box;
 
 fn walk(n: usize, step: f64, seed: u64) -> (Vec<f64>, Vec<Quat>) {
@@ -39,6 +39,28 @@ fn bench_interpolate(c: &mut Criterion) {
     g.finish();
 }
 
+fn bench_fit(c: &mut Criterion) {
+    // 10,000 noisy samples of a 1,000-control cubic, fitted with 1,000 control rotations.
+    let (_, qs) = walk(1000, 0.3, 11);
+    let mut kn = vec![0.0; 4];
+    kn.extend((1..=996).map(|j| 100.0 * j as f64 / 997.0));
+    kn.extend([100.0; 4]);
+    let truth = BSpline::new(4, &kn, &qs, Default::default()).unwrap();
+    let (_, noise) = walk(10_000, 0.02, 5);
+    let ts: Vec<f64> = (0..10_000).map(|i| 100.0 * i as f64 / 9_999.0).collect();
+    let ys: Vec<Quat> = ts
+        .iter()
+        .zip(&noise)
+        .map(|(&t, n)| truth.eval(t).unwrap() * Quat::from_rotation_vector(n.to_rotation_vector() * 0.01))
+        .collect();
+    let mut g = c.benchmark_group("fit");
+    g.sample_size(10);
+    g.bench_function("cubic_10k_samples_1000_controls", |b| {
+        b.iter(|| BSpline::fit(black_box(&ts), &ys, FitKnots::Knots(&kn), &FitOptions::default()).unwrap())
+    });
+    g.finish();
+}
+
 fn bench_jacobian(c: &mut Criterion) {
     let (ts, qs) = walk(1000, 1.0, 7);
     let curve = BSpline::interpolate(&ts, &qs, 4, EndCondition::Natural, EndCondition::Natural, Default::default()).unwrap();
@@ -46,10 +68,19 @@ fn bench_jacobian(c: &mut Criterion) {
     let mut hint = 0;
     let t = 0.5 * (ts[500] + ts[501]);
     curve.jacobian_into(t, 2, &mut hint, &mut out).unwrap();
-    c.bench_function("jacobian/cubic_value_omega_alpha", |b| {
+    c.bench_function("jacobian/knot_cubic_value_omega_alpha", |b| {
         b.iter(|| curve.jacobian_into(black_box(t), 2, &mut hint, &mut out).unwrap())
+    });
+    let uni = UniformBSpline::new(4, &qs, Default::default()).unwrap();
+    let tu = 500.5;
+    uni.jacobian_into(tu, 2, &mut hint, &mut out).unwrap();
+    c.bench_function("jacobian/uniform_cubic_value_omega_alpha", |b| {
+        b.iter(|| uni.jacobian_into(black_box(tu), 2, &mut hint, &mut out).unwrap())
+    });
+    c.bench_function("jacobian/reference_knot_cubic_kinematics_order2", |b| {
+        b.iter(|| curve.kinematics(black_box(t), 2).unwrap())
     });
 }
 
-criterion_group!(benches_group, bench_interpolate, bench_jacobian);
+criterion_group!(benches_group, bench_interpolate, bench_fit, bench_jacobian);
 criterion_main!(benches_group);

@@ -7,12 +7,13 @@
 //! interpolation and the normal equations of a least-squares B-spline fit.
 
 use crate::error::{Error, Result};
-use crate::quat::{Quat, Vec3};
+use crate::quat::Vec3;
 
 /// A 3×3 matrix, row-major.
 pub type Mat3 = [[f64; 3]; 3];
 
 pub(crate) const ZERO: Mat3 = [[0.0; 3]; 3];
+#[cfg(test)]
 pub(crate) const IDENTITY: Mat3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
 #[inline(always)]
@@ -130,12 +131,6 @@ pub(crate) fn mat_t_vec(a: &Mat3, v: Vec3) -> Vec3 {
         a[0][1] * v.x + a[1][1] * v.y + a[2][1] * v.z,
         a[0][2] * v.x + a[1][2] * v.y + a[2][2] * v.z,
     )
-}
-
-/// The rotation matrix of a unit quaternion.
-#[inline(always)]
-pub(crate) fn rot(q: Quat) -> Mat3 {
-    q.to_rotation_matrix()
 }
 
 /// Inverse of a 3×3 matrix by the adjugate; `None` when it is (numerically) singular relative to
@@ -347,6 +342,5 @@ mod tests {
         assert_eq!(mat_t_vec(&a, v), mat_vec(&transpose(&a), v));
         assert_eq!(scale(&a, 2.0), add(&a, &a));
         assert_eq!(sub(&a, &a), ZERO);
-        let _ = rot(Quat::IDENTITY);
     }
 }

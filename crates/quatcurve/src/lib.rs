@@ -62,6 +62,7 @@ pub mod bezier;
 pub mod bspline;
 pub mod curve;
 pub mod error;
+pub mod fit;
 pub mod hermite;
 pub mod hermite_spline;
 pub mod interpolate;
@@ -76,6 +77,7 @@ pub use curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extra
 #[cfg(feature = "rayon")]
 pub use curve::{par_eval_many, par_kinematics_many};
 pub use error::{Error, Result};
+pub use fit::{FitKnots, FitOptions, FitReport};
 pub use hermite::Hermite;
 pub use hermite_spline::{catmull_rom_velocities, HermiteSpline};
 pub use banded::Mat3;

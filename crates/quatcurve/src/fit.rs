@@ -1,0 +1,379 @@
+//! Least-squares B-spline quaternion curves through noisy orientation (and gyro) samples.
+//!
+//! [`BSpline::fit`] minimises, over the control rotations `c_i` of an order-`k` B-spline,
+//!
+//! ```text
+//! E = Σ_s w_s |Log(q(t_s)⁻¹ y_s)|²  +  g² Σ_s |Ω(t_s) − ω_s|²  +  λ Σ_i |φ_{i+1} − φ_i|²
+//! ```
+//!
+//! (`Log` the physical rotation vector, radians; `Ω` the body angular velocity, rad/s; `ω_s` the
+//! optional gyro samples at the same times; `g` the gyro weight in seconds; `φ_i = Log(c_{i−1}⁻¹ c_i)`
+//! the control increments, so `λ` penalises a bending control polygon — a discrete second
+//! difference, as in P-splines). Levenberg–Marquardt on the local perturbations
+//! `c_i ← c_i Exp(δ_i)` with the analytic [`crate::Jacobian`] blocks; the normal equations are
+//! block-banded (bandwidth `k − 1`) and solved by block LU in O(n) per iteration.
+
+use crate::banded::{self as m3, BlockBand, Mat3};
+use crate::basis::{CumulativeBasis, KnotBasis};
+use crate::bspline::BSpline;
+use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Frame};
+use crate::error::{check_times, Error, Result};
+use crate::jacobian::{jr_inv, Jacobian};
+use crate::quat::{Quat, Vec3};
+
+/// The knots of a fitted B-spline.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum FitKnots<'a> {
+    /// Explicit knots (`num_controls + order` values, see [`KnotBasis::new`]); the domain must
+    /// contain every sample time.
+    Knots(&'a [f64]),
+    /// This many control rotations on clamped uniform knots over `[t_first, t_last]`
+    /// (`order`-fold end knots, uniformly spaced interior knots).
+    NumControl(usize),
+}
+
+/// Settings of [`BSpline::fit`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FitOptions<'a> {
+    /// B-spline order `k` (2..=16, default 4: the cubic).
+    pub order: usize,
+    /// Weights `w_s ≥ 0` of the orientation residuals (default all 1).
+    pub weights: Option<&'a [f64]>,
+    /// Smoothing `λ ≥ 0` on the control increments (default 0), rad⁻² units of the cost.
+    pub smoothing: f64,
+    /// Body angular-velocity samples `ω_s` (rad/s) at the sample times, e.g. from a gyroscope.
+    pub angular_velocities: Option<&'a [Vec3]>,
+    /// Gyro weight `g` (seconds; default 1): a rate error of `1/g` rad/s costs like 1 rad.
+    pub gyro_weight: f64,
+    /// Levenberg–Marquardt iterations at most (default 50).
+    pub max_iterations: usize,
+    /// Stop when an accepted step lowers the cost by less than this fraction (default 1e-12).
+    pub tolerance: f64,
+    /// Frame and extrapolation of the result (signs of the samples never matter).
+    pub curve: CurveOptions,
+}
+
+impl Default for FitOptions<'_> {
+    fn default() -> Self {
+        FitOptions {
+            order: 4,
+            weights: None,
+            smoothing: 0.0,
+            angular_velocities: None,
+            gyro_weight: 1.0,
+            max_iterations: 50,
+            tolerance: 1e-12,
+            curve: CurveOptions::default(),
+        }
+    }
+}
+
+/// What [`BSpline::fit`] did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FitReport {
+    /// Levenberg–Marquardt iterations (accepted or rejected steps).
+    pub iterations: usize,
+    /// Whether the relative cost decrease fell below the tolerance.
+    pub converged: bool,
+    /// Final cost `E`.
+    pub cost: f64,
+    /// RMS orientation residual `sqrt(Σ w_s |Log(q(t_s)⁻¹ y_s)|² / Σ w_s)`, radians.
+    pub rms_orientation: f64,
+    /// RMS angular-velocity residual `sqrt(mean |Ω(t_s) − ω_s|²)`, rad/s (0 without gyro samples).
+    pub rms_angular_velocity: f64,
+}
+
+struct Problem<'a> {
+    times: &'a [f64],
+    ys: Vec<Quat>,
+    w: Vec<f64>,
+    gyro: Option<&'a [Vec3]>,
+    g2: f64,
+    lambda: f64,
+}
+
+impl CumulativeCurve<KnotBasis> {
+    /// The least-squares B-spline through orientation samples `rotations[s]` at `times[s]`
+    /// (finite, non-decreasing, inside the knots' domain); see the [module docs](crate::fit).
+    ///
+    /// ```
+    /// use quatcurve::{BSpline, Curve, FitKnots, FitOptions, Quat, Vec3};
+    /// let ts: Vec<f64> = (0..200).map(|i| i as f64 * 0.01).collect();
+    /// let ys: Vec<Quat> = ts.iter().map(|t| Quat::from_rotation_vector(Vec3::new(t.sin(), 0.5 * t, 0.0))).collect();
+    /// let (c, rep) = BSpline::fit(&ts, &ys, FitKnots::NumControl(8), &FitOptions::default()).unwrap();
+    /// assert!(rep.rms_orientation < 1e-3);
+    /// assert_eq!(c.domain(), (0.0, 1.99));
+    /// ```
+    pub fn fit(
+        times: &[f64],
+        rotations: &[Quat],
+        knots: FitKnots<'_>,
+        opts: &FitOptions<'_>,
+    ) -> Result<(Self, FitReport)> {
+        let k = opts.order;
+        if !(2..=16).contains(&k) {
+            return Err(Error::OrderOutOfRange { arg: "order", got: k, min: 2, max: 16 });
+        }
+        if times.len() < 2 {
+            return Err(Error::TooFew { arg: "times", got: times.len(), need: 2 });
+        }
+        if rotations.len() != times.len() {
+            return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: times.len() });
+        }
+        check_times("times", times, false)?;
+        let (t0, t1) = (times[0], times[times.len() - 1]);
+        if !(t1 > t0) {
+            return Err(Error::NotIncreasing { arg: "times", index: times.len() - 1, strict: true });
+        }
+        let basis = match knots {
+            FitKnots::Knots(kn) => {
+                if kn.len() <= k {
+                    return Err(Error::TooFew { arg: "knots", got: kn.len(), need: 2 * k });
+                }
+                let b = KnotBasis::new(k, kn, kn.len() - k)?;
+                let (a, e) = b.domain();
+                if let Some(i) = times.iter().position(|&t| t < a || t > e) {
+                    return Err(Error::OutOfDomain { arg: "times", index: i, t: times[i], start: a, end: e });
+                }
+                b
+            }
+            FitKnots::NumControl(n) => {
+                if n < k {
+                    return Err(Error::TooFew { arg: "num_control", got: n, need: k });
+                }
+                let mut kn = vec![t0; k];
+                let inner = n - k;
+                kn.extend((1..=inner).map(|j| t0 + (t1 - t0) * j as f64 / (inner + 1) as f64));
+                kn.extend(std::iter::repeat(t1).take(k));
+                KnotBasis::new(k, &kn, n)?
+            }
+        };
+        let n = basis.num_controls();
+        if times.len() < n && opts.smoothing == 0.0 && opts.angular_velocities.is_none() {
+            return Err(Error::TooFew { arg: "times", got: times.len(), need: n });
+        }
+        let mut ys = normalize_rotations("rotations", rotations, false)?;
+        let w = match opts.weights {
+            Some(w) => {
+                if w.len() != times.len() {
+                    return Err(Error::WrongCount { arg: "weights", got: w.len(), expected: times.len() });
+                }
+                if let Some(i) = w.iter().position(|v| !v.is_finite()) {
+                    return Err(Error::NonFinite { arg: "weights", index: i });
+                }
+                if let Some(i) = w.iter().position(|&v| v < 0.0) {
+                    return Err(Error::InvalidValue { arg: "weights", index: Some(i), reason: "must be >= 0" });
+                }
+                w.to_vec()
+            }
+            None => vec![1.0; times.len()],
+        };
+        if !(opts.smoothing >= 0.0) || !opts.smoothing.is_finite() {
+            return Err(Error::InvalidValue { arg: "smoothing", index: None, reason: "must be finite and >= 0" });
+        }
+        if !(opts.gyro_weight >= 0.0) || !opts.gyro_weight.is_finite() {
+            return Err(Error::InvalidValue { arg: "gyro_weight", index: None, reason: "must be finite and >= 0" });
+        }
+        let mut gyro = opts.angular_velocities;
+        if let Some(g) = gyro {
+            if g.len() != times.len() {
+                return Err(Error::WrongCount { arg: "angular_velocities", got: g.len(), expected: times.len() });
+            }
+            if let Some(i) = g.iter().position(|v| !v.is_finite()) {
+                return Err(Error::NonFinite { arg: "angular_velocities", index: i });
+            }
+        }
+        let global = opts.curve.frame == Frame::Global;
+        let gyro_local: Vec<Vec3>;
+        if global {
+            // Fit the local curve of the inverses; its body rate is −R(q)Ω (R of the sample).
+            if let Some(g) = gyro {
+                gyro_local = g.iter().zip(&ys).map(|(w, q)| -q.rotate(*w)).collect();
+                gyro = Some(&gyro_local);
+            }
+            ys.iter_mut().for_each(|q| *q = q.conj());
+        }
+        let pb = Problem { times, ys, w, gyro, g2: opts.gyro_weight * opts.gyro_weight, lambda: opts.smoothing };
+        let (controls, report) = lm(&basis, &pb, opts)?;
+        let out = CurveOptions { keep_signs: true, ..opts.curve };
+        let curve = if global {
+            let inv: Vec<Quat> = controls.iter().map(|q| q.conj()).collect();
+            CumulativeCurve::from_rotations(basis, &inv, out)?
+        } else {
+            CumulativeCurve::from_rotations(basis, &controls, CurveOptions { frame: Frame::Local, ..out })?
+        };
+        Ok((curve, report))
+    }
+}
+
+/// Cost and its parts: (E, Σ w|r|², Σ|Ω − ω|²).
+fn cost(c: &BSpline, pb: &Problem) -> (f64, f64, f64) {
+    let (mut eo, mut eg) = (0.0, 0.0);
+    let mut hint = 0;
+    for (s, &t) in pb.times.iter().enumerate() {
+        if let Some(g) = pb.gyro {
+            let k = c.kinematics_in_domain(t, 1, &mut hint);
+            eo += pb.w[s] * (k.q.conj() * pb.ys[s]).to_rotation_vector().norm_squared();
+            eg += (k.omega - g[s]).norm_squared();
+        } else {
+            let q = c.eval_in_domain(t, &mut hint);
+            eo += pb.w[s] * (q.conj() * pb.ys[s]).to_rotation_vector().norm_squared();
+        }
+    }
+    let phis = c.increments();
+    let mut es = 0.0;
+    for i in 1..phis.len() {
+        es += ((phis[i] - phis[i - 1]) * 2.0).norm_squared();
+    }
+    (eo + pb.g2 * eg + pb.lambda * es, eo, eg)
+}
+
+fn add_normal(h: &mut BlockBand, g: &mut [Vec3], first: usize, a: &[Mat3], e: Vec3, w: f64) {
+    for (p, ap) in a.iter().enumerate() {
+        g[first + p] += m3::mat_t_vec(ap, e) * w;
+        for (q, aq) in a.iter().enumerate().skip(p) {
+            let blk = m3::scale(&m3::mul_tn(ap, aq), w);
+            h.add(first + p, first + q, &blk);
+            if q != p {
+                h.add(first + q, first + p, &m3::transpose(&blk));
+            }
+        }
+    }
+}
+
+fn lm(basis: &KnotBasis, pb: &Problem, opts: &FitOptions) -> Result<(Vec<Quat>, FitReport)> {
+    let n = basis.num_controls();
+    let k = basis.order();
+    // Start: each control the sample nearest its Greville abscissa (sign-aligned).
+    let kn = basis.knots();
+    let mut u: Vec<Quat> = Vec::with_capacity(n);
+    for i in 0..n {
+        let gr = kn[i + 1..i + k].iter().sum::<f64>() / (k - 1).max(1) as f64;
+        let s = pb.times.partition_point(|&t| t < gr).min(pb.times.len() - 1);
+        let s = if s > 0 && (gr - pb.times[s - 1]) < (pb.times[s] - gr) { s - 1 } else { s };
+        let mut q = pb.ys[s];
+        if let Some(p) = u.last() {
+            if q.dot(*p) < 0.0 {
+                q = -q;
+            }
+        }
+        u.push(q);
+    }
+    let plain = CurveOptions { keep_signs: true, ..Default::default() };
+    let mut curve = CumulativeCurve::from_rotations(basis.clone(), &u, plain)?;
+    let (mut e, mut eo, mut eg) = cost(&curve, pb);
+    let rows: Vec<(usize, usize)> = (0..n).map(|r| (r.saturating_sub(k - 1), (r + k - 1).min(n - 1))).collect();
+    let mut h = BlockBand::new(&rows);
+    let mut grad = vec![Vec3::ZERO; n];
+    let mut jac = Jacobian::default();
+    let mut mu = 0.0;
+    let mut iterations = 0;
+    let mut converged = false;
+    let mut need_normal = true;
+    let mut diag: Vec<Mat3> = vec![m3::ZERO; n];
+    let mut a = [m3::ZERO; 16];
+    while iterations < opts.max_iterations {
+        if need_normal {
+            h.clear();
+            grad.iter_mut().for_each(|g| *g = Vec3::ZERO);
+            let mut hint = 0;
+            for (s, &t) in pb.times.iter().enumerate() {
+                let order = if pb.gyro.is_some() { 1 } else { 0 };
+                if order == 1 {
+                    curve.jacobian_in::<1>(t, &mut hint, &mut jac);
+                } else {
+                    curve.jacobian_in::<0>(t, &mut hint, &mut jac);
+                }
+                let q = curve.eval_in_domain(t, &mut hint.clone());
+                let r = (q.conj() * pb.ys[s]).to_rotation_vector();
+                // dr = −J_l⁻¹(r) dθ ; J_l⁻¹ = J_r⁻¹ᵀ
+                let th = 0.5 * r.norm();
+                let jl = m3::transpose(&jr_inv(r.normalized_or_zero(), th));
+                let cnt = jac.blocks.len();
+                for (ai, b) in jac.blocks.iter().enumerate() {
+                    a[ai] = m3::mul(&jl, &b[0]);
+                }
+                if pb.w[s] > 0.0 {
+                    add_normal(&mut h, &mut grad, jac.first, &a[..cnt], r, pb.w[s]);
+                }
+                if let Some(g) = pb.gyro {
+                    let kin = curve.kinematics_in_domain(t, 1, &mut hint.clone());
+                    for (ai, b) in jac.blocks.iter().enumerate() {
+                        a[ai] = b[1];
+                    }
+                    add_normal(&mut h, &mut grad, jac.first, &a[..cnt], g[s] - kin.omega, pb.g2);
+                }
+            }
+            if pb.lambda > 0.0 {
+                // e_i = φ_{i+1} − φ_i, dφ_i = J_r⁻¹(φ_i) δ_i − J_r⁻¹(φ_i)ᵀ δ_{i−1}
+                let (_, axes, angles) = curve.raw_parts();
+                let jri: Vec<Mat3> = (0..n).map(|i| if i == 0 { m3::ZERO } else { jr_inv(axes[i], angles[i]) }).collect();
+                let phi = |i: usize| axes[i] * (2.0 * angles[i]);
+                for i in 1..n - 1 {
+                    let e0 = phi(i + 1) - phi(i);
+                    // e(δ) = e0 + B δ with B over controls i−1, i, i+1; residual model e0 − Aδ, A = −B
+                    let bl = [jri[i], m3::sub(&m3::scale(&jri[i], -1.0), &m3::transpose(&jri[i + 1])), jri[i + 1]];
+                    let bl = [m3::transpose(&bl[0]), bl[1], bl[2]];
+                    let am = [m3::scale(&bl[0], -1.0), m3::scale(&bl[1], -1.0), m3::scale(&bl[2], -1.0)];
+                    add_normal(&mut h, &mut grad, i - 1, &am, e0, pb.lambda);
+                }
+            }
+            for (r, d) in diag.iter_mut().enumerate() {
+                *d = *h.diag_block(r);
+            }
+            if mu == 0.0 {
+                let tr: f64 = diag.iter().map(|d| d[0][0] + d[1][1] + d[2][2]).sum::<f64>() / (3 * n) as f64;
+                mu = 1e-6 * tr.max(1e-300);
+            }
+            need_normal = false;
+        }
+        iterations += 1;
+        // (H + μ diag(H) + μ·ε I) δ = g, on a copy of H
+        let mut hm = h.clone();
+        let floor = 1e-12 * mu.max(1e-300);
+        for (r, d) in diag.iter().enumerate() {
+            let damp = [
+                [mu * d[0][0] + floor, 0.0, 0.0],
+                [0.0, mu * d[1][1] + floor, 0.0],
+                [0.0, 0.0, mu * d[2][2] + floor],
+            ];
+            hm.add(r, r, &damp);
+        }
+        let mut delta = grad.clone();
+        if hm.factor("B-spline fit (normal equations)").is_ok() {
+            hm.solve(&mut delta);
+            let un: Vec<Quat> = u.iter().zip(&delta).map(|(q, d)| *q * Quat::from_rotation_vector(*d)).collect();
+            let cn = CumulativeCurve::from_rotations(basis.clone(), &un, plain)?;
+            let (en, eon, egn) = cost(&cn, pb);
+            if en.is_finite() && en <= e {
+                let rel = (e - en) / e.max(1e-300);
+                u = un;
+                curve = cn;
+                e = en;
+                eo = eon;
+                eg = egn;
+                mu = (mu / 3.0).max(1e-15);
+                need_normal = true;
+                if rel < opts.tolerance || e == 0.0 {
+                    converged = true;
+                    break;
+                }
+                continue;
+            }
+        }
+        mu *= 4.0;
+        if mu > 1e20 {
+            converged = true; // no direction lowers the cost: at a minimum up to round-off
+            break;
+        }
+    }
+    let wsum: f64 = pb.w.iter().sum();
+    let report = FitReport {
+        iterations,
+        converged,
+        cost: e,
+        rms_orientation: if wsum > 0.0 { (eo / wsum).sqrt() } else { 0.0 },
+        rms_angular_velocity: if pb.gyro.is_some() { (eg / pb.times.len() as f64).sqrt() } else { 0.0 },
+    };
+    Ok((u, report))
+}

@@ -1,0 +1,134 @@
+//! BSpline::fit: recovers a known spline from noisy orientation (and gyro) samples; errors.
+
+use quatcurve::{BSpline, Curve, CurveOptions, Error, FitKnots, FitOptions, Frame, Quat, Vec3};
+
+struct Rng(u64);
+impl Rng {
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn normal(&mut self) -> f64 {
+        let (a, b) = (self.uniform().max(1e-300), self.uniform());
+        (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
+    }
+    fn vec(&mut self, s: f64) -> Vec3 {
+        Vec3::new(self.normal(), self.normal(), self.normal()) * s
+    }
+}
+
+fn truth(n: usize, frame: Frame) -> BSpline {
+    let mut rng = Rng(12345);
+    let mut q = Quat::IDENTITY;
+    let qs: Vec<Quat> = (0..n)
+        .map(|_| {
+            q = q * Quat::from_rotation_vector(rng.vec(0.4));
+            q
+        })
+        .collect();
+    let k = 4;
+    let mut kn = vec![0.0; k];
+    kn.extend((1..n - k + 1).map(|j| 10.0 * j as f64 / (n - k + 1) as f64));
+    kn.extend(vec![10.0; k]);
+    BSpline::new(k, &kn, &qs, CurveOptions { frame, ..Default::default() }).unwrap()
+}
+
+fn angle(a: Quat, b: Quat) -> f64 {
+    (a.conj() * b).to_rotation_vector().norm()
+}
+
+#[test]
+fn recovers_a_known_spline_within_the_noise() {
+    let sigma = 0.01;
+    let c0 = truth(15, Frame::Local);
+    let mut rng = Rng(99);
+    let ts: Vec<f64> = (0..3000).map(|i| 10.0 * i as f64 / 2999.0).collect();
+    let ys: Vec<Quat> = ts.iter().map(|&t| c0.eval(t).unwrap() * Quat::from_rotation_vector(rng.vec(sigma))).collect();
+    let (c, rep) = BSpline::fit(&ts, &ys, FitKnots::NumControl(15), &FitOptions::default()).unwrap();
+    assert!(rep.converged, "{rep:?}");
+    // residual RMS is the noise level (|n| has RMS σ√3), the curve error far below it
+    let expect = sigma * 3f64.sqrt();
+    assert!((rep.rms_orientation / expect - 1.0).abs() < 0.1, "{rep:?}");
+    let worst = (0..=500).map(|i| 0.02 * i as f64).map(|t| angle(c.eval(t).unwrap(), c0.eval(t).unwrap())).fold(0.0, f64::max);
+    assert!(worst < 0.3 * sigma, "max curve error {worst}");
+    // a plain starting guess is much worse: the optimisation did something
+    assert!(rep.iterations >= 2);
+}
+
+#[test]
+fn gyro_samples_are_fitted_too() {
+    let (sigma, sg) = (0.02, 0.05);
+    for frame in [Frame::Local, Frame::Global] {
+        let c0 = truth(12, frame);
+        let mut rng = Rng(7);
+        let ts: Vec<f64> = (0..1500).map(|i| 10.0 * i as f64 / 1499.0).collect();
+        let ks: Vec<_> = ts.iter().map(|&t| c0.kinematics(t, 1).unwrap()).collect();
+        let ys: Vec<Quat> = ks.iter().map(|k| k.q * Quat::from_rotation_vector(rng.vec(sigma))).collect();
+        let ws: Vec<Vec3> = ks.iter().map(|k| k.omega + rng.vec(sg)).collect();
+        let o = FitOptions {
+            angular_velocities: Some(&ws),
+            gyro_weight: sigma / sg,
+            curve: CurveOptions { frame, ..Default::default() },
+            ..Default::default()
+        };
+        let (c, rep) = BSpline::fit(&ts, &ys, FitKnots::NumControl(12), &o).unwrap();
+        assert!(rep.converged);
+        assert!((rep.rms_angular_velocity / (sg * 3f64.sqrt()) - 1.0).abs() < 0.1, "{frame:?} {rep:?}");
+        let worst = ts.iter().step_by(10).map(|&t| angle(c.eval(t).unwrap(), c0.eval(t).unwrap())).fold(0.0, f64::max);
+        assert!(worst < 0.3 * sigma, "{frame:?} max curve error {worst}");
+        let werr = ts.iter().step_by(10)
+            .map(|&t| (c.kinematics(t, 1).unwrap().omega - c0.kinematics(t, 1).unwrap().omega).norm())
+            .fold(0.0, f64::max);
+        assert!(werr < 0.5 * sg, "{frame:?} rate error {werr}");
+    }
+}
+
+#[test]
+fn smoothing_straightens_the_control_polygon_and_weights_matter() {
+    let c0 = truth(10, Frame::Local);
+    let mut rng = Rng(3);
+    let ts: Vec<f64> = (0..400).map(|i| 10.0 * i as f64 / 399.0).collect();
+    let ys: Vec<Quat> = ts.iter().map(|&t| c0.eval(t).unwrap() * Quat::from_rotation_vector(rng.vec(0.05))).collect();
+    let bend = |c: &BSpline| {
+        let p = c.increments();
+        p.windows(2).map(|w| ((w[1] - w[0]) * 2.0).norm_squared()).sum::<f64>()
+    };
+    let (plain, r0) = BSpline::fit(&ts, &ys, FitKnots::NumControl(30), &FitOptions::default()).unwrap();
+    let o = FitOptions { smoothing: 10.0, ..Default::default() };
+    let (smooth, r1) = BSpline::fit(&ts, &ys, FitKnots::NumControl(30), &o).unwrap();
+    assert!(bend(&smooth) < 0.5 * bend(&plain), "{} vs {}", bend(&smooth), bend(&plain));
+    assert!(r1.rms_orientation > r0.rms_orientation);
+    // zero weight on the second half: only the first half is fitted
+    let w: Vec<f64> = ts.iter().map(|&t| if t < 5.0 { 1.0 } else { 0.0 }).collect();
+    let o = FitOptions { weights: Some(&w), smoothing: 1e-3, ..Default::default() };
+    let (_, rw) = BSpline::fit(&ts, &ys, FitKnots::NumControl(10), &o).unwrap();
+    assert!(rw.converged && rw.rms_orientation > 0.0);
+}
+
+#[test]
+fn bad_input_is_an_error() {
+    let ts: Vec<f64> = (0..50).map(|i| i as f64 * 0.1).collect();
+    let ys = vec![Quat::IDENTITY; 50];
+    let d = FitOptions::default();
+    assert!(matches!(BSpline::fit(&ts, &ys, FitKnots::NumControl(3), &d), Err(Error::TooFew { arg: "num_control", .. })));
+    assert!(matches!(BSpline::fit(&ts, &ys, FitKnots::NumControl(60), &d), Err(Error::TooFew { arg: "times", .. })));
+    assert!(matches!(BSpline::fit(&ts, &ys[..10], FitKnots::NumControl(5), &d), Err(Error::WrongCount { arg: "rotations", .. })));
+    let mut bt = ts.clone();
+    bt[7] = 0.0;
+    assert_eq!(BSpline::fit(&bt, &ys, FitKnots::NumControl(5), &d).unwrap_err(), Error::NotIncreasing { arg: "times", index: 7, strict: false });
+    let mut by = ys.clone();
+    by[4].w = f64::NAN;
+    assert_eq!(BSpline::fit(&ts, &by, FitKnots::NumControl(5), &d).unwrap_err(), Error::NonFinite { arg: "rotations", index: 4 });
+    let w = vec![-1.0; 50];
+    let o = FitOptions { weights: Some(&w), ..Default::default() };
+    assert!(matches!(BSpline::fit(&ts, &ys, FitKnots::NumControl(5), &o), Err(Error::InvalidValue { arg: "weights", index: Some(0), .. })));
+    let g = vec![Vec3::ZERO; 3];
+    let o = FitOptions { angular_velocities: Some(&g), ..Default::default() };
+    assert!(matches!(BSpline::fit(&ts, &ys, FitKnots::NumControl(5), &o), Err(Error::WrongCount { arg: "angular_velocities", .. })));
+    let o = FitOptions { smoothing: -1.0, ..Default::default() };
+    assert!(matches!(BSpline::fit(&ts, &ys, FitKnots::NumControl(5), &o), Err(Error::InvalidValue { arg: "smoothing", .. })));
+    let kn = [1.0, 1.0, 1.0, 1.0, 2.0, 3.0, 3.0, 3.0, 3.0];
+    assert!(matches!(BSpline::fit(&ts, &ys, FitKnots::Knots(&kn), &d), Err(Error::OutOfDomain { arg: "times", index: 0, .. })));
+}
