@@ -223,12 +223,13 @@ impl Quat {
         if !self.is_finite() {
             return None;
         }
-        // Scale first so that huge or tiny inputs do not overflow the squared norm.
+        // Scale first so that huge or tiny inputs do not overflow the squared norm. Divide (not
+        // multiply by 1/m): 1/m overflows to infinity for subnormal m.
         let m = self.w.abs().max(self.x.abs()).max(self.y.abs()).max(self.z.abs());
         if m == 0.0 || !m.is_finite() {
             return None;
         }
-        let s = self * (1.0 / m);
+        let s = Quat::new(self.w / m, self.x / m, self.y / m, self.z / m);
         Some(s * (1.0 / s.norm()))
     }
 
@@ -496,5 +497,8 @@ mod tests {
         assert!(Quat::new(f64::INFINITY, 0.0, 0.0, 1.0).try_normalize().is_none());
         let big = Quat::new(1e300, 1e300, 0.0, 0.0).try_normalize().unwrap();
         assert!((big.norm() - 1.0).abs() < 1e-15);
+        // subnormal but non-zero: 1/m would overflow
+        let tiny = Quat::new(f64::from_bits(1), 0.0, 0.0, 0.0).try_normalize().unwrap();
+        assert_eq!(tiny, Quat::IDENTITY);
     }
 }
