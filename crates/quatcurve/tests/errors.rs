@@ -1,0 +1,266 @@
+//! Each bad input returns its named error, with the argument name and the first bad index, and
+//! the message says so.
+
+use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Error, Frame, Hermite, PiecewiseSlerp, Quat, UniformBSpline, Vec3};
+
+fn q(a: f64) -> Quat {
+    Quat::from_rotation_vector(Vec3::new(0.0, a, 0.1))
+}
+
+fn rots(n: usize) -> Vec<Quat> {
+    (0..n).map(|i| q(0.3 * i as f64)).collect()
+}
+
+fn knots(count: usize) -> Vec<f64> {
+    (0..count).map(|i| i as f64 * 0.5).collect()
+}
+
+/// Every constructor that takes control rotations, with the given rotations.
+fn all_constructors(r: &[Quat], frame: Frame) -> Vec<(&'static str, Result<(), Error>)> {
+    let o = CurveOptions { frame, ..Default::default() };
+    let n = r.len();
+    vec![
+        ("bezier", Bezier::new(r, (0.0, 1.0), o).map(|_| ())),
+        ("bspline", BSpline::new(3, &knots(n + 3), r, o).map(|_| ())),
+        ("uniform", UniformBSpline::new(4, r, o).map(|_| ())),
+        ("uniform5", UniformBSpline::with_times(5, r, 0.0, 0.5, o).map(|_| ())),
+        ("slerp", PiecewiseSlerp::piecewise_slerp(&knots(n), r, o).map(|_| ())),
+    ]
+}
+
+#[test]
+fn non_finite_quaternions_are_named_with_their_index() {
+    for frame in [Frame::Local, Frame::Global] {
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for (pos, comp) in [(0, 0), (2, 1), (4, 3)] {
+                let mut r = rots(5);
+                let mut a = [r[pos].w, r[pos].x, r[pos].y, r[pos].z];
+                a[comp] = bad;
+                r[pos] = Quat::new(a[0], a[1], a[2], a[3]);
+                for (name, res) in all_constructors(&r, frame) {
+                    assert_eq!(res, Err(Error::NonFinite { arg: "rotations", index: pos }), "{name} {bad} at {pos}");
+                }
+            }
+        }
+    }
+    // the first bad index is reported
+    let mut r = rots(6);
+    r[3] = Quat::new(f64::NAN, 0.0, 0.0, 0.0);
+    r[1] = Quat::new(0.0, f64::INFINITY, 0.0, 0.0);
+    let e = Bezier::new(&r, (0.0, 1.0), Default::default()).unwrap_err();
+    assert_eq!(e, Error::NonFinite { arg: "rotations", index: 1 });
+    assert!(e.to_string().contains("rotations[1]"), "{e}");
+}
+
+#[test]
+fn zero_quaternions_are_named_with_their_index() {
+    for frame in [Frame::Local, Frame::Global] {
+        for pos in [0, 1, 4] {
+            let mut r = rots(5);
+            r[pos] = Quat::new(0.0, 0.0, 0.0, 0.0);
+            for (name, res) in all_constructors(&r, frame) {
+                assert_eq!(res, Err(Error::ZeroQuaternion { arg: "rotations", index: pos }), "{name} at {pos}");
+            }
+            r[pos] = Quat::new(-0.0, 0.0, -0.0, 0.0);
+            assert_eq!(Bezier::new(&r, (0.0, 1.0), Default::default()).unwrap_err(), Error::ZeroQuaternion { arg: "rotations", index: pos });
+        }
+    }
+    let e = Bezier::new(&[Quat::IDENTITY, Quat::new(0.0, 0.0, 0.0, 0.0)], (0.0, 1.0), Default::default()).unwrap_err();
+    assert!(e.to_string().contains("rotations[1]") && e.to_string().contains("zero"), "{e}");
+}
+
+/// Non-unit (but non-zero, finite) quaternions are normalised, whatever their scale.
+#[test]
+fn non_unit_quaternions_are_normalised() {
+    let base = rots(4);
+    let want = Bezier::new(&base, (0.0, 1.0), Default::default()).unwrap();
+    for scale in [1e-300, 1e-150, 1e-20, 0.5, 3.0, 1e20, 1e150, 1e300] {
+        let scaled: Vec<Quat> = base.iter().map(|&x| x * scale).collect();
+        let c = Bezier::new(&scaled, (0.0, 1.0), Default::default()).unwrap();
+        for t in [0.0, 0.3, 1.0] {
+            let (a, b) = (c.eval(t).unwrap(), want.eval(t).unwrap());
+            assert!((a - b).norm() < 1e-14, "scale {scale} t={t}: {a:?} vs {b:?}");
+        }
+    }
+}
+
+/// Subnormal quaternions are tiny but not zero: they must normalise to a unit quaternion (or be
+/// rejected as zero), never produce NaN.
+#[test]
+fn subnormal_quaternions_normalise_or_are_rejected() {
+    let tiny = f64::from_bits(1); // 4.9e-324
+    for qd in [Quat::new(tiny, 0.0, 0.0, 0.0), Quat::new(tiny, tiny, 0.0, 0.0), Quat::new(3e-320, -1e-321, 0.0, 2e-322)] {
+        match qd.try_normalize() {
+            Some(u) => assert!((u.norm() - 1.0).abs() < 1e-15 && u.is_finite(), "{qd:?} -> {u:?}"),
+            None => {}
+        }
+        let r = [Quat::IDENTITY, qd, q(0.5)];
+        match Bezier::new(&r, (0.0, 1.0), Default::default()) {
+            Ok(c) => {
+                let x = c.eval(0.5).unwrap();
+                assert!(x.is_finite() && (x.norm() - 1.0).abs() < 1e-14, "{qd:?}: curve value {x:?}");
+            }
+            Err(e) => assert_eq!(e, Error::ZeroQuaternion { arg: "rotations", index: 1 }),
+        }
+    }
+}
+
+#[test]
+fn too_few_control_rotations() {
+    let o = CurveOptions::default();
+    for n in 0..2 {
+        let r = rots(n);
+        assert_eq!(Bezier::new(&r, (0.0, 1.0), o).unwrap_err(), Error::TooFew { arg: "rotations", got: n, need: 2 });
+        assert_eq!(UniformBSpline::new(4, &r, o).unwrap_err(), Error::TooFew { arg: "rotations", got: n, need: 2 });
+        assert_eq!(PiecewiseSlerp::piecewise_slerp(&knots(n), &r, o).unwrap_err(), Error::TooFew { arg: "times", got: n, need: 2 });
+    }
+    for k in 2..=6 {
+        let r = rots(k - 1);
+        assert_eq!(BSpline::new(k, &knots(2 * k - 1), &r, o).unwrap_err(), Error::TooFew { arg: "rotations", got: k - 1, need: k });
+        assert!(BSpline::new(k, &knots(2 * k), &rots(k), o).is_ok());
+    }
+    let e = Bezier::new(&rots(1), (0.0, 1.0), o).unwrap_err();
+    assert!(e.to_string().contains("rotations") && e.to_string().contains('2'), "{e}");
+}
+
+#[test]
+fn knots_too_few_too_many_decreasing_non_finite_or_repeated() {
+    let o = CurveOptions::default();
+    for k in 2..=6 {
+        // enough controls for a k-fold knot strictly inside the domain
+        let r = rots(2 * k + 2);
+        let expected = r.len() + k;
+        for count in [0, 1, expected - 1, expected + 1, expected + 5] {
+            assert_eq!(
+                BSpline::new(k, &knots(count), &r, o).unwrap_err(),
+                Error::WrongCount { arg: "knots", got: count, expected },
+                "k={k} count={count}"
+            );
+        }
+        let mut dec = knots(expected);
+        dec[4] = dec[3] - 0.1;
+        assert_eq!(BSpline::new(k, &dec, &r, o).unwrap_err(), Error::NotIncreasing { arg: "knots", index: 4, strict: false });
+        let mut nan = knots(expected);
+        nan[expected - 1] = f64::NAN;
+        assert_eq!(BSpline::new(k, &nan, &r, o).unwrap_err(), Error::NonFinite { arg: "knots", index: expected - 1 });
+        let mut inf = knots(expected);
+        inf[0] = f64::NEG_INFINITY;
+        assert_eq!(BSpline::new(k, &inf, &r, o).unwrap_err(), Error::NonFinite { arg: "knots", index: 0 });
+        // an interior knot repeated k times breaks the curve
+        let mut rep = knots(expected);
+        let at = k;
+        for j in 0..k {
+            rep[at + j] = rep[at];
+        }
+        for j in at + k..expected {
+            rep[j] = rep[at] + (j + 1 - at - k) as f64;
+        }
+        assert!(matches!(BSpline::new(k, &rep, &r, o), Err(Error::InvalidValue { arg: "knots", .. })), "k={k}: {rep:?}");
+        // k − 1 times is fine
+        let mut ok = knots(expected);
+        for j in 0..k - 1 {
+            ok[at + j] = ok[at];
+        }
+        for j in at + k - 1..expected {
+            ok[j] = ok[at] + (j + 2 - at - k) as f64;
+        }
+        assert!(BSpline::new(k, &ok, &r, o).is_ok(), "k={k}: {ok:?}");
+        // an empty domain
+        let flat = vec![1.0; expected];
+        assert!(matches!(BSpline::new(k, &flat, &r, o), Err(Error::InvalidValue { arg: "knots", .. })));
+    }
+    let r = rots(6);
+    let e = BSpline::new(3, &knots(4), &r, o).unwrap_err();
+    assert!(e.to_string().contains("knots") && e.to_string().contains("9"), "{e}");
+    let mut dec = knots(9);
+    dec[5] = 0.0;
+    let e = BSpline::new(3, &dec, &r, o).unwrap_err();
+    assert!(e.to_string().contains("knots[5]"), "{e}");
+}
+
+#[test]
+fn orders_out_of_range() {
+    let o = CurveOptions::default();
+    let r = rots(20);
+    for k in [0, 1, 17, 100, usize::MAX] {
+        let kn = knots(r.len() + k.min(40));
+        assert!(matches!(BSpline::new(k, &kn, &r, o), Err(Error::OrderOutOfRange { arg: "order", got, .. }) if got == k), "k={k}");
+        assert!(matches!(UniformBSpline::new(k, &r, o), Err(Error::OrderOutOfRange { arg: "order", got, .. }) if got == k), "k={k}");
+    }
+    for k in 2..=16 {
+        assert!(UniformBSpline::new(k, &r, o).is_ok(), "k={k}");
+    }
+    let e = UniformBSpline::new(1, &r, o).unwrap_err();
+    assert!(e.to_string().contains("order") && e.to_string().contains('1'), "{e}");
+    // derivative order
+    let c = Bezier::new(&rots(3), (0.0, 1.0), o).unwrap();
+    assert_eq!(c.kinematics(0.5, 4).unwrap_err(), Error::OrderOutOfRange { arg: "order", got: 4, min: 0, max: 3 });
+}
+
+#[test]
+fn bad_time_intervals() {
+    let o = CurveOptions::default();
+    let r = rots(4);
+    assert_eq!(Bezier::new(&r, (1.0, 1.0), o).unwrap_err(), Error::NotIncreasing { arg: "times", index: 1, strict: true });
+    assert_eq!(Bezier::new(&r, (2.0, 1.0), o).unwrap_err(), Error::NotIncreasing { arg: "times", index: 1, strict: true });
+    assert_eq!(Bezier::new(&r, (f64::NAN, 1.0), o).unwrap_err(), Error::NonFinite { arg: "times", index: 0 });
+    assert_eq!(Bezier::new(&r, (0.0, f64::INFINITY), o).unwrap_err(), Error::NonFinite { arg: "times", index: 1 });
+    let (a, b) = (r[0], r[3]);
+    let w = Vec3::new(1.0, 0.0, 0.0);
+    assert_eq!(Hermite::hermite(a, b, w, w, (0.0, 0.0), 0, o).unwrap_err(), Error::NotIncreasing { arg: "times", index: 1, strict: true });
+    // piecewise slerp: strictly increasing keyframe times, one per rotation
+    assert_eq!(
+        PiecewiseSlerp::piecewise_slerp(&[0.0, 1.0, 1.0, 2.0], &r, o).unwrap_err(),
+        Error::NotIncreasing { arg: "times", index: 2, strict: true }
+    );
+    assert_eq!(
+        PiecewiseSlerp::piecewise_slerp(&[0.0, 1.0, 0.5, 2.0], &r, o).unwrap_err(),
+        Error::NotIncreasing { arg: "times", index: 2, strict: true }
+    );
+    assert_eq!(
+        PiecewiseSlerp::piecewise_slerp(&[0.0, 1.0, f64::NAN, 2.0], &r, o).unwrap_err(),
+        Error::NonFinite { arg: "times", index: 2 }
+    );
+    assert_eq!(
+        PiecewiseSlerp::piecewise_slerp(&[0.0, 1.0, 2.0], &r, o).unwrap_err(),
+        Error::WrongCount { arg: "rotations", got: 4, expected: 3 }
+    );
+    // uniform spacing
+    for dt in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(matches!(UniformBSpline::with_times(4, &r, 0.0, dt, o), Err(Error::InvalidValue { .. })), "dt={dt}");
+    }
+    assert!(UniformBSpline::with_times(4, &r, f64::NAN, 1.0, o).is_err());
+}
+
+#[test]
+fn hermite_bad_inputs_are_named() {
+    let o = CurveOptions::default();
+    let (a, b) = (q(0.1), q(0.9));
+    let w = Vec3::new(0.0, 1.0, 0.0);
+    let nan = Vec3::new(0.0, f64::NAN, 0.0);
+    let inf = Vec3::new(f64::INFINITY, 0.0, 0.0);
+    let zero = Quat::new(0.0, 0.0, 0.0, 0.0);
+    let bad_q = Quat::new(f64::NAN, 0.0, 0.0, 1.0);
+    for frame in [Frame::Local, Frame::Global] {
+        let o = CurveOptions { frame, ..o };
+        assert_eq!(Hermite::hermite(bad_q, b, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::NonFinite { arg: "q_a", index: 0 });
+        assert_eq!(Hermite::hermite(a, bad_q, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::NonFinite { arg: "q_b", index: 0 });
+        assert_eq!(Hermite::hermite(zero, b, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::ZeroQuaternion { arg: "q_a", index: 0 });
+        assert_eq!(Hermite::hermite(a, zero, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::ZeroQuaternion { arg: "q_b", index: 0 });
+        assert_eq!(Hermite::hermite(a, b, nan, w, (0.0, 1.0), 0, o).unwrap_err(), Error::NonFinite { arg: "omega_a", index: 0 });
+        assert_eq!(Hermite::hermite(a, b, w, inf, (0.0, 1.0), 0, o).unwrap_err(), Error::NonFinite { arg: "omega_b", index: 0 });
+    }
+}
+
+/// t outside the domain names its index (batches: the first bad one).
+#[test]
+fn time_outside_the_domain_names_its_index() {
+    let o = CurveOptions::default();
+    let c = UniformBSpline::new(4, &rots(5), o).unwrap(); // domain [0, 4]
+    assert_eq!(c.eval(-0.5).unwrap_err(), Error::OutOfDomain { arg: "t", index: 0, t: -0.5, start: 0.0, end: 4.0 });
+    let mut out = vec![Quat::IDENTITY; 4];
+    let e = c.eval_many(&[0.0, 4.0, 4.5, -1.0], &mut out).unwrap_err();
+    assert_eq!(e, Error::OutOfDomain { arg: "t", index: 2, t: 4.5, start: 0.0, end: 4.0 });
+    let msg = e.to_string();
+    assert!(msg.contains("t[2]") && msg.contains("4.5") && msg.contains("[0, 4]"), "{msg}");
+}
