@@ -159,3 +159,47 @@ fn hermite_revolutions_without_a_middle_step() {
         }
     }
 }
+
+/// High degrees and orders (scratch beyond the 16 stack slots for Bézier degree > 16, the
+/// largest B-spline order 16): ends, unit norm and Ω against finite differences.
+#[test]
+fn high_degree_and_order_curves() {
+    use quatcurve::{BSpline, UniformBSpline};
+    let mut rng = Rng::new(13);
+    let mut curves: Vec<(String, Box<dyn Curve>, Option<(Quat, Quat)>)> = Vec::new();
+    for deg in [16, 17, 33] {
+        let rots = rng.chain(deg + 1, 0.4);
+        let al = align(&rots);
+        let c = Bezier::new(&rots, (0.0, 1.0), Default::default()).unwrap();
+        curves.push((format!("bezier{deg}"), Box::new(c), Some((al[0], al[deg]))));
+    }
+    for k in [12, 16] {
+        let rots = rng.chain(k + 3, 0.4);
+        let al = align(&rots);
+        let u = UniformBSpline::new(k, &rots, Default::default()).unwrap();
+        curves.push((format!("uniform k={k}"), Box::new(u), Some((al[0], al[k + 2]))));
+        let knots: Vec<f64> = (0..rots.len() + k).map(|i| (i as f64).powf(1.2)).collect();
+        let b = BSpline::new(k, &knots, &rots, Default::default()).unwrap();
+        curves.push((format!("bspline k={k}"), Box::new(b), None));
+    }
+    for (name, c, ends) in &curves {
+        let (a, b) = c.domain();
+        if let Some((qa_, qb_)) = ends {
+            assert!(qdist(c.eval(a).unwrap(), *qa_) < 1e-12, "{name}: start");
+            assert!(qdist(c.eval(b).unwrap(), *qb_) < 1e-12, "{name}: end");
+        }
+        for i in 1..40 {
+            let t = a + (b - a) * (i as f64 + 0.5) / 41.0;
+            let k = c.kinematics(t, 3).unwrap();
+            assert!((k.q.norm() - 1.0).abs() < 1e-14, "{name}: norm");
+            // one step is within a knot span only for smooth pieces; use a tiny step and a loose
+            // tolerance (the B-spline with k = 16 is C^14, so spans do not matter for Ω here)
+            let h = 1e-4 * (b - a);
+            let dq = aq(fd(|s| qa(c.eval(s).unwrap()), t, h));
+            let w = (k.q.conj() * dq).vec() * 2.0;
+            assert!(vdist(w, k.omega) < 1e-7 * (1.0 + k.omega.norm()), "{name} t={t}: Ω {:?} vs FD {w:?}", k.omega);
+            let al = av(fd(|s| va(c.kinematics(s, 1).unwrap().omega), t, h));
+            assert!(vdist(al, k.alpha) < 1e-6 * (1.0 + k.alpha.norm()), "{name} t={t}: Ω̇");
+        }
+    }
+}

@@ -1,0 +1,181 @@
+//! No input a user can pass makes the crate panic: random garbage (NaN, ±∞, ±0, subnormals,
+//! huge values, arbitrary bit patterns) into every constructor and every evaluator. Where a
+//! constructor accepts the input and the time is accepted too, the result must be a unit
+//! quaternion whenever the inputs were moderate.
+
+use proptest::prelude::*;
+use quatcurve::{
+    BSpline, Bezier, Curve, CurveOptions, Extrapolate, Frame, Hermite, Kinematics, PiecewiseSlerp, Quat, UniformBSpline, Vec3,
+};
+
+fn garbage() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        1 => Just(f64::NAN),
+        1 => Just(f64::INFINITY),
+        1 => Just(f64::NEG_INFINITY),
+        1 => Just(0.0),
+        1 => Just(-0.0),
+        1 => Just(f64::MAX),
+        1 => Just(f64::MIN),
+        1 => Just(f64::MIN_POSITIVE),
+        1 => Just(f64::from_bits(1)),
+        1 => Just(1e300),
+        1 => Just(-1e-300),
+        1 => Just(f64::EPSILON),
+        4 => -10.0..10.0f64,
+        2 => any::<f64>(),
+    ]
+}
+
+fn gquat() -> impl Strategy<Value = Quat> {
+    (garbage(), garbage(), garbage(), garbage()).prop_map(|(w, x, y, z)| Quat::new(w, x, y, z))
+}
+
+fn gvec() -> impl Strategy<Value = Vec3> {
+    (garbage(), garbage(), garbage()).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
+
+fn gopts() -> impl Strategy<Value = CurveOptions> {
+    (any::<bool>(), any::<bool>(), any::<bool>()).prop_map(|(g, c, k)| CurveOptions {
+        frame: if g { Frame::Global } else { Frame::Local },
+        extrapolate: if c { Extrapolate::Clamp } else { Extrapolate::Error },
+        keep_signs: k,
+    })
+}
+
+/// Mostly-garbage times, sometimes sorted (to reach the sorted batch paths).
+fn gtimes() -> impl Strategy<Value = Vec<f64>> {
+    (prop::collection::vec(garbage(), 0..8), any::<bool>()).prop_map(|(mut v, sort)| {
+        if sort {
+            v.sort_by(f64::total_cmp);
+        }
+        v
+    })
+}
+
+/// Calls every evaluator with garbage; nothing may panic.
+fn hammer(c: &dyn Curve, ts: &[f64], order: usize, out_len_delta: usize) {
+    let (a, b) = c.domain();
+    let mut probe: Vec<f64> = ts.to_vec();
+    if a.is_finite() && b.is_finite() {
+        probe.extend([a, b, a + (b - a) * 0.5, a + (b - a) * 0.999]);
+    }
+    for &t in &probe {
+        let _ = c.eval(t);
+        for o in [0, 1, 2, 3, order] {
+            if let Ok(k) = c.kinematics(t, o) {
+                let _ = k.to_world();
+                for m in 0..6 {
+                    let _ = k.quat_derivative(m);
+                }
+                let _ = Kinematics::from_world(k.q, k.omega, k.alpha, k.jerk);
+            }
+        }
+    }
+    let mut out = vec![Quat::IDENTITY; probe.len() + out_len_delta];
+    let _ = c.eval_many(&probe, &mut out);
+    let _ = c.eval_many(&probe, &mut out[..probe.len()]);
+    let mut ks = vec![Kinematics::default(); probe.len() + out_len_delta];
+    let _ = c.kinematics_many(&probe, order, &mut ks);
+    let _ = c.kinematics_many(&probe, order.min(3), &mut ks[..probe.len()]);
+    let _ = c.for_each_kinematics(&probe, order, &mut |_, _| {});
+}
+
+/// True when the quaternion is finite and has unit norm.
+fn unit(q: Quat) -> bool {
+    q.is_finite() && (q.norm() - 1.0).abs() < 1e-12
+}
+
+fn moderate(x: f64) -> bool {
+    x.is_finite() && x.abs() < 1e6 && (x == 0.0 || x.abs() > 1e-6)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+
+    #[test]
+    fn bezier_never_panics(rots in prop::collection::vec(gquat(), 0..9), t0 in garbage(), t1 in garbage(),
+                           o in gopts(), ts in gtimes(), order in 0usize..8, d in 0usize..2) {
+        if let Ok(c) = Bezier::new(&rots, (t0, t1), o) {
+            hammer(&c, &ts, order, d);
+            let ok_inputs = rots.iter().all(|q| [q.w, q.x, q.y, q.z].iter().all(|&x| moderate(x)))
+                && moderate(t0) && moderate(t1);
+            if ok_inputs {
+                prop_assert!(unit(c.eval(t0).unwrap()) && unit(c.eval(t1).unwrap()));
+            }
+        }
+    }
+
+    #[test]
+    fn hermite_never_panics(qa in gquat(), qb in gquat(), wa in gvec(), wb in gvec(), t0 in garbage(), t1 in garbage(),
+                            rev in any::<i32>(), o in gopts(), ts in gtimes(), order in 0usize..8) {
+        if let Ok(c) = Hermite::hermite(qa, qb, wa, wb, (t0, t1), rev, o) {
+            hammer(&c, &ts, order, 1);
+        }
+    }
+
+    #[test]
+    fn bspline_never_panics(order in 0usize..20, knots in gtimes(), extra in prop::collection::vec(garbage(), 0..20),
+                            rots in prop::collection::vec(gquat(), 0..14), o in gopts(), ts in gtimes(), d in 0usize..8) {
+        let mut kn = knots;
+        kn.extend(extra);
+        let _ = BSpline::new(order, &kn, &rots, o);
+        // also with the right count of sorted knots, to get past the count check
+        let mut kn2: Vec<f64> = kn.iter().cloned().cycle().take(rots.len() + order).collect();
+        kn2.sort_by(f64::total_cmp);
+        if let Ok(c) = BSpline::new(order, &kn2, &rots, o) {
+            hammer(&c, &ts, d, 0);
+        }
+    }
+
+    #[test]
+    fn bspline_with_valid_structure_never_panics(order in 2usize..8, gaps in prop::collection::vec(prop_oneof![Just(0.0), garbage()], 20),
+                                                 rots in prop::collection::vec(gquat(), 8..14), o in gopts(), ts in gtimes()) {
+        let mut kn = vec![0.0];
+        for g in gaps.iter().take(rots.len() + order - 1) {
+            let g = if g.is_finite() { g.abs() } else { 1.0 };
+            kn.push(kn.last().unwrap() + g);
+        }
+        if let Ok(c) = BSpline::new(order, &kn, &rots, o) {
+            hammer(&c, &ts, 3, 0);
+        }
+    }
+
+    #[test]
+    fn uniform_never_panics(order in 0usize..20, rots in prop::collection::vec(gquat(), 0..12), t0 in garbage(), dt in garbage(),
+                            o in gopts(), ts in gtimes(), d in 0usize..6) {
+        let _ = UniformBSpline::new(order, &rots, o);
+        if let Ok(c) = UniformBSpline::with_times(order, &rots, t0, dt, o) {
+            hammer(&c, &ts, d, 1);
+        }
+    }
+
+    #[test]
+    fn slerp_never_panics(times in gtimes(), rots in prop::collection::vec(gquat(), 0..8), o in gopts(), ts in gtimes()) {
+        let n = times.len().min(rots.len());
+        let _ = PiecewiseSlerp::piecewise_slerp(&times, &rots, o);
+        if let Ok(c) = PiecewiseSlerp::piecewise_slerp(&times[..n], &rots[..n], o) {
+            hammer(&c, &ts, 3, 0);
+        }
+    }
+
+    #[test]
+    fn quaternion_functions_never_panic(a in gquat(), b in gquat(), v in gvec(), t in garbage()) {
+        let _ = a.try_normalize();
+        let _ = a.log();
+        let _ = Quat::exp(v);
+        let _ = a.slerp(b, t);
+        let _ = a.powf(t);
+        let _ = a.inverse();
+        let _ = a.rotate(v);
+        let _ = a.rotate_inv(v);
+        let _ = a.to_rotation_vector();
+        let _ = Quat::from_rotation_vector(v);
+        let _ = Quat::from_rotation_matrix(a.to_rotation_matrix());
+        let _ = Quat::from_rotation_matrix([[v.x, v.y, v.z], [t, a.w, a.x], [a.y, a.z, b.w]]);
+        let _ = v.normalized_or_zero();
+        if let Some(u) = a.try_normalize() {
+            prop_assert!(unit(u), "try_normalize({:?}) = {:?}", a, u);
+        }
+    }
+}
