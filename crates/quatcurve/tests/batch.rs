@@ -150,3 +150,30 @@ fn batch_buffer_length_and_order_are_checked() {
     c.eval_many(&[], &mut []).unwrap();
     c.kinematics_many(&[], 3, &mut []).unwrap();
 }
+
+/// The parallel batches (feature `rayon`) equal the serial ones bit for bit, and check the
+/// batch the same way.
+#[cfg(feature = "rayon")]
+#[test]
+fn parallel_batches_equal_serial_ones() {
+    use quatcurve::{par_eval_many, par_kinematics_many};
+    let mut rng = Rng::new(64);
+    for case in all_cases().into_iter().step_by(5) {
+        let c: &dyn Curve = &*case.curve;
+        let (a, b) = c.domain();
+        // more than one 4096-point chunk, unsorted
+        let ts: Vec<f64> = (0..9000).map(|_| rng.range(a, b)).collect();
+        let mut p = vec![Quat::IDENTITY; ts.len()];
+        let mut s = vec![Quat::IDENTITY; ts.len()];
+        par_eval_many(c, &ts, &mut p).unwrap();
+        c.eval_many(&ts, &mut s).unwrap();
+        assert!(p == s, "{}", case.name);
+        let mut pk = vec![Kinematics::default(); ts.len()];
+        let mut sk = vec![Kinematics::default(); ts.len()];
+        par_kinematics_many(c, &ts, 3, &mut pk).unwrap();
+        c.kinematics_many(&ts, 3, &mut sk).unwrap();
+        assert!(pk == sk, "{}", case.name);
+        let bad = [a, f64::NAN];
+        assert_eq!(par_eval_many(c, &bad, &mut p[..2]), Err(Error::NonFinite { arg: "t", index: 1 }));
+    }
+}

@@ -94,3 +94,47 @@ fn the_plain_reference_is_consistent_with_its_own_finite_differences() {
         }
     }
 }
+
+/// `keep_signs`: the signs are used as given, so a negative dot product makes the curve go the
+/// long way (|ω_i| > π/2); the product rule with unaligned increments agrees.
+#[test]
+fn keep_signs_uses_the_given_signs() {
+    use quatcurve::{BSpline, Bezier, CurveOptions, PiecewiseSlerp};
+    let mut rng = Rng::new(71);
+    for frame in FRAMES {
+        let o = CurveOptions { frame, keep_signs: true, ..Default::default() };
+        let mut rots = rng.chain(6, 1.0);
+        rots[2] = -rots[2]; // force at least one long step
+        let bez = Bezier::new(&rots, (0.0, 1.0), o).unwrap();
+        let knots: Vec<f64> = (0..10).map(|i| 0.5 * i as f64).collect();
+        let bsp = BSpline::new(4, &knots, &rots, o).unwrap();
+        let times: Vec<f64> = (0..6).map(|i| i as f64 * 0.3).collect();
+        let sl = PiecewiseSlerp::piecewise_slerp(&times, &rots, o).unwrap();
+        assert!(bez.increments().iter().any(|w| w.norm() > std::f64::consts::FRAC_PI_2), "no long step");
+        let mut kn_s = vec![0.0];
+        kn_s.extend_from_slice(&times);
+        kn_s.push(1.5);
+        let cases: Vec<(&str, &dyn Curve, NaiveBasis)> = vec![
+            ("bezier", &bez, NaiveBasis::Bernstein { n: 5, t0: 0.0, t1: 1.0 }),
+            ("bspline", &bsp, NaiveBasis::Knots { k: 4, knots: knots.clone() }),
+            ("slerp", &sl, NaiveBasis::Knots { k: 2, knots: kn_s }),
+        ];
+        for (name, c, basis) in cases {
+            let naive = Naive::from_rotations_keep_signs(frame, &rots, basis);
+            let aligned = Naive::from_rotations(frame, &rots, naive.basis.clone());
+            let (a, b) = c.domain();
+            let mut differs = false;
+            for i in 0..=30 {
+                let t = if i == 30 { b } else { a + (b - a) * (i as f64 + 0.5) / 31.0 };
+                let k = c.kinematics(t, 3).unwrap();
+                let nk = naive.kin(t, t == b);
+                let e = errors(&k, &nk, 0.1);
+                for (what, err) in e {
+                    assert!(err < 1e-12, "{frame:?} {name} t={t}: {what} err {err:e}");
+                }
+                differs |= rdist(k.q, aligned.kin(t, t == b).d[0]) > 1e-3;
+            }
+            assert!(differs, "{frame:?} {name}: keep_signs made no difference");
+        }
+    }
+}

@@ -179,3 +179,38 @@ proptest! {
         }
     }
 }
+
+/// `Curve::kinematics_in_domain` / `eval_in_domain` are public and take a raw time and span hint.
+/// Their contract is "t inside the domain", but a stray hint or a time just outside the domain
+/// must not panic (the checked API never passes those).
+#[test]
+fn in_domain_entry_points_with_odd_hints_and_times_near_the_domain() {
+    let rots: Vec<Quat> = (0..9).map(|i| Quat::from_rotation_vector(Vec3::new(0.2 * i as f64, 0.1, 0.0))).collect();
+    let knots: Vec<f64> = (0..13).map(|i| i as f64).collect();
+    let c = BSpline::new(4, &knots, &rots, Default::default()).unwrap();
+    let (a, b) = c.domain();
+    for hint in [0, 1, 2, 3, 7, 8, 9, 12, 100, usize::MAX] {
+        for t in [a, b, a - 1.0, b + 1.0, (a + b) / 2.0, f64::MIN, f64::MAX] {
+            let mut h = hint;
+            let k = c.kinematics_in_domain(t, 3, &mut h);
+            let _ = c.eval_in_domain(t, &mut h);
+            if t >= a && t <= b {
+                assert_eq!(k, c.kinematics(t, 3).unwrap(), "hint {hint} t={t}");
+            }
+        }
+    }
+}
+
+/// Bug (basis/bspline.rs, `KnotBasis::locate`): for t = NaN, `partition_point(|x| x <= t)` is 0,
+/// so `locate` returns `first_span − 1`; the engine then reads `controls[first − 1]` with
+/// `first = 0` and panics (index underflow) — reachable through the public
+/// `Curve::kinematics_in_domain` / `eval_in_domain` (the checked API rejects NaN first).
+#[test]
+#[ignore = "bug: KnotBasis::locate(NaN) returns a span below the first; eval_in_domain(NaN) panics (basis/bspline.rs)"]
+fn in_domain_entry_points_with_nan_do_not_panic() {
+    let rots: Vec<Quat> = (0..9).map(|i| Quat::from_rotation_vector(Vec3::new(0.2 * i as f64, 0.1, 0.0))).collect();
+    let knots: Vec<f64> = (0..13).map(|i| i as f64).collect();
+    let c = BSpline::new(4, &knots, &rots, Default::default()).unwrap();
+    let r = std::panic::catch_unwind(|| c.eval_in_domain(f64::NAN, &mut 0));
+    assert!(r.is_ok(), "eval_in_domain(NaN) panicked");
+}

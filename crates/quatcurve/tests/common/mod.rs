@@ -324,6 +324,19 @@ impl Naive {
         Naive { frame, q0: q[0], omegas, basis }
     }
 
+    /// As [`Naive::from_rotations`] but with the signs as given (only normalised): `keep_signs`.
+    pub fn from_rotations_keep_signs(frame: Frame, rots: &[Quat], basis: NaiveBasis) -> Naive {
+        let q: Vec<Quat> = rots.iter().map(|&x| qnormalize(x)).collect();
+        assert_eq!(q.len(), basis.num_factors() + 1);
+        let omegas = (1..q.len())
+            .map(|i| match frame {
+                Frame::Local => qlog(q[i - 1].conj() * q[i]),
+                Frame::Global => qlog(q[i] * q[i - 1].conj()),
+            })
+            .collect();
+        Naive { frame, q0: q[0], omegas, basis }
+    }
+
     /// `[q, q', q'', q''']` by the general Leibniz rule over the factors.
     pub fn derivs(&self, t: f64, left: bool) -> [Quat; 4] {
         let b = self.basis.cumulative(t, left);
