@@ -159,7 +159,7 @@ fn parallel_batches_equal_serial_ones() {
     use quatcurve::{par_eval_many, par_kinematics_many};
     let mut rng = Rng::new(64);
     for case in all_cases().into_iter().step_by(5) {
-        let c: &dyn Curve = &*case.curve;
+        let c: &(dyn Curve + Sync) = &*case.curve;
         let (a, b) = c.domain();
         // more than one 4096-point chunk, unsorted
         let ts: Vec<f64> = (0..9000).map(|_| rng.range(a, b)).collect();

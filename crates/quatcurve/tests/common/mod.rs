@@ -505,7 +505,7 @@ pub fn av(a: [f64; 3]) -> Vec3 {
 
 pub struct Case {
     pub name: String,
-    pub curve: Box<dyn Curve>,
+    pub curve: Box<dyn Curve + Send + Sync>,
     pub naive: Naive,
     /// Points where derivatives may jump (knots inside the domain), ends included.
     pub breaks: Vec<f64>,
