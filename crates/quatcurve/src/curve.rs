@@ -393,14 +393,33 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         let span = self.basis.locate(t, *hint);
         *hint = span;
         let ActiveSpan { first, count } = self.basis.eval(span, t, ORDER, buf);
+        // Constant window lengths for the common bases let the factor loop unroll.
+        match count {
+            1 => self.fold::<ORDER>(first, &buf[..1]),
+            2 => self.fold::<ORDER>(first, &buf[..2]),
+            3 => self.fold::<ORDER>(first, &buf[..3]),
+            4 => self.fold::<ORDER>(first, &buf[..4]),
+            5 => self.fold::<ORDER>(first, &buf[..5]),
+            _ => self.fold::<ORDER>(first, &buf[..count]),
+        }
+    }
+
+    /// Multiplies the active factors `first..first + bs.len()` onto `q_{first−1}`, carrying the
+    /// body velocity recursion (S³ units).
+    #[inline(always)]
+    fn fold<const ORDER: usize>(&self, first: usize, bs: &[[f64; 4]]) -> (Quat, Vec3, Vec3, Vec3) {
         let mut q = self.controls[first - 1];
         let (mut w, mut wd, mut wdd) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
-        for (j, b) in buf[..count].iter().enumerate() {
+        for (j, b) in bs.iter().enumerate() {
             let i = first + j;
             let (ax, th) = (self.axes[i], self.angles[i]);
             let (s, c) = crate::trig::sin_cos(th * b[0]);
             q = q * Quat::new(c, ax.x * s, ax.y * s, ax.z * s);
-            if ORDER >= 1 {
+            if ORDER >= 1 && j == 0 {
+                // The running velocity is still zero: ω = β′w, ω′ = β″w, ω″ = β‴w.
+                let wv = ax * th;
+                (w, wd, wdd) = (wv * b[1], wv * b[2], wv * b[3]);
+            } else if ORDER >= 1 {
                 // Rotation by E⁻¹ = rotation about `ax` by −2φ: with cos 2φ = 1 − 2s², sin 2φ = 2sc,
                 // v ↦ v − 2sc (ax × v) + 2s² (ax × (ax × v)).
                 let rot = |v: Vec3| {
@@ -464,6 +483,51 @@ impl<B: CumulativeBasis> Curve for CumulativeCurve<B> {
             1 => self.kinematics_const::<1>(t, hint),
             2 => self.kinematics_const::<2>(t, hint),
             _ => self.kinematics_const::<3>(t, hint),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Bezier, UniformBSpline};
+
+    fn rots() -> Vec<Quat> {
+        (0..7)
+            .map(|i| {
+                let f = i as f64;
+                Quat::from_rotation_vector(Vec3::new((1.3 * f).sin(), 0.4 * f, (0.7 * f).cos()))
+            })
+            .collect()
+    }
+
+    /// Each derivative order against a central difference of the order below (world frame,
+    /// where d/dt of Ω_w is Ω̇_w, and d/dt Ω̇_w = R(Ω̈ + Ω × Ω̇)).
+    fn check_fd<C: Curve>(c: &C, t: f64) {
+        let h = 1e-5;
+        let k = c.kinematics(t, 3).unwrap().to_world();
+        let (kp, km) = (c.kinematics(t + h, 3).unwrap().to_world(), c.kinematics(t - h, 3).unwrap().to_world());
+        let dq = (kp.q - km.q) * (1.0 / (2.0 * h));
+        let omega_w = (dq * k.q.conj()).vec() * 2.0;
+        assert!((omega_w - k.omega).norm() < 1e-7 * (1.0 + k.omega.norm()), "{omega_w:?} vs {:?}", k.omega);
+        let alpha = (kp.omega - km.omega) / (2.0 * h);
+        assert!((alpha - k.alpha).norm() < 1e-6 * (1.0 + k.alpha.norm()), "{alpha:?} vs {:?}", k.alpha);
+        let jerk = (kp.alpha - km.alpha) / (2.0 * h);
+        assert!((jerk - k.jerk).norm() < 1e-5 * (1.0 + k.jerk.norm()), "{jerk:?} vs {:?}", k.jerk);
+    }
+
+    #[test]
+    fn derivatives_match_finite_differences_both_frames() {
+        for frame in [Frame::Local, Frame::Global] {
+            let opts = CurveOptions { frame, ..Default::default() };
+            let b = UniformBSpline::new(4, &rots(), opts).unwrap();
+            let z = Bezier::new(&rots()[..5], (0.0, 2.0), opts).unwrap();
+            for &t in &[0.3, 1.7, 2.5, 4.9] {
+                check_fd(&b, t);
+            }
+            for &t in &[0.1, 0.9, 1.6] {
+                check_fd(&z, t);
+            }
         }
     }
 }

@@ -20,9 +20,14 @@ fn kernel(r: f64) -> (f64, f64) {
     const C4: f64 = -2.755_731_435_139_066_330_35e-07;
     const C5: f64 = 2.087_572_321_298_174_827_90e-09;
     const C6: f64 = -1.135_964_755_778_819_482_65e-11;
+    // Estrin's scheme: the same polynomials with a shorter dependency chain than Horner's.
     let z = r * r;
-    let s = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
-    let p = z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let ps = (S1 + z * S2) + z2 * (S3 + z * S4) + z4 * (S5 + z * S6);
+    let pc = (C1 + z * C2) + z2 * (C3 + z * C4) + z4 * (C5 + z * C6);
+    let s = r + r * z * ps;
+    let p = z2 * pc;
     let hz = 0.5 * z;
     let w = 1.0 - hz;
     let c = w + (((1.0 - w) - hz) + p);

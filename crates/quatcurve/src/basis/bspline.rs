@@ -288,10 +288,17 @@ impl UniformBasis {
                 if d > order || d >= K {
                     break;
                 }
-                let mut acc = 0.0;
-                for e in (0..K - d).rev() {
-                    acc = acc * u + c[d][e];
-                }
+                let c = &c[d];
+                let acc = if K - d == 4 {
+                    // Estrin for the cubic: shorter dependency chain than Horner.
+                    (c[0] + u * c[1]) + (u * u) * (c[2] + u * c[3])
+                } else {
+                    let mut acc = 0.0;
+                    for e in (0..K - d).rev() {
+                        acc = acc * u + c[e];
+                    }
+                    acc
+                };
                 o[d] = acc * scale[d];
             }
         }
