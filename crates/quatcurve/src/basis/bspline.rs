@@ -339,8 +339,9 @@ impl CumulativeBasis for UniformBasis {
     #[inline(always)]
     fn locate(&self, t: f64, _hint: usize) -> usize {
         let s = (t - self.t0) * self.inv_dt + self.shift;
-        let l = if s > 0.0 { s as usize } else { 0 };
-        l.clamp(self.order - 1, self.last_span())
+        // `as i64` is one instruction on x86-64 (`as usize` is not); it saturates, and the clamp
+        // keeps the span valid.
+        (s as i64).clamp((self.order - 1) as i64, self.last_span() as i64) as usize
     }
 
     #[inline(always)]
