@@ -1,0 +1,44 @@
+# make demo : build everything into .venv and run the main job on the example data
+# make test : cargo tests of the workspace + the pytest suite
+# Needs only python3 (with venv) and cargo; dependencies come from the package registries.
+
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(CURDIR)/$(VENV)/bin/python
+# Build the extension and run cargo against the venv's interpreter (one pyo3 configuration).
+export PYO3_PYTHON := $(PY)
+
+# The main job. The lead will switch this to: $(VENV)/bin/quatcurve paper --out $(DEMO_OUT)
+DEMO_OUT := out/demo
+DEMO_CMD  = $(VENV)/bin/quatcurve eval examples/keyframes.csv --curve bspline --samples 400 \
+              --out $(DEMO_OUT)/bspline.csv --plot $(DEMO_OUT)/bspline.png && \
+            $(VENV)/bin/quatcurve eval examples/keyframes.json --curve slerp --samples 400 \
+              --out $(DEMO_OUT)/slerp.csv --plot $(DEMO_OUT)/slerp.png
+
+.PHONY: all demo test build venv clean-venv
+
+all: test
+
+$(VENV)/.deps: requirements-dev.txt
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --upgrade pip >/dev/null
+	$(PY) -m pip install -r requirements-dev.txt
+	touch $@
+
+venv: $(VENV)/.deps
+
+# Release build of the Rust extension, installed (editable Python sources) into the venv.
+build: venv
+	VIRTUAL_ENV=$(CURDIR)/$(VENV) $(VENV)/bin/maturin develop --release
+
+test: build
+	cargo test --workspace
+	$(PY) -m pytest -q tests/
+
+demo: build
+	mkdir -p $(DEMO_OUT)
+	$(DEMO_CMD)
+	@echo "demo outputs written to: $(CURDIR)/$(DEMO_OUT)"
+
+clean-venv:
+	rm -rf $(VENV)

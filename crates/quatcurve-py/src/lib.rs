@@ -1,0 +1,424 @@
+//! `quatcurve._native`: the PyO3 bindings of the quatcurve core. Conversion and error mapping
+//! only — every number comes from the `quatcurve` crate.
+//!
+//! # The pattern (extend it this way)
+//!
+//! * One Python class, [`NativeCurve`], holds any core curve as `Box<dyn Curve + Send + Sync>`.
+//!   A new curve kind needs **only a constructor**: a `#[pyfunction]` that converts its
+//!   arguments (see [`quats`], [`options`], [`times`]), calls the core constructor, maps the
+//!   error with [`err`] and returns `NativeCurve::new(curve)`. Register it in [`_native`].
+//!   The Python layer (`python/quatcurve/`) wraps it in a subclass of `quatcurve.Curve`.
+//! * Batch methods take a float64 numpy array of times of any shape and return
+//!   `t.shape + (4,)` (quaternions, scalar-last unless `scalar_first`) or `t.shape + (3,)`
+//!   (physical angular rates). Results are written straight into the freshly allocated output
+//!   array from [`Curve::for_each_kinematics`]: no intermediate buffer (times are copied only if
+//!   the input is not C-contiguous). For batches of [`DETACH_MIN`] times or more the GIL is
+//!   released while the core runs.
+//! * Errors: `quatcurve::Error` → `ValueError` with the core's message (it names the argument
+//!   and the first bad index); a wrong type is a `TypeError` raised by PyO3's conversion.
+//! * Quaternion arrays crossing this boundary are scalar-last `(x, y, z, w)` rows; the core's
+//!   `Quat` is `{w, x, y, z}`.
+
+use std::borrow::Cow;
+use std::time::Instant;
+
+use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::marker::Ungil;
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+use quatcurve::{
+    BSpline, Bezier, Curve, CurveOptions, Error, Extrapolate, Frame, Hermite, Kinematics, PiecewiseSlerp, Quat,
+    UniformBSpline, Vec3,
+};
+
+/// Batches at least this long run with the GIL released.
+pub const DETACH_MIN: usize = 4096;
+
+/// Any core curve, shareable across threads.
+pub type DynCurve = dyn Curve + Send + Sync;
+
+/// Maps a core error to `ValueError` carrying the core's message unchanged.
+pub fn err(e: Error) -> PyErr {
+    PyValueError::new_err(e.to_string())
+}
+
+/// Runs `f` with the GIL released when the batch has `n ≥ DETACH_MIN` elements.
+fn maybe_detach<T: Ungil, F: Ungil + FnOnce() -> T>(py: Python<'_>, n: usize, f: F) -> T {
+    if n >= DETACH_MIN {
+        py.detach(f)
+    } else {
+        f()
+    }
+}
+
+/// Reads an `(n, 4)` scalar-last array as quaternions (`arg` names it in errors).
+pub fn quats(arr: &PyReadonlyArray2<'_, f64>, arg: &str) -> PyResult<Vec<Quat>> {
+    let a = arr.as_array();
+    if a.ncols() != 4 {
+        return Err(PyValueError::new_err(format!("{arg} must have shape (n, 4), got {:?}", a.shape())));
+    }
+    Ok(a.rows().into_iter().map(|r| Quat::new(r[3], r[0], r[1], r[2])).collect())
+}
+
+/// Reads a length-4 scalar-last array as one quaternion.
+pub fn quat1(arr: &PyReadonlyArray1<'_, f64>, arg: &str) -> PyResult<Quat> {
+    let a = arr.as_array();
+    if a.len() != 4 {
+        return Err(PyValueError::new_err(format!("{arg} must have shape (4,), got {:?}", a.shape())));
+    }
+    Ok(Quat::new(a[3], a[0], a[1], a[2]))
+}
+
+/// Reads a length-3 array as a vector.
+pub fn vec3(arr: &PyReadonlyArray1<'_, f64>, arg: &str) -> PyResult<Vec3> {
+    let a = arr.as_array();
+    if a.len() != 3 {
+        return Err(PyValueError::new_err(format!("{arg} must have shape (3,), got {:?}", a.shape())));
+    }
+    Ok(Vec3::new(a[0], a[1], a[2]))
+}
+
+/// A 1-D float array as a slice (copied only when not contiguous).
+pub fn times<'a>(arr: &'a PyReadonlyArray1<'_, f64>) -> Cow<'a, [f64]> {
+    match arr.as_slice() {
+        Ok(s) => Cow::Borrowed(s),
+        Err(_) => Cow::Owned(arr.as_array().iter().copied().collect()),
+    }
+}
+
+/// Parses `frame` (`"local"` | `"global"`), `extrapolate` (`"raise"` | `"clamp"`), `keep_signs`.
+pub fn options(frame: &str, extrapolate: &str, keep_signs: bool) -> PyResult<CurveOptions> {
+    let frame = match frame {
+        "local" => Frame::Local,
+        "global" => Frame::Global,
+        _ => return Err(PyValueError::new_err(format!("frame must be 'local' or 'global', got {frame:?}"))),
+    };
+    let extrapolate = match extrapolate {
+        "raise" => Extrapolate::Error,
+        "clamp" => Extrapolate::Clamp,
+        _ => {
+            return Err(PyValueError::new_err(format!("extrapolate must be 'raise' or 'clamp', got {extrapolate:?}")))
+        }
+    };
+    Ok(CurveOptions { frame, extrapolate, keep_signs })
+}
+
+/// Any quatcurve curve. Built by the module's constructor functions; the Python classes in
+/// `quatcurve` wrap it.
+#[pyclass(frozen, module = "quatcurve._native")]
+pub struct NativeCurve {
+    inner: Box<DynCurve>,
+    kind: &'static str,
+}
+
+impl NativeCurve {
+    /// Wraps a core curve; `kind` shows in `repr`.
+    pub fn new(curve: impl Curve + Send + Sync + 'static, kind: &'static str) -> Self {
+        NativeCurve { inner: Box::new(curve), kind }
+    }
+
+    /// The wrapped core curve.
+    pub fn curve(&self) -> &DynCurve {
+        &*self.inner
+    }
+
+    /// Evaluates kinematics up to `order` at every time of `t` and hands each to `write(i, k, out)`
+    /// where `out` is the row block of the output arrays; returns arrays of shape `t.shape + (w,)`
+    /// for each width in `widths`.
+    fn batch<'py>(
+        &self,
+        py: Python<'py>,
+        t: &PyReadonlyArrayDyn<'py, f64>,
+        order: usize,
+        widths: &[usize],
+        write: impl Fn(usize, &Kinematics, &mut [&mut [f64]]) + Send + Sync,
+    ) -> PyResult<Vec<Bound<'py, PyArrayDyn<f64>>>> {
+        let ts: Cow<[f64]> = match t.as_slice() {
+            Ok(s) => Cow::Borrowed(s),
+            Err(_) => Cow::Owned(t.as_array().iter().copied().collect()),
+        };
+        let outs: Vec<Bound<'py, PyArrayDyn<f64>>> = widths
+            .iter()
+            .map(|&w| {
+                let mut dims = t.shape().to_vec();
+                dims.push(w);
+                // SAFETY: every element is written below before the array is returned; on error
+                // (checked before any write) the array is dropped unread.
+                unsafe { PyArrayDyn::<f64>::new(py, dims, false) }
+            })
+            .collect();
+        // SAFETY: the arrays were just created here, are C-contiguous and not shared yet.
+        let mut slices: Vec<&mut [f64]> =
+            outs.iter().map(|a| unsafe { a.as_slice_mut() }.expect("new array is contiguous")).collect();
+        let curve = self.curve();
+        let ts_ref: &[f64] = &ts;
+        maybe_detach(py, ts_ref.len(), move || {
+            curve.for_each_kinematics(ts_ref, order, &mut |i, k| write(i, k, &mut slices))
+        })
+        .map_err(err)?;
+        Ok(outs)
+    }
+}
+
+#[inline(always)]
+fn put_quat(out: &mut [f64], i: usize, q: Quat, scalar_first: bool) {
+    let o = &mut out[4 * i..4 * i + 4];
+    if scalar_first {
+        o.copy_from_slice(&[q.w, q.x, q.y, q.z]);
+    } else {
+        o.copy_from_slice(&[q.x, q.y, q.z, q.w]);
+    }
+}
+
+#[inline(always)]
+fn put_vec(out: &mut [f64], i: usize, v: Vec3) {
+    out[3 * i..3 * i + 3].copy_from_slice(&[v.x, v.y, v.z]);
+}
+
+fn check_order(order: usize, min: usize) -> PyResult<()> {
+    if order < min || order > 3 {
+        return Err(err(Error::OrderOutOfRange { arg: "order", got: order, min, max: 3 }));
+    }
+    Ok(())
+}
+
+#[pymethods]
+impl NativeCurve {
+    /// `(t_start, t_end)`.
+    fn domain(&self) -> (f64, f64) {
+        self.inner.domain()
+    }
+
+    /// Unit quaternions at every time: shape `t.shape + (4,)`, scalar-last unless `scalar_first`.
+    #[pyo3(signature = (t, scalar_first = false))]
+    fn eval<'py>(
+        &self,
+        py: Python<'py>,
+        t: PyReadonlyArrayDyn<'py, f64>,
+        scalar_first: bool,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let mut v = self.batch(py, &t, 0, &[4], move |i, k, o| put_quat(o[0], i, k.q, scalar_first))?;
+        Ok(v.remove(0))
+    }
+
+    /// The `order`-th physical angular rate (1: Ω rad/s, 2: Ω̇ rad/s², 3: Ω̈ rad/s³), body frame
+    /// or world frame (`world`): shape `t.shape + (3,)`.
+    #[pyo3(signature = (t, order, world = false))]
+    fn derivative<'py>(
+        &self,
+        py: Python<'py>,
+        t: PyReadonlyArrayDyn<'py, f64>,
+        order: usize,
+        world: bool,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        check_order(order, 1)?;
+        let mut v = self.batch(py, &t, order, &[3], move |i, k, o| {
+            let k = if world { k.to_world() } else { *k };
+            put_vec(o[0], i, [k.omega, k.alpha, k.jerk][order - 1]);
+        })?;
+        Ok(v.remove(0))
+    }
+
+    /// Orientation and rates up to `order` in one pass: a tuple `(q, Ω, Ω̇, Ω̈)[:order + 1]` of
+    /// arrays shaped `t.shape + (4,)` and `t.shape + (3,)`.
+    #[pyo3(signature = (t, order, world = false, scalar_first = false))]
+    fn kinematics<'py>(
+        &self,
+        py: Python<'py>,
+        t: PyReadonlyArrayDyn<'py, f64>,
+        order: usize,
+        world: bool,
+        scalar_first: bool,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        check_order(order, 0)?;
+        let widths = [4, 3, 3, 3];
+        let v = self.batch(py, &t, order, &widths[..=order], move |i, k, o| {
+            let k = if world { k.to_world() } else { *k };
+            put_quat(o[0], i, k.q, scalar_first);
+            for (j, v) in [k.omega, k.alpha, k.jerk].into_iter().enumerate().take(order) {
+                put_vec(o[j + 1], i, v);
+            }
+        })?;
+        PyTuple::new(py, v)
+    }
+
+    /// `d^k q / dt^k` of the unit quaternion (k = `order`, 0..=3): shape `t.shape + (4,)`.
+    #[pyo3(signature = (t, order, scalar_first = false))]
+    fn quat_derivative<'py>(
+        &self,
+        py: Python<'py>,
+        t: PyReadonlyArrayDyn<'py, f64>,
+        order: usize,
+        scalar_first: bool,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        check_order(order, 0)?;
+        let mut v = self.batch(py, &t, order, &[4], move |i, k, o| {
+            put_quat(o[0], i, k.quat_derivative(order), scalar_first)
+        })?;
+        Ok(v.remove(0))
+    }
+
+    /// Benchmark helper: seconds taken by each of `repeats` pure-Rust batch evaluations of the
+    /// (1-D) times `t` — a fresh output `Vec` each time, filled by `Curve::eval_many` (`order`
+    /// 0) or `Curve::kinematics_many` (`order` 1..=3). Runs with the GIL released.
+    #[pyo3(signature = (t, order = 0, repeats = 5))]
+    fn bench_rust_batch(&self, py: Python<'_>, t: PyReadonlyArray1<'_, f64>, order: usize, repeats: usize) -> PyResult<Vec<f64>> {
+        check_order(order, 0)?;
+        let ts = times(&t);
+        let ts: &[f64] = &ts;
+        let curve = self.curve();
+        py.detach(move || {
+            let mut secs = Vec::with_capacity(repeats);
+            for _ in 0..repeats {
+                let start = Instant::now();
+                if order == 0 {
+                    let mut out = vec![Quat::IDENTITY; ts.len()];
+                    curve.eval_many(ts, &mut out)?;
+                    std::hint::black_box(&out);
+                } else {
+                    let mut out = vec![Kinematics::default(); ts.len()];
+                    curve.kinematics_many(ts, order, &mut out)?;
+                    std::hint::black_box(&out);
+                }
+                secs.push(start.elapsed().as_secs_f64());
+            }
+            Ok(secs)
+        })
+        .map_err(err)
+    }
+
+    fn __repr__(&self) -> String {
+        let (a, b) = self.inner.domain();
+        format!("<quatcurve._native.NativeCurve {} on [{a}, {b}]>", self.kind)
+    }
+}
+
+/// Cumulative Bézier curve of degree `n = len(rotations) − 1` over `[t0, t1]` (paper eq. 10).
+#[pyfunction]
+#[pyo3(signature = (rotations, t0, t1, frame = "local", extrapolate = "raise", keep_signs = false))]
+fn bezier(
+    rotations: PyReadonlyArray2<'_, f64>,
+    t0: f64,
+    t1: f64,
+    frame: &str,
+    extrapolate: &str,
+    keep_signs: bool,
+) -> PyResult<NativeCurve> {
+    let q = quats(&rotations, "rotations")?;
+    let c = Bezier::new(&q, (t0, t1), options(frame, extrapolate, keep_signs)?).map_err(err)?;
+    Ok(NativeCurve::new(c, "bezier"))
+}
+
+/// Cubic Hermite curve from `q_a` at `t0` to `q_b` at `t1` with physical body angular velocities
+/// `omega_a`, `omega_b` (rad/s) and `revolutions` extra whole turns (paper §5.2).
+#[pyfunction]
+#[pyo3(signature = (q_a, q_b, omega_a, omega_b, t0, t1, revolutions = 0, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[allow(clippy::too_many_arguments)]
+fn hermite(
+    q_a: PyReadonlyArray1<'_, f64>,
+    q_b: PyReadonlyArray1<'_, f64>,
+    omega_a: PyReadonlyArray1<'_, f64>,
+    omega_b: PyReadonlyArray1<'_, f64>,
+    t0: f64,
+    t1: f64,
+    revolutions: i32,
+    frame: &str,
+    extrapolate: &str,
+    keep_signs: bool,
+) -> PyResult<NativeCurve> {
+    let c = Hermite::hermite(
+        quat1(&q_a, "q_a")?,
+        quat1(&q_b, "q_b")?,
+        vec3(&omega_a, "omega_a")?,
+        vec3(&omega_b, "omega_b")?,
+        (t0, t1),
+        revolutions,
+        options(frame, extrapolate, keep_signs)?,
+    )
+    .map_err(err)?;
+    Ok(NativeCurve::new(c, "hermite"))
+}
+
+/// Uniform B-spline of `order` with control rotation `i` at `t0 + i·dt`, phantom ends, domain
+/// `[t0, t0 + n·dt]`; starts at `q_0`, ends at `q_n` (paper appendix).
+#[pyfunction]
+#[pyo3(signature = (rotations, order = 4, t0 = 0.0, dt = 1.0, frame = "local", extrapolate = "raise", keep_signs = false))]
+fn bspline_uniform(
+    rotations: PyReadonlyArray2<'_, f64>,
+    order: usize,
+    t0: f64,
+    dt: f64,
+    frame: &str,
+    extrapolate: &str,
+    keep_signs: bool,
+) -> PyResult<NativeCurve> {
+    let q = quats(&rotations, "rotations")?;
+    let c = UniformBSpline::with_times(order, &q, t0, dt, options(frame, extrapolate, keep_signs)?).map_err(err)?;
+    Ok(NativeCurve::new(c, "bspline_uniform"))
+}
+
+/// B-spline of `order` on explicit non-decreasing `knots` (`len(rotations) + order` of them),
+/// domain `[knots[order−1], knots[n+1]]` (paper §5.3).
+#[pyfunction]
+#[pyo3(signature = (rotations, order, knots, frame = "local", extrapolate = "raise", keep_signs = false))]
+fn bspline_knots(
+    rotations: PyReadonlyArray2<'_, f64>,
+    order: usize,
+    knots: PyReadonlyArray1<'_, f64>,
+    frame: &str,
+    extrapolate: &str,
+    keep_signs: bool,
+) -> PyResult<NativeCurve> {
+    let q = quats(&rotations, "rotations")?;
+    let c = BSpline::new(order, &times(&knots), &q, options(frame, extrapolate, keep_signs)?).map_err(err)?;
+    Ok(NativeCurve::new(c, "bspline_knots"))
+}
+
+/// Piecewise slerp through `rotations[i]` at strictly increasing `times[i]` (paper §4.1).
+#[pyfunction]
+#[pyo3(signature = (times, rotations, frame = "local", extrapolate = "raise", keep_signs = false))]
+fn piecewise_slerp(
+    times: PyReadonlyArray1<'_, f64>,
+    rotations: PyReadonlyArray2<'_, f64>,
+    frame: &str,
+    extrapolate: &str,
+    keep_signs: bool,
+) -> PyResult<NativeCurve> {
+    let q = quats(&rotations, "rotations")?;
+    let ts = self::times(&times);
+    let c = PiecewiseSlerp::piecewise_slerp(&ts, &q, options(frame, extrapolate, keep_signs)?).map_err(err)?;
+    Ok(NativeCurve::new(c, "piecewise_slerp"))
+}
+
+/// The extension module.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<NativeCurve>()?;
+    m.add_function(wrap_pyfunction!(bezier, m)?)?;
+    m.add_function(wrap_pyfunction!(hermite, m)?)?;
+    m.add_function(wrap_pyfunction!(bspline_uniform, m)?)?;
+    m.add_function(wrap_pyfunction!(bspline_knots, m)?)?;
+    m.add_function(wrap_pyfunction!(piecewise_slerp, m)?)?;
+    m.add("DETACH_MIN", DETACH_MIN)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn options_parse_and_reject() {
+        let o = options("global", "clamp", true).unwrap();
+        assert_eq!((o.frame, o.extrapolate, o.keep_signs), (Frame::Global, Extrapolate::Clamp, true));
+        assert!(options("world", "raise", false).is_err());
+        assert!(options("local", "extend", false).is_err());
+    }
+
+    #[test]
+    fn order_range() {
+        assert!(check_order(0, 1).is_err() && check_order(4, 0).is_err());
+        assert!(check_order(3, 1).is_ok() && check_order(0, 0).is_ok());
+    }
+}

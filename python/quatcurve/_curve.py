@@ -1,0 +1,381 @@
+"""The Python curve classes: one base class over the native curve, one subclass per curve kind.
+
+Adding a curve kind: write a native constructor (crates/quatcurve-py/src/lib.rs), then a
+subclass of :class:`Curve` whose ``__init__`` checks its arguments with ``quatcurve._convert``,
+builds the native curve and calls ``Curve.__init__(self, native, args, kwargs)`` with the
+canonical constructor arguments (they are what pickling replays).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable, Dict, NamedTuple, Optional, Sequence, Tuple, Union
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from . import _native
+from ._convert import (
+    as_choice,
+    as_eval_times,
+    as_interval,
+    as_order,
+    as_quat1,
+    as_quats,
+    as_times,
+    as_vec3,
+    reindex_t_error,
+)
+
+__all__ = ["Curve", "Kinematics", "Bezier", "Hermite", "BSpline", "PiecewiseSlerp"]
+
+ArrayLike = Any
+Times = Union[float, ArrayLike]
+
+_FRAMES = ("local", "global")
+_EXTRAPOLATE = ("raise", "clamp")
+_RATE_FRAMES = ("body", "world")
+
+
+class Kinematics(NamedTuple):
+    """Orientation and physical angular rates at many times (``None`` beyond the order asked).
+
+    ``q``: quaternions ``t.shape + (4,)``; ``omega`` (rad/s), ``alpha`` (rad/s²), ``jerk``
+    (rad/s³): ``t.shape + (3,)``, in the frame asked for.
+    """
+
+    q: np.ndarray
+    omega: Optional[np.ndarray] = None
+    alpha: Optional[np.ndarray] = None
+    jerk: Optional[np.ndarray] = None
+
+
+def _rebuild(cls: type, args: tuple, kwargs: dict) -> "Curve":
+    return cls(*args, **kwargs)
+
+
+class Curve:
+    """A unit-quaternion curve q(t) on ``domain`` with exact physical angular rates.
+
+    Not built directly: use :class:`Bezier`, :class:`Hermite`, :class:`BSpline` or
+    :class:`PiecewiseSlerp`. Angular rates are physical (rad/s, rad/s², rad/s³),
+    ``Ω = 2 q⁻¹ q'``, body frame unless ``frame="world"`` (``Ω_world = R(q) Ω``).
+
+    >>> import numpy as np, quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> c = qc.BSpline(R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2], [0, 0, 3]]))
+    >>> c.domain
+    (0.0, 3.0)
+    >>> c(1.5).as_rotvec().round(6)
+    array([0. , 0. , 1.5])
+    >>> c(np.linspace(0, 3, 5), 1).shape
+    (5, 3)
+    """
+
+    _native: "_native.NativeCurve"
+
+    def __init__(self, native: "_native.NativeCurve", args: tuple, kwargs: Dict[str, Any]) -> None:
+        self._native = native
+        self._args = args
+        self._kwargs = kwargs
+
+    def __reduce__(self) -> Tuple[Callable[..., "Curve"], tuple]:
+        return (_rebuild, (type(self), self._args, self._kwargs))
+
+    def __repr__(self) -> str:
+        a, b = self.domain
+        return f"<quatcurve.{type(self).__name__} on [{a:g}, {b:g}]>"
+
+    # -- evaluation ---------------------------------------------------------------------------
+
+    @property
+    def domain(self) -> Tuple[float, float]:
+        """``(t_start, t_end)`` in the curve's time units.
+
+        >>> import quatcurve as qc
+        >>> qc.Bezier([[0, 0, 0, 1], [0, 0, 1, 1]], times=(2, 4)).domain
+        (2.0, 4.0)
+        """
+        a, b = self._native.domain()
+        return (float(a), float(b))
+
+    def _run(self, method: Callable[..., np.ndarray], t: Times, *args: Any) -> Tuple[Any, bool]:
+        ts, scalar = as_eval_times(t)
+        try:
+            return method(ts, *args), scalar
+        except ValueError as e:
+            raise reindex_t_error(e, ts.shape) from None
+
+    def __call__(self, t: Times, order: int = 0) -> Union[Rotation, np.ndarray]:
+        """Orientation (order 0) as a ``Rotation``, else the ``order``-th body angular rate.
+
+        ``c(t)``: a single ``Rotation`` for a scalar ``t``, a stacked one for an array
+        (N-d ``t`` is flattened). ``c(t, 1)``: body angular velocity Ω (rad/s), ``c(t, 2)``:
+        angular acceleration Ω̇ (rad/s²), ``c(t, 3)``: angular jerk Ω̈ (rad/s³), each of shape
+        ``t.shape + (3,)``.
+
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> c = qc.PiecewiseSlerp([0, 2], R.from_rotvec([[0, 0, 0], [1, 0, 0]]))
+        >>> c(0.5).as_rotvec().round(12)
+        array([0.25, 0.  , 0.  ])
+        >>> c([0.5, 1.0], 1).round(12)
+        array([[0.5, 0. , 0. ],
+               [0.5, 0. , 0. ]])
+        """
+        order = as_order(order)
+        if order == 0:
+            q, scalar = self._run(self._native.eval, t, False)
+            return Rotation.from_quat(q if scalar else q.reshape(-1, 4))
+        return self._run(self._native.derivative, t, order, False)[0]
+
+    def as_quat(self, t: Times, scalar_first: bool = False) -> np.ndarray:
+        """Unit quaternions q(t), shape ``t.shape + (4,)``, scalar-last unless ``scalar_first``.
+
+        The sign is the curve's own (continuous in t), not scipy's canonical one.
+
+        >>> import quatcurve as qc
+        >>> c = qc.Bezier([[0, 0, 0, 1], [0, 0, 1, 0]])
+        >>> c.as_quat(0.5, scalar_first=True).round(6)
+        array([0.707107, 0.      , 0.      , 0.707107])
+        """
+        return self._run(self._native.eval, t, bool(scalar_first))[0]
+
+    def angular_velocity(self, t: Times, frame: str = "body") -> np.ndarray:
+        """Angular velocity Ω (rad/s), ``t.shape + (3,)``; ``frame="world"`` gives R(q) Ω.
+
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> c = qc.PiecewiseSlerp([0, 1], R.from_rotvec([[0, 0, 0], [0, 0, 3]]))
+        >>> c.angular_velocity(0.5, frame="world").round(12)
+        array([0., 0., 3.])
+        """
+        world = as_choice(frame, "frame", _RATE_FRAMES) == "world"
+        return self._run(self._native.derivative, t, 1, world)[0]
+
+    def angular_acceleration(self, t: Times, frame: str = "body") -> np.ndarray:
+        """Angular acceleration Ω̇ (rad/s²), ``t.shape + (3,)``; world frame: R(q) Ω̇.
+
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> c = qc.Bezier(R.from_rotvec([[0, 0, 0], [0, 0, 0], [0, 0, 1]]))
+        >>> c.angular_acceleration(0.3).round(12)  # angle t², Ω̇ = 2 rad/s² about z
+        array([0., 0., 2.])
+        """
+        world = as_choice(frame, "frame", _RATE_FRAMES) == "world"
+        return self._run(self._native.derivative, t, 2, world)[0]
+
+    def angular_jerk(self, t: Times, frame: str = "body") -> np.ndarray:
+        """Angular jerk Ω̈ (rad/s³), ``t.shape + (3,)``; world frame: R(q)(Ω̈ + Ω × Ω̇).
+
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> c = qc.Bezier(R.from_rotvec([[0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 1]]))
+        >>> c.angular_jerk(0.5).round(12)  # angle t³, Ω̈ = 6 rad/s³ about z
+        array([0., 0., 6.])
+        """
+        world = as_choice(frame, "frame", _RATE_FRAMES) == "world"
+        return self._run(self._native.derivative, t, 3, world)[0]
+
+    def quat_derivative(self, t: Times, order: int = 1, scalar_first: bool = False) -> np.ndarray:
+        """``d^k q / dt^k`` of the unit quaternion itself (k = ``order``, 0..3), ``t.shape + (4,)``.
+
+        ``q' = q ω`` with ``ω = Ω/2`` (quaternion product), and so on.
+
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> c = qc.PiecewiseSlerp([0, 1], R.from_rotvec([[0, 0, 0], [0, 0, 2]]))
+        >>> c.quat_derivative(0.0, 1).round(12)  # q' = (0, 0, sin' , cos') at angle 0
+        array([0., 0., 1., 0.])
+        """
+        order = as_order(order)
+        return self._run(self._native.quat_derivative, t, order, bool(scalar_first))[0]
+
+    def kinematics(
+        self, t: Times, order: int = 2, frame: str = "body", scalar_first: bool = False
+    ) -> Kinematics:
+        """Orientation and rates up to ``order`` in one pass (faster than separate calls).
+
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> c = qc.BSpline(R.from_rotvec([[0, 0, 0], [0, 1, 0], [1, 1, 0], [1, 0, 0]]))
+        >>> k = c.kinematics([0.5, 1.0, 2.5], order=2)
+        >>> k.q.shape, k.omega.shape, k.alpha.shape, k.jerk
+        ((3, 4), (3, 3), (3, 3), None)
+        """
+        order = as_order(order)
+        world = as_choice(frame, "frame", _RATE_FRAMES) == "world"
+        parts = self._run(self._native.kinematics, t, order, world, bool(scalar_first))[0]
+        return Kinematics(*parts)
+
+
+def _options(frame: Any, extrapolate: Any, keep_signs: Any) -> Dict[str, Any]:
+    return {
+        "frame": as_choice(frame, "frame", _FRAMES),
+        "extrapolate": as_choice(extrapolate, "extrapolate", _EXTRAPOLATE),
+        "keep_signs": bool(keep_signs),
+    }
+
+
+class Bezier(Curve):
+    """Cumulative Bézier quaternion curve of degree ``n = len(rotations) − 1`` (paper eq. 10).
+
+    ``q(t) = q_0 Π exp(ω_i β̃_{i,n}(u))``, ``u = (t − t0)/(t1 − t0)``, ``ω_i = log(q_{i−1}⁻¹ q_i)``;
+    starts at ``rotations[0]`` and ends at ``rotations[-1]``.
+
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 0.4], [0, 0, 0.9], [0, 0, 1.2]])
+    >>> c = qc.Bezier(keys, times=(0.0, 2.0))
+    >>> round(float(c(1.0).as_rotvec()[2]), 6)   # (0 + 3·0.4 + 3·0.9 + 1.2)/8
+    0.6375
+    """
+
+    def __init__(
+        self,
+        rotations: Union[Rotation, ArrayLike],
+        times: Sequence[float] = (0.0, 1.0),
+        *,
+        frame: str = "local",
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+        keep_signs: bool = False,
+    ) -> None:
+        q = as_quats(rotations, "rotations", scalar_first)
+        t0, t1 = as_interval(times, "times")
+        opts = _options(frame, extrapolate, keep_signs)
+        native = _native.bezier(q, t0, t1, **opts)
+        super().__init__(native, (q,), {"times": (t0, t1), **opts})
+
+
+class Hermite(Curve):
+    """Cubic Hermite quaternion curve (paper §5.2): ``rot_a`` at ``times[0]`` to ``rot_b`` at
+    ``times[1]`` with physical body angular velocities ``omega_a``, ``omega_b`` (rad/s) at the
+    ends and ``revolutions`` extra whole turns.
+
+    >>> import numpy as np, quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> c = qc.Hermite(R.identity(), R.from_rotvec([0, 1, 0]), [0, 0, 20], [5, 0, 0], revolutions=2)
+    >>> c.angular_velocity([0.0, 1.0]).round(9)
+    array([[ 0.,  0., 20.],
+           [ 5.,  0.,  0.]])
+    """
+
+    def __init__(
+        self,
+        rot_a: Union[Rotation, ArrayLike],
+        rot_b: Union[Rotation, ArrayLike],
+        omega_a: ArrayLike = (0.0, 0.0, 0.0),
+        omega_b: ArrayLike = (0.0, 0.0, 0.0),
+        times: Sequence[float] = (0.0, 1.0),
+        revolutions: int = 0,
+        *,
+        frame: str = "local",
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+        keep_signs: bool = False,
+    ) -> None:
+        qa = as_quat1(rot_a, "rot_a", scalar_first)
+        qb = as_quat1(rot_b, "rot_b", scalar_first)
+        wa = as_vec3(omega_a, "omega_a")
+        wb = as_vec3(omega_b, "omega_b")
+        t0, t1 = as_interval(times, "times")
+        if isinstance(revolutions, bool) or not isinstance(revolutions, (int, np.integer)):
+            raise TypeError(f"revolutions must be an int, got {type(revolutions).__name__}")
+        if abs(int(revolutions)) > 2**31 - 1:
+            raise ValueError(f"revolutions = {revolutions} is too large")
+        opts = _options(frame, extrapolate, keep_signs)
+        native = _native.hermite(qa, qb, wa, wb, t0, t1, int(revolutions), **opts)
+        super().__init__(
+            native, (qa, qb, wa, wb), {"times": (t0, t1), "revolutions": int(revolutions), **opts}
+        )
+
+
+class BSpline(Curve):
+    """B-spline quaternion curve of ``order`` k (degree k − 1), paper §5.3 and appendix.
+
+    ``knots=None`` (default): uniform knots, control rotation ``i`` at ``t0 + i·dt``, phantom
+    end rotations so the curve starts at ``rotations[0]`` and ends at ``rotations[-1]``; domain
+    ``[t0, t0 + n·dt]``. With ``knots`` (``len(rotations) + order`` non-decreasing values) the
+    domain is ``[knots[order − 1], knots[n + 1]]``. C^{k−2}; moving one control rotation changes
+    the curve only on k knot spans.
+
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> keys = R.from_rotvec([[0.2 * i, 0, 0.1] for i in range(5)])
+    >>> qc.BSpline(keys, dt=0.5).domain
+    (0.0, 2.0)
+    >>> c = qc.BSpline(keys, order=4, knots=[0, 0, 0, 0, 0.7, 2, 2, 2, 2])
+    >>> bool(abs((c(2.0) * keys[4].inv()).magnitude()) < 1e-12)
+    True
+    """
+
+    def __init__(
+        self,
+        rotations: Union[Rotation, ArrayLike],
+        order: int = 4,
+        knots: Optional[ArrayLike] = None,
+        *,
+        t0: float = 0.0,
+        dt: float = 1.0,
+        frame: str = "local",
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+        keep_signs: bool = False,
+    ) -> None:
+        q = as_quats(rotations, "rotations", scalar_first)
+        if isinstance(order, bool) or not isinstance(order, (int, np.integer)):
+            raise TypeError(f"order must be an int, got {type(order).__name__}")
+        if not 2 <= order <= 16:
+            raise ValueError(f"order = {order} is out of range [2, 16]")
+        order = int(order)
+        opts = _options(frame, extrapolate, keep_signs)
+        if knots is None:
+            t0f, dtf = float(t0), float(dt)
+            if not np.isfinite(t0f):
+                raise ValueError("t0 is not finite (NaN or infinity)")
+            if not (np.isfinite(dtf) and dtf > 0):
+                raise ValueError(f"dt = {dtf} must be finite and positive")
+            native = _native.bspline_uniform(q, order, t0f, dtf, **opts)
+            kwargs = {"order": order, "t0": t0f, "dt": dtf, **opts}
+        else:
+            k = as_times(knots, "knots", strict=False)
+            if k.size != len(q) + order:
+                raise ValueError(
+                    f"knots has {k.size} elements, expected {len(q) + order} "
+                    f"(len(rotations) + order = {len(q)} + {order})"
+                )
+            native = _native.bspline_knots(q, order, k, **opts)
+            kwargs = {"order": order, "knots": k, **opts}
+        self.order = order
+        super().__init__(native, (q,), kwargs)
+
+
+class PiecewiseSlerp(Curve):
+    """Piecewise slerp through ``rotations[i]`` at strictly increasing ``times[i]`` (paper §4.1,
+    the order-2 B-spline): on ``[t_{i−1}, t_i]``, ``q(t) = q_{i−1} exp(ω_i s)``, s the local
+    fraction.
+
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> c = qc.PiecewiseSlerp([0, 1, 3], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 0]]))
+    >>> c.angular_velocity(2.0).round(12)
+    array([ 0. ,  0. , -0.5])
+    """
+
+    def __init__(
+        self,
+        times: ArrayLike,
+        rotations: Union[Rotation, ArrayLike],
+        *,
+        frame: str = "local",
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+        keep_signs: bool = False,
+    ) -> None:
+        ts = as_times(times, "times", strict=True)
+        q = as_quats(rotations, "rotations", scalar_first)
+        if len(q) != ts.size:
+            raise ValueError(f"rotations has {len(q)} elements, expected {ts.size} (one per time)")
+        opts = _options(frame, extrapolate, keep_signs)
+        native = _native.piecewise_slerp(ts, q, **opts)
+        super().__init__(native, (ts, q), opts)

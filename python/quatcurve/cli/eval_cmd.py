@@ -1,0 +1,200 @@
+"""``quatcurve eval``: build a curve from a keyframe file, sample it, write CSV and a plot."""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from typing import Any, List, Optional
+
+import numpy as np
+
+from .. import BSpline, Bezier, Curve, Hermite, PiecewiseSlerp
+from ..keyframes import Keyframes, KeyframeError, read_keyframes
+from . import CliError
+
+__all__ = ["register", "build_curve", "sample_times", "run"]
+
+CURVES = ("bspline", "bezier", "hermite", "slerp")
+
+DESCRIPTION = """\
+Read timed rotations from FILE (CSV or JSON), build a quaternion curve, sample it and write
+t, quaternion, angular velocity and angular acceleration as CSV.
+
+Input columns (CSV header or JSON keys, any order):
+  t               time
+  qx,qy,qz,qw     quaternion, scalar-last (normalised on reading), or
+  rx,ry,rz        rotation vector (rad)
+  wx,wy,wz        optional body angular velocity (rad/s): Hermite end rates
+JSON: a list of objects [{"t": 0, "qx": 0, ...}, ...] or {"keyframes": [...]}.
+
+How the rows are used by --curve:
+  bspline  control rotations of a B-spline of --order (default 4, cubic). Without --knots the
+           times must be uniformly spaced: control i sits at t[i], phantom ends make the curve
+           start at the first and end at the last rotation. With --knots (len(rows)+order
+           values) the t column is not used.
+  bezier   control rotations of one Bezier curve of degree len(rows)-1 over [t[0], t[-1]].
+  hermite  exactly two rows: end rotations, end rates wx,wy,wz (default 0), --revolutions.
+  slerp    keyframes, piecewise slerp through every row (times strictly increasing).
+
+Output CSV columns: t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az (quaternion scalar-last; angular velocity
+rad/s and acceleration rad/s^2, body frame unless --rate-frame world). Without --out the CSV
+goes to standard output. A malformed file gives one line FILE:LINE:COL: message on stderr and
+exit status 2.
+"""
+
+EXAMPLES = """\
+examples:
+  quatcurve eval examples/keyframes.csv --samples 200 --out out.csv --plot out.png
+  quatcurve eval examples/keyframes.json --curve slerp --dt 0.01 --rate-frame world
+  quatcurve eval keys.csv --curve bspline --order 3 --knots 0,0,0,1,2,3,3,3
+"""
+
+
+def register(subparsers: Any) -> None:
+    """Adds the ``eval`` subcommand."""
+    p = subparsers.add_parser(
+        "eval",
+        help="sample a curve built from a keyframe file (CSV/JSON) into CSV and a plot",
+        description=DESCRIPTION,
+        epilog=EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument("file", metavar="FILE", help="keyframe file, .csv or .json")
+    p.add_argument("--curve", choices=CURVES, default="bspline", help="curve kind (default: bspline)")
+    p.add_argument("--order", type=int, default=4, help="B-spline order k = degree + 1, 2..16 (default: 4)")
+    p.add_argument("--knots", metavar="K0,K1,...",
+                   help="B-spline knots, comma-separated, len(rows) + order non-decreasing values")
+    p.add_argument("--frame", choices=("local", "global"), default="local",
+                   help="construction form: local (q0·Πexp, default) or global (Πexp·q0)")
+    p.add_argument("--revolutions", type=int, default=0, help="Hermite: extra whole turns (default: 0)")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--samples", type=int, metavar="N", help="N evenly spaced samples over the domain (default: 200)")
+    g.add_argument("--dt", type=float, help="sample every DT time units from the start (end included)")
+    p.add_argument("--rate-frame", choices=("body", "world"), default="body",
+                   help="frame of the written angular velocity/acceleration (default: body)")
+    p.add_argument("--out", metavar="OUT.csv", help="write the samples here (default: standard output)")
+    p.add_argument("--plot", metavar="OUT.png",
+                   help="draw R(q(t))·axis on the unit sphere with |Ω| and |Ω̇| below (matplotlib)")
+    p.add_argument("--axis", choices=("x", "y", "z"), default="x", help="body axis drawn by --plot (default: x)")
+    p.set_defaults(func=run)
+
+
+_INDEXED = re.compile(r"^(rotations|times|t|rot_a|rot_b)\[(\d+)\]")
+
+
+def _curve_error(kf: Keyframes, e: ValueError, column: str) -> CliError:
+    """A core/Python ValueError naming ``rotations[i]`` or ``times[i]`` → the file position of row i."""
+    msg = str(e)
+    m = _INDEXED.match(msg)
+    row = int(m.group(2)) if m else len(kf) - 1
+    col = "t" if m and m.group(1) in ("times", "t") else column
+    return CliError(str(kf.error(row, col, msg)))
+
+
+def _knots(text: str) -> np.ndarray:
+    try:
+        return np.array([float(x) for x in text.split(",") if x.strip()])
+    except ValueError:
+        raise CliError(f"--knots: not a comma-separated list of numbers: {text!r}") from None
+
+
+def build_curve(kf: Keyframes, args: argparse.Namespace) -> Curve:
+    """The curve ``args.curve`` from the rows of ``kf`` (errors carry the file position).
+
+    >>> from quatcurve.keyframes import parse_keyframes
+    >>> kf = parse_keyframes("t,rx,ry,rz\\n0,0,0,0\\n1,0,0,1\\n2,0,1,1\\n", "k.csv")
+    >>> ns = argparse.Namespace(curve="slerp", frame="local", order=4, knots=None, revolutions=0)
+    >>> build_curve(kf, ns).domain
+    (0.0, 2.0)
+    """
+    rot_col = "qx" if "qx" in kf.positions[0] else "rx"
+    q, t = kf.quats, kf.t
+    try:
+        if args.curve == "bspline":
+            if args.knots is not None:
+                return BSpline(q, order=args.order, knots=_knots(args.knots), frame=args.frame)
+            if len(t) < 2:
+                raise ValueError(f"rotations has {len(t)} elements, at least 2 are needed")
+            dt = t[1] - t[0]
+            if not dt > 0:
+                raise kf.error(1, "t", "times must be strictly increasing for a uniform B-spline")
+            bad = np.nonzero(~np.isclose(np.diff(t), dt, rtol=1e-9, atol=1e-12 * max(1.0, abs(dt))))[0]
+            if bad.size:
+                raise kf.error(int(bad[0]) + 1, "t",
+                               f"times are not uniformly spaced (dt = {dt:g}); pass --knots for a non-uniform B-spline")
+            return BSpline(q, order=args.order, t0=float(t[0]), dt=float(dt), frame=args.frame)
+        if args.curve == "bezier":
+            return Bezier(q, times=(t[0], t[-1]), frame=args.frame)
+        if args.curve == "hermite":
+            if len(t) != 2:
+                raise kf.error(min(len(t) - 1, 2), "t", f"hermite needs exactly 2 rows, got {len(t)}")
+            w = kf.omega if kf.omega is not None else np.zeros((2, 3))
+            return Hermite(q[0], q[1], w[0], w[1], times=(t[0], t[1]),
+                           revolutions=args.revolutions, frame=args.frame)
+        return PiecewiseSlerp(t, q, frame=args.frame)
+    except KeyframeError as e:
+        raise CliError(str(e)) from None
+    except ValueError as e:
+        raise _curve_error(kf, e, rot_col) from None
+
+
+def sample_times(domain: tuple, samples: Optional[int], dt: Optional[float]) -> np.ndarray:
+    """``samples`` evenly spaced times over ``domain``, or every ``dt`` from the start (end
+    included).
+
+    >>> sample_times((0.0, 1.0), None, 0.4)
+    array([0. , 0.4, 0.8, 1. ])
+    """
+    a, b = domain
+    if dt is not None:
+        if not (np.isfinite(dt) and dt > 0):
+            raise CliError(f"--dt must be positive, got {dt}")
+        n = int(np.floor((b - a) / dt + 1e-9)) + 1
+        if n > 50_000_000:
+            raise CliError(f"--dt {dt} gives {n} samples, more than 50,000,000")
+        t = a + dt * np.arange(n)
+        return t if np.isclose(t[-1], b) else np.append(t, b)
+    n = 200 if samples is None else samples
+    if n < 1:
+        raise CliError(f"--samples must be at least 1, got {n}")
+    return np.linspace(a, b, n)
+
+
+def write_csv(path: Optional[str], t: np.ndarray, q: np.ndarray, w: np.ndarray, a: np.ndarray) -> None:
+    """Writes the sample table (header t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az) to ``path`` or stdout."""
+    table = np.column_stack([t, q, w, a])
+    header = "t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az"
+    if path is None:
+        np.savetxt(sys.stdout, table, delimiter=",", header=header, comments="", fmt="%.15g")
+        return
+    try:
+        np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.15g")
+    except OSError as e:
+        raise CliError(f"{path}: cannot write: {e.strerror or e}") from None
+
+
+def run(args: argparse.Namespace) -> int:
+    """Runs ``quatcurve eval``."""
+    try:
+        kf = read_keyframes(args.file)
+    except KeyframeError as e:
+        raise CliError(str(e)) from None
+    curve = build_curve(kf, args)
+    t = sample_times(curve.domain, args.samples, args.dt)
+    k = curve.kinematics(t, order=2, frame=args.rate_frame)
+    write_csv(args.out, t, k.q, k.omega, k.alpha)
+    written: List[str] = [args.out] if args.out else []
+    if args.plot:
+        from ..plot import plot_curve
+
+        title = f"{args.curve} ({args.frame} form) from {args.file}"
+        try:
+            plot_curve(curve, args.plot, t=t, controls=kf.quats, axis=args.axis, title=title)
+        except OSError as e:
+            raise CliError(f"{args.plot}: cannot write: {e.strerror or e}") from None
+        written.append(args.plot)
+    if written:
+        print(f"quatcurve eval: {len(t)} samples of {args.curve}; wrote {', '.join(written)}",
+              file=sys.stderr)
+    return 0
