@@ -456,7 +456,12 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
                 if ORDER == 0 {
                     return Kinematics { q, ..Default::default() };
                 }
-                Kinematics::from_world(q, w * -2.0, wd * -2.0, wdd * -2.0)
+                let k = Kinematics::from_world(q, w * -2.0, wd * -2.0, wdd * -2.0);
+                // Fields above the order asked for stay zero (from_world mixes Ω × Ω̇ into jerk).
+                if ORDER < 3 {
+                    return Kinematics { jerk: Vec3::ZERO, ..k };
+                }
+                k
             }
         }
     }

@@ -175,7 +175,8 @@ impl CumulativeBasis for KnotBasis {
             return lo;
         }
         // largest l in [lo, hi] with kn[l] <= t; it is a non-empty span because kn[l+1] > t.
-        lo + kn[lo..=hi].partition_point(|&x| x <= t) - 1
+        // (`max` keeps a NaN `t` on a valid span: no input panics.)
+        (lo + kn[lo..=hi].partition_point(|&x| x <= t)).saturating_sub(1).max(lo)
     }
 
     fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
