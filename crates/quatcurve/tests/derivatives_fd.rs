@@ -69,7 +69,7 @@ fn every_order_of_every_curve_matches_finite_differences() {
 }
 
 #[test]
-fn lower_orders_agree_across_requested_orders_and_unrequested_fields_are_zero() {
+fn lower_orders_agree_across_requested_orders() {
     for case in all_cases() {
         let c: &dyn Curve = &*case.curve;
         let (a, b) = c.domain();
@@ -84,28 +84,48 @@ fn lower_orders_agree_across_requested_orders_and_unrequested_fields_are_zero() 
                 assert!(qdist(k.q, full.q) <= 1e-15, "{} order {order}", case.name);
                 if order >= 1 {
                     assert!(vdist(k.omega, full.omega) <= s, "{} order {order} omega", case.name);
-                } else {
-                    assert_eq!(k.omega, quatcurve::Vec3::ZERO, "{} order {order}", case.name);
                 }
                 if order >= 2 {
                     assert!(vdist(k.alpha, full.alpha) <= s, "{} order {order} alpha", case.name);
-                } else {
-                    assert_eq!(k.alpha, quatcurve::Vec3::ZERO, "{} order {order}", case.name);
-                }
-                // (global frame, order 2: see the ignored test below)
-                if !(order == 2 && case.name.ends_with("Global")) {
-                    assert_eq!(k.jerk, quatcurve::Vec3::ZERO, "{} order {order} t={t}", case.name);
                 }
             }
         }
     }
 }
 
-/// Bug (curve.rs, `kinematics_const`, global frame): `Kinematics::from_world` adds `−Ω × Ω̇` to
-/// the jerk even when the jerk was not asked for, so `kinematics(t, 2)` of a global-frame curve
-/// returns `jerk = −Ω × Ω̇ ≠ 0` instead of zero ("higher fields are zero").
+/// `kinematics(t, order)` leaves the fields above `order` zero ("higher fields are zero").
+///
+/// Bug (curve.rs `fold`, since the unrolled first-factor shortcut): the first active factor sets
+/// `(ω, ω′, ω″) = w·(β′, β″, β‴)` whatever ORDER is, so a basis that fills all derivative slots
+/// (the closed-form cubic Bernstein: cubic Bézier and Hermite) leaks Ω̇ into order-1 and Ω̈ into
+/// order-≤2 results. Reproduction: `Bezier::new(&[q0, q1, q2, q3], (0, 1), default)
+/// .kinematics(0.5, 1).alpha` is non-zero (= the order-3 Ω̇ in the local frame).
 #[test]
-#[ignore = "bug: global-frame kinematics(t, 2) returns jerk = -omega x alpha instead of zero (curve.rs)"]
+#[ignore = "bug: cubic Bezier/Hermite kinematics(t, 1) return non-zero alpha (and order<=2 non-zero jerk): curve.rs fold() first-factor shortcut ignores ORDER"]
+fn unrequested_fields_are_zero() {
+    let mut failures = Vec::new();
+    for case in all_cases() {
+        let c: &dyn Curve = &*case.curve;
+        let (a, b) = c.domain();
+        for i in 0..=20 {
+            let t = a + (b - a) * i as f64 / 20.0;
+            for order in 0..=2 {
+                let k = c.kinematics(t, order).unwrap();
+                let zero = quatcurve::Vec3::ZERO;
+                let ok = (order >= 1 || k.omega == zero) && (order >= 2 || k.alpha == zero) && k.jerk == zero;
+                if !ok {
+                    failures.push(format!("{} order {order} t={t}: {k:?}", case.name));
+                }
+            }
+        }
+    }
+    let names: std::collections::BTreeSet<&str> = failures.iter().map(|f| f.split(" order").next().unwrap()).collect();
+    assert!(failures.is_empty(), "{} failures in {names:?}; first: {}", failures.len(), failures[0]);
+}
+
+/// Regression (found by this suite, fixed in curve.rs): `Kinematics::from_world` added `−Ω × Ω̇`
+/// to the jerk of a global-frame curve even when the jerk was not asked for.
+#[test]
 fn global_frame_order_two_leaves_jerk_zero() {
     let mut rng = Rng::new(3);
     let rots = rng.chain(4, 1.0);

@@ -201,16 +201,21 @@ fn in_domain_entry_points_with_odd_hints_and_times_near_the_domain() {
     }
 }
 
-/// Bug (basis/bspline.rs, `KnotBasis::locate`): for t = NaN, `partition_point(|x| x <= t)` is 0,
-/// so `locate` returns `first_span − 1`; the engine then reads `controls[first − 1]` with
-/// `first = 0` and panics (index underflow) — reachable through the public
-/// `Curve::kinematics_in_domain` / `eval_in_domain` (the checked API rejects NaN first).
+/// Regression (found by this suite, fixed in basis/bspline.rs): `KnotBasis::locate(NaN)` returned
+/// a span below the first and the engine panicked on `controls[first − 1]` — reachable through
+/// the public `Curve::kinematics_in_domain` / `eval_in_domain`.
 #[test]
-#[ignore = "bug: KnotBasis::locate(NaN) returns a span below the first; eval_in_domain(NaN) panics (basis/bspline.rs)"]
 fn in_domain_entry_points_with_nan_do_not_panic() {
     let rots: Vec<Quat> = (0..9).map(|i| Quat::from_rotation_vector(Vec3::new(0.2 * i as f64, 0.1, 0.0))).collect();
     let knots: Vec<f64> = (0..13).map(|i| i as f64).collect();
     let c = BSpline::new(4, &knots, &rots, Default::default()).unwrap();
-    let r = std::panic::catch_unwind(|| c.eval_in_domain(f64::NAN, &mut 0));
-    assert!(r.is_ok(), "eval_in_domain(NaN) panicked");
+    for hint in [0, 3, 8, usize::MAX] {
+        let r = std::panic::catch_unwind(|| (c.eval_in_domain(f64::NAN, &mut hint.clone()), c.kinematics_in_domain(f64::NAN, 3, &mut hint.clone())));
+        assert!(r.is_ok(), "in-domain evaluation at NaN panicked (hint {hint})");
+    }
+    // every cumulative basis, not just the knot basis
+    let u = UniformBSpline::new(4, &rots, Default::default()).unwrap();
+    let z = Bezier::new(&rots, (0.0, 1.0), Default::default()).unwrap();
+    let r = std::panic::catch_unwind(|| (u.eval_in_domain(f64::NAN, &mut 0), z.kinematics_in_domain(f64::NAN, 3, &mut 0)));
+    assert!(r.is_ok());
 }
