@@ -313,15 +313,7 @@ impl Naive {
     /// From control rotations (normalised and sign-aligned here): `ω_i = log(q_{i−1}⁻¹ q_i)`
     /// (local) or `log(q_i q_{i−1}⁻¹)` (global).
     pub fn from_rotations(frame: Frame, rots: &[Quat], basis: NaiveBasis) -> Naive {
-        let q = align(rots);
-        assert_eq!(q.len(), basis.num_factors() + 1);
-        let omegas = (1..q.len())
-            .map(|i| match frame {
-                Frame::Local => qlog(q[i - 1].conj() * q[i]),
-                Frame::Global => qlog(q[i] * q[i - 1].conj()),
-            })
-            .collect();
-        Naive { frame, q0: q[0], omegas, basis }
+        Naive::from_rotations_keep_signs(frame, &align(rots), basis)
     }
 
     /// As [`Naive::from_rotations`] but with the signs as given (only normalised): `keep_signs`.
