@@ -194,7 +194,7 @@ fn repeated_knots_lower_the_continuity() {
                 let j = vjump(&part(&kl, o), &part(&kr, o));
                 assert!(j <= 1e-9, "k={k} m={m}: order {o} jumps by {j:e}");
             }
-            if cont + 1 <= 3 {
+            if cont < 3 {
                 let j = vjump(&part(&kl, cont + 1), &part(&kr, cont + 1));
                 assert!(j > 1e-4, "k={k} m={m}: order {} should jump", cont + 1);
             }

@@ -90,10 +90,9 @@ fn non_unit_quaternions_are_normalised() {
 fn subnormal_quaternions_normalise_or_are_rejected() {
     let tiny = f64::from_bits(1); // 4.9e-324
     for qd in [Quat::new(tiny, 0.0, 0.0, 0.0), Quat::new(tiny, tiny, 0.0, 0.0), Quat::new(3e-320, -1e-321, 0.0, 2e-322)] {
-        match qd.try_normalize() {
-            Some(u) => assert!((u.norm() - 1.0).abs() < 1e-15 && u.is_finite(), "{qd:?} -> {u:?}"),
-            None => {}
-        }
+        // non-zero, so it must normalise
+        let u = qd.try_normalize().expect("a subnormal quaternion is not zero");
+        assert!((u.norm() - 1.0).abs() < 1e-15 && u.is_finite(), "{qd:?} -> {u:?}");
         let r = [Quat::IDENTITY, qd, q(0.5)];
         match Bezier::new(&r, (0.0, 1.0), Default::default()) {
             Ok(c) => {
