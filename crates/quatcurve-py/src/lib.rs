@@ -260,11 +260,26 @@ impl NativeCurve {
     }
 
     /// Benchmark helper: seconds taken by each of `repeats` pure-Rust batch evaluations of the
-    /// (1-D) times `t` — a fresh output `Vec` each time, filled by `Curve::eval_many` (`order`
-    /// 0) or `Curve::kinematics_many` (`order` 1..=3). Runs with the GIL released.
-    #[pyo3(signature = (t, order = 0, repeats = 5))]
-    fn bench_rust_batch(&self, py: Python<'_>, t: PyReadonlyArray1<'_, f64>, order: usize, repeats: usize) -> PyResult<Vec<f64>> {
+    /// (1-D) times `t`, with the GIL released, each into a fresh output buffer:
+    /// `api = "many"`: `Curve::eval_many` into `Vec<Quat>` (`order` 0) or
+    /// `Curve::kinematics_many` into `Vec<Kinematics>` (`order` 1..=3);
+    /// `api = "for_each"`: `Curve::for_each_kinematics` into a `Vec<f64>` holding exactly what
+    /// the Python call returns (4 + 3·order numbers per time).
+    #[pyo3(signature = (t, order = 0, repeats = 5, api = "many"))]
+    fn bench_rust_batch(
+        &self,
+        py: Python<'_>,
+        t: PyReadonlyArray1<'_, f64>,
+        order: usize,
+        repeats: usize,
+        api: &str,
+    ) -> PyResult<Vec<f64>> {
         check_order(order, 0)?;
+        let for_each = match api {
+            "many" => false,
+            "for_each" => true,
+            _ => return Err(PyValueError::new_err(format!("api must be 'many' or 'for_each', got {api:?}"))),
+        };
         let ts = times(&t);
         let ts: &[f64] = &ts;
         let curve = self.curve();
@@ -272,7 +287,18 @@ impl NativeCurve {
             let mut secs = Vec::with_capacity(repeats);
             for _ in 0..repeats {
                 let start = Instant::now();
-                if order == 0 {
+                if for_each {
+                    let w = 4 + 3 * order;
+                    let mut out = vec![0.0f64; ts.len() * w];
+                    curve.for_each_kinematics(ts, order, &mut |i, k| {
+                        let o = &mut out[w * i..w * i + w];
+                        o[..4].copy_from_slice(&[k.q.x, k.q.y, k.q.z, k.q.w]);
+                        for (j, v) in [k.omega, k.alpha, k.jerk].iter().enumerate().take(order) {
+                            o[4 + 3 * j..7 + 3 * j].copy_from_slice(&[v.x, v.y, v.z]);
+                        }
+                    })?;
+                    std::hint::black_box(&out);
+                } else if order == 0 {
                     let mut out = vec![Quat::IDENTITY; ts.len()];
                     curve.eval_many(ts, &mut out)?;
                     std::hint::black_box(&out);
