@@ -91,7 +91,10 @@ def as_quat1(rotation: Any, name: str, scalar_first: bool = False) -> np.ndarray
     arr = _numeric(rotation, name)
     if arr.shape != (4,):
         raise ValueError(f"{name} must have shape (4,) (one quaternion), got {arr.shape}")
-    return as_quats(arr[None, :], name, scalar_first)[0]
+    try:
+        return as_quats(arr[None, :], name, scalar_first)[0]
+    except ValueError as e:
+        raise ValueError(str(e).replace(f"{name}[0]", name, 1)) from None
 
 
 def as_vec3(v: Any, name: str) -> np.ndarray:

@@ -338,12 +338,7 @@ class BSpline(Curve):
             native = _native.bspline_uniform(q, order, t0f, dtf, **opts)
             kwargs = {"order": order, "t0": t0f, "dt": dtf, **opts}
         else:
-            k = as_times(knots, "knots", strict=False)
-            if k.size != len(q) + order:
-                raise ValueError(
-                    f"knots has {k.size} elements, expected {len(q) + order} "
-                    f"(len(rotations) + order = {len(q)} + {order})"
-                )
+            k = as_times(knots, "knots", strict=False)  # counts and multiplicities: the core
             native = _native.bspline_knots(q, order, k, **opts)
             kwargs = {"order": order, "knots": k, **opts}
         self.order = order

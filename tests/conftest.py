@@ -1,0 +1,41 @@
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import quatcurve as qc
+
+
+def random_walk(n, step=0.4, seed=0):
+    """n rotations, each a random step of about `step` rad from the previous one."""
+    rng = np.random.default_rng(seed)
+    steps = Rotation.from_rotvec(rng.normal(scale=step / np.sqrt(3), size=(n - 1, 3)))
+    out = [Rotation.from_rotvec(rng.normal(size=3))]
+    for s in steps:
+        out.append(out[-1] * s)
+    return Rotation.concatenate(out)
+
+
+def all_curves(frame="local"):
+    """One curve of every kind (name, curve), with non-trivial shapes."""
+    keys = random_walk(7, seed=1)
+    return [
+        ("bezier", qc.Bezier(keys[:5], times=(0.5, 2.0), frame=frame)),
+        ("hermite", qc.Hermite(keys[0], keys[1], [0.3, -2.0, 1.0], [1.5, 0.2, -0.7],
+                               times=(0.0, 1.5), revolutions=1, frame=frame)),
+        ("bspline", qc.BSpline(keys, order=4, t0=1.0, dt=0.5, frame=frame)),
+        ("bspline5", qc.BSpline(keys, order=5, frame=frame)),
+        ("bspline_knots", qc.BSpline(keys, order=3, knots=[0, 0, 0, 0.4, 1.0, 1.1, 2.0, 3.0, 3.0, 3.0],
+                                     frame=frame)),
+        ("slerp", qc.PiecewiseSlerp([0.0, 0.3, 1.0, 1.2, 2.0, 2.5, 3.0], keys, frame=frame)),
+    ]
+
+
+@pytest.fixture(params=[name for name, _ in all_curves()])
+def curve(request):
+    return dict(all_curves())[request.param]
+
+
+def interior_times(c, m=9, margin=0.03):
+    """Times strictly inside the domain, away from knots of the fixtures above."""
+    a, b = c.domain
+    return a + (b - a) * (margin + (1 - 2 * margin) * (np.arange(m) + 0.37) / m)
