@@ -80,15 +80,17 @@ def register(subparsers: Any) -> None:
     p.set_defaults(func=run)
 
 
-_INDEXED = re.compile(r"^(rotations|times|t|rot_a|rot_b)\[(\d+)\]")
+_INDEXED = re.compile(r"\b(rotations|times)\[(\d+)\]")
 
 
 def _curve_error(kf: Keyframes, e: ValueError, column: str) -> CliError:
     """A core/Python ValueError naming ``rotations[i]`` or ``times[i]`` → the file position of row i."""
     msg = str(e)
-    m = _INDEXED.match(msg)
+    if msg.startswith("knots"):
+        return CliError(f"quatcurve eval: --knots: {msg}")
+    m = _INDEXED.search(msg)
     row = int(m.group(2)) if m else len(kf) - 1
-    col = "t" if m and m.group(1) in ("times", "t") else column
+    col = "t" if m and m.group(1) == "times" else column
     return CliError(str(kf.error(row, col, msg)))
 
 
@@ -96,7 +98,7 @@ def _knots(text: str) -> np.ndarray:
     try:
         return np.array([float(x) for x in text.split(",") if x.strip()])
     except ValueError:
-        raise CliError(f"--knots: not a comma-separated list of numbers: {text!r}") from None
+        raise CliError(f"quatcurve eval: --knots: not a comma-separated list of numbers: {text!r}") from None
 
 
 def build_curve(kf: Keyframes, args: argparse.Namespace) -> Curve:
@@ -110,12 +112,12 @@ def build_curve(kf: Keyframes, args: argparse.Namespace) -> Curve:
     """
     rot_col = "qx" if "qx" in kf.positions[0] else "rx"
     q, t = kf.quats, kf.t
+    if len(t) < 2:
+        raise CliError(str(kf.error(len(t) - 1, "t", f"need at least 2 rows, got {len(t)}")))
     try:
         if args.curve == "bspline":
             if args.knots is not None:
                 return BSpline(q, order=args.order, knots=_knots(args.knots), frame=args.frame)
-            if len(t) < 2:
-                raise ValueError(f"rotations has {len(t)} elements, at least 2 are needed")
             dt = t[1] - t[0]
             if not dt > 0:
                 raise kf.error(1, "t", "times must be strictly increasing for a uniform B-spline")
