@@ -41,6 +41,11 @@ class Kinematics(NamedTuple):
 
     ``q``: quaternions ``t.shape + (4,)``; ``omega`` (rad/s), ``alpha`` (rad/s²), ``jerk``
     (rad/s³): ``t.shape + (3,)``, in the frame asked for.
+
+    >>> import quatcurve as qc
+    >>> k = qc.PiecewiseSlerp([0, 1], [[0, 0, 0, 1], [0, 0, 1, 1]]).kinematics([0.5], 1)
+    >>> k.omega.round(12), k.alpha is None
+    (array([[0.        , 0.        , 1.57079633]]), True)
     """
 
     q: np.ndarray

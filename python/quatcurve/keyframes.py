@@ -65,17 +65,29 @@ class Keyframes:
         return len(self.t)
 
     def rotations(self) -> Rotation:
-        """The rows' rotations as one stacked ``Rotation``."""
+        """The rows' rotations as one stacked ``Rotation``.
+
+        >>> len(parse_keyframes("t,rx,ry,rz\\n0,0,0,0\\n1,0,0,1\\n").rotations())
+        2
+        """
         return Rotation.from_quat(self.quats)
 
     def where(self, row: int, column: str = "t") -> Tuple[str, int, int]:
-        """``(path, line, col)`` of ``column`` in row ``row`` (0-based row index)."""
+        """``(path, line, col)`` of ``column`` in row ``row`` (0-based row index).
+
+        >>> parse_keyframes("t,rx,ry,rz\\n0,0,0,0\\n1,0,0,1\\n", "k.csv").where(0, "ry")
+        ('k.csv', 2, 5)
+        """
         pos = self.positions[min(max(row, 0), len(self.positions) - 1)]
         line, col = pos.get(column, next(iter(pos.values())))
         return self.path, line, col
 
     def error(self, row: int, column: str, message: str) -> KeyframeError:
-        """A :class:`KeyframeError` pointing at ``column`` of row ``row``."""
+        """A :class:`KeyframeError` pointing at ``column`` of row ``row``.
+
+        >>> str(parse_keyframes("t,rx,ry,rz\\n0,0,0,0\\n", "k.csv").error(0, "t", "too early"))
+        'k.csv:2:1: too early'
+        """
         return KeyframeError(*self.where(row, column), message)
 
 
@@ -224,7 +236,15 @@ def parse_keyframes(text: str, path: str = "<string>", fmt: Optional[str] = None
 
 
 def read_keyframes(path: str, fmt: Optional[str] = None) -> Keyframes:
-    """Reads a keyframe file (see the module docstring for the format)."""
+    """Reads a keyframe file (see the module docstring for the format).
+
+    >>> import os, tempfile
+    >>> p = os.path.join(tempfile.mkdtemp(), "k.csv")
+    >>> _ = open(p, "w").write("t,qx,qy,qz,qw\\n0,0,0,0,2\\n1,0,0,1,1\\n")
+    >>> read_keyframes(p).quats.round(6)
+    array([[0.      , 0.      , 0.      , 1.      ],
+           [0.      , 0.      , 0.707107, 0.707107]])
+    """
     try:
         with open(path, encoding="utf-8") as f:
             text = f.read()

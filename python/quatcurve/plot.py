@@ -26,7 +26,12 @@ def sphere_points(quats: np.ndarray, axis: Sequence[float] = AXES["x"]) -> np.nd
 
 
 def draw_sphere(ax: Any, n: int = 18) -> None:
-    """A light wireframe unit sphere on the 3-D axes ``ax``."""
+    """A light wireframe unit sphere on the 3-D axes ``ax``.
+
+    >>> import matplotlib; matplotlib.use("Agg")
+    >>> import matplotlib.pyplot as plt
+    >>> fig = plt.figure(); draw_sphere(fig.add_subplot(projection="3d")); plt.close(fig)
+    """
     u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 2 * n + 1), np.linspace(0, np.pi, n + 1))
     ax.plot_wireframe(np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v),
                       color="0.8", linewidth=0.4)

@@ -52,7 +52,12 @@ examples:
 
 
 def register(subparsers: Any) -> None:
-    """Adds the ``eval`` subcommand."""
+    """Adds the ``eval`` subcommand.
+
+    >>> p = argparse.ArgumentParser(); register(p.add_subparsers())
+    >>> p.parse_args(["eval", "k.csv", "--curve", "slerp", "--dt", "0.1"]).dt
+    0.1
+    """
     p = subparsers.add_parser(
         "eval",
         help="sample a curve built from a keyframe file (CSV/JSON) into CSV and a plot",
@@ -164,7 +169,12 @@ def sample_times(domain: tuple, samples: Optional[int], dt: Optional[float]) -> 
 
 
 def write_csv(path: Optional[str], t: np.ndarray, q: np.ndarray, w: np.ndarray, a: np.ndarray) -> None:
-    """Writes the sample table (header t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az) to ``path`` or stdout."""
+    """Writes the sample table (header t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az) to ``path`` or stdout.
+
+    >>> write_csv(None, np.array([0.0]), np.array([[0, 0, 0, 1.0]]), np.zeros((1, 3)), np.ones((1, 3)))
+    t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az
+    0,0,0,0,1,0,0,0,1,1,1
+    """
     table = np.column_stack([t, q, w, a])
     header = "t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az"
     if path is None:
@@ -177,7 +187,15 @@ def write_csv(path: Optional[str], t: np.ndarray, q: np.ndarray, w: np.ndarray, 
 
 
 def run(args: argparse.Namespace) -> int:
-    """Runs ``quatcurve eval``."""
+    """Runs ``quatcurve eval`` for parsed ``args``; returns the exit status.
+
+    >>> import os, tempfile
+    >>> from quatcurve.cli import build_parser
+    >>> ex = os.path.join(os.path.dirname(__file__), "..", "..", "..", "examples", "keyframes.csv")
+    >>> out = os.path.join(tempfile.mkdtemp(), "o.csv")
+    >>> run(build_parser().parse_args(["eval", ex, "--samples", "3", "--out", out])) if os.path.exists(ex) else 0
+    0
+    """
     try:
         kf = read_keyframes(args.file)
     except KeyframeError as e:
