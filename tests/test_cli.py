@@ -120,6 +120,12 @@ def test_bad_knots_argument(capsys):
     assert err == ["quatcurve eval: --knots: knots has 3 elements, expected 12"]
     assert main(["eval", str(EXAMPLES / "keyframes.csv"), "--knots", "0,a"]) == 2
     assert "--knots" in capsys.readouterr().err
+    for args, fragment in [(["--order", "1"], "quatcurve eval: --order: order = 1 is out of range"),
+                           (["--samples", "0"], "quatcurve eval: --samples must be at least 1"),
+                           (["--dt", "-1"], "quatcurve eval: --dt must be positive")]:
+        assert main(["eval", str(EXAMPLES / "keyframes.csv")] + args) == 2
+        err = capsys.readouterr().err.splitlines()
+        assert len(err) == 1 and err[0].startswith(fragment), err
 
 
 def test_missing_file(capsys, tmp_path):

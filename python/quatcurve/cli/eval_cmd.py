@@ -91,8 +91,9 @@ _INDEXED = re.compile(r"\b(rotations|times)\[(\d+)\]")
 def _curve_error(kf: Keyframes, e: ValueError, column: str) -> CliError:
     """A core/Python ValueError naming ``rotations[i]`` or ``times[i]`` → the file position of row i."""
     msg = str(e)
-    if msg.startswith("knots"):
-        return CliError(f"quatcurve eval: --knots: {msg}")
+    for option in ("knots", "order", "revolutions"):
+        if msg.startswith(option):  # about an option, not the file
+            return CliError(f"quatcurve eval: --{option}: {msg}")
     m = _INDEXED.search(msg)
     row = int(m.group(2)) if m else len(kf) - 1
     col = "t" if m and m.group(1) == "times" else column
@@ -156,15 +157,15 @@ def sample_times(domain: tuple, samples: Optional[int], dt: Optional[float]) -> 
     a, b = domain
     if dt is not None:
         if not (np.isfinite(dt) and dt > 0):
-            raise CliError(f"--dt must be positive, got {dt}")
+            raise CliError(f"quatcurve eval: --dt must be positive, got {dt}")
         n = int(np.floor((b - a) / dt + 1e-9)) + 1
         if n > 50_000_000:
-            raise CliError(f"--dt {dt} gives {n} samples, more than 50,000,000")
+            raise CliError(f"quatcurve eval: --dt {dt} gives {n} samples, more than 50,000,000")
         t = a + dt * np.arange(n)
         return t if np.isclose(t[-1], b) else np.append(t, b)
     n = 200 if samples is None else samples
     if n < 1:
-        raise CliError(f"--samples must be at least 1, got {n}")
+        raise CliError(f"quatcurve eval: --samples must be at least 1, got {n}")
     return np.linspace(a, b, n)
 
 
