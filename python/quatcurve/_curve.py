@@ -110,6 +110,10 @@ class Curve:
         except ValueError as e:
             raise reindex_t_error(e, ts.shape) from None
 
+    def _rate(self, t: Times, order: int, frame: str) -> np.ndarray:
+        world = as_choice(frame, "frame", _RATE_FRAMES) == "world"
+        return self._run(self._native.derivative, t, order, world)[0]
+
     def __call__(self, t: Times, order: int = 0) -> Union[Rotation, np.ndarray]:
         """Orientation (order 0) as a ``Rotation``, else the ``order``-th body angular rate.
 
@@ -131,7 +135,7 @@ class Curve:
         if order == 0:
             q, scalar = self._run(self._native.eval, t, False)
             return Rotation.from_quat(q if scalar else q.reshape(-1, 4))
-        return self._run(self._native.derivative, t, order, False)[0]
+        return self._rate(t, order, "body")
 
     def as_quat(self, t: Times, scalar_first: bool = False) -> np.ndarray:
         """Unit quaternions q(t), shape ``t.shape + (4,)``, scalar-last unless ``scalar_first``.
@@ -154,8 +158,7 @@ class Curve:
         >>> c.angular_velocity(0.5, frame="world").round(12)
         array([0., 0., 3.])
         """
-        world = as_choice(frame, "frame", _RATE_FRAMES) == "world"
-        return self._run(self._native.derivative, t, 1, world)[0]
+        return self._rate(t, 1, frame)
 
     def angular_acceleration(self, t: Times, frame: str = "body") -> np.ndarray:
         """Angular acceleration Ω̇ (rad/s²), ``t.shape + (3,)``; world frame: R(q) Ω̇.
@@ -166,8 +169,7 @@ class Curve:
         >>> c.angular_acceleration(0.3).round(12)  # angle t², Ω̇ = 2 rad/s² about z
         array([0., 0., 2.])
         """
-        world = as_choice(frame, "frame", _RATE_FRAMES) == "world"
-        return self._run(self._native.derivative, t, 2, world)[0]
+        return self._rate(t, 2, frame)
 
     def angular_jerk(self, t: Times, frame: str = "body") -> np.ndarray:
         """Angular jerk Ω̈ (rad/s³), ``t.shape + (3,)``; world frame: R(q)(Ω̈ + Ω × Ω̇).
@@ -178,8 +180,7 @@ class Curve:
         >>> c.angular_jerk(0.5).round(12)  # angle t³, Ω̈ = 6 rad/s³ about z
         array([0., 0., 6.])
         """
-        world = as_choice(frame, "frame", _RATE_FRAMES) == "world"
-        return self._run(self._native.derivative, t, 3, world)[0]
+        return self._rate(t, 3, frame)
 
     def quat_derivative(self, t: Times, order: int = 1, scalar_first: bool = False) -> np.ndarray:
         """``d^k q / dt^k`` of the unit quaternion itself (k = ``order``, 0..3), ``t.shape + (4,)``.
