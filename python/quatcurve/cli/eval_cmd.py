@@ -52,7 +52,12 @@ examples:
 
 
 def register(subparsers: Any) -> None:
-    """Adds the ``eval`` subcommand."""
+    """Adds the ``eval`` subcommand.
+
+    >>> p = argparse.ArgumentParser(); register(p.add_subparsers())
+    >>> p.parse_args(["eval", "k.csv", "--curve", "slerp", "--dt", "0.1"]).dt
+    0.1
+    """
     p = subparsers.add_parser(
         "eval",
         help="sample a curve built from a keyframe file (CSV/JSON) into CSV and a plot",
@@ -80,15 +85,18 @@ def register(subparsers: Any) -> None:
     p.set_defaults(func=run)
 
 
-_INDEXED = re.compile(r"^(rotations|times|t|rot_a|rot_b)\[(\d+)\]")
+_INDEXED = re.compile(r"\b(rotations|times)\[(\d+)\]")
 
 
 def _curve_error(kf: Keyframes, e: ValueError, column: str) -> CliError:
     """A core/Python ValueError naming ``rotations[i]`` or ``times[i]`` → the file position of row i."""
     msg = str(e)
-    m = _INDEXED.match(msg)
+    for option in ("knots", "order", "revolutions"):
+        if msg.startswith(option):  # about an option, not the file
+            return CliError(f"quatcurve eval: --{option}: {msg}")
+    m = _INDEXED.search(msg)
     row = int(m.group(2)) if m else len(kf) - 1
-    col = "t" if m and m.group(1) in ("times", "t") else column
+    col = "t" if m and m.group(1) == "times" else column
     return CliError(str(kf.error(row, col, msg)))
 
 
@@ -96,7 +104,7 @@ def _knots(text: str) -> np.ndarray:
     try:
         return np.array([float(x) for x in text.split(",") if x.strip()])
     except ValueError:
-        raise CliError(f"--knots: not a comma-separated list of numbers: {text!r}") from None
+        raise CliError(f"quatcurve eval: --knots: not a comma-separated list of numbers: {text!r}") from None
 
 
 def build_curve(kf: Keyframes, args: argparse.Namespace) -> Curve:
@@ -110,12 +118,12 @@ def build_curve(kf: Keyframes, args: argparse.Namespace) -> Curve:
     """
     rot_col = "qx" if "qx" in kf.positions[0] else "rx"
     q, t = kf.quats, kf.t
+    if len(t) < 2:
+        raise CliError(str(kf.error(len(t) - 1, "t", f"need at least 2 rows, got {len(t)}")))
     try:
         if args.curve == "bspline":
             if args.knots is not None:
                 return BSpline(q, order=args.order, knots=_knots(args.knots), frame=args.frame)
-            if len(t) < 2:
-                raise ValueError(f"rotations has {len(t)} elements, at least 2 are needed")
             dt = t[1] - t[0]
             if not dt > 0:
                 raise kf.error(1, "t", "times must be strictly increasing for a uniform B-spline")
@@ -149,20 +157,25 @@ def sample_times(domain: tuple, samples: Optional[int], dt: Optional[float]) -> 
     a, b = domain
     if dt is not None:
         if not (np.isfinite(dt) and dt > 0):
-            raise CliError(f"--dt must be positive, got {dt}")
+            raise CliError(f"quatcurve eval: --dt must be positive, got {dt}")
         n = int(np.floor((b - a) / dt + 1e-9)) + 1
         if n > 50_000_000:
-            raise CliError(f"--dt {dt} gives {n} samples, more than 50,000,000")
+            raise CliError(f"quatcurve eval: --dt {dt} gives {n} samples, more than 50,000,000")
         t = a + dt * np.arange(n)
         return t if np.isclose(t[-1], b) else np.append(t, b)
     n = 200 if samples is None else samples
     if n < 1:
-        raise CliError(f"--samples must be at least 1, got {n}")
+        raise CliError(f"quatcurve eval: --samples must be at least 1, got {n}")
     return np.linspace(a, b, n)
 
 
 def write_csv(path: Optional[str], t: np.ndarray, q: np.ndarray, w: np.ndarray, a: np.ndarray) -> None:
-    """Writes the sample table (header t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az) to ``path`` or stdout."""
+    """Writes the sample table (header t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az) to ``path`` or stdout.
+
+    >>> write_csv(None, np.array([0.0]), np.array([[0, 0, 0, 1.0]]), np.zeros((1, 3)), np.ones((1, 3)))
+    t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az
+    0,0,0,0,1,0,0,0,1,1,1
+    """
     table = np.column_stack([t, q, w, a])
     header = "t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az"
     if path is None:
@@ -175,7 +188,15 @@ def write_csv(path: Optional[str], t: np.ndarray, q: np.ndarray, w: np.ndarray, 
 
 
 def run(args: argparse.Namespace) -> int:
-    """Runs ``quatcurve eval``."""
+    """Runs ``quatcurve eval`` for parsed ``args``; returns the exit status.
+
+    >>> import os, tempfile
+    >>> from quatcurve.cli import build_parser
+    >>> ex = os.path.join(os.path.dirname(__file__), "..", "..", "..", "examples", "keyframes.csv")
+    >>> out = os.path.join(tempfile.mkdtemp(), "o.csv")
+    >>> run(build_parser().parse_args(["eval", ex, "--samples", "3", "--out", out])) if os.path.exists(ex) else 0
+    0
+    """
     try:
         kf = read_keyframes(args.file)
     except KeyframeError as e:
