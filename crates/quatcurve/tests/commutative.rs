@@ -107,7 +107,7 @@ fn single_axis_bspline_is_exp_of_the_scalar_bspline() {
                 let th = angles(&mut rng, n);
                 let rots: Vec<Quat> = th.iter().map(|&a| about(axis, a)).collect();
                 let c = BSpline::new(k, &knots, &rots, opts(frame)).unwrap();
-                let (a, b) = c.domain();
+                let (_, b) = c.domain();
                 let basis = NaiveBasis::Knots { k, knots: knots.clone() };
                 let mut ts = interior_samples(&basis.breaks(), &[0.0, 0.2, 0.5, 0.9]);
                 ts.push(b);
@@ -115,7 +115,6 @@ fn single_axis_bspline_is_exp_of_the_scalar_bspline() {
                     let theta = scalar_bspline(&knots, k, &th, t, t == b);
                     check(&c, axis, t, theta, &format!("k={k} {kind} {frame:?}"));
                 }
-                let _ = a;
             }
         }
     }

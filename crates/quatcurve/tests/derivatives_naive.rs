@@ -36,7 +36,7 @@ fn every_curve_matches_the_plain_product_rule() {
     let mut failures = Vec::new();
     for case in all_cases() {
         let c: &dyn Curve = &*case.curve;
-        let (a, b) = c.domain();
+        let (_, b) = c.domain();
         let mut ts = interior_samples(&case.breaks, &[0.0, 0.1, 0.37, 0.5, 0.81]);
         ts.push(b);
         let tscale = min_piece(&case.breaks).min(1.0 / (1.0 + max_rate(c)));
@@ -67,7 +67,6 @@ fn every_curve_matches_the_plain_product_rule() {
             if best.0 > worst.0 {
                 worst = best;
             }
-            let _ = a;
         }
         println!("{:40} worst {:8} {:.2e} at t={:.4}", case.name, worst.1, worst.0, worst.2);
         if worst.0 > 1e-13 {

@@ -635,7 +635,7 @@ pub fn max_rate(c: &dyn Curve) -> f64 {
     (0..=64).map(|i| c.kinematics(a + (b - a) * i as f64 / 64.0, 1).unwrap().omega.norm()).fold(0.0, f64::max)
 }
 
-/// The engine's kinematics as a flat array, for FD closures.
+/// The engine's kinematics up to order 3 at `t` (inside the domain).
 pub fn kin(c: &dyn Curve, t: f64) -> Kinematics {
     c.kinematics(t, 3).unwrap()
 }
