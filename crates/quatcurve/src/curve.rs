@@ -277,7 +277,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     /// The curve with control rotations `rotations` (`basis.num_controls()` of them, any
     /// non-zero norm: they are normalised) and `ω_i = log(q_{i−1}⁻¹ q_i)`.
     pub fn from_rotations(basis: B, rotations: &[Quat], opts: CurveOptions) -> Result<Self> {
-        let need = basis.num_controls();
+        let need = basis.num_controls().max(1);
         if rotations.len() != need {
             return Err(if rotations.len() < need {
                 Error::TooFew { arg: "rotations", got: rotations.len(), need }
@@ -298,7 +298,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     /// The curve `q_0 · Π exp(ω_i B̃_i)` from its start rotation and increments `ω_i` (S³ units,
     /// any length: several turns are fine). With [`Frame::Global`] the product is reversed.
     pub fn from_increments(basis: B, q0: Quat, omegas: &[Vec3], opts: CurveOptions) -> Result<Self> {
-        let need = basis.num_controls();
+        let need = basis.num_controls().max(1);
         if omegas.len() + 1 != need {
             return Err(Error::WrongCount { arg: "omegas", got: omegas.len(), expected: need - 1 });
         }
@@ -418,7 +418,13 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
             if ORDER >= 1 && j == 0 {
                 // The running velocity is still zero: ω = β′w, ω′ = β″w, ω″ = β‴w.
                 let wv = ax * th;
-                (w, wd, wdd) = (wv * b[1], wv * b[2], wv * b[3]);
+                w = wv * b[1];
+                if ORDER >= 2 {
+                    wd = wv * b[2];
+                }
+                if ORDER >= 3 {
+                    wdd = wv * b[3];
+                }
             } else if ORDER >= 1 {
                 // Rotation by E⁻¹ = rotation about `ax` by −2φ: with cos 2φ = 1 − 2s², sin 2φ = 2sc,
                 // v ↦ v − 2sc (ax × v) + 2s² (ax × (ax × v)).

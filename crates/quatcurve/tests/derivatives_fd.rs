@@ -101,7 +101,6 @@ fn lower_orders_agree_across_requested_orders() {
 /// order-≤2 results. Reproduction: `Bezier::new(&[q0, q1, q2, q3], (0, 1), default)
 /// .kinematics(0.5, 1).alpha` is non-zero (= the order-3 Ω̇ in the local frame).
 #[test]
-#[ignore = "bug: cubic Bezier/Hermite kinematics(t, 1) return non-zero alpha (and order<=2 non-zero jerk): curve.rs fold() first-factor shortcut ignores ORDER"]
 fn unrequested_fields_are_zero() {
     let mut failures = Vec::new();
     for case in all_cases() {
