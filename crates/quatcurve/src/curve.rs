@@ -42,7 +42,9 @@ pub enum Extrapolate {
 /// How rotations are read when a curve is built.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct CurveOptions {
+    /// Local (default) or global form of the product.
     pub frame: Frame,
+    /// Error (default) or clamp outside the domain.
     pub extrapolate: Extrapolate,
     /// Keep quaternion signs as given. By default each control rotation is flipped, if needed, so
     /// that `q_i · q_{i−1} ≥ 0` (the shorter way in SO(3)).

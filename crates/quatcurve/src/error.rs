@@ -4,7 +4,11 @@
 use core::fmt;
 
 /// What went wrong, with the argument name and first bad index.
+///
+/// Fields mean the same in every variant: `arg` is the argument's name, `index` the first
+/// offending element, `got` / `need` / `expected` / `min` / `max` counts or bounds.
 #[derive(Clone, Debug, PartialEq)]
+#[allow(missing_docs)] // the fields are described above and in each variant's doc
 pub enum Error {
     /// An element of `arg` is NaN or infinite.
     NonFinite { arg: &'static str, index: usize },

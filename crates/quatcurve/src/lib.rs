@@ -56,6 +56,8 @@
 //!
 //! Your own basis: implement [`CumulativeBasis`] (see the Catmull-Rom example in [`basis`]).
 
+#![warn(missing_docs)]
+
 pub mod basis;
 pub mod bezier;
 pub mod bspline;

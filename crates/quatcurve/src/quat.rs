@@ -12,8 +12,11 @@ use core::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 /// A vector in R³ (also used for pure quaternions `(0, x, y, z)`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Vec3 {
+    /// First component.
     pub x: f64,
+    /// Second component.
     pub y: f64,
+    /// Third component.
     pub z: f64,
 }
 
@@ -143,9 +146,13 @@ impl Div<f64> for Vec3 {
 /// A Hamilton quaternion `w + xi + yj + zk`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Quat {
+    /// Scalar part.
     pub w: f64,
+    /// Coefficient of `i`.
     pub x: f64,
+    /// Coefficient of `j`.
     pub y: f64,
+    /// Coefficient of `k`.
     pub z: f64,
 }
 

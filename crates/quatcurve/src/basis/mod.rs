@@ -64,7 +64,9 @@ pub use bspline::{KnotBasis, UniformBasis};
 /// `B̃_i(t) = 1`; factors `i ≥ first + count` have `B̃_i(t) = 0`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ActiveSpan {
+    /// Index of the first active factor (`≥ 1`); `q_{first−1}` is the stored prefix.
     pub first: usize,
+    /// Number of active factors.
     pub count: usize,
 }
 
