@@ -14,6 +14,7 @@ exact physical angular velocity, acceleration and jerk, evaluated by a Rust core
 """
 
 from ._curve import BSpline, Bezier, Curve, Hermite, Kinematics, PiecewiseSlerp
+from ._interp import FitReport, HermiteSpline
 
-__all__ = ["Curve", "Kinematics", "Bezier", "Hermite", "BSpline", "PiecewiseSlerp"]
+__all__ = ["Curve", "Kinematics", "Bezier", "Hermite", "BSpline", "PiecewiseSlerp", "HermiteSpline", "FitReport"]
 __version__ = "0.1.0"

@@ -20,6 +20,7 @@
 //!   `Quat` is `{w, x, y, z}`.
 
 use std::borrow::Cow;
+use std::sync::Arc;
 use std::time::Instant;
 
 use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods};
@@ -28,8 +29,9 @@ use pyo3::marker::Ungil;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use quatcurve::{
-    BSpline, Bezier, Curve, CurveOptions, Error, Extrapolate, Frame, Hermite, Kinematics, PiecewiseSlerp, Quat,
-    UniformBSpline, Vec3,
+    BSpline, Bezier, Curve, CurveJacobian, CurveOptions, EndCondition, Error, Extrapolate, FitKnots, FitOptions,
+    Frame, Hermite, HermiteSpline, InterpolateOptions, Jacobian, Kinematics, PiecewiseSlerp, Quat, UniformBSpline,
+    Vec3,
 };
 
 /// Batches at least this long run with the GIL released.
@@ -37,6 +39,27 @@ pub const DETACH_MIN: usize = 4096;
 
 /// Any core curve, shareable across threads.
 pub type DynCurve = dyn Curve + Send + Sync;
+
+/// The Jacobian side of a cumulative core curve.
+pub type DynJacobian = dyn CurveJacobian + Send + Sync;
+
+/// A cumulative curve shared between the `Curve` and the `CurveJacobian` trait objects.
+struct Shared<C>(Arc<C>);
+
+impl<C: Curve> Curve for Shared<C> {
+    fn domain(&self) -> (f64, f64) {
+        self.0.domain()
+    }
+    fn extrapolate(&self) -> Extrapolate {
+        self.0.extrapolate()
+    }
+    fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> Kinematics {
+        self.0.kinematics_in_domain(t, order, hint)
+    }
+    fn eval_in_domain(&self, t: f64, hint: &mut usize) -> Quat {
+        self.0.eval_in_domain(t, hint)
+    }
+}
 
 /// Maps a core error to `ValueError` carrying the core's message unchanged.
 pub fn err(e: Error) -> PyErr {
@@ -110,12 +133,19 @@ pub fn options(frame: &str, extrapolate: &str, keep_signs: bool) -> PyResult<Cur
 pub struct NativeCurve {
     inner: Box<DynCurve>,
     kind: &'static str,
+    jac: Option<Arc<DynJacobian>>,
 }
 
 impl NativeCurve {
     /// Wraps a core curve; `kind` shows in `repr`.
     pub fn new(curve: impl Curve + Send + Sync + 'static, kind: &'static str) -> Self {
-        NativeCurve { inner: Box::new(curve), kind }
+        NativeCurve { inner: Box::new(curve), kind, jac: None }
+    }
+
+    /// Wraps a cumulative core curve: like [`NativeCurve::new`], plus its Jacobians.
+    pub fn cumulative<C: Curve + CurveJacobian + Send + Sync + 'static>(curve: C, kind: &'static str) -> Self {
+        let a = Arc::new(curve);
+        NativeCurve { inner: Box::new(Shared(a.clone())), kind, jac: Some(a) }
     }
 
     /// The wrapped core curve.
@@ -314,6 +344,35 @@ impl NativeCurve {
         .map_err(err)
     }
 
+    /// Jacobian blocks at one time `t` w.r.t. the active control rotations
+    /// (`q_i ← q_i·exp(δ_i/2)`, δ_i physical): `(indices (m,), blocks (m, order + 1, 3, 3))` with
+    /// `blocks[a, d]` = ∂(θ, Ω, Ω̇, Ω̈)[d]/∂δ of control `indices[a]` (θ the body rotation vector
+    /// of the change of q(t)).
+    #[pyo3(signature = (t, order = 2))]
+    fn jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        t: f64,
+        order: usize,
+    ) -> PyResult<(Bound<'py, numpy::PyArray1<i64>>, Bound<'py, PyArrayDyn<f64>>)> {
+        let jc = self
+            .jac
+            .as_ref()
+            .ok_or_else(|| PyValueError::new_err(format!("{} curves have no control-rotation Jacobian", self.kind)))?;
+        let mut out = Jacobian::default();
+        jc.jacobian_into(t, order, &mut 0, &mut out).map_err(err)?;
+        let m = out.blocks.len();
+        let mut flat = Vec::with_capacity(m * (order + 1) * 9);
+        for b in &out.blocks {
+            for blk in b.iter().take(order + 1) {
+                flat.extend(blk.iter().flatten());
+            }
+        }
+        let idx: Vec<i64> = out.indices().map(|i| i as i64).collect();
+        let blocks = numpy::PyArray1::from_vec(py, flat).reshape(vec![m, order + 1, 3, 3])?;
+        Ok((numpy::PyArray1::from_vec(py, idx), blocks))
+    }
+
     fn __repr__(&self) -> String {
         let (a, b) = self.inner.domain();
         format!("<quatcurve._native.NativeCurve {} on [{a}, {b}]>", self.kind)
@@ -333,7 +392,7 @@ fn bezier(
 ) -> PyResult<NativeCurve> {
     let q = quats(&rotations, "rotations")?;
     let c = Bezier::new(&q, (t0, t1), options(frame, extrapolate, keep_signs)?).map_err(err)?;
-    Ok(NativeCurve::new(c, "bezier"))
+    Ok(NativeCurve::cumulative(c, "bezier"))
 }
 
 /// Cubic Hermite curve from `q_a` at `t0` to `q_b` at `t1` with physical body angular velocities
@@ -363,7 +422,7 @@ fn hermite(
         options(frame, extrapolate, keep_signs)?,
     )
     .map_err(err)?;
-    Ok(NativeCurve::new(c, "hermite"))
+    Ok(NativeCurve::cumulative(c, "hermite"))
 }
 
 /// Uniform B-spline of `order` with control rotation `i` at `t0 + i·dt`, phantom ends, domain
@@ -381,7 +440,7 @@ fn bspline_uniform(
 ) -> PyResult<NativeCurve> {
     let q = quats(&rotations, "rotations")?;
     let c = UniformBSpline::with_times(order, &q, t0, dt, options(frame, extrapolate, keep_signs)?).map_err(err)?;
-    Ok(NativeCurve::new(c, "bspline_uniform"))
+    Ok(NativeCurve::cumulative(c, "bspline_uniform"))
 }
 
 /// B-spline of `order` on explicit non-decreasing `knots` (`len(rotations) + order` of them),
@@ -398,7 +457,7 @@ fn bspline_knots(
 ) -> PyResult<NativeCurve> {
     let q = quats(&rotations, "rotations")?;
     let c = BSpline::new(order, &times(&knots), &q, options(frame, extrapolate, keep_signs)?).map_err(err)?;
-    Ok(NativeCurve::new(c, "bspline_knots"))
+    Ok(NativeCurve::cumulative(c, "bspline_knots"))
 }
 
 /// Piecewise slerp through `rotations[i]` at strictly increasing `times[i]` (paper §4.1).
@@ -414,7 +473,137 @@ fn piecewise_slerp(
     let q = quats(&rotations, "rotations")?;
     let ts = self::times(&times);
     let c = PiecewiseSlerp::piecewise_slerp(&ts, &q, options(frame, extrapolate, keep_signs)?).map_err(err)?;
-    Ok(NativeCurve::new(c, "piecewise_slerp"))
+    Ok(NativeCurve::cumulative(c, "piecewise_slerp"))
+}
+
+fn end_condition(kind: &str, w: [f64; 3], arg: &str) -> PyResult<EndCondition> {
+    match kind {
+        "natural" => Ok(EndCondition::Natural),
+        "periodic" => Ok(EndCondition::Periodic),
+        "clamped" => Ok(EndCondition::Clamped(Vec3::new(w[0], w[1], w[2]))),
+        _ => Err(PyValueError::new_err(format!("{arg} must be 'natural', 'periodic' or 'clamped', got {kind:?}"))),
+    }
+}
+
+fn quat_rows<'py>(py: Python<'py>, qs: &[Quat]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let flat: Vec<f64> = qs.iter().flat_map(|q| q.to_xyzw()).collect();
+    Ok(numpy::PyArray1::from_vec(py, flat).reshape(vec![qs.len(), 4])?)
+}
+
+/// Interpolating B-spline of `order` through `rotations[j]` at `times[j]` (issue 4) with end
+/// conditions `start`, `end` (`"natural"`, `"periodic"`, `"clamped"` with body angular velocity
+/// `start_w` / `end_w`, rad/s). Returns `(curve, controls, knots, iterations, max_error)`.
+#[pyfunction]
+#[pyo3(signature = (times, rotations, order, start, start_w, end, end_w, max_iterations = 50, tolerance = 1e-13, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+fn bspline_interpolate<'py>(
+    py: Python<'py>,
+    times: PyReadonlyArray1<'py, f64>,
+    rotations: PyReadonlyArray2<'py, f64>,
+    order: usize,
+    start: &str,
+    start_w: [f64; 3],
+    end: &str,
+    end_w: [f64; 3],
+    max_iterations: usize,
+    tolerance: f64,
+    frame: &str,
+    extrapolate: &str,
+    keep_signs: bool,
+) -> PyResult<(NativeCurve, Bound<'py, PyArrayDyn<f64>>, Bound<'py, numpy::PyArray1<f64>>, usize, f64)> {
+    let q = quats(&rotations, "rotations")?;
+    let ts = self::times(&times);
+    let (s, e) = (end_condition(start, start_w, "start")?, end_condition(end, end_w, "end")?);
+    let o = InterpolateOptions { curve: options(frame, extrapolate, keep_signs)?, max_iterations, tolerance };
+    let ts_ref: &[f64] = &ts;
+    let (c, rep) = maybe_detach(py, ts_ref.len(), || BSpline::interpolate_with(ts_ref, &q, order, s, e, &o)).map_err(err)?;
+    let (ctrl, knots) = (quat_rows(py, &c.control_rotations())?, numpy::PyArray1::from_slice(py, c.basis().knots()));
+    Ok((NativeCurve::cumulative(c, "bspline_interpolate"), ctrl, knots, rep.iterations, rep.max_keyframe_error))
+}
+
+/// Least-squares B-spline fit (issue 4): `knots` (explicit) or `num_control` (clamped uniform).
+/// Returns `(curve, controls, knots, (iterations, converged, cost, rms_orientation,
+/// rms_angular_velocity))`.
+#[pyfunction]
+#[pyo3(signature = (times, rotations, order, knots = None, num_control = 0, weights = None, smoothing = 0.0, angular_velocities = None, gyro_weight = 1.0, max_iterations = 50, tolerance = 1e-12, frame = "local", extrapolate = "raise"))]
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+fn bspline_fit<'py>(
+    py: Python<'py>,
+    times: PyReadonlyArray1<'py, f64>,
+    rotations: PyReadonlyArray2<'py, f64>,
+    order: usize,
+    knots: Option<PyReadonlyArray1<'py, f64>>,
+    num_control: usize,
+    weights: Option<PyReadonlyArray1<'py, f64>>,
+    smoothing: f64,
+    angular_velocities: Option<PyReadonlyArray2<'py, f64>>,
+    gyro_weight: f64,
+    max_iterations: usize,
+    tolerance: f64,
+    frame: &str,
+    extrapolate: &str,
+) -> PyResult<(NativeCurve, Bound<'py, PyArrayDyn<f64>>, Bound<'py, numpy::PyArray1<f64>>, (usize, bool, f64, f64, f64))> {
+    let q = quats(&rotations, "rotations")?;
+    let ts = self::times(&times);
+    let kn = knots.as_ref().map(|k| self::times(k).into_owned());
+    let w = weights.as_ref().map(|w| self::times(w).into_owned());
+    let gy: Option<Vec<Vec3>> = match &angular_velocities {
+        Some(a) => {
+            let a = a.as_array();
+            if a.ncols() != 3 {
+                return Err(PyValueError::new_err(format!("angular_velocities must have shape (n, 3), got {:?}", a.shape())));
+            }
+            Some(a.rows().into_iter().map(|r| Vec3::new(r[0], r[1], r[2])).collect())
+        }
+        None => None,
+    };
+    let o = FitOptions {
+        order,
+        weights: w.as_deref(),
+        smoothing,
+        angular_velocities: gy.as_deref(),
+        gyro_weight,
+        max_iterations,
+        tolerance,
+        curve: options(frame, extrapolate, false)?,
+    };
+    let spec = match &kn {
+        Some(k) => FitKnots::Knots(k),
+        None => FitKnots::NumControl(num_control),
+    };
+    let ts_ref: &[f64] = &ts;
+    let (c, rep) = maybe_detach(py, ts_ref.len(), || BSpline::fit(ts_ref, &q, spec, &o)).map_err(err)?;
+    let (ctrl, knots) = (quat_rows(py, &c.control_rotations())?, numpy::PyArray1::from_slice(py, c.basis().knots()));
+    let stats = (rep.iterations, rep.converged, rep.cost, rep.rms_orientation, rep.rms_angular_velocity);
+    Ok((NativeCurve::cumulative(c, "bspline_fit"), ctrl, knots, stats))
+}
+
+/// Piecewise cubic Hermite spline through keyframes with body angular velocities `(n, 3)`
+/// (rad/s) or, when `None`, the Catmull-Rom-like estimate (issue 4).
+#[pyfunction]
+#[pyo3(signature = (times, rotations, angular_velocities = None, frame = "local", extrapolate = "raise", keep_signs = false))]
+fn hermite_spline(
+    times: PyReadonlyArray1<'_, f64>,
+    rotations: PyReadonlyArray2<'_, f64>,
+    angular_velocities: Option<PyReadonlyArray2<'_, f64>>,
+    frame: &str,
+    extrapolate: &str,
+    keep_signs: bool,
+) -> PyResult<NativeCurve> {
+    let q = quats(&rotations, "rotations")?;
+    let ts = self::times(&times);
+    let w: Option<Vec<Vec3>> = match &angular_velocities {
+        Some(a) => {
+            let a = a.as_array();
+            if a.ncols() != 3 {
+                return Err(PyValueError::new_err(format!("angular_velocities must have shape (n, 3), got {:?}", a.shape())));
+            }
+            Some(a.rows().into_iter().map(|r| Vec3::new(r[0], r[1], r[2])).collect())
+        }
+        None => None,
+    };
+    let c = HermiteSpline::new(&ts, &q, w.as_deref(), options(frame, extrapolate, keep_signs)?).map_err(err)?;
+    Ok(NativeCurve::cumulative(c, "hermite_spline"))
 }
 
 /// The extension module.
@@ -426,6 +615,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bspline_uniform, m)?)?;
     m.add_function(wrap_pyfunction!(bspline_knots, m)?)?;
     m.add_function(wrap_pyfunction!(piecewise_slerp, m)?)?;
+    m.add_function(wrap_pyfunction!(bspline_interpolate, m)?)?;
+    m.add_function(wrap_pyfunction!(bspline_fit, m)?)?;
+    m.add_function(wrap_pyfunction!(hermite_spline, m)?)?;
     m.add("DETACH_MIN", DETACH_MIN)?;
     Ok(())
 }

@@ -51,6 +51,19 @@ impl Jacobian {
     }
 }
 
+/// Curves whose Jacobian blocks with respect to their control rotations are available: every
+/// [`CumulativeCurve`] (object-safe, for bindings that hold curves behind `dyn`).
+pub trait CurveJacobian {
+    /// See [`CumulativeCurve::jacobian_into`].
+    fn jacobian_into(&self, t: f64, order: usize, hint: &mut usize, out: &mut Jacobian) -> Result<()>;
+}
+
+impl<B: CumulativeBasis> CurveJacobian for CumulativeCurve<B> {
+    fn jacobian_into(&self, t: f64, order: usize, hint: &mut usize, out: &mut Jacobian) -> Result<()> {
+        CumulativeCurve::jacobian_into(self, t, order, hint, out)
+    }
+}
+
 #[derive(Clone, Copy, Default)]
 struct Factor {
     a: Mat3,

@@ -84,5 +84,5 @@ pub use hermite::Hermite;
 pub use hermite_spline::{catmull_rom_velocities, HermiteSpline};
 pub use banded::Mat3;
 pub use interpolate::{EndCondition, InterpolateOptions, SolveReport};
-pub use jacobian::Jacobian;
+pub use jacobian::{CurveJacobian, Jacobian};
 pub use quat::{Quat, Vec3};

@@ -1,0 +1,236 @@
+"""Curves through keyframes and fitted to samples (issue 4), and control-rotation Jacobians.
+
+Adds :meth:`BSpline.interpolate`, :meth:`BSpline.fit`, :meth:`Curve.jacobian` and the
+:class:`HermiteSpline` class. All numbers come from the Rust core; this module checks arguments
+and converts.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple, Optional, Tuple, Union
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from . import _native
+from ._convert import as_quats, as_times, as_vec3
+from ._curve import BSpline, Curve, _options
+
+__all__ = ["HermiteSpline", "FitReport"]
+
+ArrayLike = Any
+
+
+class FitReport(NamedTuple):
+    """What :meth:`BSpline.fit` did: Levenberg–Marquardt ``iterations``, ``converged``, final
+    ``cost``, ``rms_orientation`` (rad, weighted) and ``rms_angular_velocity`` (rad/s; 0 without
+    gyro samples)."""
+
+    iterations: int
+    converged: bool
+    cost: float
+    rms_orientation: float
+    rms_angular_velocity: float
+
+
+def _end(cond: Any, name: str) -> Tuple[str, list]:
+    """``"natural"`` | ``"periodic"`` | ``("clamped", ω)`` | ω (a 3-vector, rad/s: clamped)."""
+    if isinstance(cond, str):
+        if cond not in ("natural", "periodic"):
+            raise ValueError(f"{name} must be 'natural', 'periodic', ('clamped', omega) or omega, got {cond!r}")
+        return cond, [0.0, 0.0, 0.0]
+    if isinstance(cond, tuple) and len(cond) == 2 and isinstance(cond[0], str):
+        if cond[0] != "clamped":
+            raise ValueError(f"{name}: unknown end condition {cond[0]!r}")
+        cond = cond[1]
+    return "clamped", [float(x) for x in as_vec3(cond, name)]
+
+
+def _int(v: Any, name: str) -> int:
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
+        raise TypeError(f"{name} must be an int, got {type(v).__name__}")
+    return int(v)
+
+
+def _wrap_bspline(native: Any, controls: np.ndarray, knots: np.ndarray, order: int, opts: dict) -> BSpline:
+    """A :class:`BSpline` around a solved native curve; pickling replays ``BSpline(controls,
+    order, knots, keep_signs=True)``."""
+    obj = BSpline.__new__(BSpline)
+    obj.order = order
+    Curve.__init__(obj, native, (controls,), {"order": order, "knots": knots, **opts, "keep_signs": True})
+    return obj
+
+
+def _interpolate(
+    cls: type,
+    times: ArrayLike,
+    rotations: Union[Rotation, ArrayLike],
+    order: int = 4,
+    start: Any = "natural",
+    end: Any = "natural",
+    *,
+    keep_signs: bool = False,
+    frame: str = "local",
+    extrapolate: str = "raise",
+    scalar_first: bool = False,
+    max_iterations: int = 50,
+    tolerance: float = 1e-13,
+    return_info: bool = False,
+) -> Any:
+    """The B-spline of ``order`` (3..6) through ``rotations[j]`` at ``times[j]`` (C^{order−2}).
+
+    Knots: ``order``-fold at the ends, interior knots at the keyframe times (even order) or their
+    midpoints (odd order); periodic curves continue the times by the period. End conditions
+    ``start``/``end``: ``"natural"`` (zero angular acceleration; orders 5–6 also zero jerk),
+    a body angular velocity ω (rad/s) or ``("clamped", ω)`` (orders 5–6 also Ω̇ = 0), or
+    ``"periodic"`` for both (first and last keyframes the same rotation; even orders). Solved by
+    Newton's method on the keyframe residuals with the analytic Jacobians (O(n) per iteration);
+    keyframe error ≤ ``tolerance`` rad or ``ValueError`` ("did not converge"). Keyframes take
+    the short way between neighbours unless ``keep_signs``. ``return_info=True`` returns
+    ``(curve, (iterations, max_keyframe_error))``.
+
+    >>> import numpy as np, quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0.5, 0, 2], [0, 0, 2.5]])
+    >>> c = qc.BSpline.interpolate([0, 1, 2.5, 3], keys)
+    >>> float(np.abs((c([0, 1, 2.5, 3]) * keys.inv()).magnitude()).max()) < 1e-12
+    True
+    >>> float(np.abs(c.angular_acceleration([0.0, 3.0])).max()) < 1e-9
+    True
+    """
+    ts = as_times(times, "times", strict=True)
+    q = as_quats(rotations, "rotations", scalar_first)
+    if len(q) != ts.size:
+        raise ValueError(f"rotations has {len(q)} elements, expected {ts.size} (one per time)")
+    order = _int(order, "order")
+    sk, sw = _end(start, "start")
+    ek, ew = _end(end, "end")
+    opts = _options(frame, extrapolate, keep_signs)
+    native, ctrl, knots, iters, err = _native.bspline_interpolate(
+        ts, q, order, sk, sw, ek, ew, _int(max_iterations, "max_iterations"), float(tolerance), **opts
+    )
+    out = _wrap_bspline(native, ctrl, knots, order, {k: v for k, v in opts.items() if k != "keep_signs"})
+    return (out, (iters, err)) if return_info else out
+
+
+def _fit(
+    cls: type,
+    times: ArrayLike,
+    rotations: Union[Rotation, ArrayLike],
+    knots: Optional[ArrayLike] = None,
+    num_control: Optional[int] = None,
+    weights: Optional[ArrayLike] = None,
+    smoothing: float = 0.0,
+    angular_velocities: Optional[ArrayLike] = None,
+    *,
+    order: int = 4,
+    gyro_weight: float = 1.0,
+    max_iterations: int = 50,
+    tolerance: float = 1e-12,
+    frame: str = "local",
+    extrapolate: str = "raise",
+    scalar_first: bool = False,
+) -> Tuple[BSpline, FitReport]:
+    """Least-squares B-spline through noisy orientation samples (and optional body angular
+    velocity samples ``angular_velocities`` (n, 3), rad/s, e.g. a gyroscope, at the same times).
+
+    Minimises ``Σ w_s |Log(q(t_s)⁻¹ y_s)|² + gyro_weight² Σ |Ω(t_s) − ω_s|² + smoothing Σ_i
+    |φ_{i+1} − φ_i|²`` (``φ_i`` the control increments) by Levenberg–Marquardt with the analytic
+    Jacobians and banded normal equations. Give ``knots`` (``num_control + order`` values) or
+    ``num_control`` (clamped uniform knots over the sample times). Returns ``(curve, report)``.
+
+    >>> import numpy as np, quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> t = np.linspace(0, 2, 400)
+    >>> c, rep = qc.BSpline.fit(t, R.from_rotvec(np.c_[np.sin(t), t, 0 * t]), num_control=10)
+    >>> rep.converged, rep.rms_orientation < 1e-3
+    (True, True)
+    """
+    ts = as_times(times, "times", strict=False)
+    q = as_quats(rotations, "rotations", scalar_first)
+    if len(q) != ts.size:
+        raise ValueError(f"rotations has {len(q)} elements, expected {ts.size} (one per time)")
+    if (knots is None) == (num_control is None):
+        raise ValueError("give exactly one of knots and num_control")
+    kn = None if knots is None else as_times(knots, "knots", strict=False)
+    nc = 0 if num_control is None else _int(num_control, "num_control")
+    w = None if weights is None else np.ascontiguousarray(weights, dtype=np.float64).reshape(-1)
+    g = None
+    if angular_velocities is not None:
+        g = np.ascontiguousarray(angular_velocities, dtype=np.float64)
+        if g.ndim != 2 or g.shape[1] != 3:
+            raise ValueError(f"angular_velocities must have shape (n, 3), got {g.shape}")
+    opts = _options(frame, extrapolate, False)
+    o = _int(order, "order")
+    native, ctrl, k, stats = _native.bspline_fit(
+        ts, q, o, kn, nc, w, float(smoothing), g, float(gyro_weight), _int(max_iterations, "max_iterations"),
+        float(tolerance), frame=opts["frame"], extrapolate=opts["extrapolate"],
+    )
+    curve = _wrap_bspline(native, ctrl, k, o, {"frame": opts["frame"], "extrapolate": opts["extrapolate"]})
+    return curve, FitReport(*stats)
+
+
+def _jacobian(self: Curve, t: float, order: int = 2) -> Tuple[np.ndarray, np.ndarray]:
+    """Derivatives at time ``t`` w.r.t. a local perturbation of each active control rotation,
+    ``q_i ← q_i · exp(δ_i/2)`` (δ_i a physical rotation vector, body side).
+
+    Returns ``(indices, blocks)``: ``indices`` (m,) the active control indices, ``blocks``
+    (m, order + 1, 3, 3) with ``blocks[a, 0] = ∂θ/∂δ`` (θ the body rotation vector of the change
+    of q(t)), ``blocks[a, 1] = ∂Ω/∂δ`` (1/s), ``blocks[a, 2] = ∂Ω̇/∂δ`` (1/s²) and, local frame
+    only, ``blocks[a, 3] = ∂Ω̈/∂δ``. For uniform B-splines the indices count the phantom end
+    rotations too.
+
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> c = qc.BSpline(R.from_rotvec([[0.1 * i, 0, 0.2] for i in range(6)]), knots=[0, 0, 0, 0, 1, 2, 3, 3, 3, 3])
+    >>> idx, blocks = c.jacobian(1.5, 2)
+    >>> idx.tolist(), blocks.shape
+    ([1, 2, 3, 4], (4, 3, 3, 3))
+    """
+    if isinstance(order, bool) or not isinstance(order, (int, np.integer)):
+        raise TypeError(f"order must be an int, got {type(order).__name__}")
+    tf = float(t)
+    return self._native.jacobian(tf, int(order))
+
+
+class HermiteSpline(Curve):
+    """Piecewise cubic Hermite quaternion curve through ``rotations[i]`` at ``times[i]``, C¹,
+    with body angular velocity ``angular_velocities[i]`` (rad/s) at every keyframe — by default
+    the Catmull-Rom-like estimate ``Ω_i = (h_i v_i + h_{i−1} v_{i+1})/(h_{i−1} + h_i)``
+    (``v_i = Log(q_{i−1}⁻¹ q_i)/h_{i−1}`` the chord rates; ends: their chord rate).
+
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> c = qc.HermiteSpline([0, 1, 2], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 3]]))
+    >>> c.angular_velocity(1.0).round(12)
+    array([0. , 0. , 1.5])
+    """
+
+    def __init__(
+        self,
+        times: ArrayLike,
+        rotations: Union[Rotation, ArrayLike],
+        angular_velocities: Optional[ArrayLike] = None,
+        *,
+        frame: str = "local",
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+        keep_signs: bool = False,
+    ) -> None:
+        ts = as_times(times, "times", strict=True)
+        q = as_quats(rotations, "rotations", scalar_first)
+        if len(q) != ts.size:
+            raise ValueError(f"rotations has {len(q)} elements, expected {ts.size} (one per time)")
+        w = None
+        if angular_velocities is not None:
+            w = np.ascontiguousarray(angular_velocities, dtype=np.float64)
+            if w.ndim != 2 or w.shape[1] != 3:
+                raise ValueError(f"angular_velocities must have shape (n, 3), got {w.shape}")
+        opts = _options(frame, extrapolate, keep_signs)
+        native = _native.hermite_spline(ts, q, w, **opts)
+        super().__init__(native, (ts, q, w), opts)
+
+
+BSpline.interpolate = classmethod(_interpolate)  # type: ignore[attr-defined]
+BSpline.fit = classmethod(_fit)  # type: ignore[attr-defined]
+Curve.jacobian = _jacobian  # type: ignore[attr-defined]
