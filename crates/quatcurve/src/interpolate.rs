@@ -693,7 +693,7 @@ impl Solver<'_> {
             let mut delta = f.clone();
             self.band.solve(&mut delta);
             // Trust region per control: no control turns by more than `CLIP` radians per step.
-            const CLIP: f64 = 1.0;
+            const CLIP: f64 = 0.5;
             for d in delta.iter_mut() {
                 let n = d.norm();
                 if n > CLIP {
