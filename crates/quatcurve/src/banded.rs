@@ -152,19 +152,76 @@ pub(crate) fn inverse(a: &Mat3) -> Option<Mat3> {
     ])
 }
 
+/// An entry type of [`BlockBand`]: a 3×3 block, or a scalar standing for `s·I` (a scalar system
+/// with three right-hand sides, 9× cheaper).
+pub(crate) trait Block: Copy {
+    const ZERO: Self;
+    fn mul(&self, o: &Self) -> Self;
+    fn sub(&self, o: &Self) -> Self;
+    fn add(&self, o: &Self) -> Self;
+    fn inv(&self) -> Option<Self>;
+    fn apply(&self, v: Vec3) -> Vec3;
+}
+
+impl Block for Mat3 {
+    const ZERO: Self = ZERO;
+    #[inline(always)]
+    fn mul(&self, o: &Self) -> Self {
+        mul(self, o)
+    }
+    #[inline(always)]
+    fn sub(&self, o: &Self) -> Self {
+        sub(self, o)
+    }
+    #[inline(always)]
+    fn add(&self, o: &Self) -> Self {
+        add(self, o)
+    }
+    fn inv(&self) -> Option<Self> {
+        inverse(self)
+    }
+    #[inline(always)]
+    fn apply(&self, v: Vec3) -> Vec3 {
+        mat_vec(self, v)
+    }
+}
+
+impl Block for f64 {
+    const ZERO: Self = 0.0;
+    #[inline(always)]
+    fn mul(&self, o: &Self) -> Self {
+        self * o
+    }
+    #[inline(always)]
+    fn sub(&self, o: &Self) -> Self {
+        self - o
+    }
+    #[inline(always)]
+    fn add(&self, o: &Self) -> Self {
+        self + o
+    }
+    fn inv(&self) -> Option<Self> {
+        if self.is_finite() && self.abs() > 1e-300 { Some(1.0 / self) } else { None }
+    }
+    #[inline(always)]
+    fn apply(&self, v: Vec3) -> Vec3 {
+        v * *self
+    }
+}
+
 /// A square matrix of `n × n` 3×3 blocks with a row profile, factored in place (see the module
 /// docs). Fill-in is accounted for at construction: row `r` is stored on
 /// `lo_r ..= max(hi_r, hi_p for p in lo_r..r)`.
 #[derive(Clone, Debug)]
-pub(crate) struct BlockBand {
+pub(crate) struct BlockBand<T: Block = Mat3> {
     lo: Vec<usize>,
     hi: Vec<usize>,
     off: Vec<usize>,
-    data: Vec<Mat3>,
-    dinv: Vec<Mat3>,
+    data: Vec<T>,
+    dinv: Vec<T>,
 }
 
-impl BlockBand {
+impl<T: Block> BlockBand<T> {
     /// The zero matrix with structural profile `rows[r] = (lo_r, hi_r)`, `lo_r ≤ r ≤ hi_r < n`.
     pub(crate) fn new(rows: &[(usize, usize)]) -> Self {
         let n = rows.len();
@@ -184,7 +241,7 @@ impl BlockBand {
             total += he - l + 1;
         }
         off.push(total);
-        BlockBand { lo, hi, off, data: vec![ZERO; total], dinv: vec![ZERO; n] }
+        BlockBand { lo, hi, off, data: vec![T::ZERO; total], dinv: vec![T::ZERO; n] }
     }
 
     /// Number of block rows.
@@ -194,7 +251,7 @@ impl BlockBand {
 
     /// Sets every entry to zero (keeps the profile).
     pub(crate) fn clear(&mut self) {
-        self.data.iter_mut().for_each(|b| *b = ZERO);
+        self.data.iter_mut().for_each(|b| *b = T::ZERO);
     }
 
     /// Whether block `(r, c)` is inside the stored profile.
@@ -205,15 +262,15 @@ impl BlockBand {
 
     /// Adds `m` to block `(r, c)`, which must be inside the profile.
     #[inline]
-    pub(crate) fn add(&mut self, r: usize, c: usize, m: &Mat3) {
+    pub(crate) fn add(&mut self, r: usize, c: usize, m: &T) {
         debug_assert!(self.contains(r, c));
         let b = &mut self.data[self.off[r] + c - self.lo[r]];
-        *b = add(b, m);
+        *b = b.add(m);
     }
 
     /// Diagonal block `(r, r)`.
     #[inline]
-    pub(crate) fn diag_block(&self, r: usize) -> &Mat3 {
+    pub(crate) fn diag_block(&self, r: usize) -> &T {
         &self.data[self.off[r] + r - self.lo[r]]
     }
 
@@ -224,18 +281,18 @@ impl BlockBand {
         for r in 0..n {
             let (lo_r, hi_r, off_r) = (self.lo[r], self.hi[r], self.off[r]);
             for p in lo_r..r {
-                let lrp = mul(&self.data[off_r + p - lo_r], &self.dinv[p]);
+                let lrp = self.data[off_r + p - lo_r].mul(&self.dinv[p]);
                 self.data[off_r + p - lo_r] = lrp;
                 let (lo_p, hi_p, off_p) = (self.lo[p], self.hi[p], self.off[p]);
                 for c in p + 1..=hi_p {
                     let upc = self.data[off_p + c - lo_p];
                     let d = &mut self.data[off_r + c - lo_r];
-                    *d = sub(d, &mul(&lrp, &upc));
+                    *d = d.sub(&lrp.mul(&upc));
                 }
             }
             let _ = hi_r;
             let piv = self.data[off_r + r - lo_r];
-            self.dinv[r] = inverse(&piv).ok_or(Error::NoConvergence { what, iterations: 0, residual: f64::NAN })?;
+            self.dinv[r] = piv.inv().ok_or(Error::NoConvergence { what, iterations: 0, residual: f64::NAN })?;
         }
         Ok(())
     }
@@ -247,7 +304,7 @@ impl BlockBand {
             let (lo_r, off_r) = (self.lo[r], self.off[r]);
             let mut y = b[r];
             for p in lo_r..r {
-                y -= mat_vec(&self.data[off_r + p - lo_r], b[p]);
+                y -= self.data[off_r + p - lo_r].apply(b[p]);
             }
             b[r] = y;
         }
@@ -255,9 +312,9 @@ impl BlockBand {
             let (lo_r, hi_r, off_r) = (self.lo[r], self.hi[r], self.off[r]);
             let mut y = b[r];
             for c in r + 1..=hi_r {
-                y -= mat_vec(&self.data[off_r + c - lo_r], b[c]);
+                y -= self.data[off_r + c - lo_r].apply(b[c]);
             }
-            b[r] = mat_vec(&self.dinv[r], y);
+            b[r] = self.dinv[r].apply(y);
         }
     }
 }
@@ -296,7 +353,7 @@ mod tests {
             }
             m
         };
-        let mut a = BlockBand::new(&rows);
+        let mut a: BlockBand = BlockBand::new(&rows);
         for r in 0..n {
             for c in rows[r].0..=rows[r].1 {
                 a.add(r, c, &blocks(r, c));
@@ -313,7 +370,7 @@ mod tests {
 
     #[test]
     fn singular_pivot_is_an_error() {
-        let mut a = BlockBand::new(&[(0, 0)]);
+        let mut a: BlockBand = BlockBand::new(&[(0, 0)]);
         a.add(0, 0, &[[1.0, 2.0, 3.0], [2.0, 4.0, 6.0], [0.0, 0.0, 1.0]]);
         assert!(a.factor("x").is_err());
     }

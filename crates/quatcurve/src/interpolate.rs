@@ -523,7 +523,9 @@ fn transport(sys: &System, st: State, from: &[Quat], to: &[Quat]) -> State {
 struct Solver<'a> {
     sys: &'a System,
     rb: &'a RowBasis,
-    band: BlockBand,
+    band: BlockBand<m3::Mat3>,
+    /// the commutative collocation matrix (scalar entries, three right-hand sides)
+    scalar: BlockBand<f64>,
     jac: Jacobian,
     h: f64,
     plain: CurveOptions,
@@ -543,15 +545,23 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
     let mut prof: Vec<(usize, usize)> = (0..sys.n_unknowns).map(|p| (p, p)).collect();
     let mut hint = 0;
     for row in &sys.rows {
-        let (first, _, count) = rb.weights(row.t, &mut hint, 0);
+        let d = match row.kind {
+            Kind::Key(_) => 0,
+            Kind::Rate(d, _) => d,
+        };
+        let (first, wts, count) = rb.weights(row.t, &mut hint, d);
         let r = sys.pos[row.diag];
-        for i in first..first + count {
+        // Controls whose basis function vanishes at t (at a knot) have zero blocks: not stored.
+        for (a, i) in (first..first + count).enumerate() {
+            if wts[a] == 0.0 {
+                continue;
+            }
             let c = sys.pos[sys.unknown_of[i]];
             prof[r].0 = prof[r].0.min(c);
             prof[r].1 = prof[r].1.max(c);
         }
     }
-    let mut sv = Solver { sys, rb: &rb, band: BlockBand::new(&prof), jac, h, plain };
+    let mut sv = Solver { sys, rb: &rb, band: BlockBand::new(&prof), scalar: BlockBand::new(&prof), jac, h, plain };
     let finish = |st: State, it: usize, key_max: f64| {
         let c = build(sys, sys.basis.clone(), &st.0, &st.1, CurveOptions { keep_signs: true, ..opts.curve });
         Ok((c, SolveReport { iterations: it, max_keyframe_error: key_max }))
@@ -607,7 +617,7 @@ impl Solver<'_> {
         let wrap = v[m];
         let mut rhs = vec![Vec3::ZERO; nu];
         let mut hint = 0;
-        self.band.clear();
+        self.scalar.clear();
         for row in &sys.rows {
             let (d, mut b) = match row.kind {
                 Kind::Key(j) => (0, v[j]),
@@ -616,15 +626,17 @@ impl Solver<'_> {
             let (first, wts, count) = self.rb.weights(row.t, &mut hint, d);
             let r = sys.pos[row.diag];
             for (a, i) in (first..first + count).enumerate() {
-                self.band.add(r, sys.pos[sys.unknown_of[i]], &m3::diag(wts[a]));
+                if wts[a] != 0.0 {
+                    self.scalar.add(r, sys.pos[sys.unknown_of[i]], &wts[a]);
+                }
                 if sys.periodic && i >= nu {
                     b -= wrap * (wts[a] * (i / nu) as f64);
                 }
             }
             rhs[r] = b;
         }
-        self.band.factor("B-spline interpolation (collocation matrix)")?;
-        self.band.solve(&mut rhs);
+        self.scalar.factor("B-spline interpolation (collocation matrix)")?;
+        self.scalar.solve(&mut rhs);
         let p: Vec<Vec3> = (0..nu).map(|s| rhs[sys.pos[s]]).collect();
         let mut psi = vec![Vec3::ZERO; np];
         for s in 1..nu {
@@ -682,7 +694,11 @@ impl Solver<'_> {
                     let r = sys.pos[row.diag];
                     let hd = h.powi(d as i32);
                     for (a, i) in self.jac.indices().enumerate() {
-                        self.band.add(r, sys.pos[sys.unknown_of[i]], &m3::scale(&self.jac.blocks[a][d], hd));
+                        let c = sys.pos[sys.unknown_of[i]];
+                        // outside the profile only controls with a vanishing basis function (zero blocks)
+                        if self.band.contains(r, c) {
+                            self.band.add(r, c, &m3::scale(&self.jac.blocks[a][d], hd));
+                        }
                     }
                 }
                 if self.band.factor("B-spline interpolation (Newton step)").is_err() {
