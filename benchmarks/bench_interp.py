@@ -16,22 +16,12 @@ RotationSpline construction.
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
 
 import numpy as np
+from bench_python import median_time  # the script's own folder is on sys.path
 from scipy.spatial.transform import Rotation, RotationSpline
 
 import quatcurve as qc
-
-
-def median_time(fn, repeats: int) -> float:
-    out = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - t0)
-    return statistics.median(out)
 
 
 def main() -> None:

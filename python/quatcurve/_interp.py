@@ -46,6 +46,16 @@ def _end(cond: Any, name: str) -> Tuple[str, list]:
     return "clamped", [float(x) for x in as_vec3(cond, name)]
 
 
+def _vec3s(v: Optional[ArrayLike], name: str) -> Optional[np.ndarray]:
+    """``None`` or a float64 ``(n, 3)`` array."""
+    if v is None:
+        return None
+    a = np.ascontiguousarray(v, dtype=np.float64)
+    if a.ndim != 2 or a.shape[1] != 3:
+        raise ValueError(f"{name} must have shape (n, 3), got {a.shape}")
+    return a
+
+
 def _int(v: Any, name: str) -> int:
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
         raise TypeError(f"{name} must be an int, got {type(v).__name__}")
@@ -155,11 +165,7 @@ def _fit(
     kn = None if knots is None else as_times(knots, "knots", strict=False)
     nc = 0 if num_control is None else _int(num_control, "num_control")
     w = None if weights is None else np.ascontiguousarray(weights, dtype=np.float64).reshape(-1)
-    g = None
-    if angular_velocities is not None:
-        g = np.ascontiguousarray(angular_velocities, dtype=np.float64)
-        if g.ndim != 2 or g.shape[1] != 3:
-            raise ValueError(f"angular_velocities must have shape (n, 3), got {g.shape}")
+    g = _vec3s(angular_velocities, "angular_velocities")
     opts = _options(frame, extrapolate, False)
     o = _int(order, "order")
     native, ctrl, k, stats = _native.bspline_fit(
@@ -221,11 +227,7 @@ class HermiteSpline(Curve):
         q = as_quats(rotations, "rotations", scalar_first)
         if len(q) != ts.size:
             raise ValueError(f"rotations has {len(q)} elements, expected {ts.size} (one per time)")
-        w = None
-        if angular_velocities is not None:
-            w = np.ascontiguousarray(angular_velocities, dtype=np.float64)
-            if w.ndim != 2 or w.shape[1] != 3:
-                raise ValueError(f"angular_velocities must have shape (n, 3), got {w.shape}")
+        w = _vec3s(angular_velocities, "angular_velocities")
         opts = _options(frame, extrapolate, keep_signs)
         native = _native.hermite_spline(ts, q, w, **opts)
         super().__init__(native, (ts, q, w), opts)

@@ -102,6 +102,15 @@ pub fn vec3(arr: &PyReadonlyArray1<'_, f64>, arg: &str) -> PyResult<Vec3> {
     Ok(Vec3::new(a[0], a[1], a[2]))
 }
 
+/// Reads an `(n, 3)` array as vectors (`arg` names it in errors).
+pub fn vec3s(arr: &PyReadonlyArray2<'_, f64>, arg: &str) -> PyResult<Vec<Vec3>> {
+    let a = arr.as_array();
+    if a.ncols() != 3 {
+        return Err(PyValueError::new_err(format!("{arg} must have shape (n, 3), got {:?}", a.shape())));
+    }
+    Ok(a.rows().into_iter().map(|r| Vec3::new(r[0], r[1], r[2])).collect())
+}
+
 /// A 1-D float array as a slice (copied only when not contiguous).
 pub fn times<'a>(arr: &'a PyReadonlyArray1<'_, f64>) -> Cow<'a, [f64]> {
     match arr.as_slice() {
@@ -547,16 +556,7 @@ fn bspline_fit<'py>(
     let ts = self::times(&times);
     let kn = knots.as_ref().map(|k| self::times(k).into_owned());
     let w = weights.as_ref().map(|w| self::times(w).into_owned());
-    let gy: Option<Vec<Vec3>> = match &angular_velocities {
-        Some(a) => {
-            let a = a.as_array();
-            if a.ncols() != 3 {
-                return Err(PyValueError::new_err(format!("angular_velocities must have shape (n, 3), got {:?}", a.shape())));
-            }
-            Some(a.rows().into_iter().map(|r| Vec3::new(r[0], r[1], r[2])).collect())
-        }
-        None => None,
-    };
+    let gy = angular_velocities.as_ref().map(|a| vec3s(a, "angular_velocities")).transpose()?;
     let o = FitOptions {
         order,
         weights: w.as_deref(),
@@ -592,16 +592,7 @@ fn hermite_spline(
 ) -> PyResult<NativeCurve> {
     let q = quats(&rotations, "rotations")?;
     let ts = self::times(&times);
-    let w: Option<Vec<Vec3>> = match &angular_velocities {
-        Some(a) => {
-            let a = a.as_array();
-            if a.ncols() != 3 {
-                return Err(PyValueError::new_err(format!("angular_velocities must have shape (n, 3), got {:?}", a.shape())));
-            }
-            Some(a.rows().into_iter().map(|r| Vec3::new(r[0], r[1], r[2])).collect())
-        }
-        None => None,
-    };
+    let w = angular_velocities.as_ref().map(|a| vec3s(a, "angular_velocities")).transpose()?;
     let c = HermiteSpline::new(&ts, &q, w.as_deref(), options(frame, extrapolate, keep_signs)?).map_err(err)?;
     Ok(NativeCurve::cumulative(c, "hermite_spline"))
 }
