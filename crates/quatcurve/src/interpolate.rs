@@ -104,11 +104,16 @@ impl RowBasis {
         times.dedup();
         let mut spans = Vec::with_capacity(times.len());
         let mut vals = Vec::with_capacity(times.len());
+        let rate_times: Vec<f64> =
+            rows.iter().filter(|r| matches!(r.kind, Kind::Rate(..))).map(|r| r.t).collect();
         let mut hint = 0;
         let mut buf = [[0.0f64; 4]; 16];
         for &t in &times {
             hint = basis.locate(t, hint);
-            let sp = basis.eval(hint, t, 3, &mut buf);
+            // derivatives only where a rate condition needs them (keyframe rows use values only)
+            let order = if rate_times.contains(&t) { 3 } else { 0 };
+            buf.iter_mut().for_each(|b| *b = [0.0; 4]);
+            let sp = basis.eval(hint, t, order, &mut buf);
             let mut v = [[0.0f64; 4]; 5];
             v[..sp.count].copy_from_slice(&buf[..sp.count]);
             spans.push(sp);
@@ -459,6 +464,21 @@ fn increment_near(a: Quat, b: Quat, phi: Vec3) -> Vec3 {
     (l + axis * (2.0 * core::f64::consts::PI * n)) * 2.0
 }
 
+/// The physical rotation vector of a unit quaternion (short way), by a series when the angle is
+/// small (the common case near convergence: no `atan2`).
+#[inline]
+fn small_rotation_vector(q: Quat) -> Vec3 {
+    let q = if q.w < 0.0 { -q } else { q };
+    let v = q.vec();
+    let s2 = v.norm_squared();
+    if s2 < 1e-4 {
+        // 2 asin(s)/s = 2(1 + s²/6 + 3s⁴/40 + 5s⁶/112 + 35s⁸/1152), error < s¹⁰ ≈ 1e-20
+        v * (2.0 * (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0 + s2 * 35.0 / 1152.0)))))
+    } else {
+        q.to_rotation_vector()
+    }
+}
+
 /// Residuals (keyframe errors as rotation vectors, rate errors target − value) and their
 /// weighted merit `Σ |F|²` (rates weighted by `h^d`, `h` the mean keyframe spacing).
 fn residuals(sys: &System, curve: &Work<'_>, keys: &[Quat], rs: f64, h: f64, f: &mut [Vec3]) -> (f64, f64, f64) {
@@ -468,7 +488,7 @@ fn residuals(sys: &System, curve: &Work<'_>, keys: &[Quat], rs: f64, h: f64, f: 
         let r = match row.kind {
             Kind::Key(j) => {
                 let q = curve.eval_in_domain(row.t, &mut hint);
-                let r = (q.conj() * keys[j]).to_rotation_vector();
+                let r = small_rotation_vector(q.conj() * keys[j]);
                 key_max = key_max.max(r.norm());
                 r
             }
@@ -678,6 +698,7 @@ impl Solver<'_> {
         let (mut merit, mut key_max, mut rate_max) = residuals(sys, &curve, keys, rs, h, &mut f);
         let mut nonmono = 0;
         let mut factored = false;
+        let (mut delta, mut un, mut pn) = (Vec::with_capacity(nu), Vec::with_capacity(nu), Vec::with_capacity(psi.len()));
         for it in 0..=max_iterations {
             if key_max <= tol && rate_max <= tol {
                 return Ok(Ok(((u, psi), it, key_max)));
@@ -706,7 +727,8 @@ impl Solver<'_> {
                 }
                 factored = true;
             }
-            let mut delta = f.clone();
+            delta.clear();
+            delta.extend_from_slice(&f);
             self.band.solve(&mut delta);
             // Trust region per control: no control turns by more than `CLIP` radians per step.
             const CLIP: f64 = 0.5;
@@ -719,9 +741,10 @@ impl Solver<'_> {
             let mut lambda = 1.0;
             let mut accepted = false;
             for _ in 0..12 {
-                let un: Vec<Quat> =
-                    (0..nu).map(|s| u[s] * Quat::from_rotation_vector(delta[sys.pos[s]] * lambda)).collect();
-                let mut pn = psi.clone();
+                un.clear();
+                un.extend((0..nu).map(|s| u[s] * Quat::from_rotation_vector(delta[sys.pos[s]] * lambda)));
+                pn.clear();
+                pn.extend_from_slice(&psi);
                 for (s, ps) in pn.iter_mut().enumerate().skip(1) {
                     let (a, b) = psi_ends(sys, &un, s);
                     *ps = increment_near(a, b, *ps);
@@ -735,8 +758,8 @@ impl Solver<'_> {
                     if mn >= merit {
                         nonmono += 1;
                     }
-                    u = un;
-                    psi = pn;
+                    core::mem::swap(&mut u, &mut un);
+                    core::mem::swap(&mut psi, &mut pn);
                     curve = cn;
                     core::mem::swap(&mut f, &mut fnew);
                     merit = mn;
