@@ -183,8 +183,13 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         let span = basis.locate(t, *hint);
         *hint = span;
         let ActiveSpan { first, count } = basis.eval(span, t, ORDER, buf);
-        let (controls, axes, angles) = self.raw_parts();
+        let (_, axes, angles) = self.raw_parts();
         let fs = &mut fs[..count];
+        if ORDER == 0 {
+            let p = self.theta_blocks(first, count, buf, out);
+            self.global_fix::<ORDER>(first, p, Vec3::ZERO, Vec3::ZERO, out);
+            return;
+        }
         // Forward pass: factor matrices and the running body rates (physical units).
         let (mut om, mut omd, mut omdd) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
         let mut p = Quat::IDENTITY; // product of the active factors
@@ -291,23 +296,65 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
                 out.blocks[j][k] = m3::sub(&out.blocks[j][k], &minus);
             }
         }
-        if self.frame() == Frame::Global {
-            // q = p⁻¹, controls stored as c_i = q_i⁻¹: δ_c = −R(c_i)ᵀ δ, θ_q = −R(p) θ_p,
-            // Ω_q = −R(p) Ω_p, and R(q)ᵀ in Ω_q = R(q)ᵀ Ω_w rotates with θ_q.
-            let mm = p_rot_of(controls[first - 1], p);
-            let om_q = m3::mat_vec(&mm, om) * -1.0;
-            let omd_q = m3::mat_vec(&mm, omd) * -1.0;
-            for (a, blk) in out.blocks.iter_mut().enumerate() {
-                let ct = m3::transpose(&controls[first - 1 + a].to_rotation_matrix());
-                let jt = m3::mul(&m3::mul(&mm, &blk[0]), &ct);
-                if ORDER >= 1 {
-                    blk[1] = m3::add(&m3::mul(&m3::mul(&mm, &blk[1]), &ct), &m3::cross_m(om_q, &jt));
-                }
-                if ORDER >= 2 {
-                    blk[2] = m3::add(&m3::mul(&m3::mul(&mm, &blk[2]), &ct), &m3::cross_m(omd_q, &jt));
-                }
-                blk[0] = jt;
+        self.global_fix::<ORDER>(first, p, om, omd, out);
+    }
+
+    /// Orientation blocks only (`ORDER = 0`, local frame): factor `j` moves `θ` by
+    /// `S_j λ_j J_r(λ_j φ_j) dφ_j` with `S_j = R(e_{j+1} ⋯ e_last)ᵀ` the rotation through the later
+    /// factors (suffix products, one backward pass); factors with `B̃ = 0` are the identity and
+    /// move nothing. Returns the product of the active factors.
+    #[inline(always)]
+    fn theta_blocks(&self, first: usize, count: usize, buf: &[[f64; 4]], out: &mut Jacobian) -> Quat {
+        let (_, axes, angles) = self.raw_parts();
+        out.first = first - 1;
+        out.blocks.clear();
+        out.blocks.resize(count + 1, [m3::ZERO; 4]);
+        let mut suf = Quat::IDENTITY;
+        let mut suf_is_identity = true;
+        for j in (0..count).rev() {
+            let b0 = buf[j][0];
+            if b0 == 0.0 {
+                continue;
             }
+            let (ax, th) = (axes[first + j], angles[first + j]);
+            let h = th * b0;
+            let (s, c) = crate::trig::sin_cos(h);
+            let (cp, cq) = jr_coeffs(h, s, c);
+            let rj = m3::scale(&axis_poly(ax, -cp, cq), b0);
+            let d0 = if suf_is_identity { rj } else { m3::mul_tn(&suf.to_rotation_matrix(), &rj) };
+            let jri = jr_inv(ax, th);
+            let blk = &mut out.blocks;
+            blk[j + 1][0] = m3::add(&blk[j + 1][0], &m3::mul(&d0, &jri));
+            blk[j][0] = m3::sub(&blk[j][0], &m3::mul_nt(&d0, &jri));
+            suf = Quat::new(c, ax.x * s, ax.y * s, ax.z * s) * suf;
+            suf_is_identity = false;
+        }
+        out.blocks[0][0] = m3::add(&out.blocks[0][0], &m3::transpose(&suf.to_rotation_matrix()));
+        suf
+    }
+
+    /// The global frame from the local blocks: `q = p⁻¹`, controls stored as `c_i = q_i⁻¹`.
+    #[inline(always)]
+    fn global_fix<const ORDER: usize>(&self, first: usize, p: Quat, om: Vec3, omd: Vec3, out: &mut Jacobian) {
+        if self.frame() != Frame::Global {
+            return;
+        }
+        let (controls, _, _) = self.raw_parts();
+        // q = p⁻¹, controls stored as c_i = q_i⁻¹: δ_c = −R(c_i)ᵀ δ, θ_q = −R(p) θ_p,
+        // Ω_q = −R(p) Ω_p, and R(q)ᵀ in Ω_q = R(q)ᵀ Ω_w rotates with θ_q.
+        let mm = p_rot_of(controls[first - 1], p);
+        let om_q = m3::mat_vec(&mm, om) * -1.0;
+        let omd_q = m3::mat_vec(&mm, omd) * -1.0;
+        for (a, blk) in out.blocks.iter_mut().enumerate() {
+            let ct = m3::transpose(&controls[first - 1 + a].to_rotation_matrix());
+            let jt = m3::mul(&m3::mul(&mm, &blk[0]), &ct);
+            if ORDER >= 1 {
+                blk[1] = m3::add(&m3::mul(&m3::mul(&mm, &blk[1]), &ct), &m3::cross_m(om_q, &jt));
+            }
+            if ORDER >= 2 {
+                blk[2] = m3::add(&m3::mul(&m3::mul(&mm, &blk[2]), &ct), &m3::cross_m(omd_q, &jt));
+            }
+            blk[0] = jt;
         }
     }
 }

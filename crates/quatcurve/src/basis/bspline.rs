@@ -75,21 +75,28 @@ impl KnotBasis {
     }
 
     /// Values and derivatives (up to `nd ≤ 3`) of the `k` non-zero B-splines on span `l`:
-    /// `ders[d][j] = d^d/dt^d B_{l−k+1+j, k}(t)`.
-    fn basis_derivatives(&self, l: usize, t: f64, nd: usize, ders: &mut [[f64; MAX_ORDER]; 4]) {
-        let p = self.order - 1;
-        let u = &self.knots;
-        let mut ndu = [[0.0f64; MAX_ORDER]; MAX_ORDER];
-        let mut left = [0.0f64; MAX_ORDER];
-        let mut right = [0.0f64; MAX_ORDER];
+    /// `ders[d][j] = d^d/dt^d B_{l−k+1+j, k}(t)`. `K` is the array size: the order itself for the
+    /// specialised orders (loops unroll, scratch is `K × K`, nothing large to zero), or
+    /// [`MAX_ORDER`] for the general path.
+    #[inline(always)]
+    fn basis_derivatives<const K: usize>(&self, l: usize, t: f64, nd: usize, ders: &mut [[f64; K]; 4]) {
+        let p = if K == MAX_ORDER { self.order - 1 } else { K - 1 };
+        debug_assert!(p < K && p + 1 == self.order);
+        let u = &self.knots[l - p..=l + p]; // u[p + i] is knot l + i
+        let mut ndu = [[0.0f64; K]; K];
+        // Reciprocals of the knot differences `ndu[j][r]` (j > r), shared with the derivatives.
+        let mut inv = [[0.0f64; K]; K];
+        let mut left = [0.0f64; K];
+        let mut right = [0.0f64; K];
         ndu[0][0] = 1.0;
         for j in 1..=p {
-            left[j] = t - u[l + 1 - j];
-            right[j] = u[l + j] - t;
+            left[j] = t - u[p + 1 - j];
+            right[j] = u[p + j] - t;
             let mut saved = 0.0;
             for r in 0..j {
                 ndu[j][r] = right[r + 1] + left[j - r];
-                let temp = if ndu[j][r] != 0.0 { ndu[r][j - 1] / ndu[j][r] } else { 0.0 };
+                inv[j][r] = if ndu[j][r] != 0.0 { 1.0 / ndu[j][r] } else { 0.0 };
+                let temp = ndu[r][j - 1] * inv[j][r];
                 ndu[r][j] = saved + right[r + 1] * temp;
                 saved = left[j - r] * temp;
             }
@@ -105,8 +112,7 @@ impl KnotBasis {
         if nd == 0 {
             return;
         }
-        let div = |a: f64, b: f64| if b != 0.0 { a / b } else { 0.0 };
-        let mut a = [[0.0f64; MAX_ORDER]; 2];
+        let mut a = [[0.0f64; K]; 2];
         for r in 0..=p {
             let (mut s1, mut s2) = (0usize, 1usize);
             a[0][0] = 1.0;
@@ -116,18 +122,18 @@ impl KnotBasis {
                 let pk = p - k;
                 if r >= k {
                     let rk = rk as usize;
-                    a[s2][0] = div(a[s1][0], ndu[pk + 1][rk]);
+                    a[s2][0] = a[s1][0] * inv[pk + 1][rk];
                     d = a[s2][0] * ndu[rk][pk];
                 }
                 let j1: usize = if rk >= -1 { 1 } else { (-rk) as usize };
                 let j2: usize = if r as isize - 1 <= pk as isize { k - 1 } else { p - r };
                 for j in j1..=j2 {
                     let idx = (rk + j as isize) as usize;
-                    a[s2][j] = div(a[s1][j] - a[s1][j - 1], ndu[pk + 1][idx]);
+                    a[s2][j] = (a[s1][j] - a[s1][j - 1]) * inv[pk + 1][idx];
                     d += a[s2][j] * ndu[idx][pk];
                 }
                 if r <= pk {
-                    a[s2][k] = div(-a[s1][k - 1], ndu[pk + 1][r]);
+                    a[s2][k] = -a[s1][k - 1] * inv[pk + 1][r];
                     d += a[s2][k] * ndu[r][pk];
                 }
                 ders[k][r] = d;
@@ -141,6 +147,23 @@ impl KnotBasis {
             }
             f *= (p - k) as f64;
         }
+    }
+
+    /// [`CumulativeBasis::eval`] with scratch sized `K` (see [`KnotBasis::basis_derivatives`]).
+    #[inline(always)]
+    fn eval_sized<const K: usize>(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
+        let k = if K == MAX_ORDER { self.order } else { K };
+        let mut ders = [[0.0f64; K]; 4];
+        self.basis_derivatives::<K>(span, t, order, &mut ders);
+        // B̃ of factor l−k+1+r is Σ_{j=r}^{k−1} B_{l−k+1+j}; suffix sums for r = k−1 down to 1.
+        let mut acc = [0.0f64; 4];
+        for r in (1..k).rev() {
+            for d in 0..4 {
+                acc[d] += ders[d][r];
+            }
+            out[r - 1] = acc;
+        }
+        ActiveSpan { first: span + 2 - k, count: k - 1 }
     }
 }
 
@@ -179,19 +202,17 @@ impl CumulativeBasis for KnotBasis {
         (lo + kn[lo..=hi].partition_point(|&x| x <= t)).saturating_sub(1).max(lo)
     }
 
+    #[inline]
     fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
-        let k = self.order;
-        let mut ders = [[0.0f64; MAX_ORDER]; 4];
-        self.basis_derivatives(span, t, order, &mut ders);
-        // B̃ of factor l−k+1+r is Σ_{j=r}^{k−1} B_{l−k+1+j}; suffix sums for r = k−1 down to 1.
-        let mut acc = [0.0f64; 4];
-        for r in (1..k).rev() {
-            for d in 0..4 {
-                acc[d] += ders[d][r];
-            }
-            out[r - 1] = acc;
+        // Constant orders for the common cases: small scratch, unrolled loops.
+        match self.order {
+            2 => self.eval_sized::<2>(span, t, order, out),
+            3 => self.eval_sized::<3>(span, t, order, out),
+            4 => self.eval_sized::<4>(span, t, order, out),
+            5 => self.eval_sized::<5>(span, t, order, out),
+            6 => self.eval_sized::<6>(span, t, order, out),
+            _ => self.eval_sized::<MAX_ORDER>(span, t, order, out),
         }
-        ActiveSpan { first: span + 2 - k, count: k - 1 }
     }
 }
 
