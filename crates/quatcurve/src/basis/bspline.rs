@@ -74,17 +74,22 @@ impl KnotBasis {
         &self.knots
     }
 
-    /// Values and derivatives (up to `nd ≤ 3`) of the `k` non-zero B-splines on span `l`:
-    /// `ders[d][j] = d^d/dt^d B_{l−k+1+j, k}(t)`. `K` is the array size: the order itself for the
-    /// specialised orders (loops unroll, scratch is `K × K`, nothing large to zero), or
-    /// [`MAX_ORDER`] for the general path.
+    /// [`CumulativeBasis::eval`] with scratch sized `K`: the order itself for the specialised
+    /// orders (loops unroll, nothing large to zero) or [`MAX_ORDER`] for the general path.
+    ///
+    /// Values: the triangular table of de Boor's recurrence (Piegl & Tiller A2.2/A2.3) gives
+    /// every degree-`q` B-spline `N_{q}[s]` non-zero on span `l` (`s = 0..=q`, index `l−q+s`),
+    /// and `B̃` are suffix sums of the degree-`p` ones (`p = k − 1`). Derivatives: the sum
+    /// telescopes, `B̃'_{i,k} = p N_{i,k−1} / (t_{i+p} − t_i)`, and higher ones follow from the
+    /// B-spline derivative `N^{(m)}_q[s] = q (N^{(m−1)}_{q−1}[s−1]/Δ_{q,s−1} − N^{(m−1)}_{q−1}[s]/Δ_{q,s})`
+    /// (`Δ` the knot difference of the support, terms with `Δ = 0` or `s` out of range dropped).
     #[inline(always)]
-    fn basis_derivatives<const K: usize>(&self, l: usize, t: f64, nd: usize, ders: &mut [[f64; K]; 4]) {
+    fn eval_sized<const K: usize>(&self, l: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
         let p = if K == MAX_ORDER { self.order - 1 } else { K - 1 };
         debug_assert!(p < K && p + 1 == self.order);
         let u = &self.knots[l - p..=l + p]; // u[p + i] is knot l + i
+        // ndu[s][q] (s ≤ q): N_q[s]; ndu[q][s] (s < q): the knot difference Δ_{q,s}; inv: 1/Δ or 0.
         let mut ndu = [[0.0f64; K]; K];
-        // Reciprocals of the knot differences `ndu[j][r]` (j > r), shared with the derivatives.
         let mut inv = [[0.0f64; K]; K];
         let mut left = [0.0f64; K];
         let mut right = [0.0f64; K];
@@ -102,68 +107,34 @@ impl KnotBasis {
             }
             ndu[j][j] = saved;
         }
-        for j in 0..=p {
-            ders[0][j] = ndu[j][p];
+        // B̃ of factor l−p+r is Σ_{j=r}^{p} N_p[j]; suffix sums for r = p down to 1.
+        let mut acc = 0.0;
+        for r in (1..=p).rev() {
+            acc += ndu[r][p];
+            out[r - 1] = [acc, 0.0, 0.0, 0.0];
         }
-        let nd = nd.min(p).min(3);
-        for d in ders.iter_mut().skip(nd + 1) {
-            d[..=p].fill(0.0);
-        }
-        if nd == 0 {
-            return;
-        }
-        let mut a = [[0.0f64; K]; 2];
-        for r in 0..=p {
-            let (mut s1, mut s2) = (0usize, 1usize);
-            a[0][0] = 1.0;
-            for k in 1..=nd {
-                let mut d = 0.0;
-                let rk = r as isize - k as isize;
-                let pk = p - k;
-                if r >= k {
-                    let rk = rk as usize;
-                    a[s2][0] = a[s1][0] * inv[pk + 1][rk];
-                    d = a[s2][0] * ndu[rk][pk];
+        let nd = order.min(p).min(3);
+        for d in 1..=nd {
+            // g = (d−1)-th derivatives of the degree-(p−1) B-splines, built up from degree p−d.
+            let q0 = p - d;
+            let mut g = [0.0f64; K];
+            for (s, gs) in g.iter_mut().enumerate().take(q0 + 1) {
+                *gs = ndu[s][q0];
+            }
+            for q in q0 + 1..p {
+                let mut ng = [0.0f64; K];
+                for s in 0..=q {
+                    let a = if s >= 1 { g[s - 1] * inv[q][s - 1] } else { 0.0 };
+                    let b = if s < q { g[s] * inv[q][s] } else { 0.0 };
+                    ng[s] = q as f64 * (a - b);
                 }
-                let j1: usize = if rk >= -1 { 1 } else { (-rk) as usize };
-                let j2: usize = if r as isize - 1 <= pk as isize { k - 1 } else { p - r };
-                for j in j1..=j2 {
-                    let idx = (rk + j as isize) as usize;
-                    a[s2][j] = (a[s1][j] - a[s1][j - 1]) * inv[pk + 1][idx];
-                    d += a[s2][j] * ndu[idx][pk];
-                }
-                if r <= pk {
-                    a[s2][k] = -a[s1][k - 1] * inv[pk + 1][r];
-                    d += a[s2][k] * ndu[r][pk];
-                }
-                ders[k][r] = d;
-                core::mem::swap(&mut s1, &mut s2);
+                g = ng;
+            }
+            for r in 1..=p {
+                out[r - 1][d] = p as f64 * inv[p][r - 1] * g[r - 1];
             }
         }
-        let mut f = p as f64;
-        for (k, dk) in ders.iter_mut().enumerate().take(nd + 1).skip(1) {
-            for v in dk[..=p].iter_mut() {
-                *v *= f;
-            }
-            f *= (p - k) as f64;
-        }
-    }
-
-    /// [`CumulativeBasis::eval`] with scratch sized `K` (see [`KnotBasis::basis_derivatives`]).
-    #[inline(always)]
-    fn eval_sized<const K: usize>(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
-        let k = if K == MAX_ORDER { self.order } else { K };
-        let mut ders = [[0.0f64; K]; 4];
-        self.basis_derivatives::<K>(span, t, order, &mut ders);
-        // B̃ of factor l−k+1+r is Σ_{j=r}^{k−1} B_{l−k+1+j}; suffix sums for r = k−1 down to 1.
-        let mut acc = [0.0f64; 4];
-        for r in (1..k).rev() {
-            for d in 0..4 {
-                acc[d] += ders[d][r];
-            }
-            out[r - 1] = acc;
-        }
-        ActiveSpan { first: span + 2 - k, count: k - 1 }
+        ActiveSpan { first: l + 1 - p, count: p }
     }
 }
 
