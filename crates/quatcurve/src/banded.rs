@@ -277,23 +277,36 @@ impl<T: Block> BlockBand<T> {
     /// LU factorisation in place (no pivoting between block rows). `Err` names `what` if a pivot
     /// block is singular.
     pub(crate) fn factor(&mut self, what: &'static str) -> Result<()> {
-        let n = self.len();
-        for r in 0..n {
-            let (lo_r, hi_r, off_r) = (self.lo[r], self.hi[r], self.off[r]);
-            for p in lo_r..r {
-                let lrp = self.data[off_r + p - lo_r].mul(&self.dinv[p]);
-                self.data[off_r + p - lo_r] = lrp;
-                let (lo_p, hi_p, off_p) = (self.lo[p], self.hi[p], self.off[p]);
-                for c in p + 1..=hi_p {
-                    let upc = self.data[off_p + c - lo_p];
-                    let d = &mut self.data[off_r + c - lo_r];
-                    *d = d.sub(&lrp.mul(&upc));
-                }
-            }
-            let _ = hi_r;
-            let piv = self.data[off_r + r - lo_r];
-            self.dinv[r] = piv.inv().ok_or(Error::NoConvergence { what, iterations: 0, residual: f64::NAN })?;
+        for r in 0..self.len() {
+            self.factor_row(r, what)?;
         }
+        Ok(())
+    }
+
+    /// Zeroes the stored blocks of row `r` (to assemble it afresh).
+    #[inline]
+    pub(crate) fn clear_row(&mut self, r: usize) {
+        self.data[self.off[r]..self.off[r + 1]].iter_mut().for_each(|b| *b = T::ZERO);
+    }
+
+    /// Step `r` of [`BlockBand::factor`]: eliminates row `r` against the rows above it, which must
+    /// have been factored already. Lets a solver assemble and factor row by row while the row is
+    /// in cache.
+    #[inline]
+    pub(crate) fn factor_row(&mut self, r: usize, what: &'static str) -> Result<()> {
+        let (lo_r, off_r) = (self.lo[r], self.off[r]);
+        for p in lo_r..r {
+            let lrp = self.data[off_r + p - lo_r].mul(&self.dinv[p]);
+            self.data[off_r + p - lo_r] = lrp;
+            let (lo_p, hi_p, off_p) = (self.lo[p], self.hi[p], self.off[p]);
+            for c in p + 1..=hi_p {
+                let upc = self.data[off_p + c - lo_p];
+                let d = &mut self.data[off_r + c - lo_r];
+                *d = d.sub(&lrp.mul(&upc));
+            }
+        }
+        let piv = self.data[off_r + r - lo_r];
+        self.dinv[r] = piv.inv().ok_or(Error::NoConvergence { what, iterations: 0, residual: f64::NAN })?;
         Ok(())
     }
 

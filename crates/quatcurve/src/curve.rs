@@ -340,6 +340,28 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         CumulativeCurve { basis, controls, axes, angles, frame: opts.frame, extrapolate: opts.extrapolate }
     }
 
+    /// Solver internals: refills a local-frame curve in place with `controls` (`q_0 .. q_n`) and
+    /// increments `omegas` (`ω_1 .. ω_n`, S³ units), as [`CumulativeCurve::from_increments`] would
+    /// store them, reusing the buffers (no allocation once sized).
+    pub(crate) fn refill_local_unchecked(
+        &mut self,
+        controls: impl Iterator<Item = Quat>,
+        omegas: impl Iterator<Item = Vec3>,
+    ) {
+        debug_assert!(self.frame == Frame::Local);
+        self.controls.clear();
+        self.controls.extend(controls);
+        self.axes.clear();
+        self.angles.clear();
+        self.axes.push(Vec3::ZERO);
+        self.angles.push(0.0);
+        for w in omegas {
+            let th = w.norm();
+            self.axes.push(if th > 0.0 { w / th } else { Vec3::ZERO });
+            self.angles.push(th);
+        }
+    }
+
     /// Engine internals for the Jacobians: stored controls (local form), unit axes and S³ angles.
     pub(crate) fn raw_parts(&self) -> (&[Quat], &[Vec3], &[f64]) {
         (&self.controls, &self.axes, &self.angles)

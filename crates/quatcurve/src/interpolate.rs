@@ -94,7 +94,9 @@ struct RowBasis {
     domain: (f64, f64),
     times: Vec<f64>,
     spans: Vec<ActiveSpan>,
-    vals: Vec<[[f64; 4]; 5]>,
+    /// `max_active` rows `[B̃, dB̃/dt, d²B̃/dt², d³B̃/dt³]` per time, flat (less memory to stream
+    /// through on every residual and Jacobian pass)
+    vals: Vec<[f64; 4]>,
 }
 
 impl RowBasis {
@@ -102,8 +104,9 @@ impl RowBasis {
         let mut times: Vec<f64> = rows.iter().map(|r| r.t).collect();
         times.sort_by(f64::total_cmp);
         times.dedup();
+        let ma = basis.max_active();
         let mut spans = Vec::with_capacity(times.len());
-        let mut vals = Vec::with_capacity(times.len());
+        let mut vals = Vec::with_capacity(times.len() * ma);
         let rate_times: Vec<f64> =
             rows.iter().filter(|r| matches!(r.kind, Kind::Rate(..))).map(|r| r.t).collect();
         let mut hint = 0;
@@ -114,10 +117,9 @@ impl RowBasis {
             let order = if rate_times.contains(&t) { 3 } else { 0 };
             buf.iter_mut().for_each(|b| *b = [0.0; 4]);
             let sp = basis.eval(hint, t, order, &mut buf);
-            let mut v = [[0.0f64; 4]; 5];
-            v[..sp.count].copy_from_slice(&buf[..sp.count]);
+            debug_assert!(sp.count <= ma);
             spans.push(sp);
-            vals.push(v);
+            vals.extend_from_slice(&buf[..ma]);
         }
         RowBasis { num_controls: basis.num_controls(), max_active: basis.max_active(), domain: basis.domain(), times, spans, vals }
     }
@@ -133,7 +135,7 @@ impl RowBasis {
         let mut cum = [0.0f64; 8];
         cum[0] = if d == 0 { 1.0 } else { 0.0 };
         for a in 0..sp.count {
-            cum[a + 1] = self.vals[span][a][d];
+            cum[a + 1] = self.vals[span * self.max_active + a][d];
         }
         let mut w = [0.0f64; 6];
         for a in 0..=sp.count {
@@ -165,7 +167,8 @@ impl CumulativeBasis for RowBasis {
     #[inline]
     fn eval(&self, span: usize, _t: f64, _order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
         let sp = self.spans[span];
-        out[..sp.count].copy_from_slice(&self.vals[span][..sp.count]);
+        let at = span * self.max_active;
+        out[..sp.count].copy_from_slice(&self.vals[at..at + sp.count]);
         sp
     }
 }
@@ -442,6 +445,15 @@ fn build<B: CumulativeBasis>(sys: &System, basis: B, u: &[Quat], psi: &[Vec3], o
     }
 }
 
+/// [`build`] into an existing solver curve (same system), reusing its buffers.
+fn rebuild(sys: &System, curve: &mut Work<'_>, u: &[Quat], psi: &[Vec3]) {
+    let n = sys.unknown_of.len();
+    curve.refill_local_unchecked(
+        (0..n).map(|i| u[sys.unknown_of[i]] * sys.sign_of[i]),
+        (1..n).map(|i| psi[psi_of(sys, i)] * 0.5),
+    );
+}
+
 /// The quaternions an increment `ψ_s` joins: `(u_{s−1}, u_s)`, or `(u_{m−1}, ±u_0)` for the
 /// closing increment of a periodic curve.
 #[inline]
@@ -454,14 +466,36 @@ fn psi_ends(sys: &System, u: &[Quat], s: usize) -> (Quat, Quat) {
 }
 
 /// The increment `φ'` with `Exp(φ'/2) = a⁻¹ b` (as quaternions) on the branch nearest `φ`.
+/// (`Log` written out: `a⁻¹b = (w, v)`, angle `atan2(|v|, w)` — scale-free, so no normalisation —
+/// about `v/|v|`, shifted by whole turns towards `φ/2`.)
+#[inline]
 fn increment_near(a: Quat, b: Quat, phi: Vec3) -> Vec3 {
-    let l = (a.conj() * b).log();
+    let q = a.conj() * b;
+    let v = q.vec();
+    let s = v.norm();
     let half = phi * 0.5;
-    let th = l.norm();
-    let axis = if th > 1e-300 { l / th } else { half.normalized_or_zero() };
+    let th = s.atan2(q.w);
+    let axis = if s > 1e-300 {
+        v / s
+    } else if q.w < 0.0 {
+        Vec3::new(1.0, 0.0, 0.0) // exactly −1: any axis (as `Quat::log`)
+    } else {
+        half.normalized_or_zero()
+    };
     let along = half.dot(axis);
     let n = ((along - th) / (2.0 * core::f64::consts::PI)).round();
-    (l + axis * (2.0 * core::f64::consts::PI * n)) * 2.0
+    axis * (2.0 * (th + 2.0 * core::f64::consts::PI * n))
+}
+
+/// `Exp(r/2)` of a physical rotation vector (as [`Quat::from_rotation_vector`], with the crate's
+/// fast `sin_cos`).
+#[inline]
+fn exp_rotation_vector(r: Vec3) -> Quat {
+    let h = r * 0.5;
+    let th = h.norm();
+    let (s, c) = crate::trig::sin_cos(th);
+    let k = if th < 1e-4 { 1.0 - th * th / 6.0 * (1.0 - th * th / 20.0) } else { s / th };
+    Quat::new(c, h.x * k, h.y * k, h.z * k)
 }
 
 /// The physical rotation vector of a unit quaternion (short way), by a series when the angle is
@@ -547,6 +581,8 @@ struct Solver<'a> {
     /// the commutative collocation matrix (scalar entries, three right-hand sides)
     scalar: BlockBand<f64>,
     jac: Jacobian,
+    /// row indices in matrix order (rows are assembled and factored in that order)
+    row_order: Vec<usize>,
     h: f64,
     plain: CurveOptions,
 }
@@ -581,7 +617,10 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
             prof[r].1 = prof[r].1.max(c);
         }
     }
-    let mut sv = Solver { sys, rb: &rb, band: BlockBand::new(&prof), scalar: BlockBand::new(&prof), jac, h, plain };
+    let mut row_order: Vec<usize> = (0..sys.rows.len()).collect();
+    row_order.sort_by_key(|&i| sys.pos[sys.rows[i].diag]);
+    let mut sv =
+        Solver { sys, rb: &rb, band: BlockBand::new(&prof), scalar: BlockBand::new(&prof), jac, row_order, h, plain };
     let finish = |st: State, it: usize, key_max: f64| {
         let c = build(sys, sys.basis.clone(), &st.0, &st.1, CurveOptions { keep_signs: true, ..opts.curve });
         Ok((c, SolveReport { iterations: it, max_keyframe_error: key_max }))
@@ -669,7 +708,7 @@ impl Solver<'_> {
         // picture), so approximation errors stay local instead of accumulating along the curve;
         // increments on the branch the linear solve suggests (they may exceed 2π).
         let key_of = sys.key_of(m);
-        let u: Vec<Quat> = (0..nu).map(|s| keys[key_of[s]] * Quat::from_rotation_vector(p[s] - v[key_of[s]])).collect();
+        let u: Vec<Quat> = (0..nu).map(|s| keys[key_of[s]] * exp_rotation_vector(p[s] - v[key_of[s]])).collect();
         for s in 1..np {
             let (a, b) = psi_ends(sys, &u, s);
             psi[s] = increment_near(a, b, psi[s]);
@@ -693,6 +732,7 @@ impl Solver<'_> {
         let (nu, h, plain) = (sys.n_unknowns, self.h, self.plain);
         let (mut u, mut psi) = st;
         let mut curve = build(sys, self.rb, &u, &psi, plain);
+        let mut cn = curve.clone();
         let mut f = vec![Vec3::ZERO; nu];
         let mut fnew = vec![Vec3::ZERO; nu];
         let (mut merit, mut key_max, mut rate_max) = residuals(sys, &curve, keys, rs, h, &mut f);
@@ -708,12 +748,15 @@ impl Solver<'_> {
             }
             // Near the solution the Jacobian hardly changes: reuse the factorisation (chord step).
             if !(factored && key_max < 1e-6 && rate_max < 1e-6) {
-                self.band.clear();
+                // Row by row in matrix order: assemble, then eliminate while the row is in cache.
                 let mut hint = 0;
-                for row in &sys.rows {
+                let mut singular = false;
+                for &ri in &self.row_order {
+                    let row = &sys.rows[ri];
                     let d = jac_for(&curve, row, &mut hint, &mut self.jac);
                     let r = sys.pos[row.diag];
                     let hd = h.powi(d as i32);
+                    self.band.clear_row(r);
                     for (a, i) in self.jac.indices().enumerate() {
                         let c = sys.pos[sys.unknown_of[i]];
                         // outside the profile only controls with a vanishing basis function (zero blocks)
@@ -721,8 +764,12 @@ impl Solver<'_> {
                             self.band.add(r, c, &m3::scale(&self.jac.blocks[a][d], hd));
                         }
                     }
+                    if self.band.factor_row(r, "B-spline interpolation (Newton step)").is_err() {
+                        singular = true;
+                        break;
+                    }
                 }
-                if self.band.factor("B-spline interpolation (Newton step)").is_err() {
+                if singular {
                     return Ok(Err((it + 1, key_max)));
                 }
                 factored = true;
@@ -742,14 +789,14 @@ impl Solver<'_> {
             let mut accepted = false;
             for _ in 0..12 {
                 un.clear();
-                un.extend((0..nu).map(|s| u[s] * Quat::from_rotation_vector(delta[sys.pos[s]] * lambda)));
+                un.extend((0..nu).map(|s| u[s] * exp_rotation_vector(delta[sys.pos[s]] * lambda)));
                 pn.clear();
                 pn.extend_from_slice(&psi);
                 for (s, ps) in pn.iter_mut().enumerate().skip(1) {
                     let (a, b) = psi_ends(sys, &un, s);
                     *ps = increment_near(a, b, *ps);
                 }
-                let cn = build(sys, self.rb, &un, &pn, plain);
+                rebuild(sys, &mut cn, &un, &pn);
                 let (mn, kn, rn) = residuals(sys, &cn, keys, rs, h, &mut fnew);
                 // Non-monotone acceptance of the full step (a global merit would let one hard
                 // region stall the whole curve); backtrack only when it grows a lot.
@@ -760,7 +807,7 @@ impl Solver<'_> {
                     }
                     core::mem::swap(&mut u, &mut un);
                     core::mem::swap(&mut psi, &mut pn);
-                    curve = cn;
+                    core::mem::swap(&mut curve, &mut cn);
                     core::mem::swap(&mut f, &mut fnew);
                     merit = mn;
                     key_max = kn;
