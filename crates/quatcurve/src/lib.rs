@@ -62,7 +62,10 @@ pub mod bspline;
 pub mod curve;
 pub mod error;
 pub mod hermite;
+pub mod motion;
+pub mod position;
 pub mod quat;
+pub mod sweep;
 mod trig;
 
 pub use basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, UniformBasis};
@@ -73,4 +76,7 @@ pub use curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extra
 pub use curve::{par_eval_many, par_kinematics_many};
 pub use error::{Error, Result};
 pub use hermite::Hermite;
+pub use motion::{MotionEnd, MotionKinematics, Pose, RigidMotion};
+pub use position::{PositionBSpline, PositionBezier, PositionCurve, PositionKinematics, PositionPath, UniformPositionBSpline};
 pub use quat::{Quat, Vec3};
+pub use sweep::{sweep, Mesh, SweepOptions};

@@ -1,0 +1,439 @@
+//! Rigid motions: a position curve in R³ and an orientation curve in SO(3) over one domain
+//! (paper §1, §6.2), built from the same kind of basis.
+//!
+//! A pose `(p, q)` maps a body point `x` to the world point `p + R(q) x`. Along a motion
+//! `(p(t), q(t))` the world velocity of a body point is `v(t) + Ω_w × R x` and its acceleration
+//! `a(t) + Ω̇_w × R x + Ω_w × (Ω_w × R x)`, with `v = p'`, `a = p''` (world frame, length/time^k)
+//! and `Ω_w = R Ω` the world angular velocity (rad/s). Angular quantities follow the crate's
+//! convention: physical, body frame in [`Kinematics`], [`Kinematics::to_world`] for world.
+
+use crate::basis::{BernsteinBasis, CumulativeBasis, KnotBasis};
+use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Frame, Kinematics};
+use crate::error::{Error, Result};
+use crate::position::{check_points, hermite_layout, PositionCurve, PositionKinematics, PositionPath};
+use crate::quat::{Quat, Vec3};
+
+/// A rigid pose: body point `x` ↦ world point `position + R(rotation) x`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose {
+    /// Translation (world frame).
+    pub position: Vec3,
+    /// Unit quaternion of the body-to-world rotation.
+    pub rotation: Quat,
+}
+
+impl Default for Pose {
+    fn default() -> Self {
+        Pose { position: Vec3::ZERO, rotation: Quat::IDENTITY }
+    }
+}
+
+impl Pose {
+    /// World point of body point `x`: `p + R x`.
+    pub fn transform_point(&self, x: Vec3) -> Vec3 {
+        self.position + self.rotation.rotate(x)
+    }
+
+    /// The pose of a frame given relative to this body: `(p + R p_f, q q_f)`.
+    pub fn compose(&self, frame: &Pose) -> Pose {
+        Pose { position: self.transform_point(frame.position), rotation: self.rotation * frame.rotation }
+    }
+
+    /// The inverse pose `(−R⁻¹ p, q⁻¹)`.
+    pub fn inverse(&self) -> Pose {
+        let r = self.rotation.conj();
+        Pose { position: -r.rotate(self.position), rotation: r }
+    }
+}
+
+/// Pose and derivatives of a rigid motion at one time.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MotionKinematics {
+    /// Position and its derivatives (world frame).
+    pub linear: PositionKinematics,
+    /// Orientation with body angular velocity, acceleration and jerk (rad/s, rad/s², rad/s³).
+    pub angular: Kinematics,
+}
+
+impl MotionKinematics {
+    /// The pose `(p, q)`.
+    pub fn pose(&self) -> Pose {
+        Pose { position: self.linear.position, rotation: self.angular.q }
+    }
+
+    /// World velocity of body point `x`: `v + Ω_w × R x` (needs order ≥ 1).
+    pub fn point_velocity(&self, x: Vec3) -> Vec3 {
+        let r = self.angular.q.rotate(x);
+        self.linear.velocity + self.angular.q.rotate(self.angular.omega).cross(r)
+    }
+
+    /// World acceleration of body point `x`: `a + Ω̇_w × R x + Ω_w × (Ω_w × R x)` (order ≥ 2).
+    pub fn point_acceleration(&self, x: Vec3) -> Vec3 {
+        let q = self.angular.q;
+        let r = q.rotate(x);
+        let (w, wd) = (q.rotate(self.angular.omega), q.rotate(self.angular.alpha));
+        self.linear.acceleration + wd.cross(r) + w.cross(w.cross(r))
+    }
+
+    /// Linear velocity in the body frame, `R⁻¹ v`.
+    pub fn body_velocity(&self) -> Vec3 {
+        self.angular.q.rotate_inv(self.linear.velocity)
+    }
+}
+
+/// One end of a Hermite motion: pose and rates.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MotionEnd {
+    /// Position (world).
+    pub position: Vec3,
+    /// Orientation.
+    pub rotation: Quat,
+    /// Linear velocity (world, length/time).
+    pub velocity: Vec3,
+    /// Body angular velocity (rad/s).
+    pub omega: Vec3,
+}
+
+/// A rigid motion: position curve and orientation curve over one domain.
+pub struct RigidMotion {
+    position: Box<dyn PositionPath + Send + Sync>,
+    orientation: Box<dyn Curve + Send + Sync>,
+}
+
+impl core::fmt::Debug for RigidMotion {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("RigidMotion").field("domain", &self.domain()).finish()
+    }
+}
+
+fn same_domain(a: (f64, f64), b: (f64, f64)) -> bool {
+    let tol = |x: f64, y: f64| (x - y).abs() <= 1e-12 * (1.0 + x.abs().max(y.abs()));
+    tol(a.0, b.0) && tol(a.1, b.1)
+}
+
+impl RigidMotion {
+    /// A motion from any position path and any orientation curve with the same domain (to
+    /// 1e-12 relative); otherwise `InvalidValue { arg: "orientation" }`.
+    pub fn new<P, C>(position: P, orientation: C) -> Result<Self>
+    where
+        P: PositionPath + Send + Sync + 'static,
+        C: Curve + Send + Sync + 'static,
+    {
+        if !same_domain(position.domain(), orientation.domain()) {
+            return Err(Error::InvalidValue {
+                arg: "orientation",
+                index: None,
+                reason: "the orientation curve's domain differs from the position curve's",
+            });
+        }
+        Ok(RigidMotion { position: Box::new(position), orientation: Box::new(orientation) })
+    }
+
+    /// Position and orientation on one cumulative basis: `p = p_0 + Σ Δp_i B̃_i`,
+    /// `q = q_0 Π exp(ω_i B̃_i)`.
+    pub fn from_basis<B>(basis: B, positions: &[Vec3], rotations: &[Quat], opts: CurveOptions) -> Result<Self>
+    where
+        B: CumulativeBasis + Clone + Send + Sync + 'static,
+    {
+        let p = PositionCurve::from_points(basis.clone(), positions)?.with_extrapolate(opts.extrapolate);
+        let q = CumulativeCurve::from_rotations(basis, rotations, opts)?;
+        Self::new(p, q)
+    }
+
+    /// Bézier motion of degree `n` (n + 1 control poses) over `times`.
+    pub fn bezier(positions: &[Vec3], rotations: &[Quat], times: (f64, f64), opts: CurveOptions) -> Result<Self> {
+        if positions.len() < 2 {
+            return Err(Error::TooFew { arg: "positions", got: positions.len(), need: 2 });
+        }
+        if rotations.len() != positions.len() {
+            return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: positions.len() });
+        }
+        Self::from_basis(BernsteinBasis::new(positions.len() - 1, times.0, times.1)?, positions, rotations, opts)
+    }
+
+    /// B-spline motion of order `k` on `knots` with control poses `(positions[i], rotations[i])`.
+    pub fn bspline(order: usize, knots: &[f64], positions: &[Vec3], rotations: &[Quat], opts: CurveOptions) -> Result<Self> {
+        if rotations.len() != positions.len() {
+            return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: positions.len() });
+        }
+        Self::from_basis(KnotBasis::new(order, knots, positions.len())?, positions, rotations, opts)
+    }
+
+    /// Uniform B-spline motion of order `k` with control pose `i` at `t0 + i·dt`; both halves
+    /// use reflected phantom ends (the motion starts at pose 0 and ends at pose n). For `k = 4`:
+    /// `p_{−1} = 2p_0 − p_1`, `q_{−1} = q_0 q_1⁻¹ q_0` and likewise at the end.
+    pub fn uniform_bspline(order: usize, positions: &[Vec3], rotations: &[Quat], t0: f64, dt: f64, opts: CurveOptions) -> Result<Self> {
+        if rotations.len() != positions.len() {
+            return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: positions.len() });
+        }
+        let p = PositionCurve::with_times(order, positions, t0, dt)?.with_extrapolate(opts.extrapolate);
+        let q = CumulativeCurve::with_times(order, rotations, t0, dt, opts)?;
+        Self::new(p, q)
+    }
+
+    /// The Hermite motion from `a` at `times.0` to `b` at `times.1`: cubic Hermite position
+    /// (end velocities) and the paper's Hermite quaternion curve (end body angular velocities,
+    /// `revolutions` extra whole turns, §5.2).
+    pub fn hermite(a: &MotionEnd, b: &MotionEnd, times: (f64, f64), revolutions: i32, opts: CurveOptions) -> Result<Self> {
+        let p = PositionCurve::hermite(a.position, b.position, a.velocity, b.velocity, times)?
+            .with_extrapolate(opts.extrapolate);
+        let q = CumulativeCurve::hermite(a.rotation, b.rotation, a.omega, b.omega, times, revolutions, opts)?;
+        Self::new(p, q)
+    }
+
+    /// Piecewise cubic Hermite motion through keyframe poses with given linear velocities and
+    /// body angular velocities (rad/s): C¹. Position: [`PositionCurve::cubic_hermite`];
+    /// orientation: per segment the paper's Hermite quaternion curve (short way), joined as one
+    /// cumulative cubic B-spline with triple interior knots (local frame).
+    pub fn cubic_hermite(
+        times: &[f64],
+        positions: &[Vec3],
+        velocities: &[Vec3],
+        rotations: &[Quat],
+        omegas: &[Vec3],
+        opts: CurveOptions,
+    ) -> Result<Self> {
+        let (knots, ctrl) = hermite_layout(times, positions, velocities)?;
+        let p = PositionCurve::new(4, &knots, &ctrl)?.with_extrapolate(opts.extrapolate);
+        let q = hermite_orientation(&knots, times, rotations, omegas, opts)?;
+        Self::new(p, q)
+    }
+
+    /// The motion through keyframe poses `(positions[i], rotations[i])` at `times[i]` (strictly
+    /// increasing, ≥ 2).
+    ///
+    /// Position: the interpolating cubic spline in R³ with not-a-knot ends (scipy's
+    /// `make_interp_spline(times, positions, 3)`), C²; with 2 or 3 keyframes the order drops to 2
+    /// or 3. Orientation: the piecewise Hermite quaternion curve of [`RigidMotion::cubic_hermite`]
+    /// (C¹, exact at every keyframe) with body angular velocities from the three-point estimate
+    /// `Ω_i = (h_{i} s_{i−} + h_{i−1} s_{i+})/(h_{i−1} + h_i)`, `s_{i−} = 2 log(q_{i−1}⁻¹ q_i)/h_{i−1}`,
+    /// `s_{i+} = 2 log(q_i⁻¹ q_{i+1})/h_i` (one-sided at the ends). This is a documented stand-in
+    /// until the interpolating quaternion B-spline lands in the core.
+    pub fn interpolate(times: &[f64], positions: &[Vec3], rotations: &[Quat], opts: CurveOptions) -> Result<Self> {
+        if times.len() < 2 {
+            return Err(Error::TooFew { arg: "times", got: times.len(), need: 2 });
+        }
+        if positions.len() != times.len() {
+            return Err(Error::WrongCount { arg: "positions", got: positions.len(), expected: times.len() });
+        }
+        if rotations.len() != times.len() {
+            return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: times.len() });
+        }
+        crate::error::check_times("times", times, true)?;
+        check_points("positions", positions)?;
+        let order = times.len().min(4);
+        let p = PositionCurve::interpolate(order, times, positions)?.with_extrapolate(opts.extrapolate);
+        let qs = normalize_rotations("rotations", rotations, opts.keep_signs)?;
+        let omegas = keyframe_angular_velocities(times, &qs);
+        let (knots, _) = hermite_layout(times, positions, &vec![Vec3::ZERO; times.len()])?;
+        let q = hermite_orientation(&knots, times, &qs, &omegas, opts)?;
+        Self::new(p, q)
+    }
+
+    /// The domain `(t_start, t_end)`.
+    pub fn domain(&self) -> (f64, f64) {
+        self.position.domain()
+    }
+
+    /// The position curve.
+    pub fn position_curve(&self) -> &(dyn PositionPath + Send + Sync) {
+        self.position.as_ref()
+    }
+
+    /// The orientation curve.
+    pub fn orientation_curve(&self) -> &(dyn Curve + Send + Sync) {
+        self.orientation.as_ref()
+    }
+
+    /// The pose at `t`.
+    pub fn pose(&self, t: f64) -> Result<Pose> {
+        Ok(Pose { position: self.position.position(t)?, rotation: self.orientation.eval(t)? })
+    }
+
+    /// Pose with linear and angular derivatives up to `order` (0..=3) at `t`.
+    pub fn kinematics(&self, t: f64, order: usize) -> Result<MotionKinematics> {
+        Ok(MotionKinematics {
+            linear: self.position.position_kinematics(t, order)?,
+            angular: self.orientation.kinematics(t, order)?,
+        })
+    }
+
+    /// Calls `f(i, kinematics(ts[i]))` for every time (all checked first; sorted times reuse the
+    /// span search). Allocates two buffers of `ts.len()`.
+    pub fn for_each_kinematics(&self, ts: &[f64], order: usize, f: &mut dyn FnMut(usize, &MotionKinematics)) -> Result<()> {
+        let mut lin = vec![PositionKinematics::default(); ts.len()];
+        self.position.for_each_position(ts, order, &mut |i, k| lin[i] = *k)?;
+        self.orientation.for_each_kinematics(ts, order, &mut |i, k| f(i, &MotionKinematics { linear: lin[i], angular: *k }))
+    }
+
+    /// Poses at many times into `out` (same length).
+    pub fn poses(&self, ts: &[f64], out: &mut [Pose]) -> Result<()> {
+        if out.len() != ts.len() {
+            return Err(Error::WrongCount { arg: "out", got: out.len(), expected: ts.len() });
+        }
+        self.for_each_kinematics(ts, 0, &mut |i, k| out[i] = k.pose())
+    }
+
+    /// World positions `p(t) + R(t) x` of body points `points` at time `t`, into `out`.
+    pub fn transform_points(&self, t: f64, points: &[Vec3], out: &mut [Vec3]) -> Result<()> {
+        if out.len() != points.len() {
+            return Err(Error::WrongCount { arg: "out", got: out.len(), expected: points.len() });
+        }
+        check_points("points", points)?;
+        let pose = self.pose(t)?;
+        for (o, &x) in out.iter_mut().zip(points) {
+            *o = pose.transform_point(x);
+        }
+        Ok(())
+    }
+
+    /// The world pose at `t` of a frame fixed in the body (`frame` relative to the body).
+    pub fn transform_frame(&self, t: f64, frame: &Pose) -> Result<Pose> {
+        Ok(self.pose(t)?.compose(frame))
+    }
+}
+
+/// Three-point body angular velocity estimates at keyframes (see [`RigidMotion::interpolate`]).
+fn keyframe_angular_velocities(times: &[f64], qs: &[Quat]) -> Vec<Vec3> {
+    let n = qs.len() - 1;
+    let slope = |i: usize| (qs[i].conj() * qs[i + 1]).log() * (2.0 / (times[i + 1] - times[i]));
+    (0..=n)
+        .map(|i| {
+            if i == 0 {
+                slope(0)
+            } else if i == n {
+                slope(n - 1)
+            } else {
+                let (hl, hr) = (times[i] - times[i - 1], times[i + 1] - times[i]);
+                (slope(i - 1) * hr + slope(i) * hl) / (hl + hr)
+            }
+        })
+        .collect()
+}
+
+/// The C¹ piecewise Hermite orientation as one cumulative cubic B-spline on `knots` (triple
+/// interior knots): per segment the increments `w1 = Ω_i h/6`, `w3 = Ω_{i+1} h/6`,
+/// `w2 = log(exp(w1)⁻¹ q_i⁻¹ q_{i+1} exp(w3)⁻¹)` (short way), so each segment is the paper's
+/// Hermite curve and ends exactly at `±q_{i+1}`.
+fn hermite_orientation(
+    knots: &[f64],
+    times: &[f64],
+    rotations: &[Quat],
+    omegas: &[Vec3],
+    opts: CurveOptions,
+) -> Result<CumulativeCurve<KnotBasis>> {
+    if rotations.len() != times.len() {
+        return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: times.len() });
+    }
+    if omegas.len() != times.len() {
+        return Err(Error::WrongCount { arg: "omegas", got: omegas.len(), expected: times.len() });
+    }
+    check_points("omegas", omegas)?;
+    let qs = normalize_rotations("rotations", rotations, true)?;
+    let n = times.len() - 1;
+    let mut incs = Vec::with_capacity(3 * n);
+    let mut cur = qs[0];
+    for i in 0..n {
+        let h = times[i + 1] - times[i];
+        let (w1, w3) = (omegas[i] * (h / 6.0), omegas[i + 1] * (h / 6.0));
+        let mut mid = Quat::exp(-w1) * cur.conj() * qs[i + 1] * Quat::exp(-w3);
+        if mid.w < 0.0 {
+            mid = -mid;
+        }
+        let w2 = mid.log();
+        incs.extend_from_slice(&[w1, w2, w3]);
+        cur = cur * Quat::exp(w1) * Quat::exp(w2) * Quat::exp(w3);
+    }
+    let basis = KnotBasis::new(4, knots, 3 * n + 1)?;
+    CumulativeCurve::from_increments(basis, qs[0], &incs, CurveOptions { frame: Frame::Local, ..opts })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rot(v: [f64; 3]) -> Quat {
+        Quat::from_rotation_vector(Vec3::from_array(v))
+    }
+
+    fn same_rot(a: Quat, b: Quat) -> bool {
+        a.dot(b).abs() > 1.0 - 1e-12
+    }
+
+    fn keyframes() -> (Vec<f64>, Vec<Vec3>, Vec<Quat>) {
+        let t = vec![0.0, 0.7, 1.5, 2.0, 3.2, 4.0];
+        let p = t.iter().map(|&x: &f64| Vec3::new(x, x.sin(), 0.2 * x * x)).collect();
+        let q = t.iter().map(|&x: &f64| rot([0.3 * x, (1.3 * x).sin(), 0.5 * x.cos()])).collect();
+        (t, p, q)
+    }
+
+    #[test]
+    fn interpolate_passes_through_keyframes_and_is_c1() {
+        let (t, p, q) = keyframes();
+        let m = RigidMotion::interpolate(&t, &p, &q, Default::default()).unwrap();
+        for i in 0..t.len() {
+            let pose = m.pose(t[i]).unwrap();
+            assert!((pose.position - p[i]).norm() < 1e-10);
+            assert!(same_rot(pose.rotation, q[i]), "i={i}");
+        }
+        for &tk in &t[1..t.len() - 1] {
+            let (a, b) = (m.kinematics(tk - 1e-9, 1).unwrap(), m.kinematics(tk + 1e-9, 1).unwrap());
+            assert!((a.angular.omega - b.angular.omega).norm() < 1e-6);
+            assert!((a.linear.velocity - b.linear.velocity).norm() < 1e-6);
+        }
+        // 2 and 3 keyframes work too
+        for n in [2, 3] {
+            let m = RigidMotion::interpolate(&t[..n], &p[..n], &q[..n], Default::default()).unwrap();
+            assert!((m.pose(t[n - 1]).unwrap().position - p[n - 1]).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn point_velocity_matches_finite_differences() {
+        let (t, p, q) = keyframes();
+        let m = RigidMotion::interpolate(&t, &p, &q, Default::default()).unwrap();
+        let x = Vec3::new(0.3, -1.0, 0.5);
+        let (tc, h) = (1.1, 1e-5);
+        let k = m.kinematics(tc, 2).unwrap();
+        let w = |t| m.pose(t).unwrap().transform_point(x);
+        let fd = (w(tc + h) - w(tc - h)) / (2.0 * h);
+        assert!((k.point_velocity(x) - fd).norm() < 1e-6 * (1.0 + fd.norm()));
+        let fd2 = (w(tc + h) - w(tc) * 2.0 + w(tc - h)) / (h * h);
+        assert!((k.point_acceleration(x) - fd2).norm() < 1e-3 * (1.0 + fd2.norm()));
+        let mut out = [Vec3::ZERO; 1];
+        m.transform_points(tc, &[x], &mut out).unwrap();
+        assert!((out[0] - w(tc)).norm() < 1e-14);
+        let f = Pose { position: x, rotation: rot([0.1, 0.2, 0.3]) };
+        let g = m.transform_frame(tc, &f).unwrap();
+        assert!((g.position - w(tc)).norm() < 1e-14);
+        let back = m.pose(tc).unwrap().inverse().compose(&g);
+        assert!((back.position - x).norm() < 1e-12 && same_rot(back.rotation, f.rotation));
+    }
+
+    #[test]
+    fn hermite_motion_end_rates() {
+        let a = MotionEnd { position: Vec3::ZERO, rotation: Quat::IDENTITY, velocity: Vec3::new(3.0, 4.0, 0.0), omega: Vec3::new(0.0, 0.0, 40.0) };
+        let b = MotionEnd { position: Vec3::new(2.0, 0.0, 0.0), rotation: rot([0.0, 0.5, 0.0]), velocity: Vec3::new(-3.0, 4.0, 0.0), omega: Vec3::new(0.0, 0.0, 40.0) };
+        let m = RigidMotion::hermite(&a, &b, (0.0, 2.0), 6, Default::default()).unwrap();
+        let (ka, kb) = (m.kinematics(0.0, 1).unwrap(), m.kinematics(2.0, 1).unwrap());
+        assert!((ka.linear.velocity - a.velocity).norm() < 1e-12 && (kb.linear.velocity - b.velocity).norm() < 1e-12);
+        assert!((ka.angular.omega - a.omega).norm() < 1e-10 && (kb.angular.omega - b.omega).norm() < 1e-10);
+        assert!(same_rot(kb.angular.q, b.rotation));
+    }
+
+    #[test]
+    fn bspline_motion_shares_the_basis_and_checks_domains() {
+        let (_, p, q) = keyframes();
+        let knots = [0.0, 0.0, 0.0, 0.0, 1.0, 2.5, 4.0, 4.0, 4.0, 4.0];
+        let m = RigidMotion::bspline(4, &knots, &p, &q, Default::default()).unwrap();
+        assert_eq!(m.domain(), (0.0, 4.0));
+        assert!((m.pose(4.0).unwrap().position - p[5]).norm() < 1e-12);
+        let u = RigidMotion::uniform_bspline(4, &p, &q, 0.0, 1.0, Default::default()).unwrap();
+        assert!(same_rot(u.pose(5.0).unwrap().rotation, q[5]));
+        let short = PositionCurve::bezier(&p[..2], (0.0, 1.0)).unwrap();
+        let other = crate::Bezier::new(&q[..2], (0.0, 2.0), Default::default()).unwrap();
+        assert!(matches!(RigidMotion::new(short, other), Err(Error::InvalidValue { arg: "orientation", .. })));
+        assert!(matches!(RigidMotion::bspline(4, &knots, &p, &q[..5], Default::default()), Err(Error::WrongCount { arg: "rotations", .. })));
+        assert!(matches!(m.pose(5.0), Err(Error::OutOfDomain { .. })));
+    }
+}

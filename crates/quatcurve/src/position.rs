@@ -1,0 +1,652 @@
+//! Curves in R³ on the same cumulative bases as the quaternion curves.
+//!
+//! A basis form `p(t) = Σ_{i=0..n} p_i B_i(t)` is rewritten with the cumulative basis
+//! `B̃_i = Σ_{j≥i} B_j` (and `B̃_0 = 1`) as
+//!
+//! `p(t) = p_0 + Σ_{i=1..n} Δp_i B̃_i(t)`,  `Δp_i = p_i − p_{i−1}`,
+//!
+//! the additive twin of the quaternion product `q_0 Π exp(ω_i B̃_i)`. So a [`PositionCurve`] runs
+//! on any [`CumulativeBasis`] — Bernstein (Bézier, Hermite), knot B-splines of any order and
+//! knots (de Boor), the uniform B-spline with phantom ends — with the very same span search and
+//! basis values the orientation engine uses, and its derivatives are simply
+//! `p^{(k)}(t) = Σ Δp_i B̃_i^{(k)}(t)`. A position curve and an orientation curve on one basis make
+//! a [`RigidMotion`](crate::RigidMotion).
+//!
+//! Units: positions in the user's length unit, velocity per time unit, and so on.
+
+use crate::basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, UniformBasis};
+use crate::curve::Extrapolate;
+use crate::error::{check_times, Error, Result};
+use crate::quat::Vec3;
+
+/// Position and its first three time derivatives at one time (world frame).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PositionKinematics {
+    /// `p(t)`.
+    pub position: Vec3,
+    /// `p'(t)` (length/time).
+    pub velocity: Vec3,
+    /// `p''(t)` (length/time²).
+    pub acceleration: Vec3,
+    /// `p'''(t)` (length/time³).
+    pub jerk: Vec3,
+}
+
+/// A time-parametrised curve in R³ (the position half of a rigid motion).
+pub trait PositionPath {
+    /// The domain `(t_start, t_end)`.
+    fn domain(&self) -> (f64, f64);
+
+    /// What happens outside the domain.
+    fn extrapolate(&self) -> Extrapolate;
+
+    /// Position and derivatives up to `order` (0..=3, higher fields zero) at `t` inside the
+    /// domain. `hint` carries span-search state between calls (start with 0).
+    fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> PositionKinematics;
+
+    /// Checks `t` (index `index` of argument `t`): the time to evaluate at and whether it was
+    /// clamped.
+    fn resolve_time(&self, t: f64, index: usize) -> Result<(f64, bool)> {
+        if !t.is_finite() {
+            return Err(Error::NonFinite { arg: "t", index });
+        }
+        let (a, b) = self.domain();
+        if t >= a && t <= b {
+            return Ok((t, false));
+        }
+        match self.extrapolate() {
+            Extrapolate::Clamp => Ok((t.clamp(a, b), true)),
+            Extrapolate::Error => Err(Error::OutOfDomain { arg: "t", index, t, start: a, end: b }),
+        }
+    }
+
+    /// The position `p(t)`.
+    fn position(&self, t: f64) -> Result<Vec3> {
+        let (t, _) = self.resolve_time(t, 0)?;
+        Ok(self.kinematics_in_domain(t, 0, &mut 0).position)
+    }
+
+    /// Position and derivatives up to `order` (0..=3). A clamped time holds the end position
+    /// with zero derivatives.
+    fn position_kinematics(&self, t: f64, order: usize) -> Result<PositionKinematics> {
+        check_order(order)?;
+        let (tc, clamped) = self.resolve_time(t, 0)?;
+        let k = self.kinematics_in_domain(tc, order, &mut 0);
+        Ok(if clamped { PositionKinematics { position: k.position, ..Default::default() } } else { k })
+    }
+
+    /// Calls `f(i, kinematics(ts[i]))` for every time (all times are checked first). Sorted times
+    /// cost amortised O(1) span search each.
+    fn for_each_position(
+        &self,
+        ts: &[f64],
+        order: usize,
+        f: &mut dyn FnMut(usize, &PositionKinematics),
+    ) -> Result<()> {
+        check_order(order)?;
+        for (i, &t) in ts.iter().enumerate() {
+            self.resolve_time(t, i)?;
+        }
+        let (a, b) = self.domain();
+        let mut hint = 0;
+        for (i, &t) in ts.iter().enumerate() {
+            let tc = t.clamp(a, b);
+            let k = self.kinematics_in_domain(tc, order, &mut hint);
+            f(i, &if tc != t { PositionKinematics { position: k.position, ..Default::default() } } else { k });
+        }
+        Ok(())
+    }
+}
+
+pub(crate) fn check_order(order: usize) -> Result<()> {
+    if order > 3 {
+        return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max: 3 });
+    }
+    Ok(())
+}
+
+impl<P: PositionPath + ?Sized> PositionPath for Box<P> {
+    fn domain(&self) -> (f64, f64) {
+        (**self).domain()
+    }
+    fn extrapolate(&self) -> Extrapolate {
+        (**self).extrapolate()
+    }
+    fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> PositionKinematics {
+        (**self).kinematics_in_domain(t, order, hint)
+    }
+}
+
+/// `p(t) = p_0 + Σ_{i=1..n} Δp_i B̃_i(t)` over a cumulative basis `B` (see the [module docs](self)).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PositionCurve<B> {
+    basis: B,
+    points: Vec<Vec3>,
+    deltas: Vec<Vec3>,
+    extrapolate: Extrapolate,
+}
+
+/// Bézier curve in R³ of any degree (Bernstein basis over a time interval).
+pub type PositionBezier = PositionCurve<BernsteinBasis>;
+/// B-spline in R³ of any order on any knots (de Boor).
+pub type PositionBSpline = PositionCurve<KnotBasis>;
+/// Uniform B-spline in R³ with reflected phantom ends (the quaternion uniform default's twin).
+pub type UniformPositionBSpline = PositionCurve<UniformBasis>;
+
+/// Checks that every point is finite.
+pub(crate) fn check_points(arg: &'static str, points: &[Vec3]) -> Result<()> {
+    match points.iter().position(|p| !p.is_finite()) {
+        Some(i) => Err(Error::NonFinite { arg, index: i }),
+        None => Ok(()),
+    }
+}
+
+/// Runs `f` with a zeroed scratch of `m` basis rows (on the stack up to 16).
+#[inline(always)]
+fn with_scratch<R>(m: usize, f: impl FnOnce(&mut [[f64; 4]]) -> R) -> R {
+    if m <= 16 {
+        f(&mut [[0.0f64; 4]; 16])
+    } else {
+        f(&mut vec![[0.0f64; 4]; m])
+    }
+}
+
+impl<B: CumulativeBasis> PositionCurve<B> {
+    /// The curve with control points `points` (`basis.num_controls()` of them, finite).
+    pub fn from_points(basis: B, points: &[Vec3]) -> Result<Self> {
+        let need = basis.num_controls();
+        if points.len() != need {
+            return Err(if points.len() < need {
+                Error::TooFew { arg: "positions", got: points.len(), need }
+            } else {
+                Error::WrongCount { arg: "positions", got: points.len(), expected: need }
+            });
+        }
+        check_points("positions", points)?;
+        let mut deltas = Vec::with_capacity(points.len());
+        deltas.push(Vec3::ZERO);
+        deltas.extend(points.windows(2).map(|w| w[1] - w[0]));
+        Ok(PositionCurve { basis, points: points.to_vec(), deltas, extrapolate: Extrapolate::Error })
+    }
+
+    /// Sets what happens outside the domain.
+    pub fn with_extrapolate(mut self, e: Extrapolate) -> Self {
+        self.extrapolate = e;
+        self
+    }
+
+    /// The basis.
+    pub fn basis(&self) -> &B {
+        &self.basis
+    }
+
+    /// The control points `p_0 .. p_n` (including phantoms for the uniform B-spline).
+    pub fn control_points(&self) -> &[Vec3] {
+        &self.points
+    }
+
+    #[inline(always)]
+    fn eval_with(&self, t: f64, order: usize, hint: &mut usize, buf: &mut [[f64; 4]]) -> PositionKinematics {
+        let span = self.basis.locate(t, *hint);
+        *hint = span;
+        let ActiveSpan { first, count } = self.basis.eval(span, t, order, buf);
+        let mut k = PositionKinematics { position: self.points[first - 1], ..Default::default() };
+        for (j, b) in buf[..count].iter().enumerate() {
+            let d = self.deltas[first + j];
+            k.position += d * b[0];
+            if order >= 1 {
+                k.velocity += d * b[1];
+            }
+            if order >= 2 {
+                k.acceleration += d * b[2];
+            }
+            if order >= 3 {
+                k.jerk += d * b[3];
+            }
+        }
+        k
+    }
+}
+
+impl<B: CumulativeBasis> PositionPath for PositionCurve<B> {
+    fn domain(&self) -> (f64, f64) {
+        self.basis.domain()
+    }
+
+    fn extrapolate(&self) -> Extrapolate {
+        self.extrapolate
+    }
+
+    fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> PositionKinematics {
+        with_scratch(self.basis.max_active(), |buf| self.eval_with(t, order, hint, buf))
+    }
+}
+
+impl PositionCurve<BernsteinBasis> {
+    /// The Bézier curve of degree `n = points.len() − 1 ≥ 1` over `times = (t0, t1)`:
+    /// `p(t) = Σ p_i C(n,i)(1−u)^{n−i}u^i`, `u = (t − t0)/(t1 − t0)`.
+    pub fn bezier(points: &[Vec3], times: (f64, f64)) -> Result<Self> {
+        if points.len() < 2 {
+            return Err(Error::TooFew { arg: "positions", got: points.len(), need: 2 });
+        }
+        Self::from_points(BernsteinBasis::new(points.len() - 1, times.0, times.1)?, points)
+    }
+
+    /// The cubic Hermite curve from `p_a` at `t0` to `p_b` at `t1` with velocities `v_a`, `v_b`
+    /// (length/time): the cubic Bézier with controls `p_a, p_a + v_a h/3, p_b − v_b h/3, p_b`,
+    /// `h = t1 − t0`.
+    ///
+    /// ```
+    /// use quatcurve::{PositionBezier, PositionPath, Vec3};
+    /// let c = PositionBezier::hermite(Vec3::ZERO, Vec3::new(1.0, 0.0, 0.0),
+    ///     Vec3::new(0.0, 2.0, 0.0), Vec3::ZERO, (0.0, 2.0)).unwrap();
+    /// let k = c.position_kinematics(0.0, 1).unwrap();
+    /// assert!((k.velocity - Vec3::new(0.0, 2.0, 0.0)).norm() < 1e-14);
+    /// assert!((c.position(2.0).unwrap() - Vec3::new(1.0, 0.0, 0.0)).norm() < 1e-14);
+    /// ```
+    pub fn hermite(p_a: Vec3, p_b: Vec3, v_a: Vec3, v_b: Vec3, times: (f64, f64)) -> Result<Self> {
+        check_points("p_a", &[p_a])?;
+        check_points("p_b", &[p_b])?;
+        check_points("v_a", &[v_a])?;
+        check_points("v_b", &[v_b])?;
+        let basis = BernsteinBasis::new(3, times.0, times.1)?;
+        let h = times.1 - times.0;
+        Self::from_points(basis, &[p_a, p_a + v_a * (h / 3.0), p_b - v_b * (h / 3.0), p_b])
+    }
+}
+
+impl PositionCurve<KnotBasis> {
+    /// The B-spline `p(t) = Σ p_i B_{i,k}(t)` of order `k` (degree `k − 1`) on knots
+    /// `t_0 ≤ … ≤ t_{n+k}`; domain `[t_{k−1}, t_{n+1}]` (scipy's `BSpline(knots, points, k−1)`).
+    pub fn new(order: usize, knots: &[f64], points: &[Vec3]) -> Result<Self> {
+        let basis = KnotBasis::new(order, knots, points.len())?;
+        Self::from_points(basis, points)
+    }
+
+    /// The piecewise cubic Hermite curve through `points[i]` at `times[i]` with velocities
+    /// `velocities[i]` (scipy's `CubicHermiteSpline`), C¹: a cubic B-spline with triple interior
+    /// knots whose controls are `p_i, p_i + v_i h_i/3, p_{i+1} − v_{i+1} h_i/3, p_{i+1}` per
+    /// segment, `h_i = t_{i+1} − t_i`.
+    pub fn cubic_hermite(times: &[f64], points: &[Vec3], velocities: &[Vec3]) -> Result<Self> {
+        let (knots, ctrl) = hermite_layout(times, points, velocities)?;
+        Self::new(4, &knots, &ctrl)
+    }
+
+    /// The interpolating B-spline of order `k` through `points[i]` at `times[i]` (strictly
+    /// increasing, at least `k` of them) on the not-a-knot knots of [`not_a_knot_knots`]: the
+    /// same curve as scipy's `make_interp_spline(times, points, k − 1)`. The collocation system
+    /// `Σ_j c_j B_j(t_i) = p_i` is banded and totally non-negative, so it is solved by banded
+    /// Gaussian elimination without pivoting (de Boor 1977), O(n k²).
+    pub fn interpolate(order: usize, times: &[f64], points: &[Vec3]) -> Result<Self> {
+        if times.len() != points.len() {
+            return Err(Error::WrongCount { arg: "positions", got: points.len(), expected: times.len() });
+        }
+        let knots = not_a_knot_knots(order, times)?;
+        Self::interpolate_with_knots(order, &knots, times, points)
+    }
+
+    /// The B-spline of order `k` on `knots` through `points[i]` at `times[i]` (as many times as
+    /// control points; they must satisfy Schoenberg–Whitney: `t_j < τ_j < t_{j+k}` for the j-th
+    /// sorted time τ_j, else an error names the offending time).
+    pub fn interpolate_with_knots(order: usize, knots: &[f64], times: &[f64], points: &[Vec3]) -> Result<Self> {
+        check_times("times", times, true)?;
+        check_points("positions", points)?;
+        if times.len() != points.len() {
+            return Err(Error::WrongCount { arg: "positions", got: points.len(), expected: times.len() });
+        }
+        let basis = KnotBasis::new(order, knots, times.len())?;
+        let (a, b) = basis.domain();
+        for (i, &t) in times.iter().enumerate() {
+            if t < a || t > b {
+                return Err(Error::OutOfDomain { arg: "times", index: i, t, start: a, end: b });
+            }
+        }
+        let ctrl = solve_collocation(&basis, times, points)?;
+        Self::from_points(basis, &ctrl)
+    }
+}
+
+/// Knots and control points of the piecewise cubic Hermite curve as a cubic B-spline (triple
+/// interior knots). Shared with the orientation twin in [`crate::motion`].
+pub(crate) fn hermite_layout(times: &[f64], points: &[Vec3], velocities: &[Vec3]) -> Result<(Vec<f64>, Vec<Vec3>)> {
+    if times.len() < 2 {
+        return Err(Error::TooFew { arg: "times", got: times.len(), need: 2 });
+    }
+    check_times("times", times, true)?;
+    if points.len() != times.len() {
+        return Err(Error::WrongCount { arg: "positions", got: points.len(), expected: times.len() });
+    }
+    if velocities.len() != times.len() {
+        return Err(Error::WrongCount { arg: "velocities", got: velocities.len(), expected: times.len() });
+    }
+    check_points("positions", points)?;
+    check_points("velocities", velocities)?;
+    let n = times.len() - 1;
+    let mut knots = Vec::with_capacity(3 * n + 5);
+    knots.extend_from_slice(&[times[0]; 4]);
+    for &t in &times[1..n] {
+        knots.extend_from_slice(&[t; 3]);
+    }
+    knots.extend_from_slice(&[times[n]; 4]);
+    let mut ctrl = Vec::with_capacity(3 * n + 1);
+    ctrl.push(points[0]);
+    for i in 0..n {
+        let h = times[i + 1] - times[i];
+        ctrl.push(points[i] + velocities[i] * (h / 3.0));
+        ctrl.push(points[i + 1] - velocities[i + 1] * (h / 3.0));
+        ctrl.push(points[i + 1]);
+    }
+    Ok((knots, ctrl))
+}
+
+/// Not-a-knot knots for interpolation with order `k` at `times` (`N ≥ k` strictly increasing):
+/// `k` copies of each end time and, inside, `times[k/2 .. N − k/2]` for even `k` (odd degree) or
+/// the midpoints `(times[i] + times[i+1])/2`, `i = (k−1)/2 .. N − 1 − (k−1)/2`, for odd `k` —
+/// scipy's `make_interp_spline` choice for degrees 1, 2, 3, 5, ….
+pub fn not_a_knot_knots(order: usize, times: &[f64]) -> Result<Vec<f64>> {
+    if !(2..=16).contains(&order) {
+        return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 2, max: 16 });
+    }
+    check_times("times", times, true)?;
+    let n = times.len();
+    if n < order {
+        return Err(Error::TooFew { arg: "times", got: n, need: order });
+    }
+    let mut knots = Vec::with_capacity(n + order);
+    knots.extend(std::iter::repeat(times[0]).take(order));
+    if order % 2 == 0 {
+        knots.extend_from_slice(&times[order / 2..n - order / 2]);
+    } else {
+        let m = (order - 1) / 2;
+        knots.extend((m..n - 1 - m).map(|i| 0.5 * (times[i] + times[i + 1])));
+    }
+    knots.extend(std::iter::repeat(times[n - 1]).take(order));
+    Ok(knots)
+}
+
+/// The basis functions `B_j(t)` (not cumulative) of the active window at `t`, recovered from the
+/// cumulative values: `B_{first−1} = 1 − B̃_first`, `B_j = B̃_j − B̃_{j+1}`, last `B_j = B̃_j`.
+/// Returns the index of the first column.
+fn plain_basis_row<B: CumulativeBasis>(basis: &B, t: f64, hint: &mut usize, buf: &mut [[f64; 4]], row: &mut Vec<f64>) -> usize {
+    let span = basis.locate(t, *hint);
+    *hint = span;
+    let ActiveSpan { first, count } = basis.eval(span, t, 0, buf);
+    row.clear();
+    let cum = |j: usize| if j < count { buf[j][0] } else { 0.0 };
+    row.push(1.0 - cum(0));
+    for j in 0..count {
+        row.push(cum(j) - cum(j + 1));
+    }
+    first - 1
+}
+
+/// Solves `Σ_j c_j B_j(t_i) = p_i` (square, banded) by Gaussian elimination without pivoting.
+fn solve_collocation<B: CumulativeBasis>(basis: &B, times: &[f64], points: &[Vec3]) -> Result<Vec<Vec3>> {
+    let n = times.len();
+    let mut buf = vec![[0.0f64; 4]; basis.max_active().max(1)];
+    let mut row = Vec::new();
+    let mut hint = 0;
+    // Dense band storage: row i holds columns off[i] .. off[i] + width.
+    let mut starts = Vec::with_capacity(n);
+    let mut rows: Vec<Vec<f64>> = Vec::with_capacity(n);
+    for &t in times {
+        let c0 = plain_basis_row(basis, t, &mut hint, &mut buf, &mut row);
+        starts.push(c0);
+        rows.push(row.clone());
+    }
+    let lower = (0..n).map(|i| i.saturating_sub(starts[i])).max().unwrap_or(0);
+    let upper = (0..n).map(|i| (starts[i] + rows[i].len()).saturating_sub(i + 1)).max().unwrap_or(0);
+    let width = lower + upper + 1;
+    // a[i][c − i + lower] = A[i][c] for c in i−lower ..= i+upper.
+    let mut a = vec![vec![0.0f64; width]; n];
+    for i in 0..n {
+        for (j, &v) in rows[i].iter().enumerate() {
+            let c = starts[i] + j;
+            if c < n && c + lower >= i {
+                a[i][c + lower - i] = v;
+            }
+        }
+    }
+    let mut rhs: Vec<Vec3> = points.to_vec();
+    let scale = rows.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+    for j in 0..n {
+        let piv = a[j][lower];
+        if !(piv.abs() > 1e-13 * scale) {
+            return Err(Error::InvalidValue {
+                arg: "times",
+                index: Some(j),
+                reason: "times do not fit the knots (Schoenberg-Whitney condition fails)",
+            });
+        }
+        for i in j + 1..n.min(j + lower + 1) {
+            let f = a[i][j + lower - i] / piv;
+            if f == 0.0 {
+                continue;
+            }
+            for c in j..n.min(j + upper + 1) {
+                let v = a[j][c + lower - j];
+                a[i][c + lower - i] -= f * v;
+            }
+            let r = rhs[j];
+            rhs[i] -= r * f;
+        }
+    }
+    for j in (0..n).rev() {
+        let mut s = rhs[j];
+        for c in j + 1..n.min(j + upper + 1) {
+            s -= rhs[c] * a[j][c + lower - j];
+        }
+        rhs[j] = s / a[j][lower];
+    }
+    Ok(rhs)
+}
+
+impl PositionCurve<UniformBasis> {
+    /// The uniform B-spline of order `k` through `p_0` at `t = 0` and `p_n` at `t = n`; see
+    /// [`UniformPositionBSpline::with_times`].
+    pub fn uniform(order: usize, points: &[Vec3]) -> Result<Self> {
+        Self::with_times(order, points, 0.0, 1.0)
+    }
+
+    /// The uniform B-spline of order `k` over `[t0, t0 + n·dt]` with `p_i` placed at `t0 + i·dt`
+    /// and `m = ⌊(k−1)/2⌋` phantom points at each end continuing the end steps linearly,
+    /// `p_{−r} = p_0 − r v`, `p_{n+r} = p_n + r v'`, with `v`, `v'` chosen so that the curve starts
+    /// at `p_0` and ends at `p_n` — the R³ twin of [`UniformBSpline::with_times`](crate::UniformBSpline::with_times).
+    /// For `k = 4`, `v = p_1 − p_0` and `v' = p_n − p_{n−1}`: the reflected phantoms
+    /// `p_{−1} = 2p_0 − p_1`, `p_{n+1} = 2p_n − p_{n−1}`.
+    ///
+    /// ```
+    /// use quatcurve::{UniformPositionBSpline, PositionPath, Vec3};
+    /// let p: Vec<Vec3> = (0..5).map(|i| Vec3::new(i as f64, (i * i) as f64, 0.0)).collect();
+    /// let c = UniformPositionBSpline::uniform(4, &p).unwrap();
+    /// assert!((c.control_points()[0] - (p[0] * 2.0 - p[1])).norm() < 1e-12);
+    /// assert!((c.position(4.0).unwrap() - p[4]).norm() < 1e-12);
+    /// ```
+    pub fn with_times(order: usize, points: &[Vec3], t0: f64, dt: f64) -> Result<Self> {
+        let basis = UniformBasis::new(order, points.len(), t0, dt)?;
+        check_points("positions", points)?;
+        let m = basis.phantoms();
+        let n = points.len() - 1;
+        let build = |v: Vec3, vr: Vec3| -> Vec<Vec3> {
+            let mut ext = Vec::with_capacity(n + 1 + 2 * m);
+            ext.extend((0..m).map(|j| points[0] - v * (m - j) as f64));
+            ext.extend_from_slice(points);
+            ext.extend((1..=m).map(|r| points[n] + vr * r as f64));
+            ext
+        };
+        if m == 0 {
+            return Self::from_points(basis, points);
+        }
+        let (a, b) = basis.domain();
+        // The ends are affine in (v, v'): p(a) = base_a + g_aa v + g_ab v', likewise at b.
+        let ends = |v: Vec3, vr: Vec3| -> Result<(Vec3, Vec3)> {
+            let c = PositionCurve::from_points(basis.clone(), &build(v, vr))?;
+            Ok((c.kinematics_in_domain(a, 0, &mut 0).position, c.kinematics_in_domain(b, 0, &mut 0).position))
+        };
+        let (base_a, base_b) = ends(Vec3::ZERO, Vec3::ZERO)?;
+        let e = Vec3::new(1.0, 0.0, 0.0);
+        let (la, lb) = ends(e, Vec3::ZERO)?;
+        let (ra, rb) = ends(Vec3::ZERO, e)?;
+        let (g_aa, g_ba, g_ab, g_bb) = (la.x - base_a.x, lb.x - base_b.x, ra.x - base_a.x, rb.x - base_b.x);
+        let det = g_aa * g_bb - g_ab * g_ba;
+        if !(det.abs() > 1e-12) {
+            return Err(Error::InvalidValue { arg: "order", index: None, reason: "phantom end points are undetermined" });
+        }
+        let (ya, yb) = (points[0] - base_a, points[n] - base_b);
+        let v = (ya * g_bb - yb * g_ab) / det;
+        let vr = (yb * g_aa - ya * g_ba) / det;
+        Self::from_points(basis, &build(v, vr))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Curve, Quat, UniformBSpline};
+
+    /// Plain de Boor's algorithm (triangular scheme on the control points), written apart from
+    /// the basis code.
+    fn de_boor(k: usize, knots: &[f64], ctrl: &[Vec3], t: f64) -> Vec3 {
+        let n = ctrl.len() - 1;
+        let mut l = k - 1;
+        while l < n && knots[l + 1] <= t {
+            l += 1;
+        }
+        let mut d: Vec<Vec3> = (0..k).map(|j| ctrl[j + l + 1 - k]).collect();
+        for r in 1..k {
+            for j in (r..k).rev() {
+                let i = j + l + 1 - k;
+                let den = knots[i + k - r] - knots[i];
+                let alpha = if den > 0.0 { (t - knots[i]) / den } else { 0.0 };
+                d[j] = d[j - 1] * (1.0 - alpha) + d[j] * alpha;
+            }
+        }
+        d[k - 1]
+    }
+
+    fn pts(n: usize) -> Vec<Vec3> {
+        (0..n).map(|i| {
+            let x = i as f64;
+            Vec3::new(x.sin() * 2.0, (0.7 * x).cos() + 0.1 * x * x, 0.3 * x)
+        }).collect()
+    }
+
+    #[test]
+    fn knot_bspline_matches_naive_de_boor_and_differences() {
+        let knots = [0.0, 0.0, 0.0, 0.0, 0.5, 1.1, 1.7, 1.7, 3.2, 4.0, 4.5, 4.5, 4.5, 4.5];
+        for k in 2..=5 {
+            let kn: Vec<f64> = if k == 4 { knots.to_vec() } else { (0..12 + k).map(|i| 0.4 * i as f64 + 0.01 * (i * i) as f64).collect() };
+            let n = kn.len() - k;
+            let p = pts(n);
+            let c = PositionBSpline::new(k, &kn, &p).unwrap();
+            let (a, b) = c.domain();
+            for s in 0..=60 {
+                let t = a + (b - a) * s as f64 / 60.0;
+                let got = c.position(t).unwrap();
+                let want = de_boor(k, &kn, &p, t.min(b - 1e-15 * b.abs().max(1.0)).max(a));
+                assert!((got - want).norm() < 1e-12, "k={k} t={t}: {got:?} vs {want:?}");
+                let h = 1e-5;
+                if t - 2.0 * h > a && t + 2.0 * h < b && !kn.iter().any(|&x| (x - t).abs() < 3.0 * h) {
+                    let kin = c.position_kinematics(t, 3).unwrap();
+                    let f = |t| c.position(t).unwrap();
+                    let d1 = (f(t + h) - f(t - h)) / (2.0 * h);
+                    assert!((kin.velocity - d1).norm() < 1e-6 * (1.0 + d1.norm()));
+                    if k >= 3 {
+                        let d2 = (f(t + h) - f(t) * 2.0 + f(t - h)) / (h * h);
+                        assert!((kin.acceleration - d2).norm() < 1e-3 * (1.0 + d2.norm()));
+                    }
+                    if k >= 4 {
+                        let g = |t| c.position_kinematics(t, 2).unwrap().acceleration;
+                        let d3 = (g(t + h) - g(t - h)) / (2.0 * h);
+                        assert!((kin.jerk - d3).norm() < 1e-5 * (1.0 + d3.norm()));
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn bezier_matches_de_casteljau() {
+        let p = pts(6);
+        let c = PositionBezier::bezier(&p, (1.0, 3.0)).unwrap();
+        for s in 0..=20 {
+            let u = s as f64 / 20.0;
+            let mut d = p.clone();
+            for r in 1..d.len() {
+                for j in 0..d.len() - r {
+                    d[j] = d[j] * (1.0 - u) + d[j + 1] * u;
+                }
+            }
+            assert!((c.position(1.0 + 2.0 * u).unwrap() - d[0]).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn cubic_hermite_hits_points_and_velocities() {
+        let t = [0.0, 0.5, 1.7, 2.0];
+        let p = pts(4);
+        let v: Vec<Vec3> = pts(5)[1..].iter().map(|x| *x * 0.5).collect();
+        let c = PositionBSpline::cubic_hermite(&t, &p, &v).unwrap();
+        for i in 0..4 {
+            let k = c.position_kinematics(t[i], 1).unwrap();
+            assert!((k.position - p[i]).norm() < 1e-12);
+            // at interior knots the right-hand segment is used; C¹ so the velocity is the same
+            assert!((k.velocity - v[i]).norm() < 1e-11, "i={i}");
+        }
+    }
+
+    #[test]
+    fn interpolation_hits_points_for_several_orders() {
+        let times = [0.0, 0.3, 1.0, 1.2, 2.5, 3.0, 3.1, 4.0, 5.5];
+        let p = pts(times.len());
+        for k in 2..=6 {
+            let c = PositionBSpline::interpolate(k, &times, &p).unwrap();
+            for (i, &t) in times.iter().enumerate() {
+                assert!((c.position(t).unwrap() - p[i]).norm() < 1e-10, "k={k} i={i}");
+            }
+        }
+        assert!(matches!(PositionBSpline::interpolate(4, &times[..3], &p[..3]), Err(Error::TooFew { arg: "times", .. })));
+        let mut bad = p.clone();
+        bad[4].y = f64::NAN;
+        assert!(matches!(PositionBSpline::interpolate(4, &times, &bad), Err(Error::NonFinite { arg: "positions", index: 4 })));
+    }
+
+    #[test]
+    fn uniform_phantoms_interpolate_ends_and_match_quaternion_default_on_one_axis() {
+        // About a fixed axis the quaternion uniform B-spline is exp of the scalar one (angles in
+        // S³ units), so its rotation angle must equal the x coordinate of the position spline
+        // with the same phantom rule — for every order.
+        let angles = [0.0, 0.4, 0.5, 1.1, 0.9, 1.6, 2.0];
+        let p: Vec<Vec3> = angles.iter().map(|&a| Vec3::new(a, 0.0, 0.0)).collect();
+        let q: Vec<Quat> = angles.iter().map(|&a| Quat::exp(Vec3::new(0.0, 0.0, a))).collect();
+        for k in 2..=7 {
+            let c = UniformPositionBSpline::with_times(k, &p, 1.0, 0.5).unwrap();
+            let qc = UniformBSpline::with_times(k, &q, 1.0, 0.5, Default::default()).unwrap();
+            let (a, b) = c.domain();
+            assert!((c.position(a).unwrap() - p[0]).norm() < 1e-12, "k={k}");
+            assert!((c.position(b).unwrap() - p[6]).norm() < 1e-12, "k={k}");
+            for s in 0..=30 {
+                let t = a + (b - a) * s as f64 / 30.0;
+                let lq = qc.eval(t).unwrap().log();
+                assert!((c.position(t).unwrap().x - lq.z).abs() < 1e-9, "k={k} t={t}");
+            }
+        }
+        let c = UniformPositionBSpline::uniform(4, &p).unwrap();
+        let cp = c.control_points();
+        assert!((cp[0] - (p[0] * 2.0 - p[1])).norm() < 1e-12);
+        assert!((cp[cp.len() - 1] - (p[6] * 2.0 - p[5])).norm() < 1e-12);
+    }
+
+    #[test]
+    fn domain_errors_and_clamp() {
+        let c = PositionBezier::bezier(&pts(3), (0.0, 1.0)).unwrap();
+        assert!(matches!(c.position(1.5), Err(Error::OutOfDomain { .. })));
+        assert!(matches!(c.position(f64::NAN), Err(Error::NonFinite { arg: "t", .. })));
+        let c = c.with_extrapolate(Extrapolate::Clamp);
+        let k = c.position_kinematics(2.0, 2).unwrap();
+        assert_eq!(k.velocity, Vec3::ZERO);
+        assert!((k.position - pts(3)[2]).norm() < 1e-14);
+        assert!(PositionBezier::bezier(&pts(1), (0.0, 1.0)).is_err());
+        assert!(PositionBSpline::cubic_hermite(&[0.0, 0.0], &pts(2), &pts(2)).is_err());
+    }
+}
