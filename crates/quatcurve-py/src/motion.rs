@@ -1,0 +1,361 @@
+//! Bindings of the core's R³ position curves, rigid motions and sweeps (conversion and error
+//! mapping only; every number comes from the `quatcurve` crate). Times cross as 1-D float64
+//! arrays; the Python layer (`quatcurve.motion`) handles shapes and `Rotation` objects.
+
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use quatcurve::position::{PositionBSpline, PositionBezier, PositionPath};
+use quatcurve::sweep::{sweep as core_sweep, SweepOptions};
+use quatcurve::{MotionEnd, RigidMotion, UniformPositionBSpline, Vec3};
+
+use crate::{err, options, quat1, quats, times, vec3};
+
+/// Reads an `(n, 3)` array as vectors (`arg` names it in errors).
+pub fn vecs(arr: &PyReadonlyArray2<'_, f64>, arg: &str) -> PyResult<Vec<Vec3>> {
+    let a = arr.as_array();
+    if a.ncols() != 3 {
+        return Err(PyValueError::new_err(format!("{arg} must have shape (n, 3), got {:?}", a.shape())));
+    }
+    Ok(a.rows().into_iter().map(|r| Vec3::new(r[0], r[1], r[2])).collect())
+}
+
+fn rows3(v: impl ExactSizeIterator<Item = Vec3>) -> Array2<f64> {
+    let n = v.len();
+    let flat: Vec<f64> = v.flat_map(|p| [p.x, p.y, p.z]).collect();
+    Array2::from_shape_vec((n, 3), flat).expect("n x 3")
+}
+
+/// Any core position curve.
+#[pyclass(frozen, module = "quatcurve._native")]
+pub struct NativePosition {
+    inner: Box<dyn PositionPath + Send + Sync>,
+}
+
+#[pymethods]
+impl NativePosition {
+    /// `(t_start, t_end)`.
+    fn domain(&self) -> (f64, f64) {
+        self.inner.domain()
+    }
+
+    /// Position and derivatives up to `order` at every time: shape `(order + 1, m, 3)`.
+    fn eval<'py>(&self, py: Python<'py>, t: PyReadonlyArray1<'py, f64>, order: usize) -> PyResult<Bound<'py, PyArray3<f64>>> {
+        let ts = times(&t);
+        let m = ts.len();
+        let mut out = numpy::ndarray::Array3::<f64>::zeros((order.min(3) + 1, m, 3));
+        self.inner
+            .for_each_position(&ts, order, &mut |i, k| {
+                for (d, v) in [k.position, k.velocity, k.acceleration, k.jerk].iter().enumerate().take(order + 1) {
+                    out[[d, i, 0]] = v.x;
+                    out[[d, i, 1]] = v.y;
+                    out[[d, i, 2]] = v.z;
+                }
+            })
+            .map_err(err)?;
+        Ok(out.into_pyarray(py))
+    }
+}
+
+/// B-spline position curve on knots (scipy's `BSpline(knots, points, order − 1)`).
+#[pyfunction]
+pub fn position_bspline_knots(points: PyReadonlyArray2<'_, f64>, order: usize, knots: PyReadonlyArray1<'_, f64>) -> PyResult<NativePosition> {
+    let c = PositionBSpline::new(order, &times(&knots), &vecs(&points, "positions")?).map_err(err)?;
+    Ok(NativePosition { inner: Box::new(c) })
+}
+
+/// Uniform B-spline position curve with reflected phantom ends over `[t0, t0 + n·dt]`.
+#[pyfunction]
+#[pyo3(signature = (points, order = 4, t0 = 0.0, dt = 1.0))]
+pub fn position_bspline_uniform(points: PyReadonlyArray2<'_, f64>, order: usize, t0: f64, dt: f64) -> PyResult<NativePosition> {
+    let c = UniformPositionBSpline::with_times(order, &vecs(&points, "positions")?, t0, dt).map_err(err)?;
+    Ok(NativePosition { inner: Box::new(c) })
+}
+
+/// Bézier position curve over `[t0, t1]`.
+#[pyfunction]
+pub fn position_bezier(points: PyReadonlyArray2<'_, f64>, t0: f64, t1: f64) -> PyResult<NativePosition> {
+    let c = PositionBezier::bezier(&vecs(&points, "positions")?, (t0, t1)).map_err(err)?;
+    Ok(NativePosition { inner: Box::new(c) })
+}
+
+/// Piecewise cubic Hermite position curve (scipy's `CubicHermiteSpline`).
+#[pyfunction]
+pub fn position_cubic_hermite(
+    t: PyReadonlyArray1<'_, f64>,
+    points: PyReadonlyArray2<'_, f64>,
+    velocities: PyReadonlyArray2<'_, f64>,
+) -> PyResult<NativePosition> {
+    let c = PositionBSpline::cubic_hermite(&times(&t), &vecs(&points, "positions")?, &vecs(&velocities, "velocities")?)
+        .map_err(err)?;
+    Ok(NativePosition { inner: Box::new(c) })
+}
+
+/// Interpolating not-a-knot B-spline position curve (scipy's `make_interp_spline`).
+#[pyfunction]
+#[pyo3(signature = (t, points, order = 4))]
+pub fn position_interpolate(t: PyReadonlyArray1<'_, f64>, points: PyReadonlyArray2<'_, f64>, order: usize) -> PyResult<NativePosition> {
+    let c = PositionBSpline::interpolate(order, &times(&t), &vecs(&points, "positions")?).map_err(err)?;
+    Ok(NativePosition { inner: Box::new(c) })
+}
+
+/// A rigid motion (position + orientation over one domain).
+#[pyclass(frozen, module = "quatcurve._native")]
+pub struct NativeMotion {
+    inner: RigidMotion,
+}
+
+fn put3(out: &mut Array2<f64>, i: usize, v: Vec3) {
+    out[[i, 0]] = v.x;
+    out[[i, 1]] = v.y;
+    out[[i, 2]] = v.z;
+}
+
+#[pymethods]
+impl NativeMotion {
+    /// `(t_start, t_end)`.
+    fn domain(&self) -> (f64, f64) {
+        self.inner.domain()
+    }
+
+    /// Kinematics at every time of the 1-D `t`: a list `[positions (m,3), quats (m,4)
+    /// scalar-last, velocity, angular velocity, acceleration, angular acceleration, jerk,
+    /// angular jerk]` truncated to order `order`; angular rates are physical, body frame unless
+    /// `world`.
+    #[pyo3(signature = (t, order = 0, world = false))]
+    fn kinematics<'py>(&self, py: Python<'py>, t: PyReadonlyArray1<'py, f64>, order: usize, world: bool) -> PyResult<Vec<Bound<'py, PyArray2<f64>>>> {
+        let ts = times(&t);
+        let m = ts.len();
+        let n = order.min(3);
+        let mut pos = Array2::<f64>::zeros((m, 3));
+        let mut q = Array2::<f64>::zeros((m, 4));
+        let mut rates: Vec<Array2<f64>> = (0..2 * n).map(|_| Array2::zeros((m, 3))).collect();
+        self.inner
+            .for_each_kinematics(&ts, order, &mut |i, k| {
+                put3(&mut pos, i, k.linear.position);
+                let a = if world { k.angular.to_world() } else { k.angular };
+                let qq = a.q;
+                q[[i, 0]] = qq.x;
+                q[[i, 1]] = qq.y;
+                q[[i, 2]] = qq.z;
+                q[[i, 3]] = qq.w;
+                let lin = [k.linear.velocity, k.linear.acceleration, k.linear.jerk];
+                let ang = [a.omega, a.alpha, a.jerk];
+                for d in 0..n {
+                    put3(&mut rates[2 * d], i, lin[d]);
+                    put3(&mut rates[2 * d + 1], i, ang[d]);
+                }
+            })
+            .map_err(err)?;
+        let mut out = vec![pos.into_pyarray(py), q.into_pyarray(py)];
+        out.extend(rates.into_iter().map(|a| a.into_pyarray(py)));
+        Ok(out)
+    }
+
+    /// World positions `p(t) + R(t) x` of body points `points` (n, 3) at one time `t`.
+    fn transform_points<'py>(&self, py: Python<'py>, t: f64, points: PyReadonlyArray2<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let pts = vecs(&points, "points")?;
+        let mut out = vec![Vec3::ZERO; pts.len()];
+        self.inner.transform_points(t, &pts, &mut out).map_err(err)?;
+        Ok(rows3(out.into_iter()).into_pyarray(py))
+    }
+
+    fn __repr__(&self) -> String {
+        let (a, b) = self.inner.domain();
+        format!("NativeMotion(domain=({a}, {b}))")
+    }
+}
+
+fn motion(m: RigidMotion) -> NativeMotion {
+    NativeMotion { inner: m }
+}
+
+/// B-spline motion on knots with control poses.
+#[pyfunction]
+#[pyo3(signature = (positions, rotations, order, knots, frame = "local", extrapolate = "raise", keep_signs = false))]
+pub fn motion_bspline_knots(
+    positions: PyReadonlyArray2<'_, f64>,
+    rotations: PyReadonlyArray2<'_, f64>,
+    order: usize,
+    knots: PyReadonlyArray1<'_, f64>,
+    frame: &str,
+    extrapolate: &str,
+    keep_signs: bool,
+) -> PyResult<NativeMotion> {
+    let o = options(frame, extrapolate, keep_signs)?;
+    RigidMotion::bspline(order, &times(&knots), &vecs(&positions, "positions")?, &quats(&rotations, "rotations")?, o)
+        .map(motion)
+        .map_err(err)
+}
+
+/// Uniform B-spline motion with phantom ends, control pose `i` at `t0 + i·dt`.
+#[pyfunction]
+#[pyo3(signature = (positions, rotations, order = 4, t0 = 0.0, dt = 1.0, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[allow(clippy::too_many_arguments)]
+pub fn motion_bspline_uniform(
+    positions: PyReadonlyArray2<'_, f64>,
+    rotations: PyReadonlyArray2<'_, f64>,
+    order: usize,
+    t0: f64,
+    dt: f64,
+    frame: &str,
+    extrapolate: &str,
+    keep_signs: bool,
+) -> PyResult<NativeMotion> {
+    let o = options(frame, extrapolate, keep_signs)?;
+    RigidMotion::uniform_bspline(order, &vecs(&positions, "positions")?, &quats(&rotations, "rotations")?, t0, dt, o)
+        .map(motion)
+        .map_err(err)
+}
+
+/// Bézier motion over `[t0, t1]`.
+#[pyfunction]
+#[pyo3(signature = (positions, rotations, t0, t1, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[allow(clippy::too_many_arguments)]
+pub fn motion_bezier(
+    positions: PyReadonlyArray2<'_, f64>,
+    rotations: PyReadonlyArray2<'_, f64>,
+    t0: f64,
+    t1: f64,
+    frame: &str,
+    extrapolate: &str,
+    keep_signs: bool,
+) -> PyResult<NativeMotion> {
+    let o = options(frame, extrapolate, keep_signs)?;
+    RigidMotion::bezier(&vecs(&positions, "positions")?, &quats(&rotations, "rotations")?, (t0, t1), o)
+        .map(motion)
+        .map_err(err)
+}
+
+/// Hermite motion between two end states.
+#[pyfunction]
+#[pyo3(signature = (p_a, p_b, v_a, v_b, q_a, q_b, omega_a, omega_b, t0, t1, revolutions = 0, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[allow(clippy::too_many_arguments)]
+pub fn motion_hermite(
+    p_a: PyReadonlyArray1<'_, f64>,
+    p_b: PyReadonlyArray1<'_, f64>,
+    v_a: PyReadonlyArray1<'_, f64>,
+    v_b: PyReadonlyArray1<'_, f64>,
+    q_a: PyReadonlyArray1<'_, f64>,
+    q_b: PyReadonlyArray1<'_, f64>,
+    omega_a: PyReadonlyArray1<'_, f64>,
+    omega_b: PyReadonlyArray1<'_, f64>,
+    t0: f64,
+    t1: f64,
+    revolutions: i32,
+    frame: &str,
+    extrapolate: &str,
+    keep_signs: bool,
+) -> PyResult<NativeMotion> {
+    let o = options(frame, extrapolate, keep_signs)?;
+    let a = MotionEnd {
+        position: vec3(&p_a, "p_a")?,
+        rotation: quat1(&q_a, "q_a")?,
+        velocity: vec3(&v_a, "v_a")?,
+        omega: vec3(&omega_a, "omega_a")?,
+    };
+    let b = MotionEnd {
+        position: vec3(&p_b, "p_b")?,
+        rotation: quat1(&q_b, "q_b")?,
+        velocity: vec3(&v_b, "v_b")?,
+        omega: vec3(&omega_b, "omega_b")?,
+    };
+    RigidMotion::hermite(&a, &b, (t0, t1), revolutions, o).map(motion).map_err(err)
+}
+
+/// Piecewise Hermite motion through keyframe poses with given rates.
+#[pyfunction]
+#[pyo3(signature = (t, positions, velocities, rotations, omegas, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[allow(clippy::too_many_arguments)]
+pub fn motion_cubic_hermite(
+    t: PyReadonlyArray1<'_, f64>,
+    positions: PyReadonlyArray2<'_, f64>,
+    velocities: PyReadonlyArray2<'_, f64>,
+    rotations: PyReadonlyArray2<'_, f64>,
+    omegas: PyReadonlyArray2<'_, f64>,
+    frame: &str,
+    extrapolate: &str,
+    keep_signs: bool,
+) -> PyResult<NativeMotion> {
+    let o = options(frame, extrapolate, keep_signs)?;
+    RigidMotion::cubic_hermite(
+        &times(&t),
+        &vecs(&positions, "positions")?,
+        &vecs(&velocities, "velocities")?,
+        &quats(&rotations, "rotations")?,
+        &vecs(&omegas, "omegas")?,
+        o,
+    )
+    .map(motion)
+    .map_err(err)
+}
+
+/// The motion through keyframe poses (see `RigidMotion::interpolate` in the core).
+#[pyfunction]
+#[pyo3(signature = (t, positions, rotations, frame = "local", extrapolate = "raise", keep_signs = false))]
+pub fn motion_interpolate(
+    t: PyReadonlyArray1<'_, f64>,
+    positions: PyReadonlyArray2<'_, f64>,
+    rotations: PyReadonlyArray2<'_, f64>,
+    frame: &str,
+    extrapolate: &str,
+    keep_signs: bool,
+) -> PyResult<NativeMotion> {
+    let o = options(frame, extrapolate, keep_signs)?;
+    RigidMotion::interpolate(&times(&t), &vecs(&positions, "positions")?, &quats(&rotations, "rotations")?, o)
+        .map(motion)
+        .map_err(err)
+}
+
+/// Sweeps a 2-D `profile` (m, 2) along `motion` at times `t`: `(vertices (V, 3), faces (F, 3))`.
+#[pyfunction]
+#[pyo3(signature = (motion, profile, t, closed = true, caps = false, u = None, v = None))]
+#[allow(clippy::too_many_arguments)]
+pub fn sweep<'py>(
+    py: Python<'py>,
+    motion: &NativeMotion,
+    profile: PyReadonlyArray2<'py, f64>,
+    t: PyReadonlyArray1<'py, f64>,
+    closed: bool,
+    caps: bool,
+    u: Option<PyReadonlyArray1<'py, f64>>,
+    v: Option<PyReadonlyArray1<'py, f64>>,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
+    let p = profile.as_array();
+    if p.ncols() != 2 {
+        return Err(PyValueError::new_err(format!("profile must have shape (m, 2), got {:?}", p.shape())));
+    }
+    let prof: Vec<[f64; 2]> = p.rows().into_iter().map(|r| [r[0], r[1]]).collect();
+    let mut opts = SweepOptions { closed, caps, ..Default::default() };
+    if let Some(u) = u {
+        opts.u = vec3(&u, "u")?;
+    }
+    if let Some(v) = v {
+        opts.v = vec3(&v, "v")?;
+    }
+    let mesh = core_sweep(&motion.inner, &prof, &times(&t), opts).map_err(err)?;
+    let nf = mesh.faces.len();
+    let faces: Vec<i64> = mesh.faces.iter().flat_map(|f| f.map(i64::from)).collect();
+    let faces = Array2::from_shape_vec((nf, 3), faces).expect("F x 3");
+    Ok((rows3(mesh.vertices.into_iter()).into_pyarray(py), faces.into_pyarray(py)))
+}
+
+/// Registers this module's classes and functions on `_native`.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<NativePosition>()?;
+    m.add_class::<NativeMotion>()?;
+    m.add_function(wrap_pyfunction!(position_bspline_knots, m)?)?;
+    m.add_function(wrap_pyfunction!(position_bspline_uniform, m)?)?;
+    m.add_function(wrap_pyfunction!(position_bezier, m)?)?;
+    m.add_function(wrap_pyfunction!(position_cubic_hermite, m)?)?;
+    m.add_function(wrap_pyfunction!(position_interpolate, m)?)?;
+    m.add_function(wrap_pyfunction!(motion_bspline_knots, m)?)?;
+    m.add_function(wrap_pyfunction!(motion_bspline_uniform, m)?)?;
+    m.add_function(wrap_pyfunction!(motion_bezier, m)?)?;
+    m.add_function(wrap_pyfunction!(motion_hermite, m)?)?;
+    m.add_function(wrap_pyfunction!(motion_cubic_hermite, m)?)?;
+    m.add_function(wrap_pyfunction!(motion_interpolate, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,316 @@
+"""Rigid motions (position curve in R³ + orientation curve over one domain) and sweep surfaces.
+
+The position curves use the same cumulative bases as the quaternion curves
+(``p = p_0 + Σ Δp_i B̃_i``): Bézier, Hermite, B-splines of any order and knots, the uniform
+B-spline with reflected phantom ends (``p_{-1} = 2 p_0 − p_1`` for the cubic, the twin of the
+quaternion default ``q_{-1} = q_0 q_1⁻¹ q_0``), and not-a-knot interpolation (scipy's
+``make_interp_spline``). All numbers come from the Rust core.
+
+Conventions: positions and linear rates are world frame (length, length/time, ...); angular rates
+are physical (rad/s, ...) and body frame unless ``frame="world"``. A pose ``(p, R)`` maps a body
+point ``x`` to ``p + R x``. Rotations are ``Rotation`` objects or ``(n, 4)`` quaternions,
+scalar-last unless ``scalar_first=True``.
+
+>>> import numpy as np, quatcurve as qc
+>>> from scipy.spatial.transform import Rotation as R
+>>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 1, 0], [3, 1, 1]],
+...                            R.from_rotvec([[0, 0, 0], [0, 0, 0.5], [0, 0.5, 0.5], [0, 1, 1]]))
+>>> m.domain
+(0.0, 3.0)
+>>> p, r = m.pose(3.0)
+>>> p.round(12), r.as_rotvec().round(12) + 0.0
+(array([3., 1., 1.]), array([0., 1., 1.]))
+>>> m.transform_points(1.5, [[0, 0, 0], [1, 0, 0]]).shape
+(2, 3)
+>>> m.transform_points([0.5, 1.5, 2.5], [[0, 0, 0], [1, 0, 0]]).shape
+(3, 2, 3)
+"""
+
+from __future__ import annotations
+
+from typing import Any, Dict, Optional, Sequence, Tuple, Union
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from . import _native
+from ._convert import as_quats
+
+__all__ = ["PositionCurve", "RigidMotion", "sweep"]
+
+ArrayLike = Any
+
+
+def _points(x: ArrayLike, name: str, width: int = 3) -> np.ndarray:
+    arr = np.asarray(x, dtype=np.float64)
+    if arr.ndim != 2 or arr.shape[1] != width:
+        raise ValueError(f"{name} must have shape (n, {width}), got {arr.shape}")
+    bad = ~np.isfinite(arr).all(axis=1)
+    if bad.any():
+        raise ValueError(f"{name}[{int(np.argmax(bad))}] is not finite (NaN or infinity)")
+    return np.ascontiguousarray(arr)
+
+
+def _vec(x: ArrayLike, name: str, width: int = 3) -> np.ndarray:
+    arr = np.asarray(x, dtype=np.float64)
+    if arr.shape != (width,):
+        raise ValueError(f"{name} must have shape ({width},), got {arr.shape}")
+    return np.ascontiguousarray(arr)
+
+
+def _times1(t: ArrayLike, name: str = "times") -> np.ndarray:
+    arr = np.asarray(t, dtype=np.float64)
+    if arr.ndim != 1:
+        raise ValueError(f"{name} must be 1-D, got shape {arr.shape}")
+    return np.ascontiguousarray(arr)
+
+
+def _eval_times(t: ArrayLike) -> Tuple[np.ndarray, Tuple[int, ...]]:
+    arr = np.asarray(t, dtype=np.float64)
+    return np.ascontiguousarray(arr.reshape(-1)), arr.shape
+
+
+def _opts(frame: str, extrapolate: str, keep_signs: bool) -> Dict[str, Any]:
+    return {"frame": str(frame), "extrapolate": str(extrapolate), "keep_signs": bool(keep_signs)}
+
+
+def _order(order: Any) -> int:
+    o = int(order)
+    if o != order or not 0 <= o <= 3:
+        raise ValueError(f"order = {order} is out of range [0, 3]")
+    return o
+
+
+class PositionCurve:
+    """A curve p(t) in R³ on a cumulative basis; ``c(t, order)`` gives ``t.shape + (3,)``.
+
+    >>> import quatcurve as qc
+    >>> c = qc.PositionCurve.cubic_hermite([0, 1], [[0, 0, 0], [1, 0, 0]], [[0, 1, 0], [0, 1, 0]])
+    >>> c(1.0, 1).round(12)
+    array([0., 1., 0.])
+    """
+
+    def __init__(self, native: "_native.NativePosition") -> None:
+        self._native = native
+
+    @classmethod
+    def bspline(cls, points: ArrayLike, order: int = 4, knots: Optional[ArrayLike] = None,
+                t0: float = 0.0, dt: float = 1.0) -> "PositionCurve":
+        """B-spline of order ``order`` on ``knots`` (scipy's ``BSpline(knots, points, order-1)``);
+        ``knots=None``: uniform, point ``i`` at ``t0 + i·dt``, phantom ends (starts at ``points[0]``,
+        ends at ``points[-1]``)."""
+        p = _points(points, "positions")
+        if knots is None:
+            return cls(_native.position_bspline_uniform(p, int(order), float(t0), float(dt)))
+        return cls(_native.position_bspline_knots(p, int(order), _times1(knots, "knots")))
+
+    @classmethod
+    def bezier(cls, points: ArrayLike, times: Tuple[float, float] = (0.0, 1.0)) -> "PositionCurve":
+        """Bézier curve of degree ``len(points) − 1`` over ``times``."""
+        return cls(_native.position_bezier(_points(points, "positions"), float(times[0]), float(times[1])))
+
+    @classmethod
+    def hermite(cls, p_a: ArrayLike, p_b: ArrayLike, v_a: ArrayLike, v_b: ArrayLike,
+                times: Tuple[float, float] = (0.0, 1.0)) -> "PositionCurve":
+        """Cubic Hermite segment with end positions and velocities."""
+        return cls.cubic_hermite(times, [_vec(p_a, "p_a"), _vec(p_b, "p_b")], [_vec(v_a, "v_a"), _vec(v_b, "v_b")])
+
+    @classmethod
+    def cubic_hermite(cls, times: ArrayLike, points: ArrayLike, velocities: ArrayLike) -> "PositionCurve":
+        """Piecewise cubic Hermite (scipy's ``CubicHermiteSpline``), C¹."""
+        return cls(_native.position_cubic_hermite(_times1(times), _points(points, "positions"),
+                                                  _points(velocities, "velocities")))
+
+    @classmethod
+    def interpolate(cls, times: ArrayLike, points: ArrayLike, order: int = 4) -> "PositionCurve":
+        """Interpolating B-spline with not-a-knot ends (scipy's ``make_interp_spline(times, points, order-1)``)."""
+        return cls(_native.position_interpolate(_times1(times), _points(points, "positions"), int(order)))
+
+    @property
+    def domain(self) -> Tuple[float, float]:
+        """``(t_start, t_end)``."""
+        return self._native.domain()
+
+    def __call__(self, t: ArrayLike, order: int = 0) -> np.ndarray:
+        """Position (order 0) or its ``order``-th time derivative, ``t.shape + (3,)``."""
+        o = _order(order)
+        flat, shape = _eval_times(t)
+        return self._native.eval(flat, o)[o].reshape(shape + (3,))
+
+
+class RigidMotion:
+    """A rigid motion ``(p(t), q(t))``: a position curve and an orientation curve on one domain.
+
+    Build with :meth:`bspline`, :meth:`bezier`, :meth:`hermite`, :meth:`cubic_hermite` or
+    :meth:`interpolate`. ``m(t)`` returns ``(positions, Rotation)``.
+    """
+
+    def __init__(self, native: "_native.NativeMotion") -> None:
+        self._native = native
+
+    # -- constructors -------------------------------------------------------------------------
+    @classmethod
+    def bspline(cls, positions: ArrayLike, rotations: Any, order: int = 4, knots: Optional[ArrayLike] = None,
+                t0: float = 0.0, dt: float = 1.0, frame: str = "local", extrapolate: str = "raise",
+                keep_signs: bool = False, scalar_first: bool = False) -> "RigidMotion":
+        """B-spline motion with control poses ``(positions[i], rotations[i])`` on ``knots``;
+        ``knots=None``: uniform, pose ``i`` at ``t0 + i·dt``, phantom ends so the motion starts at
+        pose 0 and ends at pose n (both halves: ``p_{-1} = 2p_0 − p_1``, ``q_{-1} = q_0 q_1⁻¹ q_0``)."""
+        p = _points(positions, "positions")
+        q = as_quats(rotations, "rotations", scalar_first)
+        o = _opts(frame, extrapolate, keep_signs)
+        if knots is None:
+            return cls(_native.motion_bspline_uniform(p, q, int(order), float(t0), float(dt), **o))
+        return cls(_native.motion_bspline_knots(p, q, int(order), _times1(knots, "knots"), **o))
+
+    @classmethod
+    def bezier(cls, positions: ArrayLike, rotations: Any, times: Tuple[float, float] = (0.0, 1.0),
+               frame: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
+               scalar_first: bool = False) -> "RigidMotion":
+        """Bézier motion of degree ``n`` (n + 1 control poses) over ``times``."""
+        return cls(_native.motion_bezier(_points(positions, "positions"), as_quats(rotations, "rotations", scalar_first),
+                                         float(times[0]), float(times[1]), **_opts(frame, extrapolate, keep_signs)))
+
+    @classmethod
+    def hermite(cls, positions: ArrayLike, rotations: Any, velocities: ArrayLike, angular_velocities: ArrayLike,
+                times: Tuple[float, float] = (0.0, 1.0), revolutions: int = 0, frame: str = "local",
+                extrapolate: str = "raise", keep_signs: bool = False, scalar_first: bool = False) -> "RigidMotion":
+        """Hermite motion between two end states: ``positions``, ``velocities`` (world) and
+        ``angular_velocities`` (body, rad/s) are ``(2, 3)``, ``rotations`` two rotations;
+        ``revolutions`` extra whole turns of the orientation (paper §5.2)."""
+        p = _points(positions, "positions")
+        v = _points(velocities, "velocities")
+        w = _points(angular_velocities, "angular_velocities")
+        q = as_quats(rotations, "rotations", scalar_first)
+        for name, a in (("positions", p), ("velocities", v), ("angular_velocities", w), ("rotations", q)):
+            if a.shape[0] != 2:
+                raise ValueError(f"{name} must hold 2 rows (start, end), got {a.shape[0]}")
+        return cls(_native.motion_hermite(p[0], p[1], v[0], v[1], q[0], q[1], w[0], w[1], float(times[0]),
+                                          float(times[1]), int(revolutions), **_opts(frame, extrapolate, keep_signs)))
+
+    @classmethod
+    def cubic_hermite(cls, times: ArrayLike, positions: ArrayLike, velocities: ArrayLike, rotations: Any,
+                      angular_velocities: ArrayLike, extrapolate: str = "raise", keep_signs: bool = False,
+                      scalar_first: bool = False) -> "RigidMotion":
+        """Piecewise Hermite motion through keyframe poses with given linear and body angular
+        velocities (C¹; orientation built in the local frame)."""
+        return cls(_native.motion_cubic_hermite(
+            _times1(times), _points(positions, "positions"), _points(velocities, "velocities"),
+            as_quats(rotations, "rotations", scalar_first), _points(angular_velocities, "angular_velocities"),
+            **_opts("local", extrapolate, keep_signs)))
+
+    @classmethod
+    def interpolate(cls, times: ArrayLike, positions: ArrayLike, rotations: Any, extrapolate: str = "raise",
+                    keep_signs: bool = False, scalar_first: bool = False) -> "RigidMotion":
+        """The motion through keyframe poses at ``times``: position = not-a-knot cubic spline
+        (C², scipy's ``make_interp_spline``); orientation = C¹ piecewise Hermite quaternion curve
+        with three-point angular velocity estimates (see the Rust ``RigidMotion::interpolate``)."""
+        return cls(_native.motion_interpolate(_times1(times), _points(positions, "positions"),
+                                              as_quats(rotations, "rotations", scalar_first),
+                                              **_opts("local", extrapolate, keep_signs)))
+
+    # -- evaluation ---------------------------------------------------------------------------
+    @property
+    def domain(self) -> Tuple[float, float]:
+        """``(t_start, t_end)``."""
+        return self._native.domain()
+
+    def __repr__(self) -> str:
+        return f"RigidMotion(domain={self.domain})"
+
+    def _kin(self, t: ArrayLike, order: int, frame: str = "body"):
+        if frame not in ("body", "world"):
+            raise ValueError(f"frame must be 'body' or 'world', got {frame!r}")
+        flat, shape = _eval_times(t)
+        out = self._native.kinematics(flat, order, frame == "world")
+        return [a.reshape(shape + a.shape[1:]) for a in out]
+
+    def pose(self, t: ArrayLike) -> Tuple[np.ndarray, Rotation]:
+        """Positions ``t.shape + (3,)`` and orientations (a ``Rotation``) at ``t``."""
+        p, q = self._kin(t, 0)
+        return p, Rotation.from_quat(q)
+
+    __call__ = pose
+
+    def position(self, t: ArrayLike) -> np.ndarray:
+        """Positions ``t.shape + (3,)``."""
+        return self._kin(t, 0)[0]
+
+    def as_quat(self, t: ArrayLike, scalar_first: bool = False) -> np.ndarray:
+        """Orientation quaternions ``t.shape + (4,)`` (continuous in t, not sign-canonicalised)."""
+        q = self._kin(t, 0)[1]
+        return q[..., [3, 0, 1, 2]] if scalar_first else q
+
+    def velocity(self, t: ArrayLike) -> np.ndarray:
+        """Linear velocity (world frame), ``t.shape + (3,)``."""
+        return self._kin(t, 1)[2]
+
+    def acceleration(self, t: ArrayLike) -> np.ndarray:
+        """Linear acceleration (world frame), ``t.shape + (3,)``."""
+        return self._kin(t, 2)[4]
+
+    def angular_velocity(self, t: ArrayLike, frame: str = "body") -> np.ndarray:
+        """Angular velocity (rad/s), body frame unless ``frame="world"``."""
+        return self._kin(t, 1, frame)[3]
+
+    def angular_acceleration(self, t: ArrayLike, frame: str = "body") -> np.ndarray:
+        """Angular acceleration (rad/s²), body frame unless ``frame="world"``."""
+        return self._kin(t, 2, frame)[5]
+
+    def kinematics(self, t: ArrayLike, order: int = 2, frame: str = "body") -> Dict[str, np.ndarray]:
+        """Everything up to ``order``: keys ``position, quat, velocity, angular_velocity,
+        acceleration, angular_acceleration, jerk, angular_jerk``."""
+        names = ["position", "quat", "velocity", "angular_velocity", "acceleration", "angular_acceleration",
+                 "jerk", "angular_jerk"]
+        return dict(zip(names, self._kin(t, _order(order), frame)))
+
+    def transform_points(self, t: ArrayLike, points: ArrayLike) -> np.ndarray:
+        """World positions ``p(t) + R(t) x`` of body points ``points`` (n, 3): ``(n, 3)`` for a
+        scalar ``t``, ``t.shape + (n, 3)`` otherwise."""
+        pts = _points(points, "points")
+        flat, shape = _eval_times(t)
+        out = np.stack([self._native.transform_points(float(ti), pts) for ti in flat]) if flat.size else \
+            np.zeros((0,) + pts.shape)
+        return out.reshape(shape + pts.shape)
+
+    def transform_frame(self, t: float, position: ArrayLike, rotation: Any) -> Tuple[np.ndarray, Rotation]:
+        """World pose at time ``t`` of a frame fixed in the body at ``(position, rotation)``."""
+        p = self.transform_points(float(t), np.asarray(position, dtype=float).reshape(1, 3))[0]
+        r = rotation if isinstance(rotation, Rotation) else Rotation.from_quat(as_quats([rotation])[0])
+        return p, self.pose(float(t))[1] * r
+
+    def sample(self, samples: Union[int, ArrayLike] = 100) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(times, positions (m, 3), quats (m, 4) scalar-last)`` at ``samples`` equally spaced
+        times over the domain (or at the given times)."""
+        t = _sample_times(self.domain, samples)
+        p, q = self._kin(t, 0)
+        return t, p, q
+
+
+def _sample_times(domain: Tuple[float, float], samples: Union[int, ArrayLike]) -> np.ndarray:
+    if np.ndim(samples) == 0:
+        n = int(samples)
+        if n != samples or n < 2:
+            raise ValueError(f"samples must be an integer >= 2 or an array of times, got {samples!r}")
+        t = np.linspace(domain[0], domain[1], n)
+        t[-1] = domain[1]
+        return t
+    return _times1(samples, "samples")
+
+
+def sweep(motion: RigidMotion, profile: ArrayLike, samples: Union[int, ArrayLike] = 64, closed: bool = True,
+          caps: bool = False, plane: Optional[Tuple[ArrayLike, ArrayLike]] = None) -> Tuple[np.ndarray, np.ndarray]:
+    """Sweeps the 2-D ``profile`` (m, 2) along ``motion`` → ``(vertices (s·m, 3), faces (F, 3) int64)``.
+
+    Profile point ``(a, b)`` is the body point ``a·u + b·v`` (``plane=(u, v)``, default body x and
+    y). Vertex ``i·m + j`` is profile point ``j`` at sample ``i``; the quad between samples i, i+1
+    and points j, j+1 gives triangles ``[(i,j), (i,j+1), (i+1,j+1)]`` and ``[(i,j), (i+1,j+1), (i+1,j)]``,
+    so a counter-clockwise profile moving along ``+R(u × v)`` has outward normals. ``closed``
+    (default) wraps the profile into a tube (do not repeat the first point): every edge is shared by
+    two faces in opposite directions except the two end loops, Euler characteristic 0; ``caps``
+    triangulates the end loops (ear clipping) into a closed, consistently oriented surface with
+    Euler characteristic 2. ``samples``: a count of equally spaced times or the times themselves.
+    """
+    t = _sample_times(motion.domain, samples)
+    u, v = (None, None) if plane is None else (_vec(plane[0], "u"), _vec(plane[1], "v"))
+    return _native.sweep(motion._native, _points(profile, "profile", 2), t, bool(closed), bool(caps), u, v)
