@@ -77,6 +77,6 @@ pub use curve::{par_eval_many, par_kinematics_many};
 pub use error::{Error, Result};
 pub use hermite::Hermite;
 pub use motion::{MotionEnd, MotionKinematics, Pose, RigidMotion};
-pub use position::{PositionBSpline, PositionBezier, PositionCurve, PositionKinematics, PositionPath, UniformPositionBSpline};
+pub use position::{PositionEnd, PositionBSpline, PositionBezier, PositionCurve, PositionKinematics, PositionPath, UniformPositionBSpline};
 pub use quat::{Quat, Vec3};
 pub use sweep::{sweep, Mesh, SweepOptions};

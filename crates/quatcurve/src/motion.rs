@@ -10,7 +10,7 @@
 use crate::basis::{BernsteinBasis, CumulativeBasis, KnotBasis};
 use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Frame, Kinematics};
 use crate::error::{Error, Result};
-use crate::position::{check_points, hermite_layout, PositionCurve, PositionKinematics, PositionPath};
+use crate::position::{check_points, hermite_layout, PositionCurve, PositionEnd, PositionKinematics, PositionPath};
 use crate::quat::{Quat, Vec3};
 
 /// A rigid pose: body point `x` ↦ world point `position + R(rotation) x`.
@@ -202,13 +202,13 @@ impl RigidMotion {
     /// The motion through keyframe poses `(positions[i], rotations[i])` at `times[i]` (strictly
     /// increasing, ≥ 2).
     ///
-    /// Position: the interpolating cubic spline in R³ with not-a-knot ends (scipy's
-    /// `make_interp_spline(times, positions, 3)`), C²; with 2 or 3 keyframes the order drops to 2
-    /// or 3. Orientation: the piecewise Hermite quaternion curve of [`RigidMotion::cubic_hermite`]
-    /// (C¹, exact at every keyframe) with body angular velocities from the three-point estimate
-    /// `Ω_i = (h_{i} s_{i−} + h_{i−1} s_{i+})/(h_{i−1} + h_i)`, `s_{i−} = 2 log(q_{i−1}⁻¹ q_i)/h_{i−1}`,
-    /// `s_{i+} = 2 log(q_i⁻¹ q_{i+1})/h_i` (one-sided at the ends). This is a documented stand-in
-    /// until the interpolating quaternion B-spline lands in the core.
+    /// Position: the natural cubic spline in R³ ([`PositionCurve::interpolate_ends`], zero
+    /// acceleration at both ends, knots at the keyframe times), C². Orientation: the piecewise
+    /// Hermite quaternion curve of [`RigidMotion::cubic_hermite`] (C¹, exact at every keyframe)
+    /// with body angular velocities from the three-point estimate
+    /// `Ω_i = (h_i s_{i−} + h_{i−1} s_{i+})/(h_{i−1} + h_i)`, `s_{i−} = 2 log(q_{i−1}⁻¹ q_i)/h_{i−1}`,
+    /// `s_{i+} = 2 log(q_i⁻¹ q_{i+1})/h_i` (one-sided at the ends) — a documented stand-in until the
+    /// interpolating quaternion B-spline lands in the core.
     pub fn interpolate(times: &[f64], positions: &[Vec3], rotations: &[Quat], opts: CurveOptions) -> Result<Self> {
         if times.len() < 2 {
             return Err(Error::TooFew { arg: "times", got: times.len(), need: 2 });
@@ -221,8 +221,8 @@ impl RigidMotion {
         }
         crate::error::check_times("times", times, true)?;
         check_points("positions", positions)?;
-        let order = times.len().min(4);
-        let p = PositionCurve::interpolate(order, times, positions)?.with_extrapolate(opts.extrapolate);
+        let p = PositionCurve::interpolate_ends(times, positions, 4, PositionEnd::Natural, PositionEnd::Natural)?
+            .with_extrapolate(opts.extrapolate);
         let qs = normalize_rotations("rotations", rotations, opts.keep_signs)?;
         let omegas = keyframe_angular_velocities(times, &qs);
         let (knots, _) = hermite_layout(times, positions, &vec![Vec3::ZERO; times.len()])?;

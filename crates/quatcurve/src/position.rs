@@ -275,8 +275,7 @@ impl PositionCurve<KnotBasis> {
     /// The interpolating B-spline of order `k` through `points[i]` at `times[i]` (strictly
     /// increasing, at least `k` of them) on the not-a-knot knots of [`not_a_knot_knots`]: the
     /// same curve as scipy's `make_interp_spline(times, points, k − 1)`. The collocation system
-    /// `Σ_j c_j B_j(t_i) = p_i` is banded and totally non-negative, so it is solved by banded
-    /// Gaussian elimination without pivoting (de Boor 1977), O(n k²).
+    /// `Σ_j c_j B_j(t_i) = p_i` is banded and solved by banded Gaussian elimination, O(n k²).
     pub fn interpolate(order: usize, times: &[f64], points: &[Vec3]) -> Result<Self> {
         if times.len() != points.len() {
             return Err(Error::WrongCount { arg: "positions", got: points.len(), expected: times.len() });
@@ -364,68 +363,98 @@ pub fn not_a_knot_knots(order: usize, times: &[f64]) -> Result<Vec<f64>> {
     Ok(knots)
 }
 
-/// The basis functions `B_j(t)` (not cumulative) of the active window at `t`, recovered from the
-/// cumulative values: `B_{first−1} = 1 − B̃_first`, `B_j = B̃_j − B̃_{j+1}`, last `B_j = B̃_j`.
-/// Returns the index of the first column.
-fn plain_basis_row<B: CumulativeBasis>(basis: &B, t: f64, hint: &mut usize, buf: &mut [[f64; 4]], row: &mut Vec<f64>) -> usize {
+/// Derivative `d` of the basis functions `B_j(t)` (not cumulative) of the active window at `t`,
+/// recovered from the cumulative values: `B_{first−1} = 1 − B̃_first`, `B_j = B̃_j − B̃_{j+1}`,
+/// last `B_j = B̃_j` (for `d ≥ 1` the constant 1 drops). Returns the index of the first column.
+fn plain_basis_row<B: CumulativeBasis>(
+    basis: &B,
+    t: f64,
+    d: usize,
+    hint: &mut usize,
+    buf: &mut [[f64; 4]],
+    row: &mut Vec<f64>,
+) -> usize {
     let span = basis.locate(t, *hint);
     *hint = span;
-    let ActiveSpan { first, count } = basis.eval(span, t, 0, buf);
+    let ActiveSpan { first, count } = basis.eval(span, t, d, buf);
     row.clear();
-    let cum = |j: usize| if j < count { buf[j][0] } else { 0.0 };
-    row.push(1.0 - cum(0));
+    let cum = |j: usize| if j < count { buf[j][d] } else { 0.0 };
+    row.push(if d == 0 { 1.0 } else { 0.0 } - cum(0));
     for j in 0..count {
         row.push(cum(j) - cum(j + 1));
     }
     first - 1
 }
 
-/// Solves `Σ_j c_j B_j(t_i) = p_i` (square, banded) by Gaussian elimination without pivoting.
-fn solve_collocation<B: CumulativeBasis>(basis: &B, times: &[f64], points: &[Vec3]) -> Result<Vec<Vec3>> {
-    let n = times.len();
+/// One linear condition on a B-spline: `p^{(deriv)}(t) = value`; `source` names the keyframe
+/// index reported if the system is singular there.
+#[derive(Clone, Copy, Debug)]
+struct Condition {
+    t: f64,
+    deriv: usize,
+    value: Vec3,
+    source: usize,
+}
+
+/// Solves the square banded system of `conds` for the control points: rows equilibrated, then
+/// banded Gaussian elimination with partial pivoting (LAPACK `gbsv`'s scheme), O(n (k_l + k_u)²).
+fn solve_conditions<B: CumulativeBasis>(basis: &B, conds: &[Condition]) -> Result<Vec<Vec3>> {
+    let n = conds.len();
     let mut buf = vec![[0.0f64; 4]; basis.max_active().max(1)];
     let mut row = Vec::new();
     let mut hint = 0;
-    // Dense band storage: row i holds columns off[i] .. off[i] + width.
     let mut starts = Vec::with_capacity(n);
     let mut rows: Vec<Vec<f64>> = Vec::with_capacity(n);
-    for &t in times {
-        let c0 = plain_basis_row(basis, t, &mut hint, &mut buf, &mut row);
+    let mut rhs: Vec<Vec3> = Vec::with_capacity(n);
+    for c in conds {
+        let c0 = plain_basis_row(basis, c.t, c.deriv, &mut hint, &mut buf, &mut row);
+        let scale = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        if !(scale > 0.0) || !scale.is_finite() {
+            return Err(singular(c.source));
+        }
         starts.push(c0);
-        rows.push(row.clone());
+        rows.push(row.iter().map(|v| v / scale).collect());
+        rhs.push(c.value / scale);
     }
-    let lower = (0..n).map(|i| i.saturating_sub(starts[i])).max().unwrap_or(0);
-    let upper = (0..n).map(|i| (starts[i] + rows[i].len()).saturating_sub(i + 1)).max().unwrap_or(0);
-    let width = lower + upper + 1;
-    // a[i][c − i + lower] = A[i][c] for c in i−lower ..= i+upper.
-    let mut a = vec![vec![0.0f64; width]; n];
+    let kl = (0..n).map(|i| i.saturating_sub(starts[i])).max().unwrap_or(0);
+    let ku = (0..n).map(|i| (starts[i] + rows[i].len()).saturating_sub(i + 1)).max().unwrap_or(0);
+    let w = 2 * kl + ku + 1;
+    let idx = |i: usize, c: usize| c + kl - i;
+    let mut a = vec![vec![0.0f64; w]; n];
     for i in 0..n {
         for (j, &v) in rows[i].iter().enumerate() {
             let c = starts[i] + j;
-            if c < n && c + lower >= i {
-                a[i][c + lower - i] = v;
+            if c < n {
+                a[i][idx(i, c)] = v;
             }
         }
     }
-    let mut rhs: Vec<Vec3> = points.to_vec();
-    let scale = rows.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+    let mut src: Vec<usize> = conds.iter().map(|c| c.source).collect();
     for j in 0..n {
-        let piv = a[j][lower];
-        if !(piv.abs() > 1e-13 * scale) {
-            return Err(Error::InvalidValue {
-                arg: "times",
-                index: Some(j),
-                reason: "times do not fit the knots (Schoenberg-Whitney condition fails)",
-            });
+        let last = (j + kl).min(n - 1);
+        let right = (j + kl + ku).min(n - 1);
+        let p = (j..=last).max_by(|&x, &y| a[x][idx(x, j)].abs().total_cmp(&a[y][idx(y, j)].abs())).unwrap_or(j);
+        if !(a[p][idx(p, j)].abs() > 1e-12) {
+            return Err(singular(src[j]));
         }
-        for i in j + 1..n.min(j + lower + 1) {
-            let f = a[i][j + lower - i] / piv;
+        if p != j {
+            for c in j..=right {
+                let (x, y) = (a[j][idx(j, c)], a[p][idx(p, c)]);
+                a[j][idx(j, c)] = y;
+                a[p][idx(p, c)] = x;
+            }
+            rhs.swap(j, p);
+            src.swap(j, p);
+        }
+        let piv = a[j][idx(j, j)];
+        for i in j + 1..=last {
+            let f = a[i][idx(i, j)] / piv;
             if f == 0.0 {
                 continue;
             }
-            for c in j..n.min(j + upper + 1) {
-                let v = a[j][c + lower - j];
-                a[i][c + lower - i] -= f * v;
+            for c in j..=right {
+                let v = a[j][idx(j, c)];
+                a[i][idx(i, c)] -= f * v;
             }
             let r = rhs[j];
             rhs[i] -= r * f;
@@ -433,12 +462,124 @@ fn solve_collocation<B: CumulativeBasis>(basis: &B, times: &[f64], points: &[Vec
     }
     for j in (0..n).rev() {
         let mut s = rhs[j];
-        for c in j + 1..n.min(j + upper + 1) {
-            s -= rhs[c] * a[j][c + lower - j];
+        for c in j + 1..=(j + kl + ku).min(n - 1) {
+            s -= rhs[c] * a[j][idx(j, c)];
         }
-        rhs[j] = s / a[j][lower];
+        rhs[j] = s / a[j][idx(j, j)];
+    }
+    if let Some(i) = rhs.iter().position(|v| !v.is_finite()) {
+        return Err(singular(src[i]));
     }
     Ok(rhs)
+}
+
+fn singular(index: usize) -> Error {
+    Error::InvalidValue {
+        arg: "times",
+        index: Some(index),
+        reason: "times do not fit the knots (Schoenberg-Whitney condition fails)",
+    }
+}
+
+/// Solves the collocation system `Σ_j c_j B_j(t_i) = p_i`.
+fn solve_collocation<B: CumulativeBasis>(basis: &B, times: &[f64], points: &[Vec3]) -> Result<Vec<Vec3>> {
+    let conds: Vec<Condition> = times
+        .iter()
+        .zip(points)
+        .enumerate()
+        .map(|(i, (&t, &p))| Condition { t, deriv: 0, value: p, source: i })
+        .collect();
+    solve_conditions(basis, &conds)
+}
+
+/// A condition at one end of an interpolating position spline
+/// ([`PositionBSpline::interpolate_ends`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum PositionEnd {
+    /// Zero acceleration (orders 5, 6: and zero jerk): the natural spline.
+    #[default]
+    Natural,
+    /// The given velocity (orders 5, 6: and zero acceleration).
+    Clamped(Vec3),
+}
+
+/// Knots for interpolation with end conditions, as the quaternion `BSpline::interpolate` uses:
+/// `k`-fold end knots at `times[0]`, `times[m]`; inside, the keyframe times `times[1..m]` for even
+/// `k` or the midpoints `(times[j] + times[j+1])/2` for odd `k`. `m + 1 + 2⌊(k−1)/2⌋` controls.
+pub fn interpolation_knots(order: usize, times: &[f64]) -> Result<Vec<f64>> {
+    if !(2..=16).contains(&order) {
+        return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 2, max: 16 });
+    }
+    if times.len() < 2 {
+        return Err(Error::TooFew { arg: "times", got: times.len(), need: 2 });
+    }
+    check_times("times", times, true)?;
+    let m = times.len() - 1;
+    let mut knots = Vec::new();
+    knots.extend(std::iter::repeat(times[0]).take(order));
+    if order % 2 == 0 {
+        knots.extend_from_slice(&times[1..m]);
+    } else {
+        knots.extend((0..m).map(|j| 0.5 * (times[j] + times[j + 1])));
+    }
+    knots.extend(std::iter::repeat(times[m]).take(order));
+    Ok(knots)
+}
+
+impl PositionCurve<KnotBasis> {
+    /// The order-`k` B-spline through `points[j]` at `times[j]` (strictly increasing, ≥ 2) on
+    /// [`interpolation_knots`] with `e = ⌊(k−1)/2⌋` end conditions per end ([`PositionEnd`]) —
+    /// the R³ twin of the quaternion `BSpline::interpolate`. For `k = 4` and natural ends this is
+    /// the natural cubic spline (scipy's `make_interp_spline(times, points, 3, bc_type="natural")`).
+    /// C^{k−2}. Solved as one banded linear system.
+    ///
+    /// ```
+    /// use quatcurve::{PositionBSpline, PositionPath, Vec3};
+    /// use quatcurve::position::PositionEnd;
+    /// let t = [0.0, 1.0, 2.5, 3.0];
+    /// let p: Vec<Vec3> = t.iter().map(|&x| Vec3::new(x, x * x, 1.0)).collect();
+    /// let c = PositionBSpline::interpolate_ends(&t, &p, 4, PositionEnd::Natural, PositionEnd::Natural).unwrap();
+    /// assert!((c.position(2.5).unwrap() - p[2]).norm() < 1e-12);
+    /// assert!(c.position_kinematics(0.0, 2).unwrap().acceleration.norm() < 1e-10);
+    /// ```
+    pub fn interpolate_ends(
+        times: &[f64],
+        points: &[Vec3],
+        order: usize,
+        start: PositionEnd,
+        end: PositionEnd,
+    ) -> Result<Self> {
+        let knots = interpolation_knots(order, times)?;
+        if points.len() != times.len() {
+            return Err(Error::WrongCount { arg: "positions", got: points.len(), expected: times.len() });
+        }
+        check_points("positions", points)?;
+        for (arg, c) in [("start", start), ("end", end)] {
+            if let PositionEnd::Clamped(v) = c {
+                check_points(arg, &[v])?;
+            }
+        }
+        let e = (order - 1) / 2;
+        let m = times.len() - 1;
+        let ends = |c: PositionEnd, t: f64, source: usize| -> Vec<Condition> {
+            let (first, v) = match c {
+                PositionEnd::Natural => (2, Vec3::ZERO),
+                PositionEnd::Clamped(v) => (1, v),
+            };
+            (first..first + e)
+                .map(|d| Condition { t, deriv: d, value: if d == 1 { v } else { Vec3::ZERO }, source })
+                .collect()
+        };
+        let mut conds = Vec::with_capacity(m + 1 + 2 * e);
+        conds.push(Condition { t: times[0], deriv: 0, value: points[0], source: 0 });
+        conds.extend(ends(start, times[0], 0));
+        conds.extend((1..m).map(|j| Condition { t: times[j], deriv: 0, value: points[j], source: j }));
+        conds.extend(ends(end, times[m], m));
+        conds.push(Condition { t: times[m], deriv: 0, value: points[m], source: m });
+        let basis = KnotBasis::new(order, &knots, conds.len())?;
+        let ctrl = solve_conditions(&basis, &conds)?;
+        Self::from_points(basis, &ctrl)
+    }
 }
 
 impl PositionCurve<UniformBasis> {
@@ -609,6 +750,76 @@ mod tests {
         let mut bad = p.clone();
         bad[4].y = f64::NAN;
         assert!(matches!(PositionBSpline::interpolate(4, &times, &bad), Err(Error::NonFinite { arg: "positions", index: 4 })));
+    }
+
+    /// Classic natural cubic spline (second-derivative form, tridiagonal Thomas solve) on one
+    /// coordinate, written independently of the B-spline code.
+    fn natural_cubic(t: &[f64], y: &[f64], x: f64) -> f64 {
+        let n = t.len() - 1;
+        let h: Vec<f64> = (0..n).map(|i| t[i + 1] - t[i]).collect();
+        let mut m = vec![0.0; n + 1];
+        if n > 1 {
+            let (mut diag, mut rhs) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+            let mut sub = vec![0.0; n + 1];
+            for i in 1..n {
+                sub[i] = h[i - 1];
+                diag[i] = 2.0 * (h[i - 1] + h[i]);
+                rhs[i] = 6.0 * ((y[i + 1] - y[i]) / h[i] - (y[i] - y[i - 1]) / h[i - 1]);
+            }
+            for i in 2..n {
+                let f = sub[i] / diag[i - 1];
+                diag[i] -= f * h[i - 1];
+                rhs[i] -= f * rhs[i - 1];
+            }
+            for i in (1..n).rev() {
+                let up = if i + 1 < n { h[i] * m[i + 1] } else { 0.0 };
+                m[i] = (rhs[i] - up) / diag[i];
+            }
+        }
+        let i = (0..n).rev().find(|&i| t[i] <= x).unwrap_or(0);
+        let (a, b) = (t[i + 1] - x, x - t[i]);
+        m[i] * a.powi(3) / (6.0 * h[i]) + m[i + 1] * b.powi(3) / (6.0 * h[i])
+            + (y[i] / h[i] - m[i] * h[i] / 6.0) * a + (y[i + 1] / h[i] - m[i + 1] * h[i] / 6.0) * b
+    }
+
+    #[test]
+    fn interpolation_with_end_conditions() {
+        let times = [0.0, 0.4, 1.0, 1.9, 2.2, 3.5, 4.0];
+        let p = pts(times.len());
+        let c = PositionBSpline::interpolate_ends(&times, &p, 4, PositionEnd::Natural, PositionEnd::Natural).unwrap();
+        let ys: Vec<f64> = p.iter().map(|v| v.y).collect();
+        for s in 0..=80 {
+            let x = 4.0 * s as f64 / 80.0;
+            assert!((c.position(x).unwrap().y - natural_cubic(&times, &ys, x)).abs() < 1e-11, "x={x}");
+        }
+        let (va, vb) = (Vec3::new(1.0, -2.0, 0.5), Vec3::new(0.0, 3.0, -1.0));
+        for k in 3..=6 {
+            for (s, e) in [(PositionEnd::Natural, PositionEnd::Natural), (PositionEnd::Clamped(va), PositionEnd::Clamped(vb))] {
+                let c = PositionBSpline::interpolate_ends(&times, &p, k, s, e).unwrap();
+                for (i, &t) in times.iter().enumerate() {
+                    assert!((c.position(t).unwrap() - p[i]).norm() < 1e-10, "k={k} i={i}");
+                }
+                let (ka, kb) = (c.position_kinematics(0.0, 3).unwrap(), c.position_kinematics(4.0, 3).unwrap());
+                match s {
+                    PositionEnd::Natural => {
+                        assert!(ka.acceleration.norm() < 1e-9 && kb.acceleration.norm() < 1e-9, "k={k}");
+                        if k >= 5 {
+                            assert!(ka.jerk.norm() < 1e-8 && kb.jerk.norm() < 1e-8, "k={k}");
+                        }
+                    }
+                    PositionEnd::Clamped(_) => {
+                        assert!((ka.velocity - va).norm() < 1e-10 && (kb.velocity - vb).norm() < 1e-10, "k={k}");
+                        if k >= 5 {
+                            assert!(ka.acceleration.norm() < 1e-8 && kb.acceleration.norm() < 1e-8, "k={k}");
+                        }
+                    }
+                }
+            }
+        }
+        // two keyframes work; NaN velocity is reported
+        assert!(PositionBSpline::interpolate_ends(&times[..2], &p[..2], 4, PositionEnd::Natural, PositionEnd::Natural).is_ok());
+        let bad = PositionEnd::Clamped(Vec3::new(f64::NAN, 0.0, 0.0));
+        assert!(matches!(PositionBSpline::interpolate_ends(&times, &p, 4, bad, PositionEnd::Natural), Err(Error::NonFinite { arg: "start", .. })));
     }
 
     #[test]
