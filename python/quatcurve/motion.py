@@ -122,9 +122,18 @@ class PositionCurve:
                                                   _points(velocities, "velocities")))
 
     @classmethod
-    def interpolate(cls, times: ArrayLike, points: ArrayLike, order: int = 4) -> "PositionCurve":
-        """Interpolating B-spline with not-a-knot ends (scipy's ``make_interp_spline(times, points, order-1)``)."""
-        return cls(_native.position_interpolate(_times1(times), _points(points, "positions"), int(order)))
+    def interpolate(cls, times: ArrayLike, points: ArrayLike, order: int = 4, ends: str = "not-a-knot",
+                    velocities: Optional[Tuple[ArrayLike, ArrayLike]] = None) -> "PositionCurve":
+        """Interpolating B-spline of order ``order`` through ``points`` at ``times``.
+
+        ``ends="not-a-knot"``: scipy's ``make_interp_spline(times, points, order-1)``;
+        ``"natural"``: zero acceleration at the ends (``bc_type="natural"`` for the cubic), knots at
+        the keyframe times as the quaternion ``BSpline.interpolate``; ``"clamped"``: end
+        ``velocities=(v_start, v_end)``.
+        """
+        va, vb = (None, None) if velocities is None else (_vec(velocities[0], "v_start"), _vec(velocities[1], "v_end"))
+        return cls(_native.position_interpolate(_times1(times), _points(points, "positions"), int(order), str(ends),
+                                                va, vb))
 
     @property
     def domain(self) -> Tuple[float, float]:

@@ -6,7 +6,7 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use quatcurve::position::{PositionBSpline, PositionBezier, PositionPath};
+use quatcurve::position::{PositionBSpline, PositionBezier, PositionEnd, PositionPath};
 use quatcurve::sweep::{sweep as core_sweep, SweepOptions};
 use quatcurve::{MotionEnd, RigidMotion, UniformPositionBSpline, Vec3};
 
@@ -92,11 +92,36 @@ pub fn position_cubic_hermite(
     Ok(NativePosition { inner: Box::new(c) })
 }
 
-/// Interpolating not-a-knot B-spline position curve (scipy's `make_interp_spline`).
+/// Interpolating B-spline position curve. `ends`: `"not-a-knot"` (scipy's `make_interp_spline`
+/// default), `"natural"` (zero acceleration) or `"clamped"` (velocities `v_start`, `v_end`).
 #[pyfunction]
-#[pyo3(signature = (t, points, order = 4))]
-pub fn position_interpolate(t: PyReadonlyArray1<'_, f64>, points: PyReadonlyArray2<'_, f64>, order: usize) -> PyResult<NativePosition> {
-    let c = PositionBSpline::interpolate(order, &times(&t), &vecs(&points, "positions")?).map_err(err)?;
+#[pyo3(signature = (t, points, order = 4, ends = "not-a-knot", v_start = None, v_end = None))]
+pub fn position_interpolate(
+    t: PyReadonlyArray1<'_, f64>,
+    points: PyReadonlyArray2<'_, f64>,
+    order: usize,
+    ends: &str,
+    v_start: Option<PyReadonlyArray1<'_, f64>>,
+    v_end: Option<PyReadonlyArray1<'_, f64>>,
+) -> PyResult<NativePosition> {
+    let (ts, pts) = (times(&t), vecs(&points, "positions")?);
+    let c = match ends {
+        "not-a-knot" => PositionBSpline::interpolate(order, &ts, &pts),
+        "natural" => PositionBSpline::interpolate_ends(&ts, &pts, order, PositionEnd::Natural, PositionEnd::Natural),
+        "clamped" => {
+            let (Some(a), Some(b)) = (v_start, v_end) else {
+                return Err(PyValueError::new_err("ends='clamped' needs v_start and v_end"));
+            };
+            let (a, b) = (PositionEnd::Clamped(vec3(&a, "v_start")?), PositionEnd::Clamped(vec3(&b, "v_end")?));
+            PositionBSpline::interpolate_ends(&ts, &pts, order, a, b)
+        }
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "ends must be 'not-a-knot', 'natural' or 'clamped', got {ends:?}"
+            )))
+        }
+    }
+    .map_err(err)?;
     Ok(NativePosition { inner: Box::new(c) })
 }
 
