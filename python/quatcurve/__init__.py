@@ -14,6 +14,8 @@ exact physical angular velocity, acceleration and jerk, evaluated by a Rust core
 """
 
 from ._curve import BSpline, Bezier, Curve, Hermite, Kinematics, PiecewiseSlerp
+from .motion import PositionCurve, RigidMotion, sweep
 
-__all__ = ["Curve", "Kinematics", "Bezier", "Hermite", "BSpline", "PiecewiseSlerp"]
+__all__ = ["Curve", "Kinematics", "Bezier", "Hermite", "BSpline", "PiecewiseSlerp", "PositionCurve", "RigidMotion",
+           "sweep"]
 __version__ = "0.1.0"

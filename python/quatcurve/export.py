@@ -7,8 +7,10 @@
   that carries a mesh (translation + rotation channels, sampled, ``LINEAR``), then reads the file
   back and checks it; :func:`read_gltf_animation` reads the keyframes of a glTF animation
   (any glTF file: ``LINEAR``/``STEP``/``CUBICSPLINE`` samplers, float or normalised rotations).
-- CSV: :func:`write_motion_csv` / :func:`read_motion_csv`, one pose per row,
-  ``t,x,y,z,qx,qy,qz,qw`` (scalar-last quaternions, like the rest of the package).
+- CSV: :func:`write_motion_csv` samples a motion like ``quatcurve eval`` does (one pose and its
+  rates per row, ``t,x,y,z,qx,qy,qz,qw,vx,vy,vz,wx,wy,wz``); :func:`write_poses_csv` writes
+  keyframe poses; :func:`read_motion_csv` reads keyframe poses (CSV or JSON, the format of
+  :mod:`quatcurve.keyframes` with position columns ``x,y,z``).
 
 glTF stores floats in single precision: poses read back agree with the written ones to the
 float32 rounding (≈ 6e-8 relative; 1e-6 absolute for coordinates up to about 10).
@@ -17,7 +19,6 @@ Uses the maintained `pygltflib` package for the glTF container.
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 from typing import Any, Dict, List, NamedTuple, Optional, Tuple, Union
 
@@ -35,6 +36,7 @@ __all__ = [
     "read_gltf_animation",
     "GltfKeyframes",
     "write_motion_csv",
+    "write_poses_csv",
     "read_motion_csv",
 ]
 
@@ -397,10 +399,33 @@ def read_gltf_animation(path: PathLike, animation: int = 0, node: Optional[Union
 # CSV
 # --------------------------------------------------------------------------------------------
 CSV_COLUMNS = ("t", "x", "y", "z", "qx", "qy", "qz", "qw")
+RATE_COLUMNS = ("vx", "vy", "vz", "wx", "wy", "wz")
 
 
-def write_motion_csv(path: PathLike, times: Any, positions: Any, quats: Any) -> Path:
-    """One pose per row: ``t,x,y,z,qx,qy,qz,qw`` with a header line, full double precision."""
+def write_motion_csv(path: Optional[PathLike], motion: Any, times: Any, rates: bool = True,
+                     rate_frame: str = "body") -> Optional[Path]:
+    """Samples ``motion`` at ``times`` into CSV like ``quatcurve eval``: header
+    ``t,x,y,z,qx,qy,qz,qw`` then, with ``rates``, ``vx,vy,vz`` (linear velocity, world) and
+    ``wx,wy,wz`` (angular velocity rad/s, body frame unless ``rate_frame="world"``); ``%.15g``.
+    The file is itself a keyframe file for :func:`read_motion_csv` / ``quatcurve animate``.
+    ``path=None`` writes to standard output."""
+    import sys
+
+    t = np.asarray(times, dtype=float).reshape(-1)
+    k = motion.kinematics(t, order=1 if rates else 0, frame="world" if rate_frame == "world" else "body")
+    cols = [t[:, None], k["position"], k["quat"]]
+    names = list(CSV_COLUMNS)
+    if rates:
+        cols += [k["velocity"], k["angular_velocity"]]
+        names += RATE_COLUMNS
+    table = np.hstack(cols)
+    target = sys.stdout if path is None else Path(path)
+    np.savetxt(target, table, delimiter=",", header=",".join(names), comments="", fmt="%.15g")
+    return None if path is None else Path(path)
+
+
+def write_poses_csv(path: PathLike, times: Any, positions: Any, quats: Any) -> Path:
+    """Keyframe poses as CSV ``t,x,y,z,qx,qy,qz,qw`` (full double precision)."""
     t = np.asarray(times, dtype=float).reshape(-1, 1)
     p = np.asarray(positions, dtype=float).reshape(-1, 3)
     q = quats.as_quat() if isinstance(quats, Rotation) else np.asarray(quats, dtype=float).reshape(-1, 4)
@@ -412,29 +437,12 @@ def write_motion_csv(path: PathLike, times: Any, positions: Any, quats: Any) -> 
 
 
 def read_motion_csv(path: PathLike) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Keyframes ``(times, positions (n, 3), quats (n, 4) scalar-last)`` from a CSV with the header
-    ``t,x,y,z,qx,qy,qz,qw`` (columns in any order; extra columns ignored) or, without a header,
-    exactly those 8 columns in that order. Errors name the line."""
-    path = Path(path)
-    with open(path, newline="") as fh:
-        rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
-    if not rows:
-        raise ValueError(f"{path.name} holds no keyframes")
-    head = [c.strip().lower() for c in rows[0]]
-    if all(c in head for c in CSV_COLUMNS):
-        cols = [head.index(c) for c in CSV_COLUMNS]
-        body, first_line = rows[1:], 2
-    else:
-        if len(head) != 8:
-            raise ValueError(f"{path.name}: expected a header {','.join(CSV_COLUMNS)} or 8 columns, got {len(head)}")
-        cols, body, first_line = list(range(8)), rows, 1
-    data = np.empty((len(body), 8))
-    for i, r in enumerate(body):
-        try:
-            data[i] = [float(r[c]) for c in cols]
-        except (ValueError, IndexError):
-            raise ValueError(f"{path.name}: line {i + first_line} is not a row of numbers: {','.join(r)}") from None
-    if not np.isfinite(data).all():
-        i = int(np.argmax(~np.isfinite(data).all(axis=1)))
-        raise ValueError(f"{path.name}: line {i + first_line} holds a non-finite value")
-    return data[:, 0], data[:, 1:4], data[:, 4:8]
+    """Keyframe poses ``(times, positions (n, 3), quats (n, 4) scalar-last)`` from a CSV or JSON
+    keyframe file (:mod:`quatcurve.keyframes`: columns ``t``, ``x,y,z`` and ``qx,qy,qz,qw`` or
+    ``rx,ry,rz``); errors are :class:`quatcurve.keyframes.KeyframeError` (``FILE:LINE:COL: ...``)."""
+    from .keyframes import KeyframeError, read_keyframes
+
+    kf = read_keyframes(str(path))
+    if kf.xyz is None:
+        raise KeyframeError(str(path), 1, 1, "missing position columns x,y,z")
+    return kf.t, kf.xyz, kf.quats

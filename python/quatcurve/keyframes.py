@@ -5,7 +5,8 @@ Columns (CSV header, or JSON object keys; any order, names case-sensitive):
 * ``t``: time;
 * the rotation, either ``qx, qy, qz, qw`` (quaternion, scalar-last, any non-zero norm) or
   ``rx, ry, rz`` (rotation vector, radians);
-* optional ``wx, wy, wz``: body angular velocity (rad/s), used by Hermite ends.
+* optional ``wx, wy, wz``: body angular velocity (rad/s), used by Hermite ends;
+* optional ``x, y, z``: position (rigid-motion keyframes, ``quatcurve animate``).
 
 CSV: one header line, comma-separated numbers, blank lines and lines starting with ``#``
 ignored. JSON: a list of objects ``[{"t": 0, "qx": 0, ...}, ...]`` or
@@ -28,6 +29,7 @@ __all__ = ["Keyframes", "KeyframeError", "read_keyframes", "parse_keyframes"]
 QUAT_COLUMNS = ("qx", "qy", "qz", "qw")
 ROTVEC_COLUMNS = ("rx", "ry", "rz")
 OMEGA_COLUMNS = ("wx", "wy", "wz")
+XYZ_COLUMNS = ("x", "y", "z")
 
 
 class KeyframeError(ValueError):
@@ -60,6 +62,8 @@ class Keyframes:
     quats: np.ndarray
     omega: Optional[np.ndarray]
     positions: List[Dict[str, Tuple[int, int]]]
+    #: optional positions ``(n, 3)`` from columns ``x, y, z``
+    xyz: Optional[np.ndarray] = None
 
     def __len__(self) -> int:
         return len(self.t)
@@ -109,7 +113,8 @@ def _columns(path: str, line: int, col: int, names: Sequence[str]) -> Tuple[str,
             path, line, col, "need rotation columns qx,qy,qz,qw (quaternion) or rx,ry,rz (rotation vector)"
         )
     extra = OMEGA_COLUMNS if have.issuperset(OMEGA_COLUMNS) else ()
-    return ("t",) + rot + extra
+    xyz = XYZ_COLUMNS if have.issuperset(XYZ_COLUMNS) else ()
+    return ("t",) + rot + extra + xyz
 
 
 def _build(path: str, rows: List[Dict[str, float]], positions: List[Dict[str, Tuple[int, int]]],
@@ -126,7 +131,8 @@ def _build(path: str, rows: List[Dict[str, float]], positions: List[Dict[str, Tu
     else:
         quats = Rotation.from_rotvec([[r[c] for c in ROTVEC_COLUMNS] for r in rows]).as_quat()
     omega = np.array([[r[c] for c in OMEGA_COLUMNS] for r in rows]) if "wx" in cols else None
-    return Keyframes(path, t, quats, omega, positions)
+    xyz = np.array([[r[c] for c in XYZ_COLUMNS] for r in rows]) if "x" in cols else None
+    return Keyframes(path, t, quats, omega, positions, xyz)
 
 
 def _parse_csv(text: str, path: str) -> Keyframes:

@@ -32,6 +32,7 @@ __all__ = [
     "figure8_bspline_motion",
     "figure9_sweep",
     "figure10_interpolation",
+    "write_gif",
     "write_all",
 ]
 
@@ -178,12 +179,50 @@ def _save(fig, path: Path, dpi: int = 110) -> Path:
 # --------------------------------------------------------------------------------------------
 # Figures
 # --------------------------------------------------------------------------------------------
-def figure7_boomerang(outdir: PathLike, gif_frames: int = 40) -> List[Path]:
-    """Figure 7: ``fig7_boomerang.png`` (strip of posed frames, spin rate and turns) and
-    ``fig7_boomerang.gif`` (the animation)."""
+def write_gif(path: PathLike, motion: RigidMotion, verts: np.ndarray, faces: np.ndarray, frames: int = 40,
+              trail: int = 6, color: Sequence[float] = (0.85, 0.5, 0.15), view: Tuple[float, float] = (30, -60),
+              size: float = 4.2) -> Path:
+    """An animated GIF of the body ``(verts, faces)`` (body coordinates; faces may be polygons of
+    any fixed size) moving along ``motion``: ``frames`` equally spaced times in real time, the
+    last ``trail`` poses fading behind, the path dashed. matplotlib (Agg) draws, pillow writes."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from PIL import Image
 
+    plt = _plt()
+    a, b = motion.domain
+    path_pts = motion.position(np.linspace(a, b, 400))
+    reach = np.abs(verts).max() if len(verts) else 0.0
+    fig = plt.figure(figsize=(size, size))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot(projection="3d")
+    ax.plot(*path_pts.T, color="0.6", lw=0.8, ls="--")
+    _equal_axes(ax, path_pts, reach + 0.1)
+    ax.view_init(elev=view[0], azim=view[1])
+    ax.set_axis_off()
+    nf = len(faces)
+    coll = _poly3d(np.zeros((nf * trail, faces.shape[1], 3)), np.zeros((nf * trail, 3)), edge="k", lw=0.5)
+    ax.add_collection3d(coll)
+    fade = np.repeat(np.linspace(0.15, 1.0, trail), nf)
+    images = []
+    step = (b - a) / max(frames - 1, 1)
+    for t in np.linspace(a, b, frames):
+        ts = np.clip(t - 0.5 * step * np.arange(trail)[::-1], a, b)
+        pol = _posed_polys(motion, ts, verts, faces)
+        coll.set_verts(list(pol))
+        coll.set_facecolor(np.c_[_shade(pol, color), fade])
+        coll.set_edgecolor(np.c_[np.zeros((len(pol), 3)), fade])
+        fig.canvas.draw()
+        buf = np.asarray(fig.canvas.buffer_rgba())[..., :3]
+        images.append(Image.fromarray(buf.copy()).quantize(colors=64))
+    plt.close(fig)
+    path = Path(path)
+    images[0].save(path, save_all=True, append_images=images[1:], duration=max(20, int(1000 * step)), loop=0)
+    return path
+
+
+def figure7_boomerang(outdir: PathLike, gif_frames: int = 40) -> List[Path]:
+    """Figure 7: ``fig7_boomerang.png`` (strip of posed frames, spin rate and turns) and
+    ``fig7_boomerang.gif`` (the animation)."""
     plt = _plt()
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
@@ -219,31 +258,7 @@ def figure7_boomerang(outdir: PathLike, gif_frames: int = 40) -> List[Path]:
     fig.tight_layout()
     png = _save(fig, out / "fig7_boomerang.png")
 
-    # GIF: one figure, artists updated per frame.
-    fig = plt.figure(figsize=(4.2, 4.2))
-    FigureCanvasAgg(fig)
-    ax = fig.add_subplot(projection="3d")
-    ax.plot(*path.T, color="0.6", lw=0.8, ls="--")
-    _equal_axes(ax, path, 0.4)
-    ax.view_init(elev=55, azim=-80)
-    ax.set_axis_off()
-    coll = _poly3d(polys[:1], [(0.85, 0.5, 0.15)], edge="k", lw=0.6)
-    ax.add_collection3d(coll)
-    frames = []
-    trail = 6
-    fade = np.linspace(0.15, 1.0, trail)
-    for t in np.linspace(a, b, gif_frames):
-        tt_ = np.clip(t - (b - a) / gif_frames * 0.5 * np.arange(trail)[::-1], a, b)
-        pol = _posed_polys(m, tt_, verts, face)
-        coll.set_verts(list(pol))
-        coll.set_facecolor(_rgba(_shade(pol, (0.85, 0.5, 0.15)), 1.0) * np.c_[np.ones((trail, 3)), fade])
-        coll.set_edgecolor(np.c_[np.zeros((trail, 3)), fade])
-        fig.canvas.draw()
-        buf = np.asarray(fig.canvas.buffer_rgba())[..., :3]
-        frames.append(Image.fromarray(buf.copy()).quantize(colors=64))
-    plt.close(fig)
-    gif = out / "fig7_boomerang.gif"
-    frames[0].save(gif, save_all=True, append_images=frames[1:], duration=int(1000 * (b - a) / gif_frames), loop=0)
+    gif = write_gif(out / "fig7_boomerang.gif", m, verts, face, frames=gif_frames, view=(55, -80))
     return [png, gif]
 
 

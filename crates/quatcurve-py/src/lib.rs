@@ -19,6 +19,8 @@
 //! * Quaternion arrays crossing this boundary are scalar-last `(x, y, z, w)` rows; the core's
 //!   `Quat` is `{w, x, y, z}`.
 
+pub mod motion;
+
 use std::borrow::Cow;
 use std::time::Instant;
 
@@ -400,6 +402,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bspline_uniform, m)?)?;
     m.add_function(wrap_pyfunction!(bspline_knots, m)?)?;
     m.add_function(wrap_pyfunction!(piecewise_slerp, m)?)?;
+    motion::register(m)?;
     m.add("DETACH_MIN", DETACH_MIN)?;
     Ok(())
 }
