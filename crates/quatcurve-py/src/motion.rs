@@ -333,6 +333,9 @@ pub fn motion_interpolate(
         .map_err(err)
 }
 
+/// `(vertices (V, 3), faces (F, 3))` as numpy arrays.
+pub type MeshArrays<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>);
+
 /// Sweeps a 2-D `profile` (m, 2) along `motion` at times `t`: `(vertices (V, 3), faces (F, 3))`.
 #[pyfunction]
 #[pyo3(signature = (motion, profile, t, closed = true, caps = false, u = None, v = None))]
@@ -346,7 +349,7 @@ pub fn sweep<'py>(
     caps: bool,
     u: Option<PyReadonlyArray1<'py, f64>>,
     v: Option<PyReadonlyArray1<'py, f64>>,
-) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<i64>>)> {
+) -> PyResult<MeshArrays<'py>> {
     let p = profile.as_array();
     if p.ncols() != 2 {
         return Err(PyValueError::new_err(format!("profile must have shape (m, 2), got {:?}", p.shape())));

@@ -25,7 +25,9 @@ use crate::quat::Vec3;
 /// A triangle mesh: vertices and counter-clockwise (see the [module docs](self)) index triples.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
+    /// Vertex positions (world frame).
     pub vertices: Vec<Vec3>,
+    /// Triangles as vertex index triples, wound as the [module docs](self) say.
     pub faces: Vec<[u32; 3]>,
 }
 
