@@ -243,6 +243,7 @@ def test_gltf_animation_round_trip_preserves_poses(tmp_path, suffix):
 
     g = pygltflib.GLTF2().load(str(path))
     assert g.nodes[0].mesh == 0 and g.animations[0].channels[0].target.path == "translation"
+    assert [s.interpolation for s in g.animations[0].samplers] == ["LINEAR", "LINEAR"]  # strings, per spec
     import warnings
 
     from pygltflib import validator

@@ -331,8 +331,8 @@ def write_gltf_animation(path: PathLike, motion: Any, times: Optional[Any] = Non
     ro = blob.add(q.astype("<f4"), G.VEC4, G.FLOAT)
     g.animations.append(G.Animation(
         name=f"{name}_motion",
-        samplers=[G.AnimationSampler(input=ti, output=tr, interpolation=G.LINEAR),
-                  G.AnimationSampler(input=ti, output=ro, interpolation=G.LINEAR)],
+        samplers=[G.AnimationSampler(input=ti, output=tr, interpolation=G.ANIM_LINEAR),
+                  G.AnimationSampler(input=ti, output=ro, interpolation=G.ANIM_LINEAR)],
         channels=[G.AnimationChannel(sampler=0, target=G.AnimationChannelTarget(node=0, path="translation")),
                   G.AnimationChannel(sampler=1, target=G.AnimationChannelTarget(node=0, path="rotation"))]))
     _save_gltf(g, blob, path)
@@ -375,6 +375,10 @@ def read_gltf_animation(path: PathLike, animation: int = 0, node: Optional[Union
     if nid not in by_node:
         raise ValueError(f"node = {node!r} is not animated in animation {animation}")
     chans = by_node[nid]
+    for kind, s in chans.items():
+        if s.interpolation not in (None, "LINEAR", "STEP", "CUBICSPLINE"):
+            raise ValueError(f"{path.name}: the {kind} sampler has interpolation {s.interpolation!r}, "
+                             "not LINEAR, STEP or CUBICSPLINE")
     ts = {k: _accessor(g, path, s.input) for k, s in chans.items()}
     tref = next(iter(ts.values()))
     for k, tk in ts.items():
