@@ -6,6 +6,20 @@
 //! `a(t) + Ω̇_w × R x + Ω_w × (Ω_w × R x)`, with `v = p'`, `a = p''` (world frame, length/time^k)
 //! and `Ω_w = R Ω` the world angular velocity (rad/s). Angular quantities follow the crate's
 //! convention: physical, body frame in [`Kinematics`], [`Kinematics::to_world`] for world.
+//!
+//! ```
+//! use quatcurve::{CurveOptions, Quat, RigidMotion, Vec3};
+//! let t = [0.0, 1.0, 2.5, 3.0];
+//! let p: Vec<Vec3> = t.iter().map(|&x| Vec3::new(x, x.sin(), 0.0)).collect();
+//! let q: Vec<Quat> = t.iter().map(|&x| Quat::from_rotation_vector(Vec3::new(0.0, 0.0, x))).collect();
+//! let m = RigidMotion::interpolate(&t, &p, &q, CurveOptions::default()).unwrap();
+//! let pose = m.pose(2.5).unwrap();
+//! assert!((pose.position - p[2]).norm() < 1e-12 && pose.rotation.dot(q[2]).abs() > 1.0 - 1e-12);
+//! let k = m.kinematics(1.2, 2).unwrap();         // linear + angular, up to acceleration
+//! let x = Vec3::new(1.0, 0.0, 0.0);                // a body point
+//! let v = k.point_velocity(x);                      // its world velocity v + Ω_w × R x
+//! assert!(v.is_finite());
+//! ```
 
 use crate::basis::{BernsteinBasis, CumulativeBasis, KnotBasis};
 use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Frame, Kinematics};

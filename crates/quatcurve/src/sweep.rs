@@ -17,6 +17,19 @@
 //!   clipping, no new vertices), wound to agree with the sides: the mesh is closed and
 //!   consistently oriented, `V − E + F = 2`.
 //! - an open profile gives a strip (`m ≥ 2`, no caps).
+//!
+//! ```
+//! use quatcurve::{sweep, CurveOptions, Quat, RigidMotion, SweepOptions, Vec3};
+//! use quatcurve::sweep::sample_times;
+//! let p = [Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0), Vec3::new(0.5, 0.0, 2.0), Vec3::new(0.5, 0.5, 3.0)];
+//! let q = [Quat::IDENTITY; 4];
+//! let m = RigidMotion::bezier(&p, &q, (0.0, 1.0), CurveOptions::default()).unwrap();
+//! let square = [[-0.1, -0.1], [0.1, -0.1], [0.1, 0.1], [-0.1, 0.1]];
+//! let times = sample_times(m.domain(), 10).unwrap();
+//! let mesh = sweep(&m, &square, &times, SweepOptions { caps: true, ..Default::default() }).unwrap();
+//! assert_eq!(mesh.vertices.len(), 40);
+//! assert_eq!(mesh.faces.len(), 2 * 9 * 4 + 2 * 2);
+//! ```
 
 use crate::error::{check_times, Error, Result};
 use crate::motion::{Pose, RigidMotion};
