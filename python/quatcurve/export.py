@@ -410,7 +410,8 @@ def write_motion_csv(path: Optional[PathLike], motion: Any, times: Any, rates: b
                      rate_frame: str = "body") -> Optional[Path]:
     """Samples ``motion`` at ``times`` into CSV like ``quatcurve eval``: header
     ``t,x,y,z,qx,qy,qz,qw`` then, with ``rates``, ``vx,vy,vz`` (linear velocity, world) and
-    ``wx,wy,wz`` (angular velocity rad/s, body frame unless ``rate_frame="world"``); ``%.15g``.
+    ``wx,wy,wz`` (angular velocity rad/s, body frame unless ``rate_frame="world"``); ``%.17g``
+    (exact: times read back stay inside the domain).
     The file is itself a keyframe file for :func:`read_motion_csv` / ``quatcurve animate``.
     ``path=None`` writes to standard output."""
     import sys
@@ -424,19 +425,20 @@ def write_motion_csv(path: Optional[PathLike], motion: Any, times: Any, rates: b
         names += RATE_COLUMNS
     table = np.hstack(cols)
     target = sys.stdout if path is None else Path(path)
-    np.savetxt(target, table, delimiter=",", header=",".join(names), comments="", fmt="%.15g")
+    np.savetxt(target, table, delimiter=",", header=",".join(names), comments="", fmt="%.17g")
     return None if path is None else Path(path)
 
 
 def write_poses_csv(path: PathLike, times: Any, positions: Any, quats: Any) -> Path:
-    """Keyframe poses as CSV ``t,x,y,z,qx,qy,qz,qw`` (full double precision)."""
+    """Keyframe poses as CSV ``t,x,y,z,qx,qy,qz,qw`` (shortest decimals that read back exactly)."""
     t = np.asarray(times, dtype=float).reshape(-1, 1)
     p = np.asarray(positions, dtype=float).reshape(-1, 3)
     q = quats.as_quat() if isinstance(quats, Rotation) else np.asarray(quats, dtype=float).reshape(-1, 4)
     if not (len(t) == len(p) == len(q)):
         raise ValueError(f"times, positions and quats must have the same length, got {len(t)}, {len(p)}, {len(q)}")
     path = Path(path)
-    np.savetxt(path, np.hstack([t, p, q]), delimiter=",", header=",".join(CSV_COLUMNS), comments="", fmt="%.17g")
+    rows = [",".join(repr(float(x)) for x in row) for row in np.hstack([t, p, q])]  # shortest exact
+    path.write_text(",".join(CSV_COLUMNS) + "\n" + "\n".join(rows) + "\n")
     return path
 
 
