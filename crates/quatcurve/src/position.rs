@@ -527,7 +527,7 @@ pub fn interpolation_knots(order: usize, times: &[f64]) -> Result<Vec<f64>> {
 }
 
 impl PositionCurve<KnotBasis> {
-    /// The order-`k` B-spline through `points[j]` at `times[j]` (strictly increasing, ≥ 2) on
+    /// The order-`k` (2..=6) B-spline through `points[j]` at `times[j]` (strictly increasing, ≥ 2) on
     /// [`interpolation_knots`] with `e = ⌊(k−1)/2⌋` end conditions per end ([`PositionEnd`]) —
     /// the R³ twin of the quaternion `BSpline::interpolate`. For `k = 4` and natural ends this is
     /// the natural cubic spline (scipy's `make_interp_spline(times, points, 3, bc_type="natural")`).
@@ -549,6 +549,10 @@ impl PositionCurve<KnotBasis> {
         start: PositionEnd,
         end: PositionEnd,
     ) -> Result<Self> {
+        if !(2..=6).contains(&order) {
+            // e = ⌊(k−1)/2⌋ end conditions need derivatives up to e + 1 ≤ 3.
+            return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 2, max: 6 });
+        }
         let knots = interpolation_knots(order, times)?;
         if points.len() != times.len() {
             return Err(Error::WrongCount { arg: "positions", got: points.len(), expected: times.len() });
@@ -816,6 +820,7 @@ mod tests {
                 }
             }
         }
+        assert!(matches!(PositionBSpline::interpolate_ends(&times, &p, 7, PositionEnd::Natural, PositionEnd::Natural), Err(Error::OrderOutOfRange { .. })));
         // two keyframes work; NaN velocity is reported
         assert!(PositionBSpline::interpolate_ends(&times[..2], &p[..2], 4, PositionEnd::Natural, PositionEnd::Natural).is_ok());
         let bad = PositionEnd::Clamped(Vec3::new(f64::NAN, 0.0, 0.0));
