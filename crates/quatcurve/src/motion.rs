@@ -425,6 +425,35 @@ mod tests {
     }
 
     #[test]
+    fn bad_input_never_panics() {
+        let (t, p, q) = keyframes();
+        let nan = Vec3::new(f64::NAN, 0.0, 0.0);
+        let times_sets: Vec<Vec<f64>> = vec![vec![], vec![0.0], vec![0.0, 0.0], vec![1.0, 0.0], vec![0.0, f64::INFINITY], t.clone()];
+        for ts in &times_sets {
+            for n in [0usize, 1, 2, ts.len()] {
+                let (pp, qq) = (&p[..n.min(p.len())], &q[..n.min(q.len())]);
+                let _ = RigidMotion::interpolate(ts, pp, qq, Default::default());
+                let _ = RigidMotion::cubic_hermite(ts, pp, pp, qq, pp, Default::default());
+                for k in [0usize, 1, 2, 3, 4, 7, 16, 17, 100] {
+                    let _ = PositionCurve::interpolate(k, ts, pp);
+                    let _ = PositionCurve::interpolate_ends(ts, pp, k, PositionEnd::Natural, PositionEnd::Clamped(nan));
+                    let _ = RigidMotion::bspline(k, ts, pp, qq, Default::default());
+                    let _ = RigidMotion::uniform_bspline(k, pp, qq, 0.0, 1.0, Default::default());
+                }
+            }
+        }
+        let m = RigidMotion::interpolate(&t, &p, &q, Default::default()).unwrap();
+        for x in [f64::NAN, f64::INFINITY, -1.0, 1e300] {
+            assert!(m.pose(x).is_err());
+            assert!(m.kinematics(x, 2).is_err());
+        }
+        assert!(m.kinematics(1.0, 4).is_err());
+        let mut out = [Vec3::ZERO; 1];
+        assert!(m.transform_points(1.0, &[nan], &mut out).is_err());
+        assert!(m.transform_points(1.0, &[Vec3::ZERO, Vec3::ZERO], &mut out).is_err());
+    }
+
+    #[test]
     fn hermite_motion_end_rates() {
         let a = MotionEnd { position: Vec3::ZERO, rotation: Quat::IDENTITY, velocity: Vec3::new(3.0, 4.0, 0.0), omega: Vec3::new(0.0, 0.0, 40.0) };
         let b = MotionEnd { position: Vec3::new(2.0, 0.0, 0.0), rotation: rot([0.0, 0.5, 0.0]), velocity: Vec3::new(-3.0, 4.0, 0.0), omega: Vec3::new(0.0, 0.0, 40.0) };
