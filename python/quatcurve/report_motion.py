@@ -141,16 +141,16 @@ def _posed_polys(motion: RigidMotion, t: np.ndarray, verts: np.ndarray, faces: n
     return w[:, faces].reshape(-1, faces.shape[1], 3)
 
 
-def _equal_axes(ax, pts: np.ndarray, pad: float = 0.3) -> None:
+def _equal_axes(ax, pts: np.ndarray, pad: float = 0.3, zoom: float = 1.0) -> None:
     """Limits around ``pts`` with the same scale on every axis (box aspect = data ranges)."""
     lo, hi = pts.min(axis=0) - pad, pts.max(axis=0) + pad
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
     ax.set_zlim(lo[2], hi[2])
     try:
+        ax.set_box_aspect(tuple(hi - lo), zoom=zoom)
+    except TypeError:  # matplotlib < 3.6: no zoom
         ax.set_box_aspect(tuple(hi - lo))
-    except AttributeError:  # matplotlib < 3.3
-        pass
 
 
 def _poly3d(polys: np.ndarray, colors: np.ndarray, alpha: float = 1.0, edge: str = "none", lw: float = 0.3):
@@ -195,8 +195,9 @@ def write_gif(path: PathLike, motion: RigidMotion, verts: np.ndarray, faces: np.
     fig = plt.figure(figsize=(size, size))
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(projection="3d")
+    fig.subplots_adjust(0, 0, 1, 1)
     ax.plot(*path_pts.T, color="0.6", lw=0.8, ls="--")
-    _equal_axes(ax, path_pts, reach + 0.1)
+    _equal_axes(ax, path_pts, reach + 0.1, zoom=1.2)
     ax.view_init(elev=view[0], azim=view[1])
     ax.set_axis_off()
     nf = len(faces)
