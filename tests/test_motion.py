@@ -147,6 +147,20 @@ def test_boomerang_end_velocities_and_many_turns():
     assert (m.pose(b)[1].inv() * want).magnitude() < 1e-10
 
 
+def test_motion_and_position_pickle():
+    import pickle
+
+    t, p, r = _keyframes(5)
+    for obj in (qc.RigidMotion.interpolate(t, p, r), rm.boomerang_motion(), qc.PositionCurve.interpolate(t, p)):
+        back = pickle.loads(pickle.dumps(obj))
+        tt = np.linspace(*obj.domain, 7)
+        if isinstance(obj, qc.RigidMotion):
+            np.testing.assert_array_equal(back.as_quat(tt), obj.as_quat(tt))
+            np.testing.assert_array_equal(back.position(tt), obj.position(tt))
+        else:
+            np.testing.assert_array_equal(back(tt), obj(tt))
+
+
 def test_motion_errors():
     t, p, r = _keyframes(4)
     with pytest.raises(ValueError, match="rotations"):

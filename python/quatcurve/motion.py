@@ -81,7 +81,28 @@ def _order(order: Any) -> int:
     return o
 
 
-class PositionCurve:
+def _make(cls: type, fn: str, *args: Any, **kwargs: Any) -> Any:
+    """``cls`` around ``_native.<fn>(*args, **kwargs)``, remembering the call for pickling."""
+    obj = cls(getattr(_native, fn)(*args, **kwargs))
+    obj._recipe = (fn, args, kwargs)
+    return obj
+
+
+def _rebuild(cls: type, fn: str, args: tuple, kwargs: dict) -> Any:
+    return _make(cls, fn, *args, **kwargs)
+
+
+class _Picklable:
+    _recipe: Tuple[str, tuple, dict]
+
+    def __reduce__(self):
+        if not hasattr(self, "_recipe"):
+            raise TypeError(f"{type(self).__name__} built from a native object directly cannot be pickled")
+        fn, args, kwargs = self._recipe
+        return (_rebuild, (type(self), fn, args, kwargs))
+
+
+class PositionCurve(_Picklable):
     """A curve p(t) in R³ on a cumulative basis; ``c(t, order)`` gives ``t.shape + (3,)``.
 
     >>> import quatcurve as qc
@@ -101,13 +122,13 @@ class PositionCurve:
         ends at ``points[-1]``)."""
         p = _points(points, "positions")
         if knots is None:
-            return cls(_native.position_bspline_uniform(p, int(order), float(t0), float(dt)))
-        return cls(_native.position_bspline_knots(p, int(order), _times1(knots, "knots")))
+            return _make(cls, "position_bspline_uniform", p, int(order), float(t0), float(dt))
+        return _make(cls, "position_bspline_knots", p, int(order), _times1(knots, "knots"))
 
     @classmethod
     def bezier(cls, points: ArrayLike, times: Tuple[float, float] = (0.0, 1.0)) -> "PositionCurve":
         """Bézier curve of degree ``len(points) − 1`` over ``times``."""
-        return cls(_native.position_bezier(_points(points, "positions"), float(times[0]), float(times[1])))
+        return _make(cls, "position_bezier", _points(points, "positions"), float(times[0]), float(times[1]))
 
     @classmethod
     def hermite(cls, p_a: ArrayLike, p_b: ArrayLike, v_a: ArrayLike, v_b: ArrayLike,
@@ -118,8 +139,8 @@ class PositionCurve:
     @classmethod
     def cubic_hermite(cls, times: ArrayLike, points: ArrayLike, velocities: ArrayLike) -> "PositionCurve":
         """Piecewise cubic Hermite (scipy's ``CubicHermiteSpline``), C¹."""
-        return cls(_native.position_cubic_hermite(_times1(times), _points(points, "positions"),
-                                                  _points(velocities, "velocities")))
+        return _make(cls, "position_cubic_hermite", _times1(times), _points(points, "positions"),
+                                                  _points(velocities, "velocities"))
 
     @classmethod
     def interpolate(cls, times: ArrayLike, points: ArrayLike, order: int = 4, ends: str = "not-a-knot",
@@ -132,8 +153,8 @@ class PositionCurve:
         ``velocities=(v_start, v_end)``.
         """
         va, vb = (None, None) if velocities is None else (_vec(velocities[0], "v_start"), _vec(velocities[1], "v_end"))
-        return cls(_native.position_interpolate(_times1(times), _points(points, "positions"), int(order), str(ends),
-                                                va, vb))
+        return _make(cls, "position_interpolate", _times1(times), _points(points, "positions"), int(order), str(ends),
+                                                va, vb)
 
     @property
     def domain(self) -> Tuple[float, float]:
@@ -147,7 +168,7 @@ class PositionCurve:
         return self._native.eval(flat, o)[o].reshape(shape + (3,))
 
 
-class RigidMotion:
+class RigidMotion(_Picklable):
     """A rigid motion ``(p(t), q(t))``: a position curve and an orientation curve on one domain.
 
     Build with :meth:`bspline`, :meth:`bezier`, :meth:`hermite`, :meth:`cubic_hermite` or
@@ -169,16 +190,16 @@ class RigidMotion:
         q = as_quats(rotations, "rotations", scalar_first)
         o = _opts(frame, extrapolate, keep_signs)
         if knots is None:
-            return cls(_native.motion_bspline_uniform(p, q, int(order), float(t0), float(dt), **o))
-        return cls(_native.motion_bspline_knots(p, q, int(order), _times1(knots, "knots"), **o))
+            return _make(cls, "motion_bspline_uniform", p, q, int(order), float(t0), float(dt), **o)
+        return _make(cls, "motion_bspline_knots", p, q, int(order), _times1(knots, "knots"), **o)
 
     @classmethod
     def bezier(cls, positions: ArrayLike, rotations: Any, times: Tuple[float, float] = (0.0, 1.0),
                frame: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
                scalar_first: bool = False) -> "RigidMotion":
         """Bézier motion of degree ``n`` (n + 1 control poses) over ``times``."""
-        return cls(_native.motion_bezier(_points(positions, "positions"), as_quats(rotations, "rotations", scalar_first),
-                                         float(times[0]), float(times[1]), **_opts(frame, extrapolate, keep_signs)))
+        return _make(cls, "motion_bezier", _points(positions, "positions"), as_quats(rotations, "rotations", scalar_first),
+                                         float(times[0]), float(times[1]), **_opts(frame, extrapolate, keep_signs))
 
     @classmethod
     def hermite(cls, positions: ArrayLike, rotations: Any, velocities: ArrayLike, angular_velocities: ArrayLike,
@@ -194,8 +215,8 @@ class RigidMotion:
         for name, a in (("positions", p), ("velocities", v), ("angular_velocities", w), ("rotations", q)):
             if a.shape[0] != 2:
                 raise ValueError(f"{name} must hold 2 rows (start, end), got {a.shape[0]}")
-        return cls(_native.motion_hermite(p[0], p[1], v[0], v[1], q[0], q[1], w[0], w[1], float(times[0]),
-                                          float(times[1]), int(revolutions), **_opts(frame, extrapolate, keep_signs)))
+        return _make(cls, "motion_hermite", p[0], p[1], v[0], v[1], q[0], q[1], w[0], w[1], float(times[0]),
+                                          float(times[1]), int(revolutions), **_opts(frame, extrapolate, keep_signs))
 
     @classmethod
     def cubic_hermite(cls, times: ArrayLike, positions: ArrayLike, velocities: ArrayLike, rotations: Any,
@@ -203,10 +224,10 @@ class RigidMotion:
                       scalar_first: bool = False) -> "RigidMotion":
         """Piecewise Hermite motion through keyframe poses with given linear and body angular
         velocities (C¹; orientation built in the local frame)."""
-        return cls(_native.motion_cubic_hermite(
+        return _make(cls, "motion_cubic_hermite",
             _times1(times), _points(positions, "positions"), _points(velocities, "velocities"),
             as_quats(rotations, "rotations", scalar_first), _points(angular_velocities, "angular_velocities"),
-            **_opts("local", extrapolate, keep_signs)))
+            **_opts("local", extrapolate, keep_signs))
 
     @classmethod
     def interpolate(cls, times: ArrayLike, positions: ArrayLike, rotations: Any, extrapolate: str = "raise",
@@ -214,9 +235,9 @@ class RigidMotion:
         """The motion through keyframe poses at ``times``: position = not-a-knot cubic spline
         (C², scipy's ``make_interp_spline``); orientation = C¹ piecewise Hermite quaternion curve
         with three-point angular velocity estimates (see the Rust ``RigidMotion::interpolate``)."""
-        return cls(_native.motion_interpolate(_times1(times), _points(positions, "positions"),
+        return _make(cls, "motion_interpolate", _times1(times), _points(positions, "positions"),
                                               as_quats(rotations, "rotations", scalar_first),
-                                              **_opts("local", extrapolate, keep_signs)))
+                                              **_opts("local", extrapolate, keep_signs))
 
     # -- evaluation ---------------------------------------------------------------------------
     @property
