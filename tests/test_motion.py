@@ -44,6 +44,8 @@ def test_cubic_hermite_matches_scipy():
     v = RNG.normal(size=p.shape)
     ours = qc.PositionCurve.cubic_hermite(t, p, v)
     ref = CubicHermiteSpline(t, p, v)
+    est = qc.PositionCurve.cubic_hermite(t, t[:, None] ** 2 * [1.0, -2.0, 0.5])  # estimates exact for quadratics
+    np.testing.assert_allclose(est(t[1:-1], 1), 2 * t[1:-1, None] * [1.0, -2.0, 0.5], atol=1e-10)
     tt = np.linspace(t[0], t[-1], 333)
     for d in range(4):
         np.testing.assert_allclose(ours(tt, d), ref(tt, d), atol=1e-9 * (1 + np.abs(ref(tt, d)).max()))
@@ -118,6 +120,27 @@ def test_interpolated_motion_hits_keyframes_and_transforms_points():
     fp, fr = m.transform_frame(tc, x[0], Rotation.from_rotvec([0.1, 0.2, 0.3]))
     np.testing.assert_allclose(fp, w[0], atol=1e-12)
     assert (rc * Rotation.from_rotvec([0.1, 0.2, 0.3])).approx_equal(fr, atol=1e-12)
+
+
+def test_interpolated_motion_is_the_two_interpolating_bsplines():
+    t, p, r = _keyframes(6)
+    m = qc.RigidMotion.interpolate(t, p, r)
+    c = qc.BSpline.interpolate(t, r, order=4)
+    pc = qc.PositionCurve.interpolate(t, p, ends="natural")
+    tt = np.linspace(t[0], t[-1], 80)
+    np.testing.assert_allclose(np.abs(np.einsum("ij,ij->i", m.as_quat(tt), c.as_quat(tt))), 1.0, atol=1e-12)
+    np.testing.assert_allclose(m.position(tt), pc(tt), atol=1e-12)
+    np.testing.assert_allclose(m.position(tt), make_interp_spline(t, p, 3, bc_type="natural")(tt), atol=1e-10)
+    # clamped ends
+    v = np.array([[1.0, 0, 0], [0, 1.0, 0]])
+    w = np.array([[0, 0, 2.0], [0.5, 0, 0]])
+    mc = qc.RigidMotion.interpolate(t, p, r, velocities=v, angular_velocities=w, order=5)
+    np.testing.assert_allclose(mc.velocity(t[[0, -1]]), v, atol=1e-9)
+    np.testing.assert_allclose(mc.angular_velocity(t[[0, -1]]), w, atol=1e-8)
+    # the C1 Hermite alternative also passes through the keyframes
+    h = qc.RigidMotion.hermite_spline(t, p, r)
+    np.testing.assert_allclose(h.position(t), p, atol=1e-12)
+    assert ((h.pose(t)[1].inv() * r).magnitude() < 1e-10).all()
 
 
 def test_bspline_motion_halves_match_their_curves():

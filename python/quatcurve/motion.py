@@ -137,10 +137,11 @@ class PositionCurve(_Picklable):
         return cls.cubic_hermite(times, [_vec(p_a, "p_a"), _vec(p_b, "p_b")], [_vec(v_a, "v_a"), _vec(v_b, "v_b")])
 
     @classmethod
-    def cubic_hermite(cls, times: ArrayLike, points: ArrayLike, velocities: ArrayLike) -> "PositionCurve":
-        """Piecewise cubic Hermite (scipy's ``CubicHermiteSpline``), C¹."""
-        return _make(cls, "position_cubic_hermite", _times1(times), _points(points, "positions"),
-                                                  _points(velocities, "velocities"))
+    def cubic_hermite(cls, times: ArrayLike, points: ArrayLike, velocities: Optional[ArrayLike] = None) -> "PositionCurve":
+        """Piecewise cubic Hermite (scipy's ``CubicHermiteSpline``), C¹; ``velocities=None``:
+        three-point estimates (exact for quadratics; chord slopes at the ends)."""
+        v = None if velocities is None else _points(velocities, "velocities")
+        return _make(cls, "position_cubic_hermite", _times1(times), _points(points, "positions"), v)
 
     @classmethod
     def interpolate(cls, times: ArrayLike, points: ArrayLike, order: int = 4, ends: str = "not-a-knot",
@@ -171,7 +172,7 @@ class PositionCurve(_Picklable):
 class RigidMotion(_Picklable):
     """A rigid motion ``(p(t), q(t))``: a position curve and an orientation curve on one domain.
 
-    Build with :meth:`bspline`, :meth:`bezier`, :meth:`hermite`, :meth:`cubic_hermite` or
+    Build with :meth:`bspline`, :meth:`bezier`, :meth:`hermite`, :meth:`hermite_spline` or
     :meth:`interpolate`. ``m(t)`` returns ``(positions, Rotation)``.
     """
 
@@ -219,25 +220,33 @@ class RigidMotion(_Picklable):
                                           float(times[1]), int(revolutions), **_opts(frame, extrapolate, keep_signs))
 
     @classmethod
-    def cubic_hermite(cls, times: ArrayLike, positions: ArrayLike, velocities: ArrayLike, rotations: Any,
-                      angular_velocities: ArrayLike, extrapolate: str = "raise", keep_signs: bool = False,
-                      scalar_first: bool = False) -> "RigidMotion":
-        """Piecewise Hermite motion through keyframe poses with given linear and body angular
-        velocities (C¹; orientation built in the local frame)."""
-        return _make(cls, "motion_cubic_hermite",
-            _times1(times), _points(positions, "positions"), _points(velocities, "velocities"),
-            as_quats(rotations, "rotations", scalar_first), _points(angular_velocities, "angular_velocities"),
-            **_opts("local", extrapolate, keep_signs))
+    def hermite_spline(cls, times: ArrayLike, positions: ArrayLike, rotations: Any,
+                       velocities: Optional[ArrayLike] = None, angular_velocities: Optional[ArrayLike] = None,
+                       frame: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
+                       scalar_first: bool = False) -> "RigidMotion":
+        """Piecewise cubic Hermite motion through keyframe poses (C¹), both halves on one
+        piecewise Hermite basis: linear ``velocities`` (world) and body ``angular_velocities``
+        (rad/s) at every keyframe, ``(n, 3)`` each; ``None``: three-point estimates."""
+        v = None if velocities is None else _points(velocities, "velocities")
+        w = None if angular_velocities is None else _points(angular_velocities, "angular_velocities")
+        return _make(cls, "motion_hermite_spline", _times1(times), _points(positions, "positions"),
+                     as_quats(rotations, "rotations", scalar_first), v, w, **_opts(frame, extrapolate, keep_signs))
 
     @classmethod
-    def interpolate(cls, times: ArrayLike, positions: ArrayLike, rotations: Any, extrapolate: str = "raise",
-                    keep_signs: bool = False, scalar_first: bool = False) -> "RigidMotion":
-        """The motion through keyframe poses at ``times``: position = not-a-knot cubic spline
-        (C², scipy's ``make_interp_spline``); orientation = C¹ piecewise Hermite quaternion curve
-        with three-point angular velocity estimates (see the Rust ``RigidMotion::interpolate``)."""
+    def interpolate(cls, times: ArrayLike, positions: ArrayLike, rotations: Any, order: int = 4,
+                    velocities: Optional[ArrayLike] = None, angular_velocities: Optional[ArrayLike] = None,
+                    frame: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
+                    scalar_first: bool = False) -> "RigidMotion":
+        """The B-spline motion of order ``order`` (3..6) through keyframe poses at ``times`` (paper
+        Fig. 10): the interpolating B-spline in R³ and ``BSpline.interpolate`` in SO(3) on the same
+        knots (keyframe times, ``order``-fold ends), C^(order-2). Ends are natural (zero linear and
+        angular acceleration) unless ``velocities`` / ``angular_velocities`` give the (start, end)
+        linear velocities (world) / body angular velocities (rad/s) as ``(2, 3)`` arrays."""
+        v = None if velocities is None else _points(velocities, "velocities")
+        w = None if angular_velocities is None else _points(angular_velocities, "angular_velocities")
         return _make(cls, "motion_interpolate", _times1(times), _points(positions, "positions"),
-                                              as_quats(rotations, "rotations", scalar_first),
-                                              **_opts("local", extrapolate, keep_signs))
+                     as_quats(rotations, "rotations", scalar_first), int(order), v, w,
+                     **_opts(frame, extrapolate, keep_signs))
 
     # -- evaluation ---------------------------------------------------------------------------
     @property

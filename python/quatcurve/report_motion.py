@@ -310,8 +310,9 @@ def figure9_sweep(outdir: PathLike, samples: int = 90) -> List[Path]:
 
 
 def figure10_interpolation(outdir: PathLike) -> List[Path]:
-    """Figure 10: ``fig10_interpolation.png`` — :meth:`RigidMotion.interpolate` through the six
-    keyframe poses of :func:`six_keyframes` (keyframes dark, in-betweens light)."""
+    """Figure 10: ``fig10_interpolation.png`` — :meth:`RigidMotion.interpolate` (cubic B-spline
+    interpolation in R³ and SO(3), natural ends) through the six keyframe poses of
+    :func:`six_keyframes` (keyframes dark, in-betweens light)."""
     plt = _plt()
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
@@ -328,7 +329,7 @@ def figure10_interpolation(outdir: PathLike) -> List[Path]:
     ax.plot(*m.position(np.linspace(t[0], t[-1], 300)).T, color="C3", lw=1.0)
     _equal_axes(ax, p, 0.6)
     ax.view_init(elev=25, azim=-65)
-    ax.set_title("interpolation of six keyframe poses (dark)")
+    ax.set_title("B-spline interpolation of six keyframe poses (dark) in R³ and SO(3)")
     fig.tight_layout()
     return [_save(fig, out / "fig10_interpolation.png")]
 

@@ -6,20 +6,11 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use quatcurve::position::{PositionBSpline, PositionBezier, PositionEnd, PositionPath};
+use quatcurve::position::{PositionBSpline, PositionBezier, PositionEnd, PositionHermiteSpline, PositionPath};
 use quatcurve::sweep::{sweep as core_sweep, SweepOptions};
-use quatcurve::{MotionEnd, RigidMotion, UniformPositionBSpline, Vec3};
+use quatcurve::{EndCondition, KeyframeEnd, MotionEnd, RigidMotion, UniformPositionBSpline, Vec3};
 
-use crate::{err, options, quat1, quats, times, vec3};
-
-/// Reads an `(n, 3)` array as vectors (`arg` names it in errors).
-pub fn vecs(arr: &PyReadonlyArray2<'_, f64>, arg: &str) -> PyResult<Vec<Vec3>> {
-    let a = arr.as_array();
-    if a.ncols() != 3 {
-        return Err(PyValueError::new_err(format!("{arg} must have shape (n, 3), got {:?}", a.shape())));
-    }
-    Ok(a.rows().into_iter().map(|r| Vec3::new(r[0], r[1], r[2])).collect())
-}
+use crate::{err, options, quat1, quats, times, vec3, vec3s};
 
 fn rows3(v: impl ExactSizeIterator<Item = Vec3>) -> Array2<f64> {
     let n = v.len();
@@ -61,7 +52,7 @@ impl NativePosition {
 /// B-spline position curve on knots (scipy's `BSpline(knots, points, order − 1)`).
 #[pyfunction]
 pub fn position_bspline_knots(points: PyReadonlyArray2<'_, f64>, order: usize, knots: PyReadonlyArray1<'_, f64>) -> PyResult<NativePosition> {
-    let c = PositionBSpline::new(order, &times(&knots), &vecs(&points, "positions")?).map_err(err)?;
+    let c = PositionBSpline::new(order, &times(&knots), &vec3s(&points, "positions")?).map_err(err)?;
     Ok(NativePosition { inner: Box::new(c) })
 }
 
@@ -69,26 +60,28 @@ pub fn position_bspline_knots(points: PyReadonlyArray2<'_, f64>, order: usize, k
 #[pyfunction]
 #[pyo3(signature = (points, order = 4, t0 = 0.0, dt = 1.0))]
 pub fn position_bspline_uniform(points: PyReadonlyArray2<'_, f64>, order: usize, t0: f64, dt: f64) -> PyResult<NativePosition> {
-    let c = UniformPositionBSpline::with_times(order, &vecs(&points, "positions")?, t0, dt).map_err(err)?;
+    let c = UniformPositionBSpline::with_times(order, &vec3s(&points, "positions")?, t0, dt).map_err(err)?;
     Ok(NativePosition { inner: Box::new(c) })
 }
 
 /// Bézier position curve over `[t0, t1]`.
 #[pyfunction]
 pub fn position_bezier(points: PyReadonlyArray2<'_, f64>, t0: f64, t1: f64) -> PyResult<NativePosition> {
-    let c = PositionBezier::bezier(&vecs(&points, "positions")?, (t0, t1)).map_err(err)?;
+    let c = PositionBezier::bezier(&vec3s(&points, "positions")?, (t0, t1)).map_err(err)?;
     Ok(NativePosition { inner: Box::new(c) })
 }
 
-/// Piecewise cubic Hermite position curve (scipy's `CubicHermiteSpline`).
+/// Piecewise cubic Hermite position curve (scipy's `CubicHermiteSpline`); `velocities=None`:
+/// three-point estimates.
 #[pyfunction]
+#[pyo3(signature = (t, points, velocities = None))]
 pub fn position_cubic_hermite(
     t: PyReadonlyArray1<'_, f64>,
     points: PyReadonlyArray2<'_, f64>,
-    velocities: PyReadonlyArray2<'_, f64>,
+    velocities: Option<PyReadonlyArray2<'_, f64>>,
 ) -> PyResult<NativePosition> {
-    let c = PositionBSpline::cubic_hermite(&times(&t), &vecs(&points, "positions")?, &vecs(&velocities, "velocities")?)
-        .map_err(err)?;
+    let v = velocities.map(|v| vec3s(&v, "velocities")).transpose()?;
+    let c = PositionHermiteSpline::new(&times(&t), &vec3s(&points, "positions")?, v.as_deref()).map_err(err)?;
     Ok(NativePosition { inner: Box::new(c) })
 }
 
@@ -104,7 +97,7 @@ pub fn position_interpolate(
     v_start: Option<PyReadonlyArray1<'_, f64>>,
     v_end: Option<PyReadonlyArray1<'_, f64>>,
 ) -> PyResult<NativePosition> {
-    let (ts, pts) = (times(&t), vecs(&points, "positions")?);
+    let (ts, pts) = (times(&t), vec3s(&points, "positions")?);
     let c = match ends {
         "not-a-knot" => PositionBSpline::interpolate(order, &ts, &pts),
         "natural" => PositionBSpline::interpolate_ends(&ts, &pts, order, PositionEnd::Natural, PositionEnd::Natural),
@@ -180,7 +173,7 @@ impl NativeMotion {
 
     /// World positions `p(t) + R(t) x` of body points `points` (n, 3) at one time `t`.
     fn transform_points<'py>(&self, py: Python<'py>, t: f64, points: PyReadonlyArray2<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let pts = vecs(&points, "points")?;
+        let pts = vec3s(&points, "points")?;
         let mut out = vec![Vec3::ZERO; pts.len()];
         self.inner.transform_points(t, &pts, &mut out).map_err(err)?;
         Ok(rows3(out.into_iter()).into_pyarray(py))
@@ -209,7 +202,7 @@ pub fn motion_bspline_knots(
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
     let o = options(frame, extrapolate, keep_signs)?;
-    RigidMotion::bspline(order, &times(&knots), &vecs(&positions, "positions")?, &quats(&rotations, "rotations")?, o)
+    RigidMotion::bspline(order, &times(&knots), &vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, o)
         .map(motion)
         .map_err(err)
 }
@@ -229,7 +222,7 @@ pub fn motion_bspline_uniform(
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
     let o = options(frame, extrapolate, keep_signs)?;
-    RigidMotion::uniform_bspline(order, &vecs(&positions, "positions")?, &quats(&rotations, "rotations")?, t0, dt, o)
+    RigidMotion::uniform_bspline(order, &vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, t0, dt, o)
         .map(motion)
         .map_err(err)
 }
@@ -248,7 +241,7 @@ pub fn motion_bezier(
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
     let o = options(frame, extrapolate, keep_signs)?;
-    RigidMotion::bezier(&vecs(&positions, "positions")?, &quats(&rotations, "rotations")?, (t0, t1), o)
+    RigidMotion::bezier(&vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, (t0, t1), o)
         .map(motion)
         .map_err(err)
 }
@@ -289,46 +282,68 @@ pub fn motion_hermite(
     RigidMotion::hermite(&a, &b, (t0, t1), revolutions, o).map(motion).map_err(err)
 }
 
-/// Piecewise Hermite motion through keyframe poses with given rates.
+/// Piecewise Hermite motion through keyframe poses; rates `None`: three-point estimates.
 #[pyfunction]
-#[pyo3(signature = (t, positions, velocities, rotations, omegas, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (t, positions, rotations, velocities = None, omegas = None, frame = "local", extrapolate = "raise", keep_signs = false))]
 #[allow(clippy::too_many_arguments)]
-pub fn motion_cubic_hermite(
+pub fn motion_hermite_spline(
     t: PyReadonlyArray1<'_, f64>,
     positions: PyReadonlyArray2<'_, f64>,
-    velocities: PyReadonlyArray2<'_, f64>,
     rotations: PyReadonlyArray2<'_, f64>,
-    omegas: PyReadonlyArray2<'_, f64>,
+    velocities: Option<PyReadonlyArray2<'_, f64>>,
+    omegas: Option<PyReadonlyArray2<'_, f64>>,
     frame: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
     let o = options(frame, extrapolate, keep_signs)?;
-    RigidMotion::cubic_hermite(
+    let v = velocities.map(|v| vec3s(&v, "velocities")).transpose()?;
+    let w = omegas.map(|w| vec3s(&w, "angular_velocities")).transpose()?;
+    RigidMotion::hermite_spline(
         &times(&t),
-        &vecs(&positions, "positions")?,
-        &vecs(&velocities, "velocities")?,
+        &vec3s(&positions, "positions")?,
+        v.as_deref(),
         &quats(&rotations, "rotations")?,
-        &vecs(&omegas, "omegas")?,
+        w.as_deref(),
         o,
     )
     .map(motion)
     .map_err(err)
 }
 
-/// The motion through keyframe poses (see `RigidMotion::interpolate` in the core).
+/// Reads an optional `(2, 3)` array of (start, end) rates.
+fn end_pair(a: Option<PyReadonlyArray2<'_, f64>>, arg: &str) -> PyResult<Option<[Vec3; 2]>> {
+    let Some(a) = a else { return Ok(None) };
+    let v = vec3s(&a, arg)?;
+    if v.len() != 2 {
+        return Err(PyValueError::new_err(format!("{arg} must have shape (2, 3) (start, end), got {} rows", v.len())));
+    }
+    Ok(Some([v[0], v[1]]))
+}
+
+/// The B-spline motion through keyframe poses (natural ends unless end `velocities` /
+/// `angular_velocities`, each `(2, 3)` = (start, end), are given).
 #[pyfunction]
-#[pyo3(signature = (t, positions, rotations, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (t, positions, rotations, order = 4, velocities = None, angular_velocities = None, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[allow(clippy::too_many_arguments)]
 pub fn motion_interpolate(
     t: PyReadonlyArray1<'_, f64>,
     positions: PyReadonlyArray2<'_, f64>,
     rotations: PyReadonlyArray2<'_, f64>,
+    order: usize,
+    velocities: Option<PyReadonlyArray2<'_, f64>>,
+    angular_velocities: Option<PyReadonlyArray2<'_, f64>>,
     frame: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
     let o = options(frame, extrapolate, keep_signs)?;
-    RigidMotion::interpolate(&times(&t), &vecs(&positions, "positions")?, &quats(&rotations, "rotations")?, o)
+    let (v, w) = (end_pair(velocities, "velocities")?, end_pair(angular_velocities, "angular_velocities")?);
+    let end = |i: usize| KeyframeEnd {
+        position: v.map_or(PositionEnd::Natural, |v| PositionEnd::Clamped(v[i])),
+        orientation: w.map_or(EndCondition::Natural, |w| EndCondition::Clamped(w[i])),
+    };
+    RigidMotion::interpolate_with(&times(&t), &vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, order, end(0), end(1), o)
         .map(motion)
         .map_err(err)
 }
@@ -382,7 +397,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(motion_bspline_uniform, m)?)?;
     m.add_function(wrap_pyfunction!(motion_bezier, m)?)?;
     m.add_function(wrap_pyfunction!(motion_hermite, m)?)?;
-    m.add_function(wrap_pyfunction!(motion_cubic_hermite, m)?)?;
+    m.add_function(wrap_pyfunction!(motion_hermite_spline, m)?)?;
     m.add_function(wrap_pyfunction!(motion_interpolate, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     Ok(())

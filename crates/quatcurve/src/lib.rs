@@ -58,27 +58,37 @@
 
 #![warn(missing_docs)]
 
+mod banded;
 pub mod basis;
 pub mod bezier;
 pub mod bspline;
 pub mod curve;
 pub mod error;
+pub mod fit;
 pub mod hermite;
+pub mod hermite_spline;
+pub mod interpolate;
+pub mod jacobian;
 pub mod motion;
 pub mod position;
 pub mod quat;
 pub mod sweep;
 mod trig;
 
-pub use basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, UniformBasis};
+pub use basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, PiecewiseHermiteBasis, UniformBasis};
 pub use bezier::Bezier;
 pub use bspline::{BSpline, PiecewiseSlerp, UniformBSpline};
 pub use curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extrapolate, Frame, Kinematics};
 #[cfg(feature = "rayon")]
 pub use curve::{par_eval_many, par_kinematics_many};
 pub use error::{Error, Result};
+pub use fit::{FitKnots, FitOptions, FitReport};
 pub use hermite::Hermite;
-pub use motion::{MotionEnd, MotionKinematics, Pose, RigidMotion};
-pub use position::{PositionEnd, PositionBSpline, PositionBezier, PositionCurve, PositionKinematics, PositionPath, UniformPositionBSpline};
+pub use hermite_spline::{catmull_rom_velocities, HermiteSpline};
+pub use banded::Mat3;
+pub use interpolate::{EndCondition, InterpolateOptions, SolveReport};
+pub use jacobian::{CurveJacobian, Jacobian};
+pub use motion::{KeyframeEnd, MotionEnd, MotionKinematics, Pose, RigidMotion};
+pub use position::{PositionEnd, PositionHermiteSpline, PositionBSpline, PositionBezier, PositionCurve, PositionKinematics, PositionPath, UniformPositionBSpline};
 pub use quat::{Quat, Vec3};
 pub use sweep::{sweep, Mesh, SweepOptions};

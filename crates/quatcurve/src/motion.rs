@@ -22,9 +22,13 @@
 //! ```
 
 use crate::basis::{BernsteinBasis, CumulativeBasis, KnotBasis};
-use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Frame, Kinematics};
+use crate::hermite_spline::HermiteSpline;
+use crate::interpolate::EndCondition;
+use crate::curve::{CumulativeCurve, Curve, CurveOptions, Kinematics};
 use crate::error::{Error, Result};
-use crate::position::{check_points, hermite_layout, PositionCurve, PositionEnd, PositionKinematics, PositionPath};
+use crate::position::{
+    check_points, PositionCurve, PositionEnd, PositionHermiteSpline, PositionKinematics, PositionPath,
+};
 use crate::quat::{Quat, Vec3};
 
 /// A rigid pose: body point `x` ↦ world point `position + R(rotation) x`.
@@ -106,6 +110,16 @@ pub struct MotionEnd {
     pub velocity: Vec3,
     /// Body angular velocity (rad/s).
     pub omega: Vec3,
+}
+
+/// End conditions of a keyframe-interpolating motion ([`RigidMotion::interpolate_with`]): one
+/// for the position half, one for the orientation half. Default: both natural.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct KeyframeEnd {
+    /// Position end condition (natural or a given velocity).
+    pub position: PositionEnd,
+    /// Orientation end condition (natural or a given body angular velocity).
+    pub orientation: EndCondition,
 }
 
 /// A rigid motion: position curve and orientation curve over one domain.
@@ -195,52 +209,62 @@ impl RigidMotion {
         Self::new(p, q)
     }
 
-    /// Piecewise cubic Hermite motion through keyframe poses with given linear velocities and
-    /// body angular velocities (rad/s): C¹. Position: [`PositionCurve::cubic_hermite`];
-    /// orientation: per segment the paper's Hermite quaternion curve (short way), joined as one
-    /// cumulative cubic B-spline with triple interior knots (local frame).
-    pub fn cubic_hermite(
+    /// Piecewise cubic Hermite motion through keyframe poses, C¹, both halves on one
+    /// [`PiecewiseHermiteBasis`](crate::PiecewiseHermiteBasis): position [`PositionHermiteSpline`] with `velocities` (world),
+    /// orientation [`HermiteSpline`] with body angular velocities `omegas` (rad/s). `None` for
+    /// either: the three-point estimates ([`three_point_velocities`](crate::position::three_point_velocities),
+    /// [`catmull_rom_velocities`](crate::catmull_rom_velocities)).
+    pub fn hermite_spline(
         times: &[f64],
         positions: &[Vec3],
-        velocities: &[Vec3],
+        velocities: Option<&[Vec3]>,
         rotations: &[Quat],
-        omegas: &[Vec3],
+        omegas: Option<&[Vec3]>,
         opts: CurveOptions,
     ) -> Result<Self> {
-        let (knots, ctrl) = hermite_layout(times, positions, velocities)?;
-        let p = PositionCurve::new(4, &knots, &ctrl)?.with_extrapolate(opts.extrapolate);
-        let q = hermite_orientation(&knots, times, rotations, omegas, opts)?;
+        let p = PositionHermiteSpline::new(times, positions, velocities)?.with_extrapolate(opts.extrapolate);
+        let q = HermiteSpline::new(times, rotations, omegas, opts)?;
         Self::new(p, q)
     }
 
     /// The motion through keyframe poses `(positions[i], rotations[i])` at `times[i]` (strictly
-    /// increasing, ≥ 2).
-    ///
-    /// Position: the natural cubic spline in R³ ([`PositionCurve::interpolate_ends`], zero
-    /// acceleration at both ends, knots at the keyframe times), C². Orientation: the piecewise
-    /// Hermite quaternion curve of [`RigidMotion::cubic_hermite`] (C¹, exact at every keyframe)
-    /// with body angular velocities from the three-point estimate
-    /// `Ω_i = (h_i s_{i−} + h_{i−1} s_{i+})/(h_{i−1} + h_i)`, `s_{i−} = 2 log(q_{i−1}⁻¹ q_i)/h_{i−1}`,
-    /// `s_{i+} = 2 log(q_i⁻¹ q_{i+1})/h_i` (one-sided at the ends) — a documented stand-in until the
-    /// interpolating quaternion B-spline lands in the core.
+    /// increasing, ≥ 2): the cubic case of [`RigidMotion::interpolate_with`] with natural ends
+    /// (zero linear and zero angular acceleration at both ends), C².
     pub fn interpolate(times: &[f64], positions: &[Vec3], rotations: &[Quat], opts: CurveOptions) -> Result<Self> {
-        if times.len() < 2 {
-            return Err(Error::TooFew { arg: "times", got: times.len(), need: 2 });
+        let natural = KeyframeEnd::default();
+        Self::interpolate_with(times, positions, rotations, 4, natural, natural, opts)
+    }
+
+    /// The order-`k` (3..=6) B-spline motion through keyframe poses: position
+    /// [`PositionCurve::interpolate_ends`] in R³ and orientation `BSpline::interpolate` in
+    /// SO(3) (paper Fig. 10), both on the same knots
+    /// ([`interpolation_knots`](crate::position::interpolation_knots): `k`-fold ends,
+    /// interior knots at the keyframe times for even `k`, at the midpoints for odd `k`), C^{k−2},
+    /// with the end conditions `start`, `end` for each half. Periodic orientation ends are
+    /// refused (the position half has no periodic form).
+    pub fn interpolate_with(
+        times: &[f64],
+        positions: &[Vec3],
+        rotations: &[Quat],
+        order: usize,
+        start: KeyframeEnd,
+        end: KeyframeEnd,
+        opts: CurveOptions,
+    ) -> Result<Self> {
+        for (arg, e) in [("start", start), ("end", end)] {
+            if e.orientation == EndCondition::Periodic {
+                return Err(Error::InvalidValue { arg, index: None, reason: "periodic ends are not supported for motions" });
+            }
         }
-        if positions.len() != times.len() {
-            return Err(Error::WrongCount { arg: "positions", got: positions.len(), expected: times.len() });
+        if !(3..=6).contains(&order) {
+            return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 3, max: 6 });
         }
         if rotations.len() != times.len() {
             return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: times.len() });
         }
-        crate::error::check_times("times", times, true)?;
-        check_points("positions", positions)?;
-        let p = PositionCurve::interpolate_ends(times, positions, 4, PositionEnd::Natural, PositionEnd::Natural)?
+        let p = PositionCurve::interpolate_ends(times, positions, order, start.position, end.position)?
             .with_extrapolate(opts.extrapolate);
-        let qs = normalize_rotations("rotations", rotations, opts.keep_signs)?;
-        let omegas = keyframe_angular_velocities(times, &qs);
-        let (knots, _) = hermite_layout(times, positions, &vec![Vec3::ZERO; times.len()])?;
-        let q = hermite_orientation(&knots, times, &qs, &omegas, opts)?;
+        let q = CumulativeCurve::interpolate(times, rotations, order, start.orientation, end.orientation, opts)?;
         Self::new(p, q)
     }
 
@@ -307,61 +331,6 @@ impl RigidMotion {
     }
 }
 
-/// Three-point body angular velocity estimates at keyframes (see [`RigidMotion::interpolate`]).
-fn keyframe_angular_velocities(times: &[f64], qs: &[Quat]) -> Vec<Vec3> {
-    let n = qs.len() - 1;
-    let slope = |i: usize| (qs[i].conj() * qs[i + 1]).log() * (2.0 / (times[i + 1] - times[i]));
-    (0..=n)
-        .map(|i| {
-            if i == 0 {
-                slope(0)
-            } else if i == n {
-                slope(n - 1)
-            } else {
-                let (hl, hr) = (times[i] - times[i - 1], times[i + 1] - times[i]);
-                (slope(i - 1) * hr + slope(i) * hl) / (hl + hr)
-            }
-        })
-        .collect()
-}
-
-/// The C¹ piecewise Hermite orientation as one cumulative cubic B-spline on `knots` (triple
-/// interior knots): per segment the increments `w1 = Ω_i h/6`, `w3 = Ω_{i+1} h/6`,
-/// `w2 = log(exp(w1)⁻¹ q_i⁻¹ q_{i+1} exp(w3)⁻¹)` (short way), so each segment is the paper's
-/// Hermite curve and ends exactly at `±q_{i+1}`.
-fn hermite_orientation(
-    knots: &[f64],
-    times: &[f64],
-    rotations: &[Quat],
-    omegas: &[Vec3],
-    opts: CurveOptions,
-) -> Result<CumulativeCurve<KnotBasis>> {
-    if rotations.len() != times.len() {
-        return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: times.len() });
-    }
-    if omegas.len() != times.len() {
-        return Err(Error::WrongCount { arg: "omegas", got: omegas.len(), expected: times.len() });
-    }
-    check_points("omegas", omegas)?;
-    let qs = normalize_rotations("rotations", rotations, true)?;
-    let n = times.len() - 1;
-    let mut incs = Vec::with_capacity(3 * n);
-    let mut cur = qs[0];
-    for i in 0..n {
-        let h = times[i + 1] - times[i];
-        let (w1, w3) = (omegas[i] * (h / 6.0), omegas[i + 1] * (h / 6.0));
-        let mut mid = Quat::exp(-w1) * cur.conj() * qs[i + 1] * Quat::exp(-w3);
-        if mid.w < 0.0 {
-            mid = -mid;
-        }
-        let w2 = mid.log();
-        incs.extend_from_slice(&[w1, w2, w3]);
-        cur = cur * Quat::exp(w1) * Quat::exp(w2) * Quat::exp(w3);
-    }
-    let basis = KnotBasis::new(4, knots, 3 * n + 1)?;
-    CumulativeCurve::from_increments(basis, qs[0], &incs, CurveOptions { frame: Frame::Local, ..opts })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -382,7 +351,7 @@ mod tests {
     }
 
     #[test]
-    fn interpolate_passes_through_keyframes_and_is_c1() {
+    fn interpolate_passes_through_keyframes_and_is_c2() {
         let (t, p, q) = keyframes();
         let m = RigidMotion::interpolate(&t, &p, &q, Default::default()).unwrap();
         for i in 0..t.len() {
@@ -391,14 +360,51 @@ mod tests {
             assert!(same_rot(pose.rotation, q[i]), "i={i}");
         }
         for &tk in &t[1..t.len() - 1] {
-            let (a, b) = (m.kinematics(tk - 1e-9, 1).unwrap(), m.kinematics(tk + 1e-9, 1).unwrap());
+            let (a, b) = (m.kinematics(tk - 1e-9, 2).unwrap(), m.kinematics(tk + 1e-9, 2).unwrap());
             assert!((a.angular.omega - b.angular.omega).norm() < 1e-6);
             assert!((a.linear.velocity - b.linear.velocity).norm() < 1e-6);
+            // C²: accelerations agree across the knots too
+            assert!((a.angular.alpha - b.angular.alpha).norm() < 1e-5);
+            assert!((a.linear.acceleration - b.linear.acceleration).norm() < 1e-5);
         }
+        // natural ends: zero linear and angular acceleration
+        let (ka, kb) = (m.kinematics(t[0], 2).unwrap(), m.kinematics(t[t.len() - 1], 2).unwrap());
+        assert!(ka.angular.alpha.norm() < 1e-8 && kb.angular.alpha.norm() < 1e-8);
+        assert!(ka.linear.acceleration.norm() < 1e-8 && kb.linear.acceleration.norm() < 1e-8);
+        // the orientation half is the core's interpolating B-spline
+        let c = crate::BSpline::interpolate(&t, &q, 4, EndCondition::Natural, EndCondition::Natural, Default::default()).unwrap();
+        for s in 0..20 {
+            let x = 4.0 * s as f64 / 19.0;
+            assert!(same_rot(m.pose(x).unwrap().rotation, c.eval(x).unwrap()));
+        }
+        // clamped ends and other orders
+        let w = Vec3::new(0.3, -0.2, 1.0);
+        let v = Vec3::new(1.0, 2.0, 0.0);
+        let e = KeyframeEnd { position: PositionEnd::Clamped(v), orientation: EndCondition::Clamped(w) };
+        for k in 3..=6 {
+            let m = RigidMotion::interpolate_with(&t, &p, &q, k, e, e, Default::default()).unwrap();
+            let ka = m.kinematics(0.0, 1).unwrap();
+            assert!((ka.linear.velocity - v).norm() < 1e-9 && (ka.angular.omega - w).norm() < 1e-9, "k={k}");
+        }
+        let per = KeyframeEnd { orientation: EndCondition::Periodic, ..Default::default() };
+        assert!(RigidMotion::interpolate_with(&t, &p, &q, 4, per, per, Default::default()).is_err());
         // 2 and 3 keyframes work too
         for n in [2, 3] {
             let m = RigidMotion::interpolate(&t[..n], &p[..n], &q[..n], Default::default()).unwrap();
             assert!((m.pose(t[n - 1]).unwrap().position - p[n - 1]).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn hermite_spline_motion_rates_at_keyframes() {
+        let (t, p, q) = keyframes();
+        let v: Vec<Vec3> = (0..t.len()).map(|i| Vec3::new(1.0, i as f64, -0.5)).collect();
+        let w: Vec<Vec3> = (0..t.len()).map(|i| Vec3::new(0.2 * i as f64, 0.5, 0.0)).collect();
+        let m = RigidMotion::hermite_spline(&t, &p, Some(&v), &q, Some(&w), Default::default()).unwrap();
+        for i in 0..t.len() {
+            let k = m.kinematics(t[i], 1).unwrap();
+            assert!((k.linear.position - p[i]).norm() < 1e-12 && same_rot(k.angular.q, q[i]));
+            assert!((k.linear.velocity - v[i]).norm() < 1e-10 && (k.angular.omega - w[i]).norm() < 1e-9, "i={i}");
         }
     }
 
@@ -433,7 +439,8 @@ mod tests {
             for n in [0usize, 1, 2, ts.len()] {
                 let (pp, qq) = (&p[..n.min(p.len())], &q[..n.min(q.len())]);
                 let _ = RigidMotion::interpolate(ts, pp, qq, Default::default());
-                let _ = RigidMotion::cubic_hermite(ts, pp, pp, qq, pp, Default::default());
+                let _ = RigidMotion::hermite_spline(ts, pp, Some(pp), qq, Some(pp), Default::default());
+                let _ = RigidMotion::hermite_spline(ts, pp, None, qq, None, Default::default());
                 for k in [0usize, 1, 2, 3, 4, 7, 16, 17, 100] {
                     let _ = PositionCurve::interpolate(k, ts, pp);
                     let _ = PositionCurve::interpolate_ends(ts, pp, k, PositionEnd::Natural, PositionEnd::Clamped(nan));

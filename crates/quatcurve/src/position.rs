@@ -14,7 +14,7 @@
 //!
 //! Units: positions in the user's length unit, velocity per time unit, and so on.
 
-use crate::basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, UniformBasis};
+use crate::basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, PiecewiseHermiteBasis, UniformBasis};
 use crate::curve::Extrapolate;
 use crate::error::{check_times, Error, Result};
 use crate::quat::Vec3;
@@ -132,6 +132,8 @@ pub type PositionBezier = PositionCurve<BernsteinBasis>;
 pub type PositionBSpline = PositionCurve<KnotBasis>;
 /// Uniform B-spline in R³ with reflected phantom ends (the quaternion uniform default's twin).
 pub type UniformPositionBSpline = PositionCurve<UniformBasis>;
+/// Piecewise cubic Hermite curve in R³ (the twin of [`HermiteSpline`](crate::HermiteSpline)).
+pub type PositionHermiteSpline = PositionCurve<PiecewiseHermiteBasis>;
 
 /// Checks that every point is finite.
 pub(crate) fn check_points(arg: &'static str, points: &[Vec3]) -> Result<()> {
@@ -263,15 +265,6 @@ impl PositionCurve<KnotBasis> {
         Self::from_points(basis, points)
     }
 
-    /// The piecewise cubic Hermite curve through `points[i]` at `times[i]` with velocities
-    /// `velocities[i]` (scipy's `CubicHermiteSpline`), C¹: a cubic B-spline with triple interior
-    /// knots whose controls are `p_i, p_i + v_i h_i/3, p_{i+1} − v_{i+1} h_i/3, p_{i+1}` per
-    /// segment, `h_i = t_{i+1} − t_i`.
-    pub fn cubic_hermite(times: &[f64], points: &[Vec3], velocities: &[Vec3]) -> Result<Self> {
-        let (knots, ctrl) = hermite_layout(times, points, velocities)?;
-        Self::new(4, &knots, &ctrl)
-    }
-
     /// The interpolating B-spline of order `k` through `points[i]` at `times[i]` (strictly
     /// increasing, at least `k` of them) on the not-a-knot knots of [`not_a_knot_knots`]: the
     /// same curve as scipy's `make_interp_spline(times, points, k − 1)`. The collocation system
@@ -305,37 +298,67 @@ impl PositionCurve<KnotBasis> {
     }
 }
 
-/// Knots and control points of the piecewise cubic Hermite curve as a cubic B-spline (triple
-/// interior knots). Shared with the orientation twin in [`crate::motion`].
-pub(crate) fn hermite_layout(times: &[f64], points: &[Vec3], velocities: &[Vec3]) -> Result<(Vec<f64>, Vec<Vec3>)> {
-    if times.len() < 2 {
-        return Err(Error::TooFew { arg: "times", got: times.len(), need: 2 });
+impl PositionCurve<PiecewiseHermiteBasis> {
+    /// The piecewise cubic Hermite curve through `points[i]` at `times[i]` (strictly increasing,
+    /// ≥ 2) with velocities `velocities[i]` (scipy's `CubicHermiteSpline`), C¹, on the basis of
+    /// [`HermiteSpline`](crate::HermiteSpline): per interval the cubic Bézier with controls
+    /// `p_i, p_i + v_i h_i/3, p_{i+1} − v_{i+1} h_i/3, p_{i+1}`, `h_i = t_{i+1} − t_i`.
+    /// `velocities = None`: the three-point estimate of [`three_point_velocities`].
+    pub fn new(times: &[f64], points: &[Vec3], velocities: Option<&[Vec3]>) -> Result<Self> {
+        let basis = PiecewiseHermiteBasis::new(times)?;
+        if points.len() != times.len() {
+            return Err(Error::WrongCount { arg: "positions", got: points.len(), expected: times.len() });
+        }
+        check_points("positions", points)?;
+        let est;
+        let v = match velocities {
+            Some(v) => {
+                if v.len() != times.len() {
+                    return Err(Error::WrongCount { arg: "velocities", got: v.len(), expected: times.len() });
+                }
+                check_points("velocities", v)?;
+                v
+            }
+            None => {
+                est = three_point_velocities(times, points);
+                &est[..]
+            }
+        };
+        let n = times.len() - 1;
+        let mut ctrl = Vec::with_capacity(3 * n + 1);
+        ctrl.push(points[0]);
+        for i in 0..n {
+            let h = times[i + 1] - times[i];
+            ctrl.push(points[i] + v[i] * (h / 3.0));
+            ctrl.push(points[i + 1] - v[i + 1] * (h / 3.0));
+            ctrl.push(points[i + 1]);
+        }
+        Self::from_points(basis, &ctrl)
     }
-    check_times("times", times, true)?;
-    if points.len() != times.len() {
-        return Err(Error::WrongCount { arg: "positions", got: points.len(), expected: times.len() });
+}
+
+/// Velocity estimates at keyframes (the R³ twin of
+/// [`catmull_rom_velocities`](crate::catmull_rom_velocities)): chord slopes
+/// `s_i = (p_i − p_{i−1})/h_{i−1}`, interior `v_i = (h_i s_i + h_{i−1} s_{i+1})/(h_{i−1} + h_i)`
+/// (exact for quadratics), ends `v_0 = s_1`, `v_m = s_m`. Needs ≥ 2 strictly increasing times.
+pub fn three_point_velocities(times: &[f64], points: &[Vec3]) -> Vec<Vec3> {
+    let m = times.len().min(points.len()).saturating_sub(1);
+    if m == 0 {
+        return vec![Vec3::ZERO; points.len()];
     }
-    if velocities.len() != times.len() {
-        return Err(Error::WrongCount { arg: "velocities", got: velocities.len(), expected: times.len() });
-    }
-    check_points("positions", points)?;
-    check_points("velocities", velocities)?;
-    let n = times.len() - 1;
-    let mut knots = Vec::with_capacity(3 * n + 5);
-    knots.extend_from_slice(&[times[0]; 4]);
-    for &t in &times[1..n] {
-        knots.extend_from_slice(&[t; 3]);
-    }
-    knots.extend_from_slice(&[times[n]; 4]);
-    let mut ctrl = Vec::with_capacity(3 * n + 1);
-    ctrl.push(points[0]);
-    for i in 0..n {
-        let h = times[i + 1] - times[i];
-        ctrl.push(points[i] + velocities[i] * (h / 3.0));
-        ctrl.push(points[i + 1] - velocities[i + 1] * (h / 3.0));
-        ctrl.push(points[i + 1]);
-    }
-    Ok((knots, ctrl))
+    let s: Vec<Vec3> = (1..=m).map(|i| (points[i] - points[i - 1]) / (times[i] - times[i - 1])).collect();
+    (0..=m)
+        .map(|i| {
+            if i == 0 {
+                s[0]
+            } else if i == m {
+                s[m - 1]
+            } else {
+                let (hl, hr) = (times[i] - times[i - 1], times[i + 1] - times[i]);
+                (s[i - 1] * hr + s[i] * hl) / (hl + hr)
+            }
+        })
+        .collect()
 }
 
 /// Not-a-knot knots for interpolation with order `k` at `times` (`N ≥ k` strictly increasing):
@@ -731,13 +754,18 @@ mod tests {
         let t = [0.0, 0.5, 1.7, 2.0];
         let p = pts(4);
         let v: Vec<Vec3> = pts(5)[1..].iter().map(|x| *x * 0.5).collect();
-        let c = PositionBSpline::cubic_hermite(&t, &p, &v).unwrap();
+        let c = PositionHermiteSpline::new(&t, &p, Some(&v)).unwrap();
         for i in 0..4 {
             let k = c.position_kinematics(t[i], 1).unwrap();
             assert!((k.position - p[i]).norm() < 1e-12);
             // at interior knots the right-hand segment is used; C¹ so the velocity is the same
             assert!((k.velocity - v[i]).norm() < 1e-11, "i={i}");
         }
+        // estimated velocities: exact for a quadratic
+        let q: Vec<Vec3> = t.iter().map(|&x| Vec3::new(x * x, 1.0 - x, 2.0 * x * x + x)).collect();
+        let c = PositionHermiteSpline::new(&t, &q, None).unwrap();
+        let v = c.position_kinematics(0.5, 1).unwrap().velocity;
+        assert!((v - Vec3::new(1.0, -1.0, 3.0)).norm() < 1e-12);
     }
 
     #[test]
@@ -863,6 +891,6 @@ mod tests {
         assert_eq!(k.velocity, Vec3::ZERO);
         assert!((k.position - pts(3)[2]).norm() < 1e-14);
         assert!(PositionBezier::bezier(&pts(1), (0.0, 1.0)).is_err());
-        assert!(PositionBSpline::cubic_hermite(&[0.0, 0.0], &pts(2), &pts(2)).is_err());
+        assert!(PositionHermiteSpline::new(&[0.0, 0.0], &pts(2), Some(&pts(2))).is_err());
     }
 }

@@ -24,9 +24,11 @@ KEYFRAMES is a CSV or JSON keyframe file like `quatcurve eval` reads, with posit
   qx,qy,qz,qw     quaternion, scalar-last, or rx,ry,rz rotation vector (rad)
 or a .glb/.gltf file whose first animation's translation/rotation keyframes are read back.
 
---curve interp (default): the motion passes through every keyframe (natural cubic spline in
-R^3, C1 Hermite quaternion spline with estimated angular velocities). --curve bspline: the rows
-are control poses of uniform B-splines of --order (times uniformly spaced), phantom ends.
+--curve interp (default): the motion passes through every keyframe: interpolating B-splines of
+--order (default 4, cubic; 3..6) in R^3 and SO(3) on the same knots, natural ends, C^(order-2).
+--curve hermite: through every keyframe, C1 piecewise Hermite with estimated rates.
+--curve bspline: the rows are control poses of uniform B-splines of --order (times uniformly
+spaced), phantom ends.
 
 The glTF node carries a mesh (--mesh OBJ/PLY/GLB in body coordinates, default a box) and is
 animated by sampled translation + rotation channels (LINEAR), at least --fps samples per time
@@ -53,9 +55,10 @@ def register(subparsers: Any) -> None:
     )
     p.add_argument("keyframes", metavar="KEYFRAMES", help="keyframe poses: .csv, .json, .glb or .gltf")
     p.add_argument("--out", required=True, metavar="OUT", help="output: .glb, .gltf or .gif")
-    p.add_argument("--curve", choices=("interp", "bspline"), default="interp",
-                   help="interp: through the keyframes (default); bspline: rows are control poses")
-    p.add_argument("--order", type=int, default=4, help="--curve bspline: order k = degree + 1 (default 4)")
+    p.add_argument("--curve", choices=("interp", "hermite", "bspline"), default="interp",
+                   help="interp: B-splines through the keyframes (default); hermite: C1 through them; "
+                        "bspline: rows are control poses")
+    p.add_argument("--order", type=int, default=4, help="interp/bspline: order k = degree + 1 (default 4)")
     p.add_argument("--fps", type=float, default=30.0, help="glTF: samples per time unit, at least (default 30)")
     p.add_argument("--frames", type=int, default=48, help="GIF: number of frames (default 48)")
     p.add_argument("--mesh", metavar="MESH", help="body mesh (.obj, .ply, .glb) in body coordinates (default: a box)")
@@ -99,7 +102,9 @@ def build_motion(t: np.ndarray, p: np.ndarray, q: np.ndarray, curve: str = "inte
         if not dt > 0 or not np.allclose(np.diff(t), dt, rtol=1e-9, atol=1e-12 * max(1.0, abs(dt))):
             raise ValueError("times must be uniformly spaced for --curve bspline")
         return RigidMotion.bspline(p, q, order=order, t0=float(t[0]), dt=dt)
-    return RigidMotion.interpolate(t, p, q)
+    if curve == "hermite":
+        return RigidMotion.hermite_spline(t, p, q)
+    return RigidMotion.interpolate(t, p, q, order=order)
 
 
 def _mesh(path: str) -> Tuple[np.ndarray, np.ndarray]:
