@@ -109,6 +109,14 @@ pub trait Curve {
     /// `hint` carries span-search state between calls (start with 0).
     fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> Kinematics;
 
+    /// The times where the curve's pieces join, sorted, first and last the domain ends (default:
+    /// just the ends). The curve is analytic between consecutive break points, which is what
+    /// per-span quadrature and joint-continuity checks ([`crate::dynamics`]) rely on.
+    fn breakpoints(&self) -> Vec<f64> {
+        let (a, b) = self.domain();
+        vec![a, b]
+    }
+
     /// Orientation at `t` inside the domain (may be faster than order-0 kinematics).
     fn eval_in_domain(&self, t: f64, hint: &mut usize) -> Quat {
         self.kinematics_in_domain(t, 0, hint).q
@@ -450,6 +458,10 @@ impl<B: CumulativeBasis> Curve for CumulativeCurve<B> {
 
     fn extrapolate(&self) -> Extrapolate {
         self.extrapolate
+    }
+
+    fn breakpoints(&self) -> Vec<f64> {
+        self.basis.breakpoints()
     }
 
     #[inline]

@@ -56,10 +56,12 @@
 //!
 //! Your own basis: implement [`CumulativeBasis`] (see the Catmull-Rom example in [`basis`]).
 
+pub mod baselines;
 pub mod basis;
 pub mod bezier;
 pub mod bspline;
 pub mod curve;
+pub mod dynamics;
 pub mod error;
 pub mod hermite;
 pub mod quat;

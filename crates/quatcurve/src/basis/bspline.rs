@@ -145,6 +145,11 @@ impl KnotBasis {
 }
 
 impl CumulativeBasis for KnotBasis {
+    fn breakpoints(&self) -> Vec<f64> {
+        let (a, b) = self.domain();
+        super::knots_in_domain(&self.knots, a, b)
+    }
+
     fn num_controls(&self) -> usize {
         self.knots.len() - self.order
     }
@@ -317,6 +322,11 @@ impl UniformBasis {
 }
 
 impl CumulativeBasis for UniformBasis {
+    fn breakpoints(&self) -> Vec<f64> {
+        let (a, b) = self.domain();
+        super::knots_in_domain(&self.knots(), a, b)
+    }
+
     fn num_controls(&self) -> usize {
         self.n + 1 + 2 * self.phantoms
     }

@@ -88,6 +88,26 @@ pub trait CumulativeBasis {
     /// unset. Derivatives are with respect to the user's time (units 1/time^k).
     /// `out.len() ≥ max_active()`.
     fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan;
+
+    /// The times where the basis' polynomial pieces join, sorted and distinct, from the domain
+    /// start to the domain end (default: just the ends; B-spline bases list their distinct knots
+    /// inside the domain).
+    fn breakpoints(&self) -> Vec<f64> {
+        let (a, b) = self.domain();
+        vec![a, b]
+    }
+}
+
+/// The distinct values of sorted `knots` within `[a, b]`, with `a` and `b` included.
+pub(crate) fn knots_in_domain(knots: &[f64], a: f64, b: f64) -> Vec<f64> {
+    let mut out = vec![a];
+    for &t in knots {
+        if t > *out.last().unwrap() && t < b {
+            out.push(t);
+        }
+    }
+    out.push(b);
+    out
 }
 
 impl<B: CumulativeBasis + ?Sized> CumulativeBasis for &B {
@@ -105,5 +125,8 @@ impl<B: CumulativeBasis + ?Sized> CumulativeBasis for &B {
     }
     fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
         (**self).eval(span, t, order, out)
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        (**self).breakpoints()
     }
 }

@@ -1,0 +1,93 @@
+//! **Baselines**: the comparison curves of the paper, *not* in cumulative form.
+//!
+//! These are the recursive-slerp constructions the paper measures itself against (DESIGN.md §5):
+//!
+//! * [`SlerpBezier`] — Shoemake (1985): a Bézier curve by de Casteljau's algorithm with slerp
+//!   in place of linear interpolation (any number of control rotations; the cubic is the usual one).
+//! * [`ShoemakeSpline`] — Shoemake's spline through keyframes: cubic [`SlerpBezier`] segments
+//!   `(q_n, a_n, b_{n+1}, q_{n+1})` with `a_n = Bisect(Double(q_{n−1}, q_n), q_{n+1})` shortened to
+//!   `slerp(q_n, a_n, s)` (the shortening `s` is a parameter, default 1/3) and
+//!   `b_n = Double(a_n, q_n)`.
+//! * [`Squad`] — Shoemake's squad through keyframes with inner points
+//!   `s_i = q_i exp(−(log(q_i⁻¹q_{i+1}) + log(q_i⁻¹q_{i−1}))/4)`.
+//! * [`SchlagBSpline`] — Schlag (1992): the uniform cubic B-spline by de Boor's algorithm with slerp.
+//!
+//! Piecewise slerp needs no baseline of its own: it *is* a cumulative curve
+//! ([`crate::PiecewiseSlerp`], the order-2 B-spline).
+//!
+//! All four implement [`Curve`], so they are evaluated, differentiated and measured
+//! ([`crate::dynamics`]) exactly like the cumulative curves.
+//!
+//! **Derivatives** are exact, not numerical: each construction is evaluated once in truncated
+//! Taylor arithmetic of order 3 (forward-mode automatic differentiation, module `jet`), giving
+//! `q, q', q'', q'''` to rounding error; then `ω = q⁻¹q'` is formed in the same arithmetic and
+//! `Ω = 2ω`, `Ω̇ = 2ω'`, `Ω̈ = 2ω''` (physical, body frame). Accuracy is that of `f64` arithmetic
+//! through the recursion (relative ~1e−14 in the tests against finite differences of independent
+//! naive implementations), except at a slerp between antipodal quaternions, where slerp itself is
+//! undefined.
+//!
+//! Conventions: slerps are plain S³ geodesics `a·exp(u·log(a⁻¹b))`; keyframes/control rotations
+//! are sign-aligned (`q_i·q_{i−1} ≥ 0`) unless `keep_signs`; times are the user's, each segment
+//! `[t_i, t_{i+1}]` mapped to `u ∈ [0, 1]`. At a joint the segment to the right is used
+//! (the last segment at the domain end).
+
+mod jet;
+mod schlag;
+mod shoemake;
+mod squad;
+
+pub use schlag::SchlagBSpline;
+pub use shoemake::{bisect, double, ShoemakeSpline, SlerpBezier, DEFAULT_SHORTENING};
+pub use squad::Squad;
+
+use crate::curve::Kinematics;
+use crate::error::{check_times, Error, Result};
+use jet::{Jet, QJet};
+
+/// The segment index `i` with `times[i] ≤ t < times[i+1]` (the last segment for `t` at the end),
+/// starting the search at `hint`.
+fn locate_segment(times: &[f64], t: f64, hint: usize) -> usize {
+    let last = times.len() - 2;
+    let h = hint.min(last);
+    if times[h] <= t && (t < times[h + 1] || h == last) {
+        return h;
+    }
+    if h < last && times[h + 1] <= t && (t < times[h + 2] || h + 1 == last) {
+        return h + 1;
+    }
+    // partition_point: first index with times[i] > t
+    let p = times.partition_point(|&x| x <= t);
+    p.saturating_sub(1).min(last)
+}
+
+/// The local parameter `u = (t − a)/(b − a)` of a segment as an affine jet in `t`.
+fn segment_parameter(a: f64, b: f64, t: f64) -> Jet {
+    let h = b - a;
+    Jet::affine((t - a) / h, 1.0 / h)
+}
+
+/// Kinematics of a quaternion jet, zeroing fields above `order`.
+fn to_kinematics(q: QJet, order: usize) -> Kinematics {
+    let mut k = q.kinematics();
+    if order < 3 {
+        k.jerk = crate::quat::Vec3::ZERO;
+    }
+    if order < 2 {
+        k.alpha = crate::quat::Vec3::ZERO;
+    }
+    if order < 1 {
+        k.omega = crate::quat::Vec3::ZERO;
+    }
+    k
+}
+
+/// Checks keyframe times: at least two, strictly increasing, finite, and as many as rotations.
+fn check_keyframes(times: &[f64], n_rot: usize) -> Result<()> {
+    if times.len() < 2 {
+        return Err(Error::TooFew { arg: "times", got: times.len(), need: 2 });
+    }
+    if times.len() != n_rot {
+        return Err(Error::WrongCount { arg: "rotations", got: n_rot, expected: times.len() });
+    }
+    check_times("times", times, true)
+}

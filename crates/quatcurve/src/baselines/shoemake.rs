@@ -1,0 +1,189 @@
+//! Shoemake's slerp de Casteljau Bézier curve and his spline through keyframes (baselines).
+
+use super::jet::{Jet, QJet};
+use super::{check_keyframes, locate_segment, segment_parameter, to_kinematics};
+use crate::curve::{normalize_rotations, Curve, CurveOptions, Extrapolate, Kinematics};
+use crate::error::{Error, Result};
+use crate::quat::Quat;
+
+/// The default shortening of the spline's inner control points: `a_n ← slerp(q_n, a_n, 1/3)`.
+/// Sources differ (Shoemake 1985 prints the unshortened `a_n`; most implementations use 1/3).
+pub const DEFAULT_SHORTENING: f64 = 1.0 / 3.0;
+
+/// `Double(p, q) = 2(p·q)q − p`: the reflection of `p` through `q` on S³.
+pub fn double(p: Quat, q: Quat) -> Quat {
+    q * (2.0 * p.dot(q)) - p
+}
+
+/// `Bisect(p, q) = (p + q)/|p + q|`: the S³ midpoint (`p` if `p = −q`).
+pub fn bisect(p: Quat, q: Quat) -> Quat {
+    (p + q).try_normalize().unwrap_or(p)
+}
+
+/// de Casteljau with slerp over constant control rotations, at parameter jet `u`.
+fn de_casteljau(ctrl: &[Quat], u: Jet) -> QJet {
+    let mut pts: [QJet; 16] = [QJet::default(); 16];
+    let m = ctrl.len();
+    let mut heap;
+    let pts: &mut [QJet] = if m <= 16 {
+        &mut pts[..m]
+    } else {
+        heap = vec![QJet::default(); m];
+        &mut heap
+    };
+    for (p, q) in pts.iter_mut().zip(ctrl) {
+        *p = QJet::cst(*q);
+    }
+    for level in 1..m {
+        for i in 0..m - level {
+            pts[i] = QJet::slerp(pts[i], pts[i + 1], u);
+        }
+    }
+    pts[0]
+}
+
+/// Shoemake's (1985) Bézier quaternion curve: de Casteljau's algorithm with slerp,
+/// `b_i^r(u) = slerp(b_i^{r−1}, b_{i+1}^{r−1}, u)`, `q(t) = b_0^n(u)`, `u = (t − t0)/(t1 − t0)`.
+///
+/// A **baseline** (not cumulative). Any number ≥ 2 of control rotations; derivatives exact (see
+/// the [module docs](super)). Unlike the cumulative Bézier it is symmetric under time reversal.
+///
+/// ```
+/// use quatcurve::baselines::SlerpBezier;
+/// use quatcurve::{Curve, Quat, Vec3};
+/// let q: Vec<Quat> = [0.0, 0.4, 0.9, 1.2].iter()
+///     .map(|&a| Quat::from_rotation_vector(Vec3::new(0.0, 0.0, a))).collect();
+/// let c = SlerpBezier::new(&q, (0.0, 1.0), Default::default()).unwrap();
+/// // about one axis it is exp of the scalar Bézier, like ours: angle (0 + 1.2 + 2.7 + 1.2)/8
+/// assert!((c.eval(0.5).unwrap().to_rotation_vector().z - 0.6375).abs() < 1e-14);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct SlerpBezier {
+    controls: Vec<Quat>,
+    times: [f64; 2],
+    extrapolate: Extrapolate,
+}
+
+impl SlerpBezier {
+    /// Control rotations `b_0..b_n` (normalised; sign-aligned unless `opts.keep_signs`) over
+    /// `times = (t0, t1)`, `t0 < t1`. `opts.frame` has no effect (slerp is frame-free).
+    pub fn new(rotations: &[Quat], times: (f64, f64), opts: CurveOptions) -> Result<Self> {
+        if rotations.len() < 2 {
+            return Err(Error::TooFew { arg: "rotations", got: rotations.len(), need: 2 });
+        }
+        super::check_keyframes(&[times.0, times.1], 2)?;
+        let controls = normalize_rotations("rotations", rotations, opts.keep_signs)?;
+        Ok(SlerpBezier { controls, times: [times.0, times.1], extrapolate: opts.extrapolate })
+    }
+
+    /// The control rotations as used.
+    pub fn control_rotations(&self) -> &[Quat] {
+        &self.controls
+    }
+
+    /// Sets what happens outside the domain.
+    pub fn with_extrapolate(mut self, e: Extrapolate) -> Self {
+        self.extrapolate = e;
+        self
+    }
+}
+
+impl Curve for SlerpBezier {
+    fn domain(&self) -> (f64, f64) {
+        (self.times[0], self.times[1])
+    }
+    fn extrapolate(&self) -> Extrapolate {
+        self.extrapolate
+    }
+    fn kinematics_in_domain(&self, t: f64, order: usize, _hint: &mut usize) -> Kinematics {
+        let u = segment_parameter(self.times[0], self.times[1], t);
+        to_kinematics(de_casteljau(&self.controls, u), order)
+    }
+}
+
+/// Shoemake's (1985) spline through keyframes `q_0..q_n` at `t_0 < … < t_n`: on `[t_i, t_{i+1}]`
+/// the cubic [`SlerpBezier`] `(q_i, a_i, b_{i+1}, q_{i+1})` with
+///
+/// `a_i = slerp(q_i, Bisect(Double(q_{i−1}, q_i), q_{i+1}), s)`, `b_i = Double(a_i, q_i)`,
+///
+/// `s` the shortening (default [`DEFAULT_SHORTENING`] = 1/3; `s = 1` is the unshortened form).
+/// Ends use reflected phantoms `q_{−1} = Double(q_1, q_0)`, `q_{n+1} = Double(q_{n−1}, q_n)`, so
+/// `a_0 = slerp(q_0, q_1, s)`. C¹ at uniform keyframe times; the angular acceleration jumps at
+/// the keyframes. Tangents are not rescaled for non-uniform times (as in the original).
+///
+/// ```
+/// use quatcurve::baselines::ShoemakeSpline;
+/// use quatcurve::{Curve, Quat, Vec3};
+/// let q: Vec<Quat> = (0..4).map(|i| Quat::from_rotation_vector(Vec3::new(0.3 * i as f64, 0.1, 0.0))).collect();
+/// let c = ShoemakeSpline::new(&[0.0, 1.0, 2.0, 3.0], &q, Default::default()).unwrap();
+/// assert!(c.eval(2.0).unwrap().dot(q[2]) > 1.0 - 1e-14);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct ShoemakeSpline {
+    times: Vec<f64>,
+    segments: Vec<[Quat; 4]>,
+    shortening: f64,
+    extrapolate: Extrapolate,
+}
+
+impl ShoemakeSpline {
+    /// The spline with the default shortening 1/3.
+    pub fn new(times: &[f64], rotations: &[Quat], opts: CurveOptions) -> Result<Self> {
+        Self::with_shortening(times, rotations, DEFAULT_SHORTENING, opts)
+    }
+
+    /// The spline with shortening `s ∈ (0, 1]`.
+    pub fn with_shortening(times: &[f64], rotations: &[Quat], shortening: f64, opts: CurveOptions) -> Result<Self> {
+        check_keyframes(times, rotations.len())?;
+        if !(shortening > 0.0 && shortening <= 1.0) {
+            return Err(Error::InvalidValue { arg: "shortening", index: None, reason: "must be in (0, 1]" });
+        }
+        let q = normalize_rotations("rotations", rotations, opts.keep_signs)?;
+        let n = q.len() - 1;
+        let prev = |i: usize| if i == 0 { double(q[1], q[0]) } else { q[i - 1] };
+        let next = |i: usize| if i == n { double(q[n - 1], q[n]) } else { q[i + 1] };
+        let a: Vec<Quat> = (0..=n)
+            .map(|i| {
+                let full = bisect(double(prev(i), q[i]), next(i));
+                q[i].slerp(full, shortening).try_normalize().unwrap_or(q[i])
+            })
+            .collect();
+        let b: Vec<Quat> = (0..=n).map(|i| double(a[i], q[i]).try_normalize().unwrap_or(q[i])).collect();
+        let segments = (0..n).map(|i| [q[i], a[i], b[i + 1], q[i + 1]]).collect();
+        Ok(ShoemakeSpline { times: times.to_vec(), segments, shortening, extrapolate: opts.extrapolate })
+    }
+
+    /// The control rotations `(q_i, a_i, b_{i+1}, q_{i+1})` of each segment.
+    pub fn segments(&self) -> &[[Quat; 4]] {
+        &self.segments
+    }
+
+    /// The shortening `s` used.
+    pub fn shortening(&self) -> f64 {
+        self.shortening
+    }
+
+    /// Sets what happens outside the domain.
+    pub fn with_extrapolate(mut self, e: Extrapolate) -> Self {
+        self.extrapolate = e;
+        self
+    }
+}
+
+impl Curve for ShoemakeSpline {
+    fn domain(&self) -> (f64, f64) {
+        (self.times[0], *self.times.last().unwrap())
+    }
+    fn extrapolate(&self) -> Extrapolate {
+        self.extrapolate
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        self.times.clone()
+    }
+    fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> Kinematics {
+        let i = locate_segment(&self.times, t, *hint);
+        *hint = i;
+        let u = segment_parameter(self.times[i], self.times[i + 1], t);
+        to_kinematics(de_casteljau(&self.segments[i], u), order)
+    }
+}

@@ -1,0 +1,81 @@
+//! Shoemake's squad through keyframes (baseline).
+
+use super::jet::QJet;
+use super::{check_keyframes, locate_segment, segment_parameter, to_kinematics};
+use crate::curve::{normalize_rotations, Curve, CurveOptions, Extrapolate, Kinematics};
+use crate::error::Result;
+use crate::quat::Quat;
+
+/// Squad (Shoemake 1987) through keyframes `q_0..q_n` at `t_0 < … < t_n`: on `[t_i, t_{i+1}]`,
+///
+/// `q(u) = slerp(slerp(q_i, q_{i+1}, u), slerp(s_i, s_{i+1}, u), 2u(1−u))`,
+/// `s_i = q_i exp(−(log(q_i⁻¹q_{i+1}) + log(q_i⁻¹q_{i−1}))/4)` (S³ log/exp),
+///
+/// with reflected phantoms `q_{−1} = q_0 q_1⁻¹ q_0`, `q_{n+1} = q_n q_{n−1}⁻¹ q_n` (so `s_0 = q_0`,
+/// `s_n = q_n`). A **baseline**: C¹ at uniform keyframe times, angular acceleration jumps at keyframes.
+///
+/// ```
+/// use quatcurve::baselines::Squad;
+/// use quatcurve::{Curve, Quat, Vec3};
+/// let q: Vec<Quat> = (0..4).map(|i| Quat::from_rotation_vector(Vec3::new(0.3 * i as f64, 0.1, 0.0))).collect();
+/// let c = Squad::new(&[0.0, 1.0, 2.0, 3.0], &q, Default::default()).unwrap();
+/// assert!(c.eval(1.0).unwrap().dot(q[1]) > 1.0 - 1e-14);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Squad {
+    times: Vec<f64>,
+    keys: Vec<Quat>,
+    inner: Vec<Quat>,
+    extrapolate: Extrapolate,
+}
+
+impl Squad {
+    /// Squad through `rotations[i]` at `times[i]` (strictly increasing, at least two).
+    pub fn new(times: &[f64], rotations: &[Quat], opts: CurveOptions) -> Result<Self> {
+        check_keyframes(times, rotations.len())?;
+        let q = normalize_rotations("rotations", rotations, opts.keep_signs)?;
+        let n = q.len() - 1;
+        let prev = |i: usize| if i == 0 { q[0] * q[1].conj() * q[0] } else { q[i - 1] };
+        let next = |i: usize| if i == n { q[n] * q[n - 1].conj() * q[n] } else { q[i + 1] };
+        let inner = (0..=n)
+            .map(|i| {
+                let qi = q[i].conj();
+                q[i] * Quat::exp(((qi * next(i)).log() + (qi * prev(i)).log()) * -0.25)
+            })
+            .collect();
+        Ok(Squad { times: times.to_vec(), keys: q, inner, extrapolate: opts.extrapolate })
+    }
+
+    /// The inner control rotations `s_0..s_n`.
+    pub fn inner_rotations(&self) -> &[Quat] {
+        &self.inner
+    }
+
+    /// Sets what happens outside the domain.
+    pub fn with_extrapolate(mut self, e: Extrapolate) -> Self {
+        self.extrapolate = e;
+        self
+    }
+}
+
+impl Curve for Squad {
+    fn domain(&self) -> (f64, f64) {
+        (self.times[0], *self.times.last().unwrap())
+    }
+    fn extrapolate(&self) -> Extrapolate {
+        self.extrapolate
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        self.times.clone()
+    }
+    fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> Kinematics {
+        let i = locate_segment(&self.times, t, *hint);
+        *hint = i;
+        let u = segment_parameter(self.times[i], self.times[i + 1], t);
+        let c = |q: Quat| QJet::cst(q);
+        let p = QJet::slerp(c(self.keys[i]), c(self.keys[i + 1]), u);
+        let s = QJet::slerp(c(self.inner[i]), c(self.inner[i + 1]), u);
+        let blend = (u * (super::jet::Jet::cst(1.0) - u)).scale(2.0);
+        to_kinematics(QJet::slerp(p, s, blend), order)
+    }
+}

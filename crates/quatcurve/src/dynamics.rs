@@ -1,0 +1,371 @@
+//! Rigid-body dynamics along an orientation curve: torque, energies, peaks, joint continuity.
+//!
+//! Everything here takes any [`Curve`] — the cumulative curves and the [baselines]
+//! (crate::baselines) alike — and uses only its kinematics (physical, body frame):
+//!
+//! * torque of a rigid body with inertia tensor `I` (body frame, kg·m²):
+//!   `τ = I Ω̇ + Ω × (I Ω)` (N·m, body frame; [`torque_world`] gives `R τ`);
+//! * energies `∫ |Ω̇|² dt` (rad²/s³) and `∫ |τ|² dt` over the domain, by adaptive Gauss–Legendre
+//!   quadrature on each piece between the curve's [`Curve::breakpoints`] (the integrand is
+//!   analytic there): a piece is accepted when the 10-point rule on it and on its two halves
+//!   agree to `rel_tol` of the piece's value (or `abs_tol` per unit time), else it is halved
+//!   (down to `max_depth` levels; a piece is also accepted below `abs_tol` per unit time, so
+//!   integrands that vanish up to rounding terminate). The default `rel_tol = 1e−11` keeps the total within 1e−8
+//!   relative with a wide margin (checked against closed forms in the tests). Since `|Ω̇|` and
+//!   `|τ|` are the same in body and world frames, so are the energies;
+//! * peaks `max |Ω̇|`, `max |τ|` by dense sampling of each piece (both ends included, one-sided)
+//!   and golden-section refinement around the best sample;
+//! * joint continuity: the jump of `Ω` and `Ω̇` across each interior break point, from one-sided
+//!   values a small step `δ` inside each piece corrected to first order by the next derivative
+//!   (`Ω(t_k^±) ≈ Ω(t_k ± δ) ∓ δ Ω̇(t_k ± δ)`, error `O(δ²)`).
+
+use crate::curve::{Curve, Kinematics};
+use crate::error::{Error, Result};
+use crate::quat::Vec3;
+
+/// A rigid body's inertia tensor in the body frame (symmetric 3×3, kg·m²).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inertia {
+    m: [[f64; 3]; 3],
+}
+
+impl Default for Inertia {
+    /// The unit tensor `I = 1` (then `τ = Ω̇`).
+    fn default() -> Self {
+        Inertia { m: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]] }
+    }
+}
+
+impl Inertia {
+    /// A symmetric tensor with finite entries (`m[i][j] = m[j][i]` to 1e−12 relative);
+    /// `index` in errors is the row-major position of the first bad entry.
+    pub fn new(m: [[f64; 3]; 3]) -> Result<Self> {
+        let scale = m.iter().flatten().fold(0.0f64, |a, &v| a.max(v.abs()));
+        for i in 0..3 {
+            for j in 0..3 {
+                if !m[i][j].is_finite() {
+                    return Err(Error::NonFinite { arg: "inertia", index: 3 * i + j });
+                }
+            }
+        }
+        for i in 0..3 {
+            for j in 0..i {
+                if (m[i][j] - m[j][i]).abs() > 1e-12 * scale {
+                    return Err(Error::InvalidValue { arg: "inertia", index: Some(3 * i + j), reason: "must be symmetric" });
+                }
+            }
+        }
+        Ok(Inertia { m })
+    }
+
+    /// The principal-axes tensor `diag(a, b, c)`.
+    pub fn diagonal(a: f64, b: f64, c: f64) -> Result<Self> {
+        Self::new([[a, 0.0, 0.0], [0.0, b, 0.0], [0.0, 0.0, c]])
+    }
+
+    /// The matrix.
+    pub fn matrix(&self) -> [[f64; 3]; 3] {
+        self.m
+    }
+
+    /// `I v`.
+    pub fn apply(&self, v: Vec3) -> Vec3 {
+        let r = |i: usize| self.m[i][0] * v.x + self.m[i][1] * v.y + self.m[i][2] * v.z;
+        Vec3::new(r(0), r(1), r(2))
+    }
+}
+
+/// Body-frame torque `τ = I Ω̇ + Ω × (I Ω)` (Euler's equations; N·m for I in kg·m²).
+pub fn torque(k: &Kinematics, inertia: &Inertia) -> Vec3 {
+    inertia.apply(k.alpha) + k.omega.cross(inertia.apply(k.omega))
+}
+
+/// World-frame torque `R(q) τ`.
+pub fn torque_world(k: &Kinematics, inertia: &Inertia) -> Vec3 {
+    k.q.rotate(torque(k, inertia))
+}
+
+/// Tolerances of [`integrate`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QuadratureOptions {
+    /// Accept a piece when its two estimates agree to this fraction of its value.
+    pub rel_tol: f64,
+    /// ... or to this much per unit time: the floor for integrands that vanish up to rounding
+    /// (default 1e−24; an energy below that is zero to rounding for angular rates up to ~10⁴ rad/s).
+    pub abs_tol: f64,
+    /// Maximum halvings of a piece.
+    pub max_depth: usize,
+}
+
+impl Default for QuadratureOptions {
+    fn default() -> Self {
+        QuadratureOptions { rel_tol: 1e-11, abs_tol: 1e-24, max_depth: 30 }
+    }
+}
+
+/// The result of a quadrature.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Integral {
+    /// The integral.
+    pub value: f64,
+    /// Sum over accepted pieces of |fine − coarse| (a pessimistic bound on the error of `value`,
+    /// which is the fine estimate).
+    pub error_estimate: f64,
+    /// Number of kinematics evaluations.
+    pub evaluations: usize,
+}
+
+/// Gauss–Legendre nodes and weights on [−1, 1] (Newton on P_n, accurate to rounding).
+fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let (mut x, mut w) = (vec![0.0; n], vec![0.0; n]);
+    for i in 0..n.div_ceil(2) {
+        let mut z = (core::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        let mut dp = 1.0;
+        for _ in 0..100 {
+            let (mut p0, mut p1) = (1.0, z);
+            for k in 2..=n {
+                let p2 = ((2 * k - 1) as f64 * z * p1 - (k - 1) as f64 * p0) / k as f64;
+                p0 = p1;
+                p1 = p2;
+            }
+            dp = n as f64 * (z * p1 - p0) / (z * z - 1.0);
+            let dz = p1 / dp;
+            z -= dz;
+            if dz.abs() < 1e-16 {
+                break;
+            }
+        }
+        x[i] = -z;
+        x[n - 1 - i] = z;
+        w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
+        w[n - 1 - i] = w[i];
+    }
+    (x, w)
+}
+
+const GL_POINTS: usize = 10;
+
+struct Rule {
+    x: Vec<f64>,
+    w: Vec<f64>,
+}
+
+impl Rule {
+    fn apply(&self, a: f64, b: f64, f: &mut dyn FnMut(f64) -> f64) -> f64 {
+        let (c, h) = ((a + b) / 2.0, (b - a) / 2.0);
+        h * self.x.iter().zip(&self.w).map(|(x, w)| w * f(c + h * x)).sum::<f64>()
+    }
+}
+
+fn adaptive(rule: &Rule, a: f64, b: f64, whole: f64, depth: usize, o: &QuadratureOptions, f: &mut dyn FnMut(f64) -> f64, acc: &mut Integral) {
+    let m = (a + b) / 2.0;
+    let (l, r) = (rule.apply(a, m, f), rule.apply(m, b, f));
+    acc.evaluations += 2 * GL_POINTS;
+    let fine = l + r;
+    let diff = (fine - whole).abs();
+    if diff <= (o.rel_tol * fine.abs()).max(o.abs_tol * (b - a)) || depth >= o.max_depth || !diff.is_finite() {
+        acc.value += fine;
+        acc.error_estimate += diff;
+        return;
+    }
+    adaptive(rule, a, m, l, depth + 1, o, f, acc);
+    adaptive(rule, m, b, r, depth + 1, o, f, acc);
+}
+
+/// `∫ f(kinematics(t)) dt` over the domain, with kinematics up to `order`, by adaptive
+/// Gauss–Legendre quadrature per piece between break points (see the [module docs](self)).
+pub fn integrate<C: Curve + ?Sized>(
+    c: &C,
+    order: usize,
+    f: &dyn Fn(&Kinematics) -> f64,
+    opts: &QuadratureOptions,
+) -> Result<Integral> {
+    if order > 3 {
+        return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max: 3 });
+    }
+    if !(opts.rel_tol > 0.0) || !(opts.abs_tol >= 0.0) {
+        return Err(Error::InvalidValue { arg: "opts", index: None, reason: "tolerances must be positive" });
+    }
+    let (x, w) = gauss_legendre(GL_POINTS);
+    let rule = Rule { x, w };
+    let bp = c.breakpoints();
+    let mut acc = Integral::default();
+    let mut hint = 0;
+    let mut g = |t: f64| f(&c.kinematics_in_domain(t, order, &mut hint));
+    for piece in bp.windows(2) {
+        let (a, b) = (piece[0], piece[1]);
+        let whole = rule.apply(a, b, &mut g);
+        acc.evaluations += GL_POINTS;
+        adaptive(&rule, a, b, whole, 0, opts, &mut g, &mut acc);
+    }
+    Ok(acc)
+}
+
+/// `∫ |Ω̇|² dt` (rad²/s³): the covariant-acceleration energy.
+pub fn acceleration_energy<C: Curve + ?Sized>(c: &C, opts: &QuadratureOptions) -> Result<Integral> {
+    integrate(c, 2, &|k| k.alpha.norm_squared(), opts)
+}
+
+/// `∫ |τ|² dt` with `τ = I Ω̇ + Ω × (I Ω)` ((N·m)²·s).
+pub fn torque_energy<C: Curve + ?Sized>(c: &C, inertia: &Inertia, opts: &QuadratureOptions) -> Result<Integral> {
+    integrate(c, 2, &|k| torque(k, inertia).norm_squared(), opts)
+}
+
+/// A maximum over a curve.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Peak {
+    /// The largest value found.
+    pub value: f64,
+    /// Where it was found.
+    pub t: f64,
+}
+
+/// `max_t f(kinematics(t))`: `samples ≥ 2` points per piece between break points (ends
+/// included, evaluated one-sided just inside the piece), then golden-section refinement on the
+/// two sample intervals around the best sample.
+pub fn peak<C: Curve + ?Sized>(c: &C, order: usize, f: &dyn Fn(&Kinematics) -> f64, samples: usize) -> Result<Peak> {
+    if order > 3 {
+        return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max: 3 });
+    }
+    if samples < 2 {
+        return Err(Error::TooFew { arg: "samples", got: samples, need: 2 });
+    }
+    let mut hint = 0;
+    let mut g = |t: f64| f(&c.kinematics_in_domain(t, order, &mut hint));
+    let mut best = Peak { value: f64::NEG_INFINITY, t: c.domain().0 };
+    for piece in c.breakpoints().windows(2) {
+        let (a, b) = (piece[0], piece[1]);
+        let inset = 1e-12 * (b - a);
+        let ts: Vec<f64> = (0..samples)
+            .map(|i| a + (b - a) * i as f64 / (samples - 1) as f64)
+            .map(|t| t.clamp(a + inset, b - inset))
+            .collect();
+        let vals: Vec<f64> = ts.iter().map(|&t| g(t)).collect();
+        let j = (0..samples).fold(0, |m, i| if vals[i] > vals[m] { i } else { m });
+        let (mut lo, mut hi) = (ts[j.saturating_sub(1)], ts[(j + 1).min(samples - 1)]);
+        let (mut pv, mut pt) = (vals[j], ts[j]);
+        // golden-section search for a maximum on [lo, hi]
+        let r = (5f64.sqrt() - 1.0) / 2.0;
+        let (mut x1, mut x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
+        let (mut f1, mut f2) = (g(x1), g(x2));
+        for _ in 0..80 {
+            if hi - lo <= 1e-13 * (b - a) {
+                break;
+            }
+            if f1 > f2 {
+                hi = x2;
+                x2 = x1;
+                f2 = f1;
+                x1 = hi - r * (hi - lo);
+                f1 = g(x1);
+            } else {
+                lo = x1;
+                x1 = x2;
+                f1 = f2;
+                x2 = lo + r * (hi - lo);
+                f2 = g(x2);
+            }
+        }
+        for (v, t) in [(f1, x1), (f2, x2)] {
+            if v > pv {
+                pv = v;
+                pt = t;
+            }
+        }
+        if pv > best.value {
+            best = Peak { value: pv, t: pt };
+        }
+    }
+    Ok(best)
+}
+
+/// Default samples per piece for the peak functions.
+pub const PEAK_SAMPLES: usize = 64;
+
+/// `max |Ω̇|` (rad/s²) with [`PEAK_SAMPLES`] samples per piece.
+pub fn peak_acceleration<C: Curve + ?Sized>(c: &C) -> Result<Peak> {
+    peak(c, 2, &|k| k.alpha.norm(), PEAK_SAMPLES)
+}
+
+/// `max |τ|` (N·m) with [`PEAK_SAMPLES`] samples per piece.
+pub fn peak_torque<C: Curve + ?Sized>(c: &C, inertia: &Inertia) -> Result<Peak> {
+    peak(c, 2, &|k| torque(k, inertia).norm(), PEAK_SAMPLES)
+}
+
+/// Energies and peaks of one curve.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Summary {
+    /// `∫ |Ω̇|² dt`.
+    pub acceleration_energy: f64,
+    /// `∫ |τ|² dt`.
+    pub torque_energy: f64,
+    /// `max |Ω̇|`.
+    pub peak_acceleration: f64,
+    /// `max |τ|`.
+    pub peak_torque: f64,
+}
+
+/// All four measures of [`Summary`] with default settings.
+pub fn summarize<C: Curve + ?Sized>(c: &C, inertia: &Inertia) -> Result<Summary> {
+    let o = QuadratureOptions::default();
+    Ok(Summary {
+        acceleration_energy: acceleration_energy(c, &o)?.value,
+        torque_energy: torque_energy(c, inertia, &o)?.value,
+        peak_acceleration: peak_acceleration(c)?.value,
+        peak_torque: peak_torque(c, inertia)?.value,
+    })
+}
+
+/// The jumps of `Ω` and `Ω̇` across one interior break point.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Jump {
+    /// The break point.
+    pub t: f64,
+    /// `|Ω(t⁺) − Ω(t⁻)|` (rad/s).
+    pub omega: f64,
+    /// `|Ω̇(t⁺) − Ω̇(t⁻)|` (rad/s²).
+    pub alpha: f64,
+    /// `max(|Ω(t⁻)|, |Ω(t⁺)|)`, for scale.
+    pub omega_scale: f64,
+    /// `max(|Ω̇(t⁻)|, |Ω̇(t⁺)|)`, for scale.
+    pub alpha_scale: f64,
+}
+
+/// One-sided limits of `Ω`, `Ω̇` at every interior break point (see the [module docs](self);
+/// `δ = 1e−6` of the shorter neighbouring piece).
+pub fn joint_jumps<C: Curve + ?Sized>(c: &C) -> Vec<Jump> {
+    let bp = c.breakpoints();
+    let mut out = Vec::new();
+    let mut hint = 0;
+    for i in 1..bp.len().saturating_sub(1) {
+        let t = bp[i];
+        let d = 1e-6 * (t - bp[i - 1]).min(bp[i + 1] - t);
+        let kl = c.kinematics_in_domain(t - d, 3, &mut hint);
+        let kr = c.kinematics_in_domain(t + d, 3, &mut hint);
+        let (wl, al) = (kl.omega + kl.alpha * d, kl.alpha + kl.jerk * d);
+        let (wr, ar) = (kr.omega - kr.alpha * d, kr.alpha - kr.jerk * d);
+        out.push(Jump {
+            t,
+            omega: (wr - wl).norm(),
+            alpha: (ar - al).norm(),
+            omega_scale: wl.norm().max(wr.norm()),
+            alpha_scale: al.norm().max(ar.norm()),
+        });
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gauss_legendre_integrates_polynomials_exactly() {
+        let (x, w) = gauss_legendre(GL_POINTS);
+        for p in 0..2 * GL_POINTS {
+            let got: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(p as i32)).sum();
+            let exact = if p % 2 == 1 { 0.0 } else { 2.0 / (p as f64 + 1.0) };
+            assert!((got - exact).abs() < 1e-14, "degree {p}: {got} vs {exact}");
+        }
+    }
+}
