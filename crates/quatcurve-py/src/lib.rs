@@ -19,6 +19,9 @@
 //! * Quaternion arrays crossing this boundary are scalar-last `(x, y, z, w)` rows; the core's
 //!   `Quat` is `{w, x, y, z}`.
 
+mod baselines_py;
+mod dynamics_py;
+
 use std::borrow::Cow;
 use std::time::Instant;
 
@@ -400,6 +403,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bspline_uniform, m)?)?;
     m.add_function(wrap_pyfunction!(bspline_knots, m)?)?;
     m.add_function(wrap_pyfunction!(piecewise_slerp, m)?)?;
+    baselines_py::register(m)?;
+    dynamics_py::register(m)?;
     m.add("DETACH_MIN", DETACH_MIN)?;
     Ok(())
 }

@@ -1,0 +1,122 @@
+//! Bindings of the comparison baselines (`quatcurve::baselines`) and of the basis values used by
+//! the report's figures. Conversion and error mapping only (pattern: see the crate docs).
+
+use numpy::{PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::prelude::*;
+
+use crate::{err, options, quats, times, NativeCurve};
+use quatcurve::baselines::{SchlagBSpline, ShoemakeSpline, SlerpBezier, Squad};
+use quatcurve::{BernsteinBasis, CumulativeBasis, KnotBasis};
+
+/// Shoemake's slerp de Casteljau Bézier over `[t0, t1]` (baseline).
+#[pyfunction]
+#[pyo3(signature = (rotations, t0, t1, extrapolate = "raise", keep_signs = false))]
+fn slerp_bezier(rotations: PyReadonlyArray2<'_, f64>, t0: f64, t1: f64, extrapolate: &str, keep_signs: bool) -> PyResult<NativeCurve> {
+    let q = quats(&rotations, "rotations")?;
+    let c = SlerpBezier::new(&q, (t0, t1), options("local", extrapolate, keep_signs)?).map_err(err)?;
+    Ok(NativeCurve::new(c, "slerp_bezier"))
+}
+
+/// Shoemake's spline through keyframes with Bisect/Double control points, `shortening` in (0, 1].
+#[pyfunction]
+#[pyo3(signature = (times, rotations, shortening = 1.0 / 3.0, extrapolate = "raise", keep_signs = false))]
+fn shoemake_spline(
+    times: PyReadonlyArray1<'_, f64>,
+    rotations: PyReadonlyArray2<'_, f64>,
+    shortening: f64,
+    extrapolate: &str,
+    keep_signs: bool,
+) -> PyResult<NativeCurve> {
+    let q = quats(&rotations, "rotations")?;
+    let ts = self::times(&times);
+    let c = ShoemakeSpline::with_shortening(&ts, &q, shortening, options("local", extrapolate, keep_signs)?).map_err(err)?;
+    Ok(NativeCurve::new(c, "shoemake_spline"))
+}
+
+/// Squad through keyframes (baseline).
+#[pyfunction]
+#[pyo3(signature = (times, rotations, extrapolate = "raise", keep_signs = false))]
+fn squad(times: PyReadonlyArray1<'_, f64>, rotations: PyReadonlyArray2<'_, f64>, extrapolate: &str, keep_signs: bool) -> PyResult<NativeCurve> {
+    let q = quats(&rotations, "rotations")?;
+    let ts = self::times(&times);
+    let c = Squad::new(&ts, &q, options("local", extrapolate, keep_signs)?).map_err(err)?;
+    Ok(NativeCurve::new(c, "squad"))
+}
+
+/// Schlag's slerp de Boor uniform cubic B-spline: control rotations at `t0 + i·dt`, or
+/// (`interpolate`) through keyframes at those times.
+#[pyfunction]
+#[pyo3(signature = (rotations, t0 = 0.0, dt = 1.0, interpolate = false, tol = 1e-12, max_iter = 500, extrapolate = "raise", keep_signs = false))]
+#[allow(clippy::too_many_arguments)]
+fn schlag_bspline(
+    rotations: PyReadonlyArray2<'_, f64>,
+    t0: f64,
+    dt: f64,
+    interpolate: bool,
+    tol: f64,
+    max_iter: usize,
+    extrapolate: &str,
+    keep_signs: bool,
+) -> PyResult<NativeCurve> {
+    let q = quats(&rotations, "rotations")?;
+    let o = options("local", extrapolate, keep_signs)?;
+    let c = if interpolate {
+        SchlagBSpline::interpolate(&q, t0, dt, tol, max_iter, o)
+    } else {
+        SchlagBSpline::new(&q, t0, dt, o)
+    }
+    .map_err(err)?;
+    Ok(NativeCurve::new(c, "schlag_bspline"))
+}
+
+/// Dense rows `[B̃_0(t), …, B̃_n(t)]` (`B̃_0 = 1`) of a cumulative basis at every time.
+fn cumulative_rows<'py, B: CumulativeBasis>(py: Python<'py>, b: &B, t: &[f64]) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let n = b.num_controls();
+    let (lo, hi) = b.domain();
+    let mut rows = vec![vec![0.0; n]; t.len()];
+    let mut buf = vec![[0.0f64; 4]; b.max_active().max(1)];
+    for (i, &ti) in t.iter().enumerate() {
+        if !(ti >= lo && ti <= hi) {
+            return Err(err(quatcurve::Error::OutOfDomain { arg: "t", index: i, t: ti, start: lo, end: hi }));
+        }
+        let s = b.locate(ti, 0);
+        let a = b.eval(s, ti, 0, &mut buf);
+        let row = &mut rows[i];
+        row[..a.first].iter_mut().for_each(|v| *v = 1.0);
+        for j in 0..a.count {
+            row[a.first + j] = buf[j][0];
+        }
+    }
+    PyArray2::from_vec2(py, &rows).map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))
+}
+
+/// Cumulative Bernstein basis `β̃_{i,n}` of degree `n` on `[t0, t1]` at times `t`: shape (m, n+1).
+#[pyfunction]
+fn bernstein_basis_values<'py>(py: Python<'py>, degree: usize, t0: f64, t1: f64, t: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let b = BernsteinBasis::new(degree, t0, t1).map_err(err)?;
+    cumulative_rows(py, &b, &times(&t))
+}
+
+/// Cumulative B-spline basis `B̃_{i,k}` on `knots` for `num_controls` controls: shape (m, n+1).
+#[pyfunction]
+fn bspline_basis_values<'py>(
+    py: Python<'py>,
+    order: usize,
+    knots: PyReadonlyArray1<'py, f64>,
+    num_controls: usize,
+    t: PyReadonlyArray1<'py, f64>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let b = KnotBasis::new(order, &times(&knots), num_controls).map_err(err)?;
+    cumulative_rows(py, &b, &times(&t))
+}
+
+/// Registers this module's functions in `_native`.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(slerp_bezier, m)?)?;
+    m.add_function(wrap_pyfunction!(shoemake_spline, m)?)?;
+    m.add_function(wrap_pyfunction!(squad, m)?)?;
+    m.add_function(wrap_pyfunction!(schlag_bspline, m)?)?;
+    m.add_function(wrap_pyfunction!(bernstein_basis_values, m)?)?;
+    m.add_function(wrap_pyfunction!(bspline_basis_values, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,128 @@
+//! Bindings of `quatcurve::dynamics`: torque, energies, peaks, joint jumps, break points of any
+//! native curve. Conversion and error mapping only.
+
+use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyReadonlyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use crate::{err, NativeCurve};
+use quatcurve::dynamics::{self, Inertia, QuadratureOptions};
+
+fn inertia(m: Option<PyReadonlyArray2<'_, f64>>) -> PyResult<Inertia> {
+    let Some(m) = m else { return Ok(Inertia::default()) };
+    let a = m.as_array();
+    if a.shape() != [3, 3] {
+        return Err(PyValueError::new_err(format!("inertia must have shape (3, 3), got {:?}", a.shape())));
+    }
+    let mut r = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            r[i][j] = a[[i, j]];
+        }
+    }
+    Inertia::new(r).map_err(err)
+}
+
+fn quad(rel_tol: f64, abs_tol: f64) -> QuadratureOptions {
+    QuadratureOptions { rel_tol, abs_tol, ..Default::default() }
+}
+
+/// `∫|Ω̇|² dt` → `(value, error_estimate, evaluations)`.
+#[pyfunction]
+#[pyo3(signature = (curve, rel_tol = 1e-11, abs_tol = 1e-24))]
+fn acceleration_energy(py: Python<'_>, curve: PyRef<'_, NativeCurve>, rel_tol: f64, abs_tol: f64) -> PyResult<(f64, f64, usize)> {
+    let c = curve.curve();
+    let r = py.detach(|| dynamics::acceleration_energy(c, &quad(rel_tol, abs_tol))).map_err(err)?;
+    Ok((r.value, r.error_estimate, r.evaluations))
+}
+
+/// `∫|τ|² dt`, `τ = IΩ̇ + Ω × IΩ` → `(value, error_estimate, evaluations)`.
+#[pyfunction]
+#[pyo3(signature = (curve, inertia = None, rel_tol = 1e-11, abs_tol = 1e-24))]
+fn torque_energy(
+    py: Python<'_>,
+    curve: PyRef<'_, NativeCurve>,
+    inertia: Option<PyReadonlyArray2<'_, f64>>,
+    rel_tol: f64,
+    abs_tol: f64,
+) -> PyResult<(f64, f64, usize)> {
+    let i = self::inertia(inertia)?;
+    let c = curve.curve();
+    let r = py.detach(|| dynamics::torque_energy(c, &i, &quad(rel_tol, abs_tol))).map_err(err)?;
+    Ok((r.value, r.error_estimate, r.evaluations))
+}
+
+/// `max|Ω̇|` → `(value, t)`.
+#[pyfunction]
+#[pyo3(signature = (curve, samples = 64))]
+fn peak_acceleration(py: Python<'_>, curve: PyRef<'_, NativeCurve>, samples: usize) -> PyResult<(f64, f64)> {
+    let c = curve.curve();
+    let p = py.detach(|| dynamics::peak(c, 2, &|k| k.alpha.norm(), samples)).map_err(err)?;
+    Ok((p.value, p.t))
+}
+
+/// `max|τ|` → `(value, t)`.
+#[pyfunction]
+#[pyo3(signature = (curve, inertia = None, samples = 64))]
+fn peak_torque(py: Python<'_>, curve: PyRef<'_, NativeCurve>, inertia: Option<PyReadonlyArray2<'_, f64>>, samples: usize) -> PyResult<(f64, f64)> {
+    let i = self::inertia(inertia)?;
+    let c = curve.curve();
+    let p = py.detach(|| dynamics::peak(c, 2, &|k| dynamics::torque(k, &i).norm(), samples)).map_err(err)?;
+    Ok((p.value, p.t))
+}
+
+/// Torque at every time: shape `t.shape + (3,)`, body frame (or world).
+#[pyfunction]
+#[pyo3(signature = (curve, t, inertia = None, world = false))]
+fn torque<'py>(
+    py: Python<'py>,
+    curve: PyRef<'py, NativeCurve>,
+    t: PyReadonlyArrayDyn<'py, f64>,
+    inertia: Option<PyReadonlyArray2<'py, f64>>,
+    world: bool,
+) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let i = self::inertia(inertia)?;
+    let ts: Vec<f64> = t.as_array().iter().copied().collect();
+    let mut out = vec![0.0; 3 * ts.len()];
+    curve
+        .curve()
+        .for_each_kinematics(&ts, 2, &mut |j, k| {
+            let v = if world { dynamics::torque_world(k, &i) } else { dynamics::torque(k, &i) };
+            out[3 * j..3 * j + 3].copy_from_slice(&[v.x, v.y, v.z]);
+        })
+        .map_err(err)?;
+    let mut dims = t.shape().to_vec();
+    dims.push(3);
+    PyArray1::from_vec(py, out).reshape(dims)
+}
+
+/// Rows `[t, |ΔΩ|, |ΔΩ̇|, |Ω| scale, |Ω̇| scale]` for every interior break point.
+#[pyfunction]
+fn joint_jumps<'py>(py: Python<'py>, curve: PyRef<'py, NativeCurve>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let rows: Vec<Vec<f64>> = dynamics::joint_jumps(curve.curve())
+        .iter()
+        .map(|j| vec![j.t, j.omega, j.alpha, j.omega_scale, j.alpha_scale])
+        .collect();
+    if rows.is_empty() {
+        return Ok(PyArray2::zeros(py, [0, 5], false));
+    }
+    PyArray2::from_vec2(py, &rows).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+/// The curve's break points (domain ends included).
+#[pyfunction]
+fn breakpoints<'py>(py: Python<'py>, curve: PyRef<'py, NativeCurve>) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_vec(py, curve.curve().breakpoints())
+}
+
+/// Registers this module's functions in `_native`.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(acceleration_energy, m)?)?;
+    m.add_function(wrap_pyfunction!(torque_energy, m)?)?;
+    m.add_function(wrap_pyfunction!(peak_acceleration, m)?)?;
+    m.add_function(wrap_pyfunction!(peak_torque, m)?)?;
+    m.add_function(wrap_pyfunction!(torque, m)?)?;
+    m.add_function(wrap_pyfunction!(joint_jumps, m)?)?;
+    m.add_function(wrap_pyfunction!(breakpoints, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,174 @@
+"""Baselines: the recursive-slerp curves the paper compares against (not cumulative).
+
+Same evaluation API as the cumulative curves (:class:`quatcurve.Curve`): ``c(t)``,
+``c(t, order)``, ``angular_velocity``, ``angular_acceleration``, ``angular_jerk``,
+``as_quat``, ``quat_derivative``, ``kinematics``, ``domain``. Their derivatives are exact
+(order-3 Taylor arithmetic through the slerp recursion in the Rust core), not finite
+differences. Formulas: DESIGN.md §5 and ``quatcurve::baselines`` in the Rust docs.
+
+* :class:`SlerpBezier` — Shoemake's de Casteljau Bézier with slerp (any number of controls).
+* :class:`ShoemakeSpline` — Shoemake's spline through keyframes (Bisect/Double control points,
+  ``shortening`` default 1/3).
+* :class:`Squad` — squad through keyframes (reflected phantom ends).
+* :class:`SchlagBSpline` — Schlag's slerp de Boor uniform cubic B-spline (``interpolate=True``:
+  through keyframes at ``t0 + i·dt``).
+* Piecewise slerp is :class:`quatcurve.PiecewiseSlerp` (it is cumulative already).
+
+>>> import numpy as np, quatcurve.baselines as qb
+>>> from scipy.spatial.transform import Rotation as R
+>>> keys = R.from_rotvec([[0, 0, 0], [0.5, 0, 0], [0.5, 0.5, 0], [0, 1, 0.5]])
+>>> s = qb.Squad([0, 1, 2, 3], keys)
+>>> bool(s(np.linspace(0, 3, 4)).approx_equal(keys).all())
+True
+>>> s.angular_acceleration([0.5, 1.5]).shape
+(2, 3)
+"""
+
+from __future__ import annotations
+
+from typing import Any, Sequence, Union
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from . import _native
+from ._convert import as_choice, as_interval, as_quats, as_times
+from ._curve import Curve
+
+__all__ = ["SlerpBezier", "ShoemakeSpline", "Squad", "SchlagBSpline", "DEFAULT_SHORTENING"]
+
+ArrayLike = Any
+
+#: Default shortening of Shoemake's inner control points, ``a_n ← slerp(q_n, a_n, 1/3)``.
+DEFAULT_SHORTENING = 1.0 / 3.0
+
+_EXTRAPOLATE = ("raise", "clamp")
+
+
+def _keyframes(times: ArrayLike, rotations: Any, scalar_first: bool):
+    ts = as_times(times, "times", strict=True)
+    q = as_quats(rotations, "rotations", scalar_first)
+    if len(q) != ts.size:
+        raise ValueError(f"rotations has {len(q)} elements, expected {ts.size} (one per time)")
+    if ts.size < 2:
+        raise ValueError(f"times has {ts.size} elements, at least 2 are needed")
+    return ts, q
+
+
+class SlerpBezier(Curve):
+    """Shoemake's (1985) Bézier quaternion curve: de Casteljau with slerp over ``times``.
+
+    >>> import quatcurve.baselines as qb
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> c = qb.SlerpBezier(R.from_rotvec([[0, 0, 0], [0, 0, 0.4], [0, 0, 0.9], [0, 0, 1.2]]))
+    >>> round(float(c(0.5).as_rotvec()[2]), 6)   # one axis: the scalar Bézier, (0+1.2+2.7+1.2)/8
+    0.6375
+    """
+
+    def __init__(
+        self,
+        rotations: Union[Rotation, ArrayLike],
+        times: Sequence[float] = (0.0, 1.0),
+        *,
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+        keep_signs: bool = False,
+    ) -> None:
+        q = as_quats(rotations, "rotations", scalar_first)
+        t0, t1 = as_interval(times, "times")
+        opts = {"extrapolate": as_choice(extrapolate, "extrapolate", _EXTRAPOLATE), "keep_signs": bool(keep_signs)}
+        super().__init__(_native.slerp_bezier(q, t0, t1, **opts), (q,), {"times": (t0, t1), **opts})
+
+
+class ShoemakeSpline(Curve):
+    """Shoemake's spline through keyframes: cubic slerp-Bézier segments ``(q_i, a_i, b_{i+1},
+    q_{i+1})``, ``a_i = slerp(q_i, Bisect(Double(q_{i−1}, q_i), q_{i+1}), shortening)``,
+    ``b_i = Double(a_i, q_i)``; reflected phantom ends. C¹ at uniform times.
+
+    >>> import quatcurve.baselines as qb
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> keys = R.from_rotvec([[0, 0, 0], [0.5, 0, 0], [0.5, 0.5, 0]])
+    >>> bool(qb.ShoemakeSpline([0, 1, 2], keys)(1.0).approx_equal(keys[1]))
+    True
+    """
+
+    def __init__(
+        self,
+        times: ArrayLike,
+        rotations: Union[Rotation, ArrayLike],
+        shortening: float = DEFAULT_SHORTENING,
+        *,
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+        keep_signs: bool = False,
+    ) -> None:
+        ts, q = _keyframes(times, rotations, scalar_first)
+        s = float(shortening)
+        if not 0.0 < s <= 1.0:
+            raise ValueError(f"shortening = {s} must be in (0, 1]")
+        opts = {"extrapolate": as_choice(extrapolate, "extrapolate", _EXTRAPOLATE), "keep_signs": bool(keep_signs)}
+        self.shortening = s
+        super().__init__(_native.shoemake_spline(ts, q, s, **opts), (ts, q, s), opts)
+
+
+class Squad(Curve):
+    """Squad through keyframes: ``slerp(slerp(q_i, q_{i+1}, u), slerp(s_i, s_{i+1}, u), 2u(1−u))``.
+
+    >>> import quatcurve.baselines as qb
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> c = qb.Squad([0, 1, 2], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+    >>> c.angular_velocity(0.5).round(9)   # keyframes on one geodesic: constant rate
+    array([0., 0., 1.])
+    """
+
+    def __init__(
+        self,
+        times: ArrayLike,
+        rotations: Union[Rotation, ArrayLike],
+        *,
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+        keep_signs: bool = False,
+    ) -> None:
+        ts, q = _keyframes(times, rotations, scalar_first)
+        opts = {"extrapolate": as_choice(extrapolate, "extrapolate", _EXTRAPOLATE), "keep_signs": bool(keep_signs)}
+        super().__init__(_native.squad(ts, q, **opts), (ts, q), opts)
+
+
+class SchlagBSpline(Curve):
+    """Schlag's (1992) slerp de Boor uniform cubic B-spline, control rotation ``i`` at
+    ``t0 + i·dt`` with reflected phantom ends (starts at ``rotations[0]``, ends at
+    ``rotations[-1]``). ``interpolate=True``: ``rotations`` are keyframes at those times and the
+    control rotations are found by a fixed-point iteration (keyframe error ≤ ``tol`` rad).
+
+    >>> import quatcurve.baselines as qb
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> keys = R.from_rotvec([[0, 0, 0], [0.5, 0, 0], [0.5, 0.5, 0], [0, 1, 0.5]])
+    >>> c = qb.SchlagBSpline(keys, interpolate=True)
+    >>> bool(c([0, 1, 2, 3]).approx_equal(keys, atol=1e-9).all())
+    True
+    """
+
+    def __init__(
+        self,
+        rotations: Union[Rotation, ArrayLike],
+        *,
+        t0: float = 0.0,
+        dt: float = 1.0,
+        interpolate: bool = False,
+        tol: float = 1e-12,
+        max_iter: int = 500,
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+        keep_signs: bool = False,
+    ) -> None:
+        q = as_quats(rotations, "rotations", scalar_first)
+        t0f, dtf = float(t0), float(dt)
+        if not np.isfinite(t0f):
+            raise ValueError("t0 is not finite (NaN or infinity)")
+        if not (np.isfinite(dtf) and dtf > 0):
+            raise ValueError(f"dt = {dtf} must be finite and positive")
+        opts = {"extrapolate": as_choice(extrapolate, "extrapolate", _EXTRAPOLATE), "keep_signs": bool(keep_signs)}
+        kw = {"t0": t0f, "dt": dtf, "interpolate": bool(interpolate), "tol": float(tol), "max_iter": int(max_iter)}
+        native = _native.schlag_bspline(q, t0f, dtf, kw["interpolate"], kw["tol"], kw["max_iter"], **opts)
+        super().__init__(native, (q,), {**kw, **opts})

@@ -1,0 +1,131 @@
+"""Rigid-body dynamics along any curve (ours or :mod:`quatcurve.baselines`).
+
+Body frame, physical units: torque ``τ = I Ω̇ + Ω × (I Ω)`` for an inertia tensor ``I`` (3×3,
+body frame; default the identity), energies ``∫|Ω̇|² dt`` and ``∫|τ|² dt`` by adaptive
+Gauss–Legendre quadrature per piece between the curve's break points (default relative
+tolerance 1e-11 per piece; total accurate to well within 1e-8 relative), peaks ``max|Ω̇|`` and
+``max|τ|`` by dense sampling plus golden-section refinement, and the jumps of ``Ω`` and ``Ω̇`` at
+the joints. All numbers come from ``quatcurve::dynamics`` in the Rust core.
+
+>>> import numpy as np, quatcurve as qc
+>>> from quatcurve import dynamics
+>>> from scipy.spatial.transform import Rotation as R
+>>> c = qc.Bezier(R.from_rotvec([[0, 0, 0], [0, 0, 0], [0, 0, 1]]))   # angle t², Ω̇ = 2
+>>> round(dynamics.acceleration_energy(c), 12)
+4.0
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple, Optional, Tuple
+
+import numpy as np
+
+from . import _native
+from ._convert import _numeric, as_eval_times, reindex_t_error
+
+__all__ = [
+    "Summary",
+    "acceleration_energy",
+    "torque_energy",
+    "peak_acceleration",
+    "peak_torque",
+    "torque",
+    "joint_jumps",
+    "breakpoints",
+    "summarize",
+]
+
+
+def _native_of(curve: Any) -> "_native.NativeCurve":
+    n = getattr(curve, "_native", None)
+    if not isinstance(n, _native.NativeCurve):
+        raise TypeError(f"curve must be a quatcurve curve, got {type(curve).__name__}")
+    return n
+
+
+def _inertia(inertia: Optional[Any]) -> Optional[np.ndarray]:
+    if inertia is None:
+        return None
+    a = _numeric(inertia, "inertia")
+    if a.shape == (3,):
+        a = np.diag(a)
+    if a.shape != (3, 3):
+        raise ValueError(f"inertia must have shape (3, 3) or (3,) (principal moments), got {a.shape}")
+    return np.ascontiguousarray(a)
+
+
+def acceleration_energy(curve: Any, rel_tol: float = 1e-11, full: bool = False) -> Any:
+    """``∫|Ω̇|² dt`` (rad²/s³) over the domain; ``full=True``: ``(value, error_estimate, evaluations)``."""
+    r = _native.acceleration_energy(_native_of(curve), float(rel_tol))
+    return r if full else r[0]
+
+
+def torque_energy(curve: Any, inertia: Optional[Any] = None, rel_tol: float = 1e-11, full: bool = False) -> Any:
+    """``∫|τ|² dt`` with ``τ = I Ω̇ + Ω × (I Ω)``; ``inertia`` 3×3 or 3 principal moments.
+
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> c = qc.Bezier(R.from_rotvec([[0, 0, 0], [0, 0, 0], [0, 0, 1]]))
+    >>> round(torque_energy(c, inertia=[1, 1, 3]), 12)   # about z: τ = 3·2
+    36.0
+    """
+    r = _native.torque_energy(_native_of(curve), _inertia(inertia), float(rel_tol))
+    return r if full else r[0]
+
+
+def peak_acceleration(curve: Any, samples: int = 64) -> Tuple[float, float]:
+    """``(max|Ω̇|, t)`` (rad/s²)."""
+    return _native.peak_acceleration(_native_of(curve), int(samples))
+
+
+def peak_torque(curve: Any, inertia: Optional[Any] = None, samples: int = 64) -> Tuple[float, float]:
+    """``(max|τ|, t)``."""
+    return _native.peak_torque(_native_of(curve), _inertia(inertia), int(samples))
+
+
+def torque(curve: Any, t: Any, inertia: Optional[Any] = None, frame: str = "body") -> np.ndarray:
+    """Torque at times ``t``: ``t.shape + (3,)``, body frame or ``frame="world"`` (``R τ``)."""
+    if frame not in ("body", "world"):
+        raise ValueError(f"frame must be one of ('body', 'world'), got {frame!r}")
+    ts, _ = as_eval_times(t)
+    try:
+        return _native.torque(_native_of(curve), ts, _inertia(inertia), frame == "world")
+    except ValueError as e:
+        raise reindex_t_error(e, ts.shape) from None
+
+
+def joint_jumps(curve: Any) -> np.ndarray:
+    """One row per interior break point: ``[t, |ΔΩ|, |ΔΩ̇|, max|Ω|, max|Ω̇|]`` (one-sided limits).
+
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> c = qc.PiecewiseSlerp([0, 1, 2], R.from_rotvec([[0, 0, 0], [0, 0, 1], [1, 0, 1]]))
+    >>> bool(joint_jumps(c)[0, 1] > 0.5)    # piecewise slerp jumps in Ω
+    True
+    """
+    return _native.joint_jumps(_native_of(curve))
+
+
+def breakpoints(curve: Any) -> np.ndarray:
+    """The times where the curve's pieces join, domain ends included."""
+    return _native.breakpoints(_native_of(curve))
+
+
+class Summary(NamedTuple):
+    """Energies and peaks of one curve."""
+
+    acceleration_energy: float
+    torque_energy: float
+    peak_acceleration: float
+    peak_torque: float
+
+
+def summarize(curve: Any, inertia: Optional[Any] = None) -> Summary:
+    """All four measures of :class:`Summary`."""
+    return Summary(
+        acceleration_energy(curve),
+        torque_energy(curve, inertia),
+        peak_acceleration(curve)[0],
+        peak_torque(curve, inertia)[0],
+    )
