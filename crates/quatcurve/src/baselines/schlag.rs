@@ -68,32 +68,43 @@ impl SchlagBSpline {
         Ok(SchlagBSpline { ext: with_phantoms(&p), t0, dt, extrapolate: opts.extrapolate })
     }
 
-    /// The spline through keyframes `k_i` at `t0 + i·dt`: control rotations found by the
-    /// fixed-point iteration `p_i ← p_i · q(t_i)⁻¹ k_i` (phantoms re-reflected each sweep), until
-    /// every keyframe is hit to `tol` rad (physical angle) or `max_iter` sweeps have run
-    /// ([`Error::NoConvergence`] then). Converges for moderate steps (it is a contraction when
-    /// consecutive keyframes are well under 90° apart).
+    /// The spline through keyframes `k_i` at `t0 + i·dt`: control rotations found by the damped
+    /// fixed-point iteration `p_i ← p_i · exp(λ log d_i)`, `d_i = q(t_i)⁻¹ k_i` taken with
+    /// `w ≥ 0` (phantoms re-reflected each sweep; signs of the `p_i` kept as iterated so control
+    /// steps may exceed 180°), with `λ = 1`, then 0.6, then 0.35 if the previous did not
+    /// converge, until every keyframe is hit to `tol` rad (physical angle). After `max_iter`
+    /// sweeps for each λ: [`Error::NoConvergence`].
     pub fn interpolate(keyframes: &[Quat], t0: f64, dt: f64, tol: f64, max_iter: usize, opts: CurveOptions) -> Result<Self> {
-        let mut c = Self::new(keyframes, t0, dt, opts)?;
+        let start = Self::new(keyframes, t0, dt, opts)?;
+        if !(tol > 0.0) {
+            return Err(Error::InvalidValue { arg: "tol", index: None, reason: "must be positive" });
+        }
         let k = normalize_rotations("rotations", keyframes, opts.keep_signs)?;
         let n = k.len() - 1;
         let mut residual = f64::INFINITY;
-        for _ in 0..max_iter {
-            residual = 0.0;
-            let mut p: Vec<Quat> = c.ext[1..=n + 1].to_vec();
-            for i in 0..=n {
-                let q = c.eval_in_domain(t0 + i as f64 * dt, &mut 0);
-                let d = q.conj() * k[i];
-                residual = f64::max(residual, 2.0 * d.log().norm().min((-d).log().norm()));
-                p[i] = (p[i] * d).try_normalize().unwrap_or(p[i]);
+        for lambda in [1.0, 0.6, 0.35] {
+            let mut c = start.clone();
+            for _ in 0..max_iter {
+                residual = 0.0;
+                let mut p: Vec<Quat> = c.ext[1..=n + 1].to_vec();
+                for i in 0..=n {
+                    let q = c.eval_in_domain(t0 + i as f64 * dt, &mut 0);
+                    let mut d = q.conj() * k[i];
+                    if d.w < 0.0 {
+                        d = -d;
+                    }
+                    let l = d.log();
+                    residual = f64::max(residual, 2.0 * l.norm());
+                    p[i] = (p[i] * Quat::exp(l * lambda)).try_normalize().unwrap_or(p[i]);
+                }
+                if !residual.is_finite() {
+                    break;
+                }
+                if residual <= tol {
+                    return Ok(c);
+                }
+                c.ext = with_phantoms(&p);
             }
-            if !(residual.is_finite()) {
-                break;
-            }
-            if residual <= tol {
-                return Ok(c);
-            }
-            c.ext = with_phantoms(&p);
         }
         Err(Error::NoConvergence { what: "Schlag B-spline interpolation", iterations: max_iter, residual })
     }

@@ -1,0 +1,168 @@
+"""Figures 2–6 of the paper, drawn from the library's own basis and curve code."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+import quatcurve as qc
+from quatcurve import _native
+from quatcurve.plot import draw_sphere, sphere_points
+
+from . import Context, Section, html_table, section
+from ._common import pyplot
+
+
+def _img(name: str, caption: str) -> str:
+    return f'<figure><img src="{name}" alt="{caption}"><figcaption>{caption}</figcaption></figure>'
+
+
+@section("Figure 2: cumulative Bernstein basis β̃ᵢ (cubic)", order=10)
+def figure2(ctx: Context) -> Section:
+    plt = pyplot()
+    t = np.linspace(0.0, 1.0, 201)
+    b = _native.bernstein_basis_values(3, 0.0, 1.0, t)
+    fig, ax = plt.subplots(figsize=(5, 3.4))
+    for i in range(4):
+        ax.plot(t, b[:, i], label=f"β̃$_{{{i},3}}$")
+    ax.set_xlabel("t")
+    ax.legend()
+    ax.set_title("Cumulative cubic Bernstein basis")
+    fig.tight_layout()
+    fig.savefig(ctx.path("fig2_bernstein_cumulative.png"), dpi=110)
+    plt.close(fig)
+    csv = ctx.write_csv("fig2_bernstein_cumulative.csv", ["t"] + [f"beta_tilde_{i}" for i in range(4)], np.column_stack([t, b]).tolist())
+    return Section(
+        _img("fig2_bernstein_cumulative.png", "β̃ᵢ,₃(t) = Σⱼ≥ᵢ C(3,j)(1−t)³⁻ʲtʲ from quatcurve's BernsteinBasis; β̃₀ = 1."),
+        ["fig2_bernstein_cumulative.png", csv],
+    )
+
+
+def _bspline_setup():
+    n_ctrl, k = 8, 4
+    knots = np.arange(n_ctrl + k, dtype=float)
+    t = np.linspace(knots[k - 1], knots[n_ctrl], 401)
+    cum = _native.bspline_basis_values(k, knots, n_ctrl, t)
+    plain = cum - np.column_stack([cum[:, 1:], np.zeros(len(t))])
+    return t, cum, plain, knots
+
+
+@section("Figure 4: B-spline basis functions B_{i,4}", order=11)
+def figure4(ctx: Context) -> Section:
+    plt = pyplot()
+    t, _, plain, _ = _bspline_setup()
+    fig, ax = plt.subplots(figsize=(6, 3.4))
+    for i in range(plain.shape[1]):
+        ax.plot(t, plain[:, i], label=f"B$_{{{i},4}}$")
+    ax.set_xlabel("t")
+    ax.set_title("Uniform cubic B-spline basis (domain [t₃, t₈])")
+    ax.legend(fontsize=7, ncol=4)
+    fig.tight_layout()
+    fig.savefig(ctx.path("fig4_bspline_basis.png"), dpi=110)
+    plt.close(fig)
+    csv = ctx.write_csv("fig4_bspline_basis.csv", ["t"] + [f"B_{i}" for i in range(plain.shape[1])], np.column_stack([t, plain]).tolist())
+    return Section(
+        _img("fig4_bspline_basis.png", "B_{i,4} = B̃_{i,4} − B̃_{i+1,4}, from quatcurve's KnotBasis (knots 0, 1, …, 11; 8 controls). "
+             f"Partition of unity: max |Σ B − 1| = {np.max(np.abs(plain.sum(axis=1) - 1)):.1e}."),
+        ["fig4_bspline_basis.png", csv],
+    )
+
+
+@section("Figure 5: cumulative B-spline basis B̃_{i,4}", order=12)
+def figure5(ctx: Context) -> Section:
+    plt = pyplot()
+    t, cum, _, _ = _bspline_setup()
+    fig, ax = plt.subplots(figsize=(6, 3.4))
+    for i in range(1, cum.shape[1]):
+        ax.plot(t, cum[:, i], label=f"B̃$_{{{i},4}}$")
+    ax.set_xlabel("t")
+    ax.set_title("Cumulative cubic B-spline basis")
+    ax.legend(fontsize=7, ncol=4)
+    fig.tight_layout()
+    fig.savefig(ctx.path("fig5_bspline_cumulative.png"), dpi=110)
+    plt.close(fig)
+    csv = ctx.write_csv("fig5_bspline_cumulative.csv", ["t"] + [f"B_tilde_{i}" for i in range(cum.shape[1])], np.column_stack([t, cum]).tolist())
+    return Section(
+        _img("fig5_bspline_cumulative.png", "B̃_{i,4} = Σ_{j≥i} B_{j,4} from quatcurve's KnotBasis: each rises from 0 to 1 "
+             "over [t_i, t_{i+3}] (non-constant on 3 spans, B_{i,4} on 4)."),
+        ["fig5_bspline_cumulative.png", csv],
+    )
+
+
+@section("Figure 3: Hermite quaternion curves with different ω_b", order=13)
+def figure3(ctx: Context) -> Section:
+    plt = pyplot()
+    qa = Rotation.identity()
+    qb = Rotation.from_rotvec([0.0, 0.0, 1.6])
+    wa = np.array([0.0, 2.5, 0.0])
+    wbs = [np.array(v) for v in ([0.0, 2.5, 0.0], [2.5, 0.0, 0.0], [0.0, 0.0, 6.0], [-4.0, -2.0, 0.0], [0.0, -6.0, 3.0])]
+    fig = plt.figure(figsize=(6, 6))
+    ax = fig.add_subplot(projection="3d")
+    draw_sphere(ax)
+    t = np.linspace(0.0, 1.0, 300)
+    rows = []
+    for wb in wbs:
+        c = qc.Hermite(qa, qb, wa, wb)
+        p = sphere_points(c.as_quat(t))
+        ax.plot(p[:, 0], p[:, 1], p[:, 2], label=f"ω_b = {tuple(wb)}")
+        end = c.angular_velocity([0.0, 1.0])
+        rows.append([str(tuple(wb)), float(np.linalg.norm(end[0] - wa)), float(np.linalg.norm(end[1] - wb))])
+    e = sphere_points(np.vstack([qa.as_quat(), qb.as_quat()]))
+    ax.scatter(e[:, 0], e[:, 1], e[:, 2], color="k", s=30)
+    ax.legend(fontsize=7, loc="upper left")
+    ax.set_title("Hermite curves q_a → q_b, ω_a fixed (image of the body x axis)")
+    fig.tight_layout()
+    fig.savefig(ctx.path("fig3_hermite.png"), dpi=110)
+    plt.close(fig)
+    header = ["omega_b (rad/s)", "|Ω(0) − ω_a|", "|Ω(1) − ω_b|"]
+    csv = ctx.write_csv("fig3_hermite_end_rates.csv", header, rows)
+    return Section(
+        _img("fig3_hermite.png", "Same end rotations q_a = I, q_b = 1.6 rad about z and ω_a = (0, 2.5, 0) rad/s; "
+             "different ω_b. Curves are projected on the unit sphere as the image R(q(t))·x̂ of the body x axis.")
+        + "<p>End angular velocities are met exactly:</p>" + html_table(header, rows, csv),
+        ["fig3_hermite.png", csv],
+    )
+
+
+@section("Figure 6: B-spline with six control rotations, local control", order=14)
+def figure6(ctx: Context) -> Section:
+    plt = pyplot()
+    rv = np.array([[0.0, 0.0, 0.0], [0.0, 0.9, 0.3], [0.6, 1.2, 0.9], [1.3, 0.6, 1.5], [1.2, -0.4, 1.9], [0.5, -0.9, 2.4]])
+    ctrl = Rotation.from_rotvec(rv)
+    moved = rv.copy()
+    l = 3
+    moved[l] = moved[l] + np.array([0.5, 0.7, -0.6])
+    ctrl2 = Rotation.from_rotvec(moved)
+    c1, c2 = qc.BSpline(ctrl), qc.BSpline(ctrl2)
+    t = np.linspace(*c1.domain, 1001)
+    q1, q2 = c1.as_quat(t), c2.as_quat(t)
+    diff = np.linalg.norm(q1 - q2, axis=1)
+    changed = diff > 0
+    # the knots of the uniform default are t_i = i − 2: control l influences [t_l, t_{l+4}] = [l−2, l+2]
+    lo, hi = l - 2.0, l + 2.0
+    outside = (t < lo) | (t > hi)
+    axis = np.array([0.3, 0.2, 1.0]) / np.linalg.norm([0.3, 0.2, 1.0])
+    fig = plt.figure(figsize=(6, 6))
+    ax = fig.add_subplot(projection="3d")
+    draw_sphere(ax)
+    p1, p2 = sphere_points(q1, axis), sphere_points(q2, axis)
+    ax.plot(p1[:, 0], p1[:, 1], p1[:, 2], "b-", label="original")
+    seg = np.where(changed, 1.0, np.nan)[:, None]
+    ax.plot(*(p2 * seg).T, "r--", label=f"control {l} moved (changed part)")
+    for cs, m, col in ((ctrl, "o", "b"), (ctrl2, "^", "r")):
+        pc = cs.apply(axis)
+        ax.scatter(pc[:, 0], pc[:, 1], pc[:, 2], marker=m, color=col, s=25)
+    ax.legend(fontsize=8, loc="upper left")
+    ax.set_title("Cubic B-spline quaternion curve, six control rotations")
+    fig.tight_layout()
+    fig.savefig(ctx.path("fig6_bspline_local.png"), dpi=110)
+    plt.close(fig)
+    rows = [[float(lo), float(hi), float(t[changed].min()), float(t[changed].max()), float(diff[outside].max())]]
+    header = ["support start", "support end", "first changed t", "last changed t", "max |Δq| outside support"]
+    csv = ctx.write_csv("fig6_local_control.csv", header, rows)
+    return Section(
+        _img("fig6_bspline_local.png", f"Moving control rotation q_{l} changes the curve only on [t_{l}, t_{l + 4}] = [{lo:g}, {hi:g}] "
+             "(dashed); elsewhere it is bit-identical. Projection: image of a fixed body axis.")
+        + html_table(header, rows, csv),
+        ["fig6_bspline_local.png", csv],
+    )
