@@ -8,9 +8,10 @@ PY     := $(CURDIR)/$(VENV)/bin/python
 # Build the extension and run cargo against the venv's interpreter (one pyo3 configuration).
 export PYO3_PYTHON := $(PY)
 
-# The main job. The lead will switch this to: $(VENV)/bin/quatcurve paper --out $(DEMO_OUT)
+# The main job: the report reproducing the paper (DEMO_OUT/index.html), then the eval examples.
 DEMO_OUT := out/demo
-DEMO_CMD  = $(VENV)/bin/quatcurve eval examples/keyframes.csv --curve bspline --samples 400 \
+DEMO_CMD  = $(VENV)/bin/quatcurve paper --out $(DEMO_OUT) && \
+            $(VENV)/bin/quatcurve eval examples/keyframes.csv --curve bspline --samples 400 \
               --out $(DEMO_OUT)/bspline.csv --plot $(DEMO_OUT)/bspline.png && \
             $(VENV)/bin/quatcurve eval examples/keyframes.json --curve slerp --samples 400 \
               --out $(DEMO_OUT)/slerp.csv --plot $(DEMO_OUT)/slerp.png
@@ -38,7 +39,7 @@ test: build
 demo: build
 	mkdir -p $(DEMO_OUT)
 	$(DEMO_CMD)
-	@echo "demo outputs written to: $(CURDIR)/$(DEMO_OUT)"
+	@echo "demo outputs written to: $(CURDIR)/$(DEMO_OUT) (open $(CURDIR)/$(DEMO_OUT)/index.html)"
 
 clean-venv:
 	rm -rf $(VENV)

@@ -22,7 +22,7 @@ def register(sub: "argparse._SubParsersAction") -> None:
     )
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
     p.add_argument("--trials", type=int, default=None, metavar="N",
-                   help="random trials per step size in the torque experiment (default 24; 5 with --quick)")
+                   help="random trials per step size in the torque experiment (default 40; 5 with --quick)")
     p.add_argument("--quick", action="store_true", help="small fast setting (two step sizes, few trials)")
     p.add_argument("--seed", type=int, default=1995, help="base random seed (default 1995)")
     p.set_defaults(func=run)
@@ -31,7 +31,7 @@ def register(sub: "argparse._SubParsersAction") -> None:
 def run(args: argparse.Namespace) -> int:
     from ..report import build
 
-    trials = args.trials if args.trials is not None else (5 if args.quick else 24)
+    trials = args.trials if args.trials is not None else (5 if args.quick else 40)
     if trials < 1:
         raise CliError(f"--trials must be at least 1, got {trials}")
     start = time.perf_counter()

@@ -54,7 +54,7 @@ class Context:
     """
 
     out: str
-    trials: int = 24
+    trials: int = 40
     quick: bool = False
     seed: int = 1995
 
@@ -134,7 +134,7 @@ th { background: #eee; } img { max-width: 100%; border: 1px solid #ddd; }
 """
 
 
-def build(out: str, trials: int = 24, quick: bool = False, seed: int = 1995) -> Dict[str, object]:
+def build(out: str, trials: int = 40, quick: bool = False, seed: int = 1995) -> Dict[str, object]:
     """Runs every section and writes ``out/index.html``; returns ``{"index": path, "failures":
     [titles], "seconds": {title: s}}``."""
     os.makedirs(out, exist_ok=True)

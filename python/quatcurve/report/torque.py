@@ -91,7 +91,7 @@ def _verdicts(bez: np.ndarray, steps: Dict[str, float]) -> str:
     out = []
     for name in steps:
         sel = bez[name]
-        for m in ("E_tau", "peak_alpha"):
+        for m in MEASURES:
             r = sel[m]
             within = float(np.mean(np.abs(r - 1.0) <= 0.05))
             q1, med, q3 = _quartiles(r)
@@ -197,6 +197,17 @@ def torque_splines(ctx: Context) -> Section:
     ours_failed = len({r[2] for r in rows if not np.isfinite(r[4])})
     note = OURS_SPLINE_NOTE if has_interpolate() else OURS_SPLINE_NOTE_FALLBACK
     fails = ", ".join(f"{c}: {n}" for c, n in failed.items() if n) or "none"
+    statements = []
+    for name, step in steps.items():
+        for comp in SPLINES:
+            e = [r for r in summary if r[0] == name and r[2] == comp and r[3] == MEASURE_NAMES["E_alpha"]][0]
+            p = [r for r in summary if r[0] == name and r[2] == comp and r[3] == MEASURE_NAMES["peak_alpha"]][0]
+            if not e[4]:
+                continue
+            statements.append(
+                f"<li>{name} steps ({step} rad) vs {comp}: ours needs {_pct(e[5])} ∫|Ω̇|²dt (median; lower in "
+                f"{100 * e[8]:.0f}% of trials) and {_pct(p[5])} peak |Ω̇|.</li>"
+            )
     html = (
         f"<p>{N_KEYS} keyframes at t = 0, 1, …, {N_KEYS - 1}, consecutive keyframes exactly the stated physical angle apart "
         f"about random axes; {ctx.trials} trials per step size. {note} Competitors: Shoemake's spline "
@@ -206,5 +217,12 @@ def torque_splines(ctx: Context) -> Section:
         f"Ratios are ours ÷ theirs (below 1: ours needs less). Trials where a curve could not be built "
         f"(no convergence) are left out: ours {ours_failed}, competitors {fails}.</p>"
         + html_table(sh, summary, scsv)
+        + '<div class="claim"><p>In words (computed from the table):</p><ul>' + "".join(statements) + "</ul></div>"
     )
     return Section(html, [raw, scsv])
+
+
+def _pct(ratio: float) -> str:
+    """'12% less' / '3% more' for a ratio ours ÷ theirs."""
+    d = 100 * (1 - ratio)
+    return f"{abs(d):.0f}% {'less' if d >= 0 else 'more'}"

@@ -1,0 +1,66 @@
+"""quatcurve.dynamics from Python: closed forms and an independent numpy quadrature."""
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation as R
+
+import quatcurve as qc
+from quatcurve import baselines as qb
+from quatcurve import dynamics
+
+
+def test_polynomial_rotation_closed_form():
+    # angle θ(u) = Σ a_i B_i(u) about z over [0, T]: θ_uu linear, E = ∫θ_uu² du / T³
+    a = np.array([0.0, 0.5, -0.3, 1.7])
+    T = 2.0
+    c = qc.Bezier(R.from_rotvec(np.outer(a, [0, 0, 1])), times=(0.0, T), keep_signs=True)
+    A, B = 6 * (a[0] - 2 * a[1] + a[2]), 6 * (a[1] - 2 * a[2] + a[3])
+    exact = (A * A + A * B + B * B) / 3 / T**3
+    assert dynamics.acceleration_energy(c) == pytest.approx(exact, rel=1e-10)
+    # about a principal axis z with moment 3: τ = 3 θ''
+    assert dynamics.torque_energy(c, inertia=[1.0, 2.0, 3.0]) == pytest.approx(9 * exact, rel=1e-10)
+    peak, t = dynamics.peak_acceleration(c)
+    assert peak == pytest.approx(max(abs(A), abs(B)) / T**2, rel=1e-9)
+
+
+def test_constant_rate_is_zero():
+    c = qc.PiecewiseSlerp([0, 3], R.from_rotvec([[0, 0, 0], [1, 2, 0.5]]))
+    assert dynamics.acceleration_energy(c) < 1e-25
+    assert dynamics.peak_acceleration(c)[0] < 1e-12
+
+
+def test_energy_matches_numpy_gauss_legendre_per_span():
+    keys = R.from_rotvec(np.random.default_rng(5).normal(size=(7, 3)))
+    for c in (qc.BSpline(keys, dt=0.5), qb.Squad(np.arange(7.0), keys)):
+        bp = dynamics.breakpoints(c)
+        x, w = np.polynomial.legendre.leggauss(40)
+        ref = 0.0
+        for a, b in zip(bp[:-1], bp[1:]):
+            for lo, hi in zip(np.linspace(a, b, 9)[:-1], np.linspace(a, b, 9)[1:]):
+                t = 0.5 * (lo + hi) + 0.5 * (hi - lo) * x
+                ref += 0.5 * (hi - lo) * np.sum(w * np.sum(c(t, 2) ** 2, axis=1))
+        assert dynamics.acceleration_energy(c) == pytest.approx(ref, rel=1e-9)
+
+
+def test_torque_formula_and_frames():
+    c = qc.BSpline(R.from_rotvec([[0, 0, 0], [0.5, 0, 0], [0.5, 0.8, 0], [0, 1, 0.5]]))
+    I = np.array([[2.0, 0.1, 0.0], [0.1, 1.0, 0.2], [0.0, 0.2, 3.0]])
+    t = np.linspace(0, 3, 11)
+    w, a = c(t, 1), c(t, 2)
+    ref = a @ I.T + np.cross(w, w @ I.T)
+    np.testing.assert_allclose(dynamics.torque(c, t, I), ref, atol=1e-12)
+    np.testing.assert_allclose(dynamics.torque(c, t, I, frame="world"), c(t).apply(ref), atol=1e-12)
+    with pytest.raises(ValueError, match="symmetric"):
+        dynamics.torque(c, t, [[1, 1, 0], [0, 1, 0], [0, 0, 1]])
+    with pytest.raises(ValueError, match="inertia must have shape"):
+        dynamics.torque_energy(c, np.eye(2))
+
+
+def test_joint_jumps_verdicts():
+    keys = R.from_rotvec(np.random.default_rng(6).normal(size=(6, 3)))
+    times = np.arange(6.0)
+    ours = dynamics.joint_jumps(qc.BSpline(keys))
+    sq = dynamics.joint_jumps(qb.Squad(times, keys))
+    assert ours.shape == (4, 5) and sq.shape == (4, 5)
+    assert np.all(ours[:, 1] < 1e-9 * (1 + ours[:, 3])) and np.all(ours[:, 2] < 1e-7 * (1 + ours[:, 4]))
+    assert np.all(sq[:, 1] < 1e-8 * (1 + sq[:, 3])) and np.max(sq[:, 2] / (1 + sq[:, 4])) > 1e-3

@@ -1,0 +1,76 @@
+"""`quatcurve paper` end to end on the quick setting; every linked file exists."""
+
+import csv
+import os
+import re
+
+import pytest
+
+from quatcurve.cli import main
+from quatcurve import report
+
+
+@pytest.fixture(scope="module")
+def quick_report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("paper")
+    assert main(["paper", "--out", str(out), "--quick", "--trials", "3"]) == 0
+    return out
+
+
+def test_index_links_exist(quick_report):
+    page = (quick_report / "index.html").read_text(encoding="utf-8")
+    links = set(re.findall(r'(?:href|src)="([^"#][^"]*)"', page))
+    assert len(links) >= 15
+    for name in links:
+        assert (quick_report / name).is_file(), name
+        assert os.path.getsize(quick_report / name) > 0, name
+    for fig in ("fig2_bernstein_cumulative.png", "fig3_hermite.png", "fig4_bspline_basis.png",
+                "fig5_bspline_cumulative.png", "fig6_bspline_local.png", "multi_revolution_hermite.png"):
+        assert fig in links
+    assert 'class="fail"' not in page
+    # the paper's claims are stated against the numbers
+    assert "Within ±5% for small variations" in page and "Much better when the variations are large" in page
+
+
+def _rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_continuity_verdicts_in_report(quick_report):
+    rows = {r["curve"]: r["verdict"] for r in _rows(quick_report / "continuity.csv")}
+    assert rows["ours: C² cubic B-spline through keyframes"] == "C2"
+    assert rows["ours: piecewise slerp"] == "C0"
+    assert rows["squad"] == "C1" and rows["Shoemake spline (slerp de Casteljau)"] == "C1"
+
+
+def test_torque_tables_are_consistent(quick_report):
+    trials = _rows(quick_report / "torque_bezier_trials.csv")
+    assert len(trials) == 2 * 3   # two step sizes in --quick, three trials each
+    summary = _rows(quick_report / "torque_bezier_summary.csv")
+    small = [float(r["ours_E_alpha"]) / float(r["shoemake_E_alpha"]) for r in trials if r["step"] == "small"]
+    row = [r for r in summary if r["step"] == "small" and r["measure"] == "∫|Ω̇|²dt"][0]
+    assert float(row["median ours÷Shoemake"]) == pytest.approx(sorted(small)[1], rel=1e-9)
+    local = _rows(quick_report / "fig6_local_control.csv")[0]
+    assert float(local["max |Δq| outside support"]) == 0.0
+    assert float(local["support start"]) <= float(local["first changed t"])
+    assert float(local["last changed t"]) <= float(local["support end"])
+
+
+def test_a_registered_section_appears(tmp_path):
+    @report.section("A test section", order=99)
+    def extra(ctx):
+        with open(ctx.path("extra.txt"), "w") as f:
+            f.write("x")
+        return report.Section("<p>extra body</p>", ["extra.txt"])
+
+    try:
+        names = [e.title for e in report.registered()]
+        assert names[-1] == "A test section"
+    finally:
+        report._REGISTRY.pop(f"{extra.__module__}.{extra.__name__}")
+
+
+def test_bad_trials_is_a_usage_error(tmp_path, capsys):
+    assert main(["paper", "--out", str(tmp_path), "--trials", "0"]) == 2
+    assert "--trials" in capsys.readouterr().err
