@@ -60,6 +60,27 @@ fn locate_segment(times: &[f64], t: f64, hint: usize) -> usize {
     p.saturating_sub(1).min(last)
 }
 
+/// Keyframe times of a piecewise baseline and its extrapolation setting: the domain, the break
+/// points and the segment search shared by [`ShoemakeSpline`] and [`Squad`].
+#[derive(Clone, Debug, PartialEq)]
+struct Segments {
+    times: Vec<f64>,
+    extrapolate: crate::curve::Extrapolate,
+}
+
+impl Segments {
+    fn domain(&self) -> (f64, f64) {
+        (self.times[0], *self.times.last().unwrap())
+    }
+
+    /// The segment `i` containing `t` (stored in `hint`) and its local parameter jet.
+    fn locate(&self, t: f64, hint: &mut usize) -> (usize, Jet) {
+        let i = locate_segment(&self.times, t, *hint);
+        *hint = i;
+        (i, segment_parameter(self.times[i], self.times[i + 1], t))
+    }
+}
+
 /// The local parameter `u = (t − a)/(b − a)` of a segment as an affine jet in `t`.
 fn segment_parameter(a: f64, b: f64, t: f64) -> Jet {
     let h = b - a;

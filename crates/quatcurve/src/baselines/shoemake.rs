@@ -1,7 +1,7 @@
 //! Shoemake's slerp de Casteljau Bézier curve and his spline through keyframes (baselines).
 
 use super::jet::{Jet, QJet};
-use super::{check_keyframes, locate_segment, segment_parameter, to_kinematics};
+use super::{check_keyframes, segment_parameter, to_kinematics, Segments};
 use crate::curve::{normalize_rotations, Curve, CurveOptions, Extrapolate, Kinematics};
 use crate::error::{Error, Result};
 use crate::quat::Quat;
@@ -120,10 +120,9 @@ impl Curve for SlerpBezier {
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct ShoemakeSpline {
-    times: Vec<f64>,
+    seg: Segments,
     segments: Vec<[Quat; 4]>,
     shortening: f64,
-    extrapolate: Extrapolate,
 }
 
 impl ShoemakeSpline {
@@ -150,7 +149,7 @@ impl ShoemakeSpline {
             .collect();
         let b: Vec<Quat> = (0..=n).map(|i| double(a[i], q[i]).try_normalize().unwrap_or(q[i])).collect();
         let segments = (0..n).map(|i| [q[i], a[i], b[i + 1], q[i + 1]]).collect();
-        Ok(ShoemakeSpline { times: times.to_vec(), segments, shortening, extrapolate: opts.extrapolate })
+        Ok(ShoemakeSpline { seg: Segments { times: times.to_vec(), extrapolate: opts.extrapolate }, segments, shortening })
     }
 
     /// The control rotations `(q_i, a_i, b_{i+1}, q_{i+1})` of each segment.
@@ -165,25 +164,23 @@ impl ShoemakeSpline {
 
     /// Sets what happens outside the domain.
     pub fn with_extrapolate(mut self, e: Extrapolate) -> Self {
-        self.extrapolate = e;
+        self.seg.extrapolate = e;
         self
     }
 }
 
 impl Curve for ShoemakeSpline {
     fn domain(&self) -> (f64, f64) {
-        (self.times[0], *self.times.last().unwrap())
+        self.seg.domain()
     }
     fn extrapolate(&self) -> Extrapolate {
-        self.extrapolate
+        self.seg.extrapolate
     }
     fn breakpoints(&self) -> Vec<f64> {
-        self.times.clone()
+        self.seg.times.clone()
     }
     fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> Kinematics {
-        let i = locate_segment(&self.times, t, *hint);
-        *hint = i;
-        let u = segment_parameter(self.times[i], self.times[i + 1], t);
+        let (i, u) = self.seg.locate(t, hint);
         to_kinematics(de_casteljau(&self.segments[i], u), order)
     }
 }

@@ -1,7 +1,7 @@
 //! Shoemake's squad through keyframes (baseline).
 
 use super::jet::QJet;
-use super::{check_keyframes, locate_segment, segment_parameter, to_kinematics};
+use super::{check_keyframes, to_kinematics, Segments};
 use crate::curve::{normalize_rotations, Curve, CurveOptions, Extrapolate, Kinematics};
 use crate::error::Result;
 use crate::quat::Quat;
@@ -23,10 +23,9 @@ use crate::quat::Quat;
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Squad {
-    times: Vec<f64>,
+    seg: Segments,
     keys: Vec<Quat>,
     inner: Vec<Quat>,
-    extrapolate: Extrapolate,
 }
 
 impl Squad {
@@ -43,7 +42,7 @@ impl Squad {
                 q[i] * Quat::exp(((qi * next(i)).log() + (qi * prev(i)).log()) * -0.25)
             })
             .collect();
-        Ok(Squad { times: times.to_vec(), keys: q, inner, extrapolate: opts.extrapolate })
+        Ok(Squad { seg: Segments { times: times.to_vec(), extrapolate: opts.extrapolate }, keys: q, inner })
     }
 
     /// The inner control rotations `s_0..s_n`.
@@ -53,25 +52,23 @@ impl Squad {
 
     /// Sets what happens outside the domain.
     pub fn with_extrapolate(mut self, e: Extrapolate) -> Self {
-        self.extrapolate = e;
+        self.seg.extrapolate = e;
         self
     }
 }
 
 impl Curve for Squad {
     fn domain(&self) -> (f64, f64) {
-        (self.times[0], *self.times.last().unwrap())
+        self.seg.domain()
     }
     fn extrapolate(&self) -> Extrapolate {
-        self.extrapolate
+        self.seg.extrapolate
     }
     fn breakpoints(&self) -> Vec<f64> {
-        self.times.clone()
+        self.seg.times.clone()
     }
     fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> Kinematics {
-        let i = locate_segment(&self.times, t, *hint);
-        *hint = i;
-        let u = segment_parameter(self.times[i], self.times[i + 1], t);
+        let (i, u) = self.seg.locate(t, hint);
         let c = |q: Quat| QJet::cst(q);
         let p = QJet::slerp(c(self.keys[i]), c(self.keys[i + 1]), u);
         let s = QJet::slerp(c(self.inner[i]), c(self.inner[i + 1]), u);
