@@ -55,6 +55,12 @@
 //! ```
 //!
 //! Your own basis: implement [`CumulativeBasis`] (see the Catmull-Rom example in [`basis`]).
+//!
+//! ## Baselines and dynamics
+//! [`baselines`] holds the paper's *comparison* curves — Shoemake's slerp Bézier and spline,
+//! squad, Schlag's slerp B-spline — which are not cumulative but implement the same [`Curve`]
+//! trait (exact derivatives). [`dynamics`] measures any curve: torque `τ = IΩ̇ + Ω × IΩ`,
+//! `∫|Ω̇|²dt`, `∫|τ|²dt`, peaks, and the jumps of `Ω`, `Ω̇` at its [`Curve::breakpoints`].
 
 pub mod baselines;
 pub mod basis;

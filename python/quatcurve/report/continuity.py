@@ -112,7 +112,7 @@ def multi_revolution(ctx: Context) -> Section:
     header = ["curve", "∫|Ω|dt (rad)", "turns", "|Ω(0) − ω_a|", "|Ω(1) − ω_b|", "∫|Ω̇|²dt"]
     csv = ctx.write_csv("multi_revolution.csv", header, rows)
     html = (
-        f"<p>A Hermite curve from q_a = I to q_b = 0.9 rad about y with ω_a = {tuple(wa)} rad/s, ω_b = {tuple(wb)} rad/s and "
+        f"<p>A Hermite curve from q_a = I to q_b = 0.9 rad about y with ω_a = {_v(wa)} rad/s, ω_b = {_v(wb)} rad/s and "
         f"{revs} extra revolutions over one second. Its increments ω_i are arbitrary vectors, so the curve turns as many times "
         "as asked and meets both end angular velocities exactly. A slerp-based curve only sees control rotations, "
         "and every slerp takes log(a⁻¹b) of norm ≤ π: on the same four control rotations Shoemake's Bézier (and even our "
@@ -121,3 +121,7 @@ def multi_revolution(ctx: Context) -> Section:
         + html_table(header, rows, csv)
     )
     return Section(html, ["multi_revolution_hermite.png", csv])
+
+
+def _v(v) -> str:
+    return "(" + ", ".join(f"{x:g}" for x in v) + ")"

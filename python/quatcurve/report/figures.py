@@ -104,9 +104,10 @@ def figure3(ctx: Context) -> Section:
     for wb in wbs:
         c = qc.Hermite(qa, qb, wa, wb)
         p = sphere_points(c.as_quat(t))
-        ax.plot(p[:, 0], p[:, 1], p[:, 2], label=f"ω_b = {tuple(wb)}")
+        label = "(" + ", ".join(f"{v:g}" for v in wb) + ")"
+        ax.plot(p[:, 0], p[:, 1], p[:, 2], label=f"ω_b = {label} rad/s")
         end = c.angular_velocity([0.0, 1.0])
-        rows.append([str(tuple(wb)), float(np.linalg.norm(end[0] - wa)), float(np.linalg.norm(end[1] - wb))])
+        rows.append([label, float(np.linalg.norm(end[0] - wa)), float(np.linalg.norm(end[1] - wb))])
     e = sphere_points(np.vstack([qa.as_quat(), qb.as_quat()]))
     ax.scatter(e[:, 0], e[:, 1], e[:, 2], color="k", s=30)
     ax.legend(fontsize=7, loc="upper left")

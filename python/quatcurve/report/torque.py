@@ -34,6 +34,7 @@ QUICK_STEPS = {"small": 0.2, "large": 2.5}
 INERTIA = np.diag([1.0, 2.0, 3.0])
 MEASURES = ("E_alpha", "E_tau", "peak_alpha")
 MEASURE_NAMES = {"E_alpha": "∫|Ω̇|²dt", "E_tau": "∫|τ|²dt", "peak_alpha": "max|Ω̇|"}
+PLOT_NAMES = {"E_alpha": "∫|dΩ/dt|² dt", "E_tau": "∫|τ|² dt", "peak_alpha": "max |dΩ/dt|"}
 N_KEYS = 8
 
 
@@ -150,8 +151,7 @@ def torque_bezier(ctx: Context) -> Section:
         ax.set_xticks(range(1, len(steps) + 1), [f"{n}\n{s} rad" for n, s in steps.items()])
         ax.axhline(1.0, color="k", lw=0.6)
         ax.axhspan(0.95, 1.05, color="g", alpha=0.15)
-        ax.set_yscale("log")
-        ax.set_title(f"{MEASURE_NAMES[m]}: ours ÷ Shoemake")
+        ax.set_title(f"{PLOT_NAMES[m]}: ours ÷ Shoemake")
     fig.tight_layout()
     fig.savefig(ctx.path("torque_bezier.png"), dpi=110)
     plt.close(fig)
