@@ -220,7 +220,7 @@ pub struct Peak {
     pub t: f64,
 }
 
-/// `max_t f(kinematics(t))`: `samples ≥ 2` points per piece between break points (ends
+/// `max_t f(kinematics(t))`: `2 ≤ samples ≤ MAX_PEAK_SAMPLES` points per piece between break points (ends
 /// included, evaluated one-sided just inside the piece), then golden-section refinement on the
 /// two sample intervals around the best sample.
 pub fn peak<C: Curve + ?Sized>(c: &C, order: usize, f: &dyn Fn(&Kinematics) -> f64, samples: usize) -> Result<Peak> {
@@ -229,6 +229,9 @@ pub fn peak<C: Curve + ?Sized>(c: &C, order: usize, f: &dyn Fn(&Kinematics) -> f
     }
     if samples < 2 {
         return Err(Error::TooFew { arg: "samples", got: samples, need: 2 });
+    }
+    if samples > MAX_PEAK_SAMPLES {
+        return Err(Error::InvalidValue { arg: "samples", index: None, reason: "at most 1,000,000 per piece" });
     }
     let mut hint = 0;
     let mut g = |t: f64| f(&c.kinematics_in_domain(t, order, &mut hint));
@@ -278,6 +281,9 @@ pub fn peak<C: Curve + ?Sized>(c: &C, order: usize, f: &dyn Fn(&Kinematics) -> f
     }
     Ok(best)
 }
+
+/// Upper limit of `samples` in [`peak`].
+pub const MAX_PEAK_SAMPLES: usize = 1_000_000;
 
 /// Default samples per piece for the peak functions.
 pub const PEAK_SAMPLES: usize = 64;
