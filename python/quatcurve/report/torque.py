@@ -30,6 +30,10 @@ from ._common import OURS_SPLINE_NOTE, OURS_SPLINE_NOTE_FALLBACK, has_interpolat
 #: physical angle (rad) between consecutive control rotations / keyframes
 STEPS = {"small": 0.2, "medium": 1.0, "large": 2.5}
 QUICK_STEPS = {"small": 0.2, "large": 2.5}
+#: Bézier experiment only (full setting): control polygons whose S³ edges are longer than π/2,
+#: i.e. physical steps above π taken "the long way" (signs kept as generated, ``keep_signs=True``
+#: for both curves) — the paper's "edges of relatively large lengths" on S³.
+LONG_WAY = {"very large (long way)": 5.0}
 #: body inertia tensor for the torque (principal moments 1, 2, 3 kg·m²)
 INERTIA = np.diag([1.0, 2.0, 3.0])
 MEASURES = ("E_alpha", "E_tau", "peak_alpha")
@@ -49,8 +53,9 @@ def bezier_trials(ctx: Context, steps: Dict[str, float]) -> List[List[object]]:
         for k in range(ctx.trials):
             seed = ctx.seed + 1000 * si + k
             ctrl = random_polygon(np.random.default_rng(seed), 4, step)
-            ours = measure(qc.Bezier(ctrl), INERTIA)
-            theirs = measure(qb.SlerpBezier(ctrl), INERTIA)
+            keep = name in LONG_WAY
+            ours = measure(qc.Bezier(ctrl, keep_signs=keep), INERTIA)
+            theirs = measure(qb.SlerpBezier(ctrl, keep_signs=keep), INERTIA)
             rows.append([name, step, seed] + [ours[m] for m in MEASURES] + [theirs[m] for m in MEASURES])
     return rows
 
@@ -104,7 +109,7 @@ def _verdicts(bez: np.ndarray, steps: Dict[str, float]) -> str:
         if name == "small":
             holds = within >= 0.9
             lines.append(
-                f"<li><b>Small steps ({STEPS.get(name, QUICK_STEPS.get(name))} rad), {label}</b>: ours ÷ Shoemake has median {med:.3f} "
+                f"<li><b>Small steps ({steps[name]} rad), {label}</b>: ours ÷ Shoemake has median {med:.3f} "
                 f"(quartiles {q1:.3f}–{q3:.3f}); {100 * within:.0f}% of trials are within ±5%. "
                 f"“Within ±5% for small variations” <b>{'holds' if holds else 'does not hold'}</b> here"
                 f"{'' if holds else ' for every trial'}.</li>"
@@ -112,10 +117,10 @@ def _verdicts(bez: np.ndarray, steps: Dict[str, float]) -> str:
         else:
             holds = med < 0.8 and better >= 0.75
             lines.append(
-                f"<li><b>{name.capitalize()} steps ({STEPS.get(name, QUICK_STEPS.get(name))} rad), {label}</b>: ours ÷ Shoemake has median {med:.3f} "
+                f"<li><b>{name.capitalize()} steps ({steps[name]} rad), {label}</b>: ours ÷ Shoemake has median {med:.3f} "
                 f"(quartiles {q1:.3f}–{q3:.3f}); ours is lower in {100 * better:.0f}% of trials, less than half in {100 * much:.0f}%. "
                 + (f"“Much better when the variations are large” <b>{'holds' if holds else 'does not hold'}</b> (criterion: median ratio &lt; 0.8 and ours lower in ≥ 75% of trials)."
-                   if name == "large" else "")
+                   if name in ("large",) or name in LONG_WAY else "")
                 + "</li>"
             )
     return "<ul>" + "".join(lines) + "</ul>"
@@ -131,7 +136,7 @@ def _split(rows: List[List[object]], steps: Dict[str, float]):
 
 @section("§6.1 torque: our cubic Bézier vs Shoemake's on the same control rotations", order=30)
 def torque_bezier(ctx: Context) -> Section:
-    steps = QUICK_STEPS if ctx.quick else STEPS
+    steps = QUICK_STEPS if ctx.quick else {**STEPS, **LONG_WAY}
     rows = bezier_trials(ctx, steps)
     header = ["step", "step_rad", "seed"] + [f"ours_{m}" for m in MEASURES] + [f"shoemake_{m}" for m in MEASURES]
     raw = ctx.write_csv("torque_bezier_trials.csv", header, rows)
@@ -157,7 +162,8 @@ def torque_bezier(ctx: Context) -> Section:
     plt.close(fig)
     html = (
         "<p>Random cubic control polygons (4 control rotations, every step exactly the stated physical "
-        f"angle about a random axis), {ctx.trials} trials per step size, seeds {ctx.seed}+…; inertia diag(1, 2, 3). "
+        f"angle about a random axis; in the “long way” setting consecutive control quaternions are more than π/2 apart on S³, "
+        "i.e. physical steps above π kept as generated), {ctx.trials} trials per step size, seeds {ctx.seed}+…; inertia diag(1, 2, 3). "
         "Our cumulative Bézier (<code>qc.Bezier</code>) against Shoemake's slerp de Casteljau Bézier "
         "(<code>qc.baselines.SlerpBezier</code>) on the same control rotations over t ∈ [0, 1]. "
         "Energies by adaptive Gauss–Legendre (rel. tol. 1e-11 per piece), peaks by dense sampling + refinement. "
