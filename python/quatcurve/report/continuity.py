@@ -1,6 +1,8 @@
-"""Continuity at the joints, and a multi-revolution Hermite curve."""
+"""Accuracy of the measurements, continuity at the joints, and a multi-revolution Hermite curve."""
 
 from __future__ import annotations
+
+from math import comb
 
 import numpy as np
 from scipy.spatial.transform import Rotation, RotationSpline
@@ -125,3 +127,29 @@ def multi_revolution(ctx: Context) -> Section:
 
 def _v(v) -> str:
     return "(" + ", ".join(f"{x:g}" for x in v) + ")"
+
+
+@section("Accuracy of the measurements", order=20)
+def accuracy(ctx: Context) -> Section:
+    """The energies of the torque experiment against closed forms (one-axis polynomial rotations)."""
+    rows = []
+    for n, a, T in ((3, [0.0, 0.7, -0.4, 2.0], 1.0), (5, [0.1, 1.0, 3.0, 2.0, 4.5, 9.0], 2.5)):
+        a = np.asarray(a)
+        c = qc.Bezier(Rotation.from_rotvec(np.outer(a, [0.0, 0.0, 1.0])), times=(0.0, T), keep_signs=True)
+        # θ(u) = Σ a_i B_{i,n}(u) about z; θ_uu in the Bernstein basis of degree n − 2
+        d2 = n * (n - 1) * (a[2:] - 2 * a[1:-1] + a[:-2])
+        # ∫_0^1 θ_uu² du exactly: Gram matrix of Bernstein polynomials of degree m
+        m = n - 2
+        gram = np.array([[comb(m, i) * comb(m, j) / (comb(2 * m, i + j) * (2 * m + 1)) for j in range(m + 1)] for i in range(m + 1)])
+        exact = float(d2 @ gram @ d2) / T**3
+        got, err, evals = dynamics.acceleration_energy(c, full=True)
+        rows.append([f"Bézier degree {n} about z over [0, {T:g}]", exact, got, abs(got - exact) / exact, evals])
+    header = ["curve", "closed form ∫|Ω̇|²dt", "quatcurve.dynamics", "relative error", "evaluations"]
+    csv = ctx.write_csv("accuracy.csv", header, rows)
+    html = (
+        "<p>Energies are integrated by adaptive Gauss–Legendre quadrature on each piece between break points "
+        "(relative tolerance 1e-11 per piece); derivatives of our curves come from the engine's recursion, those of the "
+        "slerp baselines from order-3 Taylor arithmetic through the slerp recursion (exact to rounding, no finite "
+        "differences). A check against closed forms:</p>" + html_table(header, rows, csv)
+    )
+    return Section(html, [csv])
