@@ -17,25 +17,32 @@ def _img(name: str, caption: str) -> str:
     return f'<figure><img src="{name}" alt="{caption}"><figcaption>{caption}</figcaption></figure>'
 
 
+def _basis_figure(ctx: Context, name: str, t: np.ndarray, values: np.ndarray, first: int, label: str,
+                  column: str, title: str, caption: str, figsize=(6, 3.4)) -> Section:
+    """Plots columns ``first..`` of ``values`` over ``t`` (legend ``label.format(i)``) into
+    ``name``.png and writes all columns to ``name``.csv."""
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=figsize)
+    for i in range(first, values.shape[1]):
+        ax.plot(t, values[:, i], label=label.format(i))
+    ax.set_xlabel("t")
+    ax.set_title(title)
+    ax.legend(fontsize=7, ncol=4)
+    fig.tight_layout()
+    fig.savefig(ctx.path(f"{name}.png"), dpi=110)
+    plt.close(fig)
+    header = ["t"] + [f"{column}_{i}" for i in range(values.shape[1])]
+    csv = ctx.write_csv(f"{name}.csv", header, np.column_stack([t, values]).tolist())
+    return Section(_img(f"{name}.png", caption), [f"{name}.png", csv])
+
+
 @section("Figure 2: cumulative Bernstein basis β̃ᵢ (cubic)", order=10)
 def figure2(ctx: Context) -> Section:
-    plt = pyplot()
     t = np.linspace(0.0, 1.0, 201)
     b = _native.bernstein_basis_values(3, 0.0, 1.0, t)
-    fig, ax = plt.subplots(figsize=(5, 3.4))
-    for i in range(4):
-        ax.plot(t, b[:, i], label=f"β̃$_{{{i},3}}$")
-    ax.set_xlabel("t")
-    ax.legend()
-    ax.set_title("Cumulative cubic Bernstein basis")
-    fig.tight_layout()
-    fig.savefig(ctx.path("fig2_bernstein_cumulative.png"), dpi=110)
-    plt.close(fig)
-    csv = ctx.write_csv("fig2_bernstein_cumulative.csv", ["t"] + [f"beta_tilde_{i}" for i in range(4)], np.column_stack([t, b]).tolist())
-    return Section(
-        _img("fig2_bernstein_cumulative.png", "β̃ᵢ,₃(t) = Σⱼ≥ᵢ C(3,j)(1−t)³⁻ʲtʲ from quatcurve's BernsteinBasis; β̃₀ = 1."),
-        ["fig2_bernstein_cumulative.png", csv],
-    )
+    return _basis_figure(ctx, "fig2_bernstein_cumulative", t, b, 0, "β̃$_{{{},3}}$", "beta_tilde",
+                         "Cumulative cubic Bernstein basis",
+                         "β̃ᵢ,₃(t) = Σⱼ≥ᵢ C(3,j)(1−t)³⁻ʲtʲ from quatcurve's BernsteinBasis; β̃₀ = 1.", figsize=(5, 3.4))
 
 
 def _bspline_setup():
@@ -44,49 +51,26 @@ def _bspline_setup():
     t = np.linspace(knots[k - 1], knots[n_ctrl], 401)
     cum = _native.bspline_basis_values(k, knots, n_ctrl, t)
     plain = cum - np.column_stack([cum[:, 1:], np.zeros(len(t))])
-    return t, cum, plain, knots
+    return t, cum, plain
 
 
 @section("Figure 4: B-spline basis functions B_{i,4}", order=11)
 def figure4(ctx: Context) -> Section:
-    plt = pyplot()
-    t, _, plain, _ = _bspline_setup()
-    fig, ax = plt.subplots(figsize=(6, 3.4))
-    for i in range(plain.shape[1]):
-        ax.plot(t, plain[:, i], label=f"B$_{{{i},4}}$")
-    ax.set_xlabel("t")
-    ax.set_title("Uniform cubic B-spline basis (domain [t₃, t₈])")
-    ax.legend(fontsize=7, ncol=4)
-    fig.tight_layout()
-    fig.savefig(ctx.path("fig4_bspline_basis.png"), dpi=110)
-    plt.close(fig)
-    csv = ctx.write_csv("fig4_bspline_basis.csv", ["t"] + [f"B_{i}" for i in range(plain.shape[1])], np.column_stack([t, plain]).tolist())
-    return Section(
-        _img("fig4_bspline_basis.png", "B_{i,4} = B̃_{i,4} − B̃_{i+1,4}, from quatcurve's KnotBasis (knots 0, 1, …, 11; 8 controls). "
-             f"Partition of unity: max |Σ B − 1| = {np.max(np.abs(plain.sum(axis=1) - 1)):.1e}."),
-        ["fig4_bspline_basis.png", csv],
-    )
+    t, _, plain = _bspline_setup()
+    unity = np.max(np.abs(plain.sum(axis=1) - 1))
+    return _basis_figure(ctx, "fig4_bspline_basis", t, plain, 0, "B$_{{{},4}}$", "B",
+                         "Uniform cubic B-spline basis (domain [t₃, t₈])",
+                         "B_{i,4} = B̃_{i,4} − B̃_{i+1,4}, from quatcurve's KnotBasis (knots 0, 1, …, 11; 8 controls). "
+                         f"Partition of unity: max |Σ B − 1| = {unity:.1e}.")
 
 
 @section("Figure 5: cumulative B-spline basis B̃_{i,4}", order=12)
 def figure5(ctx: Context) -> Section:
-    plt = pyplot()
-    t, cum, _, _ = _bspline_setup()
-    fig, ax = plt.subplots(figsize=(6, 3.4))
-    for i in range(1, cum.shape[1]):
-        ax.plot(t, cum[:, i], label=f"B̃$_{{{i},4}}$")
-    ax.set_xlabel("t")
-    ax.set_title("Cumulative cubic B-spline basis")
-    ax.legend(fontsize=7, ncol=4)
-    fig.tight_layout()
-    fig.savefig(ctx.path("fig5_bspline_cumulative.png"), dpi=110)
-    plt.close(fig)
-    csv = ctx.write_csv("fig5_bspline_cumulative.csv", ["t"] + [f"B_tilde_{i}" for i in range(cum.shape[1])], np.column_stack([t, cum]).tolist())
-    return Section(
-        _img("fig5_bspline_cumulative.png", "B̃_{i,4} = Σ_{j≥i} B_{j,4} from quatcurve's KnotBasis: each rises from 0 to 1 "
-             "over [t_i, t_{i+3}] (non-constant on 3 spans, B_{i,4} on 4)."),
-        ["fig5_bspline_cumulative.png", csv],
-    )
+    t, cum, _ = _bspline_setup()
+    return _basis_figure(ctx, "fig5_bspline_cumulative", t, cum, 1, "B̃$_{{{},4}}$", "B_tilde",
+                         "Cumulative cubic B-spline basis",
+                         "B̃_{i,4} = Σ_{j≥i} B_{j,4} from quatcurve's KnotBasis: each rises from 0 to 1 "
+                         "over [t_i, t_{i+3}] (non-constant on 3 spans, B_{i,4} on 4).")
 
 
 @section("Figure 3: Hermite quaternion curves with different ω_b", order=13)
