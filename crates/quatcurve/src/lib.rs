@@ -62,6 +62,8 @@
 //! trait (exact derivatives). [`dynamics`] measures any curve: torque `τ = IΩ̇ + Ω × IΩ`,
 //! `∫|Ω̇|²dt`, `∫|τ|²dt`, peaks, and the jumps of `Ω`, `Ω̇` at its [`Curve::breakpoints`].
 
+#![warn(missing_docs)]
+
 pub mod baselines;
 pub mod basis;
 pub mod bezier;
