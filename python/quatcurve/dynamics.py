@@ -22,7 +22,7 @@ from typing import Any, NamedTuple, Optional, Tuple
 import numpy as np
 
 from . import _native
-from ._convert import _numeric, as_eval_times, reindex_t_error
+from ._convert import _numeric, as_eval_times, as_times, reindex_t_error
 
 __all__ = [
     "Summary",
@@ -95,16 +95,21 @@ def torque(curve: Any, t: Any, inertia: Optional[Any] = None, frame: str = "body
         raise reindex_t_error(e, ts.shape) from None
 
 
-def joint_jumps(curve: Any) -> np.ndarray:
-    """One row per interior break point: ``[t, |ΔΩ|, |ΔΩ̇|, max|Ω|, max|Ω̇|]`` (one-sided limits).
+def joint_jumps(curve: Any, at: Optional[Any] = None) -> np.ndarray:
+    """One row per joint: ``[t, |ΔΩ|, |ΔΩ̇|, max|Ω|, max|Ω̇|]`` (one-sided limits). Joints are the
+    curve's interior break points, or the times ``at`` (strictly increasing, inside the domain).
 
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
     >>> c = qc.PiecewiseSlerp([0, 1, 2], R.from_rotvec([[0, 0, 0], [0, 0, 1], [1, 0, 1]]))
     >>> bool(joint_jumps(c)[0, 1] > 0.5)    # piecewise slerp jumps in Ω
     True
+    >>> joint_jumps(c, at=[0.5, 1.0])[:, 0]
+    array([0.5, 1. ])
     """
-    return _native.joint_jumps(_native_of(curve))
+    if at is None:
+        return _native.joint_jumps(_native_of(curve))
+    return _native.joint_jumps(_native_of(curve), as_times(at, "at", strict=True))
 
 
 def breakpoints(curve: Any) -> np.ndarray:

@@ -96,13 +96,20 @@ fn torque<'py>(
     PyArray1::from_vec(py, out).reshape(dims)
 }
 
-/// Rows `[t, |ΔΩ|, |ΔΩ̇|, |Ω| scale, |Ω̇| scale]` for every interior break point.
+/// Rows `[t, |ΔΩ|, |ΔΩ̇|, |Ω| scale, |Ω̇| scale]` for every interior break point, or for the
+/// times `at` when given.
 #[pyfunction]
-fn joint_jumps<'py>(py: Python<'py>, curve: PyRef<'py, NativeCurve>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let rows: Vec<Vec<f64>> = dynamics::joint_jumps(curve.curve())
-        .iter()
-        .map(|j| vec![j.t, j.omega, j.alpha, j.omega_scale, j.alpha_scale])
-        .collect();
+#[pyo3(signature = (curve, at = None))]
+fn joint_jumps<'py>(
+    py: Python<'py>,
+    curve: PyRef<'py, NativeCurve>,
+    at: Option<numpy::PyReadonlyArray1<'py, f64>>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let jumps = match at {
+        None => dynamics::joint_jumps(curve.curve()),
+        Some(at) => dynamics::joint_jumps_at(curve.curve(), &crate::times(&at)).map_err(err)?,
+    };
+    let rows: Vec<Vec<f64>> = jumps.iter().map(|j| vec![j.t, j.omega, j.alpha, j.omega_scale, j.alpha_scale]).collect();
     if rows.is_empty() {
         return Ok(PyArray2::zeros(py, [0, 5], false));
     }

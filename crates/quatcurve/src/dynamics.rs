@@ -341,6 +341,25 @@ pub struct Jump {
 /// `δ = 1e−6` of the shorter neighbouring piece).
 pub fn joint_jumps<C: Curve + ?Sized>(c: &C) -> Vec<Jump> {
     let bp = c.breakpoints();
+    jumps_between(c, &bp)
+}
+
+/// The jumps at the given times `at` (sorted, strictly inside the domain; e.g. keyframe times),
+/// each measured as in [`joint_jumps`] with the neighbouring times (or domain ends) as pieces.
+pub fn joint_jumps_at<C: Curve + ?Sized>(c: &C, at: &[f64]) -> Result<Vec<Jump>> {
+    crate::error::check_times("at", at, true)?;
+    let (a, b) = c.domain();
+    if let Some(i) = at.iter().position(|&t| !(t > a && t < b)) {
+        return Err(Error::OutOfDomain { arg: "at", index: i, t: at[i], start: a, end: b });
+    }
+    let mut pts = Vec::with_capacity(at.len() + 2);
+    pts.push(a);
+    pts.extend_from_slice(at);
+    pts.push(b);
+    Ok(jumps_between(c, &pts))
+}
+
+fn jumps_between<C: Curve + ?Sized>(c: &C, bp: &[f64]) -> Vec<Jump> {
     let mut out = Vec::new();
     let mut hint = 0;
     for i in 1..bp.len().saturating_sub(1) {

@@ -304,6 +304,10 @@ fn continuity_verdicts() {
         assert!(w < 1e-8, "{name} is C1 at uniform keyframes: {w:e}");
         assert!(a > 1e-3, "{name} jumps in acceleration: {a:e}");
     }
+    // the same numbers at explicitly given joints
+    let sq = Squad::new(&times, &q, Default::default()).unwrap();
+    assert_eq!(dynamics::joint_jumps_at(&sq, &times[1..6]).unwrap(), dynamics::joint_jumps(&sq));
+    assert!(dynamics::joint_jumps_at(&sq, &[0.0]).unwrap_err().to_string().contains("at[0]"));
     // piecewise slerp jumps in velocity already
     let ps = PiecewiseSlerp::piecewise_slerp(&times, &q, Default::default()).unwrap();
     assert!(max_rel_jumps(&ps).0 > 1e-2);

@@ -34,7 +34,7 @@ def continuity_rows(seed: int = 7, n: int = 8, step: float = 1.0):
     }
     rows = []
     for name, c in curves.items():
-        j = dynamics.joint_jumps(c)
+        j = dynamics.joint_jumps(c, at=times[1:-1])  # every curve here joins at the keyframes
         rows.append(_row(name, j[:, 1], j[:, 2], j[:, 3], j[:, 4]))
     s = RotationSpline(times, keys)
     j = scipy_jumps(s, times)
