@@ -328,7 +328,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         Ok(Self::from_increments_unchecked(basis, q0, omegas, qs, opts))
     }
 
-    fn from_increments_unchecked(basis: B, _q0: Quat, omegas: &[Vec3], qs: Vec<Quat>, opts: CurveOptions) -> Self {
+    pub(crate) fn from_increments_unchecked(basis: B, _q0: Quat, omegas: &[Vec3], qs: Vec<Quat>, opts: CurveOptions) -> Self {
         // Global: the curve of {q_i} is the inverse of the local curve of {q_i⁻¹}, whose
         // increments are log(q_{i-1} q_i⁻¹) = −ω_i^global.
         let (controls, sign) = match opts.frame {
@@ -346,6 +346,11 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
             angles.push(th);
         }
         CumulativeCurve { basis, controls, axes, angles, frame: opts.frame, extrapolate: opts.extrapolate }
+    }
+
+    /// Engine internals for the Jacobians: stored controls (local form), unit axes and S³ angles.
+    pub(crate) fn raw_parts(&self) -> (&[Quat], &[Vec3], &[f64]) {
+        (&self.controls, &self.axes, &self.angles)
     }
 
     /// The basis.

@@ -64,6 +64,7 @@
 
 #![warn(missing_docs)]
 
+mod banded;
 pub mod baselines;
 pub mod basis;
 pub mod bezier;
@@ -71,16 +72,25 @@ pub mod bspline;
 pub mod curve;
 pub mod dynamics;
 pub mod error;
+pub mod fit;
 pub mod hermite;
+pub mod hermite_spline;
+pub mod interpolate;
+pub mod jacobian;
 pub mod quat;
 mod trig;
 
-pub use basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, UniformBasis};
+pub use basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, PiecewiseHermiteBasis, UniformBasis};
 pub use bezier::Bezier;
 pub use bspline::{BSpline, PiecewiseSlerp, UniformBSpline};
 pub use curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extrapolate, Frame, Kinematics};
 #[cfg(feature = "rayon")]
 pub use curve::{par_eval_many, par_kinematics_many};
 pub use error::{Error, Result};
+pub use fit::{FitKnots, FitOptions, FitReport};
 pub use hermite::Hermite;
+pub use hermite_spline::{catmull_rom_velocities, HermiteSpline};
+pub use banded::Mat3;
+pub use interpolate::{EndCondition, InterpolateOptions, SolveReport};
+pub use jacobian::{CurveJacobian, Jacobian};
 pub use quat::{Quat, Vec3};

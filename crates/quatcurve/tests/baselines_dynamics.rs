@@ -445,4 +445,6 @@ fn breakpoints_of_each_curve() {
     let knots = [0.0, 0.0, 0.0, 0.0, 0.7, 0.7, 2.5, 2.5, 2.5, 2.5];
     let k = quatcurve::BSpline::new(4, &knots, &q, Default::default()).unwrap();
     assert_eq!(k.breakpoints(), vec![0.0, 0.7, 2.5]);
+    let h = quatcurve::HermiteSpline::new(&[0.0, 1.0, 2.5], &q[..3], None, Default::default()).unwrap();
+    assert_eq!(h.breakpoints(), vec![0.0, 1.0, 2.5]);
 }

@@ -28,6 +28,7 @@ def continuity_rows(seed: int = 7, n: int = 8, step: float = 1.0):
         "ours: C² cubic B-spline through keyframes": ours_spline(times, keys),
         "ours: uniform cubic B-spline (keyframes as controls)": qc.BSpline(keys),
         "ours: piecewise slerp": qc.PiecewiseSlerp(times, keys),
+        **({"ours: Hermite spline (Catmull-Rom-like rates)": qc.HermiteSpline(times, keys)} if hasattr(qc, "HermiteSpline") else {}),
         "Shoemake spline (slerp de Casteljau)": qb.ShoemakeSpline(times, keys),
         "squad": qb.Squad(times, keys),
         "Schlag B-spline (slerp de Boor)": qb.SchlagBSpline(keys, interpolate=True),
