@@ -19,7 +19,9 @@
 //! * Quaternion arrays crossing this boundary are scalar-last `(x, y, z, w)` rows; the core's
 //!   `Quat` is `{w, x, y, z}`.
 
-pub mod motion;
+mod baselines_py;
+mod dynamics_py;
+mod motion_py;
 
 use std::borrow::Cow;
 use std::sync::Arc;
@@ -60,6 +62,9 @@ impl<C: Curve> Curve for Shared<C> {
     }
     fn eval_in_domain(&self, t: f64, hint: &mut usize) -> Quat {
         self.0.eval_in_domain(t, hint)
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        self.0.breakpoints()
     }
 }
 
@@ -611,7 +616,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bspline_interpolate, m)?)?;
     m.add_function(wrap_pyfunction!(bspline_fit, m)?)?;
     m.add_function(wrap_pyfunction!(hermite_spline, m)?)?;
-    motion::register(m)?;
+    baselines_py::register(m)?;
+    dynamics_py::register(m)?;
+    motion_py::register(m)?;
     m.add("DETACH_MIN", DETACH_MIN)?;
     Ok(())
 }
