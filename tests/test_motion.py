@@ -346,3 +346,11 @@ def test_motion_figures_exist(tmp_path):
     from PIL import Image
 
     assert Image.open(tmp_path / "fig7_boomerang.gif").n_frames > 10
+
+
+def test_motion_sections_are_registered_in_the_paper():
+    from quatcurve.report import registered
+
+    titles = [e.title for e in registered()]
+    for fig in ("Figure 7", "Figure 8", "Figure 9", "Figure 10"):
+        assert any(t.startswith(fig) for t in titles), fig
