@@ -127,17 +127,7 @@ pub trait Curve {
     /// Checks `t` (index `index` of argument `t`) against the domain; returns the time to
     /// evaluate at and whether it was clamped.
     fn resolve_time(&self, t: f64, index: usize) -> Result<(f64, bool)> {
-        if !t.is_finite() {
-            return Err(Error::NonFinite { arg: "t", index });
-        }
-        let (a, b) = self.domain();
-        if t >= a && t <= b {
-            return Ok((t, false));
-        }
-        match self.extrapolate() {
-            Extrapolate::Clamp => Ok((t.clamp(a, b), true)),
-            Extrapolate::Error => Err(Error::OutOfDomain { arg: "t", index, t, start: a, end: b }),
-        }
+        resolve_time(self.domain(), self.extrapolate(), t, index)
     }
 
     /// Orientation `q(t)`.
@@ -192,7 +182,25 @@ pub trait Curve {
     }
 }
 
-fn check_order(order: usize) -> Result<()> {
+/// Checks `t` (index `index` of argument `t`) against `domain = (a, b)`: `Ok((t, false))` inside,
+/// `Ok((t.clamp(a, b), true))` outside under [`Extrapolate::Clamp`], else an error. Shared by
+/// orientation curves and position paths.
+pub(crate) fn resolve_time(domain: (f64, f64), extrapolate: Extrapolate, t: f64, index: usize) -> Result<(f64, bool)> {
+    if !t.is_finite() {
+        return Err(Error::NonFinite { arg: "t", index });
+    }
+    let (a, b) = domain;
+    if t >= a && t <= b {
+        return Ok((t, false));
+    }
+    match extrapolate {
+        Extrapolate::Clamp => Ok((t.clamp(a, b), true)),
+        Extrapolate::Error => Err(Error::OutOfDomain { arg: "t", index, t, start: a, end: b }),
+    }
+}
+
+/// Derivative orders are 0..=3.
+pub(crate) fn check_order(order: usize) -> Result<()> {
     if order > 3 {
         return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max: 3 });
     }

@@ -15,7 +15,7 @@
 //! Units: positions in the user's length unit, velocity per time unit, and so on.
 
 use crate::basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, PiecewiseHermiteBasis, UniformBasis};
-use crate::curve::Extrapolate;
+use crate::curve::{check_order, resolve_time, Extrapolate};
 use crate::error::{check_times, Error, Result};
 use crate::quat::Vec3;
 
@@ -47,17 +47,7 @@ pub trait PositionPath {
     /// Checks `t` (index `index` of argument `t`): the time to evaluate at and whether it was
     /// clamped.
     fn resolve_time(&self, t: f64, index: usize) -> Result<(f64, bool)> {
-        if !t.is_finite() {
-            return Err(Error::NonFinite { arg: "t", index });
-        }
-        let (a, b) = self.domain();
-        if t >= a && t <= b {
-            return Ok((t, false));
-        }
-        match self.extrapolate() {
-            Extrapolate::Clamp => Ok((t.clamp(a, b), true)),
-            Extrapolate::Error => Err(Error::OutOfDomain { arg: "t", index, t, start: a, end: b }),
-        }
+        resolve_time(self.domain(), self.extrapolate(), t, index)
     }
 
     /// The position `p(t)`.
@@ -96,13 +86,6 @@ pub trait PositionPath {
         }
         Ok(())
     }
-}
-
-pub(crate) fn check_order(order: usize) -> Result<()> {
-    if order > 3 {
-        return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max: 3 });
-    }
-    Ok(())
 }
 
 impl<P: PositionPath + ?Sized> PositionPath for Box<P> {
