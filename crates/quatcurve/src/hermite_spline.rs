@@ -3,6 +3,7 @@
 use crate::basis::PiecewiseHermiteBasis;
 use crate::curve::{normalize_rotations, CumulativeCurve, CurveOptions, Frame};
 use crate::error::{Error, Result};
+use crate::position::three_point_rates;
 use crate::quat::{Quat, Vec3};
 
 /// A C¹ quaternion curve through keyframes with given (or estimated) body angular velocities:
@@ -14,24 +15,10 @@ pub type HermiteSpline = CumulativeCurve<PiecewiseHermiteBasis>;
 /// with chord rates `v_i = Log(q_{i−1}⁻¹ q_i)/h_{i−1}` (`h_{i−1} = t_i − t_{i−1}`, `Log` the
 /// physical rotation vector, short way), interior keyframes get the three-point weighted average
 /// `Ω_i = (h_i v_i + h_{i−1} v_{i+1}) / (h_{i−1} + h_i)` (exact for a quadratic angle about a fixed
-/// axis), the ends their chord rate `Ω_0 = v_1`, `Ω_m = v_m`. Two keyframes thus give the slerp.
+/// axis), the ends their chord rate `Ω_0 = v_1`, `Ω_m = v_m`. Two keyframes thus give the slerp;
+/// fewer than two give zeros.
 pub fn catmull_rom_velocities(times: &[f64], rotations: &[Quat]) -> Vec<Vec3> {
-    let m = times.len() - 1;
-    let v: Vec<Vec3> = (1..=m)
-        .map(|i| (rotations[i - 1].conj() * rotations[i]).log() * (2.0 / (times[i] - times[i - 1])))
-        .collect();
-    (0..=m)
-        .map(|i| {
-            if i == 0 {
-                v[0]
-            } else if i == m {
-                v[m - 1]
-            } else {
-                let (hl, hr) = (times[i] - times[i - 1], times[i + 1] - times[i]);
-                (v[i - 1] * hr + v[i] * hl) / (hl + hr)
-            }
-        })
-        .collect()
+    three_point_rates(times, rotations, |a, b| (a.conj() * *b).log() * 2.0)
 }
 
 impl CumulativeCurve<PiecewiseHermiteBasis> {

@@ -325,11 +325,19 @@ impl PositionCurve<PiecewiseHermiteBasis> {
 /// `s_i = (p_i − p_{i−1})/h_{i−1}`, interior `v_i = (h_i s_i + h_{i−1} s_{i+1})/(h_{i−1} + h_i)`
 /// (exact for quadratics), ends `v_0 = s_1`, `v_m = s_m`. Needs ≥ 2 strictly increasing times.
 pub fn three_point_velocities(times: &[f64], points: &[Vec3]) -> Vec<Vec3> {
-    let m = times.len().min(points.len()).saturating_sub(1);
+    three_point_rates(times, points, |a, b| *b - *a)
+}
+
+/// The three-point estimate shared by [`three_point_velocities`] and
+/// [`catmull_rom_velocities`](crate::catmull_rom_velocities): chord rates
+/// `s_i = chord(k_{i−1}, k_i)/h_{i−1}`, interior `(h_i s_i + h_{i−1} s_{i+1})/(h_{i−1} + h_i)`, ends
+/// `s_1`, `s_m`. Fewer than two keyframes give zeros (one per key).
+pub(crate) fn three_point_rates<K>(times: &[f64], keys: &[K], chord: impl Fn(&K, &K) -> Vec3) -> Vec<Vec3> {
+    let m = times.len().min(keys.len()).saturating_sub(1);
     if m == 0 {
-        return vec![Vec3::ZERO; points.len()];
+        return vec![Vec3::ZERO; keys.len()];
     }
-    let s: Vec<Vec3> = (1..=m).map(|i| (points[i] - points[i - 1]) / (times[i] - times[i - 1])).collect();
+    let s: Vec<Vec3> = (1..=m).map(|i| chord(&keys[i - 1], &keys[i]) / (times[i] - times[i - 1])).collect();
     (0..=m)
         .map(|i| {
             if i == 0 {
