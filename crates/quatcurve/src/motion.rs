@@ -297,7 +297,7 @@ impl RigidMotion {
     }
 
     /// Calls `f(i, kinematics(ts[i]))` for every time (all checked first; sorted times reuse the
-    /// span search). Allocates two buffers of `ts.len()`.
+    /// span search). Allocates one buffer of `ts.len()` position kinematics.
     pub fn for_each_kinematics(&self, ts: &[f64], order: usize, f: &mut dyn FnMut(usize, &MotionKinematics)) -> Result<()> {
         let mut lin = vec![PositionKinematics::default(); ts.len()];
         self.position.for_each_position(ts, order, &mut |i, k| lin[i] = *k)?;
