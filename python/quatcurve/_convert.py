@@ -140,6 +140,21 @@ def as_times(t: Any, name: str, strict: bool = True) -> np.ndarray:
     return np.ascontiguousarray(arr)
 
 
+def as_keyframes(times: Any, rotations: Any, scalar_first: bool = False, strict: bool = True) -> Tuple[np.ndarray, np.ndarray]:
+    """Keyframe ``times`` (see :func:`as_times`) and as many scalar-last ``rotations`` (see
+    :func:`as_quats`), one per time.
+
+    >>> ts, q = as_keyframes([0, 1], [[0, 0, 0, 1], [0, 0, 1, 0]])
+    >>> ts.tolist(), q.shape
+    ([0.0, 1.0], (2, 4))
+    """
+    ts = as_times(times, "times", strict=strict)
+    q = as_quats(rotations, "rotations", scalar_first)
+    if len(q) != ts.size:
+        raise ValueError(f"rotations has {len(q)} elements, expected {ts.size} (one per time)")
+    return ts, q
+
+
 def as_interval(times: Any, name: str = "times") -> Tuple[float, float]:
     """A time interval ``(t0, t1)`` with finite ``t0 < t1``.
 
@@ -167,14 +182,24 @@ def as_eval_times(t: Any) -> Tuple[np.ndarray, bool]:
     return np.ascontiguousarray(arr), arr.ndim == 0
 
 
+def as_int(value: Any, name: str) -> int:
+    """A Python or numpy integer (not a bool) as ``int``; ``TypeError`` naming ``name`` otherwise.
+
+    >>> as_int(np.int64(3), "order")
+    3
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name} must be an int, got {type(value).__name__}")
+    return int(value)
+
+
 def as_order(order: Any, low: int = 0, high: int = 3) -> int:
     """An integer derivative order in ``[low, high]``.
 
     >>> as_order(2)
     2
     """
-    if isinstance(order, bool) or not isinstance(order, (int, np.integer)):
-        raise TypeError(f"order must be an int, got {type(order).__name__}")
+    order = as_int(order, "order")
     if not low <= order <= high:
         raise ValueError(f"order = {order} is out of range [{low}, {high}]")
     return int(order)

@@ -17,7 +17,9 @@ from . import _native
 from ._convert import (
     as_choice,
     as_eval_times,
+    as_int,
     as_interval,
+    as_keyframes,
     as_order,
     as_quat1,
     as_quats,
@@ -285,15 +287,12 @@ class Hermite(Curve):
         wa = as_vec3(omega_a, "omega_a")
         wb = as_vec3(omega_b, "omega_b")
         t0, t1 = as_interval(times, "times")
-        if isinstance(revolutions, bool) or not isinstance(revolutions, (int, np.integer)):
-            raise TypeError(f"revolutions must be an int, got {type(revolutions).__name__}")
-        if abs(int(revolutions)) > 2**31 - 1:
+        revolutions = as_int(revolutions, "revolutions")
+        if abs(revolutions) > 2**31 - 1:
             raise ValueError(f"revolutions = {revolutions} is too large")
         opts = _options(frame, extrapolate, keep_signs)
-        native = _native.hermite(qa, qb, wa, wb, t0, t1, int(revolutions), **opts)
-        super().__init__(
-            native, (qa, qb, wa, wb), {"times": (t0, t1), "revolutions": int(revolutions), **opts}
-        )
+        native = _native.hermite(qa, qb, wa, wb, t0, t1, revolutions, **opts)
+        super().__init__(native, (qa, qb, wa, wb), {"times": (t0, t1), "revolutions": revolutions, **opts})
 
 
 class BSpline(Curve):
@@ -329,11 +328,7 @@ class BSpline(Curve):
         keep_signs: bool = False,
     ) -> None:
         q = as_quats(rotations, "rotations", scalar_first)
-        if isinstance(order, bool) or not isinstance(order, (int, np.integer)):
-            raise TypeError(f"order must be an int, got {type(order).__name__}")
-        if not 2 <= order <= 16:
-            raise ValueError(f"order = {order} is out of range [2, 16]")
-        order = int(order)
+        order = as_order(order, 2, 16)
         opts = _options(frame, extrapolate, keep_signs)
         if knots is None:
             t0f, dtf = float(t0), float(dt)
@@ -373,10 +368,7 @@ class PiecewiseSlerp(Curve):
         scalar_first: bool = False,
         keep_signs: bool = False,
     ) -> None:
-        ts = as_times(times, "times", strict=True)
-        q = as_quats(rotations, "rotations", scalar_first)
-        if len(q) != ts.size:
-            raise ValueError(f"rotations has {len(q)} elements, expected {ts.size} (one per time)")
+        ts, q = as_keyframes(times, rotations, scalar_first)
         opts = _options(frame, extrapolate, keep_signs)
         native = _native.piecewise_slerp(ts, q, **opts)
         super().__init__(native, (ts, q), opts)

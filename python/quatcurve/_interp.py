@@ -13,7 +13,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_quats, as_times, as_vec3
+from ._convert import as_int, as_keyframes, as_times, as_vec3
 from ._curve import BSpline, Curve, _options
 
 __all__ = ["HermiteSpline", "FitReport"]
@@ -54,12 +54,6 @@ def _vec3s(v: Optional[ArrayLike], name: str) -> Optional[np.ndarray]:
     if a.ndim != 2 or a.shape[1] != 3:
         raise ValueError(f"{name} must have shape (n, 3), got {a.shape}")
     return a
-
-
-def _int(v: Any, name: str) -> int:
-    if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
-        raise TypeError(f"{name} must be an int, got {type(v).__name__}")
-    return int(v)
 
 
 def _wrap_bspline(native: Any, controls: np.ndarray, knots: np.ndarray, order: int, opts: dict) -> BSpline:
@@ -108,16 +102,13 @@ def _interpolate(
     >>> float(np.abs(c.angular_acceleration([0.0, 3.0])).max()) < 1e-9
     True
     """
-    ts = as_times(times, "times", strict=True)
-    q = as_quats(rotations, "rotations", scalar_first)
-    if len(q) != ts.size:
-        raise ValueError(f"rotations has {len(q)} elements, expected {ts.size} (one per time)")
-    order = _int(order, "order")
+    ts, q = as_keyframes(times, rotations, scalar_first)
+    order = as_int(order, "order")
     sk, sw = _end(start, "start")
     ek, ew = _end(end, "end")
     opts = _options(frame, extrapolate, keep_signs)
     native, ctrl, knots, iters, err = _native.bspline_interpolate(
-        ts, q, order, sk, sw, ek, ew, _int(max_iterations, "max_iterations"), float(tolerance), **opts
+        ts, q, order, sk, sw, ek, ew, as_int(max_iterations, "max_iterations"), float(tolerance), **opts
     )
     out = _wrap_bspline(native, ctrl, knots, order, {k: v for k, v in opts.items() if k != "keep_signs"})
     return (out, (iters, err)) if return_info else out
@@ -156,20 +147,17 @@ def _fit(
     >>> rep.converged, rep.rms_orientation < 1e-3
     (True, True)
     """
-    ts = as_times(times, "times", strict=False)
-    q = as_quats(rotations, "rotations", scalar_first)
-    if len(q) != ts.size:
-        raise ValueError(f"rotations has {len(q)} elements, expected {ts.size} (one per time)")
+    ts, q = as_keyframes(times, rotations, scalar_first, strict=False)
     if (knots is None) == (num_control is None):
         raise ValueError("give exactly one of knots and num_control")
     kn = None if knots is None else as_times(knots, "knots", strict=False)
-    nc = 0 if num_control is None else _int(num_control, "num_control")
+    nc = 0 if num_control is None else as_int(num_control, "num_control")
     w = None if weights is None else np.ascontiguousarray(weights, dtype=np.float64).reshape(-1)
     g = _vec3s(angular_velocities, "angular_velocities")
     opts = _options(frame, extrapolate, False)
-    o = _int(order, "order")
+    o = as_int(order, "order")
     native, ctrl, k, stats = _native.bspline_fit(
-        ts, q, o, kn, nc, w, float(smoothing), g, float(gyro_weight), _int(max_iterations, "max_iterations"),
+        ts, q, o, kn, nc, w, float(smoothing), g, float(gyro_weight), as_int(max_iterations, "max_iterations"),
         float(tolerance), frame=opts["frame"], extrapolate=opts["extrapolate"],
     )
     curve = _wrap_bspline(native, ctrl, k, o, {"frame": opts["frame"], "extrapolate": opts["extrapolate"]})
@@ -193,10 +181,7 @@ def _jacobian(self: Curve, t: float, order: int = 2) -> Tuple[np.ndarray, np.nda
     >>> idx.tolist(), blocks.shape
     ([1, 2, 3, 4], (4, 3, 3, 3))
     """
-    if isinstance(order, bool) or not isinstance(order, (int, np.integer)):
-        raise TypeError(f"order must be an int, got {type(order).__name__}")
-    tf = float(t)
-    return self._native.jacobian(tf, int(order))
+    return self._native.jacobian(float(t), as_int(order, "order"))
 
 
 class HermiteSpline(Curve):
@@ -223,10 +208,7 @@ class HermiteSpline(Curve):
         scalar_first: bool = False,
         keep_signs: bool = False,
     ) -> None:
-        ts = as_times(times, "times", strict=True)
-        q = as_quats(rotations, "rotations", scalar_first)
-        if len(q) != ts.size:
-            raise ValueError(f"rotations has {len(q)} elements, expected {ts.size} (one per time)")
+        ts, q = as_keyframes(times, rotations, scalar_first)
         w = _vec3s(angular_velocities, "angular_velocities")
         opts = _options(frame, extrapolate, keep_signs)
         native = _native.hermite_spline(ts, q, w, **opts)

@@ -32,7 +32,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_choice, as_interval, as_quats, as_times
+from ._convert import as_choice, as_interval, as_keyframes, as_quats
 from ._curve import Curve
 
 __all__ = ["SlerpBezier", "ShoemakeSpline", "Squad", "SchlagBSpline", "DEFAULT_SHORTENING"]
@@ -46,10 +46,7 @@ _EXTRAPOLATE = ("raise", "clamp")
 
 
 def _keyframes(times: ArrayLike, rotations: Any, scalar_first: bool):
-    ts = as_times(times, "times", strict=True)
-    q = as_quats(rotations, "rotations", scalar_first)
-    if len(q) != ts.size:
-        raise ValueError(f"rotations has {len(q)} elements, expected {ts.size} (one per time)")
+    ts, q = as_keyframes(times, rotations, scalar_first)
     if ts.size < 2:
         raise ValueError(f"times has {ts.size} elements, at least 2 are needed")
     return ts, q
