@@ -1,7 +1,7 @@
 //! Rigid-body dynamics along an orientation curve: torque, energies, peaks, joint continuity.
 //!
-//! Everything here takes any [`Curve`] — the cumulative curves and the [baselines]
-//! (crate::baselines) alike — and uses only its kinematics (physical, body frame):
+//! Everything here takes any [`Curve`] — the cumulative curves and the
+//! [baselines](crate::baselines) alike — and uses only its kinematics (physical, body frame):
 //!
 //! * torque of a rigid body with inertia tensor `I` (body frame, kg·m²):
 //!   `τ = I Ω̇ + Ω × (I Ω)` (N·m, body frame; [`torque_world`] gives `R τ`);

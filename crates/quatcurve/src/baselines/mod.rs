@@ -15,7 +15,7 @@
 //! Piecewise slerp needs no baseline of its own: it *is* a cumulative curve
 //! ([`crate::PiecewiseSlerp`], the order-2 B-spline).
 //!
-//! All four implement [`Curve`], so they are evaluated, differentiated and measured
+//! All four implement [`Curve`](crate::Curve), so they are evaluated, differentiated and measured
 //! ([`crate::dynamics`]) exactly like the cumulative curves.
 //!
 //! **Derivatives** are exact, not numerical: each construction is evaluated once in truncated
