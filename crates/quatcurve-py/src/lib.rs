@@ -27,7 +27,8 @@ use std::borrow::Cow;
 use std::sync::Arc;
 use std::time::Instant;
 
-use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::ndarray::Dimension;
+use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::marker::Ungil;
 use pyo3::prelude::*;
@@ -118,8 +119,8 @@ pub fn vec3s(arr: &PyReadonlyArray2<'_, f64>, arg: &str) -> PyResult<Vec<Vec3>> 
     Ok(a.rows().into_iter().map(|r| Vec3::new(r[0], r[1], r[2])).collect())
 }
 
-/// A 1-D float array as a slice (copied only when not contiguous).
-pub fn times<'a>(arr: &'a PyReadonlyArray1<'_, f64>) -> Cow<'a, [f64]> {
+/// A float array of any shape as a flat slice in C order (copied only when not C-contiguous).
+pub fn times<'a, D: Dimension>(arr: &'a PyReadonlyArray<'_, f64, D>) -> Cow<'a, [f64]> {
     match arr.as_slice() {
         Ok(s) => Cow::Borrowed(s),
         Err(_) => Cow::Owned(arr.as_array().iter().copied().collect()),
@@ -180,10 +181,7 @@ impl NativeCurve {
         widths: &[usize],
         write: impl Fn(usize, &Kinematics, &mut [&mut [f64]]) + Send + Sync,
     ) -> PyResult<Vec<Bound<'py, PyArrayDyn<f64>>>> {
-        let ts: Cow<[f64]> = match t.as_slice() {
-            Ok(s) => Cow::Borrowed(s),
-            Err(_) => Cow::Owned(t.as_array().iter().copied().collect()),
-        };
+        let ts = times(t);
         let outs: Vec<Bound<'py, PyArrayDyn<f64>>> = widths
             .iter()
             .map(|&w| {
