@@ -39,9 +39,7 @@ impl NativePosition {
         self.inner
             .for_each_position(&ts, order, &mut |i, k| {
                 for (d, v) in [k.position, k.velocity, k.acceleration, k.jerk].iter().enumerate().take(order + 1) {
-                    out[[d, i, 0]] = v.x;
-                    out[[d, i, 1]] = v.y;
-                    out[[d, i, 2]] = v.z;
+                    out.slice_mut(numpy::ndarray::s![d, i, ..]).assign(&numpy::ndarray::aview1(&[v.x, v.y, v.z]));
                 }
             })
             .map_err(err)?;
@@ -153,11 +151,7 @@ impl NativeMotion {
             .for_each_kinematics(&ts, order, &mut |i, k| {
                 put3(&mut pos, i, k.linear.position);
                 let a = if world { k.angular.to_world() } else { k.angular };
-                let qq = a.q;
-                q[[i, 0]] = qq.x;
-                q[[i, 1]] = qq.y;
-                q[[i, 2]] = qq.z;
-                q[[i, 3]] = qq.w;
+                q.row_mut(i).assign(&numpy::ndarray::aview1(&a.q.to_xyzw()));
                 let lin = [k.linear.velocity, k.linear.acceleration, k.linear.jerk];
                 let ang = [a.omega, a.alpha, a.jerk];
                 for d in 0..n {
