@@ -286,6 +286,7 @@ class GltfKeyframes(NamedTuple):
 
     @property
     def rotations(self) -> Rotation:
+        """The keyframe orientations ``quats`` (scalar-last) as one ``Rotation``."""
         return Rotation.from_quat(self.quats)
 
 

@@ -10,6 +10,7 @@ from . import CliError
 
 
 def register(sub: "argparse._SubParsersAction") -> None:
+    """Adds the ``paper`` subcommand."""
     p = sub.add_parser(
         "paper",
         help="write an HTML report reproducing the paper's figures and claims",
@@ -29,6 +30,7 @@ def register(sub: "argparse._SubParsersAction") -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Builds the report into ``args.out``; exit status 1 if any section failed."""
     from ..report import build
 
     trials = args.trials if args.trials is not None else (5 if args.quick else 40)
