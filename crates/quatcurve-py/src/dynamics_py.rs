@@ -82,7 +82,7 @@ fn torque<'py>(
     world: bool,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let i = self::inertia(inertia)?;
-    let ts: Vec<f64> = t.as_array().iter().copied().collect();
+    let ts = crate::times(&t);
     let mut out = vec![0.0; 3 * ts.len()];
     curve
         .curve()
