@@ -34,7 +34,8 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_quats
+from ._convert import as_order, as_quats, as_vec3
+from ._curve import _options
 
 __all__ = ["PositionCurve", "RigidMotion", "sweep"]
 
@@ -51,13 +52,6 @@ def _points(x: ArrayLike, name: str, width: int = 3) -> np.ndarray:
     return np.ascontiguousarray(arr)
 
 
-def _vec(x: ArrayLike, name: str, width: int = 3) -> np.ndarray:
-    arr = np.asarray(x, dtype=np.float64)
-    if arr.shape != (width,):
-        raise ValueError(f"{name} must have shape ({width},), got {arr.shape}")
-    return np.ascontiguousarray(arr)
-
-
 def _times1(t: ArrayLike, name: str = "times") -> np.ndarray:
     arr = np.asarray(t, dtype=np.float64)
     if arr.ndim != 1:
@@ -68,17 +62,6 @@ def _times1(t: ArrayLike, name: str = "times") -> np.ndarray:
 def _eval_times(t: ArrayLike) -> Tuple[np.ndarray, Tuple[int, ...]]:
     arr = np.asarray(t, dtype=np.float64)
     return np.ascontiguousarray(arr.reshape(-1)), arr.shape
-
-
-def _opts(frame: str, extrapolate: str, keep_signs: bool) -> Dict[str, Any]:
-    return {"frame": str(frame), "extrapolate": str(extrapolate), "keep_signs": bool(keep_signs)}
-
-
-def _order(order: Any) -> int:
-    o = int(order)
-    if o != order or not 0 <= o <= 3:
-        raise ValueError(f"order = {order} is out of range [0, 3]")
-    return o
 
 
 def _make(cls: type, fn: str, *args: Any, **kwargs: Any) -> Any:
@@ -134,7 +117,7 @@ class PositionCurve(_Picklable):
     def hermite(cls, p_a: ArrayLike, p_b: ArrayLike, v_a: ArrayLike, v_b: ArrayLike,
                 times: Tuple[float, float] = (0.0, 1.0)) -> "PositionCurve":
         """Cubic Hermite segment with end positions and velocities."""
-        return cls.cubic_hermite(times, [_vec(p_a, "p_a"), _vec(p_b, "p_b")], [_vec(v_a, "v_a"), _vec(v_b, "v_b")])
+        return cls.cubic_hermite(times, [as_vec3(p_a, "p_a"), as_vec3(p_b, "p_b")], [as_vec3(v_a, "v_a"), as_vec3(v_b, "v_b")])
 
     @classmethod
     def cubic_hermite(cls, times: ArrayLike, points: ArrayLike, velocities: Optional[ArrayLike] = None) -> "PositionCurve":
@@ -153,7 +136,7 @@ class PositionCurve(_Picklable):
         the keyframe times as the quaternion ``BSpline.interpolate``; ``"clamped"``: end
         ``velocities=(v_start, v_end)``.
         """
-        va, vb = (None, None) if velocities is None else (_vec(velocities[0], "v_start"), _vec(velocities[1], "v_end"))
+        va, vb = (None, None) if velocities is None else (as_vec3(velocities[0], "v_start"), as_vec3(velocities[1], "v_end"))
         return _make(cls, "position_interpolate", _times1(times), _points(points, "positions"), int(order), str(ends),
                                                 va, vb)
 
@@ -164,7 +147,7 @@ class PositionCurve(_Picklable):
 
     def __call__(self, t: ArrayLike, order: int = 0) -> np.ndarray:
         """Position (order 0) or its ``order``-th time derivative, ``t.shape + (3,)``."""
-        o = _order(order)
+        o = as_order(order)
         flat, shape = _eval_times(t)
         return self._native.eval(flat, o)[o].reshape(shape + (3,))
 
@@ -189,7 +172,7 @@ class RigidMotion(_Picklable):
         pose 0 and ends at pose n (both halves: ``p_{-1} = 2p_0 − p_1``, ``q_{-1} = q_0 q_1⁻¹ q_0``)."""
         p = _points(positions, "positions")
         q = as_quats(rotations, "rotations", scalar_first)
-        o = _opts(frame, extrapolate, keep_signs)
+        o = _options(frame, extrapolate, keep_signs)
         if knots is None:
             return _make(cls, "motion_bspline_uniform", p, q, int(order), float(t0), float(dt), **o)
         return _make(cls, "motion_bspline_knots", p, q, int(order), _times1(knots, "knots"), **o)
@@ -200,7 +183,7 @@ class RigidMotion(_Picklable):
                scalar_first: bool = False) -> "RigidMotion":
         """Bézier motion of degree ``n`` (n + 1 control poses) over ``times``."""
         return _make(cls, "motion_bezier", _points(positions, "positions"), as_quats(rotations, "rotations", scalar_first),
-                                         float(times[0]), float(times[1]), **_opts(frame, extrapolate, keep_signs))
+                                         float(times[0]), float(times[1]), **_options(frame, extrapolate, keep_signs))
 
     @classmethod
     def hermite(cls, positions: ArrayLike, rotations: Any, velocities: ArrayLike, angular_velocities: ArrayLike,
@@ -217,7 +200,7 @@ class RigidMotion(_Picklable):
             if a.shape[0] != 2:
                 raise ValueError(f"{name} must hold 2 rows (start, end), got {a.shape[0]}")
         return _make(cls, "motion_hermite", p[0], p[1], v[0], v[1], q[0], q[1], w[0], w[1], float(times[0]),
-                                          float(times[1]), int(revolutions), **_opts(frame, extrapolate, keep_signs))
+                                          float(times[1]), int(revolutions), **_options(frame, extrapolate, keep_signs))
 
     @classmethod
     def hermite_spline(cls, times: ArrayLike, positions: ArrayLike, rotations: Any,
@@ -230,7 +213,7 @@ class RigidMotion(_Picklable):
         v = None if velocities is None else _points(velocities, "velocities")
         w = None if angular_velocities is None else _points(angular_velocities, "angular_velocities")
         return _make(cls, "motion_hermite_spline", _times1(times), _points(positions, "positions"),
-                     as_quats(rotations, "rotations", scalar_first), v, w, **_opts(frame, extrapolate, keep_signs))
+                     as_quats(rotations, "rotations", scalar_first), v, w, **_options(frame, extrapolate, keep_signs))
 
     @classmethod
     def interpolate(cls, times: ArrayLike, positions: ArrayLike, rotations: Any, order: int = 4,
@@ -246,7 +229,7 @@ class RigidMotion(_Picklable):
         w = None if angular_velocities is None else _points(angular_velocities, "angular_velocities")
         return _make(cls, "motion_interpolate", _times1(times), _points(positions, "positions"),
                      as_quats(rotations, "rotations", scalar_first), int(order), v, w,
-                     **_opts(frame, extrapolate, keep_signs))
+                     **_options(frame, extrapolate, keep_signs))
 
     # -- evaluation ---------------------------------------------------------------------------
     @property
@@ -301,7 +284,7 @@ class RigidMotion(_Picklable):
         acceleration, angular_acceleration, jerk, angular_jerk``."""
         names = ["position", "quat", "velocity", "angular_velocity", "acceleration", "angular_acceleration",
                  "jerk", "angular_jerk"]
-        return dict(zip(names, self._kin(t, _order(order), frame)))
+        return dict(zip(names, self._kin(t, as_order(order), frame)))
 
     def transform_points(self, t: ArrayLike, points: ArrayLike) -> np.ndarray:
         """World positions ``p(t) + R(t) x`` of body points ``points`` (n, 3): ``(n, 3)`` for a
@@ -351,5 +334,5 @@ def sweep(motion: RigidMotion, profile: ArrayLike, samples: Union[int, ArrayLike
     Euler characteristic 2. ``samples``: a count of equally spaced times or the times themselves.
     """
     t = _sample_times(motion.domain, samples)
-    u, v = (None, None) if plane is None else (_vec(plane[0], "u"), _vec(plane[1], "v"))
+    u, v = (None, None) if plane is None else (as_vec3(plane[0], "u"), as_vec3(plane[1], "v"))
     return _native.sweep(motion._native, _points(profile, "profile", 2), t, bool(closed), bool(caps), u, v)
