@@ -17,9 +17,12 @@ __all__ = [
     "as_quats",
     "as_quat1",
     "as_vec3",
+    "as_points",
     "as_times",
+    "as_keyframes",
     "as_interval",
     "as_eval_times",
+    "as_int",
     "as_order",
     "as_choice",
     "reindex_t_error",
@@ -107,6 +110,21 @@ def as_vec3(v: Any, name: str) -> np.ndarray:
     if arr.shape != (3,):
         raise ValueError(f"{name} must have shape (3,), got {arr.shape}")
     bad = ~np.isfinite(arr)
+    if bad.any():
+        raise ValueError(f"{name}[{_first(bad)}] is not finite (NaN or infinity)")
+    return np.ascontiguousarray(arr)
+
+
+def as_points(x: Any, name: str, width: int = 3) -> np.ndarray:
+    """Finite points as a float64 ``(n, width)`` array (``ValueError`` names the first bad row).
+
+    >>> as_points([[0, 1, 2]], "positions")
+    array([[0., 1., 2.]])
+    """
+    arr = _numeric(x, name)
+    if arr.ndim != 2 or arr.shape[1] != width:
+        raise ValueError(f"{name} must have shape (n, {width}), got {arr.shape}")
+    bad = ~np.isfinite(arr).all(axis=1)
     if bad.any():
         raise ValueError(f"{name}[{_first(bad)}] is not finite (NaN or infinity)")
     return np.ascontiguousarray(arr)

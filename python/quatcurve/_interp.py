@@ -13,7 +13,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_int, as_keyframes, as_times, as_vec3
+from ._convert import as_int, as_keyframes, as_points, as_times, as_vec3
 from ._curve import BSpline, Curve, _options
 
 __all__ = ["HermiteSpline", "FitReport"]
@@ -44,16 +44,6 @@ def _end(cond: Any, name: str) -> Tuple[str, list]:
             raise ValueError(f"{name}: unknown end condition {cond[0]!r}")
         cond = cond[1]
     return "clamped", [float(x) for x in as_vec3(cond, name)]
-
-
-def _vec3s(v: Optional[ArrayLike], name: str) -> Optional[np.ndarray]:
-    """``None`` or a float64 ``(n, 3)`` array."""
-    if v is None:
-        return None
-    a = np.ascontiguousarray(v, dtype=np.float64)
-    if a.ndim != 2 or a.shape[1] != 3:
-        raise ValueError(f"{name} must have shape (n, 3), got {a.shape}")
-    return a
 
 
 def _wrap_bspline(native: Any, controls: np.ndarray, knots: np.ndarray, order: int, opts: dict) -> BSpline:
@@ -153,7 +143,7 @@ def _fit(
     kn = None if knots is None else as_times(knots, "knots", strict=False)
     nc = 0 if num_control is None else as_int(num_control, "num_control")
     w = None if weights is None else np.ascontiguousarray(weights, dtype=np.float64).reshape(-1)
-    g = _vec3s(angular_velocities, "angular_velocities")
+    g = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
     opts = _options(frame, extrapolate, False)
     o = as_int(order, "order")
     native, ctrl, k, stats = _native.bspline_fit(
@@ -209,7 +199,7 @@ class HermiteSpline(Curve):
         keep_signs: bool = False,
     ) -> None:
         ts, q = as_keyframes(times, rotations, scalar_first)
-        w = _vec3s(angular_velocities, "angular_velocities")
+        w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
         opts = _options(frame, extrapolate, keep_signs)
         native = _native.hermite_spline(ts, q, w, **opts)
         super().__init__(native, (ts, q, w), opts)

@@ -34,22 +34,12 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_order, as_quats, as_vec3
+from ._convert import as_order, as_points, as_quats, as_vec3
 from ._curve import _options
 
 __all__ = ["PositionCurve", "RigidMotion", "sweep"]
 
 ArrayLike = Any
-
-
-def _points(x: ArrayLike, name: str, width: int = 3) -> np.ndarray:
-    arr = np.asarray(x, dtype=np.float64)
-    if arr.ndim != 2 or arr.shape[1] != width:
-        raise ValueError(f"{name} must have shape (n, {width}), got {arr.shape}")
-    bad = ~np.isfinite(arr).all(axis=1)
-    if bad.any():
-        raise ValueError(f"{name}[{int(np.argmax(bad))}] is not finite (NaN or infinity)")
-    return np.ascontiguousarray(arr)
 
 
 def _times1(t: ArrayLike, name: str = "times") -> np.ndarray:
@@ -103,7 +93,7 @@ class PositionCurve(_Picklable):
         """B-spline of order ``order`` on ``knots`` (scipy's ``BSpline(knots, points, order-1)``);
         ``knots=None``: uniform, point ``i`` at ``t0 + i·dt``, phantom ends (starts at ``points[0]``,
         ends at ``points[-1]``)."""
-        p = _points(points, "positions")
+        p = as_points(points, "positions")
         if knots is None:
             return _make(cls, "position_bspline_uniform", p, int(order), float(t0), float(dt))
         return _make(cls, "position_bspline_knots", p, int(order), _times1(knots, "knots"))
@@ -111,7 +101,7 @@ class PositionCurve(_Picklable):
     @classmethod
     def bezier(cls, points: ArrayLike, times: Tuple[float, float] = (0.0, 1.0)) -> "PositionCurve":
         """Bézier curve of degree ``len(points) − 1`` over ``times``."""
-        return _make(cls, "position_bezier", _points(points, "positions"), float(times[0]), float(times[1]))
+        return _make(cls, "position_bezier", as_points(points, "positions"), float(times[0]), float(times[1]))
 
     @classmethod
     def hermite(cls, p_a: ArrayLike, p_b: ArrayLike, v_a: ArrayLike, v_b: ArrayLike,
@@ -123,8 +113,8 @@ class PositionCurve(_Picklable):
     def cubic_hermite(cls, times: ArrayLike, points: ArrayLike, velocities: Optional[ArrayLike] = None) -> "PositionCurve":
         """Piecewise cubic Hermite (scipy's ``CubicHermiteSpline``), C¹; ``velocities=None``:
         three-point estimates (exact for quadratics; chord slopes at the ends)."""
-        v = None if velocities is None else _points(velocities, "velocities")
-        return _make(cls, "position_cubic_hermite", _times1(times), _points(points, "positions"), v)
+        v = None if velocities is None else as_points(velocities, "velocities")
+        return _make(cls, "position_cubic_hermite", _times1(times), as_points(points, "positions"), v)
 
     @classmethod
     def interpolate(cls, times: ArrayLike, points: ArrayLike, order: int = 4, ends: str = "not-a-knot",
@@ -137,7 +127,7 @@ class PositionCurve(_Picklable):
         ``velocities=(v_start, v_end)``.
         """
         va, vb = (None, None) if velocities is None else (as_vec3(velocities[0], "v_start"), as_vec3(velocities[1], "v_end"))
-        return _make(cls, "position_interpolate", _times1(times), _points(points, "positions"), int(order), str(ends),
+        return _make(cls, "position_interpolate", _times1(times), as_points(points, "positions"), int(order), str(ends),
                                                 va, vb)
 
     @property
@@ -170,7 +160,7 @@ class RigidMotion(_Picklable):
         """B-spline motion with control poses ``(positions[i], rotations[i])`` on ``knots``;
         ``knots=None``: uniform, pose ``i`` at ``t0 + i·dt``, phantom ends so the motion starts at
         pose 0 and ends at pose n (both halves: ``p_{-1} = 2p_0 − p_1``, ``q_{-1} = q_0 q_1⁻¹ q_0``)."""
-        p = _points(positions, "positions")
+        p = as_points(positions, "positions")
         q = as_quats(rotations, "rotations", scalar_first)
         o = _options(frame, extrapolate, keep_signs)
         if knots is None:
@@ -182,7 +172,7 @@ class RigidMotion(_Picklable):
                frame: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
                scalar_first: bool = False) -> "RigidMotion":
         """Bézier motion of degree ``n`` (n + 1 control poses) over ``times``."""
-        return _make(cls, "motion_bezier", _points(positions, "positions"), as_quats(rotations, "rotations", scalar_first),
+        return _make(cls, "motion_bezier", as_points(positions, "positions"), as_quats(rotations, "rotations", scalar_first),
                                          float(times[0]), float(times[1]), **_options(frame, extrapolate, keep_signs))
 
     @classmethod
@@ -192,9 +182,9 @@ class RigidMotion(_Picklable):
         """Hermite motion between two end states: ``positions``, ``velocities`` (world) and
         ``angular_velocities`` (body, rad/s) are ``(2, 3)``, ``rotations`` two rotations;
         ``revolutions`` extra whole turns of the orientation (paper §5.2)."""
-        p = _points(positions, "positions")
-        v = _points(velocities, "velocities")
-        w = _points(angular_velocities, "angular_velocities")
+        p = as_points(positions, "positions")
+        v = as_points(velocities, "velocities")
+        w = as_points(angular_velocities, "angular_velocities")
         q = as_quats(rotations, "rotations", scalar_first)
         for name, a in (("positions", p), ("velocities", v), ("angular_velocities", w), ("rotations", q)):
             if a.shape[0] != 2:
@@ -210,9 +200,9 @@ class RigidMotion(_Picklable):
         """Piecewise cubic Hermite motion through keyframe poses (C¹), both halves on one
         piecewise Hermite basis: linear ``velocities`` (world) and body ``angular_velocities``
         (rad/s) at every keyframe, ``(n, 3)`` each; ``None``: three-point estimates."""
-        v = None if velocities is None else _points(velocities, "velocities")
-        w = None if angular_velocities is None else _points(angular_velocities, "angular_velocities")
-        return _make(cls, "motion_hermite_spline", _times1(times), _points(positions, "positions"),
+        v = None if velocities is None else as_points(velocities, "velocities")
+        w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
+        return _make(cls, "motion_hermite_spline", _times1(times), as_points(positions, "positions"),
                      as_quats(rotations, "rotations", scalar_first), v, w, **_options(frame, extrapolate, keep_signs))
 
     @classmethod
@@ -225,9 +215,9 @@ class RigidMotion(_Picklable):
         knots (keyframe times, ``order``-fold ends), C^(order-2). Ends are natural (zero linear and
         angular acceleration) unless ``velocities`` / ``angular_velocities`` give the (start, end)
         linear velocities (world) / body angular velocities (rad/s) as ``(2, 3)`` arrays."""
-        v = None if velocities is None else _points(velocities, "velocities")
-        w = None if angular_velocities is None else _points(angular_velocities, "angular_velocities")
-        return _make(cls, "motion_interpolate", _times1(times), _points(positions, "positions"),
+        v = None if velocities is None else as_points(velocities, "velocities")
+        w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
+        return _make(cls, "motion_interpolate", _times1(times), as_points(positions, "positions"),
                      as_quats(rotations, "rotations", scalar_first), int(order), v, w,
                      **_options(frame, extrapolate, keep_signs))
 
@@ -289,7 +279,7 @@ class RigidMotion(_Picklable):
     def transform_points(self, t: ArrayLike, points: ArrayLike) -> np.ndarray:
         """World positions ``p(t) + R(t) x`` of body points ``points`` (n, 3): ``(n, 3)`` for a
         scalar ``t``, ``t.shape + (n, 3)`` otherwise."""
-        pts = _points(points, "points")
+        pts = as_points(points, "points")
         flat, shape = _eval_times(t)
         out = np.stack([self._native.transform_points(float(ti), pts) for ti in flat]) if flat.size else \
             np.zeros((0,) + pts.shape)
@@ -335,4 +325,4 @@ def sweep(motion: RigidMotion, profile: ArrayLike, samples: Union[int, ArrayLike
     """
     t = _sample_times(motion.domain, samples)
     u, v = (None, None) if plane is None else (as_vec3(plane[0], "u"), as_vec3(plane[1], "v"))
-    return _native.sweep(motion._native, _points(profile, "profile", 2), t, bool(closed), bool(caps), u, v)
+    return _native.sweep(motion._native, as_points(profile, "profile", 2), t, bool(closed), bool(caps), u, v)
