@@ -158,7 +158,9 @@ def as_times(t: Any, name: str, strict: bool = True) -> np.ndarray:
     return np.ascontiguousarray(arr)
 
 
-def as_keyframes(times: Any, rotations: Any, scalar_first: bool = False, strict: bool = True) -> Tuple[np.ndarray, np.ndarray]:
+def as_keyframes(
+    times: Any, rotations: Any, scalar_first: bool = False, strict: bool = True
+) -> Tuple[np.ndarray, np.ndarray]:
     """Keyframe ``times`` (see :func:`as_times`) and as many scalar-last ``rotations`` (see
     :func:`as_quats`), one per time.
 

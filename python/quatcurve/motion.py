@@ -34,7 +34,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_order, as_points, as_quats, as_vec3
+from ._convert import as_int, as_order, as_points, as_quats, as_vec3
 from ._curve import _options
 
 __all__ = ["PositionCurve", "RigidMotion", "sweep"]
@@ -95,8 +95,8 @@ class PositionCurve(_Picklable):
         ends at ``points[-1]``)."""
         p = as_points(points, "positions")
         if knots is None:
-            return _make(cls, "position_bspline_uniform", p, int(order), float(t0), float(dt))
-        return _make(cls, "position_bspline_knots", p, int(order), _times1(knots, "knots"))
+            return _make(cls, "position_bspline_uniform", p, as_int(order, "order"), float(t0), float(dt))
+        return _make(cls, "position_bspline_knots", p, as_int(order, "order"), _times1(knots, "knots"))
 
     @classmethod
     def bezier(cls, points: ArrayLike, times: Tuple[float, float] = (0.0, 1.0)) -> "PositionCurve":
@@ -127,8 +127,8 @@ class PositionCurve(_Picklable):
         ``velocities=(v_start, v_end)``.
         """
         va, vb = (None, None) if velocities is None else (as_vec3(velocities[0], "v_start"), as_vec3(velocities[1], "v_end"))
-        return _make(cls, "position_interpolate", _times1(times), as_points(points, "positions"), int(order), str(ends),
-                                                va, vb)
+        return _make(cls, "position_interpolate", _times1(times), as_points(points, "positions"),
+                     as_int(order, "order"), str(ends), va, vb)
 
     @property
     def domain(self) -> Tuple[float, float]:
@@ -164,8 +164,8 @@ class RigidMotion(_Picklable):
         q = as_quats(rotations, "rotations", scalar_first)
         o = _options(frame, extrapolate, keep_signs)
         if knots is None:
-            return _make(cls, "motion_bspline_uniform", p, q, int(order), float(t0), float(dt), **o)
-        return _make(cls, "motion_bspline_knots", p, q, int(order), _times1(knots, "knots"), **o)
+            return _make(cls, "motion_bspline_uniform", p, q, as_int(order, "order"), float(t0), float(dt), **o)
+        return _make(cls, "motion_bspline_knots", p, q, as_int(order, "order"), _times1(knots, "knots"), **o)
 
     @classmethod
     def bezier(cls, positions: ArrayLike, rotations: Any, times: Tuple[float, float] = (0.0, 1.0),
@@ -190,7 +190,7 @@ class RigidMotion(_Picklable):
             if a.shape[0] != 2:
                 raise ValueError(f"{name} must hold 2 rows (start, end), got {a.shape[0]}")
         return _make(cls, "motion_hermite", p[0], p[1], v[0], v[1], q[0], q[1], w[0], w[1], float(times[0]),
-                                          float(times[1]), int(revolutions), **_options(frame, extrapolate, keep_signs))
+                     float(times[1]), as_int(revolutions, "revolutions"), **_options(frame, extrapolate, keep_signs))
 
     @classmethod
     def hermite_spline(cls, times: ArrayLike, positions: ArrayLike, rotations: Any,
@@ -218,7 +218,7 @@ class RigidMotion(_Picklable):
         v = None if velocities is None else as_points(velocities, "velocities")
         w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
         return _make(cls, "motion_interpolate", _times1(times), as_points(positions, "positions"),
-                     as_quats(rotations, "rotations", scalar_first), int(order), v, w,
+                     as_quats(rotations, "rotations", scalar_first), as_int(order, "order"), v, w,
                      **_options(frame, extrapolate, keep_signs))
 
     # -- evaluation ---------------------------------------------------------------------------
