@@ -92,6 +92,8 @@ def test_position_errors_name_the_argument():
         qc.PositionCurve.bspline([[0, 0, 0], [1, 1, 1], [np.nan, 0, 0], [1, 2, 3]])
     with pytest.raises(ValueError, match="times"):
         qc.PositionCurve.cubic_hermite([0, 1, 1], np.zeros((3, 3)), np.zeros((3, 3)))
+    with pytest.raises(TypeError, match="order must be an int"):
+        qc.PositionCurve.bspline(np.zeros((4, 3)), order=3.5)
     c = qc.PositionCurve.bezier([[0, 0, 0], [1, 0, 0]], times=(0, 1))
     with pytest.raises(ValueError, match="outside the domain"):
         c(2.0)
