@@ -19,11 +19,16 @@
 //! * Quaternion arrays crossing this boundary are scalar-last `(x, y, z, w)` rows; the core's
 //!   `Quat` is `{w, x, y, z}`.
 
+mod baselines_py;
+mod dynamics_py;
+mod motion_py;
+
 use std::borrow::Cow;
 use std::sync::Arc;
 use std::time::Instant;
 
-use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::ndarray::Dimension;
+use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::marker::Ungil;
 use pyo3::prelude::*;
@@ -58,6 +63,9 @@ impl<C: Curve> Curve for Shared<C> {
     }
     fn eval_in_domain(&self, t: f64, hint: &mut usize) -> Quat {
         self.0.eval_in_domain(t, hint)
+    }
+    fn breakpoints(&self) -> Vec<f64> {
+        self.0.breakpoints()
     }
 }
 
@@ -111,8 +119,8 @@ pub fn vec3s(arr: &PyReadonlyArray2<'_, f64>, arg: &str) -> PyResult<Vec<Vec3>> 
     Ok(a.rows().into_iter().map(|r| Vec3::new(r[0], r[1], r[2])).collect())
 }
 
-/// A 1-D float array as a slice (copied only when not contiguous).
-pub fn times<'a>(arr: &'a PyReadonlyArray1<'_, f64>) -> Cow<'a, [f64]> {
+/// A float array of any shape as a flat slice in C order (copied only when not C-contiguous).
+pub fn times<'a, D: Dimension>(arr: &'a PyReadonlyArray<'_, f64, D>) -> Cow<'a, [f64]> {
     match arr.as_slice() {
         Ok(s) => Cow::Borrowed(s),
         Err(_) => Cow::Owned(arr.as_array().iter().copied().collect()),
@@ -173,10 +181,7 @@ impl NativeCurve {
         widths: &[usize],
         write: impl Fn(usize, &Kinematics, &mut [&mut [f64]]) + Send + Sync,
     ) -> PyResult<Vec<Bound<'py, PyArrayDyn<f64>>>> {
-        let ts: Cow<[f64]> = match t.as_slice() {
-            Ok(s) => Cow::Borrowed(s),
-            Err(_) => Cow::Owned(t.as_array().iter().copied().collect()),
-        };
+        let ts = times(t);
         let outs: Vec<Bound<'py, PyArrayDyn<f64>>> = widths
             .iter()
             .map(|&w| {
@@ -609,6 +614,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bspline_interpolate, m)?)?;
     m.add_function(wrap_pyfunction!(bspline_fit, m)?)?;
     m.add_function(wrap_pyfunction!(hermite_spline, m)?)?;
+    baselines_py::register(m)?;
+    dynamics_py::register(m)?;
+    motion_py::register(m)?;
     m.add("DETACH_MIN", DETACH_MIN)?;
     Ok(())
 }

@@ -111,6 +111,14 @@ pub trait Curve {
     /// `hint` carries span-search state between calls (start with 0).
     fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> Kinematics;
 
+    /// The times where the curve's pieces join, sorted, first and last the domain ends (default:
+    /// just the ends). The curve is analytic between consecutive break points, which is what
+    /// per-span quadrature and joint-continuity checks ([`crate::dynamics`]) rely on.
+    fn breakpoints(&self) -> Vec<f64> {
+        let (a, b) = self.domain();
+        vec![a, b]
+    }
+
     /// Orientation at `t` inside the domain (may be faster than order-0 kinematics).
     fn eval_in_domain(&self, t: f64, hint: &mut usize) -> Quat {
         self.kinematics_in_domain(t, 0, hint).q
@@ -119,17 +127,7 @@ pub trait Curve {
     /// Checks `t` (index `index` of argument `t`) against the domain; returns the time to
     /// evaluate at and whether it was clamped.
     fn resolve_time(&self, t: f64, index: usize) -> Result<(f64, bool)> {
-        if !t.is_finite() {
-            return Err(Error::NonFinite { arg: "t", index });
-        }
-        let (a, b) = self.domain();
-        if t >= a && t <= b {
-            return Ok((t, false));
-        }
-        match self.extrapolate() {
-            Extrapolate::Clamp => Ok((t.clamp(a, b), true)),
-            Extrapolate::Error => Err(Error::OutOfDomain { arg: "t", index, t, start: a, end: b }),
-        }
+        resolve_time(self.domain(), self.extrapolate(), t, index)
     }
 
     /// Orientation `q(t)`.
@@ -184,7 +182,25 @@ pub trait Curve {
     }
 }
 
-fn check_order(order: usize) -> Result<()> {
+/// Checks `t` (index `index` of argument `t`) against `domain = (a, b)`: `Ok((t, false))` inside,
+/// `Ok((t.clamp(a, b), true))` outside under [`Extrapolate::Clamp`], else an error. Shared by
+/// orientation curves and position paths.
+pub(crate) fn resolve_time(domain: (f64, f64), extrapolate: Extrapolate, t: f64, index: usize) -> Result<(f64, bool)> {
+    if !t.is_finite() {
+        return Err(Error::NonFinite { arg: "t", index });
+    }
+    let (a, b) = domain;
+    if t >= a && t <= b {
+        return Ok((t, false));
+    }
+    match extrapolate {
+        Extrapolate::Clamp => Ok((t.clamp(a, b), true)),
+        Extrapolate::Error => Err(Error::OutOfDomain { arg: "t", index, t, start: a, end: b }),
+    }
+}
+
+/// Derivative orders are 0..=3.
+pub(crate) fn check_order(order: usize) -> Result<()> {
     if order > 3 {
         return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max: 3 });
     }
@@ -509,6 +525,10 @@ impl<B: CumulativeBasis> Curve for CumulativeCurve<B> {
 
     fn extrapolate(&self) -> Extrapolate {
         self.extrapolate
+    }
+
+    fn breakpoints(&self) -> Vec<f64> {
+        self.basis.breakpoints()
     }
 
     #[inline]

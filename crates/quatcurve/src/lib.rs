@@ -55,21 +55,32 @@
 //! ```
 //!
 //! Your own basis: implement [`CumulativeBasis`] (see the Catmull-Rom example in [`basis`]).
+//!
+//! ## Baselines and dynamics
+//! [`baselines`] holds the paper's *comparison* curves — Shoemake's slerp Bézier and spline,
+//! squad, Schlag's slerp B-spline — which are not cumulative but implement the same [`Curve`]
+//! trait (exact derivatives). [`dynamics`] measures any curve: torque `τ = IΩ̇ + Ω × IΩ`,
+//! `∫|Ω̇|²dt`, `∫|τ|²dt`, peaks, and the jumps of `Ω`, `Ω̇` at its [`Curve::breakpoints`].
 
 #![warn(missing_docs)]
 
 mod banded;
+pub mod baselines;
 pub mod basis;
 pub mod bezier;
 pub mod bspline;
 pub mod curve;
+pub mod dynamics;
 pub mod error;
 pub mod fit;
 pub mod hermite;
 pub mod hermite_spline;
 pub mod interpolate;
 pub mod jacobian;
+pub mod motion;
+pub mod position;
 pub mod quat;
+pub mod sweep;
 mod trig;
 
 pub use basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, PiecewiseHermiteBasis, UniformBasis};
@@ -85,4 +96,7 @@ pub use hermite_spline::{catmull_rom_velocities, HermiteSpline};
 pub use banded::Mat3;
 pub use interpolate::{EndCondition, InterpolateOptions, SolveReport};
 pub use jacobian::{CurveJacobian, Jacobian};
+pub use motion::{KeyframeEnd, MotionEnd, MotionKinematics, Pose, RigidMotion};
+pub use position::{PositionEnd, PositionHermiteSpline, PositionBSpline, PositionBezier, PositionCurve, PositionKinematics, PositionPath, UniformPositionBSpline};
 pub use quat::{Quat, Vec3};
+pub use sweep::{sweep, Mesh, SweepOptions};

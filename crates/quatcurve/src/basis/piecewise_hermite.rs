@@ -30,6 +30,10 @@ impl PiecewiseHermiteBasis {
 }
 
 impl CumulativeBasis for PiecewiseHermiteBasis {
+    fn breakpoints(&self) -> Vec<f64> {
+        self.times.clone()
+    }
+
     fn num_controls(&self) -> usize {
         3 * (self.times.len() - 1) + 1
     }
