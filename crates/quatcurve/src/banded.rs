@@ -217,8 +217,9 @@ pub(crate) struct BlockBand<T: Block = Mat3> {
     lo: Vec<usize>,
     hi: Vec<usize>,
     off: Vec<usize>,
+    /// the blocks; after factoring, `L` below the diagonal, `U` above it and the inverse pivot
+    /// blocks on it (the pivots themselves are not needed again)
     data: Vec<T>,
-    dinv: Vec<T>,
 }
 
 impl<T: Block> BlockBand<T> {
@@ -241,7 +242,7 @@ impl<T: Block> BlockBand<T> {
             total += he - l + 1;
         }
         off.push(total);
-        BlockBand { lo, hi, off, data: vec![T::ZERO; total], dinv: vec![T::ZERO; n] }
+        BlockBand { lo, hi, off, data: vec![T::ZERO; total] }
     }
 
     /// Number of block rows.
@@ -268,7 +269,7 @@ impl<T: Block> BlockBand<T> {
         *b = b.add(m);
     }
 
-    /// Diagonal block `(r, r)`.
+    /// Diagonal block `(r, r)` (before [`BlockBand::factor`]; afterwards its inverse pivot).
     #[inline]
     pub(crate) fn diag_block(&self, r: usize) -> &T {
         &self.data[self.off[r] + r - self.lo[r]]
@@ -296,17 +297,17 @@ impl<T: Block> BlockBand<T> {
     pub(crate) fn factor_row(&mut self, r: usize, what: &'static str) -> Result<()> {
         let (lo_r, off_r) = (self.lo[r], self.off[r]);
         for p in lo_r..r {
-            let lrp = self.data[off_r + p - lo_r].mul(&self.dinv[p]);
-            self.data[off_r + p - lo_r] = lrp;
             let (lo_p, hi_p, off_p) = (self.lo[p], self.hi[p], self.off[p]);
+            let lrp = self.data[off_r + p - lo_r].mul(&self.data[off_p + p - lo_p]);
+            self.data[off_r + p - lo_r] = lrp;
             for c in p + 1..=hi_p {
                 let upc = self.data[off_p + c - lo_p];
                 let d = &mut self.data[off_r + c - lo_r];
                 *d = d.sub(&lrp.mul(&upc));
             }
         }
-        let piv = self.data[off_r + r - lo_r];
-        self.dinv[r] = piv.inv().ok_or(Error::NoConvergence { what, iterations: 0, residual: f64::NAN })?;
+        let piv = &mut self.data[off_r + r - lo_r];
+        *piv = piv.inv().ok_or(Error::NoConvergence { what, iterations: 0, residual: f64::NAN })?;
         Ok(())
     }
 
@@ -327,7 +328,7 @@ impl<T: Block> BlockBand<T> {
             for c in r + 1..=hi_r {
                 y -= self.data[off_r + c - lo_r].apply(b[c]);
             }
-            b[r] = self.dinv[r].apply(y);
+            b[r] = self.data[off_r + r - lo_r].apply(y);
         }
     }
 }
