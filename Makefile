@@ -34,6 +34,7 @@ build: venv
 
 test: build
 	cargo test --workspace
+	cargo test -p quatcurve --features rayon --test batch
 	$(PY) -m pytest -q tests/
 
 demo: build
