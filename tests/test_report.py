@@ -28,6 +28,8 @@ def test_index_links_exist(quick_report):
                 "fig5_bspline_cumulative.png", "fig6_bspline_local.png", "multi_revolution_hermite.png"):
         assert fig in links
     assert 'class="fail"' not in page
+    # no f-string placeholder left unformatted in the prose ({name} or {obj.attr})
+    assert not re.findall(r"\{[A-Za-z_][\w.]*\}", page)
     # the paper's claims are stated against the numbers
     assert "Within ±5% for small variations" in page and "Much better when the variations are large" in page
 

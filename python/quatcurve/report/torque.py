@@ -163,7 +163,7 @@ def torque_bezier(ctx: Context) -> Section:
     html = (
         "<p>Random cubic control polygons (4 control rotations, every step exactly the stated physical "
         f"angle about a random axis; in the “long way” setting consecutive control quaternions are more than π/2 apart on S³, "
-        "i.e. physical steps above π kept as generated), {ctx.trials} trials per step size, seeds {ctx.seed}+…; inertia diag(1, 2, 3). "
+        f"i.e. physical steps above π kept as generated), {ctx.trials} trials per step size, seeds {ctx.seed}+…; inertia diag(1, 2, 3). "
         "Our cumulative Bézier (<code>qc.Bezier</code>) against Shoemake's slerp de Casteljau Bézier "
         "(<code>qc.baselines.SlerpBezier</code>) on the same control rotations over t ∈ [0, 1]. "
         "Energies by adaptive Gauss–Legendre (rel. tol. 1e-11 per piece), peaks by dense sampling + refinement. "
