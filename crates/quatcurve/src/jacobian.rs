@@ -461,6 +461,33 @@ mod tests {
     }
 
     #[test]
+    fn orientation_only_blocks_match_finite_differences_and_the_rate_path() {
+        // ORDER = 0 has its own one-pass code: check it at knots (a factor with B̃ = 0) and inside
+        // spans, in both frames, against finite differences and against the θ blocks of order 2.
+        let qs = rots(8, 0.9);
+        let knots = [0.0, 0.0, 0.0, 0.0, 0.6, 1.1, 2.0, 2.4, 3.0, 3.0, 3.0, 3.0];
+        let ts = [0.0, 0.3, 0.6, 1.1, 1.7, 2.4, 3.0];
+        for frame in [Frame::Local, Frame::Global] {
+            let opts = CurveOptions { frame, ..Default::default() };
+            let basis = crate::KnotBasis::new(4, &knots, 8).unwrap();
+            check(basis.clone(), &qs, opts, &ts, 0);
+            let c = CumulativeCurve::from_rotations(basis, &qs, opts).unwrap();
+            for &t in &ts {
+                let (j0, j2) = (c.jacobian(t, 0).unwrap(), c.jacobian(t, 2).unwrap());
+                assert_eq!(j0.indices(), j2.indices());
+                for (a, b) in j0.blocks.iter().zip(&j2.blocks) {
+                    for r in 0..3 {
+                        for col in 0..3 {
+                            assert!((a[0][r][col] - b[0][r][col]).abs() < 1e-13, "t={t}");
+                        }
+                    }
+                    assert_eq!(a[1], m3::ZERO);
+                }
+            }
+        }
+    }
+
+    #[test]
     fn bezier_and_uniform_jacobians_match_finite_differences() {
         let qs = rots(4, 1.2);
         let c = Bezier::new(&qs, (0.0, 2.0), Default::default()).unwrap();
