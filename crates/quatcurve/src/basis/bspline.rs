@@ -12,7 +12,8 @@ pub const MAX_ORDER: usize = 16;
 ///
 /// `B̃_{i,k}(t) = Σ_{j≥i} B_{j,k}(t)`, so on span `t_l ≤ t < t_{l+1}` the factors
 /// `l−k+2 ..= l` are active and `q_{l−k+1}` is the stored prefix. Basis values and derivatives
-/// come from de Boor's recurrence (Piegl & Tiller, *The NURBS Book*, A2.3); derivatives are per
+/// come from de Boor's triangular table (Piegl & Tiller, *The NURBS Book*, A2.2) and the telescoped
+/// derivative `B̃'_{i,k} = (k−1) B_{i,k−1}/(t_{i+k−1} − t_i)`; derivatives are per
 /// unit of the knots' time.
 #[derive(Clone, Debug, PartialEq)]
 pub struct KnotBasis {
