@@ -2,6 +2,8 @@
 //! kernels on `[−π/4, π/4]` (error below 1 ulp there). Falls back to `f64::sin_cos` for
 //! `|x| ≥ 2^19·π/2`, where the two-part reduction would lose accuracy.
 
+#![allow(clippy::excessive_precision)] // fdlibm's constants, digit for digit
+
 const PIO2_HI: f64 = 1.570_796_326_734_125_614_17; // π/2 to 33 bits: n·PIO2_HI is exact for |n| < 2^20
 const PIO2_LO: f64 = 6.077_100_506_506_192_249_32e-11; // π/2 − PIO2_HI
 const TWO_OVER_PI: f64 = core::f64::consts::FRAC_2_PI;
