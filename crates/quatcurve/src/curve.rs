@@ -365,7 +365,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
                 Frame::Global => (qs[i] * qs[i - 1].conj()).log(),
             })
             .collect();
-        Ok(Self::from_increments_unchecked(basis, qs[0], &omegas, qs, opts))
+        Ok(Self::from_increments_unchecked(basis, &omegas, qs, opts))
     }
 
     /// The curve `q_0 · Π exp(ω_i B̃_i)` from its start rotation and increments `ω_i` (S³ units,
@@ -388,38 +388,37 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
                 Frame::Global => Quat::exp(*w) * p,
             });
         }
-        Ok(Self::from_increments_unchecked(basis, q0, omegas, qs, opts))
+        Ok(Self::from_increments_unchecked(basis, omegas, qs, opts))
     }
 
-    pub(crate) fn from_increments_unchecked(basis: B, _q0: Quat, omegas: &[Vec3], qs: Vec<Quat>, opts: CurveOptions) -> Self {
+    pub(crate) fn from_increments_unchecked(basis: B, omegas: &[Vec3], qs: Vec<Quat>, opts: CurveOptions) -> Self {
         // Global: the curve of {q_i} is the inverse of the local curve of {q_i⁻¹}, whose
         // increments are log(q_{i-1} q_i⁻¹) = −ω_i^global.
         let (controls, sign) = match opts.frame {
             Frame::Local => (qs, 1.0),
             Frame::Global => (qs.iter().map(|q| q.conj()).collect(), -1.0),
         };
-        let mut axes = Vec::with_capacity(controls.len());
-        let mut angles = Vec::with_capacity(controls.len());
-        axes.push(Vec3::ZERO);
-        angles.push(0.0);
-        for w in omegas {
-            let w = *w * sign;
-            let th = w.norm();
-            axes.push(if th > 0.0 { w / th } else { Vec3::ZERO });
-            angles.push(th);
-        }
-        CumulativeCurve { basis, controls, axes, angles, frame: opts.frame, extrapolate: opts.extrapolate }
+        let n = controls.len();
+        let mut c = CumulativeCurve {
+            basis,
+            controls: Vec::new(),
+            axes: Vec::with_capacity(n),
+            angles: Vec::with_capacity(n),
+            frame: opts.frame,
+            extrapolate: opts.extrapolate,
+        };
+        c.refill_local_unchecked(controls.into_iter(), omegas.iter().map(|w| *w * sign));
+        c
     }
 
-    /// Solver internals: refills a local-frame curve in place with `controls` (`q_0 .. q_n`) and
-    /// increments `omegas` (`ω_1 .. ω_n`, S³ units), as [`CumulativeCurve::from_increments`] would
-    /// store them, reusing the buffers (no allocation once sized).
+    /// Solver internals: refills the stored local-form data in place with `controls`
+    /// (`q_0 .. q_n`) and increments `omegas` (`ω_1 .. ω_n`, S³ units), reusing the buffers
+    /// (no allocation once sized). Each increment is kept as a unit axis and an angle.
     pub(crate) fn refill_local_unchecked(
         &mut self,
         controls: impl Iterator<Item = Quat>,
         omegas: impl Iterator<Item = Vec3>,
     ) {
-        debug_assert!(self.frame == Frame::Local);
         self.controls.clear();
         self.controls.extend(controls);
         self.axes.clear();

@@ -101,11 +101,11 @@ impl CumulativeCurve<PiecewiseHermiteBasis> {
             omegas.extend([w1, w2, w3]);
         }
         Ok(match opts.frame {
-            Frame::Local => CumulativeCurve::from_increments_unchecked(basis, controls[0], &omegas, controls, opts),
+            Frame::Local => CumulativeCurve::from_increments_unchecked(basis, &omegas, controls, opts),
             Frame::Global => {
                 let inv: Vec<Quat> = controls.iter().map(|q| q.conj()).collect();
                 let neg: Vec<Vec3> = omegas.iter().map(|w| -*w).collect();
-                CumulativeCurve::from_increments_unchecked(basis, inv[0], &neg, inv, opts)
+                CumulativeCurve::from_increments_unchecked(basis, &neg, inv, opts)
             }
         })
     }

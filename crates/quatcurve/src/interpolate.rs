@@ -436,11 +436,11 @@ fn build<B: CumulativeBasis>(sys: &System, basis: B, u: &[Quat], psi: &[Vec3], o
     let n = controls.len();
     let omegas: Vec<Vec3> = (1..n).map(|i| psi[psi_of(sys, i)] * 0.5).collect();
     match opts.frame {
-        Frame::Local => CumulativeCurve::from_increments_unchecked(basis, controls[0], &omegas, controls, opts),
+        Frame::Local => CumulativeCurve::from_increments_unchecked(basis, &omegas, controls, opts),
         Frame::Global => {
             let inv: Vec<Quat> = controls.iter().map(|q| q.conj()).collect();
             let neg: Vec<Vec3> = omegas.iter().map(|w| -*w).collect();
-            CumulativeCurve::from_increments_unchecked(basis, inv[0], &neg, inv, opts)
+            CumulativeCurve::from_increments_unchecked(basis, &neg, inv, opts)
         }
     }
 }
