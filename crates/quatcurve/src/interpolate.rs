@@ -72,31 +72,61 @@ pub struct SolveReport {
     pub max_keyframe_error: f64,
 }
 
+/// What a row imposes (kept small: the solver streams through the rows on every pass).
 #[derive(Clone, Copy, Debug)]
 enum Kind {
-    Key(usize),
-    Rate(usize, Vec3),
+    /// `q(t) = r_j`
+    Key(u32),
+    /// derivative order `d` equals the target [`System::targets`]`[i]`: `Rate(d, i)`
+    Rate(u8, u8),
 }
 
 #[derive(Clone, Copy, Debug)]
 struct Row {
     t: f64,
-    kind: Kind,
     /// The unknown this row is the diagonal of.
-    diag: usize,
+    diag: u32,
+    kind: Kind,
+}
+
+impl Row {
+    fn diag(&self) -> usize {
+        self.diag as usize
+    }
+    /// The derivative order the row constrains.
+    fn order(&self) -> usize {
+        match self.kind {
+            Kind::Key(_) => 0,
+            Kind::Rate(d, _) => d as usize,
+        }
+    }
 }
 
 /// The B-spline basis tabulated at the rows' times: the solver evaluates the curve only there, and
-/// the basis values do not change between Newton iterations.
+/// the basis values do not change between Newton iterations. Stored compactly (the solver streams
+/// through it on every pass): per time only the `order + 1` numbers per active factor that the
+/// rows there need (`B̃` alone at keyframes, `[B̃, dB̃/dt, d²B̃/dt², d³B̃/dt³]` where a rate is
+/// imposed), and without trailing factors whose `B̃` is exactly 0 at a value-only time (identity
+/// factors, as at a knot).
 struct RowBasis {
     num_controls: usize,
     max_active: usize,
     domain: (f64, f64),
     times: Vec<f64>,
-    spans: Vec<ActiveSpan>,
-    /// `max_active` rows `[B̃, dB̃/dt, d²B̃/dt², d³B̃/dt³]` per time, flat (less memory to stream
-    /// through on every residual and Jacobian pass)
-    vals: Vec<[f64; 4]>,
+    spans: Vec<RowSpan>,
+    vals: Vec<f64>,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct RowSpan {
+    /// first active factor
+    first: u32,
+    /// start of this time's numbers in `vals`
+    off: u32,
+    /// number of active factors
+    count: u8,
+    /// highest derivative stored
+    order: u8,
 }
 
 impl RowBasis {
@@ -104,11 +134,9 @@ impl RowBasis {
         let mut times: Vec<f64> = rows.iter().map(|r| r.t).collect();
         times.sort_by(f64::total_cmp);
         times.dedup();
-        let ma = basis.max_active();
         let mut spans = Vec::with_capacity(times.len());
-        let mut vals = Vec::with_capacity(times.len() * ma);
-        let rate_times: Vec<f64> =
-            rows.iter().filter(|r| matches!(r.kind, Kind::Rate(..))).map(|r| r.t).collect();
+        let mut vals = Vec::with_capacity(times.len() * 3);
+        let rate_times: Vec<f64> = rows.iter().filter(|r| r.order() > 0).map(|r| r.t).collect();
         let mut hint = 0;
         let mut buf = [[0.0f64; 4]; 16];
         for &t in &times {
@@ -117,11 +145,24 @@ impl RowBasis {
             let order = if rate_times.contains(&t) { 3 } else { 0 };
             buf.iter_mut().for_each(|b| *b = [0.0; 4]);
             let sp = basis.eval(hint, t, order, &mut buf);
-            debug_assert!(sp.count <= ma);
-            spans.push(sp);
-            vals.extend_from_slice(&buf[..ma]);
+            let mut count = sp.count;
+            while order == 0 && count > 1 && buf[count - 1][0] == 0.0 {
+                count -= 1;
+            }
+            spans.push(RowSpan { first: sp.first as u32, off: vals.len() as u32, count: count as u8, order: order as u8 });
+            for b in &buf[..count] {
+                vals.extend_from_slice(&b[..=order]);
+            }
         }
         RowBasis { num_controls: basis.num_controls(), max_active: basis.max_active(), domain: basis.domain(), times, spans, vals }
+    }
+
+    /// `d^d B̃/dt^d` of active factor `a` at time index `span`.
+    #[inline]
+    fn value(&self, span: usize, a: usize, d: usize) -> f64 {
+        let sp = self.spans[span];
+        let o = sp.order as usize;
+        if d > o { 0.0 } else { self.vals[sp.off as usize + a * (o + 1) + d] }
     }
 }
 
@@ -132,16 +173,17 @@ impl RowBasis {
         let span = self.locate(t, *hint);
         *hint = span;
         let sp = self.spans[span];
+        let count = sp.count as usize;
         let mut cum = [0.0f64; 8];
         cum[0] = if d == 0 { 1.0 } else { 0.0 };
-        for a in 0..sp.count {
-            cum[a + 1] = self.vals[span * self.max_active + a][d];
+        for a in 0..count {
+            cum[a + 1] = self.value(span, a, d);
         }
         let mut w = [0.0f64; 6];
-        for a in 0..=sp.count {
+        for a in 0..=count {
             w[a] = cum[a] - cum[a + 1];
         }
-        (sp.first - 1, w, sp.count + 1)
+        (sp.first as usize - 1, w, count + 1)
     }
 }
 
@@ -165,11 +207,20 @@ impl CumulativeBasis for RowBasis {
         self.times.partition_point(|&x| x < t).min(self.times.len() - 1)
     }
     #[inline]
-    fn eval(&self, span: usize, _t: f64, _order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
+    fn eval(&self, span: usize, _t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
         let sp = self.spans[span];
-        let at = span * self.max_active;
-        out[..sp.count].copy_from_slice(&self.vals[at..at + sp.count]);
-        sp
+        let (count, off) = (sp.count as usize, sp.off as usize);
+        if sp.order == 0 {
+            debug_assert!(order == 0, "only values are tabulated at this time");
+            for (o, &v) in out[..count].iter_mut().zip(&self.vals[off..off + count]) {
+                o[0] = v;
+            }
+        } else {
+            for (a, o) in out[..count].iter_mut().enumerate() {
+                o.copy_from_slice(&self.vals[off + 4 * a..off + 4 * a + 4]);
+            }
+        }
+        ActiveSpan { first: sp.first as usize, count }
     }
 }
 
@@ -183,6 +234,8 @@ struct System {
     /// periodic: sign relating the last keyframe quaternion to the first (±1)
     wrap_sign: f64,
     rows: Vec<Row>,
+    /// the rate rows' targets (physical, body frame)
+    targets: Vec<Vec3>,
     unknown_of: Vec<usize>,
     sign_of: Vec<f64>,
     n_unknowns: usize,
@@ -197,8 +250,8 @@ impl System {
         let t0 = crate::basis::CumulativeBasis::domain(&self.basis).0;
         let mut key_of = vec![0; self.n_unknowns];
         for row in &self.rows {
-            key_of[row.diag] = match row.kind {
-                Kind::Key(j) => j,
+            key_of[row.diag()] = match row.kind {
+                Kind::Key(j) => j as usize,
                 Kind::Rate(..) => if row.t == t0 { 0 } else { m },
             };
         }
@@ -312,13 +365,20 @@ impl CumulativeCurve<KnotBasis> {
     }
 }
 
-/// Derivative orders imposed at one end: `e` conditions.
-fn end_rows(c: EndCondition, e: usize) -> Vec<Kind> {
+/// Derivative orders imposed at one end, `e` conditions: their rows' kinds (targets appended to
+/// `targets`).
+fn end_rows(c: EndCondition, e: usize, targets: &mut Vec<Vec3>) -> Vec<Kind> {
     let list = match c {
-        EndCondition::Clamped(w) => [Kind::Rate(1, w), Kind::Rate(2, Vec3::ZERO)],
-        _ => [Kind::Rate(2, Vec3::ZERO), Kind::Rate(3, Vec3::ZERO)],
+        EndCondition::Clamped(w) => [(1, w), (2, Vec3::ZERO)],
+        _ => [(2, Vec3::ZERO), (3, Vec3::ZERO)],
     };
-    list[..e].to_vec()
+    list[..e]
+        .iter()
+        .map(|&(d, w)| {
+            targets.push(w);
+            Kind::Rate(d, (targets.len() - 1) as u8)
+        })
+        .collect()
 }
 
 fn open_system(times: &[f64], k: usize, start: EndCondition, end: EndCondition) -> Result<System> {
@@ -336,22 +396,25 @@ fn open_system(times: &[f64], k: usize, start: EndCondition, end: EndCondition) 
     knots.extend(std::iter::repeat(tm).take(k));
     let basis = KnotBasis::new(k, &knots, n)?;
     let mut rows = Vec::with_capacity(n);
-    rows.push(Row { t: t0, kind: Kind::Key(0), diag: 0 });
-    for (c, kind) in end_rows(start, e).into_iter().enumerate() {
-        rows.push(Row { t: t0, kind, diag: 1 + c });
+    let mut targets = Vec::new();
+    let key = |t: f64, j: usize, diag: usize| Row { t, diag: diag as u32, kind: Kind::Key(j as u32) };
+    rows.push(key(t0, 0, 0));
+    for (c, kind) in end_rows(start, e, &mut targets).into_iter().enumerate() {
+        rows.push(Row { t: t0, kind, diag: (1 + c) as u32 });
     }
     for j in 1..m {
-        rows.push(Row { t: times[j], kind: Kind::Key(j), diag: j + e });
+        rows.push(key(times[j], j, j + e));
     }
-    for (c, kind) in end_rows(end, e).into_iter().enumerate() {
-        rows.push(Row { t: tm, kind, diag: n - 2 - c });
+    for (c, kind) in end_rows(end, e, &mut targets).into_iter().enumerate() {
+        rows.push(Row { t: tm, kind, diag: (n - 2 - c) as u32 });
     }
-    rows.push(Row { t: tm, kind: Kind::Key(m), diag: n - 1 });
+    rows.push(key(tm, m, n - 1));
     Ok(System {
         basis,
         periodic: false,
         wrap_sign: 1.0,
         rows,
+        targets,
         unknown_of: (0..n).collect(),
         sign_of: vec![1.0; n],
         n_unknowns: n,
@@ -376,7 +439,7 @@ fn periodic_system(times: &[f64], keys: &[Quat], k: usize) -> Result<System> {
     let unknown_of: Vec<usize> = (0..n).map(|i| i % m).collect();
     let sign_of: Vec<f64> = (0..n).map(|i| if i >= m { s.powi((i / m) as i32) } else { 1.0 }).collect();
     let half = k / 2 - 1;
-    let rows = (0..m).map(|j| Row { t: times[j], kind: Kind::Key(j), diag: (j + half) % m }).collect();
+    let rows = (0..m).map(|j| Row { t: times[j], diag: ((j + half) % m) as u32, kind: Kind::Key(j as u32) }).collect();
     // Interleave 0, m−1, 1, m−2, … so that the cyclic band becomes a band.
     let mut pos = vec![0; m];
     let (mut lo, mut hi, mut p) = (0usize, m - 1, 0usize);
@@ -393,29 +456,19 @@ fn periodic_system(times: &[f64], keys: &[Quat], k: usize) -> Result<System> {
         }
         hi -= 1;
     }
-    Ok(System { basis, periodic: true, wrap_sign: s, rows, unknown_of, sign_of, n_unknowns: m, pos })
+    Ok(System { basis, periodic: true, wrap_sign: s, rows, targets: Vec::new(), unknown_of, sign_of, n_unknowns: m, pos })
 }
 
 #[inline]
 fn jac_for(curve: &Work<'_>, row: &Row, hint: &mut usize, jac: &mut Jacobian) -> usize {
-    match row.kind {
-        Kind::Key(_) => {
-            curve.jacobian_in::<0>(row.t, hint, jac);
-            0
-        }
-        Kind::Rate(1, _) => {
-            curve.jacobian_in::<1>(row.t, hint, jac);
-            1
-        }
-        Kind::Rate(2, _) => {
-            curve.jacobian_in::<2>(row.t, hint, jac);
-            2
-        }
-        Kind::Rate(_, _) => {
-            curve.jacobian_in::<3>(row.t, hint, jac);
-            3
-        }
+    let d = row.order();
+    match d {
+        0 => curve.jacobian_in::<0>(row.t, hint, jac),
+        1 => curve.jacobian_in::<1>(row.t, hint, jac),
+        2 => curve.jacobian_in::<2>(row.t, hint, jac),
+        _ => curve.jacobian_in::<3>(row.t, hint, jac),
     }
+    d
 }
 
 fn controls_from(sys: &System, u: &[Quat]) -> Vec<Quat> {
@@ -482,9 +535,10 @@ fn increment_near(a: Quat, b: Quat, phi: Vec3) -> Vec3 {
     } else {
         half.normalized_or_zero()
     };
-    let along = half.dot(axis);
-    let n = ((along - th) / (2.0 * core::f64::consts::PI)).round();
-    axis * (2.0 * (th + 2.0 * core::f64::consts::PI * n))
+    let gap = half.dot(axis) - th;
+    // whole turns towards φ/2 (almost always none)
+    let turns = if gap.abs() < core::f64::consts::PI { 0.0 } else { (gap / core::f64::consts::TAU).round() };
+    axis * (2.0 * (th + core::f64::consts::TAU * turns))
 }
 
 /// `Exp(r/2)` of a physical rotation vector (as [`Quat::from_rotation_vector`], with the crate's
@@ -522,11 +576,12 @@ fn residuals(sys: &System, curve: &Work<'_>, keys: &[Quat], rs: f64, h: f64, f: 
         let r = match row.kind {
             Kind::Key(j) => {
                 let q = curve.eval_in_domain(row.t, &mut hint);
-                let r = small_rotation_vector(q.conj() * keys[j]);
+                let r = small_rotation_vector(q.conj() * keys[j as usize]);
                 key_max = key_max.max(r.norm());
                 r
             }
-            Kind::Rate(d, target) => {
+            Kind::Rate(d, i) => {
+                let (d, target) = (d as usize, sys.targets[i as usize]);
                 let k = curve.kinematics_in_domain(row.t, d, &mut hint);
                 let v = [k.omega, k.omega, k.alpha, k.jerk][d];
                 let r = (target * rs - v) * h.powi(d as i32);
@@ -535,7 +590,7 @@ fn residuals(sys: &System, curve: &Work<'_>, keys: &[Quat], rs: f64, h: f64, f: 
             }
         };
         merit += r.norm_squared();
-        f[sys.pos[row.diag]] = r;
+        f[sys.pos[row.diag()]] = r;
     }
     (merit, key_max, rate_max)
 }
@@ -601,12 +656,8 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
     let mut prof: Vec<(usize, usize)> = (0..sys.n_unknowns).map(|p| (p, p)).collect();
     let mut hint = 0;
     for row in &sys.rows {
-        let d = match row.kind {
-            Kind::Key(_) => 0,
-            Kind::Rate(d, _) => d,
-        };
-        let (first, wts, count) = rb.weights(row.t, &mut hint, d);
-        let r = sys.pos[row.diag];
+        let (first, wts, count) = rb.weights(row.t, &mut hint, row.order());
+        let r = sys.pos[row.diag()];
         // Controls whose basis function vanishes at t (at a knot) have zero blocks: not stored.
         for (a, i) in (first..first + count).enumerate() {
             if wts[a] == 0.0 {
@@ -618,7 +669,7 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
         }
     }
     let mut row_order: Vec<usize> = (0..sys.rows.len()).collect();
-    row_order.sort_by_key(|&i| sys.pos[sys.rows[i].diag]);
+    row_order.sort_by_key(|&i| sys.pos[sys.rows[i].diag()]);
     let mut sv =
         Solver { sys, rb: &rb, band: BlockBand::new(&prof), scalar: BlockBand::new(&prof), jac, row_order, h, plain };
     let finish = |st: State, it: usize, key_max: f64| {
@@ -678,12 +729,12 @@ impl Solver<'_> {
         let mut hint = 0;
         self.scalar.clear();
         for row in &sys.rows {
-            let (d, mut b) = match row.kind {
-                Kind::Key(j) => (0, v[j]),
-                Kind::Rate(d, w) => (d, w * rs),
+            let mut b = match row.kind {
+                Kind::Key(j) => v[j as usize],
+                Kind::Rate(_, i) => sys.targets[i as usize] * rs,
             };
-            let (first, wts, count) = self.rb.weights(row.t, &mut hint, d);
-            let r = sys.pos[row.diag];
+            let (first, wts, count) = self.rb.weights(row.t, &mut hint, row.order());
+            let r = sys.pos[row.diag()];
             for (a, i) in (first..first + count).enumerate() {
                 if wts[a] != 0.0 {
                     self.scalar.add(r, sys.pos[sys.unknown_of[i]], &wts[a]);
@@ -754,7 +805,7 @@ impl Solver<'_> {
                 for &ri in &self.row_order {
                     let row = &sys.rows[ri];
                     let d = jac_for(&curve, row, &mut hint, &mut self.jac);
-                    let r = sys.pos[row.diag];
+                    let r = sys.pos[row.diag()];
                     let hd = h.powi(d as i32);
                     self.band.clear_row(r);
                     for (a, i) in self.jac.indices().enumerate() {
