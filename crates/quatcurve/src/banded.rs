@@ -152,8 +152,26 @@ pub(crate) fn inverse(a: &Mat3) -> Option<Mat3> {
     ])
 }
 
-/// An entry type of [`BlockBand`]: a 3×3 block, or a scalar standing for `s·I` (a scalar system
-/// with three right-hand sides, 9× cheaper).
+/// A 3×3 matrix stored in single precision, row-major: half the memory of [`Mat3`]. As a
+/// [`Block`] its arithmetic is done in `f64` and each stored result rounded once, so a factored
+/// [`BlockBand<Mat3f>`] is the exact factorisation of a matrix within about `1e-7` (relative) of
+/// the one assembled. Meant for Newton iteration matrices, where that perturbs the step, not the
+/// `f64` residual it is driven by, so the limiting accuracy is unchanged.
+pub(crate) type Mat3f = [[f32; 3]; 3];
+
+#[inline(always)]
+fn widen(a: &Mat3f) -> Mat3 {
+    a.map(|r| r.map(f64::from))
+}
+
+/// `a` rounded to single precision.
+#[inline(always)]
+pub(crate) fn narrow(a: &Mat3) -> Mat3f {
+    a.map(|r| r.map(|v| v as f32))
+}
+
+/// An entry type of [`BlockBand`]: a 3×3 block (in double or single precision), or a scalar
+/// standing for `s·I` (a scalar system with three right-hand sides, 9× cheaper).
 pub(crate) trait Block: Copy {
     const ZERO: Self;
     fn mul(&self, o: &Self) -> Self;
@@ -186,6 +204,29 @@ impl Block for Mat3 {
     }
 }
 
+impl Block for Mat3f {
+    const ZERO: Self = [[0.0; 3]; 3];
+    #[inline(always)]
+    fn mul(&self, o: &Self) -> Self {
+        narrow(&mul(&widen(self), &widen(o)))
+    }
+    #[inline(always)]
+    fn sub(&self, o: &Self) -> Self {
+        narrow(&sub(&widen(self), &widen(o)))
+    }
+    #[inline(always)]
+    fn add(&self, o: &Self) -> Self {
+        narrow(&add(&widen(self), &widen(o)))
+    }
+    fn inv(&self) -> Option<Self> {
+        inverse(&widen(self)).map(|i| narrow(&i)).filter(|i| i.iter().flatten().all(|v| v.is_finite()))
+    }
+    #[inline(always)]
+    fn apply(&self, v: Vec3) -> Vec3 {
+        mat_vec(&widen(self), v)
+    }
+}
+
 impl Block for f64 {
     const ZERO: Self = 0.0;
     #[inline(always)]
@@ -215,7 +256,7 @@ impl Block for f64 {
 #[derive(Clone, Debug)]
 pub(crate) struct BlockBand<T: Block = Mat3> {
     lo: Vec<usize>,
-    hi: Vec<usize>,
+    /// row `r` is stored at `off[r] .. off[r + 1]` (columns `lo_r ..= hi_r`)
     off: Vec<usize>,
     /// the blocks; after factoring, `L` below the diagonal, `U` above it and the inverse pivot
     /// blocks on it (the pivots themselves are not needed again)
@@ -242,7 +283,13 @@ impl<T: Block> BlockBand<T> {
             total += he - l + 1;
         }
         off.push(total);
-        BlockBand { lo, hi, off, data: vec![T::ZERO; total] }
+        BlockBand { lo, off, data: vec![T::ZERO; total] }
+    }
+
+    /// Last stored column of row `r`.
+    #[inline(always)]
+    fn hi(&self, r: usize) -> usize {
+        self.lo[r] + (self.off[r + 1] - self.off[r]) - 1
     }
 
     /// Number of block rows.
@@ -258,7 +305,7 @@ impl<T: Block> BlockBand<T> {
     /// Whether block `(r, c)` is inside the stored profile.
     #[inline]
     pub(crate) fn contains(&self, r: usize, c: usize) -> bool {
-        c >= self.lo[r] && c <= self.hi[r]
+        c >= self.lo[r] && c <= self.hi(r)
     }
 
     /// Adds `m` to block `(r, c)`, which must be inside the profile.
@@ -297,7 +344,7 @@ impl<T: Block> BlockBand<T> {
     pub(crate) fn factor_row(&mut self, r: usize, what: &'static str) -> Result<()> {
         let (lo_r, off_r) = (self.lo[r], self.off[r]);
         for p in lo_r..r {
-            let (lo_p, hi_p, off_p) = (self.lo[p], self.hi[p], self.off[p]);
+            let (lo_p, hi_p, off_p) = (self.lo[p], self.hi(p), self.off[p]);
             let lrp = self.data[off_r + p - lo_r].mul(&self.data[off_p + p - lo_p]);
             self.data[off_r + p - lo_r] = lrp;
             for c in p + 1..=hi_p {
@@ -323,7 +370,7 @@ impl<T: Block> BlockBand<T> {
             b[r] = y;
         }
         for r in (0..n).rev() {
-            let (lo_r, hi_r, off_r) = (self.lo[r], self.hi[r], self.off[r]);
+            let (lo_r, hi_r, off_r) = (self.lo[r], self.hi(r), self.off[r]);
             let mut y = b[r];
             for c in r + 1..=hi_r {
                 y -= self.data[off_r + c - lo_r].apply(b[c]);

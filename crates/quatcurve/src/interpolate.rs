@@ -632,7 +632,8 @@ fn transport(sys: &System, st: State, from: &[Quat], to: &[Quat]) -> State {
 struct Solver<'a> {
     sys: &'a System,
     rb: &'a RowBasis,
-    band: BlockBand<m3::Mat3>,
+    /// the Newton matrix, factored (single precision: see [`m3::Mat3f`])
+    band: BlockBand<m3::Mat3f>,
     /// the commutative collocation matrix (scalar entries, three right-hand sides)
     scalar: BlockBand<f64>,
     jac: Jacobian,
@@ -812,7 +813,7 @@ impl Solver<'_> {
                         let c = sys.pos[sys.unknown_of[i]];
                         // outside the profile only controls with a vanishing basis function (zero blocks)
                         if self.band.contains(r, c) {
-                            self.band.add(r, c, &m3::scale(&self.jac.blocks[a][d], hd));
+                            self.band.add(r, c, &m3::narrow(&m3::scale(&self.jac.blocks[a][d], hd)));
                         }
                     }
                     if self.band.factor_row(r, "B-spline interpolation (Newton step)").is_err() {
