@@ -437,6 +437,20 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         (&self.controls, &self.axes, &self.angles)
     }
 
+    /// Solver internals: the stored local-form data to update in place. The caller keeps it
+    /// consistent (unit axes; `q_{i−1} Exp(angle_i · axis_i) = q_i` as rotations).
+    pub(crate) fn raw_parts_mut(&mut self) -> (&mut [Quat], &mut [Vec3], &mut [f64]) {
+        (&mut self.controls, &mut self.axes, &mut self.angles)
+    }
+
+    /// The same stored data over another basis with the same controls and domain (a solver's
+    /// tabulated basis swapped for the real one), in `frame` (the data is the local form of the
+    /// curve's inverse for [`Frame::Global`]) with `extrapolate`.
+    pub(crate) fn with_basis<C: CumulativeBasis>(self, basis: C, frame: Frame, extrapolate: Extrapolate) -> CumulativeCurve<C> {
+        debug_assert_eq!(basis.num_controls(), self.basis.num_controls());
+        CumulativeCurve { basis, controls: self.controls, axes: self.axes, angles: self.angles, frame, extrapolate }
+    }
+
     /// The basis.
     pub fn basis(&self) -> &B {
         &self.basis

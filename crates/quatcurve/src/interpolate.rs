@@ -231,8 +231,6 @@ type Work<'a> = CumulativeCurve<&'a RowBasis>;
 struct System {
     basis: KnotBasis,
     periodic: bool,
-    /// periodic: sign relating the last keyframe quaternion to the first (±1)
-    wrap_sign: f64,
     rows: Vec<Row>,
     /// the rate rows' targets (physical, body frame)
     targets: Vec<Vec3>,
@@ -412,7 +410,6 @@ fn open_system(times: &[f64], k: usize, start: EndCondition, end: EndCondition) 
     Ok(System {
         basis,
         periodic: false,
-        wrap_sign: 1.0,
         rows,
         targets,
         unknown_of: (0..n).collect(),
@@ -456,7 +453,7 @@ fn periodic_system(times: &[f64], keys: &[Quat], k: usize) -> Result<System> {
         }
         hi -= 1;
     }
-    Ok(System { basis, periodic: true, wrap_sign: s, rows, targets: Vec::new(), unknown_of, sign_of, n_unknowns: m, pos })
+    Ok(System { basis, periodic: true, rows, targets: Vec::new(), unknown_of, sign_of, n_unknowns: m, pos })
 }
 
 #[inline]
@@ -471,74 +468,56 @@ fn jac_for(curve: &Work<'_>, row: &Row, hint: &mut usize, jac: &mut Jacobian) ->
     d
 }
 
-fn controls_from(sys: &System, u: &[Quat]) -> Vec<Quat> {
-    (0..sys.unknown_of.len()).map(|i| u[sys.unknown_of[i]] * sys.sign_of[i]).collect()
+/// Number of distinct increments plus one (index 0 unused): a periodic curve's closing increment
+/// `u_{m−1} → ±u_0` is one more than the unknowns' own.
+fn psi_len(sys: &System) -> usize {
+    if sys.periodic { sys.n_unknowns + 1 } else { sys.n_unknowns }
 }
 
-/// Index into the distinct increments `ψ` of the curve's increment `i ≥ 1` (periodic curves
-/// repeat them with period `m`).
-#[inline]
-fn psi_of(sys: &System, i: usize) -> usize {
-    (i - 1) % sys.n_unknowns + 1
-}
-
-/// The curve of unknown controls `u` and distinct physical increments `psi[1..]` (`psi[0]` unused):
-/// control quaternions and increments are both given, so increments may exceed 2π.
-fn build<B: CumulativeBasis>(sys: &System, basis: B, u: &[Quat], psi: &[Vec3], opts: CurveOptions) -> CumulativeCurve<B> {
-    let controls = controls_from(sys, u);
-    let n = controls.len();
-    let omegas: Vec<Vec3> = (1..n).map(|i| psi[psi_of(sys, i)] * 0.5).collect();
-    match opts.frame {
-        Frame::Local => CumulativeCurve::from_increments_unchecked(basis, &omegas, controls, opts),
-        Frame::Global => {
-            let inv: Vec<Quat> = controls.iter().map(|q| q.conj()).collect();
-            let neg: Vec<Vec3> = omegas.iter().map(|w| -*w).collect();
-            CumulativeCurve::from_increments_unchecked(basis, &neg, inv, opts)
-        }
+/// Completes a solver state whose unknown controls (`controls[..n_unknowns]`) are set: the
+/// repeated controls of a periodic curve, then every distinct increment `ω_s` (S³ units) from
+/// `controls[s−1]` to `controls[s]` on the branch nearest `near(s, stored ω_s)`, then the repeated
+/// increments. A state is the solver's curve itself (control quaternions and increments both
+/// stored, so increments may exceed 2π and signs are carried continuously).
+fn complete(sys: &System, c: &mut Work<'_>, near: impl Fn(usize, Vec3) -> Vec3) {
+    let (controls, axes, angles) = c.raw_parts_mut();
+    let nu = sys.n_unknowns;
+    for i in nu..controls.len() {
+        controls[i] = controls[sys.unknown_of[i]] * sys.sign_of[i];
+    }
+    let np = psi_len(sys);
+    for s in 1..np {
+        let w = near(s, axes[s] * angles[s]);
+        (axes[s], angles[s]) = increment_near(controls[s - 1], controls[s], w);
+    }
+    for i in np..axes.len() {
+        let j = (i - 1) % nu + 1;
+        (axes[i], angles[i]) = (axes[j], angles[j]);
     }
 }
 
-/// [`build`] into an existing solver curve (same system), reusing its buffers.
-fn rebuild(sys: &System, curve: &mut Work<'_>, u: &[Quat], psi: &[Vec3]) {
-    let n = sys.unknown_of.len();
-    curve.refill_local_unchecked(
-        (0..n).map(|i| u[sys.unknown_of[i]] * sys.sign_of[i]),
-        (1..n).map(|i| psi[psi_of(sys, i)] * 0.5),
-    );
-}
-
-/// The quaternions an increment `ψ_s` joins: `(u_{s−1}, u_s)`, or `(u_{m−1}, ±u_0)` for the
-/// closing increment of a periodic curve.
+/// The increment `(axis, angle)` (S³ units, `angle ≥ 0`) with `Exp(angle·axis) = a⁻¹ b` as
+/// quaternions on the branch nearest `w`. (`Log` written out: `a⁻¹b = (c, v)`, angle
+/// `atan2(|v|, c)` — scale-free, so no normalisation — about `v/|v|`, shifted by whole turns
+/// towards `w`.)
 #[inline]
-fn psi_ends(sys: &System, u: &[Quat], s: usize) -> (Quat, Quat) {
-    if s == u.len() {
-        (u[s - 1], u[0] * sys.wrap_sign)
-    } else {
-        (u[s - 1], u[s])
-    }
-}
-
-/// The increment `φ'` with `Exp(φ'/2) = a⁻¹ b` (as quaternions) on the branch nearest `φ`.
-/// (`Log` written out: `a⁻¹b = (w, v)`, angle `atan2(|v|, w)` — scale-free, so no normalisation —
-/// about `v/|v|`, shifted by whole turns towards `φ/2`.)
-#[inline]
-fn increment_near(a: Quat, b: Quat, phi: Vec3) -> Vec3 {
+fn increment_near(a: Quat, b: Quat, w: Vec3) -> (Vec3, f64) {
     let q = a.conj() * b;
     let v = q.vec();
     let s = v.norm();
-    let half = phi * 0.5;
     let th = s.atan2(q.w);
     let axis = if s > 1e-300 {
         v / s
     } else if q.w < 0.0 {
         Vec3::new(1.0, 0.0, 0.0) // exactly −1: any axis (as `Quat::log`)
     } else {
-        half.normalized_or_zero()
+        w.normalized_or_zero()
     };
-    let gap = half.dot(axis) - th;
-    // whole turns towards φ/2 (almost always none)
+    let gap = w.dot(axis) - th;
+    // whole turns towards `w` (almost always none)
     let turns = if gap.abs() < core::f64::consts::PI { 0.0 } else { (gap / core::f64::consts::TAU).round() };
-    axis * (2.0 * (th + core::f64::consts::TAU * turns))
+    let angle = th + core::f64::consts::TAU * turns;
+    if angle < 0.0 { (-axis, -angle) } else { (axis, angle) }
 }
 
 /// `Exp(r/2)` of a physical rotation vector (as [`Quat::from_rotation_vector`], with the crate's
@@ -595,11 +574,6 @@ fn residuals(sys: &System, curve: &Work<'_>, keys: &[Quat], rs: f64, h: f64, f: 
     (merit, key_max, rate_max)
 }
 
-/// Number of distinct increments plus one (index 0 unused).
-fn psi_len(sys: &System) -> usize {
-    if sys.periodic { sys.n_unknowns + 1 } else { sys.n_unknowns }
-}
-
 /// Keyframes part-way along the homotopy `s ∈ (0, 1]`: every step `Log(r_{j−1}⁻¹ r_j)` scaled by
 /// `s` (exactly the keyframes at `s = 1`).
 fn scaled_keys(keys: &[Quat], s: f64) -> Vec<Quat> {
@@ -615,18 +589,12 @@ fn scaled_keys(keys: &[Quat], s: f64) -> Vec<Quat> {
 
 /// Moves a solution for keyframes `from` towards keyframes `to`: each control is carried by the
 /// rotation `to_j from_j⁻¹` of the keyframe it belongs to (the curve near a keyframe moves with it).
-fn transport(sys: &System, st: State, from: &[Quat], to: &[Quat]) -> State {
+fn transport(sys: &System, st: &mut Work<'_>, from: &[Quat], to: &[Quat]) {
     let key_of = sys.key_of(from.len() - 1);
-    let (mut u, mut psi) = st;
-    for (s, q) in u.iter_mut().enumerate() {
-        let j = key_of[s];
+    for (q, &j) in st.raw_parts_mut().0.iter_mut().zip(&key_of) {
         *q = to[j] * from[j].conj() * *q;
     }
-    for s in 1..psi.len() {
-        let (a, b) = psi_ends(sys, &u, s);
-        psi[s] = increment_near(a, b, psi[s]);
-    }
-    (u, psi)
+    complete(sys, st, |_, w| w);
 }
 
 struct Solver<'a> {
@@ -640,17 +608,13 @@ struct Solver<'a> {
     /// row indices in matrix order (rows are assembled and factored in that order)
     row_order: Vec<usize>,
     h: f64,
-    plain: CurveOptions,
 }
-
-type State = (Vec<Quat>, Vec<Vec3>);
 
 fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpline, SolveReport)> {
     let m = keys.len() - 1;
     let h = (sys.rows.iter().map(|r| r.t).fold(f64::NEG_INFINITY, f64::max)
         - sys.rows.iter().map(|r| r.t).fold(f64::INFINITY, f64::min))
         / m as f64;
-    let plain = CurveOptions { frame: Frame::Local, keep_signs: true, ..Default::default() };
     let jac = Jacobian::default();
     // Profile of the matrix (in matrix positions).
     let rb = RowBasis::new(&sys.basis, &sys.rows);
@@ -672,9 +636,11 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
     let mut row_order: Vec<usize> = (0..sys.rows.len()).collect();
     row_order.sort_by_key(|&i| sys.pos[sys.rows[i].diag()]);
     let mut sv =
-        Solver { sys, rb: &rb, band: BlockBand::new(&prof), scalar: BlockBand::new(&prof), jac, row_order, h, plain };
-    let finish = |st: State, it: usize, key_max: f64| {
-        let c = build(sys, sys.basis.clone(), &st.0, &st.1, CurveOptions { keep_signs: true, ..opts.curve });
+        Solver { sys, rb: &rb, band: BlockBand::new(&prof), scalar: BlockBand::new(&prof), jac, row_order, h };
+    // The state is the local curve of the (for the global frame: inverted) keyframes, which is
+    // also the stored form of the global curve of the keyframes.
+    let finish = |st: Work<'_>, it: usize, key_max: f64| {
+        let c = st.with_basis(sys.basis.clone(), opts.curve.frame, opts.curve.extrapolate);
         Ok((c, SolveReport { iterations: it, max_keyframe_error: key_max }))
     };
     let start = sv.initial(keys, 1.0)?;
@@ -695,7 +661,7 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
                 let s = stage as f64 / stages as f64;
                 let ks = if last { keys.to_vec() } else { scaled_keys(keys, s) };
                 if stage > 1 {
-                    st = transport(sys, st, &prev, &ks);
+                    transport(sys, &mut st, &prev, &ks);
                 }
                 let tol = if last { opts.tolerance } else { 1e-6 };
                 match sv.newton(&ks, s, st, opts.max_iterations, tol)? {
@@ -715,9 +681,9 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
     Err(Error::NoConvergence { what: "B-spline interpolation", iterations: direct_it, residual: direct_res })
 }
 
-impl Solver<'_> {
+impl<'a> Solver<'a> {
     /// The commutative start: scalar collocation solve on the unwrapped rotation vectors.
-    fn initial(&mut self, keys: &[Quat], rs: f64) -> Result<State> {
+    fn initial(&mut self, keys: &[Quat], rs: f64) -> Result<Work<'a>> {
         let sys = self.sys;
         let (nu, np, m) = (sys.n_unknowns, psi_len(sys), keys.len() - 1);
         let mut v = Vec::with_capacity(keys.len());
@@ -748,52 +714,53 @@ impl Solver<'_> {
         }
         self.scalar.factor("B-spline interpolation (collocation matrix)")?;
         self.scalar.solve(&mut rhs);
-        let p: Vec<Vec3> = (0..nu).map(|s| rhs[sys.pos[s]]).collect();
-        let mut psi = vec![Vec3::ZERO; np];
-        for s in 1..nu {
-            psi[s] = p[s] - p[s - 1];
-        }
-        if sys.periodic {
-            psi[nu] = p[0] + wrap - p[nu - 1];
-        }
+        let p = |s: usize| rhs[sys.pos[s]];
         // Each control relative to its own keyframe (c_s = r_j Exp(P_s − v_j) in the commutative
         // picture), so approximation errors stay local instead of accumulating along the curve;
-        // increments on the branch the linear solve suggests (they may exceed 2π).
+        // increments on the branch the linear solve suggests, ω_s ≈ (P_s − P_{s−1})/2 (they may
+        // exceed 2π).
         let key_of = sys.key_of(m);
-        let u: Vec<Quat> = (0..nu).map(|s| keys[key_of[s]] * exp_rotation_vector(p[s] - v[key_of[s]])).collect();
-        for s in 1..np {
-            let (a, b) = psi_ends(sys, &u, s);
-            psi[s] = increment_near(a, b, psi[s]);
+        let n = sys.unknown_of.len();
+        let mut controls = vec![Quat::IDENTITY; n];
+        for (s, c) in controls.iter_mut().enumerate().take(nu) {
+            *c = keys[key_of[s]] * exp_rotation_vector(p(s) - v[key_of[s]]);
         }
-        Ok((u, psi))
+        let guess: Vec<Vec3> = (1..n)
+            .map(|s| match s {
+                _ if s < nu => (p(s) - p(s - 1)) * 0.5,
+                _ if s < np => (p(0) + wrap - p(nu - 1)) * 0.5,
+                _ => Vec3::ZERO, // repeats: copied by `complete`
+            })
+            .collect();
+        let plain = CurveOptions { frame: Frame::Local, keep_signs: true, ..Default::default() };
+        let mut c = CumulativeCurve::from_increments_unchecked(self.rb, &guess, controls, plain);
+        complete(sys, &mut c, |_, w| w);
+        Ok(c)
     }
 
     /// Newton on the controls (increments follow on their continuous branch) with backtracking.
     /// `Ok(Ok((state, iterations, key error)))` on convergence, `Ok(Err((iterations, key error)))`
     /// when stuck or out of iterations.
     #[allow(clippy::type_complexity)]
-    fn newton(
+    fn newton<'c>(
         &mut self,
         keys: &[Quat],
         rs: f64,
-        st: State,
+        mut curve: Work<'c>,
         max_iterations: usize,
         tol: f64,
-    ) -> Result<core::result::Result<(State, usize, f64), (usize, f64)>> {
+    ) -> Result<core::result::Result<(Work<'c>, usize, f64), (usize, f64)>> {
         let sys = self.sys;
-        let (nu, h, plain) = (sys.n_unknowns, self.h, self.plain);
-        let (mut u, mut psi) = st;
-        let mut curve = build(sys, self.rb, &u, &psi, plain);
+        let (nu, h) = (sys.n_unknowns, self.h);
         let mut cn = curve.clone();
         let mut f = vec![Vec3::ZERO; nu];
         let mut fnew = vec![Vec3::ZERO; nu];
         let (mut merit, mut key_max, mut rate_max) = residuals(sys, &curve, keys, rs, h, &mut f);
         let mut nonmono = 0;
         let mut factored = false;
-        let (mut delta, mut un, mut pn) = (Vec::with_capacity(nu), Vec::with_capacity(nu), Vec::with_capacity(psi.len()));
         for it in 0..=max_iterations {
             if key_max <= tol && rate_max <= tol {
-                return Ok(Ok(((u, psi), it, key_max)));
+                return Ok(Ok((curve, it, key_max)));
             }
             if it == max_iterations || !merit.is_finite() {
                 return Ok(Err((it, key_max)));
@@ -826,9 +793,9 @@ impl Solver<'_> {
                 }
                 factored = true;
             }
-            delta.clear();
-            delta.extend_from_slice(&f);
-            self.band.solve(&mut delta);
+            // the step, in place of the residual (which is not needed again)
+            let delta = &mut f;
+            self.band.solve(delta);
             // Trust region per control: no control turns by more than `CLIP` radians per step.
             const CLIP: f64 = 0.5;
             for d in delta.iter_mut() {
@@ -840,15 +807,15 @@ impl Solver<'_> {
             let mut lambda = 1.0;
             let mut accepted = false;
             for _ in 0..12 {
-                un.clear();
-                un.extend((0..nu).map(|s| u[s] * exp_rotation_vector(delta[sys.pos[s]] * lambda)));
-                pn.clear();
-                pn.extend_from_slice(&psi);
-                for (s, ps) in pn.iter_mut().enumerate().skip(1) {
-                    let (a, b) = psi_ends(sys, &un, s);
-                    *ps = increment_near(a, b, *ps);
+                {
+                    let old = curve.raw_parts().0;
+                    let new = &mut cn.raw_parts_mut().0[..nu];
+                    for (s, q) in new.iter_mut().enumerate() {
+                        *q = old[s] * exp_rotation_vector(delta[sys.pos[s]] * lambda);
+                    }
                 }
-                rebuild(sys, &mut cn, &un, &pn);
+                let (_, axes, angles) = curve.raw_parts();
+                complete(sys, &mut cn, |s, _| axes[s] * angles[s]);
                 let (mn, kn, rn) = residuals(sys, &cn, keys, rs, h, &mut fnew);
                 // Non-monotone acceptance of the full step (a global merit would let one hard
                 // region stall the whole curve); backtrack only when it grows a lot.
@@ -857,8 +824,6 @@ impl Solver<'_> {
                     if mn >= merit {
                         nonmono += 1;
                     }
-                    core::mem::swap(&mut u, &mut un);
-                    core::mem::swap(&mut psi, &mut pn);
                     core::mem::swap(&mut curve, &mut cn);
                     core::mem::swap(&mut f, &mut fnew);
                     merit = mn;
@@ -872,7 +837,7 @@ impl Solver<'_> {
             if !accepted {
                 // No decrease possible: at the round-off floor, or stuck.
                 if key_max <= tol && rate_max <= 1e3 * tol {
-                    return Ok(Ok(((u, psi), it + 1, key_max)));
+                    return Ok(Ok((curve, it + 1, key_max)));
                 }
                 return Ok(Err((it + 1, key_max)));
             }
