@@ -780,7 +780,8 @@ impl<'a> Solver<'a> {
                         let c = sys.pos[sys.unknown_of[i]];
                         // outside the profile only controls with a vanishing basis function (zero blocks)
                         if self.band.contains(r, c) {
-                            self.band.add(r, c, &m3::narrow(&m3::scale(&self.jac.blocks[a][d], hd)));
+                            let b = &self.jac.blocks[a][d];
+                            self.band.add(r, c, &m3::narrow(&if d == 0 { *b } else { m3::scale(b, hd) }));
                         }
                     }
                     if self.band.factor_row(r, "B-spline interpolation (Newton step)").is_err() {

@@ -148,20 +148,22 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
             _ => self.jacobian_in::<3>(t, hint, out),
         }
         out.order = order;
-        if clamped {
-            for b in out.blocks.iter_mut() {
-                b[1] = m3::ZERO;
-                b[2] = m3::ZERO;
-                b[3] = m3::ZERO;
-            }
+        // blocks above the order (and all rate blocks when clamped) are zero
+        let keep = if clamped { 1 } else { order + 1 };
+        for b in out.blocks.iter_mut() {
+            b[keep..].fill(m3::ZERO);
         }
         Ok(())
     }
 
-    /// Jacobian at `t` inside the domain (no checks), for the crate's solvers.
+    /// Jacobian at `t` inside the domain (no checks), for the crate's solvers. Only the blocks
+    /// up to `ORDER` are written (those above hold whatever they held).
     pub(crate) fn jacobian_in<const ORDER: usize>(&self, t: f64, hint: &mut usize, out: &mut Jacobian) {
         let m = self.basis().max_active();
-        if m <= 4 {
+        if ORDER == 0 && m <= 16 {
+            // orientation only: no factor scratch
+            self.jacobian_scratch::<0>(t, hint, out, &mut [], &mut [[0.0; 4]; 16]);
+        } else if m <= 4 {
             self.jacobian_scratch::<ORDER>(t, hint, out, &mut [Factor::default(); 4], &mut [[0.0; 4]; 4]);
         } else if m <= 16 {
             self.jacobian_scratch::<ORDER>(t, hint, out, &mut [Factor::default(); 16], &mut [[0.0; 4]; 16]);
@@ -183,13 +185,13 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         let span = basis.locate(t, *hint);
         *hint = span;
         let ActiveSpan { first, count } = basis.eval(span, t, ORDER, buf);
-        let (_, axes, angles) = self.raw_parts();
-        let fs = &mut fs[..count];
         if ORDER == 0 {
             let p = self.theta_blocks(first, count, buf, out);
             self.global_fix::<ORDER>(first, p, Vec3::ZERO, Vec3::ZERO, out);
             return;
         }
+        let (_, axes, angles) = self.raw_parts();
+        let fs = &mut fs[..count];
         // Forward pass: factor matrices and the running body rates (physical units).
         let (mut om, mut omd, mut omdd) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
         let mut p = Quat::IDENTITY; // product of the active factors
@@ -221,9 +223,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
                 om = f.u + phi * b[1];
             }
         }
-        out.first = first - 1;
-        out.blocks.clear();
-        out.blocks.resize(count + 1, [m3::ZERO; 4]);
+        reset_blocks::<ORDER>(out, first, count);
         // Prefix control: θ moves by (Π A_j)ᵀ δ; the rates do not depend on it.
         out.blocks[0][0] = m3::transpose(&p.to_rotation_matrix());
         for j in 0..count {
@@ -306,9 +306,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     #[inline(always)]
     fn theta_blocks(&self, first: usize, count: usize, buf: &[[f64; 4]], out: &mut Jacobian) -> Quat {
         let (_, axes, angles) = self.raw_parts();
-        out.first = first - 1;
-        out.blocks.clear();
-        out.blocks.resize(count + 1, [m3::ZERO; 4]);
+        reset_blocks::<0>(out, first, count);
         let mut suf = Quat::IDENTITY;
         let mut suf_is_identity = true;
         for j in (0..count).rev() {
@@ -356,6 +354,17 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
             }
             blk[0] = jt;
         }
+    }
+}
+
+/// Sizes `out` for the controls `first − 1 .. first + count` and zeroes their blocks up to
+/// `ORDER` (the others are left as they are: cheaper for the solvers, which read only those).
+#[inline(always)]
+fn reset_blocks<const ORDER: usize>(out: &mut Jacobian, first: usize, count: usize) {
+    out.first = first - 1;
+    out.blocks.resize(count + 1, [m3::ZERO; 4]);
+    for b in out.blocks.iter_mut() {
+        b[..=ORDER].fill(m3::ZERO);
     }
 }
 

@@ -115,18 +115,23 @@ pub(crate) fn knots_in_domain(knots: &[f64], a: f64, b: f64) -> Vec<f64> {
 }
 
 impl<B: CumulativeBasis + ?Sized> CumulativeBasis for &B {
+    #[inline]
     fn num_controls(&self) -> usize {
         (**self).num_controls()
     }
+    #[inline]
     fn domain(&self) -> (f64, f64) {
         (**self).domain()
     }
+    #[inline]
     fn max_active(&self) -> usize {
         (**self).max_active()
     }
+    #[inline]
     fn locate(&self, t: f64, hint: usize) -> usize {
         (**self).locate(t, hint)
     }
+    #[inline]
     fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
         (**self).eval(span, t, order, out)
     }
