@@ -234,14 +234,32 @@ struct System {
     rows: Vec<Row>,
     /// the rate rows' targets (physical, body frame)
     targets: Vec<Vec3>,
-    unknown_of: Vec<usize>,
-    sign_of: Vec<f64>,
     n_unknowns: usize,
-    /// matrix position of each unknown (interleaved for cyclic systems)
-    pos: Vec<usize>,
+    /// periodic: the sign relating the last keyframe quaternion to the first (±1)
+    wrap_sign: f64,
 }
 
 impl System {
+    /// The unknown that control `i` of the B-spline is (periodic curves repeat them: `i mod m`).
+    #[inline]
+    fn unknown_of(&self, i: usize) -> usize {
+        if self.periodic { i % self.n_unknowns } else { i }
+    }
+
+    /// The sign of control `i` relative to its unknown (periodic: `wrap_sign^⌊i/m⌋`).
+    #[inline]
+    fn sign_of(&self, i: usize) -> f64 {
+        if self.periodic && self.wrap_sign < 0.0 && (i / self.n_unknowns) % 2 == 1 { -1.0 } else { 1.0 }
+    }
+
+    /// Matrix position of unknown `s`: periodic systems interleave `0, m−1, 1, m−2, …` so that
+    /// the cyclic band becomes a band.
+    #[inline]
+    fn pos(&self, s: usize) -> usize {
+        let m = self.n_unknowns;
+        if !self.periodic || 2 * s < m { if self.periodic { 2 * s } else { s } } else { 2 * (m - 1 - s) + 1 }
+    }
+
     /// The keyframe each unknown control belongs to (the one of its diagonal row; the end
     /// keyframe for end-condition rows).
     fn key_of(&self, m: usize) -> Vec<usize> {
@@ -412,10 +430,8 @@ fn open_system(times: &[f64], k: usize, start: EndCondition, end: EndCondition) 
         periodic: false,
         rows,
         targets,
-        unknown_of: (0..n).collect(),
-        sign_of: vec![1.0; n],
+        wrap_sign: 1.0,
         n_unknowns: n,
-        pos: (0..n).collect(),
     })
 }
 
@@ -433,27 +449,9 @@ fn periodic_system(times: &[f64], keys: &[Quat], k: usize) -> Result<System> {
         .collect();
     let basis = KnotBasis::new(k, &knots, n)?;
     let s: f64 = if keys[0].dot(keys[m]) < 0.0 { -1.0 } else { 1.0 };
-    let unknown_of: Vec<usize> = (0..n).map(|i| i % m).collect();
-    let sign_of: Vec<f64> = (0..n).map(|i| if i >= m { s.powi((i / m) as i32) } else { 1.0 }).collect();
     let half = k / 2 - 1;
     let rows = (0..m).map(|j| Row { t: times[j], diag: ((j + half) % m) as u32, kind: Kind::Key(j as u32) }).collect();
-    // Interleave 0, m−1, 1, m−2, … so that the cyclic band becomes a band.
-    let mut pos = vec![0; m];
-    let (mut lo, mut hi, mut p) = (0usize, m - 1, 0usize);
-    while lo <= hi {
-        pos[lo] = p;
-        p += 1;
-        if hi != lo {
-            pos[hi] = p;
-            p += 1;
-        }
-        lo += 1;
-        if hi == 0 {
-            break;
-        }
-        hi -= 1;
-    }
-    Ok(System { basis, periodic: true, rows, targets: Vec::new(), unknown_of, sign_of, n_unknowns: m, pos })
+    Ok(System { basis, periodic: true, rows, targets: Vec::new(), n_unknowns: m, wrap_sign: s })
 }
 
 #[inline]
@@ -483,7 +481,7 @@ fn complete(sys: &System, c: &mut Work<'_>, near: impl Fn(usize, Vec3) -> Vec3) 
     let (controls, axes, angles) = c.raw_parts_mut();
     let nu = sys.n_unknowns;
     for i in nu..controls.len() {
-        controls[i] = controls[sys.unknown_of[i]] * sys.sign_of[i];
+        controls[i] = controls[sys.unknown_of(i)] * sys.sign_of(i);
     }
     let np = psi_len(sys);
     for s in 1..np {
@@ -569,7 +567,7 @@ fn residuals(sys: &System, curve: &Work<'_>, keys: &[Quat], rs: f64, h: f64, f: 
             }
         };
         merit += r.norm_squared();
-        f[sys.pos[row.diag()]] = r;
+        f[sys.pos(row.diag())] = r;
     }
     (merit, key_max, rate_max)
 }
@@ -622,19 +620,19 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
     let mut hint = 0;
     for row in &sys.rows {
         let (first, wts, count) = rb.weights(row.t, &mut hint, row.order());
-        let r = sys.pos[row.diag()];
+        let r = sys.pos(row.diag());
         // Controls whose basis function vanishes at t (at a knot) have zero blocks: not stored.
         for (a, i) in (first..first + count).enumerate() {
             if wts[a] == 0.0 {
                 continue;
             }
-            let c = sys.pos[sys.unknown_of[i]];
+            let c = sys.pos(sys.unknown_of(i));
             prof[r].0 = prof[r].0.min(c);
             prof[r].1 = prof[r].1.max(c);
         }
     }
     let mut row_order: Vec<usize> = (0..sys.rows.len()).collect();
-    row_order.sort_by_key(|&i| sys.pos[sys.rows[i].diag()]);
+    row_order.sort_by_key(|&i| sys.pos(sys.rows[i].diag()));
     let mut sv =
         Solver { sys, rb: &rb, band: BlockBand::new(&prof), scalar: BlockBand::new(&prof), jac, row_order, h };
     // The state is the local curve of the (for the global frame: inverted) keyframes, which is
@@ -701,10 +699,10 @@ impl<'a> Solver<'a> {
                 Kind::Rate(_, i) => sys.targets[i as usize] * rs,
             };
             let (first, wts, count) = self.rb.weights(row.t, &mut hint, row.order());
-            let r = sys.pos[row.diag()];
+            let r = sys.pos(row.diag());
             for (a, i) in (first..first + count).enumerate() {
                 if wts[a] != 0.0 {
-                    self.scalar.add(r, sys.pos[sys.unknown_of[i]], &wts[a]);
+                    self.scalar.add(r, sys.pos(sys.unknown_of(i)), &wts[a]);
                 }
                 if sys.periodic && i >= nu {
                     b -= wrap * (wts[a] * (i / nu) as f64);
@@ -714,13 +712,13 @@ impl<'a> Solver<'a> {
         }
         self.scalar.factor("B-spline interpolation (collocation matrix)")?;
         self.scalar.solve(&mut rhs);
-        let p = |s: usize| rhs[sys.pos[s]];
+        let p = |s: usize| rhs[sys.pos(s)];
         // Each control relative to its own keyframe (c_s = r_j Exp(P_s − v_j) in the commutative
         // picture), so approximation errors stay local instead of accumulating along the curve;
         // increments on the branch the linear solve suggests, ω_s ≈ (P_s − P_{s−1})/2 (they may
         // exceed 2π).
         let key_of = sys.key_of(m);
-        let n = sys.unknown_of.len();
+        let n = sys.basis.num_controls();
         let mut controls = vec![Quat::IDENTITY; n];
         for (s, c) in controls.iter_mut().enumerate().take(nu) {
             *c = keys[key_of[s]] * exp_rotation_vector(p(s) - v[key_of[s]]);
@@ -773,11 +771,11 @@ impl<'a> Solver<'a> {
                 for &ri in &self.row_order {
                     let row = &sys.rows[ri];
                     let d = jac_for(&curve, row, &mut hint, &mut self.jac);
-                    let r = sys.pos[row.diag()];
+                    let r = sys.pos(row.diag());
                     let hd = h.powi(d as i32);
                     self.band.clear_row(r);
                     for (a, i) in self.jac.indices().enumerate() {
-                        let c = sys.pos[sys.unknown_of[i]];
+                        let c = sys.pos(sys.unknown_of(i));
                         // outside the profile only controls with a vanishing basis function (zero blocks)
                         if self.band.contains(r, c) {
                             let b = &self.jac.blocks[a][d];
@@ -812,7 +810,7 @@ impl<'a> Solver<'a> {
                     let old = curve.raw_parts().0;
                     let new = &mut cn.raw_parts_mut().0[..nu];
                     for (s, q) in new.iter_mut().enumerate() {
-                        *q = old[s] * exp_rotation_vector(delta[sys.pos[s]] * lambda);
+                        *q = old[s] * exp_rotation_vector(delta[sys.pos(s)] * lambda);
                     }
                 }
                 let (_, axes, angles) = curve.raw_parts();
