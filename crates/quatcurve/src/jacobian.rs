@@ -103,14 +103,27 @@ fn axis_poly(ax: Vec3, p: f64, q: f64) -> Mat3 {
 /// `J_r⁻¹(φ)` for `φ = 2 th · ax` (`th ≥ 0` the S³ angle).
 #[inline(always)]
 pub(crate) fn jr_inv(ax: Vec3, th: f64) -> Mat3 {
-    let q = if th < 0.05 {
+    axis_poly(ax, th, jr_inv_coeff(th))
+}
+
+/// The `[x̂]×²` coefficient `1 − th cot th` of `J_r⁻¹(φ)` for `|φ| = 2 th` (its `[x̂]×`
+/// coefficient is `th`).
+#[inline(always)]
+fn jr_inv_coeff(th: f64) -> f64 {
+    if th < 0.05 {
         let t2 = th * th;
         t2 * (1.0 / 3.0 + t2 * (1.0 / 45.0 + t2 * 2.0 / 945.0))
     } else {
         let (s, c) = crate::trig::sin_cos(th);
         1.0 - th * c / s
-    };
-    axis_poly(ax, th, q)
+    }
+}
+
+/// `(I + p₁K + q₁K²)(I + p₂K + q₂K²) = I + pK + qK²` for `K = [a]×`, `|a| = 1` (so `K³ = −K`):
+/// products of matrices about one axis commute and stay in this form.
+#[inline(always)]
+fn axis_poly_mul(p1: f64, q1: f64, p2: f64, q2: f64) -> (f64, f64) {
+    (p1 + p2 - p1 * q2 - q1 * p2, q1 + q2 + p1 * p2 - q1 * q2)
 }
 
 impl<B: CumulativeBasis> CumulativeCurve<B> {
@@ -318,12 +331,20 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
             let h = th * b0;
             let (s, c) = crate::trig::sin_cos(h);
             let (cp, cq) = jr_coeffs(h, s, c);
-            let rj = m3::scale(&axis_poly(ax, -cp, cq), b0);
-            let d0 = if suf_is_identity { rj } else { m3::mul_tn(&suf.to_rotation_matrix(), &rj) };
-            let jri = jr_inv(ax, th);
+            // λ J_r(λφ) J_r⁻¹(φ)^(±1 transposed): all about the factor's axis, so scalar algebra
+            let qi = jr_inv_coeff(th);
+            let (pp, qp) = axis_poly_mul(-cp, cq, th, qi);
+            let (pm, qm) = axis_poly_mul(-cp, cq, -th, qi);
+            let (plus, minus) = (m3::scale(&axis_poly(ax, pp, qp), b0), m3::scale(&axis_poly(ax, pm, qm), b0));
+            let (plus, minus) = if suf_is_identity {
+                (plus, minus)
+            } else {
+                let st = suf.to_rotation_matrix();
+                (m3::mul_tn(&st, &plus), m3::mul_tn(&st, &minus))
+            };
             let blk = &mut out.blocks;
-            blk[j + 1][0] = m3::add(&blk[j + 1][0], &m3::mul(&d0, &jri));
-            blk[j][0] = m3::sub(&blk[j][0], &m3::mul_nt(&d0, &jri));
+            blk[j + 1][0] = m3::add(&blk[j + 1][0], &plus);
+            blk[j][0] = m3::sub(&blk[j][0], &minus);
             suf = Quat::new(c, ax.x * s, ax.y * s, ax.z * s) * suf;
             suf_is_identity = false;
         }
