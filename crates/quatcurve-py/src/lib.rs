@@ -528,7 +528,7 @@ fn bspline_interpolate<'py>(
     let q = quats(&rotations, "rotations")?;
     let ts = self::times(&times);
     let (s, e) = (end_condition(start, start_w, "start")?, end_condition(end, end_w, "end")?);
-    let o = InterpolateOptions { curve: options(frame, extrapolate, keep_signs)?, max_iterations, tolerance };
+    let o = InterpolateOptions { curve: options(frame, extrapolate, keep_signs)?, max_iterations, tolerance, ..Default::default() };
     let ts_ref: &[f64] = &ts;
     let (c, rep) = maybe_detach(py, ts_ref.len(), || BSpline::interpolate_with(ts_ref, &q, order, s, e, &o)).map_err(err)?;
     let (ctrl, knots) = (quat_rows(py, &c.control_rotations())?, numpy::PyArray1::from_slice(py, c.basis().knots()));

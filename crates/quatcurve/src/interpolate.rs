@@ -55,11 +55,15 @@ pub struct InterpolateOptions {
     pub max_iterations: usize,
     /// Largest keyframe error accepted, radians (default 1e-13).
     pub tolerance: f64,
+    /// Whether large systems (20,000 rows or more) may use a second thread for the solver's
+    /// element-wise passes when the machine has a second core (default `true`). The result is
+    /// bit-for-bit the same either way.
+    pub two_threads: bool,
 }
 
 impl Default for InterpolateOptions {
     fn default() -> Self {
-        InterpolateOptions { curve: CurveOptions::default(), max_iterations: 50, tolerance: 1e-13 }
+        InterpolateOptions { curve: CurveOptions::default(), max_iterations: 50, tolerance: 1e-13, two_threads: true }
     }
 }
 
@@ -237,6 +241,36 @@ struct System {
     n_unknowns: usize,
     /// periodic: the sign relating the last keyframe quaternion to the first (±1)
     wrap_sign: f64,
+    /// whether the solver's element-wise passes run on two threads (see [`two_threads`]; set
+    /// after construction)
+    par: bool,
+}
+
+/// Whether a system of `n` rows is solved with two threads for its element-wise passes
+/// (residuals, updates, the start): when it is large enough to repay the thread (~20 µs) and the
+/// machine has a second core. The sequential parts (factorisation, triangular solves) and the
+/// arithmetic are the same either way, so the result is bit-for-bit the same.
+fn two_threads(n: usize) -> bool {
+    n >= 20_000 && std::thread::available_parallelism().is_ok_and(|p| p.get() >= 2)
+}
+
+/// `(a(), b())`, run on two threads when `par`.
+fn join<A: Send, B: Send>(par: bool, a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
+    if !par {
+        return (a(), b());
+    }
+    std::thread::scope(|scope| {
+        let hb = scope.spawn(b);
+        let ra = a();
+        (ra, hb.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+    })
+}
+
+/// `f(start, chunk)` on the two halves of `v` (on two threads when `par`), returning both results.
+fn for_halves<T: Send, R: Send>(par: bool, v: &mut [T], f: impl Fn(usize, &mut [T]) -> R + Sync) -> (R, R) {
+    let mid = if par { v.len() / 2 } else { v.len() };
+    let (a, b) = v.split_at_mut(mid);
+    join(par, || f(0, a), || f(mid, b))
 }
 
 impl System {
@@ -377,6 +411,7 @@ impl CumulativeCurve<KnotBasis> {
         } else {
             open_system(times, order, conds[0], conds[1])?
         };
+        let sys = System { par: opts.two_threads && two_threads(sys.rows.len()), ..sys };
         solve(&sys, &keys, opts)
     }
 }
@@ -431,6 +466,7 @@ fn open_system(times: &[f64], k: usize, start: EndCondition, end: EndCondition) 
         rows,
         targets,
         wrap_sign: 1.0,
+        par: false,
         n_unknowns: n,
     })
 }
@@ -451,7 +487,7 @@ fn periodic_system(times: &[f64], keys: &[Quat], k: usize) -> Result<System> {
     let s: f64 = if keys[0].dot(keys[m]) < 0.0 { -1.0 } else { 1.0 };
     let half = k / 2 - 1;
     let rows = (0..m).map(|j| Row { t: times[j], diag: ((j + half) % m) as u32, kind: Kind::Key(j as u32) }).collect();
-    Ok(System { basis, periodic: true, rows, targets: Vec::new(), n_unknowns: m, wrap_sign: s })
+    Ok(System { basis, periodic: true, rows, targets: Vec::new(), n_unknowns: m, wrap_sign: s, par: false })
 }
 
 #[inline]
@@ -477,17 +513,26 @@ fn psi_len(sys: &System) -> usize {
 /// `controls[s−1]` to `controls[s]` on the branch nearest `near(s, stored ω_s)`, then the repeated
 /// increments. A state is the solver's curve itself (control quaternions and increments both
 /// stored, so increments may exceed 2π and signs are carried continuously).
-fn complete(sys: &System, c: &mut Work<'_>, near: impl Fn(usize, Vec3) -> Vec3) {
+fn complete(sys: &System, c: &mut Work<'_>, near: impl Fn(usize, Vec3) -> Vec3 + Sync) {
     let (controls, axes, angles) = c.raw_parts_mut();
     let nu = sys.n_unknowns;
     for i in nu..controls.len() {
         controls[i] = controls[sys.unknown_of(i)] * sys.sign_of(i);
     }
     let np = psi_len(sys);
-    for s in 1..np {
-        let w = near(s, axes[s] * angles[s]);
-        (axes[s], angles[s]) = increment_near(controls[s - 1], controls[s], w);
-    }
+    let controls = &*controls;
+    let mid = if sys.par { np / 2 } else { np };
+    let (ax_a, ax_b) = axes[..np].split_at_mut(mid);
+    let (an_a, an_b) = angles[..np].split_at_mut(mid);
+    let increments = |from: usize, ax: &mut [Vec3], an: &mut [f64]| {
+        for (k, (a, t)) in ax.iter_mut().zip(an.iter_mut()).enumerate() {
+            let s = from + k;
+            if s > 0 {
+                (*a, *t) = increment_near(controls[s - 1], controls[s], near(s, *a * *t));
+            }
+        }
+    };
+    join(sys.par, || increments(0, ax_a, an_a), || increments(mid, ax_b, an_b));
     for i in np..axes.len() {
         let j = (i - 1) % nu + 1;
         (axes[i], angles[i]) = (axes[j], angles[j]);
@@ -544,34 +589,6 @@ fn small_rotation_vector(q: Quat) -> Vec3 {
     }
 }
 
-/// Residuals (keyframe errors as rotation vectors, rate errors target − value) and their
-/// weighted merit `Σ |F|²` (rates weighted by `h^d`, `h` the mean keyframe spacing).
-fn residuals(sys: &System, curve: &Work<'_>, keys: &[Quat], rs: f64, h: f64, f: &mut [Vec3]) -> (f64, f64, f64) {
-    let (mut merit, mut key_max, mut rate_max) = (0.0, 0.0f64, 0.0f64);
-    let mut hint = 0;
-    for row in &sys.rows {
-        let r = match row.kind {
-            Kind::Key(j) => {
-                let q = curve.eval_in_domain(row.t, &mut hint);
-                let r = small_rotation_vector(q.conj() * keys[j as usize]);
-                key_max = key_max.max(r.norm());
-                r
-            }
-            Kind::Rate(d, i) => {
-                let (d, target) = (d as usize, sys.targets[i as usize]);
-                let k = curve.kinematics_in_domain(row.t, d, &mut hint);
-                let v = [k.omega, k.omega, k.alpha, k.jerk][d];
-                let r = (target * rs - v) * h.powi(d as i32);
-                rate_max = rate_max.max(r.norm());
-                r
-            }
-        };
-        merit += r.norm_squared();
-        f[sys.pos(row.diag())] = r;
-    }
-    (merit, key_max, rate_max)
-}
-
 /// Keyframes part-way along the homotopy `s ∈ (0, 1]`: every step `Log(r_{j−1}⁻¹ r_j)` scaled by
 /// `s` (exactly the keyframes at `s = 1`).
 fn scaled_keys(keys: &[Quat], s: f64) -> Vec<Quat> {
@@ -605,6 +622,8 @@ struct Solver<'a> {
     jac: Jacobian,
     /// row indices in matrix order (rows are assembled and factored in that order)
     row_order: Vec<usize>,
+    /// each row's time index in the tabulated basis (its span: no search)
+    row_span: Vec<u32>,
     h: f64,
 }
 
@@ -633,8 +652,17 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
     }
     let mut row_order: Vec<usize> = (0..sys.rows.len()).collect();
     row_order.sort_by_key(|&i| sys.pos(sys.rows[i].diag()));
+    let mut hint = 0;
+    let row_span: Vec<u32> = sys
+        .rows
+        .iter()
+        .map(|r| {
+            hint = rb.locate(r.t, hint);
+            hint as u32
+        })
+        .collect();
     let mut sv =
-        Solver { sys, rb: &rb, band: BlockBand::new(&prof), scalar: BlockBand::new(&prof), jac, row_order, h };
+        Solver { sys, rb: &rb, band: BlockBand::new(&prof), scalar: BlockBand::new(&prof), jac, row_order, row_span, h };
     // The state is the local curve of the (for the global frame: inverted) keyframes, which is
     // also the stored form of the global curve of the keyframes.
     let finish = |st: Work<'_>, it: usize, key_max: f64| {
@@ -680,14 +708,57 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
 }
 
 impl<'a> Solver<'a> {
+    /// Residuals in matrix order into `f` (keyframe errors as rotation vectors, rate errors
+    /// target − value) and their weighted merit `Σ |F|²` (rates weighted by `h^d`, `h` the mean
+    /// keyframe spacing), largest keyframe error and largest weighted rate error.
+    fn residuals(&self, curve: &Work<'_>, keys: &[Quat], rs: f64, f: &mut [Vec3]) -> (f64, f64, f64) {
+        let (sys, h) = (self.sys, self.h);
+        let part = |from: usize, out: &mut [Vec3]| {
+            let (mut merit, mut key_max, mut rate_max) = (0.0, 0.0f64, 0.0f64);
+            for (k, out) in out.iter_mut().enumerate() {
+                let ri = self.row_order[from + k];
+                let (row, mut hint) = (&sys.rows[ri], self.row_span[ri] as usize);
+                let r = match row.kind {
+                    Kind::Key(j) => {
+                        let q = curve.eval_in_domain(row.t, &mut hint);
+                        let r = small_rotation_vector(q.conj() * keys[j as usize]);
+                        key_max = key_max.max(r.norm());
+                        r
+                    }
+                    Kind::Rate(d, i) => {
+                        let (d, target) = (d as usize, sys.targets[i as usize]);
+                        let k = curve.kinematics_in_domain(row.t, d, &mut hint);
+                        let v = [k.omega, k.omega, k.alpha, k.jerk][d];
+                        let r = (target * rs - v) * h.powi(d as i32);
+                        rate_max = rate_max.max(r.norm());
+                        r
+                    }
+                };
+                merit += r.norm_squared();
+                *out = r;
+            }
+            (merit, key_max, rate_max)
+        };
+        let (a, b) = for_halves(sys.par, f, part);
+        (a.0 + b.0, a.1.max(b.1), a.2.max(b.2))
+    }
+
     /// The commutative start: scalar collocation solve on the unwrapped rotation vectors.
     fn initial(&mut self, keys: &[Quat], rs: f64) -> Result<Work<'a>> {
         let sys = self.sys;
         let (nu, np, m) = (sys.n_unknowns, psi_len(sys), keys.len() - 1);
-        let mut v = Vec::with_capacity(keys.len());
-        v.push(Vec3::ZERO);
-        for j in 1..keys.len() {
-            v.push(v[j - 1] + (keys[j - 1].conj() * keys[j]).log() * 2.0);
+        // v_j = Σ_{i ≤ j} Log(r_{i−1}⁻¹ r_i): the steps (in parallel), then their running sum
+        let mut v = vec![Vec3::ZERO; keys.len()];
+        for_halves(sys.par, &mut v, |from, out| {
+            for (k, o) in out.iter_mut().enumerate() {
+                let j = from + k;
+                if j > 0 {
+                    *o = (keys[j - 1].conj() * keys[j]).log() * 2.0;
+                }
+            }
+        });
+        for j in 1..v.len() {
+            v[j] = v[j - 1] + v[j];
         }
         let wrap = v[m];
         let mut rhs = vec![Vec3::ZERO; nu];
@@ -720,9 +791,12 @@ impl<'a> Solver<'a> {
         let key_of = sys.key_of(m);
         let n = sys.basis.num_controls();
         let mut controls = vec![Quat::IDENTITY; n];
-        for (s, c) in controls.iter_mut().enumerate().take(nu) {
-            *c = keys[key_of[s]] * exp_rotation_vector(p(s) - v[key_of[s]]);
-        }
+        for_halves(sys.par, &mut controls[..nu], |from, out| {
+            for (k, c) in out.iter_mut().enumerate() {
+                let s = from + k;
+                *c = keys[key_of[s]] * exp_rotation_vector(p(s) - v[key_of[s]]);
+            }
+        });
         let guess: Vec<Vec3> = (1..n)
             .map(|s| match s {
                 _ if s < nu => (p(s) - p(s - 1)) * 0.5,
@@ -753,7 +827,7 @@ impl<'a> Solver<'a> {
         let mut cn = curve.clone();
         let mut f = vec![Vec3::ZERO; nu];
         let mut fnew = vec![Vec3::ZERO; nu];
-        let (mut merit, mut key_max, mut rate_max) = residuals(sys, &curve, keys, rs, h, &mut f);
+        let (mut merit, mut key_max, mut rate_max) = self.residuals(&curve, keys, rs, &mut f);
         let mut nonmono = 0;
         let mut factored = false;
         for it in 0..=max_iterations {
@@ -807,15 +881,17 @@ impl<'a> Solver<'a> {
             let mut accepted = false;
             for _ in 0..12 {
                 {
-                    let old = curve.raw_parts().0;
-                    let new = &mut cn.raw_parts_mut().0[..nu];
-                    for (s, q) in new.iter_mut().enumerate() {
-                        *q = old[s] * exp_rotation_vector(delta[sys.pos(s)] * lambda);
-                    }
+                    let (old, delta) = (curve.raw_parts().0, &*delta);
+                    for_halves(sys.par, &mut cn.raw_parts_mut().0[..nu], |from, new| {
+                        for (k, q) in new.iter_mut().enumerate() {
+                            let s = from + k;
+                            *q = old[s] * exp_rotation_vector(delta[sys.pos(s)] * lambda);
+                        }
+                    });
                 }
                 let (_, axes, angles) = curve.raw_parts();
                 complete(sys, &mut cn, |s, _| axes[s] * angles[s]);
-                let (mn, kn, rn) = residuals(sys, &cn, keys, rs, h, &mut fnew);
+                let (mn, kn, rn) = self.residuals(&cn, keys, rs, &mut fnew);
                 // Non-monotone acceptance of the full step (a global merit would let one hard
                 // region stall the whole curve); backtrack only when it grows a lot.
                 let allow = if lambda == 1.0 { 4.0 } else { 1.0 };

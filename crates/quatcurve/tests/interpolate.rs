@@ -275,3 +275,35 @@ fn bad_input_and_non_convergence_are_errors() {
         other => panic!("expected NoConvergence, got {other:?}"),
     }
 }
+
+/// Large systems use a second thread for the element-wise solver passes (when the machine has a
+/// second core); the curve must be bit-for-bit the one solved on one thread. Covers an open
+/// cubic, a clamped quintic and a closed (sign-flipped seam) cubic.
+#[test]
+fn two_threads_give_the_same_curve_bit_for_bit() {
+    let n = 24_000; // above the two-thread threshold (20,000 rows)
+    let (ts, qs) = keyframes(n, 0.7);
+    let (mut tp, mut qp) = (ts.clone(), qs.clone());
+    tp.push(ts[n - 1] + 0.6);
+    qp.push(-qs[0]);
+    let w = Vec3::new(0.3, -0.2, 0.5);
+    let cases = [
+        (&ts, &qs, 4, EndCondition::Natural, EndCondition::Natural),
+        (&ts, &qs, 5, EndCondition::Clamped(w), EndCondition::Natural),
+        (&tp, &qp, 4, EndCondition::Periodic, EndCondition::Periodic),
+    ];
+    for (t, q, k, s, e) in cases {
+        let solve = |two_threads| {
+            let o = InterpolateOptions { two_threads, ..Default::default() };
+            BSpline::interpolate_with(t, q, k, s, e, &o).unwrap()
+        };
+        let ((a, ra), (b, rb)) = (solve(true), solve(false));
+        assert_eq!(ra, rb, "order {k}");
+        assert_eq!(a.control_rotations(), b.control_rotations(), "order {k}");
+        for &ti in t.iter().step_by(997) {
+            let (ka, kb) = (a.kinematics(ti + 0.1, 2).unwrap(), b.kinematics(ti + 0.1, 2).unwrap());
+            assert_eq!((ka.q, ka.omega, ka.alpha), (kb.q, kb.omega, kb.alpha));
+        }
+        assert!(ra.max_keyframe_error <= 1e-12);
+    }
+}
