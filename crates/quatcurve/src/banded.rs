@@ -7,6 +7,7 @@
 //! interpolation and the normal equations of a least-squares B-spline fit.
 
 use crate::error::{Error, Result};
+use crate::threads::join;
 use crate::quat::Vec3;
 
 /// A 3×3 matrix, row-major.
@@ -331,30 +332,55 @@ impl<T: Block> BlockBand<T> {
         Ok(())
     }
 
-    /// Zeroes the stored blocks of row `r` (to assemble it afresh).
-    #[inline]
-    pub(crate) fn clear_row(&mut self, r: usize) {
-        self.data[self.off[r]..self.off[r + 1]].iter_mut().for_each(|b| *b = T::ZERO);
-    }
-
     /// Step `r` of [`BlockBand::factor`]: eliminates row `r` against the rows above it, which must
     /// have been factored already. Lets a solver assemble and factor row by row while the row is
     /// in cache.
     #[inline]
     pub(crate) fn factor_row(&mut self, r: usize, what: &'static str) -> Result<()> {
-        let (lo_r, off_r) = (self.lo[r], self.off[r]);
-        for p in lo_r..r {
-            let (lo_p, hi_p, off_p) = (self.lo[p], self.hi(p), self.off[p]);
-            let lrp = self.data[off_r + p - lo_r].mul(&self.data[off_p + p - lo_p]);
-            self.data[off_r + p - lo_r] = lrp;
-            for c in p + 1..=hi_p {
-                let upc = self.data[off_p + c - lo_p];
-                let d = &mut self.data[off_r + c - lo_r];
-                *d = d.sub(&lrp.mul(&upc));
+        factor_row_in(&self.lo, &self.off, &mut self.data, r, what)
+    }
+
+    /// Assembles every row (`fill(r, scratch, row)` adds row `r`'s blocks to the zeroed `row`)
+    /// and factors the matrix. With `par`, the rows of the second half are assembled on a
+    /// second thread while the first half is assembled and factored, then factored in turn: the
+    /// same operations in the same order per row, so the same factors bit for bit. `S` is
+    /// per-thread scratch.
+    pub(crate) fn assemble_and_factor<S: Default>(
+        &mut self,
+        par: bool,
+        what: &'static str,
+        fill: impl Fn(usize, &mut S, &mut BandRow<'_, T>) + Sync,
+    ) -> Result<()>
+    where
+        T: Send + Sync,
+    {
+        let n = self.len();
+        let mid = if par { n / 2 } else { n };
+        let (lo, off) = (&self.lo, &self.off);
+        let (head, tail) = self.data.split_at_mut(off[mid]);
+        let assemble = |r: usize, s: &mut S, data: &mut [T], base: usize| {
+            let row = &mut data[off[r] - base..off[r + 1] - base];
+            row.iter_mut().for_each(|b| *b = T::ZERO);
+            fill(r, s, &mut BandRow { lo: lo[r], blocks: row });
+        };
+        let first = || -> Result<()> {
+            let mut s = S::default();
+            for r in 0..mid {
+                assemble(r, &mut s, head, 0);
+                factor_row_in(lo, off, head, r, what)?;
             }
+            Ok(())
+        };
+        let second = || {
+            let mut s = S::default();
+            for r in mid..n {
+                assemble(r, &mut s, tail, off[mid]);
+            }
+        };
+        join(par, first, second).0?;
+        for r in mid..n {
+            self.factor_row(r, what)?;
         }
-        let piv = &mut self.data[off_r + r - lo_r];
-        *piv = piv.inv().ok_or(Error::NoConvergence { what, iterations: 0, residual: f64::NAN })?;
         Ok(())
     }
 
@@ -378,6 +404,47 @@ impl<T: Block> BlockBand<T> {
             b[r] = self.data[off_r + r - lo_r].apply(y);
         }
     }
+}
+
+/// One block row of a [`BlockBand`] being assembled.
+pub(crate) struct BandRow<'a, T> {
+    lo: usize,
+    blocks: &'a mut [T],
+}
+
+impl<T: Block> BandRow<'_, T> {
+    /// Adds `m` to the block in column `c` if it is inside the row's profile (outside it only
+    /// zero blocks belong); returns whether it was.
+    #[inline]
+    pub(crate) fn add(&mut self, c: usize, m: &T) -> bool {
+        match c.checked_sub(self.lo).and_then(|i| self.blocks.get_mut(i)) {
+            Some(b) => {
+                *b = b.add(m);
+                true
+            }
+            None => false,
+        }
+    }
+}
+
+/// Step `r` of the factorisation on the raw storage (see [`BlockBand::factor_row`]).
+#[inline]
+fn factor_row_in<T: Block>(lo: &[usize], off: &[usize], data: &mut [T], r: usize, what: &'static str) -> Result<()> {
+    let hi = |p: usize| lo[p] + (off[p + 1] - off[p]) - 1;
+    let (lo_r, off_r) = (lo[r], off[r]);
+    for p in lo_r..r {
+        let (lo_p, hi_p, off_p) = (lo[p], hi(p), off[p]);
+        let lrp = data[off_r + p - lo_r].mul(&data[off_p + p - lo_p]);
+        data[off_r + p - lo_r] = lrp;
+        for c in p + 1..=hi_p {
+            let upc = data[off_p + c - lo_p];
+            let d = &mut data[off_r + c - lo_r];
+            *d = d.sub(&lrp.mul(&upc));
+        }
+    }
+    let piv = &mut data[off_r + r - lo_r];
+    *piv = piv.inv().ok_or(Error::NoConvergence { what, iterations: 0, residual: f64::NAN })?;
+    Ok(())
 }
 
 #[cfg(test)]

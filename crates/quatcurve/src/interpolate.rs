@@ -33,6 +33,7 @@ use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Fr
 use crate::error::{check_times, Error, Result};
 use crate::jacobian::Jacobian;
 use crate::quat::{Quat, Vec3};
+use crate::threads::{for_halves, join, two_threads};
 
 /// A condition at one end of an interpolating B-spline (see the [module docs](self)).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -241,37 +242,11 @@ struct System {
     n_unknowns: usize,
     /// periodic: the sign relating the last keyframe quaternion to the first (±1)
     wrap_sign: f64,
-    /// whether the solver's element-wise passes run on two threads (see [`two_threads`]; set
-    /// after construction)
+    /// whether the solver's element-wise passes run on two threads (see
+    /// `threads::two_threads`; set after construction)
     par: bool,
 }
 
-/// Whether a system of `n` rows is solved with two threads for its element-wise passes
-/// (residuals, updates, the start): when it is large enough to repay the thread (~20 µs) and the
-/// machine has a second core. The sequential parts (factorisation, triangular solves) and the
-/// arithmetic are the same either way, so the result is bit-for-bit the same.
-fn two_threads(n: usize) -> bool {
-    n >= 20_000 && std::thread::available_parallelism().is_ok_and(|p| p.get() >= 2)
-}
-
-/// `(a(), b())`, run on two threads when `par`.
-fn join<A: Send, B: Send>(par: bool, a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
-    if !par {
-        return (a(), b());
-    }
-    std::thread::scope(|scope| {
-        let hb = scope.spawn(b);
-        let ra = a();
-        (ra, hb.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
-    })
-}
-
-/// `f(start, chunk)` on the two halves of `v` (on two threads when `par`), returning both results.
-fn for_halves<T: Send, R: Send>(par: bool, v: &mut [T], f: impl Fn(usize, &mut [T]) -> R + Sync) -> (R, R) {
-    let mid = if par { v.len() / 2 } else { v.len() };
-    let (a, b) = v.split_at_mut(mid);
-    join(par, || f(0, a), || f(mid, b))
-}
 
 impl System {
     /// The unknown that control `i` of the B-spline is (periodic curves repeat them: `i mod m`).
@@ -619,7 +594,6 @@ struct Solver<'a> {
     band: BlockBand<m3::Mat3f>,
     /// the commutative collocation matrix (scalar entries, three right-hand sides)
     scalar: BlockBand<f64>,
-    jac: Jacobian,
     /// row indices in matrix order (rows are assembled and factored in that order)
     row_order: Vec<usize>,
     /// each row's time index in the tabulated basis (its span: no search)
@@ -632,7 +606,6 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
     let h = (sys.rows.iter().map(|r| r.t).fold(f64::NEG_INFINITY, f64::max)
         - sys.rows.iter().map(|r| r.t).fold(f64::INFINITY, f64::min))
         / m as f64;
-    let jac = Jacobian::default();
     // Profile of the matrix (in matrix positions).
     let rb = RowBasis::new(&sys.basis, &sys.rows);
     let mut prof: Vec<(usize, usize)> = (0..sys.n_unknowns).map(|p| (p, p)).collect();
@@ -662,7 +635,7 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
         })
         .collect();
     let mut sv =
-        Solver { sys, rb: &rb, band: BlockBand::new(&prof), scalar: BlockBand::new(&prof), jac, row_order, row_span, h };
+        Solver { sys, rb: &rb, band: BlockBand::new(&prof), scalar: BlockBand::new(&prof), row_order, row_span, h };
     // The state is the local curve of the (for the global frame: inverted) keyframes, which is
     // also the stored form of the global curve of the keyframes.
     let finish = |st: Work<'_>, it: usize, key_max: f64| {
@@ -840,28 +813,18 @@ impl<'a> Solver<'a> {
             // Near the solution the Jacobian hardly changes: reuse the factorisation (chord step).
             if !(factored && key_max < 1e-6 && rate_max < 1e-6) {
                 // Row by row in matrix order: assemble, then eliminate while the row is in cache.
-                let mut hint = 0;
-                let mut singular = false;
-                for &ri in &self.row_order {
-                    let row = &sys.rows[ri];
-                    let d = jac_for(&curve, row, &mut hint, &mut self.jac);
-                    let r = sys.pos(row.diag());
+                let fill = |r: usize, jac: &mut Jacobian, out: &mut m3::BandRow<'_, m3::Mat3f>| {
+                    let ri = self.row_order[r];
+                    let (row, mut hint) = (&sys.rows[ri], self.row_span[ri] as usize);
+                    let d = jac_for(&curve, row, &mut hint, jac);
                     let hd = h.powi(d as i32);
-                    self.band.clear_row(r);
-                    for (a, i) in self.jac.indices().enumerate() {
-                        let c = sys.pos(sys.unknown_of(i));
+                    for (a, i) in jac.indices().enumerate() {
+                        let b = &jac.blocks[a][d];
                         // outside the profile only controls with a vanishing basis function (zero blocks)
-                        if self.band.contains(r, c) {
-                            let b = &self.jac.blocks[a][d];
-                            self.band.add(r, c, &m3::narrow(&if d == 0 { *b } else { m3::scale(b, hd) }));
-                        }
+                        out.add(sys.pos(sys.unknown_of(i)), &m3::narrow(&if d == 0 { *b } else { m3::scale(b, hd) }));
                     }
-                    if self.band.factor_row(r, "B-spline interpolation (Newton step)").is_err() {
-                        singular = true;
-                        break;
-                    }
-                }
-                if singular {
+                };
+                if self.band.assemble_and_factor(sys.par, "B-spline interpolation (Newton step)", fill).is_err() {
                     return Ok(Err((it + 1, key_max)));
                 }
                 factored = true;

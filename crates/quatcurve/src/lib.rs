@@ -81,6 +81,7 @@ pub mod motion;
 pub mod position;
 pub mod quat;
 pub mod sweep;
+mod threads;
 mod trig;
 
 pub use basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, PiecewiseHermiteBasis, UniformBasis};
