@@ -592,7 +592,7 @@ struct Solver<'a> {
     rb: &'a RowBasis,
     /// the Newton matrix, factored (single precision: see [`m3::Mat3f`])
     band: BlockBand<m3::Mat3f>,
-    /// the commutative collocation matrix (scalar entries, three right-hand sides)
+    /// the commutative collocation matrix (scalar entries, three right-hand sides), factored
     scalar: BlockBand<f64>,
     /// row indices in matrix order (rows are assembled and factored in that order)
     row_order: Vec<usize>,
@@ -636,6 +636,17 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
         .collect();
     let mut sv =
         Solver { sys, rb: &rb, band: BlockBand::new(&prof), scalar: BlockBand::new(&prof), row_order, row_span, h };
+    // the commutative collocation matrix, factored once (the start of every Newton run uses it)
+    sv.scalar.assemble_and_factor(sys.par, "B-spline interpolation (collocation matrix)", |r, _: &mut (), out| {
+        let ri = sv.row_order[r];
+        let row = &sys.rows[ri];
+        let (first, wts, count) = rb.weights(row.t, &mut (sv.row_span[ri] as usize), row.order());
+        for (a, i) in (first..first + count).enumerate() {
+            if wts[a] != 0.0 {
+                out.add(sys.pos(sys.unknown_of(i)), &wts[a]);
+            }
+        }
+    })?;
     // The state is the local curve of the (for the global frame: inverted) keyframes, which is
     // also the stored form of the global curve of the keyframes.
     let finish = |st: Work<'_>, it: usize, key_max: f64| {
@@ -734,27 +745,25 @@ impl<'a> Solver<'a> {
             v[j] = v[j - 1] + v[j];
         }
         let wrap = v[m];
+        // right-hand sides in matrix order (periodic: the controls past the seam are the first
+        // ones continued by whole turns `wrap`)
         let mut rhs = vec![Vec3::ZERO; nu];
-        let mut hint = 0;
-        self.scalar.clear();
-        for row in &sys.rows {
-            let mut b = match row.kind {
-                Kind::Key(j) => v[j as usize],
-                Kind::Rate(_, i) => sys.targets[i as usize] * rs,
-            };
-            let (first, wts, count) = self.rb.weights(row.t, &mut hint, row.order());
-            let r = sys.pos(row.diag());
-            for (a, i) in (first..first + count).enumerate() {
-                if wts[a] != 0.0 {
-                    self.scalar.add(r, sys.pos(sys.unknown_of(i)), &wts[a]);
-                }
-                if sys.periodic && i >= nu {
-                    b -= wrap * (wts[a] * (i / nu) as f64);
+        for_halves(sys.par, &mut rhs, |from, out| {
+            for (k, b) in out.iter_mut().enumerate() {
+                let ri = self.row_order[from + k];
+                let row = &sys.rows[ri];
+                *b = match row.kind {
+                    Kind::Key(j) => v[j as usize],
+                    Kind::Rate(_, i) => sys.targets[i as usize] * rs,
+                };
+                if sys.periodic {
+                    let (first, wts, count) = self.rb.weights(row.t, &mut (self.row_span[ri] as usize), row.order());
+                    for (a, i) in (first..first + count).enumerate().filter(|&(_, i)| i >= nu) {
+                        *b -= wrap * (wts[a] * (i / nu) as f64);
+                    }
                 }
             }
-            rhs[r] = b;
-        }
-        self.scalar.factor("B-spline interpolation (collocation matrix)")?;
+        });
         self.scalar.solve(&mut rhs);
         let p = |s: usize| rhs[sys.pos(s)];
         // Each control relative to its own keyframe (c_s = r_j Exp(P_s − v_j) in the commutative
