@@ -144,11 +144,12 @@ impl RowBasis {
         let rate_times: Vec<f64> = rows.iter().filter(|r| r.order() > 0).map(|r| r.t).collect();
         let mut hint = 0;
         let mut buf = [[0.0f64; 4]; 16];
+        let ma = basis.max_active();
         for &t in &times {
             hint = basis.locate(t, hint);
             // derivatives only where a rate condition needs them (keyframe rows use values only)
             let order = if rate_times.contains(&t) { 3 } else { 0 };
-            buf.iter_mut().for_each(|b| *b = [0.0; 4]);
+            buf[..ma].fill([0.0; 4]);
             let sp = basis.eval(hint, t, order, &mut buf);
             let mut count = sp.count;
             while order == 0 && count > 1 && buf[count - 1][0] == 0.0 {
