@@ -437,6 +437,13 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         (&self.controls, &self.axes, &self.angles)
     }
 
+    /// Solver internals: the local-form curve over `controls` with every increment zero (to be
+    /// filled in through [`CumulativeCurve::raw_parts_mut`]).
+    pub(crate) fn with_zero_increments(basis: B, controls: Vec<Quat>, extrapolate: Extrapolate) -> Self {
+        let n = controls.len();
+        CumulativeCurve { basis, controls, axes: vec![Vec3::ZERO; n], angles: vec![0.0; n], frame: Frame::Local, extrapolate }
+    }
+
     /// Solver internals: the stored local-form data to update in place. The caller keeps it
     /// consistent (unit axes; `q_{i−1} Exp(angle_i · axis_i) = q_i` as rotations).
     pub(crate) fn raw_parts_mut(&mut self) -> (&mut [Quat], &mut [Vec3], &mut [f64]) {

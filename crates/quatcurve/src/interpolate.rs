@@ -135,31 +135,40 @@ struct RowSpan {
 }
 
 impl RowBasis {
-    fn new(basis: &KnotBasis, rows: &[Row]) -> Self {
+    fn new(basis: &KnotBasis, rows: &[Row], par: bool) -> Self {
         let mut times: Vec<f64> = rows.iter().map(|r| r.t).collect();
         times.sort_by(f64::total_cmp);
         times.dedup();
-        let mut spans = Vec::with_capacity(times.len());
-        let mut vals = Vec::with_capacity(times.len() * 3);
         let rate_times: Vec<f64> = rows.iter().filter(|r| r.order() > 0).map(|r| r.t).collect();
-        let mut hint = 0;
-        let mut buf = [[0.0f64; 4]; 16];
-        let ma = basis.max_active();
-        for &t in &times {
-            hint = basis.locate(t, hint);
-            // derivatives only where a rate condition needs them (keyframe rows use values only)
-            let order = if rate_times.contains(&t) { 3 } else { 0 };
-            buf[..ma].fill([0.0; 4]);
-            let sp = basis.eval(hint, t, order, &mut buf);
-            let mut count = sp.count;
-            while order == 0 && count > 1 && buf[count - 1][0] == 0.0 {
-                count -= 1;
+        let tabulate = |times: &[f64]| {
+            let mut spans = Vec::with_capacity(times.len());
+            let mut vals = Vec::with_capacity(times.len() * 3);
+            let mut hint = 0;
+            let mut buf = [[0.0f64; 4]; 16];
+            let ma = basis.max_active();
+            for &t in times {
+                hint = basis.locate(t, hint);
+                // derivatives only where a rate condition needs them (keyframe rows use values only)
+                let order = if rate_times.contains(&t) { 3 } else { 0 };
+                buf[..ma].fill([0.0; 4]);
+                let sp = basis.eval(hint, t, order, &mut buf);
+                let mut count = sp.count;
+                while order == 0 && count > 1 && buf[count - 1][0] == 0.0 {
+                    count -= 1;
+                }
+                spans.push(RowSpan { first: sp.first as u32, off: vals.len() as u32, count: count as u8, order: order as u8 });
+                for b in &buf[..count] {
+                    vals.extend_from_slice(&b[..=order]);
+                }
             }
-            spans.push(RowSpan { first: sp.first as u32, off: vals.len() as u32, count: count as u8, order: order as u8 });
-            for b in &buf[..count] {
-                vals.extend_from_slice(&b[..=order]);
-            }
-        }
+            (spans, vals)
+        };
+        // the two halves of the times (on two threads for large systems), then joined
+        let mid = if par { times.len() / 2 } else { times.len() };
+        let ((mut spans, mut vals), (spans_b, vals_b)) = join(par, || tabulate(&times[..mid]), || tabulate(&times[mid..]));
+        let base = vals.len() as u32;
+        spans.extend(spans_b.into_iter().map(|s| RowSpan { off: s.off + base, ..s }));
+        vals.extend_from_slice(&vals_b);
         RowBasis { num_controls: basis.num_controls(), max_active: basis.max_active(), domain: basis.domain(), times, spans, vals }
     }
 
@@ -608,11 +617,19 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
         - sys.rows.iter().map(|r| r.t).fold(f64::INFINITY, f64::min))
         / m as f64;
     // Profile of the matrix (in matrix positions).
-    let rb = RowBasis::new(&sys.basis, &sys.rows);
-    let mut prof: Vec<(usize, usize)> = (0..sys.n_unknowns).map(|p| (p, p)).collect();
+    let rb = RowBasis::new(&sys.basis, &sys.rows, sys.par);
     let mut hint = 0;
-    for row in &sys.rows {
-        let (first, wts, count) = rb.weights(row.t, &mut hint, row.order());
+    let row_span: Vec<u32> = sys
+        .rows
+        .iter()
+        .map(|r| {
+            hint = rb.locate(r.t, hint);
+            hint as u32
+        })
+        .collect();
+    let mut prof: Vec<(usize, usize)> = (0..sys.n_unknowns).map(|p| (p, p)).collect();
+    for (row, &span) in sys.rows.iter().zip(&row_span) {
+        let (first, wts, count) = rb.weights(row.t, &mut (span as usize), row.order());
         let r = sys.pos(row.diag());
         // Controls whose basis function vanishes at t (at a knot) have zero blocks: not stored.
         for (a, i) in (first..first + count).enumerate() {
@@ -626,15 +643,6 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
     }
     let mut row_order: Vec<usize> = (0..sys.rows.len()).collect();
     row_order.sort_by_key(|&i| sys.pos(sys.rows[i].diag()));
-    let mut hint = 0;
-    let row_span: Vec<u32> = sys
-        .rows
-        .iter()
-        .map(|r| {
-            hint = rb.locate(r.t, hint);
-            hint as u32
-        })
-        .collect();
     let mut sv =
         Solver { sys, rb: &rb, band: BlockBand::new(&prof), scalar: BlockBand::new(&prof), row_order, row_span, h };
     // the commutative collocation matrix, factored once (the start of every Newton run uses it)
@@ -731,7 +739,7 @@ impl<'a> Solver<'a> {
     /// The commutative start: scalar collocation solve on the unwrapped rotation vectors.
     fn initial(&mut self, keys: &[Quat], rs: f64) -> Result<Work<'a>> {
         let sys = self.sys;
-        let (nu, np, m) = (sys.n_unknowns, psi_len(sys), keys.len() - 1);
+        let (nu, m) = (sys.n_unknowns, keys.len() - 1);
         // v_j = Σ_{i ≤ j} Log(r_{i−1}⁻¹ r_i): the steps (in parallel), then their running sum
         let mut v = vec![Vec3::ZERO; keys.len()];
         for_halves(sys.par, &mut v, |from, out| {
@@ -780,16 +788,8 @@ impl<'a> Solver<'a> {
                 *c = keys[key_of[s]] * exp_rotation_vector(p(s) - v[key_of[s]]);
             }
         });
-        let guess: Vec<Vec3> = (1..n)
-            .map(|s| match s {
-                _ if s < nu => (p(s) - p(s - 1)) * 0.5,
-                _ if s < np => (p(0) + wrap - p(nu - 1)) * 0.5,
-                _ => Vec3::ZERO, // repeats: copied by `complete`
-            })
-            .collect();
-        let plain = CurveOptions { frame: Frame::Local, keep_signs: true, ..Default::default() };
-        let mut c = CumulativeCurve::from_increments_unchecked(self.rb, &guess, controls, plain);
-        complete(sys, &mut c, |_, w| w);
+        let mut c = CumulativeCurve::with_zero_increments(self.rb, controls, Default::default());
+        complete(sys, &mut c, |s, _| if s < nu { (p(s) - p(s - 1)) * 0.5 } else { (p(0) + wrap - p(nu - 1)) * 0.5 });
         Ok(c)
     }
 
