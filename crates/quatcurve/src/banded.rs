@@ -180,6 +180,11 @@ pub(crate) trait Block: Copy {
     fn add(&self, o: &Self) -> Self;
     fn inv(&self) -> Option<Self>;
     fn apply(&self, v: Vec3) -> Vec3;
+    /// `self − a·b` (the elimination update; one rounding for single-precision blocks).
+    #[inline(always)]
+    fn sub_mul(&self, a: &Self, b: &Self) -> Self {
+        self.sub(&a.mul(b))
+    }
 }
 
 impl Block for Mat3 {
@@ -225,6 +230,10 @@ impl Block for Mat3f {
     #[inline(always)]
     fn apply(&self, v: Vec3) -> Vec3 {
         mat_vec(&widen(self), v)
+    }
+    #[inline(always)]
+    fn sub_mul(&self, a: &Self, b: &Self) -> Self {
+        narrow(&sub(&widen(self), &mul(&widen(a), &widen(b))))
     }
 }
 
@@ -439,7 +448,7 @@ fn factor_row_in<T: Block>(lo: &[usize], off: &[usize], data: &mut [T], r: usize
         for c in p + 1..=hi_p {
             let upc = data[off_p + c - lo_p];
             let d = &mut data[off_r + c - lo_r];
-            *d = d.sub(&lrp.mul(&upc));
+            *d = d.sub_mul(&lrp, &upc);
         }
     }
     let piv = &mut data[off_r + r - lo_r];
