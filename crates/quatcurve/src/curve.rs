@@ -326,22 +326,29 @@ pub struct CumulativeCurve<B> {
     extrapolate: Extrapolate,
 }
 
-/// Reads `rotations` as unit quaternions: normalised, non-zero, finite, sign-aligned unless asked.
+/// Reads `rotations` as unit quaternions: normalised, non-zero, finite, sign-aligned unless asked
+/// (each the short way from the one before). Errors name the first bad index. Large inputs are
+/// normalised on two threads (see `threads`); the result is the same.
 pub fn normalize_rotations(arg: &'static str, rotations: &[Quat], keep_signs: bool) -> Result<Vec<Quat>> {
-    let mut out: Vec<Quat> = Vec::with_capacity(rotations.len());
-    for (i, q) in rotations.iter().enumerate() {
-        if !q.is_finite() {
-            return Err(Error::NonFinite { arg, index: i });
+    let mut out = vec![Quat::IDENTITY; rotations.len()];
+    let (a, b) = crate::threads::for_halves(crate::threads::two_threads(rotations.len()), &mut out, |from, chunk| {
+        for (k, o) in chunk.iter_mut().enumerate() {
+            let (i, q) = (from + k, rotations[from + k]);
+            if !q.is_finite() {
+                return Err(Error::NonFinite { arg, index: i });
+            }
+            *o = q.try_normalize().ok_or(Error::ZeroQuaternion { arg, index: i })?;
         }
-        let mut u = q.try_normalize().ok_or(Error::ZeroQuaternion { arg, index: i })?;
-        if !keep_signs {
-            if let Some(p) = out.last() {
-                if u.dot(*p) < 0.0 {
-                    u = -u;
-                }
+        Ok(())
+    });
+    a?;
+    b?;
+    if !keep_signs {
+        for i in 1..out.len() {
+            if out[i].dot(out[i - 1]) < 0.0 {
+                out[i] = -out[i];
             }
         }
-        out.push(u);
     }
     Ok(out)
 }

@@ -263,3 +263,29 @@ fn time_outside_the_domain_names_its_index() {
     let msg = e.to_string();
     assert!(msg.contains("t[2]") && msg.contains("4.5") && msg.contains("[0, 4]"), "{msg}");
 }
+
+/// Large inputs are read on two threads: the error still names the first bad index, whichever
+/// half it is in, and signs are still aligned across the halves.
+#[test]
+fn large_inputs_name_the_first_bad_index_and_align_signs() {
+    let n = 30_000;
+    let good: Vec<Quat> = (0..n).map(|i| q(0.001 * i as f64) * if i % 3 == 0 { -1.0 } else { 1.0 }).collect();
+    let c = UniformBSpline::new(4, &good, CurveOptions::default()).unwrap();
+    let ctrl = c.control_rotations();
+    assert!(ctrl.windows(2).all(|w| w[0].dot(w[1]) > 0.0));
+    for (bad, first) in [(vec![25_000, 26_000], 25_000), (vec![7, 29_000], 7), (vec![14_999, 15_000], 14_999)] {
+        let mut r = good.clone();
+        r[bad[0]] = Quat::new(f64::NAN, 0.0, 0.0, 0.0);
+        r[bad[1]] = Quat::new(0.0, 0.0, 0.0, 0.0);
+        match UniformBSpline::new(4, &r, CurveOptions::default()) {
+            Err(Error::NonFinite { index, .. }) => assert_eq!(index, first),
+            other => panic!("{other:?}"),
+        }
+        r[bad[0]] = Quat::new(0.0, 0.0, 0.0, 0.0);
+        r[bad[1]] = Quat::new(f64::NAN, 0.0, 0.0, 0.0);
+        match UniformBSpline::new(4, &r, CurveOptions::default()) {
+            Err(Error::ZeroQuaternion { index, .. }) => assert_eq!(index, first),
+            other => panic!("{other:?}"),
+        }
+    }
+}
