@@ -23,6 +23,15 @@
 //! band) solved by block LU in O(n) per iteration, with a backtracking line search. Control
 //! quaternion signs are carried continuously, so a control step may exceed 180°.
 //!
+//! How it is made fast (100,000 cubic keyframes in about 0.1 s; `cargo bench --bench interp`):
+//! the solver's state is its curve (no copies between representations); the basis is tabulated
+//! once at the rows' times, keeping only the numbers each row needs; near the solution the
+//! factorisation is reused (chord steps); the Newton matrix is stored and factored in single
+//! precision — a perturbed step only, since every residual is evaluated in `f64`, so the keyframe
+//! error reaches the same ~1e-15 rad; and large systems (≥ 20,000 rows, when a second core exists,
+//! [`InterpolateOptions::two_threads`]) run the residual, update and start passes, the tabulation
+//! and the assembly of half the matrix on a second thread, with bit-for-bit the same result.
+//!
 //! Keyframes `q` and `−q` are the same rotation: neighbours are sign-aligned (the short way) unless
 //! `keep_signs`, in which case the S³ path the signs describe is followed.
 
