@@ -676,32 +676,39 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
         Ok((st, it, km)) => return finish(st, it, km),
         Err(fail) => fail,
     };
-    // Fallback for large steps: continuation from (nearly) commutative keyframes to the real ones.
+    // Fallback for large steps: continuation from (nearly) commutative keyframes to the real ones,
+    // every step `Log(r_{j−1}⁻¹ r_j)` scaled by `s`, with adaptive stages: a stage that does not
+    // converge is halved and retried from the last converged state.
     if !sys.periodic {
-        'stages: for stages in [8usize, 32] {
-            let mut total = direct_it;
-            let s1 = 1.0 / stages as f64;
-            let k1 = scaled_keys(keys, s1);
-            let mut st = sv.initial(&k1, s1)?;
-            let mut prev = k1.clone();
-            for stage in 1..=stages {
-                let last = stage == stages;
-                let s = stage as f64 / stages as f64;
-                let ks = if last { keys.to_vec() } else { scaled_keys(keys, s) };
-                if stage > 1 {
-                    transport(sys, &mut st, &prev, &ks);
+        let mut total = direct_it;
+        let (mut done, mut ds) = (0.0f64, 0.125f64);
+        let mut last_ok: Option<(Work<'_>, Vec<Quat>)> = None;
+        while ds >= 1.0 / 512.0 && total <= 20 * opts.max_iterations {
+            let s = (done + ds).min(1.0);
+            let last = s == 1.0;
+            let ks = if last { keys.to_vec() } else { scaled_keys(keys, s) };
+            let st = match &last_ok {
+                None => sv.initial(&ks, s)?,
+                Some((prev, prev_keys)) => {
+                    let mut st = prev.clone();
+                    transport(sys, &mut st, prev_keys, &ks);
+                    st
                 }
-                let tol = if last { opts.tolerance } else { 1e-6 };
-                match sv.newton(&ks, s, st, opts.max_iterations, tol)? {
-                    Ok((next, it, km)) => {
-                        total += it;
-                        if last {
-                            return finish(next, total, km);
-                        }
-                        st = next;
-                        prev = ks;
+            };
+            let tol = if last { opts.tolerance } else { 1e-6 };
+            match sv.newton(&ks, s, st, opts.max_iterations, tol)? {
+                Ok((next, it, km)) => {
+                    total += it;
+                    if last {
+                        return finish(next, total, km);
                     }
-                    Err(_) => continue 'stages,
+                    last_ok = Some((next, ks));
+                    done = s;
+                    ds = (ds * 1.5).min(0.25);
+                }
+                Err((it, _)) => {
+                    total += it;
+                    ds *= 0.5;
                 }
             }
         }
@@ -822,6 +829,7 @@ impl<'a> Solver<'a> {
         let (mut merit, mut key_max, mut rate_max) = self.residuals(&curve, keys, rs, &mut f);
         let mut nonmono = 0;
         let mut factored = false;
+        let mut key_max_earlier = key_max;
         for it in 0..=max_iterations {
             if key_max <= tol && rate_max <= tol {
                 return Ok(Ok((curve, it, key_max)));
@@ -890,6 +898,14 @@ impl<'a> Solver<'a> {
                     break;
                 }
                 lambda *= 0.5;
+            }
+            if accepted && it % 10 == 9 {
+                // Stalled: not even halving the keyframe error in ten iterations (the
+                // continuation does better from here).
+                if key_max > 0.5 * key_max_earlier {
+                    return Ok(Err((it + 1, key_max)));
+                }
+                key_max_earlier = key_max;
             }
             if !accepted {
                 // No decrease possible: at the round-off floor, or stuck.

@@ -307,3 +307,35 @@ fn two_threads_give_the_same_curve_bit_for_bit() {
         assert!(ra.max_keyframe_error <= 1e-12);
     }
 }
+
+/// 10,000 random-axis steps of up to about 150° (components uniform in ±1.5 rad): the direct
+/// Newton iteration stalls somewhere and the adaptive continuation (stages halved where they
+/// fail) takes over.
+#[test]
+fn hard_random_steps_converge_through_the_continuation() {
+    let mut s = 0x9E37_79B9_7F4A_7C15u64;
+    let mut next = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let (mut t, mut q) = (0.0, Quat::IDENTITY);
+    let (mut ts, mut qs) = (Vec::new(), Vec::new());
+    for _ in 0..10000 {
+        ts.push(t);
+        qs.push(q);
+        t += 0.5 + 0.4 * next();
+        q = q * Quat::from_rotation_vector(Vec3::new(next(), next(), next()) * 3.0);
+    }
+    let largest = qs.windows(2).map(|w| angle_between(w[0], w[1])).fold(0.0, f64::max);
+    assert!(largest > 130f64.to_radians(), "largest step {largest}");
+    let (c, rep) = BSpline::interpolate_with(&ts, &qs, 4, EndCondition::Natural, EndCondition::Natural, &Default::default())
+        .unwrap();
+    // more iterations than a direct solve takes: the continuation ran
+    assert!(rep.max_keyframe_error <= 1e-12 && rep.iterations > 10, "{rep:?}");
+    for (t, q) in ts.iter().zip(&qs) {
+        assert!(angle_between(c.eval(*t).unwrap(), *q) <= 1e-12);
+    }
+    assert!(c.kinematics(ts[0], 2).unwrap().alpha.norm() < 1e-9);
+}
