@@ -899,8 +899,8 @@ impl<'a> Solver<'a> {
                 }
                 lambda *= 0.5;
             }
-            if accepted && it % 10 == 9 {
-                // Stalled: not even halving the keyframe error in ten iterations (the
+            if accepted && it % 20 == 19 {
+                // Stalled: not even halving the keyframe error in twenty iterations (the
                 // continuation does better from here).
                 if key_max > 0.5 * key_max_earlier {
                     return Ok(Err((it + 1, key_max)));
