@@ -266,7 +266,6 @@ struct System {
     par: bool,
 }
 
-
 impl System {
     /// The unknown that control `i` of the B-spline is (periodic curves repeat them: `i mod m`).
     #[inline]
