@@ -349,41 +349,44 @@ impl<T: Block> BlockBand<T> {
         factor_row_in(&self.lo, &self.off, &mut self.data, r, what)
     }
 
-    /// Assembles every row (`fill(r, scratch, row)` adds row `r`'s blocks to the zeroed `row`)
-    /// and factors the matrix. With `par`, the rows of the second half are assembled on a
-    /// second thread while the first half is assembled and factored, then factored in turn: the
-    /// same operations in the same order per row, so the same factors bit for bit. `S` is
-    /// per-thread scratch.
-    pub(crate) fn assemble_and_factor<S: Default>(
+    /// Assembles every row (`fill(r, scratch, row)` adds row `r`'s blocks to the zeroed `row`
+    /// and returns `results[r]`, whatever else the caller computes on the way) and factors the
+    /// matrix. With `par`, the rows of the second half are assembled on a second thread while
+    /// the first half is assembled and factored, then factored in turn: the same operations in
+    /// the same order per row, so the same factors bit for bit. `S` is per-thread scratch.
+    pub(crate) fn assemble_and_factor<S: Default, R: Send>(
         &mut self,
         par: bool,
         what: &'static str,
-        fill: impl Fn(usize, &mut S, &mut BandRow<'_, T>) + Sync,
+        results: &mut [R],
+        fill: impl Fn(usize, &mut S, &mut BandRow<'_, T>) -> R + Sync,
     ) -> Result<()>
     where
         T: Send + Sync,
     {
         let n = self.len();
+        debug_assert_eq!(results.len(), n);
         let mid = if par { n / 2 } else { n };
         let (lo, off) = (&self.lo, &self.off);
         let (head, tail) = self.data.split_at_mut(off[mid]);
+        let (res_head, res_tail) = results.split_at_mut(mid);
         let assemble = |r: usize, s: &mut S, data: &mut [T], base: usize| {
             let row = &mut data[off[r] - base..off[r + 1] - base];
             row.iter_mut().for_each(|b| *b = T::ZERO);
-            fill(r, s, &mut BandRow { lo: lo[r], blocks: row });
+            fill(r, s, &mut BandRow { lo: lo[r], blocks: row })
         };
         let first = || -> Result<()> {
             let mut s = S::default();
-            for r in 0..mid {
-                assemble(r, &mut s, head, 0);
+            for (r, res) in res_head.iter_mut().enumerate() {
+                *res = assemble(r, &mut s, head, 0);
                 factor_row_in(lo, off, head, r, what)?;
             }
             Ok(())
         };
         let second = || {
             let mut s = S::default();
-            for r in mid..n {
-                assemble(r, &mut s, tail, off[mid]);
+            for (k, res) in res_tail.iter_mut().enumerate() {
+                *res = assemble(mid + k, &mut s, tail, off[mid]);
             }
         };
         join(par, first, second).0?;

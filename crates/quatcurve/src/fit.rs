@@ -279,12 +279,11 @@ fn lm(basis: &KnotBasis, pb: &Problem, opts: &FitOptions) -> Result<(Vec<Quat>, 
             let mut hint = 0;
             for (s, &t) in pb.times.iter().enumerate() {
                 let order = if pb.gyro.is_some() { 1 } else { 0 };
-                if order == 1 {
-                    curve.jacobian_in::<1>(t, &mut hint, &mut jac);
+                let q = if order == 1 {
+                    curve.jacobian_in::<1>(t, &mut hint, &mut jac)
                 } else {
-                    curve.jacobian_in::<0>(t, &mut hint, &mut jac);
-                }
-                let q = curve.eval_in_domain(t, &mut hint.clone());
+                    curve.jacobian_in::<0>(t, &mut hint, &mut jac)
+                };
                 let r = (q.conj() * pb.ys[s]).to_rotation_vector();
                 // dr = −J_l⁻¹(r) dθ ; J_l⁻¹ = J_r⁻¹ᵀ
                 let th = 0.5 * r.norm();

@@ -483,16 +483,17 @@ fn periodic_system(times: &[f64], keys: &[Quat], k: usize) -> Result<System> {
     Ok(System { basis, periodic: true, rows, targets: Vec::new(), n_unknowns: m, wrap_sign: s, par: false })
 }
 
+/// The Jacobian blocks of `row` (up to its derivative order, returned with the orientation).
 #[inline]
-fn jac_for(curve: &Work<'_>, row: &Row, hint: &mut usize, jac: &mut Jacobian) -> usize {
+fn jac_for(curve: &Work<'_>, row: &Row, hint: &mut usize, jac: &mut Jacobian) -> (usize, Quat) {
     let d = row.order();
-    match d {
+    let q = match d {
         0 => curve.jacobian_in::<0>(row.t, hint, jac),
         1 => curve.jacobian_in::<1>(row.t, hint, jac),
         2 => curve.jacobian_in::<2>(row.t, hint, jac),
         _ => curve.jacobian_in::<3>(row.t, hint, jac),
-    }
-    d
+    };
+    (d, q)
 }
 
 /// Number of distinct increments plus one (index 0 unused): a periodic curve's closing increment
@@ -654,7 +655,8 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
     let mut sv =
         Solver { sys, rb: &rb, band: BlockBand::new(&prof), scalar: BlockBand::new(&prof), row_order, row_span, h };
     // the commutative collocation matrix, factored once (the start of every Newton run uses it)
-    sv.scalar.assemble_and_factor(sys.par, "B-spline interpolation (collocation matrix)", |r, _: &mut (), out| {
+    let mut none = vec![(); sys.n_unknowns];
+    sv.scalar.assemble_and_factor(sys.par, "B-spline interpolation (collocation matrix)", &mut none, |r, _: &mut (), out| {
         let ri = sv.row_order[r];
         let row = &sys.rows[ri];
         let (first, wts, count) = rb.weights(row.t, &mut (sv.row_span[ri] as usize), row.order());
@@ -716,39 +718,79 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
 }
 
 impl<'a> Solver<'a> {
-    /// Residuals in matrix order into `f` (keyframe errors as rotation vectors, rate errors
-    /// target − value) and their weighted merit `Σ |F|²` (rates weighted by `h^d`, `h` the mean
-    /// keyframe spacing), largest keyframe error and largest weighted rate error.
-    fn residuals(&self, curve: &Work<'_>, keys: &[Quat], rs: f64, f: &mut [Vec3]) -> (f64, f64, f64) {
-        let (sys, h) = (self.sys, self.h);
-        let part = |from: usize, out: &mut [Vec3]| {
+    /// The residual of the row at matrix position `r` (keyframe error as a rotation vector, or
+    /// rate error target − value weighted by `h^d`, `h` the mean keyframe spacing); `q` the
+    /// orientation there when already known.
+    #[inline]
+    fn residual(&self, curve: &Work<'_>, r: usize, q: Option<Quat>, keys: &[Quat], rs: f64) -> Vec3 {
+        let (sys, ri) = (self.sys, self.row_order[r]);
+        let (row, mut hint) = (&sys.rows[ri], self.row_span[ri] as usize);
+        match row.kind {
+            Kind::Key(j) => {
+                let q = q.unwrap_or_else(|| curve.eval_in_domain(row.t, &mut hint));
+                small_rotation_vector(q.conj() * keys[j as usize])
+            }
+            Kind::Rate(d, i) => {
+                let (d, target) = (d as usize, sys.targets[i as usize]);
+                let k = curve.kinematics_in_domain(row.t, d, &mut hint);
+                let v = [k.omega, k.omega, k.alpha, k.jerk][d];
+                (target * rs - v) * self.h.powi(d as i32)
+            }
+        }
+    }
+
+    /// The merit `Σ |F|²` of residuals `f` (matrix order), the largest keyframe error and the
+    /// largest weighted rate error.
+    fn measure(&self, f: &mut [Vec3]) -> (f64, f64, f64) {
+        let part = |from: usize, f: &mut [Vec3]| {
             let (mut merit, mut key_max, mut rate_max) = (0.0, 0.0f64, 0.0f64);
-            for (k, out) in out.iter_mut().enumerate() {
-                let ri = self.row_order[from + k];
-                let (row, mut hint) = (&sys.rows[ri], self.row_span[ri] as usize);
-                let r = match row.kind {
-                    Kind::Key(j) => {
-                        let q = curve.eval_in_domain(row.t, &mut hint);
-                        let r = small_rotation_vector(q.conj() * keys[j as usize]);
-                        key_max = key_max.max(r.norm());
-                        r
-                    }
-                    Kind::Rate(d, i) => {
-                        let (d, target) = (d as usize, sys.targets[i as usize]);
-                        let k = curve.kinematics_in_domain(row.t, d, &mut hint);
-                        let v = [k.omega, k.omega, k.alpha, k.jerk][d];
-                        let r = (target * rs - v) * h.powi(d as i32);
-                        rate_max = rate_max.max(r.norm());
-                        r
-                    }
-                };
-                merit += r.norm_squared();
-                *out = r;
+            for (k, r) in f.iter().enumerate() {
+                let n2 = r.norm_squared();
+                merit += n2;
+                match self.sys.rows[self.row_order[from + k]].kind {
+                    Kind::Key(_) => key_max = key_max.max(n2),
+                    Kind::Rate(..) => rate_max = rate_max.max(n2),
+                }
             }
             (merit, key_max, rate_max)
         };
-        let (a, b) = for_halves(sys.par, f, part);
-        (a.0 + b.0, a.1.max(b.1), a.2.max(b.2))
+        let (a, b) = for_halves(self.sys.par, f, part);
+        (a.0 + b.0, a.1.max(b.1).sqrt(), a.2.max(b.2).sqrt())
+    }
+
+    /// Residuals of `curve` in matrix order into `f`, with [`Solver::measure`].
+    fn residuals(&self, curve: &Work<'_>, keys: &[Quat], rs: f64, f: &mut [Vec3]) -> (f64, f64, f64) {
+        for_halves(self.sys.par, f, |from, out| {
+            for (k, o) in out.iter_mut().enumerate() {
+                *o = self.residual(curve, from + k, None, keys, rs);
+            }
+        });
+        self.measure(f)
+    }
+
+    /// The Newton matrix at `curve`, assembled and factored, and in the same pass the residuals
+    /// (the orientations come with the Jacobians), as [`Solver::residuals`]. `Err` when the matrix
+    /// is singular (`f` is then incomplete).
+    fn jacobian_and_residuals(&mut self, curve: &Work<'_>, keys: &[Quat], rs: f64, f: &mut [Vec3]) -> Result<(f64, f64, f64)> {
+        let (sys, h) = (self.sys, self.h);
+        let mut band = core::mem::replace(&mut self.band, BlockBand::new(&[]));
+        let this = &*self;
+        let fill = |r: usize, jac: &mut Jacobian, out: &mut m3::BandRow<'_, m3::Mat3f>| {
+            let ri = this.row_order[r];
+            let (row, mut hint) = (&sys.rows[ri], this.row_span[ri] as usize);
+            let (d, q) = jac_for(curve, row, &mut hint, jac);
+            let hd = h.powi(d as i32);
+            for (a, i) in jac.indices().enumerate() {
+                let b = &jac.blocks[a][d];
+                // outside the profile only controls with a vanishing basis function (zero blocks)
+                out.add(sys.pos(sys.unknown_of(i)), &m3::narrow(&if d == 0 { *b } else { m3::scale(b, hd) }));
+            }
+            this.residual(curve, r, Some(q), keys, rs)
+        };
+        let done = band.assemble_and_factor(sys.par, "B-spline interpolation (Newton step)", f, fill);
+        self.band = band;
+        done?;
+        Ok(self.measure(f))
     }
 
     /// The commutative start: scalar collocation solve on the unwrapped rotation vectors.
@@ -811,6 +853,11 @@ impl<'a> Solver<'a> {
     /// Newton on the controls (increments follow on their continuous branch) with backtracking.
     /// `Ok(Ok((state, iterations, key error)))` on convergence, `Ok(Err((iterations, key error)))`
     /// when stuck or out of iterations.
+    ///
+    /// The Jacobian is refreshed while the keyframe error is above 1e-6 (near the solution the
+    /// factorisation is reused: chord steps). Where the next point is expected to want a fresh one
+    /// (the error now ≥ 3e-3), the full step's residuals are evaluated together with its Jacobian,
+    /// in one pass.
     #[allow(clippy::type_complexity)]
     fn newton<'c>(
         &mut self,
@@ -821,13 +868,17 @@ impl<'a> Solver<'a> {
         tol: f64,
     ) -> Result<core::result::Result<(Work<'c>, usize, f64), (usize, f64)>> {
         let sys = self.sys;
-        let (nu, h) = (sys.n_unknowns, self.h);
+        let nu = sys.n_unknowns;
         let mut cn = curve.clone();
         let mut f = vec![Vec3::ZERO; nu];
         let mut fnew = vec![Vec3::ZERO; nu];
-        let (mut merit, mut key_max, mut rate_max) = self.residuals(&curve, keys, rs, &mut f);
+        // `fresh`: the factorisation is the Jacobian at `curve`; `factored`: at some earlier point
+        let (mut merit, mut key_max, mut rate_max) = match self.jacobian_and_residuals(&curve, keys, rs, &mut f) {
+            Ok(m) => m,
+            Err(_) => return Ok(Err((1, self.residuals(&curve, keys, rs, &mut f).1))),
+        };
+        let (mut fresh, mut factored) = (true, true);
         let mut nonmono = 0;
-        let mut factored = false;
         let mut key_max_earlier = key_max;
         for it in 0..=max_iterations {
             if key_max <= tol && rate_max <= tol {
@@ -836,21 +887,8 @@ impl<'a> Solver<'a> {
             if it == max_iterations || !merit.is_finite() {
                 return Ok(Err((it, key_max)));
             }
-            // Near the solution the Jacobian hardly changes: reuse the factorisation (chord step).
-            if !(factored && key_max < 1e-6 && rate_max < 1e-6) {
-                // Row by row in matrix order: assemble, then eliminate while the row is in cache.
-                let fill = |r: usize, jac: &mut Jacobian, out: &mut m3::BandRow<'_, m3::Mat3f>| {
-                    let ri = self.row_order[r];
-                    let (row, mut hint) = (&sys.rows[ri], self.row_span[ri] as usize);
-                    let d = jac_for(&curve, row, &mut hint, jac);
-                    let hd = h.powi(d as i32);
-                    for (a, i) in jac.indices().enumerate() {
-                        let b = &jac.blocks[a][d];
-                        // outside the profile only controls with a vanishing basis function (zero blocks)
-                        out.add(sys.pos(sys.unknown_of(i)), &m3::narrow(&if d == 0 { *b } else { m3::scale(b, hd) }));
-                    }
-                };
-                if self.band.assemble_and_factor(sys.par, "B-spline interpolation (Newton step)", fill).is_err() {
+            if !fresh && !(factored && key_max < 1e-6 && rate_max < 1e-6) {
+                if self.jacobian_and_residuals(&curve, keys, rs, &mut f).is_err() {
                     return Ok(Err((it + 1, key_max)));
                 }
                 factored = true;
@@ -866,6 +904,7 @@ impl<'a> Solver<'a> {
                     *d = *d * (CLIP / n);
                 }
             }
+            let want_jacobian = key_max >= 3e-3 || rate_max >= 3e-3;
             let mut lambda = 1.0;
             let mut accepted = false;
             for _ in 0..12 {
@@ -880,7 +919,21 @@ impl<'a> Solver<'a> {
                 }
                 let (_, axes, angles) = curve.raw_parts();
                 complete(sys, &mut cn, |s, _| axes[s] * angles[s]);
-                let (mn, kn, rn) = self.residuals(&cn, keys, rs, &mut fnew);
+                // the full step with its Jacobian (overwriting the factorisation, no longer needed)
+                let fused = want_jacobian && lambda == 1.0;
+                fresh = false;
+                let (mn, kn, rn) = if fused {
+                    factored = false;
+                    match self.jacobian_and_residuals(&cn, keys, rs, &mut fnew) {
+                        Ok(m) => {
+                            (fresh, factored) = (true, true);
+                            m
+                        }
+                        Err(_) => self.residuals(&cn, keys, rs, &mut fnew),
+                    }
+                } else {
+                    self.residuals(&cn, keys, rs, &mut fnew)
+                };
                 // Non-monotone acceptance of the full step (a global merit would let one hard
                 // region stall the whole curve); backtrack only when it grows a lot.
                 let allow = if lambda == 1.0 { 4.0 } else { 1.0 };
@@ -896,6 +949,7 @@ impl<'a> Solver<'a> {
                     accepted = true;
                     break;
                 }
+                fresh = false; // a rejected point's Jacobian is of no use
                 lambda *= 0.5;
             }
             if accepted && it % 20 == 19 {

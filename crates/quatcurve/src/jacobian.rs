@@ -159,7 +159,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
             1 => self.jacobian_in::<1>(t, hint, out),
             2 => self.jacobian_in::<2>(t, hint, out),
             _ => self.jacobian_in::<3>(t, hint, out),
-        }
+        };
         out.order = order;
         // blocks above the order (and all rate blocks when clamped) are zero
         let keep = if clamped { 1 } else { order + 1 };
@@ -170,19 +170,27 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     }
 
     /// Jacobian at `t` inside the domain (no checks), for the crate's solvers. Only the blocks
-    /// up to `ORDER` are written (those above hold whatever they held).
-    pub(crate) fn jacobian_in<const ORDER: usize>(&self, t: f64, hint: &mut usize, out: &mut Jacobian) {
+    /// up to `ORDER` are written (those above hold whatever they held). Returns the orientation
+    /// `q(t)`, which comes with it.
+    pub(crate) fn jacobian_in<const ORDER: usize>(&self, t: f64, hint: &mut usize, out: &mut Jacobian) -> Quat {
         let m = self.basis().max_active();
         if ORDER == 0 && m <= 16 {
             // orientation only: no factor scratch
-            self.jacobian_scratch::<0>(t, hint, out, &mut [], &mut [[0.0; 4]; 16]);
+            self.jacobian_scratch::<0>(t, hint, out, &mut [], &mut [[0.0; 4]; 16])
         } else if m <= 4 {
-            self.jacobian_scratch::<ORDER>(t, hint, out, &mut [Factor::default(); 4], &mut [[0.0; 4]; 4]);
+            self.jacobian_scratch::<ORDER>(t, hint, out, &mut [Factor::default(); 4], &mut [[0.0; 4]; 4])
         } else if m <= 16 {
-            self.jacobian_scratch::<ORDER>(t, hint, out, &mut [Factor::default(); 16], &mut [[0.0; 4]; 16]);
+            self.jacobian_scratch::<ORDER>(t, hint, out, &mut [Factor::default(); 16], &mut [[0.0; 4]; 16])
         } else {
-            self.jacobian_scratch::<ORDER>(t, hint, out, &mut vec![Factor::default(); m], &mut vec![[0.0; 4]; m]);
+            self.jacobian_scratch::<ORDER>(t, hint, out, &mut vec![Factor::default(); m], &mut vec![[0.0; 4]; m])
         }
+    }
+
+    /// The orientation from the local product `p` of the active factors after `first − 1`.
+    #[inline(always)]
+    fn orientation(&self, first: usize, p: Quat) -> Quat {
+        let q = self.raw_parts().0[first - 1] * p;
+        if self.frame() == Frame::Global { q.conj() } else { q }
     }
 
     #[inline(always)]
@@ -193,7 +201,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         out: &mut Jacobian,
         fs: &mut [Factor],
         buf: &mut [[f64; 4]],
-    ) {
+    ) -> Quat {
         let basis = self.basis();
         let span = basis.locate(t, *hint);
         *hint = span;
@@ -201,7 +209,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         if ORDER == 0 {
             let p = self.theta_blocks(first, count, buf, out);
             self.global_fix::<ORDER>(first, p, Vec3::ZERO, Vec3::ZERO, out);
-            return;
+            return self.orientation(first, p);
         }
         let (_, axes, angles) = self.raw_parts();
         let fs = &mut fs[..count];
@@ -310,6 +318,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
             }
         }
         self.global_fix::<ORDER>(first, p, om, omd, out);
+        self.orientation(first, p)
     }
 
     /// Orientation blocks only (`ORDER = 0`, local frame): factor `j` moves `θ` by
@@ -512,6 +521,12 @@ mod tests {
                         }
                     }
                     assert_eq!(a[1], m3::ZERO);
+                }
+                // the orientation the solvers take from the Jacobian pass is the curve's
+                let q = c.eval(t).unwrap();
+                let mut out = Jacobian::default();
+                for qj in [c.jacobian_in::<0>(t, &mut 0, &mut out), c.jacobian_in::<2>(t, &mut 0, &mut out)] {
+                    assert!((qj - q).norm() < 1e-15, "t={t} {qj:?} {q:?}");
                 }
             }
         }
