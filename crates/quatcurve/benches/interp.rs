@@ -36,6 +36,15 @@ fn bench_interpolate(c: &mut Criterion) {
                 .unwrap()
         })
     });
+    // Hard: step components uniform in ±1.5 rad (up to about 150°); the direct Newton iteration
+    // stalls somewhere and the adaptive continuation finishes.
+    let (ts, qs) = walk(100_000, 3.0, 0x9E3779B97F4A7C15);
+    g.bench_function("cubic_natural_100k_keyframes_steps_to_150deg", |b| {
+        b.iter(|| {
+            BSpline::interpolate(black_box(&ts), &qs, 4, EndCondition::Natural, EndCondition::Natural, Default::default())
+                .unwrap()
+        })
+    });
     g.finish();
 }
 
