@@ -401,54 +401,41 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     pub(crate) fn from_increments_unchecked(basis: B, omegas: &[Vec3], qs: Vec<Quat>, opts: CurveOptions) -> Self {
         // Global: the curve of {q_i} is the inverse of the local curve of {q_i⁻¹}, whose
         // increments are log(q_{i-1} q_i⁻¹) = −ω_i^global.
-        let (controls, sign) = match opts.frame {
-            Frame::Local => (qs, 1.0),
-            Frame::Global => (qs.iter().map(|q| q.conj()).collect(), -1.0),
-        };
-        let n = controls.len();
-        let mut c = CumulativeCurve {
-            basis,
-            controls: Vec::new(),
-            axes: Vec::with_capacity(n),
-            angles: Vec::with_capacity(n),
-            frame: opts.frame,
-            extrapolate: opts.extrapolate,
-        };
-        c.refill_local_unchecked(controls.into_iter(), omegas.iter().map(|w| *w * sign));
-        c
+        match opts.frame {
+            Frame::Local => Self::from_local_form(basis, qs, omegas.iter().copied(), Frame::Local, opts.extrapolate),
+            Frame::Global => {
+                let inv = qs.iter().map(|q| q.conj()).collect();
+                Self::from_local_form(basis, inv, omegas.iter().map(|w| -*w), Frame::Global, opts.extrapolate)
+            }
+        }
     }
 
-    /// Solver internals: refills the stored local-form data in place with `controls`
-    /// (`q_0 .. q_n`) and increments `omegas` (`ω_1 .. ω_n`, S³ units), reusing the buffers
-    /// (no allocation once sized). Each increment is kept as a unit axis and an angle.
-    pub(crate) fn refill_local_unchecked(
-        &mut self,
-        controls: impl Iterator<Item = Quat>,
+    /// Constructor internals: the curve that stores `controls` (`q_0 .. q_n`) and increments
+    /// `omegas` (`ω_1 .. ω_n`, S³ units, kept as unit axis and angle) in local form, unchecked:
+    /// for [`Frame::Global`] they are the local form of the curve's inverse (solvers that work on
+    /// the inverted keyframes hand theirs over directly).
+    pub(crate) fn from_local_form(
+        basis: B,
+        controls: Vec<Quat>,
         omegas: impl Iterator<Item = Vec3>,
-    ) {
-        self.controls.clear();
-        self.controls.extend(controls);
-        self.axes.clear();
-        self.angles.clear();
-        self.axes.push(Vec3::ZERO);
-        self.angles.push(0.0);
+        frame: Frame,
+        extrapolate: Extrapolate,
+    ) -> Self {
+        let n = controls.len();
+        let (mut axes, mut angles) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        axes.push(Vec3::ZERO);
+        angles.push(0.0);
         for w in omegas {
             let th = w.norm();
-            self.axes.push(if th > 0.0 { w / th } else { Vec3::ZERO });
-            self.angles.push(th);
+            axes.push(if th > 0.0 { w / th } else { Vec3::ZERO });
+            angles.push(th);
         }
+        CumulativeCurve { basis, controls, axes, angles, frame, extrapolate }
     }
 
     /// Engine internals for the Jacobians: stored controls (local form), unit axes and S³ angles.
     pub(crate) fn raw_parts(&self) -> (&[Quat], &[Vec3], &[f64]) {
         (&self.controls, &self.axes, &self.angles)
-    }
-
-    /// Solver internals: the local-form curve over `controls` with every increment zero (to be
-    /// filled in through [`CumulativeCurve::raw_parts_mut`]).
-    pub(crate) fn with_zero_increments(basis: B, controls: Vec<Quat>, extrapolate: Extrapolate) -> Self {
-        let n = controls.len();
-        CumulativeCurve { basis, controls, axes: vec![Vec3::ZERO; n], angles: vec![0.0; n], frame: Frame::Local, extrapolate }
     }
 
     /// Solver internals: the stored local-form data to update in place. The caller keeps it

@@ -100,13 +100,7 @@ impl CumulativeCurve<PiecewiseHermiteBasis> {
             controls.extend([c1, c2, c3]);
             omegas.extend([w1, w2, w3]);
         }
-        Ok(match opts.frame {
-            Frame::Local => CumulativeCurve::from_increments_unchecked(basis, &omegas, controls, opts),
-            Frame::Global => {
-                let inv: Vec<Quat> = controls.iter().map(|q| q.conj()).collect();
-                let neg: Vec<Vec3> = omegas.iter().map(|w| -*w).collect();
-                CumulativeCurve::from_increments_unchecked(basis, &neg, inv, opts)
-            }
-        })
+        // (for the global frame: the local form of the inverse curve, which is how it is stored)
+        Ok(CumulativeCurve::from_local_form(basis, controls, omegas.into_iter(), opts.frame, opts.extrapolate))
     }
 }

@@ -845,7 +845,8 @@ impl<'a> Solver<'a> {
                 *c = keys[key_of[s]] * exp_rotation_vector(p(s) - v[key_of[s]]);
             }
         });
-        let mut c = CumulativeCurve::with_zero_increments(self.rb, controls, Default::default());
+        let zero = std::iter::repeat(Vec3::ZERO).take(n - 1);
+        let mut c = CumulativeCurve::from_local_form(self.rb, controls, zero, Frame::Local, Default::default());
         complete(sys, &mut c, |s, _| if s < nu { (p(s) - p(s - 1)) * 0.5 } else { (p(0) + wrap - p(nu - 1)) * 0.5 });
         Ok(c)
     }
