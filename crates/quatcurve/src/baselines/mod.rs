@@ -44,22 +44,6 @@ use crate::curve::Kinematics;
 use crate::error::{check_times, Error, Result};
 use jet::{Jet, QJet};
 
-/// The segment index `i` with `times[i] ≤ t < times[i+1]` (the last segment for `t` at the end),
-/// starting the search at `hint`.
-fn locate_segment(times: &[f64], t: f64, hint: usize) -> usize {
-    let last = times.len() - 2;
-    let h = hint.min(last);
-    if times[h] <= t && (t < times[h + 1] || h == last) {
-        return h;
-    }
-    if h < last && times[h + 1] <= t && (t < times[h + 2] || h + 1 == last) {
-        return h + 1;
-    }
-    // partition_point: first index with times[i] > t
-    let p = times.partition_point(|&x| x <= t);
-    p.saturating_sub(1).min(last)
-}
-
 /// Keyframe times of a piecewise baseline and its extrapolation setting: the domain, the break
 /// points and the segment search shared by [`ShoemakeSpline`] and [`Squad`].
 #[derive(Clone, Debug, PartialEq)]
@@ -75,7 +59,7 @@ impl Segments {
 
     /// The segment `i` containing `t` (stored in `hint`) and its local parameter jet.
     fn locate(&self, t: f64, hint: &mut usize) -> (usize, Jet) {
-        let i = locate_segment(&self.times, t, *hint);
+        let i = crate::basis::locate_segment(&self.times, t, *hint);
         *hint = i;
         (i, segment_parameter(self.times[i], self.times[i + 1], t))
     }

@@ -76,12 +76,7 @@ impl CumulativeBasis for BernsteinBasis {
         let h = self.t1 - self.t0;
         let u = ((t - self.t0) / h).clamp(0.0, 1.0);
         if n == 3 {
-            // The cubic (Bézier and Hermite) in closed form.
-            let v = 1.0 - u;
-            let s = 1.0 / h;
-            out[0] = [1.0 - v * v * v, 3.0 * v * v * s, -6.0 * v * s * s, 6.0 * s * s * s];
-            out[1] = [u * u * (3.0 - 2.0 * u), 6.0 * u * v * s, (6.0 - 12.0 * u) * s * s, -12.0 * s * s * s];
-            out[2] = [u * u * u, 3.0 * u * u * s, 6.0 * u * s * s, 6.0 * s * s * s];
+            cubic_rows(u, h, out);
             return ActiveSpan { first: 1, count: 3 };
         }
         // Cumulative values: suffix sums of β_{j,n}.
@@ -153,6 +148,17 @@ impl core::ops::DerefMut for Scratch {
             Scratch::Heap(v) => v,
         }
     }
+}
+
+/// The cubic (Bézier and Hermite) cumulative Bernstein rows in closed form at `u ∈ [0, 1]` of a
+/// span of length `h`: `[B̃_j, dB̃_j/dt, d²B̃_j/dt², d³B̃_j/dt³]` for `j = 1, 2, 3`.
+#[inline]
+pub(super) fn cubic_rows(u: f64, h: f64, out: &mut [[f64; 4]]) {
+    let v = 1.0 - u;
+    let s = 1.0 / h;
+    out[0] = [1.0 - v * v * v, 3.0 * v * v * s, -6.0 * v * s * s, 6.0 * s * s * s];
+    out[1] = [u * u * (3.0 - 2.0 * u), 6.0 * u * v * s, (6.0 - 12.0 * u) * s * s, -12.0 * s * s * s];
+    out[2] = [u * u * u, 3.0 * u * u * s, 6.0 * u * s * s, 6.0 * s * s * s];
 }
 
 #[cfg(test)]

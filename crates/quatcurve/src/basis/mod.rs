@@ -103,6 +103,22 @@ pub trait CumulativeBasis {
 }
 
 /// The distinct values of sorted `knots` within `[a, b]`, with `a` and `b` included.
+/// The segment index `i` with `times[i] ≤ t < times[i+1]` (the last segment for `t` at the end),
+/// starting the search at `hint`.
+pub(crate) fn locate_segment(times: &[f64], t: f64, hint: usize) -> usize {
+    let last = times.len() - 2;
+    let h = hint.min(last);
+    if times[h] <= t && (t < times[h + 1] || h == last) {
+        return h;
+    }
+    if h < last && times[h + 1] <= t && (t < times[h + 2] || h + 1 == last) {
+        return h + 1;
+    }
+    // partition_point: first index with times[i] > t
+    let p = times.partition_point(|&x| x <= t);
+    p.saturating_sub(1).min(last)
+}
+
 pub(crate) fn knots_in_domain(knots: &[f64], a: f64, b: f64) -> Vec<f64> {
     let mut out = vec![a];
     for &t in knots {

@@ -47,26 +47,13 @@ impl CumulativeBasis for PiecewiseHermiteBasis {
     }
 
     fn locate(&self, t: f64, hint: usize) -> usize {
-        let ts = &self.times;
-        let last = ts.len() - 2;
-        if hint <= last && ts[hint] <= t && (t < ts[hint + 1] || hint == last) {
-            return hint;
-        }
-        if hint < last && ts[hint + 1] <= t && (t < ts[hint + 2] || hint + 1 == last) {
-            return hint + 1;
-        }
-        ts[1..=last].partition_point(|&x| x <= t).min(last)
+        super::locate_segment(&self.times, t, hint)
     }
 
     fn eval(&self, span: usize, t: f64, _order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
         let (t0, t1) = (self.times[span], self.times[span + 1]);
         let h = t1 - t0;
-        let u = ((t - t0) / h).clamp(0.0, 1.0);
-        let v = 1.0 - u;
-        let s = 1.0 / h;
-        out[0] = [1.0 - v * v * v, 3.0 * v * v * s, -6.0 * v * s * s, 6.0 * s * s * s];
-        out[1] = [u * u * (3.0 - 2.0 * u), 6.0 * u * v * s, (6.0 - 12.0 * u) * s * s, -12.0 * s * s * s];
-        out[2] = [u * u * u, 3.0 * u * u * s, 6.0 * u * s * s, 6.0 * s * s * s];
+        super::bernstein::cubic_rows(((t - t0) / h).clamp(0.0, 1.0), h, out);
         ActiveSpan { first: 3 * span + 1, count: 3 }
     }
 }
