@@ -20,7 +20,7 @@ impl CumulativeCurve<BernsteinBasis> {
     /// way unless `opts.keep_signs`), then `ω_2 ← ω_2 + ω̂_2 · nπ` for `n = revolutions` (odd `n`
     /// ends at `−q_b`, the same rotation). If `ω_2 = 0` and `n ≠ 0` the turns are about
     /// `ω_1 + ω_3`, or about x if that is zero too. In [`Frame::Global`] the same body rates are
-    /// honoured (they are turned into world rates `R(q)Ω` first).
+    /// honoured: the curve is the inverse of the local one through `q⁻¹` with body rates `−R(q)Ω`.
     ///
     /// ```
     /// use quatcurve::{Hermite, Curve, Quat, Vec3};
@@ -52,32 +52,41 @@ impl CumulativeCurve<BernsteinBasis> {
         if !omega_b.is_finite() {
             return Err(Error::NonFinite { arg: "omega_b", index: 0 });
         }
-        let h = times.1 - times.0;
-        let (wa, wb) = match opts.frame {
-            Frame::Local => (omega_a, omega_b),
-            Frame::Global => (q_a.rotate(omega_a), q_b.rotate(omega_b)),
+        // Global: the curve is the inverse of the local curve through q⁻¹ with body rates −R(q)Ω,
+        // whose local form is what is stored.
+        let (qa, qb, wa, wb) = match opts.frame {
+            Frame::Local => (q_a, q_b, omega_a, omega_b),
+            Frame::Global => (q_a.conj(), q_b.conj(), -q_a.rotate(omega_a), -q_b.rotate(omega_b)),
         };
-        let w1 = wa * (h / 6.0);
-        let w3 = wb * (h / 6.0);
-        let (e1i, e3i) = (Quat::exp(-w1), Quat::exp(-w3));
-        let mut mid = match opts.frame {
-            Frame::Local => e1i * q_a.conj() * q_b * e3i,
-            Frame::Global => e3i * q_b * q_a.conj() * e1i,
-        };
-        if !opts.keep_signs && mid.w < 0.0 {
-            mid = -mid;
-        }
-        let mut w2 = mid.log();
+        let [w1, mut w2, w3] = hermite_increments(qa, qb, wa, wb, times.1 - times.0, opts.keep_signs);
         if revolutions != 0 {
             let th = w2.norm();
             let axis = if th > 0.0 {
                 w2 / th
             } else {
                 let s = w1 + w3;
-                if s.norm() > 0.0 { s.normalized_or_zero() } else { Vec3::new(1.0, 0.0, 0.0) }
+                // x, in the stored (for the global frame: inverse) curve's sense
+                let x = if opts.frame == Frame::Global { -1.0 } else { 1.0 };
+                if s.norm() > 0.0 { s.normalized_or_zero() } else { Vec3::new(x, 0.0, 0.0) }
             };
             w2 += axis * (revolutions as f64 * PI);
         }
-        CumulativeCurve::from_increments(basis, q_a, &[w1, w2, w3], opts)
+        let c1 = qa * Quat::exp(w1);
+        let c2 = c1 * Quat::exp(w2);
+        let controls = vec![qa, c1, c2, c2 * Quat::exp(w3)];
+        Ok(CumulativeCurve::from_local_form(basis, controls, [w1, w2, w3].into_iter(), opts.frame, opts.extrapolate))
     }
+}
+
+/// The increments (S³ units) of the local-frame cubic Hermite segment from `q_a` to `q_b` over a
+/// span of length `h` (s) with physical body angular velocities `w_a`, `w_b` (rad/s) at its ends:
+/// `ω_1 = w_a h/6`, `ω_3 = w_b h/6`, `ω_2 = log(exp(−ω_1) q_a⁻¹ q_b exp(−ω_3))`, taken the short
+/// way unless `keep_signs`.
+pub(crate) fn hermite_increments(q_a: Quat, q_b: Quat, w_a: Vec3, w_b: Vec3, h: f64, keep_signs: bool) -> [Vec3; 3] {
+    let (w1, w3) = (w_a * (h / 6.0), w_b * (h / 6.0));
+    let mut mid = Quat::exp(-w1) * q_a.conj() * q_b * Quat::exp(-w3);
+    if !keep_signs && mid.w < 0.0 {
+        mid = -mid;
+    }
+    [w1, mid.log(), w3]
 }

@@ -3,6 +3,7 @@
 use crate::basis::PiecewiseHermiteBasis;
 use crate::curve::{normalize_rotations, CumulativeCurve, CurveOptions, Frame};
 use crate::error::{Error, Result};
+use crate::hermite::hermite_increments;
 use crate::position::three_point_rates;
 use crate::quat::{Quat, Vec3};
 
@@ -82,15 +83,9 @@ impl CumulativeCurve<PiecewiseHermiteBasis> {
         let mut omegas = Vec::with_capacity(3 * m);
         controls.push(keys[0]);
         for i in 0..m {
+            let qb = keys[i + 1];
             let h = times[i + 1] - times[i];
-            let (qa, qb) = (keys[i], keys[i + 1]);
-            let w1 = rates[i] * (h / 6.0);
-            let w3 = rates[i + 1] * (h / 6.0);
-            let mut mid = Quat::exp(-w1) * qa.conj() * qb * Quat::exp(-w3);
-            if !opts.keep_signs && mid.w < 0.0 {
-                mid = -mid;
-            }
-            let w2 = mid.log();
+            let [w1, w2, w3] = hermite_increments(keys[i], qb, rates[i], rates[i + 1], h, opts.keep_signs);
             // Controls exact at keyframes (sign carried along so the product stays continuous).
             let c0 = controls[3 * i];
             let c1 = c0 * Quat::exp(w1);
