@@ -1,7 +1,7 @@
 //! Bindings of the comparison baselines (`quatcurve::baselines`) and of the basis values used by
 //! the report's figures. Conversion and error mapping only (pattern: see the crate docs).
 
-use numpy::{PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
 use crate::{err, options, quats, times, NativeCurve};
@@ -69,25 +69,10 @@ fn schlag_bspline(
     Ok(NativeCurve::new(c, "schlag_bspline"))
 }
 
-/// Dense rows `[B̃_0(t), …, B̃_n(t)]` (`B̃_0 = 1`) of a cumulative basis at every time.
+/// The core's dense cumulative rows at `t` as an (m, n+1) array.
 fn cumulative_rows<'py, B: CumulativeBasis>(py: Python<'py>, b: &B, t: &[f64]) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let n = b.num_controls();
-    let (lo, hi) = b.domain();
-    let mut rows = vec![vec![0.0; n]; t.len()];
-    let mut buf = vec![[0.0f64; 4]; b.max_active().max(1)];
-    for (i, &ti) in t.iter().enumerate() {
-        if !(ti >= lo && ti <= hi) {
-            return Err(err(quatcurve::Error::OutOfDomain { arg: "t", index: i, t: ti, start: lo, end: hi }));
-        }
-        let s = b.locate(ti, 0);
-        let a = b.eval(s, ti, 0, &mut buf);
-        let row = &mut rows[i];
-        row[..a.first].iter_mut().for_each(|v| *v = 1.0);
-        for j in 0..a.count {
-            row[a.first + j] = buf[j][0];
-        }
-    }
-    PyArray2::from_vec2(py, &rows).map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))
+    let v = quatcurve::dense_cumulative_values(b, "t", t).map_err(err)?;
+    Ok(numpy::PyArray1::from_vec(py, v).reshape([t.len(), b.num_controls()])?)
 }
 
 /// Cumulative Bernstein basis `β̃_{i,n}` of degree `n` on `[t0, t1]` at times `t`: shape (m, n+1).

@@ -84,7 +84,7 @@ pub mod sweep;
 mod threads;
 mod trig;
 
-pub use basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, PiecewiseHermiteBasis, UniformBasis};
+pub use basis::{dense_cumulative_values, ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, PiecewiseHermiteBasis, UniformBasis};
 pub use bezier::Bezier;
 pub use bspline::{BSpline, PiecewiseSlerp, UniformBSpline};
 pub use curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extrapolate, Frame, Kinematics};

@@ -33,52 +33,12 @@ def random_polygon(rng: np.random.Generator, n: int, step: float) -> Rotation:
     return Rotation.concatenate(q)
 
 
-def has_interpolate() -> bool:
-    """Whether the C2 interpolating B-spline ``qc.BSpline.interpolate`` is available."""
-    return hasattr(qc.BSpline, "interpolate")
-
-
-OURS_SPLINE_NOTE_FALLBACK = (
-    "<code>BSpline.interpolate</code> is not available in this build, so “ours” is the uniform "
-    "cubic cumulative B-spline (<code>qc.BSpline</code>, C², phantom ends) whose control "
-    "rotations are found here by the fixed-point iteration p<sub>i</sub> ← p<sub>i</sub>·q(t<sub>i</sub>)<sup>−1</sup>k<sub>i</sub> "
-    "until every keyframe is hit to 1e-12 rad (same iteration as Schlag's baseline)."
-)
 OURS_SPLINE_NOTE = "“Ours” is <code>qc.BSpline.interpolate(times, keyframes)</code> (cubic, C², default end conditions)."
 
 
-def interpolate_fixed_point(times: np.ndarray, keys: Rotation, tol: float = 1e-12, max_iter: int = 400) -> qc.BSpline:
-    """Uniform cubic B-spline through ``keys`` at uniform ``times`` by the damped fixed-point
-    iteration ``p_i ← p_i · exp(λ log(q(t_i)⁻¹ k_i))`` on the control rotations (the documented
-    fallback for ``BSpline.interpolate``). Control signs are kept as iterated (``keep_signs``),
-    so steps between control rotations may exceed 180° as large keyframe steps need; λ = 1,
-    then 0.6, then 0.35 if the previous one did not converge."""
-    t0, dt = float(times[0]), float(times[1] - times[0])
-    k = keys.as_quat()
-    for i in range(1, len(k)):
-        if np.dot(k[i], k[i - 1]) < 0:
-            k[i] = -k[i]
-    target = Rotation.from_quat(k)
-    for lam in (1.0, 0.6, 0.35):
-        p = k.copy()
-        for _ in range(max_iter):
-            c = qc.BSpline(p, t0=t0, dt=dt, keep_signs=True)
-            d = Rotation.from_quat(c.as_quat(times)).inv() * target
-            err = np.max(d.magnitude())
-            if err <= tol:
-                return c
-            if not np.isfinite(err):
-                break
-            # raw quaternion product by a rotation of angle < π: signs stay continuous
-            p = (Rotation.from_quat(p) * Rotation.from_rotvec(lam * d.as_rotvec())).as_quat(canonical=False)
-    raise ValueError(f"fixed-point interpolation did not converge (max keyframe error {err:.2e} rad)")
-
-
 def ours_spline(times: np.ndarray, keys: Rotation) -> qc.Curve:
-    """Our C² cubic spline through the keyframes (see the notes above)."""
-    if has_interpolate():
-        return qc.BSpline.interpolate(times, keys)
-    return interpolate_fixed_point(times, keys)
+    """Our C² cubic spline through the keyframes (see ``OURS_SPLINE_NOTE``)."""
+    return qc.BSpline.interpolate(times, keys)
 
 
 def measure(curve: Any, inertia: np.ndarray) -> Dict[str, float]:

@@ -13,7 +13,7 @@ from quatcurve import dynamics
 from quatcurve.plot import draw_sphere, sphere_points
 
 from . import Context, Section, html_table, section
-from ._common import OURS_SPLINE_NOTE, OURS_SPLINE_NOTE_FALLBACK, has_interpolate, ours_spline, pyplot, random_polygon, scipy_jumps
+from ._common import OURS_SPLINE_NOTE, ours_spline, pyplot, random_polygon, scipy_jumps
 
 #: a joint counts as continuous in a quantity when its jump is below this, relative to 1 + scale
 CONTINUITY_TOL = 1e-6
@@ -28,7 +28,7 @@ def continuity_rows(seed: int = 7, n: int = 8, step: float = 1.0):
         "ours: C² cubic B-spline through keyframes": ours_spline(times, keys),
         "ours: uniform cubic B-spline (keyframes as controls)": qc.BSpline(keys),
         "ours: piecewise slerp": qc.PiecewiseSlerp(times, keys),
-        **({"ours: Hermite spline (Catmull-Rom-like rates)": qc.HermiteSpline(times, keys)} if hasattr(qc, "HermiteSpline") else {}),
+        "ours: Hermite spline (Catmull-Rom-like rates)": qc.HermiteSpline(times, keys),
         "Shoemake spline (slerp de Casteljau)": qb.ShoemakeSpline(times, keys),
         "squad": qb.Squad(times, keys),
         "Schlag B-spline (slerp de Boor)": qb.SchlagBSpline(keys, interpolate=True),
@@ -57,7 +57,7 @@ def continuity(ctx: Context) -> Section:
     rows = continuity_rows(seed=ctx.seed + 7)
     header = ["curve", "max |ΔΩ| (rad/s)", "relative", "max |ΔΩ̇| (rad/s²)", "relative", "verdict"]
     csv = ctx.write_csv("continuity.csv", header, rows)
-    note = OURS_SPLINE_NOTE if has_interpolate() else OURS_SPLINE_NOTE_FALLBACK
+    note = OURS_SPLINE_NOTE
     html = (
         "<p>Eight keyframes 1 rad apart (random axes) at t = 0..7; the jump of body angular velocity Ω and of angular "
         "acceleration Ω̇ across each interior keyframe/knot, from one-sided values 10⁻⁶ of a span inside each side "

@@ -25,7 +25,7 @@ import quatcurve as qc
 from quatcurve import baselines as qb
 
 from . import Context, Section, html_table, section
-from ._common import OURS_SPLINE_NOTE, OURS_SPLINE_NOTE_FALLBACK, has_interpolate, measure, ours_spline, pyplot, random_polygon, scipy_measure
+from ._common import OURS_SPLINE_NOTE, measure, ours_spline, pyplot, random_polygon, scipy_measure
 
 #: physical angle (rad) between consecutive control rotations / keyframes
 STEPS = {"small": 0.2, "medium": 1.0, "large": 2.5}
@@ -201,7 +201,7 @@ def torque_splines(ctx: Context) -> Section:
     scsv = ctx.write_csv("torque_splines_summary.csv", sh, summary)
     failed = {c: sum(1 for r in rows if r[3] == c and not np.isfinite(r[7])) for c in SPLINES}
     ours_failed = len({r[2] for r in rows if not np.isfinite(r[4])})
-    note = OURS_SPLINE_NOTE if has_interpolate() else OURS_SPLINE_NOTE_FALLBACK
+    note = OURS_SPLINE_NOTE
     fails = ", ".join(f"{c}: {n}" for c, n in failed.items() if n) or "none"
     statements = []
     for name, step in steps.items():

@@ -61,6 +61,30 @@ pub use bernstein::BernsteinBasis;
 pub use bspline::{KnotBasis, UniformBasis};
 pub use piecewise_hermite::PiecewiseHermiteBasis;
 
+/// The dense cumulative rows `[B̃_0(t), …, B̃_n(t)]` of `basis` at every time of `ts` (argument
+/// `arg`), row-major, `ts.len() × num_controls` numbers: `B̃_j = 1` for the controls before the
+/// active ones (`B̃_0 = 1` always), the basis values on the active ones, 0 after them. A time
+/// outside the domain is [`crate::Error::OutOfDomain`] naming its index.
+pub fn dense_cumulative_values<B: CumulativeBasis + ?Sized>(basis: &B, arg: &'static str, ts: &[f64]) -> crate::Result<Vec<f64>> {
+    let n = basis.num_controls();
+    let (start, end) = basis.domain();
+    let mut out = vec![0.0; ts.len() * n];
+    let mut buf = vec![[0.0f64; 4]; basis.max_active().max(1)];
+    let mut hint = 0;
+    for (i, (&t, row)) in ts.iter().zip(out.chunks_mut(n.max(1))).enumerate() {
+        if !(t >= start && t <= end) {
+            return Err(crate::Error::OutOfDomain { arg, index: i, t, start, end });
+        }
+        hint = basis.locate(t, hint);
+        let a = basis.eval(hint, t, 0, &mut buf);
+        row[..a.first].fill(1.0);
+        for (r, b) in row[a.first..a.first + a.count].iter_mut().zip(&buf) {
+            *r = b[0];
+        }
+    }
+    Ok(out)
+}
+
 /// The window of active factors returned by [`CumulativeBasis::eval`]: factors
 /// `first .. first + count` (1-based factor indices, `first ≥ 1`). Factors `i < first` have
 /// `B̃_i(t) = 1`; factors `i ≥ first + count` have `B̃_i(t) = 0`.
@@ -153,5 +177,35 @@ impl<B: CumulativeBasis + ?Sized> CumulativeBasis for &B {
     }
     fn breakpoints(&self) -> Vec<f64> {
         (**self).breakpoints()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Dense rows against the basis itself: B̃_0 = 1, non-increasing along the row, the plain
+    /// B-spline values B̃_j − B̃_{j+1} summing to 1, and a time outside the domain named.
+    #[test]
+    fn dense_cumulative_rows_are_the_basis_values() {
+        let knots = [0.0, 0.0, 0.0, 0.0, 0.7, 1.1, 2.0, 2.0, 2.0, 2.0];
+        let b = KnotBasis::new(4, &knots, 6).unwrap();
+        let ts = [0.0, 0.3, 0.7, 1.5, 2.0];
+        let v = dense_cumulative_values(&b, "t", &ts).unwrap();
+        let mut buf = [[0.0; 4]; 4];
+        for (i, row) in v.chunks(6).enumerate() {
+            assert_eq!(row[0], 1.0);
+            assert!(row.windows(2).all(|w| w[0] >= w[1] - 1e-15));
+            let plain: f64 = (0..6).map(|j| row[j] - row.get(j + 1).copied().unwrap_or(0.0)).sum();
+            assert!((plain - 1.0).abs() < 1e-15);
+            let a = b.eval(b.locate(ts[i], 0), ts[i], 0, &mut buf);
+            for j in 0..a.count {
+                assert_eq!(row[a.first + j], buf[j][0]);
+            }
+        }
+        assert_eq!(
+            dense_cumulative_values(&b, "t", &[0.5, 2.5]),
+            Err(crate::Error::OutOfDomain { arg: "t", index: 1, t: 2.5, start: 0.0, end: 2.0 })
+        );
     }
 }
