@@ -1,7 +1,7 @@
 //! Bindings of `quatcurve::dynamics`: torque, energies, peaks, joint jumps, break points of any
 //! native curve. Conversion and error mapping only.
 
-use numpy::{PyArray1, PyArray2, PyArrayDyn, PyArrayMethods, PyReadonlyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayDyn, PyReadonlyArray2, PyReadonlyArrayDyn};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -82,18 +82,10 @@ fn torque<'py>(
     world: bool,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
     let i = self::inertia(inertia)?;
-    let ts = crate::times(&t);
-    let mut out = vec![0.0; 3 * ts.len()];
-    curve
-        .curve()
-        .for_each_kinematics(&ts, 2, &mut |j, k| {
-            let v = if world { dynamics::torque_world(k, &i) } else { dynamics::torque(k, &i) };
-            out[3 * j..3 * j + 3].copy_from_slice(&[v.x, v.y, v.z]);
-        })
-        .map_err(err)?;
-    let mut dims = t.shape().to_vec();
-    dims.push(3);
-    PyArray1::from_vec(py, out).reshape(dims)
+    let write = move |j: usize, k: &quatcurve::Kinematics, o: &mut [&mut [f64]]| {
+        crate::put_vec(o[0], j, if world { dynamics::torque_world(k, &i) } else { dynamics::torque(k, &i) })
+    };
+    Ok(curve.batch(py, &t, 2, &[3], write)?.remove(0))
 }
 
 /// Rows `[t, |ΔΩ|, |ΔΩ̇|, |Ω| scale, |Ω̇| scale]` for every interior break point, or for the

@@ -173,7 +173,7 @@ impl NativeCurve {
     /// Evaluates kinematics up to `order` at every time of `t` and hands each to `write(i, k, out)`
     /// where `out` is the row block of the output arrays; returns arrays of shape `t.shape + (w,)`
     /// for each width in `widths`.
-    fn batch<'py>(
+    pub(crate) fn batch<'py>(
         &self,
         py: Python<'py>,
         t: &PyReadonlyArrayDyn<'py, f64>,
@@ -216,7 +216,7 @@ fn put_quat(out: &mut [f64], i: usize, q: Quat, scalar_first: bool) {
 }
 
 #[inline(always)]
-fn put_vec(out: &mut [f64], i: usize, v: Vec3) {
+pub(crate) fn put_vec(out: &mut [f64], i: usize, v: Vec3) {
     out[3 * i..3 * i + 3].copy_from_slice(&[v.x, v.y, v.z]);
 }
 
