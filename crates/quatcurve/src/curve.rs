@@ -486,7 +486,8 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     #[inline(always)]
     fn local_product<const ORDER: usize>(&self, t: f64, hint: &mut usize) -> (Quat, Vec3, Vec3, Vec3) {
         // A scratch row per active factor: on the stack, sized to the basis (the zeroing shows
-        // up in profiles otherwise); on the heap only beyond 16 active factors.
+        // up in profiles otherwise); on the heap only beyond 16 active factors. The tiers of
+        // `basis::with_scratch`, written out: through its closure the batch loops ran ~10% slower.
         let m = self.basis.max_active();
         if m <= 4 {
             self.local_product_in::<ORDER>(t, hint, &mut [[0.0f64; 4]; 4])

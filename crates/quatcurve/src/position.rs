@@ -126,16 +126,6 @@ pub(crate) fn check_points(arg: &'static str, points: &[Vec3]) -> Result<()> {
     }
 }
 
-/// Runs `f` with a zeroed scratch of `m` basis rows (on the stack up to 16).
-#[inline(always)]
-fn with_scratch<R>(m: usize, f: impl FnOnce(&mut [[f64; 4]]) -> R) -> R {
-    if m <= 16 {
-        f(&mut [[0.0f64; 4]; 16])
-    } else {
-        f(&mut vec![[0.0f64; 4]; m])
-    }
-}
-
 impl<B: CumulativeBasis> PositionCurve<B> {
     /// The curve with control points `points` (`basis.num_controls()` of them, finite).
     pub fn from_points(basis: B, points: &[Vec3]) -> Result<Self> {
@@ -203,7 +193,7 @@ impl<B: CumulativeBasis> PositionPath for PositionCurve<B> {
     }
 
     fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> PositionKinematics {
-        with_scratch(self.basis.max_active(), |buf| self.eval_with(t, order, hint, buf))
+        crate::basis::with_scratch(self.basis.max_active(), |buf| self.eval_with(t, order, hint, buf))
     }
 }
 

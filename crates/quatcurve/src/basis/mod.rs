@@ -61,6 +61,20 @@ pub use bernstein::BernsteinBasis;
 pub use bspline::{KnotBasis, UniformBasis};
 pub use piecewise_hermite::PiecewiseHermiteBasis;
 
+/// Runs `f` with a zeroed scratch of at least `m` basis rows `[B̃, dB̃/dt, d²B̃/dt², d³B̃/dt³]`:
+/// on the stack, sized to the basis (4 or 16 rows: the zeroing shows up in profiles otherwise),
+/// on the heap only beyond 16.
+#[inline(always)]
+pub(crate) fn with_scratch<R>(m: usize, f: impl FnOnce(&mut [[f64; 4]]) -> R) -> R {
+    if m <= 4 {
+        f(&mut [[0.0f64; 4]; 4])
+    } else if m <= 16 {
+        f(&mut [[0.0f64; 4]; 16])
+    } else {
+        f(&mut vec![[0.0f64; 4]; m])
+    }
+}
+
 /// The dense cumulative rows `[B̃_0(t), …, B̃_n(t)]` of `basis` at every time of `ts` (argument
 /// `arg`), row-major, `ts.len() × num_controls` numbers: `B̃_j = 1` for the controls before the
 /// active ones (`B̃_0 = 1` always), the basis values on the active ones, 0 after them. A time
