@@ -40,18 +40,6 @@ pub(crate) fn mul_tn(a: &Mat3, b: &Mat3) -> Mat3 {
     c
 }
 
-/// `a bᵀ`.
-#[inline(always)]
-pub(crate) fn mul_nt(a: &Mat3, b: &Mat3) -> Mat3 {
-    let mut c = ZERO;
-    for i in 0..3 {
-        for j in 0..3 {
-            c[i][j] = a[i][0] * b[j][0] + a[i][1] * b[j][1] + a[i][2] * b[j][2];
-        }
-    }
-    c
-}
-
 #[inline(always)]
 pub(crate) fn add(a: &Mat3, b: &Mat3) -> Mat3 {
     let mut c = *a;
@@ -527,10 +515,7 @@ mod tests {
         }
         let t = mul_tn(&a, &a);
         let u = mul(&transpose(&a), &a);
-        let w = mul_nt(&a, &a);
-        let z = mul(&a, &transpose(&a));
         assert_eq!(t, u);
-        assert_eq!(w, z);
         let v = Vec3::new(0.3, -0.2, 0.9);
         let x = Vec3::new(3.0, -1.0, 0.5);
         assert!((mat_vec(&skew(v), x) - v.cross(x)).norm() < 1e-15);

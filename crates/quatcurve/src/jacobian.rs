@@ -18,13 +18,18 @@
 //! dΩ̇_j = V_j × ρ + λ'_j ((U_j × ρ) × φ_j + U_j × dφ_j) + λ''_j dφ_j
 //! ```
 //!
-//! which later factors `i > j` carry forward linearly (`dθ ← A_iᵀ dθ`, `dΩ ← A_iᵀ dΩ`,
-//! `dΩ̇ ← A_iᵀ dΩ̇ − λ'_i φ_i × A_iᵀ dΩ`); the stored prefix control moves `θ` by `(Π A_j)ᵀ δ`.
+//! (in factor `j`'s frame). The product `Q_j = A_{j+1} ⋯ A_last` of the later factors does not
+//! depend on `φ_j`, and `Ω = R(Q_j)ᵀ Ω_j + Ω_{Q_j}`; so with `G_j = R(Q_j)ᵀ` and `Δ_j = Ω_{Q_j}`
+//! (the later factors' own rate) the changes at `t` are `G_j dθ_j`, `G_j dΩ_j` and
+//! `G_j dΩ̇_j − Δ_j × G_j dΩ_j` (Ω̈ likewise, see `add_blocks`). Everything is done in the frame
+//! at `t`: one backward pass for the `G_j`, one forward pass for the rates (sums of `λ'_j G_j φ_j`
+//! terms), then `O(1)` block work per factor. The stored prefix control moves `θ` by
+//! `(Π A_j)ᵀ δ`.
 //! Finally `φ_j = Log(q_{j−1}⁻¹ q_j)` changes by `J_r⁻¹(φ_j) δ_j − J_l⁻¹(φ_j) δ_{j−1}`
 //! (`J_l⁻¹ = J_r⁻¹ᵀ`). `J_r(x) = I − (1−cos|x|)/|x|² [x]× + (|x|−sin|x|)/|x|³ [x]×²` and
 //! `J_r⁻¹(φ) = I + ½[φ]× + (1 − (|φ|/2)cot(|φ|/2)) [φ̂]×²`. The global frame follows from
-//! `q = p⁻¹` (p the local curve of the inverses). Cost O(k²) 3×3 products for `k` active factors,
-//! no allocation once the output has been sized.
+//! `q = p⁻¹` (p the local curve of the inverses). Cost O(k) for `k` active factors, no allocation
+//! once the output has been sized.
 
 use crate::banded::{self as m3, Mat3};
 use crate::basis::{ActiveSpan, CumulativeBasis};
@@ -64,19 +69,6 @@ impl<B: CumulativeBasis> CurveJacobian for CumulativeCurve<B> {
     }
 }
 
-#[derive(Clone, Copy, Default)]
-struct Factor {
-    a: Mat3,
-    ax: Vec3,
-    th: f64,
-    /// sin, cos of `th · B̃`
-    sc: (f64, f64),
-    b: [f64; 4],
-    u: Vec3,
-    v: Vec3,
-    w: Vec3,
-}
-
 /// `(s²/h, 1 − s c/h)` with `s, c = sin h, cos h`: the `[x̂]×` and `[x̂]×²` coefficients of
 /// `J_r(x)` for `|x| = 2h` (signed `h` allowed).
 #[inline(always)]
@@ -85,7 +77,8 @@ fn jr_coeffs(h: f64, s: f64, c: f64) -> (f64, f64) {
         let h2 = h * h;
         (h * (1.0 - h2 / 3.0 * (1.0 - 2.0 * h2 / 15.0)), h2 * (2.0 / 3.0 - h2 * (2.0 / 15.0 - h2 * 4.0 / 315.0)))
     } else {
-        (s * s / h, 1.0 - s * c / h)
+        let r = 1.0 / h;
+        (s * s * r, 1.0 - s * c * r)
     }
 }
 
@@ -110,11 +103,17 @@ pub(crate) fn jr_inv(ax: Vec3, th: f64) -> Mat3 {
 /// coefficient is `th`).
 #[inline(always)]
 fn jr_inv_coeff(th: f64) -> f64 {
+    jr_inv_coeff_sc(th, || crate::trig::sin_cos(th))
+}
+
+/// [`jr_inv_coeff`] with `(sin th, cos th)` from `sc` (called only when needed).
+#[inline(always)]
+fn jr_inv_coeff_sc(th: f64, sc: impl FnOnce() -> (f64, f64)) -> f64 {
     if th < 0.05 {
         let t2 = th * th;
         t2 * (1.0 / 3.0 + t2 * (1.0 / 45.0 + t2 * 2.0 / 945.0))
     } else {
-        let (s, c) = crate::trig::sin_cos(th);
+        let (s, c) = sc();
         1.0 - th * c / s
     }
 }
@@ -206,159 +205,71 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         let span = basis.locate(t, *hint);
         *hint = span;
         let ActiveSpan { first, count } = basis.eval(span, t, ORDER, buf);
-        if ORDER == 0 {
-            let p = self.theta_blocks(first, count, buf, out);
-            self.global_fix::<ORDER>(first, p, Vec3::ZERO, Vec3::ZERO, out);
-            return self.orientation(first, p);
-        }
-        let (_, axes, angles) = self.raw_parts();
-        let fs = &mut fs[..count];
-        // Forward pass: factor matrices and the running body rates (physical units).
-        let (mut om, mut omd, mut omdd) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
-        let mut p = Quat::IDENTITY; // product of the active factors
-        for (j, f) in fs.iter_mut().enumerate() {
-            let (ax, th) = (axes[first + j], angles[first + j]);
-            let b = buf[j];
-            let h = th * b[0];
-            let (s, c) = crate::trig::sin_cos(h);
-            let e = Quat::new(c, ax.x * s, ax.y * s, ax.z * s);
-            p = p * e;
-            f.a = e.to_rotation_matrix();
-            f.ax = ax;
-            f.th = th;
-            f.sc = (s, c);
-            f.b = b;
-            let phi = ax * (2.0 * th);
-            if ORDER >= 1 {
-                f.u = m3::mat_t_vec(&f.a, om);
-                if ORDER >= 2 {
-                    f.v = m3::mat_t_vec(&f.a, omd);
-                    let uxp = f.u.cross(phi);
-                    if ORDER >= 3 {
-                        f.w = m3::mat_t_vec(&f.a, omdd);
-                        omdd = f.w + f.v.cross(phi) * (2.0 * b[1]) + uxp * b[2] + uxp.cross(phi) * (b[1] * b[1])
-                            + phi * b[3];
-                    }
-                    omd = f.v + uxp * b[1] + phi * b[2];
-                }
-                om = f.u + phi * b[1];
-            }
-        }
+        let (controls, axes, angles) = self.raw_parts();
         reset_blocks::<ORDER>(out, first, count);
-        // Prefix control: θ moves by (Π A_j)ᵀ δ; the rates do not depend on it.
-        out.blocks[0][0] = m3::transpose(&p.to_rotation_matrix());
-        for j in 0..count {
-            let f = fs[j];
-            if ORDER == 0 && f.b[0] == 0.0 {
-                continue; // an inactive factor (B̃ = 0 at this t) moves nothing
-            }
-            let phi = f.ax * (2.0 * f.th);
-            let rj = {
-                let (cp, cq) = jr_coeffs(f.th * f.b[0], f.sc.0, f.sc.1);
-                m3::scale(&axis_poly(f.ax, -cp, cq), f.b[0])
-            };
-            let jri = jr_inv(f.ax, f.th);
-            let mut d = [m3::ZERO; 4];
-            d[0] = rj;
-            if ORDER >= 1 {
-                let du = m3::cross_m(f.u, &rj);
-                d[1] = m3::add(&du, &m3::diag(f.b[1]));
-                if ORDER >= 2 {
-                    let dv = m3::cross_m(f.v, &rj);
-                    let su = m3::skew(f.u);
-                    let pdu = m3::cross_m(phi, &du);
-                    d[2] = m3::add(
-                        &m3::add(&dv, &m3::scale(&m3::sub(&su, &pdu), f.b[1])),
-                        &m3::diag(f.b[2]),
-                    );
-                    if ORDER >= 3 {
-                        let dw = m3::cross_m(f.w, &rj);
-                        let sv = m3::skew(f.v);
-                        let pdv = m3::cross_m(phi, &dv);
-                        let t1 = m3::scale(&m3::sub(&sv, &pdv), 2.0 * f.b[1]);
-                        let t2 = m3::scale(&m3::sub(&su, &pdu), f.b[2]);
-                        let t3 = m3::add(
-                            &m3::sub(&m3::cross_m(phi, &pdu), &m3::cross_m(phi, &su)),
-                            &m3::skew(f.u.cross(phi)),
-                        );
-                        d[3] = m3::add(
-                            &m3::add(&dw, &m3::add(&t1, &t2)),
-                            &m3::add(&m3::scale(&t3, f.b[1] * f.b[1]), &m3::diag(f.b[3])),
-                        );
-                    }
-                }
-            }
-            for g in &fs[j + 1..] {
-                let gphi = g.ax * (2.0 * g.th);
-                d[0] = m3::mul_tn(&g.a, &d[0]);
-                if ORDER >= 1 {
-                    let du = m3::mul_tn(&g.a, &d[1]);
-                    if ORDER >= 2 {
-                        let dv = m3::mul_tn(&g.a, &d[2]);
-                        let pdu = m3::cross_m(gphi, &du);
-                        if ORDER >= 3 {
-                            let dw = m3::mul_tn(&g.a, &d[3]);
-                            let pdv = m3::cross_m(gphi, &dv);
-                            d[3] = m3::add(
-                                &m3::sub(&dw, &m3::scale(&pdv, 2.0 * g.b[1])),
-                                &m3::sub(&m3::scale(&m3::cross_m(gphi, &pdu), g.b[1] * g.b[1]), &m3::scale(&pdu, g.b[2])),
-                            );
-                        }
-                        d[2] = m3::sub(&dv, &m3::scale(&pdu, g.b[1]));
-                    }
-                    d[1] = du;
-                }
-            }
-            // dφ_j = J_r⁻¹ δ_{first+j} − J_r⁻¹ᵀ δ_{first+j−1}
-            for (k, dk) in d.iter().enumerate().take(ORDER + 1) {
-                let plus = m3::mul(dk, &jri);
-                let minus = m3::mul_nt(dk, &jri);
-                out.blocks[j + 1][k] = m3::add(&out.blocks[j + 1][k], &plus);
-                out.blocks[j][k] = m3::sub(&out.blocks[j][k], &minus);
-            }
-        }
-        self.global_fix::<ORDER>(first, p, om, omd, out);
-        self.orientation(first, p)
-    }
-
-    /// Orientation blocks only (`ORDER = 0`, local frame): factor `j` moves `θ` by
-    /// `S_j λ_j J_r(λ_j φ_j) dφ_j` with `S_j = R(e_{j+1} ⋯ e_last)ᵀ` the rotation through the later
-    /// factors (suffix products, one backward pass); factors with `B̃ = 0` are the identity and
-    /// move nothing. Returns the product of the active factors.
-    #[inline(always)]
-    fn theta_blocks(&self, first: usize, count: usize, buf: &[[f64; 4]], out: &mut Jacobian) -> Quat {
-        let (_, axes, angles) = self.raw_parts();
-        reset_blocks::<0>(out, first, count);
+        // Backward pass: G_j = S_jᵀ and the axes in the frame at t. Orientation blocks need nothing
+        // else, so ORDER = 0 adds them here (skipping factors with B̃ = 0: identities that move
+        // nothing); the rate blocks wait for the rates.
         let mut suf = Quat::IDENTITY;
         let mut suf_is_identity = true;
         for j in (0..count).rev() {
-            let b0 = buf[j][0];
-            if b0 == 0.0 {
+            let b = buf[j];
+            if ORDER == 0 && b[0] == 0.0 {
                 continue;
             }
             let (ax, th) = (axes[first + j], angles[first + j]);
-            let h = th * b0;
-            let (s, c) = crate::trig::sin_cos(h);
-            let (cp, cq) = jr_coeffs(h, s, c);
-            // λ J_r(λφ) J_r⁻¹(φ)^(±1 transposed): all about the factor's axis, so scalar algebra
-            let qi = jr_inv_coeff(th);
-            let (pp, qp) = axis_poly_mul(-cp, cq, th, qi);
-            let (pm, qm) = axis_poly_mul(-cp, cq, -th, qi);
-            let (plus, minus) = (m3::scale(&axis_poly(ax, pp, qp), b0), m3::scale(&axis_poly(ax, pm, qm), b0));
-            let (plus, minus) = if suf_is_identity {
-                (plus, minus)
+            let (s, c) = crate::trig::sin_cos(th * b[0]);
+            let g = if suf_is_identity { m3::diag(1.0) } else { m3::transpose(&suf.to_rotation_matrix()) };
+            // J_r⁻¹'s coefficient from the stored step c_{i−1}⁻¹ c_i = (cos th, sin th · a)
+            let qi = jr_inv_coeff_sc(th, || {
+                let (q0, q1) = (controls[first + j - 1], controls[first + j]);
+                ((q0.conj() * q1).vec().dot(ax), q0.dot(q1))
+            });
+            let f = Factor { g, ax0: ax, ax: if suf_is_identity { ax } else { m3::mat_vec(&g, ax) }, th, qi, sc: (s, c), b, ..Default::default() };
+            if ORDER == 0 {
+                add_blocks::<0>(out, j, &f, Vec3::ZERO, Vec3::ZERO);
             } else {
-                let st = suf.to_rotation_matrix();
-                (m3::mul_tn(&st, &plus), m3::mul_tn(&st, &minus))
-            };
-            let blk = &mut out.blocks;
-            blk[j + 1][0] = m3::add(&blk[j + 1][0], &plus);
-            blk[j][0] = m3::sub(&blk[j][0], &minus);
+                fs[j] = f;
+            }
             suf = Quat::new(c, ax.x * s, ax.y * s, ax.z * s) * suf;
             suf_is_identity = false;
         }
-        out.blocks[0][0] = m3::add(&out.blocks[0][0], &m3::transpose(&suf.to_rotation_matrix()));
-        suf
+        let p = suf; // product of the active factors
+        // Prefix control: θ moves by (Π A_j)ᵀ δ; the rates do not depend on it.
+        out.blocks[0][0] = m3::add(&out.blocks[0][0], &m3::transpose(&p.to_rotation_matrix()));
+        if ORDER == 0 {
+            self.global_fix::<0>(first, p, Vec3::ZERO, Vec3::ZERO, out);
+            return self.orientation(first, p);
+        }
+        // Forward pass: the rates before each factor, in the frame at t (sums of λ'φ' terms).
+        let fs = &mut fs[..count];
+        let (mut om, mut omd, mut omdd) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
+        for f in fs.iter_mut() {
+            (f.u, f.v, f.w) = (om, omd, omdd);
+            let (b, phi) = (f.b, f.ax * (2.0 * f.th));
+            let uxp = om.cross(phi);
+            if ORDER >= 3 {
+                omdd = omdd + omd.cross(phi) * (2.0 * b[1]) + uxp * b[2] + uxp.cross(phi) * (b[1] * b[1]) + phi * b[3];
+            }
+            if ORDER >= 2 {
+                omd = omd + uxp * b[1] + phi * b[2];
+            }
+            om = om + phi * b[1];
+        }
+        // Blocks: the rates after factor j are Ω_j' = u_{j+1}; the later factors turn at
+        // Δ = Ω − Ω_j' with Δ̇ = Ω̇ − Ω̇_j' + Δ × Ω_j'.
+        for j in 0..count {
+            let f = &fs[j];
+            let (u1, v1) = match fs.get(j + 1) {
+                Some(g) => (g.u, g.v),
+                None => (om, omd),
+            };
+            let delta = om - u1;
+            let delta_dot = if ORDER >= 3 { omd - v1 + delta.cross(u1) } else { Vec3::ZERO };
+            add_blocks::<ORDER>(out, j, f, delta, delta_dot);
+        }
+        self.global_fix::<ORDER>(first, p, om, omd, out);
+        self.orientation(first, p)
     }
 
     /// The global frame from the local blocks: `q = p⁻¹`, controls stored as `c_i = q_i⁻¹`.
@@ -383,6 +294,127 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
                 blk[2] = m3::add(&m3::mul(&m3::mul(&mm, &blk[2]), &ct), &m3::cross_m(omd_q, &jt));
             }
             blk[0] = jt;
+        }
+    }
+}
+
+/// One active factor seen from the frame at `t`.
+#[derive(Clone, Copy, Default)]
+struct Factor {
+    /// `G = S_jᵀ`, `S_j = A_{j+1} ⋯ A_last`: from the factor's frame to the frame at `t`.
+    g: Mat3,
+    /// The factor's unit axis `a_j` in its own frame and in the frame at `t` (`G a_j`).
+    ax0: Vec3,
+    ax: Vec3,
+    /// Its S³ angle `θ_j = |φ_j|/2` and `J_r⁻¹(φ_j)`'s `[a]×²` coefficient (`jr_inv_coeff`).
+    th: f64,
+    qi: f64,
+    /// sin, cos of `θ_j B̃_j`.
+    sc: (f64, f64),
+    /// `B̃_j` and its time derivatives.
+    b: [f64; 4],
+    /// Ω, Ω̇, Ω̈ of the product before this factor, in the frame at `t`.
+    u: Vec3,
+    v: Vec3,
+    w: Vec3,
+}
+
+/// Adds factor `j`'s share to the blocks of controls `j` and `j + 1` (indices into `out`).
+///
+/// In the factor's frame `dθ = ρ = R dφ` with `R = λ J_r(λφ)`, `dΩ = [U]×R dφ + λ' dφ` and
+/// `dΩ̇ = ([V]×R + λ'([U]× − [φ]×[U]×R) + λ'' I) dφ` (and `dΩ̈` likewise); `G` carries them
+/// to the frame at `t`, where the later factors turn at `Δ`: `dΩ ← G dΩ`,
+/// `dΩ̇ ← G dΩ̇ − Δ × G dΩ`, `dΩ̈ ← G dΩ̈ − 2Δ × G dΩ̇ − Δ̇ × G dΩ + Δ × (Δ × G dΩ)`. Then
+/// `dφ = J_r⁻¹ δ_{j+1} − J_r⁻¹ᵀ δ_j`; every `I + p[a]× + q[a]×²` right factor about the
+/// axis `a` is `G + p X + q Y` with `X = [Ga]× G`, `Y = [Ga]× X` (since `G[a]× = [Ga]× G`).
+#[inline(always)]
+fn add_blocks<const ORDER: usize>(out: &mut Jacobian, j: usize, f: &Factor, delta: Vec3, delta_dot: Vec3) {
+    let (b, th) = (f.b, f.th);
+    let (cp, cq) = jr_coeffs(th * b[0], f.sc.0, f.sc.1);
+    let qi = f.qi;
+    let x = m3::cross_m(f.ax, &f.g);
+    let y = {
+        // [a]×² G = a (Gᵀa)ᵀ − G, and Gᵀa is the factor's own axis
+        let (a, a0) = (f.ax, f.ax0);
+        let mut y = m3::ZERO;
+        for (r, ar) in [a.x, a.y, a.z].into_iter().enumerate() {
+            y[r] = [ar * a0.x - f.g[r][0], ar * a0.y - f.g[r][1], ar * a0.z - f.g[r][2]];
+        }
+        y
+    };
+    // s (G + p X + q Y)
+    let comb = |p: f64, q: f64, s: f64| -> Mat3 {
+        let (p, q) = (s * p, s * q);
+        let mut m = m3::ZERO;
+        for r in 0..3 {
+            for c in 0..3 {
+                m[r][c] = s * f.g[r][c] + p * x[r][c] + q * y[r][c];
+            }
+        }
+        m
+    };
+    let phi = f.ax * (2.0 * th);
+    // dΩ̇ = L_R R + L_J J with L_R = [v]× − [c]×[u]× = [v]× − u cᵀ + (c·u) I, c = λ'φ + Δ, and
+    // L_J = [λ'(u − Δ)]× + λ'' I (the same for both controls)
+    let (l_r, w_j) = if ORDER >= 2 {
+        let (u, c) = (f.u, phi * b[1] + delta);
+        let cu = c.dot(u);
+        let mut l = m3::skew(f.v);
+        for (r, ur) in [u.x, u.y, u.z].into_iter().enumerate() {
+            l[r][0] -= ur * c.x;
+            l[r][1] -= ur * c.y;
+            l[r][2] -= ur * c.z;
+            l[r][r] += cu;
+        }
+        (l, (f.u - delta) * b[1])
+    } else {
+        (m3::ZERO, Vec3::ZERO)
+    };
+    for (sign, jri_p) in [(1.0, th), (-1.0, -th)] {
+        // ±G R J and ±G J with J = J_r⁻¹ (+, control j + 1) or J_r⁻¹ᵀ (−, control j)
+        let (pp, qp) = axis_poly_mul(-cp, cq, jri_p, qi);
+        let rj = comb(pp, qp, b[0]);
+        let mut e = [rj, m3::ZERO, m3::ZERO, m3::ZERO];
+        if ORDER >= 1 {
+            let jm = comb(jri_p, qi, 1.0);
+            let ur = m3::cross_m(f.u, &rj);
+            e[1] = m3::add(&ur, &m3::scale(&jm, b[1]));
+            if ORDER >= 2 {
+                let mut e2 = m3::mul(&l_r, &rj);
+                let wj = m3::cross_m(w_j, &jm);
+                for r in 0..3 {
+                    for c in 0..3 {
+                        e2[r][c] += wj[r][c] + b[2] * jm[r][c];
+                    }
+                }
+                if ORDER >= 3 {
+                    let de1 = m3::cross_m(delta, &e[1]);
+                    let e2_frame = m3::add(&e2, &de1); // G dΩ̇ before the later factors' turn
+                    let uj = m3::cross_m(f.u, &jm);
+                    let pur = m3::cross_m(phi, &ur);
+                    let u_term = m3::sub(&uj, &pur); // [u]×J − [φ]×[u]×R
+                    let vr = m3::cross_m(f.v, &rj);
+                    let v_term = m3::sub(&m3::cross_m(f.v, &jm), &m3::cross_m(phi, &vr));
+                    let sq = m3::add(
+                        &m3::sub(&m3::cross_m(phi, &pur), &m3::cross_m(phi, &uj)),
+                        &m3::cross_m(f.u.cross(phi), &jm),
+                    );
+                    let e3 = m3::add(
+                        &m3::add(&m3::cross_m(f.w, &rj), &m3::scale(&v_term, 2.0 * b[1])),
+                        &m3::add(&m3::scale(&u_term, b[2]), &m3::add(&m3::scale(&sq, b[1] * b[1]), &m3::scale(&jm, b[3]))),
+                    );
+                    let corr = m3::sub(
+                        &m3::add(&m3::scale(&m3::cross_m(delta, &e2_frame), 2.0), &m3::cross_m(delta_dot, &e[1])),
+                        &m3::cross_m(delta, &de1),
+                    );
+                    e[3] = m3::sub(&e3, &corr);
+                }
+                e[2] = e2;
+            }
+        }
+        let blk = &mut out.blocks[if sign > 0.0 { j + 1 } else { j }];
+        for k in 0..=ORDER {
+            blk[k] = if sign > 0.0 { m3::add(&blk[k], &e[k]) } else { m3::sub(&blk[k], &e[k]) };
         }
     }
 }
