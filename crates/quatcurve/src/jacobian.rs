@@ -249,12 +249,12 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
             let (b, phi) = (f.b, f.ax * (2.0 * f.th));
             let uxp = om.cross(phi);
             if ORDER >= 3 {
-                omdd = omdd + omd.cross(phi) * (2.0 * b[1]) + uxp * b[2] + uxp.cross(phi) * (b[1] * b[1]) + phi * b[3];
+                omdd += omd.cross(phi) * (2.0 * b[1]) + uxp * b[2] + uxp.cross(phi) * (b[1] * b[1]) + phi * b[3];
             }
             if ORDER >= 2 {
-                omd = omd + uxp * b[1] + phi * b[2];
+                omd += uxp * b[1] + phi * b[2];
             }
-            om = om + phi * b[1];
+            om += phi * b[1];
         }
         // Blocks: the rates after factor j are Ω_j' = u_{j+1}; the later factors turn at
         // Δ = Ω − Ω_j' with Δ̇ = Ω̇ − Ω̇_j' + Δ × Ω_j'.
