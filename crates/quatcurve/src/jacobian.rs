@@ -225,7 +225,8 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
                 let (q0, q1) = (controls[first + j - 1], controls[first + j]);
                 ((q0.conj() * q1).vec().dot(ax), q0.dot(q1))
             });
-            let f = Factor { g, ax0: ax, ax: if suf_is_identity { ax } else { m3::mat_vec(&g, ax) }, th, qi, sc: (s, c), b, ..Default::default() };
+            let ax_t = if suf_is_identity { ax } else { m3::mat_vec(&g, ax) };
+            let f = Factor { g, ax0: ax, ax: ax_t, th, qi, sc: (s, c), b, ..Default::default() };
             if ORDER == 0 {
                 add_blocks::<0>(out, j, &f, Vec3::ZERO, Vec3::ZERO);
             } else {
@@ -371,7 +372,7 @@ fn add_blocks<const ORDER: usize>(out: &mut Jacobian, j: usize, f: &Factor, delt
         (m3::ZERO, Vec3::ZERO)
     };
     for (sign, jri_p) in [(1.0, th), (-1.0, -th)] {
-        // ±G R J and ±G J with J = J_r⁻¹ (+, control j + 1) or J_r⁻¹ᵀ (−, control j)
+        // G R J and G J with J = J_r⁻¹ (added to control j + 1) or J_r⁻¹ᵀ (subtracted from control j)
         let (pp, qp) = axis_poly_mul(-cp, cq, jri_p, qi);
         let rj = comb(pp, qp, b[0]);
         let mut e = [rj, m3::ZERO, m3::ZERO, m3::ZERO];
