@@ -1,5 +1,7 @@
 //! BSpline::interpolate: keyframes hit, continuity, end conditions, single-axis reference, errors.
 
+mod common;
+use common::Rng;
 use quatcurve::{
     BSpline, Curve, CurveOptions, EndCondition, Error, Frame, InterpolateOptions, Quat, Vec3,
 };
@@ -313,20 +315,15 @@ fn two_threads_give_the_same_curve_bit_for_bit() {
 /// fail) takes over.
 #[test]
 fn hard_random_steps_converge_through_the_continuation() {
-    let mut s = 0x9E37_79B9_7F4A_7C15u64;
-    let mut next = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut rng = Rng::new(1); // a sequence on which the direct iteration gives up (checked by hand)
     let (mut t, mut q) = (0.0, Quat::IDENTITY);
     let (mut ts, mut qs) = (Vec::new(), Vec::new());
     for _ in 0..10000 {
         ts.push(t);
         qs.push(q);
-        t += 0.5 + 0.4 * next();
-        q = q * Quat::from_rotation_vector(Vec3::new(next(), next(), next()) * 3.0);
+        t += rng.range(0.3, 0.7);
+        let step = Vec3::new(rng.range(-1.5, 1.5), rng.range(-1.5, 1.5), rng.range(-1.5, 1.5));
+        q = q * Quat::from_rotation_vector(step);
     }
     let largest = qs.windows(2).map(|w| angle_between(w[0], w[1])).fold(0.0, f64::max);
     assert!(largest > 130f64.to_radians(), "largest step {largest}");
