@@ -230,7 +230,6 @@ unsafe fn kinematics_loop_avx2<C: Curve + ?Sized>(
     kinematics_loop(c, ts, order, f)
 }
 
-
 /// Checks `t` (index `index` of argument `t`) against `domain = (a, b)`: `Ok((t, false))` inside,
 /// `Ok((t.clamp(a, b), true))` outside under [`Extrapolate::Clamp`], else an error. Shared by
 /// orientation curves and position paths.

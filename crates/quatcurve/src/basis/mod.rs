@@ -140,7 +140,6 @@ pub trait CumulativeBasis {
     }
 }
 
-/// The distinct values of sorted `knots` within `[a, b]`, with `a` and `b` included.
 /// The segment index `i` with `times[i] ≤ t < times[i+1]` (the last segment for `t` at the end),
 /// starting the search at `hint`.
 pub(crate) fn locate_segment(times: &[f64], t: f64, hint: usize) -> usize {
@@ -157,6 +156,7 @@ pub(crate) fn locate_segment(times: &[f64], t: f64, hint: usize) -> usize {
     p.saturating_sub(1).min(last)
 }
 
+/// The distinct values of sorted `knots` within `[a, b]`, with `a` and `b` included.
 pub(crate) fn knots_in_domain(knots: &[f64], a: f64, b: f64) -> Vec<f64> {
     let mut out = vec![a];
     for &t in knots {
