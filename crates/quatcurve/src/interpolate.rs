@@ -233,15 +233,16 @@ impl CumulativeBasis for RowBasis {
     #[inline]
     fn eval(&self, span: usize, _t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
         let sp = self.spans[span];
-        let (count, off) = (sp.count as usize, sp.off as usize);
-        if sp.order == 0 {
-            debug_assert!(order == 0, "only values are tabulated at this time");
+        let (count, off, w) = (sp.count as usize, sp.off as usize, sp.order as usize + 1);
+        debug_assert!(order < w, "only derivatives up to {} are tabulated at this time", w - 1);
+        if w == 1 {
             for (o, &v) in out[..count].iter_mut().zip(&self.vals[off..off + count]) {
                 o[0] = v;
             }
         } else {
+            // the layout of [`RowBasis::value`]: `order + 1` numbers per active factor
             for (a, o) in out[..count].iter_mut().enumerate() {
-                o.copy_from_slice(&self.vals[off + 4 * a..off + 4 * a + 4]);
+                o[..w].copy_from_slice(&self.vals[off + w * a..off + w * (a + 1)]);
             }
         }
         ActiveSpan { first: sp.first as usize, count }
