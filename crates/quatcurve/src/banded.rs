@@ -5,6 +5,8 @@
 //! block Gaussian elimination without pivoting between block rows (each 3×3 pivot block is
 //! inverted whole) and solves in O(Σ profile²): O(n) for banded systems such as B-spline
 //! interpolation and the normal equations of a least-squares B-spline fit.
+//! [`TwistedBand`] factors a banded matrix from both ends at once, in two independent halves (two
+//! threads for the interpolation solver).
 
 use crate::error::{Error, Result};
 use crate::threads::join;
@@ -330,86 +332,255 @@ impl<T: Block> BlockBand<T> {
     }
 
     /// Step `r` of [`BlockBand::factor`]: eliminates row `r` against the rows above it, which must
-    /// have been factored already. Lets a solver assemble and factor row by row while the row is
-    /// in cache.
+    /// have been factored already, and inverts its pivot.
     #[inline]
     pub(crate) fn factor_row(&mut self, r: usize, what: &'static str) -> Result<()> {
-        factor_row_in(&self.lo, &self.off, &mut self.data, r, what)
+        eliminate_row_in(&self.lo, &self.off, &mut self.data, r, r);
+        let piv = &mut self.data[self.off[r] + r - self.lo[r]];
+        *piv = piv.inv().ok_or(Error::NoConvergence { what, iterations: 0, residual: f64::NAN })?;
+        Ok(())
     }
 
-    /// Assembles every row (`fill(r, scratch, row)` adds row `r`'s blocks to the zeroed `row`
-    /// and returns `results[r]`, whatever else the caller computes on the way) and factors the
-    /// matrix. With `par`, the rows of the second half are assembled on a second thread while
-    /// the first half is assembled and factored, then factored in turn: the same operations in
-    /// the same order per row, so the same factors bit for bit. `S` is per-thread scratch.
-    pub(crate) fn assemble_and_factor<S: Default, R: Send>(
-        &mut self,
-        par: bool,
-        what: &'static str,
-        results: &mut [R],
-        fill: impl Fn(usize, &mut S, &mut BandRow<'_, T>) -> R + Sync,
-    ) -> Result<()>
-    where
-        T: Send + Sync,
-    {
-        let n = self.len();
-        debug_assert_eq!(results.len(), n);
-        let mid = if par { n / 2 } else { n };
-        let (lo, off) = (&self.lo, &self.off);
-        let (head, tail) = self.data.split_at_mut(off[mid]);
-        let (res_head, res_tail) = results.split_at_mut(mid);
-        let assemble = |r: usize, s: &mut S, data: &mut [T], base: usize| {
-            let row = &mut data[off[r] - base..off[r + 1] - base];
-            row.iter_mut().for_each(|b| *b = T::ZERO);
-            fill(r, s, &mut BandRow { lo: lo[r], blocks: row })
-        };
-        let first = || -> Result<()> {
-            let mut s = S::default();
-            for (r, res) in res_head.iter_mut().enumerate() {
-                *res = assemble(r, &mut s, head, 0);
-                factor_row_in(lo, off, head, r, what)?;
-            }
-            Ok(())
-        };
-        let second = || {
-            let mut s = S::default();
-            for (k, res) in res_tail.iter_mut().enumerate() {
-                *res = assemble(mid + k, &mut s, tail, off[mid]);
-            }
-        };
-        join(par, first, second).0?;
-        for r in mid..n {
-            self.factor_row(r, what)?;
-        }
-        Ok(())
+    /// Row `r`'s stored blocks, zeroed, with its first column.
+    fn zeroed_row(&mut self, r: usize) -> (usize, &mut [T]) {
+        let row = &mut self.data[self.off[r]..self.off[r + 1]];
+        row.iter_mut().for_each(|b| *b = T::ZERO);
+        (self.lo[r], row)
+    }
+
+    /// Block `(r, c)`, zero outside the stored profile.
+    fn get(&self, r: usize, c: usize) -> T {
+        if self.contains(r, c) { self.data[self.off[r] + c - self.lo[r]] } else { T::ZERO }
     }
 
     /// Solves `A x = b` in place after [`BlockBand::factor`].
     pub(crate) fn solve(&self, b: &mut [Vec3]) {
-        let n = self.len();
-        for r in 0..n {
+        debug_assert_eq!(b.len(), self.len());
+        self.forward(b, 0);
+        self.backward(b, |_| unreachable!("no corner"));
+    }
+
+    /// Forward substitution `x ← L⁻¹ x` over the first `x.len()` rows (factored), and for the
+    /// `w` rows after them (eliminated only against those: a [`TwistedBand`] corner) the sums
+    /// `Σ_p L_rp x_p` they would subtract.
+    fn forward(&self, x: &mut [Vec3], w: usize) -> Vec<Vec3> {
+        let nt = x.len();
+        let l_times = |r: usize, x: &[Vec3]| {
             let (lo_r, off_r) = (self.lo[r], self.off[r]);
-            let mut y = b[r];
-            for p in lo_r..r {
-                y -= self.data[off_r + p - lo_r].apply(b[p]);
+            let mut y = Vec3::ZERO;
+            for p in lo_r..r.min(nt) {
+                y += self.data[off_r + p - lo_r].apply(x[p]);
             }
-            b[r] = y;
+            y
+        };
+        for r in 0..nt {
+            x[r] -= l_times(r, x);
         }
-        for r in (0..n).rev() {
+        (nt..nt + w).map(|r| l_times(r, x)).collect()
+    }
+
+    /// Back substitution `x ← U⁻¹ x` over the first `x.len()` rows; `corner(k)` is the solution
+    /// at column `x.len() + k` (a [`TwistedBand`] corner).
+    fn backward(&self, x: &mut [Vec3], corner: impl Fn(usize) -> Vec3) {
+        let nt = x.len();
+        for r in (0..nt).rev() {
             let (lo_r, hi_r, off_r) = (self.lo[r], self.hi(r), self.off[r]);
-            let mut y = b[r];
+            let mut y = x[r];
             for c in r + 1..=hi_r {
-                y -= self.data[off_r + c - lo_r].apply(b[c]);
+                let v = if c < nt { x[c] } else { corner(c - nt) };
+                y -= self.data[off_r + c - lo_r].apply(v);
             }
-            b[r] = self.data[off_r + r - lo_r].apply(y);
+            x[r] = self.data[off_r + r - lo_r].apply(y);
         }
     }
 }
 
-/// One block row of a [`BlockBand`] being assembled.
+/// A block-banded matrix factored from both ends at once ("twisted"), so that assembly,
+/// factorisation and every solve split into two independent halves, run on two threads for large
+/// systems.
+///
+/// Rows split into `T = 0..mid`, a corner `C = mid..mid+w` and `B = mid+w..n`, with `w` the
+/// smallest width such that no row of `T` has a column in `B` nor any row of `B` one in `T`. `T`
+/// is eliminated downwards (as [`BlockBand::factor`]), `B` upwards (the same on the band
+/// reversed), and both leave their Schur complements on the `C × C` corner,
+/// `S = A_CC − A_CT A_TT⁻¹ A_TC − A_CB A_BB⁻¹ A_BC`, which is factored last. A solve is both
+/// halves' forward substitutions, the corner, both halves' back substitutions. The arithmetic is
+/// the same on one thread or two, so the results are bit for bit the same. Systems too small or
+/// not banded enough are factored from the top only (`mid = n`, `w = 0`).
+#[derive(Clone, Debug)]
+pub(crate) struct TwistedBand<T: Block> {
+    /// rows and columns `0 .. mid + w`, in order
+    top: BlockBand<T>,
+    /// rows and columns `mid .. n`, reversed (local index `n − 1 − global`)
+    bottom: BlockBand<T>,
+    /// the `w × w` corner, dense
+    corner: BlockBand<T>,
+    mid: usize,
+    w: usize,
+    par: bool,
+}
+
+impl<T: Block + Send + Sync> TwistedBand<T> {
+    /// The zero matrix with profile `rows[r] = (lo_r, hi_r)`, `lo_r ≤ r ≤ hi_r < n`, as
+    /// [`BlockBand::new`]; its halves on two threads when `par`.
+    pub(crate) fn new(rows: &[(usize, usize)], par: bool) -> Self {
+        let n = rows.len();
+        let (mid, w) = twist_point(rows);
+        let (nb, last) = (n - mid, n.saturating_sub(1));
+        let corner_row = |r: usize| r >= mid && r < mid + w;
+        let top: Vec<(usize, usize)> =
+            (0..mid + w).map(|r| if corner_row(r) { (rows[r].0, mid + w - 1) } else { rows[r] }).collect();
+        let bottom: Vec<(usize, usize)> = (0..nb)
+            .map(|l| {
+                let (lo, hi) = rows[last - l];
+                (last - hi, if corner_row(last - l) { nb - 1 } else { last - lo })
+            })
+            .collect();
+        let corner: Vec<(usize, usize)> = (0..w).map(|_| (0, w - 1)).collect();
+        let (top, bottom, corner) = (BlockBand::new(&top), BlockBand::new(&bottom), BlockBand::new(&corner));
+        TwistedBand { top, bottom, corner, mid, w, par }
+    }
+
+    /// Number of block rows.
+    pub(crate) fn len(&self) -> usize {
+        self.mid + self.bottom.len()
+    }
+
+    /// Assembles every row (`fill(r, scratch, row)` adds row `r`'s blocks to the zeroed `row`
+    /// and returns `results[r]`, whatever else the caller computes on the way) and factors the
+    /// matrix, each row right after it is assembled (while it is in cache). `S` is per-thread
+    /// scratch. `Err` names `what` if a pivot block is singular.
+    pub(crate) fn assemble_and_factor<S: Default, R: Send>(
+        &mut self,
+        what: &'static str,
+        results: &mut [R],
+        fill: impl Fn(usize, &mut S, &mut BandRow<'_, T>) -> R + Sync,
+    ) -> Result<()> {
+        let (mid, w, n) = (self.mid, self.w, self.len());
+        debug_assert_eq!(results.len(), n);
+        let last = n.saturating_sub(1);
+        let (res_t, rest) = results.split_at_mut(mid);
+        let (res_c, res_b) = rest.split_at_mut(w);
+        let (top, bottom) = (&mut self.top, &mut self.bottom);
+        // The corner rows first: their columns in `T` go to the top, those in `B` to the bottom
+        // (whose copy of the corner columns starts at zero).
+        let mut s = S::default();
+        for (i, res) in res_c.iter_mut().enumerate() {
+            let r = mid + i;
+            let (lo, a) = top.zeroed_row(r);
+            let (lo_l, b) = bottom.zeroed_row(last - r);
+            let hi_b = last - lo_l;
+            let below = Seg { lo: mid + w, hi: hi_b, at: hi_b, rev: true, blocks: b };
+            let mut row = BandRow { segs: [Seg::ahead(lo, a), below] };
+            *res = fill(r, &mut s, &mut row);
+        }
+        let fill = &fill;
+        let upper = move || -> Result<()> {
+            let mut s = S::default();
+            for (r, res) in res_t.iter_mut().enumerate() {
+                let (lo, a) = top.zeroed_row(r);
+                *res = fill(r, &mut s, &mut BandRow { segs: [Seg::ahead(lo, a), Seg::none()] });
+                top.factor_row(r, what)?;
+            }
+            (mid..mid + w).for_each(|r| eliminate_row_in(&top.lo, &top.off, &mut top.data, r, mid));
+            Ok(())
+        };
+        let lower = move || -> Result<()> {
+            let mut s = S::default();
+            let nbt = res_b.len();
+            for (l, res) in res_b.iter_mut().rev().enumerate() {
+                let (lo_l, b) = bottom.zeroed_row(l);
+                let hi_g = last - lo_l;
+                let seg = Seg { lo: last + 1 - lo_l - b.len(), hi: hi_g, at: hi_g, rev: true, blocks: b };
+                *res = fill(last - l, &mut s, &mut BandRow { segs: [seg, Seg::none()] });
+                bottom.factor_row(l, what)?;
+            }
+            (nbt..nbt + w).for_each(|l| eliminate_row_in(&bottom.lo, &bottom.off, &mut bottom.data, l, nbt));
+            Ok(())
+        };
+        let (a, b) = join(self.par, upper, lower);
+        a?;
+        b?;
+        for i in 0..w {
+            let (lo, row) = self.corner.zeroed_row(i);
+            for (j, blk) in row.iter_mut().enumerate() {
+                let (r, c) = (mid + i, mid + lo + j);
+                *blk = self.top.get(r, c).add(&self.bottom.get(last - r, last - c));
+            }
+        }
+        self.corner.factor(what)
+    }
+
+    /// Solves `A x = b` in place after [`TwistedBand::assemble_and_factor`].
+    pub(crate) fn solve(&self, b: &mut [Vec3]) {
+        let (mid, w) = (self.mid, self.w);
+        debug_assert_eq!(b.len(), self.len());
+        let (bt, rest) = b.split_at_mut(mid);
+        let (bc, bb) = rest.split_at_mut(w);
+        let (from_top, from_bottom) = join(
+            self.par,
+            || self.top.forward(bt, w),
+            || {
+                bb.reverse();
+                self.bottom.forward(bb, w)
+            },
+        );
+        for (i, x) in bc.iter_mut().enumerate() {
+            *x -= from_top[i] + from_bottom[w - 1 - i];
+        }
+        self.corner.solve(bc);
+        let bc = &*bc;
+        join(
+            self.par,
+            || self.top.backward(bt, |k| bc[k]),
+            || {
+                self.bottom.backward(bb, |k| bc[w - 1 - k]);
+                bb.reverse();
+            },
+        );
+    }
+}
+
+/// Where [`TwistedBand`] splits a profile of `n` rows: `(mid, w)`, or `(n, 0)` (no split) for
+/// small systems and wide profiles.
+fn twist_point(rows: &[(usize, usize)]) -> (usize, usize) {
+    let n = rows.len();
+    let mid = n / 2;
+    if n < 64 {
+        return (n, 0);
+    }
+    // rows above `mid` reach at most column `mid + w − 1`; rows from `mid + w` on start at `mid`
+    let w_top = rows[..mid].iter().map(|&(_, hi)| (hi + 1).saturating_sub(mid)).max().unwrap_or(0);
+    let w_bottom = rows[mid..].iter().enumerate().filter(|(_, &(lo, _))| lo < mid).map(|(k, _)| k + 1).max().unwrap_or(0);
+    let w = w_top.max(w_bottom);
+    if w > n / 8 { (n, 0) } else { (mid, w) }
+}
+
+/// One block row of a [`TwistedBand`] being assembled: one or two runs of stored blocks.
 pub(crate) struct BandRow<'a, T> {
+    segs: [Seg<'a, T>; 2],
+}
+
+/// Stored blocks of the global columns `lo ..= hi`, column `c` at index `c − at` (or `at − c`
+/// when `rev`: a row of the reversed bottom half).
+struct Seg<'a, T> {
     lo: usize,
+    hi: usize,
+    at: usize,
+    rev: bool,
     blocks: &'a mut [T],
+}
+
+impl<'a, T> Seg<'a, T> {
+    /// No columns.
+    fn none() -> Self {
+        Seg { lo: 1, hi: 0, at: 0, rev: false, blocks: Default::default() }
+    }
+
+    /// Blocks of the columns from `lo` on, in order.
+    fn ahead(lo: usize, blocks: &'a mut [T]) -> Self {
+        Seg { lo, hi: lo + blocks.len() - 1, at: lo, rev: false, blocks }
+    }
 }
 
 impl<T: Block> BandRow<'_, T> {
@@ -417,22 +588,25 @@ impl<T: Block> BandRow<'_, T> {
     /// zero blocks belong); returns whether it was.
     #[inline]
     pub(crate) fn add(&mut self, c: usize, m: &T) -> bool {
-        match c.checked_sub(self.lo).and_then(|i| self.blocks.get_mut(i)) {
-            Some(b) => {
+        for s in &mut self.segs {
+            if c >= s.lo && c <= s.hi {
+                let b = &mut s.blocks[if s.rev { s.at - c } else { c - s.at }];
                 *b = b.add(m);
-                true
+                return true;
             }
-            None => false,
         }
+        false
     }
 }
 
-/// Step `r` of the factorisation on the raw storage (see [`BlockBand::factor_row`]).
+/// Eliminates row `r` of the raw storage against the rows `p < below` (and `p < r`) of its
+/// profile, which must have been factored already: `L_rp = A_rp D_p⁻¹` in place of `A_rp`, and
+/// `A_rc −= L_rp U_pc` along the row.
 #[inline]
-fn factor_row_in<T: Block>(lo: &[usize], off: &[usize], data: &mut [T], r: usize, what: &'static str) -> Result<()> {
+fn eliminate_row_in<T: Block>(lo: &[usize], off: &[usize], data: &mut [T], r: usize, below: usize) {
     let hi = |p: usize| lo[p] + (off[p + 1] - off[p]) - 1;
     let (lo_r, off_r) = (lo[r], off[r]);
-    for p in lo_r..r {
+    for p in lo_r..r.min(below) {
         let (lo_p, hi_p, off_p) = (lo[p], hi(p), off[p]);
         let lrp = data[off_r + p - lo_r].mul(&data[off_p + p - lo_p]);
         data[off_r + p - lo_r] = lrp;
@@ -442,9 +616,6 @@ fn factor_row_in<T: Block>(lo: &[usize], off: &[usize], data: &mut [T], r: usize
             *d = d.sub_mul(&lrp, &upc);
         }
     }
-    let piv = &mut data[off_r + r - lo_r];
-    *piv = piv.inv().ok_or(Error::NoConvergence { what, iterations: 0, residual: f64::NAN })?;
-    Ok(())
 }
 
 #[cfg(test)]
@@ -464,35 +635,92 @@ mod tests {
             .collect()
     }
 
+    /// A ragged banded profile (bandwidths varying row by row) and diagonally dominant blocks.
+    fn ragged(n: usize) -> Vec<(usize, usize)> {
+        (0..n).map(|r| (r.saturating_sub(2 + r % 2), (r + 1 + r % 3).min(n - 1))).collect()
+    }
+
+    fn test_block(r: usize, c: usize) -> Mat3 {
+        let mut m = ZERO;
+        for i in 0..3 {
+            for j in 0..3 {
+                m[i][j] = ((r * 7 + c * 13 + i * 5 + j * 3) as f64 * 0.37).sin();
+            }
+        }
+        if r == c { add(&m, &diag(8.0)) } else { m }
+    }
+
+    fn test_solution(n: usize) -> Vec<Vec3> {
+        (0..n).map(|i| Vec3::new(i as f64, (i as f64).cos(), 1.0 - 0.1 * i as f64)).collect()
+    }
+
     #[test]
     fn block_band_solves_a_random_banded_system() {
         let n: usize = 40;
-        let rows: Vec<(usize, usize)> =
-            (0..n).map(|r| (r.saturating_sub(2 + r % 2), (r + 1 + r % 3).min(n - 1))).collect();
-        let blocks = |r: usize, c: usize| -> Mat3 {
-            let mut m = ZERO;
-            for i in 0..3 {
-                for j in 0..3 {
-                    m[i][j] = ((r * 7 + c * 13 + i * 5 + j * 3) as f64 * 0.37).sin();
-                }
-            }
-            if r == c {
-                m = add(&m, &diag(8.0));
-            }
-            m
-        };
+        let rows = ragged(n);
         let mut a: BlockBand = BlockBand::new(&rows);
         for r in 0..n {
             for c in rows[r].0..=rows[r].1 {
-                a.add(r, c, &blocks(r, c));
+                a.add(r, c, &test_block(r, c));
             }
         }
-        let x: Vec<Vec3> = (0..n).map(|i| Vec3::new(i as f64, (i as f64).cos(), 1.0 - 0.1 * i as f64)).collect();
-        let mut b = dense_mul(&rows, &blocks, &x);
+        let x = test_solution(n);
+        let mut b = dense_mul(&rows, &test_block, &x);
         a.factor("test").unwrap();
         a.solve(&mut b);
         for (u, v) in b.iter().zip(&x) {
             assert!((*u - *v).norm() < 1e-10, "{u:?} vs {v:?}");
+        }
+    }
+
+    /// Assembles `blocks` on `rows` into a twisted band (through [`BandRow::add`], which must
+    /// accept every block of the profile), factors it and solves for the right-hand side of `x`.
+    type Blocks<'a> = &'a (dyn Fn(usize, usize) -> Mat3 + Sync);
+    fn twisted_solve(rows: &[(usize, usize)], blocks: Blocks<'_>, par: bool) -> Result<(Vec<Vec3>, Vec<usize>)> {
+        let n = rows.len();
+        let mut a: TwistedBand<Mat3> = TwistedBand::new(rows, par);
+        assert_eq!(a.len(), n);
+        let mut seen = vec![usize::MAX; n];
+        a.assemble_and_factor("test", &mut seen, |r, _: &mut (), row| {
+            for c in rows[r].0..=rows[r].1 {
+                assert!(row.add(c, &blocks(r, c)), "block ({r}, {c}) outside the row");
+            }
+            assert!(!row.add(n + 3, &ZERO));
+            r
+        })?;
+        let mut b = dense_mul(rows, blocks, &test_solution(n));
+        a.solve(&mut b);
+        Ok((b, seen))
+    }
+
+    #[test]
+    fn twisted_band_solves_banded_systems_on_one_thread_or_two_alike() {
+        let tridiagonal = |n: usize| (0..n).map(|r| (r.saturating_sub(1), (r + 1).min(n - 1))).collect::<Vec<_>>();
+        // with a corner row that reaches no further than itself (row `n/2` of the lower band)
+        let lower = |n: usize| (0..n).map(|r| (r.saturating_sub(3), r)).collect::<Vec<_>>();
+        for rows in [ragged(40), ragged(301), ragged(1000), tridiagonal(64), tridiagonal(999), lower(500)] {
+            let n = rows.len();
+            let (mid, w) = twist_point(&rows);
+            assert!(n < 64 || (mid == n / 2 && w > 0 && w <= 4), "n = {n}: split ({mid}, {w})");
+            let (one, seen) = twisted_solve(&rows, &test_block, false).unwrap();
+            assert!(seen.iter().enumerate().all(|(r, &s)| s == r), "every row's result in its place");
+            for (u, v) in one.iter().zip(&test_solution(n)) {
+                assert!((*u - *v).norm() < 1e-9 * (1.0 + v.norm()), "n = {n}: {u:?} vs {v:?}");
+            }
+            let (two, _) = twisted_solve(&rows, &test_block, true).unwrap();
+            let bits = |v: &Vec3| [v.x, v.y, v.z].map(f64::to_bits);
+            assert!(one.iter().zip(&two).all(|(u, v)| bits(u) == bits(v)), "n = {n}: two threads differ");
+        }
+    }
+
+    #[test]
+    fn twisted_band_reports_a_singular_pivot_in_either_half_and_in_the_corner() {
+        let n = 200;
+        let rows = ragged(n);
+        let (mid, _) = twist_point(&rows);
+        for bad in [10, n - 10, mid] {
+            let blocks = |r: usize, c: usize| if r == bad || c == bad { ZERO } else { test_block(r, c) };
+            assert!(twisted_solve(&rows, &blocks, false).is_err(), "zero row and column {bad}");
         }
     }
 

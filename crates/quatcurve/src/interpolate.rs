@@ -28,14 +28,16 @@
 //! once at the rows' times, keeping only the numbers each row needs; near the solution the
 //! factorisation is reused (chord steps); the Newton matrix is stored and factored in single
 //! precision — a perturbed step only, since every residual is evaluated in `f64`, so the keyframe
-//! error reaches the same ~1e-15 rad; and large systems (≥ 20,000 rows, when a second core exists,
-//! [`InterpolateOptions::two_threads`]) run the residual, update and start passes, the tabulation
-//! and the assembly of half the matrix on a second thread, with bit-for-bit the same result.
+//! error reaches the same ~1e-15 rad; the matrices are factored from both ends at once (a
+//! "twisted" factorisation, meeting in a small corner system), so that assembly, factorisation and
+//! every solve split in two halves; and large systems (≥ 20,000 rows, when a second core exists,
+//! [`InterpolateOptions::two_threads`]) run those halves, and the residual, update and start
+//! passes and the tabulation, on two threads, with bit-for-bit the same result.
 //!
 //! Keyframes `q` and `−q` are the same rotation: neighbours are sign-aligned (the short way) unless
 //! `keep_signs`, in which case the S³ path the signs describe is followed.
 
-use crate::banded::{self as m3, BlockBand};
+use crate::banded::{self as m3, TwistedBand};
 use crate::basis::{ActiveSpan, CumulativeBasis, KnotBasis};
 use crate::bspline::BSpline;
 use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Frame};
@@ -611,9 +613,9 @@ struct Solver<'a> {
     sys: &'a System,
     rb: &'a RowBasis,
     /// the Newton matrix, factored (single precision: see [`m3::Mat3f`])
-    band: BlockBand<m3::Mat3f>,
+    band: TwistedBand<m3::Mat3f>,
     /// the commutative collocation matrix (scalar entries, three right-hand sides), factored
-    scalar: BlockBand<f64>,
+    scalar: TwistedBand<f64>,
     /// row indices in matrix order (rows are assembled and factored in that order)
     row_order: Vec<usize>,
     /// each row's time index in the tabulated basis (its span: no search)
@@ -653,11 +655,11 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
     }
     let mut row_order: Vec<usize> = (0..sys.rows.len()).collect();
     row_order.sort_by_key(|&i| sys.pos(sys.rows[i].diag()));
-    let mut sv =
-        Solver { sys, rb: &rb, band: BlockBand::new(&prof), scalar: BlockBand::new(&prof), row_order, row_span, h };
+    let (band, scalar) = (TwistedBand::new(&prof, sys.par), TwistedBand::new(&prof, sys.par));
+    let mut sv = Solver { sys, rb: &rb, band, scalar, row_order, row_span, h };
     // the commutative collocation matrix, factored once (the start of every Newton run uses it)
     let mut none = vec![(); sys.n_unknowns];
-    sv.scalar.assemble_and_factor(sys.par, "B-spline interpolation (collocation matrix)", &mut none, |r, _: &mut (), out| {
+    sv.scalar.assemble_and_factor("B-spline interpolation (collocation matrix)", &mut none, |r, _: &mut (), out| {
         let ri = sv.row_order[r];
         let row = &sys.rows[ri];
         let (first, wts, count) = rb.weights(row.t, &mut (sv.row_span[ri] as usize), row.order());
@@ -774,7 +776,7 @@ impl<'a> Solver<'a> {
     /// is singular (`f` is then incomplete).
     fn jacobian_and_residuals(&mut self, curve: &Work<'_>, keys: &[Quat], rs: f64, f: &mut [Vec3]) -> Result<(f64, f64, f64)> {
         let (sys, h) = (self.sys, self.h);
-        let mut band = core::mem::replace(&mut self.band, BlockBand::new(&[]));
+        let mut band = core::mem::replace(&mut self.band, TwistedBand::new(&[], false));
         let this = &*self;
         let fill = |r: usize, jac: &mut Jacobian, out: &mut m3::BandRow<'_, m3::Mat3f>| {
             let ri = this.row_order[r];
@@ -788,7 +790,7 @@ impl<'a> Solver<'a> {
             }
             this.residual(curve, r, Some(q), keys, rs)
         };
-        let done = band.assemble_and_factor(sys.par, "B-spline interpolation (Newton step)", f, fill);
+        let done = band.assemble_and_factor("B-spline interpolation (Newton step)", f, fill);
         self.band = band;
         done?;
         Ok(self.measure(f))
