@@ -11,6 +11,7 @@
 use crate::error::{Error, Result};
 use crate::threads::join;
 use crate::quat::Vec3;
+use std::sync::Arc;
 
 /// A 3×3 matrix, row-major.
 pub type Mat3 = [[f64; 3]; 3];
@@ -255,9 +256,10 @@ impl Block for f64 {
 /// `lo_r ..= max(hi_r, hi_p for p in lo_r..r)`.
 #[derive(Clone, Debug)]
 pub(crate) struct BlockBand<T: Block = Mat3> {
-    lo: Vec<usize>,
+    /// (shared by matrices of the same profile: see [`BlockBand::zeros_like`])
+    lo: Arc<Vec<usize>>,
     /// row `r` is stored at `off[r] .. off[r + 1]` (columns `lo_r ..= hi_r`)
-    off: Vec<usize>,
+    off: Arc<Vec<usize>>,
     /// the blocks; after factoring, `L` below the diagonal, `U` above it and the inverse pivot
     /// blocks on it (the pivots themselves are not needed again)
     data: Vec<T>,
@@ -266,24 +268,29 @@ pub(crate) struct BlockBand<T: Block = Mat3> {
 impl<T: Block> BlockBand<T> {
     /// The zero matrix with structural profile `rows[r] = (lo_r, hi_r)`, `lo_r ≤ r ≤ hi_r < n`.
     pub(crate) fn new(rows: &[(usize, usize)]) -> Self {
-        let n = rows.len();
+        Self::from_profile(rows.len(), |r| rows[r])
+    }
+
+    /// [`BlockBand::new`] with the profile of `n` rows given row by row.
+    fn from_profile(n: usize, rows: impl Fn(usize) -> (usize, usize)) -> Self {
         let mut lo = Vec::with_capacity(n);
-        let mut hi: Vec<usize> = Vec::with_capacity(n);
         let mut off = Vec::with_capacity(n + 1);
-        let mut total = 0;
-        for (r, &(l, h)) in rows.iter().enumerate() {
+        off.push(0);
+        for r in 0..n {
+            let (l, h) = rows(r);
             debug_assert!(l <= r && r <= h && h < n);
-            let mut he = h;
-            for p in l..r {
-                he = he.max(hi[p]);
-            }
+            // fill-in: the stored extent of the rows it is eliminated against
+            let he = (l..r).map(|p: usize| lo[p] + off[p + 1] - off[p] - 1).fold(h, usize::max);
             lo.push(l);
-            hi.push(he);
-            off.push(total);
-            total += he - l + 1;
+            off.push(off[r] + he - l + 1);
         }
-        off.push(total);
-        BlockBand { lo, off, data: vec![T::ZERO; total] }
+        let total = off[n];
+        BlockBand { lo: Arc::new(lo), off: Arc::new(off), data: vec![T::ZERO; total] }
+    }
+
+    /// The zero matrix of this one's profile (shared, not copied) with entries of type `U`.
+    fn zeros_like<U: Block>(&self) -> BlockBand<U> {
+        BlockBand { lo: self.lo.clone(), off: self.off.clone(), data: vec![U::ZERO; self.data.len()] }
     }
 
     /// Last stored column of row `r`.
@@ -428,17 +435,24 @@ impl<T: Block + Send + Sync> TwistedBand<T> {
         let (mid, w) = twist_point(rows);
         let (nb, last) = (n - mid, n.saturating_sub(1));
         let corner_row = |r: usize| r >= mid && r < mid + w;
-        let top: Vec<(usize, usize)> =
-            (0..mid + w).map(|r| if corner_row(r) { (rows[r].0, mid + w - 1) } else { rows[r] }).collect();
-        let bottom: Vec<(usize, usize)> = (0..nb)
-            .map(|l| {
-                let (lo, hi) = rows[last - l];
-                (last - hi, if corner_row(last - l) { nb - 1 } else { last - lo })
-            })
-            .collect();
-        let corner: Vec<(usize, usize)> = (0..w).map(|_| (0, w - 1)).collect();
-        let (top, bottom, corner) = (BlockBand::new(&top), BlockBand::new(&bottom), BlockBand::new(&corner));
+        let (top, bottom) = join(
+            par,
+            || BlockBand::from_profile(mid + w, |r| if corner_row(r) { (rows[r].0, mid + w - 1) } else { rows[r] }),
+            || {
+                BlockBand::from_profile(nb, |l| {
+                    let (lo, hi) = rows[last - l];
+                    (last - hi, if corner_row(last - l) { nb - 1 } else { last - lo })
+                })
+            },
+        );
+        let corner = BlockBand::from_profile(w, |_| (0, w - 1));
         TwistedBand { top, bottom, corner, mid, w, par }
+    }
+
+    /// The zero matrix of this one's profile (shared, not copied) with entries of type `U`.
+    pub(crate) fn zeros_like<U: Block + Send + Sync>(&self) -> TwistedBand<U> {
+        let (top, bottom, corner) = (self.top.zeros_like(), self.bottom.zeros_like(), self.corner.zeros_like());
+        TwistedBand { top, bottom, corner, mid: self.mid, w: self.w, par: self.par }
     }
 
     /// Number of block rows.

@@ -44,7 +44,7 @@ use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Fr
 use crate::error::{check_times, Error, Result};
 use crate::jacobian::Jacobian;
 use crate::quat::{Quat, Vec3};
-use crate::threads::{for_halves, join, two_threads};
+use crate::threads::{collect_halves, for_halves, join, two_threads};
 
 /// A condition at one end of an interpolating B-spline (see the [module docs](self)).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -151,12 +151,15 @@ impl RowBasis {
         times.sort_by(f64::total_cmp);
         times.dedup();
         let rate_times: Vec<f64> = rows.iter().filter(|r| r.order() > 0).map(|r| r.t).collect();
-        let tabulate = |times: &[f64]| {
-            let mut spans = Vec::with_capacity(times.len());
-            let mut vals = Vec::with_capacity(times.len() * 3);
+        // room for all (the first half's vectors receive the second's): `B̃` of at most
+        // `max_active` factors per time, four numbers each where a rate is imposed
+        let ma = basis.max_active();
+        let room = |times: &[f64]| times.len() * ma + rate_times.len() * 3 * ma;
+        let tabulate = |times: &[f64], all: &[f64]| {
+            let mut spans = Vec::with_capacity(all.len());
+            let mut vals = Vec::with_capacity(room(all));
             let mut hint = 0;
             let mut buf = [[0.0f64; 4]; 16];
-            let ma = basis.max_active();
             for &t in times {
                 hint = basis.locate(t, hint);
                 // derivatives only where a rate condition needs them (keyframe rows use values only)
@@ -176,7 +179,8 @@ impl RowBasis {
         };
         // the two halves of the times (on two threads for large systems), then joined
         let mid = if par { times.len() / 2 } else { times.len() };
-        let ((mut spans, mut vals), (spans_b, vals_b)) = join(par, || tabulate(&times[..mid]), || tabulate(&times[mid..]));
+        let (a, b) = (&times[..mid], &times[mid..]);
+        let ((mut spans, mut vals), (spans_b, vals_b)) = join(par, || tabulate(a, &times), || tabulate(b, b));
         let base = vals.len() as u32;
         spans.extend(spans_b.into_iter().map(|s| RowSpan { off: s.off + base, ..s }));
         vals.extend_from_slice(&vals_b);
@@ -639,23 +643,25 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
             hint as u32
         })
         .collect();
-    let mut prof: Vec<(usize, usize)> = (0..sys.n_unknowns).map(|p| (p, p)).collect();
-    for (row, &span) in sys.rows.iter().zip(&row_span) {
-        let (first, wts, count) = rb.weights(row.t, &mut (span as usize), row.order());
-        let r = sys.pos(row.diag());
-        // Controls whose basis function vanishes at t (at a knot) have zero blocks: not stored.
-        for (a, i) in (first..first + count).enumerate() {
-            if wts[a] == 0.0 {
-                continue;
-            }
-            let c = sys.pos(sys.unknown_of(i));
-            prof[r].0 = prof[r].0.min(c);
-            prof[r].1 = prof[r].1.max(c);
-        }
-    }
     let mut row_order: Vec<usize> = (0..sys.rows.len()).collect();
     row_order.sort_by_key(|&i| sys.pos(sys.rows[i].diag()));
-    let (band, scalar) = (TwistedBand::new(&prof, sys.par), TwistedBand::new(&prof, sys.par));
+    let mut prof: Vec<(usize, usize)> = (0..sys.n_unknowns).map(|p| (p, p)).collect();
+    for_halves(sys.par, &mut prof, |from, out| {
+        for (k, (lo, hi)) in out.iter_mut().enumerate() {
+            let ri = row_order[from + k];
+            let row = &sys.rows[ri];
+            let (first, wts, count) = rb.weights(row.t, &mut (row_span[ri] as usize), row.order());
+            // Controls whose basis function vanishes at t (at a knot) have zero blocks: not stored.
+            for (a, i) in (first..first + count).enumerate() {
+                if wts[a] != 0.0 {
+                    let c = sys.pos(sys.unknown_of(i));
+                    (*lo, *hi) = ((*lo).min(c), (*hi).max(c));
+                }
+            }
+        }
+    });
+    let band = TwistedBand::new(&prof, sys.par);
+    let scalar = band.zeros_like();
     let mut sv = Solver { sys, rb: &rb, band, scalar, row_order, row_span, h };
     // the commutative collocation matrix, factored once (the start of every Newton run uses it)
     let mut none = vec![(); sys.n_unknowns];
@@ -801,14 +807,8 @@ impl<'a> Solver<'a> {
         let sys = self.sys;
         let (nu, m) = (sys.n_unknowns, keys.len() - 1);
         // v_j = Σ_{i ≤ j} Log(r_{i−1}⁻¹ r_i): the steps (in parallel), then their running sum
-        let mut v = vec![Vec3::ZERO; keys.len()];
-        for_halves(sys.par, &mut v, |from, out| {
-            for (k, o) in out.iter_mut().enumerate() {
-                let j = from + k;
-                if j > 0 {
-                    *o = (keys[j - 1].conj() * keys[j]).log() * 2.0;
-                }
-            }
+        let mut v = collect_halves(sys.par, keys.len(), |j| {
+            if j > 0 { (keys[j - 1].conj() * keys[j]).log() * 2.0 } else { Vec3::ZERO }
         });
         for j in 1..v.len() {
             v[j] = v[j - 1] + v[j];
@@ -816,22 +816,20 @@ impl<'a> Solver<'a> {
         let wrap = v[m];
         // right-hand sides in matrix order (periodic: the controls past the seam are the first
         // ones continued by whole turns `wrap`)
-        let mut rhs = vec![Vec3::ZERO; nu];
-        for_halves(sys.par, &mut rhs, |from, out| {
-            for (k, b) in out.iter_mut().enumerate() {
-                let ri = self.row_order[from + k];
-                let row = &sys.rows[ri];
-                *b = match row.kind {
-                    Kind::Key(j) => v[j as usize],
-                    Kind::Rate(_, i) => sys.targets[i as usize] * rs,
-                };
-                if sys.periodic {
-                    let (first, wts, count) = self.rb.weights(row.t, &mut (self.row_span[ri] as usize), row.order());
-                    for (a, i) in (first..first + count).enumerate().filter(|&(_, i)| i >= nu) {
-                        *b -= wrap * (wts[a] * (i / nu) as f64);
-                    }
+        let mut rhs = collect_halves(sys.par, nu, |r| {
+            let ri = self.row_order[r];
+            let row = &sys.rows[ri];
+            let mut b = match row.kind {
+                Kind::Key(j) => v[j as usize],
+                Kind::Rate(_, i) => sys.targets[i as usize] * rs,
+            };
+            if sys.periodic {
+                let (first, wts, count) = self.rb.weights(row.t, &mut (self.row_span[ri] as usize), row.order());
+                for (a, i) in (first..first + count).enumerate().filter(|&(_, i)| i >= nu) {
+                    b -= wrap * (wts[a] * (i / nu) as f64);
                 }
             }
+            b
         });
         self.scalar.solve(&mut rhs);
         let p = |s: usize| rhs[sys.pos(s)];
@@ -841,12 +839,9 @@ impl<'a> Solver<'a> {
         // exceed 2π).
         let key_of = sys.key_of(m);
         let n = sys.basis.num_controls();
-        let mut controls = vec![Quat::IDENTITY; n];
-        for_halves(sys.par, &mut controls[..nu], |from, out| {
-            for (k, c) in out.iter_mut().enumerate() {
-                let s = from + k;
-                *c = keys[key_of[s]] * exp_rotation_vector(p(s) - v[key_of[s]]);
-            }
+        // (the repeated controls of a periodic curve are set by `complete`)
+        let controls = collect_halves(sys.par, n, |s| {
+            if s < nu { keys[key_of[s]] * exp_rotation_vector(p(s) - v[key_of[s]]) } else { Quat::IDENTITY }
         });
         let zero = std::iter::repeat(Vec3::ZERO).take(n - 1);
         let mut c = CumulativeCurve::from_local_form(self.rb, controls, zero, Frame::Local, Default::default());
@@ -874,8 +869,8 @@ impl<'a> Solver<'a> {
         let sys = self.sys;
         let nu = sys.n_unknowns;
         let mut cn = curve.clone();
-        let mut f = vec![Vec3::ZERO; nu];
-        let mut fnew = vec![Vec3::ZERO; nu];
+        let mut f = collect_halves(sys.par, nu, |_| Vec3::ZERO);
+        let mut fnew = collect_halves(sys.par, nu, |_| Vec3::ZERO);
         // `fresh`: the factorisation is the Jacobian at `curve`; `factored`: at some earlier point
         let (mut merit, mut key_max, mut rate_max) = match self.jacobian_and_residuals(&curve, keys, rs, &mut f) {
             Ok(m) => m,
@@ -975,3 +970,4 @@ impl<'a> Solver<'a> {
         Ok(Err((max_iterations, key_max)))
     }
 }
+

@@ -28,6 +28,21 @@ pub(crate) fn for_halves<T: Send, R: Send>(par: bool, v: &mut [T], f: impl Fn(us
     join(par, || f(0, a), || f(mid, b))
 }
 
+/// `(0..n).map(f).collect()`, each half of the new vector computed (and its memory first touched)
+/// on its own thread when `par`.
+pub(crate) fn collect_halves<T: Send>(par: bool, n: usize, f: impl Fn(usize) -> T + Sync) -> Vec<T> {
+    let mut v = Vec::with_capacity(n);
+    for_halves(par, &mut v.spare_capacity_mut()[..n], |from, chunk| {
+        for (k, slot) in chunk.iter_mut().enumerate() {
+            slot.write(f(from + k));
+        }
+    });
+    // SAFETY: the two halves cover the first `n` slots, each written once above (a panic in `f`
+    // is re-raised before this line: the written items then leak, nothing is read).
+    unsafe { v.set_len(n) };
+    v
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -46,5 +61,10 @@ mod tests {
             assert!(v.iter().enumerate().all(|(i, &x)| x == i + 1));
         }
         assert!(!two_threads(19_999));
+        for par in [false, true] {
+            let v = collect_halves(par, 1001, |i| (i * 3) as u64);
+            assert_eq!(v, (0..1001).map(|i| (i * 3) as u64).collect::<Vec<_>>());
+            assert!(collect_halves(par, 0, |i| i).is_empty());
+        }
     }
 }
