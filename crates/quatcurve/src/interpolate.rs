@@ -565,13 +565,20 @@ fn increment_near(a: Quat, b: Quat, w: Vec3) -> (Vec3, f64) {
 }
 
 /// `Exp(r/2)` of a physical rotation vector (as [`Quat::from_rotation_vector`], with the crate's
-/// fast `sin_cos`).
+/// fast `sin_cos`), by a series when the angle is small (the common case near convergence: no
+/// square root, no `sin_cos`).
 #[inline]
 fn exp_rotation_vector(r: Vec3) -> Quat {
     let h = r * 0.5;
-    let th = h.norm();
-    let (s, c) = crate::trig::sin_cos(th);
-    let k = if th < 1e-4 { 1.0 - th * th / 6.0 * (1.0 - th * th / 20.0) } else { s / th };
+    let t2 = h.norm_squared();
+    let (c, k) = if t2 < 1e-8 {
+        // θ < 1e-4: cos θ = 1 − θ²/2 + θ⁴/24, sin θ / θ = 1 − θ²/6 + θ⁴/120 (next terms < 1e-27)
+        (1.0 - t2 * (0.5 - t2 / 24.0), 1.0 - t2 * (1.0 / 6.0 - t2 / 120.0))
+    } else {
+        let th = t2.sqrt();
+        let (s, c) = crate::trig::sin_cos(th);
+        (c, s / th)
+    };
     Quat::new(c, h.x * k, h.y * k, h.z * k)
 }
 
@@ -971,3 +978,21 @@ impl<'a> Solver<'a> {
     }
 }
 
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotation_vector_helpers_match_the_quaternion_methods_at_every_size() {
+        for e in -12..=1 {
+            for dir in [Vec3::new(0.3, -0.8, 0.5), Vec3::new(-1.0, 0.1, 0.02)] {
+                let r = dir.normalized_or_zero() * 3f64.powi(e);
+                let (q, q0) = (exp_rotation_vector(r), Quat::from_rotation_vector(r));
+                assert!((q - q0).norm() < 2e-16, "|r| = {:e}: {q:?} vs {q0:?}", r.norm());
+                let v = small_rotation_vector(q0);
+                assert!((v - r).norm() < 4e-16 * (1.0 + r.norm()), "|r| = {:e}: {v:?}", r.norm());
+            }
+        }
+        assert_eq!(exp_rotation_vector(Vec3::ZERO), Quat::IDENTITY);
+    }
+}
