@@ -132,6 +132,22 @@ def test_eval_type_errors(call):
         call()
 
 
+def test_quaternions_of_extreme_size_are_accepted_and_bad_rows_still_named():
+    # Squared norms that overflow (1e200) or underflow (1e-200) take the row-by-row check; the
+    # rotations are valid and the curve is the one of the normalised quaternions.
+    q = Q.copy()
+    q[1] *= 1e200
+    q[4] *= 1e-200
+    c, c0 = qc.BSpline(q), qc.BSpline(Q)
+    t = np.linspace(0, 5, 41)
+    assert np.abs(np.abs(np.sum(c(t).as_quat() * c0(t).as_quat(), axis=1)) - 1).max() < 1e-12
+    for bad, i, pattern in [([0, NAN, 0, 1], 3, "is not finite"), ([0, 0, 0, 0], 5, "is a zero quaternion")]:
+        qb = q.copy()
+        qb[i] = bad
+        with pytest.raises(ValueError, match=rf"^rotations\[{i}\] {pattern}"):
+            qc.BSpline(qb)
+
+
 def test_native_layer_rejects_bad_input_without_panicking():
     """The native functions called directly (skipping the Python checks) still raise
     ValueError / TypeError, never a Rust panic."""

@@ -69,12 +69,16 @@ def as_quats(rotations: Any, name: str = "rotations", scalar_first: bool = False
         raise ValueError(f"{name} must have shape (n, 4) (quaternions), got {arr.shape}{hint}")
     if arr.shape[0] == 0:
         raise ValueError(f"{name} is empty")
-    finite = np.isfinite(arr).all(axis=1)
-    if not finite.all():
-        raise ValueError(f"{name}[{_first(~finite)}] is not finite (NaN or infinity)")
-    zero = ~(arr != 0.0).any(axis=1)
-    if zero.any():
-        raise ValueError(f"{name}[{_first(zero)}] is a zero quaternion")
+    # One fast pass first: a finite, positive squared norm means every entry of the row is finite
+    # and one is non-zero. Otherwise (or when the square over- or underflows) check row by row.
+    n2 = np.einsum("ij,ij->i", arr, arr)
+    if not (np.isfinite(n2).all() and (n2 > 0.0).all()):
+        finite = np.isfinite(arr).all(axis=1)
+        if not finite.all():
+            raise ValueError(f"{name}[{_first(~finite)}] is not finite (NaN or infinity)")
+        zero = ~(arr != 0.0).any(axis=1)
+        if zero.any():
+            raise ValueError(f"{name}[{_first(zero)}] is a zero quaternion")
     if scalar_first:
         arr = arr[:, [1, 2, 3, 0]]
     return np.ascontiguousarray(arr, dtype=np.float64)
