@@ -197,23 +197,18 @@ impl RowBasis {
 }
 
 impl RowBasis {
-    /// The scalar B-spline weights `d^d B_i/dt^d` at `t` of the controls `first .. first + count`
-    /// (differences of the cumulative values): the collocation row of the commutative problem.
-    fn weights(&self, t: f64, hint: &mut usize, d: usize) -> (usize, [f64; 6], usize) {
-        let span = self.locate(t, *hint);
-        *hint = span;
+    /// The collocation row of the commutative problem at time index `span`: the scalar B-spline
+    /// weights `d^d B_i/dt^d` (differences of the cumulative values) as `(control i, weight)`, for
+    /// the controls whose weight is not zero (at a knot the last one vanishes).
+    fn weights(&self, span: usize, d: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
         let sp = self.spans[span];
         let count = sp.count as usize;
-        let mut cum = [0.0f64; 8];
-        cum[0] = if d == 0 { 1.0 } else { 0.0 };
-        for a in 0..count {
-            cum[a + 1] = self.value(span, a, d);
-        }
-        let mut w = [0.0f64; 6];
-        for a in 0..=count {
-            w[a] = cum[a] - cum[a + 1];
-        }
-        (sp.first as usize - 1, w, count + 1)
+        let cum = move |a: usize| match a {
+            0 => if d == 0 { 1.0 } else { 0.0 },
+            _ if a <= count => self.value(span, a - 1, d),
+            _ => 0.0,
+        };
+        (0..=count).map(move |a| (sp.first as usize - 1 + a, cum(a) - cum(a + 1))).filter(|&(_, w)| w != 0.0)
     }
 }
 
@@ -657,13 +652,10 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
         for (k, (lo, hi)) in out.iter_mut().enumerate() {
             let ri = row_order[from + k];
             let row = &sys.rows[ri];
-            let (first, wts, count) = rb.weights(row.t, &mut (row_span[ri] as usize), row.order());
             // Controls whose basis function vanishes at t (at a knot) have zero blocks: not stored.
-            for (a, i) in (first..first + count).enumerate() {
-                if wts[a] != 0.0 {
-                    let c = sys.pos(sys.unknown_of(i));
-                    (*lo, *hi) = ((*lo).min(c), (*hi).max(c));
-                }
+            for (i, _) in rb.weights(row_span[ri] as usize, row.order()) {
+                let c = sys.pos(sys.unknown_of(i));
+                (*lo, *hi) = ((*lo).min(c), (*hi).max(c));
             }
         }
     });
@@ -675,11 +667,8 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
     sv.scalar.assemble_and_factor("B-spline interpolation (collocation matrix)", &mut none, |r, _: &mut (), out| {
         let ri = sv.row_order[r];
         let row = &sys.rows[ri];
-        let (first, wts, count) = rb.weights(row.t, &mut (sv.row_span[ri] as usize), row.order());
-        for (a, i) in (first..first + count).enumerate() {
-            if wts[a] != 0.0 {
-                out.add(sys.pos(sys.unknown_of(i)), &wts[a]);
-            }
+        for (i, w) in rb.weights(sv.row_span[ri] as usize, row.order()) {
+            out.add(sys.pos(sys.unknown_of(i)), &w);
         }
     })?;
     // The state is the local curve of the (for the global frame: inverted) keyframes, which is
@@ -831,9 +820,8 @@ impl<'a> Solver<'a> {
                 Kind::Rate(_, i) => sys.targets[i as usize] * rs,
             };
             if sys.periodic {
-                let (first, wts, count) = self.rb.weights(row.t, &mut (self.row_span[ri] as usize), row.order());
-                for (a, i) in (first..first + count).enumerate().filter(|&(_, i)| i >= nu) {
-                    b -= wrap * (wts[a] * (i / nu) as f64);
+                for (i, w) in self.rb.weights(self.row_span[ri] as usize, row.order()).filter(|&(i, _)| i >= nu) {
+                    b -= wrap * (w * (i / nu) as f64);
                 }
             }
             b

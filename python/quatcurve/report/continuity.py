@@ -57,12 +57,11 @@ def continuity(ctx: Context) -> Section:
     rows = continuity_rows(seed=ctx.seed + 7)
     header = ["curve", "max |ΔΩ| (rad/s)", "relative", "max |ΔΩ̇| (rad/s²)", "relative", "verdict"]
     csv = ctx.write_csv("continuity.csv", header, rows)
-    note = OURS_SPLINE_NOTE
     html = (
         "<p>Eight keyframes 1 rad apart (random axes) at t = 0..7; the jump of body angular velocity Ω and of angular "
         "acceleration Ω̇ across each interior keyframe/knot, from one-sided values 10⁻⁶ of a span inside each side "
         f"corrected to first order. “Relative” divides by 1 + the size of the quantity there; verdict C2 when both "
-        f"relative jumps are below {CONTINUITY_TOL:g}, C1 when only Ω's is. {note}</p>"
+        f"relative jumps are below {CONTINUITY_TOL:g}, C1 when only Ω's is. {OURS_SPLINE_NOTE}</p>"
         + html_table(header, rows, csv)
         + "<p>The paper: our curves are C² (no torque jump at the joints), “the piecewise cubic quaternion curves (based "
         "on the de Casteljau type construction) … have torque jump at each curve joint”.</p>"

@@ -201,7 +201,6 @@ def torque_splines(ctx: Context) -> Section:
     scsv = ctx.write_csv("torque_splines_summary.csv", sh, summary)
     failed = {c: sum(1 for r in rows if r[3] == c and not np.isfinite(r[7])) for c in SPLINES}
     ours_failed = len({r[2] for r in rows if not np.isfinite(r[4])})
-    note = OURS_SPLINE_NOTE
     fails = ", ".join(f"{c}: {n}" for c, n in failed.items() if n) or "none"
     statements = []
     for name, step in steps.items():
@@ -216,7 +215,7 @@ def torque_splines(ctx: Context) -> Section:
             )
     html = (
         f"<p>{N_KEYS} keyframes at t = 0, 1, …, {N_KEYS - 1}, consecutive keyframes exactly the stated physical angle apart "
-        f"about random axes; {ctx.trials} trials per step size. {note} Competitors: Shoemake's spline "
+        f"about random axes; {ctx.trials} trials per step size. {OURS_SPLINE_NOTE} Competitors: Shoemake's spline "
         "(Bisect/Double control points, shortening 1/3), squad, Schlag's slerp de Boor B-spline (control rotations "
         "found by fixed-point iteration so that it passes through the keyframes), and scipy's RotationSpline "
         "(energies by 24-point Gauss–Legendre per segment, peaks from 400 samples per segment). "
