@@ -204,7 +204,8 @@ impl RowBasis {
         let sp = self.spans[span];
         let count = sp.count as usize;
         let cum = move |a: usize| match a {
-            0 => if d == 0 { 1.0 } else { 0.0 },
+            0 if d == 0 => 1.0,
+            0 => 0.0,
             _ if a <= count => self.value(span, a - 1, d),
             _ => 0.0,
         };
