@@ -602,6 +602,13 @@ fn hermite_spline(
     Ok(NativeCurve::cumulative(c, "hermite_spline"))
 }
 
+/// The extension's own allocations (not numpy's or Python's) come from mimalloc, which reuses
+/// freed pages instead of handing them back to the system at once: with glibc's `malloc` every
+/// large solve faulted in its ~50 MB of working memory afresh (about 20 ms of 100,000-keyframe
+/// `BSpline.interpolate`; `benchmarks/bench_interp.py`). polars' extension likewise brings its own.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 /// The extension module.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
