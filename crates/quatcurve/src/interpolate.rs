@@ -21,7 +21,12 @@
 //! residuals) with respect to local perturbations `c_i ← c_i Exp(δ_i)` of the controls, using the
 //! analytic [`crate::Jacobian`] blocks: a block-banded system (cyclic ones are interleaved into a
 //! band) solved by block LU in O(n) per iteration, with a backtracking line search. Control
-//! quaternion signs are carried continuously, so a control step may exceed 180°.
+//! quaternion signs are carried continuously, so a control step may exceed 180°. With large steps
+//! a few regions may stay far off while the rest converges; those are solved on their own (open
+//! curves: Newton on a window of a few dozen rows and controls, the others held, continued from
+//! the curve's own orientations to the keyframes where it stalls), which costs little, and the
+//! whole-curve iteration then only couples them back. Where even that fails, a continuation from
+//! nearly commutative keyframes (every step scaled by `s → 1`) takes over.
 //!
 //! How it is made fast (100,000 cubic keyframes in about 0.1 s; `cargo bench --bench interp`):
 //! the solver's state is its curve (no copies between representations); the basis is tabulated
@@ -82,7 +87,8 @@ impl Default for InterpolateOptions {
 /// What the solver did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SolveReport {
-    /// Newton iterations after the initial linear solve.
+    /// Newton iterations on the whole curve after the initial linear solve (continuation stages
+    /// included; not the local repairs' iterations on a few rows each, see the module docs).
     pub iterations: usize,
     /// Largest keyframe error `|Log(q(t_j)⁻¹ r_j)|` at the end, radians.
     pub max_keyframe_error: f64,
@@ -616,6 +622,16 @@ fn transport(sys: &System, st: &mut Work<'_>, from: &[Quat], to: &[Quat]) {
     complete(sys, st, |_, w| w);
 }
 
+/// Per-control trust region of a Newton step: no control turns by more than this (radians).
+const CLIP: f64 = 0.5;
+/// [`Solver::repair`]: rows with a keyframe error above this (radians) are stubborn ...
+const REPAIR_BAD: f64 = 1e-2;
+/// ... and repaired in windows this many rows wider on each side (the coupling between controls
+/// decays by about 0.27 per knot for the cubic, to about 1e-7 at 12) ...
+const REPAIR_MARGIN: usize = 12;
+/// ... by at most this many local Newton iterations each.
+const REPAIR_ITERATIONS: usize = 100;
+
 struct Solver<'a> {
     sys: &'a System,
     rb: &'a RowBasis,
@@ -628,6 +644,65 @@ struct Solver<'a> {
     /// each row's time index in the tabulated basis (its span: no search)
     row_span: Vec<u32>,
     h: f64,
+}
+
+/// Rows and controls `a ..= b` (matrix positions of an open system, where position = control) for
+/// [`Solver::repair`], with the window's matrix profile.
+struct LocalWindow {
+    a: usize,
+    b: usize,
+    /// in window positions, blocks outside the window dropped
+    prof: Vec<(usize, usize)>,
+    /// the increments that depend on the window's controls
+    inc: core::ops::RangeInclusive<usize>,
+}
+
+/// A window's controls and the increments `ω_s` that depend on them (S³ units).
+struct WindowState {
+    controls: Vec<Quat>,
+    increments: Vec<Vec3>,
+}
+
+impl LocalWindow {
+    fn new(sv: &Solver<'_>, a: usize, b: usize) -> Self {
+        let prof = (a..=b)
+            .map(|p| {
+                let ri = sv.row_order[p];
+                let (mut lo, mut hi) = (p, p);
+                for (i, _) in sv.rb.weights(sv.row_span[ri] as usize, sv.sys.rows[ri].order()) {
+                    if (a..=b).contains(&i) {
+                        (lo, hi) = (lo.min(i), hi.max(i));
+                    }
+                }
+                (lo - a, hi - a)
+            })
+            .collect();
+        LocalWindow { a, b, prof, inc: a.max(1)..=(b + 1).min(psi_len(sv.sys) - 1) }
+    }
+
+    fn save(&self, curve: &Work<'_>) -> WindowState {
+        let (controls, axes, angles) = curve.raw_parts();
+        WindowState {
+            controls: controls[self.a..=self.b].to_vec(),
+            increments: self.inc.clone().map(|s| axes[s] * angles[s]).collect(),
+        }
+    }
+
+    fn restore(&self, curve: &mut Work<'_>, st: &WindowState) {
+        self.step_from(curve, st, &[], 0.0);
+    }
+
+    /// The window's controls `c_s Exp(λ δ_s)` from `st` (`δ` empty: `st` itself), and their
+    /// increments on the branch nearest the saved ones.
+    fn step_from(&self, curve: &mut Work<'_>, st: &WindowState, delta: &[Vec3], lambda: f64) {
+        let (controls, axes, angles) = curve.raw_parts_mut();
+        for (k, c) in controls[self.a..=self.b].iter_mut().enumerate() {
+            *c = if delta.is_empty() { st.controls[k] } else { st.controls[k] * exp_rotation_vector(delta[k] * lambda) };
+        }
+        for (k, s) in self.inc.clone().enumerate() {
+            (axes[s], angles[s]) = increment_near(controls[s - 1], controls[s], st.increments[k]);
+        }
+    }
 }
 
 fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpline, SolveReport)> {
@@ -774,29 +849,168 @@ impl<'a> Solver<'a> {
         self.measure(f)
     }
 
+    /// Row `r` of the Newton matrix at `curve` (its blocks in the columns `cols`, at column
+    /// `c − cols.start`) and its residual.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn newton_row(
+        &self,
+        curve: &Work<'_>,
+        keys: &[Quat],
+        rs: f64,
+        r: usize,
+        jac: &mut Jacobian,
+        out: &mut m3::BandRow<'_, m3::Mat3f>,
+        cols: core::ops::Range<usize>,
+    ) -> Vec3 {
+        let sys = self.sys;
+        let ri = self.row_order[r];
+        let (row, mut hint) = (&sys.rows[ri], self.row_span[ri] as usize);
+        let (d, q) = jac_for(curve, row, &mut hint, jac);
+        let hd = self.h.powi(d as i32);
+        for (a, i) in jac.indices().enumerate() {
+            let c = sys.pos(sys.unknown_of(i));
+            if cols.contains(&c) {
+                let b = &jac.blocks[a][d];
+                // outside the profile only controls with a vanishing basis function (zero blocks)
+                out.add(c - cols.start, &m3::narrow(&if d == 0 { *b } else { m3::scale(b, hd) }));
+            }
+        }
+        self.residual(curve, r, Some(q), keys, rs)
+    }
+
     /// The Newton matrix at `curve`, assembled and factored, and in the same pass the residuals
     /// (the orientations come with the Jacobians), as [`Solver::residuals`]. `Err` when the matrix
     /// is singular (`f` is then incomplete).
     fn jacobian_and_residuals(&mut self, curve: &Work<'_>, keys: &[Quat], rs: f64, f: &mut [Vec3]) -> Result<(f64, f64, f64)> {
-        let (sys, h) = (self.sys, self.h);
+        let sys = self.sys;
         let mut band = core::mem::replace(&mut self.band, TwistedBand::new(&[], false));
         let this = &*self;
-        let fill = |r: usize, jac: &mut Jacobian, out: &mut m3::BandRow<'_, m3::Mat3f>| {
-            let ri = this.row_order[r];
-            let (row, mut hint) = (&sys.rows[ri], this.row_span[ri] as usize);
-            let (d, q) = jac_for(curve, row, &mut hint, jac);
-            let hd = h.powi(d as i32);
-            for (a, i) in jac.indices().enumerate() {
-                let b = &jac.blocks[a][d];
-                // outside the profile only controls with a vanishing basis function (zero blocks)
-                out.add(sys.pos(sys.unknown_of(i)), &m3::narrow(&if d == 0 { *b } else { m3::scale(b, hd) }));
-            }
-            this.residual(curve, r, Some(q), keys, rs)
+        let fill = |r, jac: &mut Jacobian, out: &mut m3::BandRow<'_, m3::Mat3f>| {
+            this.newton_row(curve, keys, rs, r, jac, out, 0..sys.n_unknowns)
         };
         let done = band.assemble_and_factor("B-spline interpolation (Newton step)", f, fill);
         self.band = band;
         done?;
         Ok(self.measure(f))
+    }
+
+    /// Local repair of a few stubborn regions (open systems; see [`Solver::newton`]): each
+    /// row with error above [`REPAIR_BAD`], widened by [`REPAIR_MARGIN`] rows on both sides
+    /// (overlapping windows merged), is solved on its own: Newton on the window's rows and
+    /// controls with every other control held ([`Solver::local_newton`]), at the cost of a few
+    /// dozen rows per iteration instead of the whole curve. A window where that stalls (a local
+    /// minimum of its merit) is continued from its state before to the keyframes: the window's
+    /// keyframe targets `u_j Exp(s Log(u_j⁻¹ r_j))`, `u_j` the curve's orientation there before,
+    /// for `s` stepping to 1 (steps halved when a stage fails, doubled when it succeeds). Returns whether any control moved and how many
+    /// windows that continuation did not bring to their keyframes.
+    fn repair(&self, curve: &mut Work<'_>, keys: &[Quat], rs: f64, f: &[Vec3]) -> (bool, usize) {
+        let nu = self.sys.n_unknowns;
+        let bad = |r: usize| f[r].norm_squared() > REPAIR_BAD * REPAIR_BAD;
+        let (mut moved, mut stuck) = (false, 0);
+        let mut targets: Option<Vec<Quat>> = None;
+        let mut r = 0;
+        while r < nu {
+            if !bad(r) {
+                r += 1;
+                continue;
+            }
+            let a = r.saturating_sub(REPAIR_MARGIN);
+            let mut b = (r + REPAIR_MARGIN).min(nu - 1);
+            let mut k = r + 1;
+            while k <= b {
+                if bad(k) {
+                    b = (k + REPAIR_MARGIN).min(nu - 1);
+                }
+                k += 1;
+            }
+            r = b + 1;
+            let win = LocalWindow::new(self, a, b);
+            let before = win.save(curve);
+            if self.local_newton(curve, keys, rs, &win) {
+                moved = true;
+                continue;
+            }
+            // continuation from the window as it was (a solution of its own targets)
+            win.restore(curve, &before);
+            let targets = targets.get_or_insert_with(|| keys.to_vec());
+            let rows: Vec<(usize, Quat)> = (a..=b)
+                .filter_map(|p| {
+                    let row = &self.sys.rows[self.row_order[p]];
+                    let Kind::Key(j) = row.kind else { return None };
+                    let mut hint = self.row_span[self.row_order[p]] as usize;
+                    Some((j as usize, curve.eval_in_domain(row.t, &mut hint)))
+                })
+                .collect();
+            let (mut done, mut ds) = (0.0f64, 0.25f64);
+            while done < 1.0 && ds >= 1.0 / 64.0 {
+                let s = (done + ds).min(1.0);
+                for &(j, u) in &rows {
+                    targets[j] = u * Quat::exp((u.conj() * keys[j]).log() * s);
+                }
+                let stage = win.save(curve);
+                if self.local_newton(curve, targets, rs, &win) {
+                    (done, ds) = (s, (ds * 2.0).min(0.5));
+                } else {
+                    win.restore(curve, &stage);
+                    ds *= 0.5;
+                }
+            }
+            for &(j, _) in &rows {
+                targets[j] = keys[j];
+            }
+            moved |= done > 0.0;
+            stuck += usize::from(done < 1.0);
+        }
+        (moved, stuck)
+    }
+
+    /// Newton on a [`LocalWindow`]'s rows and controls (the others held), with monotone
+    /// backtracking on the window's merit; `true` when its residuals reach 1e-8 (rad, or weighted
+    /// rate units), `false` when it stalls (the state is then the best point reached).
+    fn local_newton(&self, curve: &mut Work<'_>, keys: &[Quat], rs: f64, win: &LocalWindow) -> bool {
+        let (a, b) = (win.a, win.b);
+        let len = b - a + 1;
+        let mut band = TwistedBand::<m3::Mat3f>::new(&win.prof, false);
+        let (mut step, mut trial) = (vec![Vec3::ZERO; len], vec![Vec3::ZERO; len]);
+        let merit = |f: &[Vec3]| f.iter().map(|v| v.norm_squared()).sum::<f64>();
+        for _ in 0..REPAIR_ITERATIONS {
+            let here: &Work<'_> = curve;
+            let fill = |p, jac: &mut Jacobian, out: &mut m3::BandRow<'_, m3::Mat3f>| {
+                self.newton_row(here, keys, rs, a + p, jac, out, a..b + 1)
+            };
+            if band.assemble_and_factor("B-spline interpolation (local repair)", &mut step, fill).is_err() {
+                return false;
+            }
+            if step.iter().all(|v| v.norm_squared() <= 1e-16) {
+                return true;
+            }
+            let m0 = merit(&step);
+            band.solve(&mut step);
+            for d in step.iter_mut() {
+                let n = d.norm();
+                if n > CLIP {
+                    *d = *d * (CLIP / n);
+                }
+            }
+            let from = win.save(curve);
+            let mut lambda = 1.0;
+            loop {
+                win.step_from(curve, &from, &step, lambda);
+                for (p, t) in trial.iter_mut().enumerate() {
+                    *t = self.residual(curve, a + p, None, keys, rs);
+                }
+                if merit(&trial) < m0 {
+                    break;
+                }
+                lambda *= 0.5;
+                if lambda < 1e-3 {
+                    win.restore(curve, &from);
+                    return false;
+                }
+            }
+        }
+        false
     }
 
     /// The commutative start: scalar collocation solve on the unwrapped rotation vectors.
@@ -852,7 +1066,9 @@ impl<'a> Solver<'a> {
     /// The Jacobian is refreshed while the keyframe error is above 1e-6 (near the solution the
     /// factorisation is reused: chord steps). Where the next point is expected to want a fresh one
     /// (the error now ≥ 3e-3), the full step's residuals are evaluated together with its Jacobian,
-    /// in one pass.
+    /// in one pass. From the second iteration on, when at most a quarter of the rows are off by
+    /// more than [`REPAIR_BAD`], those regions are first solved locally ([`Solver::repair`]);
+    /// when some of them stall twice, this gives up for the continuation.
     #[allow(clippy::type_complexity)]
     fn newton<'c>(
         &mut self,
@@ -875,6 +1091,7 @@ impl<'a> Solver<'a> {
         let (mut fresh, mut factored) = (true, true);
         let mut nonmono = 0;
         let mut key_max_earlier = key_max;
+        let mut stuck_before = false;
         for it in 0..=max_iterations {
             if key_max <= tol && rate_max <= tol {
                 return Ok(Ok((curve, it, key_max)));
@@ -882,9 +1099,25 @@ impl<'a> Solver<'a> {
             if it == max_iterations || !merit.is_finite() {
                 return Ok(Err((it, key_max)));
             }
+            // A few stubborn regions left (the rest converging): solved locally, for little.
+            // Where even that stalls twice, the continuation (see `solve`) does better.
+            if !sys.periodic && it > 0 && key_max > REPAIR_BAD {
+                let bad = f.iter().filter(|v| v.norm_squared() > REPAIR_BAD * REPAIR_BAD).count();
+                if bad <= nu / 4 {
+                    let (moved, stuck) = self.repair(&mut curve, keys, rs, &f);
+                    if moved {
+                        (fresh, factored) = (false, false);
+                    }
+                    if stuck > 0 && stuck_before {
+                        return Ok(Err((it, key_max)));
+                    }
+                    stuck_before = stuck > 0;
+                }
+            }
             if !fresh && !(factored && key_max < 1e-6 && rate_max < 1e-6) {
-                if self.jacobian_and_residuals(&curve, keys, rs, &mut f).is_err() {
-                    return Ok(Err((it + 1, key_max)));
+                match self.jacobian_and_residuals(&curve, keys, rs, &mut f) {
+                    Ok(m) => (merit, key_max, rate_max) = m,
+                    Err(_) => return Ok(Err((it + 1, key_max))),
                 }
                 factored = true;
             }
@@ -892,7 +1125,6 @@ impl<'a> Solver<'a> {
             let delta = &mut f;
             self.band.solve(delta);
             // Trust region per control: no control turns by more than `CLIP` radians per step.
-            const CLIP: f64 = 0.5;
             for d in delta.iter_mut() {
                 let n = d.norm();
                 if n > CLIP {

@@ -310,29 +310,57 @@ fn two_threads_give_the_same_curve_bit_for_bit() {
     }
 }
 
-/// 10,000 random-axis steps of up to about 150° (components uniform in ±1.5 rad): the direct
-/// Newton iteration stalls somewhere and the adaptive continuation (stages halved where they
-/// fail) takes over.
-#[test]
-fn hard_random_steps_converge_through_the_continuation() {
-    let mut rng = Rng::new(1); // a sequence on which the direct iteration gives up (checked by hand)
+/// Keyframes of a random walk: `n` steps with components uniform in `±amp` rad, each at most
+/// 170° (redrawn above), at times `0.3 ..= 0.7` apart.
+fn random_walk(seed: u64, amp: f64, n: usize) -> (Vec<f64>, Vec<Quat>) {
+    let mut rng = Rng::new(seed);
     let (mut t, mut q) = (0.0, Quat::IDENTITY);
     let (mut ts, mut qs) = (Vec::new(), Vec::new());
-    for _ in 0..10000 {
+    for _ in 0..n {
         ts.push(t);
         qs.push(q);
         t += rng.range(0.3, 0.7);
-        let step = Vec3::new(rng.range(-1.5, 1.5), rng.range(-1.5, 1.5), rng.range(-1.5, 1.5));
+        let mut step = Vec3::new(f64::INFINITY, 0.0, 0.0);
+        while step.norm() > 170f64.to_radians() {
+            step = Vec3::new(rng.range(-amp, amp), rng.range(-amp, amp), rng.range(-amp, amp));
+        }
         q = q * Quat::from_rotation_vector(step);
     }
+    (ts, qs)
+}
+
+fn assert_interpolates(c: &BSpline, ts: &[f64], qs: &[Quat]) {
+    for (t, q) in ts.iter().zip(qs) {
+        assert!(angle_between(c.eval(*t).unwrap(), *q) <= 1e-12, "t = {t}");
+    }
+    assert!(c.kinematics(ts[0], 2).unwrap().alpha.norm() < 1e-9);
+    assert!(c.kinematics(ts[ts.len() - 1], 2).unwrap().alpha.norm() < 1e-9);
+}
+
+/// 10,000 random-axis steps of up to about 150° (components uniform in ±1.5 rad): after two
+/// Newton steps a few dozen keyframes are still far off, in a few regions; those are solved on
+/// their own (local repair), so the whole solve takes a handful of iterations. (Without the
+/// repair: 34 iterations, through the continuation.)
+#[test]
+fn hard_random_steps_are_repaired_locally() {
+    let (ts, qs) = random_walk(1, 1.5, 10_000);
     let largest = qs.windows(2).map(|w| angle_between(w[0], w[1])).fold(0.0, f64::max);
     assert!(largest > 130f64.to_radians(), "largest step {largest}");
     let (c, rep) = BSpline::interpolate_with(&ts, &qs, 4, EndCondition::Natural, EndCondition::Natural, &Default::default())
         .unwrap();
+    assert!(rep.max_keyframe_error <= 1e-12 && rep.iterations <= 6, "{rep:?}");
+    assert_interpolates(&c, &ts, &qs);
+}
+
+/// Steps of up to 170° nearly everywhere (components uniform in ±2.2 rad, 3,000 keyframes): the
+/// direct iteration stalls even with local repairs and the adaptive continuation (stages halved
+/// where they fail) takes over. (Before the local repair this did not converge at all.)
+#[test]
+fn very_hard_random_steps_converge_through_the_continuation() {
+    let (ts, qs) = random_walk(1, 2.2, 3000);
+    let (c, rep) = BSpline::interpolate_with(&ts, &qs, 4, EndCondition::Natural, EndCondition::Natural, &Default::default())
+        .unwrap();
     // more iterations than a direct solve takes: the continuation ran
     assert!(rep.max_keyframe_error <= 1e-12 && rep.iterations > 10, "{rep:?}");
-    for (t, q) in ts.iter().zip(&qs) {
-        assert!(angle_between(c.eval(*t).unwrap(), *q) <= 1e-12);
-    }
-    assert!(c.kinematics(ts[0], 2).unwrap().alpha.norm() < 1e-9);
+    assert_interpolates(&c, &ts, &qs);
 }
