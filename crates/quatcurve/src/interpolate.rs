@@ -631,6 +631,9 @@ const REPAIR_BAD: f64 = 1e-2;
 const REPAIR_MARGIN: usize = 12;
 /// ... by at most this many local Newton iterations each.
 const REPAIR_ITERATIONS: usize = 100;
+/// After a step from a point this far off (keyframe error, radians) repairs are likely, so the
+/// Jacobian is not evaluated with the step's residuals: the repairs would move the point.
+const REPAIR_LIKELY: f64 = 0.5;
 
 struct Solver<'a> {
     sys: &'a System,
@@ -1065,8 +1068,8 @@ impl<'a> Solver<'a> {
     ///
     /// The Jacobian is refreshed while the keyframe error is above 1e-6 (near the solution the
     /// factorisation is reused: chord steps). Where the next point is expected to want a fresh one
-    /// (the error now ≥ 3e-3), the full step's residuals are evaluated together with its Jacobian,
-    /// in one pass. From the second iteration on, when at most a quarter of the rows are off by
+    /// (the error now ≥ 3e-3, but at most [`REPAIR_LIKELY`]), the full step's residuals are
+    /// evaluated together with its Jacobian, in one pass. From the second iteration on, when at most a quarter of the rows are off by
     /// more than [`REPAIR_BAD`], those regions are first solved locally ([`Solver::repair`]);
     /// when some of them stall twice, this gives up for the continuation.
     #[allow(clippy::type_complexity)]
@@ -1131,7 +1134,7 @@ impl<'a> Solver<'a> {
                     *d = *d * (CLIP / n);
                 }
             }
-            let want_jacobian = key_max >= 3e-3 || rate_max >= 3e-3;
+            let want_jacobian = (key_max >= 3e-3 || rate_max >= 3e-3) && (sys.periodic || key_max <= REPAIR_LIKELY);
             let mut lambda = 1.0;
             let mut accepted = false;
             for _ in 0..12 {
