@@ -68,7 +68,7 @@ def _interpolate(
     extrapolate: str = "raise",
     scalar_first: bool = False,
     max_iterations: int = 50,
-    tolerance: float = 1e-13,
+    tolerance: float = 1e-12,
     return_info: bool = False,
 ) -> Any:
     """The B-spline of ``order`` (3..6) through ``rotations[j]`` at ``times[j]`` (C^{order−2}).

@@ -508,7 +508,7 @@ fn quat_rows<'py>(py: Python<'py>, qs: &[Quat]) -> PyResult<Bound<'py, PyArrayDy
 /// conditions `start`, `end` (`"natural"`, `"periodic"`, `"clamped"` with body angular velocity
 /// `start_w` / `end_w`, rad/s). Returns `(curve, controls, knots, iterations, max_error)`.
 #[pyfunction]
-#[pyo3(signature = (times, rotations, order, start, start_w, end, end_w, max_iterations = 50, tolerance = 1e-13, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (times, rotations, order, start, start_w, end, end_w, max_iterations = 50, tolerance = 1e-12, frame = "local", extrapolate = "raise", keep_signs = false))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn bspline_interpolate<'py>(
     py: Python<'py>,

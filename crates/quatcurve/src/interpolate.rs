@@ -70,7 +70,9 @@ pub struct InterpolateOptions {
     pub curve: CurveOptions,
     /// Newton iterations before [`Error::NoConvergence`] (default 50).
     pub max_iterations: usize,
-    /// Largest keyframe error accepted, radians (default 1e-13).
+    /// Largest keyframe error accepted, radians (default 1e-12); also the largest rate error
+    /// (end-condition rows, weighted by `h^d`, `h` the mean keyframe spacing), up to 1e3 × this at
+    /// the round-off floor.
     pub tolerance: f64,
     /// Whether large systems (20,000 rows or more) may use a second thread for the solver's
     /// element-wise passes when the machine has a second core (default `true`). The result is
@@ -80,7 +82,7 @@ pub struct InterpolateOptions {
 
 impl Default for InterpolateOptions {
     fn default() -> Self {
-        InterpolateOptions { curve: CurveOptions::default(), max_iterations: 50, tolerance: 1e-13, two_threads: true }
+        InterpolateOptions { curve: CurveOptions::default(), max_iterations: 50, tolerance: 1e-12, two_threads: true }
     }
 }
 
@@ -757,7 +759,7 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
         Ok((c, SolveReport { iterations: it, max_keyframe_error: key_max }))
     };
     let start = sv.initial(keys, 1.0)?;
-    let (direct_it, direct_res) = match sv.newton(keys, 1.0, start, opts.max_iterations, opts.tolerance)? {
+    let (direct_it, direct_res) = match sv.newton(keys, 1.0, start, opts.max_iterations, opts.tolerance, true)? {
         Ok((st, it, km)) => return finish(st, it, km),
         Err(fail) => fail,
     };
@@ -781,7 +783,7 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
                 }
             };
             let tol = if last { opts.tolerance } else { 1e-6 };
-            match sv.newton(&ks, s, st, opts.max_iterations, tol)? {
+            match sv.newton(&ks, s, st, opts.max_iterations, tol, false)? {
                 Ok((next, it, km)) => {
                     total += it;
                     if last {
@@ -1071,7 +1073,8 @@ impl<'a> Solver<'a> {
     /// (the error now ≥ 3e-3, but at most [`REPAIR_LIKELY`]), the full step's residuals are
     /// evaluated together with its Jacobian, in one pass. From the second iteration on, when at most a quarter of the rows are off by
     /// more than [`REPAIR_BAD`], those regions are first solved locally ([`Solver::repair`]);
-    /// when some of them stall twice, this gives up for the continuation.
+    /// when some of them stall twice and `give_up_when_stuck` (the direct attempt), this gives up
+    /// for the continuation.
     #[allow(clippy::type_complexity)]
     fn newton<'c>(
         &mut self,
@@ -1080,6 +1083,7 @@ impl<'a> Solver<'a> {
         mut curve: Work<'c>,
         max_iterations: usize,
         tol: f64,
+        give_up_when_stuck: bool,
     ) -> Result<core::result::Result<(Work<'c>, usize, f64), (usize, f64)>> {
         let sys = self.sys;
         let nu = sys.n_unknowns;
@@ -1111,7 +1115,7 @@ impl<'a> Solver<'a> {
                     if moved {
                         (fresh, factored) = (false, false);
                     }
-                    if stuck > 0 && stuck_before {
+                    if give_up_when_stuck && stuck > 0 && stuck_before {
                         return Ok(Err((it, key_max)));
                     }
                     stuck_before = stuck > 0;
@@ -1136,7 +1140,7 @@ impl<'a> Solver<'a> {
             }
             let want_jacobian = (key_max >= 3e-3 || rate_max >= 3e-3) && (sys.periodic || key_max <= REPAIR_LIKELY);
             let mut lambda = 1.0;
-            let mut accepted = false;
+            let (mut accepted, mut stagnant) = (false, false);
             for _ in 0..12 {
                 {
                     let (old, delta) = (curve.raw_parts().0, &*delta);
@@ -1173,6 +1177,7 @@ impl<'a> Solver<'a> {
                     }
                     core::mem::swap(&mut curve, &mut cn);
                     core::mem::swap(&mut f, &mut fnew);
+                    stagnant = mn > 0.5 * merit;
                     merit = mn;
                     key_max = kn;
                     rate_max = rn;
@@ -1190,11 +1195,12 @@ impl<'a> Solver<'a> {
                 }
                 key_max_earlier = key_max;
             }
+            // At the round-off floor (no decrease possible, or less than half the merit's), with the
+            // keyframes hit: the rate rows' floor grows with the rates' size, so they get 1e3 × tol.
+            if (!accepted || stagnant) && key_max <= tol && rate_max <= 1e3 * tol {
+                return Ok(Ok((curve, it + 1, key_max)));
+            }
             if !accepted {
-                // No decrease possible: at the round-off floor, or stuck.
-                if key_max <= tol && rate_max <= 1e3 * tol {
-                    return Ok(Ok((curve, it + 1, key_max)));
-                }
                 return Ok(Err((it + 1, key_max)));
             }
         }

@@ -364,3 +364,20 @@ fn very_hard_random_steps_converge_through_the_continuation() {
     assert!(rep.max_keyframe_error <= 1e-12 && rep.iterations > 10, "{rep:?}");
     assert_interpolates(&c, &ts, &qs);
 }
+
+/// Orders 5 and 6 with large random steps (components uniform in ±1.2 rad): local repairs and,
+/// for the sextic, the continuation bring both to the keyframes. (Before the local repair and
+/// the round-off-floor test: 40 iterations for the quintic; no convergence for the sextic.)
+#[test]
+fn higher_orders_converge_for_large_random_steps() {
+    for (k, seed, n, most) in [(5, 1, 2000, 10), (6, 3, 1000, 100)] {
+        let (ts, qs) = random_walk(seed, 1.2, n);
+        let (c, rep) = BSpline::interpolate_with(&ts, &qs, k, EndCondition::Natural, EndCondition::Natural, &Default::default())
+            .unwrap();
+        assert!(rep.max_keyframe_error <= 1e-12 && rep.iterations <= most, "order {k}: {rep:?}");
+        assert_interpolates(&c, &ts, &qs);
+        for t in [ts[0], ts[n - 1]] {
+            assert!(c.kinematics(t, 3).unwrap().jerk.norm() < 1e-9, "order {k}: jerk at {t}");
+        }
+    }
+}
