@@ -1024,7 +1024,12 @@ impl<'a> Solver<'a> {
         let (nu, m) = (sys.n_unknowns, keys.len() - 1);
         // v_j = Σ_{i ≤ j} Log(r_{i−1}⁻¹ r_i): the steps (in parallel), then their running sum
         let mut v = collect_halves(sys.par, keys.len(), |j| {
-            if j > 0 { (keys[j - 1].conj() * keys[j]).log() * 2.0 } else { Vec3::ZERO }
+            if j > 0 {
+                let (axis, angle) = increment_near(keys[j - 1], keys[j], Vec3::ZERO);
+                axis * (2.0 * angle)
+            } else {
+                Vec3::ZERO
+            }
         });
         for j in 1..v.len() {
             v[j] = v[j - 1] + v[j];
