@@ -500,7 +500,8 @@ fn end_condition(kind: &str, w: [f64; 3], arg: &str) -> PyResult<EndCondition> {
 }
 
 fn quat_rows<'py>(py: Python<'py>, qs: &[Quat]) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let flat: Vec<f64> = qs.iter().flat_map(|q| q.to_xyzw()).collect();
+    let mut flat = Vec::with_capacity(4 * qs.len());
+    qs.iter().for_each(|q| flat.extend_from_slice(&q.to_xyzw()));
     Ok(numpy::PyArray1::from_vec(py, flat).reshape(vec![qs.len(), 4])?)
 }
 
