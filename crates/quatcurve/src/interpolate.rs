@@ -626,6 +626,16 @@ fn transport(sys: &System, st: &mut Work<'_>, from: &[Quat], to: &[Quat]) {
 
 /// Per-control trust region of a Newton step: no control turns by more than this (radians).
 const CLIP: f64 = 0.5;
+
+/// Each control's step shortened to at most [`CLIP`].
+fn clip(delta: &mut [Vec3]) {
+    for d in delta.iter_mut() {
+        let n = d.norm();
+        if n > CLIP {
+            *d = *d * (CLIP / n);
+        }
+    }
+}
 /// [`Solver::repair`]: rows with a keyframe error above this (radians) are stubborn ...
 const REPAIR_BAD: f64 = 1e-2;
 /// ... and repaired in windows this many rows wider on each side (the coupling between controls
@@ -992,12 +1002,7 @@ impl<'a> Solver<'a> {
             }
             let m0 = merit(&step);
             band.solve(&mut step);
-            for d in step.iter_mut() {
-                let n = d.norm();
-                if n > CLIP {
-                    *d = *d * (CLIP / n);
-                }
-            }
+            clip(&mut step);
             let from = win.save(curve);
             let mut lambda = 1.0;
             loop {
@@ -1076,10 +1081,10 @@ impl<'a> Solver<'a> {
     /// The Jacobian is refreshed while the keyframe error is above 1e-6 (near the solution the
     /// factorisation is reused: chord steps). Where the next point is expected to want a fresh one
     /// (the error now ≥ 3e-3, but at most [`REPAIR_LIKELY`]), the full step's residuals are
-    /// evaluated together with its Jacobian, in one pass. From the second iteration on, when at most a quarter of the rows are off by
-    /// more than [`REPAIR_BAD`], those regions are first solved locally ([`Solver::repair`]);
-    /// when some of them stall twice and `give_up_when_stuck` (the direct attempt), this gives up
-    /// for the continuation.
+    /// evaluated together with its Jacobian, in one pass. From the second iteration on, when at
+    /// most a quarter of the rows are off by more than [`REPAIR_BAD`], those regions are first
+    /// solved locally ([`Solver::repair`]); when some of them stall twice and
+    /// `give_up_when_stuck` (the direct attempt), this gives up for the continuation.
     #[allow(clippy::type_complexity)]
     fn newton<'c>(
         &mut self,
@@ -1136,13 +1141,7 @@ impl<'a> Solver<'a> {
             // the step, in place of the residual (which is not needed again)
             let delta = &mut f;
             self.band.solve(delta);
-            // Trust region per control: no control turns by more than `CLIP` radians per step.
-            for d in delta.iter_mut() {
-                let n = d.norm();
-                if n > CLIP {
-                    *d = *d * (CLIP / n);
-                }
-            }
+            clip(delta);
             let want_jacobian = (key_max >= 3e-3 || rate_max >= 3e-3) && (sys.periodic || key_max <= REPAIR_LIKELY);
             let mut lambda = 1.0;
             let (mut accepted, mut stagnant) = (false, false);
@@ -1200,8 +1199,9 @@ impl<'a> Solver<'a> {
                 }
                 key_max_earlier = key_max;
             }
-            // At the round-off floor (no decrease possible, or less than half the merit's), with the
-            // keyframes hit: the rate rows' floor grows with the rates' size, so they get 1e3 × tol.
+            // At the round-off floor (no decrease possible, or the step not even halving the merit)
+            // with the keyframes hit: the rate rows' floor grows with the rates' size, so they get
+            // 1e3 × tol.
             if (!accepted || stagnant) && key_max <= tol && rate_max <= 1e3 * tol {
                 return Ok(Ok((curve, it + 1, key_max)));
             }
