@@ -22,11 +22,12 @@
 //! analytic [`crate::Jacobian`] blocks: a block-banded system (cyclic ones are interleaved into a
 //! band) solved by block LU in O(n) per iteration, with a backtracking line search. Control
 //! quaternion signs are carried continuously, so a control step may exceed 180°. With large steps
-//! a few regions may stay far off while the rest converges; those are solved on their own (open
-//! curves: Newton on a window of a few dozen rows and controls, the others held, continued from
-//! the curve's own orientations to the keyframes where it stalls), which costs little, and the
-//! whole-curve iteration then only couples them back. Where even that fails, a continuation from
-//! nearly commutative keyframes (every step scaled by `s → 1`) takes over.
+//! a few regions may stay far off while the rest converges; those are solved on their own
+//! (Newton on a window of a few dozen rows and controls, the others held, continued from the
+//! curve's own orientations to the keyframes where it stalls; on closed curves windows may wrap
+//! around the seam), which costs little, and the whole-curve iteration then only couples them
+//! back. Where even that fails on an open curve, a continuation from nearly commutative keyframes
+//! (every step scaled by `s → 1`) takes over.
 //!
 //! How it is made fast (100,000 cubic keyframes in about 0.1 s; `cargo bench --bench interp`):
 //! the solver's state is its curve (no copies between representations); the basis is tabulated
@@ -296,6 +297,16 @@ impl System {
     fn pos(&self, s: usize) -> usize {
         let m = self.n_unknowns;
         if !self.periodic || 2 * s < m { if self.periodic { 2 * s } else { s } } else { 2 * (m - 1 - s) + 1 }
+    }
+
+    /// The unknown at matrix position `r` (the inverse of [`System::pos`]).
+    #[inline]
+    fn unknown_at(&self, r: usize) -> usize {
+        match (self.periodic, r % 2) {
+            (false, _) => r,
+            (true, 0) => r / 2,
+            (true, _) => self.n_unknowns - 1 - (r - 1) / 2,
+        }
     }
 
     /// The keyframe each unknown control belongs to (the one of its diagonal row; the end
@@ -661,15 +672,21 @@ struct Solver<'a> {
     h: f64,
 }
 
-/// Rows and controls `a ..= b` (matrix positions of an open system, where position = control) for
-/// [`Solver::repair`], with the window's matrix profile.
+/// A run of unknowns `first, first + 1, …` (`len` of them, cyclically for periodic systems) and
+/// their rows, for [`Solver::repair`], with the window's matrix profile.
 struct LocalWindow {
-    a: usize,
-    b: usize,
+    first: usize,
+    len: usize,
+    /// the matrix positions of the window's rows (one per unknown), in window order
+    rows: Vec<usize>,
     /// in window positions, blocks outside the window dropped
     prof: Vec<(usize, usize)>,
-    /// the increments that depend on the window's controls
-    inc: core::ops::RangeInclusive<usize>,
+    /// the repeated controls of the window's unknowns (periodic systems)
+    repeats: Vec<usize>,
+    /// the distinct increments that depend on the window's controls, and the repeated increments
+    /// that copy them
+    incs: Vec<usize>,
+    inc_repeats: Vec<usize>,
 }
 
 /// A window's controls and the increments `ω_s` that depend on them (S³ units).
@@ -679,43 +696,77 @@ struct WindowState {
 }
 
 impl LocalWindow {
-    fn new(sv: &Solver<'_>, a: usize, b: usize) -> Self {
-        let prof = (a..=b)
-            .map(|p| {
-                let ri = sv.row_order[p];
+    fn new(sv: &Solver<'_>, first: usize, len: usize) -> Self {
+        let sys = sv.sys;
+        let (nu, np, n) = (sys.n_unknowns, psi_len(sys), sys.basis.num_controls());
+        let local = |u: usize| (u + nu - first) % nu;
+        let rows: Vec<usize> = (0..len).map(|k| sys.pos((first + k) % nu)).collect();
+        let prof = rows
+            .iter()
+            .enumerate()
+            .map(|(p, &r)| {
+                let ri = sv.row_order[r];
                 let (mut lo, mut hi) = (p, p);
-                for (i, _) in sv.rb.weights(sv.row_span[ri] as usize, sv.sys.rows[ri].order()) {
-                    if (a..=b).contains(&i) {
-                        (lo, hi) = (lo.min(i), hi.max(i));
+                for (i, _) in sv.rb.weights(sv.row_span[ri] as usize, sys.rows[ri].order()) {
+                    let c = local(sys.unknown_of(i));
+                    if c < len {
+                        (lo, hi) = (lo.min(c), hi.max(c));
                     }
                 }
-                (lo - a, hi - a)
+                (lo, hi)
             })
             .collect();
-        LocalWindow { a, b, prof, inc: a.max(1)..=(b + 1).min(psi_len(sv.sys) - 1) }
+        let inside = |i: usize| local(sys.unknown_of(i)) < len;
+        let repeats: Vec<usize> = (nu..n).filter(|&i| inside(i)).collect();
+        // increments s of the controls s − 1, s that move: the window's own and their repeats
+        let mut incs: Vec<usize> = (0..len)
+            .map(|k| (first + k) % nu)
+            .chain(repeats.iter().copied())
+            .flat_map(|c| [c, c + 1])
+            .filter(|&s| (1..np).contains(&s))
+            .collect();
+        incs.sort_unstable();
+        incs.dedup();
+        let inc_repeats = (np..n).filter(|&i| incs.contains(&((i - 1) % nu + 1))).collect();
+        LocalWindow { first, len, rows, prof, repeats, incs, inc_repeats }
     }
 
-    fn save(&self, curve: &Work<'_>) -> WindowState {
+    /// The window position of unknown `u`, if inside.
+    #[inline]
+    fn column(&self, nu: usize, u: usize) -> Option<usize> {
+        let c = (u + nu - self.first) % nu;
+        (c < self.len).then_some(c)
+    }
+
+    fn save(&self, nu: usize, curve: &Work<'_>) -> WindowState {
         let (controls, axes, angles) = curve.raw_parts();
         WindowState {
-            controls: controls[self.a..=self.b].to_vec(),
-            increments: self.inc.clone().map(|s| axes[s] * angles[s]).collect(),
+            controls: (0..self.len).map(|k| controls[(self.first + k) % nu]).collect(),
+            increments: self.incs.iter().map(|&s| axes[s] * angles[s]).collect(),
         }
     }
 
-    fn restore(&self, curve: &mut Work<'_>, st: &WindowState) {
-        self.step_from(curve, st, &[], 0.0);
+    fn restore(&self, sys: &System, curve: &mut Work<'_>, st: &WindowState) {
+        self.step_from(sys, curve, st, &[], 0.0);
     }
 
-    /// The window's controls `c_s Exp(λ δ_s)` from `st` (`δ` empty: `st` itself), and their
-    /// increments on the branch nearest the saved ones.
-    fn step_from(&self, curve: &mut Work<'_>, st: &WindowState, delta: &[Vec3], lambda: f64) {
+    /// The window's controls `c_s Exp(λ δ_s)` from `st` (`δ` empty: `st` itself) with their
+    /// repeats, and their increments on the branch nearest the saved ones.
+    fn step_from(&self, sys: &System, curve: &mut Work<'_>, st: &WindowState, delta: &[Vec3], lambda: f64) {
+        let nu = sys.n_unknowns;
         let (controls, axes, angles) = curve.raw_parts_mut();
-        for (k, c) in controls[self.a..=self.b].iter_mut().enumerate() {
-            *c = if delta.is_empty() { st.controls[k] } else { st.controls[k] * exp_rotation_vector(delta[k] * lambda) };
+        for (k, &c0) in st.controls.iter().enumerate() {
+            controls[(self.first + k) % nu] = if delta.is_empty() { c0 } else { c0 * exp_rotation_vector(delta[k] * lambda) };
         }
-        for (k, s) in self.inc.clone().enumerate() {
+        for &i in &self.repeats {
+            controls[i] = controls[sys.unknown_of(i)] * sys.sign_of(i);
+        }
+        for (k, &s) in self.incs.iter().enumerate() {
             (axes[s], angles[s]) = increment_near(controls[s - 1], controls[s], st.increments[k]);
+        }
+        for &i in &self.inc_repeats {
+            let j = (i - 1) % nu + 1;
+            (axes[i], angles[i]) = (axes[j], angles[j]);
         }
     }
 }
@@ -769,7 +820,7 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
         Ok((c, SolveReport { iterations: it, max_keyframe_error: key_max }))
     };
     let start = sv.initial(keys, 1.0)?;
-    let (direct_it, direct_res) = match sv.newton(keys, 1.0, start, opts.max_iterations, opts.tolerance, true)? {
+    let (direct_it, direct_res) = match sv.newton(keys, 1.0, start, opts.max_iterations, opts.tolerance, !sys.periodic)? {
         Ok((st, it, km)) => return finish(st, it, km),
         Err(fail) => fail,
     };
@@ -864,8 +915,8 @@ impl<'a> Solver<'a> {
         self.measure(f)
     }
 
-    /// Row `r` of the Newton matrix at `curve` (its blocks in the columns `cols`, at column
-    /// `c − cols.start`) and its residual.
+    /// Row `r` (matrix position) of the Newton matrix at `curve`, its block for unknown `u` in
+    /// column `column(u)` (none: dropped), and its residual.
     #[inline]
     #[allow(clippy::too_many_arguments)]
     fn newton_row(
@@ -876,7 +927,7 @@ impl<'a> Solver<'a> {
         r: usize,
         jac: &mut Jacobian,
         out: &mut m3::BandRow<'_, m3::Mat3f>,
-        cols: core::ops::Range<usize>,
+        column: impl Fn(usize) -> Option<usize>,
     ) -> Vec3 {
         let sys = self.sys;
         let ri = self.row_order[r];
@@ -884,11 +935,10 @@ impl<'a> Solver<'a> {
         let (d, q) = jac_for(curve, row, &mut hint, jac);
         let hd = self.h.powi(d as i32);
         for (a, i) in jac.indices().enumerate() {
-            let c = sys.pos(sys.unknown_of(i));
-            if cols.contains(&c) {
+            if let Some(c) = column(sys.unknown_of(i)) {
                 let b = &jac.blocks[a][d];
                 // outside the profile only controls with a vanishing basis function (zero blocks)
-                out.add(c - cols.start, &m3::narrow(&if d == 0 { *b } else { m3::scale(b, hd) }));
+                out.add(c, &m3::narrow(&if d == 0 { *b } else { m3::scale(b, hd) }));
             }
         }
         self.residual(curve, r, Some(q), keys, rs)
@@ -902,7 +952,7 @@ impl<'a> Solver<'a> {
         let mut band = core::mem::replace(&mut self.band, TwistedBand::new(&[], false));
         let this = &*self;
         let fill = |r, jac: &mut Jacobian, out: &mut m3::BandRow<'_, m3::Mat3f>| {
-            this.newton_row(curve, keys, rs, r, jac, out, 0..sys.n_unknowns)
+            this.newton_row(curve, keys, rs, r, jac, out, |u| Some(sys.pos(u)))
         };
         let done = band.assemble_and_factor("B-spline interpolation (Newton step)", f, fill);
         self.band = band;
@@ -910,50 +960,59 @@ impl<'a> Solver<'a> {
         Ok(self.measure(f))
     }
 
-    /// Local repair of a few stubborn regions (open systems; see [`Solver::newton`]): each
-    /// row with error above [`REPAIR_BAD`], widened by [`REPAIR_MARGIN`] rows on both sides
-    /// (overlapping windows merged), is solved on its own: Newton on the window's rows and
-    /// controls with every other control held ([`Solver::local_newton`]), at the cost of a few
-    /// dozen rows per iteration instead of the whole curve. A window where that stalls (a local
-    /// minimum of its merit) is continued from its state before to the keyframes: the window's
-    /// keyframe targets `u_j Exp(s Log(u_j⁻¹ r_j))`, `u_j` the curve's orientation there before,
-    /// for `s` stepping to 1 (steps halved when a stage fails, doubled when it succeeds). Returns whether any control moved and how many
+    /// Local repair of a few stubborn regions (see [`Solver::newton`]): the unknown of each row
+    /// with error above [`REPAIR_BAD`], widened by [`REPAIR_MARGIN`] unknowns on both sides
+    /// (cyclically for closed curves; windows reaching a bad unknown extended), is solved on its
+    /// own: Newton on the window's rows and controls with every other control held
+    /// ([`Solver::local_newton`]), at the cost of a few dozen rows per iteration instead of the
+    /// whole curve. A window where that stalls (a local minimum of its merit) is continued from
+    /// its state before to the keyframes: the window's keyframe targets `u_j Exp(s Log(u_j⁻¹ r_j))`,
+    /// `u_j` the curve's orientation there before, for `s` stepping to 1 (steps halved when a
+    /// stage fails, doubled when it succeeds). Returns whether any control moved and how many
     /// windows that continuation did not bring to their keyframes.
     fn repair(&self, curve: &mut Work<'_>, keys: &[Quat], rs: f64, f: &[Vec3]) -> (bool, usize) {
-        let nu = self.sys.n_unknowns;
-        let bad = |r: usize| f[r].norm_squared() > REPAIR_BAD * REPAIR_BAD;
+        let sys = self.sys;
+        let nu = sys.n_unknowns;
+        let mut bad: Vec<usize> =
+            (0..nu).filter(|&r| f[r].norm_squared() > REPAIR_BAD * REPAIR_BAD).map(|r| sys.unknown_at(r)).collect();
+        bad.sort_unstable();
+        // runs of unknowns `start ..= end`: a bad one within a run extends it (periodic: runs may
+        // reach past either end, and the last may reach around to the first)
+        let (m, n) = (REPAIR_MARGIN as isize, nu as isize);
+        let mut runs: Vec<(isize, isize)> = Vec::new();
+        for &u in &bad {
+            let u = u as isize;
+            match runs.last_mut() {
+                Some(last) if u <= last.1 => last.1 = u + m,
+                _ => runs.push((u - m, u + m)),
+            }
+        }
+        if !sys.periodic {
+            runs.iter_mut().for_each(|r| *r = (r.0.max(0), r.1.min(n - 1)));
+        } else if runs.len() > 1 && runs[runs.len() - 1].1 >= runs[0].0 + n + m {
+            let last = runs.pop().unwrap_or_default();
+            runs[0].0 = last.0 - n;
+        }
         let (mut moved, mut stuck) = (false, 0);
         let mut targets: Option<Vec<Quat>> = None;
-        let mut r = 0;
-        while r < nu {
-            if !bad(r) {
-                r += 1;
-                continue;
-            }
-            let a = r.saturating_sub(REPAIR_MARGIN);
-            let mut b = (r + REPAIR_MARGIN).min(nu - 1);
-            let mut k = r + 1;
-            while k <= b {
-                if bad(k) {
-                    b = (k + REPAIR_MARGIN).min(nu - 1);
-                }
-                k += 1;
-            }
-            r = b + 1;
-            let win = LocalWindow::new(self, a, b);
-            let before = win.save(curve);
+        for (a, b) in runs {
+            let len = ((b - a + 1) as usize).min(nu);
+            let win = LocalWindow::new(self, a.rem_euclid(n) as usize, len);
+            let before = win.save(nu, curve);
             if self.local_newton(curve, keys, rs, &win) {
                 moved = true;
                 continue;
             }
             // continuation from the window as it was (a solution of its own targets)
-            win.restore(curve, &before);
+            win.restore(sys, curve, &before);
             let targets = targets.get_or_insert_with(|| keys.to_vec());
-            let rows: Vec<(usize, Quat)> = (a..=b)
-                .filter_map(|p| {
-                    let row = &self.sys.rows[self.row_order[p]];
+            let rows: Vec<(usize, Quat)> = win
+                .rows
+                .iter()
+                .filter_map(|&r| {
+                    let row = &sys.rows[self.row_order[r]];
                     let Kind::Key(j) = row.kind else { return None };
-                    let mut hint = self.row_span[self.row_order[p]] as usize;
+                    let mut hint = self.row_span[self.row_order[r]] as usize;
                     Some((j as usize, curve.eval_in_domain(row.t, &mut hint)))
                 })
                 .collect();
@@ -963,11 +1022,11 @@ impl<'a> Solver<'a> {
                 for &(j, u) in &rows {
                     targets[j] = u * Quat::exp((u.conj() * keys[j]).log() * s);
                 }
-                let stage = win.save(curve);
+                let stage = win.save(nu, curve);
                 if self.local_newton(curve, targets, rs, &win) {
                     (done, ds) = (s, (ds * 2.0).min(0.5));
                 } else {
-                    win.restore(curve, &stage);
+                    win.restore(sys, curve, &stage);
                     ds *= 0.5;
                 }
             }
@@ -984,15 +1043,14 @@ impl<'a> Solver<'a> {
     /// backtracking on the window's merit; `true` when its residuals reach 1e-8 (rad, or weighted
     /// rate units), `false` when it stalls (the state is then the best point reached).
     fn local_newton(&self, curve: &mut Work<'_>, keys: &[Quat], rs: f64, win: &LocalWindow) -> bool {
-        let (a, b) = (win.a, win.b);
-        let len = b - a + 1;
+        let (sys, nu) = (self.sys, self.sys.n_unknowns);
         let mut band = TwistedBand::<m3::Mat3f>::new(&win.prof, false);
-        let (mut step, mut trial) = (vec![Vec3::ZERO; len], vec![Vec3::ZERO; len]);
+        let (mut step, mut trial) = (vec![Vec3::ZERO; win.len], vec![Vec3::ZERO; win.len]);
         let merit = |f: &[Vec3]| f.iter().map(|v| v.norm_squared()).sum::<f64>();
         for _ in 0..REPAIR_ITERATIONS {
             let here: &Work<'_> = curve;
-            let fill = |p, jac: &mut Jacobian, out: &mut m3::BandRow<'_, m3::Mat3f>| {
-                self.newton_row(here, keys, rs, a + p, jac, out, a..b + 1)
+            let fill = |p: usize, jac: &mut Jacobian, out: &mut m3::BandRow<'_, m3::Mat3f>| {
+                self.newton_row(here, keys, rs, win.rows[p], jac, out, |u| win.column(nu, u))
             };
             if band.assemble_and_factor("B-spline interpolation (local repair)", &mut step, fill).is_err() {
                 return false;
@@ -1003,19 +1061,19 @@ impl<'a> Solver<'a> {
             let m0 = merit(&step);
             band.solve(&mut step);
             clip(&mut step);
-            let from = win.save(curve);
+            let from = win.save(nu, curve);
             let mut lambda = 1.0;
             loop {
-                win.step_from(curve, &from, &step, lambda);
+                win.step_from(sys, curve, &from, &step, lambda);
                 for (p, t) in trial.iter_mut().enumerate() {
-                    *t = self.residual(curve, a + p, None, keys, rs);
+                    *t = self.residual(curve, win.rows[p], None, keys, rs);
                 }
                 if merit(&trial) < m0 {
                     break;
                 }
                 lambda *= 0.5;
                 if lambda < 1e-3 {
-                    win.restore(curve, &from);
+                    win.restore(sys, curve, &from);
                     return false;
                 }
             }
@@ -1084,7 +1142,8 @@ impl<'a> Solver<'a> {
     /// evaluated together with its Jacobian, in one pass. From the second iteration on, when at
     /// most a quarter of the rows are off by more than [`REPAIR_BAD`], those regions are first
     /// solved locally ([`Solver::repair`]); when some of them stall twice and
-    /// `give_up_when_stuck` (the direct attempt), this gives up for the continuation.
+    /// `give_up_when_stuck` (the direct attempt on an open curve), this gives up for the
+    /// continuation.
     #[allow(clippy::type_complexity)]
     fn newton<'c>(
         &mut self,
@@ -1118,7 +1177,7 @@ impl<'a> Solver<'a> {
             }
             // A few stubborn regions left (the rest converging): solved locally, for little.
             // Where even that stalls twice, the continuation (see `solve`) does better.
-            if !sys.periodic && it > 0 && key_max > REPAIR_BAD {
+            if it > 0 && key_max > REPAIR_BAD {
                 let bad = f.iter().filter(|v| v.norm_squared() > REPAIR_BAD * REPAIR_BAD).count();
                 if bad <= nu / 4 {
                     let (moved, stuck) = self.repair(&mut curve, keys, rs, &f);
@@ -1142,7 +1201,7 @@ impl<'a> Solver<'a> {
             let delta = &mut f;
             self.band.solve(delta);
             clip(delta);
-            let want_jacobian = (key_max >= 3e-3 || rate_max >= 3e-3) && (sys.periodic || key_max <= REPAIR_LIKELY);
+            let want_jacobian = (key_max >= 3e-3 || rate_max >= 3e-3) && key_max <= REPAIR_LIKELY;
             let mut lambda = 1.0;
             let (mut accepted, mut stagnant) = (false, false);
             for _ in 0..12 {

@@ -381,3 +381,22 @@ fn higher_orders_converge_for_large_random_steps() {
         }
     }
 }
+
+/// A closed curve through 2,000 keyframes with large random steps (components uniform in ±1 rad):
+/// the regions left far off after the first steps are repaired locally, across the seam too, and
+/// the curve is C2 there. (Before local repairs covered closed curves: no convergence.)
+#[test]
+fn closed_curves_with_large_steps_are_repaired_locally() {
+    let n = 2000;
+    let (mut ts, mut qs) = random_walk(3, 1.0, n);
+    ts.push(ts[n - 1] + 0.5);
+    qs.push(qs[0]);
+    let (c, rep) = BSpline::interpolate_with(&ts, &qs, 4, EndCondition::Periodic, EndCondition::Periodic, &Default::default())
+        .unwrap();
+    assert!(rep.max_keyframe_error <= 1e-12 && rep.iterations <= 6, "{rep:?}");
+    for (t, q) in ts.iter().zip(&qs) {
+        assert!(angle_between(c.eval(*t).unwrap(), *q) <= 1e-12, "t = {t}");
+    }
+    let (a, b) = (c.kinematics(ts[0], 2).unwrap(), c.kinematics(ts[n], 2).unwrap());
+    assert!((a.omega - b.omega).norm() < 1e-9 && (a.alpha - b.alpha).norm() < 1e-8, "{a:?} {b:?}");
+}
