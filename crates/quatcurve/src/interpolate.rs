@@ -652,8 +652,10 @@ const REPAIR_BAD: f64 = 1e-2;
 /// ... and repaired in windows this many rows wider on each side (the coupling between controls
 /// decays by about 0.27 per knot for the cubic, to about 1e-7 at 12) ...
 const REPAIR_MARGIN: usize = 12;
-/// ... by at most this many local Newton iterations each.
+/// ... by at most this many local Newton iterations each, in windows of at most this many rows
+/// (or a sixteenth of the curve).
 const REPAIR_ITERATIONS: usize = 100;
+const REPAIR_LONGEST: usize = 4096;
 /// After a step from a point this far off (keyframe error, radians) repairs are likely, so the
 /// Jacobian is not evaluated with the step's residuals: the repairs would move the point.
 const REPAIR_LIKELY: f64 = 0.5;
@@ -968,8 +970,10 @@ impl<'a> Solver<'a> {
     /// whole curve. A window where that stalls (a local minimum of its merit) is continued from
     /// its state before to the keyframes: the window's keyframe targets `u_j Exp(s Log(u_j⁻¹ r_j))`,
     /// `u_j` the curve's orientation there before, for `s` stepping to 1 (steps halved when a
-    /// stage fails, doubled when it succeeds). Returns whether any control moved and how many
-    /// windows that continuation did not bring to their keyframes.
+    /// stage fails, doubled when it succeeds). Windows longer than [`REPAIR_LONGEST`] rows (or a
+    /// sixteenth of the curve) are not local and left to the whole-curve iteration. Returns
+    /// whether any control moved and how many windows that continuation did not bring to their
+    /// keyframes.
     fn repair(&self, curve: &mut Work<'_>, keys: &[Quat], rs: f64, f: &[Vec3]) -> (bool, usize) {
         let sys = self.sys;
         let nu = sys.n_unknowns;
@@ -997,6 +1001,9 @@ impl<'a> Solver<'a> {
         let mut targets: Option<Vec<Quat>> = None;
         for (a, b) in runs {
             let len = ((b - a + 1) as usize).min(nu);
+            if len > REPAIR_LONGEST.max(nu / 16) {
+                continue; // not a local region: left to the whole-curve iteration
+            }
             let win = LocalWindow::new(self, a.rem_euclid(n) as usize, len);
             let before = win.save(nu, curve);
             if self.local_newton(curve, keys, rs, &win) {
