@@ -647,15 +647,18 @@ fn clip(delta: &mut [Vec3]) {
         }
     }
 }
+
 /// [`Solver::repair`]: rows with a keyframe error above this (radians) are stubborn ...
 const REPAIR_BAD: f64 = 1e-2;
 /// ... and repaired in windows this many rows wider on each side (the coupling between controls
 /// decays by about 0.27 per knot for the cubic, to about 1e-7 at 12) ...
 const REPAIR_MARGIN: usize = 12;
-/// ... by at most this many local Newton iterations each, in windows of at most this many rows
-/// (or a sixteenth of the curve).
+/// ... by at most this many local Newton iterations each ...
 const REPAIR_ITERATIONS: usize = 100;
+/// ... in windows of at most this many rows (or a sixteenth of the curve) ...
 const REPAIR_LONGEST: usize = 4096;
+/// ... when at most this fraction of the rows are stubborn (more is not a local problem).
+const REPAIR_MOST: usize = 4;
 /// After a step from a point this far off (keyframe error, radians) repairs are likely, so the
 /// Jacobian is not evaluated with the step's residuals: the repairs would move the point.
 const REPAIR_LIKELY: f64 = 0.5;
@@ -674,21 +677,59 @@ struct Solver<'a> {
     h: f64,
 }
 
-/// A run of unknowns `first, first + 1, …` (`len` of them, cyclically for periodic systems) and
-/// their rows, for [`Solver::repair`], with the window's matrix profile.
-struct LocalWindow {
+/// The profile `(lo, hi)` of the matrix row at position `p`, row `ri` of the system (tabulated at
+/// `span`): `p` and the columns `column(u)` of the unknowns `u` whose basis function is not zero
+/// there (at a knot the last one vanishes: its blocks are zero and not stored; `None`: dropped).
+fn row_profile(
+    sys: &System,
+    rb: &RowBasis,
+    ri: usize,
+    span: usize,
+    p: usize,
+    column: impl Fn(usize) -> Option<usize>,
+) -> (usize, usize) {
+    rb.weights(span, sys.rows[ri].order())
+        .filter_map(|(i, _)| column(sys.unknown_of(i)))
+        .fold((p, p), |(lo, hi), c| (lo.min(c), hi.max(c)))
+}
+
+/// A run of unknowns `first, first + 1, …`, `len` of them, taken cyclically among `nu` (periodic
+/// systems may wrap around the seam).
+#[derive(Clone, Copy)]
+struct Run {
     first: usize,
     len: usize,
+    nu: usize,
+}
+
+impl Run {
+    /// Unknown `k` of the run.
+    #[inline]
+    fn unknown(self, k: usize) -> usize {
+        (self.first + k) % self.nu
+    }
+
+    /// The position of unknown `u` in the run, if inside.
+    #[inline]
+    fn column(self, u: usize) -> Option<usize> {
+        let c = (u + self.nu - self.first) % self.nu;
+        (c < self.len).then_some(c)
+    }
+}
+
+/// A [`Run`] of unknowns and their rows, for [`Solver::repair`], with the window's matrix profile.
+struct LocalWindow {
+    run: Run,
     /// the matrix positions of the window's rows (one per unknown), in window order
     rows: Vec<usize>,
     /// in window positions, blocks outside the window dropped
     prof: Vec<(usize, usize)>,
-    /// the repeated controls of the window's unknowns (periodic systems)
-    repeats: Vec<usize>,
+    /// the repeated controls of the window's unknowns (periodic systems): `(control, unknown, sign)`
+    repeats: Vec<(usize, usize, f64)>,
     /// the distinct increments that depend on the window's controls, and the repeated increments
-    /// that copy them
+    /// that copy them: `(increment, source)`
     incs: Vec<usize>,
-    inc_repeats: Vec<usize>,
+    inc_repeats: Vec<(usize, usize)>,
 }
 
 /// A window's controls and the increments `ω_s` that depend on them (S³ units).
@@ -698,76 +739,61 @@ struct WindowState {
 }
 
 impl LocalWindow {
-    fn new(sv: &Solver<'_>, first: usize, len: usize) -> Self {
+    fn new(sv: &Solver<'_>, run: Run) -> Self {
         let sys = sv.sys;
         let (nu, np, n) = (sys.n_unknowns, psi_len(sys), sys.basis.num_controls());
-        let local = |u: usize| (u + nu - first) % nu;
-        let rows: Vec<usize> = (0..len).map(|k| sys.pos((first + k) % nu)).collect();
+        let rows: Vec<usize> = (0..run.len).map(|k| sys.pos(run.unknown(k))).collect();
         let prof = rows
             .iter()
             .enumerate()
             .map(|(p, &r)| {
                 let ri = sv.row_order[r];
-                let (mut lo, mut hi) = (p, p);
-                for (i, _) in sv.rb.weights(sv.row_span[ri] as usize, sys.rows[ri].order()) {
-                    let c = local(sys.unknown_of(i));
-                    if c < len {
-                        (lo, hi) = (lo.min(c), hi.max(c));
-                    }
-                }
-                (lo, hi)
+                row_profile(sys, sv.rb, ri, sv.row_span[ri] as usize, p, |u| run.column(u))
             })
             .collect();
-        let inside = |i: usize| local(sys.unknown_of(i)) < len;
-        let repeats: Vec<usize> = (nu..n).filter(|&i| inside(i)).collect();
+        let repeats: Vec<(usize, usize, f64)> = (nu..n)
+            .map(|i| (i, sys.unknown_of(i), sys.sign_of(i)))
+            .filter(|&(_, u, _)| run.column(u).is_some())
+            .collect();
         // increments s of the controls s − 1, s that move: the window's own and their repeats
-        let mut incs: Vec<usize> = (0..len)
-            .map(|k| (first + k) % nu)
-            .chain(repeats.iter().copied())
+        let mut incs: Vec<usize> = (0..run.len)
+            .map(|k| run.unknown(k))
+            .chain(repeats.iter().map(|r| r.0))
             .flat_map(|c| [c, c + 1])
             .filter(|&s| (1..np).contains(&s))
             .collect();
         incs.sort_unstable();
         incs.dedup();
-        let inc_repeats = (np..n).filter(|&i| incs.contains(&((i - 1) % nu + 1))).collect();
-        LocalWindow { first, len, rows, prof, repeats, incs, inc_repeats }
+        let inc_repeats = (np..n).map(|i| (i, (i - 1) % nu + 1)).filter(|(_, j)| incs.contains(j)).collect();
+        LocalWindow { run, rows, prof, repeats, incs, inc_repeats }
     }
 
-    /// The window position of unknown `u`, if inside.
-    #[inline]
-    fn column(&self, nu: usize, u: usize) -> Option<usize> {
-        let c = (u + nu - self.first) % nu;
-        (c < self.len).then_some(c)
-    }
-
-    fn save(&self, nu: usize, curve: &Work<'_>) -> WindowState {
+    fn save(&self, curve: &Work<'_>) -> WindowState {
         let (controls, axes, angles) = curve.raw_parts();
         WindowState {
-            controls: (0..self.len).map(|k| controls[(self.first + k) % nu]).collect(),
+            controls: (0..self.run.len).map(|k| controls[self.run.unknown(k)]).collect(),
             increments: self.incs.iter().map(|&s| axes[s] * angles[s]).collect(),
         }
     }
 
-    fn restore(&self, sys: &System, curve: &mut Work<'_>, st: &WindowState) {
-        self.step_from(sys, curve, st, &[], 0.0);
+    fn restore(&self, curve: &mut Work<'_>, st: &WindowState) {
+        self.step_from(curve, st, &[], 0.0);
     }
 
     /// The window's controls `c_s Exp(λ δ_s)` from `st` (`δ` empty: `st` itself) with their
     /// repeats, and their increments on the branch nearest the saved ones.
-    fn step_from(&self, sys: &System, curve: &mut Work<'_>, st: &WindowState, delta: &[Vec3], lambda: f64) {
-        let nu = sys.n_unknowns;
+    fn step_from(&self, curve: &mut Work<'_>, st: &WindowState, delta: &[Vec3], lambda: f64) {
         let (controls, axes, angles) = curve.raw_parts_mut();
         for (k, &c0) in st.controls.iter().enumerate() {
-            controls[(self.first + k) % nu] = if delta.is_empty() { c0 } else { c0 * exp_rotation_vector(delta[k] * lambda) };
+            controls[self.run.unknown(k)] = if delta.is_empty() { c0 } else { c0 * exp_rotation_vector(delta[k] * lambda) };
         }
-        for &i in &self.repeats {
-            controls[i] = controls[sys.unknown_of(i)] * sys.sign_of(i);
+        for &(i, u, sign) in &self.repeats {
+            controls[i] = controls[u] * sign;
         }
         for (k, &s) in self.incs.iter().enumerate() {
             (axes[s], angles[s]) = increment_near(controls[s - 1], controls[s], st.increments[k]);
         }
-        for &i in &self.inc_repeats {
-            let j = (i - 1) % nu + 1;
+        for &(i, j) in &self.inc_repeats {
             (axes[i], angles[i]) = (axes[j], angles[j]);
         }
     }
@@ -791,17 +817,9 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
         .collect();
     let mut row_order: Vec<usize> = (0..sys.rows.len()).collect();
     row_order.sort_by_key(|&i| sys.pos(sys.rows[i].diag()));
-    let mut prof: Vec<(usize, usize)> = (0..sys.n_unknowns).map(|p| (p, p)).collect();
-    for_halves(sys.par, &mut prof, |from, out| {
-        for (k, (lo, hi)) in out.iter_mut().enumerate() {
-            let ri = row_order[from + k];
-            let row = &sys.rows[ri];
-            // Controls whose basis function vanishes at t (at a knot) have zero blocks: not stored.
-            for (i, _) in rb.weights(row_span[ri] as usize, row.order()) {
-                let c = sys.pos(sys.unknown_of(i));
-                (*lo, *hi) = ((*lo).min(c), (*hi).max(c));
-            }
-        }
+    let prof = collect_halves(sys.par, sys.n_unknowns, |p| {
+        let ri = row_order[p];
+        row_profile(sys, &rb, ri, row_span[ri] as usize, p, |u| Some(sys.pos(u)))
     });
     let band = TwistedBand::new(&prof, sys.par);
     let scalar = band.zeros_like();
@@ -973,12 +991,16 @@ impl<'a> Solver<'a> {
     /// stage fails, doubled when it succeeds). Windows longer than [`REPAIR_LONGEST`] rows (or a
     /// sixteenth of the curve) are not local and left to the whole-curve iteration. Returns
     /// whether any control moved and how many windows that continuation did not bring to their
-    /// keyframes.
-    fn repair(&self, curve: &mut Work<'_>, keys: &[Quat], rs: f64, f: &[Vec3]) -> (bool, usize) {
+    /// keyframes; `None` when more than a [`REPAIR_MOST`]th of the rows are stubborn (nothing is
+    /// done then).
+    fn repair(&self, curve: &mut Work<'_>, keys: &[Quat], rs: f64, f: &[Vec3]) -> Option<(bool, usize)> {
         let sys = self.sys;
         let nu = sys.n_unknowns;
         let mut bad: Vec<usize> =
             (0..nu).filter(|&r| f[r].norm_squared() > REPAIR_BAD * REPAIR_BAD).map(|r| sys.unknown_at(r)).collect();
+        if bad.len() > nu / REPAIR_MOST {
+            return None;
+        }
         bad.sort_unstable();
         // runs of unknowns `start ..= end`: a bad one within a run extends it (periodic: runs may
         // reach past either end, and the last may reach around to the first)
@@ -1004,23 +1026,23 @@ impl<'a> Solver<'a> {
             if len > REPAIR_LONGEST.max(nu / 16) {
                 continue; // not a local region: left to the whole-curve iteration
             }
-            let win = LocalWindow::new(self, a.rem_euclid(n) as usize, len);
-            let before = win.save(nu, curve);
+            let win = LocalWindow::new(self, Run { first: a.rem_euclid(n) as usize, len, nu });
+            let before = win.save(curve);
             if self.local_newton(curve, keys, rs, &win) {
                 moved = true;
                 continue;
             }
             // continuation from the window as it was (a solution of its own targets)
-            win.restore(sys, curve, &before);
+            win.restore(curve, &before);
             let targets = targets.get_or_insert_with(|| keys.to_vec());
             let rows: Vec<(usize, Quat)> = win
                 .rows
                 .iter()
                 .filter_map(|&r| {
-                    let row = &sys.rows[self.row_order[r]];
-                    let Kind::Key(j) = row.kind else { return None };
-                    let mut hint = self.row_span[self.row_order[r]] as usize;
-                    Some((j as usize, curve.eval_in_domain(row.t, &mut hint)))
+                    let ri = self.row_order[r];
+                    let Kind::Key(j) = sys.rows[ri].kind else { return None };
+                    let mut hint = self.row_span[ri] as usize;
+                    Some((j as usize, curve.eval_in_domain(sys.rows[ri].t, &mut hint)))
                 })
                 .collect();
             let (mut done, mut ds) = (0.0f64, 0.25f64);
@@ -1029,11 +1051,11 @@ impl<'a> Solver<'a> {
                 for &(j, u) in &rows {
                     targets[j] = u * Quat::exp((u.conj() * keys[j]).log() * s);
                 }
-                let stage = win.save(nu, curve);
+                let stage = win.save(curve);
                 if self.local_newton(curve, targets, rs, &win) {
                     (done, ds) = (s, (ds * 2.0).min(0.5));
                 } else {
-                    win.restore(sys, curve, &stage);
+                    win.restore(curve, &stage);
                     ds *= 0.5;
                 }
             }
@@ -1043,21 +1065,20 @@ impl<'a> Solver<'a> {
             moved |= done > 0.0;
             stuck += usize::from(done < 1.0);
         }
-        (moved, stuck)
+        Some((moved, stuck))
     }
 
     /// Newton on a [`LocalWindow`]'s rows and controls (the others held), with monotone
     /// backtracking on the window's merit; `true` when its residuals reach 1e-8 (rad, or weighted
     /// rate units), `false` when it stalls (the state is then the best point reached).
     fn local_newton(&self, curve: &mut Work<'_>, keys: &[Quat], rs: f64, win: &LocalWindow) -> bool {
-        let (sys, nu) = (self.sys, self.sys.n_unknowns);
         let mut band = TwistedBand::<m3::Mat3f>::new(&win.prof, false);
-        let (mut step, mut trial) = (vec![Vec3::ZERO; win.len], vec![Vec3::ZERO; win.len]);
+        let (mut step, mut trial) = (vec![Vec3::ZERO; win.run.len], vec![Vec3::ZERO; win.run.len]);
         let merit = |f: &[Vec3]| f.iter().map(|v| v.norm_squared()).sum::<f64>();
         for _ in 0..REPAIR_ITERATIONS {
             let here: &Work<'_> = curve;
             let fill = |p: usize, jac: &mut Jacobian, out: &mut m3::BandRow<'_, m3::Mat3f>| {
-                self.newton_row(here, keys, rs, win.rows[p], jac, out, |u| win.column(nu, u))
+                self.newton_row(here, keys, rs, win.rows[p], jac, out, |u| win.run.column(u))
             };
             if band.assemble_and_factor("B-spline interpolation (local repair)", &mut step, fill).is_err() {
                 return false;
@@ -1068,10 +1089,10 @@ impl<'a> Solver<'a> {
             let m0 = merit(&step);
             band.solve(&mut step);
             clip(&mut step);
-            let from = win.save(nu, curve);
+            let from = win.save(curve);
             let mut lambda = 1.0;
             loop {
-                win.step_from(sys, curve, &from, &step, lambda);
+                win.step_from(curve, &from, &step, lambda);
                 for (p, t) in trial.iter_mut().enumerate() {
                     *t = self.residual(curve, win.rows[p], None, keys, rs);
                 }
@@ -1080,7 +1101,7 @@ impl<'a> Solver<'a> {
                 }
                 lambda *= 0.5;
                 if lambda < 1e-3 {
-                    win.restore(sys, curve, &from);
+                    win.restore(curve, &from);
                     return false;
                 }
             }
@@ -1147,8 +1168,8 @@ impl<'a> Solver<'a> {
     /// factorisation is reused: chord steps). Where the next point is expected to want a fresh one
     /// (the error now ≥ 3e-3, but at most [`REPAIR_LIKELY`]), the full step's residuals are
     /// evaluated together with its Jacobian, in one pass. From the second iteration on, when at
-    /// most a quarter of the rows are off by more than [`REPAIR_BAD`], those regions are first
-    /// solved locally ([`Solver::repair`]); when some of them stall twice and
+    /// most a [`REPAIR_MOST`]th of the rows are off by more than [`REPAIR_BAD`], those regions are
+    /// first solved locally ([`Solver::repair`]); when some of them stall twice and
     /// `give_up_when_stuck` (the direct attempt on an open curve), this gives up for the
     /// continuation.
     #[allow(clippy::type_complexity)]
@@ -1185,9 +1206,7 @@ impl<'a> Solver<'a> {
             // A few stubborn regions left (the rest converging): solved locally, for little.
             // Where even that stalls twice, the continuation (see `solve`) does better.
             if it > 0 && key_max > REPAIR_BAD {
-                let bad = f.iter().filter(|v| v.norm_squared() > REPAIR_BAD * REPAIR_BAD).count();
-                if bad <= nu / 4 {
-                    let (moved, stuck) = self.repair(&mut curve, keys, rs, &f);
+                if let Some((moved, stuck)) = self.repair(&mut curve, keys, rs, &f) {
                     if moved {
                         (fresh, factored) = (false, false);
                     }
