@@ -78,6 +78,25 @@ def test_interpolate_large_steps_and_pickle():
     np.testing.assert_allclose(c2.as_quat(ts), c.as_quat(ts), atol=1e-12)
 
 
+def _interpolate_in_child(args):
+    t, q = args
+    return angle(qc.BSpline.interpolate(t, q)(t), R.from_quat(q)).max()
+
+
+@pytest.mark.skipif(not hasattr(__import__("os"), "fork"), reason="needs fork")
+def test_interpolate_two_threaded_in_forked_children():
+    """A forked child has no copy of the parent's helper thread: its two-thread passes must not
+    wait for it (they did, forever)."""
+    import multiprocessing
+
+    t, keys = walk(30_000, 0.5)  # large enough for two threads
+    q = keys.as_quat()
+    qc.BSpline.interpolate(t, q)  # the parent's helper thread is running now
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        errors = pool.map_async(_interpolate_in_child, [(t, q)] * 2).get(timeout=120)
+    assert max(errors) <= 1e-12
+
+
 def test_interpolate_errors():
     t, keys = walk(6, 0.5)
     with pytest.raises(ValueError, match="times"):
