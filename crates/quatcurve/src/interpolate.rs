@@ -27,14 +27,17 @@
 //! curve's own orientations to the keyframes where it stalls; on closed curves windows may wrap
 //! around the seam), which costs little, and the whole-curve iteration then only couples them
 //! back. Where even that fails on an open curve, a continuation from nearly commutative keyframes
-//! (every step scaled by `s → 1`) takes over.
+//! (every step scaled by `s → 1`) takes over. At the other end, when a step has brought every row
+//! within 1e-9 and only a few are still above the tolerance, those few are corrected the same way,
+//! locally, instead of by one more whole-curve step (the rows around them are evaluated again, so
+//! the reported error is every row's).
 //!
 //! How it is made fast (100,000 cubic keyframes in about 0.1 s; `cargo bench --bench interp`):
 //! the solver's state is its curve (no copies between representations); the basis is tabulated
 //! once at the rows' times, keeping only the numbers each row needs; near the solution the
 //! factorisation is reused (chord steps); the Newton matrix is stored and factored in single
 //! precision — a perturbed step only, since every residual is evaluated in `f64`, so the keyframe
-//! error reaches the same ~1e-15 rad; the matrices are factored from both ends at once (a
+//! error reaches the tolerance (or ~1e-15 rad) all the same; the matrices are factored from both ends at once (a
 //! "twisted" factorisation, meeting in a small corner system), so that assembly, factorisation and
 //! every solve split in two halves; and large systems (≥ 20,000 rows, when a second core exists,
 //! [`InterpolateOptions::two_threads`]) run those halves, and the residual, update and start
@@ -662,6 +665,15 @@ const REPAIR_MOST: usize = 4;
 /// After a step from a point this far off (keyframe error, radians) repairs are likely, so the
 /// Jacobian is not evaluated with the step's residuals: the repairs would move the point.
 const REPAIR_LIKELY: f64 = 0.5;
+/// A repair window counts as solved when its residuals are below this (rad, or weighted rate
+/// units); the whole-curve iteration takes it on from there.
+const REPAIR_DONE: f64 = 1e-8;
+/// [`Solver::polish`]: after a whole-curve step that brought every row within this (rad, or
+/// weighted rate units) ...
+const POLISH_FROM: f64 = 1e-9;
+/// ... the rows still above the tolerance, when at most this many (and at most a 64th of all), are
+/// corrected locally instead of by another whole-curve step.
+const POLISH_MOST: usize = 64;
 
 struct Solver<'a> {
     sys: &'a System,
@@ -674,6 +686,8 @@ struct Solver<'a> {
     row_order: Vec<usize>,
     /// each row's time index in the tabulated basis (its span: no search)
     row_span: Vec<u32>,
+    /// the matrix's half bandwidth: row `r` depends only on the columns within `r ± bandwidth`
+    bandwidth: usize,
     h: f64,
 }
 
@@ -821,9 +835,10 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
         let ri = row_order[p];
         row_profile(sys, &rb, ri, row_span[ri] as usize, p, |u| Some(sys.pos(u)))
     });
+    let bandwidth = prof.iter().enumerate().map(|(r, &(lo, hi))| (r - lo).max(hi - r)).max().unwrap_or(0);
     let band = TwistedBand::new(&prof, sys.par);
     let scalar = band.zeros_like();
-    let mut sv = Solver { sys, rb: &rb, band, scalar, row_order, row_span, h };
+    let mut sv = Solver { sys, rb: &rb, band, scalar, row_order, row_span, bandwidth, h };
     // the commutative collocation matrix, factored once (the start of every Newton run uses it)
     let mut none = vec![(); sys.n_unknowns];
     sv.scalar.assemble_and_factor("B-spline interpolation (collocation matrix)", &mut none, |r, _: &mut (), out| {
@@ -996,39 +1011,20 @@ impl<'a> Solver<'a> {
     fn repair(&self, curve: &mut Work<'_>, keys: &[Quat], rs: f64, f: &[Vec3]) -> Option<(bool, usize)> {
         let sys = self.sys;
         let nu = sys.n_unknowns;
-        let mut bad: Vec<usize> =
+        let bad: Vec<usize> =
             (0..nu).filter(|&r| f[r].norm_squared() > REPAIR_BAD * REPAIR_BAD).map(|r| sys.unknown_at(r)).collect();
         if bad.len() > nu / REPAIR_MOST {
             return None;
         }
-        bad.sort_unstable();
-        // runs of unknowns `start ..= end`: a bad one within a run extends it (periodic: runs may
-        // reach past either end, and the last may reach around to the first)
-        let (m, n) = (REPAIR_MARGIN as isize, nu as isize);
-        let mut runs: Vec<(isize, isize)> = Vec::new();
-        for &u in &bad {
-            let u = u as isize;
-            match runs.last_mut() {
-                Some(last) if u <= last.1 => last.1 = u + m,
-                _ => runs.push((u - m, u + m)),
-            }
-        }
-        if !sys.periodic {
-            runs.iter_mut().for_each(|r| *r = (r.0.max(0), r.1.min(n - 1)));
-        } else if runs.len() > 1 && runs[runs.len() - 1].1 >= runs[0].0 + n + m {
-            let last = runs.pop().unwrap_or_default();
-            runs[0].0 = last.0 - n;
-        }
         let (mut moved, mut stuck) = (false, 0);
         let mut targets: Option<Vec<Quat>> = None;
-        for (a, b) in runs {
-            let len = ((b - a + 1) as usize).min(nu);
-            if len > REPAIR_LONGEST.max(nu / 16) {
+        for run in self.windows(bad) {
+            if run.len > REPAIR_LONGEST.max(nu / 16) {
                 continue; // not a local region: left to the whole-curve iteration
             }
-            let win = LocalWindow::new(self, Run { first: a.rem_euclid(n) as usize, len, nu });
+            let win = LocalWindow::new(self, run);
             let before = win.save(curve);
-            if self.local_newton(curve, keys, rs, &win) {
+            if self.local_newton(curve, keys, rs, &win, REPAIR_DONE) {
                 moved = true;
                 continue;
             }
@@ -1052,7 +1048,7 @@ impl<'a> Solver<'a> {
                     targets[j] = u * Quat::exp((u.conj() * keys[j]).log() * s);
                 }
                 let stage = win.save(curve);
-                if self.local_newton(curve, targets, rs, &win) {
+                if self.local_newton(curve, targets, rs, &win, REPAIR_DONE) {
                     (done, ds) = (s, (ds * 2.0).min(0.5));
                 } else {
                     win.restore(curve, &stage);
@@ -1068,10 +1064,67 @@ impl<'a> Solver<'a> {
         Some((moved, stuck))
     }
 
+    /// Runs of unknowns around the unknowns `bad`, each widened by [`REPAIR_MARGIN`] on both
+    /// sides, merged where they meet (open systems: clipped to the unknowns; periodic ones:
+    /// cyclic, the last may reach around to the first).
+    fn windows(&self, mut bad: Vec<usize>) -> Vec<Run> {
+        let sys = self.sys;
+        let nu = sys.n_unknowns;
+        bad.sort_unstable();
+        // runs `start ..= end`: a bad one within a run extends it
+        let (m, n) = (REPAIR_MARGIN as isize, nu as isize);
+        let mut runs: Vec<(isize, isize)> = Vec::new();
+        for &u in &bad {
+            let u = u as isize;
+            match runs.last_mut() {
+                Some(last) if u <= last.1 => last.1 = u + m,
+                _ => runs.push((u - m, u + m)),
+            }
+        }
+        if !sys.periodic {
+            runs.iter_mut().for_each(|r| *r = (r.0.max(0), r.1.min(n - 1)));
+        } else if runs.len() > 1 && runs[runs.len() - 1].1 >= runs[0].0 + n + m {
+            let last = runs.pop().unwrap_or_default();
+            runs[0].0 = last.0 - n;
+        }
+        runs.into_iter().map(|(a, b)| Run { first: a.rem_euclid(n) as usize, len: ((b - a + 1) as usize).min(nu), nu }).collect()
+    }
+
+    /// The last few rows to `tol`, locally (see [`Solver::newton`]): after a whole-curve step that
+    /// left every row within [`POLISH_FROM`] and at most [`POLISH_MOST`] rows (and a 64th of all)
+    /// above `tol`, those rows are solved to `tol` on windows as in [`Solver::repair`]; then
+    /// every row within the bandwidth of a window is evaluated again into `f`, so `f` is exact for
+    /// every row (no other row depends on a control that moved). `false` when not applicable
+    /// (nothing was done).
+    fn polish(&self, curve: &mut Work<'_>, keys: &[Quat], rs: f64, f: &mut [Vec3], tol: f64) -> bool {
+        let sys = self.sys;
+        let nu = sys.n_unknowns;
+        let bad: Vec<usize> = (0..nu).filter(|&r| f[r].norm_squared() > tol * tol).map(|r| sys.unknown_at(r)).collect();
+        if bad.is_empty() || bad.len() > POLISH_MOST.min(nu / 64) {
+            return false;
+        }
+        let mut rows = Vec::new();
+        for run in self.windows(bad) {
+            let win = LocalWindow::new(self, run);
+            // (a window that does not converge is left at its best point for the whole curve)
+            self.local_newton(curve, keys, rs, &win, tol);
+            for &c in &win.rows {
+                rows.extend(c.saturating_sub(self.bandwidth)..(c + self.bandwidth + 1).min(nu));
+            }
+        }
+        rows.sort_unstable();
+        rows.dedup();
+        for r in rows {
+            f[r] = self.residual(curve, r, None, keys, rs);
+        }
+        true
+    }
+
     /// Newton on a [`LocalWindow`]'s rows and controls (the others held), with monotone
-    /// backtracking on the window's merit; `true` when its residuals reach 1e-8 (rad, or weighted
+    /// backtracking on the window's merit; `true` when its residuals reach `tol` (rad, or weighted
     /// rate units), `false` when it stalls (the state is then the best point reached).
-    fn local_newton(&self, curve: &mut Work<'_>, keys: &[Quat], rs: f64, win: &LocalWindow) -> bool {
+    fn local_newton(&self, curve: &mut Work<'_>, keys: &[Quat], rs: f64, win: &LocalWindow, tol: f64) -> bool {
+        let done = |f: &[Vec3]| f.iter().all(|v| v.norm_squared() <= tol * tol);
         let mut band = TwistedBand::<m3::Mat3f>::new(&win.prof, false);
         let (mut step, mut trial) = (vec![Vec3::ZERO; win.run.len], vec![Vec3::ZERO; win.run.len]);
         let merit = |f: &[Vec3]| f.iter().map(|v| v.norm_squared()).sum::<f64>();
@@ -1083,7 +1136,7 @@ impl<'a> Solver<'a> {
             if band.assemble_and_factor("B-spline interpolation (local repair)", &mut step, fill).is_err() {
                 return false;
             }
-            if step.iter().all(|v| v.norm_squared() <= 1e-16) {
+            if done(&step) {
                 return true;
             }
             let m0 = merit(&step);
@@ -1097,6 +1150,9 @@ impl<'a> Solver<'a> {
                     *t = self.residual(curve, win.rows[p], None, keys, rs);
                 }
                 if merit(&trial) < m0 {
+                    if done(&trial) {
+                        return true;
+                    }
                     break;
                 }
                 lambda *= 0.5;
@@ -1171,7 +1227,8 @@ impl<'a> Solver<'a> {
     /// most a [`REPAIR_MOST`]th of the rows are off by more than [`REPAIR_BAD`], those regions are
     /// first solved locally ([`Solver::repair`]); when some of them stall twice and
     /// `give_up_when_stuck` (the direct attempt on an open curve), this gives up for the
-    /// continuation.
+    /// continuation. After a step that leaves every row within [`POLISH_FROM`], the few rows still
+    /// above `tol` are corrected locally ([`Solver::polish`]).
     #[allow(clippy::type_complexity)]
     fn newton<'c>(
         &mut self,
@@ -1275,6 +1332,16 @@ impl<'a> Solver<'a> {
                 }
                 fresh = false; // a rejected point's Jacobian is of no use
                 lambda *= 0.5;
+            }
+            // The few rows the step left above the tolerance, corrected locally (for little, in
+            // place of another whole-curve step).
+            if accepted
+                && (key_max > tol || rate_max > tol)
+                && key_max.max(rate_max) <= POLISH_FROM
+                && self.polish(&mut curve, keys, rs, &mut f, tol)
+            {
+                (merit, key_max, rate_max) = self.measure(&mut f);
+                fresh = false;
             }
             if accepted && it % 20 == 19 {
                 // Stalled: not even halving the keyframe error in twenty iterations (the

@@ -337,6 +337,21 @@ fn assert_interpolates(c: &BSpline, ts: &[f64], qs: &[Quat]) {
     assert!(c.kinematics(ts[ts.len() - 1], 2).unwrap().alpha.norm() < 1e-9);
 }
 
+/// 20,000 steps of up to about 50° (components uniform in ±0.5 rad, as in the benchmark): after
+/// three whole-curve steps a handful of keyframes are still a little above 1e-12 rad; those are
+/// corrected locally instead of by a fourth whole-curve step. The reported error is the one
+/// measured on the curve (every row evaluated again where a control moved).
+#[test]
+fn the_last_few_rows_are_polished_locally() {
+    let (ts, qs) = random_walk(7, 0.5, 20_000);
+    let (c, rep) = BSpline::interpolate_with(&ts, &qs, 4, EndCondition::Natural, EndCondition::Natural, &Default::default())
+        .unwrap();
+    assert!(rep.iterations <= 3, "{rep:?}");
+    assert_interpolates(&c, &ts, &qs);
+    let measured = ts.iter().zip(&qs).map(|(t, q)| angle_between(c.eval(*t).unwrap(), *q)).fold(0.0, f64::max);
+    assert!((measured - rep.max_keyframe_error).abs() <= 1e-14, "{measured:e} vs {rep:?}");
+}
+
 /// 10,000 random-axis steps of up to about 150° (components uniform in ±1.5 rad): after two
 /// Newton steps a few dozen keyframes are still far off, in a few regions; those are solved on
 /// their own (local repair), so the whole solve takes a handful of iterations. (Without the
