@@ -4,9 +4,10 @@
 //! `n` is large enough to repay the hand-over and the machine has a second core. The arithmetic
 //! per item is the same either way, so results are bit-for-bit the same.
 //!
-//! The second halves run on one persistent helper thread, started on first use and asleep between
-//! passes: waking it takes a few µs, where spawning a thread per pass took about 80 µs before the
-//! new thread ran (measured on the 2-core CI machine, about 30 passes per interpolation). When the
+//! The second halves run on one persistent helper thread, started on first use, which waits for
+//! the next pass spinning (yielding) for up to [`SPIN`], then asleep: spawning a thread per pass
+//! took about 80 µs before the new thread ran (measured on the 2-core CI machine, about 30 passes
+//! per interpolation), and waking a sleeping core of the virtual machine often 100 µs or more. When the
 //! helper is taken (another `join` in flight, on any thread, or nested) or cannot be started, or
 //! in a forked child (which has no helper thread), a scoped thread is spawned as before.
 
@@ -30,6 +31,8 @@ struct Helper {
     pid: u32,
     /// Claimed by the one `join` whose job the helper runs.
     busy: AtomicBool,
+    /// Set with `job` (read without the lock while spinning).
+    has_job: AtomicBool,
     job: Mutex<Option<Job>>,
     posted: Condvar,
 }
@@ -43,6 +46,7 @@ impl Helper {
             let h: &'static Helper = Box::leak(Box::new(Helper {
                 pid: std::process::id(),
                 busy: AtomicBool::new(false),
+                has_job: AtomicBool::new(false),
                 job: Mutex::new(None),
                 posted: Condvar::new(),
             }));
@@ -53,6 +57,7 @@ impl Helper {
 
     fn serve(&self) {
         loop {
+            spin_until(SPIN, || self.has_job.load(Ordering::Acquire));
             let mut slot = self.job.lock().unwrap_or_else(|e| e.into_inner());
             let job = loop {
                 match slot.take() {
@@ -60,6 +65,7 @@ impl Helper {
                     None => slot = self.posted.wait(slot).unwrap_or_else(|e| e.into_inner()),
                 }
             };
+            self.has_job.store(false, Ordering::Relaxed);
             drop(slot);
             job(); // never unwinds: the job catches the closure's panic
         }
@@ -82,9 +88,11 @@ impl Helper {
             // `a` panics: its panic is caught and re-raised only after the wait below).
             let job: Job = unsafe { core::mem::transmute::<Box<dyn FnOnce() + Send + '_>, Job>(job) };
             *self.job.lock().unwrap_or_else(|e| e.into_inner()) = Some(job);
+            self.has_job.store(true, Ordering::Release);
             self.posted.notify_one();
         }
         let ra = catch_unwind(AssertUnwindSafe(a));
+        spin_until(SPIN, || done.load(Ordering::Acquire));
         while !done.load(Ordering::Acquire) {
             thread::park();
         }
@@ -94,6 +102,19 @@ impl Helper {
             (Ok(ra), Ok(rb)) => (ra, rb),
             (Err(e), _) | (_, Err(e)) => resume_unwind(e),
         }
+    }
+}
+
+/// How long the helper (for the next job) and a caller (for its job's end) spin before they sleep:
+/// passes follow each other closely, and a sleeping core of a virtual machine can take 100 µs or
+/// more to wake.
+const SPIN: std::time::Duration = std::time::Duration::from_micros(1000);
+
+/// Spins (yielding to other threads) until `ready()` or for `limit`.
+fn spin_until(limit: std::time::Duration, ready: impl Fn() -> bool) {
+    let t0 = std::time::Instant::now();
+    while !ready() && t0.elapsed() < limit {
+        thread::yield_now();
     }
 }
 
