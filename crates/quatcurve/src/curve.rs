@@ -432,6 +432,21 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         CumulativeCurve { basis, controls, axes, angles, frame, extrapolate }
     }
 
+    /// Solver internals: the curve of stored local-form data as [`CumulativeCurve::raw_parts`]
+    /// returns it (one axis and angle per control, the first unused). The caller keeps it
+    /// consistent, as for [`CumulativeCurve::raw_parts_mut`].
+    pub(crate) fn from_raw_parts(
+        basis: B,
+        controls: Vec<Quat>,
+        axes: Vec<Vec3>,
+        angles: Vec<f64>,
+        frame: Frame,
+        extrapolate: Extrapolate,
+    ) -> Self {
+        debug_assert!(axes.len() == controls.len() && angles.len() == controls.len());
+        CumulativeCurve { basis, controls, axes, angles, frame, extrapolate }
+    }
+
     /// Engine internals for the Jacobians: stored controls (local form), unit axes and S³ angles.
     pub(crate) fn raw_parts(&self) -> (&[Quat], &[Vec3], &[f64]) {
         (&self.controls, &self.axes, &self.angles)

@@ -1210,8 +1210,8 @@ impl<'a> Solver<'a> {
         let controls = collect_halves(sys.par, n, |s| {
             if s < nu { keys[key_of[s]] * exp_rotation_vector(p(s) - v[key_of[s]]) } else { Quat::IDENTITY }
         });
-        let zero = std::iter::repeat(Vec3::ZERO).take(n - 1);
-        let mut c = CumulativeCurve::from_local_form(self.rb, controls, zero, Frame::Local, Default::default());
+        let (axes, angles) = (collect_halves(sys.par, n, |_| Vec3::ZERO), collect_halves(sys.par, n, |_| 0.0));
+        let mut c = CumulativeCurve::from_raw_parts(self.rb, controls, axes, angles, Frame::Local, Default::default());
         complete(sys, &mut c, |s, _| if s < nu { (p(s) - p(s - 1)) * 0.5 } else { (p(0) + wrap - p(nu - 1)) * 0.5 });
         Ok(c)
     }
