@@ -363,41 +363,44 @@ impl<T: Block> BlockBand<T> {
     /// Solves `A x = b` in place after [`BlockBand::factor`].
     pub(crate) fn solve(&self, b: &mut [Vec3]) {
         debug_assert_eq!(b.len(), self.len());
-        self.forward(b, 0);
-        self.backward(b, |_| unreachable!("no corner"));
+        self.forward::<false>(b, 0);
+        self.backward::<false>(b, |_| unreachable!("no corner"));
     }
 
     /// Forward substitution `x ← L⁻¹ x` over the first `x.len()` rows (factored), and for the
     /// `w` rows after them (eliminated only against those: a [`TwistedBand`] corner) the sums
-    /// `Σ_p L_rp x_p` they would subtract.
-    fn forward(&self, x: &mut [Vec3], w: usize) -> Vec<Vec3> {
+    /// `Σ_p L_rp x_p` they would subtract. `REV`: row `r`'s entry is `x[x.len() − 1 − r]`.
+    fn forward<const REV: bool>(&self, x: &mut [Vec3], w: usize) -> Vec<Vec3> {
         let nt = x.len();
+        let at = |r: usize| if REV { nt - 1 - r } else { r };
         let l_times = |r: usize, x: &[Vec3]| {
             let (lo_r, off_r) = (self.lo[r], self.off[r]);
             let mut y = Vec3::ZERO;
             for p in lo_r..r.min(nt) {
-                y += self.data[off_r + p - lo_r].apply(x[p]);
+                y += self.data[off_r + p - lo_r].apply(x[at(p)]);
             }
             y
         };
         for r in 0..nt {
-            x[r] -= l_times(r, x);
+            let y = l_times(r, x);
+            x[at(r)] -= y;
         }
         (nt..nt + w).map(|r| l_times(r, x)).collect()
     }
 
     /// Back substitution `x ← U⁻¹ x` over the first `x.len()` rows; `corner(k)` is the solution
-    /// at column `x.len() + k` (a [`TwistedBand`] corner).
-    fn backward(&self, x: &mut [Vec3], corner: impl Fn(usize) -> Vec3) {
+    /// at column `x.len() + k` (a [`TwistedBand`] corner). `REV` as for [`BlockBand::forward`].
+    fn backward<const REV: bool>(&self, x: &mut [Vec3], corner: impl Fn(usize) -> Vec3) {
         let nt = x.len();
+        let at = |r: usize| if REV { nt - 1 - r } else { r };
         for r in (0..nt).rev() {
             let (lo_r, hi_r, off_r) = (self.lo[r], self.hi(r), self.off[r]);
-            let mut y = x[r];
+            let mut y = x[at(r)];
             for c in r + 1..=hi_r {
-                let v = if c < nt { x[c] } else { corner(c - nt) };
+                let v = if c < nt { x[at(c)] } else { corner(c - nt) };
                 y -= self.data[off_r + c - lo_r].apply(v);
             }
-            x[r] = self.data[off_r + r - lo_r].apply(y);
+            x[at(r)] = self.data[off_r + r - lo_r].apply(y);
         }
     }
 }
@@ -533,11 +536,8 @@ impl<T: Block + Send + Sync> TwistedBand<T> {
         let (bc, bb) = rest.split_at_mut(w);
         let (from_top, from_bottom) = join(
             self.par,
-            || self.top.forward(bt, w),
-            || {
-                bb.reverse();
-                self.bottom.forward(bb, w)
-            },
+            || self.top.forward::<false>(bt, w),
+            || self.bottom.forward::<true>(bb, w),
         );
         for (i, x) in bc.iter_mut().enumerate() {
             *x -= from_top[i] + from_bottom[w - 1 - i];
@@ -546,11 +546,8 @@ impl<T: Block + Send + Sync> TwistedBand<T> {
         let bc = &*bc;
         join(
             self.par,
-            || self.top.backward(bt, |k| bc[k]),
-            || {
-                self.bottom.backward(bb, |k| bc[w - 1 - k]);
-                bb.reverse();
-            },
+            || self.top.backward::<false>(bt, |k| bc[k]),
+            || self.bottom.backward::<true>(bb, |k| bc[w - 1 - k]),
         );
     }
 }
