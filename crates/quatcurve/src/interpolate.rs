@@ -32,16 +32,17 @@
 //! locally, instead of by one more whole-curve step (the rows around them are evaluated again, so
 //! the reported error is every row's).
 //!
-//! How it is made fast (100,000 cubic keyframes in about 0.1 s; `cargo bench --bench interp`):
+//! How it is made fast (100,000 cubic keyframes in about 70 ms; `cargo bench --bench interp`):
 //! the solver's state is its curve (no copies between representations); the basis is tabulated
 //! once at the rows' times, keeping only the numbers each row needs; near the solution the
 //! factorisation is reused (chord steps); the Newton matrix is stored and factored in single
 //! precision — a perturbed step only, since every residual is evaluated in `f64`, so the keyframe
-//! error reaches the tolerance (or ~1e-15 rad) all the same; the matrices are factored from both ends at once (a
-//! "twisted" factorisation, meeting in a small corner system), so that assembly, factorisation and
-//! every solve split in two halves; and large systems (≥ 20,000 rows, when a second core exists,
-//! [`InterpolateOptions::two_threads`]) run those halves, and the residual, update and start
-//! passes and the tabulation, on two threads, with bit-for-bit the same result.
+//! error reaches the tolerance (or ~1e-15 rad) all the same; the matrices are factored from both
+//! ends at once (a "twisted" factorisation, meeting in a small corner system), so that assembly,
+//! factorisation and every solve split in two halves; large systems (≥ 20,000 rows, when a second
+//! core exists, [`InterpolateOptions::two_threads`]) run those halves, and the residual, update and
+//! start passes and the tabulation, on two threads (one persistent helper), with bit-for-bit the
+//! same result; and the last few rows above the tolerance are polished locally.
 //!
 //! Keyframes `q` and `−q` are the same rotation: neighbours are sign-aligned (the short way) unless
 //! `keep_signs`, in which case the S³ path the signs describe is followed.
