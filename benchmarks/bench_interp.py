@@ -8,14 +8,18 @@ normally distributed steps (mean ≈ 53°, largest ≈ 177°):
 Also fits 10,000 noisy samples with 1,000 control rotations (``qc.BSpline.fit``).
 
 Prints medians and the ratio scipy / quatcurve. Target: interpolate >= 10x faster than
-RotationSpline construction.
+RotationSpline construction. The two are timed in ``--rounds`` alternating rounds (``--repeats``
+runs of ours, then ``--repeats // 3`` of scipy's, each round's ratio from its two medians) and the
+median of the rounds' ratios is reported with their range, so that a burst of load on the (shared,
+2-core) machine moves one round's ratio rather than the result.
 
-    python benchmarks/bench_interp.py [--n 100000] [--repeats 5]
+    python benchmarks/bench_interp.py [--n 100000] [--repeats 9] [--rounds 3]
 """
 
 from __future__ import annotations
 
 import argparse
+import statistics
 
 import numpy as np
 from bench_python import median_time  # the script's own folder is on sys.path
@@ -27,7 +31,8 @@ import quatcurve as qc
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--n", type=int, default=100_000)
-    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--repeats", type=int, default=9)
+    ap.add_argument("--rounds", type=int, default=3)
     args = ap.parse_args()
     rng = np.random.default_rng(0)
     n = args.n
@@ -46,16 +51,23 @@ def main() -> None:
         keys = Rotation.from_quat(q)
         c, (iters, err) = qc.BSpline.interpolate(times, keys, return_info=True)
         hit = float((c(times) * keys.inv()).magnitude().max())
-        t_qc = median_time(lambda: qc.BSpline.interpolate(times, q), args.repeats)
-        t_h = median_time(lambda: qc.HermiteSpline(times, q), args.repeats)
-        t_sp = median_time(lambda: RotationSpline(times, keys), max(1, args.repeats // 2))
+        rounds = []  # (ours, Hermite, scipy) medians per round
+        for _ in range(args.rounds):
+            t_qc = median_time(lambda: qc.BSpline.interpolate(times, q), args.repeats)
+            t_h = median_time(lambda: qc.HermiteSpline(times, q), args.repeats)
+            t_sp = median_time(lambda: RotationSpline(times, keys), max(1, args.repeats // 3))
+            rounds.append((t_qc, t_h, t_sp))
+        t_qc, t_h, t_sp = (statistics.median(r[i] for r in rounds) for i in range(3))
+        ratios = sorted(r[2] / r[0] for r in rounds)
+        ratios_h = sorted(r[2] / r[1] for r in rounds)
         big = np.degrees(steps.magnitude().max())
-        print(f"[{label}, largest step {big:.0f} deg] {n} keyframes:")
+        print(f"[{label}, largest step {big:.0f} deg] {n} keyframes ({args.rounds} rounds, medians):")
         print(f"  BSpline.interpolate    {t_qc * 1e3:9.2f} ms  (Newton iterations {iters}, max keyframe error {hit:.1e} rad)")
         print(f"  HermiteSpline          {t_h * 1e3:9.2f} ms")
         print(f"  scipy RotationSpline   {t_sp * 1e3:9.2f} ms")
-        print(f"  ratio RotationSpline / BSpline.interpolate = {t_sp / t_qc:.1f}x   (target >= 10x)")
-        print(f"  ratio RotationSpline / HermiteSpline       = {t_sp / t_h:.1f}x")
+        print(f"  ratio RotationSpline / BSpline.interpolate = {statistics.median(ratios):.1f}x   "
+              f"(rounds {ratios[0]:.1f}x .. {ratios[-1]:.1f}x; target >= 10x)")
+        print(f"  ratio RotationSpline / HermiteSpline       = {statistics.median(ratios_h):.1f}x")
 
     # fit: 10,000 samples, 1,000 controls
     m, nc = 10_000, 1000
