@@ -1204,12 +1204,21 @@ impl<'a> Solver<'a> {
         // Each control relative to its own keyframe (c_s = r_j Exp(P_s − v_j) in the commutative
         // picture), so approximation errors stay local instead of accumulating along the curve;
         // increments on the branch the linear solve suggests, ω_s ≈ (P_s − P_{s−1})/2 (they may
-        // exceed 2π).
+        // exceed 2π). A periodic control whose row's column wrapped around the seam (s < j)
+        // belongs to its keyframe one period earlier: `v_j − wrap`, and `r_j` times the wrap sign.
         let key_of = sys.key_of(m);
         let n = sys.basis.num_controls();
         // (the repeated controls of a periodic curve are set by `complete`)
         let controls = collect_halves(sys.par, n, |s| {
-            if s < nu { keys[key_of[s]] * exp_rotation_vector(p(s) - v[key_of[s]]) } else { Quat::IDENTITY }
+            if s >= nu {
+                return Quat::IDENTITY;
+            }
+            let j = key_of[s];
+            if sys.periodic && s < j {
+                keys[j] * exp_rotation_vector(p(s) - (v[j] - wrap)) * sys.wrap_sign
+            } else {
+                keys[j] * exp_rotation_vector(p(s) - v[j])
+            }
         });
         let (axes, angles) = (collect_halves(sys.par, n, |_| Vec3::ZERO), collect_halves(sys.par, n, |_| 0.0));
         let mut c = CumulativeCurve::from_raw_parts(self.rb, controls, axes, angles, Frame::Local, Default::default());

@@ -415,3 +415,31 @@ fn closed_curves_with_large_steps_are_repaired_locally() {
     let (a, b) = (c.kinematics(ts[0], 2).unwrap(), c.kinematics(ts[n], 2).unwrap());
     assert!((a.omega - b.omega).norm() < 1e-9 && (a.alpha - b.alpha).norm() < 1e-8, "{a:?} {b:?}");
 }
+
+/// The rotation a curve turns through between two times (∫|Ω| dt, midpoint rule).
+fn arc(c: &BSpline, a: f64, b: f64) -> f64 {
+    let n = 64;
+    (0..n).map(|i| c.kinematics(a + (b - a) * (i as f64 + 0.5) / n as f64, 1).unwrap().omega.norm()).sum::<f64>() * (b - a)
+        / n as f64
+}
+
+/// Closed curves whose steps add up to a long unwrapped rotation vector: the start must put the
+/// first controls, which belong to their keyframes' previous period, one period back. (Before:
+/// the first three converged with 4–12 rad more turning than the keyframe step in a span at the
+/// seam, and the last did not converge.)
+#[test]
+fn closed_curves_take_no_extra_turn_at_the_seam() {
+    for (n, seed, amp) in [(1000, 1, 0.6), (1000, 5, 0.8), (3000, 6, 0.8), (6000, 1, 0.6)] {
+        let (mut ts, mut qs) = random_walk(seed, amp, n);
+        ts.push(ts[n - 1] + 0.5);
+        qs.push(qs[0]);
+        let (c, rep) = BSpline::interpolate_with(&ts, &qs, 4, EndCondition::Periodic, EndCondition::Periodic, &Default::default())
+            .unwrap();
+        assert!(rep.max_keyframe_error <= 1e-12, "{rep:?}");
+        let worst = (0..n)
+            .map(|j| (arc(&c, ts[j], ts[j + 1]) - angle_between(qs[j], qs[j + 1]), j))
+            .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a });
+        assert!(worst.0 < 1.5, "seed {seed}: span {} turns {:.2} rad more than its keyframe step", worst.1, worst.0);
+    }
+}
+
