@@ -583,39 +583,6 @@ fn increment_near(a: Quat, b: Quat, w: Vec3) -> (Vec3, f64) {
     if angle < 0.0 { (-axis, -angle) } else { (axis, angle) }
 }
 
-/// `Exp(r/2)` of a physical rotation vector (as [`Quat::from_rotation_vector`], with the crate's
-/// fast `sin_cos`), by a series when the angle is small (the common case near convergence: no
-/// square root, no `sin_cos`).
-#[inline]
-fn exp_rotation_vector(r: Vec3) -> Quat {
-    let h = r * 0.5;
-    let t2 = h.norm_squared();
-    let (c, k) = if t2 < 1e-8 {
-        // θ < 1e-4: cos θ = 1 − θ²/2 + θ⁴/24, sin θ / θ = 1 − θ²/6 + θ⁴/120 (next terms < 1e-27)
-        (1.0 - t2 * (0.5 - t2 / 24.0), 1.0 - t2 * (1.0 / 6.0 - t2 / 120.0))
-    } else {
-        let th = t2.sqrt();
-        let (s, c) = crate::trig::sin_cos(th);
-        (c, s / th)
-    };
-    Quat::new(c, h.x * k, h.y * k, h.z * k)
-}
-
-/// The physical rotation vector of a unit quaternion (short way), by a series when the angle is
-/// small (the common case near convergence: no `atan2`).
-#[inline]
-fn small_rotation_vector(q: Quat) -> Vec3 {
-    let q = if q.w < 0.0 { -q } else { q };
-    let v = q.vec();
-    let s2 = v.norm_squared();
-    if s2 < 1e-4 {
-        // 2 asin(s)/s = 2(1 + s²/6 + 3s⁴/40 + 5s⁶/112 + 35s⁸/1152), error < s¹⁰ ≈ 1e-20
-        v * (2.0 * (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0 + s2 * 35.0 / 1152.0)))))
-    } else {
-        q.to_rotation_vector()
-    }
-}
-
 /// Keyframes part-way along the homotopy `s ∈ (0, 1]`: every step `Log(r_{j−1}⁻¹ r_j)` scaled by
 /// `s` (exactly the keyframes at `s = 1`).
 fn scaled_keys(keys: &[Quat], s: f64) -> Vec<Quat> {
@@ -800,7 +767,7 @@ impl LocalWindow {
     fn step_from(&self, curve: &mut Work<'_>, st: &WindowState, delta: &[Vec3], lambda: f64) {
         let (controls, axes, angles) = curve.raw_parts_mut();
         for (k, &c0) in st.controls.iter().enumerate() {
-            controls[self.run.unknown(k)] = if delta.is_empty() { c0 } else { c0 * exp_rotation_vector(delta[k] * lambda) };
+            controls[self.run.unknown(k)] = if delta.is_empty() { c0 } else { c0 * Quat::from_rotation_vector(delta[k] * lambda) };
         }
         for &(i, u, sign) in &self.repeats {
             controls[i] = controls[u] * sign;
@@ -911,7 +878,7 @@ impl<'a> Solver<'a> {
         match row.kind {
             Kind::Key(j) => {
                 let q = q.unwrap_or_else(|| curve.eval_in_domain(row.t, &mut hint));
-                small_rotation_vector(q.conj() * keys[j as usize])
+                (q.conj() * keys[j as usize]).unit_to_rotation_vector()
             }
             Kind::Rate(d, i) => {
                 let (d, target) = (d as usize, sys.targets[i as usize]);
@@ -1215,9 +1182,9 @@ impl<'a> Solver<'a> {
             }
             let j = key_of[s];
             if sys.periodic && s < j {
-                keys[j] * exp_rotation_vector(p(s) - (v[j] - wrap)) * sys.wrap_sign
+                keys[j] * Quat::from_rotation_vector(p(s) - (v[j] - wrap)) * sys.wrap_sign
             } else {
-                keys[j] * exp_rotation_vector(p(s) - v[j])
+                keys[j] * Quat::from_rotation_vector(p(s) - v[j])
             }
         });
         let (axes, angles) = (collect_halves(sys.par, n, |_| Vec3::ZERO), collect_halves(sys.par, n, |_| 0.0));
@@ -1303,7 +1270,7 @@ impl<'a> Solver<'a> {
                     for_halves(sys.par, &mut cn.raw_parts_mut().0[..nu], |from, new| {
                         for (k, q) in new.iter_mut().enumerate() {
                             let s = from + k;
-                            *q = old[s] * exp_rotation_vector(delta[sys.pos(s)] * lambda);
+                            *q = old[s] * Quat::from_rotation_vector(delta[sys.pos(s)] * lambda);
                         }
                     });
                 }
@@ -1372,24 +1339,5 @@ impl<'a> Solver<'a> {
             }
         }
         Ok(Err((max_iterations, key_max)))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn rotation_vector_helpers_match_the_quaternion_methods_at_every_size() {
-        for e in -12..=1 {
-            for dir in [Vec3::new(0.3, -0.8, 0.5), Vec3::new(-1.0, 0.1, 0.02)] {
-                let r = dir.normalized_or_zero() * 3f64.powi(e);
-                let (q, q0) = (exp_rotation_vector(r), Quat::from_rotation_vector(r));
-                assert!((q - q0).norm() < 2e-16, "|r| = {:e}: {q:?} vs {q0:?}", r.norm());
-                let v = small_rotation_vector(q0);
-                assert!((v - r).norm() < 4e-16 * (1.0 + r.norm()), "|r| = {:e}: {v:?}", r.norm());
-            }
-        }
-        assert_eq!(exp_rotation_vector(Vec3::ZERO), Quat::IDENTITY);
     }
 }

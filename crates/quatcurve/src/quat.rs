@@ -162,17 +162,6 @@ impl Default for Quat {
     }
 }
 
-/// `sin(x)/x`, accurate near 0.
-#[inline]
-fn sinc(x: f64) -> f64 {
-    if x.abs() < 1e-4 {
-        let x2 = x * x;
-        1.0 - x2 / 6.0 * (1.0 - x2 / 20.0)
-    } else {
-        x.sin() / x
-    }
-}
-
 impl Quat {
     /// The identity rotation `1`.
     pub const IDENTITY: Quat = Quat { w: 1.0, x: 0.0, y: 0.0, z: 0.0 };
@@ -253,12 +242,19 @@ impl Quat {
     }
 
     /// Exponential of the pure quaternion `v` (S³ units): `(cos|v|, v̂ sin|v|)`,
-    /// the rotation by the physical angle `2|v|` radians about `v̂`.
+    /// the rotation by the physical angle `2|v|` radians about `v̂`. Below `|v| = 1e-4` by a
+    /// series (no square root, no `sin_cos`: the common case of small corrections).
     #[inline]
     pub fn exp(v: Vec3) -> Quat {
-        let th = v.norm();
-        let (s, c) = th.sin_cos();
-        let k = if th < 1e-4 { sinc(th) } else { s / th };
+        let t2 = v.norm_squared();
+        let (c, k) = if t2 < 1e-8 {
+            // cos θ = 1 − θ²/2 + θ⁴/24, sin θ / θ = 1 − θ²/6 + θ⁴/120 (next terms < 1e-27)
+            (1.0 - t2 * (0.5 - t2 / 24.0), 1.0 - t2 * (1.0 / 6.0 - t2 / 120.0))
+        } else {
+            let th = t2.sqrt();
+            let (s, c) = crate::trig::sin_cos(th);
+            (c, s / th)
+        };
         Quat::new(c, v.x * k, v.y * k, v.z * k)
     }
 
@@ -270,27 +266,29 @@ impl Quat {
     }
 
     /// Logarithm of a unit quaternion (S³ units): the `v` with `|v| ≤ π` and `exp(v) = q`.
-    /// Uses `atan2`, so it is accurate near angle 0 and near π. The input is normalised first.
+    /// Uses `atan2`, so it is accurate near angle 0 and near π; below an angle of 1e-2 (`w > 0`)
+    /// a series instead (no `atan2`: the common case of small errors). The input is normalised
+    /// first.
     #[inline]
     pub fn log(self) -> Vec3 {
-        let n = self.norm();
-        let (w, v) = (self.w / n, self.vec() / n);
-        let s = v.norm();
-        let th = s.atan2(w);
-        if s < 1e-8 {
-            // v = sin(th) v̂ with th ≈ s (w > 0) or th ≈ π − s (w < 0).
-            if w > 0.0 {
-                // th/sin(th) ≈ 1 + th²/6
-                v * (1.0 + s * s / 6.0)
-            } else if s > 0.0 {
-                v * (th / s)
-            } else {
-                // exactly −1: any axis; choose x.
-                Vec3::new(core::f64::consts::PI, 0.0, 0.0)
-            }
-        } else {
-            v * (th / s)
+        (self * (1.0 / self.norm())).log_unit()
+    }
+
+    /// [`Quat::log`] of a quaternion already of unit norm (to round-off): not normalised again.
+    #[inline]
+    pub(crate) fn log_unit(self) -> Vec3 {
+        let (w, v) = (self.w, self.vec());
+        let s2 = v.norm_squared();
+        if w > 0.0 && s2 < 1e-4 {
+            // θ / sin θ with θ = asin s: 1 + s²/6 + 3s⁴/40 + 5s⁶/112 + 35s⁸/1152 (error < s¹⁰ ≈ 1e-20)
+            return v * (1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0 + s2 * 35.0 / 1152.0))));
         }
+        let s = s2.sqrt();
+        if s == 0.0 {
+            // exactly −1: any axis; choose x.
+            return Vec3::new(core::f64::consts::PI, 0.0, 0.0);
+        }
+        v * (s.atan2(w) / s)
     }
 
     /// Power `q^α = exp(α log q)` of a unit quaternion.
@@ -366,6 +364,13 @@ impl Quat {
         let q = if self.w < 0.0 { -self } else { self };
         q.log() * 2.0
     }
+
+    /// [`Quat::to_rotation_vector`] of a quaternion already of unit norm (to round-off).
+    #[inline]
+    pub(crate) fn unit_to_rotation_vector(self) -> Vec3 {
+        let q = if self.w < 0.0 { -self } else { self };
+        q.log_unit() * 2.0
+    }
 }
 
 impl Mul for Quat {
@@ -414,6 +419,30 @@ impl Neg for Quat {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn exp_and_log_match_the_plain_formulas_at_every_size() {
+        // series below |v| = 1e-4 (exp) and 1e-2 (log), fdlibm kernels above: against std
+        for e in -12..=1 {
+            for dir in [Vec3::new(0.3, -0.8, 0.5), Vec3::new(-1.0, 0.1, 0.02)] {
+                let r = dir.normalized_or_zero() * 3f64.powi(e);
+                let th = r.norm() / 2.0;
+                let plain = Quat::new(th.cos(), r.x / 2.0 * th.sin() / th, r.y / 2.0 * th.sin() / th, r.z / 2.0 * th.sin() / th);
+                let q = Quat::from_rotation_vector(r);
+                assert!((q - plain).norm() < 2e-16, "|r| = {:e}: {q:?} vs {plain:?}", r.norm());
+                let s = plain.vec().norm();
+                let v0 = plain.vec() * (2.0 * s.atan2(plain.w) / s);
+                for v in [plain.to_rotation_vector(), plain.unit_to_rotation_vector()] {
+                    assert!((v - r).norm() < 4e-16 * (1.0 + r.norm()), "|r| = {:e}: {v:?}", r.norm());
+                    assert!((v - v0).norm() < 4e-16 * (1.0 + r.norm()), "|r| = {:e}: {v:?} vs {v0:?}", r.norm());
+                }
+            }
+        }
+        assert_eq!(Quat::exp(Vec3::ZERO), Quat::IDENTITY);
+        assert_eq!(Quat::IDENTITY.log(), Vec3::ZERO);
+        assert_eq!((-Quat::IDENTITY).log(), Vec3::new(core::f64::consts::PI, 0.0, 0.0));
+        assert!(Quat::new(0.0, 0.0, 0.0, 0.0).log().x.is_nan());
+    }
     use core::f64::consts::PI;
 
     fn close(a: Vec3, b: Vec3, tol: f64) -> bool {
