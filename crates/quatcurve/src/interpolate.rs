@@ -979,8 +979,7 @@ impl<'a> Solver<'a> {
     fn repair(&self, curve: &mut Work<'_>, keys: &[Quat], rs: f64, f: &[Vec3]) -> Option<(bool, usize)> {
         let sys = self.sys;
         let nu = sys.n_unknowns;
-        let bad: Vec<usize> =
-            (0..nu).filter(|&r| f[r].norm_squared() > REPAIR_BAD * REPAIR_BAD).map(|r| sys.unknown_at(r)).collect();
+        let bad = self.unknowns_above(f, REPAIR_BAD);
         if bad.len() > nu / REPAIR_MOST {
             return None;
         }
@@ -1032,6 +1031,11 @@ impl<'a> Solver<'a> {
         Some((moved, stuck))
     }
 
+    /// The unknowns of the rows whose residual (in `f`, matrix order) is larger than `above`.
+    fn unknowns_above(&self, f: &[Vec3], above: f64) -> Vec<usize> {
+        (0..f.len()).filter(|&r| f[r].norm_squared() > above * above).map(|r| self.sys.unknown_at(r)).collect()
+    }
+
     /// Runs of unknowns around the unknowns `bad`, each widened by [`REPAIR_MARGIN`] on both
     /// sides, merged where they meet (open systems: clipped to the unknowns; periodic ones:
     /// cyclic, the last may reach around to the first).
@@ -1067,7 +1071,7 @@ impl<'a> Solver<'a> {
     fn polish(&self, curve: &mut Work<'_>, keys: &[Quat], rs: f64, f: &mut [Vec3], tol: f64) -> bool {
         let sys = self.sys;
         let nu = sys.n_unknowns;
-        let bad: Vec<usize> = (0..nu).filter(|&r| f[r].norm_squared() > tol * tol).map(|r| sys.unknown_at(r)).collect();
+        let bad = self.unknowns_above(f, tol);
         if bad.is_empty() || bad.len() > POLISH_MOST.min(nu / 64) {
             return false;
         }
