@@ -329,10 +329,23 @@ fn random_walk(seed: u64, amp: f64, n: usize) -> (Vec<f64>, Vec<Quat>) {
     (ts, qs)
 }
 
-fn assert_interpolates(c: &BSpline, ts: &[f64], qs: &[Quat]) {
+/// [`random_walk`] closed: one more keyframe, the first again, 0.5 after the last.
+fn closed_walk(seed: u64, amp: f64, n: usize) -> (Vec<f64>, Vec<Quat>) {
+    let (mut ts, mut qs) = random_walk(seed, amp, n);
+    ts.push(ts[n - 1] + 0.5);
+    qs.push(qs[0]);
+    (ts, qs)
+}
+
+fn assert_hits_keyframes(c: &BSpline, ts: &[f64], qs: &[Quat]) {
     for (t, q) in ts.iter().zip(qs) {
         assert!(angle_between(c.eval(*t).unwrap(), *q) <= 1e-12, "t = {t}");
     }
+}
+
+/// Keyframes hit and natural ends.
+fn assert_interpolates(c: &BSpline, ts: &[f64], qs: &[Quat]) {
+    assert_hits_keyframes(c, ts, qs);
     assert!(c.kinematics(ts[0], 2).unwrap().alpha.norm() < 1e-9);
     assert!(c.kinematics(ts[ts.len() - 1], 2).unwrap().alpha.norm() < 1e-9);
 }
@@ -403,15 +416,11 @@ fn higher_orders_converge_for_large_random_steps() {
 #[test]
 fn closed_curves_with_large_steps_are_repaired_locally() {
     let n = 2000;
-    let (mut ts, mut qs) = random_walk(3, 1.0, n);
-    ts.push(ts[n - 1] + 0.5);
-    qs.push(qs[0]);
+    let (ts, qs) = closed_walk(3, 1.0, n);
     let (c, rep) = BSpline::interpolate_with(&ts, &qs, 4, EndCondition::Periodic, EndCondition::Periodic, &Default::default())
         .unwrap();
     assert!(rep.max_keyframe_error <= 1e-12 && rep.iterations <= 6, "{rep:?}");
-    for (t, q) in ts.iter().zip(&qs) {
-        assert!(angle_between(c.eval(*t).unwrap(), *q) <= 1e-12, "t = {t}");
-    }
+    assert_hits_keyframes(&c, &ts, &qs);
     let (a, b) = (c.kinematics(ts[0], 2).unwrap(), c.kinematics(ts[n], 2).unwrap());
     assert!((a.omega - b.omega).norm() < 1e-9 && (a.alpha - b.alpha).norm() < 1e-8, "{a:?} {b:?}");
 }
@@ -430,9 +439,7 @@ fn arc(c: &BSpline, a: f64, b: f64) -> f64 {
 #[test]
 fn closed_curves_take_no_extra_turn_at_the_seam() {
     for (n, seed, amp) in [(1000, 1, 0.6), (1000, 5, 0.8), (3000, 6, 0.8), (6000, 1, 0.6)] {
-        let (mut ts, mut qs) = random_walk(seed, amp, n);
-        ts.push(ts[n - 1] + 0.5);
-        qs.push(qs[0]);
+        let (ts, qs) = closed_walk(seed, amp, n);
         let (c, rep) = BSpline::interpolate_with(&ts, &qs, 4, EndCondition::Periodic, EndCondition::Periodic, &Default::default())
             .unwrap();
         assert!(rep.max_keyframe_error <= 1e-12, "{rep:?}");
