@@ -529,11 +529,12 @@ fn psi_len(sys: &System) -> usize {
 }
 
 /// Completes a solver state whose unknown controls (`controls[..n_unknowns]`) are set: the
-/// repeated controls of a periodic curve, then every distinct increment `ω_s` (S³ units) from
-/// `controls[s−1]` to `controls[s]` on the branch nearest `near(s, stored ω_s)`, then the repeated
+/// repeated controls of a periodic curve, then every distinct increment `ω_s` (S³ units, as
+/// `(axis, angle)`) from `controls[s−1]` to `controls[s]` as `increment(s, controls[s−1],
+/// controls[s], stored ω_s)` (one of [`increment_near`], [`increment_after`]), then the repeated
 /// increments. A state is the solver's curve itself (control quaternions and increments both
 /// stored, so increments may exceed 2π and signs are carried continuously).
-fn complete(sys: &System, c: &mut Work<'_>, near: impl Fn(usize, Vec3) -> Vec3 + Sync) {
+fn complete(sys: &System, c: &mut Work<'_>, increment: impl Fn(usize, Quat, Quat, Vec3) -> (Vec3, f64) + Sync) {
     let (controls, axes, angles) = c.raw_parts_mut();
     let nu = sys.n_unknowns;
     for i in nu..controls.len() {
@@ -548,7 +549,7 @@ fn complete(sys: &System, c: &mut Work<'_>, near: impl Fn(usize, Vec3) -> Vec3 +
         for (k, (a, t)) in ax.iter_mut().zip(an.iter_mut()).enumerate() {
             let s = from + k;
             if s > 0 {
-                (*a, *t) = increment_near(controls[s - 1], controls[s], near(s, *a * *t));
+                (*a, *t) = increment(s, controls[s - 1], controls[s], *a * *t);
             }
         }
     };
@@ -583,6 +584,35 @@ fn increment_near(a: Quat, b: Quat, w: Vec3) -> (Vec3, f64) {
     if angle < 0.0 { (-axis, -angle) } else { (axis, angle) }
 }
 
+/// [`increment_near`] of `a⁻¹ b` for controls moved a little from `(a0, b0)`, whose increment
+/// was `(axis, angle)`: the angle is continued from the old one by the small difference
+/// `atan2(sin(θ − θ₀), cos(θ − θ₀))` of the two (from `cos θ₀ = w₀`, `sin θ₀ = v₀·axis` of
+/// `a0⁻¹ b0 = (w₀, v₀)`), as a series, so that no `atan2` is needed on the branch it continues;
+/// larger moves (of the angle by 0.01 rad or more, of the axis by 0.01 rad or more) take
+/// [`increment_near`].
+#[inline]
+fn increment_after(a: Quat, b: Quat, (a0, b0): (Quat, Quat), axis: Vec3, angle: f64) -> (Vec3, f64) {
+    let (q, q0) = (a.conj() * b, a0.conj() * b0);
+    let (v, s2) = (q.vec(), q.vec().norm_squared());
+    let along = v.dot(axis);
+    // sin θ carries the sign of the side of the old axis the new vector lies on
+    let s = s2.sqrt().copysign(along);
+    let (c0, s0) = (q0.w, q0.vec().dot(axis));
+    // sin, cos of θ − θ₀
+    let (y, x) = (s * c0 - q.w * s0, q.w * c0 + s * s0);
+    // (only where the axis has hardly turned, within 0.01 rad, so that the branch is the one
+    // `increment_near` takes)
+    if along * along > 0.9999 * s2 && x > 0.0 && y.abs() < 1e-2 * x {
+        let z = y / x;
+        let z2 = z * z;
+        // atan z (error below z¹¹/11 < 1e-23)
+        let d = z * (1.0 - z2 * (1.0 / 3.0 - z2 * (1.0 / 5.0 - z2 * (1.0 / 7.0 - z2 / 9.0))));
+        let (axis, angle) = (v / s, angle + d);
+        return if angle < 0.0 { (-axis, -angle) } else { (axis, angle) };
+    }
+    increment_near(a, b, axis * angle)
+}
+
 /// Keyframes part-way along the homotopy `s ∈ (0, 1]`: every step `Log(r_{j−1}⁻¹ r_j)` scaled by
 /// `s` (exactly the keyframes at `s = 1`).
 fn scaled_keys(keys: &[Quat], s: f64) -> Vec<Quat> {
@@ -603,7 +633,7 @@ fn transport(sys: &System, st: &mut Work<'_>, from: &[Quat], to: &[Quat]) {
     for (q, &j) in st.raw_parts_mut().0.iter_mut().zip(&key_of) {
         *q = to[j] * from[j].conj() * *q;
     }
-    complete(sys, st, |_, w| w);
+    complete(sys, st, |_, a, b, w| increment_near(a, b, w));
 }
 
 /// Per-control trust region of a Newton step: no control turns by more than this (radians).
@@ -1193,7 +1223,9 @@ impl<'a> Solver<'a> {
         });
         let (axes, angles) = (collect_halves(sys.par, n, |_| Vec3::ZERO), collect_halves(sys.par, n, |_| 0.0));
         let mut c = CumulativeCurve::from_raw_parts(self.rb, controls, axes, angles, Frame::Local, Default::default());
-        complete(sys, &mut c, |s, _| if s < nu { (p(s) - p(s - 1)) * 0.5 } else { (p(0) + wrap - p(nu - 1)) * 0.5 });
+        complete(sys, &mut c, |s, a, b, _| {
+            increment_near(a, b, if s < nu { (p(s) - p(s - 1)) * 0.5 } else { (p(0) + wrap - p(nu - 1)) * 0.5 })
+        });
         Ok(c)
     }
 
@@ -1278,8 +1310,8 @@ impl<'a> Solver<'a> {
                         }
                     });
                 }
-                let (_, axes, angles) = curve.raw_parts();
-                complete(sys, &mut cn, |s, _| axes[s] * angles[s]);
+                let (old, axes, angles) = curve.raw_parts();
+                complete(sys, &mut cn, |s, a, b, _| increment_after(a, b, (old[s - 1], old[s]), axes[s], angles[s]));
                 // the full step with its Jacobian (overwriting the factorisation, no longer needed)
                 let fused = want_jacobian && lambda == 1.0;
                 fresh = false;
@@ -1343,5 +1375,53 @@ impl<'a> Solver<'a> {
             }
         }
         Ok(Err((max_iterations, key_max)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `increment_after` continues the old increment's branch and agrees with `increment_near`
+    /// (hinted by the old increment) for small and large moves, angles past π and 2π, and an
+    /// angle that passes through zero (the axis flips).
+    #[test]
+    fn increment_after_agrees_with_increment_near() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut fast = 0;
+        for case in 0..4000 {
+            let rv = |s: f64, next: &mut dyn FnMut() -> f64| Vec3::new(next(), next(), next()) * s;
+            let a0 = Quat::from_rotation_vector(rv(6.0, &mut next));
+            // the old increment, on the branch with `turns` extra turns (S³ angle + π·turns)
+            let d0 = rv(if case % 5 == 0 { 1e-3 } else { 5.0 }, &mut next);
+            let b0 = a0 * Quat::exp(d0 * 0.5);
+            let turns = (case % 3) as f64;
+            let (ax0, th0) = increment_near(a0, b0, d0 * 0.5);
+            let hint = ax0 * (th0 + core::f64::consts::PI * turns);
+            let (axis, angle) = increment_near(a0, b0, hint);
+            let size = [1e-9, 1e-6, 1e-4, 3e-3, 0.3][case % 5];
+            let a = a0 * Quat::from_rotation_vector(rv(size, &mut next));
+            let b = b0 * Quat::from_rotation_vector(rv(size, &mut next));
+            let (ax1, th1) = increment_after(a, b, (a0, b0), axis, angle);
+            let (ax2, th2) = increment_near(a, b, axis * angle);
+            let err = (ax1 * th1 - ax2 * th2).norm();
+            assert!(err < 1e-14 * th2.max(1.0), "case {case}: {ax1:?} {th1} vs {ax2:?} {th2} ({err:e})");
+            assert!(th1 >= 0.0 && (ax1.norm() - 1.0).abs() < 1e-14, "case {case}");
+            assert!(Quat::exp(ax1 * th1).dot(a.conj() * b) > 1.0 - 1e-14, "case {case}: not a⁻¹b");
+            fast += usize::from(size < 1e-3 && th0 > 1e-2);
+        }
+        assert!(fast > 1000);
+        // through zero: the angle shrinks past 0, the axis flips
+        let (a0, axis) = (Quat::IDENTITY, Vec3::new(0.0, 0.6, 0.8));
+        let b0 = Quat::exp(axis * 1e-4);
+        let b = Quat::exp(axis * -1e-4);
+        let (ax1, th1) = increment_after(a0, b, (a0, b0), axis, 1e-4);
+        assert!((ax1 + axis).norm() < 1e-12 && (th1 - 1e-4).abs() < 1e-16, "{ax1:?} {th1}");
     }
 }
