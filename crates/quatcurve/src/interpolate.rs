@@ -1254,7 +1254,12 @@ impl<'a> Solver<'a> {
     ) -> Result<core::result::Result<(Work<'c>, usize, f64), (usize, f64)>> {
         let sys = self.sys;
         let nu = sys.n_unknowns;
-        let mut cn = curve.clone();
+        // (the second state, a copy of `curve`, and the residual vectors: written on both threads)
+        let mut cn = {
+            let (c, a, t) = curve.raw_parts();
+            let (c, a, t) = (collect_halves(sys.par, c.len(), |i| c[i]), collect_halves(sys.par, a.len(), |i| a[i]), collect_halves(sys.par, t.len(), |i| t[i]));
+            CumulativeCurve::from_raw_parts(*curve.basis(), c, a, t, Frame::Local, Default::default())
+        };
         let mut f = collect_halves(sys.par, nu, |_| Vec3::ZERO);
         let mut fnew = collect_halves(sys.par, nu, |_| Vec3::ZERO);
         // `fresh`: the factorisation is the Jacobian at `curve`; `factored`: at some earlier point
@@ -1296,7 +1301,7 @@ impl<'a> Solver<'a> {
             // the step, in place of the residual (which is not needed again)
             let delta = &mut f;
             self.band.solve(delta);
-            clip(delta);
+            for_halves(sys.par, delta, |_, d| clip(d));
             let want_jacobian = (key_max >= 3e-3 || rate_max >= 3e-3) && key_max <= REPAIR_LIKELY;
             let mut lambda = 1.0;
             let (mut accepted, mut stagnant) = (false, false);
