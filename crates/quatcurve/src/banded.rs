@@ -126,14 +126,18 @@ pub(crate) fn mat_t_vec(a: &Mat3, v: Vec3) -> Vec3 {
 }
 
 /// Inverse of a 3×3 matrix by the adjugate; `None` when it is (numerically) singular relative to
-/// its size.
+/// its size, `|det| ≤ 1e-15 ‖A‖_F³`, or not finite.
+#[inline(always)]
 pub(crate) fn inverse(a: &Mat3) -> Option<Mat3> {
     let c00 = a[1][1] * a[2][2] - a[1][2] * a[2][1];
     let c01 = a[1][2] * a[2][0] - a[1][0] * a[2][2];
     let c02 = a[1][0] * a[2][1] - a[1][1] * a[2][0];
     let det = a[0][0] * c00 + a[0][1] * c01 + a[0][2] * c02;
-    let scale = a.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
-    if !det.is_finite() || scale == 0.0 || det.abs() <= 1e-300f64.max(1e-15 * scale * scale * scale) {
+    // (the Frobenius norm, not the largest entry: no branches in the solvers' loops)
+    let f = a.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
+    // (false for NaN too)
+    let regular = det.abs() > 1e-15 * f * f * f && det.abs() > 1e-300 && det.is_finite();
+    if !regular {
         return None;
     }
     let d = 1.0 / det;
@@ -145,10 +149,11 @@ pub(crate) fn inverse(a: &Mat3) -> Option<Mat3> {
 }
 
 /// A 3×3 matrix stored in single precision, row-major: half the memory of [`Mat3`]. As a
-/// [`Block`] its arithmetic is done in `f64` and each stored result rounded once, so a factored
-/// [`BlockBand<Mat3f>`] is the exact factorisation of a matrix within about `1e-7` (relative) of
-/// the one assembled. Meant for Newton iteration matrices, where that perturbs the step, not the
-/// `f64` residual it is driven by, so the limiting accuracy is unchanged.
+/// [`Block`] its products and sums are single-precision arithmetic, and the pivot inverses are
+/// computed in `f64` (so that singular pivots are detected as for [`Mat3`]) and rounded once; a
+/// factored [`BlockBand<Mat3f>`] is then the exact factorisation of a matrix within about `1e-6`
+/// (relative) of the one assembled. Meant for Newton iteration matrices, where that perturbs the
+/// step, not the `f64` residual it is driven by, so the limiting accuracy is unchanged.
 pub(crate) type Mat3f = [[f32; 3]; 3];
 
 #[inline(always)]
@@ -171,7 +176,7 @@ pub(crate) trait Block: Copy {
     fn add(&self, o: &Self) -> Self;
     fn inv(&self) -> Option<Self>;
     fn apply(&self, v: Vec3) -> Vec3;
-    /// `self − a·b` (the elimination update; one rounding for single-precision blocks).
+    /// `self − a·b` (the elimination update).
     #[inline(always)]
     fn sub_mul(&self, a: &Self, b: &Self) -> Self {
         self.sub(&a.mul(b))
@@ -205,26 +210,24 @@ impl Block for Mat3f {
     const ZERO: Self = [[0.0; 3]; 3];
     #[inline(always)]
     fn mul(&self, o: &Self) -> Self {
-        narrow(&mul(&widen(self), &widen(o)))
+        core::array::from_fn(|r| core::array::from_fn(|c| self[r][0] * o[0][c] + self[r][1] * o[1][c] + self[r][2] * o[2][c]))
     }
     #[inline(always)]
     fn sub(&self, o: &Self) -> Self {
-        narrow(&sub(&widen(self), &widen(o)))
+        core::array::from_fn(|r| core::array::from_fn(|c| self[r][c] - o[r][c]))
     }
     #[inline(always)]
     fn add(&self, o: &Self) -> Self {
-        narrow(&add(&widen(self), &widen(o)))
+        core::array::from_fn(|r| core::array::from_fn(|c| self[r][c] + o[r][c]))
     }
+    #[inline(always)]
     fn inv(&self) -> Option<Self> {
-        inverse(&widen(self)).map(|i| narrow(&i)).filter(|i| i.iter().flatten().all(|v| v.is_finite()))
+        // (the entries' sum is finite only if every entry is: the rounded inverse must fit)
+        inverse(&widen(self)).map(|i| narrow(&i)).filter(|i| i.iter().flatten().sum::<f32>().is_finite())
     }
     #[inline(always)]
     fn apply(&self, v: Vec3) -> Vec3 {
         mat_vec(&widen(self), v)
-    }
-    #[inline(always)]
-    fn sub_mul(&self, a: &Self, b: &Self) -> Self {
-        narrow(&sub(&widen(self), &mul(&widen(a), &widen(b))))
     }
 }
 
@@ -743,6 +746,40 @@ mod tests {
     }
 
     #[test]
+    fn inverse_rejects_blocks_singular_relative_to_their_size() {
+        let rank2: Mat3 = [[1.0, 2.0, 3.0], [2.0, 4.0, 6.0], [0.0, 0.0, 1.0]];
+        let near = |e: f64| [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, e]];
+        for (a, ok) in [
+            (rank2, false),
+            (near(1e-16), false),
+            (near(1e-13), true),
+            (scale(&IDENTITY, 1e-50), true), // small but well conditioned
+            (scale(&near(1e-16), 1e10), false),
+            (scale(&IDENTITY, f64::NAN), false),
+            (scale(&IDENTITY, 1e200), false), // its size overflows
+        ] {
+            assert_eq!(inverse(&a).is_some(), ok, "{a:?}");
+        }
+        // single precision: the inverse of a well-conditioned block must also fit
+        let tiny: Mat3f = narrow(&scale(&IDENTITY, 1e-39));
+        assert!(inverse(&widen(&tiny)).is_some() && tiny.inv().is_none());
+        assert!(narrow(&near(1e-3)).inv().is_some());
+    }
+
+    #[test]
+    fn single_precision_blocks_multiply_and_invert_as_double_to_its_precision() {
+        let a: Mat3 = [[2.0, 1.0, 0.5], [0.1, 3.0, -1.0], [0.0, 0.4, 1.5]];
+        let b: Mat3 = [[0.3, -1.2, 0.7], [1.1, 0.2, -0.4], [-0.6, 0.9, 2.0]];
+        let (af, bf) = (narrow(&a), narrow(&b));
+        let close = |x: &Mat3f, y: &Mat3, tol: f64| x.iter().flatten().zip(y.iter().flatten()).all(|(u, v)| (*u as f64 - v).abs() < tol);
+        let (wa, wb) = (widen(&af), widen(&bf));
+        assert!(close(&af.mul(&bf), &mul(&wa, &wb), 1e-6));
+        assert!(close(&af.sub_mul(&af, &bf), &sub(&wa, &mul(&wa, &wb)), 1e-6));
+        assert!(close(&af.add(&bf), &add(&wa, &wb), 1e-6));
+        assert!(close(&af.inv().unwrap(), &inverse(&wa).unwrap(), 1e-6));
+    }
+
+    #[test]
     fn inverse_and_products_agree() {
         let a: Mat3 = [[2.0, 1.0, 0.5], [0.1, 3.0, -1.0], [0.0, 0.4, 1.5]];
         let i = inverse(&a).unwrap();
@@ -765,3 +802,4 @@ mod tests {
         assert_eq!(sub(&a, &a), ZERO);
     }
 }
+
