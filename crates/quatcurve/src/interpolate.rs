@@ -32,7 +32,7 @@
 //! locally, instead of by one more whole-curve step (the rows around them are evaluated again, so
 //! the reported error is every row's).
 //!
-//! How it is made fast (100,000 cubic keyframes in about 70 ms; `cargo bench --bench interp`):
+//! How it is made fast (100,000 cubic keyframes in about 60 ms; `cargo bench --bench interp`):
 //! the solver's state is its curve (no copies between representations); the basis is tabulated
 //! once at the rows' times, keeping only the numbers each row needs; near the solution the
 //! factorisation is reused (chord steps); the Newton matrix is stored and factored in single
@@ -42,7 +42,8 @@
 //! factorisation and every solve split in two halves; large systems (≥ 20,000 rows, when a second
 //! core exists, [`InterpolateOptions::two_threads`]) run those halves, and the residual, update and
 //! start passes and the tabulation, on two threads (one persistent helper), with bit-for-bit the
-//! same result; and the last few rows above the tolerance are polished locally.
+//! same result; after a step, each control increment is continued from its previous angle
+//! (no `atan2`); and the last few rows above the tolerance are polished locally.
 //!
 //! Keyframes `q` and `−q` are the same rotation: neighbours are sign-aligned (the short way) unless
 //! `keep_signs`, in which case the S³ path the signs describe is followed.
@@ -1256,8 +1257,11 @@ impl<'a> Solver<'a> {
         let nu = sys.n_unknowns;
         // (the second state, a copy of `curve`, and the residual vectors: written on both threads)
         let mut cn = {
+            fn copy<T: Copy + Send + Sync>(par: bool, v: &[T]) -> Vec<T> {
+                collect_halves(par, v.len(), |i| v[i])
+            }
             let (c, a, t) = curve.raw_parts();
-            let (c, a, t) = (collect_halves(sys.par, c.len(), |i| c[i]), collect_halves(sys.par, a.len(), |i| a[i]), collect_halves(sys.par, t.len(), |i| t[i]));
+            let (c, a, t) = (copy(sys.par, c), copy(sys.par, a), copy(sys.par, t));
             CumulativeCurve::from_raw_parts(*curve.basis(), c, a, t, Frame::Local, Default::default())
         };
         let mut f = collect_halves(sys.par, nu, |_| Vec3::ZERO);
@@ -1388,7 +1392,8 @@ mod tests {
     use super::*;
 
     /// `increment_after` continues the old increment's branch and agrees with `increment_near`
-    /// (hinted by the old increment) for small and large moves, angles past π and 2π, and an
+    /// (hinted by the old increment) for small and large moves, old angles in `[0, π]`, in
+    /// `(π, 2π)` (the vector part then points against the axis) and a whole turn further, and an
     /// angle that passes through zero (the axis flips).
     #[test]
     fn increment_after_agrees_with_increment_near() {
@@ -1403,13 +1408,18 @@ mod tests {
         for case in 0..4000 {
             let rv = |s: f64, next: &mut dyn FnMut() -> f64| Vec3::new(next(), next(), next()) * s;
             let a0 = Quat::from_rotation_vector(rv(6.0, &mut next));
-            // the old increment, on the branch with `turns` extra turns (S³ angle + π·turns)
-            let d0 = rv(if case % 5 == 0 { 1e-3 } else { 5.0 }, &mut next);
-            let b0 = a0 * Quat::exp(d0 * 0.5);
-            let turns = (case % 3) as f64;
-            let (ax0, th0) = increment_near(a0, b0, d0 * 0.5);
-            let hint = ax0 * (th0 + core::f64::consts::PI * turns);
-            let (axis, angle) = increment_near(a0, b0, hint);
+            // the old increment (S³ units): its own branch in [0, π], an angle in (π, 2π), or a
+            // whole turn (2π) further
+            let d0 = rv([1e-3, 0.3, 5.0][(case / 15) % 3], &mut next);
+            let (axis, angle) = match case % 3 {
+                0 => (d0.normalized_or_zero(), 0.5 * d0.norm()),
+                1 => (d0.normalized_or_zero(), core::f64::consts::PI + 0.5 * d0.norm().min(3.0)),
+                _ => (d0.normalized_or_zero(), core::f64::consts::TAU + 0.5 * d0.norm()),
+            };
+            let b0 = a0 * Quat::exp(axis * angle);
+            let (ax0, th0) = increment_near(a0, b0, axis * angle);
+            // (the branch increment_near takes; near angle π the axis is found only to ~1e-16/sin)
+            assert!((ax0 * th0 - axis * angle).norm() < 1e-9, "case {case}: the old increment");
             let size = [1e-9, 1e-6, 1e-4, 3e-3, 0.3][case % 5];
             let a = a0 * Quat::from_rotation_vector(rv(size, &mut next));
             let b = b0 * Quat::from_rotation_vector(rv(size, &mut next));
