@@ -432,19 +432,12 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         CumulativeCurve { basis, controls, axes, angles, frame, extrapolate }
     }
 
-    /// Solver internals: the curve of stored local-form data as [`CumulativeCurve::raw_parts`]
-    /// returns it (one axis and angle per control, the first unused). The caller keeps it
-    /// consistent, as for [`CumulativeCurve::raw_parts_mut`].
-    pub(crate) fn from_raw_parts(
-        basis: B,
-        controls: Vec<Quat>,
-        axes: Vec<Vec3>,
-        angles: Vec<f64>,
-        frame: Frame,
-        extrapolate: Extrapolate,
-    ) -> Self {
+    /// Solver internals: a local-frame curve (default extrapolation) of stored data as
+    /// [`CumulativeCurve::raw_parts`] returns it (one axis and angle per control, the first
+    /// unused). The caller keeps it consistent, as for [`CumulativeCurve::raw_parts_mut`].
+    pub(crate) fn solver_state(basis: B, controls: Vec<Quat>, axes: Vec<Vec3>, angles: Vec<f64>) -> Self {
         debug_assert!(axes.len() == controls.len() && angles.len() == controls.len());
-        CumulativeCurve { basis, controls, axes, angles, frame, extrapolate }
+        CumulativeCurve { basis, controls, axes, angles, frame: Frame::Local, extrapolate: Extrapolate::default() }
     }
 
     /// Engine internals for the Jacobians: stored controls (local form), unit axes and S³ angles.

@@ -567,7 +567,12 @@ fn complete(sys: &System, c: &mut Work<'_>, increment: impl Fn(usize, Quat, Quat
 /// towards `w`.)
 #[inline]
 fn increment_near(a: Quat, b: Quat, w: Vec3) -> (Vec3, f64) {
-    let q = a.conj() * b;
+    increment_of(a.conj() * b, w)
+}
+
+/// [`increment_near`] of the quaternion `q = a⁻¹ b` itself.
+#[inline]
+fn increment_of(q: Quat, w: Vec3) -> (Vec3, f64) {
     let v = q.vec();
     let s = v.norm();
     let th = s.atan2(q.w);
@@ -594,7 +599,8 @@ fn increment_near(a: Quat, b: Quat, w: Vec3) -> (Vec3, f64) {
 #[inline]
 fn increment_after(a: Quat, b: Quat, (a0, b0): (Quat, Quat), axis: Vec3, angle: f64) -> (Vec3, f64) {
     let (q, q0) = (a.conj() * b, a0.conj() * b0);
-    let (v, s2) = (q.vec(), q.vec().norm_squared());
+    let v = q.vec();
+    let s2 = v.norm_squared();
     let along = v.dot(axis);
     // sin θ carries the sign of the side of the old axis the new vector lies on
     let s = s2.sqrt().copysign(along);
@@ -611,7 +617,7 @@ fn increment_after(a: Quat, b: Quat, (a0, b0): (Quat, Quat), axis: Vec3, angle: 
         let (axis, angle) = (v / s, angle + d);
         return if angle < 0.0 { (-axis, -angle) } else { (axis, angle) };
     }
-    increment_near(a, b, axis * angle)
+    increment_of(q, axis * angle)
 }
 
 /// Keyframes part-way along the homotopy `s ∈ (0, 1]`: every step `Log(r_{j−1}⁻¹ r_j)` scaled by
@@ -1223,7 +1229,7 @@ impl<'a> Solver<'a> {
             }
         });
         let (axes, angles) = (collect_halves(sys.par, n, |_| Vec3::ZERO), collect_halves(sys.par, n, |_| 0.0));
-        let mut c = CumulativeCurve::from_raw_parts(self.rb, controls, axes, angles, Frame::Local, Default::default());
+        let mut c = CumulativeCurve::solver_state(self.rb, controls, axes, angles);
         complete(sys, &mut c, |s, a, b, _| {
             increment_near(a, b, if s < nu { (p(s) - p(s - 1)) * 0.5 } else { (p(0) + wrap - p(nu - 1)) * 0.5 })
         });
@@ -1255,15 +1261,7 @@ impl<'a> Solver<'a> {
     ) -> Result<core::result::Result<(Work<'c>, usize, f64), (usize, f64)>> {
         let sys = self.sys;
         let nu = sys.n_unknowns;
-        // (the second state, a copy of `curve`, and the residual vectors: written on both threads)
-        let mut cn = {
-            fn copy<T: Copy + Send + Sync>(par: bool, v: &[T]) -> Vec<T> {
-                collect_halves(par, v.len(), |i| v[i])
-            }
-            let (c, a, t) = curve.raw_parts();
-            let (c, a, t) = (copy(sys.par, c), copy(sys.par, a), copy(sys.par, t));
-            CumulativeCurve::from_raw_parts(*curve.basis(), c, a, t, Frame::Local, Default::default())
-        };
+        let mut cn = curve.clone();
         let mut f = collect_halves(sys.par, nu, |_| Vec3::ZERO);
         let mut fnew = collect_halves(sys.par, nu, |_| Vec3::ZERO);
         // `fresh`: the factorisation is the Jacobian at `curve`; `factored`: at some earlier point
