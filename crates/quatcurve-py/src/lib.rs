@@ -35,7 +35,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use quatcurve::{
     BSpline, Bezier, Curve, CurveJacobian, CurveOptions, EndCondition, Error, Extrapolate, FitKnots, FitOptions,
-    Frame, Hermite, HermiteSpline, InterpolateOptions, Jacobian, Kinematics, PiecewiseSlerp, Quat, UniformBSpline,
+    Form, Hermite, HermiteSpline, InterpolateOptions, Jacobian, Kinematics, PiecewiseSlerp, Quat, UniformBSpline,
     Vec3,
 };
 
@@ -130,8 +130,8 @@ pub fn times<'a, D: Dimension>(arr: &'a PyReadonlyArray<'_, f64, D>) -> Cow<'a, 
 /// Parses `frame` (`"local"` | `"global"`), `extrapolate` (`"raise"` | `"clamp"`), `keep_signs`.
 pub fn options(frame: &str, extrapolate: &str, keep_signs: bool) -> PyResult<CurveOptions> {
     let frame = match frame {
-        "local" => Frame::Local,
-        "global" => Frame::Global,
+        "local" => Form::Local,
+        "global" => Form::Global,
         _ => return Err(PyValueError::new_err(format!("frame must be 'local' or 'global', got {frame:?}"))),
     };
     let extrapolate = match extrapolate {
@@ -141,7 +141,7 @@ pub fn options(frame: &str, extrapolate: &str, keep_signs: bool) -> PyResult<Cur
             return Err(PyValueError::new_err(format!("extrapolate must be 'raise' or 'clamp', got {extrapolate:?}")))
         }
     };
-    Ok(CurveOptions { frame, extrapolate, keep_signs })
+    Ok(CurveOptions { form: frame, extrapolate, keep_signs })
 }
 
 /// Any quatcurve curve. Built by the module's constructor functions; the Python classes in
@@ -636,7 +636,7 @@ mod tests {
     #[test]
     fn options_parse_and_reject() {
         let o = options("global", "clamp", true).unwrap();
-        assert_eq!((o.frame, o.extrapolate, o.keep_signs), (Frame::Global, Extrapolate::Clamp, true));
+        assert_eq!((o.form, o.extrapolate, o.keep_signs), (Form::Global, Extrapolate::Clamp, true));
         assert!(options("world", "raise", false).is_err());
         assert!(options("local", "extend", false).is_err());
     }

@@ -21,7 +21,7 @@ use crate::quat::{Quat, Vec3};
 
 /// Which way the product of exponentials is written.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Frame {
+pub enum Form {
     /// `q_0 · Π exp(ω_i B̃_i)`, `ω_i = log(q_{i−1}⁻¹ q_i)` (increments in the body frame).
     #[default]
     Local,
@@ -43,7 +43,7 @@ pub enum Extrapolate {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct CurveOptions {
     /// Local (default) or global form of the product.
-    pub frame: Frame,
+    pub form: Form,
     /// Error (default) or clamp outside the domain.
     pub extrapolate: Extrapolate,
     /// Keep quaternion signs as given. By default each control rotation is flipped, if needed, so
@@ -313,7 +313,7 @@ pub fn par_kinematics_many<C: Curve + Sync + ?Sized>(
 
 /// A quaternion curve in cumulative form over any [`CumulativeBasis`].
 ///
-/// Stores the control rotations `q_i` (sign-aligned; for [`Frame::Global`] their inverses) and
+/// Stores the control rotations `q_i` (sign-aligned; for [`Form::Global`] their inverses) and
 /// each `ω_i` as a unit axis and an angle, computed once at construction: O(n) numbers.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CumulativeCurve<B> {
@@ -321,7 +321,7 @@ pub struct CumulativeCurve<B> {
     controls: Vec<Quat>,
     axes: Vec<Vec3>,
     angles: Vec<f64>,
-    frame: Frame,
+    form: Form,
     extrapolate: Extrapolate,
 }
 
@@ -366,16 +366,16 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         }
         let qs = normalize_rotations("rotations", rotations, opts.keep_signs)?;
         let omegas: Vec<Vec3> = (1..qs.len())
-            .map(|i| match opts.frame {
-                Frame::Local => (qs[i - 1].conj() * qs[i]).log(),
-                Frame::Global => (qs[i] * qs[i - 1].conj()).log(),
+            .map(|i| match opts.form {
+                Form::Local => (qs[i - 1].conj() * qs[i]).log(),
+                Form::Global => (qs[i] * qs[i - 1].conj()).log(),
             })
             .collect();
         Ok(Self::from_increments_unchecked(basis, &omegas, qs, opts))
     }
 
     /// The curve `q_0 · Π exp(ω_i B̃_i)` from its start rotation and increments `ω_i` (S³ units,
-    /// any length: several turns are fine). With [`Frame::Global`] the product is reversed.
+    /// any length: several turns are fine). With [`Form::Global`] the product is reversed.
     pub fn from_increments(basis: B, q0: Quat, omegas: &[Vec3], opts: CurveOptions) -> Result<Self> {
         let need = basis.num_controls().max(1);
         if omegas.len() + 1 != need {
@@ -389,9 +389,9 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         qs.push(q0);
         for w in omegas {
             let p = *qs.last().unwrap();
-            qs.push(match opts.frame {
-                Frame::Local => p * Quat::exp(*w),
-                Frame::Global => Quat::exp(*w) * p,
+            qs.push(match opts.form {
+                Form::Local => p * Quat::exp(*w),
+                Form::Global => Quat::exp(*w) * p,
             });
         }
         Ok(Self::from_increments_unchecked(basis, omegas, qs, opts))
@@ -400,24 +400,24 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     pub(crate) fn from_increments_unchecked(basis: B, omegas: &[Vec3], qs: Vec<Quat>, opts: CurveOptions) -> Self {
         // Global: the curve of {q_i} is the inverse of the local curve of {q_i⁻¹}, whose
         // increments are log(q_{i-1} q_i⁻¹) = −ω_i^global.
-        match opts.frame {
-            Frame::Local => Self::from_local_form(basis, qs, omegas.iter().copied(), Frame::Local, opts.extrapolate),
-            Frame::Global => {
+        match opts.form {
+            Form::Local => Self::from_local_form(basis, qs, omegas.iter().copied(), Form::Local, opts.extrapolate),
+            Form::Global => {
                 let inv = qs.iter().map(|q| q.conj()).collect();
-                Self::from_local_form(basis, inv, omegas.iter().map(|w| -*w), Frame::Global, opts.extrapolate)
+                Self::from_local_form(basis, inv, omegas.iter().map(|w| -*w), Form::Global, opts.extrapolate)
             }
         }
     }
 
     /// Constructor internals: the curve that stores `controls` (`q_0 .. q_n`) and increments
     /// `omegas` (`ω_1 .. ω_n`, S³ units, kept as unit axis and angle) in local form, unchecked:
-    /// for [`Frame::Global`] they are the local form of the curve's inverse (solvers that work on
+    /// for [`Form::Global`] they are the local form of the curve's inverse (solvers that work on
     /// the inverted keyframes hand theirs over directly).
     pub(crate) fn from_local_form(
         basis: B,
         controls: Vec<Quat>,
         omegas: impl Iterator<Item = Vec3>,
-        frame: Frame,
+        form: Form,
         extrapolate: Extrapolate,
     ) -> Self {
         let n = controls.len();
@@ -429,7 +429,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
             axes.push(if th > 0.0 { w / th } else { Vec3::ZERO });
             angles.push(th);
         }
-        CumulativeCurve { basis, controls, axes, angles, frame, extrapolate }
+        CumulativeCurve { basis, controls, axes, angles, form, extrapolate }
     }
 
     /// Solver internals: a local-frame curve (default extrapolation) of stored data as
@@ -437,7 +437,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     /// unused). The caller keeps it consistent, as for [`CumulativeCurve::raw_parts_mut`].
     pub(crate) fn solver_state(basis: B, controls: Vec<Quat>, axes: Vec<Vec3>, angles: Vec<f64>) -> Self {
         debug_assert!(axes.len() == controls.len() && angles.len() == controls.len());
-        CumulativeCurve { basis, controls, axes, angles, frame: Frame::Local, extrapolate: Extrapolate::default() }
+        CumulativeCurve { basis, controls, axes, angles, form: Form::Local, extrapolate: Extrapolate::default() }
     }
 
     /// Engine internals for the Jacobians: stored controls (local form), unit axes and S³ angles.
@@ -452,11 +452,11 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     }
 
     /// The same stored data over another basis with the same controls and domain (a solver's
-    /// tabulated basis swapped for the real one), in `frame` (the data is the local form of the
-    /// curve's inverse for [`Frame::Global`]) with `extrapolate`.
-    pub(crate) fn with_basis<C: CumulativeBasis>(self, basis: C, frame: Frame, extrapolate: Extrapolate) -> CumulativeCurve<C> {
+    /// tabulated basis swapped for the real one), in `form` (the data is the local form of the
+    /// curve's inverse for [`Form::Global`]) with `extrapolate`.
+    pub(crate) fn with_basis<C: CumulativeBasis>(self, basis: C, form: Form, extrapolate: Extrapolate) -> CumulativeCurve<C> {
         debug_assert_eq!(basis.num_controls(), self.basis.num_controls());
-        CumulativeCurve { basis, controls: self.controls, axes: self.axes, angles: self.angles, frame, extrapolate }
+        CumulativeCurve { basis, controls: self.controls, axes: self.axes, angles: self.angles, form, extrapolate }
     }
 
     /// The basis.
@@ -464,9 +464,9 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         &self.basis
     }
 
-    /// The frame the product is written in.
-    pub fn frame(&self) -> Frame {
-        self.frame
+    /// The form the product is written in (local or global).
+    pub fn form(&self) -> Form {
+        self.form
     }
 
     /// Sets what happens outside the domain.
@@ -477,15 +477,15 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
 
     /// The control rotations `q_0 .. q_n` as used (normalised, sign-aligned).
     pub fn control_rotations(&self) -> Vec<Quat> {
-        match self.frame {
-            Frame::Local => self.controls.clone(),
-            Frame::Global => self.controls.iter().map(|q| q.conj()).collect(),
+        match self.form {
+            Form::Local => self.controls.clone(),
+            Form::Global => self.controls.iter().map(|q| q.conj()).collect(),
         }
     }
 
     /// The increments `ω_1 .. ω_n` (S³ units) in the curve's frame.
     pub fn increments(&self) -> Vec<Vec3> {
-        let sign = if self.frame == Frame::Global { -1.0 } else { 1.0 };
+        let sign = if self.form == Form::Global { -1.0 } else { 1.0 };
         (1..self.axes.len()).map(|i| self.axes[i] * (self.angles[i] * sign)).collect()
     }
 
@@ -576,9 +576,9 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     #[inline(always)]
     fn kinematics_const<const ORDER: usize>(&self, t: f64, hint: &mut usize) -> Kinematics {
         let (p, w, wd, wdd) = self.local_product::<ORDER>(t, hint);
-        match self.frame {
-            Frame::Local => Kinematics { q: p, omega: w * 2.0, alpha: wd * 2.0, jerk: wdd * 2.0 },
-            Frame::Global => {
+        match self.form {
+            Form::Local => Kinematics { q: p, omega: w * 2.0, alpha: wd * 2.0, jerk: wdd * 2.0 },
+            Form::Global => {
                 // q = p⁻¹: world derivatives of q are minus the body derivatives of p.
                 let q = p.conj();
                 if ORDER == 0 {
@@ -656,8 +656,8 @@ mod tests {
 
     #[test]
     fn derivatives_match_finite_differences_both_frames() {
-        for frame in [Frame::Local, Frame::Global] {
-            let opts = CurveOptions { frame, ..Default::default() };
+        for form in [Form::Local, Form::Global] {
+            let opts = CurveOptions { form, ..Default::default() };
             let b = UniformBSpline::new(4, &rots(), opts).unwrap();
             let z = Bezier::new(&rots()[..5], (0.0, 2.0), opts).unwrap();
             for &t in &[0.3, 1.7, 2.5, 4.9] {

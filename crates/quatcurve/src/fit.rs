@@ -16,7 +16,7 @@
 use crate::banded::{self as m3, BlockBand, Mat3};
 use crate::basis::{CumulativeBasis, KnotBasis};
 use crate::bspline::BSpline;
-use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Frame};
+use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Form};
 use crate::error::{check_times, Error, Result};
 use crate::jacobian::{jr_inv, Jacobian};
 use crate::quat::{Quat, Vec3};
@@ -49,7 +49,7 @@ pub struct FitOptions<'a> {
     pub max_iterations: usize,
     /// Stop when an accepted step lowers the cost by less than this fraction (default 1e-12).
     pub tolerance: f64,
-    /// Frame and extrapolation of the result (signs of the samples never matter).
+    /// Form and extrapolation of the result (signs of the samples never matter).
     pub curve: CurveOptions,
 }
 
@@ -183,7 +183,7 @@ impl CumulativeCurve<KnotBasis> {
                 return Err(Error::NonFinite { arg: "angular_velocities", index: i });
             }
         }
-        let global = opts.curve.frame == Frame::Global;
+        let global = opts.curve.form == Form::Global;
         let gyro_local: Vec<Vec3>;
         if global {
             // Fit the local curve of the inverses; its body rate is −R(q)Ω (R of the sample).
@@ -200,7 +200,7 @@ impl CumulativeCurve<KnotBasis> {
             let inv: Vec<Quat> = controls.iter().map(|q| q.conj()).collect();
             CumulativeCurve::from_rotations(basis, &inv, out)?
         } else {
-            CumulativeCurve::from_rotations(basis, &controls, CurveOptions { frame: Frame::Local, ..out })?
+            CumulativeCurve::from_rotations(basis, &controls, CurveOptions { form: Form::Local, ..out })?
         };
         Ok((curve, report))
     }

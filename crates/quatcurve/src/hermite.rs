@@ -2,7 +2,7 @@
 
 use crate::basis::BernsteinBasis;
 use crate::bezier::Bezier;
-use crate::curve::{normalize_rotations, CumulativeCurve, CurveOptions, Frame};
+use crate::curve::{normalize_rotations, CumulativeCurve, CurveOptions, Form};
 use crate::error::{Error, Result};
 use crate::quat::{Quat, Vec3};
 use core::f64::consts::PI;
@@ -19,7 +19,7 @@ impl CumulativeCurve<BernsteinBasis> {
     /// `ω_1 = w_a/3`, `ω_3 = w_b/3`, `ω_2 = log(exp(ω_1)⁻¹ q_a⁻¹ q_b exp(ω_3)⁻¹)` (taken the short
     /// way unless `opts.keep_signs`), then `ω_2 ← ω_2 + ω̂_2 · nπ` for `n = revolutions` (odd `n`
     /// ends at `−q_b`, the same rotation). If `ω_2 = 0` and `n ≠ 0` the turns are about
-    /// `ω_1 + ω_3`, or about x if that is zero too. In [`Frame::Global`] the same body rates are
+    /// `ω_1 + ω_3`, or about x if that is zero too. In [`Form::Global`] the same body rates are
     /// honoured: the curve is the inverse of the local one through `q⁻¹` with body rates `−R(q)Ω`.
     ///
     /// ```
@@ -54,9 +54,9 @@ impl CumulativeCurve<BernsteinBasis> {
         }
         // Global: the curve is the inverse of the local curve through q⁻¹ with body rates −R(q)Ω,
         // whose local form is what is stored.
-        let (qa, qb, wa, wb) = match opts.frame {
-            Frame::Local => (q_a, q_b, omega_a, omega_b),
-            Frame::Global => (q_a.conj(), q_b.conj(), -q_a.rotate(omega_a), -q_b.rotate(omega_b)),
+        let (qa, qb, wa, wb) = match opts.form {
+            Form::Local => (q_a, q_b, omega_a, omega_b),
+            Form::Global => (q_a.conj(), q_b.conj(), -q_a.rotate(omega_a), -q_b.rotate(omega_b)),
         };
         let [w1, mut w2, w3] = hermite_increments(qa, qb, wa, wb, times.1 - times.0, opts.keep_signs);
         if revolutions != 0 {
@@ -66,7 +66,7 @@ impl CumulativeCurve<BernsteinBasis> {
             } else {
                 let s = w1 + w3;
                 // x, in the stored (for the global frame: inverse) curve's sense
-                let x = if opts.frame == Frame::Global { -1.0 } else { 1.0 };
+                let x = if opts.form == Form::Global { -1.0 } else { 1.0 };
                 if s.norm() > 0.0 { s.normalized_or_zero() } else { Vec3::new(x, 0.0, 0.0) }
             };
             w2 += axis * (revolutions as f64 * PI);
@@ -74,7 +74,7 @@ impl CumulativeCurve<BernsteinBasis> {
         let c1 = qa * Quat::exp(w1);
         let c2 = c1 * Quat::exp(w2);
         let controls = vec![qa, c1, c2, c2 * Quat::exp(w3)];
-        Ok(CumulativeCurve::from_local_form(basis, controls, [w1, w2, w3].into_iter(), opts.frame, opts.extrapolate))
+        Ok(CumulativeCurve::from_local_form(basis, controls, [w1, w2, w3].into_iter(), opts.form, opts.extrapolate))
     }
 }
 

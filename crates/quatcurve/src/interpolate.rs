@@ -51,7 +51,7 @@
 use crate::banded::{self as m3, TwistedBand};
 use crate::basis::{ActiveSpan, CumulativeBasis, KnotBasis};
 use crate::bspline::BSpline;
-use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Frame};
+use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Form};
 use crate::error::{check_times, Error, Result};
 use crate::jacobian::Jacobian;
 use crate::quat::{Quat, Vec3};
@@ -72,7 +72,7 @@ pub enum EndCondition {
 /// Solver settings for [`BSpline::interpolate_with`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct InterpolateOptions {
-    /// Frame, extrapolation and sign handling of the keyframes and the result.
+    /// Form, extrapolation and sign handling of the keyframes and the result.
     pub curve: CurveOptions,
     /// Newton iterations before [`Error::NoConvergence`] (default 50).
     pub max_iterations: usize,
@@ -383,7 +383,7 @@ impl CumulativeCurve<KnotBasis> {
             return Err(Error::InvalidValue { arg: "tolerance", index: None, reason: "must be positive and finite" });
         }
         let mut keys = normalize_rotations("rotations", rotations, opts.curve.keep_signs)?;
-        let global = opts.curve.frame == Frame::Global;
+        let global = opts.curve.form == Form::Global;
         if global {
             // The global curve of {r_j} is the inverse of the local curve of {r_j⁻¹}.
             keys.iter_mut().for_each(|q| *q = q.conj());
@@ -856,7 +856,7 @@ fn solve(sys: &System, keys: &[Quat], opts: &InterpolateOptions) -> Result<(BSpl
     // The state is the local curve of the (for the global frame: inverted) keyframes, which is
     // also the stored form of the global curve of the keyframes.
     let finish = |st: Work<'_>, it: usize, key_max: f64| {
-        let c = st.with_basis(sys.basis.clone(), opts.curve.frame, opts.curve.extrapolate);
+        let c = st.with_basis(sys.basis.clone(), opts.curve.form, opts.curve.extrapolate);
         Ok((c, SolveReport { iterations: it, max_keyframe_error: key_max }))
     };
     let start = sv.initial(keys, 1.0)?;

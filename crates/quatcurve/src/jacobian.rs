@@ -33,7 +33,7 @@
 
 use crate::banded::{self as m3, Mat3};
 use crate::basis::{ActiveSpan, CumulativeBasis};
-use crate::curve::{CumulativeCurve, Curve, Frame};
+use crate::curve::{CumulativeCurve, Curve, Form};
 use crate::error::{Error, Result};
 use crate::quat::{Quat, Vec3};
 
@@ -148,7 +148,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     /// [`Curve::kinematics_in_domain`]. Outside the domain with [`crate::Extrapolate::Clamp`] the
     /// end orientation's blocks are returned and the rate blocks are zero.
     pub fn jacobian_into(&self, t: f64, order: usize, hint: &mut usize, out: &mut Jacobian) -> Result<()> {
-        let max = if self.frame() == Frame::Local { 3 } else { 2 };
+        let max = if self.form() == Form::Local { 3 } else { 2 };
         if order > max {
             return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max });
         }
@@ -189,7 +189,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     #[inline(always)]
     fn orientation(&self, first: usize, p: Quat) -> Quat {
         let q = self.raw_parts().0[first - 1] * p;
-        if self.frame() == Frame::Global { q.conj() } else { q }
+        if self.form() == Form::Global { q.conj() } else { q }
     }
 
     #[inline(always)]
@@ -276,7 +276,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     /// The global frame from the local blocks: `q = p⁻¹`, controls stored as `c_i = q_i⁻¹`.
     #[inline(always)]
     fn global_fix<const ORDER: usize>(&self, first: usize, p: Quat, om: Vec3, omd: Vec3, out: &mut Jacobian) {
-        if self.frame() != Frame::Global {
+        if self.form() != Form::Global {
             return;
         }
         let (controls, _, _) = self.raw_parts();
@@ -521,10 +521,10 @@ mod tests {
     fn bspline_jacobians_match_finite_differences_local_and_global() {
         let qs = rots(8, 0.9);
         let knots = [0.0, 0.0, 0.0, 0.0, 0.6, 1.1, 2.0, 2.4, 3.0, 3.0, 3.0, 3.0];
-        for frame in [Frame::Local, Frame::Global] {
-            let opts = CurveOptions { frame, ..Default::default() };
+        for frame in [Form::Local, Form::Global] {
+            let opts = CurveOptions { form: frame, ..Default::default() };
             let basis = crate::KnotBasis::new(4, &knots, 8).unwrap();
-            let order = if frame == Frame::Local { 3 } else { 2 };
+            let order = if frame == Form::Local { 3 } else { 2 };
             check(basis, &qs, opts, &[0.0, 0.3, 1.1, 1.7, 2.9, 3.0], order);
         }
         let knots5 = [0.0, 0.0, 0.0, 0.0, 0.0, 0.8, 1.5, 2.2, 3.0, 3.0, 3.0, 3.0, 3.0];
@@ -539,8 +539,8 @@ mod tests {
         let qs = rots(8, 0.9);
         let knots = [0.0, 0.0, 0.0, 0.0, 0.6, 1.1, 2.0, 2.4, 3.0, 3.0, 3.0, 3.0];
         let ts = [0.0, 0.3, 0.6, 1.1, 1.7, 2.4, 3.0];
-        for frame in [Frame::Local, Frame::Global] {
-            let opts = CurveOptions { frame, ..Default::default() };
+        for frame in [Form::Local, Form::Global] {
+            let opts = CurveOptions { form: frame, ..Default::default() };
             let basis = crate::KnotBasis::new(4, &knots, 8).unwrap();
             check(basis.clone(), &qs, opts, &ts, 0);
             let c = CumulativeCurve::from_rotations(basis, &qs, opts).unwrap();
@@ -584,7 +584,7 @@ mod tests {
         assert!(matches!(c.jacobian(2.0, 1), Err(Error::OutOfDomain { .. })));
         assert!(matches!(c.jacobian(0.5, 4), Err(Error::OrderOutOfRange { .. })));
         assert!(matches!(c.jacobian(f64::NAN, 1), Err(Error::NonFinite { .. })));
-        let g = Bezier::new(&qs, (0.0, 1.0), CurveOptions { frame: Frame::Global, ..Default::default() }).unwrap();
+        let g = Bezier::new(&qs, (0.0, 1.0), CurveOptions { form: Form::Global, ..Default::default() }).unwrap();
         assert!(matches!(g.jacobian(0.5, 3), Err(Error::OrderOutOfRange { .. })));
         let cl = c.clone().with_extrapolate(crate::Extrapolate::Clamp);
         let j = cl.jacobian(5.0, 2).unwrap();

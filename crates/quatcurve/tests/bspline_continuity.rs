@@ -10,7 +10,7 @@
 mod common;
 use common::*;
 use quatcurve::{
-    ActiveSpan, BSpline, CumulativeBasis, CumulativeCurve, Curve, CurveOptions, Frame, KnotBasis, Kinematics, Quat, Vec3,
+    ActiveSpan, BSpline, CumulativeBasis, CumulativeCurve, Curve, CurveOptions, Form, KnotBasis, Kinematics, Quat, Vec3,
 };
 
 /// A knot basis whose `locate` always returns one span.
@@ -38,9 +38,9 @@ impl CumulativeBasis for Pinned {
     }
 }
 
-fn piece(k: usize, knots: &[f64], rots: &[Quat], frame: Frame, span: usize) -> CumulativeCurve<Pinned> {
+fn piece(k: usize, knots: &[f64], rots: &[Quat], form: Form, span: usize) -> CumulativeCurve<Pinned> {
     let basis = KnotBasis::new(k, knots, rots.len()).unwrap();
-    CumulativeCurve::from_rotations(Pinned { basis, span }, rots, CurveOptions { frame, ..Default::default() }).unwrap()
+    CumulativeCurve::from_rotations(Pinned { basis, span }, rots, CurveOptions { form: frame, ..Default::default() }).unwrap()
 }
 
 /// The non-empty spans `l` (`t_l < t_{l+1}`) inside the domain.
@@ -86,7 +86,7 @@ fn ck_minus_2_at_every_simple_knot_and_the_next_derivative_jumps() {
                     knots[n + 1..].iter_mut().for_each(|x| *x = b);
                 }
                 let rots = rng.chain(n + 1, 1.0);
-                let plain = BSpline::new(k, &knots, &rots, CurveOptions { frame, ..Default::default() }).unwrap();
+                let plain = BSpline::new(k, &knots, &rots, CurveOptions { form: frame, ..Default::default() }).unwrap();
                 let sp = spans(k, &knots);
                 for w in sp.windows(2) {
                     let (l_left, l_right) = (w[0], w[1]);
@@ -187,8 +187,8 @@ fn repeated_knots_lower_the_continuity() {
             let tk = knots[at];
             let l_right = *sp.iter().find(|&&l| knots[l] == tk).unwrap();
             let l_left = *sp.iter().rev().find(|&&l| knots[l + 1] == tk).unwrap();
-            let kl = piece(k, &knots, &rots, Frame::Local, l_left).kinematics(tk, 3).unwrap();
-            let kr = piece(k, &knots, &rots, Frame::Local, l_right).kinematics(tk, 3).unwrap();
+            let kl = piece(k, &knots, &rots, Form::Local, l_left).kinematics(tk, 3).unwrap();
+            let kr = piece(k, &knots, &rots, Form::Local, l_right).kinematics(tk, 3).unwrap();
             let cont = k - 1 - m; // C^cont
             for o in 0..=cont.min(3) {
                 let j = vjump(&part(&kl, o), &part(&kr, o));
@@ -211,7 +211,7 @@ fn moving_one_control_rotation_changes_nothing_outside_its_support() {
             let n = k + 4;
             for (kind, knots) in knot_vectors(k, n, &mut rng) {
                 let rots = align(&rng.chain(n + 1, 0.8));
-                let opts = CurveOptions { frame, ..Default::default() };
+                let opts = CurveOptions { form: frame, ..Default::default() };
                 let c = BSpline::new(k, &knots, &rots, opts).unwrap();
                 let (a, b) = c.domain();
                 let mut ts: Vec<f64> = (0..300).map(|i| a + (b - a) * i as f64 / 300.0).collect();

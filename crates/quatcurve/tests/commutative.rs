@@ -7,10 +7,10 @@
 
 mod common;
 use common::*;
-use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Frame, Hermite, PiecewiseSlerp, Quat, Vec3};
+use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Form, Hermite, PiecewiseSlerp, Quat, Vec3};
 
-fn opts(frame: Frame) -> CurveOptions {
-    CurveOptions { frame, ..Default::default() }
+fn opts(form: Form) -> CurveOptions {
+    CurveOptions { form: frame, ..Default::default() }
 }
 
 /// `exp(axis θ/2)` (θ physical radians).

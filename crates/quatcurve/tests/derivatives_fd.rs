@@ -128,7 +128,7 @@ fn unrequested_fields_are_zero() {
 fn global_frame_order_two_leaves_jerk_zero() {
     let mut rng = Rng::new(3);
     let rots = rng.chain(4, 1.0);
-    let opts = quatcurve::CurveOptions { frame: quatcurve::Frame::Global, ..Default::default() };
+    let opts = quatcurve::CurveOptions { form: quatcurve::Form::Global, ..Default::default() };
     let c = quatcurve::Bezier::new(&rots, (0.0, 1.0), opts).unwrap();
     let k = c.kinematics(0.5, 2).unwrap();
     assert!(k.omega.cross(k.alpha).norm() > 1e-3, "the reproduction needs Ω × Ω̇ ≠ 0");

@@ -101,7 +101,7 @@ fn keep_signs_uses_the_given_signs() {
     use quatcurve::{BSpline, Bezier, CurveOptions, PiecewiseSlerp};
     let mut rng = Rng::new(71);
     for frame in FRAMES {
-        let o = CurveOptions { frame, keep_signs: true, ..Default::default() };
+        let o = CurveOptions { form: frame, keep_signs: true, ..Default::default() };
         let mut rots = rng.chain(6, 1.0);
         rots[2] = -rots[2]; // force at least one long step
         let bez = Bezier::new(&rots, (0.0, 1.0), o).unwrap();

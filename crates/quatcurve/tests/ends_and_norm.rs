@@ -3,7 +3,7 @@
 
 mod common;
 use common::*;
-use quatcurve::{Bezier, Curve, CurveOptions, Frame, Hermite, Quat, Vec3};
+use quatcurve::{Bezier, Curve, CurveOptions, Form, Hermite, Quat, Vec3};
 
 #[test]
 fn unit_norm_everywhere() {
@@ -29,7 +29,7 @@ fn bezier_starts_at_q0_and_ends_at_qn() {
                 let rots = rng.chain(deg + 1, 1.5);
                 let al = align(&rots);
                 let times = (rng.range(-2.0, 1.0), rng.range(1.5, 4.0));
-                let c = Bezier::new(&rots, times, CurveOptions { frame, ..Default::default() }).unwrap();
+                let c = Bezier::new(&rots, times, CurveOptions { form: frame, ..Default::default() }).unwrap();
                 let (q0, q1) = (c.eval(times.0).unwrap(), c.eval(times.1).unwrap());
                 assert!(qdist(q0, al[0]) < 1e-15, "deg {deg} {frame:?}: start {q0:?} vs {:?}", al[0]);
                 assert!(qdist(q1, al[deg]) < 1e-14, "deg {deg} {frame:?}: end {q1:?} vs {:?}", al[deg]);
@@ -40,8 +40,8 @@ fn bezier_starts_at_q0_and_ends_at_qn() {
     }
 }
 
-fn hermite(q_a: Quat, q_b: Quat, w_a: Vec3, w_b: Vec3, times: (f64, f64), rev: i32, frame: Frame) -> Hermite {
-    Hermite::hermite(q_a, q_b, w_a, w_b, times, rev, CurveOptions { frame, ..Default::default() }).unwrap()
+fn hermite(q_a: Quat, q_b: Quat, w_a: Vec3, w_b: Vec3, times: (f64, f64), rev: i32, form: Form) -> Hermite {
+    Hermite::hermite(q_a, q_b, w_a, w_b, times, rev, CurveOptions { form: frame, ..Default::default() }).unwrap()
 }
 
 #[test]

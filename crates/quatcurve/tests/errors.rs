@@ -1,7 +1,7 @@
 //! Each bad input returns its named error, with the argument name and the first bad index, and
 //! the message says so.
 
-use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Error, Frame, Hermite, PiecewiseSlerp, Quat, UniformBSpline, Vec3};
+use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Error, Form, Hermite, PiecewiseSlerp, Quat, UniformBSpline, Vec3};
 
 fn q(a: f64) -> Quat {
     Quat::from_rotation_vector(Vec3::new(0.0, a, 0.1))
@@ -16,8 +16,8 @@ fn knots(count: usize) -> Vec<f64> {
 }
 
 /// Every constructor that takes control rotations, with the given rotations.
-fn all_constructors(r: &[Quat], frame: Frame) -> Vec<(&'static str, Result<(), Error>)> {
-    let o = CurveOptions { frame, ..Default::default() };
+fn all_constructors(r: &[Quat], form: Form) -> Vec<(&'static str, Result<(), Error>)> {
+    let o = CurveOptions { form: frame, ..Default::default() };
     let n = r.len();
     vec![
         ("bezier", Bezier::new(r, (0.0, 1.0), o).map(|_| ())),
@@ -30,7 +30,7 @@ fn all_constructors(r: &[Quat], frame: Frame) -> Vec<(&'static str, Result<(), E
 
 #[test]
 fn non_finite_quaternions_are_named_with_their_index() {
-    for frame in [Frame::Local, Frame::Global] {
+    for frame in [Form::Local, Form::Global] {
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             for (pos, comp) in [(0, 0), (2, 1), (4, 3)] {
                 let mut r = rots(5);
@@ -54,7 +54,7 @@ fn non_finite_quaternions_are_named_with_their_index() {
 
 #[test]
 fn zero_quaternions_are_named_with_their_index() {
-    for frame in [Frame::Local, Frame::Global] {
+    for frame in [Form::Local, Form::Global] {
         for pos in [0, 1, 4] {
             let mut r = rots(5);
             r[pos] = Quat::new(0.0, 0.0, 0.0, 0.0);
@@ -240,8 +240,8 @@ fn hermite_bad_inputs_are_named() {
     let inf = Vec3::new(f64::INFINITY, 0.0, 0.0);
     let zero = Quat::new(0.0, 0.0, 0.0, 0.0);
     let bad_q = Quat::new(f64::NAN, 0.0, 0.0, 1.0);
-    for frame in [Frame::Local, Frame::Global] {
-        let o = CurveOptions { frame, ..o };
+    for frame in [Form::Local, Form::Global] {
+        let o = CurveOptions { form: frame, ..o };
         assert_eq!(Hermite::hermite(bad_q, b, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::NonFinite { arg: "q_a", index: 0 });
         assert_eq!(Hermite::hermite(a, bad_q, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::NonFinite { arg: "q_b", index: 0 });
         assert_eq!(Hermite::hermite(zero, b, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::ZeroQuaternion { arg: "q_a", index: 0 });

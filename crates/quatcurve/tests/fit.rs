@@ -1,6 +1,6 @@
 //! BSpline::fit: recovers a known spline from noisy orientation (and gyro) samples; errors.
 
-use quatcurve::{BSpline, Curve, CurveOptions, Error, FitKnots, FitOptions, Frame, Quat, Vec3};
+use quatcurve::{BSpline, Curve, CurveOptions, Error, FitKnots, FitOptions, Form, Quat, Vec3};
 
 struct Rng(u64);
 impl Rng {
@@ -19,7 +19,7 @@ impl Rng {
     }
 }
 
-fn truth(n: usize, frame: Frame) -> BSpline {
+fn truth(n: usize, form: Form) -> BSpline {
     let mut rng = Rng(12345);
     let mut q = Quat::IDENTITY;
     let qs: Vec<Quat> = (0..n)
@@ -32,7 +32,7 @@ fn truth(n: usize, frame: Frame) -> BSpline {
     let mut kn = vec![0.0; k];
     kn.extend((1..n - k + 1).map(|j| 10.0 * j as f64 / (n - k + 1) as f64));
     kn.extend(vec![10.0; k]);
-    BSpline::new(k, &kn, &qs, CurveOptions { frame, ..Default::default() }).unwrap()
+    BSpline::new(k, &kn, &qs, CurveOptions { form: frame, ..Default::default() }).unwrap()
 }
 
 fn angle(a: Quat, b: Quat) -> f64 {
@@ -42,7 +42,7 @@ fn angle(a: Quat, b: Quat) -> f64 {
 #[test]
 fn recovers_a_known_spline_within_the_noise() {
     let sigma = 0.01;
-    let c0 = truth(15, Frame::Local);
+    let c0 = truth(15, Form::Local);
     let mut rng = Rng(99);
     let ts: Vec<f64> = (0..3000).map(|i| 10.0 * i as f64 / 2999.0).collect();
     let ys: Vec<Quat> = ts.iter().map(|&t| c0.eval(t).unwrap() * Quat::from_rotation_vector(rng.vec(sigma))).collect();
@@ -60,7 +60,7 @@ fn recovers_a_known_spline_within_the_noise() {
 #[test]
 fn gyro_samples_are_fitted_too() {
     let (sigma, sg) = (0.02, 0.05);
-    for frame in [Frame::Local, Frame::Global] {
+    for frame in [Form::Local, Form::Global] {
         let c0 = truth(12, frame);
         let mut rng = Rng(7);
         let ts: Vec<f64> = (0..1500).map(|i| 10.0 * i as f64 / 1499.0).collect();
@@ -70,7 +70,7 @@ fn gyro_samples_are_fitted_too() {
         let o = FitOptions {
             angular_velocities: Some(&ws),
             gyro_weight: sigma / sg,
-            curve: CurveOptions { frame, ..Default::default() },
+            curve: CurveOptions { form: frame, ..Default::default() },
             ..Default::default()
         };
         let (c, rep) = BSpline::fit(&ts, &ys, FitKnots::NumControl(12), &o).unwrap();
@@ -87,7 +87,7 @@ fn gyro_samples_are_fitted_too() {
 
 #[test]
 fn smoothing_straightens_the_control_polygon_and_weights_matter() {
-    let c0 = truth(10, Frame::Local);
+    let c0 = truth(10, Form::Local);
     let mut rng = Rng(3);
     let ts: Vec<f64> = (0..400).map(|i| 10.0 * i as f64 / 399.0).collect();
     let ys: Vec<Quat> = ts.iter().map(|&t| c0.eval(t).unwrap() * Quat::from_rotation_vector(rng.vec(0.05))).collect();

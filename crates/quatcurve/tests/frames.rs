@@ -5,10 +5,10 @@
 
 mod common;
 use common::*;
-use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Frame, PiecewiseSlerp, Quat, UniformBSpline};
+use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Form, PiecewiseSlerp, Quat, UniformBSpline};
 
-fn build(kind: usize, rots: &[Quat], frame: Frame) -> (String, Box<dyn Curve>) {
-    let o = CurveOptions { frame, ..Default::default() };
+fn build(kind: usize, rots: &[Quat], form: Form) -> (String, Box<dyn Curve>) {
+    let o = CurveOptions { form: frame, ..Default::default() };
     match kind {
         0..=5 => (format!("bezier{}", kind + 1), Box::new(Bezier::new(&rots[..kind + 2], (0.0, 1.5), o).unwrap())),
         6..=10 => {
@@ -35,8 +35,8 @@ fn global_curve_is_the_inverse_of_the_local_curve_of_the_inverses() {
         for _ in 0..3 {
             let rots = rng.chain(9, 1.1);
             let inv: Vec<Quat> = rots.iter().map(|q| q.conj()).collect();
-            let (name, g) = build(kind, &rots, Frame::Global);
-            let (_, l) = build(kind, &inv, Frame::Local);
+            let (name, g) = build(kind, &rots, Form::Global);
+            let (_, l) = build(kind, &inv, Form::Local);
             assert_eq!(g.domain(), l.domain());
             let (a, b) = g.domain();
             for i in 0..=60 {
@@ -66,8 +66,8 @@ fn local_and_global_differ_but_share_interpolated_ends() {
     let mut rng = Rng::new(52);
     let rots = rng.chain(5, 1.0);
     let al = align(&rots);
-    let (_, g) = build(3, &rots, Frame::Global); // bezier4
-    let (_, l) = build(3, &rots, Frame::Local);
+    let (_, g) = build(3, &rots, Form::Global); // bezier4
+    let (_, l) = build(3, &rots, Form::Local);
     let mid_g = g.eval(0.75).unwrap();
     let mid_l = l.eval(0.75).unwrap();
     assert!(rdist(mid_g, mid_l) > 1e-3, "the frames should give different curves");

@@ -1,6 +1,6 @@
 //! HermiteSpline: keyframes and rates hit, C1, Catmull-Rom estimate, single-axis reference, errors.
 
-use quatcurve::{catmull_rom_velocities, Curve, CurveOptions, Error, Frame, HermiteSpline, Quat, Vec3};
+use quatcurve::{catmull_rom_velocities, Curve, CurveOptions, Error, Form, HermiteSpline, Quat, Vec3};
 
 fn keys(n: usize) -> (Vec<f64>, Vec<Quat>, Vec<Vec3>) {
     let mut q = Quat::IDENTITY;
@@ -24,8 +24,8 @@ fn angle(a: Quat, b: Quat) -> f64 {
 #[test]
 fn keyframes_and_given_rates_hit_on_both_sides() {
     let (ts, qs, ws) = keys(7);
-    for frame in [Frame::Local, Frame::Global] {
-        let c = HermiteSpline::new(&ts, &qs, Some(&ws), CurveOptions { frame, ..Default::default() }).unwrap();
+    for frame in [Form::Local, Form::Global] {
+        let c = HermiteSpline::new(&ts, &qs, Some(&ws), CurveOptions { form: frame, ..Default::default() }).unwrap();
         let eps = 1e-7;
         for i in 0..7 {
             let k = c.kinematics(ts[i], 1).unwrap();

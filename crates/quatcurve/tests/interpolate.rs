@@ -3,7 +3,7 @@
 mod common;
 use common::Rng;
 use quatcurve::{
-    BSpline, Curve, CurveOptions, EndCondition, Error, Frame, InterpolateOptions, Quat, Vec3,
+    BSpline, Curve, CurveOptions, EndCondition, Error, Form, InterpolateOptions, Quat, Vec3,
 };
 
 fn rv(x: f64, y: f64, z: f64) -> Quat {
@@ -216,7 +216,7 @@ fn converges_for_170_degree_steps_and_signs() {
 fn global_frame_and_keep_signs() {
     let (ts, qs) = keyframes(6, 0.7);
     let w0 = Vec3::new(0.2, 0.1, -0.4);
-    let opts = CurveOptions { frame: Frame::Global, ..Default::default() };
+    let opts = CurveOptions { form: Form::Global, ..Default::default() };
     let c = BSpline::interpolate(&ts, &qs, 4, EndCondition::Clamped(w0), EndCondition::Natural, opts).unwrap();
     for (t, q) in ts.iter().zip(&qs) {
         assert!(angle_between(c.eval(*t).unwrap(), *q) <= 1e-12);

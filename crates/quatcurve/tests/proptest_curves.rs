@@ -6,7 +6,7 @@
 mod common;
 use common::*;
 use proptest::prelude::*;
-use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Frame, Hermite, Kinematics, Quat, UniformBSpline, Vec3};
+use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Form, Hermite, Kinematics, Quat, UniformBSpline, Vec3};
 use std::f64::consts::PI;
 
 fn any_quat() -> impl Strategy<Value = Quat> {
@@ -19,8 +19,8 @@ fn any_vec3(r: f64) -> impl Strategy<Value = Vec3> {
     (-r..r, -r..r, -r..r).prop_map(|(x, y, z)| Vec3::new(x, y, z))
 }
 
-fn frame() -> impl Strategy<Value = Frame> {
-    prop_oneof![Just(Frame::Local), Just(Frame::Global)]
+fn frame() -> impl Strategy<Value = Form> {
+    prop_oneof![Just(Form::Local), Just(Form::Global)]
 }
 
 /// Rotations whose consecutive steps are physical rotations by π ± 0.1 (S³ angle π/2 ± 0.05),
@@ -121,7 +121,7 @@ proptest! {
     #[test]
     fn bspline_on_random_knots((k, knots, rots) in bspline_input(), fr in frame(),
                                 times in prop::collection::vec(0.0..=1.0f64, 1..4), pick in 0.0..1.0f64, frac in 0.0..1.0f64) {
-        let c = BSpline::new(k, &knots, &rots, CurveOptions { frame: fr, ..Default::default() }).unwrap();
+        let c = BSpline::new(k, &knots, &rots, CurveOptions { form: fr, ..Default::default() }).unwrap();
         let basis = NaiveBasis::Knots { k, knots: knots.clone() };
         let naive = Naive::from_rotations(fr, &rots, basis.clone());
         let (a, b) = c.domain();
@@ -138,7 +138,7 @@ proptest! {
     fn bezier_with_arbitrary_steps(rots in prop::collection::vec(any_quat(), 2..8), fr in frame(),
                                    t0 in -3.0..3.0f64, len in 0.05..5.0f64, f in 0.0..=1.0f64, g in 0.05..0.95f64) {
         let t1 = t0 + len;
-        let c = Bezier::new(&rots, (t0, t1), CurveOptions { frame: fr, ..Default::default() }).unwrap();
+        let c = Bezier::new(&rots, (t0, t1), CurveOptions { form: fr, ..Default::default() }).unwrap();
         let naive = Naive::from_rotations(fr, &rots, NaiveBasis::Bernstein { n: rots.len() - 1, t0, t1 });
         let t = if f == 1.0 { t1 } else { (t0 + f * len).min(t1) };
         check_naive(&c, &naive, t, "bezier")?;
@@ -153,7 +153,7 @@ proptest! {
     #[test]
     fn steps_near_pi_are_sign_aligned(rots in near_pi_chain(1..6), flips in prop::collection::vec(any::<bool>(), 6),
                                       fr in frame(), f in 0.05..0.95f64) {
-        let o = CurveOptions { frame: fr, ..Default::default() };
+        let o = CurveOptions { form: fr, ..Default::default() };
         let flipped: Vec<Quat> = rots.iter().enumerate().map(|(i, &q)| if i > 0 && flips[i] { -q } else { q }).collect();
         let n = rots.len() - 1;
         let c = Bezier::new(&rots, (0.0, 1.0), o).unwrap();
@@ -196,7 +196,7 @@ proptest! {
     fn hermite_with_large_rates(qa_ in any_quat(), qb_ in any_quat(), wa in any_vec3(50.0), wb in any_vec3(50.0),
                                 rev in 0i32..=3, fr in frame(), t0 in -2.0..2.0f64, len in 0.1..3.0f64, u in 0.02..0.98f64) {
         let t1 = t0 + len;
-        let c = Hermite::hermite(qa_, qb_, wa, wb, (t0, t1), rev, CurveOptions { frame: fr, ..Default::default() }).unwrap();
+        let c = Hermite::hermite(qa_, qb_, wa, wb, (t0, t1), rev, CurveOptions { form: fr, ..Default::default() }).unwrap();
         let k0 = c.kinematics(t0, 1).unwrap();
         let k1 = c.kinematics(t1, 1).unwrap();
         let tol = 1e-11 * (1.0 + wa.norm() + wb.norm());
@@ -213,7 +213,7 @@ proptest! {
     #[test]
     fn uniform_default_random(k in 2usize..=8, rots in prop::collection::vec(any_quat(), 2..9), fr in frame(),
                               t0 in -2.0..2.0f64, dt in 0.05..2.0f64, f in 0.0..=1.0f64) {
-        let c = UniformBSpline::with_times(k, &rots, t0, dt, CurveOptions { frame: fr, ..Default::default() }).unwrap();
+        let c = UniformBSpline::with_times(k, &rots, t0, dt, CurveOptions { form: fr, ..Default::default() }).unwrap();
         let n = rots.len() - 1;
         let al = align(&rots);
         let (a, b) = c.domain();

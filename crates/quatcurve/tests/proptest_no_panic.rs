@@ -5,7 +5,7 @@
 
 use proptest::prelude::*;
 use quatcurve::{
-    BSpline, Bezier, Curve, CurveOptions, Extrapolate, Frame, Hermite, Kinematics, PiecewiseSlerp, Quat, UniformBSpline, Vec3,
+    BSpline, Bezier, Curve, CurveOptions, Extrapolate, Form, Hermite, Kinematics, PiecewiseSlerp, Quat, UniformBSpline, Vec3,
 };
 
 fn garbage() -> impl Strategy<Value = f64> {
@@ -37,7 +37,7 @@ fn gvec() -> impl Strategy<Value = Vec3> {
 
 fn gopts() -> impl Strategy<Value = CurveOptions> {
     (any::<bool>(), any::<bool>(), any::<bool>()).prop_map(|(g, c, k)| CurveOptions {
-        frame: if g { Frame::Global } else { Frame::Local },
+        frame: if g { Form::Global } else { Form::Local },
         extrapolate: if c { Extrapolate::Clamp } else { Extrapolate::Error },
         keep_signs: k,
     })

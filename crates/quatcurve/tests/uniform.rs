@@ -5,10 +5,10 @@
 
 mod common;
 use common::*;
-use quatcurve::{BSpline, Curve, CurveOptions, Frame, Kinematics, PiecewiseSlerp, Quat, UniformBSpline};
+use quatcurve::{BSpline, Curve, CurveOptions, Form, Kinematics, PiecewiseSlerp, Quat, UniformBSpline};
 
-fn opts(frame: Frame) -> CurveOptions {
-    CurveOptions { frame, ..Default::default() }
+fn opts(form: Form) -> CurveOptions {
+    CurveOptions { form: frame, ..Default::default() }
 }
 
 fn assert_same(a: &Kinematics, b: &Kinematics, tag: &str) {
@@ -174,8 +174,8 @@ fn every_order_is_the_general_bspline_with_geodesic_phantoms() {
             }
             // geodesic continuation in the curve's frame
             let step = |a: Quat, b: Quat| match frame {
-                Frame::Local => qlog(a.conj() * b),
-                Frame::Global => qlog(b * a.conj()),
+                Form::Local => qlog(a.conj() * b),
+                Form::Global => qlog(b * a.conj()),
             };
             for r in 1..m {
                 let v1 = step(ext[r - 1], ext[r]);

@@ -66,7 +66,7 @@ pub struct SlerpBezier {
 
 impl SlerpBezier {
     /// Control rotations `b_0..b_n` (normalised; sign-aligned unless `opts.keep_signs`) over
-    /// `times = (t0, t1)`, `t0 < t1`. `opts.frame` has no effect (slerp is frame-free).
+    /// `times = (t0, t1)`, `t0 < t1`. `opts.form` has no effect (slerp is frame-free).
     pub fn new(rotations: &[Quat], times: (f64, f64), opts: CurveOptions) -> Result<Self> {
         if rotations.len() < 2 {
             return Err(Error::TooFew { arg: "rotations", got: rotations.len(), need: 2 });

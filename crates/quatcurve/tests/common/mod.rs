@@ -8,7 +8,7 @@
 #![allow(dead_code)]
 
 use quatcurve::{
-    BSpline, Bezier, Curve, CurveOptions, Frame, Hermite, Kinematics, PiecewiseSlerp, Quat, UniformBSpline, Vec3,
+    BSpline, Bezier, Curve, CurveOptions, Form, Hermite, Kinematics, PiecewiseSlerp, Quat, UniformBSpline, Vec3,
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -290,7 +290,7 @@ impl NaiveBasis {
 /// full product (no folded prefix), differentiated term by term.
 #[derive(Clone, Debug)]
 pub struct Naive {
-    pub frame: Frame,
+    pub form: Form,
     pub q0: Quat,
     /// ω_1..ω_n (S³ units), `omegas[i-1] = ω_i`.
     pub omegas: Vec<Vec3>,
@@ -312,18 +312,18 @@ pub struct NaiveKin {
 impl Naive {
     /// From control rotations (normalised and sign-aligned here): `ω_i = log(q_{i−1}⁻¹ q_i)`
     /// (local) or `log(q_i q_{i−1}⁻¹)` (global).
-    pub fn from_rotations(frame: Frame, rots: &[Quat], basis: NaiveBasis) -> Naive {
+    pub fn from_rotations(form: Form, rots: &[Quat], basis: NaiveBasis) -> Naive {
         Naive::from_rotations_keep_signs(frame, &align(rots), basis)
     }
 
     /// As [`Naive::from_rotations`] but with the signs as given (only normalised): `keep_signs`.
-    pub fn from_rotations_keep_signs(frame: Frame, rots: &[Quat], basis: NaiveBasis) -> Naive {
+    pub fn from_rotations_keep_signs(form: Form, rots: &[Quat], basis: NaiveBasis) -> Naive {
         let q: Vec<Quat> = rots.iter().map(|&x| qnormalize(x)).collect();
         assert_eq!(q.len(), basis.num_factors() + 1);
         let omegas = (1..q.len())
             .map(|i| match frame {
-                Frame::Local => qlog(q[i - 1].conj() * q[i]),
-                Frame::Global => qlog(q[i] * q[i - 1].conj()),
+                Form::Local => qlog(q[i - 1].conj() * q[i]),
+                Form::Global => qlog(q[i] * q[i - 1].conj()),
             })
             .collect();
         Naive { frame, q0: q[0], omegas, basis }
@@ -347,14 +347,14 @@ impl Naive {
             ]
         };
         let mut factors: Vec<[Quat; 4]> = Vec::new();
-        match self.frame {
-            Frame::Local => {
+        match self.form {
+            Form::Local => {
                 factors.push(konst(self.q0));
                 for (i, w) in self.omegas.iter().enumerate() {
                     factors.push(expf(*w, b[i + 1]));
                 }
             }
-            Frame::Global => {
+            Form::Global => {
                 for (i, w) in self.omegas.iter().enumerate().rev() {
                     factors.push(expf(*w, b[i + 1]));
                 }
@@ -390,19 +390,19 @@ impl Naive {
 }
 
 /// Hermite increments written from DESIGN.md §4 / the paper's §5.2 with the errata fixed.
-pub fn hermite_naive(q_a: Quat, q_b: Quat, w_a: Vec3, w_b: Vec3, times: (f64, f64), rev: i32, frame: Frame) -> Naive {
+pub fn hermite_naive(q_a: Quat, q_b: Quat, w_a: Vec3, w_b: Vec3, times: (f64, f64), rev: i32, form: Form) -> Naive {
     let q_a = qnormalize(q_a);
     let q_b = qnormalize(q_b);
     let h = times.1 - times.0;
     let (wa, wb) = match frame {
-        Frame::Local => (w_a, w_b),
-        Frame::Global => (sandwich(q_a, w_a), sandwich(q_b, w_b)),
+        Form::Local => (w_a, w_b),
+        Form::Global => (sandwich(q_a, w_a), sandwich(q_b, w_b)),
     };
     let w1 = wa * (h / 6.0);
     let w3 = wb * (h / 6.0);
     let mut mid = match frame {
-        Frame::Local => qexp(-w1) * q_a.conj() * q_b * qexp(-w3),
-        Frame::Global => qexp(-w3) * q_b * q_a.conj() * qexp(-w1),
+        Form::Local => qexp(-w1) * q_a.conj() * q_b * qexp(-w3),
+        Form::Global => qexp(-w3) * q_b * q_a.conj() * qexp(-w1),
     };
     if mid.w < 0.0 {
         mid = -mid;
@@ -503,11 +503,11 @@ pub struct Case {
     pub breaks: Vec<f64>,
 }
 
-fn opts(frame: Frame) -> CurveOptions {
-    CurveOptions { frame, ..Default::default() }
+fn opts(form: Form) -> CurveOptions {
+    CurveOptions { form: frame, ..Default::default() }
 }
 
-pub const FRAMES: [Frame; 2] = [Frame::Local, Frame::Global];
+pub const FRAMES: [Form; 2] = [Form::Local, Form::Global];
 
 /// Non-uniform knot vectors for order `k` and `n + 1` controls: clamped, with a repeated interior
 /// knot (multiplicity `k − 1`, only for k ≥ 3), and unclamped.
