@@ -17,7 +17,7 @@ fn knots(count: usize) -> Vec<f64> {
 
 /// Every constructor that takes control rotations, with the given rotations.
 fn all_constructors(r: &[Quat], form: Form) -> Vec<(&'static str, Result<(), Error>)> {
-    let o = CurveOptions { form: frame, ..Default::default() };
+    let o = CurveOptions { form, ..Default::default() };
     let n = r.len();
     vec![
         ("bezier", Bezier::new(r, (0.0, 1.0), o).map(|_| ())),
