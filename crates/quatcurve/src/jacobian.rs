@@ -18,7 +18,7 @@
 //! dΩ̇_j = V_j × ρ + λ'_j ((U_j × ρ) × φ_j + U_j × dφ_j) + λ''_j dφ_j
 //! ```
 //!
-//! (in factor `j`'s frame). The product `Q_j = A_{j+1} ⋯ A_last` of the later factors does not
+//! (in factor `j`'s form). The product `Q_j = A_{j+1} ⋯ A_last` of the later factors does not
 //! depend on `φ_j`, and `Ω = R(Q_j)ᵀ Ω_j + Ω_{Q_j}`; so with `G_j = R(Q_j)ᵀ` and `Δ_j = Ω_{Q_j}`
 //! (the later factors' own rate) the changes at `t` are `G_j dθ_j`, `G_j dΩ_j` and
 //! `G_j dΩ̇_j − Δ_j × G_j dΩ_j` (Ω̈ likewise, see `add_blocks`). Everything is done in the frame
@@ -322,7 +322,7 @@ struct Factor {
 
 /// Adds factor `j`'s share to the blocks of controls `j` and `j + 1` (indices into `out`).
 ///
-/// In the factor's frame `dθ = ρ = R dφ` with `R = λ J_r(λφ)`, `dΩ = [U]×R dφ + λ' dφ` and
+/// In the factor's form `dθ = ρ = R dφ` with `R = λ J_r(λφ)`, `dΩ = [U]×R dφ + λ' dφ` and
 /// `dΩ̇ = ([V]×R + λ'([U]× − [φ]×[U]×R) + λ'' I) dφ` (and `dΩ̈` likewise); `G` carries them
 /// to the frame at `t`, where the later factors turn at `Δ`: `dΩ ← G dΩ`,
 /// `dΩ̇ ← G dΩ̇ − Δ × G dΩ`, `dΩ̈ ← G dΩ̈ − 2Δ × G dΩ̇ − Δ̇ × G dΩ + Δ × (Δ × G dΩ)`. Then
@@ -521,10 +521,10 @@ mod tests {
     fn bspline_jacobians_match_finite_differences_local_and_global() {
         let qs = rots(8, 0.9);
         let knots = [0.0, 0.0, 0.0, 0.0, 0.6, 1.1, 2.0, 2.4, 3.0, 3.0, 3.0, 3.0];
-        for frame in [Form::Local, Form::Global] {
-            let opts = CurveOptions { form: frame, ..Default::default() };
+        for form in [Form::Local, Form::Global] {
+            let opts = CurveOptions { form, ..Default::default() };
             let basis = crate::KnotBasis::new(4, &knots, 8).unwrap();
-            let order = if frame == Form::Local { 3 } else { 2 };
+            let order = if form == Form::Local { 3 } else { 2 };
             check(basis, &qs, opts, &[0.0, 0.3, 1.1, 1.7, 2.9, 3.0], order);
         }
         let knots5 = [0.0, 0.0, 0.0, 0.0, 0.0, 0.8, 1.5, 2.2, 3.0, 3.0, 3.0, 3.0, 3.0];
@@ -539,8 +539,8 @@ mod tests {
         let qs = rots(8, 0.9);
         let knots = [0.0, 0.0, 0.0, 0.0, 0.6, 1.1, 2.0, 2.4, 3.0, 3.0, 3.0, 3.0];
         let ts = [0.0, 0.3, 0.6, 1.1, 1.7, 2.4, 3.0];
-        for frame in [Form::Local, Form::Global] {
-            let opts = CurveOptions { form: frame, ..Default::default() };
+        for form in [Form::Local, Form::Global] {
+            let opts = CurveOptions { form, ..Default::default() };
             let basis = crate::KnotBasis::new(4, &knots, 8).unwrap();
             check(basis.clone(), &qs, opts, &ts, 0);
             let c = CumulativeCurve::from_rotations(basis, &qs, opts).unwrap();

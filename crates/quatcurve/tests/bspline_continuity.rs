@@ -40,7 +40,7 @@ impl CumulativeBasis for Pinned {
 
 fn piece(k: usize, knots: &[f64], rots: &[Quat], form: Form, span: usize) -> CumulativeCurve<Pinned> {
     let basis = KnotBasis::new(k, knots, rots.len()).unwrap();
-    CumulativeCurve::from_rotations(Pinned { basis, span }, rots, CurveOptions { form: frame, ..Default::default() }).unwrap()
+    CumulativeCurve::from_rotations(Pinned { basis, span }, rots, CurveOptions { form, ..Default::default() }).unwrap()
 }
 
 /// The non-empty spans `l` (`t_l < t_{l+1}`) inside the domain.
@@ -69,7 +69,7 @@ fn vjump(a: &[f64], b: &[f64]) -> f64 {
 fn ck_minus_2_at_every_simple_knot_and_the_next_derivative_jumps() {
     let mut rng = Rng::new(31);
     let mut knots_checked = 0;
-    for frame in FRAMES {
+    for form in FORMS {
         for k in 2..=6 {
             for rep in 0..2 {
                 let n = k + 5;
@@ -86,18 +86,18 @@ fn ck_minus_2_at_every_simple_knot_and_the_next_derivative_jumps() {
                     knots[n + 1..].iter_mut().for_each(|x| *x = b);
                 }
                 let rots = rng.chain(n + 1, 1.0);
-                let plain = BSpline::new(k, &knots, &rots, CurveOptions { form: frame, ..Default::default() }).unwrap();
+                let plain = BSpline::new(k, &knots, &rots, CurveOptions { form, ..Default::default() }).unwrap();
                 let sp = spans(k, &knots);
                 for w in sp.windows(2) {
                     let (l_left, l_right) = (w[0], w[1]);
                     let tk = knots[l_right];
-                    let left = piece(k, &knots, &rots, frame, l_left);
-                    let right = piece(k, &knots, &rots, frame, l_right);
+                    let left = piece(k, &knots, &rots, form, l_left);
+                    let right = piece(k, &knots, &rots, form, l_right);
                     let kl = left.kinematics(tk, 3).unwrap();
                     let kr = right.kinematics(tk, 3).unwrap();
                     // the ordinary curve at the knot is the right piece, bit for bit
                     assert_eq!(plain.kinematics(tk, 3).unwrap(), kr, "k={k} at knot {tk}");
-                    let tag = format!("{frame:?} k={k} rep={rep} knot {tk}");
+                    let tag = format!("{form:?} k={k} rep={rep} knot {tk}");
                     // q ∈ C^{k−2}: derivatives of q up to k−2 ⇔ Ω-derivatives up to k−3
                     for m in 0..=(k - 2).min(3) {
                         let j = vjump(&part(&kl, m), &part(&kr, m));
@@ -206,12 +206,12 @@ fn repeated_knots_lower_the_continuity() {
 fn moving_one_control_rotation_changes_nothing_outside_its_support() {
     let mut rng = Rng::new(34);
     let mut compared = 0usize;
-    for frame in FRAMES {
+    for form in FORMS {
         for k in 2..=6 {
             let n = k + 4;
             for (kind, knots) in knot_vectors(k, n, &mut rng) {
                 let rots = align(&rng.chain(n + 1, 0.8));
-                let opts = CurveOptions { form: frame, ..Default::default() };
+                let opts = CurveOptions { form, ..Default::default() };
                 let c = BSpline::new(k, &knots, &rots, opts).unwrap();
                 let (a, b) = c.domain();
                 let mut ts: Vec<f64> = (0..300).map(|i| a + (b - a) * i as f64 / 300.0).collect();
@@ -227,14 +227,14 @@ fn moving_one_control_rotation_changes_nothing_outside_its_support() {
                     for &t in &ts {
                         let (k1, k2) = (c.kinematics(t, 3).unwrap(), c2.kinematics(t, 3).unwrap());
                         if t < lo || t > hi {
-                            assert_eq!(k1, k2, "{frame:?} k={k} {kind}: moving q_{l} changed t={t} outside [{lo}, {hi}]");
+                            assert_eq!(k1, k2, "{form:?} k={k} {kind}: moving q_{l} changed t={t} outside [{lo}, {hi}]");
                             assert_eq!(c.eval(t).unwrap(), c2.eval(t).unwrap());
                             compared += 1;
                         } else if k1 != k2 {
                             changed_inside = true;
                         }
                     }
-                    assert!(changed_inside || hi < a || lo > b, "{frame:?} k={k} {kind}: q_{l} had no effect at all");
+                    assert!(changed_inside || hi < a || lo > b, "{form:?} k={k} {kind}: q_{l} had no effect at all");
                 }
             }
         }

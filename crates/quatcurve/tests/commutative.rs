@@ -10,7 +10,7 @@ use common::*;
 use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Form, Hermite, PiecewiseSlerp, Quat, Vec3};
 
 fn opts(form: Form) -> CurveOptions {
-    CurveOptions { form: frame, ..Default::default() }
+    CurveOptions { form, ..Default::default() }
 }
 
 /// `exp(axis θ/2)` (θ physical radians).
@@ -43,14 +43,14 @@ fn check(c: &dyn Curve, axis: Vec3, t: f64, theta: [f64; 4], tag: &str) {
 #[test]
 fn single_axis_bezier_is_exp_of_the_scalar_bezier() {
     let mut rng = Rng::new(21);
-    for frame in FRAMES {
+    for form in FORMS {
         for n in 1..=6 {
             let axis = rng.unit_vec3();
             let th = angles(&mut rng, n);
             let rots: Vec<Quat> = th.iter().map(|&a| about(axis, a)).collect();
             let (t0, t1) = (0.3, 1.9);
             let h = t1 - t0;
-            let c = Bezier::new(&rots, (t0, t1), opts(frame)).unwrap();
+            let c = Bezier::new(&rots, (t0, t1), opts(form)).unwrap();
             for i in 0..=10 {
                 let t = if i == 10 { t1 } else { t0 + h * i as f64 / 10.0 };
                 let u = (t - t0) / h;
@@ -67,7 +67,7 @@ fn single_axis_bezier_is_exp_of_the_scalar_bezier() {
                     *td = falling * bern / h.powi(d as i32);
                     diff = diff.windows(2).map(|w| w[1] - w[0]).collect();
                 }
-                check(&c, axis, t, theta, &format!("bezier{n} {frame:?}"));
+                check(&c, axis, t, theta, &format!("bezier{n} {form:?}"));
             }
         }
     }
@@ -99,21 +99,21 @@ fn scalar_bspline(knots: &[f64], k: usize, c: &[f64], t: f64, left: bool) -> [f6
 #[test]
 fn single_axis_bspline_is_exp_of_the_scalar_bspline() {
     let mut rng = Rng::new(22);
-    for frame in FRAMES {
+    for form in FORMS {
         for k in 2..=6 {
             let n = k + 4;
             for (kind, knots) in knot_vectors(k, n, &mut rng) {
                 let axis = rng.unit_vec3();
                 let th = angles(&mut rng, n);
                 let rots: Vec<Quat> = th.iter().map(|&a| about(axis, a)).collect();
-                let c = BSpline::new(k, &knots, &rots, opts(frame)).unwrap();
+                let c = BSpline::new(k, &knots, &rots, opts(form)).unwrap();
                 let (_, b) = c.domain();
                 let basis = NaiveBasis::Knots { k, knots: knots.clone() };
                 let mut ts = interior_samples(&basis.breaks(), &[0.0, 0.2, 0.5, 0.9]);
                 ts.push(b);
                 for t in ts {
                     let theta = scalar_bspline(&knots, k, &th, t, t == b);
-                    check(&c, axis, t, theta, &format!("k={k} {kind} {frame:?}"));
+                    check(&c, axis, t, theta, &format!("k={k} {kind} {form:?}"));
                 }
             }
         }
@@ -124,7 +124,7 @@ fn single_axis_bspline_is_exp_of_the_scalar_bspline() {
 fn single_axis_hermite_is_exp_of_the_scalar_cubic_hermite() {
     use std::f64::consts::PI;
     let mut rng = Rng::new(23);
-    for frame in FRAMES {
+    for form in FORMS {
         for rev in [0, 1, 3] {
             for _ in 0..4 {
                 let axis = rng.unit_vec3();
@@ -135,7 +135,7 @@ fn single_axis_hermite_is_exp_of_the_scalar_cubic_hermite() {
                 // short-way reduction and the revolutions go the positive way
                 let step = rng.range(0.4, 2.0);
                 let (wa, wb) = (rng.range(-0.2, 0.5), rng.range(-0.2, 0.5));
-                let c = Hermite::hermite(about(axis, th_a), about(axis, th_a + step), axis * wa, axis * wb, (t0, t1), rev, opts(frame))
+                let c = Hermite::hermite(about(axis, th_a), about(axis, th_a + step), axis * wa, axis * wb, (t0, t1), rev, opts(form))
                     .unwrap();
                 let th_b = th_a + step + 2.0 * PI * rev as f64;
                 for i in 0..=12 {
@@ -150,7 +150,7 @@ fn single_axis_hermite_is_exp_of_the_scalar_cubic_hermite() {
                     for d in 0..4 {
                         theta[d] = (h00[d] * th_a + h10[d] * h * wa + h01[d] * th_b + h11[d] * h * wb) / h.powi(d as i32);
                     }
-                    check(&c, axis, t, theta, &format!("hermite rev={rev} {frame:?}"));
+                    check(&c, axis, t, theta, &format!("hermite rev={rev} {form:?}"));
                 }
             }
         }
@@ -160,11 +160,11 @@ fn single_axis_hermite_is_exp_of_the_scalar_cubic_hermite() {
 #[test]
 fn piecewise_slerp_closed_form() {
     let mut rng = Rng::new(24);
-    for frame in FRAMES {
+    for form in FORMS {
         let times = [-1.0, -0.2, 0.0, 1.3, 4.0, 4.1];
         let rots = rng.chain(times.len(), 1.4);
         let al = align(&rots);
-        let c = PiecewiseSlerp::piecewise_slerp(&times, &rots, opts(frame)).unwrap();
+        let c = PiecewiseSlerp::piecewise_slerp(&times, &rots, opts(form)).unwrap();
         for i in 1..times.len() {
             let (ta, tb) = (times[i - 1], times[i]);
             for f in [0.0, 0.25, 0.5, 0.999, 1.0] {
@@ -180,10 +180,10 @@ fn piecewise_slerp_closed_form() {
                 let want = al[i - 1] * qexp(w * s);
                 let want_g = qexp(qlog(al[i] * al[i - 1].conj()) * s) * al[i - 1];
                 assert!(qdist(want, want_g) < 1e-14);
-                assert!(qdist(k.q, want) < 1e-14, "{frame:?} piece {i} s={s}");
+                assert!(qdist(k.q, want) < 1e-14, "{form:?} piece {i} s={s}");
                 let omega = w * (2.0 / (tb - ta));
-                assert!(vdist(k.omega, omega) < 1e-13 * (1.0 + omega.norm()), "{frame:?} piece {i} s={s}");
-                assert!(k.alpha.norm() < 1e-12 && k.jerk.norm() < 1e-12, "{frame:?} piece {i} s={s}");
+                assert!(vdist(k.omega, omega) < 1e-13 * (1.0 + omega.norm()), "{form:?} piece {i} s={s}");
+                assert!(k.alpha.norm() < 1e-12 && k.jerk.norm() < 1e-12, "{form:?} piece {i} s={s}");
             }
         }
         // keyframes are interpolated

@@ -100,8 +100,8 @@ fn the_plain_reference_is_consistent_with_its_own_finite_differences() {
 fn keep_signs_uses_the_given_signs() {
     use quatcurve::{BSpline, Bezier, CurveOptions, PiecewiseSlerp};
     let mut rng = Rng::new(71);
-    for frame in FRAMES {
-        let o = CurveOptions { form: frame, keep_signs: true, ..Default::default() };
+    for form in FORMS {
+        let o = CurveOptions { form, keep_signs: true, ..Default::default() };
         let mut rots = rng.chain(6, 1.0);
         rots[2] = -rots[2]; // force at least one long step
         let bez = Bezier::new(&rots, (0.0, 1.0), o).unwrap();
@@ -119,8 +119,8 @@ fn keep_signs_uses_the_given_signs() {
             ("slerp", &sl, NaiveBasis::Knots { k: 2, knots: kn_s }),
         ];
         for (name, c, basis) in cases {
-            let naive = Naive::from_rotations_keep_signs(frame, &rots, basis);
-            let aligned = Naive::from_rotations(frame, &rots, naive.basis.clone());
+            let naive = Naive::from_rotations_keep_signs(form, &rots, basis);
+            let aligned = Naive::from_rotations(form, &rots, naive.basis.clone());
             let (a, b) = c.domain();
             let mut differs = false;
             for i in 0..=30 {
@@ -129,11 +129,11 @@ fn keep_signs_uses_the_given_signs() {
                 let nk = naive.kin(t, t == b);
                 let e = errors(&k, &nk, 0.1);
                 for (what, err) in e {
-                    assert!(err < 1e-12, "{frame:?} {name} t={t}: {what} err {err:e}");
+                    assert!(err < 1e-12, "{form:?} {name} t={t}: {what} err {err:e}");
                 }
                 differs |= rdist(k.q, aligned.kin(t, t == b).d[0]) > 1e-3;
             }
-            assert!(differs, "{frame:?} {name}: keep_signs made no difference");
+            assert!(differs, "{form:?} {name}: keep_signs made no difference");
         }
     }
 }

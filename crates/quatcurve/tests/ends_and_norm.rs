@@ -23,16 +23,16 @@ fn unit_norm_everywhere() {
 #[test]
 fn bezier_starts_at_q0_and_ends_at_qn() {
     let mut rng = Rng::new(11);
-    for frame in FRAMES {
+    for form in FORMS {
         for deg in 1..=8 {
             for _ in 0..5 {
                 let rots = rng.chain(deg + 1, 1.5);
                 let al = align(&rots);
                 let times = (rng.range(-2.0, 1.0), rng.range(1.5, 4.0));
-                let c = Bezier::new(&rots, times, CurveOptions { form: frame, ..Default::default() }).unwrap();
+                let c = Bezier::new(&rots, times, CurveOptions { form, ..Default::default() }).unwrap();
                 let (q0, q1) = (c.eval(times.0).unwrap(), c.eval(times.1).unwrap());
-                assert!(qdist(q0, al[0]) < 1e-15, "deg {deg} {frame:?}: start {q0:?} vs {:?}", al[0]);
-                assert!(qdist(q1, al[deg]) < 1e-14, "deg {deg} {frame:?}: end {q1:?} vs {:?}", al[deg]);
+                assert!(qdist(q0, al[0]) < 1e-15, "deg {deg} {form:?}: start {q0:?} vs {:?}", al[0]);
+                assert!(qdist(q1, al[deg]) < 1e-14, "deg {deg} {form:?}: end {q1:?} vs {:?}", al[deg]);
                 // the first control rotation keeps its sign; later ones are aligned to it
                 assert!(qdist(al[0], qnormalize(rots[0])) < 1e-15);
             }
@@ -41,24 +41,24 @@ fn bezier_starts_at_q0_and_ends_at_qn() {
 }
 
 fn hermite(q_a: Quat, q_b: Quat, w_a: Vec3, w_b: Vec3, times: (f64, f64), rev: i32, form: Form) -> Hermite {
-    Hermite::hermite(q_a, q_b, w_a, w_b, times, rev, CurveOptions { form: frame, ..Default::default() }).unwrap()
+    Hermite::hermite(q_a, q_b, w_a, w_b, times, rev, CurveOptions { form, ..Default::default() }).unwrap()
 }
 
 #[test]
 fn hermite_end_rotations_and_end_angular_velocities() {
     let mut rng = Rng::new(12);
     let mut checked = 0;
-    for frame in FRAMES {
+    for form in FORMS {
         for rev in [0, 1, 3] {
             for speed in [0.0, 0.5, 5.0, 20.0, 50.0] {
                 for times in [(0.0, 1.0), (-0.3, 0.05), (2.0, 5.5)] {
                     let (q_a, q_b) = (rng.unit_quat(), rng.unit_quat());
                     let w_a = rng.unit_vec3() * speed;
                     let w_b = rng.unit_vec3() * (speed * rng.range(0.2, 1.0));
-                    let c = hermite(q_a, q_b, w_a, w_b, times, rev, frame);
+                    let c = hermite(q_a, q_b, w_a, w_b, times, rev, form);
                     let k0 = c.kinematics(times.0, 1).unwrap();
                     let k1 = c.kinematics(times.1, 1).unwrap();
-                    let tag = format!("{frame:?} rev={rev} speed={speed} times={times:?}");
+                    let tag = format!("{form:?} rev={rev} speed={speed} times={times:?}");
                     // end rotations (q_b up to sign: odd revolutions end at −q_b)
                     assert!(qdist(k0.q, q_a) < 1e-15, "{tag}: start");
                     assert!(rdist(k1.q, q_b) < 1e-12 * (1.0 + speed), "{tag}: end {:?} vs {q_b:?}", k1.q);
@@ -83,12 +83,12 @@ fn hermite_revolutions_flip_the_end_sign_by_parity() {
     let q_a = Quat::from_rotation_vector(Vec3::new(0.1, 0.2, -0.1));
     let q_b = Quat::from_rotation_vector(Vec3::new(0.3, 0.0, 0.2));
     let (w_a, w_b) = (Vec3::new(0.2, 0.0, 0.1), Vec3::new(0.0, -0.1, 0.2));
-    for frame in FRAMES {
+    for form in FORMS {
         for rev in 0..=4 {
-            let c = hermite(q_a, q_b, w_a, w_b, (0.0, 1.0), rev, frame);
+            let c = hermite(q_a, q_b, w_a, w_b, (0.0, 1.0), rev, form);
             let want = if rev % 2 == 0 { q_b } else { -q_b };
             let got = c.eval(1.0).unwrap();
-            assert!(qdist(got, want) < 1e-13, "{frame:?} rev={rev}: {got:?} vs {want:?}");
+            assert!(qdist(got, want) < 1e-13, "{form:?} rev={rev}: {got:?} vs {want:?}");
         }
     }
 }
@@ -98,19 +98,19 @@ fn hermite_revolutions_flip_the_end_sign_by_parity() {
 fn hermite_revolutions_add_whole_physical_turns() {
     use std::f64::consts::PI;
     let axis = Vec3::new(0.0, 0.6, 0.8);
-    for frame in FRAMES {
+    for form in FORMS {
         for rev in [0, 1, 3] {
             for (ang, w_a, w_b) in [(0.0, 0.3, 0.0), (0.7, 1.0, 2.0), (-1.2, 4.0, 0.5), (2.5, -3.0, 1.0)] {
                 let q_a = Quat::from_rotation_vector(axis * 0.3);
                 let q_b = Quat::from_rotation_vector(axis * (0.3 + ang));
-                let c = hermite(q_a, q_b, axis * w_a, axis * w_b, (0.0, 2.0), rev, frame);
+                let c = hermite(q_a, q_b, axis * w_a, axis * w_b, (0.0, 2.0), rev, form);
                 // Simpson's rule on Ω·axis (the motion stays about `axis`)
                 let m = 2000;
                 let h = 2.0 / m as f64;
                 let mut total = 0.0;
                 for i in 0..=m {
                     let k = c.kinematics(i as f64 * h, 1).unwrap();
-                    assert!(k.omega.cross(axis).norm() < 1e-12, "{frame:?} rev={rev}: off axis");
+                    assert!(k.omega.cross(axis).norm() < 1e-12, "{form:?} rev={rev}: off axis");
                     let wgt = if i == 0 || i == m { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
                     total += wgt * k.omega.dot(axis);
                 }
@@ -127,7 +127,7 @@ fn hermite_revolutions_add_whole_physical_turns() {
                 }
                 let dir = if mid > 0.0 { 1.0 } else { -1.0 };
                 let expect = 2.0 * (w1 + w3 + mid) + dir * 2.0 * PI * rev as f64;
-                assert!((total - expect).abs() < 1e-9, "{frame:?} rev={rev} ang={ang}: travelled {total}, want {expect}");
+                assert!((total - expect).abs() < 1e-9, "{form:?} rev={rev} ang={ang}: travelled {total}, want {expect}");
             }
         }
     }
@@ -138,24 +138,24 @@ fn hermite_revolutions_add_whole_physical_turns() {
 fn hermite_revolutions_without_a_middle_step() {
     use std::f64::consts::PI;
     let z = Vec3::new(0.0, 0.0, 1.0);
-    for frame in FRAMES {
+    for form in FORMS {
         for (w, axis) in [(Vec3::ZERO, Vec3::new(1.0, 0.0, 0.0)), (z * 0.6, z)] {
             // q_b chosen so that the middle increment vanishes: q_b = q_a exp(ω_1) exp(ω_3)
             let q_a = Quat::IDENTITY;
             let q_b = qexp(w / 3.0) * qexp(w / 3.0);
-            let c = hermite(q_a, q_b, w, w, (0.0, 1.0), 2, frame);
+            let c = hermite(q_a, q_b, w, w, (0.0, 1.0), 2, form);
             let m = 2000;
             let h = 1.0 / m as f64;
             let mut total = 0.0;
             for i in 0..=m {
                 let k = c.kinematics(i as f64 * h, 1).unwrap();
-                assert!(k.omega.cross(axis).norm() < 1e-9, "{frame:?}: Ω {:?} not about {axis:?}", k.omega);
+                assert!(k.omega.cross(axis).norm() < 1e-9, "{form:?}: Ω {:?} not about {axis:?}", k.omega);
                 let wgt = if i == 0 || i == m { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
                 total += wgt * k.omega.dot(axis);
             }
             total *= h / 3.0;
             let expect = 2.0 * (2.0 * w.norm() / 3.0) + 4.0 * PI;
-            assert!((total - expect).abs() < 1e-9, "{frame:?}: travelled {total}, want {expect}");
+            assert!((total - expect).abs() < 1e-9, "{form:?}: travelled {total}, want {expect}");
         }
     }
 }

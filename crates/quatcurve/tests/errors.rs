@@ -30,14 +30,14 @@ fn all_constructors(r: &[Quat], form: Form) -> Vec<(&'static str, Result<(), Err
 
 #[test]
 fn non_finite_quaternions_are_named_with_their_index() {
-    for frame in [Form::Local, Form::Global] {
+    for form in [Form::Local, Form::Global] {
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
             for (pos, comp) in [(0, 0), (2, 1), (4, 3)] {
                 let mut r = rots(5);
                 let mut a = [r[pos].w, r[pos].x, r[pos].y, r[pos].z];
                 a[comp] = bad;
                 r[pos] = Quat::new(a[0], a[1], a[2], a[3]);
-                for (name, res) in all_constructors(&r, frame) {
+                for (name, res) in all_constructors(&r, form) {
                     assert_eq!(res, Err(Error::NonFinite { arg: "rotations", index: pos }), "{name} {bad} at {pos}");
                 }
             }
@@ -54,11 +54,11 @@ fn non_finite_quaternions_are_named_with_their_index() {
 
 #[test]
 fn zero_quaternions_are_named_with_their_index() {
-    for frame in [Form::Local, Form::Global] {
+    for form in [Form::Local, Form::Global] {
         for pos in [0, 1, 4] {
             let mut r = rots(5);
             r[pos] = Quat::new(0.0, 0.0, 0.0, 0.0);
-            for (name, res) in all_constructors(&r, frame) {
+            for (name, res) in all_constructors(&r, form) {
                 assert_eq!(res, Err(Error::ZeroQuaternion { arg: "rotations", index: pos }), "{name} at {pos}");
             }
             r[pos] = Quat::new(-0.0, 0.0, -0.0, 0.0);
@@ -240,8 +240,8 @@ fn hermite_bad_inputs_are_named() {
     let inf = Vec3::new(f64::INFINITY, 0.0, 0.0);
     let zero = Quat::new(0.0, 0.0, 0.0, 0.0);
     let bad_q = Quat::new(f64::NAN, 0.0, 0.0, 1.0);
-    for frame in [Form::Local, Form::Global] {
-        let o = CurveOptions { form: frame, ..o };
+    for form in [Form::Local, Form::Global] {
+        let o = CurveOptions { form, ..o };
         assert_eq!(Hermite::hermite(bad_q, b, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::NonFinite { arg: "q_a", index: 0 });
         assert_eq!(Hermite::hermite(a, bad_q, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::NonFinite { arg: "q_b", index: 0 });
         assert_eq!(Hermite::hermite(zero, b, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::ZeroQuaternion { arg: "q_a", index: 0 });

@@ -32,7 +32,7 @@ fn truth(n: usize, form: Form) -> BSpline {
     let mut kn = vec![0.0; k];
     kn.extend((1..n - k + 1).map(|j| 10.0 * j as f64 / (n - k + 1) as f64));
     kn.extend(vec![10.0; k]);
-    BSpline::new(k, &kn, &qs, CurveOptions { form: frame, ..Default::default() }).unwrap()
+    BSpline::new(k, &kn, &qs, CurveOptions { form, ..Default::default() }).unwrap()
 }
 
 fn angle(a: Quat, b: Quat) -> f64 {
@@ -60,8 +60,8 @@ fn recovers_a_known_spline_within_the_noise() {
 #[test]
 fn gyro_samples_are_fitted_too() {
     let (sigma, sg) = (0.02, 0.05);
-    for frame in [Form::Local, Form::Global] {
-        let c0 = truth(12, frame);
+    for form in [Form::Local, Form::Global] {
+        let c0 = truth(12, form);
         let mut rng = Rng(7);
         let ts: Vec<f64> = (0..1500).map(|i| 10.0 * i as f64 / 1499.0).collect();
         let ks: Vec<_> = ts.iter().map(|&t| c0.kinematics(t, 1).unwrap()).collect();
@@ -70,18 +70,18 @@ fn gyro_samples_are_fitted_too() {
         let o = FitOptions {
             angular_velocities: Some(&ws),
             gyro_weight: sigma / sg,
-            curve: CurveOptions { form: frame, ..Default::default() },
+            curve: CurveOptions { form, ..Default::default() },
             ..Default::default()
         };
         let (c, rep) = BSpline::fit(&ts, &ys, FitKnots::NumControl(12), &o).unwrap();
         assert!(rep.converged);
-        assert!((rep.rms_angular_velocity / (sg * 3f64.sqrt()) - 1.0).abs() < 0.1, "{frame:?} {rep:?}");
+        assert!((rep.rms_angular_velocity / (sg * 3f64.sqrt()) - 1.0).abs() < 0.1, "{form:?} {rep:?}");
         let worst = ts.iter().step_by(10).map(|&t| angle(c.eval(t).unwrap(), c0.eval(t).unwrap())).fold(0.0, f64::max);
-        assert!(worst < 0.3 * sigma, "{frame:?} max curve error {worst}");
+        assert!(worst < 0.3 * sigma, "{form:?} max curve error {worst}");
         let werr = ts.iter().step_by(10)
             .map(|&t| (c.kinematics(t, 1).unwrap().omega - c0.kinematics(t, 1).unwrap().omega).norm())
             .fold(0.0, f64::max);
-        assert!(werr < 0.5 * sg, "{frame:?} rate error {werr}");
+        assert!(werr < 0.5 * sg, "{form:?} rate error {werr}");
     }
 }
 

@@ -8,7 +8,7 @@ use common::*;
 use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Form, PiecewiseSlerp, Quat, UniformBSpline};
 
 fn build(kind: usize, rots: &[Quat], form: Form) -> (String, Box<dyn Curve>) {
-    let o = CurveOptions { form: frame, ..Default::default() };
+    let o = CurveOptions { form, ..Default::default() };
     match kind {
         0..=5 => (format!("bezier{}", kind + 1), Box::new(Bezier::new(&rots[..kind + 2], (0.0, 1.5), o).unwrap())),
         6..=10 => {

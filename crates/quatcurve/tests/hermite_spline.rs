@@ -24,13 +24,13 @@ fn angle(a: Quat, b: Quat) -> f64 {
 #[test]
 fn keyframes_and_given_rates_hit_on_both_sides() {
     let (ts, qs, ws) = keys(7);
-    for frame in [Form::Local, Form::Global] {
-        let c = HermiteSpline::new(&ts, &qs, Some(&ws), CurveOptions { form: frame, ..Default::default() }).unwrap();
+    for form in [Form::Local, Form::Global] {
+        let c = HermiteSpline::new(&ts, &qs, Some(&ws), CurveOptions { form, ..Default::default() }).unwrap();
         let eps = 1e-7;
         for i in 0..7 {
             let k = c.kinematics(ts[i], 1).unwrap();
-            assert!(angle(k.q, qs[i]) < 1e-12, "{frame:?} key {i}");
-            assert!((k.omega - ws[i]).norm() < 1e-9, "{frame:?} key {i}: {:?} vs {:?}", k.omega, ws[i]);
+            assert!(angle(k.q, qs[i]) < 1e-12, "{form:?} key {i}");
+            assert!((k.omega - ws[i]).norm() < 1e-9, "{form:?} key {i}: {:?} vs {:?}", k.omega, ws[i]);
             if i > 0 {
                 let l = c.kinematics(ts[i] - eps, 1).unwrap();
                 assert!((l.omega - ws[i]).norm() < 1e-5, "left limit at {i}");

@@ -19,7 +19,7 @@ fn any_vec3(r: f64) -> impl Strategy<Value = Vec3> {
     (-r..r, -r..r, -r..r).prop_map(|(x, y, z)| Vec3::new(x, y, z))
 }
 
-fn frame() -> impl Strategy<Value = Form> {
+fn form() -> impl Strategy<Value = Form> {
     prop_oneof![Just(Form::Local), Just(Form::Global)]
 }
 
@@ -119,7 +119,7 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
 
     #[test]
-    fn bspline_on_random_knots((k, knots, rots) in bspline_input(), fr in frame(),
+    fn bspline_on_random_knots((k, knots, rots) in bspline_input(), fr in form(),
                                 times in prop::collection::vec(0.0..=1.0f64, 1..4), pick in 0.0..1.0f64, frac in 0.0..1.0f64) {
         let c = BSpline::new(k, &knots, &rots, CurveOptions { form: fr, ..Default::default() }).unwrap();
         let basis = NaiveBasis::Knots { k, knots: knots.clone() };
@@ -135,7 +135,7 @@ proptest! {
     }
 
     #[test]
-    fn bezier_with_arbitrary_steps(rots in prop::collection::vec(any_quat(), 2..8), fr in frame(),
+    fn bezier_with_arbitrary_steps(rots in prop::collection::vec(any_quat(), 2..8), fr in form(),
                                    t0 in -3.0..3.0f64, len in 0.05..5.0f64, f in 0.0..=1.0f64, g in 0.05..0.95f64) {
         let t1 = t0 + len;
         let c = Bezier::new(&rots, (t0, t1), CurveOptions { form: fr, ..Default::default() }).unwrap();
@@ -152,7 +152,7 @@ proptest! {
     /// every increment is the short way (|ω_i| ≤ π/2), and derivatives stay right.
     #[test]
     fn steps_near_pi_are_sign_aligned(rots in near_pi_chain(1..6), flips in prop::collection::vec(any::<bool>(), 6),
-                                      fr in frame(), f in 0.05..0.95f64) {
+                                      fr in form(), f in 0.05..0.95f64) {
         let o = CurveOptions { form: fr, ..Default::default() };
         let flipped: Vec<Quat> = rots.iter().enumerate().map(|(i, &q)| if i > 0 && flips[i] { -q } else { q }).collect();
         let n = rots.len() - 1;
@@ -194,7 +194,7 @@ proptest! {
 
     #[test]
     fn hermite_with_large_rates(qa_ in any_quat(), qb_ in any_quat(), wa in any_vec3(50.0), wb in any_vec3(50.0),
-                                rev in 0i32..=3, fr in frame(), t0 in -2.0..2.0f64, len in 0.1..3.0f64, u in 0.02..0.98f64) {
+                                rev in 0i32..=3, fr in form(), t0 in -2.0..2.0f64, len in 0.1..3.0f64, u in 0.02..0.98f64) {
         let t1 = t0 + len;
         let c = Hermite::hermite(qa_, qb_, wa, wb, (t0, t1), rev, CurveOptions { form: fr, ..Default::default() }).unwrap();
         let k0 = c.kinematics(t0, 1).unwrap();
@@ -211,7 +211,7 @@ proptest! {
     }
 
     #[test]
-    fn uniform_default_random(k in 2usize..=8, rots in prop::collection::vec(any_quat(), 2..9), fr in frame(),
+    fn uniform_default_random(k in 2usize..=8, rots in prop::collection::vec(any_quat(), 2..9), fr in form(),
                               t0 in -2.0..2.0f64, dt in 0.05..2.0f64, f in 0.0..=1.0f64) {
         let c = UniformBSpline::with_times(k, &rots, t0, dt, CurveOptions { form: fr, ..Default::default() }).unwrap();
         let n = rots.len() - 1;

@@ -37,7 +37,7 @@ fn gvec() -> impl Strategy<Value = Vec3> {
 
 fn gopts() -> impl Strategy<Value = CurveOptions> {
     (any::<bool>(), any::<bool>(), any::<bool>()).prop_map(|(g, c, k)| CurveOptions {
-        frame: if g { Form::Global } else { Form::Local },
+        form: if g { Form::Global } else { Form::Local },
         extrapolate: if c { Extrapolate::Clamp } else { Extrapolate::Error },
         keep_signs: k,
     })

@@ -8,7 +8,7 @@ use common::*;
 use quatcurve::{BSpline, Curve, CurveOptions, Form, Kinematics, PiecewiseSlerp, Quat, UniformBSpline};
 
 fn opts(form: Form) -> CurveOptions {
-    CurveOptions { form: frame, ..Default::default() }
+    CurveOptions { form, ..Default::default() }
 }
 
 fn assert_same(a: &Kinematics, b: &Kinematics, tag: &str) {
@@ -42,20 +42,20 @@ fn times(t0: f64, dt: f64, n: usize) -> Vec<f64> {
 #[test]
 fn cubic_uniform_default_is_the_general_bspline_with_appendix_phantoms() {
     let mut rng = Rng::new(41);
-    for frame in FRAMES {
+    for form in FORMS {
         for n in [1, 2, 3, 7] {
             for (t0, dt) in [(0.0, 1.0), (-2.5, 0.3)] {
                 let rots = rng.chain(n + 1, 1.1);
                 let u = if (t0, dt) == (0.0, 1.0) {
-                    UniformBSpline::new(4, &rots, opts(frame)).unwrap()
+                    UniformBSpline::new(4, &rots, opts(form)).unwrap()
                 } else {
-                    UniformBSpline::with_times(4, &rots, t0, dt, opts(frame)).unwrap()
+                    UniformBSpline::with_times(4, &rots, t0, dt, opts(form)).unwrap()
                 };
                 // controls q_{−1}, q_0..q_n, q_{n+1}; knot of q_i's basis function at t_i = i − 2,
                 // i.e. knots (t0 + dt·(m − 3)) for m = 0..n+6 in 0-based control numbering
                 let ext = with_cubic_phantoms(&rots);
                 let knots: Vec<f64> = (0..ext.len() + 4).map(|m| t0 + dt * (m as f64 - 3.0)).collect();
-                let g = BSpline::new(4, &knots, &ext, opts(frame)).unwrap();
+                let g = BSpline::new(4, &knots, &ext, opts(form)).unwrap();
                 let end = t0 + dt * n as f64;
                 assert_eq!(u.domain(), (t0, end));
                 let gd = g.domain();
@@ -67,7 +67,7 @@ fn cubic_uniform_default_is_the_general_bspline_with_appendix_phantoms() {
                     let at_knot = knots.iter().any(|&x| (x - t).abs() < 1e-12);
                     let order = if at_knot { 2 } else { 3 };
                     let (ku, kg) = (u.kinematics(t, 3).unwrap(), g.kinematics(tg, 3).unwrap());
-                    assert_same_up_to(&ku, &kg, order, &format!("{frame:?} n={n} t={t}"));
+                    assert_same_up_to(&ku, &kg, order, &format!("{form:?} n={n} t={t}"));
                 }
             }
         }
@@ -128,22 +128,22 @@ fn uniform_default_matches_the_appendix_pseudo_code() {
 #[test]
 fn uniform_default_interpolates_the_end_rotations_for_orders_2_to_8() {
     let mut rng = Rng::new(43);
-    for frame in FRAMES {
+    for form in FORMS {
         for k in 2..=8 {
             for n in [1, 2, 3, 6, 11] {
                 for step in [0.3, 1.2] {
                     let rots = rng.chain(n + 1, step);
                     let al = align(&rots);
                     let (t0, dt) = (rng.range(-1.0, 1.0), rng.range(0.1, 2.0));
-                    let c = UniformBSpline::with_times(k, &rots, t0, dt, opts(frame)).unwrap();
+                    let c = UniformBSpline::with_times(k, &rots, t0, dt, opts(form)).unwrap();
                     let (a, b) = c.domain();
                     assert_eq!(a, t0);
                     assert!((b - (t0 + dt * n as f64)).abs() < 1e-15 * (1.0 + b.abs()));
-                    let tag = format!("{frame:?} k={k} n={n} step={step}");
+                    let tag = format!("{form:?} k={k} n={n} step={step}");
                     let (qa_, qb_) = (c.eval(a).unwrap(), c.eval(b).unwrap());
                     assert!(qdist(qa_, al[0]) < 1e-12, "{tag}: start {qa_:?} vs {:?}", al[0]);
                     assert!(qdist(qb_, al[n]) < 1e-12, "{tag}: end {qb_:?} vs {:?}", al[n]);
-                    let c0 = UniformBSpline::new(k, &rots, opts(frame)).unwrap();
+                    let c0 = UniformBSpline::new(k, &rots, opts(form)).unwrap();
                     assert!(qdist(c0.eval(0.0).unwrap(), al[0]) < 1e-12, "{tag}: new() start");
                     assert!(qdist(c0.eval(n as f64).unwrap(), al[n]) < 1e-12, "{tag}: new() end");
                 }
@@ -159,34 +159,34 @@ fn uniform_default_interpolates_the_end_rotations_for_orders_2_to_8() {
 #[test]
 fn every_order_is_the_general_bspline_with_geodesic_phantoms() {
     let mut rng = Rng::new(44);
-    for frame in FRAMES {
+    for form in FORMS {
         for k in 2..=8 {
             let n = 6;
             let rots = rng.chain(n + 1, 1.0);
             let al = align(&rots);
             let (t0, dt) = (0.25, 0.5);
-            let c = UniformBSpline::with_times(k, &rots, t0, dt, opts(frame)).unwrap();
+            let c = UniformBSpline::with_times(k, &rots, t0, dt, opts(form)).unwrap();
             let ext = c.control_rotations();
             let m = (k - 1) / 2;
             assert_eq!(ext.len(), n + 1 + 2 * m, "k={k}");
             for i in 0..=n {
                 assert!(qdist(ext[m + i], al[i]) < 1e-15, "k={k}: real control {i}");
             }
-            // geodesic continuation in the curve's frame
-            let step = |a: Quat, b: Quat| match frame {
+            // geodesic continuation in the curve's form
+            let step = |a: Quat, b: Quat| match form {
                 Form::Local => qlog(a.conj() * b),
                 Form::Global => qlog(b * a.conj()),
             };
             for r in 1..m {
                 let v1 = step(ext[r - 1], ext[r]);
                 let v2 = step(ext[r], ext[r + 1]);
-                assert!(vdist(v1, v2) < 1e-12, "{frame:?} k={k}: left phantoms not on one geodesic");
+                assert!(vdist(v1, v2) < 1e-12, "{form:?} k={k}: left phantoms not on one geodesic");
                 let w1 = step(ext[n + m + r - 1], ext[n + m + r]);
                 let w2 = step(ext[n + m + r], ext[n + m + r + 1]);
-                assert!(vdist(w1, w2) < 1e-12, "{frame:?} k={k}: right phantoms not on one geodesic");
+                assert!(vdist(w1, w2) < 1e-12, "{form:?} k={k}: right phantoms not on one geodesic");
             }
             let knots = uniform_knots(k, ext.len(), t0, dt);
-            let g = BSpline::new(k, &knots, &ext, opts(frame)).unwrap();
+            let g = BSpline::new(k, &knots, &ext, opts(form)).unwrap();
             let (a, b) = c.domain();
             for t in times(t0, dt, n) {
                 // skip the knots themselves: either side is a valid span there
@@ -194,7 +194,7 @@ fn every_order_is_the_general_bspline_with_geodesic_phantoms() {
                     continue;
                 }
                 assert!(t >= a && t <= b);
-                assert_same(&c.kinematics(t, 3).unwrap(), &g.kinematics(t, 3).unwrap(), &format!("{frame:?} k={k} t={t}"));
+                assert_same(&c.kinematics(t, 3).unwrap(), &g.kinematics(t, 3).unwrap(), &format!("{form:?} k={k} t={t}"));
             }
         }
     }
@@ -203,13 +203,13 @@ fn every_order_is_the_general_bspline_with_geodesic_phantoms() {
 #[test]
 fn uniform_order_two_is_piecewise_slerp_through_the_controls() {
     let mut rng = Rng::new(45);
-    for frame in FRAMES {
+    for form in FORMS {
         let n = 5;
         let rots = rng.chain(n + 1, 1.3);
         let (t0, dt) = (1.0, 0.4);
-        let u = UniformBSpline::with_times(2, &rots, t0, dt, opts(frame)).unwrap();
+        let u = UniformBSpline::with_times(2, &rots, t0, dt, opts(form)).unwrap();
         let ts: Vec<f64> = (0..=n).map(|i| t0 + dt * i as f64).collect();
-        let s = PiecewiseSlerp::piecewise_slerp(&ts, &rots, opts(frame)).unwrap();
+        let s = PiecewiseSlerp::piecewise_slerp(&ts, &rots, opts(form)).unwrap();
         for i in 0..n {
             for f in [0.0, 0.3, 0.5, 0.9] {
                 let t = t0 + dt * (i as f64 + f);
@@ -217,7 +217,7 @@ fn uniform_order_two_is_piecewise_slerp_through_the_controls() {
                     assert!(qdist(u.eval(t).unwrap(), s.eval(t).unwrap()) < 1e-14);
                     continue;
                 }
-                assert_same(&u.kinematics(t, 3).unwrap(), &s.kinematics(t, 3).unwrap(), &format!("{frame:?} t={t}"));
+                assert_same(&u.kinematics(t, 3).unwrap(), &s.kinematics(t, 3).unwrap(), &format!("{form:?} t={t}"));
             }
         }
     }

@@ -313,7 +313,7 @@ impl Naive {
     /// From control rotations (normalised and sign-aligned here): `ω_i = log(q_{i−1}⁻¹ q_i)`
     /// (local) or `log(q_i q_{i−1}⁻¹)` (global).
     pub fn from_rotations(form: Form, rots: &[Quat], basis: NaiveBasis) -> Naive {
-        Naive::from_rotations_keep_signs(frame, &align(rots), basis)
+        Naive::from_rotations_keep_signs(form, &align(rots), basis)
     }
 
     /// As [`Naive::from_rotations`] but with the signs as given (only normalised): `keep_signs`.
@@ -321,12 +321,12 @@ impl Naive {
         let q: Vec<Quat> = rots.iter().map(|&x| qnormalize(x)).collect();
         assert_eq!(q.len(), basis.num_factors() + 1);
         let omegas = (1..q.len())
-            .map(|i| match frame {
+            .map(|i| match form {
                 Form::Local => qlog(q[i - 1].conj() * q[i]),
                 Form::Global => qlog(q[i] * q[i - 1].conj()),
             })
             .collect();
-        Naive { frame, q0: q[0], omegas, basis }
+        Naive { form, q0: q[0], omegas, basis }
     }
 
     /// `[q, q', q'', q''']` by the general Leibniz rule over the factors.
@@ -394,13 +394,13 @@ pub fn hermite_naive(q_a: Quat, q_b: Quat, w_a: Vec3, w_b: Vec3, times: (f64, f6
     let q_a = qnormalize(q_a);
     let q_b = qnormalize(q_b);
     let h = times.1 - times.0;
-    let (wa, wb) = match frame {
+    let (wa, wb) = match form {
         Form::Local => (w_a, w_b),
         Form::Global => (sandwich(q_a, w_a), sandwich(q_b, w_b)),
     };
     let w1 = wa * (h / 6.0);
     let w3 = wb * (h / 6.0);
-    let mut mid = match frame {
+    let mut mid = match form {
         Form::Local => qexp(-w1) * q_a.conj() * q_b * qexp(-w3),
         Form::Global => qexp(-w3) * q_b * q_a.conj() * qexp(-w1),
     };
@@ -419,7 +419,7 @@ pub fn hermite_naive(q_a: Quat, q_b: Quat, w_a: Vec3, w_b: Vec3, times: (f64, f6
         };
         w2 += axis * (rev as f64 * std::f64::consts::PI);
     }
-    Naive { frame, q0: q_a, omegas: vec![w1, w2, w3], basis: NaiveBasis::Bernstein { n: 3, t0: times.0, t1: times.1 } }
+    Naive { form, q0: q_a, omegas: vec![w1, w2, w3], basis: NaiveBasis::Bernstein { n: 3, t0: times.0, t1: times.1 } }
 }
 
 /// The uniform default's knots as documented: `τ_j = t0 + dt (j − (k−1) − e/2)`, `e = k mod 2`,
@@ -504,10 +504,10 @@ pub struct Case {
 }
 
 fn opts(form: Form) -> CurveOptions {
-    CurveOptions { form: frame, ..Default::default() }
+    CurveOptions { form, ..Default::default() }
 }
 
-pub const FRAMES: [Form; 2] = [Form::Local, Form::Global];
+pub const FORMS: [Form; 2] = [Form::Local, Form::Global];
 
 /// Non-uniform knot vectors for order `k` and `n + 1` controls: clamped, with a repeated interior
 /// knot (multiplicity `k − 1`, only for k ≥ 3), and unclamped.
@@ -550,22 +550,22 @@ pub fn knot_vectors(k: usize, n: usize, rng: &mut Rng) -> Vec<(String, Vec<f64>)
 pub fn all_cases() -> Vec<Case> {
     let mut rng = Rng::new(7);
     let mut cases = Vec::new();
-    for frame in FRAMES {
+    for form in FORMS {
         for deg in 1..=6 {
             let rots = rng.chain(deg + 1, 1.2);
             let times = (0.5, 2.0);
-            let curve = Bezier::new(&rots, times, opts(frame)).unwrap();
+            let curve = Bezier::new(&rots, times, opts(form)).unwrap();
             let basis = NaiveBasis::Bernstein { n: deg, t0: times.0, t1: times.1 };
-            let naive = Naive::from_rotations(frame, &rots, basis);
-            cases.push(Case { name: format!("bezier{deg}/{frame:?}"), curve: Box::new(curve), naive, breaks: vec![times.0, times.1] });
+            let naive = Naive::from_rotations(form, &rots, basis);
+            cases.push(Case { name: format!("bezier{deg}/{form:?}"), curve: Box::new(curve), naive, breaks: vec![times.0, times.1] });
         }
         for (rev, speed, times) in [(0, 2.0, (0.0, 1.0)), (1, 10.0, (-1.0, 0.5)), (3, 50.0, (0.2, 1.1)), (0, 50.0, (0.0, 0.3))] {
             let (qa_, qb_) = (rng.unit_quat(), rng.unit_quat());
             let (wa, wb) = (rng.unit_vec3() * speed, rng.unit_vec3() * (0.5 * speed));
-            let curve = Hermite::hermite(qa_, qb_, wa, wb, times, rev, opts(frame)).unwrap();
-            let naive = hermite_naive(qa_, qb_, wa, wb, times, rev, frame);
+            let curve = Hermite::hermite(qa_, qb_, wa, wb, times, rev, opts(form)).unwrap();
+            let naive = hermite_naive(qa_, qb_, wa, wb, times, rev, form);
             cases.push(Case {
-                name: format!("hermite rev={rev} speed={speed}/{frame:?}"),
+                name: format!("hermite rev={rev} speed={speed}/{form:?}"),
                 curve: Box::new(curve),
                 naive,
                 breaks: vec![times.0, times.1],
@@ -575,18 +575,18 @@ pub fn all_cases() -> Vec<Case> {
             let n = k + 4;
             for (kind, knots) in knot_vectors(k, n, &mut rng) {
                 let rots = rng.chain(n + 1, 1.0);
-                let curve = BSpline::new(k, &knots, &rots, opts(frame)).unwrap();
+                let curve = BSpline::new(k, &knots, &rots, opts(form)).unwrap();
                 let basis = NaiveBasis::Knots { k, knots };
                 let breaks = basis.breaks();
-                let naive = Naive::from_rotations(frame, &rots, basis);
-                cases.push(Case { name: format!("bspline k={k} {kind}/{frame:?}"), curve: Box::new(curve), naive, breaks });
+                let naive = Naive::from_rotations(form, &rots, basis);
+                cases.push(Case { name: format!("bspline k={k} {kind}/{form:?}"), curve: Box::new(curve), naive, breaks });
             }
         }
         for k in 2..=6 {
             let n = 5;
             let rots = rng.chain(n + 1, 0.9);
             let (t0, dt) = (-0.4, 0.7);
-            let curve = UniformBSpline::with_times(k, &rots, t0, dt, opts(frame)).unwrap();
+            let curve = UniformBSpline::with_times(k, &rots, t0, dt, opts(form)).unwrap();
             // Order 4: the appendix's phantoms, written here. Other orders: the phantoms the
             // curve reports (their interpolation property is tested separately).
             let ext = if k == 4 { with_cubic_phantoms(&rots) } else { curve.control_rotations() };
@@ -594,18 +594,18 @@ pub fn all_cases() -> Vec<Case> {
             let basis = NaiveBasis::Knots { k, knots };
             // for odd k the domain [t0, t0 + n dt] starts and ends mid-span
             let breaks = basis.breaks_in(t0, t0 + dt * n as f64);
-            let naive = Naive::from_rotations(frame, &ext, basis);
-            cases.push(Case { name: format!("uniform k={k}/{frame:?}"), curve: Box::new(curve), naive, breaks });
+            let naive = Naive::from_rotations(form, &ext, basis);
+            cases.push(Case { name: format!("uniform k={k}/{form:?}"), curve: Box::new(curve), naive, breaks });
         }
         {
             let times = [0.0, 0.4, 1.5, 1.7, 3.0];
             let rots = rng.chain(times.len(), 1.3);
-            let curve = PiecewiseSlerp::piecewise_slerp(&times, &rots, opts(frame)).unwrap();
+            let curve = PiecewiseSlerp::piecewise_slerp(&times, &rots, opts(form)).unwrap();
             let mut knots = vec![times[0]];
             knots.extend_from_slice(&times);
             knots.push(times[4]);
-            let naive = Naive::from_rotations(frame, &rots, NaiveBasis::Knots { k: 2, knots });
-            cases.push(Case { name: format!("slerp/{frame:?}"), curve: Box::new(curve), naive, breaks: times.to_vec() });
+            let naive = Naive::from_rotations(form, &rots, NaiveBasis::Knots { k: 2, knots });
+            cases.push(Case { name: format!("slerp/{form:?}"), curve: Box::new(curve), naive, breaks: times.to_vec() });
         }
     }
     cases
