@@ -311,6 +311,35 @@ pub fn par_kinematics_many<C: Curve + Sync + ?Sized>(
     Ok(())
 }
 
+/// One step of the rate recursion (S³ units, the [module docs](self)' formulas): the rates
+/// `(ω_j, ω'_j, ω''_j)` after factor `j` with increment `w = ω_j` (stored, fixed) and
+/// `b = [B̃_j, B̃'_j, B̃''_j, B̃'''_j]`, from the previous rates `u`, `a`, `e` *already expressed in
+/// the frame they are added in* (the engine rotates them by `E_j⁻¹`; the Jacobians work in the
+/// frame at `t`, where no rotation is needed):
+/// `ω = u + β'w`, `ω' = a + 2β'(u × w) + β''w`,
+/// `ω'' = e + 4β'(a × w) + 2β''(u × w) + 4β'²((u × w) × w) + β'''w`.
+/// Orders above `ORDER` are passed through unchanged.
+#[inline(always)]
+pub(crate) fn rate_step<const ORDER: usize>(u: Vec3, a: Vec3, e: Vec3, w: Vec3, b: [f64; 4]) -> (Vec3, Vec3, Vec3) {
+    let (b1, b2, b3) = (b[1], b[2], b[3]);
+    let (mut wd, mut wdd) = (a, e);
+    if ORDER >= 2 {
+        let uxw = u.cross(w);
+        if ORDER >= 3 {
+            wdd = e + a.cross(w) * (4.0 * b1) + uxw * (2.0 * b2) + uxw.cross(w) * (4.0 * b1 * b1) + w * b3;
+        }
+        wd = a + uxw * (2.0 * b1) + w * b2;
+    }
+    (u + w * b1, wd, wdd)
+}
+
+/// [`rate_step`] from rest (`u = a = e = 0`): `(β'w, β''w, β'''w)` up to `ORDER`, zero above.
+#[inline(always)]
+pub(crate) fn rate_start<const ORDER: usize>(w: Vec3, b: [f64; 4]) -> (Vec3, Vec3, Vec3) {
+    let z = Vec3::ZERO;
+    (w * b[1], if ORDER >= 2 { w * b[2] } else { z }, if ORDER >= 3 { w * b[3] } else { z })
+}
+
 /// A quaternion curve in cumulative form over any [`CumulativeBasis`].
 ///
 /// Stores the control rotations `q_i` (sign-aligned; for [`Form::Global`] their inverses) and
@@ -538,15 +567,8 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
             let (s, c) = crate::trig::sin_cos(th * b[0]);
             q = q * Quat::new(c, ax.x * s, ax.y * s, ax.z * s);
             if ORDER >= 1 && j == 0 {
-                // The running velocity is still zero: ω = β′w, ω′ = β″w, ω″ = β‴w.
-                let wv = ax * th;
-                w = wv * b[1];
-                if ORDER >= 2 {
-                    wd = wv * b[2];
-                }
-                if ORDER >= 3 {
-                    wdd = wv * b[3];
-                }
+                // The running velocity is still zero.
+                (w, wd, wdd) = rate_start::<ORDER>(ax * th, *b);
             } else if ORDER >= 1 {
                 // Rotation by E⁻¹ = rotation about `ax` by −2φ: with cos 2φ = 1 − 2s², sin 2φ = 2sc,
                 // v ↦ v − 2sc (ax × v) + 2s² (ax × (ax × v)).
@@ -554,20 +576,9 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
                     let x = ax.cross(v);
                     v - x * (2.0 * s * c) + ax.cross(x) * (2.0 * s * s)
                 };
-                let wv = ax * th;
-                let u = rot(w);
-                let (b1, b2, b3) = (b[1], b[2], b[3]);
-                if ORDER >= 2 {
-                    let a = rot(wd);
-                    let uxw = u.cross(wv);
-                    if ORDER >= 3 {
-                        wdd = rot(wdd) + a.cross(wv) * (4.0 * b1) + uxw * (2.0 * b2)
-                            + uxw.cross(wv) * (4.0 * b1 * b1)
-                            + wv * b3;
-                    }
-                    wd = a + uxw * (2.0 * b1) + wv * b2;
-                }
-                w = u + wv * b1;
+                let a = if ORDER >= 2 { rot(wd) } else { wd };
+                let e = if ORDER >= 3 { rot(wdd) } else { wdd };
+                (w, wd, wdd) = rate_step::<ORDER>(rot(w), a, e, ax * th, *b);
             }
         }
         (q, w, wd, wdd)

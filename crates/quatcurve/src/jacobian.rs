@@ -33,7 +33,7 @@
 
 use crate::banded::{self as m3, Mat3};
 use crate::basis::{ActiveSpan, CumulativeBasis};
-use crate::curve::{CumulativeCurve, Curve, Form};
+use crate::curve::{rate_step, CumulativeCurve, Curve, Form};
 use crate::error::{Error, Result};
 use crate::quat::{Quat, Vec3};
 
@@ -242,21 +242,15 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
             self.global_fix::<0>(first, p, Vec3::ZERO, Vec3::ZERO, out);
             return self.orientation(first, p);
         }
-        // Forward pass: the rates before each factor, in the frame at t (sums of λ'φ' terms).
+        // Forward pass: the engine's rate recursion in the frame at t (no rotation between
+        // factors), S³ units; each factor keeps the physical rates before it.
         let fs = &mut fs[..count];
         let (mut om, mut omd, mut omdd) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
         for f in fs.iter_mut() {
-            (f.u, f.v, f.w) = (om, omd, omdd);
-            let (b, phi) = (f.b, f.ax * (2.0 * f.th));
-            let uxp = om.cross(phi);
-            if ORDER >= 3 {
-                omdd += omd.cross(phi) * (2.0 * b[1]) + uxp * b[2] + uxp.cross(phi) * (b[1] * b[1]) + phi * b[3];
-            }
-            if ORDER >= 2 {
-                omd += uxp * b[1] + phi * b[2];
-            }
-            om += phi * b[1];
+            (f.u, f.v, f.w) = (om * 2.0, omd * 2.0, omdd * 2.0);
+            (om, omd, omdd) = rate_step::<ORDER>(om, omd, omdd, f.ax * f.th, f.b);
         }
+        let (om, omd) = (om * 2.0, omd * 2.0);
         // Blocks: the rates after factor j are Ω_j' = u_{j+1}; the later factors turn at
         // Δ = Ω − Ω_j' with Δ̇ = Ω̇ − Ω̇_j' + Δ × Ω_j'.
         for j in 0..count {
