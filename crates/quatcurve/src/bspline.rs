@@ -2,7 +2,7 @@
 //! default with phantom end rotations.
 
 use crate::basis::{ActiveSpan, CumulativeBasis, KnotBasis, UniformBasis};
-use crate::curve::{normalize_rotations, CumulativeCurve, CurveOptions, Form};
+use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, CurveOptions};
 use crate::error::{check_times, Error, Result};
 use crate::quat::{Quat, Vec3};
 
@@ -88,16 +88,11 @@ impl CumulativeCurve<UniformBasis> {
     pub fn with_times(order: usize, rotations: &[Quat], t0: f64, dt: f64, opts: CurveOptions) -> Result<Self> {
         let basis = UniformBasis::new(order, rotations.len(), t0, dt)?;
         let mut qs = normalize_rotations("rotations", rotations, opts.keep_signs)?;
-        if opts.form == Form::Global {
-            // Work on the local curve of the inverses; the engine inverts back.
-            qs.iter_mut().for_each(|q| *q = q.conj());
-        }
+        // Phantoms of the stored (for the global form: the inverse) curve.
+        to_stored_form(opts.form, &mut qs, &mut []);
         let ext = with_phantoms(&basis, &qs)?;
-        let ext: Vec<Quat> = match opts.form {
-            Form::Local => ext,
-            Form::Global => ext.iter().map(|q| q.conj()).collect(),
-        };
-        CumulativeCurve::from_rotations(basis, &ext, CurveOptions { keep_signs: true, ..opts })
+        let omegas = (1..ext.len()).map(|i| (ext[i - 1].conj() * ext[i]).log()).collect::<Vec<_>>();
+        Ok(CumulativeCurve::from_local_form(basis, ext, omegas.into_iter(), opts.form, opts.extrapolate))
     }
 }
 

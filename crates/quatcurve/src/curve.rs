@@ -590,19 +590,42 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         match self.form {
             Form::Local => Kinematics { q: p, omega: w * 2.0, alpha: wd * 2.0, jerk: wdd * 2.0 },
             Form::Global => {
-                // q = p⁻¹: world derivatives of q are minus the body derivatives of p.
-                let q = p.conj();
-                if ORDER == 0 {
-                    return Kinematics { q, ..Default::default() };
-                }
-                let k = Kinematics::from_world(q, w * -2.0, wd * -2.0, wdd * -2.0);
-                // Fields above the order asked for stay zero (from_world mixes Ω × Ω̇ into jerk).
-                if ORDER < 3 {
-                    return Kinematics { jerk: Vec3::ZERO, ..k };
-                }
-                k
+                let p = Kinematics { q: p, omega: w * 2.0, alpha: wd * 2.0, jerk: wdd * 2.0 };
+                inverse_kinematics::<ORDER>(&p)
             }
         }
+    }
+}
+
+/// The body kinematics of `q = p⁻¹` from those of `p` (physical units): how a [`Form::Global`]
+/// curve, stored as the local curve `p` of its inverse, reads its own. The world rates of `q`
+/// are minus the body rates of `p`, so `Ω_q = −R(p)Ω_p`, `Ω̇_q = −R(p)Ω̇_p`,
+/// `Ω̈_q = −R(p)Ω̈_p − Ω_q × Ω̇_q` ([`Kinematics::from_world`]). Fields above `ORDER` are zero.
+#[inline(always)]
+pub(crate) fn inverse_kinematics<const ORDER: usize>(p: &Kinematics) -> Kinematics {
+    let q = p.q.conj();
+    if ORDER == 0 {
+        return Kinematics { q, ..Default::default() };
+    }
+    let k = Kinematics::from_world(q, -p.omega, -p.alpha, -p.jerk);
+    // from_world mixes Ω × Ω̇ into the jerk: keep it zero below order 3
+    if ORDER < 3 {
+        return Kinematics { jerk: Vec3::ZERO, ..k };
+    }
+    k
+}
+
+/// Constructor inputs in the stored form: nothing changes for [`Form::Local`]; for
+/// [`Form::Global`] the curve is stored as the local curve of the inverse keys, so each key
+/// `q_i ← q_i⁻¹` and its body rate `Ω_i ← −R(q_i) Ω_i` (the inverse's body rate; `rates[i]` belongs
+/// to `keys[i]`, `rates` may be shorter or empty). Every constructor that takes keys (and rates)
+/// in the user's form calls this once.
+pub(crate) fn to_stored_form(form: Form, keys: &mut [Quat], rates: &mut [Vec3]) {
+    if form == Form::Global {
+        for (q, w) in keys.iter().zip(rates.iter_mut()) {
+            *w = -q.rotate(*w);
+        }
+        keys.iter_mut().for_each(|q| *q = q.conj());
     }
 }
 

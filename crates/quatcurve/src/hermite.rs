@@ -2,7 +2,7 @@
 
 use crate::basis::BernsteinBasis;
 use crate::bezier::Bezier;
-use crate::curve::{normalize_rotations, CumulativeCurve, CurveOptions, Form};
+use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, CurveOptions, Form};
 use crate::error::{Error, Result};
 use crate::quat::{Quat, Vec3};
 use core::f64::consts::PI;
@@ -54,10 +54,9 @@ impl CumulativeCurve<BernsteinBasis> {
         }
         // Global: the curve is the inverse of the local curve through q⁻¹ with body rates −R(q)Ω,
         // whose local form is what is stored.
-        let (qa, qb, wa, wb) = match opts.form {
-            Form::Local => (q_a, q_b, omega_a, omega_b),
-            Form::Global => (q_a.conj(), q_b.conj(), -q_a.rotate(omega_a), -q_b.rotate(omega_b)),
-        };
+        let (mut keys, mut rates) = ([q_a, q_b], [omega_a, omega_b]);
+        to_stored_form(opts.form, &mut keys, &mut rates);
+        let ([qa, qb], [wa, wb]) = (keys, rates);
         let [w1, mut w2, w3] = hermite_increments(qa, qb, wa, wb, times.1 - times.0, opts.keep_signs);
         if revolutions != 0 {
             let th = w2.norm();

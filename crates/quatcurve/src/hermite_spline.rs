@@ -1,7 +1,7 @@
 //! Piecewise cubic Hermite quaternion splines through keyframes (C¹).
 
 use crate::basis::PiecewiseHermiteBasis;
-use crate::curve::{normalize_rotations, CumulativeCurve, CurveOptions, Form};
+use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, CurveOptions};
 use crate::error::{Error, Result};
 use crate::hermite::hermite_increments;
 use crate::position::three_point_rates;
@@ -30,7 +30,7 @@ impl CumulativeCurve<PiecewiseHermiteBasis> {
     /// On `[t_i, t_{i+1}]`, `h = t_{i+1} − t_i`: `ω_1 = Ω_i h/6`, `ω_3 = Ω_{i+1} h/6`,
     /// `ω_2 = log(exp(ω_1)⁻¹ q_i⁻¹ q_{i+1} exp(ω_3)⁻¹)` (S³ units, short way unless
     /// `opts.keep_signs`). The curve passes through every keyframe with the given body rate on
-    /// both sides (C¹). With [`Form::Global`] the product is mirrored (built as the inverse of the
+    /// both sides (C¹). With [`Form::Global`](crate::Form::Global) the product is mirrored (built as the inverse of the
     /// local spline of the inverse keyframes); rates are body rates either way.
     ///
     /// ```
@@ -54,7 +54,6 @@ impl CumulativeCurve<PiecewiseHermiteBasis> {
             return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: times.len() });
         }
         let mut keys = normalize_rotations("rotations", rotations, opts.keep_signs)?;
-        let global = opts.form == Form::Global;
         let mut rates = match angular_velocities {
             Some(w) => {
                 if w.len() != times.len() {
@@ -67,14 +66,7 @@ impl CumulativeCurve<PiecewiseHermiteBasis> {
             }
             None => Vec::new(),
         };
-        if global {
-            // Global curve of {q_i} = inverse of the local curve of {q_i⁻¹}; body rate of the
-            // inverse is −R(q)Ω.
-            for (q, w) in keys.iter_mut().zip(rates.iter_mut()) {
-                *w = -q.rotate(*w);
-            }
-            keys.iter_mut().for_each(|q| *q = q.conj());
-        }
+        to_stored_form(opts.form, &mut keys, &mut rates);
         if angular_velocities.is_none() {
             rates = catmull_rom_velocities(times, &keys);
         }

@@ -33,7 +33,7 @@
 
 use crate::banded::{self as m3, Mat3};
 use crate::basis::{ActiveSpan, CumulativeBasis};
-use crate::curve::{rate_step, CumulativeCurve, Curve, Form};
+use crate::curve::{inverse_kinematics, rate_step, CumulativeCurve, Curve, Form, Kinematics};
 use crate::error::{Error, Result};
 use crate::quat::{Quat, Vec3};
 
@@ -276,9 +276,10 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         let (controls, _, _) = self.raw_parts();
         // q = p⁻¹, controls stored as c_i = q_i⁻¹: δ_c = −R(c_i)ᵀ δ, θ_q = −R(p) θ_p,
         // Ω_q = −R(p) Ω_p, and R(q)ᵀ in Ω_q = R(q)ᵀ Ω_w rotates with θ_q.
-        let mm = p_rot_of(controls[first - 1], p);
-        let om_q = m3::mat_vec(&mm, om) * -1.0;
-        let omd_q = m3::mat_vec(&mm, omd) * -1.0;
+        let full = controls[first - 1] * p;
+        let mm = full.to_rotation_matrix();
+        let k = inverse_kinematics::<2>(&Kinematics { q: full, omega: om, alpha: omd, jerk: Vec3::ZERO });
+        let (om_q, omd_q) = (k.omega, k.alpha);
         for (a, blk) in out.blocks.iter_mut().enumerate() {
             let ct = m3::transpose(&controls[first - 1 + a].to_rotation_matrix());
             let jt = m3::mul(&m3::mul(&mm, &blk[0]), &ct);
@@ -425,15 +426,10 @@ fn reset_blocks<const ORDER: usize>(out: &mut Jacobian, first: usize, count: usi
     }
 }
 
-/// `R(p)` of the full local product `c_{first−1} · Π` (the global curve's `R(q)ᵀ`).
-fn p_rot_of(prefix: Quat, active: Quat) -> Mat3 {
-    (prefix * active).to_rotation_matrix()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{BSpline, Bezier, CurveOptions, Hermite, Kinematics, UniformBSpline};
+    use crate::{BSpline, Bezier, CurveOptions, Hermite, UniformBSpline};
 
     fn rots(n: usize, step: f64) -> Vec<Quat> {
         let mut q = Quat::IDENTITY;
