@@ -521,17 +521,8 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     /// The local-form product and its body derivatives in S³ units (ω, ω', ω'').
     #[inline(always)]
     fn local_product<const ORDER: usize>(&self, t: f64, hint: &mut usize) -> (Quat, Vec3, Vec3, Vec3) {
-        // A scratch row per active factor: on the stack, sized to the basis (the zeroing shows
-        // up in profiles otherwise); on the heap only beyond 16 active factors. The tiers of
-        // `basis::with_scratch`, written out: through its closure the batch loops ran ~10% slower.
-        let m = self.basis.max_active();
-        if m <= 4 {
-            self.local_product_in::<ORDER>(t, hint, &mut [[0.0f64; 4]; 4])
-        } else if m <= 16 {
-            self.local_product_in::<ORDER>(t, hint, &mut [[0.0f64; 4]; 16])
-        } else {
-            self.local_product_in::<ORDER>(t, hint, &mut vec![[0.0f64; 4]; m])
-        }
+        // A scratch row per active factor (the tiers of `basis::with_scratch`).
+        crate::basis::with_scratch(self.basis.max_active(), |buf| self.local_product_in::<ORDER>(t, hint, buf))
     }
 
     #[inline(always)]

@@ -32,7 +32,7 @@
 //! once the output has been sized.
 
 use crate::banded::{self as m3, Mat3};
-use crate::basis::{ActiveSpan, CumulativeBasis};
+use crate::basis::{with_scratch, with_scratch_and, ActiveSpan, CumulativeBasis};
 use crate::curve::{inverse_kinematics, rate_step, CumulativeCurve, Curve, Form, Kinematics};
 use crate::error::{Error, Result};
 use crate::quat::{Quat, Vec3};
@@ -173,16 +173,11 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     /// `q(t)`, which comes with it.
     pub(crate) fn jacobian_in<const ORDER: usize>(&self, t: f64, hint: &mut usize, out: &mut Jacobian) -> Quat {
         let m = self.basis().max_active();
-        if ORDER == 0 && m <= 16 {
+        if ORDER == 0 {
             // orientation only: no factor scratch
-            self.jacobian_scratch::<0>(t, hint, out, &mut [], &mut [[0.0; 4]; 16])
-        } else if m <= 4 {
-            self.jacobian_scratch::<ORDER>(t, hint, out, &mut [Factor::default(); 4], &mut [[0.0; 4]; 4])
-        } else if m <= 16 {
-            self.jacobian_scratch::<ORDER>(t, hint, out, &mut [Factor::default(); 16], &mut [[0.0; 4]; 16])
-        } else {
-            self.jacobian_scratch::<ORDER>(t, hint, out, &mut vec![Factor::default(); m], &mut vec![[0.0; 4]; m])
+            return with_scratch(m, |buf| self.jacobian_scratch::<0>(t, hint, out, &mut [], buf));
         }
+        with_scratch_and(m, Factor::default(), |buf, fs| self.jacobian_scratch::<ORDER>(t, hint, out, fs, buf))
     }
 
     /// The orientation from the local product `p` of the active factors after `first − 1`.

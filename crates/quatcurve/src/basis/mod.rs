@@ -63,15 +63,22 @@ pub use piecewise_hermite::PiecewiseHermiteBasis;
 
 /// Runs `f` with a zeroed scratch of at least `m` basis rows `[B̃, dB̃/dt, d²B̃/dt², d³B̃/dt³]`:
 /// on the stack, sized to the basis (4 or 16 rows: the zeroing shows up in profiles otherwise),
-/// on the heap only beyond 16.
+/// on the heap only beyond 16. The one home of these tiers (see [`with_scratch_and`]).
 #[inline(always)]
 pub(crate) fn with_scratch<R>(m: usize, f: impl FnOnce(&mut [[f64; 4]]) -> R) -> R {
+    with_scratch_and(m, (), |rows, _| f(rows))
+}
+
+/// [`with_scratch`] with a second scratch of as many copies of `fill` (per-factor state such as
+/// the Jacobians'), in the same tiers.
+#[inline(always)]
+pub(crate) fn with_scratch_and<T: Copy, R>(m: usize, fill: T, f: impl FnOnce(&mut [[f64; 4]], &mut [T]) -> R) -> R {
     if m <= 4 {
-        f(&mut [[0.0f64; 4]; 4])
+        f(&mut [[0.0f64; 4]; 4], &mut [fill; 4])
     } else if m <= 16 {
-        f(&mut [[0.0f64; 4]; 16])
+        f(&mut [[0.0f64; 4]; 16], &mut [fill; 16])
     } else {
-        f(&mut vec![[0.0f64; 4]; m])
+        f(&mut vec![[0.0f64; 4]; m], &mut vec![fill; m])
     }
 }
 
