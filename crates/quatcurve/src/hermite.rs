@@ -70,9 +70,8 @@ impl CumulativeCurve<BernsteinBasis> {
             };
             w2 += axis * (revolutions as f64 * PI);
         }
-        let c1 = qa * Quat::exp(w1);
-        let c2 = c1 * Quat::exp(w2);
-        let controls = vec![qa, c1, c2, c2 * Quat::exp(w3)];
+        let [c1, c2, c3] = hermite_controls(qa, [w1, w2, w3]);
+        let controls = vec![qa, c1, c2, c3];
         Ok(CumulativeCurve::from_local_form(basis, controls, [w1, w2, w3].into_iter(), opts.form, opts.extrapolate))
     }
 }
@@ -88,4 +87,12 @@ pub(crate) fn hermite_increments(q_a: Quat, q_b: Quat, w_a: Vec3, w_b: Vec3, h: 
         mid = -mid;
     }
     [w1, mid.log(), w3]
+}
+
+/// The control rotations after `q_a` of a segment with increments `ws` (local form):
+/// `c_1 = q_a exp(ω_1)`, `c_2 = c_1 exp(ω_2)`, `c_3 = c_2 exp(ω_3)`.
+pub(crate) fn hermite_controls(q_a: Quat, ws: [Vec3; 3]) -> [Quat; 3] {
+    let c1 = q_a * Quat::exp(ws[0]);
+    let c2 = c1 * Quat::exp(ws[1]);
+    [c1, c2, c2 * Quat::exp(ws[2])]
 }

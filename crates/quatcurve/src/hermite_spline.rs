@@ -3,7 +3,7 @@
 use crate::basis::PiecewiseHermiteBasis;
 use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, CurveOptions};
 use crate::error::{Error, Result};
-use crate::hermite::hermite_increments;
+use crate::hermite::{hermite_controls, hermite_increments};
 use crate::position::three_point_rates;
 use crate::quat::{Quat, Vec3};
 
@@ -77,15 +77,12 @@ impl CumulativeCurve<PiecewiseHermiteBasis> {
         for i in 0..m {
             let qb = keys[i + 1];
             let h = times[i + 1] - times[i];
-            let [w1, w2, w3] = hermite_increments(keys[i], qb, rates[i], rates[i + 1], h, opts.keep_signs);
+            let ws = hermite_increments(keys[i], qb, rates[i], rates[i + 1], h, opts.keep_signs);
             // Controls exact at keyframes (sign carried along so the product stays continuous).
-            let c0 = controls[3 * i];
-            let c1 = c0 * Quat::exp(w1);
-            let c2 = c1 * Quat::exp(w2);
-            let end = c2 * Quat::exp(w3);
+            let [c1, c2, end] = hermite_controls(controls[3 * i], ws);
             let c3 = if end.dot(qb) < 0.0 { -qb } else { qb };
             controls.extend([c1, c2, c3]);
-            omegas.extend([w1, w2, w3]);
+            omegas.extend(ws);
         }
         // (for the global frame: the local form of the inverse curve, which is how it is stored)
         Ok(CumulativeCurve::from_local_form(basis, controls, omegas.into_iter(), opts.form, opts.extrapolate))
