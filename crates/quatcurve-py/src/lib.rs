@@ -35,7 +35,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use quatcurve::{
     BSpline, Bezier, Curve, CurveJacobian, CurveOptions, EndCondition, Error, Extrapolate, FitKnots, FitOptions,
-    Form, Hermite, HermiteSpline, InterpolateOptions, Jacobian, Kinematics, PiecewiseSlerp, Quat, UniformBSpline,
+    Form, HermiteSpline, InterpolateOptions, Jacobian, Kinematics, Quat, UniformBSpline,
     Vec3,
 };
 
@@ -426,7 +426,7 @@ fn hermite(
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeCurve> {
-    let c = Hermite::hermite(
+    let c = Bezier::hermite(
         quat1(&q_a, "q_a")?,
         quat1(&q_b, "q_b")?,
         vec3(&omega_a, "omega_a")?,
@@ -486,7 +486,7 @@ fn piecewise_slerp(
 ) -> PyResult<NativeCurve> {
     let q = quats(&rotations, "rotations")?;
     let ts = self::times(&times);
-    let c = PiecewiseSlerp::piecewise_slerp(&ts, &q, options(frame, extrapolate, keep_signs)?).map_err(err)?;
+    let c = BSpline::piecewise_slerp(&ts, &q, options(frame, extrapolate, keep_signs)?).map_err(err)?;
     Ok(NativeCurve::cumulative(c, "piecewise_slerp"))
 }
 

@@ -2,7 +2,7 @@
 //! Run `cargo bench -p quatcurve`; per-point time = reported time / 1e6.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
-use quatcurve::{Bezier, Curve, Hermite, Kinematics, Quat, UniformBSpline, Vec3};
+use quatcurve::{Bezier, Curve, Kinematics, Quat, UniformBSpline, Vec3};
 use std::hint::black_box;
 
 const POINTS: usize = 1_000_000;
@@ -56,7 +56,7 @@ fn benches(c: &mut Criterion) {
     bench_curve(c, "uniform_cubic_bspline_1000", &uniform);
     let bez = Bezier::new(&q[..4], (0.0, 1.0), Default::default()).unwrap();
     bench_curve(c, "bezier_cubic", &bez);
-    let her = Hermite::hermite(q[0], q[1], Vec3::new(1.0, 2.0, 3.0), Vec3::new(-2.0, 0.5, 1.0), (0.0, 1.0), 1, Default::default()).unwrap();
+    let her = Bezier::hermite(q[0], q[1], Vec3::new(1.0, 2.0, 3.0), Vec3::new(-2.0, 0.5, 1.0), (0.0, 1.0), 1, Default::default()).unwrap();
     bench_curve(c, "hermite", &her);
 }
 

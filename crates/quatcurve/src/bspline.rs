@@ -12,9 +12,6 @@ pub type BSpline = CumulativeCurve<KnotBasis>;
 /// The uniform B-spline with phantom end rotations (the paper's appendix for `k = 4`).
 pub type UniformBSpline = CumulativeCurve<UniformBasis>;
 
-/// Piecewise slerp through timed keyframes: the order-2 B-spline (paper §4.1, α_i fixed).
-pub type PiecewiseSlerp = BSpline;
-
 impl CumulativeCurve<KnotBasis> {
     /// The B-spline quaternion curve of order `k` (degree `k − 1`) with control rotations
     /// `q_0 .. q_n` and knots `t_0 ≤ … ≤ t_{n+k}`; domain `[t_{k−1}, t_{n+1}]`. C^{k−2} wherever
@@ -35,12 +32,14 @@ impl CumulativeCurve<KnotBasis> {
     }
 
     /// Piecewise slerp through `rotations[i]` at `times[i]` (strictly increasing, at least two):
-    /// on `[t_{i−1}, t_i]`, `q(t) = q_{i−1} exp(ω_i (t − t_{i−1})/(t_i − t_{i−1}))`.
+    /// on `[t_{i−1}, t_i]`, `q(t) = q_{i−1} exp(ω_i (t − t_{i−1})/(t_i − t_{i−1}))`. This *is* the
+    /// order-2 B-spline (paper §4.1, α_i fixed) on the knots `t_0, t_0, …, t_n, t_n`, so it returns
+    /// a [`BSpline`] (no separate type: every method of the B-spline applies).
     ///
     /// ```
-    /// use quatcurve::{PiecewiseSlerp, Curve, Quat, Vec3};
+    /// use quatcurve::{BSpline, Curve, Quat, Vec3};
     /// let q = [Quat::IDENTITY, Quat::from_rotation_vector(Vec3::new(1.0, 0.0, 0.0))];
-    /// let c = PiecewiseSlerp::piecewise_slerp(&[0.0, 2.0], &q, Default::default()).unwrap();
+    /// let c = BSpline::piecewise_slerp(&[0.0, 2.0], &q, Default::default()).unwrap();
     /// let k = c.kinematics(0.5, 1).unwrap();
     /// assert!((k.omega - Vec3::new(0.5, 0.0, 0.0)).norm() < 1e-14);
     /// ```

@@ -3,13 +3,13 @@
 use crate::basis::PiecewiseHermiteBasis;
 use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, CurveOptions};
 use crate::error::{Error, Result};
-use crate::hermite::{hermite_controls, hermite_increments};
+use crate::bezier::{hermite_controls, hermite_increments};
 use crate::position::three_point_rates;
 use crate::quat::{Quat, Vec3};
 
 /// A C¹ quaternion curve through keyframes with given (or estimated) body angular velocities:
 /// on each keyframe interval the cumulative cubic Hermite curve of paper §5.2 (see
-/// [`crate::Hermite::hermite`]), all over one [`PiecewiseHermiteBasis`] and the one engine.
+/// [`crate::Bezier::hermite`]), all over one [`PiecewiseHermiteBasis`] and the one engine.
 pub type HermiteSpline = CumulativeCurve<PiecewiseHermiteBasis>;
 
 /// Catmull-Rom-like estimate of the body angular velocity at every keyframe (physical, rad/s):

@@ -424,7 +424,7 @@ fn reset_blocks<const ORDER: usize>(out: &mut Jacobian, first: usize, count: usi
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{BSpline, Bezier, CurveOptions, Hermite, UniformBSpline};
+    use crate::{BSpline, Bezier, CurveOptions, UniformBSpline};
 
     fn rots(n: usize, step: f64) -> Vec<Quat> {
         let mut q = Quat::IDENTITY;
@@ -559,7 +559,7 @@ mod tests {
         let u = UniformBSpline::new(4, &qs, Default::default()).unwrap();
         let full = u.control_rotations();
         check(u.basis().clone(), &full, Default::default(), &[0.5, 2.5, 4.1], 2);
-        let _ = (BSpline::new, Hermite::hermite);
+        let _ = (BSpline::new, Bezier::hermite);
     }
 
     #[test]

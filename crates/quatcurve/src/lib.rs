@@ -24,10 +24,10 @@
 //! assert!((k.q.norm() - 1.0).abs() < 1e-15);
 //! ```
 //!
-//! ## Hermite (end rotations, end angular velocities, extra turns)
+//! ## Hermite segment (end rotations, end angular velocities, extra turns): a cubic Bézier
 //! ```
-//! use quatcurve::{Hermite, Curve, Quat, Vec3};
-//! let c = Hermite::hermite(Quat::IDENTITY, Quat::IDENTITY, Vec3::new(0.0, 0.0, 30.0),
+//! use quatcurve::{Bezier, Curve, Quat, Vec3};
+//! let c = Bezier::hermite(Quat::IDENTITY, Quat::IDENTITY, Vec3::new(0.0, 0.0, 30.0),
 //!     Vec3::new(0.0, 0.0, 30.0), (0.0, 1.0), 4, Default::default()).unwrap();
 //! assert!((c.kinematics(1.0, 1).unwrap().omega.z - 30.0).abs() < 1e-10);
 //! ```
@@ -46,11 +46,11 @@
 //! assert_eq!(general.domain(), (0.0, 6.0));
 //! ```
 //!
-//! ## Piecewise slerp
+//! ## Piecewise slerp: the order-2 B-spline
 //! ```
-//! use quatcurve::{PiecewiseSlerp, Curve, Quat, Vec3};
+//! use quatcurve::{BSpline, Curve, Quat, Vec3};
 //! let q = [Quat::IDENTITY, Quat::from_rotation_vector(Vec3::new(0.0, 0.0, 1.0)), Quat::IDENTITY];
-//! let c = PiecewiseSlerp::piecewise_slerp(&[0.0, 1.0, 3.0], &q, Default::default()).unwrap();
+//! let c = BSpline::piecewise_slerp(&[0.0, 1.0, 3.0], &q, Default::default()).unwrap();
 //! assert!((c.kinematics(2.0, 1).unwrap().omega.z + 0.5).abs() < 1e-14);
 //! ```
 //!
@@ -73,7 +73,6 @@ pub mod curve;
 pub mod dynamics;
 pub mod error;
 pub mod fit;
-pub mod hermite;
 pub mod hermite_spline;
 pub mod interpolate;
 pub mod jacobian;
@@ -86,13 +85,12 @@ mod trig;
 
 pub use basis::{dense_cumulative_values, ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, PiecewiseHermiteBasis, UniformBasis};
 pub use bezier::Bezier;
-pub use bspline::{BSpline, PiecewiseSlerp, UniformBSpline};
+pub use bspline::{BSpline, UniformBSpline};
 pub use curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extrapolate, Form, Kinematics};
 #[cfg(feature = "rayon")]
 pub use curve::{par_eval_many, par_kinematics_many};
 pub use error::{Error, Result};
 pub use fit::{FitKnots, FitOptions, FitReport};
-pub use hermite::Hermite;
 pub use hermite_spline::{catmull_rom_velocities, HermiteSpline};
 pub use banded::Mat3;
 pub use interpolate::{EndCondition, InterpolateOptions, SolveReport};

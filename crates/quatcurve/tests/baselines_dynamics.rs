@@ -3,7 +3,7 @@
 
 use quatcurve::baselines::{SchlagBSpline, ShoemakeSpline, SlerpBezier, Squad};
 use quatcurve::dynamics::{self, Inertia, QuadratureOptions};
-use quatcurve::{Bezier, Curve, Hermite, Kinematics, PiecewiseSlerp, Quat, UniformBSpline, Vec3};
+use quatcurve::{BSpline, Bezier, Curve, Kinematics, Quat, UniformBSpline, Vec3};
 
 // ---------- naive quaternion algebra on [w, x, y, z] arrays (independent of the crate) ----------
 type Q = [f64; 4];
@@ -309,7 +309,7 @@ fn continuity_verdicts() {
     assert_eq!(dynamics::joint_jumps_at(&sq, &times[1..6]).unwrap(), dynamics::joint_jumps(&sq));
     assert!(dynamics::joint_jumps_at(&sq, &[0.0]).unwrap_err().to_string().contains("at[0]"));
     // piecewise slerp jumps in velocity already
-    let ps = PiecewiseSlerp::piecewise_slerp(&times, &q, Default::default()).unwrap();
+    let ps = BSpline::piecewise_slerp(&times, &q, Default::default()).unwrap();
     assert!(max_rel_jumps(&ps).0 > 1e-2);
 }
 
@@ -319,12 +319,12 @@ fn continuity_verdicts() {
 fn constant_rate_rotation_has_zero_energy() {
     let o = QuadratureOptions::default();
     let q = [Quat::IDENTITY, Quat::from_rotation_vector(Vec3::new(0.3, -0.2, 0.9))];
-    let c = PiecewiseSlerp::piecewise_slerp(&[0.0, 2.0], &q, Default::default()).unwrap();
+    let c = BSpline::piecewise_slerp(&[0.0, 2.0], &q, Default::default()).unwrap();
     assert!(dynamics::acceleration_energy(&c, &o).unwrap().value < 1e-25);
     // nine whole turns about z at 18π rad/s: a Hermite with 3 extra revolutions whose three
     // increments are equal (ω_1 = ω_3 = 18π/6 = 3π in S³, ω_2 = 0 + 3π), i.e. a constant rate
     let w = Vec3::new(0.0, 0.0, 18.0 * core::f64::consts::PI);
-    let h = Hermite::hermite(Quat::IDENTITY, Quat::IDENTITY, w, w, (0.0, 1.0), 3, Default::default()).unwrap();
+    let h = Bezier::hermite(Quat::IDENTITY, Quat::IDENTITY, w, w, (0.0, 1.0), 3, Default::default()).unwrap();
     let e = dynamics::acceleration_energy(&h, &o).unwrap().value;
     assert!(e < 1e-20, "{e}");
     // ... while a torque-free spin about a principal axis needs no torque either

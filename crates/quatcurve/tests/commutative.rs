@@ -7,7 +7,7 @@
 
 mod common;
 use common::*;
-use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Form, Hermite, PiecewiseSlerp, Quat, Vec3};
+use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Form, Quat, Vec3};
 
 fn opts(form: Form) -> CurveOptions {
     CurveOptions { form, ..Default::default() }
@@ -135,7 +135,7 @@ fn single_axis_hermite_is_exp_of_the_scalar_cubic_hermite() {
                 // short-way reduction and the revolutions go the positive way
                 let step = rng.range(0.4, 2.0);
                 let (wa, wb) = (rng.range(-0.2, 0.5), rng.range(-0.2, 0.5));
-                let c = Hermite::hermite(about(axis, th_a), about(axis, th_a + step), axis * wa, axis * wb, (t0, t1), rev, opts(form))
+                let c = Bezier::hermite(about(axis, th_a), about(axis, th_a + step), axis * wa, axis * wb, (t0, t1), rev, opts(form))
                     .unwrap();
                 let th_b = th_a + step + 2.0 * PI * rev as f64;
                 for i in 0..=12 {
@@ -164,7 +164,7 @@ fn piecewise_slerp_closed_form() {
         let times = [-1.0, -0.2, 0.0, 1.3, 4.0, 4.1];
         let rots = rng.chain(times.len(), 1.4);
         let al = align(&rots);
-        let c = PiecewiseSlerp::piecewise_slerp(&times, &rots, opts(form)).unwrap();
+        let c = BSpline::piecewise_slerp(&times, &rots, opts(form)).unwrap();
         for i in 1..times.len() {
             let (ta, tb) = (times[i - 1], times[i]);
             for f in [0.0, 0.25, 0.5, 0.999, 1.0] {

@@ -98,7 +98,7 @@ fn the_plain_reference_is_consistent_with_its_own_finite_differences() {
 /// long way (|ω_i| > π/2); the product rule with unaligned increments agrees.
 #[test]
 fn keep_signs_uses_the_given_signs() {
-    use quatcurve::{BSpline, Bezier, CurveOptions, PiecewiseSlerp};
+    use quatcurve::{BSpline, Bezier, CurveOptions};
     let mut rng = Rng::new(71);
     for form in FORMS {
         let o = CurveOptions { form, keep_signs: true, ..Default::default() };
@@ -108,7 +108,7 @@ fn keep_signs_uses_the_given_signs() {
         let knots: Vec<f64> = (0..10).map(|i| 0.5 * i as f64).collect();
         let bsp = BSpline::new(4, &knots, &rots, o).unwrap();
         let times: Vec<f64> = (0..6).map(|i| i as f64 * 0.3).collect();
-        let sl = PiecewiseSlerp::piecewise_slerp(&times, &rots, o).unwrap();
+        let sl = BSpline::piecewise_slerp(&times, &rots, o).unwrap();
         assert!(bez.increments().iter().any(|w| w.norm() > std::f64::consts::FRAC_PI_2), "no long step");
         let mut kn_s = vec![0.0];
         kn_s.extend_from_slice(&times);

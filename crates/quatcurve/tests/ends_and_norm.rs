@@ -3,7 +3,7 @@
 
 mod common;
 use common::*;
-use quatcurve::{Bezier, Curve, CurveOptions, Form, Hermite, Quat, Vec3};
+use quatcurve::{Bezier, Curve, CurveOptions, Form, Quat, Vec3};
 
 #[test]
 fn unit_norm_everywhere() {
@@ -40,8 +40,8 @@ fn bezier_starts_at_q0_and_ends_at_qn() {
     }
 }
 
-fn hermite(q_a: Quat, q_b: Quat, w_a: Vec3, w_b: Vec3, times: (f64, f64), rev: i32, form: Form) -> Hermite {
-    Hermite::hermite(q_a, q_b, w_a, w_b, times, rev, CurveOptions { form, ..Default::default() }).unwrap()
+fn hermite(q_a: Quat, q_b: Quat, w_a: Vec3, w_b: Vec3, times: (f64, f64), rev: i32, form: Form) -> Bezier {
+    Bezier::hermite(q_a, q_b, w_a, w_b, times, rev, CurveOptions { form, ..Default::default() }).unwrap()
 }
 
 #[test]

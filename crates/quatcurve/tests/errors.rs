@@ -1,7 +1,7 @@
 //! Each bad input returns its named error, with the argument name and the first bad index, and
 //! the message says so.
 
-use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Error, Form, Hermite, PiecewiseSlerp, Quat, UniformBSpline, Vec3};
+use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Error, Form, Quat, UniformBSpline, Vec3};
 
 fn q(a: f64) -> Quat {
     Quat::from_rotation_vector(Vec3::new(0.0, a, 0.1))
@@ -24,7 +24,7 @@ fn all_constructors(r: &[Quat], form: Form) -> Vec<(&'static str, Result<(), Err
         ("bspline", BSpline::new(3, &knots(n + 3), r, o).map(|_| ())),
         ("uniform", UniformBSpline::new(4, r, o).map(|_| ())),
         ("uniform5", UniformBSpline::with_times(5, r, 0.0, 0.5, o).map(|_| ())),
-        ("slerp", PiecewiseSlerp::piecewise_slerp(&knots(n), r, o).map(|_| ())),
+        ("slerp", BSpline::piecewise_slerp(&knots(n), r, o).map(|_| ())),
     ]
 }
 
@@ -111,7 +111,7 @@ fn too_few_control_rotations() {
         let r = rots(n);
         assert_eq!(Bezier::new(&r, (0.0, 1.0), o).unwrap_err(), Error::TooFew { arg: "rotations", got: n, need: 2 });
         assert_eq!(UniformBSpline::new(4, &r, o).unwrap_err(), Error::TooFew { arg: "rotations", got: n, need: 2 });
-        assert_eq!(PiecewiseSlerp::piecewise_slerp(&knots(n), &r, o).unwrap_err(), Error::TooFew { arg: "times", got: n, need: 2 });
+        assert_eq!(BSpline::piecewise_slerp(&knots(n), &r, o).unwrap_err(), Error::TooFew { arg: "times", got: n, need: 2 });
     }
     for k in 2..=6 {
         let r = rots(k - 1);
@@ -206,22 +206,22 @@ fn bad_time_intervals() {
     assert_eq!(Bezier::new(&r, (0.0, f64::INFINITY), o).unwrap_err(), Error::NonFinite { arg: "times", index: 1 });
     let (a, b) = (r[0], r[3]);
     let w = Vec3::new(1.0, 0.0, 0.0);
-    assert_eq!(Hermite::hermite(a, b, w, w, (0.0, 0.0), 0, o).unwrap_err(), Error::NotIncreasing { arg: "times", index: 1, strict: true });
+    assert_eq!(Bezier::hermite(a, b, w, w, (0.0, 0.0), 0, o).unwrap_err(), Error::NotIncreasing { arg: "times", index: 1, strict: true });
     // piecewise slerp: strictly increasing keyframe times, one per rotation
     assert_eq!(
-        PiecewiseSlerp::piecewise_slerp(&[0.0, 1.0, 1.0, 2.0], &r, o).unwrap_err(),
+        BSpline::piecewise_slerp(&[0.0, 1.0, 1.0, 2.0], &r, o).unwrap_err(),
         Error::NotIncreasing { arg: "times", index: 2, strict: true }
     );
     assert_eq!(
-        PiecewiseSlerp::piecewise_slerp(&[0.0, 1.0, 0.5, 2.0], &r, o).unwrap_err(),
+        BSpline::piecewise_slerp(&[0.0, 1.0, 0.5, 2.0], &r, o).unwrap_err(),
         Error::NotIncreasing { arg: "times", index: 2, strict: true }
     );
     assert_eq!(
-        PiecewiseSlerp::piecewise_slerp(&[0.0, 1.0, f64::NAN, 2.0], &r, o).unwrap_err(),
+        BSpline::piecewise_slerp(&[0.0, 1.0, f64::NAN, 2.0], &r, o).unwrap_err(),
         Error::NonFinite { arg: "times", index: 2 }
     );
     assert_eq!(
-        PiecewiseSlerp::piecewise_slerp(&[0.0, 1.0, 2.0], &r, o).unwrap_err(),
+        BSpline::piecewise_slerp(&[0.0, 1.0, 2.0], &r, o).unwrap_err(),
         Error::WrongCount { arg: "rotations", got: 4, expected: 3 }
     );
     // uniform spacing
@@ -242,12 +242,12 @@ fn hermite_bad_inputs_are_named() {
     let bad_q = Quat::new(f64::NAN, 0.0, 0.0, 1.0);
     for form in [Form::Local, Form::Global] {
         let o = CurveOptions { form, ..o };
-        assert_eq!(Hermite::hermite(bad_q, b, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::NonFinite { arg: "q_a", index: 0 });
-        assert_eq!(Hermite::hermite(a, bad_q, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::NonFinite { arg: "q_b", index: 0 });
-        assert_eq!(Hermite::hermite(zero, b, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::ZeroQuaternion { arg: "q_a", index: 0 });
-        assert_eq!(Hermite::hermite(a, zero, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::ZeroQuaternion { arg: "q_b", index: 0 });
-        assert_eq!(Hermite::hermite(a, b, nan, w, (0.0, 1.0), 0, o).unwrap_err(), Error::NonFinite { arg: "omega_a", index: 0 });
-        assert_eq!(Hermite::hermite(a, b, w, inf, (0.0, 1.0), 0, o).unwrap_err(), Error::NonFinite { arg: "omega_b", index: 0 });
+        assert_eq!(Bezier::hermite(bad_q, b, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::NonFinite { arg: "q_a", index: 0 });
+        assert_eq!(Bezier::hermite(a, bad_q, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::NonFinite { arg: "q_b", index: 0 });
+        assert_eq!(Bezier::hermite(zero, b, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::ZeroQuaternion { arg: "q_a", index: 0 });
+        assert_eq!(Bezier::hermite(a, zero, w, w, (0.0, 1.0), 0, o).unwrap_err(), Error::ZeroQuaternion { arg: "q_b", index: 0 });
+        assert_eq!(Bezier::hermite(a, b, nan, w, (0.0, 1.0), 0, o).unwrap_err(), Error::NonFinite { arg: "omega_a", index: 0 });
+        assert_eq!(Bezier::hermite(a, b, w, inf, (0.0, 1.0), 0, o).unwrap_err(), Error::NonFinite { arg: "omega_b", index: 0 });
     }
 }
 

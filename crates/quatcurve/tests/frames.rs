@@ -5,7 +5,7 @@
 
 mod common;
 use common::*;
-use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Form, PiecewiseSlerp, Quat, UniformBSpline};
+use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Form, Quat, UniformBSpline};
 
 fn build(kind: usize, rots: &[Quat], form: Form) -> (String, Box<dyn Curve>) {
     let o = CurveOptions { form, ..Default::default() };
@@ -23,7 +23,7 @@ fn build(kind: usize, rots: &[Quat], form: Form) -> (String, Box<dyn Curve>) {
         }
         _ => {
             let times: Vec<f64> = (0..rots.len()).map(|i| (i as f64).sqrt()).collect();
-            ("slerp".into(), Box::new(PiecewiseSlerp::piecewise_slerp(&times, rots, o).unwrap()))
+            ("slerp".into(), Box::new(BSpline::piecewise_slerp(&times, rots, o).unwrap()))
         }
     }
 }

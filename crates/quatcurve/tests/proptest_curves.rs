@@ -6,7 +6,7 @@
 mod common;
 use common::*;
 use proptest::prelude::*;
-use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Form, Hermite, Kinematics, Quat, UniformBSpline, Vec3};
+use quatcurve::{BSpline, Bezier, Curve, CurveOptions, Form, Kinematics, Quat, UniformBSpline, Vec3};
 use std::f64::consts::PI;
 
 fn any_quat() -> impl Strategy<Value = Quat> {
@@ -196,7 +196,7 @@ proptest! {
     fn hermite_with_large_rates(qa_ in any_quat(), qb_ in any_quat(), wa in any_vec3(50.0), wb in any_vec3(50.0),
                                 rev in 0i32..=3, fr in form(), t0 in -2.0..2.0f64, len in 0.1..3.0f64, u in 0.02..0.98f64) {
         let t1 = t0 + len;
-        let c = Hermite::hermite(qa_, qb_, wa, wb, (t0, t1), rev, CurveOptions { form: fr, ..Default::default() }).unwrap();
+        let c = Bezier::hermite(qa_, qb_, wa, wb, (t0, t1), rev, CurveOptions { form: fr, ..Default::default() }).unwrap();
         let k0 = c.kinematics(t0, 1).unwrap();
         let k1 = c.kinematics(t1, 1).unwrap();
         let tol = 1e-11 * (1.0 + wa.norm() + wb.norm());

@@ -5,7 +5,7 @@
 
 use proptest::prelude::*;
 use quatcurve::{
-    BSpline, Bezier, Curve, CurveOptions, Extrapolate, Form, Hermite, Kinematics, PiecewiseSlerp, Quat, UniformBSpline, Vec3,
+    BSpline, Bezier, Curve, CurveOptions, Extrapolate, Form, Kinematics, Quat, UniformBSpline, Vec3,
 };
 
 fn garbage() -> impl Strategy<Value = f64> {
@@ -109,7 +109,7 @@ proptest! {
     #[test]
     fn hermite_never_panics(qa in gquat(), qb in gquat(), wa in gvec(), wb in gvec(), t0 in garbage(), t1 in garbage(),
                             rev in any::<i32>(), o in gopts(), ts in gtimes(), order in 0usize..8) {
-        if let Ok(c) = Hermite::hermite(qa, qb, wa, wb, (t0, t1), rev, o) {
+        if let Ok(c) = Bezier::hermite(qa, qb, wa, wb, (t0, t1), rev, o) {
             hammer(&c, &ts, order, 1);
         }
     }
@@ -153,8 +153,8 @@ proptest! {
     #[test]
     fn slerp_never_panics(times in gtimes(), rots in prop::collection::vec(gquat(), 0..8), o in gopts(), ts in gtimes()) {
         let n = times.len().min(rots.len());
-        let _ = PiecewiseSlerp::piecewise_slerp(&times, &rots, o);
-        if let Ok(c) = PiecewiseSlerp::piecewise_slerp(&times[..n], &rots[..n], o) {
+        let _ = BSpline::piecewise_slerp(&times, &rots, o);
+        if let Ok(c) = BSpline::piecewise_slerp(&times[..n], &rots[..n], o) {
             hammer(&c, &ts, 3, 0);
         }
     }

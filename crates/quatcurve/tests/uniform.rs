@@ -5,7 +5,7 @@
 
 mod common;
 use common::*;
-use quatcurve::{BSpline, Curve, CurveOptions, Form, Kinematics, PiecewiseSlerp, Quat, UniformBSpline};
+use quatcurve::{BSpline, Curve, CurveOptions, Form, Kinematics, Quat, UniformBSpline};
 
 fn opts(form: Form) -> CurveOptions {
     CurveOptions { form, ..Default::default() }
@@ -209,7 +209,7 @@ fn uniform_order_two_is_piecewise_slerp_through_the_controls() {
         let (t0, dt) = (1.0, 0.4);
         let u = UniformBSpline::with_times(2, &rots, t0, dt, opts(form)).unwrap();
         let ts: Vec<f64> = (0..=n).map(|i| t0 + dt * i as f64).collect();
-        let s = PiecewiseSlerp::piecewise_slerp(&ts, &rots, opts(form)).unwrap();
+        let s = BSpline::piecewise_slerp(&ts, &rots, opts(form)).unwrap();
         for i in 0..n {
             for f in [0.0, 0.3, 0.5, 0.9] {
                 let t = t0 + dt * (i as f64 + f);

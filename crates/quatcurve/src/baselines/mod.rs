@@ -13,7 +13,7 @@
 //! * [`SchlagBSpline`] — Schlag (1992): the uniform cubic B-spline by de Boor's algorithm with slerp.
 //!
 //! Piecewise slerp needs no baseline of its own: it *is* a cumulative curve
-//! ([`crate::PiecewiseSlerp`], the order-2 B-spline).
+//! ([`crate::BSpline::piecewise_slerp`], the order-2 B-spline).
 //!
 //! All four implement [`Curve`](crate::Curve), so they are evaluated, differentiated and measured
 //! ([`crate::dynamics`]) exactly like the cumulative curves.

@@ -8,7 +8,7 @@
 #![allow(dead_code)]
 
 use quatcurve::{
-    BSpline, Bezier, Curve, CurveOptions, Form, Hermite, Kinematics, PiecewiseSlerp, Quat, UniformBSpline, Vec3,
+    BSpline, Bezier, Curve, CurveOptions, Form, Kinematics, Quat, UniformBSpline, Vec3,
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -562,7 +562,7 @@ pub fn all_cases() -> Vec<Case> {
         for (rev, speed, times) in [(0, 2.0, (0.0, 1.0)), (1, 10.0, (-1.0, 0.5)), (3, 50.0, (0.2, 1.1)), (0, 50.0, (0.0, 0.3))] {
             let (qa_, qb_) = (rng.unit_quat(), rng.unit_quat());
             let (wa, wb) = (rng.unit_vec3() * speed, rng.unit_vec3() * (0.5 * speed));
-            let curve = Hermite::hermite(qa_, qb_, wa, wb, times, rev, opts(form)).unwrap();
+            let curve = Bezier::hermite(qa_, qb_, wa, wb, times, rev, opts(form)).unwrap();
             let naive = hermite_naive(qa_, qb_, wa, wb, times, rev, form);
             cases.push(Case {
                 name: format!("hermite rev={rev} speed={speed}/{form:?}"),
@@ -600,7 +600,7 @@ pub fn all_cases() -> Vec<Case> {
         {
             let times = [0.0, 0.4, 1.5, 1.7, 3.0];
             let rots = rng.chain(times.len(), 1.3);
-            let curve = PiecewiseSlerp::piecewise_slerp(&times, &rots, opts(form)).unwrap();
+            let curve = BSpline::piecewise_slerp(&times, &rots, opts(form)).unwrap();
             let mut knots = vec![times[0]];
             knots.extend_from_slice(&times);
             knots.push(times[4]);
