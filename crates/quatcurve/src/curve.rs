@@ -29,14 +29,26 @@ pub enum Form {
     Global,
 }
 
-/// What happens at a time outside the domain.
+/// What happens at a time `t` outside the domain `[a, b]` (for every curve and every evaluator:
+/// `eval`, `kinematics`, the batch forms and the Jacobians).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Extrapolate {
-    /// Return [`Error::OutOfDomain`].
+    /// Return [`Error::OutOfDomain`] naming the argument `t` and the index of the first such time.
     #[default]
     Error,
-    /// Hold the end orientation: `q` at the nearer end, all derivatives zero.
+    /// Hold the end orientation: `q` at the nearer end, all derivatives (and the Jacobians' rate
+    /// blocks) zero.
     Clamp,
+    /// Continue the end pieces: evaluate the formula of the end span (its basis polynomials, or
+    /// for the baselines its slerp construction) at `t` itself, as scipy's `RotationSpline` does.
+    /// Derivatives are exact there too, and the curve is as smooth across the domain end as
+    /// inside its end span. Far out, the continued polynomials grow: this is for small overshoots.
+    Extend,
+    /// Periodic time: `t ↦ a + (t − a) mod (b − a)`, so `q(t)` and its derivatives are those at
+    /// the wrapped time. That is only the time map: the curve is continuous across the period
+    /// only if it is periodic (its ends and their derivatives agree, e.g. an interpolating
+    /// spline with periodic end conditions).
+    Wrap,
 }
 
 /// How rotations are read when a curve is built.
@@ -44,7 +56,9 @@ pub enum Extrapolate {
 pub struct CurveOptions {
     /// Local (default) or global form of the product.
     pub form: Form,
-    /// Error (default) or clamp outside the domain.
+    /// What happens outside the domain: [`Extrapolate::Error`] (default), [`Extrapolate::Clamp`]
+    /// (hold the end), [`Extrapolate::Extend`] (continue the end spans' polynomials) or
+    /// [`Extrapolate::Wrap`] (periodic time).
     pub extrapolate: Extrapolate,
     /// Keep quaternion signs as given. By default each control rotation is flipped, if needed, so
     /// that `q_i · q_{i−1} ≥ 0` (the shorter way in SO(3)).
@@ -107,8 +121,9 @@ pub trait Curve {
     /// What happens outside the domain.
     fn extrapolate(&self) -> Extrapolate;
 
-    /// Kinematics up to `order` (0..=3; higher fields are zero) at `t` inside the domain.
-    /// `hint` carries span-search state between calls (start with 0).
+    /// Kinematics up to `order` (0..=3; higher fields are zero) at `t` inside the domain, or
+    /// outside it under [`Extrapolate::Extend`] (the end piece's formula continued: every curve of
+    /// the crate supports it). `hint` carries span-search state between calls (start with 0).
     fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> Kinematics;
 
     /// The times where the curve's pieces join, sorted, first and last the domain ends (default:
@@ -119,13 +134,14 @@ pub trait Curve {
         vec![a, b]
     }
 
-    /// Orientation at `t` inside the domain (may be faster than order-0 kinematics).
+    /// Orientation at `t` inside the domain, or outside it under [`Extrapolate::Extend`] (may be
+    /// faster than order-0 kinematics).
     fn eval_in_domain(&self, t: f64, hint: &mut usize) -> Quat {
         self.kinematics_in_domain(t, 0, hint).q
     }
 
     /// Checks `t` (index `index` of argument `t`) against the domain; returns the time to
-    /// evaluate at and whether it was clamped.
+    /// evaluate at and whether it was clamped (see [`Extrapolate`]).
     fn resolve_time(&self, t: f64, index: usize) -> Result<(f64, bool)> {
         resolve_time(self.domain(), self.extrapolate(), t, index)
     }
@@ -192,7 +208,9 @@ fn eval_loop<C: Curve + ?Sized>(c: &C, ts: &[f64], out: &mut [Quat]) {
     let (a, b) = c.domain();
     let mut hint = 0;
     for (o, &t) in out.iter_mut().zip(ts) {
-        *o = c.eval_in_domain(t.clamp(a, b), &mut hint);
+        let tc = t.clamp(a, b);
+        let t = if tc == t { t } else { outside(c, t).0 };
+        *o = c.eval_in_domain(t, &mut hint);
     }
 }
 
@@ -202,10 +220,19 @@ fn kinematics_loop<C: Curve + ?Sized>(c: &C, ts: &[f64], order: usize, f: &mut d
     let mut hint = 0;
     for (i, &t) in ts.iter().enumerate() {
         let tc = t.clamp(a, b);
-        let k = c.kinematics_in_domain(tc, order, &mut hint);
+        let (t, clamped) = if tc == t { (t, false) } else { outside(c, t) };
+        let k = c.kinematics_in_domain(t, order, &mut hint);
         // Clamped times hold the end orientation with zero derivatives.
-        f(i, &if tc != t { Kinematics { q: k.q, ..Default::default() } } else { k });
+        f(i, &if clamped { Kinematics { q: k.q, ..Default::default() } } else { k });
     }
+}
+
+/// The batch loops' time outside the domain (already checked): resolved as [`resolve_time`] does.
+#[cold]
+#[inline(never)]
+fn outside<C: Curve + ?Sized>(c: &C, t: f64) -> (f64, bool) {
+    let (a, b) = c.domain();
+    resolve_time((a, b), c.extrapolate(), t, 0).unwrap_or((t.clamp(a, b), true))
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -230,9 +257,11 @@ unsafe fn kinematics_loop_avx2<C: Curve + ?Sized>(
     kinematics_loop(c, ts, order, f)
 }
 
-/// Checks `t` (index `index` of argument `t`) against `domain = (a, b)`: `Ok((t, false))` inside,
-/// `Ok((t.clamp(a, b), true))` outside under [`Extrapolate::Clamp`], else an error. Shared by
-/// orientation curves and position paths.
+/// Checks `t` (index `index` of argument `t`) against `domain = (a, b)` under `extrapolate`:
+/// inside, `Ok((t, false))`; outside, [`Extrapolate::Clamp`] gives `Ok((t.clamp(a, b), true))`,
+/// [`Extrapolate::Extend`] `Ok((t, false))` (evaluate there), [`Extrapolate::Wrap`]
+/// `Ok((wrap_time(t, a, b), false))`, and [`Extrapolate::Error`] the error. Shared by orientation
+/// curves and position paths.
 pub(crate) fn resolve_time(domain: (f64, f64), extrapolate: Extrapolate, t: f64, index: usize) -> Result<(f64, bool)> {
     if !t.is_finite() {
         return Err(Error::NonFinite { arg: "t", index });
@@ -243,8 +272,19 @@ pub(crate) fn resolve_time(domain: (f64, f64), extrapolate: Extrapolate, t: f64,
     }
     match extrapolate {
         Extrapolate::Clamp => Ok((t.clamp(a, b), true)),
+        Extrapolate::Extend => Ok((t, false)),
+        Extrapolate::Wrap => Ok((wrap_time(t, a, b), false)),
         Extrapolate::Error => Err(Error::OutOfDomain { arg: "t", index, t, start: a, end: b }),
     }
+}
+
+/// `a + (t − a) mod (b − a)` in `[a, b]` (the remainder taken non-negative; rounding kept inside).
+pub(crate) fn wrap_time(t: f64, a: f64, b: f64) -> f64 {
+    let len = b - a;
+    if !(len > 0.0) {
+        return a;
+    }
+    (a + (t - a).rem_euclid(len)).clamp(a, b)
 }
 
 /// Derivative orders are 0..=3.

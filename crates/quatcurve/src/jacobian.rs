@@ -145,8 +145,10 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
 
     /// Writes the Jacobian blocks at `t` into `out` (its buffer is reused: no allocation once it
     /// has held this many blocks). `hint` is the span-search state as in
-    /// [`Curve::kinematics_in_domain`]. Outside the domain with [`crate::Extrapolate::Clamp`] the
-    /// end orientation's blocks are returned and the rate blocks are zero.
+    /// [`Curve::kinematics_in_domain`]. Outside the domain the curve's [`crate::Extrapolate`]
+    /// applies: with `Clamp` the end orientation's blocks are returned and the rate blocks are
+    /// zero; with `Extend` the blocks of the continued end span; with `Wrap` those at the wrapped
+    /// time.
     pub fn jacobian_into(&self, t: f64, order: usize, hint: &mut usize, out: &mut Jacobian) -> Result<()> {
         let max = if self.form() == Form::Local { 3 } else { 2 };
         if order > max {
@@ -515,6 +517,19 @@ mod tests {
         let knots5 = [0.0, 0.0, 0.0, 0.0, 0.0, 0.8, 1.5, 2.2, 3.0, 3.0, 3.0, 3.0, 3.0];
         let basis = crate::KnotBasis::new(5, &knots5, 8).unwrap();
         check(basis, &qs, Default::default(), &[0.2, 1.0, 2.6], 3);
+    }
+
+    #[test]
+    fn jacobians_outside_the_domain_under_extend_match_finite_differences() {
+        // Extrapolate::Extend: the end spans' polynomials continue, and so do the blocks.
+        let qs = rots(8, 0.9);
+        let knots = [0.0, 0.0, 0.0, 0.0, 0.6, 1.1, 2.0, 2.4, 3.0, 3.0, 3.0, 3.0];
+        for form in [Form::Local, Form::Global] {
+            let opts = CurveOptions { form, extrapolate: crate::Extrapolate::Extend, ..Default::default() };
+            let basis = crate::KnotBasis::new(4, &knots, 8).unwrap();
+            let order = if form == Form::Local { 3 } else { 2 };
+            check(basis, &qs, opts, &[-0.2, 3.3], order);
+        }
     }
 
     #[test]

@@ -74,7 +74,9 @@ impl CumulativeBasis for BernsteinBasis {
     fn eval(&self, _span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
         let n = self.degree;
         let h = self.t1 - self.t0;
-        let u = ((t - self.t0) / h).clamp(0.0, 1.0);
+        // No clamp: inside the domain u ∈ [0, 1] already (rounding is monotonic); outside it
+        // (Extrapolate::Extend) the polynomials continue.
+        let u = (t - self.t0) / h;
         if n == 3 {
             cubic_rows(u, h, out);
             return ActiveSpan { first: 1, count: 3 };

@@ -130,12 +130,15 @@ pub trait CumulativeBasis {
 
     /// The span containing `t` (`t` within the domain). `hint` is a span returned before; a
     /// basis with many spans starts its search there, so sorted batches cost amortised O(1).
+    /// Under [`crate::Extrapolate::Extend`] `t` may lie outside the domain: return the nearer
+    /// end span (every basis of the crate does).
     fn locate(&self, t: f64, hint: usize) -> usize;
 
     /// For `t` in span `span`, writes `out[j] = [B̃, dB̃/dt, d²B̃/dt², d³B̃/dt³]` of factor
     /// `first + j` for `j < count`, and returns the window. Derivatives above `order` may be left
     /// unset. Derivatives are with respect to the user's time (units 1/time^k).
-    /// `out.len() ≥ max_active()`.
+    /// `out.len() ≥ max_active()`. Under [`crate::Extrapolate::Extend`] `t` may lie outside the
+    /// span (beyond an end span): evaluate the span's polynomials there, unclamped.
     fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan;
 
     /// The times where the basis' polynomial pieces join, sorted and distinct, from the domain

@@ -53,7 +53,9 @@ impl CumulativeBasis for PiecewiseHermiteBasis {
     fn eval(&self, span: usize, t: f64, _order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
         let (t0, t1) = (self.times[span], self.times[span + 1]);
         let h = t1 - t0;
-        super::bernstein::cubic_rows(((t - t0) / h).clamp(0.0, 1.0), h, out);
+        // No clamp: u ∈ [0, 1] on the span (monotonic rounding); beyond the end spans
+        // (Extrapolate::Extend) the cubic continues.
+        super::bernstein::cubic_rows((t - t0) / h, h, out);
         ActiveSpan { first: 3 * span + 1, count: 3 }
     }
 }

@@ -8,7 +8,7 @@
 #![allow(dead_code)]
 
 use quatcurve::{
-    BSpline, Bezier, Curve, CurveOptions, Form, Kinematics, Quat, UniformBSpline, Vec3,
+    BSpline, Bezier, Curve, CurveOptions, Extrapolate, Form, Kinematics, Quat, UniformBSpline, Vec3,
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -198,6 +198,36 @@ pub fn bspl(kn: &[f64], i: usize, k: usize, t: f64, d: usize, left: bool) -> f64
     }
 }
 
+/// `d^d/dt^d` of the polynomial piece of `B_{i,k}` on the knot span `piece`
+/// (`kn[piece] < kn[piece + 1]`), at any `t`: Cox–de Boor with the order-1 functions replaced
+/// by the span's indicator (1 for `i = piece`, whatever `t`). Inside the span it is [`bspl`];
+/// outside it continues the span's polynomials.
+pub fn bspl_piece(kn: &[f64], i: usize, k: usize, t: f64, d: usize, piece: usize) -> f64 {
+    if k == 1 {
+        return if d == 0 && i == piece { 1.0 } else { 0.0 };
+    }
+    let d1 = kn[i + k - 1] - kn[i];
+    let d2 = kn[i + k] - kn[i + 1];
+    let mut v = 0.0;
+    if d == 0 {
+        if d1 > 0.0 {
+            v += (t - kn[i]) / d1 * bspl_piece(kn, i, k - 1, t, 0, piece);
+        }
+        if d2 > 0.0 {
+            v += (kn[i + k] - t) / d2 * bspl_piece(kn, i + 1, k - 1, t, 0, piece);
+        }
+        v
+    } else {
+        if d1 > 0.0 {
+            v += bspl_piece(kn, i, k - 1, t, d - 1, piece) / d1;
+        }
+        if d2 > 0.0 {
+            v -= bspl_piece(kn, i + 1, k - 1, t, d - 1, piece) / d2;
+        }
+        (k - 1) as f64 * v
+    }
+}
+
 impl NaiveBasis {
     pub fn num_factors(&self) -> usize {
         match self {
@@ -235,6 +265,20 @@ impl NaiveBasis {
 
     /// `out[i] = [B̃_i, B̃_i', B̃_i'', B̃_i''']` for `i = 0..=n` (`B̃_0 = 1`).
     pub fn cumulative(&self, t: f64, left: bool) -> Vec<[f64; 4]> {
+        self.cumulative_piece(t, left, None)
+    }
+
+    /// The knot span (index `l`, `kn[l] ≤ at < kn[l + 1]`) whose piece holds the time `at`.
+    pub fn piece_at(&self, at: f64) -> Option<usize> {
+        match self {
+            NaiveBasis::Bernstein { .. } => None,
+            NaiveBasis::Knots { knots, .. } => Some(knots.iter().rposition(|&x| x <= at).unwrap()),
+        }
+    }
+
+    /// As [`NaiveBasis::cumulative`], but with the polynomial pieces of knot span `piece` at any
+    /// `t` (the Bernstein polynomials are one piece already).
+    pub fn cumulative_piece(&self, t: f64, left: bool, piece: Option<usize>) -> Vec<[f64; 4]> {
         let n = self.num_factors();
         let mut out = vec![[0.0; 4]; n + 1];
         match self {
@@ -267,7 +311,10 @@ impl NaiveBasis {
                 let mut single = vec![[0.0; 4]; n + 1];
                 for (j, s) in single.iter_mut().enumerate() {
                     for d in 0..4 {
-                        s[d] = bspl(knots, j, *k, t, d, left);
+                        s[d] = match piece {
+                            Some(l) => bspl_piece(knots, j, *k, t, d, l),
+                            None => bspl(knots, j, *k, t, d, left),
+                        };
                     }
                 }
                 let mut acc = [0.0; 4];
@@ -331,7 +378,11 @@ impl Naive {
 
     /// `[q, q', q'', q''']` by the general Leibniz rule over the factors.
     pub fn derivs(&self, t: f64, left: bool) -> [Quat; 4] {
-        let b = self.basis.cumulative(t, left);
+        self.derivs_from(self.basis.cumulative(t, left))
+    }
+
+    /// The same from basis rows `b` (as [`NaiveBasis::cumulative`] gives them).
+    pub fn derivs_from(&self, b: Vec<[f64; 4]>) -> [Quat; 4] {
         let zero = Quat::new(0.0, 0.0, 0.0, 0.0);
         let konst = |q: Quat| [q, zero, zero, zero];
         let expf = |w: Vec3, bi: [f64; 4]| {
@@ -375,7 +426,17 @@ impl Naive {
     }
 
     pub fn kin(&self, t: f64, left: bool) -> NaiveKin {
-        let d = self.derivs(t, left);
+        Self::kin_from(self.derivs(t, left))
+    }
+
+    /// The kinematics at any `t` of the polynomial piece that holds the time `at` (the end span's
+    /// own formula continued, for [`Extrapolate::Extend`]).
+    pub fn kin_piece(&self, t: f64, at: f64) -> NaiveKin {
+        let piece = self.basis.piece_at(at);
+        Self::kin_from(self.derivs_from(self.basis.cumulative_piece(t, false, piece)))
+    }
+
+    fn kin_from(d: [Quat; 4]) -> NaiveKin {
         let c: Vec<Quat> = d.iter().map(|q| q.conj()).collect();
         // Ω_b = 2 q̄ q',  Ω̇_b = 2(q̄' q' + q̄ q''),  Ω̈_b = 2(q̄'' q' + 2 q̄' q'' + q̄ q''')
         let omega = (c[0] * d[1]).vec() * 2.0;
@@ -507,6 +568,11 @@ fn opts(form: Form) -> CurveOptions {
     CurveOptions { form, ..Default::default() }
 }
 
+/// Every curve type in both frames (see [`all_cases_with`]).
+pub fn all_cases() -> Vec<Case> {
+    all_cases_with(Extrapolate::Error)
+}
+
 pub const FORMS: [Form; 2] = [Form::Local, Form::Global];
 
 /// Non-uniform knot vectors for order `k` and `n + 1` controls: clamped, with a repeated interior
@@ -546,8 +612,10 @@ pub fn knot_vectors(k: usize, n: usize, rng: &mut Rng) -> Vec<(String, Vec<f64>)
 }
 
 /// Every curve type in both frames (Bézier 1..6, Hermite, B-spline orders 2..6 on clamped /
-/// repeated / non-uniform knots, uniform default orders 2..6, piecewise slerp).
-pub fn all_cases() -> Vec<Case> {
+/// repeated / non-uniform knots, uniform default orders 2..6, piecewise slerp), built with
+/// `extrapolate`.
+pub fn all_cases_with(extrapolate: Extrapolate) -> Vec<Case> {
+    let opts = |form: Form| CurveOptions { form, extrapolate, ..Default::default() };
     let mut rng = Rng::new(7);
     let mut cases = Vec::new();
     for form in FORMS {
