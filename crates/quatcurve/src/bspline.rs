@@ -1,10 +1,11 @@
 //! B-spline quaternion curves (paper §5.3 and appendix): any order, any knots, and the uniform
 //! default with phantom end rotations.
 
-use crate::basis::{ActiveSpan, CumulativeBasis, KnotBasis, UniformBasis};
+use crate::basis::phantoms::uniform_phantoms;
+use crate::basis::{KnotBasis, UniformBasis};
 use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, CurveOptions};
 use crate::error::{check_times, Error, Result};
-use crate::quat::{Quat, Vec3};
+use crate::quat::Quat;
 
 /// `q(t) = q_0 Π_{i=1..n} exp(ω_i B̃_{i,k}(t))` on arbitrary non-decreasing knots.
 pub type BSpline = CumulativeCurve<KnotBasis>;
@@ -89,68 +90,8 @@ impl CumulativeCurve<UniformBasis> {
         let mut qs = normalize_rotations("rotations", rotations, opts.keep_signs)?;
         // Phantoms of the stored (for the global form: the inverse) curve.
         to_stored_form(opts.form, &mut qs, &mut []);
-        let ext = with_phantoms(&basis, &qs)?;
+        let ext = uniform_phantoms(&basis, &qs)?;
         let omegas = (1..ext.len()).map(|i| (ext[i - 1].conj() * ext[i]).log()).collect::<Vec<_>>();
         Ok(CumulativeCurve::from_local_form(basis, ext, omegas.into_iter(), opts.form, opts.extrapolate))
     }
-}
-
-/// Extends `qs` (local frame) by the phantom rotations that make the uniform curve interpolate
-/// its end rotations.
-fn with_phantoms(basis: &UniformBasis, qs: &[Quat]) -> Result<Vec<Quat>> {
-    let m = basis.phantoms();
-    let n = qs.len() - 1;
-    let step = |a: Quat, b: Quat| (a.conj() * b).log();
-    let (mut v, mut vr) = (step(qs[0], qs[1]), step(qs[n - 1], qs[n]));
-    let build = |v: Vec3, vr: Vec3| -> Vec<Quat> {
-        let mut ext = Vec::with_capacity(n + 1 + 2 * m);
-        ext.extend((0..m).map(|j| qs[0] * Quat::exp(v * -((m - j) as f64))));
-        ext.extend_from_slice(qs);
-        ext.extend((1..=m).map(|r| qs[n] * Quat::exp(vr * r as f64)));
-        ext
-    };
-    if m == 0 {
-        return Ok(build(v, vr));
-    }
-    let (a, b) = basis.domain();
-    let mut buf = [[0.0f64; 4]; 16];
-    for iter in 0..100 {
-        let ext = build(v, vr);
-        let omega = |j: usize| step(ext[j - 1], ext[j]);
-        // Left end: factors j ≤ m are phantoms (ω_j = v).
-        let ActiveSpan { first, count } = basis.eval(basis.locate(a, 0), a, 0, &mut buf);
-        let (mut s, mut r) = (0.0, Quat::IDENTITY);
-        for (jj, bv) in buf[..count].iter().enumerate() {
-            let j = first + jj;
-            if j <= m {
-                s += bv[0];
-            } else {
-                r = r * Quat::exp(omega(j) * bv[0]);
-            }
-        }
-        let p = (m + 1 - first) as f64;
-        let v_new = r.log() / (p - s);
-        // Right end: factors j > m + n are phantoms (ω_j = v').
-        let ActiveSpan { first, count } = basis.eval(basis.locate(b, 0), b, 0, &mut buf);
-        let (mut s, mut pr) = (0.0, ext[first - 1]);
-        for (jj, bv) in buf[..count].iter().enumerate() {
-            let j = first + jj;
-            if j > m + n {
-                s += bv[0];
-            } else {
-                pr = pr * Quat::exp(omega(j) * bv[0]);
-            }
-        }
-        let vr_new = (pr.conj() * qs[n]).log() / s;
-        let change = (v_new - v).norm() + (vr_new - vr).norm();
-        v = v_new;
-        vr = vr_new;
-        if change <= 1e-14 * (1.0 + v.norm() + vr.norm()) && iter > 0 {
-            return Ok(build(v, vr));
-        }
-        if !v.is_finite() || !vr.is_finite() {
-            break;
-        }
-    }
-    Err(Error::NoConvergence { what: "phantom end rotations", iterations: 100, residual: f64::NAN })
 }

@@ -614,37 +614,8 @@ impl PositionCurve<UniformBasis> {
     pub fn with_times(order: usize, points: &[Vec3], t0: f64, dt: f64) -> Result<Self> {
         let basis = UniformBasis::new(order, points.len(), t0, dt)?;
         check_points("positions", points)?;
-        let m = basis.phantoms();
-        let n = points.len() - 1;
-        let build = |v: Vec3, vr: Vec3| -> Vec<Vec3> {
-            let mut ext = Vec::with_capacity(n + 1 + 2 * m);
-            ext.extend((0..m).map(|j| points[0] - v * (m - j) as f64));
-            ext.extend_from_slice(points);
-            ext.extend((1..=m).map(|r| points[n] + vr * r as f64));
-            ext
-        };
-        if m == 0 {
-            return Self::from_points(basis, points);
-        }
-        let (a, b) = basis.domain();
-        // The ends are affine in (v, v'): p(a) = base_a + g_aa v + g_ab v', likewise at b.
-        let ends = |v: Vec3, vr: Vec3| -> Result<(Vec3, Vec3)> {
-            let c = PositionCurve::from_points(basis.clone(), &build(v, vr))?;
-            Ok((c.kinematics_in_domain(a, 0, &mut 0).position, c.kinematics_in_domain(b, 0, &mut 0).position))
-        };
-        let (base_a, base_b) = ends(Vec3::ZERO, Vec3::ZERO)?;
-        let e = Vec3::new(1.0, 0.0, 0.0);
-        let (la, lb) = ends(e, Vec3::ZERO)?;
-        let (ra, rb) = ends(Vec3::ZERO, e)?;
-        let (g_aa, g_ba, g_ab, g_bb) = (la.x - base_a.x, lb.x - base_b.x, ra.x - base_a.x, rb.x - base_b.x);
-        let det = g_aa * g_bb - g_ab * g_ba;
-        if !(det.abs() > 1e-12) {
-            return Err(Error::InvalidValue { arg: "order", index: None, reason: "phantom end points are undetermined" });
-        }
-        let (ya, yb) = (points[0] - base_a, points[n] - base_b);
-        let v = (ya * g_bb - yb * g_ab) / det;
-        let vr = (yb * g_aa - ya * g_ba) / det;
-        Self::from_points(basis, &build(v, vr))
+        let ext = crate::basis::phantoms::uniform_phantoms(&basis, points)?;
+        Self::from_points(basis, &ext)
     }
 }
 

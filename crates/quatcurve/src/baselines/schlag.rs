@@ -2,6 +2,7 @@
 
 use super::jet::{Jet, QJet};
 use super::to_kinematics;
+use crate::basis::phantoms::reflected_ends;
 use crate::curve::{normalize_rotations, Curve, CurveOptions, Extrapolate, Kinematics};
 use crate::error::{Error, Result};
 use crate::quat::Quat;
@@ -47,15 +48,6 @@ fn check_spacing(t0: f64, dt: f64) -> Result<()> {
     Ok(())
 }
 
-fn with_phantoms(p: &[Quat]) -> Vec<Quat> {
-    let n = p.len() - 1;
-    let mut ext = Vec::with_capacity(n + 3);
-    ext.push(p[0] * p[1].conj() * p[0]);
-    ext.extend_from_slice(p);
-    ext.push(p[n] * p[n - 1].conj() * p[n]);
-    ext
-}
-
 impl SchlagBSpline {
     /// Control rotations `p_0..p_n` (`n ≥ 1`; normalised, sign-aligned unless `opts.keep_signs`)
     /// at times `t0 + i·dt`, `dt > 0`.
@@ -65,7 +57,7 @@ impl SchlagBSpline {
         }
         check_spacing(t0, dt)?;
         let p = normalize_rotations("rotations", rotations, opts.keep_signs)?;
-        Ok(SchlagBSpline { ext: with_phantoms(&p), t0, dt, extrapolate: opts.extrapolate })
+        Ok(SchlagBSpline { ext: reflected_ends(&p), t0, dt, extrapolate: opts.extrapolate })
     }
 
     /// The spline through keyframes `k_i` at `t0 + i·dt`: control rotations found by the damped
@@ -103,7 +95,7 @@ impl SchlagBSpline {
                 if residual <= tol {
                     return Ok(c);
                 }
-                c.ext = with_phantoms(&p);
+                c.ext = reflected_ends(&p);
             }
         }
         Err(Error::NoConvergence { what: "Schlag B-spline interpolation", iterations: max_iter, residual })

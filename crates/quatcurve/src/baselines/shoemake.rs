@@ -2,6 +2,7 @@
 
 use super::jet::{Jet, QJet};
 use super::{check_keyframes, segment_parameter, to_kinematics, Segments};
+use crate::basis::phantoms::reflected_ends;
 use crate::curve::{normalize_rotations, Curve, CurveOptions, Extrapolate, Kinematics};
 use crate::error::{Error, Result};
 use crate::quat::Quat;
@@ -139,8 +140,10 @@ impl ShoemakeSpline {
         }
         let q = normalize_rotations("rotations", rotations, opts.keep_signs)?;
         let n = q.len() - 1;
-        let prev = |i: usize| if i == 0 { double(q[1], q[0]) } else { q[i - 1] };
-        let next = |i: usize| if i == n { double(q[n - 1], q[n]) } else { q[i + 1] };
+        // reflected phantoms q_{−1} = q_0 q_1⁻¹ q_0 (= Double(q_1, q_0)), likewise at the end
+        let ext = reflected_ends(&q); // ext[i + 1] = q_i
+        let prev = |i: usize| ext[i];
+        let next = |i: usize| ext[i + 2];
         let a: Vec<Quat> = (0..=n)
             .map(|i| {
                 let full = bisect(double(prev(i), q[i]), next(i));

@@ -2,6 +2,7 @@
 
 use super::jet::QJet;
 use super::{check_keyframes, to_kinematics, Segments};
+use crate::basis::phantoms::reflected_ends;
 use crate::curve::{normalize_rotations, Curve, CurveOptions, Extrapolate, Kinematics};
 use crate::error::Result;
 use crate::quat::Quat;
@@ -33,13 +34,11 @@ impl Squad {
     pub fn new(times: &[f64], rotations: &[Quat], opts: CurveOptions) -> Result<Self> {
         check_keyframes(times, rotations.len())?;
         let q = normalize_rotations("rotations", rotations, opts.keep_signs)?;
-        let n = q.len() - 1;
-        let prev = |i: usize| if i == 0 { q[0] * q[1].conj() * q[0] } else { q[i - 1] };
-        let next = |i: usize| if i == n { q[n] * q[n - 1].conj() * q[n] } else { q[i + 1] };
-        let inner = (0..=n)
+        let ext = reflected_ends(&q); // ext[i + 1] = q_i, i = −1..=n+1
+        let inner = (0..q.len())
             .map(|i| {
                 let qi = q[i].conj();
-                q[i] * Quat::exp(((qi * next(i)).log() + (qi * prev(i)).log()) * -0.25)
+                q[i] * Quat::exp(((qi * ext[i + 2]).log() + (qi * ext[i]).log()) * -0.25)
             })
             .collect();
         Ok(Squad { seg: Segments { times: times.to_vec(), extrapolate: opts.extrapolate }, keys: q, inner })

@@ -55,6 +55,7 @@
 
 mod bernstein;
 mod bspline;
+pub(crate) mod phantoms;
 mod piecewise_hermite;
 
 pub use bernstein::BernsteinBasis;
