@@ -1,4 +1,4 @@
-"""Construction speed of quatcurve's keyframe splines against scipy's RotationSpline (issue 4).
+"""Construction speed of quatcurve's keyframe splines against scipy's RotationSpline.
 
 Same 100,000 keyframes for both (random walks, non-uniform times ``dt ∈ [0.3, 0.7]``): "moderate"
 steps with components uniform in ±0.5 rad (≤ 50°, as in the Rust criterion bench) and "heavy"

@@ -8,7 +8,7 @@ Uniform cubic B-spline, 1,000 control rotations, 1,000,000 sorted times:
 3. orientation + angular rate + acceleration vs scipy's ``RotationSpline`` on the same
    keyframes and times (``s(t)``, ``s(t, 1)``, ``s(t, 2)``).
 
-Prints medians and ratios. Targets (issue 3): Python <= 1.3x Rust; >= 10x faster than scipy.
+Prints medians and ratios. Targets: Python <= 1.3x Rust; >= 10x faster than scipy.
 
     python benchmarks/bench_python.py [--n-times 1000000] [--n-controls 1000] [--repeats 7]
 """

@@ -1,4 +1,4 @@
-"""Issue 4 from Python: BSpline.interpolate, HermiteSpline, BSpline.fit, Curve.jacobian."""
+"""Keyframe curves from Python: BSpline.interpolate, HermiteSpline, BSpline.fit, Curve.jacobian."""
 
 import pickle
 

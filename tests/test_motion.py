@@ -1,4 +1,4 @@
-"""Rigid motions, R³ position curves, sweeps, exports and the motion figures (issue 6)."""
+"""Rigid motions, R³ position curves, sweeps, exports and the motion figures."""
 
 from collections import Counter
 
@@ -10,7 +10,7 @@ from scipy.spatial.transform import Rotation
 
 import quatcurve as qc
 from quatcurve import export as ex
-from quatcurve import report_motion as rm
+from quatcurve.report import motion as rm
 
 RNG = np.random.default_rng(6)
 

@@ -13,8 +13,10 @@ exact physical angular velocity, acceleration and jerk, evaluated by a Rust core
 ((7, 4), (7, 3), (7, 3))
 """
 
-from ._curve import BSpline, Bezier, Curve, Hermite, Kinematics, PiecewiseSlerp
-from ._interp import FitReport, HermiteSpline
+from ._bezier import Bezier, Hermite
+from ._bspline import BSpline, FitReport, PiecewiseSlerp
+from ._curve import Curve, Kinematics
+from ._hermite_spline import HermiteSpline
 from .motion import PositionCurve, RigidMotion, sweep
 
 __all__ = ["Curve", "Kinematics", "Bezier", "Hermite", "BSpline", "PiecewiseSlerp", "HermiteSpline", "FitReport",

@@ -1,34 +1,24 @@
-"""The Python curve classes: one base class over the native curve, one subclass per curve kind.
+"""The base class of every Python curve: evaluation, rates, Jacobians and pickling over a native curve.
 
-Adding a curve kind: write a native constructor (crates/quatcurve-py/src/lib.rs), then a
-subclass of :class:`Curve` whose ``__init__`` checks its arguments with ``quatcurve._convert``,
-builds the native curve and calls ``Curve.__init__(self, native, args, kwargs)`` with the
-canonical constructor arguments (they are what pickling replays).
+One subclass per curve kind lives in its own module (``_bezier``, ``_bspline``,
+``_hermite_spline``, ``baselines``). Adding a curve kind: write a native constructor
+(crates/quatcurve-py/src/lib.rs), then a subclass of :class:`Curve` whose ``__init__`` converts
+its arguments with ``quatcurve._convert``, builds the native curve and calls
+``Curve.__init__(self, native, args, kwargs)`` with the canonical constructor arguments (they are
+what pickling replays).
 """
 
 from __future__ import annotations
 
-from typing import Any, Callable, Dict, NamedTuple, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, NamedTuple, Optional, Tuple, Union
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import (
-    as_choice,
-    as_eval_times,
-    as_int,
-    as_interval,
-    as_keyframes,
-    as_order,
-    as_quat1,
-    as_quats,
-    as_times,
-    as_vec3,
-    reindex_t_error,
-)
+from ._convert import as_choice, as_eval_times, as_int, as_order, reindex_t_error
 
-__all__ = ["Curve", "Kinematics", "Bezier", "Hermite", "BSpline", "PiecewiseSlerp"]
+__all__ = ["Curve", "Kinematics"]
 
 ArrayLike = Any
 Times = Union[float, ArrayLike]
@@ -216,6 +206,26 @@ class Curve:
         return Kinematics(*parts)
 
 
+    def jacobian(self, t: float, order: int = 2) -> Tuple[np.ndarray, np.ndarray]:
+        """Derivatives at time ``t`` w.r.t. a local perturbation of each active control rotation,
+        ``q_i ← q_i · exp(δ_i/2)`` (δ_i a physical rotation vector, body side).
+
+        Returns ``(indices, blocks)``: ``indices`` (m,) the active control indices, ``blocks``
+        (m, order + 1, 3, 3) with ``blocks[a, 0] = ∂θ/∂δ`` (θ the body rotation vector of the change
+        of q(t)), ``blocks[a, 1] = ∂Ω/∂δ`` (1/s), ``blocks[a, 2] = ∂Ω̇/∂δ`` (1/s²) and, local form
+        only, ``blocks[a, 3] = ∂Ω̈/∂δ``. For uniform B-splines the indices count the phantom end
+        rotations too. Only cumulative curves have it (``ValueError`` for the baselines).
+
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> c = qc.BSpline(R.from_rotvec([[0.1 * i, 0, 0.2] for i in range(6)]), knots=[0, 0, 0, 0, 1, 2, 3, 3, 3, 3])
+        >>> idx, blocks = c.jacobian(1.5, 2)
+        >>> idx.tolist(), blocks.shape
+        ([1, 2, 3, 4], (4, 3, 3, 3))
+        """
+        return self._native.jacobian(float(t), as_int(order, "order"))
+
+
 def _options(frame: Any, extrapolate: Any, keep_signs: Any) -> Dict[str, Any]:
     return {
         "frame": as_choice(frame, "frame", _FRAMES),
@@ -224,151 +234,3 @@ def _options(frame: Any, extrapolate: Any, keep_signs: Any) -> Dict[str, Any]:
     }
 
 
-class Bezier(Curve):
-    """Cumulative Bézier quaternion curve of degree ``n = len(rotations) − 1`` (paper eq. 10).
-
-    ``q(t) = q_0 Π exp(ω_i β̃_{i,n}(u))``, ``u = (t − t0)/(t1 − t0)``, ``ω_i = log(q_{i−1}⁻¹ q_i)``;
-    starts at ``rotations[0]`` and ends at ``rotations[-1]``.
-
-    >>> import quatcurve as qc
-    >>> from scipy.spatial.transform import Rotation as R
-    >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 0.4], [0, 0, 0.9], [0, 0, 1.2]])
-    >>> c = qc.Bezier(keys, times=(0.0, 2.0))
-    >>> round(float(c(1.0).as_rotvec()[2]), 6)   # (0 + 3·0.4 + 3·0.9 + 1.2)/8
-    0.6375
-    """
-
-    def __init__(
-        self,
-        rotations: Union[Rotation, ArrayLike],
-        times: Sequence[float] = (0.0, 1.0),
-        *,
-        frame: str = "local",
-        extrapolate: str = "raise",
-        scalar_first: bool = False,
-        keep_signs: bool = False,
-    ) -> None:
-        q = as_quats(rotations, "rotations", scalar_first)
-        t0, t1 = as_interval(times, "times")
-        opts = _options(frame, extrapolate, keep_signs)
-        native = _native.bezier(q, t0, t1, **opts)
-        super().__init__(native, (q,), {"times": (t0, t1), **opts})
-
-
-class Hermite(Curve):
-    """Cubic Hermite quaternion curve (paper §5.2): ``rot_a`` at ``times[0]`` to ``rot_b`` at
-    ``times[1]`` with physical body angular velocities ``omega_a``, ``omega_b`` (rad/s) at the
-    ends and ``revolutions`` extra whole turns.
-
-    >>> import numpy as np, quatcurve as qc
-    >>> from scipy.spatial.transform import Rotation as R
-    >>> c = qc.Hermite(R.identity(), R.from_rotvec([0, 1, 0]), [0, 0, 20], [5, 0, 0], revolutions=2)
-    >>> c.angular_velocity([0.0, 1.0]).round(9)
-    array([[ 0.,  0., 20.],
-           [ 5.,  0.,  0.]])
-    """
-
-    def __init__(
-        self,
-        rot_a: Union[Rotation, ArrayLike],
-        rot_b: Union[Rotation, ArrayLike],
-        omega_a: ArrayLike = (0.0, 0.0, 0.0),
-        omega_b: ArrayLike = (0.0, 0.0, 0.0),
-        times: Sequence[float] = (0.0, 1.0),
-        revolutions: int = 0,
-        *,
-        frame: str = "local",
-        extrapolate: str = "raise",
-        scalar_first: bool = False,
-        keep_signs: bool = False,
-    ) -> None:
-        qa = as_quat1(rot_a, "rot_a", scalar_first)
-        qb = as_quat1(rot_b, "rot_b", scalar_first)
-        wa = as_vec3(omega_a, "omega_a")
-        wb = as_vec3(omega_b, "omega_b")
-        t0, t1 = as_interval(times, "times")
-        revolutions = as_int(revolutions, "revolutions")
-        if abs(revolutions) > 2**31 - 1:
-            raise ValueError(f"revolutions = {revolutions} is too large")
-        opts = _options(frame, extrapolate, keep_signs)
-        native = _native.hermite(qa, qb, wa, wb, t0, t1, revolutions, **opts)
-        super().__init__(native, (qa, qb, wa, wb), {"times": (t0, t1), "revolutions": revolutions, **opts})
-
-
-class BSpline(Curve):
-    """B-spline quaternion curve of ``order`` k (degree k − 1), paper §5.3 and appendix.
-
-    ``knots=None`` (default): uniform knots, control rotation ``i`` at ``t0 + i·dt``, phantom
-    end rotations so the curve starts at ``rotations[0]`` and ends at ``rotations[-1]``; domain
-    ``[t0, t0 + n·dt]``. With ``knots`` (``len(rotations) + order`` non-decreasing values) the
-    domain is ``[knots[order − 1], knots[n + 1]]``. C^{k−2}; moving one control rotation changes
-    the curve only on k knot spans.
-
-    >>> import quatcurve as qc
-    >>> from scipy.spatial.transform import Rotation as R
-    >>> keys = R.from_rotvec([[0.2 * i, 0, 0.1] for i in range(5)])
-    >>> qc.BSpline(keys, dt=0.5).domain
-    (0.0, 2.0)
-    >>> c = qc.BSpline(keys, order=4, knots=[0, 0, 0, 0, 0.7, 2, 2, 2, 2])
-    >>> bool(abs((c(2.0) * keys[4].inv()).magnitude()) < 1e-12)
-    True
-    """
-
-    def __init__(
-        self,
-        rotations: Union[Rotation, ArrayLike],
-        order: int = 4,
-        knots: Optional[ArrayLike] = None,
-        *,
-        t0: float = 0.0,
-        dt: float = 1.0,
-        frame: str = "local",
-        extrapolate: str = "raise",
-        scalar_first: bool = False,
-        keep_signs: bool = False,
-    ) -> None:
-        q = as_quats(rotations, "rotations", scalar_first)
-        order = as_order(order, 2, 16)
-        opts = _options(frame, extrapolate, keep_signs)
-        if knots is None:
-            t0f, dtf = float(t0), float(dt)
-            if not np.isfinite(t0f):
-                raise ValueError("t0 is not finite (NaN or infinity)")
-            if not (np.isfinite(dtf) and dtf > 0):
-                raise ValueError(f"dt = {dtf} must be finite and positive")
-            native = _native.bspline_uniform(q, order, t0f, dtf, **opts)
-            kwargs = {"order": order, "t0": t0f, "dt": dtf, **opts}
-        else:
-            k = as_times(knots, "knots", strict=False)  # counts and multiplicities: the core
-            native = _native.bspline_knots(q, order, k, **opts)
-            kwargs = {"order": order, "knots": k, **opts}
-        self.order = order
-        super().__init__(native, (q,), kwargs)
-
-
-class PiecewiseSlerp(Curve):
-    """Piecewise slerp through ``rotations[i]`` at strictly increasing ``times[i]`` (paper §4.1,
-    the order-2 B-spline): on ``[t_{i−1}, t_i]``, ``q(t) = q_{i−1} exp(ω_i s)``, s the local
-    fraction.
-
-    >>> import quatcurve as qc
-    >>> from scipy.spatial.transform import Rotation as R
-    >>> c = qc.PiecewiseSlerp([0, 1, 3], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 0]]))
-    >>> c.angular_velocity(2.0).round(12)
-    array([ 0. ,  0. , -0.5])
-    """
-
-    def __init__(
-        self,
-        times: ArrayLike,
-        rotations: Union[Rotation, ArrayLike],
-        *,
-        frame: str = "local",
-        extrapolate: str = "raise",
-        scalar_first: bool = False,
-        keep_signs: bool = False,
-    ) -> None:
-        ts, q = as_keyframes(times, rotations, scalar_first)
-        opts = _options(frame, extrapolate, keep_signs)
-        native = _native.piecewise_slerp(ts, q, **opts)
-        super().__init__(native, (ts, q), opts)

@@ -505,7 +505,7 @@ fn quat_rows<'py>(py: Python<'py>, qs: &[Quat]) -> PyResult<Bound<'py, PyArrayDy
     Ok(numpy::PyArray1::from_vec(py, flat).reshape(vec![qs.len(), 4])?)
 }
 
-/// Interpolating B-spline of `order` through `rotations[j]` at `times[j]` (issue 4) with end
+/// Interpolating B-spline of `order` through `rotations[j]` at `times[j]` with end
 /// conditions `start`, `end` (`"natural"`, `"periodic"`, `"clamped"` with body angular velocity
 /// `start_w` / `end_w`, rad/s). Returns `(curve, controls, knots, iterations, max_error)`.
 #[pyfunction]
@@ -536,7 +536,7 @@ fn bspline_interpolate<'py>(
     Ok((NativeCurve::cumulative(c, "bspline_interpolate"), ctrl, knots, rep.iterations, rep.max_keyframe_error))
 }
 
-/// Least-squares B-spline fit (issue 4): `knots` (explicit) or `num_control` (clamped uniform).
+/// Least-squares B-spline fit: `knots` (explicit) or `num_control` (clamped uniform).
 /// Returns `(curve, controls, knots, (iterations, converged, cost, rms_orientation,
 /// rms_angular_velocity))`.
 #[pyfunction]
@@ -585,7 +585,7 @@ fn bspline_fit<'py>(
 }
 
 /// Piecewise cubic Hermite spline through keyframes with body angular velocities `(n, 3)`
-/// (rad/s) or, when `None`, the Catmull-Rom-like estimate (issue 4).
+/// (rad/s) or, when `None`, the Catmull-Rom-like estimate.
 #[pyfunction]
 #[pyo3(signature = (times, rotations, angular_velocities = None, frame = "local", extrapolate = "raise", keep_signs = false))]
 fn hermite_spline(

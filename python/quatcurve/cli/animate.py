@@ -133,7 +133,7 @@ def run(args: argparse.Namespace) -> int:
     written: List[str] = []
     try:
         if kind == ".gif":
-            from ..report_motion import write_gif
+            from ..report.motion import write_gif
 
             if args.frames < 2:
                 raise CliError(f"--frames must be at least 2, got {args.frames}")

@@ -1,0 +1,86 @@
+"""Bézier and Hermite quaternion curves (paper eq. 10 and §5.2) over one time interval."""
+
+from __future__ import annotations
+
+from typing import Any, Sequence, Union
+
+from scipy.spatial.transform import Rotation
+
+from . import _native
+from ._convert import as_int, as_interval, as_quat1, as_quats, as_vec3
+from ._curve import Curve, _options
+
+__all__ = ["Bezier", "Hermite"]
+
+ArrayLike = Any
+
+
+class Bezier(Curve):
+    """Cumulative Bézier quaternion curve of degree ``n = len(rotations) − 1`` (paper eq. 10).
+
+    ``q(t) = q_0 Π exp(ω_i β̃_{i,n}(u))``, ``u = (t − t0)/(t1 − t0)``, ``ω_i = log(q_{i−1}⁻¹ q_i)``;
+    starts at ``rotations[0]`` and ends at ``rotations[-1]``.
+
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 0.4], [0, 0, 0.9], [0, 0, 1.2]])
+    >>> c = qc.Bezier(keys, times=(0.0, 2.0))
+    >>> round(float(c(1.0).as_rotvec()[2]), 6)   # (0 + 3·0.4 + 3·0.9 + 1.2)/8
+    0.6375
+    """
+
+    def __init__(
+        self,
+        rotations: Union[Rotation, ArrayLike],
+        times: Sequence[float] = (0.0, 1.0),
+        *,
+        frame: str = "local",
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+        keep_signs: bool = False,
+    ) -> None:
+        q = as_quats(rotations, "rotations", scalar_first)
+        t0, t1 = as_interval(times, "times")
+        opts = _options(frame, extrapolate, keep_signs)
+        native = _native.bezier(q, t0, t1, **opts)
+        super().__init__(native, (q,), {"times": (t0, t1), **opts})
+
+
+class Hermite(Curve):
+    """Cubic Hermite quaternion curve (paper §5.2): ``rot_a`` at ``times[0]`` to ``rot_b`` at
+    ``times[1]`` with physical body angular velocities ``omega_a``, ``omega_b`` (rad/s) at the
+    ends and ``revolutions`` extra whole turns.
+
+    >>> import numpy as np, quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> c = qc.Hermite(R.identity(), R.from_rotvec([0, 1, 0]), [0, 0, 20], [5, 0, 0], revolutions=2)
+    >>> c.angular_velocity([0.0, 1.0]).round(9)
+    array([[ 0.,  0., 20.],
+           [ 5.,  0.,  0.]])
+    """
+
+    def __init__(
+        self,
+        rot_a: Union[Rotation, ArrayLike],
+        rot_b: Union[Rotation, ArrayLike],
+        omega_a: ArrayLike = (0.0, 0.0, 0.0),
+        omega_b: ArrayLike = (0.0, 0.0, 0.0),
+        times: Sequence[float] = (0.0, 1.0),
+        revolutions: int = 0,
+        *,
+        frame: str = "local",
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+        keep_signs: bool = False,
+    ) -> None:
+        qa = as_quat1(rot_a, "rot_a", scalar_first)
+        qb = as_quat1(rot_b, "rot_b", scalar_first)
+        wa = as_vec3(omega_a, "omega_a")
+        wb = as_vec3(omega_b, "omega_b")
+        t0, t1 = as_interval(times, "times")
+        revolutions = as_int(revolutions, "revolutions")
+        if abs(revolutions) > 2**31 - 1:
+            raise ValueError(f"revolutions = {revolutions} is too large")
+        opts = _options(frame, extrapolate, keep_signs)
+        native = _native.hermite(qa, qb, wa, wb, t0, t1, revolutions, **opts)
+        super().__init__(native, (qa, qb, wa, wb), {"times": (t0, t1), "revolutions": revolutions, **opts})

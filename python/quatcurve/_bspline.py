@@ -1,0 +1,229 @@
+"""B-spline quaternion curves (paper §5.3): control rotations on knots, keyframe interpolation,
+least-squares fitting, and the piecewise slerp (the order-2 B-spline, paper §4.1)."""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple, Optional, Tuple, Union
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from . import _native
+from ._convert import as_int, as_keyframes, as_order, as_points, as_quats, as_times, as_vec3
+from ._curve import Curve, _options
+
+__all__ = ["BSpline", "PiecewiseSlerp", "FitReport"]
+
+ArrayLike = Any
+
+
+class FitReport(NamedTuple):
+    """What :meth:`BSpline.fit` did: Levenberg–Marquardt ``iterations``, ``converged``, final
+    ``cost``, ``rms_orientation`` (rad, weighted) and ``rms_angular_velocity`` (rad/s; 0 without
+    gyro samples)."""
+
+    iterations: int
+    converged: bool
+    cost: float
+    rms_orientation: float
+    rms_angular_velocity: float
+
+
+def _end(cond: Any, name: str) -> Tuple[str, list]:
+    """``"natural"`` | ``"periodic"`` | ``("clamped", ω)`` | ω (a 3-vector, rad/s: clamped)."""
+    if isinstance(cond, str):
+        if cond not in ("natural", "periodic"):
+            raise ValueError(f"{name} must be 'natural', 'periodic', ('clamped', omega) or omega, got {cond!r}")
+        return cond, [0.0, 0.0, 0.0]
+    if isinstance(cond, tuple) and len(cond) == 2 and isinstance(cond[0], str):
+        if cond[0] != "clamped":
+            raise ValueError(f"{name}: unknown end condition {cond[0]!r}")
+        cond = cond[1]
+    return "clamped", [float(x) for x in as_vec3(cond, name)]
+
+
+def _wrap_bspline(native: Any, controls: np.ndarray, knots: np.ndarray, order: int, opts: dict) -> "BSpline":
+    """A :class:`BSpline` around a solved native curve; pickling replays ``BSpline(controls,
+    order, knots, keep_signs=True)``."""
+    obj = BSpline.__new__(BSpline)
+    obj.order = order
+    Curve.__init__(obj, native, (controls,), {"order": order, "knots": knots, **opts, "keep_signs": True})
+    return obj
+
+
+class BSpline(Curve):
+    """B-spline quaternion curve of ``order`` k (degree k − 1), paper §5.3 and appendix.
+
+    ``knots=None`` (default): uniform knots, control rotation ``i`` at ``t0 + i·dt``, phantom
+    end rotations so the curve starts at ``rotations[0]`` and ends at ``rotations[-1]``; domain
+    ``[t0, t0 + n·dt]``. With ``knots`` (``len(rotations) + order`` non-decreasing values) the
+    domain is ``[knots[order − 1], knots[n + 1]]``. C^{k−2}; moving one control rotation changes
+    the curve only on k knot spans.
+
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> keys = R.from_rotvec([[0.2 * i, 0, 0.1] for i in range(5)])
+    >>> qc.BSpline(keys, dt=0.5).domain
+    (0.0, 2.0)
+    >>> c = qc.BSpline(keys, order=4, knots=[0, 0, 0, 0, 0.7, 2, 2, 2, 2])
+    >>> bool(abs((c(2.0) * keys[4].inv()).magnitude()) < 1e-12)
+    True
+    """
+
+    def __init__(
+        self,
+        rotations: Union[Rotation, ArrayLike],
+        order: int = 4,
+        knots: Optional[ArrayLike] = None,
+        *,
+        t0: float = 0.0,
+        dt: float = 1.0,
+        frame: str = "local",
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+        keep_signs: bool = False,
+    ) -> None:
+        q = as_quats(rotations, "rotations", scalar_first)
+        order = as_order(order, 2, 16)
+        opts = _options(frame, extrapolate, keep_signs)
+        if knots is None:
+            t0f, dtf = float(t0), float(dt)
+            if not np.isfinite(t0f):
+                raise ValueError("t0 is not finite (NaN or infinity)")
+            if not (np.isfinite(dtf) and dtf > 0):
+                raise ValueError(f"dt = {dtf} must be finite and positive")
+            native = _native.bspline_uniform(q, order, t0f, dtf, **opts)
+            kwargs = {"order": order, "t0": t0f, "dt": dtf, **opts}
+        else:
+            k = as_times(knots, "knots", strict=False)  # counts and multiplicities: the core
+            native = _native.bspline_knots(q, order, k, **opts)
+            kwargs = {"order": order, "knots": k, **opts}
+        self.order = order
+        super().__init__(native, (q,), kwargs)
+
+    @classmethod
+    def interpolate(
+        cls,
+        times: ArrayLike,
+        rotations: Union[Rotation, ArrayLike],
+        order: int = 4,
+        start: Any = "natural",
+        end: Any = "natural",
+        *,
+        keep_signs: bool = False,
+        frame: str = "local",
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+        max_iterations: int = 50,
+        tolerance: float = 1e-12,
+        return_info: bool = False,
+    ) -> Any:
+        """The B-spline of ``order`` (3..6) through ``rotations[j]`` at ``times[j]`` (C^{order−2}).
+
+        Knots: ``order``-fold at the ends, interior knots at the keyframe times (even order) or their
+        midpoints (odd order); periodic curves continue the times by the period. End conditions
+        ``start``/``end``: ``"natural"`` (zero angular acceleration; orders 5–6 also zero jerk),
+        a body angular velocity ω (rad/s) or ``("clamped", ω)`` (orders 5–6 also Ω̇ = 0), or
+        ``"periodic"`` for both (first and last keyframes the same rotation; even orders). Solved by
+        Newton's method on the keyframe residuals with the analytic Jacobians (O(n) per iteration);
+        keyframe error ≤ ``tolerance`` rad or ``ValueError`` ("did not converge"). Keyframes take
+        the short way between neighbours unless ``keep_signs``. ``return_info=True`` returns
+        ``(curve, (iterations, max_keyframe_error))``.
+
+        >>> import numpy as np, quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0.5, 0, 2], [0, 0, 2.5]])
+        >>> c = qc.BSpline.interpolate([0, 1, 2.5, 3], keys)
+        >>> float(np.abs((c([0, 1, 2.5, 3]) * keys.inv()).magnitude()).max()) < 1e-12
+        True
+        >>> float(np.abs(c.angular_acceleration([0.0, 3.0])).max()) < 1e-9
+        True
+        """
+        ts, q = as_keyframes(times, rotations, scalar_first)
+        order = as_int(order, "order")
+        sk, sw = _end(start, "start")
+        ek, ew = _end(end, "end")
+        opts = _options(frame, extrapolate, keep_signs)
+        native, ctrl, knots, iters, err = _native.bspline_interpolate(
+            ts, q, order, sk, sw, ek, ew, as_int(max_iterations, "max_iterations"), float(tolerance), **opts
+        )
+        out = _wrap_bspline(native, ctrl, knots, order, {k: v for k, v in opts.items() if k != "keep_signs"})
+        return (out, (iters, err)) if return_info else out
+
+    @classmethod
+    def fit(
+        cls,
+        times: ArrayLike,
+        rotations: Union[Rotation, ArrayLike],
+        knots: Optional[ArrayLike] = None,
+        num_control: Optional[int] = None,
+        weights: Optional[ArrayLike] = None,
+        smoothing: float = 0.0,
+        angular_velocities: Optional[ArrayLike] = None,
+        *,
+        order: int = 4,
+        gyro_weight: float = 1.0,
+        max_iterations: int = 50,
+        tolerance: float = 1e-12,
+        frame: str = "local",
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+    ) -> Tuple["BSpline", FitReport]:
+        """Least-squares B-spline through noisy orientation samples (and optional body angular
+        velocity samples ``angular_velocities`` (n, 3), rad/s, e.g. a gyroscope, at the same times).
+
+        Minimises ``Σ w_s |Log(q(t_s)⁻¹ y_s)|² + gyro_weight² Σ |Ω(t_s) − ω_s|² + smoothing Σ_i
+        |φ_{i+1} − φ_i|²`` (``φ_i`` the control increments) by Levenberg–Marquardt with the analytic
+        Jacobians and banded normal equations. Give ``knots`` (``num_control + order`` values) or
+        ``num_control`` (clamped uniform knots over the sample times). Returns ``(curve, report)``.
+
+        >>> import numpy as np, quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> t = np.linspace(0, 2, 400)
+        >>> c, rep = qc.BSpline.fit(t, R.from_rotvec(np.c_[np.sin(t), t, 0 * t]), num_control=10)
+        >>> rep.converged, rep.rms_orientation < 1e-3
+        (True, True)
+        """
+        ts, q = as_keyframes(times, rotations, scalar_first, strict=False)
+        if (knots is None) == (num_control is None):
+            raise ValueError("give exactly one of knots and num_control")
+        kn = None if knots is None else as_times(knots, "knots", strict=False)
+        nc = 0 if num_control is None else as_int(num_control, "num_control")
+        w = None if weights is None else np.ascontiguousarray(weights, dtype=np.float64).reshape(-1)
+        g = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
+        opts = _options(frame, extrapolate, False)
+        o = as_int(order, "order")
+        native, ctrl, k, stats = _native.bspline_fit(
+            ts, q, o, kn, nc, w, float(smoothing), g, float(gyro_weight), as_int(max_iterations, "max_iterations"),
+            float(tolerance), frame=opts["frame"], extrapolate=opts["extrapolate"],
+        )
+        curve = _wrap_bspline(native, ctrl, k, o, {"frame": opts["frame"], "extrapolate": opts["extrapolate"]})
+        return curve, FitReport(*stats)
+
+
+class PiecewiseSlerp(Curve):
+    """Piecewise slerp through ``rotations[i]`` at strictly increasing ``times[i]`` (paper §4.1,
+    the order-2 B-spline): on ``[t_{i−1}, t_i]``, ``q(t) = q_{i−1} exp(ω_i s)``, s the local
+    fraction.
+
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> c = qc.PiecewiseSlerp([0, 1, 3], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 0]]))
+    >>> c.angular_velocity(2.0).round(12)
+    array([ 0. ,  0. , -0.5])
+    """
+
+    def __init__(
+        self,
+        times: ArrayLike,
+        rotations: Union[Rotation, ArrayLike],
+        *,
+        frame: str = "local",
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+        keep_signs: bool = False,
+    ) -> None:
+        ts, q = as_keyframes(times, rotations, scalar_first)
+        opts = _options(frame, extrapolate, keep_signs)
+        native = _native.piecewise_slerp(ts, q, **opts)
+        super().__init__(native, (ts, q), opts)
