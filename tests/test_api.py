@@ -266,6 +266,25 @@ def test_pickle_roundtrip(frame):
     assert np.array_equal(pickle.loads(pickle.dumps(c)).as_quat(99.0), c.as_quat(99.0))
 
 
+def test_hermite_is_a_bezier_and_piecewise_slerp_an_order_2_bspline():
+    keys = random_walk(5, seed=12)
+    times = np.array([0.0, 0.4, 1.0, 1.7, 2.0])
+    s = qc.PiecewiseSlerp(times, keys)
+    assert isinstance(s, qc.BSpline) and s.order == 2 and type(s) is qc.PiecewiseSlerp
+    knots = np.r_[times[0], times, times[-1]]
+    b = qc.BSpline(keys, order=2, knots=knots)
+    t = np.linspace(0.0, 2.0, 23)
+    np.testing.assert_allclose(s.as_quat(t), b.as_quat(t), atol=1e-14)
+    q = keys.as_quat()
+    h = qc.Hermite(q[0], q[1], [0.3, 0, 1], [0, -1, 0], times=(0.5, 2.0), revolutions=1)
+    assert isinstance(h, qc.Bezier) and type(h) is qc.Hermite
+    for c in (s, h):
+        c2 = pickle.loads(pickle.dumps(c))
+        assert type(c2) is type(c) and getattr(c2, "order", None) == getattr(c, "order", None)
+        tt = np.linspace(*c.domain, 9)
+        assert np.array_equal(c2.kinematics(tt, 3).jerk, c.kinematics(tt, 3).jerk)
+
+
 def test_pickle_to_worker_process():
     import multiprocessing as mp
 

@@ -46,10 +46,16 @@ class Bezier(Curve):
         super().__init__(native, (q,), {"times": (t0, t1), **opts})
 
 
-class Hermite(Curve):
+class Hermite(Bezier):
     """Cubic Hermite quaternion curve (paper §5.2): ``rot_a`` at ``times[0]`` to ``rot_b`` at
     ``times[1]`` with physical body angular velocities ``omega_a``, ``omega_b`` (rad/s) at the
     ends and ``revolutions`` extra whole turns.
+
+    It *is* a cubic :class:`Bezier` (``isinstance(c, Bezier)``), built from end conditions instead
+    of control rotations: with ``h = t1 − t0`` and S³ end rates ``ω_a = Ω_a h/2``, ``ω_b = Ω_b h/2``
+    the increments are ``ω_1 = ω_a/3``, ``ω_3 = ω_b/3``, ``ω_2 = log(exp(ω_1)⁻¹ q_a⁻¹ q_b
+    exp(ω_3)⁻¹)`` plus ``n π`` along its axis for ``revolutions = n``. Pickling replays
+    ``Hermite(...)``.
 
     >>> import numpy as np, quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
@@ -83,4 +89,4 @@ class Hermite(Curve):
             raise ValueError(f"revolutions = {revolutions} is too large")
         opts = _options(frame, extrapolate, keep_signs)
         native = _native.hermite(qa, qb, wa, wb, t0, t1, revolutions, **opts)
-        super().__init__(native, (qa, qb, wa, wb), {"times": (t0, t1), "revolutions": revolutions, **opts})
+        Curve.__init__(self, native, (qa, qb, wa, wb), {"times": (t0, t1), "revolutions": revolutions, **opts})

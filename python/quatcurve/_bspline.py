@@ -201,10 +201,13 @@ class BSpline(Curve):
         return curve, FitReport(*stats)
 
 
-class PiecewiseSlerp(Curve):
-    """Piecewise slerp through ``rotations[i]`` at strictly increasing ``times[i]`` (paper §4.1,
-    the order-2 B-spline): on ``[t_{i−1}, t_i]``, ``q(t) = q_{i−1} exp(ω_i s)``, s the local
-    fraction.
+class PiecewiseSlerp(BSpline):
+    """Piecewise slerp through ``rotations[i]`` at strictly increasing ``times[i]`` (paper §4.1):
+    on ``[t_{i−1}, t_i]``, ``q(t) = q_{i−1} exp(ω_i s)``, s the local fraction.
+
+    It *is* the order-2 :class:`BSpline` (``isinstance(c, BSpline)``, ``c.order == 2``) on the knots
+    ``(t_0, t_0, t_1, ..., t_n, t_n)``, built from keyframes instead of control rotations and knots.
+    Pickling replays ``PiecewiseSlerp(times, rotations)``.
 
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
@@ -226,4 +229,5 @@ class PiecewiseSlerp(Curve):
         ts, q = as_keyframes(times, rotations, scalar_first)
         opts = _options(frame, extrapolate, keep_signs)
         native = _native.piecewise_slerp(ts, q, **opts)
-        super().__init__(native, (ts, q), opts)
+        self.order = 2
+        Curve.__init__(self, native, (ts, q), opts)
