@@ -15,18 +15,18 @@ def random_walk(n, step=0.4, seed=0):
     return Rotation.concatenate(out)
 
 
-def all_curves(frame="local"):
+def all_curves(form="local"):
     """One curve of every kind (name, curve), with non-trivial shapes."""
     keys = random_walk(7, seed=1)
     return [
-        ("bezier", qc.Bezier(keys[:5], times=(0.5, 2.0), frame=frame)),
+        ("bezier", qc.Bezier(keys[:5], times=(0.5, 2.0), form=form)),
         ("hermite", qc.Hermite(keys[0], keys[1], [0.3, -2.0, 1.0], [1.5, 0.2, -0.7],
-                               times=(0.0, 1.5), revolutions=1, frame=frame)),
-        ("bspline", qc.BSpline(keys, order=4, t0=1.0, dt=0.5, frame=frame)),
-        ("bspline5", qc.BSpline(keys, order=5, frame=frame)),
+                               times=(0.0, 1.5), revolutions=1, form=form)),
+        ("bspline", qc.BSpline(keys, order=4, t0=1.0, dt=0.5, form=form)),
+        ("bspline5", qc.BSpline(keys, order=5, form=form)),
         ("bspline_knots", qc.BSpline(keys, order=3, knots=[0, 0, 0, 0.4, 1.0, 1.1, 2.0, 3.0, 3.0, 3.0],
-                                     frame=frame)),
-        ("slerp", qc.PiecewiseSlerp([0.0, 0.3, 1.0, 1.2, 2.0, 2.5, 3.0], keys, frame=frame)),
+                                     form=form)),
+        ("slerp", qc.PiecewiseSlerp([0.0, 0.3, 1.0, 1.2, 2.0, 2.5, 3.0], keys, form=form)),
     ]
 
 

@@ -98,9 +98,9 @@ def body_rate_fd(c, t, h=1e-5):
     return (r0.inv() * r1).as_rotvec() / (2 * h)
 
 
-@pytest.mark.parametrize("frame", ["local", "global"])
-def test_derivatives_against_finite_differences(frame):
-    for name, c in all_curves(frame):
+@pytest.mark.parametrize("form", ["local", "global"])
+def test_derivatives_against_finite_differences(form):
+    for name, c in all_curves(form):
         t = interior_times(c)
         h = 1e-5
         w = c.angular_velocity(t)
@@ -198,18 +198,18 @@ def test_uniform_cubic_single_axis_with_phantom_ends():
 def test_hermite_ends():
     ra, rb = Rotation.from_rotvec([0.3, -0.2, 0.5]), Rotation.from_rotvec([1.0, 0.4, -0.3])
     wa, wb = np.array([0.0, 0.0, 20.0]), np.array([5.0, -3.0, 0.0])
-    for frame in ("local", "global"):
+    for form in ("local", "global"):
         for rev in (0, 1, 3):
-            c = qc.Hermite(ra, rb, wa, wb, times=(1.0, 2.5), revolutions=rev, frame=frame)
+            c = qc.Hermite(ra, rb, wa, wb, times=(1.0, 2.5), revolutions=rev, form=form)
             assert np.allclose(c.angular_velocity([1.0, 2.5]), [wa, wb], atol=1e-9)
             assert (c(2.5) * rb.inv()).magnitude() < 1e-12
             assert (c(1.0) * ra.inv()).magnitude() < 1e-12
 
 
-def test_global_frame_is_inverse_of_local_of_inverses():
+def test_global_form_is_inverse_of_local_of_inverses():
     keys = random_walk(6, seed=5)
-    for make in (lambda r, f: qc.BSpline(r, frame=f), lambda r, f: qc.Bezier(r[:4], frame=f),
-                 lambda r, f: qc.PiecewiseSlerp(np.arange(6.0), r, frame=f)):
+    for make in (lambda r, f: qc.BSpline(r, form=f), lambda r, f: qc.Bezier(r[:4], form=f),
+                 lambda r, f: qc.PiecewiseSlerp(np.arange(6.0), r, form=f)):
         g, l = make(keys, "global"), make(keys.inv(), "local")
         t = np.linspace(*g.domain, 40)
         assert same_rotation(g.as_quat(t), l(t).inv().as_quat(), 1e-13)
@@ -255,9 +255,9 @@ def test_bench_helper_times_the_rust_batch():
 # -- pickling --------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("frame", ["local", "global"])
-def test_pickle_roundtrip(frame):
-    for name, c in all_curves(frame):
+@pytest.mark.parametrize("form", ["local", "global"])
+def test_pickle_roundtrip(form):
+    for name, c in all_curves(form):
         c2 = pickle.loads(pickle.dumps(c))
         assert type(c2) is type(c) and c2.domain == c.domain
         t = np.linspace(*c.domain, 17)

@@ -51,7 +51,7 @@ def test_eval_json_slerp_world_dt_to_stdout(capsys):
 
 
 @pytest.mark.parametrize("curve,extra", [("bezier", []), ("bspline", ["--order", "3", "--knots", "0,0,0,1,2,3,4,5,6,6,6"]),
-                                         ("bspline", ["--frame", "global", "--order", "5"])])
+                                         ("bspline", ["--form", "global", "--order", "5"])])
 def test_eval_other_curves(tmp_path, curve, extra):
     out = tmp_path / "o.csv"
     assert main(["eval", str(EXAMPLES / "keyframes.csv"), "--curve", curve, "--samples", "7", "--out", str(out)] + extra) == 0
@@ -142,7 +142,7 @@ def test_console_script_help_and_status(tmp_path):
     assert r.returncode == 0 and "eval" in r.stdout and "subcommands" in r.stdout
     r = subprocess.run(cmd + ["eval", "--help"], capture_output=True, text=True)
     assert r.returncode == 0
-    for word in ["qx,qy,qz,qw", "rx,ry,rz", "--curve", "--order", "--knots", "--frame", "--samples", "--dt",
+    for word in ["qx,qy,qz,qw", "rx,ry,rz", "--curve", "--order", "--knots", "--form", "--samples", "--dt",
                  "--out", "--plot", "t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az", "FILE:LINE:COL"]:
         assert word in r.stdout, word
     bad = tmp_path / "b.csv"

@@ -56,7 +56,7 @@ CONSTRUCTOR_VALUE_ERRORS = [
     ("order-17", lambda: qc.BSpline(Q, order=17), r"^order = 17 is out of range"),
     ("dt-zero", lambda: qc.BSpline(Q, dt=0.0), r"^dt = 0.0 must be finite and positive"),
     ("t0-nan", lambda: qc.BSpline(Q, t0=NAN), r"^t0 is not finite"),
-    ("frame-bad", lambda: qc.BSpline(Q, frame="world"), r"^frame must be one of \('local', 'global'\)"),
+    ("form-bad", lambda: qc.BSpline(Q, form="world"), r"^form must be one of \('local', 'global'\)"),
     ("extrapolate-bad", lambda: qc.BSpline(Q, extrapolate="extend"), r"^extrapolate must be one of"),
     ("hermite-zero", lambda: qc.Hermite([0, 0, 0, 0], Q[1], [0, 0, 0], [0, 0, 0]), r"^rot_a is a zero quaternion"),
     ("hermite-nan-b", lambda: qc.Hermite(Q[0], [0, NAN, 0, 1], [0, 0, 0], [0, 0, 0]), r"^rot_b is not finite"),
@@ -80,7 +80,7 @@ CONSTRUCTOR_TYPE_ERRORS = [
     ("object-rotations", lambda: qc.BSpline([[None, 0, 0, 1], [0, 0, 0, 1]])),
     ("order-float", lambda: qc.BSpline(Q, order=4.0)),
     ("order-bool", lambda: qc.BSpline(Q, order=True)),
-    ("frame-int", lambda: qc.BSpline(Q, frame=1)),
+    ("form-int", lambda: qc.BSpline(Q, form=1)),
     ("revolutions-float", lambda: qc.Hermite(Q[0], Q[1], [0, 0, 0], [0, 0, 0], revolutions=1.5)),
     ("times-string", lambda: qc.PiecewiseSlerp(["a", "b"], Q[:2])),
     ("knots-string", lambda: qc.BSpline(Q, knots="0123456789")),
@@ -132,6 +132,24 @@ def test_eval_type_errors(call):
         call()
 
 
+FRAME_IS_NOT_FORM = [
+    ("bezier", lambda: qc.Bezier(Q, frame="global")),
+    ("hermite", lambda: qc.Hermite(Q[0], Q[1], frame="global")),
+    ("bspline", lambda: qc.BSpline(Q, frame="global")),
+    ("slerp", lambda: qc.PiecewiseSlerp(np.arange(6.0), Q, frame="local")),
+    ("interpolate", lambda: qc.BSpline.interpolate(np.arange(6.0), Q, frame="global")),
+    ("fit", lambda: qc.BSpline.fit(np.arange(6.0), Q, num_control=4, frame="global")),
+    ("hermite-spline", lambda: qc.HermiteSpline(np.arange(6.0), Q, frame="global")),
+    ("motion", lambda: qc.RigidMotion.bezier(np.zeros((6, 3)), Q, frame="global")),
+]
+
+
+@pytest.mark.parametrize("make", [c[1] for c in FRAME_IS_NOT_FORM], ids=[c[0] for c in FRAME_IS_NOT_FORM])
+def test_frame_passed_to_a_constructor_names_form(make):
+    with pytest.raises(TypeError, match=r"got frame='(global|local)'.*construction form is form='local' or form='global'"):
+        make()
+
+
 def test_quaternions_of_extreme_size_are_accepted_and_bad_rows_still_named():
     # Squared norms that overflow (1e200) or underflow (1e-200) take the row-by-row check; the
     # rotations are valid and the curve is the one of the normalised quaternions.
@@ -162,7 +180,7 @@ def test_native_layer_rejects_bad_input_without_panicking():
         (lambda: _native.bezier(q, 1.0, 0.0), ValueError, "times"),
         (lambda: _native.hermite(q[0], q[1], np.zeros(2), np.zeros(3), 0.0, 1.0), ValueError, "omega_a"),
         (lambda: _native.piecewise_slerp(np.array([0.0, 0.0]), q[:2]), ValueError, r"times\[1\]"),
-        (lambda: _native.bezier(q, 0.0, 1.0, "sideways"), ValueError, "frame"),
+        (lambda: _native.bezier(q, 0.0, 1.0, "sideways"), ValueError, "form"),
         (lambda: _native.bezier(q.astype(np.float32), 0.0, 1.0), TypeError, None),
         (lambda: _native.bezier("x", 0.0, 1.0), TypeError, None),
     ]

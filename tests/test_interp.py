@@ -157,12 +157,12 @@ def test_fit_recovers_a_known_spline():
         qc.BSpline.fit(ts, ys)
 
 
-@pytest.mark.parametrize("frame", ["local", "global"])
-def test_jacobian_matches_finite_differences(frame):
+@pytest.mark.parametrize("form", ["local", "global"])
+def test_jacobian_matches_finite_differences(form):
     rng = np.random.default_rng(11)
     ctrl = R.from_rotvec(np.cumsum(rng.normal(size=(7, 3)) * 0.5, axis=0))
     knots = [0, 0, 0, 0, 0.8, 1.3, 2.0, 3, 3, 3, 3]
-    c = qc.BSpline(ctrl, knots=knots, frame=frame)
+    c = qc.BSpline(ctrl, knots=knots, form=form)
     t, h = 1.6, 1e-6
     idx, blocks = c.jacobian(t, 2)
     assert blocks.shape == (len(idx), 3, 3, 3)
@@ -177,7 +177,7 @@ def test_jacobian_matches_finite_differences(frame):
                 cc[i] = (ctrl[i] * R.from_rotvec(s * e)).as_quat()
                 if np.dot(cc[i], ctrl.as_quat()[i]) < 0:
                     cc[i] = -cc[i]
-                p = qc.BSpline(cc, knots=knots, frame=frame, keep_signs=True)
+                p = qc.BSpline(cc, knots=knots, form=form, keep_signs=True)
                 out.append(((q0.inv() * p(t)).as_rotvec(), p(t, 1), p(t, 2)))
             for d in range(3):
                 fd = (out[0][d] - out[1][d]) / (2 * h)

@@ -8,7 +8,7 @@ from scipy.spatial.transform import Rotation
 
 from . import _native
 from ._convert import as_int, as_interval, as_quat1, as_quats, as_vec3
-from ._curve import Curve, _options
+from ._curve import Curve, _form_not_frame, _options
 
 __all__ = ["Bezier", "Hermite"]
 
@@ -29,19 +29,20 @@ class Bezier(Curve):
     0.6375
     """
 
+    @_form_not_frame
     def __init__(
         self,
         rotations: Union[Rotation, ArrayLike],
         times: Sequence[float] = (0.0, 1.0),
         *,
-        frame: str = "local",
+        form: str = "local",
         extrapolate: str = "raise",
         scalar_first: bool = False,
         keep_signs: bool = False,
     ) -> None:
         q = as_quats(rotations, "rotations", scalar_first)
         t0, t1 = as_interval(times, "times")
-        opts = _options(frame, extrapolate, keep_signs)
+        opts = _options(form, extrapolate, keep_signs)
         native = _native.bezier(q, t0, t1, **opts)
         super().__init__(native, (q,), {"times": (t0, t1), **opts})
 
@@ -65,6 +66,7 @@ class Hermite(Bezier):
            [ 5.,  0.,  0.]])
     """
 
+    @_form_not_frame
     def __init__(
         self,
         rot_a: Union[Rotation, ArrayLike],
@@ -74,7 +76,7 @@ class Hermite(Bezier):
         times: Sequence[float] = (0.0, 1.0),
         revolutions: int = 0,
         *,
-        frame: str = "local",
+        form: str = "local",
         extrapolate: str = "raise",
         scalar_first: bool = False,
         keep_signs: bool = False,
@@ -87,6 +89,6 @@ class Hermite(Bezier):
         revolutions = as_int(revolutions, "revolutions")
         if abs(revolutions) > 2**31 - 1:
             raise ValueError(f"revolutions = {revolutions} is too large")
-        opts = _options(frame, extrapolate, keep_signs)
+        opts = _options(form, extrapolate, keep_signs)
         native = _native.hermite(qa, qb, wa, wb, t0, t1, revolutions, **opts)
         Curve.__init__(self, native, (qa, qb, wa, wb), {"times": (t0, t1), "revolutions": revolutions, **opts})

@@ -10,7 +10,7 @@ from scipy.spatial.transform import Rotation
 
 from . import _native
 from ._convert import as_int, as_keyframes, as_order, as_points, as_quats, as_times, as_vec3
-from ._curve import Curve, _options
+from ._curve import Curve, _form_not_frame, _options
 
 __all__ = ["BSpline", "PiecewiseSlerp", "FitReport"]
 
@@ -70,6 +70,7 @@ class BSpline(Curve):
     True
     """
 
+    @_form_not_frame
     def __init__(
         self,
         rotations: Union[Rotation, ArrayLike],
@@ -78,14 +79,14 @@ class BSpline(Curve):
         *,
         t0: float = 0.0,
         dt: float = 1.0,
-        frame: str = "local",
+        form: str = "local",
         extrapolate: str = "raise",
         scalar_first: bool = False,
         keep_signs: bool = False,
     ) -> None:
         q = as_quats(rotations, "rotations", scalar_first)
         order = as_order(order, 2, 16)
-        opts = _options(frame, extrapolate, keep_signs)
+        opts = _options(form, extrapolate, keep_signs)
         if knots is None:
             t0f, dtf = float(t0), float(dt)
             if not np.isfinite(t0f):
@@ -102,6 +103,7 @@ class BSpline(Curve):
         super().__init__(native, (q,), kwargs)
 
     @classmethod
+    @_form_not_frame
     def interpolate(
         cls,
         times: ArrayLike,
@@ -111,7 +113,7 @@ class BSpline(Curve):
         end: Any = "natural",
         *,
         keep_signs: bool = False,
-        frame: str = "local",
+        form: str = "local",
         extrapolate: str = "raise",
         scalar_first: bool = False,
         max_iterations: int = 50,
@@ -143,7 +145,7 @@ class BSpline(Curve):
         order = as_int(order, "order")
         sk, sw = _end(start, "start")
         ek, ew = _end(end, "end")
-        opts = _options(frame, extrapolate, keep_signs)
+        opts = _options(form, extrapolate, keep_signs)
         native, ctrl, knots, iters, err = _native.bspline_interpolate(
             ts, q, order, sk, sw, ek, ew, as_int(max_iterations, "max_iterations"), float(tolerance), **opts
         )
@@ -151,6 +153,7 @@ class BSpline(Curve):
         return (out, (iters, err)) if return_info else out
 
     @classmethod
+    @_form_not_frame
     def fit(
         cls,
         times: ArrayLike,
@@ -165,7 +168,7 @@ class BSpline(Curve):
         gyro_weight: float = 1.0,
         max_iterations: int = 50,
         tolerance: float = 1e-12,
-        frame: str = "local",
+        form: str = "local",
         extrapolate: str = "raise",
         scalar_first: bool = False,
     ) -> Tuple["BSpline", FitReport]:
@@ -191,13 +194,13 @@ class BSpline(Curve):
         nc = 0 if num_control is None else as_int(num_control, "num_control")
         w = None if weights is None else np.ascontiguousarray(weights, dtype=np.float64).reshape(-1)
         g = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
-        opts = _options(frame, extrapolate, False)
+        opts = _options(form, extrapolate, False)
         o = as_int(order, "order")
         native, ctrl, k, stats = _native.bspline_fit(
             ts, q, o, kn, nc, w, float(smoothing), g, float(gyro_weight), as_int(max_iterations, "max_iterations"),
-            float(tolerance), frame=opts["frame"], extrapolate=opts["extrapolate"],
+            float(tolerance), form=opts["form"], extrapolate=opts["extrapolate"],
         )
-        curve = _wrap_bspline(native, ctrl, k, o, {"frame": opts["frame"], "extrapolate": opts["extrapolate"]})
+        curve = _wrap_bspline(native, ctrl, k, o, {"form": opts["form"], "extrapolate": opts["extrapolate"]})
         return curve, FitReport(*stats)
 
 
@@ -216,18 +219,19 @@ class PiecewiseSlerp(BSpline):
     array([ 0. ,  0. , -0.5])
     """
 
+    @_form_not_frame
     def __init__(
         self,
         times: ArrayLike,
         rotations: Union[Rotation, ArrayLike],
         *,
-        frame: str = "local",
+        form: str = "local",
         extrapolate: str = "raise",
         scalar_first: bool = False,
         keep_signs: bool = False,
     ) -> None:
         ts, q = as_keyframes(times, rotations, scalar_first)
-        opts = _options(frame, extrapolate, keep_signs)
+        opts = _options(form, extrapolate, keep_signs)
         native = _native.piecewise_slerp(ts, q, **opts)
         self.order = 2
         Curve.__init__(self, native, (ts, q), opts)

@@ -10,7 +10,8 @@ what pickling replays).
 
 from __future__ import annotations
 
-from typing import Any, Callable, Dict, NamedTuple, Optional, Tuple, Union
+import functools
+from typing import Any, Callable, Dict, NamedTuple, Optional, Tuple, TypeVar, Union
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -22,8 +23,9 @@ __all__ = ["Curve", "Kinematics"]
 
 ArrayLike = Any
 Times = Union[float, ArrayLike]
+F = TypeVar("F", bound=Callable[..., Any])
 
-_FRAMES = ("local", "global")
+_FORMS = ("local", "global")
 _EXTRAPOLATE = ("raise", "clamp")
 _RATE_FRAMES = ("body", "world")
 
@@ -226,11 +228,29 @@ class Curve:
         return self._native.jacobian(float(t), as_int(order, "order"))
 
 
-def _options(frame: Any, extrapolate: Any, keep_signs: Any) -> Dict[str, Any]:
+def _options(form: Any, extrapolate: Any, keep_signs: Any) -> Dict[str, Any]:
+    """The construction options every cumulative constructor takes, as the native functions'
+    keyword arguments."""
     return {
-        "frame": as_choice(frame, "frame", _FRAMES),
+        "form": as_choice(form, "form", _FORMS),
         "extrapolate": as_choice(extrapolate, "extrapolate", _EXTRAPOLATE),
         "keep_signs": bool(keep_signs),
     }
 
 
+
+
+def _form_not_frame(make: F) -> F:
+    """Wraps a constructor so that ``frame=`` (the word for the frame of returned rates) is
+    refused with a ``TypeError`` that names ``form=``, the construction form's keyword."""
+
+    @functools.wraps(make)
+    def checked(*args: Any, **kwargs: Any) -> Any:
+        if "frame" in kwargs:
+            raise TypeError(
+                f"{make.__qualname__.replace('.__init__', '')}() got frame={kwargs['frame']!r}: frame only names the frame of returned "
+                "rates ('body' or 'world'); the construction form is form='local' or form='global'"
+            )
+        return make(*args, **kwargs)
+
+    return checked  # type: ignore[return-value]

@@ -8,7 +8,7 @@ from scipy.spatial.transform import Rotation
 
 from . import _native
 from ._convert import as_keyframes, as_points
-from ._curve import Curve, _options
+from ._curve import Curve, _form_not_frame, _options
 
 __all__ = ["HermiteSpline"]
 
@@ -28,19 +28,20 @@ class HermiteSpline(Curve):
     array([0. , 0. , 1.5])
     """
 
+    @_form_not_frame
     def __init__(
         self,
         times: ArrayLike,
         rotations: Union[Rotation, ArrayLike],
         angular_velocities: Optional[ArrayLike] = None,
         *,
-        frame: str = "local",
+        form: str = "local",
         extrapolate: str = "raise",
         scalar_first: bool = False,
         keep_signs: bool = False,
     ) -> None:
         ts, q = as_keyframes(times, rotations, scalar_first)
         w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
-        opts = _options(frame, extrapolate, keep_signs)
+        opts = _options(form, extrapolate, keep_signs)
         native = _native.hermite_spline(ts, q, w, **opts)
         super().__init__(native, (ts, q, w), opts)

@@ -35,7 +35,7 @@ from scipy.spatial.transform import Rotation
 
 from . import _native
 from ._convert import as_int, as_order, as_points, as_quats, as_vec3
-from ._curve import _options
+from ._curve import _form_not_frame, _options
 
 __all__ = ["PositionCurve", "RigidMotion", "sweep"]
 
@@ -154,30 +154,33 @@ class RigidMotion(_Picklable):
 
     # -- constructors -------------------------------------------------------------------------
     @classmethod
+    @_form_not_frame
     def bspline(cls, positions: ArrayLike, rotations: Any, order: int = 4, knots: Optional[ArrayLike] = None,
-                t0: float = 0.0, dt: float = 1.0, frame: str = "local", extrapolate: str = "raise",
+                t0: float = 0.0, dt: float = 1.0, form: str = "local", extrapolate: str = "raise",
                 keep_signs: bool = False, scalar_first: bool = False) -> "RigidMotion":
         """B-spline motion with control poses ``(positions[i], rotations[i])`` on ``knots``;
         ``knots=None``: uniform, pose ``i`` at ``t0 + i·dt``, phantom ends so the motion starts at
         pose 0 and ends at pose n (both halves: ``p_{-1} = 2p_0 − p_1``, ``q_{-1} = q_0 q_1⁻¹ q_0``)."""
         p = as_points(positions, "positions")
         q = as_quats(rotations, "rotations", scalar_first)
-        o = _options(frame, extrapolate, keep_signs)
+        o = _options(form, extrapolate, keep_signs)
         if knots is None:
             return _make(cls, "motion_bspline_uniform", p, q, as_int(order, "order"), float(t0), float(dt), **o)
         return _make(cls, "motion_bspline_knots", p, q, as_int(order, "order"), _times1(knots, "knots"), **o)
 
     @classmethod
+    @_form_not_frame
     def bezier(cls, positions: ArrayLike, rotations: Any, times: Tuple[float, float] = (0.0, 1.0),
-               frame: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
+               form: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
                scalar_first: bool = False) -> "RigidMotion":
         """Bézier motion of degree ``n`` (n + 1 control poses) over ``times``."""
         return _make(cls, "motion_bezier", as_points(positions, "positions"), as_quats(rotations, "rotations", scalar_first),
-                                         float(times[0]), float(times[1]), **_options(frame, extrapolate, keep_signs))
+                                         float(times[0]), float(times[1]), **_options(form, extrapolate, keep_signs))
 
     @classmethod
+    @_form_not_frame
     def hermite(cls, positions: ArrayLike, rotations: Any, velocities: ArrayLike, angular_velocities: ArrayLike,
-                times: Tuple[float, float] = (0.0, 1.0), revolutions: int = 0, frame: str = "local",
+                times: Tuple[float, float] = (0.0, 1.0), revolutions: int = 0, form: str = "local",
                 extrapolate: str = "raise", keep_signs: bool = False, scalar_first: bool = False) -> "RigidMotion":
         """Hermite motion between two end states: ``positions``, ``velocities`` (world) and
         ``angular_velocities`` (body, rad/s) are ``(2, 3)``, ``rotations`` two rotations;
@@ -190,12 +193,13 @@ class RigidMotion(_Picklable):
             if a.shape[0] != 2:
                 raise ValueError(f"{name} must hold 2 rows (start, end), got {a.shape[0]}")
         return _make(cls, "motion_hermite", p[0], p[1], v[0], v[1], q[0], q[1], w[0], w[1], float(times[0]),
-                     float(times[1]), as_int(revolutions, "revolutions"), **_options(frame, extrapolate, keep_signs))
+                     float(times[1]), as_int(revolutions, "revolutions"), **_options(form, extrapolate, keep_signs))
 
     @classmethod
+    @_form_not_frame
     def hermite_spline(cls, times: ArrayLike, positions: ArrayLike, rotations: Any,
                        velocities: Optional[ArrayLike] = None, angular_velocities: Optional[ArrayLike] = None,
-                       frame: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
+                       form: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
                        scalar_first: bool = False) -> "RigidMotion":
         """Piecewise cubic Hermite motion through keyframe poses (C¹), both halves on one
         piecewise Hermite basis: linear ``velocities`` (world) and body ``angular_velocities``
@@ -203,12 +207,13 @@ class RigidMotion(_Picklable):
         v = None if velocities is None else as_points(velocities, "velocities")
         w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
         return _make(cls, "motion_hermite_spline", _times1(times), as_points(positions, "positions"),
-                     as_quats(rotations, "rotations", scalar_first), v, w, **_options(frame, extrapolate, keep_signs))
+                     as_quats(rotations, "rotations", scalar_first), v, w, **_options(form, extrapolate, keep_signs))
 
     @classmethod
+    @_form_not_frame
     def interpolate(cls, times: ArrayLike, positions: ArrayLike, rotations: Any, order: int = 4,
                     velocities: Optional[ArrayLike] = None, angular_velocities: Optional[ArrayLike] = None,
-                    frame: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
+                    form: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
                     scalar_first: bool = False) -> "RigidMotion":
         """The B-spline motion of order ``order`` (3..6) through keyframe poses at ``times`` (paper
         Fig. 10): the interpolating B-spline in R³ and ``BSpline.interpolate`` in SO(3) on the same
@@ -219,7 +224,7 @@ class RigidMotion(_Picklable):
         w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
         return _make(cls, "motion_interpolate", _times1(times), as_points(positions, "positions"),
                      as_quats(rotations, "rotations", scalar_first), as_int(order, "order"), v, w,
-                     **_options(frame, extrapolate, keep_signs))
+                     **_options(form, extrapolate, keep_signs))
 
     # -- evaluation ---------------------------------------------------------------------------
     @property

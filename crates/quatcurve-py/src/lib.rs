@@ -127,21 +127,31 @@ pub fn times<'a, D: Dimension>(arr: &'a PyReadonlyArray<'_, f64, D>) -> Cow<'a, 
     }
 }
 
-/// Parses `frame` (`"local"` | `"global"`), `extrapolate` (`"raise"` | `"clamp"`), `keep_signs`.
-pub fn options(frame: &str, extrapolate: &str, keep_signs: bool) -> PyResult<CurveOptions> {
-    let frame = match frame {
+/// `ValueError`: `arg` must be one of `choices`, got `value`.
+fn not_one_of(arg: &str, value: &str, choices: &[&str]) -> PyErr {
+    let list: Vec<String> = choices.iter().map(|c| format!("'{c}'")).collect();
+    PyValueError::new_err(format!("{arg} must be one of ({}), got '{value}'", list.join(", ")))
+}
+
+/// Parses `form` (`"local"` | `"global"`: the construction form of the product),
+/// `extrapolate` (see [`extrapolation`]) and `keep_signs` into the core's options.
+pub fn options(form: &str, extrapolate: &str, keep_signs: bool) -> PyResult<CurveOptions> {
+    let form = match form {
         "local" => Form::Local,
         "global" => Form::Global,
-        _ => return Err(PyValueError::new_err(format!("frame must be 'local' or 'global', got {frame:?}"))),
+        _ => return Err(not_one_of("form", form, &["local", "global"])),
     };
-    let extrapolate = match extrapolate {
-        "raise" => Extrapolate::Error,
-        "clamp" => Extrapolate::Clamp,
-        _ => {
-            return Err(PyValueError::new_err(format!("extrapolate must be 'raise' or 'clamp', got {extrapolate:?}")))
-        }
-    };
-    Ok(CurveOptions { form: frame, extrapolate, keep_signs })
+    Ok(CurveOptions { form, extrapolate: extrapolation(extrapolate)?, keep_signs })
+}
+
+/// The one place that maps the Python names of [`Extrapolate`] to the core's variants:
+/// `"raise"` → `Error`, `"clamp"` → `Clamp`.
+pub fn extrapolation(name: &str) -> PyResult<Extrapolate> {
+    match name {
+        "raise" => Ok(Extrapolate::Error),
+        "clamp" => Ok(Extrapolate::Clamp),
+        _ => Err(not_one_of("extrapolate", name, &["raise", "clamp"])),
+    }
 }
 
 /// Any quatcurve curve. Built by the module's constructor functions; the Python classes in
@@ -395,24 +405,24 @@ impl NativeCurve {
 
 /// Cumulative Bézier curve of degree `n = len(rotations) − 1` over `[t0, t1]` (paper eq. 10).
 #[pyfunction]
-#[pyo3(signature = (rotations, t0, t1, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (rotations, t0, t1, form = "local", extrapolate = "raise", keep_signs = false))]
 fn bezier(
     rotations: PyReadonlyArray2<'_, f64>,
     t0: f64,
     t1: f64,
-    frame: &str,
+    form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeCurve> {
     let q = quats(&rotations, "rotations")?;
-    let c = Bezier::new(&q, (t0, t1), options(frame, extrapolate, keep_signs)?).map_err(err)?;
+    let c = Bezier::new(&q, (t0, t1), options(form, extrapolate, keep_signs)?).map_err(err)?;
     Ok(NativeCurve::cumulative(c, "bezier"))
 }
 
 /// Cubic Hermite curve from `q_a` at `t0` to `q_b` at `t1` with physical body angular velocities
 /// `omega_a`, `omega_b` (rad/s) and `revolutions` extra whole turns (paper §5.2).
 #[pyfunction]
-#[pyo3(signature = (q_a, q_b, omega_a, omega_b, t0, t1, revolutions = 0, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (q_a, q_b, omega_a, omega_b, t0, t1, revolutions = 0, form = "local", extrapolate = "raise", keep_signs = false))]
 #[allow(clippy::too_many_arguments)]
 fn hermite(
     q_a: PyReadonlyArray1<'_, f64>,
@@ -422,7 +432,7 @@ fn hermite(
     t0: f64,
     t1: f64,
     revolutions: i32,
-    frame: &str,
+    form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeCurve> {
@@ -433,7 +443,7 @@ fn hermite(
         vec3(&omega_b, "omega_b")?,
         (t0, t1),
         revolutions,
-        options(frame, extrapolate, keep_signs)?,
+        options(form, extrapolate, keep_signs)?,
     )
     .map_err(err)?;
     Ok(NativeCurve::cumulative(c, "hermite"))
@@ -442,51 +452,51 @@ fn hermite(
 /// Uniform B-spline of `order` with control rotation `i` at `t0 + i·dt`, phantom ends, domain
 /// `[t0, t0 + n·dt]`; starts at `q_0`, ends at `q_n` (paper appendix).
 #[pyfunction]
-#[pyo3(signature = (rotations, order = 4, t0 = 0.0, dt = 1.0, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (rotations, order = 4, t0 = 0.0, dt = 1.0, form = "local", extrapolate = "raise", keep_signs = false))]
 fn bspline_uniform(
     rotations: PyReadonlyArray2<'_, f64>,
     order: usize,
     t0: f64,
     dt: f64,
-    frame: &str,
+    form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeCurve> {
     let q = quats(&rotations, "rotations")?;
-    let c = UniformBSpline::with_times(order, &q, t0, dt, options(frame, extrapolate, keep_signs)?).map_err(err)?;
+    let c = UniformBSpline::with_times(order, &q, t0, dt, options(form, extrapolate, keep_signs)?).map_err(err)?;
     Ok(NativeCurve::cumulative(c, "bspline_uniform"))
 }
 
 /// B-spline of `order` on explicit non-decreasing `knots` (`len(rotations) + order` of them),
 /// domain `[knots[order−1], knots[n+1]]` (paper §5.3).
 #[pyfunction]
-#[pyo3(signature = (rotations, order, knots, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (rotations, order, knots, form = "local", extrapolate = "raise", keep_signs = false))]
 fn bspline_knots(
     rotations: PyReadonlyArray2<'_, f64>,
     order: usize,
     knots: PyReadonlyArray1<'_, f64>,
-    frame: &str,
+    form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeCurve> {
     let q = quats(&rotations, "rotations")?;
-    let c = BSpline::new(order, &times(&knots), &q, options(frame, extrapolate, keep_signs)?).map_err(err)?;
+    let c = BSpline::new(order, &times(&knots), &q, options(form, extrapolate, keep_signs)?).map_err(err)?;
     Ok(NativeCurve::cumulative(c, "bspline_knots"))
 }
 
 /// Piecewise slerp through `rotations[i]` at strictly increasing `times[i]` (paper §4.1).
 #[pyfunction]
-#[pyo3(signature = (times, rotations, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (times, rotations, form = "local", extrapolate = "raise", keep_signs = false))]
 fn piecewise_slerp(
     times: PyReadonlyArray1<'_, f64>,
     rotations: PyReadonlyArray2<'_, f64>,
-    frame: &str,
+    form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeCurve> {
     let q = quats(&rotations, "rotations")?;
     let ts = self::times(&times);
-    let c = PiecewiseSlerp::piecewise_slerp(&ts, &q, options(frame, extrapolate, keep_signs)?).map_err(err)?;
+    let c = PiecewiseSlerp::piecewise_slerp(&ts, &q, options(form, extrapolate, keep_signs)?).map_err(err)?;
     Ok(NativeCurve::cumulative(c, "piecewise_slerp"))
 }
 
@@ -509,7 +519,7 @@ fn quat_rows<'py>(py: Python<'py>, qs: &[Quat]) -> PyResult<Bound<'py, PyArrayDy
 /// conditions `start`, `end` (`"natural"`, `"periodic"`, `"clamped"` with body angular velocity
 /// `start_w` / `end_w`, rad/s). Returns `(curve, controls, knots, iterations, max_error)`.
 #[pyfunction]
-#[pyo3(signature = (times, rotations, order, start, start_w, end, end_w, max_iterations = 50, tolerance = 1e-12, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (times, rotations, order, start, start_w, end, end_w, max_iterations = 50, tolerance = 1e-12, form = "local", extrapolate = "raise", keep_signs = false))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn bspline_interpolate<'py>(
     py: Python<'py>,
@@ -522,14 +532,14 @@ fn bspline_interpolate<'py>(
     end_w: [f64; 3],
     max_iterations: usize,
     tolerance: f64,
-    frame: &str,
+    form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<(NativeCurve, Bound<'py, PyArrayDyn<f64>>, Bound<'py, numpy::PyArray1<f64>>, usize, f64)> {
     let q = quats(&rotations, "rotations")?;
     let ts = self::times(&times);
     let (s, e) = (end_condition(start, start_w, "start")?, end_condition(end, end_w, "end")?);
-    let o = InterpolateOptions { curve: options(frame, extrapolate, keep_signs)?, max_iterations, tolerance, ..Default::default() };
+    let o = InterpolateOptions { curve: options(form, extrapolate, keep_signs)?, max_iterations, tolerance, ..Default::default() };
     let ts_ref: &[f64] = &ts;
     let (c, rep) = maybe_detach(py, ts_ref.len(), || BSpline::interpolate_with(ts_ref, &q, order, s, e, &o)).map_err(err)?;
     let (ctrl, knots) = (quat_rows(py, &c.control_rotations())?, numpy::PyArray1::from_slice(py, c.basis().knots()));
@@ -540,7 +550,7 @@ fn bspline_interpolate<'py>(
 /// Returns `(curve, controls, knots, (iterations, converged, cost, rms_orientation,
 /// rms_angular_velocity))`.
 #[pyfunction]
-#[pyo3(signature = (times, rotations, order, knots = None, num_control = 0, weights = None, smoothing = 0.0, angular_velocities = None, gyro_weight = 1.0, max_iterations = 50, tolerance = 1e-12, frame = "local", extrapolate = "raise"))]
+#[pyo3(signature = (times, rotations, order, knots = None, num_control = 0, weights = None, smoothing = 0.0, angular_velocities = None, gyro_weight = 1.0, max_iterations = 50, tolerance = 1e-12, form = "local", extrapolate = "raise"))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn bspline_fit<'py>(
     py: Python<'py>,
@@ -555,7 +565,7 @@ fn bspline_fit<'py>(
     gyro_weight: f64,
     max_iterations: usize,
     tolerance: f64,
-    frame: &str,
+    form: &str,
     extrapolate: &str,
 ) -> PyResult<(NativeCurve, Bound<'py, PyArrayDyn<f64>>, Bound<'py, numpy::PyArray1<f64>>, (usize, bool, f64, f64, f64))> {
     let q = quats(&rotations, "rotations")?;
@@ -571,7 +581,7 @@ fn bspline_fit<'py>(
         gyro_weight,
         max_iterations,
         tolerance,
-        curve: options(frame, extrapolate, false)?,
+        curve: options(form, extrapolate, false)?,
     };
     let spec = match &kn {
         Some(k) => FitKnots::Knots(k),
@@ -587,19 +597,19 @@ fn bspline_fit<'py>(
 /// Piecewise cubic Hermite spline through keyframes with body angular velocities `(n, 3)`
 /// (rad/s) or, when `None`, the Catmull-Rom-like estimate.
 #[pyfunction]
-#[pyo3(signature = (times, rotations, angular_velocities = None, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (times, rotations, angular_velocities = None, form = "local", extrapolate = "raise", keep_signs = false))]
 fn hermite_spline(
     times: PyReadonlyArray1<'_, f64>,
     rotations: PyReadonlyArray2<'_, f64>,
     angular_velocities: Option<PyReadonlyArray2<'_, f64>>,
-    frame: &str,
+    form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeCurve> {
     let q = quats(&rotations, "rotations")?;
     let ts = self::times(&times);
     let w = angular_velocities.as_ref().map(|a| vec3s(a, "angular_velocities")).transpose()?;
-    let c = HermiteSpline::new(&ts, &q, w.as_deref(), options(frame, extrapolate, keep_signs)?).map_err(err)?;
+    let c = HermiteSpline::new(&ts, &q, w.as_deref(), options(form, extrapolate, keep_signs)?).map_err(err)?;
     Ok(NativeCurve::cumulative(c, "hermite_spline"))
 }
 
@@ -638,6 +648,7 @@ mod tests {
         let o = options("global", "clamp", true).unwrap();
         assert_eq!((o.form, o.extrapolate, o.keep_signs), (Form::Global, Extrapolate::Clamp, true));
         assert!(options("world", "raise", false).is_err());
+        assert!(options("local", "sideways", false).is_err());
         assert!(options("local", "extend", false).is_err());
     }
 

@@ -185,17 +185,17 @@ fn motion(m: RigidMotion) -> NativeMotion {
 
 /// B-spline motion on knots with control poses.
 #[pyfunction]
-#[pyo3(signature = (positions, rotations, order, knots, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (positions, rotations, order, knots, form = "local", extrapolate = "raise", keep_signs = false))]
 pub fn motion_bspline_knots(
     positions: PyReadonlyArray2<'_, f64>,
     rotations: PyReadonlyArray2<'_, f64>,
     order: usize,
     knots: PyReadonlyArray1<'_, f64>,
-    frame: &str,
+    form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
-    let o = options(frame, extrapolate, keep_signs)?;
+    let o = options(form, extrapolate, keep_signs)?;
     RigidMotion::bspline(order, &times(&knots), &vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, o)
         .map(motion)
         .map_err(err)
@@ -203,7 +203,7 @@ pub fn motion_bspline_knots(
 
 /// Uniform B-spline motion with phantom ends, control pose `i` at `t0 + i·dt`.
 #[pyfunction]
-#[pyo3(signature = (positions, rotations, order = 4, t0 = 0.0, dt = 1.0, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (positions, rotations, order = 4, t0 = 0.0, dt = 1.0, form = "local", extrapolate = "raise", keep_signs = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn motion_bspline_uniform(
     positions: PyReadonlyArray2<'_, f64>,
@@ -211,11 +211,11 @@ pub fn motion_bspline_uniform(
     order: usize,
     t0: f64,
     dt: f64,
-    frame: &str,
+    form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
-    let o = options(frame, extrapolate, keep_signs)?;
+    let o = options(form, extrapolate, keep_signs)?;
     RigidMotion::uniform_bspline(order, &vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, t0, dt, o)
         .map(motion)
         .map_err(err)
@@ -223,18 +223,18 @@ pub fn motion_bspline_uniform(
 
 /// Bézier motion over `[t0, t1]`.
 #[pyfunction]
-#[pyo3(signature = (positions, rotations, t0, t1, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (positions, rotations, t0, t1, form = "local", extrapolate = "raise", keep_signs = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn motion_bezier(
     positions: PyReadonlyArray2<'_, f64>,
     rotations: PyReadonlyArray2<'_, f64>,
     t0: f64,
     t1: f64,
-    frame: &str,
+    form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
-    let o = options(frame, extrapolate, keep_signs)?;
+    let o = options(form, extrapolate, keep_signs)?;
     RigidMotion::bezier(&vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, (t0, t1), o)
         .map(motion)
         .map_err(err)
@@ -242,7 +242,7 @@ pub fn motion_bezier(
 
 /// Hermite motion between two end states.
 #[pyfunction]
-#[pyo3(signature = (p_a, p_b, v_a, v_b, q_a, q_b, omega_a, omega_b, t0, t1, revolutions = 0, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (p_a, p_b, v_a, v_b, q_a, q_b, omega_a, omega_b, t0, t1, revolutions = 0, form = "local", extrapolate = "raise", keep_signs = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn motion_hermite(
     p_a: PyReadonlyArray1<'_, f64>,
@@ -256,11 +256,11 @@ pub fn motion_hermite(
     t0: f64,
     t1: f64,
     revolutions: i32,
-    frame: &str,
+    form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
-    let o = options(frame, extrapolate, keep_signs)?;
+    let o = options(form, extrapolate, keep_signs)?;
     let a = MotionEnd {
         position: vec3(&p_a, "p_a")?,
         rotation: quat1(&q_a, "q_a")?,
@@ -278,7 +278,7 @@ pub fn motion_hermite(
 
 /// Piecewise Hermite motion through keyframe poses; rates `None`: three-point estimates.
 #[pyfunction]
-#[pyo3(signature = (t, positions, rotations, velocities = None, omegas = None, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (t, positions, rotations, velocities = None, omegas = None, form = "local", extrapolate = "raise", keep_signs = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn motion_hermite_spline(
     t: PyReadonlyArray1<'_, f64>,
@@ -286,11 +286,11 @@ pub fn motion_hermite_spline(
     rotations: PyReadonlyArray2<'_, f64>,
     velocities: Option<PyReadonlyArray2<'_, f64>>,
     omegas: Option<PyReadonlyArray2<'_, f64>>,
-    frame: &str,
+    form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
-    let o = options(frame, extrapolate, keep_signs)?;
+    let o = options(form, extrapolate, keep_signs)?;
     let v = velocities.map(|v| vec3s(&v, "velocities")).transpose()?;
     let w = omegas.map(|w| vec3s(&w, "angular_velocities")).transpose()?;
     RigidMotion::hermite_spline(
@@ -318,7 +318,7 @@ fn end_pair(a: Option<PyReadonlyArray2<'_, f64>>, arg: &str) -> PyResult<Option<
 /// The B-spline motion through keyframe poses (natural ends unless end `velocities` /
 /// `angular_velocities`, each `(2, 3)` = (start, end), are given).
 #[pyfunction]
-#[pyo3(signature = (t, positions, rotations, order = 4, velocities = None, angular_velocities = None, frame = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (t, positions, rotations, order = 4, velocities = None, angular_velocities = None, form = "local", extrapolate = "raise", keep_signs = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn motion_interpolate(
     t: PyReadonlyArray1<'_, f64>,
@@ -327,11 +327,11 @@ pub fn motion_interpolate(
     order: usize,
     velocities: Option<PyReadonlyArray2<'_, f64>>,
     angular_velocities: Option<PyReadonlyArray2<'_, f64>>,
-    frame: &str,
+    form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
-    let o = options(frame, extrapolate, keep_signs)?;
+    let o = options(form, extrapolate, keep_signs)?;
     let (v, w) = (end_pair(velocities, "velocities")?, end_pair(angular_velocities, "angular_velocities")?);
     let end = |i: usize| KeyframeEnd {
         position: v.map_or(PositionEnd::Natural, |v| PositionEnd::Clamped(v[i])),

@@ -70,7 +70,7 @@ def register(subparsers: Any) -> None:
     p.add_argument("--order", type=int, default=4, help="B-spline order k = degree + 1, 2..16 (default: 4)")
     p.add_argument("--knots", metavar="K0,K1,...",
                    help="B-spline knots, comma-separated, len(rows) + order non-decreasing values")
-    p.add_argument("--frame", choices=("local", "global"), default="local",
+    p.add_argument("--form", choices=("local", "global"), default="local",
                    help="construction form: local (q0·Πexp, default) or global (Πexp·q0)")
     p.add_argument("--revolutions", type=int, default=0, help="Hermite: extra whole turns (default: 0)")
     g = p.add_mutually_exclusive_group()
@@ -112,7 +112,7 @@ def build_curve(kf: Keyframes, args: argparse.Namespace) -> Curve:
 
     >>> from quatcurve.keyframes import parse_keyframes
     >>> kf = parse_keyframes("t,rx,ry,rz\\n0,0,0,0\\n1,0,0,1\\n2,0,1,1\\n", "k.csv")
-    >>> ns = argparse.Namespace(curve="slerp", frame="local", order=4, knots=None, revolutions=0)
+    >>> ns = argparse.Namespace(curve="slerp", form="local", order=4, knots=None, revolutions=0)
     >>> build_curve(kf, ns).domain
     (0.0, 2.0)
     """
@@ -123,7 +123,7 @@ def build_curve(kf: Keyframes, args: argparse.Namespace) -> Curve:
     try:
         if args.curve == "bspline":
             if args.knots is not None:
-                return BSpline(q, order=args.order, knots=_knots(args.knots), frame=args.frame)
+                return BSpline(q, order=args.order, knots=_knots(args.knots), form=args.form)
             dt = t[1] - t[0]
             if not dt > 0:
                 raise kf.error(1, "t", "times must be strictly increasing for a uniform B-spline")
@@ -131,16 +131,16 @@ def build_curve(kf: Keyframes, args: argparse.Namespace) -> Curve:
             if bad.size:
                 raise kf.error(int(bad[0]) + 1, "t",
                                f"times are not uniformly spaced (dt = {dt:g}); pass --knots for a non-uniform B-spline")
-            return BSpline(q, order=args.order, t0=float(t[0]), dt=float(dt), frame=args.frame)
+            return BSpline(q, order=args.order, t0=float(t[0]), dt=float(dt), form=args.form)
         if args.curve == "bezier":
-            return Bezier(q, times=(t[0], t[-1]), frame=args.frame)
+            return Bezier(q, times=(t[0], t[-1]), form=args.form)
         if args.curve == "hermite":
             if len(t) != 2:
                 raise kf.error(min(len(t) - 1, 2), "t", f"hermite needs exactly 2 rows, got {len(t)}")
             w = kf.omega if kf.omega is not None else np.zeros((2, 3))
             return Hermite(q[0], q[1], w[0], w[1], times=(t[0], t[1]),
-                           revolutions=args.revolutions, frame=args.frame)
-        return PiecewiseSlerp(t, q, frame=args.frame)
+                           revolutions=args.revolutions, form=args.form)
+        return PiecewiseSlerp(t, q, form=args.form)
     except KeyframeError as e:
         raise CliError(str(e)) from None
     except ValueError as e:
@@ -209,7 +209,7 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         from ..plot import plot_curve
 
-        title = f"{args.curve} ({args.frame} form) from {args.file}"
+        title = f"{args.curve} ({args.form} form) from {args.file}"
         try:
             plot_curve(curve, args.plot, t=t, controls=kf.quats, axis=args.axis, title=title)
         except OSError as e:
