@@ -160,9 +160,9 @@ def test_boomerang_end_velocities_and_many_turns():
     m = rm.boomerang_motion()
     a, b = m.domain
     k = m.kinematics([a, b], order=1)
-    np.testing.assert_allclose(k["velocity"], [[5.0, 5.0, 1.2], [-5.0, 5.0, -1.2]], atol=1e-10)
-    np.testing.assert_allclose(k["angular_velocity"], [[0, 0, 30.0], [0, 0, 30.0]], atol=1e-9)
-    np.testing.assert_allclose(k["position"], [[0, 0, 0], [0.3, -0.3, 0]], atol=1e-12)
+    np.testing.assert_allclose(k.velocity, [[5.0, 5.0, 1.2], [-5.0, 5.0, -1.2]], atol=1e-10)
+    np.testing.assert_allclose(k.omega, [[0, 0, 30.0], [0, 0, 30.0]], atol=1e-9)
+    np.testing.assert_allclose(k.position, [[0, 0, 0], [0.3, -0.3, 0]], atol=1e-12)
     tt = np.linspace(a, b, 4001)
     speed = np.linalg.norm(m.angular_velocity(tt), axis=1)
     turns = np.sum(0.5 * (speed[1:] + speed[:-1]) * np.diff(tt)) / (2 * np.pi)
@@ -356,3 +356,20 @@ def test_motion_sections_are_registered_in_the_paper():
     titles = [e.title for e in registered()]
     for fig in ("Figure 7", "Figure 8", "Figure 9", "Figure 10"):
         assert any(t.startswith(fig) for t in titles), fig
+
+
+def test_motion_kinematics_has_the_curve_fields_plus_the_position_half():
+    t, p, r = _keyframes(6)
+    m = qc.RigidMotion.bspline(p, r, order=4)
+    c, pc = qc.BSpline(r, order=4), qc.PositionCurve.bspline(p, order=4)
+    tt = np.linspace(*m.domain, 13)
+    for frame in ("body", "world"):
+        k, kc = m.kinematics(tt, 3, frame), c.kinematics(tt, 3, frame)
+        assert type(k).__name__ == "MotionKinematics" and k._fields[:4] == kc._fields
+        for name in kc._fields:
+            np.testing.assert_allclose(getattr(k, name), getattr(kc, name), atol=1e-12)
+        for name, order in (("position", 0), ("velocity", 1), ("acceleration", 2), ("linear_jerk", 3)):
+            np.testing.assert_allclose(getattr(k, name), pc(tt, order), atol=1e-10)
+    k1 = m.kinematics(tt[0], 1, scalar_first=True)
+    assert k1.q.shape == (4,) and k1.alpha is None and k1.acceleration is None and k1.linear_jerk is None
+    np.testing.assert_allclose(k1.q, c.as_quat(tt[0], scalar_first=True), atol=1e-12)

@@ -17,8 +17,8 @@ from ._bezier import Bezier, Hermite
 from ._bspline import BSpline, FitReport, PiecewiseSlerp
 from ._curve import Curve, Kinematics
 from ._hermite_spline import HermiteSpline
-from .motion import PositionCurve, RigidMotion, sweep
+from .motion import MotionKinematics, PositionCurve, RigidMotion, sweep
 
 __all__ = ["Curve", "Kinematics", "Bezier", "Hermite", "BSpline", "PiecewiseSlerp", "HermiteSpline", "FitReport",
-           "PositionCurve", "RigidMotion", "sweep"]
+           "PositionCurve", "RigidMotion", "MotionKinematics", "sweep"]
 __version__ = "0.1.0"

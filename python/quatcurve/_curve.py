@@ -34,7 +34,8 @@ class Kinematics(NamedTuple):
     """Orientation and physical angular rates at many times (``None`` beyond the order asked).
 
     ``q``: quaternions ``t.shape + (4,)``; ``omega`` (rad/s), ``alpha`` (rad/s²), ``jerk``
-    (rad/s³): ``t.shape + (3,)``, in the frame asked for.
+    (rad/s³): ``t.shape + (3,)``, in the frame asked for. A rigid motion's
+    :class:`quatcurve.MotionKinematics` starts with the same four fields.
 
     >>> import quatcurve as qc
     >>> k = qc.PiecewiseSlerp([0, 1], [[0, 0, 0, 1], [0, 0, 1, 1]]).kinematics([0.5], 1)

@@ -419,10 +419,10 @@ def write_motion_csv(path: Optional[PathLike], motion: Any, times: Any, rates: b
 
     t = np.asarray(times, dtype=float).reshape(-1)
     k = motion.kinematics(t, order=1 if rates else 0, frame="world" if rate_frame == "world" else "body")
-    cols = [t[:, None], k["position"], k["quat"]]
+    cols = [t[:, None], k.position, k.q]
     names = list(CSV_COLUMNS)
     if rates:
-        cols += [k["velocity"], k["angular_velocity"]]
+        cols += [k.velocity, k.omega]
         names += RATE_COLUMNS
     table = np.hstack(cols)
     target = sys.stdout if path is None else Path(path)

@@ -28,18 +28,37 @@ scalar-last unless ``scalar_first=True``.
 
 from __future__ import annotations
 
-from typing import Any, Dict, Optional, Sequence, Tuple, Union
+from typing import Any, NamedTuple, Optional, Tuple, Union
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_int, as_order, as_points, as_quats, as_vec3
-from ._curve import _form_not_frame, _options
+from ._convert import as_choice, as_int, as_order, as_points, as_quats, as_vec3
+from ._curve import _RATE_FRAMES, _form_not_frame, _options
 
-__all__ = ["PositionCurve", "RigidMotion", "sweep"]
+__all__ = ["PositionCurve", "RigidMotion", "MotionKinematics", "sweep"]
 
 ArrayLike = Any
+
+
+class MotionKinematics(NamedTuple):
+    """Pose and rates of a rigid motion at many times (``None`` beyond the order asked).
+
+    The orientation fields are those of :class:`quatcurve.Kinematics`: ``q`` (quaternions
+    ``t.shape + (4,)``), ``omega`` (rad/s), ``alpha`` (rad/s²), ``jerk`` (rad/s³), body frame
+    unless ``frame="world"``. Then the position half, world frame: ``position`` (always given),
+    ``velocity``, ``acceleration`` and ``linear_jerk`` (length/time^k), ``t.shape + (3,)``.
+    """
+
+    q: np.ndarray
+    omega: Optional[np.ndarray] = None
+    alpha: Optional[np.ndarray] = None
+    jerk: Optional[np.ndarray] = None
+    position: Optional[np.ndarray] = None
+    velocity: Optional[np.ndarray] = None
+    acceleration: Optional[np.ndarray] = None
+    linear_jerk: Optional[np.ndarray] = None
 
 
 def _times1(t: ArrayLike, name: str = "times") -> np.ndarray:
@@ -235,51 +254,57 @@ class RigidMotion(_Picklable):
     def __repr__(self) -> str:
         return f"RigidMotion(domain={self.domain})"
 
-    def _kin(self, t: ArrayLike, order: int, frame: str = "body"):
-        if frame not in ("body", "world"):
-            raise ValueError(f"frame must be 'body' or 'world', got {frame!r}")
+    def kinematics(self, t: ArrayLike, order: int = 2, frame: str = "body",
+                   scalar_first: bool = False) -> MotionKinematics:
+        """Pose and rates up to ``order`` (0..3) in one pass: a :class:`MotionKinematics` with the
+        fields of :class:`quatcurve.Kinematics` (``q``, ``omega``, ``alpha``, ``jerk``) plus
+        ``position``, ``velocity``, ``acceleration``, ``linear_jerk`` (``None`` beyond ``order``).
+
+        >>> import quatcurve as qc
+        >>> m = qc.RigidMotion.bezier([[0, 0, 0], [1, 0, 0]], [[0, 0, 0, 1], [0, 0, 1, 1]])
+        >>> k = m.kinematics([0.0, 1.0], order=1)
+        >>> k.velocity[0], k.omega[0].round(12), k.alpha is None
+        (array([1., 0., 0.]), array([0.        , 0.        , 1.57079633]), True)
+        """
+        o = as_order(order)
+        world = as_choice(frame, "frame", _RATE_FRAMES) == "world"
         flat, shape = _eval_times(t)
-        out = self._native.kinematics(flat, order, frame == "world")
-        return [a.reshape(shape + a.shape[1:]) for a in out]
+        out = [a.reshape(shape + a.shape[1:]) for a in self._native.kinematics(flat, o, world)]
+        if scalar_first:
+            out[1] = out[1][..., [3, 0, 1, 2]]
+        lin, ang = out[2::2] + [None] * (3 - o), out[3::2] + [None] * (3 - o)
+        return MotionKinematics(out[1], *ang, out[0], *lin)
 
     def pose(self, t: ArrayLike) -> Tuple[np.ndarray, Rotation]:
         """Positions ``t.shape + (3,)`` and orientations (a ``Rotation``) at ``t``."""
-        p, q = self._kin(t, 0)
-        return p, Rotation.from_quat(q)
+        k = self.kinematics(t, 0)
+        return k.position, Rotation.from_quat(k.q)
 
     __call__ = pose
 
     def position(self, t: ArrayLike) -> np.ndarray:
         """Positions ``t.shape + (3,)``."""
-        return self._kin(t, 0)[0]
+        return self.kinematics(t, 0).position
 
     def as_quat(self, t: ArrayLike, scalar_first: bool = False) -> np.ndarray:
         """Orientation quaternions ``t.shape + (4,)`` (continuous in t, not sign-canonicalised)."""
-        q = self._kin(t, 0)[1]
-        return q[..., [3, 0, 1, 2]] if scalar_first else q
+        return self.kinematics(t, 0, scalar_first=scalar_first).q
 
     def velocity(self, t: ArrayLike) -> np.ndarray:
         """Linear velocity (world frame), ``t.shape + (3,)``."""
-        return self._kin(t, 1)[2]
+        return self.kinematics(t, 1).velocity
 
     def acceleration(self, t: ArrayLike) -> np.ndarray:
         """Linear acceleration (world frame), ``t.shape + (3,)``."""
-        return self._kin(t, 2)[4]
+        return self.kinematics(t, 2).acceleration
 
     def angular_velocity(self, t: ArrayLike, frame: str = "body") -> np.ndarray:
         """Angular velocity (rad/s), body frame unless ``frame="world"``."""
-        return self._kin(t, 1, frame)[3]
+        return self.kinematics(t, 1, frame).omega
 
     def angular_acceleration(self, t: ArrayLike, frame: str = "body") -> np.ndarray:
         """Angular acceleration (rad/s²), body frame unless ``frame="world"``."""
-        return self._kin(t, 2, frame)[5]
-
-    def kinematics(self, t: ArrayLike, order: int = 2, frame: str = "body") -> Dict[str, np.ndarray]:
-        """Everything up to ``order``: keys ``position, quat, velocity, angular_velocity,
-        acceleration, angular_acceleration, jerk, angular_jerk``."""
-        names = ["position", "quat", "velocity", "angular_velocity", "acceleration", "angular_acceleration",
-                 "jerk", "angular_jerk"]
-        return dict(zip(names, self._kin(t, as_order(order), frame)))
+        return self.kinematics(t, 2, frame).alpha
 
     def transform_points(self, t: ArrayLike, points: ArrayLike) -> np.ndarray:
         """World positions ``p(t) + R(t) x`` of body points ``points`` (n, 3): ``(n, 3)`` for a
@@ -300,8 +325,8 @@ class RigidMotion(_Picklable):
         """``(times, positions (m, 3), quats (m, 4) scalar-last)`` at ``samples`` equally spaced
         times over the domain (or at the given times)."""
         t = _sample_times(self.domain, samples)
-        p, q = self._kin(t, 0)
-        return t, p, q
+        k = self.kinematics(t, 0)
+        return t, k.position, k.q
 
 
 def _sample_times(domain: Tuple[float, float], samples: Union[int, ArrayLike]) -> np.ndarray:

@@ -349,7 +349,7 @@ def figure7(ctx: Context) -> Section:
     speed = np.linalg.norm(m.angular_velocity(t), axis=1)
     turns = float(np.sum(0.5 * (speed[1:] + speed[:-1]) * np.diff(t)) / (2 * np.pi))
     k = m.kinematics([a, b], order=1)
-    rows = [["start", *k["velocity"][0], *k["angular_velocity"][0]], ["end", *k["velocity"][1], *k["angular_velocity"][1]]]
+    rows = [["start", *k.velocity[0], *k.omega[0]], ["end", *k.velocity[1], *k.omega[1]]]
     header = ["end", "vx", "vy", "vz", "Ωx (rad/s)", "Ωy", "Ωz"]
     csv = ctx.write_csv("fig7_boomerang_ends.csv", header, rows)
     html = (
