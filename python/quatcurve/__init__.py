@@ -13,10 +13,12 @@ exact physical angular velocity, acceleration and jerk, evaluated by a Rust core
 ((7, 4), (7, 3), (7, 3))
 """
 
-from ._curve import BSpline, Bezier, Curve, Hermite, Kinematics, PiecewiseSlerp
-from ._interp import FitReport, HermiteSpline
-from .motion import PositionCurve, RigidMotion, sweep
+from ._bezier import Bezier, Hermite
+from ._bspline import BSpline, FitReport, PiecewiseSlerp
+from ._curve import Curve, Kinematics
+from ._hermite_spline import HermiteSpline
+from .motion import MotionKinematics, PositionCurve, RigidMotion, sweep
 
 __all__ = ["Curve", "Kinematics", "Bezier", "Hermite", "BSpline", "PiecewiseSlerp", "HermiteSpline", "FitReport",
-           "PositionCurve", "RigidMotion", "sweep"]
+           "PositionCurve", "RigidMotion", "MotionKinematics", "sweep"]
 __version__ = "0.1.0"

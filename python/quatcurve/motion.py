@@ -28,18 +28,37 @@ scalar-last unless ``scalar_first=True``.
 
 from __future__ import annotations
 
-from typing import Any, Dict, Optional, Sequence, Tuple, Union
+from typing import Any, NamedTuple, Optional, Tuple, Union
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_int, as_order, as_points, as_quats, as_vec3
-from ._curve import _options
+from ._convert import as_choice, as_int, as_order, as_points, as_quats, as_vec3
+from ._curve import _RATE_FRAMES, _form_not_frame, _options
 
-__all__ = ["PositionCurve", "RigidMotion", "sweep"]
+__all__ = ["PositionCurve", "RigidMotion", "MotionKinematics", "sweep"]
 
 ArrayLike = Any
+
+
+class MotionKinematics(NamedTuple):
+    """Pose and rates of a rigid motion at many times (``None`` beyond the order asked).
+
+    The orientation fields are those of :class:`quatcurve.Kinematics`: ``q`` (quaternions
+    ``t.shape + (4,)``), ``omega`` (rad/s), ``alpha`` (rad/s²), ``jerk`` (rad/s³), body frame
+    unless ``frame="world"``. Then the position half, world frame: ``position`` (always given),
+    ``velocity``, ``acceleration`` and ``linear_jerk`` (length/time^k), ``t.shape + (3,)``.
+    """
+
+    q: np.ndarray
+    omega: Optional[np.ndarray] = None
+    alpha: Optional[np.ndarray] = None
+    jerk: Optional[np.ndarray] = None
+    position: Optional[np.ndarray] = None
+    velocity: Optional[np.ndarray] = None
+    acceleration: Optional[np.ndarray] = None
+    linear_jerk: Optional[np.ndarray] = None
 
 
 def _times1(t: ArrayLike, name: str = "times") -> np.ndarray:
@@ -154,30 +173,33 @@ class RigidMotion(_Picklable):
 
     # -- constructors -------------------------------------------------------------------------
     @classmethod
+    @_form_not_frame
     def bspline(cls, positions: ArrayLike, rotations: Any, order: int = 4, knots: Optional[ArrayLike] = None,
-                t0: float = 0.0, dt: float = 1.0, frame: str = "local", extrapolate: str = "raise",
+                t0: float = 0.0, dt: float = 1.0, form: str = "local", extrapolate: str = "raise",
                 keep_signs: bool = False, scalar_first: bool = False) -> "RigidMotion":
         """B-spline motion with control poses ``(positions[i], rotations[i])`` on ``knots``;
         ``knots=None``: uniform, pose ``i`` at ``t0 + i·dt``, phantom ends so the motion starts at
         pose 0 and ends at pose n (both halves: ``p_{-1} = 2p_0 − p_1``, ``q_{-1} = q_0 q_1⁻¹ q_0``)."""
         p = as_points(positions, "positions")
         q = as_quats(rotations, "rotations", scalar_first)
-        o = _options(frame, extrapolate, keep_signs)
+        o = _options(form, extrapolate, keep_signs)
         if knots is None:
             return _make(cls, "motion_bspline_uniform", p, q, as_int(order, "order"), float(t0), float(dt), **o)
         return _make(cls, "motion_bspline_knots", p, q, as_int(order, "order"), _times1(knots, "knots"), **o)
 
     @classmethod
+    @_form_not_frame
     def bezier(cls, positions: ArrayLike, rotations: Any, times: Tuple[float, float] = (0.0, 1.0),
-               frame: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
+               form: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
                scalar_first: bool = False) -> "RigidMotion":
         """Bézier motion of degree ``n`` (n + 1 control poses) over ``times``."""
         return _make(cls, "motion_bezier", as_points(positions, "positions"), as_quats(rotations, "rotations", scalar_first),
-                                         float(times[0]), float(times[1]), **_options(frame, extrapolate, keep_signs))
+                                         float(times[0]), float(times[1]), **_options(form, extrapolate, keep_signs))
 
     @classmethod
+    @_form_not_frame
     def hermite(cls, positions: ArrayLike, rotations: Any, velocities: ArrayLike, angular_velocities: ArrayLike,
-                times: Tuple[float, float] = (0.0, 1.0), revolutions: int = 0, frame: str = "local",
+                times: Tuple[float, float] = (0.0, 1.0), revolutions: int = 0, form: str = "local",
                 extrapolate: str = "raise", keep_signs: bool = False, scalar_first: bool = False) -> "RigidMotion":
         """Hermite motion between two end states: ``positions``, ``velocities`` (world) and
         ``angular_velocities`` (body, rad/s) are ``(2, 3)``, ``rotations`` two rotations;
@@ -190,12 +212,13 @@ class RigidMotion(_Picklable):
             if a.shape[0] != 2:
                 raise ValueError(f"{name} must hold 2 rows (start, end), got {a.shape[0]}")
         return _make(cls, "motion_hermite", p[0], p[1], v[0], v[1], q[0], q[1], w[0], w[1], float(times[0]),
-                     float(times[1]), as_int(revolutions, "revolutions"), **_options(frame, extrapolate, keep_signs))
+                     float(times[1]), as_int(revolutions, "revolutions"), **_options(form, extrapolate, keep_signs))
 
     @classmethod
+    @_form_not_frame
     def hermite_spline(cls, times: ArrayLike, positions: ArrayLike, rotations: Any,
                        velocities: Optional[ArrayLike] = None, angular_velocities: Optional[ArrayLike] = None,
-                       frame: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
+                       form: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
                        scalar_first: bool = False) -> "RigidMotion":
         """Piecewise cubic Hermite motion through keyframe poses (C¹), both halves on one
         piecewise Hermite basis: linear ``velocities`` (world) and body ``angular_velocities``
@@ -203,12 +226,13 @@ class RigidMotion(_Picklable):
         v = None if velocities is None else as_points(velocities, "velocities")
         w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
         return _make(cls, "motion_hermite_spline", _times1(times), as_points(positions, "positions"),
-                     as_quats(rotations, "rotations", scalar_first), v, w, **_options(frame, extrapolate, keep_signs))
+                     as_quats(rotations, "rotations", scalar_first), v, w, **_options(form, extrapolate, keep_signs))
 
     @classmethod
+    @_form_not_frame
     def interpolate(cls, times: ArrayLike, positions: ArrayLike, rotations: Any, order: int = 4,
                     velocities: Optional[ArrayLike] = None, angular_velocities: Optional[ArrayLike] = None,
-                    frame: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
+                    form: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
                     scalar_first: bool = False) -> "RigidMotion":
         """The B-spline motion of order ``order`` (3..6) through keyframe poses at ``times`` (paper
         Fig. 10): the interpolating B-spline in R³ and ``BSpline.interpolate`` in SO(3) on the same
@@ -219,7 +243,7 @@ class RigidMotion(_Picklable):
         w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
         return _make(cls, "motion_interpolate", _times1(times), as_points(positions, "positions"),
                      as_quats(rotations, "rotations", scalar_first), as_int(order, "order"), v, w,
-                     **_options(frame, extrapolate, keep_signs))
+                     **_options(form, extrapolate, keep_signs))
 
     # -- evaluation ---------------------------------------------------------------------------
     @property
@@ -230,51 +254,57 @@ class RigidMotion(_Picklable):
     def __repr__(self) -> str:
         return f"RigidMotion(domain={self.domain})"
 
-    def _kin(self, t: ArrayLike, order: int, frame: str = "body"):
-        if frame not in ("body", "world"):
-            raise ValueError(f"frame must be 'body' or 'world', got {frame!r}")
+    def kinematics(self, t: ArrayLike, order: int = 2, frame: str = "body",
+                   scalar_first: bool = False) -> MotionKinematics:
+        """Pose and rates up to ``order`` (0..3) in one pass: a :class:`MotionKinematics` with the
+        fields of :class:`quatcurve.Kinematics` (``q``, ``omega``, ``alpha``, ``jerk``) plus
+        ``position``, ``velocity``, ``acceleration``, ``linear_jerk`` (``None`` beyond ``order``).
+
+        >>> import quatcurve as qc
+        >>> m = qc.RigidMotion.bezier([[0, 0, 0], [1, 0, 0]], [[0, 0, 0, 1], [0, 0, 1, 1]])
+        >>> k = m.kinematics([0.0, 1.0], order=1)
+        >>> k.velocity[0], k.omega[0].round(12), k.alpha is None
+        (array([1., 0., 0.]), array([0.        , 0.        , 1.57079633]), True)
+        """
+        o = as_order(order)
+        world = as_choice(frame, "frame", _RATE_FRAMES) == "world"
         flat, shape = _eval_times(t)
-        out = self._native.kinematics(flat, order, frame == "world")
-        return [a.reshape(shape + a.shape[1:]) for a in out]
+        out = [a.reshape(shape + a.shape[1:]) for a in self._native.kinematics(flat, o, world)]
+        if scalar_first:
+            out[1] = out[1][..., [3, 0, 1, 2]]
+        lin, ang = out[2::2] + [None] * (3 - o), out[3::2] + [None] * (3 - o)
+        return MotionKinematics(out[1], *ang, out[0], *lin)
 
     def pose(self, t: ArrayLike) -> Tuple[np.ndarray, Rotation]:
         """Positions ``t.shape + (3,)`` and orientations (a ``Rotation``) at ``t``."""
-        p, q = self._kin(t, 0)
-        return p, Rotation.from_quat(q)
+        k = self.kinematics(t, 0)
+        return k.position, Rotation.from_quat(k.q)
 
     __call__ = pose
 
     def position(self, t: ArrayLike) -> np.ndarray:
         """Positions ``t.shape + (3,)``."""
-        return self._kin(t, 0)[0]
+        return self.kinematics(t, 0).position
 
     def as_quat(self, t: ArrayLike, scalar_first: bool = False) -> np.ndarray:
         """Orientation quaternions ``t.shape + (4,)`` (continuous in t, not sign-canonicalised)."""
-        q = self._kin(t, 0)[1]
-        return q[..., [3, 0, 1, 2]] if scalar_first else q
+        return self.kinematics(t, 0, scalar_first=scalar_first).q
 
     def velocity(self, t: ArrayLike) -> np.ndarray:
         """Linear velocity (world frame), ``t.shape + (3,)``."""
-        return self._kin(t, 1)[2]
+        return self.kinematics(t, 1).velocity
 
     def acceleration(self, t: ArrayLike) -> np.ndarray:
         """Linear acceleration (world frame), ``t.shape + (3,)``."""
-        return self._kin(t, 2)[4]
+        return self.kinematics(t, 2).acceleration
 
     def angular_velocity(self, t: ArrayLike, frame: str = "body") -> np.ndarray:
         """Angular velocity (rad/s), body frame unless ``frame="world"``."""
-        return self._kin(t, 1, frame)[3]
+        return self.kinematics(t, 1, frame).omega
 
     def angular_acceleration(self, t: ArrayLike, frame: str = "body") -> np.ndarray:
         """Angular acceleration (rad/s²), body frame unless ``frame="world"``."""
-        return self._kin(t, 2, frame)[5]
-
-    def kinematics(self, t: ArrayLike, order: int = 2, frame: str = "body") -> Dict[str, np.ndarray]:
-        """Everything up to ``order``: keys ``position, quat, velocity, angular_velocity,
-        acceleration, angular_acceleration, jerk, angular_jerk``."""
-        names = ["position", "quat", "velocity", "angular_velocity", "acceleration", "angular_acceleration",
-                 "jerk", "angular_jerk"]
-        return dict(zip(names, self._kin(t, as_order(order), frame)))
+        return self.kinematics(t, 2, frame).alpha
 
     def transform_points(self, t: ArrayLike, points: ArrayLike) -> np.ndarray:
         """World positions ``p(t) + R(t) x`` of body points ``points`` (n, 3): ``(n, 3)`` for a
@@ -295,8 +325,8 @@ class RigidMotion(_Picklable):
         """``(times, positions (m, 3), quats (m, 4) scalar-last)`` at ``samples`` equally spaced
         times over the domain (or at the given times)."""
         t = _sample_times(self.domain, samples)
-        p, q = self._kin(t, 0)
-        return t, p, q
+        k = self.kinematics(t, 0)
+        return t, k.position, k.q
 
 
 def _sample_times(domain: Tuple[float, float], samples: Union[int, ArrayLike]) -> np.ndarray:
