@@ -651,7 +651,8 @@ mod tests {
         assert_eq!((o.form, o.extrapolate, o.keep_signs), (Form::Global, Extrapolate::Clamp, true));
         assert!(options("world", "raise", false).is_err());
         assert!(options("local", "sideways", false).is_err());
-        assert!(options("local", "extend", false).is_err());
+        assert_eq!(options("local", "extend", false).unwrap().extrapolate, Extrapolate::Extend);
+        assert_eq!(options("local", "wrap", false).unwrap().extrapolate, Extrapolate::Wrap);
     }
 
     #[test]
