@@ -57,7 +57,7 @@ CONSTRUCTOR_VALUE_ERRORS = [
     ("dt-zero", lambda: qc.BSpline(Q, dt=0.0), r"^dt = 0.0 must be finite and positive"),
     ("t0-nan", lambda: qc.BSpline(Q, t0=NAN), r"^t0 is not finite"),
     ("form-bad", lambda: qc.BSpline(Q, form="world"), r"^form must be one of \('local', 'global'\)"),
-    ("extrapolate-bad", lambda: qc.BSpline(Q, extrapolate="extend"), r"^extrapolate must be one of"),
+    ("extrapolate-bad", lambda: qc.BSpline(Q, extrapolate="sideways"), r"^extrapolate must be one of"),
     ("hermite-zero", lambda: qc.Hermite([0, 0, 0, 0], Q[1], [0, 0, 0], [0, 0, 0]), r"^rot_a is a zero quaternion"),
     ("hermite-nan-b", lambda: qc.Hermite(Q[0], [0, NAN, 0, 1], [0, 0, 0], [0, 0, 0]), r"^rot_b is not finite"),
     ("hermite-omega-nan", lambda: qc.Hermite(Q[0], Q[1], [0, NAN, 0], [0, 0, 0]), r"^omega_a\[1\] is not finite"),

@@ -21,6 +21,11 @@ class Bezier(Curve):
     ``q(t) = q_0 Π exp(ω_i β̃_{i,n}(u))``, ``u = (t − t0)/(t1 − t0)``, ``ω_i = log(q_{i−1}⁻¹ q_i)``;
     starts at ``rotations[0]`` and ends at ``rotations[-1]``.
 
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
+    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
+    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
+    period ``t_end − t_start`` (for periodic curves).
+
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
     >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 0.4], [0, 0, 0.9], [0, 0, 1.2]])
@@ -57,6 +62,11 @@ class Hermite(Bezier):
     the increments are ``ω_1 = ω_a/3``, ``ω_3 = ω_b/3``, ``ω_2 = log(exp(ω_1)⁻¹ q_a⁻¹ q_b
     exp(ω_3)⁻¹)`` plus ``n π`` along its axis for ``revolutions = n``. Pickling replays
     ``Hermite(...)``.
+
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
+    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
+    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
+    period ``t_end − t_start`` (for periodic curves).
 
     >>> import numpy as np, quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R

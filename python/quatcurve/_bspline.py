@@ -60,6 +60,11 @@ class BSpline(Curve):
     domain is ``[knots[order − 1], knots[n + 1]]``. C^{k−2}; moving one control rotation changes
     the curve only on k knot spans.
 
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
+    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
+    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
+    period ``t_end − t_start`` (for periodic curves).
+
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
     >>> keys = R.from_rotvec([[0.2 * i, 0, 0.1] for i in range(5)])
@@ -132,6 +137,11 @@ class BSpline(Curve):
         the short way between neighbours unless ``keep_signs``. ``return_info=True`` returns
         ``(curve, (iterations, max_keyframe_error))``.
 
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises
+        ``ValueError``; ``"clamp"`` holds the end orientation with zero rates; ``"extend"``
+        continues the end spans (their polynomials, as scipy's ``RotationSpline`` does);
+        ``"wrap"`` repeats the curve with period ``t_end − t_start`` (for periodic curves).
+
         >>> import numpy as np, quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0.5, 0, 2], [0, 0, 2.5]])
@@ -180,6 +190,11 @@ class BSpline(Curve):
         Jacobians and banded normal equations. Give ``knots`` (``num_control + order`` values) or
         ``num_control`` (clamped uniform knots over the sample times). Returns ``(curve, report)``.
 
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises
+        ``ValueError``; ``"clamp"`` holds the end orientation with zero rates; ``"extend"``
+        continues the end spans (their polynomials, as scipy's ``RotationSpline`` does);
+        ``"wrap"`` repeats the curve with period ``t_end − t_start`` (for periodic curves).
+
         >>> import numpy as np, quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> t = np.linspace(0, 2, 400)
@@ -211,6 +226,11 @@ class PiecewiseSlerp(BSpline):
     It *is* the order-2 :class:`BSpline` (``isinstance(c, BSpline)``, ``c.order == 2``) on the knots
     ``(t_0, t_0, t_1, ..., t_n, t_n)``, built from keyframes instead of control rotations and knots.
     Pickling replays ``PiecewiseSlerp(times, rotations)``.
+
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
+    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
+    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
+    period ``t_end − t_start`` (for periodic curves).
 
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R

@@ -26,7 +26,8 @@ Times = Union[float, ArrayLike]
 F = TypeVar("F", bound=Callable[..., Any])
 
 _FORMS = ("local", "global")
-_EXTRAPOLATE = ("raise", "clamp")
+#: ``extrapolate`` choices (documented in every constructor; the bindings map them to the core's)
+_EXTRAPOLATE = ("raise", "clamp", "extend", "wrap")
 _RATE_FRAMES = ("body", "world")
 
 

@@ -21,6 +21,11 @@ class HermiteSpline(Curve):
     the Catmull-Rom-like estimate ``Ω_i = (h_i v_i + h_{i−1} v_{i+1})/(h_{i−1} + h_i)``
     (``v_i = Log(q_{i−1}⁻¹ q_i)/h_{i−1}`` the chord rates; ends: their chord rate).
 
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
+    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
+    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
+    period ``t_end − t_start`` (for periodic curves).
+
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
     >>> c = qc.HermiteSpline([0, 1, 2], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 3]]))

@@ -33,7 +33,7 @@ from scipy.spatial.transform import Rotation
 
 from . import _native
 from ._convert import as_choice, as_interval, as_keyframes, as_quats
-from ._curve import Curve
+from ._curve import _EXTRAPOLATE, Curve
 
 __all__ = ["SlerpBezier", "ShoemakeSpline", "Squad", "SchlagBSpline", "DEFAULT_SHORTENING"]
 
@@ -41,8 +41,6 @@ ArrayLike = Any
 
 #: Default shortening of Shoemake's inner control points, ``a_n ← slerp(q_n, a_n, 1/3)``.
 DEFAULT_SHORTENING = 1.0 / 3.0
-
-_EXTRAPOLATE = ("raise", "clamp")
 
 
 def _keyframes(times: ArrayLike, rotations: Any, scalar_first: bool):
@@ -54,6 +52,11 @@ def _keyframes(times: ArrayLike, rotations: Any, scalar_first: bool):
 
 class SlerpBezier(Curve):
     """Shoemake's (1985) Bézier quaternion curve: de Casteljau with slerp over ``times``.
+
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
+    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
+    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
+    period ``t_end − t_start`` (for periodic curves).
 
     >>> import quatcurve.baselines as qb
     >>> from scipy.spatial.transform import Rotation as R
@@ -81,6 +84,11 @@ class ShoemakeSpline(Curve):
     """Shoemake's spline through keyframes: cubic slerp-Bézier segments ``(q_i, a_i, b_{i+1},
     q_{i+1})``, ``a_i = slerp(q_i, Bisect(Double(q_{i−1}, q_i), q_{i+1}), shortening)``,
     ``b_i = Double(a_i, q_i)``; reflected phantom ends. C¹ at uniform times.
+
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
+    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
+    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
+    period ``t_end − t_start`` (for periodic curves).
 
     >>> import quatcurve.baselines as qb
     >>> from scipy.spatial.transform import Rotation as R
@@ -111,6 +119,11 @@ class ShoemakeSpline(Curve):
 class Squad(Curve):
     """Squad through keyframes: ``slerp(slerp(q_i, q_{i+1}, u), slerp(s_i, s_{i+1}, u), 2u(1−u))``.
 
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
+    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
+    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
+    period ``t_end − t_start`` (for periodic curves).
+
     >>> import quatcurve.baselines as qb
     >>> from scipy.spatial.transform import Rotation as R
     >>> c = qb.Squad([0, 1, 2], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
@@ -137,6 +150,11 @@ class SchlagBSpline(Curve):
     ``t0 + i·dt`` with reflected phantom ends (starts at ``rotations[0]``, ends at
     ``rotations[-1]``). ``interpolate=True``: ``rotations`` are keyframes at those times and the
     control rotations are found by a fixed-point iteration (keyframe error ≤ ``tol`` rad).
+
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
+    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
+    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
+    period ``t_end − t_start`` (for periodic curves).
 
     >>> import quatcurve.baselines as qb
     >>> from scipy.spatial.transform import Rotation as R

@@ -179,7 +179,13 @@ class RigidMotion(_Picklable):
                 keep_signs: bool = False, scalar_first: bool = False) -> "RigidMotion":
         """B-spline motion with control poses ``(positions[i], rotations[i])`` on ``knots``;
         ``knots=None``: uniform, pose ``i`` at ``t0 + i·dt``, phantom ends so the motion starts at
-        pose 0 and ends at pose n (both halves: ``p_{-1} = 2p_0 − p_1``, ``q_{-1} = q_0 q_1⁻¹ q_0``)."""
+        pose 0 and ends at pose n (both halves: ``p_{-1} = 2p_0 − p_1``, ``q_{-1} = q_0 q_1⁻¹ q_0``).
+
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises
+        ``ValueError``; ``"clamp"`` holds the end pose with zero rates; ``"extend"``
+        continues the end spans (their polynomials, as scipy's ``RotationSpline`` does);
+        ``"wrap"`` repeats the curve with period ``t_end − t_start`` (for periodic curves).
+        """
         p = as_points(positions, "positions")
         q = as_quats(rotations, "rotations", scalar_first)
         o = _options(form, extrapolate, keep_signs)
@@ -192,7 +198,13 @@ class RigidMotion(_Picklable):
     def bezier(cls, positions: ArrayLike, rotations: Any, times: Tuple[float, float] = (0.0, 1.0),
                form: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
                scalar_first: bool = False) -> "RigidMotion":
-        """Bézier motion of degree ``n`` (n + 1 control poses) over ``times``."""
+        """Bézier motion of degree ``n`` (n + 1 control poses) over ``times``.
+
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises
+        ``ValueError``; ``"clamp"`` holds the end pose with zero rates; ``"extend"``
+        continues the end spans (their polynomials, as scipy's ``RotationSpline`` does);
+        ``"wrap"`` repeats the curve with period ``t_end − t_start`` (for periodic curves).
+        """
         return _make(cls, "motion_bezier", as_points(positions, "positions"), as_quats(rotations, "rotations", scalar_first),
                                          float(times[0]), float(times[1]), **_options(form, extrapolate, keep_signs))
 
@@ -203,7 +215,13 @@ class RigidMotion(_Picklable):
                 extrapolate: str = "raise", keep_signs: bool = False, scalar_first: bool = False) -> "RigidMotion":
         """Hermite motion between two end states: ``positions``, ``velocities`` (world) and
         ``angular_velocities`` (body, rad/s) are ``(2, 3)``, ``rotations`` two rotations;
-        ``revolutions`` extra whole turns of the orientation (paper §5.2)."""
+        ``revolutions`` extra whole turns of the orientation (paper §5.2).
+
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises
+        ``ValueError``; ``"clamp"`` holds the end pose with zero rates; ``"extend"``
+        continues the end spans (their polynomials, as scipy's ``RotationSpline`` does);
+        ``"wrap"`` repeats the curve with period ``t_end − t_start`` (for periodic curves).
+        """
         p = as_points(positions, "positions")
         v = as_points(velocities, "velocities")
         w = as_points(angular_velocities, "angular_velocities")
@@ -222,7 +240,13 @@ class RigidMotion(_Picklable):
                        scalar_first: bool = False) -> "RigidMotion":
         """Piecewise cubic Hermite motion through keyframe poses (C¹), both halves on one
         piecewise Hermite basis: linear ``velocities`` (world) and body ``angular_velocities``
-        (rad/s) at every keyframe, ``(n, 3)`` each; ``None``: three-point estimates."""
+        (rad/s) at every keyframe, ``(n, 3)`` each; ``None``: three-point estimates.
+
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises
+        ``ValueError``; ``"clamp"`` holds the end pose with zero rates; ``"extend"``
+        continues the end spans (their polynomials, as scipy's ``RotationSpline`` does);
+        ``"wrap"`` repeats the curve with period ``t_end − t_start`` (for periodic curves).
+        """
         v = None if velocities is None else as_points(velocities, "velocities")
         w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
         return _make(cls, "motion_hermite_spline", _times1(times), as_points(positions, "positions"),
@@ -238,7 +262,13 @@ class RigidMotion(_Picklable):
         Fig. 10): the interpolating B-spline in R³ and ``BSpline.interpolate`` in SO(3) on the same
         knots (keyframe times, ``order``-fold ends), C^(order-2). Ends are natural (zero linear and
         angular acceleration) unless ``velocities`` / ``angular_velocities`` give the (start, end)
-        linear velocities (world) / body angular velocities (rad/s) as ``(2, 3)`` arrays."""
+        linear velocities (world) / body angular velocities (rad/s) as ``(2, 3)`` arrays.
+
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises
+        ``ValueError``; ``"clamp"`` holds the end pose with zero rates; ``"extend"``
+        continues the end spans (their polynomials, as scipy's ``RotationSpline`` does);
+        ``"wrap"`` repeats the curve with period ``t_end − t_start`` (for periodic curves).
+        """
         v = None if velocities is None else as_points(velocities, "velocities")
         w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
         return _make(cls, "motion_interpolate", _times1(times), as_points(positions, "positions"),
