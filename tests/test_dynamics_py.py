@@ -64,3 +64,78 @@ def test_joint_jumps_verdicts():
     assert ours.shape == (4, 5) and sq.shape == (4, 5)
     assert np.all(ours[:, 1] < 1e-9 * (1 + ours[:, 3])) and np.all(ours[:, 2] < 1e-7 * (1 + ours[:, 4]))
     assert np.all(sq[:, 1] < 1e-8 * (1 + sq[:, 3])) and np.max(sq[:, 2] / (1 + sq[:, 4])) > 1e-3
+
+
+# -- callables with scipy's (t, order) interface --------------------------------------------------
+
+
+def test_a_callable_of_our_own_curve_measures_the_same():
+    keys = R.from_rotvec(np.random.default_rng(8).normal(size=(6, 3)))
+    c = qc.BSpline.interpolate(np.arange(6.0), keys)
+    f = dynamics.from_callable(lambda t, order=0: c(t, order), dynamics.breakpoints(c))
+    I = np.diag([1.0, 2.0, 3.0])
+    assert dynamics.acceleration_energy(f) == pytest.approx(dynamics.acceleration_energy(c), rel=1e-13)
+    assert dynamics.torque_energy(f, I) == pytest.approx(dynamics.torque_energy(c, I), rel=1e-13)
+    for peak in (dynamics.peak_acceleration, lambda x: dynamics.peak_torque(x, I)):
+        (vf, tf), (vc, tc) = peak(f), peak(c)
+        assert vf == pytest.approx(vc, rel=1e-13) and tf == pytest.approx(tc, abs=1e-12)
+    t = np.linspace(0.0, 5.0, 7)
+    for frame in ("body", "world"):
+        np.testing.assert_allclose(dynamics.torque(f, t, I, frame), dynamics.torque(c, t, I, frame), atol=1e-12)
+
+
+def test_scipy_rotation_spline_is_measured_in_its_body_frame():
+    from scipy.spatial.transform import RotationSpline
+
+    times = np.array([0.0, 1.0, 1.5, 3.0, 4.0])
+    s = RotationSpline(times, R.from_rotvec(np.random.default_rng(9).normal(size=(5, 3))))
+    # scipy's rates are the body ones: Ω = 2 q⁻¹ q' and Ω̇ = dΩ/dt (finite differences)
+    h = 1e-6
+    for t in (0.4, 2.2, 3.7):
+        np.testing.assert_allclose(s(t, 1), (s(t - h).inv() * s(t + h)).as_rotvec() / (2 * h), atol=1e-6)
+        np.testing.assert_allclose(s(t, 2), (s(t + h, 1) - s(t - h, 1)) / (2 * h), atol=1e-5)
+    # energies against an independent numpy Gauss–Legendre per segment, torque by its formula
+    I = np.array([[2.0, 0.1, 0.0], [0.1, 1.0, 0.2], [0.0, 0.2, 3.0]])
+    x, w = np.polynomial.legendre.leggauss(30)
+    ea = et = 0.0
+    for a, b in zip(times[:-1], times[1:]):
+        for lo, hi in zip(np.linspace(a, b, 5)[:-1], np.linspace(a, b, 5)[1:]):
+            ts = 0.5 * (lo + hi) + 0.5 * (hi - lo) * x
+            om, al = s(ts, 1), s(ts, 2)
+            tau = al @ I.T + np.cross(om, om @ I.T)
+            ea += 0.5 * (hi - lo) * np.sum(w * np.sum(al**2, axis=1))
+            et += 0.5 * (hi - lo) * np.sum(w * np.sum(tau**2, axis=1))
+    assert dynamics.acceleration_energy(s) == pytest.approx(ea, rel=1e-9)
+    assert dynamics.torque_energy(s, I) == pytest.approx(et, rel=1e-9)
+    t = np.linspace(0.0, 4.0, 9)
+    om, al = s(t, 1), s(t, 2)
+    ref = al @ I.T + np.cross(om, om @ I.T)
+    np.testing.assert_allclose(dynamics.torque(s, t, I), ref, atol=1e-12)
+    np.testing.assert_allclose(dynamics.torque(s, t, I, frame="world"), s(t).apply(ref), atol=1e-12)
+    dense = np.linspace(0.0, 4.0, 4001)
+    peak, tp = dynamics.peak_acceleration(s)
+    assert peak >= np.linalg.norm(s(dense, 2), axis=1).max() - 1e-9
+    assert peak == pytest.approx(np.linalg.norm(s(tp, 2)), rel=1e-12)
+
+
+def test_callable_errors_reach_python():
+    def broken(t, order=0):
+        if order == 2:
+            raise RuntimeError("no acceleration here")
+        return R.identity() if order == 0 else np.zeros(3)
+
+    with pytest.raises(RuntimeError, match="no acceleration here"):
+        dynamics.acceleration_energy(dynamics.from_callable(broken, [0.0, 1.0]))
+    with pytest.raises(TypeError, match="break points"):
+        dynamics.acceleration_energy(lambda t, order=0: R.identity())
+    with pytest.raises(ValueError, match=r"breakpoints must be strictly increasing"):
+        dynamics.from_callable(broken, [0.0, 2.0, 1.0])
+    with pytest.raises(TypeError, match="callable"):
+        dynamics.acceleration_energy(3.0)
+    from scipy.spatial.transform import RotationSpline
+
+    s = RotationSpline([0.0, 1.0, 2.0], R.from_rotvec([[0, 0, 0], [0, 1, 0], [1, 1, 0]]))
+    with pytest.raises(ValueError, match="max_order"):
+        dynamics.joint_jumps(s)
+    with pytest.raises(ValueError, match=r"t\[1\] = 3 is outside the domain"):
+        dynamics.torque(s, [0.5, 3.0])

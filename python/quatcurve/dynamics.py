@@ -1,4 +1,5 @@
-"""Rigid-body dynamics along any curve (ours or :mod:`quatcurve.baselines`).
+"""Rigid-body dynamics along any curve: ours, :mod:`quatcurve.baselines`, or any callable with
+scipy's ``RotationSpline`` interface ``f(t, order)``.
 
 Body frame, physical units: torque ``τ = I Ω̇ + Ω × (I Ω)`` for an inertia tensor ``I`` (3×3,
 body frame; default the identity), energies ``∫|Ω̇|² dt`` and ``∫|τ|² dt`` by adaptive
@@ -6,6 +7,13 @@ Gauss–Legendre quadrature per piece between the curve's break points (default 
 tolerance 1e-11 per piece; total accurate to well within 1e-8 relative), peaks ``max|Ω̇|`` and
 ``max|τ|`` by dense sampling plus golden-section refinement, and the jumps of ``Ω`` and ``Ω̇`` at
 the joints. All numbers come from ``quatcurve::dynamics`` in the Rust core.
+
+Other curves: every function also takes a callable ``f`` with scipy's interface — ``f(t)`` a
+``Rotation``, ``f(t, 1)`` the body angular velocity Ω (rad/s), ``f(t, 2)`` the body angular
+acceleration Ω̇ (rad/s²) — such as ``scipy.spatial.transform.RotationSpline`` (whose rates are body
+frame: ``f(t, 1) = 2 q⁻¹ q'``, checked against finite differences in the test suite). Its break
+points are ``f.times`` (scipy's keyframe times) or given with :func:`from_callable`. The core calls
+``f`` at one time per call, so this is much slower than for our curves (it is for comparisons).
 
 >>> import numpy as np, quatcurve as qc
 >>> from quatcurve import dynamics
@@ -22,10 +30,11 @@ from typing import Any, NamedTuple, Optional, Tuple
 import numpy as np
 
 from . import _native
-from ._convert import _numeric, as_eval_times, as_times, reindex_t_error
+from ._convert import _numeric, as_eval_times, as_int, as_times, reindex_t_error
 
 __all__ = [
     "Summary",
+    "from_callable",
     "acceleration_energy",
     "torque_energy",
     "peak_acceleration",
@@ -37,11 +46,51 @@ __all__ = [
 ]
 
 
+class _Callable:
+    """A callable curve as :func:`from_callable` returns it (holds the native adaptor)."""
+
+    def __init__(self, native: "_native.NativeCurve", f: Any) -> None:
+        self._native = native
+        self.f = f
+
+    def __repr__(self) -> str:
+        a, b = self._native.domain()
+        return f"<quatcurve.dynamics.from_callable({type(self.f).__name__}) on [{a:g}, {b:g}]>"
+
+
+def from_callable(f: Any, breakpoints: Optional[Any] = None, max_order: int = 2) -> Any:
+    """``f(t, order)`` (scipy ``RotationSpline``'s interface, see the module docs) as a curve for
+    every function here. ``breakpoints``: the strictly increasing times where ``f``'s pieces join,
+    domain ends included (default ``f.times``). ``max_order=3`` when ``f(t, 3)`` gives the body
+    angular jerk Ω̈ (rad/s³); :func:`joint_jumps` needs it.
+
+    >>> import numpy as np
+    >>> from scipy.spatial.transform import Rotation as R, RotationSpline
+    >>> s = RotationSpline([0, 1, 2], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+    >>> round(acceleration_energy(s), 9)   # one axis at a constant rate: no acceleration
+    0.0
+    >>> from_callable(s)
+    <quatcurve.dynamics.from_callable(RotationSpline) on [0, 2]>
+    """
+    if isinstance(f, _Callable):
+        return f
+    if not callable(f):
+        raise TypeError(f"curve must be a quatcurve curve or a callable f(t, order), got {type(f).__name__}")
+    if breakpoints is None:
+        breakpoints = getattr(f, "times", None)
+        if breakpoints is None:
+            raise TypeError("a callable curve needs its break points: give from_callable(f, breakpoints) "
+                            "(scipy's RotationSpline has them as f.times)")
+    bp = as_times(breakpoints, "breakpoints", strict=True)
+    order = as_int(max_order, "max_order")
+    return _Callable(_native.callable_curve(f, bp, order), f)
+
+
 def _native_of(curve: Any) -> "_native.NativeCurve":
     n = getattr(curve, "_native", None)
-    if not isinstance(n, _native.NativeCurve):
-        raise TypeError(f"curve must be a quatcurve curve, got {type(curve).__name__}")
-    return n
+    if isinstance(n, _native.NativeCurve):
+        return n
+    return from_callable(curve)._native
 
 
 def _inertia(inertia: Optional[Any]) -> Optional[np.ndarray]:

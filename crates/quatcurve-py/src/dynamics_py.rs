@@ -32,7 +32,7 @@ fn quad(rel_tol: f64, abs_tol: f64) -> QuadratureOptions {
 #[pyo3(signature = (curve, rel_tol = 1e-11, abs_tol = 1e-24))]
 fn acceleration_energy(py: Python<'_>, curve: PyRef<'_, NativeCurve>, rel_tol: f64, abs_tol: f64) -> PyResult<(f64, f64, usize)> {
     let c = curve.curve();
-    let r = py.detach(|| dynamics::acceleration_energy(c, &quad(rel_tol, abs_tol))).map_err(err)?;
+    let r = curve.checked(py.detach(|| dynamics::acceleration_energy(c, &quad(rel_tol, abs_tol))))?;
     Ok((r.value, r.error_estimate, r.evaluations))
 }
 
@@ -48,7 +48,7 @@ fn torque_energy(
 ) -> PyResult<(f64, f64, usize)> {
     let i = self::inertia(inertia)?;
     let c = curve.curve();
-    let r = py.detach(|| dynamics::torque_energy(c, &i, &quad(rel_tol, abs_tol))).map_err(err)?;
+    let r = curve.checked(py.detach(|| dynamics::torque_energy(c, &i, &quad(rel_tol, abs_tol))))?;
     Ok((r.value, r.error_estimate, r.evaluations))
 }
 
@@ -57,7 +57,7 @@ fn torque_energy(
 #[pyo3(signature = (curve, samples = 64))]
 fn peak_acceleration(py: Python<'_>, curve: PyRef<'_, NativeCurve>, samples: usize) -> PyResult<(f64, f64)> {
     let c = curve.curve();
-    let p = py.detach(|| dynamics::peak(c, 2, &|k| k.alpha.norm(), samples)).map_err(err)?;
+    let p = curve.checked(py.detach(|| dynamics::peak(c, 2, &|k| k.alpha.norm(), samples)))?;
     Ok((p.value, p.t))
 }
 
@@ -67,7 +67,7 @@ fn peak_acceleration(py: Python<'_>, curve: PyRef<'_, NativeCurve>, samples: usi
 fn peak_torque(py: Python<'_>, curve: PyRef<'_, NativeCurve>, inertia: Option<PyReadonlyArray2<'_, f64>>, samples: usize) -> PyResult<(f64, f64)> {
     let i = self::inertia(inertia)?;
     let c = curve.curve();
-    let p = py.detach(|| dynamics::peak(c, 2, &|k| dynamics::torque(k, &i).norm(), samples)).map_err(err)?;
+    let p = curve.checked(py.detach(|| dynamics::peak(c, 2, &|k| dynamics::torque(k, &i).norm(), samples)))?;
     Ok((p.value, p.t))
 }
 
@@ -97,10 +97,10 @@ fn joint_jumps<'py>(
     curve: PyRef<'py, NativeCurve>,
     at: Option<numpy::PyReadonlyArray1<'py, f64>>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let jumps = match at {
-        None => dynamics::joint_jumps(curve.curve()),
-        Some(at) => dynamics::joint_jumps_at(curve.curve(), &crate::times(&at)).map_err(err)?,
-    };
+    let jumps = curve.checked(match at {
+        None => Ok(dynamics::joint_jumps(curve.curve())),
+        Some(at) => dynamics::joint_jumps_at(curve.curve(), &crate::times(&at)),
+    })?;
     let rows: Vec<Vec<f64>> = jumps.iter().map(|j| vec![j.t, j.omega, j.alpha, j.omega_scale, j.alpha_scale]).collect();
     if rows.is_empty() {
         return Ok(PyArray2::zeros(py, [0, 5], false));

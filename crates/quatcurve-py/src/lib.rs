@@ -20,6 +20,7 @@
 //!   `Quat` is `{w, x, y, z}`.
 
 mod baselines_py;
+mod callable_py;
 mod dynamics_py;
 mod motion_py;
 
@@ -176,18 +177,35 @@ pub struct NativeCurve {
     inner: Box<DynCurve>,
     kind: &'static str,
     jac: Option<Arc<DynJacobian>>,
+    /// Set for a Python callable seen as a curve: where its calls leave their errors.
+    callable: Option<Arc<callable_py::CallableCurve>>,
 }
 
 impl NativeCurve {
     /// Wraps a core curve; `kind` shows in `repr`.
     pub fn new(curve: impl Curve + Send + Sync + 'static, kind: &'static str) -> Self {
-        NativeCurve { inner: Box::new(curve), kind, jac: None }
+        NativeCurve { inner: Box::new(curve), kind, jac: None, callable: None }
+    }
+
+    /// Wraps a Python callable seen as a curve (see `callable_py`).
+    pub(crate) fn callable(curve: callable_py::CallableCurve) -> Self {
+        let a = Arc::new(curve);
+        NativeCurve { inner: Box::new(Shared(a.clone())), kind: "callable", jac: None, callable: Some(a) }
+    }
+
+    /// `Err` with the first error a Python callable curve raised during the last core call,
+    /// else `result` (mapped to `ValueError` when it is a core error).
+    pub(crate) fn checked<T>(&self, result: quatcurve::Result<T>) -> PyResult<T> {
+        if let Some(e) = self.callable.as_ref().and_then(|c| c.take_error()) {
+            return Err(e);
+        }
+        result.map_err(err)
     }
 
     /// Wraps a cumulative core curve: like [`NativeCurve::new`], plus its Jacobians.
     pub fn cumulative<C: Curve + CurveJacobian + Send + Sync + 'static>(curve: C, kind: &'static str) -> Self {
         let a = Arc::new(curve);
-        NativeCurve { inner: Box::new(Shared(a.clone())), kind, jac: Some(a) }
+        NativeCurve { inner: Box::new(Shared(a.clone())), kind, jac: Some(a), callable: None }
     }
 
     /// The wrapped core curve.
@@ -222,10 +240,10 @@ impl NativeCurve {
             outs.iter().map(|a| unsafe { a.as_slice_mut() }.expect("new array is contiguous")).collect();
         let curve = self.curve();
         let ts_ref: &[f64] = &ts;
-        maybe_detach(py, ts_ref.len(), move || {
+        let r = maybe_detach(py, ts_ref.len(), move || {
             curve.for_each_kinematics(ts_ref, order, &mut |i, k| write(i, k, &mut slices))
-        })
-        .map_err(err)?;
+        });
+        self.checked(r)?;
         Ok(outs)
     }
 }
@@ -648,6 +666,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bspline_fit, m)?)?;
     m.add_function(wrap_pyfunction!(hermite_spline, m)?)?;
     baselines_py::register(m)?;
+    callable_py::register(m)?;
     dynamics_py::register(m)?;
     motion_py::register(m)?;
     m.add("DETACH_MIN", DETACH_MIN)?;

@@ -1,9 +1,10 @@
 """Shared helpers of the report sections: random control polygons, the interpolating spline
-used as "ours", measurements of scipy's RotationSpline, and matplotlib setup."""
+used as "ours", measurements by quatcurve.dynamics, scipy RotationSpline's joint jumps, and
+matplotlib setup."""
 
 from __future__ import annotations
 
-from typing import Any, Callable, Dict, Tuple
+from typing import Any, Dict, Tuple
 
 import numpy as np
 from scipy.spatial.transform import Rotation, RotationSpline
@@ -42,35 +43,10 @@ def ours_spline(times: np.ndarray, keys: Rotation) -> qc.Curve:
 
 
 def measure(curve: Any, inertia: np.ndarray) -> Dict[str, float]:
-    """Energies and peaks of a quatcurve curve (ours or a baseline), by quatcurve.dynamics."""
+    """Energies and peaks of any curve by quatcurve.dynamics: ours, a baseline, or scipy's
+    RotationSpline (through its ``(t, order)`` interface, body-frame rates)."""
     s = dynamics.summarize(curve, inertia)
     return {"E_alpha": s.acceleration_energy, "E_tau": s.torque_energy, "peak_alpha": s.peak_acceleration, "peak_tau": s.peak_torque}
-
-
-def _leggauss(n: int) -> Tuple[np.ndarray, np.ndarray]:
-    return np.polynomial.legendre.leggauss(n)
-
-
-def scipy_measure(spline: RotationSpline, times: np.ndarray, inertia: np.ndarray, nodes: int = 24, peak_samples: int = 400) -> Dict[str, float]:
-    """The same measures for scipy's RotationSpline: Gauss–Legendre with ``nodes`` points per
-    segment (smooth there), peaks by dense sampling (``peak_samples`` per segment). scipy gives
-    the body-frame angular rate and acceleration (checked against finite differences of its
-    rotations in the test suite)."""
-    x, w = _leggauss(nodes)
-    ea = et = 0.0
-    pa = pt = 0.0
-    for a, b in zip(times[:-1], times[1:]):
-        ts = 0.5 * (a + b) + 0.5 * (b - a) * x
-        wa, ww = _scipy_body(spline, ts)
-        tau = _torque(wa, ww, inertia)
-        ea += 0.5 * (b - a) * np.sum(w * np.sum(ww**2, axis=1))
-        et += 0.5 * (b - a) * np.sum(w * np.sum(tau**2, axis=1))
-        ts = np.linspace(a, b, peak_samples)
-        ts[-1] = b - 1e-12 * (b - a)
-        wa, ww = _scipy_body(spline, ts)
-        pa = max(pa, float(np.max(np.linalg.norm(ww, axis=1))))
-        pt = max(pt, float(np.max(np.linalg.norm(_torque(wa, ww, inertia), axis=1))))
-    return {"E_alpha": ea, "E_tau": et, "peak_alpha": pa, "peak_tau": pt}
 
 
 def _scipy_body(spline: RotationSpline, ts: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
@@ -78,14 +54,11 @@ def _scipy_body(spline: RotationSpline, ts: np.ndarray) -> Tuple[np.ndarray, np.
     return spline(ts, 1), spline(ts, 2)
 
 
-def _torque(omega: np.ndarray, alpha: np.ndarray, inertia: np.ndarray) -> np.ndarray:
-    # plotting/measuring scipy's curve only: τ = IΩ̇ + Ω × IΩ (quatcurve.dynamics does ours)
-    return alpha @ inertia.T + np.cross(omega, omega @ inertia.T)
-
-
 def scipy_jumps(spline: RotationSpline, times: np.ndarray) -> np.ndarray:
     """``[t, |ΔΩ|, |ΔΩ̇|]`` at interior keyframes of a RotationSpline: one-sided limits
-    extrapolated linearly from values δ and 2δ inside each segment (δ = 1e-6), error O(δ²)."""
+    extrapolated linearly from values δ and 2δ inside each segment (δ = 1e-6), error O(δ²).
+    (``quatcurve.dynamics.joint_jumps`` corrects its one-sided values with the next derivative,
+    the angular jerk, which scipy's spline does not give.)"""
     rows = []
     for t in times[1:-1]:
         d = 1e-6

@@ -25,7 +25,7 @@ import quatcurve as qc
 from quatcurve import baselines as qb
 
 from . import Context, Section, html_table, section
-from ._common import OURS_SPLINE_NOTE, measure, ours_spline, pyplot, random_polygon, scipy_measure
+from ._common import OURS_SPLINE_NOTE, measure, ours_spline, pyplot, random_polygon
 
 #: physical angle (rad) between consecutive control rotations / keyframes
 STEPS = {"small": 0.2, "medium": 1.0, "large": 2.5}
@@ -85,7 +85,7 @@ def spline_trials(ctx: Context, steps: Dict[str, float]) -> List[List[object]]:
                     elif comp == "schlag":
                         r = measure(qb.SchlagBSpline(keys, interpolate=True), INERTIA)
                     else:
-                        r = scipy_measure(RotationSpline(times, keys), times, INERTIA)
+                        r = measure(RotationSpline(times, keys), INERTIA)
                 except ValueError:
                     r = {m: float("nan") for m in MEASURES}
                 rows.append([name, step, seed, comp] + [ours[m] for m in MEASURES] + [r[m] for m in MEASURES])
@@ -218,7 +218,7 @@ def torque_splines(ctx: Context) -> Section:
         f"about random axes; {ctx.trials} trials per step size. {OURS_SPLINE_NOTE} Competitors: Shoemake's spline "
         "(Bisect/Double control points, shortening 1/3), squad, Schlag's slerp de Boor B-spline (control rotations "
         "found by fixed-point iteration so that it passes through the keyframes), and scipy's RotationSpline "
-        "(energies by 24-point Gauss–Legendre per segment, peaks from 400 samples per segment). "
+        "(measured by the same <code>quatcurve.dynamics</code> functions through its <code>(t, order)</code> interface). "
         f"Ratios are ours ÷ theirs (below 1: ours needs less). Trials where a curve could not be built "
         f"(no convergence) are left out: ours {ours_failed}, competitors {fails}.</p>"
         + html_table(sh, summary, scsv)

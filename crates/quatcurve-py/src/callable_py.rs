@@ -1,0 +1,104 @@
+//! A Python callable with scipy `RotationSpline`'s `(t, order)` interface seen as a core
+//! [`Curve`], so that `quatcurve::dynamics` measures any such curve. Conversion only.
+//!
+//! `f(t)` is a rotation (anything with `as_quat()`, scalar-last), `f(t, 1)` the body angular
+//! velocity Ω (rad/s, shape (3,)), `f(t, 2)` the body angular acceleration Ω̇ (rad/s²) and, when
+//! `max_order` is 3, `f(t, 3)` the body angular jerk Ω̈ (rad/s³). The callable is called with one
+//! time at a time (the core's quadrature and peak search choose the times one by one). A Python
+//! error raised inside a call is kept and raised after the core returns; the calls after it
+//! return NaN, which ends the core's work quickly.
+
+use std::sync::Mutex;
+
+use numpy::PyReadonlyArray1;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use crate::{err, NativeCurve};
+use quatcurve::{Curve, Error, Extrapolate, Kinematics, Quat, Vec3};
+
+/// The callable, its domain (first and last break point) and break points.
+pub struct CallableCurve {
+    f: Py<PyAny>,
+    breaks: Vec<f64>,
+    max_order: usize,
+    error: Mutex<Option<PyErr>>,
+}
+
+impl CallableCurve {
+    /// The first Python error raised by a call since the last `take_error`, if any.
+    pub fn take_error(&self) -> Option<PyErr> {
+        self.error.lock().map(|mut e| e.take()).unwrap_or(None)
+    }
+
+    fn call(&self, py: Python<'_>, t: f64, order: usize) -> PyResult<Kinematics> {
+        let f = self.f.bind(py);
+        let q: [f64; 4] = f.call1((t,))?.call_method0("as_quat")?.extract()?;
+        let mut k = Kinematics { q: Quat::new(q[3], q[0], q[1], q[2]), ..Default::default() };
+        let rates = [&mut k.omega, &mut k.alpha, &mut k.jerk];
+        for (d, slot) in rates.into_iter().enumerate().take(order) {
+            if d + 1 > self.max_order {
+                return Err(PyValueError::new_err(format!(
+                    "curve: order {} is needed here but the callable gives orders up to {} (max_order)",
+                    d + 1,
+                    self.max_order
+                )));
+            }
+            let v: [f64; 3] = f.call1((t, d + 1))?.extract()?;
+            *slot = Vec3::new(v[0], v[1], v[2]);
+        }
+        Ok(k)
+    }
+}
+
+impl Curve for CallableCurve {
+    fn domain(&self) -> (f64, f64) {
+        (self.breaks[0], self.breaks[self.breaks.len() - 1])
+    }
+
+    fn extrapolate(&self) -> Extrapolate {
+        Extrapolate::Error
+    }
+
+    fn breakpoints(&self) -> Vec<f64> {
+        self.breaks.clone()
+    }
+
+    fn kinematics_in_domain(&self, t: f64, order: usize, _hint: &mut usize) -> Kinematics {
+        let nan = Vec3::new(f64::NAN, f64::NAN, f64::NAN);
+        let failed = Kinematics { q: Quat::new(f64::NAN, f64::NAN, f64::NAN, f64::NAN), omega: nan, alpha: nan, jerk: nan };
+        // The lock is not held during the call: the callable may evaluate this curve itself.
+        if self.error.lock().map_or(true, |e| e.is_some()) {
+            return failed;
+        }
+        match Python::attach(|py| self.call(py, t, order)) {
+            Ok(k) => k,
+            Err(e) => {
+                if let Ok(mut slot) = self.error.lock() {
+                    slot.get_or_insert(e);
+                }
+                failed
+            }
+        }
+    }
+}
+
+/// A native curve around the Python callable `f` (see the module docs) with break points
+/// `breakpoints` (sorted, at least two; the first and last are the domain) and rates up to
+/// `max_order` (2 or 3).
+#[pyfunction]
+#[pyo3(signature = (f, breakpoints, max_order = 2))]
+fn callable_curve(f: Py<PyAny>, breakpoints: PyReadonlyArray1<'_, f64>, max_order: usize) -> PyResult<NativeCurve> {
+    let breaks = crate::times(&breakpoints).into_owned();
+    if breaks.len() < 2 {
+        return Err(err(Error::TooFew { arg: "breakpoints", got: breaks.len(), need: 2 }));
+    }
+    let c = CallableCurve { f, breaks, max_order: max_order.min(3), error: Mutex::new(None) };
+    Ok(NativeCurve::callable(c))
+}
+
+/// Registers this module's function in `_native`.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(callable_curve, m)?)?;
+    Ok(())
+}
