@@ -9,7 +9,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_int, as_keyframes, as_order, as_points, as_quats, as_times, as_vec3
+from ._convert import as_count, as_keyframes, as_points, as_quats, as_times, as_vec3
 from ._curve import Curve, _form_not_frame, _options
 
 __all__ = ["BSpline", "PiecewiseSlerp", "FitReport"]
@@ -90,18 +90,16 @@ class BSpline(Curve):
         keep_signs: bool = False,
     ) -> None:
         q = as_quats(rotations, "rotations", scalar_first)
-        order = as_order(order, 2, 16)
+        order = as_count(order, "order")
         opts = _options(form, extrapolate, keep_signs)
         if knots is None:
             t0f, dtf = float(t0), float(dt)
-            if not np.isfinite(t0f):
+            if not np.isfinite(t0f):  # the core reports it as dt
                 raise ValueError("t0 is not finite (NaN or infinity)")
-            if not (np.isfinite(dtf) and dtf > 0):
-                raise ValueError(f"dt = {dtf} must be finite and positive")
             native = _native.bspline_uniform(q, order, t0f, dtf, **opts)
             kwargs = {"order": order, "t0": t0f, "dt": dtf, **opts}
         else:
-            k = as_times(knots, "knots", strict=False)  # counts and multiplicities: the core
+            k = as_times(knots, "knots")
             native = _native.bspline_knots(q, order, k, **opts)
             kwargs = {"order": order, "knots": k, **opts}
         self.order = order
@@ -152,12 +150,12 @@ class BSpline(Curve):
         True
         """
         ts, q = as_keyframes(times, rotations, scalar_first)
-        order = as_int(order, "order")
+        order = as_count(order, "order")
         sk, sw = _end(start, "start")
         ek, ew = _end(end, "end")
         opts = _options(form, extrapolate, keep_signs)
         native, ctrl, knots, iters, err = _native.bspline_interpolate(
-            ts, q, order, sk, sw, ek, ew, as_int(max_iterations, "max_iterations"), float(tolerance), **opts
+            ts, q, order, sk, sw, ek, ew, as_count(max_iterations, "max_iterations"), float(tolerance), **opts
         )
         out = _wrap_bspline(native, ctrl, knots, order, {k: v for k, v in opts.items() if k != "keep_signs"})
         return (out, (iters, err)) if return_info else out
@@ -202,17 +200,17 @@ class BSpline(Curve):
         >>> rep.converged, rep.rms_orientation < 1e-3
         (True, True)
         """
-        ts, q = as_keyframes(times, rotations, scalar_first, strict=False)
+        ts, q = as_keyframes(times, rotations, scalar_first)
         if (knots is None) == (num_control is None):
             raise ValueError("give exactly one of knots and num_control")
-        kn = None if knots is None else as_times(knots, "knots", strict=False)
-        nc = 0 if num_control is None else as_int(num_control, "num_control")
+        kn = None if knots is None else as_times(knots, "knots")
+        nc = 0 if num_control is None else as_count(num_control, "num_control")
         w = None if weights is None else np.ascontiguousarray(weights, dtype=np.float64).reshape(-1)
         g = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
         opts = _options(form, extrapolate, False)
-        o = as_int(order, "order")
+        o = as_count(order, "order")
         native, ctrl, k, stats = _native.bspline_fit(
-            ts, q, o, kn, nc, w, float(smoothing), g, float(gyro_weight), as_int(max_iterations, "max_iterations"),
+            ts, q, o, kn, nc, w, float(smoothing), g, float(gyro_weight), as_count(max_iterations, "max_iterations"),
             float(tolerance), form=opts["form"], extrapolate=opts["extrapolate"],
         )
         curve = _wrap_bspline(native, ctrl, k, o, {"form": opts["form"], "extrapolate": opts["extrapolate"]})

@@ -1,8 +1,12 @@
-"""Input checking and conversion shared by the Python layer.
+"""Conversion of Python arguments to what the native functions take, shared by the Python layer.
 
-Every function here raises ``TypeError`` for a wrong type and ``ValueError`` naming the
-argument and the first offending index for a bad value, before anything reaches the native
-code. Quaternion arrays are returned scalar-last ``(x, y, z, w)``, float64, C-contiguous.
+Validation lives in one layer, the Rust core: it checks values (NaN, zero quaternions, order of
+times and knots, counts, orders, the domain) and names the argument and the first offending
+index. The functions here only convert: ``TypeError`` for a wrong type, ``ValueError`` for a
+wrong shape (which the native functions cannot see once an array is converted). They check values
+only where the core does not see the raw input or would name another argument or index (one
+rotation or one 3-vector given alone, :func:`as_sorted` for times only Python uses). Quaternion
+arrays are returned scalar-last ``(x, y, z, w)``, float64, C-contiguous.
 """
 
 from __future__ import annotations
@@ -19,12 +23,15 @@ __all__ = [
     "as_vec3",
     "as_points",
     "as_times",
+    "as_sorted",
     "as_keyframes",
     "as_interval",
     "as_eval_times",
     "as_int",
+    "as_count",
     "as_order",
     "as_choice",
+    "as_world",
     "reindex_t_error",
 ]
 
@@ -48,6 +55,7 @@ def _first(mask: np.ndarray) -> int:
 
 def as_quats(rotations: Any, name: str = "rotations", scalar_first: bool = False) -> np.ndarray:
     """``rotations`` (a ``Rotation`` or an ``(n, 4)`` array) as scalar-last quaternions ``(n, 4)``.
+    Values (NaN, zero rows) are the core's to check.
 
     >>> as_quats([[0, 0, 0, 2], [1, 0, 0, 0]])
     array([[0., 0., 0., 2.],
@@ -67,18 +75,6 @@ def as_quats(rotations: Any, name: str = "rotations", scalar_first: bool = False
         if arr.ndim == 2 and arr.shape[1] == 3:
             hint = "; for rotation vectors use Rotation.from_rotvec"
         raise ValueError(f"{name} must have shape (n, 4) (quaternions), got {arr.shape}{hint}")
-    if arr.shape[0] == 0:
-        raise ValueError(f"{name} is empty")
-    # One fast pass first: a finite, positive squared norm means every entry of the row is finite
-    # and one is non-zero. Otherwise (or when the square over- or underflows) check row by row.
-    n2 = np.einsum("ij,ij->i", arr, arr)
-    if not (np.isfinite(n2).all() and (n2 > 0.0).all()):
-        finite = np.isfinite(arr).all(axis=1)
-        if not finite.all():
-            raise ValueError(f"{name}[{_first(~finite)}] is not finite (NaN or infinity)")
-        zero = ~(arr != 0.0).any(axis=1)
-        if zero.any():
-            raise ValueError(f"{name}[{_first(zero)}] is a zero quaternion")
     if scalar_first:
         arr = arr[:, [1, 2, 3, 0]]
     return np.ascontiguousarray(arr, dtype=np.float64)
@@ -98,14 +94,16 @@ def as_quat1(rotation: Any, name: str, scalar_first: bool = False) -> np.ndarray
     arr = _numeric(rotation, name)
     if arr.shape != (4,):
         raise ValueError(f"{name} must have shape (4,) (one quaternion), got {arr.shape}")
-    try:
-        return as_quats(arr[None, :], name, scalar_first)[0]
-    except ValueError as e:
-        raise ValueError(str(e).replace(f"{name}[0]", name, 1)) from None
+    # Checked here: the core sees this rotation under another name (q_a, q_b) with index 0.
+    if not np.isfinite(arr).all():
+        raise ValueError(f"{name} is not finite (NaN or infinity)")
+    if not arr.any():
+        raise ValueError(f"{name} is a zero quaternion")
+    return as_quats(arr[None, :], name, scalar_first)[0]
 
 
 def as_vec3(v: Any, name: str) -> np.ndarray:
-    """A finite 3-vector.
+    """A finite 3-vector (checked here: the core names a bad rate without its component).
 
     >>> as_vec3((0, 0, 1), "omega")
     array([0., 0., 1.])
@@ -134,19 +132,28 @@ def as_points(x: Any, name: str, width: int = 3) -> np.ndarray:
     return np.ascontiguousarray(arr)
 
 
-def as_times(t: Any, name: str, strict: bool = True) -> np.ndarray:
-    """A non-empty finite 1-D array, strictly increasing (``strict``) or non-decreasing.
+def as_times(t: Any, name: str) -> np.ndarray:
+    """A 1-D float64 array (times, knots): the core checks its values and order.
 
-    >>> as_times([0, 1, 1], "knots", strict=False)
+    >>> as_times([0, 1, 1], "knots")
     array([0., 1., 1.])
-    >>> as_times([0, 1, 1], "times")
-    Traceback (most recent call last):
-    ...
-    ValueError: times must be strictly increasing: times[2] <= times[1]
     """
     arr = _numeric(t, name)
     if arr.ndim != 1:
         raise ValueError(f"{name} must be 1-D, got shape {arr.shape}")
+    return np.ascontiguousarray(arr)
+
+
+def as_sorted(t: Any, name: str, strict: bool = True) -> np.ndarray:
+    """:func:`as_times`, finite and strictly increasing (``strict``) or non-decreasing: for times
+    only the Python layer uses (the core never sees them to check).
+
+    >>> as_sorted([0, 1, 1], "times")
+    Traceback (most recent call last):
+    ...
+    ValueError: times must be strictly increasing: times[2] <= times[1]
+    """
+    arr = as_times(t, name)
     if arr.size == 0:
         raise ValueError(f"{name} is empty")
     bad = ~np.isfinite(arr)
@@ -159,28 +166,22 @@ def as_times(t: Any, name: str, strict: bool = True) -> np.ndarray:
         if strict:
             raise ValueError(f"{name} must be strictly increasing: {name}[{i}] <= {name}[{i - 1}]")
         raise ValueError(f"{name} must be non-decreasing: {name}[{i}] < {name}[{i - 1}]")
-    return np.ascontiguousarray(arr)
+    return arr
 
 
-def as_keyframes(
-    times: Any, rotations: Any, scalar_first: bool = False, strict: bool = True
-) -> Tuple[np.ndarray, np.ndarray]:
-    """Keyframe ``times`` (see :func:`as_times`) and as many scalar-last ``rotations`` (see
-    :func:`as_quats`), one per time.
+def as_keyframes(times: Any, rotations: Any, scalar_first: bool = False) -> Tuple[np.ndarray, np.ndarray]:
+    """Keyframe ``times`` (see :func:`as_times`) and ``rotations`` (see :func:`as_quats`); counts
+    and values are the core's to check.
 
     >>> ts, q = as_keyframes([0, 1], [[0, 0, 0, 1], [0, 0, 1, 0]])
     >>> ts.tolist(), q.shape
     ([0.0, 1.0], (2, 4))
     """
-    ts = as_times(times, "times", strict=strict)
-    q = as_quats(rotations, "rotations", scalar_first)
-    if len(q) != ts.size:
-        raise ValueError(f"rotations has {len(q)} elements, expected {ts.size} (one per time)")
-    return ts, q
+    return as_times(times, "times"), as_quats(rotations, "rotations", scalar_first)
 
 
 def as_interval(times: Any, name: str = "times") -> Tuple[float, float]:
-    """A time interval ``(t0, t1)`` with finite ``t0 < t1``.
+    """A time interval ``(t0, t1)``; the core checks ``t0 < t1`` and finiteness.
 
     >>> as_interval((0, 2))
     (0.0, 2.0)
@@ -191,7 +192,7 @@ def as_interval(times: Any, name: str = "times") -> Tuple[float, float]:
     return float(arr[0]), float(arr[1])
 
 
-def as_eval_times(t: Any) -> Tuple[np.ndarray, bool]:
+def as_eval_times(t: Any, allow_empty: bool = False) -> Tuple[np.ndarray, bool]:
     """Evaluation times as a C-contiguous float64 array (no copy when already one) and whether
     ``t`` was a scalar. Values (NaN, domain) are checked by the core, which names ``t[i]``.
 
@@ -201,7 +202,7 @@ def as_eval_times(t: Any) -> Tuple[np.ndarray, bool]:
     if isinstance(t, (float, int)) and not isinstance(t, bool):
         return np.asarray(float(t)), True
     arr = _numeric(t, "t")
-    if arr.size == 0:
+    if arr.size == 0 and not allow_empty:
         raise ValueError("t is empty")
     return np.ascontiguousarray(arr), arr.ndim == 0
 
@@ -217,16 +218,26 @@ def as_int(value: Any, name: str) -> int:
     return int(value)
 
 
-def as_order(order: Any, low: int = 0, high: int = 3) -> int:
-    """An integer derivative order in ``[low, high]``.
+def as_count(value: Any, name: str) -> int:
+    """A non-negative integer (an order, a count): the native functions take it unsigned, so a
+    negative one is refused here; upper bounds are the core's.
+
+    >>> as_count(4, "order")
+    4
+    """
+    value = as_int(value, name)
+    if value < 0:
+        raise ValueError(f"{name} = {value} is out of range (negative)")
+    return value
+
+
+def as_order(order: Any) -> int:
+    """A derivative order (0..3; orders above 3 are refused by the core).
 
     >>> as_order(2)
     2
     """
-    order = as_int(order, "order")
-    if not low <= order <= high:
-        raise ValueError(f"order = {order} is out of range [{low}, {high}]")
-    return int(order)
+    return as_count(order, "order")
 
 
 def as_choice(value: Any, name: str, choices: Tuple[str, ...]) -> str:
@@ -240,6 +251,15 @@ def as_choice(value: Any, name: str, choices: Tuple[str, ...]) -> str:
     if value not in choices:
         raise ValueError(f"{name} must be one of {choices}, got {value!r}")
     return value
+
+
+def as_world(frame: Any) -> bool:
+    """The rate frame ``"body"`` or ``"world"`` as the native functions' ``world`` flag.
+
+    >>> as_world("world")
+    True
+    """
+    return as_choice(frame, "frame", ("body", "world")) == "world"
 
 
 _T_INDEX = re.compile(r"^t\[(\d+)\]")

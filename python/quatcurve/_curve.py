@@ -17,7 +17,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_choice, as_eval_times, as_int, as_order, reindex_t_error
+from ._convert import as_eval_times, as_int, as_order, as_world, reindex_t_error
 
 __all__ = ["Curve", "Kinematics"]
 
@@ -25,10 +25,6 @@ ArrayLike = Any
 Times = Union[float, ArrayLike]
 F = TypeVar("F", bound=Callable[..., Any])
 
-_FORMS = ("local", "global")
-#: ``extrapolate`` choices (documented in every constructor; the bindings map them to the core's)
-_EXTRAPOLATE = ("raise", "clamp", "extend", "wrap")
-_RATE_FRAMES = ("body", "world")
 
 
 class Kinematics(NamedTuple):
@@ -107,8 +103,7 @@ class Curve:
             raise reindex_t_error(e, ts.shape) from None
 
     def _rate(self, t: Times, order: int, frame: str) -> np.ndarray:
-        world = as_choice(frame, "frame", _RATE_FRAMES) == "world"
-        return self._run(self._native.derivative, t, order, world)[0]
+        return self._run(self._native.derivative, t, order, as_world(frame))[0]
 
     def __call__(self, t: Times, order: int = 0) -> Union[Rotation, np.ndarray]:
         """Orientation (order 0) as a ``Rotation``, else the ``order``-th body angular rate.
@@ -205,8 +200,7 @@ class Curve:
         ((3, 4), (3, 3), (3, 3), None)
         """
         order = as_order(order)
-        world = as_choice(frame, "frame", _RATE_FRAMES) == "world"
-        parts = self._run(self._native.kinematics, t, order, world, bool(scalar_first))[0]
+        parts = self._run(self._native.kinematics, t, order, as_world(frame), bool(scalar_first))[0]
         return Kinematics(*parts)
 
 
@@ -232,12 +226,8 @@ class Curve:
 
 def _options(form: Any, extrapolate: Any, keep_signs: Any) -> Dict[str, Any]:
     """The construction options every cumulative constructor takes, as the native functions'
-    keyword arguments."""
-    return {
-        "form": as_choice(form, "form", _FORMS),
-        "extrapolate": as_choice(extrapolate, "extrapolate", _EXTRAPOLATE),
-        "keep_signs": bool(keep_signs),
-    }
+    keyword arguments (the bindings check ``form`` and ``extrapolate``, naming the choices)."""
+    return {"form": form, "extrapolate": extrapolate, "keep_signs": bool(keep_signs)}
 
 
 

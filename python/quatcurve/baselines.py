@@ -28,12 +28,11 @@ from __future__ import annotations
 
 from typing import Any, Sequence, Union
 
-import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_choice, as_interval, as_keyframes, as_quats
-from ._curve import _EXTRAPOLATE, Curve
+from ._convert import as_count, as_interval, as_keyframes, as_quats
+from ._curve import Curve
 
 __all__ = ["SlerpBezier", "ShoemakeSpline", "Squad", "SchlagBSpline", "DEFAULT_SHORTENING"]
 
@@ -43,11 +42,9 @@ ArrayLike = Any
 DEFAULT_SHORTENING = 1.0 / 3.0
 
 
-def _keyframes(times: ArrayLike, rotations: Any, scalar_first: bool):
-    ts, q = as_keyframes(times, rotations, scalar_first)
-    if ts.size < 2:
-        raise ValueError(f"times has {ts.size} elements, at least 2 are needed")
-    return ts, q
+def _options(extrapolate: Any, keep_signs: Any) -> dict:
+    """The baselines' construction options (always the local form; the bindings check the names)."""
+    return {"extrapolate": extrapolate, "keep_signs": bool(keep_signs)}
 
 
 class SlerpBezier(Curve):
@@ -76,7 +73,7 @@ class SlerpBezier(Curve):
     ) -> None:
         q = as_quats(rotations, "rotations", scalar_first)
         t0, t1 = as_interval(times, "times")
-        opts = {"extrapolate": as_choice(extrapolate, "extrapolate", _EXTRAPOLATE), "keep_signs": bool(keep_signs)}
+        opts = _options(extrapolate, keep_signs)
         super().__init__(_native.slerp_bezier(q, t0, t1, **opts), (q,), {"times": (t0, t1), **opts})
 
 
@@ -107,11 +104,9 @@ class ShoemakeSpline(Curve):
         scalar_first: bool = False,
         keep_signs: bool = False,
     ) -> None:
-        ts, q = _keyframes(times, rotations, scalar_first)
+        ts, q = as_keyframes(times, rotations, scalar_first)
         s = float(shortening)
-        if not 0.0 < s <= 1.0:
-            raise ValueError(f"shortening = {s} must be in (0, 1]")
-        opts = {"extrapolate": as_choice(extrapolate, "extrapolate", _EXTRAPOLATE), "keep_signs": bool(keep_signs)}
+        opts = _options(extrapolate, keep_signs)
         self.shortening = s
         super().__init__(_native.shoemake_spline(ts, q, s, **opts), (ts, q, s), opts)
 
@@ -140,8 +135,8 @@ class Squad(Curve):
         scalar_first: bool = False,
         keep_signs: bool = False,
     ) -> None:
-        ts, q = _keyframes(times, rotations, scalar_first)
-        opts = {"extrapolate": as_choice(extrapolate, "extrapolate", _EXTRAPOLATE), "keep_signs": bool(keep_signs)}
+        ts, q = as_keyframes(times, rotations, scalar_first)
+        opts = _options(extrapolate, keep_signs)
         super().__init__(_native.squad(ts, q, **opts), (ts, q), opts)
 
 
@@ -179,11 +174,7 @@ class SchlagBSpline(Curve):
     ) -> None:
         q = as_quats(rotations, "rotations", scalar_first)
         t0f, dtf = float(t0), float(dt)
-        if not np.isfinite(t0f):
-            raise ValueError("t0 is not finite (NaN or infinity)")
-        if not (np.isfinite(dtf) and dtf > 0):
-            raise ValueError(f"dt = {dtf} must be finite and positive")
-        opts = {"extrapolate": as_choice(extrapolate, "extrapolate", _EXTRAPOLATE), "keep_signs": bool(keep_signs)}
-        kw = {"t0": t0f, "dt": dtf, "interpolate": bool(interpolate), "tol": float(tol), "max_iter": int(max_iter)}
+        opts = _options(extrapolate, keep_signs)
+        kw = {"t0": t0f, "dt": dtf, "interpolate": bool(interpolate), "tol": float(tol), "max_iter": as_count(max_iter, "max_iter")}
         native = _native.schlag_bspline(q, t0f, dtf, kw["interpolate"], kw["tol"], kw["max_iter"], **opts)
         super().__init__(native, (q,), {**kw, **opts})

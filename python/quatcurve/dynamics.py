@@ -30,7 +30,7 @@ from typing import Any, NamedTuple, Optional, Tuple
 import numpy as np
 
 from . import _native
-from ._convert import _numeric, as_eval_times, as_int, as_times, reindex_t_error
+from ._convert import _numeric, as_count, as_eval_times, as_sorted, as_times, as_world, reindex_t_error
 
 __all__ = [
     "Summary",
@@ -81,8 +81,8 @@ def from_callable(f: Any, breakpoints: Optional[Any] = None, max_order: int = 2)
         if breakpoints is None:
             raise TypeError("a callable curve needs its break points: give from_callable(f, breakpoints) "
                             "(scipy's RotationSpline has them as f.times)")
-    bp = as_times(breakpoints, "breakpoints", strict=True)
-    order = as_int(max_order, "max_order")
+    bp = as_sorted(breakpoints, "breakpoints", strict=True)  # the core never sees them to check
+    order = as_count(max_order, "max_order")
     return _Callable(_native.callable_curve(f, bp, order), f)
 
 
@@ -125,21 +125,20 @@ def torque_energy(curve: Any, inertia: Optional[Any] = None, rel_tol: float = 1e
 
 def peak_acceleration(curve: Any, samples: int = 64) -> Tuple[float, float]:
     """``(max|Ω̇|, t)`` (rad/s²)."""
-    return _native.peak_acceleration(_native_of(curve), int(samples))
+    return _native.peak_acceleration(_native_of(curve), as_count(samples, "samples"))
 
 
 def peak_torque(curve: Any, inertia: Optional[Any] = None, samples: int = 64) -> Tuple[float, float]:
     """``(max|τ|, t)``."""
-    return _native.peak_torque(_native_of(curve), _inertia(inertia), int(samples))
+    return _native.peak_torque(_native_of(curve), _inertia(inertia), as_count(samples, "samples"))
 
 
 def torque(curve: Any, t: Any, inertia: Optional[Any] = None, frame: str = "body") -> np.ndarray:
     """Torque at times ``t``: ``t.shape + (3,)``, body frame or ``frame="world"`` (``R τ``)."""
-    if frame not in ("body", "world"):
-        raise ValueError(f"frame must be one of ('body', 'world'), got {frame!r}")
+    world = as_world(frame)
     ts, _ = as_eval_times(t)
     try:
-        return _native.torque(_native_of(curve), ts, _inertia(inertia), frame == "world")
+        return _native.torque(_native_of(curve), ts, _inertia(inertia), world)
     except ValueError as e:
         raise reindex_t_error(e, ts.shape) from None
 
@@ -158,7 +157,7 @@ def joint_jumps(curve: Any, at: Optional[Any] = None) -> np.ndarray:
     """
     if at is None:
         return _native.joint_jumps(_native_of(curve))
-    return _native.joint_jumps(_native_of(curve), as_times(at, "at", strict=True))
+    return _native.joint_jumps(_native_of(curve), as_times(at, "at"))
 
 
 def breakpoints(curve: Any) -> np.ndarray:

@@ -34,8 +34,19 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_choice, as_int, as_order, as_points, as_quats, as_vec3
-from ._curve import _RATE_FRAMES, _form_not_frame, _options
+from ._convert import (
+    as_count,
+    as_eval_times,
+    as_int,
+    as_order,
+    as_points,
+    as_quats,
+    as_times,
+    as_vec3,
+    as_world,
+    reindex_t_error,
+)
+from ._curve import _form_not_frame, _options
 
 __all__ = ["PositionCurve", "RigidMotion", "MotionKinematics", "sweep"]
 
@@ -61,16 +72,20 @@ class MotionKinematics(NamedTuple):
     linear_jerk: Optional[np.ndarray] = None
 
 
-def _times1(t: ArrayLike, name: str = "times") -> np.ndarray:
-    arr = np.asarray(t, dtype=np.float64)
-    if arr.ndim != 1:
-        raise ValueError(f"{name} must be 1-D, got shape {arr.shape}")
-    return np.ascontiguousarray(arr)
-
-
 def _eval_times(t: ArrayLike) -> Tuple[np.ndarray, Tuple[int, ...]]:
-    arr = np.asarray(t, dtype=np.float64)
-    return np.ascontiguousarray(arr.reshape(-1)), arr.shape
+    """Evaluation times flattened (the native motion functions take 1-D times) and their shape."""
+    arr, _ = as_eval_times(t, allow_empty=True)
+    return arr.reshape(-1), arr.shape
+
+
+def _run(method: Any, t: ArrayLike, *args: Any) -> Tuple[Any, Tuple[int, ...]]:
+    """``method(flat_t, *args)`` and the shape of ``t``; the core's ``t[i]`` becomes ``t[i, j]``
+    for an N-d ``t``."""
+    flat, shape = _eval_times(t)
+    try:
+        return method(flat, *args), shape
+    except ValueError as e:
+        raise reindex_t_error(e, shape) from None
 
 
 def _make(cls: type, fn: str, *args: Any, **kwargs: Any) -> Any:
@@ -114,8 +129,8 @@ class PositionCurve(_Picklable):
         ends at ``points[-1]``)."""
         p = as_points(points, "positions")
         if knots is None:
-            return _make(cls, "position_bspline_uniform", p, as_int(order, "order"), float(t0), float(dt))
-        return _make(cls, "position_bspline_knots", p, as_int(order, "order"), _times1(knots, "knots"))
+            return _make(cls, "position_bspline_uniform", p, as_count(order, "order"), float(t0), float(dt))
+        return _make(cls, "position_bspline_knots", p, as_count(order, "order"), as_times(knots, "knots"))
 
     @classmethod
     def bezier(cls, points: ArrayLike, times: Tuple[float, float] = (0.0, 1.0)) -> "PositionCurve":
@@ -133,7 +148,7 @@ class PositionCurve(_Picklable):
         """Piecewise cubic Hermite (scipy's ``CubicHermiteSpline``), C¹; ``velocities=None``:
         three-point estimates (exact for quadratics; chord slopes at the ends)."""
         v = None if velocities is None else as_points(velocities, "velocities")
-        return _make(cls, "position_cubic_hermite", _times1(times), as_points(points, "positions"), v)
+        return _make(cls, "position_cubic_hermite", as_times(times, "times"), as_points(points, "positions"), v)
 
     @classmethod
     def interpolate(cls, times: ArrayLike, points: ArrayLike, order: int = 4, ends: str = "not-a-knot",
@@ -146,8 +161,8 @@ class PositionCurve(_Picklable):
         ``velocities=(v_start, v_end)``.
         """
         va, vb = (None, None) if velocities is None else (as_vec3(velocities[0], "v_start"), as_vec3(velocities[1], "v_end"))
-        return _make(cls, "position_interpolate", _times1(times), as_points(points, "positions"),
-                     as_int(order, "order"), str(ends), va, vb)
+        return _make(cls, "position_interpolate", as_times(times, "times"), as_points(points, "positions"),
+                     as_count(order, "order"), str(ends), va, vb)
 
     @property
     def domain(self) -> Tuple[float, float]:
@@ -157,8 +172,8 @@ class PositionCurve(_Picklable):
     def __call__(self, t: ArrayLike, order: int = 0) -> np.ndarray:
         """Position (order 0) or its ``order``-th time derivative, ``t.shape + (3,)``."""
         o = as_order(order)
-        flat, shape = _eval_times(t)
-        return self._native.eval(flat, o)[o].reshape(shape + (3,))
+        out, shape = _run(self._native.eval, t, o)
+        return out[o].reshape(shape + (3,))
 
 
 class RigidMotion(_Picklable):
@@ -190,8 +205,8 @@ class RigidMotion(_Picklable):
         q = as_quats(rotations, "rotations", scalar_first)
         o = _options(form, extrapolate, keep_signs)
         if knots is None:
-            return _make(cls, "motion_bspline_uniform", p, q, as_int(order, "order"), float(t0), float(dt), **o)
-        return _make(cls, "motion_bspline_knots", p, q, as_int(order, "order"), _times1(knots, "knots"), **o)
+            return _make(cls, "motion_bspline_uniform", p, q, as_count(order, "order"), float(t0), float(dt), **o)
+        return _make(cls, "motion_bspline_knots", p, q, as_count(order, "order"), as_times(knots, "knots"), **o)
 
     @classmethod
     @_form_not_frame
@@ -249,7 +264,7 @@ class RigidMotion(_Picklable):
         """
         v = None if velocities is None else as_points(velocities, "velocities")
         w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
-        return _make(cls, "motion_hermite_spline", _times1(times), as_points(positions, "positions"),
+        return _make(cls, "motion_hermite_spline", as_times(times, "times"), as_points(positions, "positions"),
                      as_quats(rotations, "rotations", scalar_first), v, w, **_options(form, extrapolate, keep_signs))
 
     @classmethod
@@ -271,8 +286,8 @@ class RigidMotion(_Picklable):
         """
         v = None if velocities is None else as_points(velocities, "velocities")
         w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
-        return _make(cls, "motion_interpolate", _times1(times), as_points(positions, "positions"),
-                     as_quats(rotations, "rotations", scalar_first), as_int(order, "order"), v, w,
+        return _make(cls, "motion_interpolate", as_times(times, "times"), as_points(positions, "positions"),
+                     as_quats(rotations, "rotations", scalar_first), as_count(order, "order"), v, w,
                      **_options(form, extrapolate, keep_signs))
 
     # -- evaluation ---------------------------------------------------------------------------
@@ -297,9 +312,8 @@ class RigidMotion(_Picklable):
         (array([1., 0., 0.]), array([0.        , 0.        , 1.57079633]), True)
         """
         o = as_order(order)
-        world = as_choice(frame, "frame", _RATE_FRAMES) == "world"
-        flat, shape = _eval_times(t)
-        out = [a.reshape(shape + a.shape[1:]) for a in self._native.kinematics(flat, o, world)]
+        parts, shape = _run(self._native.kinematics, t, o, as_world(frame))
+        out = [a.reshape(shape + a.shape[1:]) for a in parts]
         if scalar_first:
             out[1] = out[1][..., [3, 0, 1, 2]]
         lin, ang = out[2::2] + [None] * (3 - o), out[3::2] + [None] * (3 - o)
@@ -367,7 +381,7 @@ def _sample_times(domain: Tuple[float, float], samples: Union[int, ArrayLike]) -
         t = np.linspace(domain[0], domain[1], n)
         t[-1] = domain[1]
         return t
-    return _times1(samples, "samples")
+    return as_times(samples, "samples")
 
 
 def sweep(motion: RigidMotion, profile: ArrayLike, samples: Union[int, ArrayLike] = 64, closed: bool = True,

@@ -263,13 +263,6 @@ pub(crate) fn put_vec(out: &mut [f64], i: usize, v: Vec3) {
     out[3 * i..3 * i + 3].copy_from_slice(&[v.x, v.y, v.z]);
 }
 
-fn check_order(order: usize, min: usize) -> PyResult<()> {
-    if order < min || order > 3 {
-        return Err(err(Error::OrderOutOfRange { arg: "order", got: order, min, max: 3 }));
-    }
-    Ok(())
-}
-
 #[pymethods]
 impl NativeCurve {
     /// `(t_start, t_end)`.
@@ -299,7 +292,11 @@ impl NativeCurve {
         order: usize,
         world: bool,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        check_order(order, 1)?;
+        if order == 0 {
+            // The core takes order 0 (orientation only); a rate starts at order 1. Orders above 3
+            // are the core's to refuse.
+            return Err(err(Error::OrderOutOfRange { arg: "order", got: 0, min: 1, max: 3 }));
+        }
         let mut v = self.batch(py, &t, order, &[3], move |i, k, o| {
             let k = if world { k.to_world() } else { *k };
             put_vec(o[0], i, [k.omega, k.alpha, k.jerk][order - 1]);
@@ -318,9 +315,9 @@ impl NativeCurve {
         world: bool,
         scalar_first: bool,
     ) -> PyResult<Bound<'py, PyTuple>> {
-        check_order(order, 0)?;
         let widths = [4, 3, 3, 3];
-        let v = self.batch(py, &t, order, &widths[..=order], move |i, k, o| {
+        // order > 3: the core refuses it before any write
+        let v = self.batch(py, &t, order, &widths[..=order.min(3)], move |i, k, o| {
             let k = if world { k.to_world() } else { *k };
             put_quat(o[0], i, k.q, scalar_first);
             for (j, v) in [k.omega, k.alpha, k.jerk].into_iter().enumerate().take(order) {
@@ -339,7 +336,6 @@ impl NativeCurve {
         order: usize,
         scalar_first: bool,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        check_order(order, 0)?;
         let mut v = self.batch(py, &t, order, &[4], move |i, k, o| {
             put_quat(o[0], i, k.quat_derivative(order), scalar_first)
         })?;
@@ -361,7 +357,6 @@ impl NativeCurve {
         repeats: usize,
         api: &str,
     ) -> PyResult<Vec<f64>> {
-        check_order(order, 0)?;
         let for_each = match api {
             "many" => false,
             "for_each" => true,
@@ -375,7 +370,7 @@ impl NativeCurve {
             for _ in 0..repeats {
                 let start = Instant::now();
                 if for_each {
-                    let w = 4 + 3 * order;
+                    let w = 4 + 3 * order.min(3); // order > 3: refused by the core below
                     let mut out = vec![0.0f64; ts.len() * w];
                     curve.for_each_kinematics(ts, order, &mut |i, k| {
                         let o = &mut out[w * i..w * i + w];
