@@ -21,10 +21,8 @@ class Bezier(Curve):
     ``q(t) = q_0 Π exp(ω_i β̃_{i,n}(u))``, ``u = (t − t0)/(t1 − t0)``, ``ω_i = log(q_{i−1}⁻¹ q_i)``;
     starts at ``rotations[0]`` and ends at ``rotations[-1]``.
 
-    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
-    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
-    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
-    period ``t_end − t_start`` (for periodic curves).
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+    ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
 
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
@@ -63,10 +61,8 @@ class Hermite(Bezier):
     exp(ω_3)⁻¹)`` plus ``n π`` along its axis for ``revolutions = n``. Pickling replays
     ``Hermite(...)``.
 
-    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
-    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
-    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
-    period ``t_end − t_start`` (for periodic curves).
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+    ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
 
     >>> import numpy as np, quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R

@@ -60,10 +60,8 @@ class BSpline(Curve):
     domain is ``[knots[order − 1], knots[n + 1]]``. C^{k−2}; moving one control rotation changes
     the curve only on k knot spans.
 
-    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
-    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
-    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
-    period ``t_end − t_start`` (for periodic curves).
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+    ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
 
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
@@ -135,10 +133,8 @@ class BSpline(Curve):
         the short way between neighbours unless ``keep_signs``. ``return_info=True`` returns
         ``(curve, (iterations, max_keyframe_error))``.
 
-        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises
-        ``ValueError``; ``"clamp"`` holds the end orientation with zero rates; ``"extend"``
-        continues the end spans (their polynomials, as scipy's ``RotationSpline`` does);
-        ``"wrap"`` repeats the curve with period ``t_end − t_start`` (for periodic curves).
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
 
         >>> import numpy as np, quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
@@ -188,10 +184,8 @@ class BSpline(Curve):
         Jacobians and banded normal equations. Give ``knots`` (``num_control + order`` values) or
         ``num_control`` (clamped uniform knots over the sample times). Returns ``(curve, report)``.
 
-        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises
-        ``ValueError``; ``"clamp"`` holds the end orientation with zero rates; ``"extend"``
-        continues the end spans (their polynomials, as scipy's ``RotationSpline`` does);
-        ``"wrap"`` repeats the curve with period ``t_end − t_start`` (for periodic curves).
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
 
         >>> import numpy as np, quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
@@ -225,10 +219,8 @@ class PiecewiseSlerp(BSpline):
     ``(t_0, t_0, t_1, ..., t_n, t_n)``, built from keyframes instead of control rotations and knots.
     Pickling replays ``PiecewiseSlerp(times, rotations)``.
 
-    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
-    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
-    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
-    period ``t_end − t_start`` (for periodic curves).
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+    ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
 
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R

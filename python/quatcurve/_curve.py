@@ -57,6 +57,11 @@ class Curve:
     :class:`PiecewiseSlerp`. Angular rates are physical (rad/s, rad/s², rad/s³),
     ``Ω = 2 q⁻¹ q'``, body frame unless ``frame="world"`` (``Ω_world = R(q) Ω``).
 
+    Every constructor takes ``extrapolate``, what a time outside ``domain`` gives: ``"raise"``
+    (default) raises ``ValueError`` naming ``t[i]``; ``"clamp"`` holds the end orientation with zero
+    rates; ``"extend"`` continues the end spans (their polynomials, as scipy's ``RotationSpline``
+    does); ``"wrap"`` repeats the curve with period ``t_end − t_start`` (for periodic curves).
+
     >>> import numpy as np, quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
     >>> c = qc.BSpline(R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2], [0, 0, 3]]))

@@ -21,10 +21,8 @@ class HermiteSpline(Curve):
     the Catmull-Rom-like estimate ``Ω_i = (h_i v_i + h_{i−1} v_{i+1})/(h_{i−1} + h_i)``
     (``v_i = Log(q_{i−1}⁻¹ q_i)/h_{i−1}`` the chord rates; ends: their chord rate).
 
-    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
-    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
-    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
-    period ``t_end − t_start`` (for periodic curves).
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+    ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
 
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R

@@ -50,10 +50,8 @@ def _options(extrapolate: Any, keep_signs: Any) -> dict:
 class SlerpBezier(Curve):
     """Shoemake's (1985) Bézier quaternion curve: de Casteljau with slerp over ``times``.
 
-    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
-    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
-    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
-    period ``t_end − t_start`` (for periodic curves).
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+    ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
 
     >>> import quatcurve.baselines as qb
     >>> from scipy.spatial.transform import Rotation as R
@@ -82,10 +80,8 @@ class ShoemakeSpline(Curve):
     q_{i+1})``, ``a_i = slerp(q_i, Bisect(Double(q_{i−1}, q_i), q_{i+1}), shortening)``,
     ``b_i = Double(a_i, q_i)``; reflected phantom ends. C¹ at uniform times.
 
-    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
-    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
-    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
-    period ``t_end − t_start`` (for periodic curves).
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+    ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
 
     >>> import quatcurve.baselines as qb
     >>> from scipy.spatial.transform import Rotation as R
@@ -114,10 +110,8 @@ class ShoemakeSpline(Curve):
 class Squad(Curve):
     """Squad through keyframes: ``slerp(slerp(q_i, q_{i+1}, u), slerp(s_i, s_{i+1}, u), 2u(1−u))``.
 
-    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
-    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
-    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
-    period ``t_end − t_start`` (for periodic curves).
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+    ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
 
     >>> import quatcurve.baselines as qb
     >>> from scipy.spatial.transform import Rotation as R
@@ -146,10 +140,8 @@ class SchlagBSpline(Curve):
     ``rotations[-1]``). ``interpolate=True``: ``rotations`` are keyframes at those times and the
     control rotations are found by a fixed-point iteration (keyframe error ≤ ``tol`` rad).
 
-    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises ``ValueError``;
-    ``"clamp"`` holds the end orientation with zero rates; ``"extend"`` continues the end spans
-    (their polynomials, as scipy's ``RotationSpline`` does); ``"wrap"`` repeats the curve with
-    period ``t_end − t_start`` (for periodic curves).
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+    ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
 
     >>> import quatcurve.baselines as qb
     >>> from scipy.spatial.transform import Rotation as R

@@ -196,10 +196,8 @@ class RigidMotion(_Picklable):
         ``knots=None``: uniform, pose ``i`` at ``t0 + i·dt``, phantom ends so the motion starts at
         pose 0 and ends at pose n (both halves: ``p_{-1} = 2p_0 − p_1``, ``q_{-1} = q_0 q_1⁻¹ q_0``).
 
-        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises
-        ``ValueError``; ``"clamp"`` holds the end pose with zero rates; ``"extend"``
-        continues the end spans (their polynomials, as scipy's ``RotationSpline`` does);
-        ``"wrap"`` repeats the curve with period ``t_end − t_start`` (for periodic curves).
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
         """
         p = as_points(positions, "positions")
         q = as_quats(rotations, "rotations", scalar_first)
@@ -215,10 +213,8 @@ class RigidMotion(_Picklable):
                scalar_first: bool = False) -> "RigidMotion":
         """Bézier motion of degree ``n`` (n + 1 control poses) over ``times``.
 
-        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises
-        ``ValueError``; ``"clamp"`` holds the end pose with zero rates; ``"extend"``
-        continues the end spans (their polynomials, as scipy's ``RotationSpline`` does);
-        ``"wrap"`` repeats the curve with period ``t_end − t_start`` (for periodic curves).
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
         """
         return _make(cls, "motion_bezier", as_points(positions, "positions"), as_quats(rotations, "rotations", scalar_first),
                                          float(times[0]), float(times[1]), **_options(form, extrapolate, keep_signs))
@@ -232,10 +228,8 @@ class RigidMotion(_Picklable):
         ``angular_velocities`` (body, rad/s) are ``(2, 3)``, ``rotations`` two rotations;
         ``revolutions`` extra whole turns of the orientation (paper §5.2).
 
-        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises
-        ``ValueError``; ``"clamp"`` holds the end pose with zero rates; ``"extend"``
-        continues the end spans (their polynomials, as scipy's ``RotationSpline`` does);
-        ``"wrap"`` repeats the curve with period ``t_end − t_start`` (for periodic curves).
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
         """
         p = as_points(positions, "positions")
         v = as_points(velocities, "velocities")
@@ -257,10 +251,8 @@ class RigidMotion(_Picklable):
         piecewise Hermite basis: linear ``velocities`` (world) and body ``angular_velocities``
         (rad/s) at every keyframe, ``(n, 3)`` each; ``None``: three-point estimates.
 
-        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises
-        ``ValueError``; ``"clamp"`` holds the end pose with zero rates; ``"extend"``
-        continues the end spans (their polynomials, as scipy's ``RotationSpline`` does);
-        ``"wrap"`` repeats the curve with period ``t_end − t_start`` (for periodic curves).
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
         """
         v = None if velocities is None else as_points(velocities, "velocities")
         w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
@@ -279,10 +271,8 @@ class RigidMotion(_Picklable):
         angular acceleration) unless ``velocities`` / ``angular_velocities`` give the (start, end)
         linear velocities (world) / body angular velocities (rad/s) as ``(2, 3)`` arrays.
 
-        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default) raises
-        ``ValueError``; ``"clamp"`` holds the end pose with zero rates; ``"extend"``
-        continues the end spans (their polynomials, as scipy's ``RotationSpline`` does);
-        ``"wrap"`` repeats the curve with period ``t_end − t_start`` (for periodic curves).
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
         """
         v = None if velocities is None else as_points(velocities, "velocities")
         w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
