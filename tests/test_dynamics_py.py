@@ -139,3 +139,21 @@ def test_callable_errors_reach_python():
         dynamics.joint_jumps(s)
     with pytest.raises(ValueError, match=r"t\[1\] = 3 is outside the domain"):
         dynamics.torque(s, [0.5, 3.0])
+
+
+def test_a_wrapped_callable_is_called_once_per_time():
+    c = qc.BSpline(R.from_rotvec(np.random.default_rng(10).normal(size=(5, 3))))
+    calls = []
+
+    def f(t, order=0):
+        calls.append((float(t), order))
+        return c(t, order)
+
+    g = dynamics.from_callable(f, dynamics.breakpoints(c))
+    first = dynamics.peak_acceleration(g)
+    n = len(calls)
+    orientations = [t for t, order in calls if order == 0]
+    assert n > 0 and len(orientations) == len(set(orientations))
+    assert dynamics.peak_acceleration(g) == first and len(calls) == n   # every time already seen
+    s, ref = dynamics.summarize(g), dynamics.summarize(c)
+    assert all(a == pytest.approx(b, rel=1e-13) for a, b in zip(s, ref))

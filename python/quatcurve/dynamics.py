@@ -175,7 +175,10 @@ class Summary(NamedTuple):
 
 
 def summarize(curve: Any, inertia: Optional[Any] = None) -> Summary:
-    """All four measures of :class:`Summary`."""
+    """All four measures of :class:`Summary` (a callable is wrapped once, so the measures share
+    its values at the times they have in common)."""
+    if not isinstance(getattr(curve, "_native", None), _native.NativeCurve):
+        curve = from_callable(curve)
     return Summary(
         acceleration_energy(curve),
         torque_energy(curve, inertia),

@@ -4,10 +4,12 @@
 //! `f(t)` is a rotation (anything with `as_quat()`, scalar-last), `f(t, 1)` the body angular
 //! velocity Ω (rad/s, shape (3,)), `f(t, 2)` the body angular acceleration Ω̇ (rad/s²) and, when
 //! `max_order` is 3, `f(t, 3)` the body angular jerk Ω̈ (rad/s³). The callable is called with one
-//! time at a time (the core's quadrature and peak search choose the times one by one). A Python
-//! error raised inside a call is kept and raised after the core returns; the calls after it
-//! return NaN, which ends the core's work quickly.
+//! time at a time (the core's quadrature and peak search choose the times one by one), so the
+//! results are kept by time: measures that visit the same times (the two energies, the two peaks)
+//! call it once per time. A Python error raised inside a call is kept and raised after the core
+//! returns; the calls after it return NaN, which ends the core's work quickly.
 
+use std::collections::HashMap;
 use std::sync::Mutex;
 
 use numpy::PyReadonlyArray1;
@@ -23,6 +25,25 @@ pub struct CallableCurve {
     breaks: Vec<f64>,
     max_order: usize,
     error: Mutex<Option<PyErr>>,
+    /// Results by the bits of `t`: the order they go up to and the kinematics.
+    seen: Mutex<HashMap<u64, (usize, Kinematics)>>,
+}
+
+/// At most this many results are kept (then they are dropped and kept afresh).
+const KEEP: usize = 1 << 16;
+
+/// `k` with the rates above `order` zeroed (the [`Curve`] contract).
+fn up_to(mut k: Kinematics, order: usize) -> Kinematics {
+    if order < 3 {
+        k.jerk = Vec3::ZERO;
+    }
+    if order < 2 {
+        k.alpha = Vec3::ZERO;
+    }
+    if order < 1 {
+        k.omega = Vec3::ZERO;
+    }
+    k
 }
 
 impl CallableCurve {
@@ -71,8 +92,21 @@ impl Curve for CallableCurve {
         if self.error.lock().map_or(true, |e| e.is_some()) {
             return failed;
         }
+        if let Some(&(o, k)) = self.seen.lock().ok().as_ref().and_then(|m| m.get(&t.to_bits())) {
+            if o >= order {
+                return up_to(k, order);
+            }
+        }
         match Python::attach(|py| self.call(py, t, order)) {
-            Ok(k) => k,
+            Ok(k) => {
+                if let Ok(mut m) = self.seen.lock() {
+                    if m.len() >= KEEP {
+                        m.clear();
+                    }
+                    m.insert(t.to_bits(), (order, k));
+                }
+                k
+            }
             Err(e) => {
                 if let Ok(mut slot) = self.error.lock() {
                     slot.get_or_insert(e);
@@ -93,7 +127,7 @@ fn callable_curve(f: Py<PyAny>, breakpoints: PyReadonlyArray1<'_, f64>, max_orde
     if breaks.len() < 2 {
         return Err(err(Error::TooFew { arg: "breakpoints", got: breaks.len(), need: 2 }));
     }
-    let c = CallableCurve { f, breaks, max_order: max_order.min(3), error: Mutex::new(None) };
+    let c = CallableCurve { f, breaks, max_order: max_order.min(3), error: Mutex::new(None), seen: Mutex::new(HashMap::new()) };
     Ok(NativeCurve::callable(c))
 }
 
