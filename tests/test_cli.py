@@ -155,3 +155,9 @@ def test_subcommands_are_discovered():
     p = build_parser()
     sub = next(a for a in p._actions if a.dest == "command")
     assert "eval" in sub.choices
+
+
+def test_eval_frame_option_names_form_and_rate_frame(capsys):
+    assert main(["eval", str(EXAMPLES / "keyframes.csv"), "--frame", "global"]) == 2
+    err = capsys.readouterr().err
+    assert "--form local|global" in err and "--rate-frame" in err

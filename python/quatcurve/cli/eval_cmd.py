@@ -72,6 +72,7 @@ def register(subparsers: Any) -> None:
                    help="B-spline knots, comma-separated, len(rows) + order non-decreasing values")
     p.add_argument("--form", choices=("local", "global"), default="local",
                    help="construction form: local (q0·Πexp, default) or global (Πexp·q0)")
+    p.add_argument("--frame", dest="old_frame", metavar="FORM", help=argparse.SUPPRESS)  # refused in run()
     p.add_argument("--revolutions", type=int, default=0, help="Hermite: extra whole turns (default: 0)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--samples", type=int, metavar="N", help="N evenly spaced samples over the domain (default: 200)")
@@ -197,6 +198,9 @@ def run(args: argparse.Namespace) -> int:
     >>> run(build_parser().parse_args(["eval", ex, "--samples", "3", "--out", out])) if os.path.exists(ex) else 0
     0
     """
+    if getattr(args, "old_frame", None) is not None:
+        raise CliError("quatcurve eval: --frame is not an option: the construction form is --form local|global, "
+                       "the frame of the written rates --rate-frame body|world")
     try:
         kf = read_keyframes(args.file)
     except KeyframeError as e:
