@@ -21,6 +21,9 @@ class HermiteSpline(Curve):
     the Catmull-Rom-like estimate ``Ω_i = (h_i v_i + h_{i−1} v_{i+1})/(h_{i−1} + h_i)``
     (``v_i = Log(q_{i−1}⁻¹ q_i)/h_{i−1}`` the chord rates; ends: their chord rate).
 
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+    ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
+
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
     >>> c = qc.HermiteSpline([0, 1, 2], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 3]]))

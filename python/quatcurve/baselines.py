@@ -28,11 +28,10 @@ from __future__ import annotations
 
 from typing import Any, Sequence, Union
 
-import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_choice, as_interval, as_keyframes, as_quats
+from ._convert import as_count, as_interval, as_keyframes, as_quats
 from ._curve import Curve
 
 __all__ = ["SlerpBezier", "ShoemakeSpline", "Squad", "SchlagBSpline", "DEFAULT_SHORTENING"]
@@ -42,18 +41,17 @@ ArrayLike = Any
 #: Default shortening of Shoemake's inner control points, ``a_n ← slerp(q_n, a_n, 1/3)``.
 DEFAULT_SHORTENING = 1.0 / 3.0
 
-_EXTRAPOLATE = ("raise", "clamp")
 
-
-def _keyframes(times: ArrayLike, rotations: Any, scalar_first: bool):
-    ts, q = as_keyframes(times, rotations, scalar_first)
-    if ts.size < 2:
-        raise ValueError(f"times has {ts.size} elements, at least 2 are needed")
-    return ts, q
+def _options(extrapolate: Any, keep_signs: Any) -> dict:
+    """The baselines' construction options (always the local form; the bindings check the names)."""
+    return {"extrapolate": extrapolate, "keep_signs": bool(keep_signs)}
 
 
 class SlerpBezier(Curve):
     """Shoemake's (1985) Bézier quaternion curve: de Casteljau with slerp over ``times``.
+
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+    ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
 
     >>> import quatcurve.baselines as qb
     >>> from scipy.spatial.transform import Rotation as R
@@ -73,7 +71,7 @@ class SlerpBezier(Curve):
     ) -> None:
         q = as_quats(rotations, "rotations", scalar_first)
         t0, t1 = as_interval(times, "times")
-        opts = {"extrapolate": as_choice(extrapolate, "extrapolate", _EXTRAPOLATE), "keep_signs": bool(keep_signs)}
+        opts = _options(extrapolate, keep_signs)
         super().__init__(_native.slerp_bezier(q, t0, t1, **opts), (q,), {"times": (t0, t1), **opts})
 
 
@@ -81,6 +79,9 @@ class ShoemakeSpline(Curve):
     """Shoemake's spline through keyframes: cubic slerp-Bézier segments ``(q_i, a_i, b_{i+1},
     q_{i+1})``, ``a_i = slerp(q_i, Bisect(Double(q_{i−1}, q_i), q_{i+1}), shortening)``,
     ``b_i = Double(a_i, q_i)``; reflected phantom ends. C¹ at uniform times.
+
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+    ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
 
     >>> import quatcurve.baselines as qb
     >>> from scipy.spatial.transform import Rotation as R
@@ -99,17 +100,18 @@ class ShoemakeSpline(Curve):
         scalar_first: bool = False,
         keep_signs: bool = False,
     ) -> None:
-        ts, q = _keyframes(times, rotations, scalar_first)
+        ts, q = as_keyframes(times, rotations, scalar_first)
         s = float(shortening)
-        if not 0.0 < s <= 1.0:
-            raise ValueError(f"shortening = {s} must be in (0, 1]")
-        opts = {"extrapolate": as_choice(extrapolate, "extrapolate", _EXTRAPOLATE), "keep_signs": bool(keep_signs)}
+        opts = _options(extrapolate, keep_signs)
         self.shortening = s
         super().__init__(_native.shoemake_spline(ts, q, s, **opts), (ts, q, s), opts)
 
 
 class Squad(Curve):
     """Squad through keyframes: ``slerp(slerp(q_i, q_{i+1}, u), slerp(s_i, s_{i+1}, u), 2u(1−u))``.
+
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+    ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
 
     >>> import quatcurve.baselines as qb
     >>> from scipy.spatial.transform import Rotation as R
@@ -127,8 +129,8 @@ class Squad(Curve):
         scalar_first: bool = False,
         keep_signs: bool = False,
     ) -> None:
-        ts, q = _keyframes(times, rotations, scalar_first)
-        opts = {"extrapolate": as_choice(extrapolate, "extrapolate", _EXTRAPOLATE), "keep_signs": bool(keep_signs)}
+        ts, q = as_keyframes(times, rotations, scalar_first)
+        opts = _options(extrapolate, keep_signs)
         super().__init__(_native.squad(ts, q, **opts), (ts, q), opts)
 
 
@@ -137,6 +139,9 @@ class SchlagBSpline(Curve):
     ``t0 + i·dt`` with reflected phantom ends (starts at ``rotations[0]``, ends at
     ``rotations[-1]``). ``interpolate=True``: ``rotations`` are keyframes at those times and the
     control rotations are found by a fixed-point iteration (keyframe error ≤ ``tol`` rad).
+
+    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+    ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
 
     >>> import quatcurve.baselines as qb
     >>> from scipy.spatial.transform import Rotation as R
@@ -161,11 +166,7 @@ class SchlagBSpline(Curve):
     ) -> None:
         q = as_quats(rotations, "rotations", scalar_first)
         t0f, dtf = float(t0), float(dt)
-        if not np.isfinite(t0f):
-            raise ValueError("t0 is not finite (NaN or infinity)")
-        if not (np.isfinite(dtf) and dtf > 0):
-            raise ValueError(f"dt = {dtf} must be finite and positive")
-        opts = {"extrapolate": as_choice(extrapolate, "extrapolate", _EXTRAPOLATE), "keep_signs": bool(keep_signs)}
-        kw = {"t0": t0f, "dt": dtf, "interpolate": bool(interpolate), "tol": float(tol), "max_iter": int(max_iter)}
+        opts = _options(extrapolate, keep_signs)
+        kw = {"t0": t0f, "dt": dtf, "interpolate": bool(interpolate), "tol": float(tol), "max_iter": as_count(max_iter, "max_iter")}
         native = _native.schlag_bspline(q, t0f, dtf, kw["interpolate"], kw["tol"], kw["max_iter"], **opts)
         super().__init__(native, (q,), {**kw, **opts})

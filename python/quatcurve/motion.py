@@ -34,8 +34,19 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_choice, as_int, as_order, as_points, as_quats, as_vec3
-from ._curve import _RATE_FRAMES, _form_not_frame, _options
+from ._convert import (
+    as_count,
+    as_eval_times,
+    as_int,
+    as_order,
+    as_points,
+    as_quats,
+    as_times,
+    as_vec3,
+    as_world,
+    reindex_t_error,
+)
+from ._curve import _form_not_frame, _options
 
 __all__ = ["PositionCurve", "RigidMotion", "MotionKinematics", "sweep"]
 
@@ -61,16 +72,20 @@ class MotionKinematics(NamedTuple):
     linear_jerk: Optional[np.ndarray] = None
 
 
-def _times1(t: ArrayLike, name: str = "times") -> np.ndarray:
-    arr = np.asarray(t, dtype=np.float64)
-    if arr.ndim != 1:
-        raise ValueError(f"{name} must be 1-D, got shape {arr.shape}")
-    return np.ascontiguousarray(arr)
-
-
 def _eval_times(t: ArrayLike) -> Tuple[np.ndarray, Tuple[int, ...]]:
-    arr = np.asarray(t, dtype=np.float64)
-    return np.ascontiguousarray(arr.reshape(-1)), arr.shape
+    """Evaluation times flattened (the native motion functions take 1-D times) and their shape."""
+    arr, _ = as_eval_times(t, allow_empty=True)
+    return arr.reshape(-1), arr.shape
+
+
+def _run(method: Any, t: ArrayLike, *args: Any) -> Tuple[Any, Tuple[int, ...]]:
+    """``method(flat_t, *args)`` and the shape of ``t``; the core's ``t[i]`` becomes ``t[i, j]``
+    for an N-d ``t``."""
+    flat, shape = _eval_times(t)
+    try:
+        return method(flat, *args), shape
+    except ValueError as e:
+        raise reindex_t_error(e, shape) from None
 
 
 def _make(cls: type, fn: str, *args: Any, **kwargs: Any) -> Any:
@@ -114,8 +129,8 @@ class PositionCurve(_Picklable):
         ends at ``points[-1]``)."""
         p = as_points(points, "positions")
         if knots is None:
-            return _make(cls, "position_bspline_uniform", p, as_int(order, "order"), float(t0), float(dt))
-        return _make(cls, "position_bspline_knots", p, as_int(order, "order"), _times1(knots, "knots"))
+            return _make(cls, "position_bspline_uniform", p, as_count(order, "order"), float(t0), float(dt))
+        return _make(cls, "position_bspline_knots", p, as_count(order, "order"), as_times(knots, "knots"))
 
     @classmethod
     def bezier(cls, points: ArrayLike, times: Tuple[float, float] = (0.0, 1.0)) -> "PositionCurve":
@@ -133,7 +148,7 @@ class PositionCurve(_Picklable):
         """Piecewise cubic Hermite (scipy's ``CubicHermiteSpline``), C¹; ``velocities=None``:
         three-point estimates (exact for quadratics; chord slopes at the ends)."""
         v = None if velocities is None else as_points(velocities, "velocities")
-        return _make(cls, "position_cubic_hermite", _times1(times), as_points(points, "positions"), v)
+        return _make(cls, "position_cubic_hermite", as_times(times, "times"), as_points(points, "positions"), v)
 
     @classmethod
     def interpolate(cls, times: ArrayLike, points: ArrayLike, order: int = 4, ends: str = "not-a-knot",
@@ -146,8 +161,8 @@ class PositionCurve(_Picklable):
         ``velocities=(v_start, v_end)``.
         """
         va, vb = (None, None) if velocities is None else (as_vec3(velocities[0], "v_start"), as_vec3(velocities[1], "v_end"))
-        return _make(cls, "position_interpolate", _times1(times), as_points(points, "positions"),
-                     as_int(order, "order"), str(ends), va, vb)
+        return _make(cls, "position_interpolate", as_times(times, "times"), as_points(points, "positions"),
+                     as_count(order, "order"), str(ends), va, vb)
 
     @property
     def domain(self) -> Tuple[float, float]:
@@ -157,8 +172,8 @@ class PositionCurve(_Picklable):
     def __call__(self, t: ArrayLike, order: int = 0) -> np.ndarray:
         """Position (order 0) or its ``order``-th time derivative, ``t.shape + (3,)``."""
         o = as_order(order)
-        flat, shape = _eval_times(t)
-        return self._native.eval(flat, o)[o].reshape(shape + (3,))
+        out, shape = _run(self._native.eval, t, o)
+        return out[o].reshape(shape + (3,))
 
 
 class RigidMotion(_Picklable):
@@ -179,20 +194,28 @@ class RigidMotion(_Picklable):
                 keep_signs: bool = False, scalar_first: bool = False) -> "RigidMotion":
         """B-spline motion with control poses ``(positions[i], rotations[i])`` on ``knots``;
         ``knots=None``: uniform, pose ``i`` at ``t0 + i·dt``, phantom ends so the motion starts at
-        pose 0 and ends at pose n (both halves: ``p_{-1} = 2p_0 − p_1``, ``q_{-1} = q_0 q_1⁻¹ q_0``)."""
+        pose 0 and ends at pose n (both halves: ``p_{-1} = 2p_0 − p_1``, ``q_{-1} = q_0 q_1⁻¹ q_0``).
+
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
+        """
         p = as_points(positions, "positions")
         q = as_quats(rotations, "rotations", scalar_first)
         o = _options(form, extrapolate, keep_signs)
         if knots is None:
-            return _make(cls, "motion_bspline_uniform", p, q, as_int(order, "order"), float(t0), float(dt), **o)
-        return _make(cls, "motion_bspline_knots", p, q, as_int(order, "order"), _times1(knots, "knots"), **o)
+            return _make(cls, "motion_bspline_uniform", p, q, as_count(order, "order"), float(t0), float(dt), **o)
+        return _make(cls, "motion_bspline_knots", p, q, as_count(order, "order"), as_times(knots, "knots"), **o)
 
     @classmethod
     @_form_not_frame
     def bezier(cls, positions: ArrayLike, rotations: Any, times: Tuple[float, float] = (0.0, 1.0),
                form: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
                scalar_first: bool = False) -> "RigidMotion":
-        """Bézier motion of degree ``n`` (n + 1 control poses) over ``times``."""
+        """Bézier motion of degree ``n`` (n + 1 control poses) over ``times``.
+
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
+        """
         return _make(cls, "motion_bezier", as_points(positions, "positions"), as_quats(rotations, "rotations", scalar_first),
                                          float(times[0]), float(times[1]), **_options(form, extrapolate, keep_signs))
 
@@ -203,7 +226,11 @@ class RigidMotion(_Picklable):
                 extrapolate: str = "raise", keep_signs: bool = False, scalar_first: bool = False) -> "RigidMotion":
         """Hermite motion between two end states: ``positions``, ``velocities`` (world) and
         ``angular_velocities`` (body, rad/s) are ``(2, 3)``, ``rotations`` two rotations;
-        ``revolutions`` extra whole turns of the orientation (paper §5.2)."""
+        ``revolutions`` extra whole turns of the orientation (paper §5.2).
+
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
+        """
         p = as_points(positions, "positions")
         v = as_points(velocities, "velocities")
         w = as_points(angular_velocities, "angular_velocities")
@@ -222,10 +249,14 @@ class RigidMotion(_Picklable):
                        scalar_first: bool = False) -> "RigidMotion":
         """Piecewise cubic Hermite motion through keyframe poses (C¹), both halves on one
         piecewise Hermite basis: linear ``velocities`` (world) and body ``angular_velocities``
-        (rad/s) at every keyframe, ``(n, 3)`` each; ``None``: three-point estimates."""
+        (rad/s) at every keyframe, ``(n, 3)`` each; ``None``: three-point estimates.
+
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
+        """
         v = None if velocities is None else as_points(velocities, "velocities")
         w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
-        return _make(cls, "motion_hermite_spline", _times1(times), as_points(positions, "positions"),
+        return _make(cls, "motion_hermite_spline", as_times(times, "times"), as_points(positions, "positions"),
                      as_quats(rotations, "rotations", scalar_first), v, w, **_options(form, extrapolate, keep_signs))
 
     @classmethod
@@ -238,11 +269,15 @@ class RigidMotion(_Picklable):
         Fig. 10): the interpolating B-spline in R³ and ``BSpline.interpolate`` in SO(3) on the same
         knots (keyframe times, ``order``-fold ends), C^(order-2). Ends are natural (zero linear and
         angular acceleration) unless ``velocities`` / ``angular_velocities`` give the (start, end)
-        linear velocities (world) / body angular velocities (rad/s) as ``(2, 3)`` arrays."""
+        linear velocities (world) / body angular velocities (rad/s) as ``(2, 3)`` arrays.
+
+        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
+        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
+        """
         v = None if velocities is None else as_points(velocities, "velocities")
         w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
-        return _make(cls, "motion_interpolate", _times1(times), as_points(positions, "positions"),
-                     as_quats(rotations, "rotations", scalar_first), as_int(order, "order"), v, w,
+        return _make(cls, "motion_interpolate", as_times(times, "times"), as_points(positions, "positions"),
+                     as_quats(rotations, "rotations", scalar_first), as_count(order, "order"), v, w,
                      **_options(form, extrapolate, keep_signs))
 
     # -- evaluation ---------------------------------------------------------------------------
@@ -267,9 +302,8 @@ class RigidMotion(_Picklable):
         (array([1., 0., 0.]), array([0.        , 0.        , 1.57079633]), True)
         """
         o = as_order(order)
-        world = as_choice(frame, "frame", _RATE_FRAMES) == "world"
-        flat, shape = _eval_times(t)
-        out = [a.reshape(shape + a.shape[1:]) for a in self._native.kinematics(flat, o, world)]
+        parts, shape = _run(self._native.kinematics, t, o, as_world(frame))
+        out = [a.reshape(shape + a.shape[1:]) for a in parts]
         if scalar_first:
             out[1] = out[1][..., [3, 0, 1, 2]]
         lin, ang = out[2::2] + [None] * (3 - o), out[3::2] + [None] * (3 - o)
@@ -337,7 +371,7 @@ def _sample_times(domain: Tuple[float, float], samples: Union[int, ArrayLike]) -
         t = np.linspace(domain[0], domain[1], n)
         t[-1] = domain[1]
         return t
-    return _times1(samples, "samples")
+    return as_times(samples, "samples")
 
 
 def sweep(motion: RigidMotion, profile: ArrayLike, samples: Union[int, ArrayLike] = 64, closed: bool = True,

@@ -20,6 +20,7 @@
 //!   `Quat` is `{w, x, y, z}`.
 
 mod baselines_py;
+mod callable_py;
 mod dynamics_py;
 mod motion_py;
 
@@ -127,10 +128,10 @@ pub fn times<'a, D: Dimension>(arr: &'a PyReadonlyArray<'_, f64, D>) -> Cow<'a, 
     }
 }
 
-/// `ValueError`: `arg` must be one of `choices`, got `value`.
-fn not_one_of(arg: &str, value: &str, choices: &[&str]) -> PyErr {
+/// The message "`arg` must be one of (`choices`), got `value`".
+fn not_one_of(arg: &str, value: &str, choices: &[&str]) -> String {
     let list: Vec<String> = choices.iter().map(|c| format!("'{c}'")).collect();
-    PyValueError::new_err(format!("{arg} must be one of ({}), got '{value}'", list.join(", ")))
+    format!("{arg} must be one of ({}), got '{value}'", list.join(", "))
 }
 
 /// Parses `form` (`"local"` | `"global"`: the construction form of the product),
@@ -139,21 +140,30 @@ pub fn options(form: &str, extrapolate: &str, keep_signs: bool) -> PyResult<Curv
     let form = match form {
         "local" => Form::Local,
         "global" => Form::Global,
-        _ => return Err(not_one_of("form", form, &["local", "global"])),
+        _ => return Err(PyValueError::new_err(not_one_of("form", form, &["local", "global"]))),
     };
     Ok(CurveOptions { form, extrapolate: extrapolation(extrapolate)?, keep_signs })
 }
 
+/// The Python names of [`Extrapolate`], in the order the docs list them.
+pub const EXTRAPOLATE_NAMES: [&str; 4] = ["raise", "clamp", "extend", "wrap"];
+
 /// The one place that maps the Python names of [`Extrapolate`] to the core's variants:
-/// `"raise"` → `Error`, `"clamp"` → `Clamp`, `"extend"` → `Extend`, `"wrap"` → `Wrap`.
-pub fn extrapolation(name: &str) -> PyResult<Extrapolate> {
+/// `"raise"` → `Error`, `"clamp"` → `Clamp`, `"extend"` → `Extend` (the end spans continued),
+/// `"wrap"` → `Wrap` (periodic). `Err` holds the `ValueError` message.
+fn extrapolate_variant(name: &str) -> Result<Extrapolate, String> {
     match name {
         "raise" => Ok(Extrapolate::Error),
         "clamp" => Ok(Extrapolate::Clamp),
         "extend" => Ok(Extrapolate::Extend),
         "wrap" => Ok(Extrapolate::Wrap),
-        _ => Err(not_one_of("extrapolate", name, &["raise", "clamp", "extend", "wrap"])),
+        _ => Err(not_one_of("extrapolate", name, &EXTRAPOLATE_NAMES)),
     }
+}
+
+/// `extrapolate` as the core's [`Extrapolate`] (see [`extrapolate_variant`]).
+pub fn extrapolation(name: &str) -> PyResult<Extrapolate> {
+    extrapolate_variant(name).map_err(PyValueError::new_err)
 }
 
 /// Any quatcurve curve. Built by the module's constructor functions; the Python classes in
@@ -163,18 +173,35 @@ pub struct NativeCurve {
     inner: Box<DynCurve>,
     kind: &'static str,
     jac: Option<Arc<DynJacobian>>,
+    /// Set for a Python callable seen as a curve: where its calls leave their errors.
+    callable: Option<Arc<callable_py::CallableCurve>>,
 }
 
 impl NativeCurve {
     /// Wraps a core curve; `kind` shows in `repr`.
     pub fn new(curve: impl Curve + Send + Sync + 'static, kind: &'static str) -> Self {
-        NativeCurve { inner: Box::new(curve), kind, jac: None }
+        NativeCurve { inner: Box::new(curve), kind, jac: None, callable: None }
+    }
+
+    /// Wraps a Python callable seen as a curve (see `callable_py`).
+    pub(crate) fn callable(curve: callable_py::CallableCurve) -> Self {
+        let a = Arc::new(curve);
+        NativeCurve { inner: Box::new(Shared(a.clone())), kind: "callable", jac: None, callable: Some(a) }
+    }
+
+    /// `Err` with the first error a Python callable curve raised during the last core call,
+    /// else `result` (mapped to `ValueError` when it is a core error).
+    pub(crate) fn checked<T>(&self, result: quatcurve::Result<T>) -> PyResult<T> {
+        if let Some(e) = self.callable.as_ref().and_then(|c| c.take_error()) {
+            return Err(e);
+        }
+        result.map_err(err)
     }
 
     /// Wraps a cumulative core curve: like [`NativeCurve::new`], plus its Jacobians.
     pub fn cumulative<C: Curve + CurveJacobian + Send + Sync + 'static>(curve: C, kind: &'static str) -> Self {
         let a = Arc::new(curve);
-        NativeCurve { inner: Box::new(Shared(a.clone())), kind, jac: Some(a) }
+        NativeCurve { inner: Box::new(Shared(a.clone())), kind, jac: Some(a), callable: None }
     }
 
     /// The wrapped core curve.
@@ -209,10 +236,10 @@ impl NativeCurve {
             outs.iter().map(|a| unsafe { a.as_slice_mut() }.expect("new array is contiguous")).collect();
         let curve = self.curve();
         let ts_ref: &[f64] = &ts;
-        maybe_detach(py, ts_ref.len(), move || {
+        let r = maybe_detach(py, ts_ref.len(), move || {
             curve.for_each_kinematics(ts_ref, order, &mut |i, k| write(i, k, &mut slices))
-        })
-        .map_err(err)?;
+        });
+        self.checked(r)?;
         Ok(outs)
     }
 }
@@ -230,13 +257,6 @@ fn put_quat(out: &mut [f64], i: usize, q: Quat, scalar_first: bool) {
 #[inline(always)]
 pub(crate) fn put_vec(out: &mut [f64], i: usize, v: Vec3) {
     out[3 * i..3 * i + 3].copy_from_slice(&[v.x, v.y, v.z]);
-}
-
-fn check_order(order: usize, min: usize) -> PyResult<()> {
-    if order < min || order > 3 {
-        return Err(err(Error::OrderOutOfRange { arg: "order", got: order, min, max: 3 }));
-    }
-    Ok(())
 }
 
 #[pymethods]
@@ -268,7 +288,11 @@ impl NativeCurve {
         order: usize,
         world: bool,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        check_order(order, 1)?;
+        if order == 0 {
+            // The core takes order 0 (orientation only); a rate starts at order 1. Orders above 3
+            // are the core's to refuse.
+            return Err(err(Error::OrderOutOfRange { arg: "order", got: 0, min: 1, max: 3 }));
+        }
         let mut v = self.batch(py, &t, order, &[3], move |i, k, o| {
             let k = if world { k.to_world() } else { *k };
             put_vec(o[0], i, [k.omega, k.alpha, k.jerk][order - 1]);
@@ -287,9 +311,9 @@ impl NativeCurve {
         world: bool,
         scalar_first: bool,
     ) -> PyResult<Bound<'py, PyTuple>> {
-        check_order(order, 0)?;
         let widths = [4, 3, 3, 3];
-        let v = self.batch(py, &t, order, &widths[..=order], move |i, k, o| {
+        // order > 3: the core refuses it before any write
+        let v = self.batch(py, &t, order, &widths[..=order.min(3)], move |i, k, o| {
             let k = if world { k.to_world() } else { *k };
             put_quat(o[0], i, k.q, scalar_first);
             for (j, v) in [k.omega, k.alpha, k.jerk].into_iter().enumerate().take(order) {
@@ -308,7 +332,6 @@ impl NativeCurve {
         order: usize,
         scalar_first: bool,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        check_order(order, 0)?;
         let mut v = self.batch(py, &t, order, &[4], move |i, k, o| {
             put_quat(o[0], i, k.quat_derivative(order), scalar_first)
         })?;
@@ -330,7 +353,6 @@ impl NativeCurve {
         repeats: usize,
         api: &str,
     ) -> PyResult<Vec<f64>> {
-        check_order(order, 0)?;
         let for_each = match api {
             "many" => false,
             "for_each" => true,
@@ -344,7 +366,7 @@ impl NativeCurve {
             for _ in 0..repeats {
                 let start = Instant::now();
                 if for_each {
-                    let w = 4 + 3 * order;
+                    let w = 4 + 3 * order.min(3); // order > 3: refused by the core below
                     let mut out = vec![0.0f64; ts.len() * w];
                     curve.for_each_kinematics(ts, order, &mut |i, k| {
                         let o = &mut out[w * i..w * i + w];
@@ -635,6 +657,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bspline_fit, m)?)?;
     m.add_function(wrap_pyfunction!(hermite_spline, m)?)?;
     baselines_py::register(m)?;
+    callable_py::register(m)?;
     dynamics_py::register(m)?;
     motion_py::register(m)?;
     m.add("DETACH_MIN", DETACH_MIN)?;
@@ -653,11 +676,6 @@ mod tests {
         assert!(options("local", "sideways", false).is_err());
         assert_eq!(options("local", "extend", false).unwrap().extrapolate, Extrapolate::Extend);
         assert_eq!(options("local", "wrap", false).unwrap().extrapolate, Extrapolate::Wrap);
-    }
-
-    #[test]
-    fn order_range() {
-        assert!(check_order(0, 1).is_err() && check_order(4, 0).is_err());
-        assert!(check_order(3, 1).is_ok() && check_order(0, 0).is_ok());
+        assert!(extrapolate_variant("sideways").unwrap_err().starts_with("extrapolate must be one of ('raise', 'clamp', 'extend', 'wrap')"));
     }
 }
