@@ -3,16 +3,18 @@
 //!
 //! `f(t)` is a rotation (anything with `as_quat()`, scalar-last), `f(t, 1)` the body angular
 //! velocity Ω (rad/s, shape (3,)), `f(t, 2)` the body angular acceleration Ω̇ (rad/s²) and, when
-//! `max_order` is 3, `f(t, 3)` the body angular jerk Ω̈ (rad/s³). The callable is called with one
-//! time at a time (the core's quadrature and peak search choose the times one by one), so the
-//! results are kept by time: measures that visit the same times (the two energies, the two peaks)
-//! call it once per time. A Python error raised inside a call is kept and raised after the core
+//! `max_order` is 3, `f(t, 3)` the body angular jerk Ω̈ (rad/s³). The core's measures ask for a
+//! batch of times at once (a quadrature round, a golden-section step of every piece): the
+//! callable is then called once per order with the array of times, as scipy's splines allow; a
+//! callable that does not take arrays (its array call raises or returns the wrong shape) is
+//! called time by time instead. Single times' results are kept by time, so that measures that
+//! visit the same times call it once per time. A Python error raised inside a call is kept and raised after the core
 //! returns; the calls after it return NaN, which ends the core's work quickly.
 
 use std::collections::HashMap;
 use std::sync::Mutex;
 
-use numpy::PyReadonlyArray1;
+use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -52,6 +54,35 @@ impl CallableCurve {
         self.error.lock().map(|mut e| e.take()).unwrap_or(None)
     }
 
+    /// `f` at all of `ts` at once, one call per order; `None` when the callable does not take an
+    /// array of times (it raised, or the result has the wrong type or shape).
+    fn call_many(&self, py: Python<'_>, ts: &[f64], order: usize) -> Option<Vec<Kinematics>> {
+        if order > self.max_order {
+            return None; // the single-time path reports it
+        }
+        let f = self.f.bind(py);
+        let t = PyArray1::from_slice(py, ts);
+        let rows = |obj: Bound<'_, PyAny>, width: usize| -> Option<Vec<f64>> {
+            let a = obj.extract::<PyReadonlyArray2<'_, f64>>().ok()?;
+            (a.shape() == [ts.len(), width]).then(|| a.as_array().iter().copied().collect())
+        };
+        let q = rows(f.call1((&t,)).ok()?.call_method0("as_quat").ok()?, 4)?;
+        let mut ks: Vec<Kinematics> =
+            q.chunks(4).map(|q| Kinematics { q: Quat::new(q[3], q[0], q[1], q[2]), ..Default::default() }).collect();
+        for d in 1..=order {
+            let v = rows(f.call1((&t, d)).ok()?, 3)?;
+            for (k, v) in ks.iter_mut().zip(v.chunks(3)) {
+                let v = Vec3::new(v[0], v[1], v[2]);
+                match d {
+                    1 => k.omega = v,
+                    2 => k.alpha = v,
+                    _ => k.jerk = v,
+                }
+            }
+        }
+        Some(ks)
+    }
+
     fn call(&self, py: Python<'_>, t: f64, order: usize) -> PyResult<Kinematics> {
         let f = self.f.bind(py);
         let q: [f64; 4] = f.call1((t,))?.call_method0("as_quat")?.extract()?;
@@ -83,6 +114,22 @@ impl Curve for CallableCurve {
 
     fn breakpoints(&self) -> Vec<f64> {
         self.breaks.clone()
+    }
+
+    fn for_each_kinematics(&self, ts: &[f64], order: usize, f: &mut dyn FnMut(usize, &Kinematics)) -> quatcurve::Result<()> {
+        if order > 3 {
+            return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max: 3 });
+        }
+        let (a, b) = self.domain();
+        if let Some(i) = ts.iter().position(|t| !(*t >= a && *t <= b)) {
+            return Err(Error::OutOfDomain { arg: "t", index: i, t: ts[i], start: a, end: b });
+        }
+        let fresh = self.error.lock().map_or(false, |e| e.is_none());
+        match fresh.then(|| Python::attach(|py| self.call_many(py, ts, order))).flatten() {
+            Some(ks) => ks.iter().enumerate().for_each(|(i, k)| f(i, k)),
+            None => ts.iter().enumerate().for_each(|(i, &t)| f(i, &self.kinematics_in_domain(t, order, &mut 0))),
+        }
+        Ok(())
     }
 
     fn kinematics_in_domain(&self, t: f64, order: usize, _hint: &mut usize) -> Kinematics {

@@ -68,6 +68,9 @@ impl<C: Curve> Curve for Shared<C> {
     fn breakpoints(&self) -> Vec<f64> {
         self.0.breakpoints()
     }
+    fn for_each_kinematics(&self, ts: &[f64], order: usize, f: &mut dyn FnMut(usize, &Kinematics)) -> quatcurve::Result<()> {
+        self.0.for_each_kinematics(ts, order, f)
+    }
 }
 
 /// Maps a core error to `ValueError` carrying the core's message unchanged.

@@ -19,7 +19,7 @@
 //!   values a small step `δ` inside each piece corrected to first order by the next derivative
 //!   (`Ω(t_k^±) ≈ Ω(t_k ± δ) ∓ δ Ω̇(t_k ± δ)`, error `O(δ²)`).
 
-use crate::curve::{Curve, Kinematics};
+use crate::curve::{check_order, Curve, Kinematics};
 use crate::error::{Error, Result};
 use crate::quat::Vec3;
 
@@ -145,58 +145,93 @@ fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
 
 const GL_POINTS: usize = 10;
 
-struct Rule {
-    x: Vec<f64>,
-    w: Vec<f64>,
+/// At most this many times go to the curve in one batch.
+const BATCH: usize = 1 << 16;
+
+/// `f(kinematics(t))` at each in-domain time of `ts`, through the curve's batch path
+/// ([`Curve::kinematics_many`], in chunks of [`BATCH`]): a curve backed by a vectorised function
+/// (a Python callable such as scipy's `RotationSpline`) evaluates a whole round at once.
+fn values<C: Curve + ?Sized>(c: &C, ts: &[f64], order: usize, f: &dyn Fn(&Kinematics) -> f64) -> Result<Vec<f64>> {
+    let mut out = Vec::with_capacity(ts.len());
+    let mut ks = vec![Kinematics::default(); ts.len().min(BATCH)];
+    for chunk in ts.chunks(BATCH) {
+        let ks = &mut ks[..chunk.len()];
+        c.kinematics_many(chunk, order, ks)?;
+        out.extend(ks.iter().map(f));
+    }
+    Ok(out)
 }
 
-impl Rule {
-    fn apply(&self, a: f64, b: f64, f: &mut dyn FnMut(f64) -> f64) -> f64 {
-        let (c, h) = ((a + b) / 2.0, (b - a) / 2.0);
-        h * self.x.iter().zip(&self.w).map(|(x, w)| w * f(c + h * x)).sum::<f64>()
-    }
-}
-
-fn adaptive(rule: &Rule, a: f64, b: f64, whole: f64, depth: usize, o: &QuadratureOptions, f: &mut dyn FnMut(f64) -> f64, acc: &mut Integral) {
-    let m = (a + b) / 2.0;
-    let (l, r) = (rule.apply(a, m, f), rule.apply(m, b, f));
-    acc.evaluations += 2 * GL_POINTS;
-    let fine = l + r;
-    let diff = (fine - whole).abs();
-    if diff <= (o.rel_tol * fine.abs()).max(o.abs_tol * (b - a)) || depth >= o.max_depth || !diff.is_finite() {
-        acc.value += fine;
-        acc.error_estimate += diff;
-        return;
-    }
-    adaptive(rule, a, m, l, depth + 1, o, f, acc);
-    adaptive(rule, m, b, r, depth + 1, o, f, acc);
+/// The Gauss–Legendre rule on each interval `(a, b)`: `h Σ w_j f(c + h x_j)`, `c, h` the
+/// interval's midpoint and half-length, all intervals' nodes evaluated in one batch.
+fn rule_on<C: Curve + ?Sized>(
+    c: &C,
+    (x, w): (&[f64], &[f64]),
+    intervals: &[(f64, f64)],
+    order: usize,
+    f: &dyn Fn(&Kinematics) -> f64,
+) -> Result<Vec<f64>> {
+    let ts: Vec<f64> = intervals
+        .iter()
+        .flat_map(|&(a, b)| {
+            let (m, h) = ((a + b) / 2.0, (b - a) / 2.0);
+            x.iter().map(move |x| m + h * x)
+        })
+        .collect();
+    let v = values(c, &ts, order, f)?;
+    Ok(intervals
+        .iter()
+        .zip(v.chunks(x.len()))
+        .map(|(&(a, b), v)| (b - a) / 2.0 * w.iter().zip(v).map(|(w, v)| w * v).sum::<f64>())
+        .collect())
 }
 
 /// `∫ f(kinematics(t)) dt` over the domain, with kinematics up to `order`, by adaptive
 /// Gauss–Legendre quadrature per piece between break points (see the [module docs](self)).
+///
+/// The pieces are refined breadth first: every round evaluates all nodes of all pieces still
+/// open in one batch. The accepted pieces are summed from left to right, as a depth-first
+/// recursion would, so the value does not depend on how the rounds were batched.
 pub fn integrate<C: Curve + ?Sized>(
     c: &C,
     order: usize,
     f: &dyn Fn(&Kinematics) -> f64,
     opts: &QuadratureOptions,
 ) -> Result<Integral> {
-    if order > 3 {
-        return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max: 3 });
-    }
+    check_order(order)?;
     if !(opts.rel_tol > 0.0) || !(opts.abs_tol >= 0.0) {
         return Err(Error::InvalidValue { arg: "opts", index: None, reason: "tolerances must be positive" });
     }
     let (x, w) = gauss_legendre(GL_POINTS);
-    let rule = Rule { x, w };
-    let bp = c.breakpoints();
-    let mut acc = Integral::default();
-    let mut hint = 0;
-    let mut g = |t: f64| f(&c.kinematics_in_domain(t, order, &mut hint));
-    for piece in bp.windows(2) {
-        let (a, b) = (piece[0], piece[1]);
-        let whole = rule.apply(a, b, &mut g);
-        acc.evaluations += GL_POINTS;
-        adaptive(&rule, a, b, whole, 0, opts, &mut g, &mut acc);
+    let rule = (&x[..], &w[..]);
+    let pieces: Vec<(f64, f64)> = c.breakpoints().windows(2).map(|p| (p[0], p[1])).collect();
+    let mut acc = Integral { evaluations: GL_POINTS * pieces.len(), ..Default::default() };
+    // open pieces: (a, b, the rule's value on the piece, depth)
+    let wholes = rule_on(c, rule, &pieces, order, f)?;
+    let mut open: Vec<(f64, f64, f64, usize)> = pieces.iter().zip(wholes).map(|(&(a, b), v)| (a, b, v, 0)).collect();
+    let mut accepted: Vec<(f64, f64, f64)> = Vec::new(); // (a, value, |fine − coarse|)
+    while !open.is_empty() {
+        let halves: Vec<(f64, f64)> =
+            open.iter().flat_map(|&(a, b, _, _)| [(a, (a + b) / 2.0), ((a + b) / 2.0, b)]).collect();
+        let v = rule_on(c, rule, &halves, order, f)?;
+        acc.evaluations += 2 * GL_POINTS * open.len();
+        let mut next = Vec::new();
+        for (&(a, b, whole, depth), lr) in open.iter().zip(v.chunks(2)) {
+            let (m, fine) = ((a + b) / 2.0, lr[0] + lr[1]);
+            let diff = (fine - whole).abs();
+            if diff <= (opts.rel_tol * fine.abs()).max(opts.abs_tol * (b - a)) || depth >= opts.max_depth || !diff.is_finite() {
+                accepted.push((a, fine, diff));
+            } else {
+                next.push((a, m, lr[0], depth + 1));
+                next.push((m, b, lr[1], depth + 1));
+            }
+        }
+        open = next;
+    }
+    accepted.sort_by(|p, q| p.0.total_cmp(&q.0));
+    for (_, fine, diff) in accepted {
+        acc.value += fine;
+        acc.error_estimate += diff;
     }
     Ok(acc)
 }
@@ -224,62 +259,126 @@ pub struct Peak {
 /// included, evaluated one-sided just inside the piece), then golden-section refinement on the
 /// two sample intervals around the best sample.
 pub fn peak<C: Curve + ?Sized>(c: &C, order: usize, f: &dyn Fn(&Kinematics) -> f64, samples: usize) -> Result<Peak> {
-    if order > 3 {
-        return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max: 3 });
-    }
+    check_order(order)?;
     if samples < 2 {
         return Err(Error::TooFew { arg: "samples", got: samples, need: 2 });
     }
     if samples > MAX_PEAK_SAMPLES {
         return Err(Error::InvalidValue { arg: "samples", index: None, reason: "at most 1,000,000 per piece" });
     }
-    let mut hint = 0;
-    let mut g = |t: f64| f(&c.kinematics_in_domain(t, order, &mut hint));
+    let pieces: Vec<(f64, f64)> = c.breakpoints().windows(2).map(|p| (p[0], p[1])).collect();
     let mut best = Peak { value: f64::NEG_INFINITY, t: c.domain().0 };
-    for piece in c.breakpoints().windows(2) {
-        let (a, b) = (piece[0], piece[1]);
-        let inset = 1e-12 * (b - a);
-        let ts: Vec<f64> = (0..samples)
-            .map(|i| a + (b - a) * i as f64 / (samples - 1) as f64)
-            .map(|t| t.clamp(a + inset, b - inset))
+    // a group of pieces at a time, so that one batch holds about BATCH samples
+    for group in pieces.chunks((BATCH / samples).max(1)) {
+        let grid: Vec<f64> = group
+            .iter()
+            .flat_map(|&(a, b)| {
+                let inset = 1e-12 * (b - a);
+                (0..samples).map(move |i| (a + (b - a) * i as f64 / (samples - 1) as f64).clamp(a + inset, b - inset))
+            })
             .collect();
-        let vals: Vec<f64> = ts.iter().map(|&t| g(t)).collect();
-        let j = (0..samples).fold(0, |m, i| if vals[i] > vals[m] { i } else { m });
-        let (mut lo, mut hi) = (ts[j.saturating_sub(1)], ts[(j + 1).min(samples - 1)]);
-        let (mut pv, mut pt) = (vals[j], ts[j]);
-        // golden-section search for a maximum on [lo, hi]
-        let r = (5f64.sqrt() - 1.0) / 2.0;
-        let (mut x1, mut x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
-        let (mut f1, mut f2) = (g(x1), g(x2));
+        let vals = values(c, &grid, order, f)?;
+        let mut searches: Vec<Golden> = group
+            .iter()
+            .zip(grid.chunks(samples).zip(vals.chunks(samples)))
+            .map(|(&piece, (ts, vals))| Golden::around_best(piece, ts, vals))
+            .collect();
+        let starts: Vec<f64> = searches.iter().flat_map(|g| [g.x1, g.x2]).collect();
+        for (g, f12) in searches.iter_mut().zip(values(c, &starts, order, f)?.chunks(2)) {
+            (g.f1, g.f2) = (f12[0], f12[1]);
+        }
+        // the golden-section steps of all pieces in lock step, one batch per step
         for _ in 0..80 {
-            if hi - lo <= 1e-13 * (b - a) {
+            let probes: Vec<(usize, f64)> =
+                searches.iter_mut().enumerate().filter_map(|(i, g)| g.next_probe().map(|t| (i, t))).collect();
+            if probes.is_empty() {
                 break;
             }
-            if f1 > f2 {
-                hi = x2;
-                x2 = x1;
-                f2 = f1;
-                x1 = hi - r * (hi - lo);
-                f1 = g(x1);
-            } else {
-                lo = x1;
-                x1 = x2;
-                f1 = f2;
-                x2 = lo + r * (hi - lo);
-                f2 = g(x2);
+            let ts: Vec<f64> = probes.iter().map(|p| p.1).collect();
+            for (&(i, _), v) in probes.iter().zip(values(c, &ts, order, f)?) {
+                searches[i].take(v);
             }
         }
-        for (v, t) in [(f1, x1), (f2, x2)] {
-            if v > pv {
-                pv = v;
-                pt = t;
+        for g in &searches {
+            let p = g.best();
+            if p.value > best.value {
+                best = p;
             }
-        }
-        if pv > best.value {
-            best = Peak { value: pv, t: pt };
         }
     }
     Ok(best)
+}
+
+/// A golden-section search for a maximum of one piece, advanced one probe at a time.
+struct Golden {
+    /// The piece's length.
+    len: f64,
+    lo: f64,
+    hi: f64,
+    x1: f64,
+    x2: f64,
+    f1: f64,
+    f2: f64,
+    /// Which probe the next value is for (`true`: `x1`).
+    left: bool,
+    /// The best sample and its time.
+    pv: f64,
+    pt: f64,
+}
+
+/// `(√5 − 1)/2`.
+const GOLDEN: f64 = 0.618_033_988_749_894_9;
+
+impl Golden {
+    /// The search on the two sample intervals around the best sample of `ts`, `vals`.
+    fn around_best((a, b): (f64, f64), ts: &[f64], vals: &[f64]) -> Golden {
+        let n = ts.len();
+        let j = (0..n).fold(0, |m, i| if vals[i] > vals[m] { i } else { m });
+        let (lo, hi) = (ts[j.saturating_sub(1)], ts[(j + 1).min(n - 1)]);
+        let (x1, x2) = (hi - GOLDEN * (hi - lo), lo + GOLDEN * (hi - lo));
+        Golden { len: b - a, lo, hi, x1, x2, f1: f64::NAN, f2: f64::NAN, left: false, pv: vals[j], pt: ts[j] }
+    }
+
+    /// Narrows the bracket and returns the next time to evaluate, or `None` when it is short
+    /// enough (`1e−13` of the piece).
+    fn next_probe(&mut self) -> Option<f64> {
+        if self.hi - self.lo <= 1e-13 * self.len {
+            return None;
+        }
+        if self.f1 > self.f2 {
+            self.hi = self.x2;
+            (self.x2, self.f2) = (self.x1, self.f1);
+            self.x1 = self.hi - GOLDEN * (self.hi - self.lo);
+            self.left = true;
+            Some(self.x1)
+        } else {
+            self.lo = self.x1;
+            (self.x1, self.f1) = (self.x2, self.f2);
+            self.x2 = self.lo + GOLDEN * (self.hi - self.lo);
+            self.left = false;
+            Some(self.x2)
+        }
+    }
+
+    /// The value at the probe [`Golden::next_probe`] returned.
+    fn take(&mut self, v: f64) {
+        if self.left {
+            self.f1 = v;
+        } else {
+            self.f2 = v;
+        }
+    }
+
+    /// The largest of the best sample and the two probes.
+    fn best(&self) -> Peak {
+        let mut p = Peak { value: self.pv, t: self.pt };
+        for (v, t) in [(self.f1, self.x1), (self.f2, self.x2)] {
+            if v > p.value {
+                p = Peak { value: v, t };
+            }
+        }
+        p
+    }
 }
 
 /// Upper limit of `samples` in [`peak`].
