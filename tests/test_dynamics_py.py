@@ -157,3 +157,26 @@ def test_a_wrapped_callable_is_called_once_per_time():
     assert dynamics.peak_acceleration(g) == first and len(calls) == n   # every time already seen
     s, ref = dynamics.summarize(g), dynamics.summarize(c)
     assert all(a == pytest.approx(b, rel=1e-13) for a, b in zip(s, ref))
+
+
+def test_a_callable_that_takes_arrays_is_called_once_per_batch():
+    from scipy.spatial.transform import RotationSpline
+
+    times = np.array([0.0, 0.7, 1.5, 2.0, 3.2, 4.0])
+    s = RotationSpline(times, R.from_rotvec(np.random.default_rng(11).normal(size=(6, 3))))
+    arrays, scalars = [], []
+
+    def vectorised(t, order=0):
+        arrays.append(np.shape(t))
+        return s(t, order)
+
+    def one_at_a_time(t, order=0):
+        scalars.append(float(t))  # float() of an array of times raises: only single times work
+        return s(t, order)
+
+    I = np.diag([1.0, 2.0, 3.0])
+    fast = dynamics.summarize(dynamics.from_callable(vectorised, times), I)
+    slow = dynamics.summarize(dynamics.from_callable(one_at_a_time, times), I)
+    assert tuple(fast) == tuple(slow)  # the same times, the same arithmetic, batched or not
+    assert any(len(shape) == 1 and shape[0] > 1 for shape in arrays)
+    assert len(arrays) * 5 < len(scalars)
