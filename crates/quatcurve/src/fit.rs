@@ -13,7 +13,7 @@
 //! `c_i ← c_i Exp(δ_i)` with the analytic [`crate::Jacobian`] blocks; the normal equations are
 //! block-banded (bandwidth `k − 1`) and solved by block LU in O(n) per iteration.
 
-use crate::banded::{self as m3, BlockBand, Mat3};
+use crate::solve::band::{self as m3, BlockBand, Mat3};
 use crate::basis::{CumulativeBasis, KnotBasis};
 use crate::bspline::BSpline;
 use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Form};

@@ -48,7 +48,7 @@
 //! Keyframes `q` and `−q` are the same rotation: neighbours are sign-aligned (the short way) unless
 //! `keep_signs`, in which case the S³ path the signs describe is followed.
 
-use crate::banded::{self as m3, TwistedBand};
+use crate::solve::band::{self as m3, TwistedBand};
 use crate::basis::{ActiveSpan, CumulativeBasis, KnotBasis};
 use crate::bspline::BSpline;
 use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Form};

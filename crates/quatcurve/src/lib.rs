@@ -64,7 +64,6 @@
 
 #![warn(missing_docs)]
 
-mod banded;
 pub mod baselines;
 pub mod basis;
 pub mod bezier;
@@ -80,9 +79,16 @@ pub mod jacobian;
 pub mod motion;
 pub mod position;
 pub mod quat;
+mod solve;
 pub mod sweep;
 mod threads;
 mod trig;
+
+/// A 3×3 matrix, row-major (`m[row][column]`): the blocks of a [`Jacobian`].
+pub type Mat3 = [[f64; 3]; 3];
+
+// (the band module's former path, for the files that still import it from there)
+pub(crate) use solve::band as banded;
 
 pub use basis::{dense_cumulative_values, ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, PiecewiseHermiteBasis, UniformBasis};
 pub use bezier::Bezier;
@@ -94,7 +100,6 @@ pub use error::{Error, Result};
 pub use fit::{FitKnots, FitOptions, FitReport};
 pub use hermite::Hermite;
 pub use hermite_spline::{catmull_rom_velocities, HermiteSpline};
-pub use banded::Mat3;
 pub use interpolate::{EndCondition, InterpolateOptions, SolveReport};
 pub use jacobian::{CurveJacobian, Jacobian};
 pub use motion::{KeyframeEnd, MotionEnd, MotionKinematics, Pose, RigidMotion};

@@ -1,4 +1,5 @@
-//! Small dependency-free linear algebra for the solvers: 3×3 matrices and a block-profile LU.
+//! The band factorisation of the solver: 3×3 block arithmetic and a block-profile LU serving
+//! scalar and 3×3-block systems alike.
 //!
 //! [`Mat3`] is row-major. [`BlockBand`] stores a square matrix of 3×3 blocks whose block row `r`
 //! is non-zero only on columns `lo_r ..= hi_r` (a *profile*; `lo_r ≤ r ≤ hi_r`), factors it by
@@ -13,8 +14,7 @@ use crate::threads::join;
 use crate::quat::Vec3;
 use std::sync::Arc;
 
-/// A 3×3 matrix, row-major.
-pub type Mat3 = [[f64; 3]; 3];
+pub use crate::Mat3;
 
 pub(crate) const ZERO: Mat3 = [[0.0; 3]; 3];
 #[cfg(test)]

@@ -1,0 +1,3 @@
+//! The one nonlinear solver of the crate: banded Gauss–Newton / Levenberg–Marquardt.
+
+pub(crate) mod band;
