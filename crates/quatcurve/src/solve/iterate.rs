@@ -1,0 +1,417 @@
+//! The iteration: Newton on square systems of constraint rows (interpolation) and
+//! Levenberg–Marquardt on least-squares residual blocks (fitting), both on banded matrices.
+
+use super::band::{self as m3, TwistedBand};
+use super::repair::{POLISH_FROM, REPAIR_BAD};
+use super::rows::RowBasis;
+use super::start::{scaled_keys, transport};
+use super::state::{clip, complete, increment_after};
+use super::{Kind, Row, System, Work};
+use crate::basis::{CumulativeBasis, KnotBasis};
+use crate::curve::{CumulativeCurve, Curve, Extrapolate, Form};
+use crate::error::{Error, Result};
+use crate::jacobian::Jacobian;
+use crate::quat::{Quat, Vec3};
+use crate::threads::{collect_halves, for_halves};
+
+/// Jacobian is not evaluated with the step's residuals: the repairs would move the point.
+pub(crate) const REPAIR_LIKELY: f64 = 0.5;
+
+pub(crate) struct Solver<'a> {
+    pub(crate) sys: &'a System,
+    pub(crate) rb: &'a RowBasis,
+    /// the Newton matrix, factored (single precision: see [`m3::Mat3f`])
+    pub(crate) band: TwistedBand<m3::Mat3f>,
+    /// the commutative collocation matrix (scalar entries, three right-hand sides), factored
+    pub(crate) scalar: TwistedBand<f64>,
+    /// row indices in matrix order (rows are assembled and factored in that order)
+    pub(crate) row_order: Vec<usize>,
+    /// each row's time index in the tabulated basis (its span: no search)
+    pub(crate) row_span: Vec<u32>,
+    /// the matrix's half bandwidth: row `r` depends only on the columns within `r ± bandwidth`
+    pub(crate) bandwidth: usize,
+    pub(crate) h: f64,
+}
+
+/// The profile `(lo, hi)` of the matrix row at position `p`, row `ri` of the system (tabulated at
+/// `span`): `p` and the columns `column(u)` of the unknowns `u` whose basis function is not zero
+/// there (at a knot the last one vanishes: its blocks are zero and not stored; `None`: dropped).
+pub(crate) fn row_profile(
+    sys: &System,
+    rb: &RowBasis,
+    ri: usize,
+    span: usize,
+    p: usize,
+    column: impl Fn(usize) -> Option<usize>,
+) -> (usize, usize) {
+    rb.weights(span, sys.rows[ri].order())
+        .filter_map(|(i, _)| column(sys.unknown_of(i)))
+        .fold((p, p), |(lo, hi), c| (lo.min(c), hi.max(c)))
+}
+
+
+/// The Jacobian blocks of `row` (up to its derivative order, returned with the orientation).
+#[inline]
+pub(crate) fn jac_for(curve: &Work<'_>, row: &Row, hint: &mut usize, jac: &mut Jacobian) -> (usize, Quat) {
+    let d = row.order();
+    let q = match d {
+        0 => curve.jacobian_in::<0>(row.t, hint, jac),
+        1 => curve.jacobian_in::<1>(row.t, hint, jac),
+        2 => curve.jacobian_in::<2>(row.t, hint, jac),
+        _ => curve.jacobian_in::<3>(row.t, hint, jac),
+    };
+    (d, q)
+}
+
+/// Settings of a square solve ([`solve`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Settings {
+    /// Newton iterations per run (direct, and each continuation stage) at most.
+    pub(crate) max_iterations: usize,
+    /// Largest keyframe error accepted (rad) and weighted rate error (see [`Solver::newton`]).
+    pub(crate) tolerance: f64,
+    /// Form and extrapolation given to the solution.
+    pub(crate) form: Form,
+    pub(crate) extrapolate: Extrapolate,
+}
+
+/// What a square solve did: whole-curve Newton iterations (continuation stages included) and the
+/// largest keyframe error at the end (rad).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Convergence {
+    pub(crate) iterations: usize,
+    pub(crate) max_keyframe_error: f64,
+}
+
+/// Solves the square system `sys` (constraint rows only) for the keyframes `keys`: the
+/// commutative start, Newton with local repair and polish, and where that stalls on an open curve
+/// the continuation from nearly commutative keyframes (see [`Solver::newton`]).
+pub(crate) fn solve(sys: &System, keys: &[Quat], opts: &Settings) -> Result<(CumulativeCurve<KnotBasis>, Convergence)> {
+    let m = keys.len() - 1;
+    let h = (sys.rows.iter().map(|r| r.t).fold(f64::NEG_INFINITY, f64::max)
+        - sys.rows.iter().map(|r| r.t).fold(f64::INFINITY, f64::min))
+        / m as f64;
+    // Profile of the matrix (in matrix positions).
+    let rb = RowBasis::new(&sys.basis, &sys.rows, sys.par);
+    let mut hint = 0;
+    let row_span: Vec<u32> = sys
+        .rows
+        .iter()
+        .map(|r| {
+            hint = rb.locate(r.t, hint);
+            hint as u32
+        })
+        .collect();
+    let mut row_order: Vec<usize> = (0..sys.rows.len()).collect();
+    row_order.sort_by_key(|&i| sys.pos(sys.rows[i].diag()));
+    let prof = collect_halves(sys.par, sys.n_unknowns, |p| {
+        let ri = row_order[p];
+        row_profile(sys, &rb, ri, row_span[ri] as usize, p, |u| Some(sys.pos(u)))
+    });
+    let bandwidth = prof.iter().enumerate().map(|(r, &(lo, hi))| (r - lo).max(hi - r)).max().unwrap_or(0);
+    let band = TwistedBand::new(&prof, sys.par);
+    let scalar = band.zeros_like();
+    let mut sv = Solver { sys, rb: &rb, band, scalar, row_order, row_span, bandwidth, h };
+    // the commutative collocation matrix, factored once (the start of every Newton run uses it)
+    let mut none = vec![(); sys.n_unknowns];
+    sv.scalar.assemble_and_factor("B-spline interpolation (collocation matrix)", &mut none, |r, _: &mut (), out| {
+        let ri = sv.row_order[r];
+        let row = &sys.rows[ri];
+        for (i, w) in rb.weights(sv.row_span[ri] as usize, row.order()) {
+            out.add(sys.pos(sys.unknown_of(i)), &w);
+        }
+    })?;
+    // The state is the local curve of the (for the global frame: inverted) keyframes, which is
+    // also the stored form of the global curve of the keyframes.
+    let finish = |st: Work<'_>, it: usize, key_max: f64| {
+        let c = st.with_basis(sys.basis.clone(), opts.form, opts.extrapolate);
+        Ok((c, Convergence { iterations: it, max_keyframe_error: key_max }))
+    };
+    let start = sv.initial(keys, 1.0)?;
+    let (direct_it, direct_res) = match sv.newton(keys, 1.0, start, opts.max_iterations, opts.tolerance, !sys.periodic)? {
+        Ok((st, it, km)) => return finish(st, it, km),
+        Err(fail) => fail,
+    };
+    // Fallback for large steps: continuation from (nearly) commutative keyframes to the real ones,
+    // every step `Log(r_{j−1}⁻¹ r_j)` scaled by `s`, with adaptive stages: a stage that does not
+    // converge is halved and retried from the last converged state.
+    if !sys.periodic {
+        let mut total = direct_it;
+        let (mut done, mut ds) = (0.0f64, 0.125f64);
+        let mut last_ok: Option<(Work<'_>, Vec<Quat>)> = None;
+        while ds >= 1.0 / 512.0 && total <= 20 * opts.max_iterations {
+            let s = (done + ds).min(1.0);
+            let last = s == 1.0;
+            let ks = if last { keys.to_vec() } else { scaled_keys(keys, s) };
+            let st = match &last_ok {
+                None => sv.initial(&ks, s)?,
+                Some((prev, prev_keys)) => {
+                    let mut st = prev.clone();
+                    transport(sys, &mut st, prev_keys, &ks);
+                    st
+                }
+            };
+            let tol = if last { opts.tolerance } else { 1e-6 };
+            match sv.newton(&ks, s, st, opts.max_iterations, tol, false)? {
+                Ok((next, it, km)) => {
+                    total += it;
+                    if last {
+                        return finish(next, total, km);
+                    }
+                    last_ok = Some((next, ks));
+                    done = s;
+                    ds = (ds * 1.5).min(0.25);
+                }
+                Err((it, _)) => {
+                    total += it;
+                    ds *= 0.5;
+                }
+            }
+        }
+    }
+    Err(Error::NoConvergence { what: "B-spline interpolation", iterations: direct_it, residual: direct_res })
+}
+
+impl<'a> Solver<'a> {
+    /// The residual of the row at matrix position `r` (keyframe error as a rotation vector, or
+    /// rate error target − value weighted by `h^d`, `h` the mean keyframe spacing); `q` the
+    /// orientation there when already known.
+    #[inline]
+    pub(crate) fn residual(&self, curve: &Work<'_>, r: usize, q: Option<Quat>, keys: &[Quat], rs: f64) -> Vec3 {
+        let (sys, ri) = (self.sys, self.row_order[r]);
+        let (row, mut hint) = (&sys.rows[ri], self.row_span[ri] as usize);
+        match row.kind {
+            Kind::Key(j) => {
+                let q = q.unwrap_or_else(|| curve.eval_in_domain(row.t, &mut hint));
+                (q.conj() * keys[j as usize]).unit_to_rotation_vector()
+            }
+            Kind::Rate(d, i) => {
+                let (d, target) = (d as usize, sys.targets[i as usize]);
+                let k = curve.kinematics_in_domain(row.t, d, &mut hint);
+                let v = [k.omega, k.omega, k.alpha, k.jerk][d];
+                (target * rs - v) * self.h.powi(d as i32)
+            }
+        }
+    }
+
+    /// The merit `Σ |F|²` of residuals `f` (matrix order), the largest keyframe error and the
+    /// largest weighted rate error.
+    pub(crate) fn measure(&self, f: &mut [Vec3]) -> (f64, f64, f64) {
+        let part = |from: usize, f: &mut [Vec3]| {
+            let (mut merit, mut key_max, mut rate_max) = (0.0, 0.0f64, 0.0f64);
+            for (k, r) in f.iter().enumerate() {
+                let n2 = r.norm_squared();
+                merit += n2;
+                match self.sys.rows[self.row_order[from + k]].kind {
+                    Kind::Key(_) => key_max = key_max.max(n2),
+                    Kind::Rate(..) => rate_max = rate_max.max(n2),
+                }
+            }
+            (merit, key_max, rate_max)
+        };
+        let (a, b) = for_halves(self.sys.par, f, part);
+        (a.0 + b.0, a.1.max(b.1).sqrt(), a.2.max(b.2).sqrt())
+    }
+
+    /// Residuals of `curve` in matrix order into `f`, with [`Solver::measure`].
+    pub(crate) fn residuals(&self, curve: &Work<'_>, keys: &[Quat], rs: f64, f: &mut [Vec3]) -> (f64, f64, f64) {
+        for_halves(self.sys.par, f, |from, out| {
+            for (k, o) in out.iter_mut().enumerate() {
+                *o = self.residual(curve, from + k, None, keys, rs);
+            }
+        });
+        self.measure(f)
+    }
+
+    /// Row `r` (matrix position) of the Newton matrix at `curve`, its block for unknown `u` in
+    /// column `column(u)` (none: dropped), and its residual.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn newton_row(
+        &self,
+        curve: &Work<'_>,
+        keys: &[Quat],
+        rs: f64,
+        r: usize,
+        jac: &mut Jacobian,
+        out: &mut m3::BandRow<'_, m3::Mat3f>,
+        column: impl Fn(usize) -> Option<usize>,
+    ) -> Vec3 {
+        let sys = self.sys;
+        let ri = self.row_order[r];
+        let (row, mut hint) = (&sys.rows[ri], self.row_span[ri] as usize);
+        let (d, q) = jac_for(curve, row, &mut hint, jac);
+        let hd = self.h.powi(d as i32);
+        for (a, i) in jac.indices().enumerate() {
+            if let Some(c) = column(sys.unknown_of(i)) {
+                let b = &jac.blocks[a][d];
+                // outside the profile only controls with a vanishing basis function (zero blocks)
+                out.add(c, &m3::narrow(&if d == 0 { *b } else { m3::scale(b, hd) }));
+            }
+        }
+        self.residual(curve, r, Some(q), keys, rs)
+    }
+
+    /// The Newton matrix at `curve`, assembled and factored, and in the same pass the residuals
+    /// (the orientations come with the Jacobians), as [`Solver::residuals`]. `Err` when the matrix
+    /// is singular (`f` is then incomplete).
+    pub(crate) fn jacobian_and_residuals(&mut self, curve: &Work<'_>, keys: &[Quat], rs: f64, f: &mut [Vec3]) -> Result<(f64, f64, f64)> {
+        let sys = self.sys;
+        let mut band = core::mem::replace(&mut self.band, TwistedBand::new(&[], false));
+        let this = &*self;
+        let fill = |r, jac: &mut Jacobian, out: &mut m3::BandRow<'_, m3::Mat3f>| {
+            this.newton_row(curve, keys, rs, r, jac, out, |u| Some(sys.pos(u)))
+        };
+        let done = band.assemble_and_factor("B-spline interpolation (Newton step)", f, fill);
+        self.band = band;
+        done?;
+        Ok(self.measure(f))
+    }
+    /// Newton on the controls (increments follow on their continuous branch) with backtracking.
+    /// `Ok(Ok((state, iterations, key error)))` on convergence, `Ok(Err((iterations, key error)))`
+    /// when stuck or out of iterations.
+    ///
+    /// The Jacobian is refreshed while the keyframe error is above 1e-6 (near the solution the
+    /// factorisation is reused: chord steps). Where the next point is expected to want a fresh one
+    /// (the error now ≥ 3e-3, but at most [`REPAIR_LIKELY`]), the full step's residuals are
+    /// evaluated together with its Jacobian, in one pass. From the second iteration on, when at
+    /// most a [`REPAIR_MOST`]th of the rows are off by more than [`REPAIR_BAD`], those regions are
+    /// first solved locally ([`Solver::repair`]); when some of them stall twice and
+    /// `give_up_when_stuck` (the direct attempt on an open curve), this gives up for the
+    /// continuation. After a step that leaves every row within [`POLISH_FROM`], the few rows still
+    /// above `tol` are corrected locally ([`Solver::polish`]).
+    #[allow(clippy::type_complexity)]
+    pub(crate) fn newton<'c>(
+        &mut self,
+        keys: &[Quat],
+        rs: f64,
+        mut curve: Work<'c>,
+        max_iterations: usize,
+        tol: f64,
+        give_up_when_stuck: bool,
+    ) -> Result<core::result::Result<(Work<'c>, usize, f64), (usize, f64)>> {
+        let sys = self.sys;
+        let nu = sys.n_unknowns;
+        let mut cn = curve.clone();
+        let mut f = collect_halves(sys.par, nu, |_| Vec3::ZERO);
+        let mut fnew = collect_halves(sys.par, nu, |_| Vec3::ZERO);
+        // `fresh`: the factorisation is the Jacobian at `curve`; `factored`: at some earlier point
+        let (mut merit, mut key_max, mut rate_max) = match self.jacobian_and_residuals(&curve, keys, rs, &mut f) {
+            Ok(m) => m,
+            Err(_) => return Ok(Err((1, self.residuals(&curve, keys, rs, &mut f).1))),
+        };
+        let (mut fresh, mut factored) = (true, true);
+        let mut nonmono = 0;
+        let mut key_max_earlier = key_max;
+        let mut stuck_before = false;
+        for it in 0..=max_iterations {
+            if key_max <= tol && rate_max <= tol {
+                return Ok(Ok((curve, it, key_max)));
+            }
+            if it == max_iterations || !merit.is_finite() {
+                return Ok(Err((it, key_max)));
+            }
+            // A few stubborn regions left (the rest converging): solved locally, for little.
+            // Where even that stalls twice, the continuation (see `solve`) does better.
+            if it > 0 && key_max > REPAIR_BAD {
+                if let Some((moved, stuck)) = self.repair(&mut curve, keys, rs, &f) {
+                    if moved {
+                        (fresh, factored) = (false, false);
+                    }
+                    if give_up_when_stuck && stuck > 0 && stuck_before {
+                        return Ok(Err((it, key_max)));
+                    }
+                    stuck_before = stuck > 0;
+                }
+            }
+            if !fresh && !(factored && key_max < 1e-6 && rate_max < 1e-6) {
+                match self.jacobian_and_residuals(&curve, keys, rs, &mut f) {
+                    Ok(m) => (merit, key_max, rate_max) = m,
+                    Err(_) => return Ok(Err((it + 1, key_max))),
+                }
+                factored = true;
+            }
+            // the step, in place of the residual (which is not needed again)
+            let delta = &mut f;
+            self.band.solve(delta);
+            for_halves(sys.par, delta, |_, d| clip(d));
+            let want_jacobian = (key_max >= 3e-3 || rate_max >= 3e-3) && key_max <= REPAIR_LIKELY;
+            let mut lambda = 1.0;
+            let (mut accepted, mut stagnant) = (false, false);
+            for _ in 0..12 {
+                {
+                    let (old, delta) = (curve.raw_parts().0, &*delta);
+                    for_halves(sys.par, &mut cn.raw_parts_mut().0[..nu], |from, new| {
+                        for (k, q) in new.iter_mut().enumerate() {
+                            let s = from + k;
+                            *q = old[s] * Quat::from_rotation_vector(delta[sys.pos(s)] * lambda);
+                        }
+                    });
+                }
+                let (old, axes, angles) = curve.raw_parts();
+                complete(sys, &mut cn, |s, a, b, _| increment_after(a, b, (old[s - 1], old[s]), axes[s], angles[s]));
+                // the full step with its Jacobian (overwriting the factorisation, no longer needed)
+                let fused = want_jacobian && lambda == 1.0;
+                fresh = false;
+                let (mn, kn, rn) = if fused {
+                    factored = false;
+                    match self.jacobian_and_residuals(&cn, keys, rs, &mut fnew) {
+                        Ok(m) => {
+                            (fresh, factored) = (true, true);
+                            m
+                        }
+                        Err(_) => self.residuals(&cn, keys, rs, &mut fnew),
+                    }
+                } else {
+                    self.residuals(&cn, keys, rs, &mut fnew)
+                };
+                // Non-monotone acceptance of the full step (a global merit would let one hard
+                // region stall the whole curve); backtrack only when it grows a lot.
+                let allow = if lambda == 1.0 { 4.0 } else { 1.0 };
+                if mn.is_finite() && mn < merit * allow && (nonmono < 5 || mn < merit) {
+                    if mn >= merit {
+                        nonmono += 1;
+                    }
+                    core::mem::swap(&mut curve, &mut cn);
+                    core::mem::swap(&mut f, &mut fnew);
+                    stagnant = mn > 0.5 * merit;
+                    merit = mn;
+                    key_max = kn;
+                    rate_max = rn;
+                    accepted = true;
+                    break;
+                }
+                fresh = false; // a rejected point's Jacobian is of no use
+                lambda *= 0.5;
+            }
+            // The few rows the step left above the tolerance, corrected locally (for little, in
+            // place of another whole-curve step).
+            if accepted
+                && (key_max > tol || rate_max > tol)
+                && key_max.max(rate_max) <= POLISH_FROM
+                && self.polish(&mut curve, keys, rs, &mut f, tol)
+            {
+                (merit, key_max, rate_max) = self.measure(&mut f);
+                fresh = false;
+            }
+            if accepted && it % 20 == 19 {
+                // Stalled: not even halving the keyframe error in twenty iterations (the
+                // continuation does better from here).
+                if key_max > 0.5 * key_max_earlier {
+                    return Ok(Err((it + 1, key_max)));
+                }
+                key_max_earlier = key_max;
+            }
+            // At the round-off floor (no decrease possible, or the step not even halving the merit)
+            // with the keyframes hit: the rate rows' floor grows with the rates' size, so they get
+            // 1e3 × tol.
+            if (!accepted || stagnant) && key_max <= tol && rate_max <= 1e3 * tol {
+                return Ok(Ok((curve, it + 1, key_max)));
+            }
+            if !accepted {
+                return Ok(Err((it + 1, key_max)));
+            }
+        }
+        Ok(Err((max_iterations, key_max)))
+    }
+}
