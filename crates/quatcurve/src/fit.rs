@@ -9,11 +9,15 @@
 //! (`Log` the physical rotation vector, radians; `Ω` the body angular velocity, rad/s; `ω_s` the
 //! optional gyro samples at the same times; `g` the gyro weight in seconds; `φ_i = Log(c_{i−1}⁻¹ c_i)`
 //! the control increments, so `λ` penalises a bending control polygon — a discrete second
-//! difference, as in P-splines). Levenberg–Marquardt on the local perturbations
-//! `c_i ← c_i Exp(δ_i)` with the analytic [`crate::Jacobian`] blocks; the normal equations are
-//! block-banded (bandwidth `k − 1`) and solved by block LU in O(n) per iteration.
+//! difference, as in P-splines). The problem's residual blocks (one per sample, one gyro block per
+//! sample, one bending block per interior control) are handed to the crate's solver
+//! (Levenberg–Marquardt on the local perturbations `c_i ← c_i Exp(δ_i)` with the analytic
+//! [`crate::Jacobian`] blocks; block-banded normal equations of bandwidth `k − 1`, solved by
+//! block LU in O(n) per iteration).
 
-use crate::solve::band::{self as m3, BlockBand, Mat3};
+use crate::solve::band::{self as m3, Mat3};
+use crate::solve::iterate::{least_squares, LeastSquares, NormalEquations};
+use crate::solve::start::greville_start;
 use crate::basis::{CumulativeBasis, KnotBasis};
 use crate::bspline::BSpline;
 use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Form};
@@ -194,7 +198,20 @@ impl CumulativeCurve<KnotBasis> {
             ys.iter_mut().for_each(|q| *q = q.conj());
         }
         let pb = Problem { times, ys, w, gyro, g2: opts.gyro_weight * opts.gyro_weight, lambda: opts.smoothing };
-        let (controls, report) = lm(&basis, &pb, opts)?;
+        let start = greville_start(&basis, times, &pb.ys);
+        let plain = CurveOptions { keep_signs: true, ..Default::default() };
+        let state = (start.clone(), CumulativeCurve::from_rotations(basis.clone(), &start, plain)?);
+        let fit = Fit { basis: &basis, pb: &pb };
+        let ((controls, _), done) = least_squares(&fit, state, opts.max_iterations, opts.tolerance)?;
+        let (e, eo, eg) = done.cost;
+        let wsum: f64 = pb.w.iter().sum();
+        let report = FitReport {
+            iterations: done.iterations,
+            converged: done.converged,
+            cost: e,
+            rms_orientation: if wsum > 0.0 { (eo / wsum).sqrt() } else { 0.0 },
+            rms_angular_velocity: if pb.gyro.is_some() { (eg / pb.times.len() as f64).sqrt() } else { 0.0 },
+        };
         let out = CurveOptions { keep_signs: true, ..opts.curve };
         let curve = if global {
             let inv: Vec<Quat> = controls.iter().map(|q| q.conj()).collect();
@@ -228,151 +245,77 @@ fn cost(c: &BSpline, pb: &Problem) -> (f64, f64, f64) {
     (eo + pb.g2 * eg + pb.lambda * es, eo, eg)
 }
 
-fn add_normal(h: &mut BlockBand, g: &mut [Vec3], first: usize, a: &[Mat3], e: Vec3, w: f64) {
-    for (p, ap) in a.iter().enumerate() {
-        g[first + p] += m3::mat_t_vec(ap, e) * w;
-        for (q, aq) in a.iter().enumerate().skip(p) {
-            let blk = m3::scale(&m3::mul_tn(ap, aq), w);
-            h.add(first + p, first + q, &blk);
-            if q != p {
-                h.add(first + q, first + p, &m3::transpose(&blk));
-            }
-        }
-    }
+/// The fit as a least-squares problem for the solver: the state is the control rotations with
+/// their curve.
+struct Fit<'a, 'p> {
+    basis: &'a KnotBasis,
+    pb: &'a Problem<'p>,
 }
 
-fn lm(basis: &KnotBasis, pb: &Problem, opts: &FitOptions) -> Result<(Vec<Quat>, FitReport)> {
-    let n = basis.num_controls();
-    let k = basis.order();
-    // Start: each control the sample nearest its Greville abscissa (sign-aligned).
-    let kn = basis.knots();
-    let mut u: Vec<Quat> = Vec::with_capacity(n);
-    for i in 0..n {
-        let gr = kn[i + 1..i + k].iter().sum::<f64>() / (k - 1).max(1) as f64;
-        let s = pb.times.partition_point(|&t| t < gr).min(pb.times.len() - 1);
-        let s = if s > 0 && (gr - pb.times[s - 1]) < (pb.times[s] - gr) { s - 1 } else { s };
-        let mut q = pb.ys[s];
-        if let Some(p) = u.last() {
-            if q.dot(*p) < 0.0 {
-                q = -q;
-            }
-        }
-        u.push(q);
+impl LeastSquares for Fit<'_, '_> {
+    type State = (Vec<Quat>, BSpline);
+
+    fn unknowns(&self) -> usize {
+        self.basis.num_controls()
     }
-    let plain = CurveOptions { keep_signs: true, ..Default::default() };
-    let mut curve = CumulativeCurve::from_rotations(basis.clone(), &u, plain)?;
-    let (mut e, mut eo, mut eg) = cost(&curve, pb);
-    let rows: Vec<(usize, usize)> = (0..n).map(|r| (r.saturating_sub(k - 1), (r + k - 1).min(n - 1))).collect();
-    let mut h = BlockBand::new(&rows);
-    let mut grad = vec![Vec3::ZERO; n];
-    let mut jac = Jacobian::default();
-    let mut mu = 0.0;
-    let mut iterations = 0;
-    let mut converged = false;
-    let mut need_normal = true;
-    let mut diag: Vec<Mat3> = vec![m3::ZERO; n];
-    let mut a = [m3::ZERO; 16];
-    while iterations < opts.max_iterations {
-        if need_normal {
-            h.clear();
-            grad.iter_mut().for_each(|g| *g = Vec3::ZERO);
-            let mut hint = 0;
-            for (s, &t) in pb.times.iter().enumerate() {
-                let order = if pb.gyro.is_some() { 1 } else { 0 };
-                let q = if order == 1 {
-                    curve.jacobian_in::<1>(t, &mut hint, &mut jac)
-                } else {
-                    curve.jacobian_in::<0>(t, &mut hint, &mut jac)
-                };
-                let r = (q.conj() * pb.ys[s]).to_rotation_vector();
-                // dr = −J_l⁻¹(r) dθ ; J_l⁻¹ = J_r⁻¹ᵀ
-                let th = 0.5 * r.norm();
-                let jl = m3::transpose(&jr_inv(r.normalized_or_zero(), th));
-                let cnt = jac.blocks.len();
+
+    fn bandwidth(&self) -> usize {
+        self.basis.order() - 1
+    }
+
+    fn cost(&self, st: &Self::State) -> (f64, f64, f64) {
+        cost(&st.1, self.pb)
+    }
+
+    fn retract(&self, st: &Self::State, delta: &[Vec3]) -> Result<Self::State> {
+        let un: Vec<Quat> = st.0.iter().zip(delta).map(|(q, d)| *q * Quat::from_rotation_vector(*d)).collect();
+        let plain = CurveOptions { keep_signs: true, ..Default::default() };
+        let cn = CumulativeCurve::from_rotations(self.basis.clone(), &un, plain)?;
+        Ok((un, cn))
+    }
+
+    /// The residual blocks: per sample `√w_s Log(q(t_s)⁻¹ y_s)` with `dr = −J_l⁻¹(r) dθ` and, with
+    /// gyro samples, `g (ω_s − Ω(t_s))`; per interior control the bending `√λ (φ_{i+1} − φ_i)`.
+    fn normal_equations(&self, st: &Self::State, ne: &mut NormalEquations) {
+        let (pb, curve, n) = (self.pb, &st.1, self.unknowns());
+        let mut jac = Jacobian::default();
+        let mut a = [m3::ZERO; 16];
+        let mut hint = 0;
+        for (s, &t) in pb.times.iter().enumerate() {
+            let order = if pb.gyro.is_some() { 1 } else { 0 };
+            let q = if order == 1 { curve.jacobian_in::<1>(t, &mut hint, &mut jac) } else { curve.jacobian_in::<0>(t, &mut hint, &mut jac) };
+            let r = (q.conj() * pb.ys[s]).to_rotation_vector();
+            // dr = −J_l⁻¹(r) dθ ; J_l⁻¹ = J_r⁻¹ᵀ
+            let th = 0.5 * r.norm();
+            let jl = m3::transpose(&jr_inv(r.normalized_or_zero(), th));
+            let cnt = jac.blocks.len();
+            for (ai, b) in jac.blocks.iter().enumerate() {
+                a[ai] = m3::mul(&jl, &b[0]);
+            }
+            if pb.w[s] > 0.0 {
+                ne.add(jac.first, &a[..cnt], r, pb.w[s]);
+            }
+            if let Some(g) = pb.gyro {
+                let kin = curve.kinematics_in_domain(t, 1, &mut hint.clone());
                 for (ai, b) in jac.blocks.iter().enumerate() {
-                    a[ai] = m3::mul(&jl, &b[0]);
+                    a[ai] = b[1];
                 }
-                if pb.w[s] > 0.0 {
-                    add_normal(&mut h, &mut grad, jac.first, &a[..cnt], r, pb.w[s]);
-                }
-                if let Some(g) = pb.gyro {
-                    let kin = curve.kinematics_in_domain(t, 1, &mut hint.clone());
-                    for (ai, b) in jac.blocks.iter().enumerate() {
-                        a[ai] = b[1];
-                    }
-                    add_normal(&mut h, &mut grad, jac.first, &a[..cnt], g[s] - kin.omega, pb.g2);
-                }
-            }
-            if pb.lambda > 0.0 {
-                // e_i = φ_{i+1} − φ_i, dφ_i = J_r⁻¹(φ_i) δ_i − J_r⁻¹(φ_i)ᵀ δ_{i−1}
-                let (_, axes, angles) = curve.raw_parts();
-                let jri: Vec<Mat3> = (0..n).map(|i| if i == 0 { m3::ZERO } else { jr_inv(axes[i], angles[i]) }).collect();
-                let phi = |i: usize| axes[i] * (2.0 * angles[i]);
-                for i in 1..n - 1 {
-                    let e0 = phi(i + 1) - phi(i);
-                    // e(δ) = e0 + B δ with B over controls i−1, i, i+1; residual model e0 − Aδ, A = −B
-                    let bl = [jri[i], m3::sub(&m3::scale(&jri[i], -1.0), &m3::transpose(&jri[i + 1])), jri[i + 1]];
-                    let bl = [m3::transpose(&bl[0]), bl[1], bl[2]];
-                    let am = [m3::scale(&bl[0], -1.0), m3::scale(&bl[1], -1.0), m3::scale(&bl[2], -1.0)];
-                    add_normal(&mut h, &mut grad, i - 1, &am, e0, pb.lambda);
-                }
-            }
-            for (r, d) in diag.iter_mut().enumerate() {
-                *d = *h.diag_block(r);
-            }
-            if mu == 0.0 {
-                let tr: f64 = diag.iter().map(|d| d[0][0] + d[1][1] + d[2][2]).sum::<f64>() / (3 * n) as f64;
-                mu = 1e-6 * tr.max(1e-300);
-            }
-            need_normal = false;
-        }
-        iterations += 1;
-        // (H + μ diag(H) + μ·ε I) δ = g, on a copy of H
-        let mut hm = h.clone();
-        let floor = 1e-12 * mu.max(1e-300);
-        for (r, d) in diag.iter().enumerate() {
-            let damp = [
-                [mu * d[0][0] + floor, 0.0, 0.0],
-                [0.0, mu * d[1][1] + floor, 0.0],
-                [0.0, 0.0, mu * d[2][2] + floor],
-            ];
-            hm.add(r, r, &damp);
-        }
-        let mut delta = grad.clone();
-        if hm.factor("B-spline fit (normal equations)").is_ok() {
-            hm.solve(&mut delta);
-            let un: Vec<Quat> = u.iter().zip(&delta).map(|(q, d)| *q * Quat::from_rotation_vector(*d)).collect();
-            let cn = CumulativeCurve::from_rotations(basis.clone(), &un, plain)?;
-            let (en, eon, egn) = cost(&cn, pb);
-            if en.is_finite() && en <= e {
-                let rel = (e - en) / e.max(1e-300);
-                u = un;
-                curve = cn;
-                e = en;
-                eo = eon;
-                eg = egn;
-                mu = (mu / 3.0).max(1e-15);
-                need_normal = true;
-                if rel < opts.tolerance || e == 0.0 {
-                    converged = true;
-                    break;
-                }
-                continue;
+                ne.add(jac.first, &a[..cnt], g[s] - kin.omega, pb.g2);
             }
         }
-        mu *= 4.0;
-        if mu > 1e20 {
-            converged = true; // no direction lowers the cost: at a minimum up to round-off
-            break;
+        if pb.lambda > 0.0 {
+            // e_i = φ_{i+1} − φ_i, dφ_i = J_r⁻¹(φ_i) δ_i − J_r⁻¹(φ_i)ᵀ δ_{i−1}
+            let (_, axes, angles) = curve.raw_parts();
+            let jri: Vec<Mat3> = (0..n).map(|i| if i == 0 { m3::ZERO } else { jr_inv(axes[i], angles[i]) }).collect();
+            let phi = |i: usize| axes[i] * (2.0 * angles[i]);
+            for i in 1..n - 1 {
+                let e0 = phi(i + 1) - phi(i);
+                // e(δ) = e0 + B δ with B over controls i−1, i, i+1; residual model e0 − Aδ, A = −B
+                let bl = [jri[i], m3::sub(&m3::scale(&jri[i], -1.0), &m3::transpose(&jri[i + 1])), jri[i + 1]];
+                let bl = [m3::transpose(&bl[0]), bl[1], bl[2]];
+                let am = [m3::scale(&bl[0], -1.0), m3::scale(&bl[1], -1.0), m3::scale(&bl[2], -1.0)];
+                ne.add(i - 1, &am, e0, pb.lambda);
+            }
         }
     }
-    let wsum: f64 = pb.w.iter().sum();
-    let report = FitReport {
-        iterations,
-        converged,
-        cost: e,
-        rms_orientation: if wsum > 0.0 { (eo / wsum).sqrt() } else { 0.0 },
-        rms_angular_velocity: if pb.gyro.is_some() { (eg / pb.times.len() as f64).sqrt() } else { 0.0 },
-    };
-    Ok((u, report))
 }

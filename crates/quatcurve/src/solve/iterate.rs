@@ -1,7 +1,7 @@
 //! The iteration: Newton on square systems of constraint rows (interpolation) and
 //! Levenberg–Marquardt on least-squares residual blocks (fitting), both on banded matrices.
 
-use super::band::{self as m3, TwistedBand};
+use super::band::{self as m3, BlockBand, Mat3, TwistedBand};
 use super::repair::{POLISH_FROM, REPAIR_BAD};
 use super::rows::RowBasis;
 use super::start::{scaled_keys, transport};
@@ -14,16 +14,31 @@ use crate::jacobian::Jacobian;
 use crate::quat::{Quat, Vec3};
 use crate::threads::{collect_halves, for_halves};
 
+/// After a step from a point this far off (keyframe error, radians) repairs are likely, so the
 /// Jacobian is not evaluated with the step's residuals: the repairs would move the point.
 pub(crate) const REPAIR_LIKELY: f64 = 0.5;
 
+/// The Newton solver of a square [`System`]: its rows as laid out in the matrix, and the two
+/// factored matrices.
 pub(crate) struct Solver<'a> {
-    pub(crate) sys: &'a System,
-    pub(crate) rb: &'a RowBasis,
+    pub(crate) rows: Rows<'a>,
     /// the Newton matrix, factored (single precision: see [`m3::Mat3f`])
     pub(crate) band: TwistedBand<m3::Mat3f>,
     /// the commutative collocation matrix (scalar entries, three right-hand sides), factored
     pub(crate) scalar: TwistedBand<f64>,
+}
+
+impl<'a> core::ops::Deref for Solver<'a> {
+    type Target = Rows<'a>;
+    fn deref(&self) -> &Rows<'a> {
+        &self.rows
+    }
+}
+
+/// A [`System`]'s rows in matrix order with their tabulated basis: residuals and Newton rows.
+pub(crate) struct Rows<'a> {
+    pub(crate) sys: &'a System,
+    pub(crate) rb: &'a RowBasis,
     /// row indices in matrix order (rows are assembled and factored in that order)
     pub(crate) row_order: Vec<usize>,
     /// each row's time index in the tabulated basis (its span: no search)
@@ -111,13 +126,13 @@ pub(crate) fn solve(sys: &System, keys: &[Quat], opts: &Settings) -> Result<(Cum
     let bandwidth = prof.iter().enumerate().map(|(r, &(lo, hi))| (r - lo).max(hi - r)).max().unwrap_or(0);
     let band = TwistedBand::new(&prof, sys.par);
     let scalar = band.zeros_like();
-    let mut sv = Solver { sys, rb: &rb, band, scalar, row_order, row_span, bandwidth, h };
+    let mut sv = Solver { rows: Rows { sys, rb: &rb, row_order, row_span, bandwidth, h }, band, scalar };
     // the commutative collocation matrix, factored once (the start of every Newton run uses it)
     let mut none = vec![(); sys.n_unknowns];
     sv.scalar.assemble_and_factor("B-spline interpolation (collocation matrix)", &mut none, |r, _: &mut (), out| {
-        let ri = sv.row_order[r];
+        let ri = sv.rows.row_order[r];
         let row = &sys.rows[ri];
-        for (i, w) in rb.weights(sv.row_span[ri] as usize, row.order()) {
+        for (i, w) in rb.weights(sv.rows.row_span[ri] as usize, row.order()) {
             out.add(sys.pos(sys.unknown_of(i)), &w);
         }
     })?;
@@ -172,7 +187,7 @@ pub(crate) fn solve(sys: &System, keys: &[Quat], opts: &Settings) -> Result<(Cum
     Err(Error::NoConvergence { what: "B-spline interpolation", iterations: direct_it, residual: direct_res })
 }
 
-impl<'a> Solver<'a> {
+impl Rows<'_> {
     /// The residual of the row at matrix position `r` (keyframe error as a rotation vector, or
     /// rate error target − value weighted by `h^d`, `h` the mean keyframe spacing); `q` the
     /// orientation there when already known.
@@ -251,20 +266,18 @@ impl<'a> Solver<'a> {
         }
         self.residual(curve, r, Some(q), keys, rs)
     }
+}
 
+impl<'a> Solver<'a> {
     /// The Newton matrix at `curve`, assembled and factored, and in the same pass the residuals
     /// (the orientations come with the Jacobians), as [`Solver::residuals`]. `Err` when the matrix
     /// is singular (`f` is then incomplete).
     pub(crate) fn jacobian_and_residuals(&mut self, curve: &Work<'_>, keys: &[Quat], rs: f64, f: &mut [Vec3]) -> Result<(f64, f64, f64)> {
-        let sys = self.sys;
-        let mut band = core::mem::replace(&mut self.band, TwistedBand::new(&[], false));
-        let this = &*self;
+        let rows = &self.rows;
         let fill = |r, jac: &mut Jacobian, out: &mut m3::BandRow<'_, m3::Mat3f>| {
-            this.newton_row(curve, keys, rs, r, jac, out, |u| Some(sys.pos(u)))
+            rows.newton_row(curve, keys, rs, r, jac, out, |u| Some(rows.sys.pos(u)))
         };
-        let done = band.assemble_and_factor("B-spline interpolation (Newton step)", f, fill);
-        self.band = band;
-        done?;
+        self.band.assemble_and_factor("B-spline interpolation (Newton step)", f, fill)?;
         Ok(self.measure(f))
     }
     /// Newton on the controls (increments follow on their continuous branch) with backtracking.
@@ -414,4 +427,119 @@ impl<'a> Solver<'a> {
         }
         Ok(Err((max_iterations, key_max)))
     }
+}
+
+/// The banded normal equations `H δ = g` of a least-squares problem's residual blocks
+/// (`H = Σ w AᵀA`, `g = Σ w Aᵀ e` for a block with residual `e` and linear model `e − A δ`).
+pub(crate) struct NormalEquations {
+    h: BlockBand,
+    g: Vec<Vec3>,
+}
+
+impl NormalEquations {
+    /// Adds the residual block `e` with weight `w` whose model `e − Σ_p a_p δ_{first+p}` involves
+    /// the unknowns `first, first + 1, …` (within the bandwidth of each other).
+    pub(crate) fn add(&mut self, first: usize, a: &[Mat3], e: Vec3, w: f64) {
+        for (p, ap) in a.iter().enumerate() {
+            self.g[first + p] += m3::mat_t_vec(ap, e) * w;
+            for (q, aq) in a.iter().enumerate().skip(p) {
+                let blk = m3::scale(&m3::mul_tn(ap, aq), w);
+                self.h.add(first + p, first + q, &blk);
+                if q != p {
+                    self.h.add(first + q, first + p, &m3::transpose(&blk));
+                }
+            }
+        }
+    }
+}
+
+/// A least-squares problem of residual blocks on banded unknowns (see the [module docs](super)).
+pub(crate) trait LeastSquares {
+    /// The point being improved (a curve and what it is made of).
+    type State;
+    /// Number of unknown 3-vectors.
+    fn unknowns(&self) -> usize;
+    /// Half bandwidth of the normal matrix (blocks `(r, c)` with `|r − c|` above it are zero).
+    fn bandwidth(&self) -> usize;
+    /// The cost `E` and two parts the problem reports (orientation, rate).
+    fn cost(&self, st: &Self::State) -> (f64, f64, f64);
+    /// Adds every residual block at `st` to `ne` (zeroed).
+    fn normal_equations(&self, st: &Self::State, ne: &mut NormalEquations);
+    /// The state moved by `δ`: `c_s Exp(δ_s)`.
+    fn retract(&self, st: &Self::State, delta: &[Vec3]) -> Result<Self::State>;
+}
+
+/// What [`least_squares`] did: iterations (accepted or rejected steps), whether the relative cost
+/// decrease fell below the tolerance, and the final cost with its parts.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LeastSquaresReport {
+    pub(crate) iterations: usize,
+    pub(crate) converged: bool,
+    pub(crate) cost: (f64, f64, f64),
+}
+
+/// Levenberg–Marquardt: `(H + μ diag(H) + 10⁻¹² μ I) δ = g` on the banded normal equations,
+/// the step accepted when the cost does not grow (`μ ← max(μ/3, 10⁻¹⁵)`, the normal equations
+/// rebuilt), otherwise `μ ← 4μ`; `μ` starts at `10⁻⁶` × the mean diagonal of `H`. Stops when an
+/// accepted step lowers the cost by less than `tolerance` (relative), when no step lowers it
+/// (`μ > 10²⁰`: a minimum up to round-off) or after `max_iterations` steps.
+pub(crate) fn least_squares<P: LeastSquares>(
+    p: &P,
+    mut st: P::State,
+    max_iterations: usize,
+    tolerance: f64,
+) -> Result<(P::State, LeastSquaresReport)> {
+    let (n, bw) = (p.unknowns(), p.bandwidth());
+    let mut cost = p.cost(&st);
+    let rows: Vec<(usize, usize)> = (0..n).map(|r| (r.saturating_sub(bw), (r + bw).min(n - 1))).collect();
+    let mut ne = NormalEquations { h: BlockBand::new(&rows), g: vec![Vec3::ZERO; n] };
+    let mut mu = 0.0;
+    let (mut iterations, mut converged, mut need_normal) = (0, false, true);
+    let mut diag: Vec<Mat3> = vec![m3::ZERO; n];
+    while iterations < max_iterations {
+        if need_normal {
+            ne.h.clear();
+            ne.g.iter_mut().for_each(|g| *g = Vec3::ZERO);
+            p.normal_equations(&st, &mut ne);
+            for (r, d) in diag.iter_mut().enumerate() {
+                *d = *ne.h.diag_block(r);
+            }
+            if mu == 0.0 {
+                let tr: f64 = diag.iter().map(|d| d[0][0] + d[1][1] + d[2][2]).sum::<f64>() / (3 * n) as f64;
+                mu = 1e-6 * tr.max(1e-300);
+            }
+            need_normal = false;
+        }
+        iterations += 1;
+        // (H + μ diag(H) + μ·ε I) δ = g, on a copy of H
+        let mut hm = ne.h.clone();
+        let floor = 1e-12 * mu.max(1e-300);
+        for (r, d) in diag.iter().enumerate() {
+            let damp = [[mu * d[0][0] + floor, 0.0, 0.0], [0.0, mu * d[1][1] + floor, 0.0], [0.0, 0.0, mu * d[2][2] + floor]];
+            hm.add(r, r, &damp);
+        }
+        let mut delta = ne.g.clone();
+        if hm.factor("B-spline fit (normal equations)").is_ok() {
+            hm.solve(&mut delta);
+            let next = p.retract(&st, &delta)?;
+            let c = p.cost(&next);
+            if c.0.is_finite() && c.0 <= cost.0 {
+                let rel = (cost.0 - c.0) / cost.0.max(1e-300);
+                (st, cost) = (next, c);
+                mu = (mu / 3.0).max(1e-15);
+                need_normal = true;
+                if rel < tolerance || cost.0 == 0.0 {
+                    converged = true;
+                    break;
+                }
+                continue;
+            }
+        }
+        mu *= 4.0;
+        if mu > 1e20 {
+            converged = true; // no direction lowers the cost: at a minimum up to round-off
+            break;
+        }
+    }
+    Ok((st, LeastSquaresReport { iterations, converged, cost }))
 }

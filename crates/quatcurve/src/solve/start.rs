@@ -96,3 +96,24 @@ impl<'a> Solver<'a>{
         Ok(c)
     }
 }
+
+/// The least-squares start: each control the sample nearest its Greville abscissa
+/// `(t_{i+1} + … + t_{i+k−1})/(k − 1)`, sign-aligned with the one before.
+pub(crate) fn greville_start(basis: &crate::basis::KnotBasis, times: &[f64], ys: &[Quat]) -> Vec<Quat> {
+    let (n, k) = (basis.num_controls(), basis.order());
+    let kn = basis.knots();
+    let mut u: Vec<Quat> = Vec::with_capacity(n);
+    for i in 0..n {
+        let gr = kn[i + 1..i + k].iter().sum::<f64>() / (k - 1).max(1) as f64;
+        let s = times.partition_point(|&t| t < gr).min(times.len() - 1);
+        let s = if s > 0 && (gr - times[s - 1]) < (times[s] - gr) { s - 1 } else { s };
+        let mut q = ys[s];
+        if let Some(p) = u.last() {
+            if q.dot(*p) < 0.0 {
+                q = -q;
+            }
+        }
+        u.push(q);
+    }
+    u
+}
