@@ -6,7 +6,7 @@ use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2, PyArray3, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use quatcurve::position::{PositionBSpline, PositionBezier, PositionEnd, PositionHermiteSpline, PositionPath};
+use quatcurve::position::{PositionBSpline, PositionBezier, PositionHermiteSpline, PositionPath};
 use quatcurve::sweep::{sweep as core_sweep, SweepOptions};
 use quatcurve::{EndCondition, KeyframeEnd, MotionEnd, RigidMotion, UniformPositionBSpline, Vec3};
 
@@ -98,12 +98,12 @@ pub fn position_interpolate(
     let (ts, pts) = (times(&t), vec3s(&points, "positions")?);
     let c = match ends {
         "not-a-knot" => PositionBSpline::interpolate(order, &ts, &pts),
-        "natural" => PositionBSpline::interpolate_ends(&ts, &pts, order, PositionEnd::Natural, PositionEnd::Natural),
+        "natural" => PositionBSpline::interpolate_ends(&ts, &pts, order, EndCondition::Natural, EndCondition::Natural),
         "clamped" => {
             let (Some(a), Some(b)) = (v_start, v_end) else {
                 return Err(PyValueError::new_err("ends='clamped' needs v_start and v_end"));
             };
-            let (a, b) = (PositionEnd::Clamped(vec3(&a, "v_start")?), PositionEnd::Clamped(vec3(&b, "v_end")?));
+            let (a, b) = (EndCondition::Clamped(vec3(&a, "v_start")?), EndCondition::Clamped(vec3(&b, "v_end")?));
             PositionBSpline::interpolate_ends(&ts, &pts, order, a, b)
         }
         _ => {
@@ -334,7 +334,7 @@ pub fn motion_interpolate(
     let o = options(frame, extrapolate, keep_signs)?;
     let (v, w) = (end_pair(velocities, "velocities")?, end_pair(angular_velocities, "angular_velocities")?);
     let end = |i: usize| KeyframeEnd {
-        position: v.map_or(PositionEnd::Natural, |v| PositionEnd::Clamped(v[i])),
+        position: v.map_or(EndCondition::Natural, |v| EndCondition::Clamped(v[i])),
         orientation: w.map_or(EndCondition::Natural, |w| EndCondition::Clamped(w[i])),
     };
     RigidMotion::interpolate_with(&times(&t), &vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, order, end(0), end(1), o)

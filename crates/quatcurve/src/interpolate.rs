@@ -56,13 +56,19 @@ use crate::error::{check_times, Error, Result};
 use crate::quat::{Quat, Vec3};
 use crate::threads::two_threads;
 
-/// A condition at one end of an interpolating B-spline (see the [module docs](self)).
+/// A condition at one end of an interpolating B-spline (see the [module docs](self)), of the
+/// orientation ([`BSpline::interpolate`](crate::BSpline::interpolate); rates are body angular
+/// velocities, rad/s) or of a position curve
+/// ([`PositionBSpline::interpolate_ends`](crate::PositionBSpline::interpolate_ends); rates are
+/// velocities, length/time, and for `Clamped` the acceleration; `Periodic` is refused there).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum EndCondition {
-    /// Zero body angular acceleration `Ω̇` at the end (orders 5, 6: and zero angular jerk).
+    /// Zero body angular acceleration `Ω̇` at the end (orders 5, 6: and zero angular jerk); for
+    /// positions zero acceleration (and jerk): the natural spline.
     #[default]
     Natural,
-    /// The given physical body angular velocity (rad/s) at the end (orders 5, 6: and `Ω̇ = 0`).
+    /// The given physical body angular velocity (rad/s) at the end (orders 5, 6: and `Ω̇ = 0`); for
+    /// positions the given velocity (and zero acceleration).
     Clamped(Vec3),
     /// A closed curve: must be given for both ends; first and last keyframes the same rotation.
     Periodic,
@@ -211,20 +217,35 @@ impl CumulativeCurve<KnotBasis> {
     }
 }
 
-/// Derivative orders imposed at one end, `e` conditions: their rows' kinds (targets appended to
-/// `targets`).
-fn end_rows(c: EndCondition, e: usize, targets: &mut Vec<Vec3>) -> Vec<Kind> {
+/// The derivative conditions at one end, `e = ⌊(k−1)/2⌋` of them, as `(order d, target)`: natural
+/// ends `d = 2, 3` with target 0, clamped ends `d = 1` with the given rate, then `d = 2` with 0
+/// (periodic ends have none). Shared by the orientation and the position interpolation.
+pub(crate) fn end_conditions(c: EndCondition, e: usize) -> impl Iterator<Item = (usize, Vec3)> {
     let list = match c {
         EndCondition::Clamped(w) => [(1, w), (2, Vec3::ZERO)],
-        _ => [(2, Vec3::ZERO), (3, Vec3::ZERO)],
+        EndCondition::Natural => [(2, Vec3::ZERO), (3, Vec3::ZERO)],
+        EndCondition::Periodic => [(0, Vec3::ZERO); 2],
     };
-    list[..e]
-        .iter()
-        .map(|&(d, w)| {
-            targets.push(w);
-            Kind::Rate(d, (targets.len() - 1) as u8)
-        })
-        .collect()
+    let e = if c == EndCondition::Periodic { 0 } else { e };
+    list.into_iter().take(e)
+}
+
+/// The knots of interpolation with order `k` through `times` (strictly increasing, `m + 1` of
+/// them): `k`-fold end knots at `t_0`, `t_m`; inside, the times `t_{1+r} .. t_{m−1−r}` for even `k`
+/// or the midpoints `(t_j + t_{j+1})/2`, `j = r .. m−1−r`, for odd `k`. `r = 0` with end
+/// conditions (`m + 1 + 2⌊(k−1)/2⌋` controls); `r = ⌊(k−1)/2⌋` drops the knots of the not-a-knot
+/// choice (`m + 1` controls).
+pub(crate) fn interpolation_knot_vector(k: usize, times: &[f64], r: usize) -> Vec<f64> {
+    let m = times.len() - 1;
+    let mut knots = Vec::with_capacity(m + 2 * k);
+    knots.extend(std::iter::repeat(times[0]).take(k));
+    if k % 2 == 0 {
+        knots.extend_from_slice(&times[1 + r..m - r]);
+    } else {
+        knots.extend((r..m - r).map(|j| 0.5 * (times[j] + times[j + 1])));
+    }
+    knots.extend(std::iter::repeat(times[m]).take(k));
+    knots
 }
 
 fn open_system(times: &[f64], k: usize, start: EndCondition, end: EndCondition) -> Result<System> {
@@ -232,27 +253,23 @@ fn open_system(times: &[f64], k: usize, start: EndCondition, end: EndCondition) 
     let e = (k - 1) / 2;
     let n = m + 1 + 2 * e;
     let (t0, tm) = (times[0], times[m]);
-    let mut knots = Vec::with_capacity(n + k);
-    knots.extend(std::iter::repeat(t0).take(k));
-    if k % 2 == 0 {
-        knots.extend_from_slice(&times[1..m]);
-    } else {
-        knots.extend(times.windows(2).map(|w| 0.5 * (w[0] + w[1])));
-    }
-    knots.extend(std::iter::repeat(tm).take(k));
-    let basis = KnotBasis::new(k, &knots, n)?;
+    let basis = KnotBasis::new(k, &interpolation_knot_vector(k, times, 0), n)?;
     let mut rows = Vec::with_capacity(n);
     let mut targets = Vec::new();
     let key = |t: f64, j: usize, diag: usize| Row { t, diag: diag as u32, kind: Kind::Key(j as u32) };
     rows.push(key(t0, 0, 0));
-    for (c, kind) in end_rows(start, e, &mut targets).into_iter().enumerate() {
-        rows.push(Row { t: t0, kind, diag: (1 + c) as u32 });
+    let mut rate = |(d, w): (usize, Vec3)| {
+        targets.push(w);
+        Kind::Rate(d as u8, (targets.len() - 1) as u8)
+    };
+    for (c, cond) in end_conditions(start, e).enumerate() {
+        rows.push(Row { t: t0, kind: rate(cond), diag: (1 + c) as u32 });
     }
     for j in 1..m {
         rows.push(key(times[j], j, j + e));
     }
-    for (c, kind) in end_rows(end, e, &mut targets).into_iter().enumerate() {
-        rows.push(Row { t: tm, kind, diag: (n - 2 - c) as u32 });
+    for (c, cond) in end_conditions(end, e).enumerate() {
+        rows.push(Row { t: tm, kind: rate(cond), diag: (n - 2 - c) as u32 });
     }
     rows.push(key(tm, m, n - 1));
     Ok(System {

@@ -103,6 +103,6 @@ pub use hermite_spline::{catmull_rom_velocities, HermiteSpline};
 pub use interpolate::{EndCondition, InterpolateOptions, SolveReport};
 pub use jacobian::{CurveJacobian, Jacobian};
 pub use motion::{KeyframeEnd, MotionEnd, MotionKinematics, Pose, RigidMotion};
-pub use position::{PositionEnd, PositionHermiteSpline, PositionBSpline, PositionBezier, PositionCurve, PositionKinematics, PositionPath, UniformPositionBSpline};
+pub use position::{PositionHermiteSpline, PositionBSpline, PositionBezier, PositionCurve, PositionKinematics, PositionPath, UniformPositionBSpline};
 pub use quat::{Quat, Vec3};
 pub use sweep::{sweep, Mesh, SweepOptions};

@@ -27,7 +27,7 @@ use crate::interpolate::EndCondition;
 use crate::curve::{CumulativeCurve, Curve, CurveOptions, Kinematics};
 use crate::error::{Error, Result};
 use crate::position::{
-    check_points, PositionCurve, PositionEnd, PositionHermiteSpline, PositionKinematics, PositionPath,
+    check_points, PositionCurve, PositionHermiteSpline, PositionKinematics, PositionPath,
 };
 use crate::quat::{Quat, Vec3};
 
@@ -117,7 +117,7 @@ pub struct MotionEnd {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct KeyframeEnd {
     /// Position end condition (natural or a given velocity).
-    pub position: PositionEnd,
+    pub position: EndCondition,
     /// Orientation end condition (natural or a given body angular velocity).
     pub orientation: EndCondition,
 }
@@ -380,7 +380,7 @@ mod tests {
         // clamped ends and other orders
         let w = Vec3::new(0.3, -0.2, 1.0);
         let v = Vec3::new(1.0, 2.0, 0.0);
-        let e = KeyframeEnd { position: PositionEnd::Clamped(v), orientation: EndCondition::Clamped(w) };
+        let e = KeyframeEnd { position: EndCondition::Clamped(v), orientation: EndCondition::Clamped(w) };
         for k in 3..=6 {
             let m = RigidMotion::interpolate_with(&t, &p, &q, k, e, e, Default::default()).unwrap();
             let ka = m.kinematics(0.0, 1).unwrap();
@@ -443,7 +443,7 @@ mod tests {
                 let _ = RigidMotion::hermite_spline(ts, pp, None, qq, None, Default::default());
                 for k in [0usize, 1, 2, 3, 4, 7, 16, 17, 100] {
                     let _ = PositionCurve::interpolate(k, ts, pp);
-                    let _ = PositionCurve::interpolate_ends(ts, pp, k, PositionEnd::Natural, PositionEnd::Clamped(nan));
+                    let _ = PositionCurve::interpolate_ends(ts, pp, k, EndCondition::Natural, EndCondition::Clamped(nan));
                     let _ = RigidMotion::bspline(k, ts, pp, qq, Default::default());
                     let _ = RigidMotion::uniform_bspline(k, pp, qq, 0.0, 1.0, Default::default());
                 }

@@ -17,7 +17,10 @@
 use crate::basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, PiecewiseHermiteBasis, UniformBasis};
 use crate::curve::{check_order, resolve_time, Extrapolate};
 use crate::error::{check_times, Error, Result};
+use crate::interpolate::{end_conditions, interpolation_knot_vector, EndCondition};
 use crate::quat::Vec3;
+use crate::solve::band::BlockBand;
+use crate::solve::rows::plain_weights;
 
 /// Position and its first three time derivatives at one time (world frame).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -355,39 +358,7 @@ pub fn not_a_knot_knots(order: usize, times: &[f64]) -> Result<Vec<f64>> {
     if n < order {
         return Err(Error::TooFew { arg: "times", got: n, need: order });
     }
-    let mut knots = Vec::with_capacity(n + order);
-    knots.extend(std::iter::repeat(times[0]).take(order));
-    if order % 2 == 0 {
-        knots.extend_from_slice(&times[order / 2..n - order / 2]);
-    } else {
-        let m = (order - 1) / 2;
-        knots.extend((m..n - 1 - m).map(|i| 0.5 * (times[i] + times[i + 1])));
-    }
-    knots.extend(std::iter::repeat(times[n - 1]).take(order));
-    Ok(knots)
-}
-
-/// Derivative `d` of the basis functions `B_j(t)` (not cumulative) of the active window at `t`,
-/// recovered from the cumulative values: `B_{first−1} = 1 − B̃_first`, `B_j = B̃_j − B̃_{j+1}`,
-/// last `B_j = B̃_j` (for `d ≥ 1` the constant 1 drops). Returns the index of the first column.
-fn plain_basis_row<B: CumulativeBasis>(
-    basis: &B,
-    t: f64,
-    d: usize,
-    hint: &mut usize,
-    buf: &mut [[f64; 4]],
-    row: &mut Vec<f64>,
-) -> usize {
-    let span = basis.locate(t, *hint);
-    *hint = span;
-    let ActiveSpan { first, count } = basis.eval(span, t, d, buf);
-    row.clear();
-    let cum = |j: usize| if j < count { buf[j][d] } else { 0.0 };
-    row.push(if d == 0 { 1.0 } else { 0.0 } - cum(0));
-    for j in 0..count {
-        row.push(cum(j) - cum(j + 1));
-    }
-    first - 1
+    Ok(interpolation_knot_vector(order, times, (order - 1) / 2))
 }
 
 /// One linear condition on a B-spline: `p^{(deriv)}(t) = value`; `source` names the keyframe
@@ -400,79 +371,47 @@ struct Condition {
     source: usize,
 }
 
-/// Solves the square banded system of `conds` for the control points: rows equilibrated, then
-/// banded Gaussian elimination with partial pivoting (LAPACK `gbsv`'s scheme), O(n (k_l + k_u)²).
+/// Solves the square banded system of `conds` (condition `r` the diagonal of control `r`) for the
+/// control points: each row `Σ_i p_i B_i^{(d)}(t) = value` (plain basis values from the cumulative
+/// ones, [`plain_weights`]) scaled to a largest entry of 1, then block LU of the crate's band
+/// module on scalar entries with three right-hand sides, O(n k²). No pivoting: collocation
+/// matrices are totally positive (de Boor), and the end rows sit where the orientation solver puts
+/// them; a pivot below 1e-12 (relative) names the condition's time as failing Schoenberg–Whitney.
 fn solve_conditions<B: CumulativeBasis>(basis: &B, conds: &[Condition]) -> Result<Vec<Vec3>> {
     let n = conds.len();
     let mut buf = vec![[0.0f64; 4]; basis.max_active().max(1)];
-    let mut row = Vec::new();
     let mut hint = 0;
-    let mut starts = Vec::with_capacity(n);
-    let mut rows: Vec<Vec<f64>> = Vec::with_capacity(n);
+    let mut rows: Vec<Vec<(usize, f64)>> = Vec::with_capacity(n);
     let mut rhs: Vec<Vec3> = Vec::with_capacity(n);
     for c in conds {
-        let c0 = plain_basis_row(basis, c.t, c.deriv, &mut hint, &mut buf, &mut row);
-        let scale = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        hint = basis.locate(c.t, hint);
+        let ActiveSpan { first, count } = basis.eval(hint, c.t, c.deriv, &mut buf);
+        let row: Vec<(usize, f64)> =
+            plain_weights(first, count, c.deriv, |a| buf[a][c.deriv]).filter(|&(i, _)| i < n).collect();
+        let scale = row.iter().fold(0.0f64, |m, (_, v)| m.max(v.abs()));
         if !(scale > 0.0) || !scale.is_finite() {
             return Err(singular(c.source));
         }
-        starts.push(c0);
-        rows.push(row.iter().map(|v| v / scale).collect());
+        rows.push(row.into_iter().map(|(i, v)| (i, v / scale)).collect());
         rhs.push(c.value / scale);
     }
-    let kl = (0..n).map(|i| i.saturating_sub(starts[i])).max().unwrap_or(0);
-    let ku = (0..n).map(|i| (starts[i] + rows[i].len()).saturating_sub(i + 1)).max().unwrap_or(0);
-    let w = 2 * kl + ku + 1;
-    let idx = |i: usize, c: usize| c + kl - i;
-    let mut a = vec![vec![0.0f64; w]; n];
-    for i in 0..n {
-        for (j, &v) in rows[i].iter().enumerate() {
-            let c = starts[i] + j;
-            if c < n {
-                a[i][idx(i, c)] = v;
-            }
+    let profile: Vec<(usize, usize)> =
+        rows.iter().enumerate().map(|(r, row)| row.iter().fold((r, r), |(lo, hi), &(i, _)| (lo.min(i), hi.max(i)))).collect();
+    let mut a: BlockBand<f64> = BlockBand::new(&profile);
+    for (r, row) in rows.iter().enumerate() {
+        for &(i, v) in row {
+            a.add(r, i, &v);
         }
     }
-    let mut src: Vec<usize> = conds.iter().map(|c| c.source).collect();
-    for j in 0..n {
-        let last = (j + kl).min(n - 1);
-        let right = (j + kl + ku).min(n - 1);
-        let p = (j..=last).max_by(|&x, &y| a[x][idx(x, j)].abs().total_cmp(&a[y][idx(y, j)].abs())).unwrap_or(j);
-        if !(a[p][idx(p, j)].abs() > 1e-12) {
-            return Err(singular(src[j]));
-        }
-        if p != j {
-            for c in j..=right {
-                let (x, y) = (a[j][idx(j, c)], a[p][idx(p, c)]);
-                a[j][idx(j, c)] = y;
-                a[p][idx(p, c)] = x;
-            }
-            rhs.swap(j, p);
-            src.swap(j, p);
-        }
-        let piv = a[j][idx(j, j)];
-        for i in j + 1..=last {
-            let f = a[i][idx(i, j)] / piv;
-            if f == 0.0 {
-                continue;
-            }
-            for c in j..=right {
-                let v = a[j][idx(j, c)];
-                a[i][idx(i, c)] -= f * v;
-            }
-            let r = rhs[j];
-            rhs[i] -= r * f;
+    for (r, c) in conds.iter().enumerate() {
+        // (the stored pivot is its inverse)
+        if a.factor_row(r, "B-spline interpolation (collocation matrix)").is_err() || !(a.diag_block(r).abs() < 1e12) {
+            return Err(singular(c.source));
         }
     }
-    for j in (0..n).rev() {
-        let mut s = rhs[j];
-        for c in j + 1..=(j + kl + ku).min(n - 1) {
-            s -= rhs[c] * a[j][idx(j, c)];
-        }
-        rhs[j] = s / a[j][idx(j, j)];
-    }
+    a.solve(&mut rhs);
     if let Some(i) = rhs.iter().position(|v| !v.is_finite()) {
-        return Err(singular(src[i]));
+        return Err(singular(conds[i].source));
     }
     Ok(rhs)
 }
@@ -496,17 +435,6 @@ fn solve_collocation<B: CumulativeBasis>(basis: &B, times: &[f64], points: &[Vec
     solve_conditions(basis, &conds)
 }
 
-/// A condition at one end of an interpolating position spline
-/// ([`PositionBSpline::interpolate_ends`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub enum PositionEnd {
-    /// Zero acceleration (orders 5, 6: and zero jerk): the natural spline.
-    #[default]
-    Natural,
-    /// The given velocity (orders 5, 6: and zero acceleration).
-    Clamped(Vec3),
-}
-
 /// Knots for interpolation with end conditions, as the quaternion `BSpline::interpolate` uses:
 /// `k`-fold end knots at `times[0]`, `times[m]`; inside, the keyframe times `times[1..m]` for even
 /// `k` or the midpoints `(times[j] + times[j+1])/2` for odd `k`. `m + 1 + 2⌊(k−1)/2⌋` controls.
@@ -518,31 +446,22 @@ pub fn interpolation_knots(order: usize, times: &[f64]) -> Result<Vec<f64>> {
         return Err(Error::TooFew { arg: "times", got: times.len(), need: 2 });
     }
     check_times("times", times, true)?;
-    let m = times.len() - 1;
-    let mut knots = Vec::new();
-    knots.extend(std::iter::repeat(times[0]).take(order));
-    if order % 2 == 0 {
-        knots.extend_from_slice(&times[1..m]);
-    } else {
-        knots.extend((0..m).map(|j| 0.5 * (times[j] + times[j + 1])));
-    }
-    knots.extend(std::iter::repeat(times[m]).take(order));
-    Ok(knots)
+    Ok(interpolation_knot_vector(order, times, 0))
 }
 
 impl PositionCurve<KnotBasis> {
     /// The order-`k` (2..=6) B-spline through `points[j]` at `times[j]` (strictly increasing, ≥ 2) on
-    /// [`interpolation_knots`] with `e = ⌊(k−1)/2⌋` end conditions per end ([`PositionEnd`]) —
+    /// [`interpolation_knots`] with `e = ⌊(k−1)/2⌋` end conditions per end ([`EndCondition`]:
+    /// natural or clamped to a velocity; periodic ends are refused) —
     /// the R³ twin of the quaternion `BSpline::interpolate`. For `k = 4` and natural ends this is
     /// the natural cubic spline (scipy's `make_interp_spline(times, points, 3, bc_type="natural")`).
     /// C^{k−2}. Solved as one banded linear system.
     ///
     /// ```
-    /// use quatcurve::{PositionBSpline, PositionPath, Vec3};
-    /// use quatcurve::position::PositionEnd;
+    /// use quatcurve::{EndCondition, PositionBSpline, PositionPath, Vec3};
     /// let t = [0.0, 1.0, 2.5, 3.0];
     /// let p: Vec<Vec3> = t.iter().map(|&x| Vec3::new(x, x * x, 1.0)).collect();
-    /// let c = PositionBSpline::interpolate_ends(&t, &p, 4, PositionEnd::Natural, PositionEnd::Natural).unwrap();
+    /// let c = PositionBSpline::interpolate_ends(&t, &p, 4, EndCondition::Natural, EndCondition::Natural).unwrap();
     /// assert!((c.position(2.5).unwrap() - p[2]).norm() < 1e-12);
     /// assert!(c.position_kinematics(0.0, 2).unwrap().acceleration.norm() < 1e-10);
     /// ```
@@ -550,8 +469,8 @@ impl PositionCurve<KnotBasis> {
         times: &[f64],
         points: &[Vec3],
         order: usize,
-        start: PositionEnd,
-        end: PositionEnd,
+        start: EndCondition,
+        end: EndCondition,
     ) -> Result<Self> {
         if !(2..=6).contains(&order) {
             // e = ⌊(k−1)/2⌋ end conditions need derivatives up to e + 1 ≤ 3.
@@ -563,26 +482,23 @@ impl PositionCurve<KnotBasis> {
         }
         check_points("positions", points)?;
         for (arg, c) in [("start", start), ("end", end)] {
-            if let PositionEnd::Clamped(v) = c {
-                check_points(arg, &[v])?;
+            match c {
+                EndCondition::Clamped(v) => check_points(arg, &[v])?,
+                EndCondition::Periodic => {
+                    return Err(Error::InvalidValue { arg, index: None, reason: "periodic ends are not supported for positions" });
+                }
+                EndCondition::Natural => {}
             }
         }
         let e = (order - 1) / 2;
         let m = times.len() - 1;
-        let ends = |c: PositionEnd, t: f64, source: usize| -> Vec<Condition> {
-            let (first, v) = match c {
-                PositionEnd::Natural => (2, Vec3::ZERO),
-                PositionEnd::Clamped(v) => (1, v),
-            };
-            (first..first + e)
-                .map(|d| Condition { t, deriv: d, value: if d == 1 { v } else { Vec3::ZERO }, source })
-                .collect()
-        };
+        let ends = |c: EndCondition, t: f64, source: usize| end_conditions(c, e).map(move |(deriv, value)| Condition { t, deriv, value, source });
         let mut conds = Vec::with_capacity(m + 1 + 2 * e);
         conds.push(Condition { t: times[0], deriv: 0, value: points[0], source: 0 });
         conds.extend(ends(start, times[0], 0));
         conds.extend((1..m).map(|j| Condition { t: times[j], deriv: 0, value: points[j], source: j }));
-        conds.extend(ends(end, times[m], m));
+        // (in the order of the orientation solver's rows: the first end condition last)
+        conds.extend(ends(end, times[m], m).collect::<Vec<_>>().into_iter().rev());
         conds.push(Condition { t: times[m], deriv: 0, value: points[m], source: m });
         let basis = KnotBasis::new(order, &knots, conds.len())?;
         let ctrl = solve_conditions(&basis, &conds)?;
@@ -799,7 +715,7 @@ mod tests {
     fn interpolation_with_end_conditions() {
         let times = [0.0, 0.4, 1.0, 1.9, 2.2, 3.5, 4.0];
         let p = pts(times.len());
-        let c = PositionBSpline::interpolate_ends(&times, &p, 4, PositionEnd::Natural, PositionEnd::Natural).unwrap();
+        let c = PositionBSpline::interpolate_ends(&times, &p, 4, EndCondition::Natural, EndCondition::Natural).unwrap();
         let ys: Vec<f64> = p.iter().map(|v| v.y).collect();
         for s in 0..=80 {
             let x = 4.0 * s as f64 / 80.0;
@@ -807,33 +723,34 @@ mod tests {
         }
         let (va, vb) = (Vec3::new(1.0, -2.0, 0.5), Vec3::new(0.0, 3.0, -1.0));
         for k in 3..=6 {
-            for (s, e) in [(PositionEnd::Natural, PositionEnd::Natural), (PositionEnd::Clamped(va), PositionEnd::Clamped(vb))] {
+            for (s, e) in [(EndCondition::Natural, EndCondition::Natural), (EndCondition::Clamped(va), EndCondition::Clamped(vb))] {
                 let c = PositionBSpline::interpolate_ends(&times, &p, k, s, e).unwrap();
                 for (i, &t) in times.iter().enumerate() {
                     assert!((c.position(t).unwrap() - p[i]).norm() < 1e-10, "k={k} i={i}");
                 }
                 let (ka, kb) = (c.position_kinematics(0.0, 3).unwrap(), c.position_kinematics(4.0, 3).unwrap());
                 match s {
-                    PositionEnd::Natural => {
+                    EndCondition::Natural => {
                         assert!(ka.acceleration.norm() < 1e-9 && kb.acceleration.norm() < 1e-9, "k={k}");
                         if k >= 5 {
                             assert!(ka.jerk.norm() < 1e-8 && kb.jerk.norm() < 1e-8, "k={k}");
                         }
                     }
-                    PositionEnd::Clamped(_) => {
+                    EndCondition::Clamped(_) => {
                         assert!((ka.velocity - va).norm() < 1e-10 && (kb.velocity - vb).norm() < 1e-10, "k={k}");
                         if k >= 5 {
                             assert!(ka.acceleration.norm() < 1e-8 && kb.acceleration.norm() < 1e-8, "k={k}");
                         }
                     }
+                    EndCondition::Periodic => unreachable!("not among the cases"),
                 }
             }
         }
-        assert!(matches!(PositionBSpline::interpolate_ends(&times, &p, 7, PositionEnd::Natural, PositionEnd::Natural), Err(Error::OrderOutOfRange { .. })));
+        assert!(matches!(PositionBSpline::interpolate_ends(&times, &p, 7, EndCondition::Natural, EndCondition::Natural), Err(Error::OrderOutOfRange { .. })));
         // two keyframes work; NaN velocity is reported
-        assert!(PositionBSpline::interpolate_ends(&times[..2], &p[..2], 4, PositionEnd::Natural, PositionEnd::Natural).is_ok());
-        let bad = PositionEnd::Clamped(Vec3::new(f64::NAN, 0.0, 0.0));
-        assert!(matches!(PositionBSpline::interpolate_ends(&times, &p, 4, bad, PositionEnd::Natural), Err(Error::NonFinite { arg: "start", .. })));
+        assert!(PositionBSpline::interpolate_ends(&times[..2], &p[..2], 4, EndCondition::Natural, EndCondition::Natural).is_ok());
+        let bad = EndCondition::Clamped(Vec3::new(f64::NAN, 0.0, 0.0));
+        assert!(matches!(PositionBSpline::interpolate_ends(&times, &p, 4, bad, EndCondition::Natural), Err(Error::NonFinite { arg: "start", .. })));
     }
 
     #[test]

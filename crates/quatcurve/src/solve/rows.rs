@@ -84,19 +84,26 @@ impl RowBasis {
 
 impl RowBasis {
     /// The collocation row of the commutative problem at time index `span`: the scalar B-spline
-    /// weights `d^d B_i/dt^d` (differences of the cumulative values) as `(control i, weight)`, for
-    /// the controls whose weight is not zero (at a knot the last one vanishes).
+    /// weights `d^d B_i/dt^d` ([`plain_weights`]) as `(control i, weight)`, for the controls whose
+    /// weight is not zero (at a knot the last one vanishes).
     pub(crate) fn weights(&self, span: usize, d: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
         let sp = self.spans[span];
-        let count = sp.count as usize;
-        let cum = move |a: usize| match a {
-            0 if d == 0 => 1.0,
-            0 => 0.0,
-            _ if a <= count => self.value(span, a - 1, d),
-            _ => 0.0,
-        };
-        (0..=count).map(move |a| (sp.first as usize - 1 + a, cum(a) - cum(a + 1))).filter(|&(_, w)| w != 0.0)
+        plain_weights(sp.first as usize, sp.count as usize, d, move |a| self.value(span, a, d))
     }
+}
+
+/// Plain basis values from cumulative ones: with `c_a = d^d B̃_{first+a}/dt^d` for the `count`
+/// active factors (`cum(a)`), `c_{−1} = 1` for `d = 0` (0 for `d ≥ 1`) and `c_count = 0`, the
+/// basis functions are `d^d B_{first−1+a}/dt^d = c_{a−1} − c_a`, `a = 0 ..= count`. Yields
+/// `(i, d^d B_i/dt^d)` for those that are not zero.
+pub(crate) fn plain_weights(first: usize, count: usize, d: usize, cum: impl Fn(usize) -> f64) -> impl Iterator<Item = (usize, f64)> {
+    let c = move |a: usize| match a {
+        0 if d == 0 => 1.0,
+        0 => 0.0,
+        _ if a <= count => cum(a - 1),
+        _ => 0.0,
+    };
+    (0..=count).map(move |a| (first - 1 + a, c(a) - c(a + 1))).filter(|&(_, w)| w != 0.0)
 }
 
 impl CumulativeBasis for RowBasis {
