@@ -1,7 +1,7 @@
 //! B-spline quaternion curves through timed keyframes (`BSpline::interpolate`).
 //!
 //! For keyframes `(t_j, r_j)`, `j = 0..m`, and order `k ∈ 3..=6` the curve is the cumulative
-//! B-spline `q(t) = c_0 Π exp(ω_i B̃_{i,k}(t))` (a [`BSpline`]) with `q(t_j) = r_j` (as rotations)
+//! B-spline `q(t) = c_0 Π exp(ω_i B̃_{i,k}(t))` (a [`BSpline`](crate::BSpline)) with `q(t_j) = r_j` (as rotations)
 //! and `e = ⌊(k−1)/2⌋` end conditions at each end. It is C^{k−2}.
 //!
 //! **Knots** (the standard choice for interpolation, cf. de Boor): `k`-fold end knots at `t_0` and
@@ -15,35 +15,18 @@
 //! `Ω` (and, for `k = 5, 6`, zero `Ω̇`); `Periodic` — both ends, first and last keyframe the same
 //! rotation, the curve C^{k−2} across the seam.
 //!
-//! **Solver.** In the commutative (single-axis) case the conditions are the linear scalar spline
-//! interpolation problem; that solve on the unwrapped rotation vectors `v_j = Σ Log(r_{i−1}⁻¹ r_i)`
-//! gives the start. Then Newton's method on the residuals `Log(q(t_j)⁻¹ r_j)` (and the rate
-//! residuals) with respect to local perturbations `c_i ← c_i Exp(δ_i)` of the controls, using the
-//! analytic [`crate::Jacobian`] blocks: a block-banded system (cyclic ones are interleaved into a
-//! band) solved by block LU in O(n) per iteration, with a backtracking line search. Control
-//! quaternion signs are carried continuously, so a control step may exceed 180°. With large steps
-//! a few regions may stay far off while the rest converges; those are solved on their own
-//! (Newton on a window of a few dozen rows and controls, the others held, continued from the
-//! curve's own orientations to the keyframes where it stalls; on closed curves windows may wrap
-//! around the seam), which costs little, and the whole-curve iteration then only couples them
-//! back. Where even that fails on an open curve, a continuation from nearly commutative keyframes
-//! (every step scaled by `s → 1`) takes over. At the other end, when a step has brought every row
-//! within 1e-9 and only a few are still above the tolerance, those few are corrected the same way,
-//! locally, instead of by one more whole-curve step (the rows around them are evaluated again, so
-//! the reported error is every row's).
-//!
-//! How it is made fast (100,000 cubic keyframes in about 60 ms; `cargo bench --bench interp`):
-//! the solver's state is its curve (no copies between representations); the basis is tabulated
-//! once at the rows' times, keeping only the numbers each row needs; near the solution the
-//! factorisation is reused (chord steps); the Newton matrix is stored and factored in single
-//! precision — a perturbed step only, since every residual is evaluated in `f64`, so the keyframe
-//! error reaches the tolerance (or ~1e-15 rad) all the same; the matrices are factored from both
-//! ends at once (a "twisted" factorisation, meeting in a small corner system), so that assembly,
-//! factorisation and every solve split in two halves; large systems (≥ 20,000 rows, when a second
-//! core exists, [`InterpolateOptions::two_threads`]) run those halves, and the residual, update and
-//! start passes and the tabulation, on two threads (one persistent helper), with bit-for-bit the
-//! same result; after a step, each control increment is continued from its previous angle
-//! (no `atan2`); and the last few rows above the tolerance are polished locally.
+//! **Solver.** This module states the problem — the knots, one row per unknown control (keyframe
+//! rows `Log(q(t_j)⁻¹ r_j) = 0`, end-condition rows on `Ω`, `Ω̇`, `Ω̈`) and, for closed curves, the
+//! map from the B-spline's controls to the unknowns — as a system of constraint rows, and
+//! hands it to the crate's solver (`solve/`): the commutative start (the linear scalar spline
+//! problem on the unwrapped rotation vectors `v_j = Σ Log(r_{i−1}⁻¹ r_i)`), Newton on the control
+//! perturbations `c_i ← c_i Exp(δ_i)` with the analytic [`crate::Jacobian`] blocks on a
+//! block-banded matrix (cyclic ones interleaved into a band), local repair of stubborn regions,
+//! and a continuation from nearly commutative keyframes where that stalls. How it is made fast
+//! (100,000 cubic keyframes in about 60 ms; `cargo bench --bench interp`) is told there: the
+//! tabulated row basis, chord steps, the single-precision Newton matrix factored from both ends at
+//! once (two threads for ≥ 20,000 rows, [`InterpolateOptions::two_threads`], bit-for-bit the same
+//! result), continued increments and the local polish of the last few rows.
 //!
 //! Keyframes `q` and `−q` are the same rotation: neighbours are sign-aligned (the short way) unless
 //! `keep_signs`, in which case the S³ path the signs describe is followed.
@@ -74,7 +57,7 @@ pub enum EndCondition {
     Periodic,
 }
 
-/// Solver settings for [`BSpline::interpolate_with`].
+/// Solver settings for [`BSpline::interpolate_with`](crate::BSpline::interpolate_with).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct InterpolateOptions {
     /// Form, extrapolation and sign handling of the keyframes and the result.
@@ -86,8 +69,8 @@ pub struct InterpolateOptions {
     /// the round-off floor.
     pub tolerance: f64,
     /// Whether large systems (20,000 rows or more) may use a second thread for the solver's
-    /// element-wise passes when the machine has a second core (default `true`). The result is
-    /// bit-for-bit the same either way.
+    /// passes when the machine has a second core (default `true`): rayon's pool with the `rayon`
+    /// feature, a scoped thread per pass without it. The result is bit-for-bit the same either way.
     pub two_threads: bool,
 }
 
@@ -137,7 +120,7 @@ impl CumulativeCurve<KnotBasis> {
         Self::interpolate_with(times, rotations, order, start, end, &o).map(|(c, _)| c)
     }
 
-    /// [`BSpline::interpolate`] with solver settings; also returns a [`SolveReport`].
+    /// [`BSpline::interpolate`](crate::BSpline::interpolate) with solver settings; also returns a [`SolveReport`].
     pub fn interpolate_with(
         times: &[f64],
         rotations: &[Quat],

@@ -5,7 +5,7 @@
 //! thread, when `n` is large enough to repay the hand-over ([`two_threads`]). The arithmetic per
 //! item is the same either way, so results are bit-for-bit the same on one thread or two.
 //!
-//! With the `rayon` feature the halves go to [`rayon::join`], on the caller's rayon pool (the
+//! With the `rayon` feature the halves go to `rayon::join`, on the caller's rayon pool (the
 //! global one unless the caller installed its own): no thread or pool of ours. Without it, the
 //! second half runs on a scoped thread (`std::thread::scope`), started per pass and joined by
 //! blocking, never by spinning.

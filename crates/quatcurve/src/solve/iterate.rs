@@ -228,7 +228,7 @@ impl Rows<'_> {
         (a.0 + b.0, a.1.max(b.1).sqrt(), a.2.max(b.2).sqrt())
     }
 
-    /// Residuals of `curve` in matrix order into `f`, with [`Solver::measure`].
+    /// Residuals of `curve` in matrix order into `f`, with [`Rows::measure`].
     pub(crate) fn residuals(&self, curve: &Work<'_>, keys: &[Quat], rs: f64, f: &mut [Vec3]) -> (f64, f64, f64) {
         for_halves(self.sys.par, f, |from, out| {
             for (k, o) in out.iter_mut().enumerate() {
@@ -270,7 +270,7 @@ impl Rows<'_> {
 
 impl<'a> Solver<'a> {
     /// The Newton matrix at `curve`, assembled and factored, and in the same pass the residuals
-    /// (the orientations come with the Jacobians), as [`Solver::residuals`]. `Err` when the matrix
+    /// (the orientations come with the Jacobians), as [`Rows::residuals`]. `Err` when the matrix
     /// is singular (`f` is then incomplete).
     pub(crate) fn jacobian_and_residuals(&mut self, curve: &Work<'_>, keys: &[Quat], rs: f64, f: &mut [Vec3]) -> Result<(f64, f64, f64)> {
         let rows = &self.rows;
@@ -288,10 +288,10 @@ impl<'a> Solver<'a> {
     /// factorisation is reused: chord steps). Where the next point is expected to want a fresh one
     /// (the error now ≥ 3e-3, but at most [`REPAIR_LIKELY`]), the full step's residuals are
     /// evaluated together with its Jacobian, in one pass. From the second iteration on, when at
-    /// most a [`REPAIR_MOST`]th of the rows are off by more than [`REPAIR_BAD`], those regions are
-    /// first solved locally ([`Solver::repair`]); when some of them stall twice and
-    /// `give_up_when_stuck` (the direct attempt on an open curve), this gives up for the
-    /// continuation. After a step that leaves every row within [`POLISH_FROM`], the few rows still
+    /// most a [`REPAIR_MOST`](super::repair::REPAIR_MOST)th of the rows are off by more than
+    /// [`REPAIR_BAD`], those regions are first solved locally ([`Solver::repair`]); when some of
+    /// them stall twice and `give_up_when_stuck` (the direct attempt on an open curve), this gives
+    /// up for the continuation. After a step that leaves every row within [`POLISH_FROM`], the few rows still
     /// above `tol` are corrected locally ([`Solver::polish`]).
     #[allow(clippy::type_complexity)]
     pub(crate) fn newton<'c>(

@@ -36,6 +36,37 @@
 //! penalty on the constraint rows, the repair the same windows.
 //!
 //! Parallel passes (two halves, bit-for-bit the same result) go through [`crate::threads`].
+//!
+//! **Square systems in detail** (interpolation). In the commutative (single-axis) case the
+//! conditions are the linear scalar spline interpolation problem; that solve on the unwrapped
+//! rotation vectors `v_j = Σ Log(r_{i−1}⁻¹ r_i)` gives the start. Then Newton's method on the
+//! residuals `Log(q(t_j)⁻¹ r_j)` (and the rate residuals) with respect to local perturbations `c_i
+//! ← c_i Exp(δ_i)` of the controls, using the analytic [`crate::Jacobian`] blocks: a block-banded
+//! system (cyclic ones are interleaved into a band) solved by block LU in O(n) per iteration, with
+//! a backtracking line search. Control quaternion signs are carried continuously, so a control step
+//! may exceed 180°. With large steps a few regions may stay far off while the rest converges; those
+//! are solved on their own (Newton on a window of a few dozen rows and controls, the others held,
+//! continued from the curve's own orientations to the keyframes where it stalls; on closed curves
+//! windows may wrap around the seam), which costs little, and the whole-curve iteration then only
+//! couples them back. Where even that fails on an open curve, a continuation from nearly
+//! commutative keyframes (every step scaled by `s → 1`) takes over. At the other end, when a step
+//! has brought every row within 1e-9 and only a few are still above the tolerance, those few are
+//! corrected the same way, locally, instead of by one more whole-curve step (the rows around them
+//! are evaluated again, so the reported error is every row's).
+//!
+//! How it is made fast (100,000 cubic keyframes in about 60 ms; `cargo bench --bench interp`):
+//! the solver's state is its curve (no copies between representations); the basis is tabulated
+//! once at the rows' times, keeping only the numbers each row needs; near the solution the
+//! factorisation is reused (chord steps); the Newton matrix is stored and factored in single
+//! precision — a perturbed step only, since every residual is evaluated in `f64`, so the keyframe
+//! error reaches the tolerance (or ~1e-15 rad) all the same; the matrices are factored from both
+//! ends at once (a "twisted" factorisation, meeting in a small corner system), so that assembly,
+//! factorisation and every solve split in two halves; large systems (≥ 20,000 rows, when a second
+//! core exists, [`crate::InterpolateOptions::two_threads`]) run those halves, and the residual,
+//! update and start passes and the tabulation, on two threads ([`crate::threads`]), with bit-for-bit the
+//! same result; after a step, each control increment is continued from its previous angle
+//! (no `atan2`); and the last few rows above the tolerance are polished locally.
+//!
 
 pub(crate) mod band;
 pub(crate) mod iterate;
