@@ -280,6 +280,15 @@ impl<'a> Solver<'a> {
         self.band.assemble_and_factor("B-spline interpolation (Newton step)", f, fill)?;
         Ok(self.measure(f))
     }
+    /// [`Solver::jacobian_and_residuals`] at a trial point, or only its residuals when the matrix is
+    /// singular there; with whether the factorisation is that point's Jacobian.
+    fn fused(&mut self, cn: &Work<'_>, keys: &[Quat], rs: f64, f: &mut [Vec3]) -> ((f64, f64, f64), bool) {
+        match self.jacobian_and_residuals(cn, keys, rs, f) {
+            Ok(m) => (m, true),
+            Err(_) => (self.residuals(cn, keys, rs, f), false),
+        }
+    }
+
     /// Newton on the controls (increments follow on their continuous branch) with backtracking.
     /// `Ok(Ok((state, iterations, key error)))` on convergence, `Ok(Err((iterations, key error)))`
     /// when stuck or out of iterations.
@@ -352,30 +361,16 @@ impl<'a> Solver<'a> {
             let mut lambda = 1.0;
             let (mut accepted, mut stagnant) = (false, false);
             for _ in 0..12 {
-                {
-                    let (old, delta) = (curve.raw_parts().0, &*delta);
-                    for_halves(sys.par, &mut cn.raw_parts_mut().0[..nu], |from, new| {
-                        for (k, q) in new.iter_mut().enumerate() {
-                            let s = from + k;
-                            *q = old[s] * Quat::from_rotation_vector(delta[sys.pos(s)] * lambda);
-                        }
-                    });
-                }
-                let (old, axes, angles) = curve.raw_parts();
-                complete(sys, &mut cn, |s, a, b, _| increment_after(a, b, (old[s - 1], old[s]), axes[s], angles[s]));
+                step_into(sys, &curve, delta, lambda, &mut cn);
                 // the full step with its Jacobian (overwriting the factorisation, no longer needed)
                 let fused = want_jacobian && lambda == 1.0;
-                fresh = false;
                 let (mn, kn, rn) = if fused {
-                    factored = false;
-                    match self.jacobian_and_residuals(&cn, keys, rs, &mut fnew) {
-                        Ok(m) => {
-                            (fresh, factored) = (true, true);
-                            m
-                        }
-                        Err(_) => self.residuals(&cn, keys, rs, &mut fnew),
-                    }
+                    // (`fresh`, `factored`: the factorisation is now the Jacobian at `cn`, or none)
+                    let (m, ok) = self.fused(&cn, keys, rs, &mut fnew);
+                    (fresh, factored) = (ok, ok);
+                    m
                 } else {
+                    fresh = false;
                     self.residuals(&cn, keys, rs, &mut fnew)
                 };
                 // Non-monotone acceptance of the full step (a global merit would let one hard
@@ -542,4 +537,19 @@ pub(crate) fn least_squares<P: LeastSquares>(
         }
     }
     Ok((st, LeastSquaresReport { iterations, converged, cost }))
+}
+
+/// The trial point `cn` of a Newton step: the unknown controls `c_s Exp(λ δ_{pos(s)})` of
+/// `curve`, their repeats, and every increment continued from `curve`'s ([`increment_after`]).
+fn step_into(sys: &System, curve: &Work<'_>, delta: &[Vec3], lambda: f64, cn: &mut Work<'_>) {
+    let nu = sys.n_unknowns;
+    let old = curve.raw_parts().0;
+    for_halves(sys.par, &mut cn.raw_parts_mut().0[..nu], |from, new| {
+        for (k, q) in new.iter_mut().enumerate() {
+            let s = from + k;
+            *q = old[s] * Quat::from_rotation_vector(delta[sys.pos(s)] * lambda);
+        }
+    });
+    let (old, axes, angles) = curve.raw_parts();
+    complete(sys, cn, |s, a, b, _| increment_after(a, b, (old[s - 1], old[s]), axes[s], angles[s]));
 }
