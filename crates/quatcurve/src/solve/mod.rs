@@ -33,7 +33,11 @@
 //! interleaved after the unknown it is the diagonal of ([`Row::diag`]); it is quasi-definite
 //! (`H` positive definite, `−C H⁻¹ Cᵀ` negative definite), so the band module's LU without
 //! pivoting factors it. The step is the same retraction `c_s Exp(δ_s)`, the merit the cost plus a
-//! penalty on the constraint rows, the repair the same windows.
+//! penalty on the constraint rows, the repair the same windows. Concretely, a third entry point
+//! beside [`iterate::solve`] and [`iterate::least_squares`] takes a [`iterate::LeastSquares`]
+//! problem and a [`System`]: it builds [`iterate::NormalEquations`] as the fit does, adds the
+//! constraint rows' blocks ([`iterate::Rows::newton_row`]) and their transposes at the interleaved
+//! positions, and factors the result with [`band::BlockBand`]; neither existing path changes.
 //!
 //! Parallel passes (two halves, bit-for-bit the same result) go through [`crate::threads`].
 //!
