@@ -212,30 +212,35 @@ impl Rows<'_> {
     /// The merit `Σ |F|²` of residuals `f` (matrix order), the largest keyframe error and the
     /// largest weighted rate error.
     pub(crate) fn measure(&self, f: &mut [Vec3]) -> (f64, f64, f64) {
-        let part = |from: usize, f: &mut [Vec3]| {
-            let (mut merit, mut key_max, mut rate_max) = (0.0, 0.0f64, 0.0f64);
-            for (k, r) in f.iter().enumerate() {
-                let n2 = r.norm_squared();
-                merit += n2;
-                match self.sys.rows[self.row_order[from + k]].kind {
-                    Kind::Key(_) => key_max = key_max.max(n2),
-                    Kind::Rate(..) => rate_max = rate_max.max(n2),
-                }
-            }
-            (merit, key_max, rate_max)
-        };
-        let (a, b) = for_halves(self.sys.par, f, part);
+        let (a, b) = for_halves(self.sys.par, f, |from, f| self.measure_part(from, f));
         (a.0 + b.0, a.1.max(b.1).sqrt(), a.2.max(b.2).sqrt())
     }
 
-    /// Residuals of `curve` in matrix order into `f`, with [`Rows::measure`].
+    /// [`Rows::measure`] of the residuals `f` of the rows from position `from` on: the merit and
+    /// the largest squared keyframe and rate errors.
+    fn measure_part(&self, from: usize, f: &[Vec3]) -> (f64, f64, f64) {
+        let (mut merit, mut key_max, mut rate_max) = (0.0, 0.0f64, 0.0f64);
+        for (k, r) in f.iter().enumerate() {
+            let n2 = r.norm_squared();
+            merit += n2;
+            match self.sys.rows[self.row_order[from + k]].kind {
+                Kind::Key(_) => key_max = key_max.max(n2),
+                Kind::Rate(..) => rate_max = rate_max.max(n2),
+            }
+        }
+        (merit, key_max, rate_max)
+    }
+
+    /// Residuals of `curve` in matrix order into `f`, with [`Rows::measure`] (in the same pass:
+    /// each half measured where it was evaluated).
     pub(crate) fn residuals(&self, curve: &Work<'_>, keys: &[Quat], rs: f64, f: &mut [Vec3]) -> (f64, f64, f64) {
-        for_halves(self.sys.par, f, |from, out| {
+        let (a, b) = for_halves(self.sys.par, f, |from, out| {
             for (k, o) in out.iter_mut().enumerate() {
                 *o = self.residual(curve, from + k, None, keys, rs);
             }
+            self.measure_part(from, out)
         });
-        self.measure(f)
+        (a.0 + b.0, a.1.max(b.1).sqrt(), a.2.max(b.2).sqrt())
     }
 
     /// Row `r` (matrix position) of the Newton matrix at `curve`, its block for unknown `u` in
