@@ -287,10 +287,17 @@ pub(crate) fn wrap_time(t: f64, a: f64, b: f64) -> f64 {
     (a + (t - a).rem_euclid(len)).clamp(a, b)
 }
 
-/// Derivative orders are 0..=3.
+/// Derivative orders are 0..=3 (argument `order`).
 pub(crate) fn check_order(order: usize) -> Result<()> {
-    if order > 3 {
-        return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max: 3 });
+    check_derivative_order(order, 0, 3)
+}
+
+/// The check every evaluator makes of a derivative order: `order` (argument `"order"`) in
+/// `min..=max`, else [`Error::OrderOutOfRange`]. Public for callers that validate once before a
+/// batch (bindings: a rate alone is order 1..=3, kinematics 0..=3, global Jacobians 0..=2).
+pub fn check_derivative_order(order: usize, min: usize, max: usize) -> Result<()> {
+    if order < min || order > max {
+        return Err(Error::OrderOutOfRange { arg: "order", got: order, min, max });
     }
     Ok(())
 }

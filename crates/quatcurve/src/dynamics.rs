@@ -19,7 +19,7 @@
 //!   values a small step `δ` inside each piece corrected to first order by the next derivative
 //!   (`Ω(t_k^±) ≈ Ω(t_k ± δ) ∓ δ Ω̇(t_k ± δ)`, error `O(δ²)`).
 
-use crate::curve::{Curve, Kinematics};
+use crate::curve::{check_order, Curve, Kinematics};
 use crate::error::{Error, Result};
 use crate::quat::Vec3;
 
@@ -180,9 +180,7 @@ pub fn integrate<C: Curve + ?Sized>(
     f: &dyn Fn(&Kinematics) -> f64,
     opts: &QuadratureOptions,
 ) -> Result<Integral> {
-    if order > 3 {
-        return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max: 3 });
-    }
+    check_order(order)?;
     if !(opts.rel_tol > 0.0) || !(opts.abs_tol >= 0.0) {
         return Err(Error::InvalidValue { arg: "opts", index: None, reason: "tolerances must be positive" });
     }
@@ -224,9 +222,7 @@ pub struct Peak {
 /// included, evaluated one-sided just inside the piece), then golden-section refinement on the
 /// two sample intervals around the best sample.
 pub fn peak<C: Curve + ?Sized>(c: &C, order: usize, f: &dyn Fn(&Kinematics) -> f64, samples: usize) -> Result<Peak> {
-    if order > 3 {
-        return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max: 3 });
-    }
+    check_order(order)?;
     if samples < 2 {
         return Err(Error::TooFew { arg: "samples", got: samples, need: 2 });
     }

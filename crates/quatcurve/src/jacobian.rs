@@ -33,8 +33,8 @@
 
 use crate::banded::{self as m3, Mat3};
 use crate::basis::{with_scratch, with_scratch_and, ActiveSpan, CumulativeBasis};
-use crate::curve::{inverse_kinematics, rate_step, CumulativeCurve, Curve, Form, Kinematics};
-use crate::error::{Error, Result};
+use crate::curve::{check_derivative_order, inverse_kinematics, rate_step, CumulativeCurve, Curve, Form, Kinematics};
+use crate::error::Result;
 use crate::quat::{Quat, Vec3};
 
 /// Jacobian blocks of one evaluation (see the [module docs](self)).
@@ -150,10 +150,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     /// zero; with `Extend` the blocks of the continued end span; with `Wrap` those at the wrapped
     /// time.
     pub fn jacobian_into(&self, t: f64, order: usize, hint: &mut usize, out: &mut Jacobian) -> Result<()> {
-        let max = if self.form() == Form::Local { 3 } else { 2 };
-        if order > max {
-            return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max });
-        }
+        check_derivative_order(order, 0, if self.form() == Form::Local { 3 } else { 2 })?;
         let (t, clamped) = self.resolve_time(t, 0)?;
         match order {
             0 => self.jacobian_in::<0>(t, hint, out),
@@ -426,7 +423,7 @@ fn reset_blocks<const ORDER: usize>(out: &mut Jacobian, first: usize, count: usi
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{BSpline, Bezier, CurveOptions, UniformBSpline};
+    use crate::{BSpline, Bezier, CurveOptions, Error, UniformBSpline};
 
     fn rots(n: usize, step: f64) -> Vec<Quat> {
         let mut q = Quat::IDENTITY;

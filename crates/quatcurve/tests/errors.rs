@@ -289,3 +289,16 @@ fn large_inputs_name_the_first_bad_index_and_align_signs() {
         }
     }
 }
+
+#[test]
+fn derivative_orders_are_checked_in_the_core_naming_the_argument() {
+    use quatcurve::check_derivative_order;
+    assert_eq!(check_derivative_order(0, 1, 3), Err(Error::OrderOutOfRange { arg: "order", got: 0, min: 1, max: 3 }));
+    assert_eq!(check_derivative_order(4, 0, 3), Err(Error::OrderOutOfRange { arg: "order", got: 4, min: 0, max: 3 }));
+    assert!(check_derivative_order(3, 1, 3).is_ok() && check_derivative_order(0, 0, 3).is_ok());
+    let q = [Quat::IDENTITY, Quat::IDENTITY];
+    let c = Bezier::new(&q, (0.0, 1.0), Default::default()).unwrap();
+    assert_eq!(c.kinematics(0.5, 4).unwrap_err(), Error::OrderOutOfRange { arg: "order", got: 4, min: 0, max: 3 });
+    let g = Bezier::new(&q, (0.0, 1.0), CurveOptions { form: Form::Global, ..Default::default() }).unwrap();
+    assert_eq!(g.jacobian(0.5, 3).unwrap_err(), Error::OrderOutOfRange { arg: "order", got: 3, min: 0, max: 2 });
+}
