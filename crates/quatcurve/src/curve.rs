@@ -12,8 +12,12 @@
 //! ω''_j = E_j⁻¹ ω''_{j−1} E_j + 4β'_j (a × w_j) + 2β''_j (u × w_j) + 4β'_j² ((u × w_j) × w_j) + β'''_j w_j
 //! ```
 //!
+//! (one step of it is `rate_step`, which the Jacobians reuse in the frame at `t`).
 //! Public results are physical: `Ω = 2ω` (rad/s), `Ω̇ = 2ω'` (rad/s²), `Ω̈ = 2ω''` (rad/s³),
 //! in the body frame. O(k) per point for `k` active factors, no allocation for `k ≤ 16`.
+//! A [`Form::Global`] curve is stored as the local curve of its inverse (`to_stored_form` for
+//! the constructors' inputs, `inverse_kinematics` for its results). Outside the domain the
+//! [`Extrapolate`] setting applies (`resolve_time`).
 
 use crate::basis::{ActiveSpan, CumulativeBasis};
 use crate::error::{Error, Result};

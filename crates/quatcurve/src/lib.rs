@@ -54,6 +54,19 @@
 //! assert!((c.kinematics(2.0, 1).unwrap().omega.z + 0.5).abs() < 1e-14);
 //! ```
 //!
+//! ## Outside the domain
+//! [`CurveOptions::extrapolate`] says what a time outside the domain does: an error (the
+//! default), [`Extrapolate::Clamp`] (hold the end), [`Extrapolate::Extend`] (continue the end
+//! spans' polynomials, as scipy's `RotationSpline`) or [`Extrapolate::Wrap`] (periodic time).
+//! ```
+//! use quatcurve::{BSpline, Curve, CurveOptions, Extrapolate, Quat, Vec3};
+//! let q = [Quat::IDENTITY, Quat::from_rotation_vector(Vec3::new(0.0, 0.0, 1.0))];
+//! let opts = CurveOptions { extrapolate: Extrapolate::Extend, ..Default::default() };
+//! let c = BSpline::piecewise_slerp(&[0.0, 1.0], &q, opts).unwrap();
+//! // the slerp goes on turning at 1 rad/s about z
+//! assert!((c.eval(1.5).unwrap().to_rotation_vector().z - 1.5).abs() < 1e-14);
+//! ```
+//!
 //! Your own basis: implement [`CumulativeBasis`] (see the Catmull-Rom example in [`basis`]).
 //!
 //! ## Baselines and dynamics
