@@ -36,9 +36,9 @@ fn gvec() -> impl Strategy<Value = Vec3> {
 }
 
 fn gopts() -> impl Strategy<Value = CurveOptions> {
-    (any::<bool>(), any::<bool>(), any::<bool>()).prop_map(|(g, c, k)| CurveOptions {
+    (any::<bool>(), 0usize..4, any::<bool>()).prop_map(|(g, e, k)| CurveOptions {
         form: if g { Form::Global } else { Form::Local },
-        extrapolate: if c { Extrapolate::Clamp } else { Extrapolate::Error },
+        extrapolate: [Extrapolate::Error, Extrapolate::Clamp, Extrapolate::Extend, Extrapolate::Wrap][e],
         keep_signs: k,
     })
 }
