@@ -573,7 +573,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     #[inline(always)]
     fn local_product<const ORDER: usize>(&self, t: f64, hint: &mut usize) -> (Quat, Vec3, Vec3, Vec3) {
         // A scratch row per active factor (the tiers of `basis::with_scratch`).
-        crate::basis::with_scratch(self.basis.max_active(), |buf| self.local_product_in::<ORDER>(t, hint, buf))
+        crate::basis::scratch_tiers!(self.basis.max_active(), |buf| self.local_product_in::<ORDER>(t, hint, buf))
     }
 
     #[inline(always)]

@@ -32,7 +32,7 @@
 //! once the output has been sized.
 
 use crate::banded::{self as m3, Mat3};
-use crate::basis::{with_scratch, with_scratch_and, ActiveSpan, CumulativeBasis};
+use crate::basis::{scratch_tiers, ActiveSpan, CumulativeBasis};
 use crate::curve::{check_derivative_order, inverse_kinematics, rate_step, CumulativeCurve, Curve, Form, Kinematics};
 use crate::error::Result;
 use crate::quat::{Quat, Vec3};
@@ -174,9 +174,9 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         let m = self.basis().max_active();
         if ORDER == 0 {
             // orientation only: no factor scratch
-            return with_scratch(m, |buf| self.jacobian_scratch::<0>(t, hint, out, &mut [], buf));
+            return scratch_tiers!(m, |buf| self.jacobian_scratch::<0>(t, hint, out, &mut [], buf));
         }
-        with_scratch_and(m, Factor::default(), |buf, fs| self.jacobian_scratch::<ORDER>(t, hint, out, fs, buf))
+        scratch_tiers!(m, Factor::default(), |buf, fs| self.jacobian_scratch::<ORDER>(t, hint, out, fs, buf))
     }
 
     /// The orientation from the local product `p` of the active factors after `first − 1`.

@@ -62,25 +62,48 @@ pub use bernstein::BernsteinBasis;
 pub use bspline::{KnotBasis, UniformBasis};
 pub use piecewise_hermite::PiecewiseHermiteBasis;
 
-/// Runs `f` with a zeroed scratch of at least `m` basis rows `[B̃, dB̃/dt, d²B̃/dt², d³B̃/dt³]`:
-/// on the stack, sized to the basis (4 or 16 rows: the zeroing shows up in profiles otherwise),
-/// on the heap only beyond 16. The one home of these tiers (see [`with_scratch_and`]).
+/// The scratch tiers, written out at the call site: `scratch_tiers!(m, |rows| body)` evaluates
+/// `body` with `rows` a zeroed scratch of at least `m` basis rows `[B̃, dB̃/dt, d²B̃/dt², d³B̃/dt³]`
+/// — on the stack, sized to the basis (4 or 16 rows: the zeroing shows up in profiles otherwise),
+/// on the heap only beyond 16; `scratch_tiers!(m, fill, |rows, extra| body)` adds a second
+/// scratch of as many copies of `fill` (per-factor state such as the Jacobians'). The one home
+/// of these tiers. A macro rather than a closure: through a closure the engine's batch loops
+/// ran ~30% more instructions per point (the closure body was not inlined).
+macro_rules! scratch_tiers {
+    ($m:expr, |$rows:ident| $body:expr) => {{
+        let m: usize = $m;
+        if m <= 4 {
+            let $rows: &mut [[f64; 4]] = &mut [[0.0f64; 4]; 4];
+            $body
+        } else if m <= 16 {
+            let $rows: &mut [[f64; 4]] = &mut [[0.0f64; 4]; 16];
+            $body
+        } else {
+            let $rows: &mut [[f64; 4]] = &mut vec![[0.0f64; 4]; m];
+            $body
+        }
+    }};
+    ($m:expr, $fill:expr, |$rows:ident, $extra:ident| $body:expr) => {{
+        let m: usize = $m;
+        let fill = $fill;
+        if m <= 4 {
+            let ($rows, $extra): (&mut [[f64; 4]], &mut [_]) = (&mut [[0.0f64; 4]; 4], &mut [fill; 4]);
+            $body
+        } else if m <= 16 {
+            let ($rows, $extra): (&mut [[f64; 4]], &mut [_]) = (&mut [[0.0f64; 4]; 16], &mut [fill; 16]);
+            $body
+        } else {
+            let ($rows, $extra): (&mut [[f64; 4]], &mut [_]) = (&mut vec![[0.0f64; 4]; m], &mut vec![fill; m]);
+            $body
+        }
+    }};
+}
+pub(crate) use scratch_tiers;
+
+/// Runs `f` with a zeroed scratch of at least `m` basis rows (the tiers of [`scratch_tiers`]).
 #[inline(always)]
 pub(crate) fn with_scratch<R>(m: usize, f: impl FnOnce(&mut [[f64; 4]]) -> R) -> R {
-    with_scratch_and(m, (), |rows, _| f(rows))
-}
-
-/// [`with_scratch`] with a second scratch of as many copies of `fill` (per-factor state such as
-/// the Jacobians'), in the same tiers.
-#[inline(always)]
-pub(crate) fn with_scratch_and<T: Copy, R>(m: usize, fill: T, f: impl FnOnce(&mut [[f64; 4]], &mut [T]) -> R) -> R {
-    if m <= 4 {
-        f(&mut [[0.0f64; 4]; 4], &mut [fill; 4])
-    } else if m <= 16 {
-        f(&mut [[0.0f64; 4]; 16], &mut [fill; 16])
-    } else {
-        f(&mut vec![[0.0f64; 4]; m], &mut vec![fill; m])
-    }
+    scratch_tiers!(m, |rows| f(rows))
 }
 
 /// The dense cumulative rows `[B̃_0(t), …, B̃_n(t)]` of `basis` at every time of `ts` (argument
