@@ -31,6 +31,22 @@
 //! `[t_i, t_{i+1}]` mapped to `u ∈ [0, 1]`. At a joint the segment to the right is used
 //! (the last segment at the domain end).
 
+/// The [`Curve`](crate::Curve) methods a keyframe baseline (a `seg: Segments` field) takes from
+/// its segments: domain, extrapolation and break points (the keyframe times).
+macro_rules! segments_curve_methods {
+    () => {
+        fn domain(&self) -> (f64, f64) {
+            self.seg.domain()
+        }
+        fn extrapolate(&self) -> Extrapolate {
+            self.seg.extrapolate
+        }
+        fn breakpoints(&self) -> Vec<f64> {
+            self.seg.times.clone()
+        }
+    };
+}
+
 mod jet;
 mod schlag;
 mod shoemake;

@@ -57,15 +57,7 @@ impl Squad {
 }
 
 impl Curve for Squad {
-    fn domain(&self) -> (f64, f64) {
-        self.seg.domain()
-    }
-    fn extrapolate(&self) -> Extrapolate {
-        self.seg.extrapolate
-    }
-    fn breakpoints(&self) -> Vec<f64> {
-        self.seg.times.clone()
-    }
+    segments_curve_methods!();
     fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> Kinematics {
         let (i, u) = self.seg.locate(t, hint);
         let c = |q: Quat| QJet::cst(q);
