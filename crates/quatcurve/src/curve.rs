@@ -12,8 +12,12 @@
 //! ω''_j = E_j⁻¹ ω''_{j−1} E_j + 4β'_j (a × w_j) + 2β''_j (u × w_j) + 4β'_j² ((u × w_j) × w_j) + β'''_j w_j
 //! ```
 //!
+//! (one step of it is `rate_step`, which the Jacobians reuse in the frame at `t`).
 //! Public results are physical: `Ω = 2ω` (rad/s), `Ω̇ = 2ω'` (rad/s²), `Ω̈ = 2ω''` (rad/s³),
 //! in the body frame. O(k) per point for `k` active factors, no allocation for `k ≤ 16`.
+//! A [`Form::Global`] curve is stored as the local curve of its inverse (`to_stored_form` for
+//! the constructors' inputs, `inverse_kinematics` for its results). Outside the domain the
+//! [`Extrapolate`] setting applies (`resolve_time`).
 
 use crate::basis::{ActiveSpan, CumulativeBasis};
 use crate::error::{Error, Result};
@@ -287,10 +291,17 @@ pub(crate) fn wrap_time(t: f64, a: f64, b: f64) -> f64 {
     (a + (t - a).rem_euclid(len)).clamp(a, b)
 }
 
-/// Derivative orders are 0..=3.
+/// Derivative orders are 0..=3 (argument `order`).
 pub(crate) fn check_order(order: usize) -> Result<()> {
-    if order > 3 {
-        return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max: 3 });
+    check_derivative_order(order, 0, 3)
+}
+
+/// The check every evaluator makes of a derivative order: `order` (argument `"order"`) in
+/// `min..=max`, else [`Error::OrderOutOfRange`]. Public for callers that validate once before a
+/// batch (bindings: a rate alone is order 1..=3, kinematics 0..=3, global Jacobians 0..=2).
+pub fn check_derivative_order(order: usize, min: usize, max: usize) -> Result<()> {
+    if order < min || order > max {
+        return Err(Error::OrderOutOfRange { arg: "order", got: order, min, max });
     }
     Ok(())
 }
@@ -562,7 +573,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     #[inline(always)]
     fn local_product<const ORDER: usize>(&self, t: f64, hint: &mut usize) -> (Quat, Vec3, Vec3, Vec3) {
         // A scratch row per active factor (the tiers of `basis::with_scratch`).
-        crate::basis::with_scratch(self.basis.max_active(), |buf| self.local_product_in::<ORDER>(t, hint, buf))
+        crate::basis::scratch_tiers!(self.basis.max_active(), |buf| self.local_product_in::<ORDER>(t, hint, buf))
     }
 
     #[inline(always)]

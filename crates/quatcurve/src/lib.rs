@@ -54,6 +54,19 @@
 //! assert!((c.kinematics(2.0, 1).unwrap().omega.z + 0.5).abs() < 1e-14);
 //! ```
 //!
+//! ## Outside the domain
+//! [`CurveOptions::extrapolate`] says what a time outside the domain does: an error (the
+//! default), [`Extrapolate::Clamp`] (hold the end), [`Extrapolate::Extend`] (continue the end
+//! spans' polynomials, as scipy's `RotationSpline`) or [`Extrapolate::Wrap`] (periodic time).
+//! ```
+//! use quatcurve::{BSpline, Curve, CurveOptions, Extrapolate, Quat, Vec3};
+//! let q = [Quat::IDENTITY, Quat::from_rotation_vector(Vec3::new(0.0, 0.0, 1.0))];
+//! let opts = CurveOptions { extrapolate: Extrapolate::Extend, ..Default::default() };
+//! let c = BSpline::piecewise_slerp(&[0.0, 1.0], &q, opts).unwrap();
+//! // the slerp goes on turning at 1 rad/s about z
+//! assert!((c.eval(1.5).unwrap().to_rotation_vector().z - 1.5).abs() < 1e-14);
+//! ```
+//!
 //! Your own basis: implement [`CumulativeBasis`] (see the Catmull-Rom example in [`basis`]).
 //!
 //! ## Baselines and dynamics
@@ -92,7 +105,7 @@ pub(crate) use solve::band as banded;
 pub use basis::{dense_cumulative_values, ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, PiecewiseHermiteBasis, UniformBasis};
 pub use bezier::Bezier;
 pub use bspline::{BSpline, UniformBSpline};
-pub use curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extrapolate, Form, Kinematics};
+pub use curve::{check_derivative_order, normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extrapolate, Form, Kinematics};
 #[cfg(feature = "rayon")]
 pub use curve::{par_eval_many, par_kinematics_many};
 pub use error::{Error, Result};
