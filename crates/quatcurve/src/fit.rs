@@ -20,7 +20,7 @@ use crate::solve::iterate::{least_squares, LeastSquares, NormalEquations};
 use crate::solve::start::greville_start;
 use crate::basis::{CumulativeBasis, KnotBasis};
 use crate::bspline::BSpline;
-use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Form};
+use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, Curve, CurveOptions, Form};
 use crate::error::{check_times, Error, Result};
 use crate::jacobian::{jr_inv, Jacobian};
 use crate::quat::{Quat, Vec3};
@@ -188,14 +188,12 @@ impl CumulativeCurve<KnotBasis> {
             }
         }
         let global = opts.curve.form == Form::Global;
-        let gyro_local: Vec<Vec3>;
-        if global {
-            // Fit the local curve of the inverses; its body rate is −R(q)Ω (R of the sample).
-            if let Some(g) = gyro {
-                gyro_local = g.iter().zip(&ys).map(|(w, q)| -q.rotate(*w)).collect();
-                gyro = Some(&gyro_local);
-            }
-            ys.iter_mut().for_each(|q| *q = q.conj());
+        // Fit the curve in its stored form (curve::to_stored_form): for the global form the local
+        // curve of the inverse samples, whose body rates are −R(q)Ω.
+        let mut gyro_stored: Vec<Vec3> = if global { gyro.map_or(Vec::new(), <[Vec3]>::to_vec) } else { Vec::new() };
+        to_stored_form(opts.curve.form, &mut ys, &mut gyro_stored);
+        if global && gyro.is_some() {
+            gyro = Some(&gyro_stored);
         }
         let pb = Problem { times, ys, w, gyro, g2: opts.gyro_weight * opts.gyro_weight, lambda: opts.smoothing };
         let start = greville_start(&basis, times, &pb.ys);

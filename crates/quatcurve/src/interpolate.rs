@@ -34,7 +34,7 @@
 use crate::solve::iterate::{solve, Settings};
 use crate::solve::{Kind, Row, System};
 use crate::basis::KnotBasis;
-use crate::curve::{normalize_rotations, CumulativeCurve, CurveOptions, Form};
+use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, CurveOptions};
 use crate::error::{check_times, Error, Result};
 use crate::quat::{Quat, Vec3};
 use crate::threads::two_threads;
@@ -145,11 +145,6 @@ impl CumulativeCurve<KnotBasis> {
             return Err(Error::InvalidValue { arg: "tolerance", index: None, reason: "must be positive and finite" });
         }
         let mut keys = normalize_rotations("rotations", rotations, opts.curve.keep_signs)?;
-        let global = opts.curve.form == Form::Global;
-        if global {
-            // The global curve of {r_j} is the inverse of the local curve of {r_j⁻¹}.
-            keys.iter_mut().for_each(|q| *q = q.conj());
-        }
         let mut conds = [start, end];
         for (c, arg) in conds.iter_mut().zip(["start", "end"]) {
             match *c {
@@ -160,19 +155,19 @@ impl CumulativeCurve<KnotBasis> {
                         reason: "periodic must be given for both start and end",
                     });
                 }
-                EndCondition::Clamped(w) => {
-                    if !w.is_finite() {
-                        return Err(Error::NonFinite { arg, index: 0 });
-                    }
-                    if global {
-                        // Body rate of the inverse curve: −(world rate) = −R(r) Ω.
-                        let r = if arg == "start" { keys[0] } else { keys[keys.len() - 1] };
-                        *c = EndCondition::Clamped(-(r.conj().rotate(w)));
-                    }
-                }
+                EndCondition::Clamped(w) if !w.is_finite() => return Err(Error::NonFinite { arg, index: 0 }),
                 _ => {}
             }
         }
+        // The stored form (curve::to_stored_form): for the global form, the local curve of the
+        // inverse keys, with the end rates as the inverse's body rates.
+        let ends = [keys[0], keys[keys.len() - 1]];
+        for (c, key) in conds.iter_mut().zip(ends) {
+            if let EndCondition::Clamped(w) = c {
+                to_stored_form(opts.curve.form, &mut [key], core::slice::from_mut(w));
+            }
+        }
+        to_stored_form(opts.curve.form, &mut keys, &mut []);
         let sys = if periodic {
             if order % 2 == 1 {
                 return Err(Error::InvalidValue {

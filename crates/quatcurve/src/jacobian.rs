@@ -31,7 +31,8 @@
 //! `q = p⁻¹` (p the local curve of the inverses). Cost O(k) for `k` active factors, no allocation
 //! once the output has been sized.
 
-use crate::banded::{self as m3, Mat3};
+use crate::solve::band::{self as m3};
+use crate::Mat3;
 use crate::basis::{scratch_tiers, ActiveSpan, CumulativeBasis};
 use crate::curve::{check_derivative_order, inverse_kinematics, rate_step, CumulativeCurve, Curve, Form, Kinematics};
 use crate::error::Result;

@@ -100,7 +100,6 @@ mod trig;
 pub type Mat3 = [[f64; 3]; 3];
 
 // (the band module's former path, for the files that still import it from there)
-pub(crate) use solve::band as banded;
 
 pub use basis::{dense_cumulative_values, ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, PiecewiseHermiteBasis, UniformBasis};
 pub use bezier::Bezier;
