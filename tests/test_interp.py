@@ -85,13 +85,13 @@ def _interpolate_in_child(args):
 
 @pytest.mark.skipif(not hasattr(__import__("os"), "fork"), reason="needs fork")
 def test_interpolate_two_threaded_in_forked_children():
-    """A forked child has no copy of the parent's helper thread: its two-thread passes must not
-    wait for it (they did, forever)."""
+    """A forked child has rayon's pool without its threads (rayon is not fork-safe): its two-thread
+    passes must not wait for them (they did, forever, before the fork guard)."""
     import multiprocessing
 
     t, keys = walk(30_000, 0.5)  # large enough for two threads
     q = keys.as_quat()
-    qc.BSpline.interpolate(t, q)  # the parent's helper thread is running now
+    qc.BSpline.interpolate(t, q)  # the parent's rayon pool is running now
     with multiprocessing.get_context("fork").Pool(2) as pool:
         errors = pool.map_async(_interpolate_in_child, [(t, q)] * 2).get(timeout=120)
     assert max(errors) <= 1e-12

@@ -6,9 +6,10 @@
 //! item is the same either way, so results are bit-for-bit the same on one thread or two.
 //!
 //! With the `rayon` feature the halves go to `rayon::join`, on the caller's rayon pool (the
-//! global one unless the caller installed its own): no thread or pool of ours. Without it, the
-//! second half runs on a scoped thread (`std::thread::scope`), started per pass and joined by
-//! blocking, never by spinning.
+//! global one unless the caller installed its own): no thread or pool of ours. Without it, and in
+//! a child forked after the pool was used (rayon is not fork-safe), the second half runs on a
+//! scoped thread (`std::thread::scope`), started per pass and joined by blocking, never by
+//! spinning.
 
 /// Whether a pass over `n` items is worth two threads here: `n ≥ 20,000` and a second core (with
 /// rayon: a second thread in the current pool).
@@ -35,17 +36,23 @@ pub(crate) fn join<A: Send, B: Send>(par: bool, a: impl FnOnce() -> A + Send, b:
         return (a(), b());
     }
     #[cfg(feature = "rayon")]
-    {
-        rayon::join(a, b)
+    if rayon_pool_is_ours() {
+        return rayon::join(a, b);
     }
-    #[cfg(not(feature = "rayon"))]
-    {
-        std::thread::scope(|scope| {
-            let hb = scope.spawn(b);
-            let ra = a();
-            (ra, hb.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
-        })
-    }
+    std::thread::scope(|scope| {
+        let hb = scope.spawn(b);
+        let ra = a();
+        (ra, hb.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+    })
+}
+
+/// Whether this process may use rayon's pool: the process that first used it here. A child
+/// forked after that has the parent's pool without its threads (rayon is not fork-safe: a `join`
+/// there waits forever), so it takes the scoped threads instead.
+#[cfg(feature = "rayon")]
+fn rayon_pool_is_ours() -> bool {
+    static OWNER: std::sync::OnceLock<u32> = std::sync::OnceLock::new();
+    *OWNER.get_or_init(std::process::id) == std::process::id()
 }
 
 /// `f(start, chunk)` on the two halves of `v` (on two threads when `par`), returning both results.
