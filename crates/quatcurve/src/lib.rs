@@ -74,6 +74,23 @@
 //! squad, Schlag's slerp B-spline — which are not cumulative but implement the same [`Curve`]
 //! trait (exact derivatives). [`dynamics`] measures any curve: torque `τ = IΩ̇ + Ω × IΩ`,
 //! `∫|Ω̇|²dt`, `∫|τ|²dt`, peaks, and the jumps of `Ω`, `Ω̇` at its [`Curve::breakpoints`].
+//!
+//! ## Architecture (each layer uses only the ones below it)
+//! ```text
+//! motion, sweep                 rigid motions (position + orientation), swept meshes
+//! interpolate, fit              the problems: keyframe rows and end conditions; residual blocks
+//! solve/                        one banded Newton / Levenberg–Marquardt solver (private):
+//!                               band (block LU, twisted), iterate, start, repair, state, rows
+//! bezier, bspline,              thin constructors over the engine; position: the same bases in R³
+//!   hermite_spline, position
+//! jacobian, dynamics, baselines d/d(controls); torque and energies of any Curve; comparison curves
+//! curve                         the one engine: CumulativeCurve, the rate recursion, Curve trait
+//! basis/                        cumulative bases: Bernstein, knot and uniform B-splines,
+//!                               piecewise Hermite; phantom ends
+//! quat, trig, error, threads    Quat/Vec3 exp/log/slerp; sin/cos; errors; two-way parallel passes
+//! ```
+//! With the `rayon` feature the solver's large passes run in two halves on rayon's pool
+//! (`quatcurve = { features = ["rayon"] }`); without it they use scoped threads.
 
 #![warn(missing_docs)]
 
