@@ -117,9 +117,7 @@ impl Curve for CallableCurve {
     }
 
     fn for_each_kinematics(&self, ts: &[f64], order: usize, f: &mut dyn FnMut(usize, &Kinematics)) -> quatcurve::Result<()> {
-        if order > 3 {
-            return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 0, max: 3 });
-        }
+        quatcurve::check_derivative_order(order, 0, 3)?;
         let (a, b) = self.domain();
         if let Some(i) = ts.iter().position(|t| !(*t >= a && *t <= b)) {
             return Err(Error::OutOfDomain { arg: "t", index: i, t: ts[i], start: a, end: b });
