@@ -78,8 +78,8 @@ def test_eval_plot(tmp_path):
 BAD_FILES = [
     # (name, content, extra args, expected "LINE:COL", message fragment)
     ("notnum.csv", "t,qx,qy,qz,qw\n0,0,0,0,1\n1,x,0,0,1\n", [], "3:3", "qx is not a number"),
-    ("fields.csv", "t,qx,qy,qz,qw\n0,0,0,0,1\n1,0,0,1\n", [], "3:8", "expected 5 fields, got 4"),
-    ("fields2.csv", "t,qx,qy,qz,qw\n0,0,0,0,1,7\n", [], "2:11", "expected 5 fields, got 6"),
+    ("fields.csv", "t,qx,qy,qz,qw\n0,0,0,0,1\n1,0,0,1\n", [], "3:8", "expected 5 fields (t,qx,qy,qz,qw), got 4"),
+    ("fields2.csv", "t,qx,qy,qz,qw\n0,0,0,0,1,7\n", [], "2:11", "expected 5 fields (t,qx,qy,qz,qw), got 6"),
     ("nocols.csv", "t,a,b,c\n0,0,0,0\n", [], "1:1", "need rotation columns"),
     ("not.csv", "time,qx,qy,qz,qw\n0,0,0,0,1\n", [], "1:1", "missing column 't'"),
     ("header.csv", "t,q x,qy,qz,qw\n", [], "1:3", "bad column name"),
@@ -92,12 +92,12 @@ BAD_FILES = [
     ("hermite3.csv", "t,rx,ry,rz\n0,0,0,0\n1,0,0,1\n2,0,1,0\n", ["--curve", "hermite"], "4:1", "exactly 2 rows"),
     ("one.csv", "t,rx,ry,rz\n0,0,0,0\n", ["--curve", "bezier"], "2:1", "need at least 2 rows, got 1"),
     ("syntax.json", '[{"t": 0, "rx": 0, "ry": 0, "rz": 0},\n {"t": 1 "rx": 0}]', [], "2:10", "Expecting ','"),
-    ("missing.json", '[{"t": 0, "rx": 0, "ry": 0, "rz": 0},\n  {"t": 1, "rx": 0, "rz": 1}]', [], "2:3", "missing key 'ry'"),
+    ("missing.json", '[{"t": 0, "rx": 0, "ry": 0, "rz": 0},\n  {"t": 1, "rx": 0, "rz": 1}]', [], "2:3", "[1]: missing key 'ry'"),
     ("string.json", '{"keyframes": [\n {"t": 0, "qx": 0, "qy": 0, "qz": 0, "qw": 1},\n {"t": 1, "qx": 0, "qy": "a", "qz": 0, "qw": 1}]}',
-     [], "3:2", "qy is not a number"),
-    ("bool.json", '[{"t": true, "rx": 0, "ry": 0, "rz": 0}]', [], "1:2", "t must be a number"),
+     [], "3:26", "keyframes[1].qy is not a number"),
+    ("bool.json", '[{"t": true, "rx": 0, "ry": 0, "rz": 0}]', [], "1:8", "[0].t must be a number, got true"),
     ("object.json", '{"frames": []}', [], "1:1", "'keyframes'"),
-    ("list.json", '[1, 2]', [], "1:2", "must be a JSON object"),
+    ("list.json", '[1, 2]', [], "1:2", "[0]: each keyframe must be a JSON object"),
 ]
 
 
@@ -121,8 +121,8 @@ def test_bad_knots_argument(capsys):
     assert main(["eval", str(EXAMPLES / "keyframes.csv"), "--knots", "0,a"]) == 2
     assert "--knots" in capsys.readouterr().err
     for args, fragment in [(["--order", "1"], "quatcurve eval: --order: order = 1 is out of range"),
-                           (["--samples", "0"], "quatcurve eval: --samples must be at least 1"),
-                           (["--dt", "-1"], "quatcurve eval: --dt must be positive")]:
+                           (["--samples", "0"], "quatcurve eval: error: argument --samples: must be at least 1"),
+                           (["--dt", "-1"], "quatcurve eval: error: argument --dt: must be positive")]:
         assert main(["eval", str(EXAMPLES / "keyframes.csv")] + args) == 2
         err = capsys.readouterr().err.splitlines()
         assert len(err) == 1 and err[0].startswith(fragment), err
@@ -132,7 +132,7 @@ def test_missing_file(capsys, tmp_path):
     f = tmp_path / "nope.csv"
     assert main(["eval", str(f)]) == 2
     err = capsys.readouterr().err.splitlines()
-    assert len(err) == 1 and err[0].startswith(f"{f}:1:1: cannot read")
+    assert len(err) == 1 and err[0].startswith(f"{f}: cannot read: No such file")
 
 
 def test_console_script_help_and_status(tmp_path):

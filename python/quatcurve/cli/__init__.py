@@ -7,6 +7,14 @@ parser with ``subparsers.add_parser(...)`` and sets ``func=<callable(args) -> in
 needs editing. Errors a user can cause should be raised as :class:`CliError` (one line on
 stderr, exit status 2).
 
+:func:`main` is the boundary: whatever happens below it ends as one line on stderr and an exit
+status: 0 ok; 2 bad input (usage, unreadable or damaged files, invalid values: argparse errors
+and :class:`CliError`); 1 an internal error (any other exception: its type and message and a
+request to report it; ``MemoryError`` says out of memory); 130 interrupted (Ctrl-C). A closed
+standard output (``quatcurve eval ... | head -1``) ends quietly with status 1, as the SIGPIPE
+note of Python's ``signal`` documentation does. ``quatcurve --debug ...`` also prints the
+traceback.
+
 >>> main(["--version"])  # doctest: +SKIP
 """
 
@@ -14,9 +22,11 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import pkgutil
 import sys
-from typing import List, Optional
+import traceback
+from typing import List, NoReturn, Optional
 
 from .. import __version__
 
@@ -39,6 +49,13 @@ def _subcommand_modules() -> List[str]:
     )
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with usage errors on one line: ``PROG: error: MESSAGE (see 'PROG --help')``."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The full parser with every registered subcommand.
 
@@ -46,7 +63,7 @@ def build_parser() -> argparse.ArgumentParser:
     >>> p.parse_args(["eval", "keys.csv"]).curve
     'bspline'
     """
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="quatcurve",
         description=(
             "Unit-quaternion curves in the cumulative form of Kim, Kim & Shin (SIGGRAPH 1995): "
@@ -56,28 +73,63 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="Run 'quatcurve SUBCOMMAND --help' for the options of each subcommand.",
     )
     parser.add_argument("--version", action="version", version=f"quatcurve {__version__}")
+    parser.add_argument("--debug", action="store_true",
+                        help="on an error also print the Python traceback (for bug reports)")
     sub = parser.add_subparsers(dest="command", metavar="SUBCOMMAND", title="subcommands")
     sub.required = True
     for name in _subcommand_modules():
         mod = importlib.import_module(name)
         if hasattr(mod, "register"):
             mod.register(sub)
+    for p in sub.choices.values():  # --debug also after the subcommand; SUPPRESS keeps the global value
+        p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS, help=argparse.SUPPRESS)
     return parser
 
 
+def _quiet_stdout() -> None:
+    """After a broken pipe: point stdout at /dev/null so the flush at exit does not fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # stdout without a file descriptor (tests)
+        pass
+
+
 def main(argv: Optional[List[str]] = None) -> int:
-    """Runs the command line; returns the exit status (0 ok, 2 usage or input error).
+    """Runs the command line; returns the exit status (0 ok, 2 bad input, 1 internal error,
+    130 interrupted); never raises.
 
     >>> main(["eval", "/nonexistent.csv"])
     2
     """
     parser = build_parser()
-    args = parser.parse_args(argv)
     try:
-        return int(args.func(args) or 0)
+        args = parser.parse_args(argv)
+    except SystemExit as e:  # --help, --version (0) and usage errors (2, one line already printed)
+        return e.code if isinstance(e.code, int) else 2
+    prog = f"quatcurve {args.command}"
+    debug = getattr(args, "debug", False)
+    try:
+        status = int(args.func(args) or 0)
+        sys.stdout.flush()  # a closed pipe shows here, inside the try
+        return status
+    except BrokenPipeError:
+        _quiet_stdout()
+        return 1
+    except KeyboardInterrupt:
+        message, status = "interrupted", 130
     except CliError as e:
-        print(str(e).splitlines()[0] if str(e) else "error", file=sys.stderr)
-        return 2
+        message, status = str(e) or "error", 2
+    except MemoryError as e:
+        message, status = f"{prog}: out of memory{': ' + str(e) if str(e) else ''}", 1
+    except Exception as e:  # the boundary: nothing escapes as a traceback
+        message, status = (f"{prog}: internal error ({type(e).__name__}: {e}); this is a bug in quatcurve, "
+                           f"please report it with the command line and the output of 'quatcurve --debug ...'"), 1
+    if debug:
+        traceback.print_exc()
+    lines = message.splitlines()
+    print(lines[0] if lines else "error", file=sys.stderr)
+    return status
 
 
 if __name__ == "__main__":  # pragma: no cover

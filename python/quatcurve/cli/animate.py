@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from pathlib import Path
 from typing import Any, List, Tuple
@@ -10,6 +11,9 @@ from typing import Any, List, Tuple
 import numpy as np
 
 from . import CliError
+from ._args import MAX_FRAMES, MAX_SAMPLES, integer, positive_float
+from ._locate import locate
+from ._output import atomic_output, check_finite, check_folder
 
 __all__ = ["register", "run", "build_motion"]
 
@@ -34,6 +38,10 @@ The glTF node carries a mesh (--mesh OBJ/PLY/GLB in body coordinates, default a 
 animated by sampled translation + rotation channels (LINEAR), at least --fps samples per time
 unit and dense enough that consecutive rotations differ by at most 20 degrees. The file is read
 back and checked. --csv also writes the sampled motion (t,x,y,z,qx,qy,qz,qw,vx,vy,vz,wx,wy,wz).
+
+At most 1000000 glTF samples and 1000 GIF frames. Errors: one line on stderr, exit status 2
+for bad input (FILE:LINE:COL: for a position in a CSV/JSON keyframe file), 1 for an internal
+error. Output files are written whole or not at all.
 """
 
 EXAMPLES = """\
@@ -58,31 +66,46 @@ def register(subparsers: Any) -> None:
     p.add_argument("--curve", choices=("interp", "hermite", "bspline"), default="interp",
                    help="interp: B-splines through the keyframes (default); hermite: C1 through them; "
                         "bspline: rows are control poses")
-    p.add_argument("--order", type=int, default=4, help="interp/bspline: order k = degree + 1 (default 4)")
-    p.add_argument("--fps", type=float, default=30.0, help="glTF: samples per time unit, at least (default 30)")
-    p.add_argument("--frames", type=int, default=48, help="GIF: number of frames (default 48)")
+    p.add_argument("--order", type=integer(), default=4, help="interp/bspline: order k = degree + 1 (default 4)")
+    p.add_argument("--fps", type=positive_float(), default=30.0,
+                   help=f"glTF: samples per time unit, at least (> 0, default 30; at most {MAX_SAMPLES} samples in all)")
+    p.add_argument("--frames", type=integer(2, MAX_FRAMES), default=48,
+                   help=f"GIF: number of frames, 2..{MAX_FRAMES} (default 48)")
     p.add_argument("--mesh", metavar="MESH", help="body mesh (.obj, .ply, .glb) in body coordinates (default: a box)")
     p.add_argument("--csv", metavar="OUT.csv", help="also write the sampled motion as CSV")
     p.set_defaults(func=run)
 
 
-def _read(path: str) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _read(path: str) -> Tuple[np.ndarray, np.ndarray, np.ndarray, Any]:
+    """Times, positions, quaternions and the :class:`Keyframes` (None for glTF: no lines)."""
     from ..export import read_gltf_animation
     from ..keyframes import KeyframeError, read_keyframes
 
     if path.lower().endswith((".glb", ".gltf")):
         try:
             k = read_gltf_animation(path)
-        except (OSError, ValueError, KeyError, IndexError) as e:
-            raise CliError(f"{path}: {e}") from None
-        return k.times, k.positions, k.quats
+        except (OSError, ValueError, KeyError, IndexError, TypeError) as e:
+            raise CliError(f"{path}: cannot read a glTF animation: {e}") from None
+        return k.times, k.positions, k.quats, None
     try:
         kf = read_keyframes(path)
     except KeyframeError as e:
         raise CliError(str(e)) from None
     if kf.xyz is None:
-        raise CliError(f"{path}: missing position columns x,y,z (needed by animate)")
-    return kf.t, kf.xyz, kf.quats
+        raise CliError(str(kf.error(0, "t", "missing position columns x,y,z (needed by animate)")))
+    return kf.t, kf.xyz, kf.quats, kf
+
+
+_FLOAT32_MAX = 3.4e38
+
+
+def _fits_float32(path: str, kf: Any, t: np.ndarray, p: np.ndarray) -> None:
+    """glTF stores float32: times and positions beyond its range cannot be written."""
+    for name, a, column in (("t", t[:, None], "t"), ("x,y,z", p, "x")):
+        big = np.nonzero((np.abs(a) > _FLOAT32_MAX).any(axis=1))[0]
+        if big.size:
+            msg = f"{name} beyond the float32 range of glTF (|value| > {_FLOAT32_MAX:g})"
+            raise CliError(str(kf.error(int(big[0]), column, msg)) if kf is not None else f"{path}: {msg}")
 
 
 def build_motion(t: np.ndarray, p: np.ndarray, q: np.ndarray, curve: str = "interp", order: int = 4) -> Any:
@@ -112,44 +135,76 @@ def _mesh(path: str) -> Tuple[np.ndarray, np.ndarray]:
 
     try:
         return read_mesh(path)
-    except (OSError, ValueError, KeyError, IndexError) as e:
+    except (OSError, ValueError, KeyError, IndexError, TypeError) as e:
         raise CliError(f"{path}: cannot read a mesh: {e}") from None
+
+
+def _write_gltf(out: str, motion: Any, fps: float, mesh: Tuple[np.ndarray, np.ndarray]) -> int:
+    """Writes the glTF file ``out``; returns the number of samples."""
+    from ..export import write_gltf_animation
+
+    a, b = motion.domain
+    if not (b - a) * fps < MAX_SAMPLES:
+        raise CliError(f"quatcurve animate: --fps {fps:g} over [{a:g}, {b:g}] gives more than {MAX_SAMPLES} "
+                       "samples; pass a smaller --fps")
+    k = write_gltf_animation(out, motion, fps=fps, mesh=mesh)
+    check_finite("quatcurve animate: the sampled motion", k.times, k.positions, k.quats)
+    if len(k.times) > MAX_SAMPLES:
+        raise CliError(f"quatcurve animate: the motion turns too fast for {MAX_SAMPLES} glTF samples "
+                       "(at most 20 degrees between samples)")
+    return len(k.times)
+
+
+def _write_gif(out: str, motion: Any, frames: int, mesh: Tuple[np.ndarray, np.ndarray]) -> int:
+    from ..report.motion import write_gif
+
+    a, b = motion.domain
+    p, r = motion.pose(np.linspace(a, b, frames))
+    check_finite("quatcurve animate: the sampled motion", p, r.as_quat())
+    write_gif(out, motion, mesh[0], mesh[1], frames=frames)
+    return frames
+
+
+def _write_csv(path: str, motion: Any, n: int) -> None:
+    from ..export import write_motion_csv
+
+    a, b = motion.domain
+    write_motion_csv(path, motion, np.linspace(a, b, min(max(n, 2), MAX_SAMPLES)))
+    with open(path, encoding="ascii") as f:  # %.17g writes NaN as nan and inf as inf
+        text = f.read().lower()
+    if "nan" in text or "inf" in text:
+        raise RuntimeError("the sampled motion is not finite; nothing was written")
 
 
 def run(args: argparse.Namespace) -> int:
     """Runs ``quatcurve animate``."""
-    from ..export import box_mesh, write_gltf_animation, write_motion_csv
+    from ..export import box_mesh
 
-    out = Path(args.out)
-    kind = out.suffix.lower()
+    kind = Path(args.out).suffix.lower()
     if kind not in (".glb", ".gltf", ".gif"):
-        raise CliError(f"--out must end in .glb, .gltf or .gif, got {args.out!r}")
-    t, p, q = _read(args.keyframes)
+        raise CliError(f"quatcurve animate: --out must end in .glb, .gltf or .gif, got {args.out!r}")
+    check_folder(args.out, "--out")
+    if args.csv:
+        check_folder(args.csv, "--csv")
+    verts, faces = _mesh(args.mesh) if args.mesh else box_mesh()
+    t, p, q, kf = _read(args.keyframes)
+    if kind != ".gif":
+        _fits_float32(args.keyframes, kf, t, p)
     try:
         motion = build_motion(t, p, q, args.curve, args.order)
     except ValueError as e:
-        raise CliError(f"{args.keyframes}: {e}") from None
-    verts, faces = _mesh(args.mesh) if args.mesh else box_mesh()
-    written: List[str] = []
-    try:
+        msg = str(e)
+        if msg.startswith("order"):
+            raise CliError(f"quatcurve animate: --order: {msg}") from None
+        raise CliError(str(locate(kf, msg)) if kf is not None else f"{args.keyframes}: {msg}") from None
+    with contextlib.ExitStack() as outputs:  # every file renamed into place only when all are written
+        out = outputs.enter_context(atomic_output(args.out))
         if kind == ".gif":
-            from ..report.motion import write_gif
-
-            if args.frames < 2:
-                raise CliError(f"--frames must be at least 2, got {args.frames}")
-            write_gif(out, motion, verts, faces, frames=args.frames)
-            n = args.frames
+            n = _write_gif(out, motion, args.frames, (verts, faces))
         else:
-            if not (np.isfinite(args.fps) and args.fps > 0):
-                raise CliError(f"--fps must be positive, got {args.fps}")
-            k = write_gltf_animation(out, motion, fps=args.fps, mesh=(verts, faces))
-            n = len(k.times)
-        written.append(str(out))
+            n = _write_gltf(out, motion, args.fps, (verts, faces))
         if args.csv:
-            a, b = motion.domain
-            write_motion_csv(args.csv, motion, np.linspace(a, b, max(n, 2)))
-            written.append(args.csv)
-    except OSError as e:
-        raise CliError(f"{e.filename or args.out}: cannot write: {e.strerror or e}") from None
+            _write_csv(outputs.enter_context(atomic_output(args.csv, "--csv")), motion, n)
+    written = [args.out] + ([args.csv] if args.csv else [])
     print(f"quatcurve animate: {len(t)} keyframes, {n} samples; wrote {', '.join(written)}", file=sys.stderr)
     return 0

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import argparse
-import re
+import contextlib
+import os
 import sys
 from typing import Any, List, Optional
 
@@ -12,6 +13,9 @@ import numpy as np
 from .. import BSpline, Bezier, Curve, Hermite, PiecewiseSlerp
 from ..keyframes import Keyframes, KeyframeError, read_keyframes
 from . import CliError
+from ._args import MAX_SAMPLES, integer, number_list, positive_float
+from ._locate import locate
+from ._output import atomic_output, check_finite, check_folder
 
 __all__ = ["register", "build_curve", "sample_times", "run"]
 
@@ -40,7 +44,9 @@ How the rows are used by --curve:
 Output CSV columns: t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az (quaternion scalar-last; angular velocity
 rad/s and acceleration rad/s^2, body frame unless --rate-frame world). Without --out the CSV
 goes to standard output. A malformed file gives one line FILE:LINE:COL: message on stderr and
-exit status 2.
+exit status 2 (as does any invalid option); an internal error exit status 1. Numbers are plain
+decimals (no 1_5, nan, inf). At most 1000000 samples (--samples, or what --dt gives). Output
+files are written whole or not at all.
 """
 
 EXAMPLES = """\
@@ -67,45 +73,35 @@ def register(subparsers: Any) -> None:
     )
     p.add_argument("file", metavar="FILE", help="keyframe file, .csv or .json")
     p.add_argument("--curve", choices=CURVES, default="bspline", help="curve kind (default: bspline)")
-    p.add_argument("--order", type=int, default=4, help="B-spline order k = degree + 1, 2..16 (default: 4)")
-    p.add_argument("--knots", metavar="K0,K1,...",
+    p.add_argument("--order", type=integer(), default=4, help="B-spline order k = degree + 1, 2..16 (default: 4)")
+    p.add_argument("--knots", metavar="K0,K1,...", type=number_list,
                    help="B-spline knots, comma-separated, len(rows) + order non-decreasing values")
     p.add_argument("--form", choices=("local", "global"), default="local",
                    help="construction form: local (q0·Πexp, default) or global (Πexp·q0)")
     p.add_argument("--frame", dest="old_frame", metavar="FORM", help=argparse.SUPPRESS)  # refused in run()
-    p.add_argument("--revolutions", type=int, default=0, help="Hermite: extra whole turns (default: 0)")
+    p.add_argument("--revolutions", type=integer(), default=0, help="Hermite: extra whole turns (default: 0)")
     g = p.add_mutually_exclusive_group()
-    g.add_argument("--samples", type=int, metavar="N", help="N evenly spaced samples over the domain (default: 200)")
-    g.add_argument("--dt", type=float, help="sample every DT time units from the start (end included)")
+    g.add_argument("--samples", type=integer(1, MAX_SAMPLES), metavar="N",
+                   help=f"N evenly spaced samples over the domain, 1..{MAX_SAMPLES} (default: 200)")
+    g.add_argument("--dt", type=positive_float(),
+                   help=f"sample every DT > 0 time units from the start (end included; at most {MAX_SAMPLES} samples)")
     p.add_argument("--rate-frame", choices=("body", "world"), default="body",
                    help="frame of the written angular velocity/acceleration (default: body)")
     p.add_argument("--out", metavar="OUT.csv", help="write the samples here (default: standard output)")
     p.add_argument("--plot", metavar="OUT.png",
-                   help="draw R(q(t))·axis on the unit sphere with |Ω| and |Ω̇| below (matplotlib)")
+                   help="draw R(q(t))·axis on the unit sphere with |Ω| and |Ω̇| below (matplotlib; "
+                        "the suffix picks the format: .png, .pdf, .svg, ...)")
     p.add_argument("--axis", choices=("x", "y", "z"), default="x", help="body axis drawn by --plot (default: x)")
     p.set_defaults(func=run)
 
 
-_INDEXED = re.compile(r"\b(rotations|times)\[(\d+)\]")
-
-
-def _curve_error(kf: Keyframes, e: ValueError, column: str) -> CliError:
-    """A core/Python ValueError naming ``rotations[i]`` or ``times[i]`` → the file position of row i."""
+def _curve_error(kf: Keyframes, e: ValueError) -> CliError:
+    """A library ValueError → an error about an option, or about the file position it names."""
     msg = str(e)
     for option in ("knots", "order", "revolutions"):
         if msg.startswith(option):  # about an option, not the file
             return CliError(f"quatcurve eval: --{option}: {msg}")
-    m = _INDEXED.search(msg)
-    row = int(m.group(2)) if m else len(kf) - 1
-    col = "t" if m and m.group(1) == "times" else column
-    return CliError(str(kf.error(row, col, msg)))
-
-
-def _knots(text: str) -> np.ndarray:
-    try:
-        return np.array([float(x) for x in text.split(",") if x.strip()])
-    except ValueError:
-        raise CliError(f"quatcurve eval: --knots: not a comma-separated list of numbers: {text!r}") from None
+    return CliError(str(locate(kf, msg)))
 
 
 def build_curve(kf: Keyframes, args: argparse.Namespace) -> Curve:
@@ -117,14 +113,13 @@ def build_curve(kf: Keyframes, args: argparse.Namespace) -> Curve:
     >>> build_curve(kf, ns).domain
     (0.0, 2.0)
     """
-    rot_col = "qx" if "qx" in kf.positions[0] else "rx"
     q, t = kf.quats, kf.t
     if len(t) < 2:
         raise CliError(str(kf.error(len(t) - 1, "t", f"need at least 2 rows, got {len(t)}")))
     try:
         if args.curve == "bspline":
             if args.knots is not None:
-                return BSpline(q, order=args.order, knots=_knots(args.knots), form=args.form)
+                return BSpline(q, order=args.order, knots=np.array(args.knots, dtype=float), form=args.form)
             dt = t[1] - t[0]
             if not dt > 0:
                 raise kf.error(1, "t", "times must be strictly increasing for a uniform B-spline")
@@ -145,12 +140,12 @@ def build_curve(kf: Keyframes, args: argparse.Namespace) -> Curve:
     except KeyframeError as e:
         raise CliError(str(e)) from None
     except ValueError as e:
-        raise _curve_error(kf, e, rot_col) from None
+        raise _curve_error(kf, e) from None
 
 
 def sample_times(domain: tuple, samples: Optional[int], dt: Optional[float]) -> np.ndarray:
     """``samples`` evenly spaced times over ``domain``, or every ``dt`` from the start (end
-    included).
+    included); at most ``MAX_SAMPLES`` either way.
 
     >>> sample_times((0.0, 1.0), None, 0.4)
     array([0. , 0.4, 0.8, 1. ])
@@ -159,33 +154,48 @@ def sample_times(domain: tuple, samples: Optional[int], dt: Optional[float]) -> 
     if dt is not None:
         if not (np.isfinite(dt) and dt > 0):
             raise CliError(f"quatcurve eval: --dt must be positive, got {dt}")
-        n = int(np.floor((b - a) / dt + 1e-9)) + 1
-        if n > 50_000_000:
-            raise CliError(f"quatcurve eval: --dt {dt} gives {n} samples, more than 50,000,000")
+        with np.errstate(all="ignore"):
+            steps = (b - a) / dt
+        if not steps < MAX_SAMPLES:  # also inf and NaN
+            raise CliError(f"quatcurve eval: --dt {dt:g} gives more than {MAX_SAMPLES} samples over "
+                           f"[{a:g}, {b:g}]; pass a larger --dt")
+        n = int(np.floor(steps + 1e-9)) + 1
         t = a + dt * np.arange(n)
         return t if np.isclose(t[-1], b) else np.append(t, b)
     n = 200 if samples is None else samples
-    if n < 1:
-        raise CliError(f"quatcurve eval: --samples must be at least 1, got {n}")
+    if not 1 <= n <= MAX_SAMPLES:
+        raise CliError(f"quatcurve eval: --samples must be 1..{MAX_SAMPLES}, got {n}")
     return np.linspace(a, b, n)
 
 
+HEADER = "t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az"
+
+
 def write_csv(path: Optional[str], t: np.ndarray, q: np.ndarray, w: np.ndarray, a: np.ndarray) -> None:
-    """Writes the sample table (header t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az) to ``path`` or stdout.
+    """Writes the sample table (header t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az) to ``path`` or stdout;
+    refuses non-finite rows before writing anything (``RuntimeError``: an internal error).
 
     >>> write_csv(None, np.array([0.0]), np.array([[0, 0, 0, 1.0]]), np.zeros((1, 3)), np.ones((1, 3)))
     t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az
     0,0,0,0,1,0,0,0,1,1,1
     """
     table = np.column_stack([t, q, w, a])
-    header = "t,qx,qy,qz,qw,wx,wy,wz,ax,ay,az"
-    if path is None:
-        np.savetxt(sys.stdout, table, delimiter=",", header=header, comments="", fmt="%.15g")
-        return
+    check_finite("quatcurve eval: the sampled curve", table)
+    np.savetxt(sys.stdout if path is None else path, table, delimiter=",", header=HEADER, comments="", fmt="%.15g")
+
+
+def _check_plot_format(path: str) -> None:
+    """``--plot``'s suffix must name a format matplotlib writes (checked before any work)."""
     try:
-        np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.15g")
-    except OSError as e:
-        raise CliError(f"{path}: cannot write: {e.strerror or e}") from None
+        from matplotlib.backend_bases import FigureCanvasBase
+    except ImportError:
+        raise CliError("quatcurve eval: --plot needs matplotlib (pip install 'quatcurve[plot]')") from None
+    formats = sorted(FigureCanvasBase.get_supported_filetypes())
+    ext = os.path.splitext(path)[1].lower().lstrip(".")
+    if ext not in formats:
+        got = f"'.{ext}'" if ext else "no suffix"
+        raise CliError(f"quatcurve eval: --plot {path}: unknown image format ({got}); "
+                       f"use one of {', '.join('.' + f for f in formats)}")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -201,6 +211,11 @@ def run(args: argparse.Namespace) -> int:
     if getattr(args, "old_frame", None) is not None:
         raise CliError("quatcurve eval: --frame is not an option: the construction form is --form local|global, "
                        "the frame of the written rates --rate-frame body|world")
+    if args.plot:
+        _check_plot_format(args.plot)
+        check_folder(args.plot, "--plot")
+    if args.out:
+        check_folder(args.out, "--out")
     try:
         kf = read_keyframes(args.file)
     except KeyframeError as e:
@@ -208,17 +223,20 @@ def run(args: argparse.Namespace) -> int:
     curve = build_curve(kf, args)
     t = sample_times(curve.domain, args.samples, args.dt)
     k = curve.kinematics(t, order=2, frame=args.rate_frame)
-    write_csv(args.out, t, k.q, k.omega, k.alpha)
-    written: List[str] = [args.out] if args.out else []
-    if args.plot:
-        from ..plot import plot_curve
+    written: List[str] = []
+    with contextlib.ExitStack() as outputs:  # every file renamed into place only when all are written
+        if args.plot:
+            from ..plot import plot_curve
 
-        title = f"{args.curve} ({args.form} form) from {args.file}"
-        try:
-            plot_curve(curve, args.plot, t=t, controls=kf.quats, axis=args.axis, title=title)
-        except OSError as e:
-            raise CliError(f"{args.plot}: cannot write: {e.strerror or e}") from None
-        written.append(args.plot)
+            title = f"{args.curve} ({args.form} form) from {args.file}"
+            tmp = outputs.enter_context(atomic_output(args.plot, "--plot"))
+            plot_curve(curve, tmp, t=t, controls=kf.quats, axis=args.axis, title=title)
+            written.append(args.plot)
+        if args.out:
+            write_csv(outputs.enter_context(atomic_output(args.out)), t, k.q, k.omega, k.alpha)
+            written.insert(0, args.out)
+        else:
+            write_csv(None, t, k.q, k.omega, k.alpha)
     if written:
         print(f"quatcurve eval: {len(t)} samples of {args.curve}; wrote {', '.join(written)}",
               file=sys.stderr)

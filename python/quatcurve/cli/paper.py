@@ -7,6 +7,7 @@ import os
 import time
 
 from . import CliError
+from ._args import MAX_TRIALS, integer
 
 
 def register(sub: "argparse._SubParsersAction") -> None:
@@ -22,10 +23,11 @@ def register(sub: "argparse._SubParsersAction") -> None:
         ),
     )
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created if missing)")
-    p.add_argument("--trials", type=int, default=None, metavar="N",
-                   help="random trials per step size in the torque experiment (default 40; 5 with --quick)")
+    p.add_argument("--trials", type=integer(1, MAX_TRIALS), default=None, metavar="N",
+                   help=f"random trials per step size in the torque experiment, 1..{MAX_TRIALS} "
+                        "(default 40; 5 with --quick)")
     p.add_argument("--quick", action="store_true", help="small fast setting (two step sizes, few trials)")
-    p.add_argument("--seed", type=int, default=1995, help="base random seed (default 1995)")
+    p.add_argument("--seed", type=integer(0, 2**63 - 1), default=1995, help="base random seed, >= 0 (default 1995)")
     p.set_defaults(func=run)
 
 
