@@ -119,8 +119,9 @@ class Keyframes:
         return KeyframeError(*self.where(row, column), message)
 
 
-def _number(path: str, pos: Position, name: str, value: Any) -> float:
-    """``value`` (a CSV field or a JSON value) as a finite float; errors name ``name``."""
+def _number(path: str, pos: Position, name: str, value: Any, raw: Optional[str] = None) -> float:
+    """``value`` (a CSV field or a JSON value, ``raw`` its JSON text) as a finite float; errors
+    name ``name``."""
     if isinstance(value, float):
         x = value
     elif isinstance(value, str) and DECIMAL.fullmatch(value):
@@ -130,7 +131,7 @@ def _number(path: str, pos: Position, name: str, value: Any) -> float:
             raise KeyframeError(path, *pos, f"{name} is not finite: {value!r}")
         raise KeyframeError(path, *pos, f"{name} is not a number: {value[:40]!r}")
     else:  # bool, None, list, dict (JSON ints arrive as floats)
-        shown = json.dumps(value)
+        shown = json.dumps(value) if raw is None else raw
         shown = shown if len(shown) <= 40 else shown[:37] + "..."
         raise KeyframeError(path, *pos, f"{name} must be a number, got {shown}")
     if not np.isfinite(x):
@@ -267,10 +268,11 @@ def _too_deep(text: str) -> int:
     return -1
 
 
-def _members(text: str, i: int, path: str, lines: _Lines, name: str) -> Tuple[Dict[str, Tuple[Any, int]], int]:
+def _members(text: str, i: int, path: str, lines: _Lines, name: str) -> Tuple[Dict[str, Tuple[Any, int, int]], int]:
     """The members of the JSON object at ``text[i] == '{'`` (already known to be valid JSON):
-    ``{key: (value, index of the value)}`` and the index after ``}``; duplicate keys are errors."""
-    out: Dict[str, Tuple[Any, int]] = {}
+    ``{key: (value, start, end of the value's text)}`` and the index after ``}``; duplicate keys
+    are errors."""
+    out: Dict[str, Tuple[Any, int, int]] = {}
     i = _WS.match(text, i + 1).end()
     if text[i] == "}":
         return out, i + 1
@@ -282,7 +284,7 @@ def _members(text: str, i: int, path: str, lines: _Lines, name: str) -> Tuple[Di
         value, end = _DECODER.raw_decode(text, i)
         if key in out:
             raise KeyframeError(path, *lines(key_at), f"{name}: duplicate key {key!r}")
-        out[key] = (value, i)
+        out[key] = (value, i, end)
         i = _WS.match(text, end).end()
         if text[i] == "}":
             return out, i + 1
@@ -327,7 +329,8 @@ def _parse_json(text: str, path: str) -> Keyframes:
         if missing:
             raise KeyframeError(path, *at, f"{name}: missing key {missing[0]!r}")
         where = {c: lines(members[c][1]) for c in cols}
-        rows.append({c: _number(path, where[c], f"{name}.{c}", members[c][0]) for c in cols})
+        rows.append({c: _number(path, where[c], f"{name}.{c}", members[c][0], text[members[c][1]:members[c][2]])
+                     for c in cols})
         positions.append(where)
         k += 1
         i = _WS.match(text, i).end()

@@ -26,6 +26,7 @@ import os
 import pkgutil
 import sys
 import traceback
+import warnings
 from typing import List, NoReturn, Optional
 
 from .. import __version__
@@ -109,24 +110,29 @@ def main(argv: Optional[List[str]] = None) -> int:
         return e.code if isinstance(e.code, int) else 2
     prog = f"quatcurve {args.command}"
     debug = getattr(args, "debug", False)
+    error: Optional[BaseException] = None
     try:
-        status = int(args.func(args) or 0)
+        with warnings.catch_warnings():
+            if not debug:  # numpy's RuntimeWarnings etc. would add lines; the outcome is checked anyway
+                warnings.simplefilter("ignore")
+            status = int(args.func(args) or 0)
         sys.stdout.flush()  # a closed pipe shows here, inside the try
         return status
     except BrokenPipeError:
         _quiet_stdout()
         return 1
-    except KeyboardInterrupt:
-        message, status = "interrupted", 130
+    except KeyboardInterrupt as e:
+        error, message, status = e, "interrupted", 130
     except CliError as e:
-        message, status = str(e) or "error", 2
+        error, message, status = e, str(e) or "error", 2
     except MemoryError as e:
-        message, status = f"{prog}: out of memory{': ' + str(e) if str(e) else ''}", 1
+        error, message, status = e, f"{prog}: out of memory{': ' + str(e) if str(e) else ''}", 1
     except Exception as e:  # the boundary: nothing escapes as a traceback
-        message, status = (f"{prog}: internal error ({type(e).__name__}: {e}); this is a bug in quatcurve, "
-                           f"please report it with the command line and the output of 'quatcurve --debug ...'"), 1
+        error, status = e, 1
+        message = (f"{prog}: internal error ({type(e).__name__}: {e}); this is a bug in quatcurve, "
+                   f"please report it with the command line and the output of 'quatcurve --debug ...'")
     if debug:
-        traceback.print_exc()
+        traceback.print_exception(type(error), error, error.__traceback__)
     lines = message.splitlines()
     print(lines[0] if lines else "error", file=sys.stderr)
     return status

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import struct
 import sys
 from pathlib import Path
 from typing import Any, List, Tuple
@@ -84,7 +85,7 @@ def _read(path: str) -> Tuple[np.ndarray, np.ndarray, np.ndarray, Any]:
     if path.lower().endswith((".glb", ".gltf")):
         try:
             k = read_gltf_animation(path)
-        except (OSError, ValueError, KeyError, IndexError, TypeError) as e:
+        except (OSError, ValueError, KeyError, IndexError, TypeError, struct.error) as e:
             raise CliError(f"{path}: cannot read a glTF animation: {e}") from None
         return k.times, k.positions, k.quats, None
     try:
@@ -135,7 +136,7 @@ def _mesh(path: str) -> Tuple[np.ndarray, np.ndarray]:
 
     try:
         return read_mesh(path)
-    except (OSError, ValueError, KeyError, IndexError, TypeError) as e:
+    except (OSError, ValueError, KeyError, IndexError, TypeError, struct.error) as e:
         raise CliError(f"{path}: cannot read a mesh: {e}") from None
 
 
@@ -148,7 +149,7 @@ def _write_gltf(out: str, motion: Any, fps: float, mesh: Tuple[np.ndarray, np.nd
         raise CliError(f"quatcurve animate: --fps {fps:g} over [{a:g}, {b:g}] gives more than {MAX_SAMPLES} "
                        "samples; pass a smaller --fps")
     k = write_gltf_animation(out, motion, fps=fps, mesh=mesh)
-    check_finite("quatcurve animate: the sampled motion", k.times, k.positions, k.quats)
+    check_finite("the sampled motion", k.times, k.positions, k.quats)
     if len(k.times) > MAX_SAMPLES:
         raise CliError(f"quatcurve animate: the motion turns too fast for {MAX_SAMPLES} glTF samples "
                        "(at most 20 degrees between samples)")
@@ -160,7 +161,7 @@ def _write_gif(out: str, motion: Any, frames: int, mesh: Tuple[np.ndarray, np.nd
 
     a, b = motion.domain
     p, r = motion.pose(np.linspace(a, b, frames))
-    check_finite("quatcurve animate: the sampled motion", p, r.as_quat())
+    check_finite("the sampled motion", p, r.as_quat())
     write_gif(out, motion, mesh[0], mesh[1], frames=frames)
     return frames
 

@@ -180,7 +180,7 @@ def write_csv(path: Optional[str], t: np.ndarray, q: np.ndarray, w: np.ndarray, 
     0,0,0,0,1,0,0,0,1,1,1
     """
     table = np.column_stack([t, q, w, a])
-    check_finite("quatcurve eval: the sampled curve", table)
+    check_finite("the sampled curve", table)
     np.savetxt(sys.stdout if path is None else path, table, delimiter=",", header=HEADER, comments="", fmt="%.15g")
 
 
@@ -221,6 +221,9 @@ def run(args: argparse.Namespace) -> int:
     except KeyframeError as e:
         raise CliError(str(e)) from None
     curve = build_curve(kf, args)
+    a, b = curve.domain
+    if not np.isfinite(b - a):
+        raise CliError(str(kf.error(len(kf) - 1, "t", f"the time span {b:g} - ({a:g}) overflows")))
     t = sample_times(curve.domain, args.samples, args.dt)
     k = curve.kinematics(t, order=2, frame=args.rate_frame)
     written: List[str] = []
