@@ -339,7 +339,7 @@ def test_json_positions_name_the_key_path():
     text = '{"keyframes": [\n  {"t": 0, "rx": 0, "ry": 0, "rz": 0},\n  {"t": 1, "rx": 0, "ry": [1], "rz": 0}]}'
     with pytest.raises(KeyframeError, match=r"^k.json:3:27: keyframes\[1\].ry must be a number, got \[1\]"):
         parse_keyframes(text, "k.json")
-    with pytest.raises(KeyframeError, match=r"^k.json:1:15: the top-level object: duplicate key 'keyframes'"):
+    with pytest.raises(KeyframeError, match=r"^k.json:1:19: the top-level object: duplicate key 'keyframes'"):
         parse_keyframes('{"keyframes": [], "keyframes": []}', "k.json")
     with pytest.raises(KeyframeError, match=r"^k.json:1:15: keyframes must be a JSON list"):
         parse_keyframes('{"keyframes": 5}', "k.json")
