@@ -70,6 +70,7 @@ FLAG_CASES = [
     (["eval", KEYS, "--curve", "bogus"], r"argument --curve: invalid choice"),
     (["eval", KEYS, "--samples", "3", "--dt", "0.1"], r"argument --dt: not allowed with argument --samples"),
     (["eval"], r"the following arguments are required: FILE"),
+    (["eval", KEYS, "--out", ""], r"^--out: empty path"),
     (["animate", POSES, "--out", "o.gif", "--frames", "10000000"], r"argument --frames: must be at most 1000"),
     (["animate", POSES, "--out", "o.gif", "--frames", "1"], r"argument --frames: must be at least 2"),
     (["animate", POSES, "--out", "o.glb", "--fps", "nan"], r"argument --fps: must be finite"),
@@ -295,24 +296,30 @@ def test_closed_stdout_exits_quietly():
 
 
 def test_processes_without_traceback(tmp_path):
+    """One process (scipy's import is slow) runs main() for several cases with stdout on a full
+    disk; then the console script itself on deep JSON."""
     deep = tmp_path / "deep.json"
     deep.write_text("[" * 100_000 + "]" * 100_000)
     h = tmp_path / "h.csv"
     h.write_text(HERMITE_HUGE)
+    codes = tmp_path / "codes.txt"
     script = (
-        "import sys\n"
         "from quatcurve.cli import main\n"
         "codes = []\n"
         f"codes.append(main(['eval', {str(deep)!r}]))\n"
         f"codes.append(main(['eval', {KEYS!r}, '--samples', '1' + '0' * 30]))\n"
         f"codes.append(main(['eval', {str(h)!r}, '--curve', 'hermite']))\n"
-        "print(codes)\n"
+        f"codes.append(main(['eval', {KEYS!r}, '--samples', '3']))\n"
+        f"open({str(codes)!r}, 'w').write(repr(codes))\n"
     )
-    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    with open("/dev/full", "w") as full:
+        r = subprocess.run([sys.executable, "-c", script], stdout=full, stderr=subprocess.PIPE, text=True)
     assert r.returncode == 0, r.stderr
-    codes = eval(r.stdout.splitlines()[-1])
-    assert codes[:2] == [2, 2] and codes[2] in (1, 2)
-    assert "Traceback" not in r.stderr and len(r.stderr.splitlines()) == 3, r.stderr
+    got = eval(codes.read_text())
+    assert got[:2] == [2, 2] and got[2] in (1, 2) and got[3] == 2
+    err = r.stderr.splitlines()
+    assert "Traceback" not in r.stderr and len(err) == 4, r.stderr
+    assert err[3] == "quatcurve eval: standard output: cannot write: No space left on device"
     r = subprocess.run(command() + ["eval", str(deep)], capture_output=True, text=True)
     assert r.returncode == 2 and r.stderr.startswith(f"{deep}:1:65: JSON nested too deeply") and r.stderr.count("\n") == 1
 

@@ -116,7 +116,12 @@ def main(argv: Optional[List[str]] = None) -> int:
             if not debug:  # numpy's RuntimeWarnings etc. would add lines; the outcome is checked anyway
                 warnings.simplefilter("ignore")
             status = int(args.func(args) or 0)
-        sys.stdout.flush()  # a closed pipe shows here, inside the try
+        try:
+            sys.stdout.flush()  # a closed pipe shows here, inside the try
+        except BrokenPipeError:
+            raise
+        except OSError as e:  # a full disk
+            raise CliError(f"{prog}: standard output: cannot write: {e.strerror or e}") from None
         return status
     except BrokenPipeError:
         _quiet_stdout()

@@ -42,6 +42,8 @@ def check_folder(path: str, flag: str = "--out") -> None:
     ...
     quatcurve.cli.CliError: --out /nonexistent/o.csv: no such folder: /nonexistent
     """
+    if not path:
+        raise CliError(f"{flag}: empty path")
     folder = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(folder):
         raise CliError(f"{flag} {path}: no such folder: {folder}")

@@ -181,7 +181,15 @@ def write_csv(path: Optional[str], t: np.ndarray, q: np.ndarray, w: np.ndarray, 
     """
     table = np.column_stack([t, q, w, a])
     check_finite("the sampled curve", table)
-    np.savetxt(sys.stdout if path is None else path, table, delimiter=",", header=HEADER, comments="", fmt="%.15g")
+    if path is not None:  # atomic_output reports errors with the real name
+        np.savetxt(path, table, delimiter=",", header=HEADER, comments="", fmt="%.15g")
+        return
+    try:
+        np.savetxt(sys.stdout, table, delimiter=",", header=HEADER, comments="", fmt="%.15g")
+    except BrokenPipeError:
+        raise
+    except OSError as e:  # a full disk
+        raise CliError(f"quatcurve eval: standard output: cannot write: {e.strerror or e}") from None
 
 
 def _check_plot_format(path: str) -> None:
@@ -211,10 +219,10 @@ def run(args: argparse.Namespace) -> int:
     if getattr(args, "old_frame", None) is not None:
         raise CliError("quatcurve eval: --frame is not an option: the construction form is --form local|global, "
                        "the frame of the written rates --rate-frame body|world")
-    if args.plot:
-        _check_plot_format(args.plot)
+    if args.plot is not None:
         check_folder(args.plot, "--plot")
-    if args.out:
+        _check_plot_format(args.plot)
+    if args.out is not None:
         check_folder(args.out, "--out")
     try:
         kf = read_keyframes(args.file)
