@@ -119,7 +119,7 @@ FILE_CASES = [
     ("dupcol.csv", "t,rx,ry,rz,t\n0,0,0,0,0\n", ["eval"], r":1:12: duplicate column 't'"),
     ("partial.csv", "t,rx,ry,rz,wx,wy\n0,0,0,0,0,0\n", ["eval"], r":1:1: incomplete columns wx,wy,wz: missing 'wz'"),
     ("utf8.csv", b"t,rx,ry,rz\n0,0,0,0\n1,0,\xff,0\n", ["eval"], r":3:5: not UTF-8 text: byte 0xff"),
-    ("bigrot.csv", "t,rx,ry,rz\n0,1e200,1e200,1e200\n1,0,0,0\n", ["eval"], r":2:3: rotation vector rx,ry,rz is too large"),
+    ("bigrot.csv", "t,rx,ry,rz\n0,1e200,1e200,1e200\n1,0,0,0\n", ["eval"], r":2:3: rotation vector rx,ry,rz is too large to convert"),
     ("span.csv", "t,rx,ry,rz\n-1e308,0,0,0\n1e308,0,0,1\n", ["eval", "--curve", "slerp"], r":3:1: the time span .* overflows"),
     ("one.csv", "t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,1\n", ["animate", "--out", "o.glb"], r":2:1: times has 1 elements"),
     ("dup.csv", "t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,1\n0,0,0,0,0,0,0,1\n1,0,0,0,0,0,0,1\n",

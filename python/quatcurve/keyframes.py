@@ -176,7 +176,7 @@ def _unit_quats(path: str, rows: List[Dict[str, float]], positions: List[Dict[st
         quats = Rotation.from_rotvec(rotvec).as_quat() if len(rotvec) else np.zeros((0, 4))
     bad = np.nonzero(~np.isfinite(quats).all(axis=1))[0]
     if bad.size:
-        raise KeyframeError(path, *positions[int(bad[0])]["rx"], "rotation vector rx,ry,rz is too large (its norm overflows)")
+        raise KeyframeError(path, *positions[int(bad[0])]["rx"], "rotation vector rx,ry,rz is too large to convert to a quaternion")
     return quats
 
 

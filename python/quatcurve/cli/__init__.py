@@ -141,7 +141,3 @@ def main(argv: Optional[List[str]] = None) -> int:
     lines = message.splitlines()
     print(lines[0] if lines else "error", file=sys.stderr)
     return status
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
