@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import bisect
 import json
+import math
 import os
 import re
 import stat
@@ -43,8 +44,9 @@ GROUPS = (QUAT_COLUMNS, ROTVEC_COLUMNS, OMEGA_COLUMNS, XYZ_COLUMNS)
 
 #: A plain decimal number: sign, digits with an optional point, optional exponent.
 DECIMAL = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
-#: Keyframe files larger than this (bytes) are refused before they are read into memory.
-MAX_FILE_BYTES = 64 * 2**20
+#: Keyframe files larger than this (bytes) are refused before they are read into memory (16 MiB
+#: is about 600,000 short rows; reading costs about 1.4 kB of Python objects per row at peak).
+MAX_FILE_BYTES = 16 * 2**20
 #: JSON nesting too deep for the json module is reported at the first bracket this deep (a
 #: keyframe file needs 3 levels: object, list, objects; anything nested in a value is an error).
 MAX_JSON_DEPTH = 64
@@ -134,7 +136,7 @@ def _number(path: str, pos: Position, name: str, value: Any, raw: Optional[str] 
         shown = json.dumps(value) if raw is None else raw
         shown = shown if len(shown) <= 40 else shown[:37] + "..."
         raise KeyframeError(path, *pos, f"{name} must be a number, got {shown}")
-    if not np.isfinite(x):
+    if not math.isfinite(x):
         raise KeyframeError(path, *pos, f"{name} is not finite: {value!r} (out of the float range or NaN)")
     return x
 
@@ -205,11 +207,11 @@ def _parse_csv(text: str, path: str) -> Keyframes:
             line = line[:-1]
         if not line.strip() or line.lstrip().startswith("#"):
             continue
-        fields, starts, pos = [], [], 0
-        for part in line.split(","):
-            lead = len(part) - len(part.lstrip())
-            fields.append(part.strip())
-            starts.append(pos + lead + 1)
+        parts = line.split(",")
+        fields = [p.strip() for p in parts]
+        starts, pos = [], 1
+        for part in parts:  # 1-based column of each field's first non-blank character
+            starts.append(pos + len(part) - len(part.lstrip()))
             pos += len(part) + 1
         if names is None:
             names, header = fields, (lineno, 1)
@@ -221,17 +223,14 @@ def _parse_csv(text: str, path: str) -> Keyframes:
                     raise KeyframeError(path, lineno, c, f"duplicate column {f!r} in the header")
                 seen.add(f)
             cols = _columns(path, header, names)
+            used = [(j, name) for j, name in enumerate(names) if name in cols]
             continue
         if len(fields) != len(names):
             col = starts[len(names)] if len(fields) > len(names) else len(line) + 1
             raise KeyframeError(path, lineno, col,
                                 f"expected {len(names)} fields ({','.join(names)}), got {len(fields)}")
-        row, where = {}, {}
-        for name, f, c in zip(names, fields, starts):
-            if name in cols:
-                row[name] = _number(path, (lineno, c), name, f)
-                where[name] = (lineno, c)
-        rows.append(row)
+        where = {name: (lineno, starts[j]) for j, name in used}
+        rows.append({name: _number(path, where[name], name, fields[j]) for j, name in used})
         positions.append(where)
     if names is None:
         raise KeyframeError(path, 1, 1, "empty file: expected a header line such as t,qx,qy,qz,qw")
