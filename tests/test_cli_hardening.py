@@ -133,6 +133,10 @@ FILE_CASES = [
     ("nopos.csv", "t,qx,qy,qz,qw\n0,0,0,0,1\n1,0,0,0,1\n", ["animate", "--out", "o.glb"], r":2:1: missing position columns"),
     ("bspline.csv", "t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,1\n1,0,0,0,0,0,0,1\n3,0,0,0,0,0,0,1\n",
      ["animate", "--out", "o.glb", "--curve", "bspline"], r":4:1: times must be uniformly spaced"),
+    ("m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", ["animate", "--out", "o.glb", "--mesh", "m.obj"],
+     r"^m\.obj: face 0 refers to a vertex that does not exist \(3 vertices\)"),
+    ("m.obj", "v nan 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", ["animate", "--out", "o.glb", "--mesh", "m.obj"],
+     r"^m\.obj: vertex 0 is not finite"),
     ("garbage.glb", b"glTF\x02\x00\x00\x00\xff\xff\x00\x00", ["animate", "--out", "o.glb"], r"garbage\.glb: cannot read a glTF animation"),
     ("noanim.gltf", '{"asset": {"version": "2.0"}}', ["animate", "--out", "o.glb"], r"noanim\.gltf: cannot read a glTF animation"),
 ]
@@ -142,7 +146,7 @@ FILE_CASES = [
 def test_damaged_files_name_the_position_status_2(tmp_path, capfd, monkeypatch, name, content, cmd, pattern):
     monkeypatch.chdir(tmp_path)
     (tmp_path / name).write_bytes(content if isinstance(content, bytes) else content.encode())
-    status, err, out = cli(capfd, cmd[0], name, *cmd[1:])
+    status, err, out = cli(capfd, cmd[0], POSES if "--mesh" in cmd else name, *cmd[1:])
     assert status == 2
     line = one_line(err, pattern)
     if name.endswith((".csv", ".json")):

@@ -135,9 +135,17 @@ def _mesh(path: str) -> Tuple[np.ndarray, np.ndarray]:
     from ..export import read_mesh
 
     try:
-        return read_mesh(path)
+        verts, faces = read_mesh(path)
     except (OSError, ValueError, KeyError, IndexError, TypeError, struct.error) as e:
         raise CliError(f"{path}: cannot read a mesh: {e}") from None
+    verts, faces = np.asarray(verts, dtype=float), np.asarray(faces)
+    bad_v = np.nonzero(~np.isfinite(verts).all(axis=1))[0] if verts.ndim == 2 else [0]
+    if len(bad_v):
+        raise CliError(f"{path}: vertex {int(bad_v[0])} is not finite")
+    bad_f = np.nonzero(((faces < 0) | (faces >= len(verts))).any(axis=1))[0] if faces.ndim == 2 else [0]
+    if len(bad_f):
+        raise CliError(f"{path}: face {int(bad_f[0])} refers to a vertex that does not exist ({len(verts)} vertices)")
+    return verts, faces
 
 
 def _write_gltf(out: str, motion: Any, fps: float, mesh: Tuple[np.ndarray, np.ndarray]) -> int:
