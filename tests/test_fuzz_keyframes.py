@@ -11,10 +11,12 @@ Bounded by default (about 10 s in all here); ``QUATCURVE_FUZZ=long`` runs 20 tim
 examples, randomised. The settings are local to this file (not a profile in conftest.py).
 """
 
+import atexit
 import contextlib
 import io
 import os
 import re
+import shutil
 import tempfile
 from pathlib import Path
 from unittest import mock
@@ -37,7 +39,8 @@ def fuzz_settings(default):
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 
-WORK = Path(tempfile.mkdtemp(prefix="quatcurve-fuzz-"))
+WORK = Path(tempfile.mkdtemp(prefix="quatcurve-fuzz-"))  # hypothesis examples cannot take tmp_path
+atexit.register(shutil.rmtree, WORK, ignore_errors=True)
 
 VALID = {
     "quat.csv": "# comment\nt,qx,qy,qz,qw\n0,0,0,0,1\n0.5,0.1,0.2,0.3,0.9\n1,-0.5,0.5,0.5,0.5\n1.5,0,0,1,0\n",
