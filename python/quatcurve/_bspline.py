@@ -9,7 +9,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_count, as_keyframes, as_points, as_quats, as_times, as_vec3
+from ._convert import _numeric, as_count, as_flag, as_keyframes, as_points, as_quats, as_real, as_times, as_vec3
 from ._curve import Curve, _form_not_frame, _options
 
 __all__ = ["BSpline", "PiecewiseSlerp", "FitReport"]
@@ -35,11 +35,36 @@ def _end(cond: Any, name: str) -> Tuple[str, list]:
         if cond not in ("natural", "periodic"):
             raise ValueError(f"{name} must be 'natural', 'periodic', ('clamped', omega) or omega, got {cond!r}")
         return cond, [0.0, 0.0, 0.0]
-    if isinstance(cond, tuple) and len(cond) == 2 and isinstance(cond[0], str):
-        if cond[0] != "clamped":
-            raise ValueError(f"{name}: unknown end condition {cond[0]!r}")
+    if isinstance(cond, (tuple, list)) and cond and isinstance(cond[0], str):
+        if cond[0] != "clamped" or len(cond) != 2:
+            raise ValueError(f"{name} must be 'natural', 'periodic', ('clamped', omega) or omega, got {cond!r:.60}")
         cond = cond[1]
     return "clamped", [float(x) for x in as_vec3(cond, name)]
+
+
+def _iterations(value: Any) -> int:
+    """``max_iterations``: a count of at least 1."""
+    n = as_count(value, "max_iterations")
+    if n < 1:
+        raise ValueError("max_iterations = 0 is out of range (must be >= 1)")
+    return n
+
+
+def _weights(weights: Any, n: int) -> np.ndarray:
+    """Sample weights: shape ``(n,)``, finite, non-negative, not all zero (``ValueError`` naming
+    ``weights[i]``)."""
+    w = _numeric(weights, "weights")
+    if w.shape != (n,):
+        raise ValueError(f"weights must have shape ({n},) (one per sample), got {w.shape}")
+    bad = ~np.isfinite(w)
+    if bad.any():
+        raise ValueError(f"weights[{int(np.argmax(bad))}] is not finite (NaN or infinity)")
+    if (w < 0).any():
+        i = int(np.argmax(w < 0))
+        raise ValueError(f"weights[{i}] = {float(w[i])!r} is negative")
+    if not (w > 0).any():
+        raise ValueError("weights are all zero: at least one sample must count")
+    return np.ascontiguousarray(w)
 
 
 def _wrap_bspline(native: Any, controls: np.ndarray, knots: np.ndarray, order: int, opts: dict) -> "BSpline":
@@ -91,9 +116,7 @@ class BSpline(Curve):
         order = as_count(order, "order")
         opts = _options(form, extrapolate, keep_signs)
         if knots is None:
-            t0f, dtf = float(t0), float(dt)
-            if not np.isfinite(t0f):  # the core reports it as dt
-                raise ValueError("t0 is not finite (NaN or infinity)")
+            t0f, dtf = as_real(t0, "t0"), as_real(dt, "dt")  # the core reports a bad t0 as dt
             native = _native.bspline_uniform(q, order, t0f, dtf, **opts)
             kwargs = {"order": order, "t0": t0f, "dt": dtf, **opts}
         else:
@@ -151,10 +174,11 @@ class BSpline(Curve):
         ek, ew = _end(end, "end")
         opts = _options(form, extrapolate, keep_signs)
         native, ctrl, knots, iters, err = _native.bspline_interpolate(
-            ts, q, order, sk, sw, ek, ew, as_count(max_iterations, "max_iterations"), float(tolerance), **opts
+            ts, q, order, sk, sw, ek, ew, _iterations(max_iterations), as_real(tolerance, "tolerance", 0.0, strict=True),
+            **opts
         )
         out = _wrap_bspline(native, ctrl, knots, order, {k: v for k, v in opts.items() if k != "keep_signs"})
-        return (out, (iters, err)) if return_info else out
+        return (out, (iters, err)) if as_flag(return_info, "return_info") else out
 
     @classmethod
     @_form_not_frame
@@ -199,13 +223,16 @@ class BSpline(Curve):
             raise ValueError("give exactly one of knots and num_control")
         kn = None if knots is None else as_times(knots, "knots")
         nc = 0 if num_control is None else as_count(num_control, "num_control")
-        w = None if weights is None else np.ascontiguousarray(weights, dtype=np.float64).reshape(-1)
+        w = None if weights is None else _weights(weights, len(ts))
         g = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
+        if isinstance(smoothing, str):
+            raise TypeError(f"smoothing must be a number >= 0, got {smoothing!r:.40} (no automatic choice yet)")
         opts = _options(form, extrapolate, False)
         o = as_count(order, "order")
         native, ctrl, k, stats = _native.bspline_fit(
-            ts, q, o, kn, nc, w, float(smoothing), g, float(gyro_weight), as_count(max_iterations, "max_iterations"),
-            float(tolerance), form=opts["form"], extrapolate=opts["extrapolate"],
+            ts, q, o, kn, nc, w, as_real(smoothing, "smoothing", 0.0), g, as_real(gyro_weight, "gyro_weight", 0.0),
+            _iterations(max_iterations), as_real(tolerance, "tolerance", 0.0, strict=True),
+            form=opts["form"], extrapolate=opts["extrapolate"],
         )
         curve = _wrap_bspline(native, ctrl, k, o, {"form": opts["form"], "extrapolate": opts["extrapolate"]})
         return curve, FitReport(*stats)

@@ -11,8 +11,10 @@ arrays are returned scalar-last ``(x, y, z, w)``, float64, C-contiguous.
 
 from __future__ import annotations
 
+import numbers
+import os
 import re
-from typing import Any, Tuple
+from typing import Any, Optional, Tuple
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -31,7 +33,11 @@ __all__ = [
     "as_count",
     "as_order",
     "as_choice",
+    "as_flag",
+    "as_real",
     "as_world",
+    "check_alloc",
+    "frozen",
     "reindex_t_error",
 ]
 
@@ -65,6 +71,7 @@ def as_quats(rotations: Any, name: str = "rotations", scalar_first: bool = False
     ...
     ValueError: rotations must have shape (n, 4) (quaternions), got (1, 3); for rotation vectors use Rotation.from_rotvec
     """
+    scalar_first = as_flag(scalar_first, "scalar_first")
     if isinstance(rotations, Rotation):
         arr = np.atleast_2d(rotations.as_quat())
         scalar_first = False
@@ -204,7 +211,8 @@ def as_eval_times(t: Any, allow_empty: bool = False) -> Tuple[np.ndarray, bool]:
     arr = _numeric(t, "t")
     if arr.size == 0 and not allow_empty:
         raise ValueError("t is empty")
-    return np.ascontiguousarray(arr), arr.ndim == 0
+    # np.ascontiguousarray would turn a 0-d array into shape (1,): keep 0-d times 0-d.
+    return np.require(arr, requirements="C"), arr.ndim == 0
 
 
 def as_int(value: Any, name: str) -> int:
@@ -228,6 +236,8 @@ def as_count(value: Any, name: str) -> int:
     value = as_int(value, name)
     if value < 0:
         raise ValueError(f"{name} = {value} is out of range (negative)")
+    if value > 2**63 - 1:  # the native functions take 64-bit counts
+        raise ValueError(f"{name} = {value} is out of range (too large)")
     return value
 
 
@@ -251,6 +261,100 @@ def as_choice(value: Any, name: str, choices: Tuple[str, ...]) -> str:
     if value not in choices:
         raise ValueError(f"{name} must be one of {choices}, got {value!r}")
     return value
+
+
+def as_flag(value: Any, name: str) -> bool:
+    """A boolean flag (``bool`` or ``numpy.bool_``); anything else, even ``'no'`` or ``1``, is a
+    ``TypeError`` naming the flag (``bool('no')`` would be true).
+
+    >>> as_flag(np.bool_(True), "scalar_first")
+    True
+    >>> as_flag("no", "scalar_first")
+    Traceback (most recent call last):
+    ...
+    TypeError: scalar_first must be True or False, got str 'no'
+    """
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise TypeError(f"{name} must be True or False, got {type(value).__name__} {value!r:.40}")
+
+
+def as_real(value: Any, name: str, low: Optional[float] = None, *, strict: bool = False,
+            high: Optional[float] = None) -> float:
+    """A finite real number (Python or numpy, or a 0-d numeric array) as ``float``, at least
+    ``low`` (greater than ``low`` when ``strict``) and at most ``high``; ``TypeError`` for a
+    non-number (a string, a bool, a complex), ``ValueError`` naming ``name`` for NaN, infinity or a
+    value out of range.
+
+    >>> as_real(np.float32(0.5), "tolerance", 0.0, strict=True)
+    0.5
+    >>> as_real(float("nan"), "tolerance")
+    Traceback (most recent call last):
+    ...
+    ValueError: tolerance is not finite (got nan)
+    """
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+        value = value[()]
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
+    try:
+        x = float(value)
+    except OverflowError:  # a Python int beyond the float range
+        raise ValueError(f"{name} = {value} is out of range (too large)") from None
+    if not np.isfinite(x):
+        raise ValueError(f"{name} is not finite (got {x})")
+    if low is not None and (x <= low if strict else x < low):
+        raise ValueError(f"{name} = {x!r} is out of range (must be {'>' if strict else '>='} {float(low)!r})")
+    if high is not None and x > high:
+        raise ValueError(f"{name} = {x!r} is out of range (must be <= {float(high)!r})")
+    return x
+
+
+def frozen(x: Any) -> Any:
+    """A private, read-only copy of every array in ``x`` (nested in tuples, lists and dicts): what
+    a curve keeps for pickling must not change when the user changes the array they passed."""
+    if isinstance(x, np.ndarray):
+        out = np.array(x, copy=True)
+        out.setflags(write=False)
+        return out
+    if isinstance(x, tuple):
+        return tuple(frozen(v) for v in x)
+    if isinstance(x, list):
+        return [frozen(v) for v in x]
+    if isinstance(x, dict):
+        return {k: frozen(v) for k, v in x.items()}
+    return x
+
+
+def _available_bytes() -> Optional[int]:
+    """The memory a new allocation can use without swapping: Linux's ``MemAvailable`` (free plus
+    reclaimable cache), else the free physical pages; ``None`` where neither is known."""
+    try:
+        with open("/proc/meminfo", "rb") as fh:
+            for line in fh:
+                if line.startswith(b"MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):  # not POSIX: no check
+        return None
+
+
+def check_alloc(nbytes: int, what: str) -> None:
+    """``MemoryError`` before allocating ``nbytes`` for ``what`` when that is more than the free
+    physical memory (an allocation the kernel would grant and then kill the process for touching).
+
+    >>> check_alloc(10**30, "t of shape (10**29,)")
+    Traceback (most recent call last):
+    ...
+    MemoryError: t of shape (10**29,) would need 1e+30 bytes, more than the free memory...
+    """
+    avail = _available_bytes()
+    if avail is not None and nbytes > avail:
+        raise MemoryError(f"{what} would need {float(nbytes):.3g} bytes, more than the free memory "
+                          f"({float(avail):.3g} bytes)")
 
 
 def as_world(frame: Any) -> bool:

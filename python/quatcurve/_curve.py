@@ -17,7 +17,8 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_eval_times, as_int, as_order, as_world, reindex_t_error
+from ._convert import (as_choice, as_eval_times, as_flag, as_int, as_order, as_real, as_world, check_alloc,
+                       frozen, reindex_t_error)
 
 __all__ = ["Curve", "Kinematics"]
 
@@ -77,8 +78,8 @@ class Curve:
 
     def __init__(self, native: "_native.NativeCurve", args: tuple, kwargs: Dict[str, Any]) -> None:
         self._native = native
-        self._args = args
-        self._kwargs = kwargs
+        self._args = frozen(args)  # copies: pickling must replay what was built, not the user's arrays now
+        self._kwargs = frozen(kwargs)
 
     def __reduce__(self) -> Tuple[Callable[..., "Curve"], tuple]:
         return (_rebuild, (type(self), self._args, self._kwargs))
@@ -100,15 +101,18 @@ class Curve:
         a, b = self._native.domain()
         return (float(a), float(b))
 
-    def _run(self, method: Callable[..., np.ndarray], t: Times, *args: Any) -> Tuple[Any, bool]:
+    def _run(self, method: Callable[..., np.ndarray], t: Times, *args: Any, width: int = 4) -> Tuple[Any, bool]:
+        """``method(ts, *args)`` and whether ``t`` was a scalar; ``width`` floats per time are
+        about to be allocated (checked against the free memory first)."""
         ts, scalar = as_eval_times(t)
+        check_alloc(8 * width * ts.size, f"{width} values at each of {ts.size} times")
         try:
             return method(ts, *args), scalar
         except ValueError as e:
             raise reindex_t_error(e, ts.shape) from None
 
     def _rate(self, t: Times, order: int, frame: str) -> np.ndarray:
-        return self._run(self._native.derivative, t, order, as_world(frame))[0]
+        return self._run(self._native.derivative, t, order, as_world(frame), width=3)[0]
 
     def __call__(self, t: Times, order: int = 0) -> Union[Rotation, np.ndarray]:
         """Orientation (order 0) as a ``Rotation``, else the ``order``-th body angular rate.
@@ -143,7 +147,7 @@ class Curve:
         >>> c.as_quat(0.5, scalar_first=True).round(6)
         array([0.707107, 0.      , 0.      , 0.707107])
         """
-        return self._run(self._native.eval, t, bool(scalar_first))[0]
+        return self._run(self._native.eval, t, as_flag(scalar_first, "scalar_first"))[0]
 
     def angular_velocity(self, t: Times, frame: str = "body") -> np.ndarray:
         """Angular velocity Ω (rad/s), ``t.shape + (3,)``; ``frame="world"`` gives R(q) Ω.
@@ -190,7 +194,7 @@ class Curve:
         array([0., 0., 1., 0.])
         """
         order = as_order(order)
-        return self._run(self._native.quat_derivative, t, order, bool(scalar_first))[0]
+        return self._run(self._native.quat_derivative, t, order, as_flag(scalar_first, "scalar_first"))[0]
 
     def kinematics(
         self, t: Times, order: int = 2, frame: str = "body", scalar_first: bool = False
@@ -205,7 +209,8 @@ class Curve:
         ((3, 4), (3, 3), (3, 3), None)
         """
         order = as_order(order)
-        parts = self._run(self._native.kinematics, t, order, as_world(frame), bool(scalar_first))[0]
+        parts = self._run(self._native.kinematics, t, order, as_world(frame), as_flag(scalar_first, "scalar_first"),
+                          width=4 + 3 * min(order, 3))[0]
         return Kinematics(*parts)
 
 
@@ -226,13 +231,18 @@ class Curve:
         >>> idx.tolist(), blocks.shape
         ([1, 2, 3, 4], (4, 3, 3, 3))
         """
-        return self._native.jacobian(float(t), as_int(order, "order"))
+        return self._native.jacobian(as_real(t, "t"), as_int(order, "order"))
+
+
+FORMS = ("local", "global")
+EXTRAPOLATE = ("raise", "clamp", "extend", "wrap")
 
 
 def _options(form: Any, extrapolate: Any, keep_signs: Any) -> Dict[str, Any]:
-    """The construction options every cumulative constructor takes, as the native functions'
-    keyword arguments (the bindings check ``form`` and ``extrapolate``, naming the choices)."""
-    return {"form": form, "extrapolate": extrapolate, "keep_signs": bool(keep_signs)}
+    """The construction options every cumulative constructor takes, checked, as the native
+    functions' keyword arguments."""
+    return {"form": as_choice(form, "form", FORMS), "extrapolate": as_choice(extrapolate, "extrapolate", EXTRAPOLATE),
+            "keep_signs": as_flag(keep_signs, "keep_signs")}
 
 
 

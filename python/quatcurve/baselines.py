@@ -31,8 +31,8 @@ from typing import Any, Sequence, Union
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_count, as_interval, as_keyframes, as_quats
-from ._curve import Curve
+from ._convert import as_choice, as_count, as_flag, as_interval, as_keyframes, as_quats, as_real
+from ._curve import EXTRAPOLATE, Curve
 
 __all__ = ["SlerpBezier", "ShoemakeSpline", "Squad", "SchlagBSpline", "DEFAULT_SHORTENING"]
 
@@ -44,7 +44,7 @@ DEFAULT_SHORTENING = 1.0 / 3.0
 
 def _options(extrapolate: Any, keep_signs: Any) -> dict:
     """The baselines' construction options (always the local form; the bindings check the names)."""
-    return {"extrapolate": extrapolate, "keep_signs": bool(keep_signs)}
+    return {"extrapolate": as_choice(extrapolate, "extrapolate", EXTRAPOLATE), "keep_signs": as_flag(keep_signs, "keep_signs")}
 
 
 class SlerpBezier(Curve):
@@ -101,7 +101,7 @@ class ShoemakeSpline(Curve):
         keep_signs: bool = False,
     ) -> None:
         ts, q = as_keyframes(times, rotations, scalar_first)
-        s = float(shortening)
+        s = as_real(shortening, "shortening")
         opts = _options(extrapolate, keep_signs)
         self.shortening = s
         super().__init__(_native.shoemake_spline(ts, q, s, **opts), (ts, q, s), opts)
@@ -165,8 +165,9 @@ class SchlagBSpline(Curve):
         keep_signs: bool = False,
     ) -> None:
         q = as_quats(rotations, "rotations", scalar_first)
-        t0f, dtf = float(t0), float(dt)
+        t0f, dtf = as_real(t0, "t0"), as_real(dt, "dt")
         opts = _options(extrapolate, keep_signs)
-        kw = {"t0": t0f, "dt": dtf, "interpolate": bool(interpolate), "tol": float(tol), "max_iter": as_count(max_iter, "max_iter")}
+        kw = {"t0": t0f, "dt": dtf, "interpolate": as_flag(interpolate, "interpolate"),
+              "tol": as_real(tol, "tol", 0.0, strict=True), "max_iter": as_count(max_iter, "max_iter")}
         native = _native.schlag_bspline(q, t0f, dtf, kw["interpolate"], kw["tol"], kw["max_iter"], **opts)
         super().__init__(native, (q,), {**kw, **opts})

@@ -30,7 +30,7 @@ from typing import Any, NamedTuple, Optional, Tuple
 import numpy as np
 
 from . import _native
-from ._convert import _numeric, as_count, as_eval_times, as_sorted, as_times, as_world, reindex_t_error
+from ._convert import _numeric, as_count, as_eval_times, as_flag, as_real, as_sorted, as_times, as_world, reindex_t_error
 
 __all__ = [
     "Summary",
@@ -106,8 +106,8 @@ def _inertia(inertia: Optional[Any]) -> Optional[np.ndarray]:
 
 def acceleration_energy(curve: Any, rel_tol: float = 1e-11, full: bool = False) -> Any:
     """``∫|Ω̇|² dt`` (rad²/s³) over the domain; ``full=True``: ``(value, error_estimate, evaluations)``."""
-    r = _native.acceleration_energy(_native_of(curve), float(rel_tol))
-    return r if full else r[0]
+    r = _native.acceleration_energy(_native_of(curve), as_real(rel_tol, "rel_tol", 0.0, strict=True))
+    return r if as_flag(full, "full") else r[0]
 
 
 def torque_energy(curve: Any, inertia: Optional[Any] = None, rel_tol: float = 1e-11, full: bool = False) -> Any:
@@ -119,8 +119,8 @@ def torque_energy(curve: Any, inertia: Optional[Any] = None, rel_tol: float = 1e
     >>> round(torque_energy(c, inertia=[1, 1, 3]), 12)   # about z: τ = 3·2
     36.0
     """
-    r = _native.torque_energy(_native_of(curve), _inertia(inertia), float(rel_tol))
-    return r if full else r[0]
+    r = _native.torque_energy(_native_of(curve), _inertia(inertia), as_real(rel_tol, "rel_tol", 0.0, strict=True))
+    return r if as_flag(full, "full") else r[0]
 
 
 def peak_acceleration(curve: Any, samples: int = 64) -> Tuple[float, float]:

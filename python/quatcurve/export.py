@@ -417,8 +417,12 @@ def write_motion_csv(path: Optional[PathLike], motion: Any, times: Any, rates: b
     ``path=None`` writes to standard output."""
     import sys
 
-    t = np.asarray(times, dtype=float).reshape(-1)
-    k = motion.kinematics(t, order=1 if rates else 0, frame="world" if rate_frame == "world" else "body")
+    from ._convert import as_choice, as_flag, as_sorted
+
+    rates = as_flag(rates, "rates")
+    frame = as_choice(rate_frame, "rate_frame", ("body", "world"))
+    t = as_sorted(np.asarray(times, dtype=float).reshape(-1), "times", strict=False)
+    k = motion.kinematics(t, order=1 if rates else 0, frame=frame)
     cols = [t[:, None], k.position, k.q]
     names = list(CSV_COLUMNS)
     if rates:

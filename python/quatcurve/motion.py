@@ -35,15 +35,22 @@ from scipy.spatial.transform import Rotation
 
 from . import _native
 from ._convert import (
+    as_choice,
     as_count,
     as_eval_times,
+    as_flag,
     as_int,
+    as_interval,
     as_order,
     as_points,
     as_quats,
+    as_real,
+    as_sorted,
     as_times,
     as_vec3,
     as_world,
+    check_alloc,
+    frozen,
     reindex_t_error,
 )
 from ._curve import _form_not_frame, _options
@@ -78,10 +85,12 @@ def _eval_times(t: ArrayLike) -> Tuple[np.ndarray, Tuple[int, ...]]:
     return arr.reshape(-1), arr.shape
 
 
-def _run(method: Any, t: ArrayLike, *args: Any) -> Tuple[Any, Tuple[int, ...]]:
+def _run(method: Any, t: ArrayLike, *args: Any, width: int = 7) -> Tuple[Any, Tuple[int, ...]]:
     """``method(flat_t, *args)`` and the shape of ``t``; the core's ``t[i]`` becomes ``t[i, j]``
-    for an N-d ``t``."""
+    for an N-d ``t``. ``width`` floats per time are about to be allocated (checked against the
+    free memory first)."""
     flat, shape = _eval_times(t)
+    check_alloc(8 * width * flat.size, f"{width} values at each of {flat.size} times")
     try:
         return method(flat, *args), shape
     except ValueError as e:
@@ -91,7 +100,7 @@ def _run(method: Any, t: ArrayLike, *args: Any) -> Tuple[Any, Tuple[int, ...]]:
 def _make(cls: type, fn: str, *args: Any, **kwargs: Any) -> Any:
     """``cls`` around ``_native.<fn>(*args, **kwargs)``, remembering the call for pickling."""
     obj = cls(getattr(_native, fn)(*args, **kwargs))
-    obj._recipe = (fn, args, kwargs)
+    obj._recipe = (fn, frozen(args), frozen(kwargs))  # copies: the user may change their arrays later
     return obj
 
 
@@ -129,19 +138,20 @@ class PositionCurve(_Picklable):
         ends at ``points[-1]``)."""
         p = as_points(points, "positions")
         if knots is None:
-            return _make(cls, "position_bspline_uniform", p, as_count(order, "order"), float(t0), float(dt))
+            return _make(cls, "position_bspline_uniform", p, as_count(order, "order"), as_real(t0, "t0"), as_real(dt, "dt"))
         return _make(cls, "position_bspline_knots", p, as_count(order, "order"), as_times(knots, "knots"))
 
     @classmethod
     def bezier(cls, points: ArrayLike, times: Tuple[float, float] = (0.0, 1.0)) -> "PositionCurve":
         """Bézier curve of degree ``len(points) − 1`` over ``times``."""
-        return _make(cls, "position_bezier", as_points(points, "positions"), float(times[0]), float(times[1]))
+        return _make(cls, "position_bezier", as_points(points, "positions"), *as_interval(times))
 
     @classmethod
     def hermite(cls, p_a: ArrayLike, p_b: ArrayLike, v_a: ArrayLike, v_b: ArrayLike,
                 times: Tuple[float, float] = (0.0, 1.0)) -> "PositionCurve":
         """Cubic Hermite segment with end positions and velocities."""
-        return cls.cubic_hermite(times, [as_vec3(p_a, "p_a"), as_vec3(p_b, "p_b")], [as_vec3(v_a, "v_a"), as_vec3(v_b, "v_b")])
+        return cls.cubic_hermite(as_interval(times), [as_vec3(p_a, "p_a"), as_vec3(p_b, "p_b")],
+                                 [as_vec3(v_a, "v_a"), as_vec3(v_b, "v_b")])
 
     @classmethod
     def cubic_hermite(cls, times: ArrayLike, points: ArrayLike, velocities: Optional[ArrayLike] = None) -> "PositionCurve":
@@ -162,7 +172,7 @@ class PositionCurve(_Picklable):
         """
         va, vb = (None, None) if velocities is None else (as_vec3(velocities[0], "v_start"), as_vec3(velocities[1], "v_end"))
         return _make(cls, "position_interpolate", as_times(times, "times"), as_points(points, "positions"),
-                     as_count(order, "order"), str(ends), va, vb)
+                     as_count(order, "order"), as_choice(ends, "ends", ("not-a-knot", "natural", "clamped")), va, vb)
 
     @property
     def domain(self) -> Tuple[float, float]:
@@ -172,7 +182,7 @@ class PositionCurve(_Picklable):
     def __call__(self, t: ArrayLike, order: int = 0) -> np.ndarray:
         """Position (order 0) or its ``order``-th time derivative, ``t.shape + (3,)``."""
         o = as_order(order)
-        out, shape = _run(self._native.eval, t, o)
+        out, shape = _run(self._native.eval, t, o, width=3 * (min(o, 3) + 1))
         return out[o].reshape(shape + (3,))
 
 
@@ -203,7 +213,8 @@ class RigidMotion(_Picklable):
         q = as_quats(rotations, "rotations", scalar_first)
         o = _options(form, extrapolate, keep_signs)
         if knots is None:
-            return _make(cls, "motion_bspline_uniform", p, q, as_count(order, "order"), float(t0), float(dt), **o)
+            return _make(cls, "motion_bspline_uniform", p, q, as_count(order, "order"), as_real(t0, "t0"), as_real(dt, "dt"),
+                         **o)
         return _make(cls, "motion_bspline_knots", p, q, as_count(order, "order"), as_times(knots, "knots"), **o)
 
     @classmethod
@@ -217,7 +228,7 @@ class RigidMotion(_Picklable):
         ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
         """
         return _make(cls, "motion_bezier", as_points(positions, "positions"), as_quats(rotations, "rotations", scalar_first),
-                                         float(times[0]), float(times[1]), **_options(form, extrapolate, keep_signs))
+                     *as_interval(times), **_options(form, extrapolate, keep_signs))
 
     @classmethod
     @_form_not_frame
@@ -238,8 +249,11 @@ class RigidMotion(_Picklable):
         for name, a in (("positions", p), ("velocities", v), ("angular_velocities", w), ("rotations", q)):
             if a.shape[0] != 2:
                 raise ValueError(f"{name} must hold 2 rows (start, end), got {a.shape[0]}")
-        return _make(cls, "motion_hermite", p[0], p[1], v[0], v[1], q[0], q[1], w[0], w[1], float(times[0]),
-                     float(times[1]), as_int(revolutions, "revolutions"), **_options(form, extrapolate, keep_signs))
+        revolutions = as_int(revolutions, "revolutions")
+        if abs(revolutions) > 2**31 - 1:
+            raise ValueError(f"revolutions = {revolutions} is too large")
+        return _make(cls, "motion_hermite", p[0], p[1], v[0], v[1], q[0], q[1], w[0], w[1], *as_interval(times),
+                     revolutions, **_options(form, extrapolate, keep_signs))
 
     @classmethod
     @_form_not_frame
@@ -302,7 +316,8 @@ class RigidMotion(_Picklable):
         (array([1., 0., 0.]), array([0.        , 0.        , 1.57079633]), True)
         """
         o = as_order(order)
-        parts, shape = _run(self._native.kinematics, t, o, as_world(frame))
+        scalar_first = as_flag(scalar_first, "scalar_first")
+        parts, shape = _run(self._native.kinematics, t, o, as_world(frame), width=7 + 6 * min(o, 3))
         out = [a.reshape(shape + a.shape[1:]) for a in parts]
         if scalar_first:
             out[1] = out[1][..., [3, 0, 1, 2]]
@@ -345,15 +360,19 @@ class RigidMotion(_Picklable):
         scalar ``t``, ``t.shape + (n, 3)`` otherwise."""
         pts = as_points(points, "points")
         flat, shape = _eval_times(t)
+        check_alloc(24 * flat.size * len(pts), f"{len(pts)} points at each of {flat.size} times")
         out = np.stack([self._native.transform_points(float(ti), pts) for ti in flat]) if flat.size else \
             np.zeros((0,) + pts.shape)
         return out.reshape(shape + pts.shape)
 
     def transform_frame(self, t: float, position: ArrayLike, rotation: Any) -> Tuple[np.ndarray, Rotation]:
         """World pose at time ``t`` of a frame fixed in the body at ``(position, rotation)``."""
-        p = self.transform_points(float(t), np.asarray(position, dtype=float).reshape(1, 3))[0]
-        r = rotation if isinstance(rotation, Rotation) else Rotation.from_quat(as_quats([rotation])[0])
-        return p, self.pose(float(t))[1] * r
+        t = as_real(t, "t")
+        p = self.transform_points(t, as_vec3(position, "position")[None, :])[0]
+        if isinstance(rotation, Rotation) and not rotation.single:
+            raise ValueError(f"rotation must be a single rotation, got {len(rotation)}")
+        r = rotation if isinstance(rotation, Rotation) else Rotation.from_quat(as_quats([rotation], "rotation")[0])
+        return p, self.pose(t)[1] * r
 
     def sample(self, samples: Union[int, ArrayLike] = 100) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(times, positions (m, 3), quats (m, 4) scalar-last)`` at ``samples`` equally spaced
@@ -363,15 +382,18 @@ class RigidMotion(_Picklable):
         return t, k.position, k.q
 
 
-def _sample_times(domain: Tuple[float, float], samples: Union[int, ArrayLike]) -> np.ndarray:
+def _sample_times(domain: Tuple[float, float], samples: Union[int, ArrayLike], width: int = 7) -> np.ndarray:
+    """``samples`` equally spaced times over ``domain`` (a count >= 2: ``width`` floats per time
+    will be allocated, checked first), or the given times (finite, strictly increasing)."""
     if np.ndim(samples) == 0:
-        n = int(samples)
-        if n != samples or n < 2:
-            raise ValueError(f"samples must be an integer >= 2 or an array of times, got {samples!r}")
+        if not isinstance(samples, (int, np.integer)) or isinstance(samples, (bool, np.bool_)) or samples < 2:
+            raise ValueError(f"samples must be an integer >= 2 or an array of times, got {samples!r:.40}")
+        n = as_count(samples, "samples")
+        check_alloc(8 * (width + 1) * n, f"samples = {n}")
         t = np.linspace(domain[0], domain[1], n)
         t[-1] = domain[1]
         return t
-    return as_times(samples, "samples")
+    return as_sorted(samples, "samples")
 
 
 def sweep(motion: RigidMotion, profile: ArrayLike, samples: Union[int, ArrayLike] = 64, closed: bool = True,
@@ -387,6 +409,50 @@ def sweep(motion: RigidMotion, profile: ArrayLike, samples: Union[int, ArrayLike
     triangulates the end loops (ear clipping) into a closed, consistently oriented surface with
     Euler characteristic 2. ``samples``: a count of equally spaced times or the times themselves.
     """
+    if not isinstance(motion, RigidMotion):
+        raise TypeError(f"motion must be a RigidMotion, got {type(motion).__name__}")
+    prof = as_points(profile, "profile", 2)
+    closed, caps = as_flag(closed, "closed"), as_flag(caps, "caps")
+    u, v = (None, None) if plane is None else _plane(plane)
+    if (closed or caps) and len(prof) >= 3 and _collinear(prof):
+        raise ValueError("profile: all points lie on one line, so the closed tube has no area (give closed=False "
+                         "for a ribbon)")
+    if np.ndim(samples) == 0:
+        n = as_count(samples, "samples") if isinstance(samples, (int, np.integer)) else 0
+        check_alloc(_SWEEP_BYTES_PER_VERTEX * n * len(prof), f"sweep with samples = {n} and {len(prof)} profile points")
     t = _sample_times(motion.domain, samples)
-    u, v = (None, None) if plane is None else (as_vec3(plane[0], "u"), as_vec3(plane[1], "v"))
-    return _native.sweep(motion._native, as_points(profile, "profile", 2), t, bool(closed), bool(caps), u, v)
+    check_alloc(_SWEEP_BYTES_PER_VERTEX * len(t) * len(prof), f"sweep at {len(t)} samples of {len(prof)} profile points")
+    verts, faces = _native.sweep(motion._native, prof, t, closed, caps, u, v)
+    bad = ~np.isfinite(verts).all(axis=1)
+    if bad.any():
+        i, j = divmod(int(np.argmax(bad)), len(prof))
+        raise ValueError(f"the swept vertex of profile[{j}] at samples[{i}] (t = {t[i]!r}) is not finite: "
+                         "profile or positions too large")
+    return verts, faces
+
+
+#: Peak bytes the native sweep needs per vertex (vertices, two triangles of int64, scratch), measured.
+_SWEEP_BYTES_PER_VERTEX = 128
+
+
+def _plane(plane: Any) -> Tuple[np.ndarray, np.ndarray]:
+    """The profile plane ``(u, v)``: two finite, non-zero, non-parallel 3-vectors."""
+    if isinstance(plane, (str, bytes)) or not hasattr(plane, "__len__") or len(plane) != 2:
+        raise ValueError("plane must be a pair (u, v) of 3-vectors")
+    u, v = as_vec3(plane[0], "u"), as_vec3(plane[1], "v")
+    nu, nv = float(np.linalg.norm(u)), float(np.linalg.norm(v))
+    if not (np.isfinite(nu) and np.isfinite(nv)):
+        raise ValueError("plane: u or v is too large (its length overflows)")
+    if nu == 0.0 or nv == 0.0 or np.linalg.norm(np.cross(u / nu, v / nv)) <= 1e-9:
+        raise ValueError("plane: u and v are zero or parallel, so the profile plane is degenerate")
+    return u, v
+
+
+def _collinear(points: np.ndarray) -> bool:
+    """Whether 2-D ``points`` all lie on one line (or one point), to 1e-12 of their spread."""
+    scale = np.abs(points).max()
+    if scale == 0.0:
+        return True
+    d = (points - points[0]) / scale
+    sv = np.linalg.svd(d, compute_uv=False)
+    return bool(sv[0] == 0.0 or sv[1] <= 1e-12 * sv[0])
