@@ -25,6 +25,8 @@ from typing import Any, Dict, List, NamedTuple, Optional, Tuple, Union
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from ._gltf_read import GltfDocument
+
 __all__ = [
     "write_mesh",
     "read_mesh",
@@ -97,43 +99,177 @@ def write_ply(path: PathLike, vertices: Any, faces: Any, binary: bool = True) ->
     return path
 
 
+def _text(path: Path) -> List[str]:
+    """The lines of a text mesh file (``ValueError`` naming the file when it is not text)."""
+    try:
+        return path.read_bytes().decode("utf-8").splitlines()
+    except OSError as e:
+        raise ValueError(f"{path}: cannot be read ({e.strerror or e})") from None
+    except UnicodeDecodeError as e:
+        raise ValueError(f"{path}: not a text file (byte {e.start} is not UTF-8)") from None
+
+
+def _checked_faces(path: Path, faces: np.ndarray, nv: int, what: str = "face") -> np.ndarray:
+    """``faces`` (m, 3) with every index a vertex of the ``nv`` read (``ValueError`` naming the first
+    face that is not)."""
+    out = ((faces < 0) | (faces >= nv)).any(axis=1)
+    if out.any():
+        k = int(np.argmax(out))
+        raise ValueError(f"{path}: {what} {k} refers to vertex {int(faces[k][(faces[k] < 0) | (faces[k] >= nv)][0])}, "
+                         f"but the file has {nv} vertices (0-based)")
+    return faces
+
+
 def _read_obj(path: Path) -> Tuple[np.ndarray, np.ndarray]:
+    """Vertices (``v`` lines) and triangles (``f`` lines, polygons fanned) of a Wavefront OBJ file;
+    1-based or negative (relative) indices; ``ValueError`` naming ``FILE:LINE`` or the face."""
     verts: List[List[float]] = []
     faces: List[List[int]] = []
-    for line in path.read_text().splitlines():
+    for no, line in enumerate(_text(path), start=1):
         parts = line.split()
-        if not parts:
+        if not parts or parts[0] not in ("v", "f"):
             continue
-        if parts[0] == "v":
-            verts.append([float(x) for x in parts[1:4]])
-        elif parts[0] == "f":
+        try:
+            if parts[0] == "v":
+                xyz = [float(x) for x in parts[1:4]]
+                if len(xyz) != 3 or not all(np.isfinite(xyz)):
+                    raise ValueError("a vertex needs 3 finite coordinates")
+                verts.append(xyz)
+                continue
             idx = [int(p.split("/")[0]) for p in parts[1:]]
-            idx = [i - 1 if i > 0 else len(verts) + i for i in idx]
-            faces.extend([idx[0], idx[k], idx[k + 1]] for k in range(1, len(idx) - 1))
-    return np.array(verts, dtype=float).reshape(-1, 3), np.array(faces, dtype=np.int64).reshape(-1, 3)
+            if len(idx) < 3 or 0 in idx:
+                raise ValueError("a face needs at least 3 vertex indices, none of them 0")
+        except ValueError as e:
+            raise ValueError(f"{path}:{no}: {e}: {line.strip()[:60]!r}") from None
+        idx = [i - 1 if i > 0 else len(verts) + i for i in idx]
+        faces.extend([idx[0], idx[k], idx[k + 1]] for k in range(1, len(idx) - 1))
+    v = np.array(verts, dtype=float).reshape(-1, 3)
+    return v, _checked_faces(path, np.array(faces, dtype=np.int64).reshape(-1, 3), len(v))
+
+
+_PLY_TYPES = {"char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": "i2", "int16": "i2",
+              "ushort": "u2", "uint16": "u2", "int": "i4", "int32": "i4", "uint": "u4", "uint32": "u4",
+              "float": "f4", "float32": "f4", "double": "f8", "float64": "f8"}
+
+
+def _ply_header(path: Path, data: bytes) -> Tuple[str, List[Tuple[str, int, list]], int]:
+    """``(format, [(element, count, [(property, type, list count type or None)])], body start)``."""
+    fail = lambda msg: ValueError(f"{path}: {msg}")  # noqa: E731
+    if not data.startswith(b"ply"):
+        raise fail("not a PLY file (it must start with 'ply')")
+    end = data.find(b"end_header")
+    if end < 0:
+        raise fail("the PLY header has no end_header line")
+    stop = data.find(b"\n", end)
+    stop = len(data) if stop < 0 else stop + 1
+    try:
+        lines = data[:end].decode("ascii").splitlines()
+    except UnicodeDecodeError:
+        raise fail("the PLY header is not ASCII") from None
+    fmt, elements = None, []
+    for no, line in enumerate(lines[1:], start=2):
+        p = line.split()
+        if not p or p[0] in ("comment", "obj_info"):
+            continue
+        if p[0] == "format" and len(p) == 3:
+            fmt = p[1]
+        elif p[0] == "element" and len(p) == 3 and p[2].isdigit():
+            elements.append((p[1], int(p[2]), []))
+        elif p[0] == "property" and elements and len(p) == 3 and p[1] in _PLY_TYPES:
+            elements[-1][2].append((p[2], _PLY_TYPES[p[1]], None))
+        elif (p[0] == "property" and elements and len(p) == 5 and p[1] == "list" and p[2] in _PLY_TYPES
+              and p[3] in _PLY_TYPES and _PLY_TYPES[p[2]][0] in "iu" and _PLY_TYPES[p[3]][0] in "iu"):
+            elements[-1][2].append((p[4], _PLY_TYPES[p[3]], _PLY_TYPES[p[2]]))
+        else:
+            raise fail(f"header line {no} is not a PLY declaration this reader knows: {line[:60]!r}")
+    if fmt not in ("ascii", "binary_little_endian", "binary_big_endian"):
+        raise fail(f"PLY format {fmt!r} is not ascii, binary_little_endian or binary_big_endian")
+    return fmt, elements, stop
 
 
 def _read_ply(path: Path) -> Tuple[np.ndarray, np.ndarray]:
-    data = path.read_bytes()
-    end = data.index(b"end_header\n") + len(b"end_header\n")
-    header = data[:end].decode("ascii").splitlines()
-    fmt = header[1].split()[1]
-    nv = nf = 0
-    for line in header:
-        p = line.split()
-        if p[:2] == ["element", "vertex"]:
-            nv = int(p[2])
-        if p[:2] == ["element", "face"]:
-            nf = int(p[2])
-    body = data[end:]
-    if fmt == "ascii":
-        rows = body.decode("ascii").split("\n")
-        v = np.array([[float(x) for x in r.split()[:3]] for r in rows[:nv]]).reshape(-1, 3)
-        f = np.array([[int(x) for x in r.split()[1:4]] for r in rows[nv:nv + nf]], dtype=np.int64).reshape(-1, 3)
-        return v, f
-    v = np.frombuffer(body[: 24 * nv], dtype="<f8").reshape(nv, 3)
-    rec = np.frombuffer(body[24 * nv: 24 * nv + 13 * nf], dtype=[("n", "u1"), ("i", "<i4", (3,))])
-    return v.copy(), rec["i"].astype(np.int64)
+    """Vertices (``x, y, z`` of the ``vertex`` element) and triangles (the ``face`` element's one
+    list property, polygons fanned) of a PLY file, ASCII or binary; every count is checked against
+    the bytes present before allocating (``ValueError`` naming the file)."""
+    try:
+        data = path.read_bytes()
+    except OSError as e:
+        raise ValueError(f"{path}: cannot be read ({e.strerror or e})") from None
+    fmt, elements, pos = _ply_header(path, data)
+    names = [e[0] for e in elements]
+    if "vertex" not in names:
+        raise ValueError(f"{path}: the PLY file has no vertex element")
+    order = "<" if fmt == "binary_little_endian" else ">"
+    tokens = None if fmt != "ascii" else _Tokens(data[pos:].split())
+    verts = np.zeros((0, 3))
+    faces: List[np.ndarray] = []
+    for name, count, props in elements:
+        where = f"{path}: element {name}"
+        lists = [p for p in props if p[2] is not None]
+        if lists and (len(props) != 1 or name != "face"):
+            raise ValueError(f"{where}: list properties are read only as the face element's one property")
+        if not lists:
+            cols = [p[0] for p in props]
+            if name == "vertex" and not {"x", "y", "z"} <= set(cols):
+                raise ValueError(f"{where} has no x, y, z properties")
+            rec = np.dtype([(p[0], order + p[1]) for p in props]) if props else np.dtype([])
+            if tokens is None:
+                if pos + rec.itemsize * count > len(data):
+                    raise ValueError(f"{where}: {count} records of {rec.itemsize} bytes need {rec.itemsize * count} "
+                                     f"bytes, {len(data) - pos} remain")
+                table = np.frombuffer(data, dtype=rec, count=count, offset=pos) if rec.itemsize else None
+                pos += rec.itemsize * count
+                if name == "vertex":
+                    verts = np.stack([table[c].astype(float) for c in "xyz"], axis=1) if count else verts
+            else:
+                vals = _ply_ascii(path, tokens, count * len(props), where)
+                if name == "vertex":
+                    vals = vals.reshape(count, len(props))
+                    verts = vals[:, [cols.index(c) for c in "xyz"]]
+            continue
+        # the face element: one list of vertex indices per face
+        ctype, itype = np.dtype(order + lists[0][2]), np.dtype(order + lists[0][1])
+        for k in range(count):
+            if tokens is None:
+                if pos + ctype.itemsize > len(data):
+                    raise ValueError(f"{where}: face {k} is cut off (the file ends)")
+                n = int(np.frombuffer(data, dtype=ctype, count=1, offset=pos)[0])
+                pos += ctype.itemsize
+                if n < 3 or pos + n * itype.itemsize > len(data):
+                    raise ValueError(f"{where}: face {k} has {n} vertex indices (at least 3, and the file must hold them)")
+                idx = np.frombuffer(data, dtype=itype, count=n, offset=pos).astype(np.int64)
+                pos += n * itype.itemsize
+            else:
+                n = int(_ply_ascii(path, tokens, 1, where, integer=True)[0])
+                if n < 3:
+                    raise ValueError(f"{where}: face {k} has {n} vertex indices (at least 3)")
+                idx = _ply_ascii(path, tokens, n, where, integer=True)
+            faces.append(np.stack([np.full(n - 2, idx[0]), idx[1:-1], idx[2:]], axis=1))
+    bad = ~np.isfinite(verts).all(axis=1)
+    if bad.any():
+        raise ValueError(f"{path}: vertex {int(np.argmax(bad))} is not finite (NaN or infinity)")
+    f = np.concatenate(faces).astype(np.int64) if faces else np.zeros((0, 3), dtype=np.int64)
+    return np.ascontiguousarray(verts, dtype=float), _checked_faces(path, f, len(verts))
+
+
+class _Tokens:
+    """The whitespace-separated words of an ASCII PLY body and a read position."""
+
+    def __init__(self, words: List[bytes]) -> None:
+        self.words, self.pos = words, 0
+
+
+def _ply_ascii(path: Path, tokens: _Tokens, n: int, where: str, integer: bool = False) -> np.ndarray:
+    """The next ``n`` numbers of an ASCII PLY body (``n`` checked against the words left first)."""
+    if n > len(tokens.words) - tokens.pos:
+        raise ValueError(f"{where}: the file ends before all its values ({n} more needed)")
+    words = tokens.words[tokens.pos: tokens.pos + n]
+    tokens.pos += n
+    try:
+        return np.array([int(w) for w in words] if integer else [float(w) for w in words],
+                        dtype=np.int64 if integer else float)
+    except (ValueError, OverflowError):
+        raise ValueError(f"{where}: a value is not {'an integer' if integer else 'a number'}") from None
 
 
 # --------------------------------------------------------------------------------------------
@@ -194,33 +330,6 @@ def _save_gltf(g: Any, blob: _Blob, path: Path) -> Path:
     return path
 
 
-def _load_gltf(path: PathLike):
-    G = _gltf()
-    g = G.GLTF2().load(str(path))
-    if g is None:
-        raise ValueError(f"{path} could not be read as glTF")
-    return g
-
-
-def _accessor(g: Any, path: Path, index: int) -> np.ndarray:
-    """Accessor ``index`` as float64 (normalised integers are mapped to [-1, 1] / [0, 1])."""
-    acc = g.accessors[index]
-    bv = g.bufferViews[acc.bufferView]
-    width = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT4": 16}[acc.type]
-    dt = {5120: "<i1", 5121: "<u1", 5122: "<i2", 5123: "<u2", 5125: "<u4", 5126: "<f4"}[acc.componentType]
-    buf = g.get_data_from_buffer_uri(g.buffers[bv.buffer].uri) if g.buffers[bv.buffer].uri else g.binary_blob()
-    item = np.dtype(dt).itemsize * width
-    stride = bv.byteStride or item
-    start = (bv.byteOffset or 0) + (acc.byteOffset or 0)
-    rows = [np.frombuffer(buf, dtype=dt, count=width, offset=start + i * stride) for i in range(acc.count)] \
-        if stride != item else [np.frombuffer(buf, dtype=dt, count=width * acc.count, offset=start)]
-    a = np.concatenate(rows).reshape(acc.count, width).astype(np.float64)
-    if acc.normalized and acc.componentType != 5126:
-        a = {5120: np.maximum(a / 127.0, -1.0), 5121: a / 255.0, 5122: np.maximum(a / 32767.0, -1.0),
-             5123: a / 65535.0}[acc.componentType]
-    return a[:, 0] if width == 1 else a
-
-
 def write_glb(path: PathLike, vertices: Any, faces: Any, name: str = "sweep") -> Path:
     """A glTF 2.0 file with one mesh node (float32 positions, uint32 indices, triangle winding
     kept: glTF front faces are counter-clockwise, as :func:`quatcurve.sweep` documents).
@@ -231,10 +340,35 @@ def write_glb(path: PathLike, vertices: Any, faces: Any, name: str = "sweep") ->
 
 
 def _read_glb_mesh(path: Path) -> Tuple[np.ndarray, np.ndarray]:
-    g = _load_gltf(path)
-    prim = g.meshes[0].primitives[0]
-    v = _accessor(g, path, prim.attributes.POSITION)
-    f = _accessor(g, path, prim.indices).astype(np.int64).reshape(-1, 3)
+    """The first primitive of the first mesh: float VEC3 positions, triangles (indexed by an
+    unsigned integer SCALAR accessor, or consecutive vertices without one)."""
+    doc = GltfDocument(path)
+    mesh = doc.item("meshes", 0, "the first mesh")
+    prims = mesh.get("primitives")
+    if not isinstance(prims, list) or not prims or not isinstance(prims[0], dict):
+        raise doc.error("meshes[0].primitives must be a non-empty array of objects")
+    prim = prims[0]
+    if prim.get("mode", 4) != 4:
+        raise doc.error(f"meshes[0].primitives[0].mode = {prim.get('mode')!r:.20} is not TRIANGLES (4)")
+    attrs = prim.get("attributes")
+    if not isinstance(attrs, dict) or "POSITION" not in attrs:
+        raise doc.error("meshes[0].primitives[0] has no POSITION attribute")
+    v = doc.accessor(attrs["POSITION"], "meshes[0].primitives[0].attributes.POSITION")
+    if v.shape[1] != 3:
+        raise doc.error(f"the POSITION accessor has {v.shape[1]} components, not 3 (VEC3)")
+    if "indices" in prim:
+        idx_acc = doc.item("accessors", prim["indices"], "meshes[0].primitives[0].indices")
+        if idx_acc.get("componentType") not in (5121, 5123, 5125) or idx_acc.get("type") != "SCALAR":
+            raise doc.error(f"accessors[{prim['indices']}] (indices) must be unsigned integer SCALARs")
+        flat = doc.accessor(prim["indices"], "meshes[0].primitives[0].indices")[:, 0].astype(np.int64)
+    else:
+        flat = np.arange(len(v), dtype=np.int64)
+    if len(flat) % 3:
+        raise doc.error(f"the triangle indices number {len(flat)}, not a multiple of 3")
+    f = flat.reshape(-1, 3)
+    out = (f >= len(v)).any(axis=1)
+    if out.any():
+        raise doc.error(f"face {int(np.argmax(out))} refers to a vertex that does not exist ({len(v)} vertices)")
     return v, f
 
 
@@ -274,6 +408,11 @@ def box_mesh(size: Tuple[float, float, float] = (1.0, 0.4, 0.15)) -> Tuple[np.nd
     return v, np.array(f, dtype=np.int64)
 
 
+#: How far from 1 a rotation key's norm may be (float32 and normalised 8-bit storage round to
+#: well within this); keys within it are normalised, keys outside it make the file invalid.
+ROTATION_NORM_TOLERANCE = 1e-2
+
+
 class GltfKeyframes(NamedTuple):
     """Keyframes of one animated node: ``times`` (m,), ``positions`` (m, 3), ``quats`` (m, 4)
     scalar-last; ``node`` is the node's index and ``name`` its name."""
@@ -290,17 +429,51 @@ class GltfKeyframes(NamedTuple):
         return Rotation.from_quat(self.quats)
 
 
+#: At most this many samples are written by :func:`write_gltf_animation` when it chooses the
+#: times (about 28 MB of glTF); a finer ``max_step_deg`` or ``fps`` is refused, not allocated.
+MAX_ANIMATION_SAMPLES = 1_000_000
+
+
 def _auto_times(motion: Any, fps: float, max_step_deg: float) -> np.ndarray:
+    """At least ``fps`` samples per time unit, refined until consecutive orientations differ by at
+    most ``max_step_deg`` degrees; ``ValueError`` before allocating more than
+    ``MAX_ANIMATION_SAMPLES`` samples."""
     a, b = motion.domain
-    n = max(2, int(np.ceil((b - a) * fps)) + 1)
+
+    def checked(n: float, why: str) -> int:
+        if not n <= MAX_ANIMATION_SAMPLES:
+            raise ValueError(f"{why} needs {n:.3g} samples over the domain [{a:g}, {b:g}], more than "
+                             f"MAX_ANIMATION_SAMPLES = {MAX_ANIMATION_SAMPLES:,}: choose a coarser value or give times")
+        return int(n)
+
+    n = checked(max(2.0, np.ceil((b - a) * fps) + 1), f"fps = {fps!r}")
     for _ in range(12):
         t = np.linspace(a, b, n)
         r = Rotation.from_quat(motion.as_quat(t))
-        step = (r[:-1].inv() * r[1:]).magnitude()
-        if np.degrees(step.max(initial=0.0)) <= max_step_deg:
+        step = np.degrees((r[:-1].inv() * r[1:]).magnitude().max(initial=0.0))
+        if step <= max_step_deg:
             return t
-        n = int(n * min(8.0, 1.2 * np.degrees(step.max()) / max_step_deg)) + 1
-    return t
+        n = checked(n * min(8.0, 1.2 * step / max_step_deg) + 1, f"max_step_deg = {max_step_deg!r}")
+    raise ValueError(f"max_step_deg = {max_step_deg!r}: steps of {step:.3g} degrees remain at {n} samples; "
+                     "raise max_step_deg or give times")
+
+
+def _check_float32(times: np.ndarray, positions: np.ndarray) -> None:
+    """glTF stores single precision: the times must stay finite and strictly increasing, the
+    positions finite, once rounded to float32 (``ValueError`` naming the index)."""
+    with np.errstate(over="ignore"):
+        t32, p32 = times.astype("<f4"), positions.astype("<f4")
+    bad = ~np.isfinite(t32)
+    if bad.any():
+        raise ValueError(f"times[{int(np.argmax(bad))}] = {times[bad][0]!r} is beyond float32 range (glTF stores float32)")
+    same = np.diff(t32) <= 0
+    if same.any():
+        i = int(np.argmax(same)) + 1
+        raise ValueError(f"times[{i}] and times[{i - 1}] are equal in float32 (glTF stores single precision): "
+                         "space the times further apart")
+    bad = ~np.isfinite(p32).all(axis=1)
+    if bad.any():
+        raise ValueError(f"the position at times[{int(np.argmax(bad))}] is beyond float32 range (glTF stores float32)")
 
 
 def write_gltf_animation(path: PathLike, motion: Any, times: Optional[Any] = None, fps: float = 30.0,
@@ -316,14 +489,28 @@ def write_gltf_animation(path: PathLike, motion: Any, times: Optional[Any] = Non
     shifted so the animation starts at 0 s when the domain starts below 0 (glTF needs times ≥ 0).
     The file is read back and compared with what was written; returns the keyframes written.
     """
+    from ._convert import as_real, as_sorted
+    from .motion import RigidMotion
+
+    if not isinstance(motion, RigidMotion):
+        raise TypeError(f"motion must be a quatcurve.RigidMotion, got {type(motion).__name__}")
     path = Path(path)
-    t = _auto_times(motion, float(fps), float(max_step_deg)) if times is None else np.asarray(times, dtype=float)
-    p, r = motion.pose(t)
+    fps = as_real(fps, "fps", 0.0, strict=True)
+    max_step_deg = as_real(max_step_deg, "max_step_deg", 0.0, strict=True)
+    t = _auto_times(motion, fps, max_step_deg) if times is None else as_sorted(times, "times")
+    if len(t) < 2:
+        raise ValueError(f"times has {len(t)} element, at least 2 are needed")
+    try:
+        p, r = motion.pose(t)
+    except ValueError as e:  # the core names the evaluation times t[i]
+        msg = str(e)
+        raise ValueError("times" + msg[1:] if msg.startswith("t[") else msg) from None
     q = r.as_quat()
     # Keep consecutive quaternions in one hemisphere so LINEAR (slerp) takes the short way.
     flips = np.cumprod(np.where(np.einsum("ij,ij->i", q[1:], q[:-1]) < 0, -1.0, 1.0))
     q[1:] *= flips[:, None]
     tt = t - min(0.0, float(t[0]))
+    _check_float32(tt, p)
     v, f = box_mesh() if mesh is None else _mesh_arrays(*mesh)
     g, blob = _new_gltf(v, f, name)
     G = _gltf()
@@ -351,53 +538,100 @@ def read_gltf_animation(path: PathLike, animation: int = 0, node: Optional[Union
     ``node``: index or name; default the first node with a rotation or translation channel. A
     missing channel is filled from the node's rest translation/rotation. Both channels must share
     their time samples (as :func:`write_gltf_animation` writes); ``CUBICSPLINE`` samplers give
-    their values (tangents dropped); rotations are normalised.
+    their values (tangents dropped). Damaged files raise ``ValueError`` naming the file and the
+    object (:mod:`quatcurve._gltf_read` checks every accessor against the bytes present): times
+    must be finite and strictly increasing, rotation keys finite with a norm within
+    ``ROTATION_NORM_TOLERANCE`` of 1 (they are then normalised; a zero or far-from-unit quaternion
+    is refused, not guessed at).
     """
     path = Path(path)
-    g = _load_gltf(path)
-    if not g.animations or animation >= len(g.animations) or animation < 0:
-        raise ValueError(f"animation = {animation}: {path.name} has {len(g.animations)} animation(s)")
-    anim = g.animations[animation]
-    by_node: Dict[int, Dict[str, Any]] = {}
-    for ch in anim.channels:
-        if ch.target.node is not None and ch.target.path in ("translation", "rotation"):
-            by_node.setdefault(ch.target.node, {})[ch.target.path] = anim.samplers[ch.sampler]
+    doc = GltfDocument(path)
+    anims = doc.array("animations")
+    if isinstance(animation, bool) or not isinstance(animation, (int, np.integer)) or not 0 <= animation < len(anims):
+        raise ValueError(f"animation = {animation!r}: {path} has {len(anims)} animation(s)")
+    anim = doc.item("animations", int(animation))
+    where = f"animations[{animation}]"
+    samplers, channels = anim.get("samplers", []), anim.get("channels", [])
+    if not isinstance(samplers, list) or not isinstance(channels, list):
+        raise doc.error(f"{where}.samplers and .channels must be arrays")
+    by_node: Dict[int, Dict[str, Tuple[int, Dict[str, Any]]]] = {}
+    for c, ch in enumerate(channels):
+        target = ch.get("target") if isinstance(ch, dict) else None
+        if not isinstance(target, dict):
+            raise doc.error(f"{where}.channels[{c}] has no target object")
+        nid, kind = target.get("node"), target.get("path")
+        if nid is None or kind not in ("translation", "rotation"):
+            continue
+        doc.item("nodes", nid, f"{where}.channels[{c}].target.node")
+        s_index = ch.get("sampler")
+        if isinstance(s_index, bool) or not isinstance(s_index, int) or not 0 <= s_index < len(samplers) \
+                or not isinstance(samplers[s_index], dict):
+            raise doc.error(f"{where}.channels[{c}].sampler = {s_index!r:.20} is not a sampler of the animation")
+        by_node.setdefault(nid, {})[kind] = (s_index, samplers[s_index])
     if not by_node:
-        raise ValueError(f"{path.name}: animation {animation} has no translation or rotation channel")
+        raise ValueError(f"{path}: animation {animation} has no translation or rotation channel")
+    nodes = doc.array("nodes")
     if node is None:
         nid = min(by_node)
     elif isinstance(node, str):
-        names = [n.name for n in g.nodes]
+        names = [n.get("name") if isinstance(n, dict) else None for n in nodes]
         if node not in names:
-            raise ValueError(f"node = {node!r} is not in {path.name} (nodes: {names})")
+            raise ValueError(f"node = {node!r} is not in {path} (nodes: {names})")
         nid = names.index(node)
-    else:
+    elif isinstance(node, (int, np.integer)) and not isinstance(node, bool):
         nid = int(node)
+    else:
+        raise TypeError(f"node must be a node index or name, got {type(node).__name__}")
     if nid not in by_node:
         raise ValueError(f"node = {node!r} is not animated in animation {animation}")
     chans = by_node[nid]
-    for kind, s in chans.items():
-        if s.interpolation not in (None, "LINEAR", "STEP", "CUBICSPLINE"):
-            raise ValueError(f"{path.name}: the {kind} sampler has interpolation {s.interpolation!r}, "
-                             "not LINEAR, STEP or CUBICSPLINE")
-    ts = {k: _accessor(g, path, s.input) for k, s in chans.items()}
-    tref = next(iter(ts.values()))
-    for k, tk in ts.items():
-        if len(tk) != len(tref) or np.abs(tk - tref).max() > 0:
-            raise ValueError(f"{path.name}: the translation and rotation channels of node {nid} use different times")
+    for kind, (si, smp) in chans.items():
+        if smp.get("interpolation", "LINEAR") not in ("LINEAR", "STEP", "CUBICSPLINE"):
+            raise doc.error(f"{where}.samplers[{si}] (the {kind} sampler) has interpolation "
+                            f"{smp.get('interpolation')!r:.40}, not LINEAR, STEP or CUBICSPLINE")
+    ts = {k: doc.accessor(smp.get("input"), f"{where}.samplers[{si}].input") for k, (si, smp) in chans.items()}
+    tref = None
+    for kind, tk in ts.items():
+        si = chans[kind][0]
+        if tk.shape[1] != 1:
+            raise doc.error(f"{where}.samplers[{si}].input must be SCALAR times, got {tk.shape[1]} components")
+        tk = tk[:, 0]
+        wrong = np.diff(tk) <= 0
+        if wrong.any():
+            i = int(np.argmax(wrong)) + 1
+            raise doc.error(f"{where}.samplers[{si}].input: times must be strictly increasing, time {i} "
+                            f"({tk[i]!r}) <= time {i - 1} ({tk[i - 1]!r})")
+        if tref is not None and (len(tk) != len(tref) or np.abs(tk - tref).max() > 0):
+            raise doc.error(f"the translation and rotation channels of node {nid} use different times")
+        tref = tk
 
     def values(kind: str, width: int) -> np.ndarray:
-        s = chans[kind]
-        a = _accessor(g, path, s.output).reshape(-1, width)
-        if s.interpolation == "CUBICSPLINE":
-            a = a.reshape(len(tref), 3, width)[:, 1]
-        return a
+        si, smp = chans[kind]
+        a = doc.accessor(smp.get("output"), f"{where}.samplers[{si}].output")
+        per_key = 3 if smp.get("interpolation") == "CUBICSPLINE" else 1
+        if a.shape != (per_key * len(tref), width):
+            raise doc.error(f"{where}.samplers[{si}].output holds {a.shape[0]} values of {a.shape[1]} components; "
+                            f"the {kind} of {len(tref)} keys needs {per_key * len(tref)} of {width}")
+        return a.reshape(len(tref), per_key, width)[:, per_key // 2]
 
-    n = g.nodes[nid]
-    pos = values("translation", 3) if "translation" in chans else np.tile(n.translation or [0, 0, 0], (len(tref), 1))
-    quat = values("rotation", 4) if "rotation" in chans else np.tile(n.rotation or [0, 0, 0, 1], (len(tref), 1))
-    quat = quat / np.linalg.norm(quat, axis=1, keepdims=True)
-    return GltfKeyframes(np.asarray(tref, dtype=float), np.asarray(pos, dtype=float), quat, nid, n.name)
+    def rest(field: str, default: List[float]) -> np.ndarray:
+        v = nodes[nid].get(field, default)
+        a = np.asarray(v, dtype=float) if isinstance(v, list) and all(
+            isinstance(x, (int, float)) and not isinstance(x, bool) for x in v) else None
+        if a is None or a.shape != (len(default),) or not np.isfinite(a).all():
+            raise doc.error(f"nodes[{nid}].{field} must be {len(default)} finite numbers, got {v!r:.60}")
+        return np.tile(a, (len(tref), 1))
+
+    pos = values("translation", 3) if "translation" in chans else rest("translation", [0.0, 0.0, 0.0])
+    quat = values("rotation", 4) if "rotation" in chans else rest("rotation", [0.0, 0.0, 0.0, 1.0])
+    norm = np.linalg.norm(quat, axis=1)
+    off = ~(np.abs(norm - 1.0) <= ROTATION_NORM_TOLERANCE)
+    if off.any():
+        i = int(np.argmax(off))
+        raise doc.error(f"rotation key {i} of node {nid} has norm {norm[i]:.6g}, not a unit quaternion "
+                        f"(|norm - 1| > {ROTATION_NORM_TOLERANCE})")
+    name = nodes[nid].get("name")
+    return GltfKeyframes(tref.copy(), pos, quat / norm[:, None], nid, name if isinstance(name, str) else None)
 
 
 # --------------------------------------------------------------------------------------------

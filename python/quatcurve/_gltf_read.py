@@ -1,0 +1,264 @@
+"""Reading untrusted glTF 2.0 files (``.gltf`` JSON or ``.glb`` binary): the JSON document, its
+buffers and checked accessors.
+
+Everything a file declares is checked against what is present before anything is allocated:
+GLB chunk lengths against the file size, ``buffer.byteLength`` against the bytes of its URI or
+BIN chunk, every buffer view inside its buffer, and every accessor's
+``byteOffset + stride·(count − 1) + element size`` inside its buffer view. Buffer URIs resolve only
+inside the file's own folder: ``data:`` URIs (base64) or relative paths without ``..``; absolute
+paths and any other scheme (``http:``, ``file:``) are refused, so reading never touches the
+network. Float components must be finite. Every failure is a ``ValueError`` whose message starts
+with the file's path and names the object and field (``accessors[3].count``).
+
+Used by :mod:`quatcurve.export` (meshes, animation keyframes); self-contained (numpy only).
+"""
+
+from __future__ import annotations
+
+import base64
+import binascii
+import json
+import re
+import struct
+import urllib.parse
+from pathlib import Path
+from typing import Any, Dict, List, Optional, Union
+
+import numpy as np
+
+__all__ = ["GltfDocument", "COMPONENT_DTYPES", "TYPE_WIDTHS"]
+
+#: glTF ``componentType`` → little-endian numpy dtype.
+COMPONENT_DTYPES = {5120: "<i1", 5121: "<u1", 5122: "<i2", 5123: "<u2", 5125: "<u4", 5126: "<f4"}
+#: glTF accessor ``type`` → components per element (MAT2/MAT3 only for 4-byte components: the
+#: column padding of 1- and 2-byte matrices is not supported).
+TYPE_WIDTHS = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT2": 4, "MAT3": 9, "MAT4": 16}
+#: Divisors of normalised integer components (``max(c / d, -1)`` for signed ones).
+_NORMALISED = {5120: 127.0, 5121: 255.0, 5122: 32767.0, 5123: 65535.0}
+
+_GLB_MAGIC = b"glTF"
+_CHUNK_JSON = 0x4E4F534A
+_CHUNK_BIN = 0x004E4942
+_SCHEME = re.compile(r"^[A-Za-z][A-Za-z0-9+.-]*:")
+
+
+class GltfDocument:
+    """One glTF file: ``json`` (the parsed document), :meth:`item` (a checked reference),
+    :meth:`accessor` (checked data as float64).
+
+    >>> import os, tempfile, json
+    >>> p = os.path.join(tempfile.mkdtemp(), "a.gltf")
+    >>> data = "data:application/octet-stream;base64," + base64.b64encode(struct.pack("<3f", 0, 1, 2)).decode()
+    >>> doc = {"asset": {"version": "2.0"}, "buffers": [{"byteLength": 12, "uri": data}],
+    ...        "bufferViews": [{"buffer": 0, "byteLength": 12}],
+    ...        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "SCALAR"}]}
+    >>> _ = open(p, "w").write(json.dumps(doc))
+    >>> GltfDocument(p).accessor(0)
+    array([[0.],
+           [1.],
+           [2.]])
+    >>> doc["accessors"][0]["count"] = 4; _ = open(p, "w").write(json.dumps(doc))
+    >>> GltfDocument(p).accessor(0)
+    Traceback (most recent call last):
+    ...
+    ValueError: ...a.gltf: accessors[0] needs bytes 0..16 of bufferViews[0], which has 12
+    """
+
+    def __init__(self, path: Union[str, Path]) -> None:
+        self.path = Path(path)
+        try:
+            data = self.path.read_bytes()
+        except OSError as e:
+            raise ValueError(f"{self.path}: cannot be read ({e.strerror or e})") from None
+        self._bin: Optional[bytes] = None
+        if data[:4] == _GLB_MAGIC:
+            text = self._split_glb(data)
+        else:
+            text = data
+        try:
+            doc = json.loads(text.decode("utf-8"))
+        except UnicodeDecodeError as e:
+            raise self.error(f"the JSON is not UTF-8 (byte {e.start})") from None
+        except json.JSONDecodeError as e:
+            raise self.error(f"not valid JSON: {e.msg} at line {e.lineno} column {e.colno}") from None
+        except RecursionError:
+            raise self.error("the JSON is nested too deeply") from None
+        if not isinstance(doc, dict):
+            raise self.error(f"the JSON document must be an object, got {type(doc).__name__}")
+        self.json: Dict[str, Any] = doc
+        self._buffers: Dict[int, bytes] = {}
+
+    # -- errors and references ---------------------------------------------------------------
+    def error(self, message: str) -> ValueError:
+        """A ``ValueError`` ``"<path>: <message>"``."""
+        return ValueError(f"{self.path}: {message}")
+
+    def array(self, key: str) -> List[Any]:
+        """The top-level array ``key`` (empty when absent)."""
+        a = self.json.get(key, [])
+        if not isinstance(a, list):
+            raise self.error(f"{key} must be an array, got {type(a).__name__}")
+        return a
+
+    def item(self, key: str, index: Any, where: str = "") -> Dict[str, Any]:
+        """``json[key][index]``, an object; ``index`` must be an int in range (``where`` names the
+        field that referred to it in the message)."""
+        items = self.array(key)
+        ref = where or f"{key} index"
+        if isinstance(index, bool) or not isinstance(index, int):
+            raise self.error(f"{ref} must be an integer index into {key}, got {index!r:.40}")
+        if not 0 <= index < len(items):
+            raise self.error(f"{ref} = {index} is not an index into {key} (it has {len(items)})")
+        obj = items[index]
+        if not isinstance(obj, dict):
+            raise self.error(f"{key}[{index}] must be an object, got {type(obj).__name__}")
+        return obj
+
+    def integer(self, obj: Dict[str, Any], field: str, where: str, default: Optional[int] = None,
+                low: int = 0) -> int:
+        """``obj[field]`` as an int ``>= low`` (``default`` when absent; required when ``None``)."""
+        v = obj.get(field, default)
+        if v is None:
+            raise self.error(f"{where}.{field} is missing")
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise self.error(f"{where}.{field} must be an integer, got {v!r:.40}")
+        if v < low:
+            raise self.error(f"{where}.{field} = {v} is out of range (must be >= {low})")
+        return v
+
+    # -- containers --------------------------------------------------------------------------
+    def _split_glb(self, data: bytes) -> bytes:
+        """The JSON chunk of a GLB file (and its BIN chunk into ``self._bin``)."""
+        if len(data) < 20:
+            raise self.error(f"GLB file of {len(data)} bytes is shorter than its 20-byte header")
+        _, version, length = struct.unpack_from("<4sII", data, 0)
+        if version != 2:
+            raise self.error(f"GLB version {version}, only 2 is read")
+        if length > len(data):
+            raise self.error(f"GLB header declares {length} bytes, the file has {len(data)}")
+        pos, json_chunk = 12, None
+        while pos + 8 <= length:
+            size, kind = struct.unpack_from("<II", data, pos)
+            if pos + 8 + size > length:
+                raise self.error(f"GLB chunk at byte {pos} declares {size} bytes, only {length - pos - 8} follow")
+            chunk = data[pos + 8: pos + 8 + size]
+            if json_chunk is None:
+                if kind != _CHUNK_JSON:
+                    raise self.error(f"the first GLB chunk must be JSON, got type 0x{kind:08x}")
+                json_chunk = chunk
+            elif kind == _CHUNK_BIN and self._bin is None:
+                self._bin = chunk
+            pos += 8 + size  # chunk lengths include their padding to 4 bytes
+        if json_chunk is None:
+            raise self.error("the GLB file has no JSON chunk")
+        return json_chunk
+
+    def buffer(self, index: Any, where: str = "") -> bytes:
+        """The first ``byteLength`` bytes of buffer ``index`` (from its URI or the GLB BIN chunk)."""
+        b = self.item("buffers", index, where)
+        if index in self._buffers:
+            return self._buffers[index]
+        name = f"buffers[{index}]"
+        length = self.integer(b, "byteLength", name, low=1)
+        uri = b.get("uri")
+        if uri is None:
+            if self._bin is None or index != 0:
+                raise self.error(f"{name} has no uri and the file has no GLB binary chunk for it")
+            data = self._bin
+        elif not isinstance(uri, str):
+            raise self.error(f"{name}.uri must be a string, got {type(uri).__name__}")
+        elif uri.startswith("data:"):
+            data = self._data_uri(uri, name)
+        else:
+            data = self._file_uri(uri, name, length)
+        if len(data) < length:
+            raise self.error(f"{name}.byteLength = {length}, but only {len(data)} bytes are present")
+        self._buffers[index] = data[:length]
+        return self._buffers[index]
+
+    def _data_uri(self, uri: str, name: str) -> bytes:
+        head, sep, payload = uri.partition(",")
+        if not sep or not head.endswith(";base64"):
+            raise self.error(f"{name}.uri: only base64 data: URIs are read")
+        try:
+            return base64.b64decode(payload, validate=True)
+        except (binascii.Error, ValueError):
+            raise self.error(f"{name}.uri: the base64 data is damaged") from None
+
+    def _file_uri(self, uri: str, name: str, length: int) -> bytes:
+        """A relative URI inside the file's folder (no scheme, no absolute path, no ``..``)."""
+        if _SCHEME.match(uri):
+            raise self.error(f"{name}.uri {uri[:60]!r}: only data: URIs and relative file names are read "
+                             "(no other scheme, never the network)")
+        rel = urllib.parse.unquote(uri)
+        parts = re.split(r"[/\\]", rel)
+        if rel.startswith(("/", "\\")) or ".." in parts or "\x00" in rel or not rel.strip():
+            raise self.error(f"{name}.uri {uri[:60]!r} must be a relative path inside the file's folder")
+        folder = self.path.resolve().parent
+        target = (folder / rel).resolve()
+        if folder not in target.parents:
+            raise self.error(f"{name}.uri {uri[:60]!r} resolves outside the file's folder")
+        try:
+            size = target.stat().st_size
+            if size < length:
+                raise self.error(f"{name}.byteLength = {length}, but {rel} has {size} bytes")
+            with open(target, "rb") as fh:
+                return fh.read(length)
+        except OSError as e:
+            raise self.error(f"{name}.uri {rel!r} cannot be read ({e.strerror or e})") from None
+
+    # -- accessors ---------------------------------------------------------------------------
+    def accessor(self, index: Any, where: str = "") -> np.ndarray:
+        """Accessor ``index`` as float64 ``(count, width)`` (normalised integers mapped to
+        [0, 1] / [-1, 1]), every bound checked before reading; float components must be finite."""
+        acc = self.item("accessors", index, where)
+        name = f"accessors[{index}]"
+        if "sparse" in acc:
+            raise self.error(f"{name} is sparse (not supported)")
+        ctype = acc.get("componentType")
+        if ctype not in COMPONENT_DTYPES or isinstance(ctype, bool):
+            raise self.error(f"{name}.componentType = {ctype!r:.40} is not a glTF component type")
+        kind = acc.get("type")
+        if kind not in TYPE_WIDTHS:
+            raise self.error(f"{name}.type = {kind!r:.40} is not a glTF accessor type")
+        dt = np.dtype(COMPONENT_DTYPES[ctype])
+        if kind in ("MAT2", "MAT3") and dt.itemsize < 4:
+            raise self.error(f"{name}: {kind} of {dt.itemsize}-byte components (column padding) is not supported")
+        width = TYPE_WIDTHS[kind]
+        count = self.integer(acc, "count", name, low=1)
+        offset = self.integer(acc, "byteOffset", name, default=0)
+        if offset % dt.itemsize:
+            raise self.error(f"{name}.byteOffset = {offset} is not a multiple of the component size {dt.itemsize}")
+        normalized = acc.get("normalized", False)
+        if not isinstance(normalized, bool):
+            raise self.error(f"{name}.normalized must be true or false, got {normalized!r:.40}")
+        if "bufferView" not in acc:
+            raise self.error(f"{name} has no bufferView (all-zero accessors are not supported)")
+        bv_index = acc["bufferView"]
+        bv = self.item("bufferViews", bv_index, f"{name}.bufferView")
+        bv_name = f"bufferViews[{bv_index}]"
+        bv_offset = self.integer(bv, "byteOffset", bv_name, default=0)
+        bv_length = self.integer(bv, "byteLength", bv_name, low=1)
+        elem = dt.itemsize * width
+        stride = self.integer(bv, "byteStride", bv_name, default=elem, low=1)
+        if stride < elem:
+            raise self.error(f"{bv_name}.byteStride = {stride} is smaller than the element size {elem} of {name}")
+        need = offset + stride * (count - 1) + elem
+        if need > bv_length:
+            raise self.error(f"{name} needs bytes 0..{need} of {bv_name}, which has {bv_length}")
+        buf_index = bv.get("buffer")
+        self.item("buffers", buf_index, f"{bv_name}.buffer")
+        buf_length = self.integer(self.json["buffers"][buf_index], "byteLength", f"buffers[{buf_index}]", low=1)
+        if bv_offset + bv_length > buf_length:
+            raise self.error(f"{bv_name} (bytes {bv_offset}..{bv_offset + bv_length}) is outside "
+                             f"buffers[{buf_index}] ({buf_length} bytes)")
+        buf = self.buffer(buf_index, f"{bv_name}.buffer")
+        raw = np.ndarray((count, width), dtype=dt, buffer=buf, offset=bv_offset + offset, strides=(stride, dt.itemsize))
+        a = raw.astype(np.float64)
+        if ctype == 5126:
+            bad = ~np.isfinite(a).all(axis=1)
+            if bad.any():
+                raise self.error(f"{name}[{int(np.argmax(bad))}] is not finite (NaN or infinity)")
+        elif normalized:
+            a = np.maximum(a / _NORMALISED.get(ctype, 1.0), -1.0) if ctype in _NORMALISED else a
+        return a
