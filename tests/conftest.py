@@ -39,3 +39,20 @@ def interior_times(c, m=9, margin=0.03):
     """Times strictly inside the domain, away from knots of the fixtures above."""
     a, b = c.domain
     return a + (b - a) * (margin + (1 - 2 * margin) * (np.arange(m) + 0.37) / m)
+
+
+# -- hypothesis profiles for the fuzz suites (tests/test_fuzz_*.py) --------------------------------
+# "default" keeps the fuzz suite well under a minute; QUATCURVE_FUZZ=long runs 50x more examples.
+import os  # noqa: E402
+
+from hypothesis import HealthCheck, settings  # noqa: E402
+
+settings.register_profile(
+    "default", max_examples=int(os.environ.get("QUATCURVE_FUZZ_EXAMPLES", 40)), deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much],
+)
+settings.register_profile(
+    "long", max_examples=2000, deadline=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much],
+)
+settings.load_profile("long" if os.environ.get("QUATCURVE_FUZZ") == "long" else "default")

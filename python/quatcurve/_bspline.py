@@ -173,10 +173,14 @@ class BSpline(Curve):
         sk, sw = _end(start, "start")
         ek, ew = _end(end, "end")
         opts = _options(form, extrapolate, keep_signs)
-        native, ctrl, knots, iters, err = _native.bspline_interpolate(
-            ts, q, order, sk, sw, ek, ew, _iterations(max_iterations), as_real(tolerance, "tolerance", 0.0, strict=True),
-            **opts
-        )
+        iterations, tol = _iterations(max_iterations), as_real(tolerance, "tolerance", 0.0, strict=True)
+        try:
+            native, ctrl, knots, iters, err = _native.bspline_interpolate(
+                ts, q, order, sk, sw, ek, ew, iterations, tol, **opts)
+        except ValueError as e:
+            if "did not converge" not in str(e):
+                raise
+            raise ValueError(f"{e} (max_iterations = {iterations}, tolerance = {tol!r})") from None
         out = _wrap_bspline(native, ctrl, knots, order, {k: v for k, v in opts.items() if k != "keep_signs"})
         return (out, (iters, err)) if as_flag(return_info, "return_info") else out
 

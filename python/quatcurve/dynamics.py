@@ -104,9 +104,16 @@ def _inertia(inertia: Optional[Any]) -> Optional[np.ndarray]:
     return np.ascontiguousarray(a)
 
 
+def _finite(value: float, what: str, blame: str) -> None:
+    """``ValueError`` naming ``blame`` when a measure overflowed float range (never a silent inf)."""
+    if not np.isfinite(value):
+        raise ValueError(f"{blame}: the {what} is beyond float range ({value}); rates or {blame} too large")
+
+
 def acceleration_energy(curve: Any, rel_tol: float = 1e-11, full: bool = False) -> Any:
     """``∫|Ω̇|² dt`` (rad²/s³) over the domain; ``full=True``: ``(value, error_estimate, evaluations)``."""
     r = _native.acceleration_energy(_native_of(curve), as_real(rel_tol, "rel_tol", 0.0, strict=True))
+    _finite(r[0], "acceleration energy", "curve")
     return r if as_flag(full, "full") else r[0]
 
 
@@ -120,6 +127,7 @@ def torque_energy(curve: Any, inertia: Optional[Any] = None, rel_tol: float = 1e
     36.0
     """
     r = _native.torque_energy(_native_of(curve), _inertia(inertia), as_real(rel_tol, "rel_tol", 0.0, strict=True))
+    _finite(r[0], "torque energy", "inertia")
     return r if as_flag(full, "full") else r[0]
 
 
@@ -130,7 +138,9 @@ def peak_acceleration(curve: Any, samples: int = 64) -> Tuple[float, float]:
 
 def peak_torque(curve: Any, inertia: Optional[Any] = None, samples: int = 64) -> Tuple[float, float]:
     """``(max|τ|, t)``."""
-    return _native.peak_torque(_native_of(curve), _inertia(inertia), as_count(samples, "samples"))
+    r = _native.peak_torque(_native_of(curve), _inertia(inertia), as_count(samples, "samples"))
+    _finite(r[0], "peak torque", "inertia")
+    return r
 
 
 def torque(curve: Any, t: Any, inertia: Optional[Any] = None, frame: str = "body") -> np.ndarray:
@@ -138,9 +148,13 @@ def torque(curve: Any, t: Any, inertia: Optional[Any] = None, frame: str = "body
     world = as_world(frame)
     ts, _ = as_eval_times(t)
     try:
-        return _native.torque(_native_of(curve), ts, _inertia(inertia), world)
+        tau = _native.torque(_native_of(curve), ts, _inertia(inertia), world)
     except ValueError as e:
         raise reindex_t_error(e, ts.shape) from None
+    bad = ~np.isfinite(tau).reshape(-1, 3).all(axis=1)
+    if bad.any():
+        raise ValueError(f"inertia: the torque at t[{int(np.argmax(bad))}] is beyond float range; rates or inertia too large")
+    return tau
 
 
 def joint_jumps(curve: Any, at: Optional[Any] = None) -> np.ndarray:

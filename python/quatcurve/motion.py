@@ -118,6 +118,15 @@ class _Picklable:
         return (_rebuild, (type(self), fn, args, kwargs))
 
 
+def _points(points: ArrayLike) -> np.ndarray:
+    """A position curve's ``points``: finite ``(n, 3)``, n >= 2 (checked here: the core names them
+    otherwise)."""
+    p = as_points(points, "points")
+    if len(p) < 2:
+        raise ValueError(f"points has {len(p)} elements, at least 2 are needed")
+    return p
+
+
 class PositionCurve(_Picklable):
     """A curve p(t) in R³ on a cumulative basis; ``c(t, order)`` gives ``t.shape + (3,)``.
 
@@ -136,15 +145,18 @@ class PositionCurve(_Picklable):
         """B-spline of order ``order`` on ``knots`` (scipy's ``BSpline(knots, points, order-1)``);
         ``knots=None``: uniform, point ``i`` at ``t0 + i·dt``, phantom ends (starts at ``points[0]``,
         ends at ``points[-1]``)."""
-        p = as_points(points, "positions")
+        p = _points(points)
         if knots is None:
             return _make(cls, "position_bspline_uniform", p, as_count(order, "order"), as_real(t0, "t0"), as_real(dt, "dt"))
-        return _make(cls, "position_bspline_knots", p, as_count(order, "order"), as_times(knots, "knots"))
+        order = as_count(order, "order")
+        if len(p) < order:  # checked here: the core calls them rotations
+            raise ValueError(f"points has {len(p)} elements, at least {order} are needed for order {order}")
+        return _make(cls, "position_bspline_knots", p, order, as_times(knots, "knots"))
 
     @classmethod
     def bezier(cls, points: ArrayLike, times: Tuple[float, float] = (0.0, 1.0)) -> "PositionCurve":
         """Bézier curve of degree ``len(points) − 1`` over ``times``."""
-        return _make(cls, "position_bezier", as_points(points, "positions"), *as_interval(times))
+        return _make(cls, "position_bezier", _points(points), *as_interval(times))
 
     @classmethod
     def hermite(cls, p_a: ArrayLike, p_b: ArrayLike, v_a: ArrayLike, v_b: ArrayLike,
@@ -158,7 +170,7 @@ class PositionCurve(_Picklable):
         """Piecewise cubic Hermite (scipy's ``CubicHermiteSpline``), C¹; ``velocities=None``:
         three-point estimates (exact for quadratics; chord slopes at the ends)."""
         v = None if velocities is None else as_points(velocities, "velocities")
-        return _make(cls, "position_cubic_hermite", as_times(times, "times"), as_points(points, "positions"), v)
+        return _make(cls, "position_cubic_hermite", as_times(times, "times"), _points(points), v)
 
     @classmethod
     def interpolate(cls, times: ArrayLike, points: ArrayLike, order: int = 4, ends: str = "not-a-knot",
@@ -171,7 +183,7 @@ class PositionCurve(_Picklable):
         ``velocities=(v_start, v_end)``.
         """
         va, vb = (None, None) if velocities is None else (as_vec3(velocities[0], "v_start"), as_vec3(velocities[1], "v_end"))
-        return _make(cls, "position_interpolate", as_times(times, "times"), as_points(points, "positions"),
+        return _make(cls, "position_interpolate", as_times(times, "times"), _points(points),
                      as_count(order, "order"), as_choice(ends, "ends", ("not-a-knot", "natural", "clamped")), va, vb)
 
     @property
@@ -358,7 +370,7 @@ class RigidMotion(_Picklable):
     def transform_points(self, t: ArrayLike, points: ArrayLike) -> np.ndarray:
         """World positions ``p(t) + R(t) x`` of body points ``points`` (n, 3): ``(n, 3)`` for a
         scalar ``t``, ``t.shape + (n, 3)`` otherwise."""
-        pts = as_points(points, "points")
+        pts = _points(points)
         flat, shape = _eval_times(t)
         check_alloc(24 * flat.size * len(pts), f"{len(pts)} points at each of {flat.size} times")
         out = np.stack([self._native.transform_points(float(ti), pts) for ti in flat]) if flat.size else \
@@ -414,6 +426,9 @@ def sweep(motion: RigidMotion, profile: ArrayLike, samples: Union[int, ArrayLike
     prof = as_points(profile, "profile", 2)
     closed, caps = as_flag(closed, "closed"), as_flag(caps, "caps")
     u, v = (None, None) if plane is None else _plane(plane)
+    j = _repeated(prof, closed)
+    if j is not None:
+        raise ValueError(f"profile[{j}] repeats profile[{(j - 1) % len(prof)}] (a zero-width strip of faces)")
     if (closed or caps) and len(prof) >= 3 and _collinear(prof):
         raise ValueError("profile: all points lie on one line, so the closed tube has no area (give closed=False "
                          "for a ribbon)")
@@ -439,13 +454,22 @@ def _plane(plane: Any) -> Tuple[np.ndarray, np.ndarray]:
     """The profile plane ``(u, v)``: two finite, non-zero, non-parallel 3-vectors."""
     if isinstance(plane, (str, bytes)) or not hasattr(plane, "__len__") or len(plane) != 2:
         raise ValueError("plane must be a pair (u, v) of 3-vectors")
-    u, v = as_vec3(plane[0], "u"), as_vec3(plane[1], "v")
-    nu, nv = float(np.linalg.norm(u)), float(np.linalg.norm(v))
+    u, v = as_vec3(plane[0], "plane[0]"), as_vec3(plane[1], "plane[1]")
+    with np.errstate(over="ignore"):
+        nu, nv = float(np.linalg.norm(u)), float(np.linalg.norm(v))
     if not (np.isfinite(nu) and np.isfinite(nv)):
         raise ValueError("plane: u or v is too large (its length overflows)")
     if nu == 0.0 or nv == 0.0 or np.linalg.norm(np.cross(u / nu, v / nv)) <= 1e-9:
         raise ValueError("plane: u and v are zero or parallel, so the profile plane is degenerate")
     return u, v
+
+
+def _repeated(points: np.ndarray, closed: bool) -> Optional[int]:
+    """The first profile index equal to its predecessor (cyclically when ``closed``), or ``None``."""
+    same = (points[1:] == points[:-1]).all(axis=1)
+    if same.any():
+        return int(np.argmax(same)) + 1
+    return 0 if closed and len(points) > 1 and (points[0] == points[-1]).all() else None
 
 
 def _collinear(points: np.ndarray) -> bool:
