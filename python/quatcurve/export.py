@@ -137,8 +137,8 @@ def _read_obj(path: Path) -> Tuple[np.ndarray, np.ndarray]:
                 verts.append(xyz)
                 continue
             idx = [int(p.split("/")[0]) for p in parts[1:]]
-            if len(idx) < 3 or 0 in idx:
-                raise ValueError("a face needs at least 3 vertex indices, none of them 0")
+            if len(idx) < 3 or 0 in idx or max(abs(i) for i in idx) > 2**62:
+                raise ValueError("a face needs at least 3 vertex indices, none of them 0 or out of range")
         except ValueError as e:
             raise ValueError(f"{path}:{no}: {e}: {line.strip()[:60]!r}") from None
         idx = [i - 1 if i > 0 else len(verts) + i for i in idx]
