@@ -52,6 +52,8 @@ def _numeric(x: Any, name: str) -> np.ndarray:
         raise ValueError(f"{name} could not be read as an array: {e}") from None
     if arr.dtype == object or arr.dtype.kind not in "biuf":
         raise TypeError(f"{name} must be a numeric array, got dtype {arr.dtype}")
+    if arr.dtype != np.float64:
+        check_alloc(8 * arr.size, f"{name} as float64 ({arr.size} values)")
     return arr.astype(np.float64, copy=False)
 
 
@@ -211,6 +213,8 @@ def as_eval_times(t: Any, allow_empty: bool = False) -> Tuple[np.ndarray, bool]:
     arr = _numeric(t, "t")
     if arr.size == 0 and not allow_empty:
         raise ValueError("t is empty")
+    if not arr.flags.c_contiguous:  # e.g. np.broadcast_to: the copy may be far larger than t
+        check_alloc(8 * arr.size, f"t ({arr.size} times) as a contiguous array")
     # np.ascontiguousarray would turn a 0-d array into shape (1,): keep 0-d times 0-d.
     return np.require(arr, requirements="C"), arr.ndim == 0
 

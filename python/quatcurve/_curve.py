@@ -104,8 +104,10 @@ class Curve:
     def _run(self, method: Callable[..., np.ndarray], t: Times, *args: Any, width: int = 4) -> Tuple[Any, bool]:
         """``method(ts, *args)`` and whether ``t`` was a scalar; ``width`` floats per time are
         about to be allocated (checked against the free memory first)."""
+        n = int(np.size(t)) if isinstance(t, np.ndarray) else 1
+        check_alloc(8 * (width + 1) * n, f"t: {width} values at each of {n} times")  # before copying t
         ts, scalar = as_eval_times(t)
-        check_alloc(8 * width * ts.size, f"{width} values at each of {ts.size} times")
+        check_alloc(8 * width * ts.size, f"t: {width} values at each of {ts.size} times")
         try:
             return method(ts, *args), scalar
         except ValueError as e:

@@ -600,7 +600,7 @@ def read_gltf_animation(path: PathLike, animation: int = 0, node: Optional[Union
         if wrong.any():
             i = int(np.argmax(wrong)) + 1
             raise doc.error(f"{where}.samplers[{si}].input: times must be strictly increasing, time {i} "
-                            f"({tk[i]!r}) <= time {i - 1} ({tk[i - 1]!r})")
+                            f"({float(tk[i])!r}) <= time {i - 1} ({float(tk[i - 1])!r})")
         if tref is not None and (len(tk) != len(tref) or np.abs(tk - tref).max() > 0):
             raise doc.error(f"the translation and rotation channels of node {nid} use different times")
         tref = tk

@@ -89,8 +89,10 @@ def _run(method: Any, t: ArrayLike, *args: Any, width: int = 7) -> Tuple[Any, Tu
     """``method(flat_t, *args)`` and the shape of ``t``; the core's ``t[i]`` becomes ``t[i, j]``
     for an N-d ``t``. ``width`` floats per time are about to be allocated (checked against the
     free memory first)."""
+    n = int(np.size(t)) if isinstance(t, np.ndarray) else 1
+    check_alloc(8 * (width + 1) * n, f"t: {width} values at each of {n} times")  # before copying t
     flat, shape = _eval_times(t)
-    check_alloc(8 * width * flat.size, f"{width} values at each of {flat.size} times")
+    check_alloc(8 * width * flat.size, f"t: {width} values at each of {flat.size} times")
     try:
         return method(flat, *args), shape
     except ValueError as e:

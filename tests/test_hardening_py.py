@@ -1,0 +1,361 @@
+"""Issue 16, Python side: each case found by the hardening pass (and the fuzz suites) reproduced
+and kept fixed: pickles copy what they keep, 0-d times give scalar shapes, flags and choices are
+checked, fit checks its numbers, exports and sweeps check sizes before allocating, damaged files
+give a ValueError naming the file and the field."""
+
+import base64
+import json
+import pickle
+import struct
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import quatcurve as qc
+from quatcurve import baselines as qb
+from quatcurve import dynamics
+from quatcurve import export as ex
+
+from conftest import random_walk
+
+Q = random_walk(5, seed=3).as_quat()
+T = np.array([0.0, 1.0, 2.5, 3.0, 4.0])
+P = np.cumsum(np.ones((5, 3)), axis=0)
+MOTION = qc.RigidMotion.bspline(P, Q)
+
+
+# -- pickles copy what they keep ----------------------------------------------------------------
+BUILDS = {
+    "bspline": lambda q, t, p: qc.BSpline(q),
+    "bspline_knots": lambda q, t, p: qc.BSpline(q, order=3, knots=np.r_[0.0, 0, 0, t[1:4], 4, 4, 4][:8] * 1.0),
+    "bezier": lambda q, t, p: qc.Bezier(q),
+    "hermite": lambda q, t, p: qc.Hermite(q[0], q[1], p[0], p[1]),
+    "slerp": lambda q, t, p: qc.PiecewiseSlerp(t, q),
+    "hermite_spline": lambda q, t, p: qc.HermiteSpline(t, q, p * 0.1),
+    "interpolate": lambda q, t, p: qc.BSpline.interpolate(t, q),
+    "fit": lambda q, t, p: qc.BSpline.fit(t, q, num_control=4, weights=np.ones(5))[0],
+    "slerp_bezier": lambda q, t, p: qb.SlerpBezier(q),
+    "shoemake": lambda q, t, p: qb.ShoemakeSpline(t, q),
+    "squad": lambda q, t, p: qb.Squad(t, q),
+    "schlag": lambda q, t, p: qb.SchlagBSpline(q),
+    "motion": lambda q, t, p: qc.RigidMotion.bspline(p, q),
+    "motion_spline": lambda q, t, p: qc.RigidMotion.hermite_spline(t, p, q),
+    "position": lambda q, t, p: qc.PositionCurve.cubic_hermite(t, p),
+}
+
+
+@pytest.mark.parametrize("kind", sorted(BUILDS))
+def test_pickle_keeps_a_copy_of_the_users_arrays(kind):
+    q, t, p = Q.copy(), T.copy(), P.copy()
+    obj = BUILDS[kind](q, t, p)
+    probe = np.linspace(*obj.domain, 7)
+    sample = (lambda c: c(probe)) if kind == "position" else (lambda c: c.as_quat(probe))
+    ref = sample(obj)
+    q[:] = [1.0, 0.0, 0.0, 0.0]  # the user reuses the arrays
+    t[:] = t * 3.0
+    p[:] = -p
+    back = pickle.loads(pickle.dumps(obj))
+    assert np.allclose(sample(back), ref, rtol=0, atol=1e-12)  # replayed: equal to rounding
+
+
+# -- 0-d times give scalar shapes ------------------------------------------------------------------
+ZERO_D = [1.5, 1, np.float64(1.5), np.float32(1.5), np.float16(1.5), np.int64(1), np.array(1.5),
+          np.array(1.5, dtype=np.float32)]
+
+
+@pytest.mark.parametrize("t", ZERO_D, ids=lambda t: f"{type(t).__name__}-{getattr(t, 'dtype', '')}")
+def test_zero_d_time_gives_scalar_shapes(t):
+    c = qc.BSpline(Q)
+    assert c(t).single
+    assert c.as_quat(t).shape == (4,) and c.quat_derivative(t).shape == (4,)
+    for order in (1, 2, 3):
+        assert c(t, order).shape == (3,)
+    k = c.kinematics(t, 3)
+    assert k.q.shape == (4,) and k.omega.shape == k.alpha.shape == k.jerk.shape == (3,)
+    assert dynamics.torque(c, t).shape == (3,)
+    p, r = MOTION(t)
+    assert p.shape == (3,) and r.single and MOTION.as_quat(t).shape == (4,)
+    assert MOTION.angular_velocity(t).shape == (3,) and MOTION.kinematics(t, 3).linear_jerk.shape == (3,)
+    assert MOTION.transform_points(t, [[0, 0, 0], [1, 0, 0]]).shape == (2, 3)
+
+
+@pytest.mark.parametrize("shape", [(1,), (2, 3), (2, 1, 2)])
+def test_array_time_of_shape_s_gives_s_plus(shape):
+    c = qc.BSpline(Q)
+    t = np.full(shape, 1.25, dtype=np.float32)
+    assert c.as_quat(t).shape == shape + (4,) and c(t, 2).shape == shape + (3,)
+    assert c.kinematics(t, 1).omega.shape == shape + (3,) and c.quat_derivative(t).shape == shape + (4,)
+    assert MOTION.position(t).shape == shape + (3,) and MOTION.kinematics(t, 1).q.shape == shape + (4,)
+
+
+# -- flags take booleans, choices are checked -----------------------------------------------------
+FLAG_CALLS = [
+    ("scalar_first", lambda v: qc.BSpline(Q, scalar_first=v)),
+    ("scalar_first", lambda v: qc.BSpline(Q).as_quat(1.0, scalar_first=v)),
+    ("scalar_first", lambda v: MOTION.kinematics(1.0, 0, scalar_first=v)),
+    ("keep_signs", lambda v: qc.Bezier(Q, keep_signs=v)),
+    ("keep_signs", lambda v: qb.Squad(T, Q, keep_signs=v)),
+    ("return_info", lambda v: qc.BSpline.interpolate(T, Q, return_info=v)),
+    ("interpolate", lambda v: qb.SchlagBSpline(Q, interpolate=v)),
+    ("closed", lambda v: qc.sweep(MOTION, [[0, 0], [1, 0], [0, 1]], 5, closed=v)),
+    ("caps", lambda v: qc.sweep(MOTION, [[0, 0], [1, 0], [0, 1]], 5, caps=v)),
+    ("full", lambda v: dynamics.acceleration_energy(qc.BSpline(Q), full=v)),
+]
+
+
+@pytest.mark.parametrize("flag,fn", FLAG_CALLS, ids=[f"{n}-{i}" for i, (n, _) in enumerate(FLAG_CALLS)])
+def test_flags_take_booleans(flag, fn):
+    for bad in ("no", 0, 1, None):
+        with pytest.raises(TypeError, match=rf"^{flag} must be True or False"):
+            fn(bad)
+    fn(np.bool_(False))  # numpy booleans are booleans
+    fn(True)
+
+
+@pytest.mark.parametrize("fn,match", [
+    (lambda: qc.BSpline(Q).angular_velocity(1.0, frame="wrold"), r"^frame must be one of"),
+    (lambda: qc.BSpline(Q, form=3), r"^form must be a str"),
+    (lambda: qc.BSpline(Q, extrapolate=None), r"^extrapolate must be a str"),
+    (lambda: qb.Squad(T, Q, extrapolate="sideways"), r"^extrapolate must be one of"),
+    (lambda: qc.BSpline.interpolate(T, Q, start=("clamped",)), r"^start must be 'natural'"),
+    (lambda: qc.BSpline.interpolate(T, Q, end=("fixed", [0, 0, 0])), r"^end must be 'natural'"),
+    (lambda: qc.PositionCurve.interpolate(T, P, ends=5), r"^ends must be a str"),
+    (lambda: ex.write_motion_csv("unused.csv", MOTION, [0.0, 1.0], rate_frame="wrold"), r"^rate_frame must be one of"),
+    (lambda: qc.BSpline(Q, t0="0"), r"^t0 must be a real number"),
+    (lambda: qb.ShoemakeSpline(T, Q, shortening="a"), r"^shortening must be a real number"),
+    (lambda: qc.BSpline(Q).jacobian(np.array([1.0])), r"^t must be a real number"),
+    (lambda: qc.RigidMotion.bezier(P, Q, times=(0,)), r"^times must be \(t_start, t_end\)"),
+])
+def test_choices_and_numbers_are_checked(fn, match):
+    with pytest.raises((ValueError, TypeError), match=match):
+        fn()
+
+
+# -- fit / interpolate check their numbers --------------------------------------------------------
+TF = np.linspace(0, 3, 40)
+RF = Rotation.from_rotvec(np.c_[np.sin(TF), TF, 0 * TF])
+
+
+@pytest.mark.parametrize("kw,match", [
+    ({"tolerance": float("nan")}, r"^tolerance is not finite"),
+    ({"tolerance": -1.0}, r"^tolerance = -1.0 is out of range"),
+    ({"weights": np.zeros(40)}, r"^weights are all zero"),
+    ({"weights": -np.ones(40)}, r"^weights\[0\] = -1.0 is negative"),
+    ({"weights": np.r_[np.ones(39), np.inf]}, r"^weights\[39\] is not finite"),
+    ({"weights": np.ones(20)}, r"^weights must have shape \(40,\)"),
+    ({"weights": np.ones((20, 2))}, r"^weights must have shape \(40,\)"),
+    ({"max_iterations": 0}, r"^max_iterations = 0 is out of range"),
+    ({"max_iterations": 2**70}, r"^max_iterations = \d+ is out of range \(too large\)"),
+    ({"smoothing": "auto"}, r"^smoothing must be a number"),
+    ({"smoothing": float("nan")}, r"^smoothing is not finite"),
+    ({"gyro_weight": -1.0}, r"^gyro_weight = -1.0 is out of range"),
+])
+def test_fit_checks_its_numbers(kw, match):
+    with pytest.raises((ValueError, TypeError), match=match):
+        qc.BSpline.fit(TF, RF, num_control=8, **kw)
+
+
+def test_interpolate_non_convergence_names_the_iteration_budget():
+    with pytest.raises(ValueError, match=r"did not converge.*max_iterations = 1"):
+        qc.BSpline.interpolate([0, 0.001, 0.002], Q[:3], 3, max_iterations=1)
+
+
+# -- sizes checked before allocating ---------------------------------------------------------------
+def test_huge_evaluation_is_a_memory_error_before_allocating():
+    t = np.broadcast_to(0.5, (10**11,))  # no memory behind it; a copy would need 800 GB
+    with pytest.raises(MemoryError, match=r"^t: "):
+        MOTION.position(t)
+    with pytest.raises(MemoryError, match=r"^t: "):
+        qc.BSpline(Q)(t)
+
+
+def test_sweep_checks_its_size_and_shape():
+    prof = [[0, 0], [1, 0], [0, 1]]
+    with pytest.raises(MemoryError, match=r"sweep with samples = 1000000000000"):
+        qc.sweep(MOTION, prof, samples=10**12)
+    with pytest.raises(ValueError, match=r"^plane: u and v are zero or parallel"):
+        qc.sweep(MOTION, prof, 5, plane=([1, 0, 0], [2, 0, 0]))
+    with pytest.raises(ValueError, match=r"^plane\[0\]\[0\] is not finite"):
+        qc.sweep(MOTION, prof, 5, plane=([np.nan, 0, 0], [0, 1, 0]))
+    with pytest.raises(ValueError, match=r"^profile: all points lie on one line"):
+        qc.sweep(MOTION, [[0, 0], [1, 1], [2, 2]], 5)
+    with pytest.raises(ValueError, match=r"^profile\[2\] repeats profile\[1\]"):
+        qc.sweep(MOTION, [[0, 0], [1, 0], [1, 0], [0, 1]], 5)
+    with pytest.raises(ValueError, match=r"^samples must be strictly increasing: samples\[2\]"):
+        qc.sweep(MOTION, prof, [0.0, 2.0, 1.0])
+    v, f = qc.sweep(MOTION, [[0, 0], [1, 1], [2, 2]], 5, closed=False)  # a ribbon of a line is fine
+    assert len(f) == 16 and np.isfinite(v).all()
+
+
+def test_write_gltf_animation_checks_sampling_and_times(tmp_path):
+    path = tmp_path / "a.glb"
+    with pytest.raises(ValueError, match=r"^max_step_deg = 0.0 is out of range"):
+        ex.write_gltf_animation(path, MOTION, max_step_deg=0)
+    with pytest.raises(ValueError, match=r"^max_step_deg = 1e-05 needs .* samples .* MAX_ANIMATION_SAMPLES"):
+        ex.write_gltf_animation(path, MOTION, max_step_deg=1e-5)
+    with pytest.raises(ValueError, match=r"^fps = 1000000000.0 needs 4e\+09 samples"):
+        ex.write_gltf_animation(path, MOTION, fps=1e9)
+    with pytest.raises(ValueError, match=r"^fps is not finite"):
+        ex.write_gltf_animation(path, MOTION, fps=float("inf"))
+    with pytest.raises(ValueError, match=r"^times must be strictly increasing: times\[2\] <= times\[1\]"):
+        ex.write_gltf_animation(path, MOTION, times=[0, 2, 1, 3])
+    with pytest.raises(ValueError, match=r"^times must be strictly increasing: times\[2\]"):
+        ex.write_gltf_animation(path, MOTION, times=[0, 1, 1, 3])
+    with pytest.raises(ValueError, match=r"^times\[2\] is not finite"):
+        ex.write_gltf_animation(path, MOTION, times=[0, 1, np.nan, 3])
+    with pytest.raises(ValueError, match=r"^times\[3\] = 9 is outside the domain"):
+        ex.write_gltf_animation(path, MOTION, times=[0, 1, 2, 9])
+    with pytest.raises(ValueError, match=r"^times\[2\] and times\[1\] are equal in float32"):
+        ex.write_gltf_animation(path, MOTION, times=[0, 1, 1 + 1e-12, 3])
+    assert not path.exists()
+    k = ex.write_gltf_animation(path, MOTION, times=[0, 1, 2, 3])
+    assert len(ex.read_gltf_animation(path).times) == len(k.times) == 4
+
+
+# -- damaged glTF files ----------------------------------------------------------------------------
+def _gltf(tmp_path, edit, name="a.gltf"):
+    """A valid animation written as .gltf, its JSON edited by ``edit(doc)``, written back."""
+    path = tmp_path / name
+    ex.write_gltf_animation(path, MOTION, times=np.linspace(0, 4, 6))
+    doc = json.loads(path.read_text())
+    edit(doc)
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def _anim_accessor(doc, kind):
+    """Index of the accessor holding the animation's ``kind`` ('input', 'translation', 'rotation')."""
+    s = doc["animations"][0]["samplers"]
+    return s[0]["input"] if kind == "input" else s[0 if kind == "translation" else 1]["output"]
+
+
+def _set_floats(doc, acc_index, values):
+    """Overwrite the float32 data of accessor ``acc_index`` in the embedded buffer."""
+    uri = doc["buffers"][0]["uri"]
+    head, data = uri.split(",", 1)
+    raw = bytearray(base64.b64decode(data))
+    acc = doc["accessors"][acc_index]
+    off = doc["bufferViews"][acc["bufferView"]].get("byteOffset", 0) + acc.get("byteOffset", 0)
+    raw[off: off + 4 * len(values)] = struct.pack(f"<{len(values)}f", *values)
+    doc["buffers"][0]["uri"] = head + "," + base64.b64encode(bytes(raw)).decode()
+
+
+DAMAGE = [
+    ("negative count", lambda d: d["accessors"][_anim_accessor(d, "input")].update(count=-1),
+     r"accessors\[\d\]\.count = -1 is out of range"),
+    ("count beyond view", lambda d: d["accessors"][_anim_accessor(d, "input")].update(count=10**9),
+     r"accessors\[\d\] needs bytes 0\.\.\d+ of bufferViews\[\d\]"),
+    ("view beyond buffer", lambda d: d["bufferViews"][2].update(byteOffset=10**6),
+     r"bufferViews\[2\] \(bytes \d+\.\.\d+\) is outside buffers\[0\]"),
+    ("byteLength beyond bytes", lambda d: d["buffers"][0].update(byteLength=10**7),
+     r"buffers\[0\]\.byteLength = 10000000, but only \d+ bytes are present|outside buffers\[0\]"),
+    ("componentType 5130", lambda d: d["accessors"][_anim_accessor(d, "input")].update(componentType=5130),
+     r"accessors\[\d\]\.componentType = 5130 is not a glTF component type"),
+    ("type MAT9", lambda d: d["accessors"][_anim_accessor(d, "rotation")].update(type="MAT9"),
+     r"accessors\[\d\]\.type = 'MAT9'"),
+    ("bufferView index", lambda d: d["accessors"][_anim_accessor(d, "input")].update(bufferView=99),
+     r"accessors\[\d\]\.bufferView = 99 is not an index into bufferViews"),
+    ("sampler index", lambda d: d["animations"][0]["channels"][0].update(sampler=7),
+     r"animations\[0\]\.channels\[0\]\.sampler = 7"),
+    ("uri ..", lambda d: d["buffers"][0].update(uri="../x.bin"), r"buffers\[0\]\.uri '\.\./x\.bin' must be a relative path"),
+    ("uri %2e%2e", lambda d: d["buffers"][0].update(uri="%2e%2e/x.bin"), r"must be a relative path inside"),
+    ("uri absolute", lambda d: d["buffers"][0].update(uri="/etc/passwd"), r"must be a relative path inside"),
+    ("uri http", lambda d: d["buffers"][0].update(uri="http://example.com/x.bin"), r"only data: URIs and relative"),
+    ("uri file:", lambda d: d["buffers"][0].update(uri="file:///etc/passwd"), r"only data: URIs and relative"),
+    ("uri missing", lambda d: d["buffers"][0].update(uri="missing.bin"), r"'missing\.bin' cannot be read"),
+    ("nan rotation", lambda d: _set_floats(d, _anim_accessor(d, "rotation"), [np.nan, 0, 0, 1]),
+     r"accessors\[\d\]\[0\] is not finite"),
+    ("zero rotation", lambda d: _set_floats(d, _anim_accessor(d, "rotation"), [0, 0, 0, 0]),
+     r"rotation key 0 of node 0 has norm 0, not a unit quaternion"),
+    ("half rotation", lambda d: _set_floats(d, _anim_accessor(d, "rotation"), [0, 0, 0, 0.5]),
+     r"rotation key 0 of node 0 has norm 0\.5"),
+    ("unsorted times", lambda d: _set_floats(d, _anim_accessor(d, "input"), [0, 2, 1]),
+     r"input: times must be strictly increasing, time 1 \(2\.0\) <= time 0|time 2 \(1\.0\) <= time 1"),
+    ("nan time", lambda d: _set_floats(d, _anim_accessor(d, "input"), [0, np.nan]), r"accessors\[\d\]\[1\] is not finite"),
+    ("output count", lambda d: d["accessors"][_anim_accessor(d, "rotation")].update(count=3),
+     r"samplers\[1\]\.output holds 3 values of 4 components"),
+]
+
+
+@pytest.mark.parametrize("what,edit,match", DAMAGE, ids=[d[0] for d in DAMAGE])
+def test_damaged_gltf_is_a_value_error_naming_file_and_field(tmp_path, what, edit, match):
+    path = _gltf(tmp_path, edit)
+    with pytest.raises(ValueError) as e:
+        ex.read_gltf_animation(path)
+    assert str(e.value).startswith(str(path) + ": ")
+    assert __import__("re").search(match, str(e.value)), str(e.value)
+
+
+def test_nearly_unit_rotation_keys_are_normalised(tmp_path):
+    path = _gltf(tmp_path, lambda d: _set_floats(d, _anim_accessor(d, "rotation"), [0, 0, 0, 1.005]))
+    k = ex.read_gltf_animation(path)
+    assert np.allclose(np.linalg.norm(k.quats, axis=1), 1.0) and np.allclose(k.quats[0], [0, 0, 0, 1])
+
+
+def test_relative_buffer_uri_inside_the_folder_is_read(tmp_path):
+    def external(d):
+        raw = base64.b64decode(d["buffers"][0]["uri"].split(",", 1)[1])
+        (tmp_path / "sub").mkdir()
+        (tmp_path / "sub" / "data%.bin").write_bytes(raw)
+        d["buffers"][0]["uri"] = "sub/data%25.bin"
+
+    k = ex.read_gltf_animation(_gltf(tmp_path, external))
+    assert len(k.times) == 6 and np.allclose(k.times, np.linspace(0, 4, 6), atol=1e-6)
+
+
+def test_damaged_glb_headers(tmp_path):
+    good = tmp_path / "a.glb"
+    ex.write_gltf_animation(good, MOTION, times=[0, 1, 2])
+    data = good.read_bytes()
+    for name, raw, match in [
+        ("short", data[:15], r"shorter than its 20-byte header"),
+        ("length", data[:8] + struct.pack("<I", len(data) + 100) + data[12:], r"GLB header declares"),
+        ("chunk", data[:12] + struct.pack("<I", 10**6) + data[16:], r"GLB chunk at byte 12 declares 1000000 bytes"),
+        ("version", data[:4] + struct.pack("<I", 1) + data[8:], r"GLB version 1"),
+        ("json", data[:20] + b"x" + data[21:], r"not valid JSON"),
+    ]:
+        p = tmp_path / f"{name}.glb"
+        p.write_bytes(raw)
+        with pytest.raises(ValueError, match=rf"^{__import__('re').escape(str(p))}: .*{match}"):
+            ex.read_gltf_animation(p)
+
+
+# -- meshes ---------------------------------------------------------------------------------------
+def test_mesh_faces_pointing_at_missing_vertices_are_refused(tmp_path):
+    v, f = ex.box_mesh()
+    obj = tmp_path / "m.obj"
+    ex.write_obj(obj, v, f)
+    obj.write_text(obj.read_text().replace("f 1 5 6", "f 1 5 60"))
+    with pytest.raises(ValueError, match=r"m\.obj: face 2 refers to vertex 59, but the file has 8 vertices"):
+        ex.read_mesh(obj)
+    ply = tmp_path / "m.ply"
+    ex.write_ply(ply, v, f, binary=False)
+    ply.write_text(ply.read_text().replace("3 0 4 5", "3 0 4 50"))
+    with pytest.raises(ValueError, match=r"m\.ply: face 2 refers to vertex 50"):
+        ex.read_mesh(ply)
+    ex.write_ply(ply, v, f)
+    ply.write_bytes(ply.read_bytes().replace(b"element vertex 8", b"element vertex 1000000"))
+    with pytest.raises(ValueError, match=r"m\.ply: element vertex: 1000000 records of 24 bytes need 24000000 bytes"):
+        ex.read_mesh(ply)
+    glb = tmp_path / "m.gltf"
+    ex.write_glb(glb, v, f)
+    doc = json.loads(glb.read_text())
+    doc["accessors"][0]["count"] = 4  # four vertices left, faces still point at eight
+    glb.write_text(json.dumps(doc))
+    with pytest.raises(ValueError, match=r"m\.gltf: face \d+ refers to a vertex that does not exist \(4 vertices\)"):
+        ex.read_mesh(glb)
+
+
+def test_position_curve_and_dynamics_name_their_arguments():
+    with pytest.raises(ValueError, match=r"^points has 1 elements, at least 2"):
+        qc.PositionCurve.bspline([[0, 0, 0]])
+    with pytest.raises(ValueError, match=r"^points has 2 elements, at least 4 are needed for order 4"):
+        qc.PositionCurve.bspline(P[:2], 4, knots=np.arange(6.0))
+    with pytest.raises(ValueError, match=r"^points\[1\] is not finite"):
+        qc.PositionCurve.bezier([[0, 0, 0], [np.nan, 0, 0]])
+    c = qc.BSpline(Q)
+    with pytest.raises(ValueError, match=r"^inertia: the torque energy is beyond float range"):
+        dynamics.torque_energy(c, inertia=[1e308, 1e308, 1e308])
+    with pytest.raises(ValueError, match=r"^rel_tol = -1.0 is out of range"):
+        dynamics.acceleration_energy(c, rel_tol=-1.0)
