@@ -78,6 +78,7 @@ def test_zero_d_time_gives_scalar_shapes(t):
     assert p.shape == (3,) and r.single and MOTION.as_quat(t).shape == (4,)
     assert MOTION.angular_velocity(t).shape == (3,) and MOTION.kinematics(t, 3).linear_jerk.shape == (3,)
     assert MOTION.transform_points(t, [[0, 0, 0], [1, 0, 0]]).shape == (2, 3)
+    assert MOTION.transform_points(t, [[1, 0, 0]]).shape == (1, 3)
 
 
 @pytest.mark.parametrize("shape", [(1,), (2, 3), (2, 1, 2)])

@@ -88,7 +88,7 @@ def test_uniform_position_bspline_reflected_phantoms():
 
 
 def test_position_errors_name_the_argument():
-    with pytest.raises(ValueError, match=r"positions\[2\]"):
+    with pytest.raises(ValueError, match=r"^points\[2\]"):
         qc.PositionCurve.bspline([[0, 0, 0], [1, 1, 1], [np.nan, 0, 0], [1, 2, 3]])
     with pytest.raises(ValueError, match="times"):
         qc.PositionCurve.cubic_hermite([0, 1, 1], np.zeros((3, 3)), np.zeros((3, 3)))

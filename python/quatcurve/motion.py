@@ -372,7 +372,7 @@ class RigidMotion(_Picklable):
     def transform_points(self, t: ArrayLike, points: ArrayLike) -> np.ndarray:
         """World positions ``p(t) + R(t) x`` of body points ``points`` (n, 3): ``(n, 3)`` for a
         scalar ``t``, ``t.shape + (n, 3)`` otherwise."""
-        pts = _points(points)
+        pts = as_points(points, "points")
         flat, shape = _eval_times(t)
         check_alloc(24 * flat.size * len(pts), f"{len(pts)} points at each of {flat.size} times")
         out = np.stack([self._native.transform_points(float(ti), pts) for ti in flat]) if flat.size else \
