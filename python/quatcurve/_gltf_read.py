@@ -216,10 +216,10 @@ class GltfDocument:
         if "sparse" in acc:
             raise self.error(f"{name} is sparse (not supported)")
         ctype = acc.get("componentType")
-        if ctype not in COMPONENT_DTYPES or isinstance(ctype, bool):
+        if isinstance(ctype, bool) or not isinstance(ctype, int) or ctype not in COMPONENT_DTYPES:
             raise self.error(f"{name}.componentType = {ctype!r:.40} is not a glTF component type")
         kind = acc.get("type")
-        if kind not in TYPE_WIDTHS:
+        if not isinstance(kind, str) or kind not in TYPE_WIDTHS:
             raise self.error(f"{name}.type = {kind!r:.40} is not a glTF accessor type")
         dt = np.dtype(COMPONENT_DTYPES[ctype])
         if kind in ("MAT2", "MAT3") and dt.itemsize < 4:
