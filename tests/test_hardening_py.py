@@ -364,3 +364,11 @@ def test_position_curve_and_dynamics_name_their_arguments():
         dynamics.torque_energy(c, inertia=[1e308, 1e308, 1e308])
     with pytest.raises(ValueError, match=r"^rel_tol = -1.0 is out of range"):
         dynamics.acceleration_energy(c, rel_tol=-1.0)
+
+
+def test_motion_csv_with_unsorted_times_names_the_line(tmp_path):
+    """Found by test_fuzz_files: a damaged time read back in the middle of the file."""
+    path = tmp_path / "k.csv"
+    path.write_text("t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,1\n2,0,0,0,0,0,0,1\n1,0,0,0,0,0,0,1\n")
+    with pytest.raises(ValueError, match=r"k\.csv:4:1: times must be strictly increasing: t = 1\.0 after 2\.0"):
+        ex.read_motion_csv(path)

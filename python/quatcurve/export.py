@@ -690,4 +690,9 @@ def read_motion_csv(path: PathLike) -> Tuple[np.ndarray, np.ndarray, np.ndarray]
     kf = read_keyframes(str(path))
     if kf.xyz is None:
         raise KeyframeError(str(path), 1, 1, "missing position columns x,y,z")
+    wrong = np.diff(kf.t) <= 0
+    if wrong.any():  # keyframe poses: times strictly increasing, said where in the file
+        i = int(np.argmax(wrong)) + 1
+        raise KeyframeError(*kf.where(i, "t"), f"times must be strictly increasing: t = {float(kf.t[i])!r} "
+                                               f"after {float(kf.t[i - 1])!r}")
     return kf.t, kf.xyz, kf.quats
