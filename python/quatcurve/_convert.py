@@ -1,12 +1,16 @@
 """Conversion of Python arguments to what the native functions take, shared by the Python layer.
 
-Validation lives in one layer, the Rust core: it checks values (NaN, zero quaternions, order of
-times and knots, counts, orders, the domain) and names the argument and the first offending
-index. The functions here only convert: ``TypeError`` for a wrong type, ``ValueError`` for a
-wrong shape (which the native functions cannot see once an array is converted). They check values
-only where the core does not see the raw input or would name another argument or index (one
-rotation or one 3-vector given alone, :func:`as_sorted` for times only Python uses). Quaternion
-arrays are returned scalar-last ``(x, y, z, w)``, float64, C-contiguous.
+Validation of curve data lives in one layer, the Rust core: it checks values (NaN, zero
+quaternions, order of times and knots, counts, orders, the domain) and names the argument and the
+first offending index. The functions here convert: ``TypeError`` for a wrong type, ``ValueError``
+for a wrong shape (which the native functions cannot see once an array is converted). They check
+values only where the core does not see the raw input or would name another argument or index
+(one rotation or one 3-vector given alone, :func:`as_sorted` for times only Python uses), and the
+arguments that never reach the core as written: flags (:func:`as_flag`: only booleans, so
+``'no'`` is not true), choices (:func:`as_choice`), real numbers (:func:`as_real`: finite, in
+range) and counts beyond 64 bits. :func:`check_alloc` refuses with ``MemoryError`` an output larger
+than the free memory before anything is allocated; :func:`frozen` copies what a curve keeps for
+pickling. Quaternion arrays are returned scalar-last ``(x, y, z, w)``, float64, C-contiguous.
 """
 
 from __future__ import annotations
