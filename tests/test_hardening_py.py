@@ -372,3 +372,13 @@ def test_motion_csv_with_unsorted_times_names_the_line(tmp_path):
     path.write_text("t,x,y,z,qx,qy,qz,qw\n0,0,0,0,0,0,0,1\n2,0,0,0,0,0,0,1\n1,0,0,0,0,0,0,1\n")
     with pytest.raises(ValueError, match=r"k\.csv:4:1: times must be strictly increasing: t = 1\.0 after 2\.0"):
         ex.read_motion_csv(path)
+
+
+def test_plot_checks_axis_and_samples(tmp_path):
+    from quatcurve.plot import plot_curve
+
+    c = qc.BSpline(Q)
+    with pytest.raises(ValueError, match=r"^axis must be one of \('x', 'y', 'z'\), got 'w'"):
+        plot_curve(c, str(tmp_path / "a.png"), axis="w")
+    with pytest.raises(ValueError, match=r"^samples = 1000000000 is out of range"):
+        plot_curve(c, str(tmp_path / "a.png"), samples=10**9)

@@ -64,10 +64,15 @@ def plot_curve(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from ._convert import as_choice, as_count
+
+    a = AXES[as_choice(axis, "axis", tuple(AXES))]
     if t is None:
-        t = np.linspace(*curve.domain, samples)
+        n = as_count(samples, "samples")
+        if not 2 <= n <= 10**6:
+            raise ValueError(f"samples = {n} is out of range [2, 1000000]")
+        t = np.linspace(*curve.domain, n)
     k = curve.kinematics(t, order=2)
-    a = AXES[axis]
     pts = sphere_points(k.q, a)
     fig = plt.figure(figsize=(7, 9))
     gs = fig.add_gridspec(3, 1, height_ratios=[3, 1, 1])
