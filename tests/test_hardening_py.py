@@ -124,6 +124,8 @@ def test_flags_take_booleans(flag, fn):
     (lambda: qc.PositionCurve.interpolate(T, P, ends=5), r"^ends must be a str"),
     (lambda: ex.write_motion_csv("unused.csv", MOTION, [0.0, 1.0], rate_frame="wrold"), r"^rate_frame must be one of"),
     (lambda: qc.BSpline(Q, t0="0"), r"^t0 must be a real number"),
+    (lambda: qc.BSpline(Q)(True), r"^t must be a numeric array, got dtype bool"),  # found by test_fuzz_api
+    (lambda: qc.BSpline(Q > 0), r"^rotations must be a numeric array, got dtype bool"),
     (lambda: qb.ShoemakeSpline(T, Q, shortening="a"), r"^shortening must be a real number"),
     (lambda: qc.BSpline(Q).jacobian(np.array([1.0])), r"^t must be a real number"),
     (lambda: qc.RigidMotion.bezier(P, Q, times=(0,)), r"^times must be \(t_start, t_end\)"),

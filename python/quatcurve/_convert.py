@@ -54,7 +54,7 @@ def _numeric(x: Any, name: str) -> np.ndarray:
         arr = np.asarray(x)
     except Exception as e:  # ragged sequences and the like
         raise ValueError(f"{name} could not be read as an array: {e}") from None
-    if arr.dtype == object or arr.dtype.kind not in "biuf":
+    if arr.dtype == object or arr.dtype.kind not in "iuf":  # booleans are not numbers here
         raise TypeError(f"{name} must be a numeric array, got dtype {arr.dtype}")
     if arr.dtype != np.float64:
         check_alloc(8 * arr.size, f"{name} as float64 ({arr.size} values)")
