@@ -57,7 +57,7 @@ def _numeric(x: Any, name: str) -> np.ndarray:
     if arr.dtype == object or arr.dtype.kind not in "iuf":  # booleans are not numbers here
         raise TypeError(f"{name} must be a numeric array, got dtype {arr.dtype}")
     if arr.dtype != np.float64:
-        check_alloc(8 * arr.size, f"{name} as float64 ({arr.size} values)")
+        check_alloc(8 * arr.size, "{} as float64 ({} values)", name, arr.size)
     return arr.astype(np.float64, copy=False)
 
 
@@ -217,10 +217,10 @@ def as_eval_times(t: Any, allow_empty: bool = False) -> Tuple[np.ndarray, bool]:
     arr = _numeric(t, "t")
     if arr.size == 0 and not allow_empty:
         raise ValueError("t is empty")
-    if not arr.flags.c_contiguous:  # e.g. np.broadcast_to: the copy may be far larger than t
-        check_alloc(8 * arr.size, f"t ({arr.size} times) as a contiguous array")
-    # np.ascontiguousarray would turn a 0-d array into shape (1,): keep 0-d times 0-d.
-    return np.require(arr, requirements="C"), arr.ndim == 0
+    if arr.flags.c_contiguous:  # always so for 0-d (np.ascontiguousarray would make it shape (1,))
+        return arr, arr.ndim == 0
+    check_alloc(8 * arr.size, "t ({} times) as a contiguous array", arr.size)  # e.g. np.broadcast_to
+    return np.ascontiguousarray(arr), False
 
 
 def as_int(value: Any, name: str) -> int:
@@ -350,18 +350,25 @@ def _available_bytes() -> Optional[int]:
         return None
 
 
-def check_alloc(nbytes: int, what: str) -> None:
-    """``MemoryError`` before allocating ``nbytes`` for ``what`` when that is more than the free
-    physical memory (an allocation the kernel would grant and then kill the process for touching).
+#: Requests of at least this many bytes (64 MiB) are checked against the free memory.
+_CHECKED_FROM = 1 << 26
+
+
+def check_alloc(nbytes: int, what: str, *args: Any) -> None:
+    """``MemoryError`` before allocating ``nbytes`` for ``what.format(*args)`` (formatted only on
+    failure: this sits on every evaluation) when that is more than the free physical memory (an
+    allocation the kernel would grant and then kill the process for touching).
 
     >>> check_alloc(10**30, "t of shape (10**29,)")
     Traceback (most recent call last):
     ...
     MemoryError: t of shape (10**29,) would need 1e+30 bytes, more than the free memory...
     """
+    if nbytes < _CHECKED_FROM:  # small requests: not worth reading /proc/meminfo (~0.2 ms)
+        return
     avail = _available_bytes()
     if avail is not None and nbytes > avail:
-        raise MemoryError(f"{what} would need {float(nbytes):.3g} bytes, more than the free memory "
+        raise MemoryError(f"{what.format(*args)} would need {float(nbytes):.3g} bytes, more than the free memory "
                           f"({float(avail):.3g} bytes)")
 
 

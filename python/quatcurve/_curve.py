@@ -104,10 +104,12 @@ class Curve:
     def _run(self, method: Callable[..., np.ndarray], t: Times, *args: Any, width: int = 4) -> Tuple[Any, bool]:
         """``method(ts, *args)`` and whether ``t`` was a scalar; ``width`` floats per time are
         about to be allocated (checked against the free memory first)."""
-        n = int(np.size(t)) if isinstance(t, np.ndarray) else 1
-        check_alloc(8 * (width + 1) * n, f"t: {width} values at each of {n} times")  # before copying t
+        given = isinstance(t, np.ndarray)
+        if given:  # before as_eval_times may copy t
+            check_alloc(8 * (width + 1) * t.size, "t: {} values at each of {} times", width, t.size)
         ts, scalar = as_eval_times(t)
-        check_alloc(8 * width * ts.size, f"t: {width} values at each of {ts.size} times")
+        if not given:
+            check_alloc(8 * width * ts.size, "t: {} values at each of {} times", width, ts.size)
         try:
             return method(ts, *args), scalar
         except ValueError as e:

@@ -89,10 +89,12 @@ def _run(method: Any, t: ArrayLike, *args: Any, width: int = 7) -> Tuple[Any, Tu
     """``method(flat_t, *args)`` and the shape of ``t``; the core's ``t[i]`` becomes ``t[i, j]``
     for an N-d ``t``. ``width`` floats per time are about to be allocated (checked against the
     free memory first)."""
-    n = int(np.size(t)) if isinstance(t, np.ndarray) else 1
-    check_alloc(8 * (width + 1) * n, f"t: {width} values at each of {n} times")  # before copying t
+    given = isinstance(t, np.ndarray)
+    if given:  # before _eval_times may copy t
+        check_alloc(8 * (width + 1) * t.size, "t: {} values at each of {} times", width, t.size)
     flat, shape = _eval_times(t)
-    check_alloc(8 * width * flat.size, f"t: {width} values at each of {flat.size} times")
+    if not given:
+        check_alloc(8 * width * flat.size, "t: {} values at each of {} times", width, flat.size)
     try:
         return method(flat, *args), shape
     except ValueError as e:
@@ -374,7 +376,7 @@ class RigidMotion(_Picklable):
         scalar ``t``, ``t.shape + (n, 3)`` otherwise."""
         pts = as_points(points, "points")
         flat, shape = _eval_times(t)
-        check_alloc(24 * flat.size * len(pts), f"{len(pts)} points at each of {flat.size} times")
+        check_alloc(24 * flat.size * len(pts), "{} points at each of {} times", len(pts), flat.size)
         out = np.stack([self._native.transform_points(float(ti), pts) for ti in flat]) if flat.size else \
             np.zeros((0,) + pts.shape)
         return out.reshape(shape + pts.shape)
