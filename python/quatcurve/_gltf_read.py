@@ -254,7 +254,8 @@ class GltfDocument:
                              f"buffers[{buf_index}] ({buf_length} bytes)")
         buf = self.buffer(buf_index, f"{bv_name}.buffer")
         raw = np.ndarray((count, width), dtype=dt, buffer=buf, offset=bv_offset + offset, strides=(stride, dt.itemsize))
-        a = raw.astype(np.float64)
+        with np.errstate(invalid="ignore"):  # a signalling NaN in the file: refused just below
+            a = raw.astype(np.float64)
         if ctype == 5126:
             bad = ~np.isfinite(a).all(axis=1)
             if bad.any():
