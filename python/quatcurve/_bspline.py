@@ -210,7 +210,10 @@ class BSpline(Curve):
         Minimises ``Σ w_s |Log(q(t_s)⁻¹ y_s)|² + gyro_weight² Σ |Ω(t_s) − ω_s|² + smoothing Σ_i
         |φ_{i+1} − φ_i|²`` (``φ_i`` the control increments) by Levenberg–Marquardt with the analytic
         Jacobians and banded normal equations. Give ``knots`` (``num_control + order`` values) or
-        ``num_control`` (clamped uniform knots over the sample times). Returns ``(curve, report)``.
+        ``num_control`` (clamped uniform knots over the sample times). ``weights``: one per sample,
+        finite, ``>= 0``, not all zero; ``smoothing``, ``gyro_weight`` finite ``>= 0``;
+        ``tolerance`` finite ``> 0``; ``max_iterations >= 1`` (``ValueError`` naming the argument and
+        index otherwise). Returns ``(curve, report)``.
 
         ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
         ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
