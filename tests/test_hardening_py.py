@@ -384,3 +384,11 @@ def test_plot_checks_axis_and_samples(tmp_path):
         plot_curve(c, str(tmp_path / "a.png"), axis="w")
     with pytest.raises(ValueError, match=r"^samples = 1000000000 is out of range"):
         plot_curve(c, str(tmp_path / "a.png"), samples=10**9)
+
+
+def test_obj_face_index_beyond_int64_is_a_value_error(tmp_path):
+    """Found by test_fuzz_files: ``f 1 2 100000000000000000000`` raised OverflowError."""
+    path = tmp_path / "m.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 100000000000000000000\n")
+    with pytest.raises(ValueError, match=r"m\.obj:4: a face needs .* out of range"):
+        ex.read_mesh(path)
