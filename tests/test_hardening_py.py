@@ -392,3 +392,10 @@ def test_obj_face_index_beyond_int64_is_a_value_error(tmp_path):
     path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 100000000000000000000\n")
     with pytest.raises(ValueError, match=r"m\.obj:4: a face needs .* out of range"):
         ex.read_mesh(path)
+
+
+def test_schlag_non_convergence_names_its_iteration_budget():
+    """Found by test_fuzz_api (long run): the message named no argument."""
+    keys = Rotation.from_rotvec([[0, 0, 0], [3.0, 0, 0], [0, 3.0, 0], [0, 0, 3.0], [3.0, 0, 0]])
+    with pytest.raises(ValueError, match=r"did not converge.*\(max_iter = 2, tol = 1e-12\)"):
+        qb.SchlagBSpline(keys, interpolate=True, max_iter=2)

@@ -169,5 +169,10 @@ class SchlagBSpline(Curve):
         opts = _options(extrapolate, keep_signs)
         kw = {"t0": t0f, "dt": dtf, "interpolate": as_flag(interpolate, "interpolate"),
               "tol": as_real(tol, "tol", 0.0, strict=True), "max_iter": as_count(max_iter, "max_iter")}
-        native = _native.schlag_bspline(q, t0f, dtf, kw["interpolate"], kw["tol"], kw["max_iter"], **opts)
+        try:
+            native = _native.schlag_bspline(q, t0f, dtf, kw["interpolate"], kw["tol"], kw["max_iter"], **opts)
+        except ValueError as e:
+            if "did not converge" not in str(e):
+                raise
+            raise ValueError(f"{e} (max_iter = {kw['max_iter']}, tol = {kw['tol']!r})") from None
         super().__init__(native, (q,), {**kw, **opts})
