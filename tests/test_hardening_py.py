@@ -399,3 +399,10 @@ def test_schlag_non_convergence_names_its_iteration_budget():
     keys = Rotation.from_rotvec([[0, 0, 0], [3.0, 0, 0], [0, 3.0, 0], [0, 0, 3.0], [3.0, 0, 0]])
     with pytest.raises(ValueError, match=r"did not converge.*\(max_iter = 2, tol = 1e-12\)"):
         qb.SchlagBSpline(keys, interpolate=True, max_iter=2)
+
+
+def test_motion_and_position_errors_found_by_the_long_fuzz_run_name_the_argument():
+    with pytest.raises(ValueError, match=r"^points has 2 elements, expected 1 \(one per time\)"):
+        qc.PositionCurve.interpolate([0.0], np.zeros((2, 3)))  # the core said positions
+    with pytest.raises(ValueError, match=r"^rotations\[0\] is a zero quaternion"):  # the core said q_a[0]
+        qc.RigidMotion.hermite(np.zeros((2, 3)), [[0, 0, 0, 0], [0, 0, 0, 1]], np.zeros((2, 3)), np.zeros((2, 3)))

@@ -43,6 +43,7 @@ from ._convert import (
     as_interval,
     as_order,
     as_points,
+    as_quat1,
     as_quats,
     as_real,
     as_sorted,
@@ -122,12 +123,14 @@ class _Picklable:
         return (_rebuild, (type(self), fn, args, kwargs))
 
 
-def _points(points: ArrayLike) -> np.ndarray:
-    """A position curve's ``points``: finite ``(n, 3)``, n >= 2 (checked here: the core names them
-    otherwise)."""
+def _points(points: ArrayLike, times: Optional[np.ndarray] = None) -> np.ndarray:
+    """A position curve's ``points``: finite ``(n, 3)``, n >= 2, one per time of ``times`` when
+    given (checked here: the core calls them positions)."""
     p = as_points(points, "points")
     if len(p) < 2:
         raise ValueError(f"points has {len(p)} elements, at least 2 are needed")
+    if times is not None and len(times) != len(p):
+        raise ValueError(f"points has {len(p)} elements, expected {len(times)} (one per time)")
     return p
 
 
@@ -174,7 +177,8 @@ class PositionCurve(_Picklable):
         """Piecewise cubic Hermite (scipy's ``CubicHermiteSpline``), C¹; ``velocities=None``:
         three-point estimates (exact for quadratics; chord slopes at the ends)."""
         v = None if velocities is None else as_points(velocities, "velocities")
-        return _make(cls, "position_cubic_hermite", as_times(times, "times"), _points(points), v)
+        ts = as_times(times, "times")
+        return _make(cls, "position_cubic_hermite", ts, _points(points, ts), v)
 
     @classmethod
     def interpolate(cls, times: ArrayLike, points: ArrayLike, order: int = 4, ends: str = "not-a-knot",
@@ -187,7 +191,8 @@ class PositionCurve(_Picklable):
         ``velocities=(v_start, v_end)``.
         """
         va, vb = (None, None) if velocities is None else (as_vec3(velocities[0], "v_start"), as_vec3(velocities[1], "v_end"))
-        return _make(cls, "position_interpolate", as_times(times, "times"), _points(points),
+        ts = as_times(times, "times")
+        return _make(cls, "position_interpolate", ts, _points(points, ts),
                      as_count(order, "order"), as_choice(ends, "ends", ("not-a-knot", "natural", "clamped")), va, vb)
 
     @property
@@ -265,6 +270,8 @@ class RigidMotion(_Picklable):
         for name, a in (("positions", p), ("velocities", v), ("angular_velocities", w), ("rotations", q)):
             if a.shape[0] != 2:
                 raise ValueError(f"{name} must hold 2 rows (start, end), got {a.shape[0]}")
+        for i in range(2):  # checked here: the core calls them q_a, q_b
+            as_quat1(q[i], f"rotations[{i}]")
         revolutions = as_int(revolutions, "revolutions")
         if abs(revolutions) > 2**31 - 1:
             raise ValueError(f"revolutions = {revolutions} is too large")
