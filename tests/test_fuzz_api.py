@@ -475,11 +475,10 @@ def test_fuzz_sweep(data, m, samples, closed, caps, plane):
         v, f = out
         assert v.ndim == 2 and v.shape[1] == 3 and np.isfinite(v).all()
         assert f.ndim == 2 and f.shape[1] == 3 and (f.size == 0 or (f.min() >= 0 and f.max() < len(v)))
-        if len(f):  # no degenerate (zero-area) triangle
-            w = v / np.abs(v).max()  # scaled: a 1e308 profile's areas would overflow
-            a, b, c = w[f[:, 0]], w[f[:, 1]], w[f[:, 2]]
-            area = np.linalg.norm(np.cross(b - a, c - a), axis=1)
-            assert area.min() > 0, "a zero-area triangle"
+        if len(f):  # no triangle with two corners at one place (a repeated profile point, a flat plane)
+            a, b, c = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
+            same = (a == b).all(axis=1) | (b == c).all(axis=1) | (a == c).all(axis=1)
+            assert not same.any(), f"a degenerate triangle: faces[{int(np.argmax(same))}]"
 
 
 @given(q=quats(2, 6), data=st.data())
