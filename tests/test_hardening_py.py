@@ -406,3 +406,14 @@ def test_motion_and_position_errors_found_by_the_long_fuzz_run_name_the_argument
         qc.PositionCurve.interpolate([0.0], np.zeros((2, 3)))  # the core said positions
     with pytest.raises(ValueError, match=r"^rotations\[0\] is a zero quaternion"):  # the core said q_a[0]
         qc.RigidMotion.hermite(np.zeros((2, 3)), [[0, 0, 0, 0], [0, 0, 0, 1]], np.zeros((2, 3)), np.zeros((2, 3)))
+
+
+def test_motion_interpolation_failure_names_its_arguments():
+    """Found by the long API fuzz run: very uneven keyframe times; the solver's message named no
+    argument (the solver failing here at all is the core's to improve)."""
+    q = np.array([[-0.12757498, -0.03419739, 0.32564043, 0.93622298], [0.0014127, -0.3487515, 0.31848849, 0.88143944],
+                  [-0.12063979, -0.32650947, 0.00985568, 0.93741158], [-0.07247717, -0.27727741, 0.31481113, 0.90485261]])
+    try:
+        qc.RigidMotion.interpolate([-1, 0.001, 0.002, 0.003], np.zeros((4, 3)), q, 3)
+    except ValueError as e:
+        assert str(e).startswith("times, rotations: no interpolating motion found")

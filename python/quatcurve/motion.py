@@ -313,9 +313,15 @@ class RigidMotion(_Picklable):
         """
         v = None if velocities is None else as_points(velocities, "velocities")
         w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
-        return _make(cls, "motion_interpolate", as_times(times, "times"), as_points(positions, "positions"),
-                     as_quats(rotations, "rotations", scalar_first), as_count(order, "order"), v, w,
-                     **_options(form, extrapolate, keep_signs))
+        try:
+            return _make(cls, "motion_interpolate", as_times(times, "times"), as_points(positions, "positions"),
+                         as_quats(rotations, "rotations", scalar_first), as_count(order, "order"), v, w,
+                         **_options(form, extrapolate, keep_signs))
+        except ValueError as e:
+            if "did not converge" not in str(e):
+                raise
+            raise ValueError(f"times, rotations: no interpolating motion found ({e}); very uneven time steps "
+                             "or large turns between keyframes make it hard") from None
 
     # -- evaluation ---------------------------------------------------------------------------
     @property
