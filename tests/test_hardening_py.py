@@ -413,7 +413,10 @@ def test_motion_interpolation_failure_names_its_arguments():
     argument (the solver failing here at all is the core's to improve)."""
     q = np.array([[-0.12757498, -0.03419739, 0.32564043, 0.93622298], [0.0014127, -0.3487515, 0.31848849, 0.88143944],
                   [-0.12063979, -0.32650947, 0.00985568, 0.93741158], [-0.07247717, -0.27727741, 0.31481113, 0.90485261]])
+    t = [-1, 0.001, 0.002, 0.003]
     try:
-        qc.RigidMotion.interpolate([-1, 0.001, 0.002, 0.003], np.zeros((4, 3)), q, 3)
+        m = qc.RigidMotion.interpolate(t, np.zeros((4, 3)), q, 3)
     except ValueError as e:
         assert str(e).startswith("times, rotations: no interpolating motion found")
+    else:  # once the core converges here: it must pass through the keyframes
+        assert Rotation.from_quat(m.as_quat(t)).approx_equal(Rotation.from_quat(q), atol=1e-9).all()
