@@ -494,6 +494,6 @@ def _collinear(points: np.ndarray) -> bool:
     scale = np.abs(points).max()
     if scale == 0.0:
         return True
-    d = (points - points[0]) / scale
+    d = points / scale - points[0] / scale  # scaled first: a 1e308 profile would overflow
     sv = np.linalg.svd(d, compute_uv=False)
     return bool(sv[0] == 0.0 or sv[1] <= 1e-12 * sv[0])
