@@ -1,18 +1,24 @@
 """Conversion of Python arguments to what the native functions take, shared by the Python layer.
 
-Validation lives in one layer, the Rust core: it checks values (NaN, zero quaternions, order of
-times and knots, counts, orders, the domain) and names the argument and the first offending
-index. The functions here only convert: ``TypeError`` for a wrong type, ``ValueError`` for a
-wrong shape (which the native functions cannot see once an array is converted). They check values
-only where the core does not see the raw input or would name another argument or index (one
-rotation or one 3-vector given alone, :func:`as_sorted` for times only Python uses). Quaternion
-arrays are returned scalar-last ``(x, y, z, w)``, float64, C-contiguous.
+Validation of curve data lives in one layer, the Rust core: it checks values (NaN, zero
+quaternions, order of times and knots, counts, orders, the domain) and names the argument and the
+first offending index. The functions here convert: ``TypeError`` for a wrong type, ``ValueError``
+for a wrong shape (which the native functions cannot see once an array is converted). They check
+values only where the core does not see the raw input or would name another argument or index
+(one rotation or one 3-vector given alone, :func:`as_sorted` for times only Python uses), and the
+arguments that never reach the core as written: flags (:func:`as_flag`: only booleans, so
+``'no'`` is not true), choices (:func:`as_choice`), real numbers (:func:`as_real`: finite, in
+range) and counts beyond 64 bits. :func:`check_alloc` refuses with ``MemoryError`` an output larger
+than the free memory before anything is allocated; :func:`frozen` copies what a curve keeps for
+pickling. Quaternion arrays are returned scalar-last ``(x, y, z, w)``, float64, C-contiguous.
 """
 
 from __future__ import annotations
 
+import numbers
+import os
 import re
-from typing import Any, Tuple
+from typing import Any, Optional, Tuple
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -31,7 +37,11 @@ __all__ = [
     "as_count",
     "as_order",
     "as_choice",
+    "as_flag",
+    "as_real",
     "as_world",
+    "check_alloc",
+    "frozen",
     "reindex_t_error",
 ]
 
@@ -44,8 +54,10 @@ def _numeric(x: Any, name: str) -> np.ndarray:
         arr = np.asarray(x)
     except Exception as e:  # ragged sequences and the like
         raise ValueError(f"{name} could not be read as an array: {e}") from None
-    if arr.dtype == object or arr.dtype.kind not in "biuf":
+    if arr.dtype == object or arr.dtype.kind not in "iuf":  # booleans are not numbers here
         raise TypeError(f"{name} must be a numeric array, got dtype {arr.dtype}")
+    if arr.dtype != np.float64:
+        check_alloc(8 * arr.size, "{} as float64 ({} values)", name, arr.size)
     return arr.astype(np.float64, copy=False)
 
 
@@ -65,6 +77,7 @@ def as_quats(rotations: Any, name: str = "rotations", scalar_first: bool = False
     ...
     ValueError: rotations must have shape (n, 4) (quaternions), got (1, 3); for rotation vectors use Rotation.from_rotvec
     """
+    scalar_first = as_flag(scalar_first, "scalar_first")
     if isinstance(rotations, Rotation):
         arr = np.atleast_2d(rotations.as_quat())
         scalar_first = False
@@ -204,7 +217,10 @@ def as_eval_times(t: Any, allow_empty: bool = False) -> Tuple[np.ndarray, bool]:
     arr = _numeric(t, "t")
     if arr.size == 0 and not allow_empty:
         raise ValueError("t is empty")
-    return np.ascontiguousarray(arr), arr.ndim == 0
+    if arr.flags.c_contiguous:  # always so for 0-d (np.ascontiguousarray would make it shape (1,))
+        return arr, arr.ndim == 0
+    check_alloc(8 * arr.size, "t ({} times) as a contiguous array", arr.size)  # e.g. np.broadcast_to
+    return np.ascontiguousarray(arr), False
 
 
 def as_int(value: Any, name: str) -> int:
@@ -228,6 +244,8 @@ def as_count(value: Any, name: str) -> int:
     value = as_int(value, name)
     if value < 0:
         raise ValueError(f"{name} = {value} is out of range (negative)")
+    if value > 2**63 - 1:  # the native functions take 64-bit counts
+        raise ValueError(f"{name} = {value} is out of range (too large)")
     return value
 
 
@@ -251,6 +269,107 @@ def as_choice(value: Any, name: str, choices: Tuple[str, ...]) -> str:
     if value not in choices:
         raise ValueError(f"{name} must be one of {choices}, got {value!r}")
     return value
+
+
+def as_flag(value: Any, name: str) -> bool:
+    """A boolean flag (``bool`` or ``numpy.bool_``); anything else, even ``'no'`` or ``1``, is a
+    ``TypeError`` naming the flag (``bool('no')`` would be true).
+
+    >>> as_flag(np.bool_(True), "scalar_first")
+    True
+    >>> as_flag("no", "scalar_first")
+    Traceback (most recent call last):
+    ...
+    TypeError: scalar_first must be True or False, got str 'no'
+    """
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    raise TypeError(f"{name} must be True or False, got {type(value).__name__} {value!r:.40}")
+
+
+def as_real(value: Any, name: str, low: Optional[float] = None, *, strict: bool = False,
+            high: Optional[float] = None) -> float:
+    """A finite real number (Python or numpy, or a 0-d numeric array) as ``float``, at least
+    ``low`` (greater than ``low`` when ``strict``) and at most ``high``; ``TypeError`` for a
+    non-number (a string, a bool, a complex), ``ValueError`` naming ``name`` for NaN, infinity or a
+    value out of range.
+
+    >>> as_real(np.float32(0.5), "tolerance", 0.0, strict=True)
+    0.5
+    >>> as_real(float("nan"), "tolerance")
+    Traceback (most recent call last):
+    ...
+    ValueError: tolerance is not finite (got nan)
+    """
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+        value = value[()]
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
+    try:
+        x = float(value)
+    except OverflowError:  # a Python int beyond the float range
+        raise ValueError(f"{name} = {value} is out of range (too large)") from None
+    if not np.isfinite(x):
+        raise ValueError(f"{name} is not finite (got {x})")
+    if low is not None and (x <= low if strict else x < low):
+        raise ValueError(f"{name} = {x!r} is out of range (must be {'>' if strict else '>='} {float(low)!r})")
+    if high is not None and x > high:
+        raise ValueError(f"{name} = {x!r} is out of range (must be <= {float(high)!r})")
+    return x
+
+
+def frozen(x: Any) -> Any:
+    """A private, read-only copy of every array in ``x`` (nested in tuples, lists and dicts): what
+    a curve keeps for pickling must not change when the user changes the array they passed."""
+    if isinstance(x, np.ndarray):
+        out = np.array(x, copy=True)
+        out.setflags(write=False)
+        return out
+    if isinstance(x, tuple):
+        return tuple(frozen(v) for v in x)
+    if isinstance(x, list):
+        return [frozen(v) for v in x]
+    if isinstance(x, dict):
+        return {k: frozen(v) for k, v in x.items()}
+    return x
+
+
+def _available_bytes() -> Optional[int]:
+    """The memory a new allocation can use without swapping: Linux's ``MemAvailable`` (free plus
+    reclaimable cache), else the free physical pages; ``None`` where neither is known."""
+    try:
+        with open("/proc/meminfo", "rb") as fh:
+            for line in fh:
+                if line.startswith(b"MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return os.sysconf("SC_AVPHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):  # not POSIX: no check
+        return None
+
+
+#: Requests of at least this many bytes (64 MiB) are checked against the free memory.
+_CHECKED_FROM = 1 << 26
+
+
+def check_alloc(nbytes: int, what: str, *args: Any) -> None:
+    """``MemoryError`` before allocating ``nbytes`` for ``what.format(*args)`` (formatted only on
+    failure: this sits on every evaluation) when that is more than the free physical memory (an
+    allocation the kernel would grant and then kill the process for touching).
+
+    >>> check_alloc(10**30, "t of shape (10**29,)")
+    Traceback (most recent call last):
+    ...
+    MemoryError: t of shape (10**29,) would need 1e+30 bytes, more than the free memory...
+    """
+    if nbytes < _CHECKED_FROM:  # small requests: not worth reading /proc/meminfo (~0.2 ms)
+        return
+    avail = _available_bytes()
+    if avail is not None and nbytes > avail:
+        raise MemoryError(f"{what.format(*args)} would need {float(nbytes):.3g} bytes, more than the free memory "
+                          f"({float(avail):.3g} bytes)")
 
 
 def as_world(frame: Any) -> bool:

@@ -30,7 +30,7 @@ from typing import Any, NamedTuple, Optional, Tuple
 import numpy as np
 
 from . import _native
-from ._convert import _numeric, as_count, as_eval_times, as_sorted, as_times, as_world, reindex_t_error
+from ._convert import _numeric, as_count, as_eval_times, as_flag, as_real, as_sorted, as_times, as_world, reindex_t_error
 
 __all__ = [
     "Summary",
@@ -104,10 +104,17 @@ def _inertia(inertia: Optional[Any]) -> Optional[np.ndarray]:
     return np.ascontiguousarray(a)
 
 
+def _finite(value: float, what: str, blame: str) -> None:
+    """``ValueError`` naming ``blame`` when a measure overflowed float range (never a silent inf)."""
+    if not np.isfinite(value):
+        raise ValueError(f"{blame}: the {what} is beyond float range ({value}); rates or {blame} too large")
+
+
 def acceleration_energy(curve: Any, rel_tol: float = 1e-11, full: bool = False) -> Any:
     """``∫|Ω̇|² dt`` (rad²/s³) over the domain; ``full=True``: ``(value, error_estimate, evaluations)``."""
-    r = _native.acceleration_energy(_native_of(curve), float(rel_tol))
-    return r if full else r[0]
+    r = _native.acceleration_energy(_native_of(curve), as_real(rel_tol, "rel_tol", 0.0, strict=True))
+    _finite(r[0], "acceleration energy", "curve")
+    return r if as_flag(full, "full") else r[0]
 
 
 def torque_energy(curve: Any, inertia: Optional[Any] = None, rel_tol: float = 1e-11, full: bool = False) -> Any:
@@ -119,8 +126,9 @@ def torque_energy(curve: Any, inertia: Optional[Any] = None, rel_tol: float = 1e
     >>> round(torque_energy(c, inertia=[1, 1, 3]), 12)   # about z: τ = 3·2
     36.0
     """
-    r = _native.torque_energy(_native_of(curve), _inertia(inertia), float(rel_tol))
-    return r if full else r[0]
+    r = _native.torque_energy(_native_of(curve), _inertia(inertia), as_real(rel_tol, "rel_tol", 0.0, strict=True))
+    _finite(r[0], "torque energy", "inertia")
+    return r if as_flag(full, "full") else r[0]
 
 
 def peak_acceleration(curve: Any, samples: int = 64) -> Tuple[float, float]:
@@ -130,7 +138,9 @@ def peak_acceleration(curve: Any, samples: int = 64) -> Tuple[float, float]:
 
 def peak_torque(curve: Any, inertia: Optional[Any] = None, samples: int = 64) -> Tuple[float, float]:
     """``(max|τ|, t)``."""
-    return _native.peak_torque(_native_of(curve), _inertia(inertia), as_count(samples, "samples"))
+    r = _native.peak_torque(_native_of(curve), _inertia(inertia), as_count(samples, "samples"))
+    _finite(r[0], "peak torque", "inertia")
+    return r
 
 
 def torque(curve: Any, t: Any, inertia: Optional[Any] = None, frame: str = "body") -> np.ndarray:
@@ -138,9 +148,13 @@ def torque(curve: Any, t: Any, inertia: Optional[Any] = None, frame: str = "body
     world = as_world(frame)
     ts, _ = as_eval_times(t)
     try:
-        return _native.torque(_native_of(curve), ts, _inertia(inertia), world)
+        tau = _native.torque(_native_of(curve), ts, _inertia(inertia), world)
     except ValueError as e:
         raise reindex_t_error(e, ts.shape) from None
+    bad = ~np.isfinite(tau).reshape(-1, 3).all(axis=1)
+    if bad.any():
+        raise ValueError(f"inertia: the torque at t[{int(np.argmax(bad))}] is beyond float range; rates or inertia too large")
+    return tau
 
 
 def joint_jumps(curve: Any, at: Optional[Any] = None) -> np.ndarray:
