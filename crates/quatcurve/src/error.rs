@@ -28,6 +28,9 @@ pub enum Error {
     InvalidValue { arg: &'static str, index: Option<usize>, reason: &'static str },
     /// An iterative solver stopped before reaching its tolerance.
     NoConvergence { what: &'static str, iterations: usize, residual: f64 },
+    /// Memory for `arg` (at least `bytes` bytes; `usize::MAX`: more than can be addressed) could
+    /// not be allocated. Python bindings raise `MemoryError`.
+    OutOfMemory { arg: &'static str, bytes: usize },
 }
 
 impl fmt::Display for Error {
@@ -51,6 +54,8 @@ impl fmt::Display for Error {
             }
             Error::InvalidValue { arg, index: Some(i), reason } => write!(f, "{arg}[{i}]: {reason}"),
             Error::InvalidValue { arg, index: None, reason } => write!(f, "{arg}: {reason}"),
+            Error::OutOfMemory { arg, bytes: usize::MAX } => write!(f, "{arg}: too large to allocate"),
+            Error::OutOfMemory { arg, bytes } => write!(f, "{arg}: cannot allocate {bytes} bytes"),
             Error::NoConvergence { what, iterations, residual } => {
                 write!(f, "{what} did not converge after {iterations} iterations (residual {residual:e})")
             }
@@ -75,6 +80,81 @@ pub(crate) fn check_times(arg: &'static str, values: &[f64], strict: bool) -> Re
                 return Err(Error::NotIncreasing { arg, index: i, strict });
             }
         }
+    }
+    Ok(())
+}
+
+/// The largest S³ angle (radians) a factor or increment may have: `|ω|·span` above it cannot be
+/// represented (at 1e12 rad the spacing of doubles is ~1e-4 rad, so the orientation is noise,
+/// and far above it `|ω|²` overflows in the angle math). Rates are checked against it as
+/// `|Ω|·h/2 ≤ MAX_ANGLE`.
+pub(crate) const MAX_ANGLE: f64 = 1e12;
+
+/// Checks that a piece of length `h` (argument `arg`, index `index`: the piece's end) with
+/// derivative scale `scale/h` (`scale`: the degree, or 1) is representable: `h` finite (knots
+/// far apart can overflow their difference) and `(scale/h)³` finite (the derivatives up to the
+/// third; a subnormal span overflows `1/h` itself).
+pub(crate) fn check_span(arg: &'static str, index: usize, h: f64, scale: f64) -> Result<()> {
+    if !h.is_finite() {
+        return Err(Error::InvalidValue { arg, index: Some(index), reason: "difference to the previous value overflows (not representable)" });
+    }
+    let s = scale / h;
+    if h > 0.0 && !(s * s * s).is_finite() {
+        return Err(Error::InvalidValue {
+            arg,
+            index: Some(index),
+            reason: "too close to the previous value: the time derivatives (degree/span)^3 overflow (not representable)",
+        });
+    }
+    Ok(())
+}
+
+/// Checks a body rate `omega` (rad/s; argument `arg`, index `index`) over a span `h` (s):
+/// finite, and its angle `|Ω|·h/2` at most [`MAX_ANGLE`].
+pub(crate) fn check_rate(arg: &'static str, index: usize, omega: crate::quat::Vec3, h: f64) -> Result<()> {
+    if !omega.is_finite() {
+        return Err(Error::NonFinite { arg, index });
+    }
+    let m = omega.x.abs().max(omega.y.abs()).max(omega.z.abs());
+    if !(m * h.abs() * 0.5 <= MAX_ANGLE) {
+        return Err(Error::InvalidValue {
+            arg,
+            index: Some(index),
+            reason: "rate times span exceeds 1e12 rad: the turn angle is not representable",
+        });
+    }
+    Ok(())
+}
+
+/// A vector of `len` copies of `fill` for argument `arg`, allocated fallibly: a size whose bytes
+/// overflow, exceed the memory the system has available (Linux: `MemAvailable` + `SwapFree`,
+/// so the process is refused rather than killed) or that the allocator refuses is
+/// [`Error::OutOfMemory`].
+pub fn try_vec<T: Clone>(arg: &'static str, len: usize, fill: T) -> Result<Vec<T>> {
+    let bytes = len.checked_mul(core::mem::size_of::<T>()).ok_or(Error::OutOfMemory { arg, bytes: usize::MAX })?;
+    check_available(arg, bytes)?;
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| Error::OutOfMemory { arg, bytes })?;
+    v.resize(len, fill);
+    Ok(v)
+}
+
+/// [`Error::OutOfMemory`] when `bytes` (for argument `arg`) exceed the memory the system reports
+/// available (Linux `/proc/meminfo`: `MemAvailable` + `SwapFree`); sizes under 64 MiB and
+/// systems without that file always pass.
+pub fn check_available(arg: &'static str, bytes: usize) -> Result<()> {
+    if bytes < 64 << 20 {
+        return Ok(());
+    }
+    let Ok(info) = std::fs::read_to_string("/proc/meminfo") else { return Ok(()) };
+    let field = |name: &str| -> Option<u64> {
+        let line = info.lines().find(|l| l.starts_with(name))?;
+        line[name.len()..].trim().trim_end_matches("kB").trim().parse::<u64>().ok()
+    };
+    let Some(avail) = field("MemAvailable:") else { return Ok(()) };
+    let kib = avail + field("SwapFree:").unwrap_or(0);
+    if bytes as u64 / 1024 > kib {
+        return Err(Error::OutOfMemory { arg, bytes });
     }
     Ok(())
 }

@@ -2,7 +2,7 @@
 //! uniform fast path.
 
 use super::{ActiveSpan, CumulativeBasis};
-use crate::error::{check_times, Error, Result};
+use crate::error::{check_span, check_times, Error, Result};
 
 /// Largest supported order `k` (degree `k − 1`).
 pub const MAX_ORDER: usize = 16;
@@ -39,6 +39,12 @@ impl KnotBasis {
             return Err(Error::WrongCount { arg: "knots", got: knots.len(), expected });
         }
         check_times("knots", knots, false)?;
+        // Knot differences (the spans, and t_{i+k−1} − t_i in the derivatives) must be
+        // representable: none overflows, none is so small that (k−1)/Δ cubed overflows.
+        check_span("knots", knots.len() - 1, knots[knots.len() - 1] - knots[0], 1.0)?;
+        for i in 1..knots.len() {
+            check_span("knots", i, knots[i] - knots[i - 1], (order - 1) as f64)?;
+        }
         let n = num_controls - 1;
         let (a, b) = (knots[order - 1], knots[n + 1]);
         if !(b > a) {
@@ -225,9 +231,17 @@ impl UniformBasis {
         if num_real_controls < 2 {
             return Err(Error::TooFew { arg: "rotations", got: num_real_controls, need: 2 });
         }
-        if !t0.is_finite() || !dt.is_finite() || !(dt > 0.0) {
+        if !t0.is_finite() {
+            return Err(Error::NonFinite { arg: "t0", index: 0 });
+        }
+        if !dt.is_finite() || !(dt > 0.0) {
             return Err(Error::InvalidValue { arg: "dt", index: None, reason: "must be finite and positive" });
         }
+        // The domain end t0 + n·dt and the derivative scale (k−1)/dt must be representable.
+        if !(t0 + (num_real_controls - 1) as f64 * dt).is_finite() {
+            return Err(Error::InvalidValue { arg: "dt", index: None, reason: "t0 + n*dt overflows (not representable)" });
+        }
+        check_span("dt", 0, dt, (order - 1) as f64)?;
         let k = order;
         let binom = |n: usize, r: usize| (0..r).fold(1.0, |acc: f64, j| acc * (n - j) as f64 / (j + 1) as f64);
         let fact: f64 = (1..k).map(|j| j as f64).product();
