@@ -4,7 +4,7 @@
 
 use crate::basis::BernsteinBasis;
 use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, CurveOptions, Form};
-use crate::error::{Error, Result};
+use crate::error::{check_rate, Error, Result};
 use crate::quat::{Quat, Vec3};
 use core::f64::consts::PI;
 
@@ -71,12 +71,9 @@ impl CumulativeCurve<BernsteinBasis> {
         let basis = BernsteinBasis::new(3, times.0, times.1)?;
         let q_a = normalize_rotations("q_a", &[q_a], true)?[0];
         let q_b = normalize_rotations("q_b", &[q_b], true)?[0];
-        if !omega_a.is_finite() {
-            return Err(Error::NonFinite { arg: "omega_a", index: 0 });
-        }
-        if !omega_b.is_finite() {
-            return Err(Error::NonFinite { arg: "omega_b", index: 0 });
-        }
+        // Finite, and the turn |Ω|·h/2 representable (error::check_rate).
+        check_rate("omega_a", 0, omega_a, times.1 - times.0)?;
+        check_rate("omega_b", 0, omega_b, times.1 - times.0)?;
         // Global: the curve is the inverse of the local curve through q⁻¹ with body rates −R(q)Ω,
         // whose local form is what is stored.
         let (mut keys, mut rates) = ([q_a, q_b], [omega_a, omega_b]);

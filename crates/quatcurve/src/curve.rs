@@ -138,6 +138,13 @@ pub trait Curve {
         vec![a, b]
     }
 
+    /// Rough work of one evaluation, in active factors (default 1; a cumulative curve: its
+    /// basis' [`CumulativeBasis::max_active`]). Batch callers size their chunks by it, e.g. to
+    /// check for interrupts every so much work rather than every so many points.
+    fn work_per_point(&self) -> usize {
+        1
+    }
+
     /// Orientation at `t` inside the domain, or outside it under [`Extrapolate::Extend`] (may be
     /// faster than order-0 kinematics).
     fn eval_in_domain(&self, t: f64, hint: &mut usize) -> Quat {
@@ -682,6 +689,10 @@ impl<B: CumulativeBasis> Curve for CumulativeCurve<B> {
 
     fn breakpoints(&self) -> Vec<f64> {
         self.basis.breakpoints()
+    }
+
+    fn work_per_point(&self) -> usize {
+        self.basis.max_active().max(1)
     }
 
     // `inline(always)`: the batch loops inline the engine into their AVX2 + FMA copies.

@@ -87,6 +87,46 @@ pub struct FitReport {
     pub rms_angular_velocity: f64,
 }
 
+/// The checks [`BSpline::fit`] makes before it allocates anything (issue 16): the number of
+/// control rotations against what the data can determine, and the gyro samples against what
+/// the angle math can represent.
+///
+/// Rule: `n ≤ m` for `m` samples (3 orientation equations each, 3 unknowns per control); with
+/// gyro samples `n ≤ 2m` (3 more equations each); with `smoothing > 0` the bending penalty
+/// determines the controls between samples, and `n ≤ 4m + k` keeps the problem's size
+/// proportional to the input (more controls per sample cannot change the fit measurably).
+/// A gyro sample `Ω_s` must be finite with `|Ω_s|·(t_last − t_first)/2 ≤ 1e12` rad.
+fn check_fit_sizes(times: &[f64], knots: FitKnots<'_>, opts: &FitOptions<'_>) -> Result<()> {
+    let (k, m) = (opts.order, times.len());
+    let (arg, n) = match knots {
+        FitKnots::Knots(kn) => ("knots", kn.len().saturating_sub(k)),
+        FitKnots::NumControl(n) => ("num_control", n),
+    };
+    if opts.smoothing > 0.0 {
+        if n > m.saturating_mul(4).saturating_add(k) {
+            let reason = "more than 4 control rotations per sample (+ order): the data and the smoothing cannot determine them";
+            return Err(Error::InvalidValue { arg, index: None, reason });
+        }
+    } else if opts.angular_velocities.is_some() {
+        if n > m.saturating_mul(2) {
+            let reason = "more than 2 control rotations per sample: orientation and gyro samples cannot determine them";
+            return Err(Error::InvalidValue { arg, index: None, reason });
+        }
+    } else if n > m {
+        return Err(Error::TooFew { arg: "times", got: m, need: n });
+    }
+    if let Some(g) = opts.angular_velocities {
+        let span = times[m - 1] - times[0];
+        for (i, w) in g.iter().enumerate() {
+            crate::error::check_rate("angular_velocities", i, *w, span)?;
+        }
+    }
+    if !(opts.gyro_weight * opts.gyro_weight).is_finite() {
+        return Err(Error::InvalidValue { arg: "gyro_weight", index: None, reason: "must be finite with a finite square" });
+    }
+    Ok(())
+}
+
 struct Problem<'a> {
     times: &'a [f64],
     ys: Vec<Quat>,
@@ -129,6 +169,7 @@ impl CumulativeCurve<KnotBasis> {
         if !(t1 > t0) {
             return Err(Error::NotIncreasing { arg: "times", index: times.len() - 1, strict: true });
         }
+        check_fit_sizes(times, knots, opts)?;
         let basis = match knots {
             FitKnots::Knots(kn) => {
                 if kn.len() <= k {

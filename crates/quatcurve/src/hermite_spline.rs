@@ -2,7 +2,7 @@
 
 use crate::basis::PiecewiseHermiteBasis;
 use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, CurveOptions};
-use crate::error::{Error, Result};
+use crate::error::{check_rate, Error, Result};
 use crate::bezier::{hermite_controls, hermite_increments};
 use crate::position::three_point_rates;
 use crate::quat::{Quat, Vec3};
@@ -59,8 +59,10 @@ impl CumulativeCurve<PiecewiseHermiteBasis> {
                 if w.len() != times.len() {
                     return Err(Error::WrongCount { arg: "angular_velocities", got: w.len(), expected: times.len() });
                 }
-                if let Some(i) = w.iter().position(|v| !v.is_finite()) {
-                    return Err(Error::NonFinite { arg: "angular_velocities", index: i });
+                // Finite, and each rate's turn over its longer neighbouring span representable.
+                for (i, v) in w.iter().enumerate() {
+                    let h = |j: usize| times.get(j + 1).zip(times.get(j)).map_or(0.0, |(b, a)| b - a);
+                    check_rate("angular_velocities", i, *v, h(i).max(if i > 0 { h(i - 1) } else { 0.0 }))?;
                 }
                 w.to_vec()
             }

@@ -35,7 +35,7 @@ use crate::solve::iterate::{solve, Settings};
 use crate::solve::{Kind, Row, System};
 use crate::basis::KnotBasis;
 use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, CurveOptions};
-use crate::error::{check_times, Error, Result};
+use crate::error::{check_rate, check_times, Error, Result};
 use crate::quat::{Quat, Vec3};
 use crate::threads::two_threads;
 
@@ -155,7 +155,8 @@ impl CumulativeCurve<KnotBasis> {
                         reason: "periodic must be given for both start and end",
                     });
                 }
-                EndCondition::Clamped(w) if !w.is_finite() => return Err(Error::NonFinite { arg, index: 0 }),
+                // Finite, and its turn over the whole domain representable (error::check_rate).
+                EndCondition::Clamped(w) => check_rate(arg, 0, w, times[times.len() - 1] - times[0])?,
                 _ => {}
             }
         }

@@ -268,6 +268,11 @@ impl RigidMotion {
         Self::new(p, q)
     }
 
+    /// Rough work of one evaluation (position and orientation; see [`Curve::work_per_point`]).
+    pub fn work_per_point(&self) -> usize {
+        self.position.work_per_point() + self.orientation.work_per_point()
+    }
+
     /// The domain `(t_start, t_end)`.
     pub fn domain(&self) -> (f64, f64) {
         self.position.domain()

@@ -47,6 +47,11 @@ pub trait PositionPath {
     /// domain. `hint` carries span-search state between calls (start with 0).
     fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> PositionKinematics;
 
+    /// Rough work of one evaluation, in active factors (see [`crate::Curve::work_per_point`]).
+    fn work_per_point(&self) -> usize {
+        1
+    }
+
     /// Checks `t` (index `index` of argument `t`): the time to evaluate at and whether it was
     /// clamped.
     fn resolve_time(&self, t: f64, index: usize) -> Result<(f64, bool)> {
@@ -100,6 +105,9 @@ impl<P: PositionPath + ?Sized> PositionPath for Box<P> {
     }
     fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> PositionKinematics {
         (**self).kinematics_in_domain(t, order, hint)
+    }
+    fn work_per_point(&self) -> usize {
+        (**self).work_per_point()
     }
 }
 
@@ -197,6 +205,10 @@ impl<B: CumulativeBasis> PositionPath for PositionCurve<B> {
 
     fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> PositionKinematics {
         crate::basis::with_scratch(self.basis.max_active(), |buf| self.eval_with(t, order, hint, buf))
+    }
+
+    fn work_per_point(&self) -> usize {
+        self.basis.max_active().max(1)
     }
 }
 

@@ -93,6 +93,11 @@ impl Curve for SlerpBezier {
     fn domain(&self) -> (f64, f64) {
         (self.times[0], self.times[1])
     }
+    /// de Casteljau's triangle of slerps: `n(n+1)/2` of them per point.
+    fn work_per_point(&self) -> usize {
+        let n = self.controls.len();
+        n.saturating_mul(n + 1) / 2
+    }
     fn extrapolate(&self) -> Extrapolate {
         self.extrapolate
     }

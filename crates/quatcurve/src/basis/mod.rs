@@ -113,7 +113,8 @@ pub(crate) fn with_scratch<R>(m: usize, f: impl FnOnce(&mut [[f64; 4]]) -> R) ->
 pub fn dense_cumulative_values<B: CumulativeBasis + ?Sized>(basis: &B, arg: &'static str, ts: &[f64]) -> crate::Result<Vec<f64>> {
     let n = basis.num_controls();
     let (start, end) = basis.domain();
-    let mut out = vec![0.0; ts.len() * n];
+    let len = ts.len().checked_mul(n).ok_or(crate::Error::OutOfMemory { arg: "t", bytes: usize::MAX })?;
+    let mut out = crate::error::try_vec(arg, len, 0.0)?;
     let mut buf = vec![[0.0f64; 4]; basis.max_active().max(1)];
     let mut hint = 0;
     for (i, (&t, row)) in ts.iter().zip(out.chunks_mut(n.max(1))).enumerate() {

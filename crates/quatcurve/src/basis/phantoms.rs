@@ -19,6 +19,8 @@ pub(crate) trait EndPoint: Copy {
     const ORIGIN: Self;
     /// What the points are called in errors.
     const WHAT: &'static str;
+    /// The argument that holds the points (named in errors).
+    const ARG: &'static str;
     /// The step from `a` to `b`.
     fn step(a: Self, b: Self) -> Vec3;
     /// `self` moved by the step `v`.
@@ -28,6 +30,7 @@ pub(crate) trait EndPoint: Copy {
 impl EndPoint for Quat {
     const ORIGIN: Self = Quat::IDENTITY;
     const WHAT: &'static str = "phantom end rotations";
+    const ARG: &'static str = "rotations";
     #[inline]
     fn step(a: Self, b: Self) -> Vec3 {
         (a.conj() * b).log()
@@ -41,6 +44,7 @@ impl EndPoint for Quat {
 impl EndPoint for Vec3 {
     const ORIGIN: Self = Vec3::ZERO;
     const WHAT: &'static str = "phantom end points";
+    const ARG: &'static str = "positions";
     #[inline]
     fn step(a: Self, b: Self) -> Vec3 {
         b - a
@@ -86,7 +90,14 @@ pub(crate) fn uniform_phantoms<P: EndPoint>(basis: &UniformBasis, points: &[P]) 
     if m == 0 {
         return Ok(points.to_vec());
     }
+    // An end step that overflows (positions near ±1e308) cannot be represented.
+    for (v, i) in [(v, 1), (vr, n)] {
+        if !v.is_finite() {
+            return Err(Error::InvalidValue { arg: P::ARG, index: Some(i), reason: "difference to the previous point overflows (not representable)" });
+        }
+    }
     let (a, b) = basis.domain();
+    let mut change = f64::NAN;
     with_scratch(basis.max_active(), |buf| {
         for iter in 0..100 {
             let ext = extend_ends(points, m, v, vr);
@@ -116,17 +127,22 @@ pub(crate) fn uniform_phantoms<P: EndPoint>(basis: &UniformBasis, points: &[P]) 
                 }
             }
             let vr_new = P::step(pr, points[n]) / s;
-            let change = (v_new - v).norm() + (vr_new - vr).norm();
+            change = (v_new - v).norm() + (vr_new - vr).norm();
             v = v_new;
             vr = vr_new;
             if change <= 1e-14 * (1.0 + v.norm() + vr.norm()) && iter > 0 {
                 return Ok(extend_ends(points, m, v, vr));
             }
             if !v.is_finite() || !vr.is_finite() {
-                break;
+                // The end steps are too large for phantoms of this order to exist.
+                return Err(Error::InvalidValue {
+                    arg: P::ARG,
+                    index: None,
+                    reason: "no phantom ends make the uniform B-spline start at the first and end at the last of these (end steps too large for this order)",
+                });
             }
         }
-        Err(Error::NoConvergence { what: P::WHAT, iterations: 100, residual: f64::NAN })
+        Err(Error::NoConvergence { what: P::WHAT, iterations: 100, residual: change })
     })
 }
 
