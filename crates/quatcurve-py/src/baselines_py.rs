@@ -4,7 +4,7 @@
 use numpy::{PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::{err, options, quats, times, NativeCurve};
+use crate::{err, guard, options, quats, times, NativeCurve};
 use quatcurve::baselines::{SchlagBSpline, ShoemakeSpline, SlerpBezier, Squad};
 use quatcurve::{BernsteinBasis, CumulativeBasis, KnotBasis};
 
@@ -12,9 +12,11 @@ use quatcurve::{BernsteinBasis, CumulativeBasis, KnotBasis};
 #[pyfunction]
 #[pyo3(signature = (rotations, t0, t1, extrapolate = "raise", keep_signs = false))]
 fn slerp_bezier(rotations: PyReadonlyArray2<'_, f64>, t0: f64, t1: f64, extrapolate: &str, keep_signs: bool) -> PyResult<NativeCurve> {
-    let q = quats(&rotations, "rotations")?;
-    let c = SlerpBezier::new(&q, (t0, t1), options("local", extrapolate, keep_signs)?).map_err(err)?;
-    Ok(NativeCurve::new(c, "slerp_bezier"))
+    guard(|| {
+        let q = quats(&rotations, "rotations")?;
+        let c = SlerpBezier::new(&q, (t0, t1), options("local", extrapolate, keep_signs)?).map_err(err)?;
+        Ok(NativeCurve::new(c, "slerp_bezier"))
+    })
 }
 
 /// Shoemake's spline through keyframes with Bisect/Double control points, `shortening` in (0, 1].
@@ -27,20 +29,24 @@ fn shoemake_spline(
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeCurve> {
-    let q = quats(&rotations, "rotations")?;
-    let ts = self::times(&times);
-    let c = ShoemakeSpline::with_shortening(&ts, &q, shortening, options("local", extrapolate, keep_signs)?).map_err(err)?;
-    Ok(NativeCurve::new(c, "shoemake_spline"))
+    guard(|| {
+        let q = quats(&rotations, "rotations")?;
+        let ts = self::times(&times)?;
+        let c = ShoemakeSpline::with_shortening(&ts, &q, shortening, options("local", extrapolate, keep_signs)?).map_err(err)?;
+        Ok(NativeCurve::new(c, "shoemake_spline"))
+    })
 }
 
 /// Squad through keyframes (baseline).
 #[pyfunction]
 #[pyo3(signature = (times, rotations, extrapolate = "raise", keep_signs = false))]
 fn squad(times: PyReadonlyArray1<'_, f64>, rotations: PyReadonlyArray2<'_, f64>, extrapolate: &str, keep_signs: bool) -> PyResult<NativeCurve> {
-    let q = quats(&rotations, "rotations")?;
-    let ts = self::times(&times);
-    let c = Squad::new(&ts, &q, options("local", extrapolate, keep_signs)?).map_err(err)?;
-    Ok(NativeCurve::new(c, "squad"))
+    guard(|| {
+        let q = quats(&rotations, "rotations")?;
+        let ts = self::times(&times)?;
+        let c = Squad::new(&ts, &q, options("local", extrapolate, keep_signs)?).map_err(err)?;
+        Ok(NativeCurve::new(c, "squad"))
+    })
 }
 
 /// Schlag's slerp de Boor uniform cubic B-spline: control rotations at `t0 + i·dt`, or
@@ -54,19 +60,21 @@ fn schlag_bspline(
     dt: f64,
     interpolate: bool,
     tol: f64,
-    max_iter: usize,
+    #[pyo3(from_py_with = crate::max_iter_arg)] max_iter: usize,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeCurve> {
-    let q = quats(&rotations, "rotations")?;
-    let o = options("local", extrapolate, keep_signs)?;
-    let c = if interpolate {
-        SchlagBSpline::interpolate(&q, t0, dt, tol, max_iter, o)
-    } else {
-        SchlagBSpline::new(&q, t0, dt, o)
-    }
-    .map_err(err)?;
-    Ok(NativeCurve::new(c, "schlag_bspline"))
+    guard(|| {
+        let q = quats(&rotations, "rotations")?;
+        let o = options("local", extrapolate, keep_signs)?;
+        let c = if interpolate {
+            SchlagBSpline::interpolate(&q, t0, dt, tol, max_iter, o)
+        } else {
+            SchlagBSpline::new(&q, t0, dt, o)
+        }
+        .map_err(err)?;
+        Ok(NativeCurve::new(c, "schlag_bspline"))
+    })
 }
 
 /// The core's dense cumulative rows at `t` as an (m, n+1) array.
@@ -77,22 +85,26 @@ fn cumulative_rows<'py, B: CumulativeBasis>(py: Python<'py>, b: &B, t: &[f64]) -
 
 /// Cumulative Bernstein basis `β̃_{i,n}` of degree `n` on `[t0, t1]` at times `t`: shape (m, n+1).
 #[pyfunction]
-fn bernstein_basis_values<'py>(py: Python<'py>, degree: usize, t0: f64, t1: f64, t: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let b = BernsteinBasis::new(degree, t0, t1).map_err(err)?;
-    cumulative_rows(py, &b, &times(&t))
+fn bernstein_basis_values<'py>(py: Python<'py>, #[pyo3(from_py_with = crate::degree_arg)] degree: usize, t0: f64, t1: f64, t: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    guard(|| {
+        let b = BernsteinBasis::new(degree, t0, t1).map_err(err)?;
+        cumulative_rows(py, &b, &times(&t)?)
+    })
 }
 
 /// Cumulative B-spline basis `B̃_{i,k}` on `knots` for `num_controls` controls: shape (m, n+1).
 #[pyfunction]
 fn bspline_basis_values<'py>(
     py: Python<'py>,
-    order: usize,
+    #[pyo3(from_py_with = crate::order_arg)] order: usize,
     knots: PyReadonlyArray1<'py, f64>,
-    num_controls: usize,
+    #[pyo3(from_py_with = crate::num_controls_arg)] num_controls: usize,
     t: PyReadonlyArray1<'py, f64>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let b = KnotBasis::new(order, &times(&knots), num_controls).map_err(err)?;
-    cumulative_rows(py, &b, &times(&t))
+    guard(|| {
+        let b = KnotBasis::new(order, &times(&knots)?, num_controls).map_err(err)?;
+        cumulative_rows(py, &b, &times(&t)?)
+    })
 }
 
 /// Registers this module's functions in `_native`.

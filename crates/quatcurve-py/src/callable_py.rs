@@ -18,7 +18,7 @@ use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods}
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::{err, NativeCurve};
+use crate::{err, guard, NativeCurve};
 use quatcurve::{Curve, Error, Extrapolate, Kinematics, Quat, Vec3};
 
 /// The callable, its domain (first and last break point) and break points.
@@ -167,13 +167,15 @@ impl Curve for CallableCurve {
 /// `max_order` (2 or 3).
 #[pyfunction]
 #[pyo3(signature = (f, breakpoints, max_order = 2))]
-fn callable_curve(f: Py<PyAny>, breakpoints: PyReadonlyArray1<'_, f64>, max_order: usize) -> PyResult<NativeCurve> {
-    let breaks = crate::times(&breakpoints).into_owned();
-    if breaks.len() < 2 {
-        return Err(err(Error::TooFew { arg: "breakpoints", got: breaks.len(), need: 2 }));
-    }
-    let c = CallableCurve { f, breaks, max_order: max_order.min(3), error: Mutex::new(None), seen: Mutex::new(HashMap::new()) };
-    Ok(NativeCurve::callable(c))
+fn callable_curve(f: Py<PyAny>, breakpoints: PyReadonlyArray1<'_, f64>, #[pyo3(from_py_with = crate::max_order_arg)] max_order: usize) -> PyResult<NativeCurve> {
+    guard(|| {
+        let breaks = crate::times(&breakpoints)?.into_owned();
+        if breaks.len() < 2 {
+            return Err(err(Error::TooFew { arg: "breakpoints", got: breaks.len(), need: 2 }));
+        }
+        let c = CallableCurve { f, breaks, max_order: max_order.min(3), error: Mutex::new(None), seen: Mutex::new(HashMap::new()) };
+        Ok(NativeCurve::callable(c))
+    })
 }
 
 /// Registers this module's function in `_native`.

@@ -5,7 +5,7 @@ use numpy::{PyArray1, PyArray2, PyArrayDyn, PyReadonlyArray2, PyReadonlyArrayDyn
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::{err, NativeCurve};
+use crate::{err, guard, NativeCurve};
 use quatcurve::dynamics::{self, Inertia, QuadratureOptions};
 
 fn inertia(m: Option<PyReadonlyArray2<'_, f64>>) -> PyResult<Inertia> {
@@ -31,9 +31,11 @@ fn quad(rel_tol: f64, abs_tol: f64) -> QuadratureOptions {
 #[pyfunction]
 #[pyo3(signature = (curve, rel_tol = 1e-11, abs_tol = 1e-24))]
 fn acceleration_energy(py: Python<'_>, curve: PyRef<'_, NativeCurve>, rel_tol: f64, abs_tol: f64) -> PyResult<(f64, f64, usize)> {
-    let c = curve.curve();
-    let r = curve.checked(py.detach(|| dynamics::acceleration_energy(c, &quad(rel_tol, abs_tol))))?;
-    Ok((r.value, r.error_estimate, r.evaluations))
+    guard(|| {
+        let c = curve.curve();
+        let r = curve.checked(py.detach(|| dynamics::acceleration_energy(c, &quad(rel_tol, abs_tol))))?;
+        Ok((r.value, r.error_estimate, r.evaluations))
+    })
 }
 
 /// `∫|τ|² dt`, `τ = IΩ̇ + Ω × IΩ` → `(value, error_estimate, evaluations)`.
@@ -46,29 +48,35 @@ fn torque_energy(
     rel_tol: f64,
     abs_tol: f64,
 ) -> PyResult<(f64, f64, usize)> {
-    let i = self::inertia(inertia)?;
-    let c = curve.curve();
-    let r = curve.checked(py.detach(|| dynamics::torque_energy(c, &i, &quad(rel_tol, abs_tol))))?;
-    Ok((r.value, r.error_estimate, r.evaluations))
+    guard(|| {
+        let i = self::inertia(inertia)?;
+        let c = curve.curve();
+        let r = curve.checked(py.detach(|| dynamics::torque_energy(c, &i, &quad(rel_tol, abs_tol))))?;
+        Ok((r.value, r.error_estimate, r.evaluations))
+    })
 }
 
 /// `max|Ω̇|` → `(value, t)`.
 #[pyfunction]
 #[pyo3(signature = (curve, samples = 64))]
-fn peak_acceleration(py: Python<'_>, curve: PyRef<'_, NativeCurve>, samples: usize) -> PyResult<(f64, f64)> {
-    let c = curve.curve();
-    let p = curve.checked(py.detach(|| dynamics::peak(c, 2, &|k| k.alpha.norm(), samples)))?;
-    Ok((p.value, p.t))
+fn peak_acceleration(py: Python<'_>, curve: PyRef<'_, NativeCurve>, #[pyo3(from_py_with = crate::samples_arg)] samples: usize) -> PyResult<(f64, f64)> {
+    guard(|| {
+        let c = curve.curve();
+        let p = curve.checked(py.detach(|| dynamics::peak(c, 2, &|k| k.alpha.norm(), samples)))?;
+        Ok((p.value, p.t))
+    })
 }
 
 /// `max|τ|` → `(value, t)`.
 #[pyfunction]
 #[pyo3(signature = (curve, inertia = None, samples = 64))]
-fn peak_torque(py: Python<'_>, curve: PyRef<'_, NativeCurve>, inertia: Option<PyReadonlyArray2<'_, f64>>, samples: usize) -> PyResult<(f64, f64)> {
-    let i = self::inertia(inertia)?;
-    let c = curve.curve();
-    let p = curve.checked(py.detach(|| dynamics::peak(c, 2, &|k| dynamics::torque(k, &i).norm(), samples)))?;
-    Ok((p.value, p.t))
+fn peak_torque(py: Python<'_>, curve: PyRef<'_, NativeCurve>, inertia: Option<PyReadonlyArray2<'_, f64>>, #[pyo3(from_py_with = crate::samples_arg)] samples: usize) -> PyResult<(f64, f64)> {
+    guard(|| {
+        let i = self::inertia(inertia)?;
+        let c = curve.curve();
+        let p = curve.checked(py.detach(|| dynamics::peak(c, 2, &|k| dynamics::torque(k, &i).norm(), samples)))?;
+        Ok((p.value, p.t))
+    })
 }
 
 /// Torque at every time: shape `t.shape + (3,)`, body frame (or world).
@@ -81,11 +89,13 @@ fn torque<'py>(
     inertia: Option<PyReadonlyArray2<'py, f64>>,
     world: bool,
 ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-    let i = self::inertia(inertia)?;
-    let write = move |j: usize, k: &quatcurve::Kinematics, o: &mut [&mut [f64]]| {
-        crate::put_vec(o[0], j, if world { dynamics::torque_world(k, &i) } else { dynamics::torque(k, &i) })
-    };
-    Ok(curve.batch(py, &t, 2, &[3], write)?.remove(0))
+    guard(|| {
+        let i = self::inertia(inertia)?;
+        let write = move |j: usize, k: &quatcurve::Kinematics, o: &mut [&mut [f64]]| {
+            crate::put_vec(o[0], j, if world { dynamics::torque_world(k, &i) } else { dynamics::torque(k, &i) })
+        };
+        Ok(curve.batch(py, &t, 2, &[3], write)?.remove(0))
+    })
 }
 
 /// Rows `[t, |ΔΩ|, |ΔΩ̇|, |Ω| scale, |Ω̇| scale]` for every interior break point, or for the
@@ -97,15 +107,17 @@ fn joint_jumps<'py>(
     curve: PyRef<'py, NativeCurve>,
     at: Option<numpy::PyReadonlyArray1<'py, f64>>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-    let jumps = curve.checked(match at {
-        None => Ok(dynamics::joint_jumps(curve.curve())),
-        Some(at) => dynamics::joint_jumps_at(curve.curve(), &crate::times(&at)),
-    })?;
-    let rows: Vec<Vec<f64>> = jumps.iter().map(|j| vec![j.t, j.omega, j.alpha, j.omega_scale, j.alpha_scale]).collect();
-    if rows.is_empty() {
-        return Ok(PyArray2::zeros(py, [0, 5], false));
-    }
-    PyArray2::from_vec2(py, &rows).map_err(|e| PyValueError::new_err(e.to_string()))
+    guard(|| {
+        let jumps = curve.checked(match at {
+            None => Ok(dynamics::joint_jumps(curve.curve())),
+            Some(at) => dynamics::joint_jumps_at(curve.curve(), &crate::times(&at)?),
+        })?;
+        let rows: Vec<Vec<f64>> = jumps.iter().map(|j| vec![j.t, j.omega, j.alpha, j.omega_scale, j.alpha_scale]).collect();
+        if rows.is_empty() {
+            return Ok(PyArray2::zeros(py, [0, 5], false));
+        }
+        PyArray2::from_vec2(py, &rows).map_err(|e| PyValueError::new_err(e.to_string()))
+    })
 }
 
 /// The curve's break points (domain ends included).

@@ -30,10 +30,10 @@ use std::time::Instant;
 
 use numpy::ndarray::Dimension;
 use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArray, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArrayDyn, PyUntypedArrayMethods};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyMemoryError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::marker::Ungil;
 use pyo3::prelude::*;
-use pyo3::types::PyTuple;
+use pyo3::types::{PyInt, PyTuple};
 use quatcurve::{
     BSpline, Bezier, Curve, CurveJacobian, CurveOptions, EndCondition, Error, Extrapolate, FitKnots, FitOptions,
     Form, HermiteSpline, InterpolateOptions, Jacobian, Kinematics, Quat, UniformBSpline,
@@ -68,14 +68,155 @@ impl<C: Curve> Curve for Shared<C> {
     fn breakpoints(&self) -> Vec<f64> {
         self.0.breakpoints()
     }
+    fn work_per_point(&self) -> usize {
+        self.0.work_per_point()
+    }
     fn for_each_kinematics(&self, ts: &[f64], order: usize, f: &mut dyn FnMut(usize, &Kinematics)) -> quatcurve::Result<()> {
         self.0.for_each_kinematics(ts, order, f)
     }
 }
 
-/// Maps a core error to `ValueError` carrying the core's message unchanged.
+/// Maps a core error to `ValueError` carrying the core's message unchanged
+/// ([`Error::OutOfMemory`]: `MemoryError`).
 pub fn err(e: Error) -> PyErr {
-    PyValueError::new_err(e.to_string())
+    match e {
+        Error::OutOfMemory { .. } => PyMemoryError::new_err(e.to_string()),
+        _ => PyValueError::new_err(e.to_string()),
+    }
+}
+
+/// The last-resort safety net of every function and method of the module: runs `f` and turns a
+/// Rust panic (a bug: causes are fixed where they are found) into a `RuntimeError` saying it is
+/// an internal error to report, so that no `PanicException` reaches Python.
+pub fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+        Ok(r) => r,
+        Err(p) => {
+            let msg = p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned());
+            Err(PyRuntimeError::new_err(format!(
+                "internal error in quatcurve (please report it with the call that caused it): {}",
+                msg.unwrap_or_else(|| "panic".into())
+            )))
+        }
+    }
+}
+
+/// A non-negative integer argument `arg`: a negative or too large value is a `ValueError`
+/// naming it, a non-integer a `TypeError` naming it (PyO3's own conversion raises
+/// `OverflowError` without the name).
+pub fn count_arg(obj: &Bound<'_, PyAny>, arg: &str) -> PyResult<usize> {
+    if let Ok(v) = obj.extract::<usize>() {
+        return Ok(v);
+    }
+    let Ok(i) = obj.call_method0("__index__").and_then(|i| i.cast_into::<PyInt>().map_err(PyErr::from)) else {
+        let ty = obj.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+        return Err(PyTypeError::new_err(format!("{arg} must be an integer, got {ty}")));
+    };
+    if i.lt(0)? {
+        return Err(PyValueError::new_err(format!("{arg} must be >= 0, got {i}")));
+    }
+    Err(PyValueError::new_err(format!("{arg} = {i} is too large")))
+}
+
+/// An `i32` argument `arg` (revolutions): out of range is a `ValueError` naming it.
+pub fn i32_arg(obj: &Bound<'_, PyAny>, arg: &str) -> PyResult<i32> {
+    if let Ok(v) = obj.extract::<i32>() {
+        return Ok(v);
+    }
+    if obj.call_method0("__index__").is_err() {
+        let ty = obj.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+        return Err(PyTypeError::new_err(format!("{arg} must be an integer, got {ty}")));
+    }
+    Err(PyValueError::new_err(format!("{arg} = {obj} is out of range [-2**31, 2**31)")))
+}
+
+/// The per-argument converters for `#[pyo3(from_py_with = ...)]` (PyO3 passes no name).
+macro_rules! count_args {
+    ($($f:ident => $name:literal),* $(,)?) => {
+        $(
+            #[doc = concat!("`", $name, "` as a count (see [`count_arg`]).")]
+            pub(crate) fn $f(o: &Bound<'_, PyAny>) -> PyResult<usize> {
+                count_arg(o, $name)
+            }
+        )*
+    };
+}
+count_args!(
+    order_arg => "order",
+    num_control_arg => "num_control",
+    num_controls_arg => "num_controls",
+    max_iterations_arg => "max_iterations",
+    max_iter_arg => "max_iter",
+    max_order_arg => "max_order",
+    degree_arg => "degree",
+    samples_arg => "samples",
+    repeats_arg => "repeats",
+);
+
+/// `revolutions` as an `i32` (see [`i32_arg`]).
+pub(crate) fn revolutions_arg(o: &Bound<'_, PyAny>) -> PyResult<i32> {
+    i32_arg(o, "revolutions")
+}
+
+/// Work (active factors) between two interrupt checks of a batch: ~0.5 ms here.
+pub const WORK_PER_CHECK: usize = 1 << 16;
+
+/// Runs `f(range)` over `0..n` in chunks of about [`WORK_PER_CHECK`] work (`work` per item),
+/// checking for signals (Ctrl-C: `KeyboardInterrupt`) between chunks, re-attaching to the
+/// interpreter for the check when the caller runs detached. Errors of `f` are mapped by `map`;
+/// its indices are the batch's own (`range.start` added by `f`).
+pub fn chunked<E>(
+    n: usize,
+    work: usize,
+    mut f: impl FnMut(core::ops::Range<usize>) -> Result<(), E>,
+    map: impl Fn(E) -> PyErr,
+) -> PyResult<()> {
+    let step = (WORK_PER_CHECK / work.max(1)).max(1);
+    let mut start = 0;
+    while start < n {
+        let end = n.min(start.saturating_add(step));
+        f(start..end).map_err(&map)?;
+        start = end;
+        if start < n {
+            Python::attach(|py| py.check_signals())?;
+        }
+    }
+    Ok(())
+}
+
+/// An error of a chunk of a batch with the batch index of its time (`t[index]`) restored.
+pub fn shift_time_index(e: Error, by: usize) -> Error {
+    match e {
+        Error::OutOfDomain { arg, index, t, start, end } => Error::OutOfDomain { arg, index: index + by, t, start, end },
+        Error::NonFinite { arg: "t", index } => Error::NonFinite { arg: "t", index: index + by },
+        e => e,
+    }
+}
+
+/// Elements of an output of shape `dims`, or `MemoryError` when its bytes overflow or exceed
+/// the memory available (checked before allocating: `quatcurve::error::check_available`).
+pub fn checked_len(dims: &[usize], arg: &'static str) -> PyResult<usize> {
+    let len = dims.iter().try_fold(1usize, |a, &d| a.checked_mul(d));
+    let bytes = len.and_then(|l| l.checked_mul(8)).ok_or_else(|| err(Error::OutOfMemory { arg, bytes: usize::MAX }))?;
+    quatcurve::error::check_available(arg, bytes).map_err(err)?;
+    Ok(len.unwrap_or(0))
+}
+
+/// An uninitialised float64 array of shape `dims`, allocated fallibly: sizes are checked first
+/// ([`checked_len`]) and large arrays come from `numpy.empty`, whose failure is `MemoryError`
+/// (numpy's C constructor in the `numpy` crate panics instead).
+///
+/// # Safety
+/// The caller writes every element before the array is read.
+pub unsafe fn empty_array<'py>(py: Python<'py>, dims: Vec<usize>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    let len = checked_len(&dims, "output")?;
+    if len < 1 << 20 {
+        // SAFETY: the caller's contract; a small array cannot exhaust memory.
+        return Ok(unsafe { PyArrayDyn::<f64>::new(py, dims, false) });
+    }
+    let np = py.import("numpy")?;
+    let a = np.getattr("empty")?.call1((PyTuple::new(py, dims)?, np.getattr("float64")?))?;
+    Ok(a.cast_into::<PyArrayDyn<f64>>()?)
 }
 
 /// Runs `f` with the GIL released when the batch has `n ≥ DETACH_MIN` elements.
@@ -123,11 +264,19 @@ pub fn vec3s(arr: &PyReadonlyArray2<'_, f64>, arg: &str) -> PyResult<Vec<Vec3>> 
     Ok(a.rows().into_iter().map(|r| Vec3::new(r[0], r[1], r[2])).collect())
 }
 
-/// A float array of any shape as a flat slice in C order (copied only when not C-contiguous).
-pub fn times<'a, D: Dimension>(arr: &'a PyReadonlyArray<'_, f64, D>) -> Cow<'a, [f64]> {
+/// A float array of any shape as a flat slice in C order (copied only when not C-contiguous;
+/// the copy is allocated fallibly: `MemoryError` when it cannot be).
+pub fn times<'a, D: Dimension>(arr: &'a PyReadonlyArray<'_, f64, D>) -> PyResult<Cow<'a, [f64]>> {
     match arr.as_slice() {
-        Ok(s) => Cow::Borrowed(s),
-        Err(_) => Cow::Owned(arr.as_array().iter().copied().collect()),
+        Ok(s) => Ok(Cow::Borrowed(s)),
+        Err(_) => {
+            let n = arr.len();
+            quatcurve::error::check_available("t", n.saturating_mul(8)).map_err(err)?;
+            let mut v = Vec::new();
+            v.try_reserve_exact(n).map_err(|_| err(Error::OutOfMemory { arg: "t", bytes: n.saturating_mul(8) }))?;
+            v.extend(arr.as_array().iter().copied());
+            Ok(Cow::Owned(v))
+        }
     }
 }
 
@@ -223,26 +372,48 @@ impl NativeCurve {
         widths: &[usize],
         write: impl Fn(usize, &Kinematics, &mut [&mut [f64]]) + Send + Sync,
     ) -> PyResult<Vec<Bound<'py, PyArrayDyn<f64>>>> {
-        let ts = times(t);
-        let outs: Vec<Bound<'py, PyArrayDyn<f64>>> = widths
+        // Sizes first: every output, before anything is allocated.
+        for &w in widths {
+            let mut dims = t.shape().to_vec();
+            dims.push(w);
+            checked_len(&dims, "output")?;
+        }
+        let ts = times(t)?;
+        let outs = widths
             .iter()
             .map(|&w| {
                 let mut dims = t.shape().to_vec();
                 dims.push(w);
                 // SAFETY: every element is written below before the array is returned; on error
-                // (checked before any write) the array is dropped unread.
-                unsafe { PyArrayDyn::<f64>::new(py, dims, false) }
+                // the array is dropped unread.
+                unsafe { empty_array(py, dims) }
             })
-            .collect();
-        // SAFETY: the arrays were just created here, are C-contiguous and not shared yet.
-        let mut slices: Vec<&mut [f64]> =
-            outs.iter().map(|a| unsafe { a.as_slice_mut() }.expect("new array is contiguous")).collect();
+            .collect::<PyResult<Vec<_>>>()?;
+        let mut slices = Vec::with_capacity(outs.len());
+        for a in &outs {
+            // SAFETY: the arrays were just created here, are C-contiguous and not shared yet.
+            slices.push(unsafe { a.as_slice_mut() }.map_err(|e| PyRuntimeError::new_err(e.to_string()))?);
+        }
         let curve = self.curve();
         let ts_ref: &[f64] = &ts;
+        // In chunks of about WORK_PER_CHECK work, checking for Ctrl-C in between.
         let r = maybe_detach(py, ts_ref.len(), move || {
-            curve.for_each_kinematics(ts_ref, order, &mut |i, k| write(i, k, &mut slices))
+            chunked(
+                ts_ref.len(),
+                curve.work_per_point(),
+                |r| {
+                    let off = r.start;
+                    curve
+                        .for_each_kinematics(&ts_ref[r], order, &mut |i, k| write(off + i, k, &mut slices))
+                        .map_err(|e| shift_time_index(e, off))
+                },
+                err,
+            )
         });
-        self.checked(r)?;
+        if let Some(e) = self.callable.as_ref().and_then(|c| c.take_error()) {
+            return Err(e);
+        }
+        r?;
         Ok(outs)
     }
 }
@@ -277,8 +448,10 @@ impl NativeCurve {
         t: PyReadonlyArrayDyn<'py, f64>,
         scalar_first: bool,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let mut v = self.batch(py, &t, 0, &[4], move |i, k, o| put_quat(o[0], i, k.q, scalar_first))?;
-        Ok(v.remove(0))
+        guard(|| {
+            let mut v = self.batch(py, &t, 0, &[4], move |i, k, o| put_quat(o[0], i, k.q, scalar_first))?;
+            Ok(v.remove(0))
+        })
     }
 
     /// The `order`-th physical angular rate (1: Ω rad/s, 2: Ω̇ rad/s², 3: Ω̈ rad/s³), body frame
@@ -288,19 +461,21 @@ impl NativeCurve {
         &self,
         py: Python<'py>,
         t: PyReadonlyArrayDyn<'py, f64>,
-        order: usize,
+        #[pyo3(from_py_with = crate::order_arg)] order: usize,
         world: bool,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        if order == 0 {
-            // The core takes order 0 (orientation only); a rate starts at order 1. Orders above 3
-            // are the core's to refuse.
-            return Err(err(Error::OrderOutOfRange { arg: "order", got: 0, min: 1, max: 3 }));
-        }
-        let mut v = self.batch(py, &t, order, &[3], move |i, k, o| {
-            let k = if world { k.to_world() } else { *k };
-            put_vec(o[0], i, [k.omega, k.alpha, k.jerk][order - 1]);
-        })?;
-        Ok(v.remove(0))
+        guard(|| {
+            if order == 0 {
+                // The core takes order 0 (orientation only); a rate starts at order 1. Orders above 3
+                // are the core's to refuse.
+                return Err(err(Error::OrderOutOfRange { arg: "order", got: 0, min: 1, max: 3 }));
+            }
+            let mut v = self.batch(py, &t, order, &[3], move |i, k, o| {
+                let k = if world { k.to_world() } else { *k };
+                put_vec(o[0], i, [k.omega, k.alpha, k.jerk][order - 1]);
+            })?;
+            Ok(v.remove(0))
+        })
     }
 
     /// Orientation and rates up to `order` in one pass: a tuple `(q, Ω, Ω̇, Ω̈)[:order + 1]` of
@@ -310,20 +485,22 @@ impl NativeCurve {
         &self,
         py: Python<'py>,
         t: PyReadonlyArrayDyn<'py, f64>,
-        order: usize,
+        #[pyo3(from_py_with = crate::order_arg)] order: usize,
         world: bool,
         scalar_first: bool,
     ) -> PyResult<Bound<'py, PyTuple>> {
-        let widths = [4, 3, 3, 3];
-        // order > 3: the core refuses it before any write
-        let v = self.batch(py, &t, order, &widths[..=order.min(3)], move |i, k, o| {
-            let k = if world { k.to_world() } else { *k };
-            put_quat(o[0], i, k.q, scalar_first);
-            for (j, v) in [k.omega, k.alpha, k.jerk].into_iter().enumerate().take(order) {
-                put_vec(o[j + 1], i, v);
-            }
-        })?;
-        PyTuple::new(py, v)
+        guard(|| {
+            let widths = [4, 3, 3, 3];
+            // order > 3: the core refuses it before any write
+            let v = self.batch(py, &t, order, &widths[..=order.min(3)], move |i, k, o| {
+                let k = if world { k.to_world() } else { *k };
+                put_quat(o[0], i, k.q, scalar_first);
+                for (j, v) in [k.omega, k.alpha, k.jerk].into_iter().enumerate().take(order) {
+                    put_vec(o[j + 1], i, v);
+                }
+            })?;
+            PyTuple::new(py, v)
+        })
     }
 
     /// `d^k q / dt^k` of the unit quaternion (k = `order`, 0..=3): shape `t.shape + (4,)`.
@@ -332,13 +509,15 @@ impl NativeCurve {
         &self,
         py: Python<'py>,
         t: PyReadonlyArrayDyn<'py, f64>,
-        order: usize,
+        #[pyo3(from_py_with = crate::order_arg)] order: usize,
         scalar_first: bool,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
-        let mut v = self.batch(py, &t, order, &[4], move |i, k, o| {
-            put_quat(o[0], i, k.quat_derivative(order), scalar_first)
-        })?;
-        Ok(v.remove(0))
+        guard(|| {
+            let mut v = self.batch(py, &t, order, &[4], move |i, k, o| {
+                put_quat(o[0], i, k.quat_derivative(order), scalar_first)
+            })?;
+            Ok(v.remove(0))
+        })
     }
 
     /// Benchmark helper: seconds taken by each of `repeats` pure-Rust batch evaluations of the
@@ -352,47 +531,49 @@ impl NativeCurve {
         &self,
         py: Python<'_>,
         t: PyReadonlyArray1<'_, f64>,
-        order: usize,
-        repeats: usize,
+        #[pyo3(from_py_with = crate::order_arg)] order: usize,
+        #[pyo3(from_py_with = crate::repeats_arg)] repeats: usize,
         api: &str,
     ) -> PyResult<Vec<f64>> {
-        let for_each = match api {
-            "many" => false,
-            "for_each" => true,
-            _ => return Err(PyValueError::new_err(format!("api must be 'many' or 'for_each', got {api:?}"))),
-        };
-        let ts = times(&t);
-        let ts: &[f64] = &ts;
-        let curve = self.curve();
-        py.detach(move || {
-            let mut secs = Vec::with_capacity(repeats);
-            for _ in 0..repeats {
-                let start = Instant::now();
-                if for_each {
-                    let w = 4 + 3 * order.min(3); // order > 3: refused by the core below
-                    let mut out = vec![0.0f64; ts.len() * w];
-                    curve.for_each_kinematics(ts, order, &mut |i, k| {
-                        let o = &mut out[w * i..w * i + w];
-                        o[..4].copy_from_slice(&[k.q.x, k.q.y, k.q.z, k.q.w]);
-                        for (j, v) in [k.omega, k.alpha, k.jerk].iter().enumerate().take(order) {
-                            o[4 + 3 * j..7 + 3 * j].copy_from_slice(&[v.x, v.y, v.z]);
-                        }
-                    })?;
-                    std::hint::black_box(&out);
-                } else if order == 0 {
-                    let mut out = vec![Quat::IDENTITY; ts.len()];
-                    curve.eval_many(ts, &mut out)?;
-                    std::hint::black_box(&out);
-                } else {
-                    let mut out = vec![Kinematics::default(); ts.len()];
-                    curve.kinematics_many(ts, order, &mut out)?;
-                    std::hint::black_box(&out);
+        guard(|| {
+            let for_each = match api {
+                "many" => false,
+                "for_each" => true,
+                _ => return Err(PyValueError::new_err(format!("api must be 'many' or 'for_each', got {api:?}"))),
+            };
+            let ts = times(&t)?;
+            let ts: &[f64] = &ts;
+            let curve = self.curve();
+            py.detach(move || {
+                let mut secs = Vec::with_capacity(repeats);
+                for _ in 0..repeats {
+                    let start = Instant::now();
+                    if for_each {
+                        let w = 4 + 3 * order.min(3); // order > 3: refused by the core below
+                        let mut out = quatcurve::error::try_vec("t", ts.len().saturating_mul(w), 0.0f64)?;
+                        curve.for_each_kinematics(ts, order, &mut |i, k| {
+                            let o = &mut out[w * i..w * i + w];
+                            o[..4].copy_from_slice(&[k.q.x, k.q.y, k.q.z, k.q.w]);
+                            for (j, v) in [k.omega, k.alpha, k.jerk].iter().enumerate().take(order) {
+                                o[4 + 3 * j..7 + 3 * j].copy_from_slice(&[v.x, v.y, v.z]);
+                            }
+                        })?;
+                        std::hint::black_box(&out);
+                    } else if order == 0 {
+                        let mut out = quatcurve::error::try_vec("t", ts.len(), Quat::IDENTITY)?;
+                        curve.eval_many(ts, &mut out)?;
+                        std::hint::black_box(&out);
+                    } else {
+                        let mut out = quatcurve::error::try_vec("t", ts.len(), Kinematics::default())?;
+                        curve.kinematics_many(ts, order, &mut out)?;
+                        std::hint::black_box(&out);
+                    }
+                    secs.push(start.elapsed().as_secs_f64());
                 }
-                secs.push(start.elapsed().as_secs_f64());
-            }
-            Ok(secs)
+                Ok(secs)
+            })
+            .map_err(err)
         })
-        .map_err(err)
     }
 
     /// Jacobian blocks at one time `t` w.r.t. the active control rotations
@@ -404,24 +585,26 @@ impl NativeCurve {
         &self,
         py: Python<'py>,
         t: f64,
-        order: usize,
+        #[pyo3(from_py_with = crate::order_arg)] order: usize,
     ) -> PyResult<(Bound<'py, numpy::PyArray1<i64>>, Bound<'py, PyArrayDyn<f64>>)> {
-        let jc = self
-            .jac
-            .as_ref()
-            .ok_or_else(|| PyValueError::new_err(format!("{} curves have no control-rotation Jacobian", self.kind)))?;
-        let mut out = Jacobian::default();
-        jc.jacobian_into(t, order, &mut 0, &mut out).map_err(err)?;
-        let m = out.blocks.len();
-        let mut flat = Vec::with_capacity(m * (order + 1) * 9);
-        for b in &out.blocks {
-            for blk in b.iter().take(order + 1) {
-                flat.extend(blk.iter().flatten());
+        guard(|| {
+            let jc = self
+                .jac
+                .as_ref()
+                .ok_or_else(|| PyValueError::new_err(format!("{} curves have no control-rotation Jacobian", self.kind)))?;
+            let mut out = Jacobian::default();
+            jc.jacobian_into(t, order, &mut 0, &mut out).map_err(err)?;
+            let m = out.blocks.len();
+            let mut flat = Vec::with_capacity(m * (order + 1) * 9);
+            for b in &out.blocks {
+                for blk in b.iter().take(order + 1) {
+                    flat.extend(blk.iter().flatten());
+                }
             }
-        }
-        let idx: Vec<i64> = out.indices().map(|i| i as i64).collect();
-        let blocks = numpy::PyArray1::from_vec(py, flat).reshape(vec![m, order + 1, 3, 3])?;
-        Ok((numpy::PyArray1::from_vec(py, idx), blocks))
+            let idx: Vec<i64> = out.indices().map(|i| i as i64).collect();
+            let blocks = numpy::PyArray1::from_vec(py, flat).reshape(vec![m, order + 1, 3, 3])?;
+            Ok((numpy::PyArray1::from_vec(py, idx), blocks))
+        })
     }
 
     fn __repr__(&self) -> String {
@@ -441,9 +624,11 @@ fn bezier(
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeCurve> {
-    let q = quats(&rotations, "rotations")?;
-    let c = Bezier::new(&q, (t0, t1), options(form, extrapolate, keep_signs)?).map_err(err)?;
-    Ok(NativeCurve::cumulative(c, "bezier"))
+    guard(|| {
+        let q = quats(&rotations, "rotations")?;
+        let c = Bezier::new(&q, (t0, t1), options(form, extrapolate, keep_signs)?).map_err(err)?;
+        Ok(NativeCurve::cumulative(c, "bezier"))
+    })
 }
 
 /// Cubic Hermite curve from `q_a` at `t0` to `q_b` at `t1` with physical body angular velocities
@@ -458,22 +643,24 @@ fn hermite(
     omega_b: PyReadonlyArray1<'_, f64>,
     t0: f64,
     t1: f64,
-    revolutions: i32,
+    #[pyo3(from_py_with = crate::revolutions_arg)] revolutions: i32,
     form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeCurve> {
-    let c = Bezier::hermite(
-        quat1(&q_a, "q_a")?,
-        quat1(&q_b, "q_b")?,
-        vec3(&omega_a, "omega_a")?,
-        vec3(&omega_b, "omega_b")?,
-        (t0, t1),
-        revolutions,
-        options(form, extrapolate, keep_signs)?,
-    )
-    .map_err(err)?;
-    Ok(NativeCurve::cumulative(c, "hermite"))
+    guard(|| {
+        let c = Bezier::hermite(
+            quat1(&q_a, "q_a")?,
+            quat1(&q_b, "q_b")?,
+            vec3(&omega_a, "omega_a")?,
+            vec3(&omega_b, "omega_b")?,
+            (t0, t1),
+            revolutions,
+            options(form, extrapolate, keep_signs)?,
+        )
+        .map_err(err)?;
+        Ok(NativeCurve::cumulative(c, "hermite"))
+    })
 }
 
 /// Uniform B-spline of `order` with control rotation `i` at `t0 + i·dt`, phantom ends, domain
@@ -482,16 +669,18 @@ fn hermite(
 #[pyo3(signature = (rotations, order = 4, t0 = 0.0, dt = 1.0, form = "local", extrapolate = "raise", keep_signs = false))]
 fn bspline_uniform(
     rotations: PyReadonlyArray2<'_, f64>,
-    order: usize,
+    #[pyo3(from_py_with = crate::order_arg)] order: usize,
     t0: f64,
     dt: f64,
     form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeCurve> {
-    let q = quats(&rotations, "rotations")?;
-    let c = UniformBSpline::with_times(order, &q, t0, dt, options(form, extrapolate, keep_signs)?).map_err(err)?;
-    Ok(NativeCurve::cumulative(c, "bspline_uniform"))
+    guard(|| {
+        let q = quats(&rotations, "rotations")?;
+        let c = UniformBSpline::with_times(order, &q, t0, dt, options(form, extrapolate, keep_signs)?).map_err(err)?;
+        Ok(NativeCurve::cumulative(c, "bspline_uniform"))
+    })
 }
 
 /// B-spline of `order` on explicit non-decreasing `knots` (`len(rotations) + order` of them),
@@ -500,15 +689,17 @@ fn bspline_uniform(
 #[pyo3(signature = (rotations, order, knots, form = "local", extrapolate = "raise", keep_signs = false))]
 fn bspline_knots(
     rotations: PyReadonlyArray2<'_, f64>,
-    order: usize,
+    #[pyo3(from_py_with = crate::order_arg)] order: usize,
     knots: PyReadonlyArray1<'_, f64>,
     form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeCurve> {
-    let q = quats(&rotations, "rotations")?;
-    let c = BSpline::new(order, &times(&knots), &q, options(form, extrapolate, keep_signs)?).map_err(err)?;
-    Ok(NativeCurve::cumulative(c, "bspline_knots"))
+    guard(|| {
+        let q = quats(&rotations, "rotations")?;
+        let c = BSpline::new(order, &times(&knots)?, &q, options(form, extrapolate, keep_signs)?).map_err(err)?;
+        Ok(NativeCurve::cumulative(c, "bspline_knots"))
+    })
 }
 
 /// Piecewise slerp through `rotations[i]` at strictly increasing `times[i]` (paper §4.1).
@@ -521,10 +712,12 @@ fn piecewise_slerp(
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeCurve> {
-    let q = quats(&rotations, "rotations")?;
-    let ts = self::times(&times);
-    let c = BSpline::piecewise_slerp(&ts, &q, options(form, extrapolate, keep_signs)?).map_err(err)?;
-    Ok(NativeCurve::cumulative(c, "piecewise_slerp"))
+    guard(|| {
+        let q = quats(&rotations, "rotations")?;
+        let ts = self::times(&times)?;
+        let c = BSpline::piecewise_slerp(&ts, &q, options(form, extrapolate, keep_signs)?).map_err(err)?;
+        Ok(NativeCurve::cumulative(c, "piecewise_slerp"))
+    })
 }
 
 fn end_condition(kind: &str, w: [f64; 3], arg: &str) -> PyResult<EndCondition> {
@@ -552,25 +745,27 @@ fn bspline_interpolate<'py>(
     py: Python<'py>,
     times: PyReadonlyArray1<'py, f64>,
     rotations: PyReadonlyArray2<'py, f64>,
-    order: usize,
+    #[pyo3(from_py_with = crate::order_arg)] order: usize,
     start: &str,
     start_w: [f64; 3],
     end: &str,
     end_w: [f64; 3],
-    max_iterations: usize,
+    #[pyo3(from_py_with = crate::max_iterations_arg)] max_iterations: usize,
     tolerance: f64,
     form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<(NativeCurve, Bound<'py, PyArrayDyn<f64>>, Bound<'py, numpy::PyArray1<f64>>, usize, f64)> {
-    let q = quats(&rotations, "rotations")?;
-    let ts = self::times(&times);
-    let (s, e) = (end_condition(start, start_w, "start")?, end_condition(end, end_w, "end")?);
-    let o = InterpolateOptions { curve: options(form, extrapolate, keep_signs)?, max_iterations, tolerance, ..Default::default() };
-    let ts_ref: &[f64] = &ts;
-    let (c, rep) = maybe_detach(py, ts_ref.len(), || BSpline::interpolate_with(ts_ref, &q, order, s, e, &o)).map_err(err)?;
-    let (ctrl, knots) = (quat_rows(py, &c.control_rotations())?, numpy::PyArray1::from_slice(py, c.basis().knots()));
-    Ok((NativeCurve::cumulative(c, "bspline_interpolate"), ctrl, knots, rep.iterations, rep.max_keyframe_error))
+    guard(|| {
+        let q = quats(&rotations, "rotations")?;
+        let ts = self::times(&times)?;
+        let (s, e) = (end_condition(start, start_w, "start")?, end_condition(end, end_w, "end")?);
+        let o = InterpolateOptions { curve: options(form, extrapolate, keep_signs)?, max_iterations, tolerance, ..Default::default() };
+        let ts_ref: &[f64] = &ts;
+        let (c, rep) = maybe_detach(py, ts_ref.len(), || BSpline::interpolate_with(ts_ref, &q, order, s, e, &o)).map_err(err)?;
+        let (ctrl, knots) = (quat_rows(py, &c.control_rotations())?, numpy::PyArray1::from_slice(py, c.basis().knots()));
+        Ok((NativeCurve::cumulative(c, "bspline_interpolate"), ctrl, knots, rep.iterations, rep.max_keyframe_error))
+    })
 }
 
 /// Least-squares B-spline fit: `knots` (explicit) or `num_control` (clamped uniform).
@@ -583,42 +778,44 @@ fn bspline_fit<'py>(
     py: Python<'py>,
     times: PyReadonlyArray1<'py, f64>,
     rotations: PyReadonlyArray2<'py, f64>,
-    order: usize,
+    #[pyo3(from_py_with = crate::order_arg)] order: usize,
     knots: Option<PyReadonlyArray1<'py, f64>>,
-    num_control: usize,
+    #[pyo3(from_py_with = crate::num_control_arg)] num_control: usize,
     weights: Option<PyReadonlyArray1<'py, f64>>,
     smoothing: f64,
     angular_velocities: Option<PyReadonlyArray2<'py, f64>>,
     gyro_weight: f64,
-    max_iterations: usize,
+    #[pyo3(from_py_with = crate::max_iterations_arg)] max_iterations: usize,
     tolerance: f64,
     form: &str,
     extrapolate: &str,
 ) -> PyResult<(NativeCurve, Bound<'py, PyArrayDyn<f64>>, Bound<'py, numpy::PyArray1<f64>>, (usize, bool, f64, f64, f64))> {
-    let q = quats(&rotations, "rotations")?;
-    let ts = self::times(&times);
-    let kn = knots.as_ref().map(|k| self::times(k).into_owned());
-    let w = weights.as_ref().map(|w| self::times(w).into_owned());
-    let gy = angular_velocities.as_ref().map(|a| vec3s(a, "angular_velocities")).transpose()?;
-    let o = FitOptions {
-        order,
-        weights: w.as_deref(),
-        smoothing,
-        angular_velocities: gy.as_deref(),
-        gyro_weight,
-        max_iterations,
-        tolerance,
-        curve: options(form, extrapolate, false)?,
-    };
-    let spec = match &kn {
-        Some(k) => FitKnots::Knots(k),
-        None => FitKnots::NumControl(num_control),
-    };
-    let ts_ref: &[f64] = &ts;
-    let (c, rep) = maybe_detach(py, ts_ref.len(), || BSpline::fit(ts_ref, &q, spec, &o)).map_err(err)?;
-    let (ctrl, knots) = (quat_rows(py, &c.control_rotations())?, numpy::PyArray1::from_slice(py, c.basis().knots()));
-    let stats = (rep.iterations, rep.converged, rep.cost, rep.rms_orientation, rep.rms_angular_velocity);
-    Ok((NativeCurve::cumulative(c, "bspline_fit"), ctrl, knots, stats))
+    guard(|| {
+        let q = quats(&rotations, "rotations")?;
+        let ts = self::times(&times)?;
+        let kn = knots.as_ref().map(|k| self::times(k).map(|c| c.into_owned())).transpose()?;
+        let w = weights.as_ref().map(|w| self::times(w).map(|c| c.into_owned())).transpose()?;
+        let gy = angular_velocities.as_ref().map(|a| vec3s(a, "angular_velocities")).transpose()?;
+        let o = FitOptions {
+            order,
+            weights: w.as_deref(),
+            smoothing,
+            angular_velocities: gy.as_deref(),
+            gyro_weight,
+            max_iterations,
+            tolerance,
+            curve: options(form, extrapolate, false)?,
+        };
+        let spec = match &kn {
+            Some(k) => FitKnots::Knots(k),
+            None => FitKnots::NumControl(num_control),
+        };
+        let ts_ref: &[f64] = &ts;
+        let (c, rep) = maybe_detach(py, ts_ref.len(), || BSpline::fit(ts_ref, &q, spec, &o)).map_err(err)?;
+        let (ctrl, knots) = (quat_rows(py, &c.control_rotations())?, numpy::PyArray1::from_slice(py, c.basis().knots()));
+        let stats = (rep.iterations, rep.converged, rep.cost, rep.rms_orientation, rep.rms_angular_velocity);
+        Ok((NativeCurve::cumulative(c, "bspline_fit"), ctrl, knots, stats))
+    })
 }
 
 /// Piecewise cubic Hermite spline through keyframes with body angular velocities `(n, 3)`
@@ -633,11 +830,13 @@ fn hermite_spline(
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeCurve> {
-    let q = quats(&rotations, "rotations")?;
-    let ts = self::times(&times);
-    let w = angular_velocities.as_ref().map(|a| vec3s(a, "angular_velocities")).transpose()?;
-    let c = HermiteSpline::new(&ts, &q, w.as_deref(), options(form, extrapolate, keep_signs)?).map_err(err)?;
-    Ok(NativeCurve::cumulative(c, "hermite_spline"))
+    guard(|| {
+        let q = quats(&rotations, "rotations")?;
+        let ts = self::times(&times)?;
+        let w = angular_velocities.as_ref().map(|a| vec3s(a, "angular_velocities")).transpose()?;
+        let c = HermiteSpline::new(&ts, &q, w.as_deref(), options(form, extrapolate, keep_signs)?).map_err(err)?;
+        Ok(NativeCurve::cumulative(c, "hermite_spline"))
+    })
 }
 
 /// The extension's own allocations (not numpy's or Python's) come from mimalloc, which reuses

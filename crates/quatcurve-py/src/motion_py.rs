@@ -10,7 +10,13 @@ use quatcurve::position::{PositionBSpline, PositionBezier, PositionHermiteSpline
 use quatcurve::sweep::{sweep as core_sweep, SweepOptions};
 use quatcurve::{EndCondition, KeyframeEnd, MotionEnd, RigidMotion, UniformPositionBSpline, Vec3};
 
-use crate::{err, options, quat1, quats, times, vec3, vec3s};
+use crate::{err, guard, options, quat1, quats, times, vec3, vec3s};
+
+/// A zeroed buffer for an output of shape `dims`, allocated fallibly (`MemoryError`).
+fn zeros(dims: &[usize]) -> PyResult<Vec<f64>> {
+    let len = crate::checked_len(dims, "output")?;
+    quatcurve::error::try_vec("output", len, 0.0).map_err(err)
+}
 
 fn rows3(v: impl ExactSizeIterator<Item = Vec3>) -> Array2<f64> {
     let n = v.len();
@@ -32,41 +38,60 @@ impl NativePosition {
     }
 
     /// Position and derivatives up to `order` at every time: shape `(order + 1, m, 3)`.
-    fn eval<'py>(&self, py: Python<'py>, t: PyReadonlyArray1<'py, f64>, order: usize) -> PyResult<Bound<'py, PyArray3<f64>>> {
-        let ts = times(&t);
-        let m = ts.len();
-        let mut out = numpy::ndarray::Array3::<f64>::zeros((order.min(3) + 1, m, 3));
-        self.inner
-            .for_each_position(&ts, order, &mut |i, k| {
-                for (d, v) in [k.position, k.velocity, k.acceleration, k.jerk].iter().enumerate().take(order + 1) {
-                    out.slice_mut(numpy::ndarray::s![d, i, ..]).assign(&numpy::ndarray::aview1(&[v.x, v.y, v.z]));
-                }
-            })
-            .map_err(err)?;
-        Ok(out.into_pyarray(py))
+    fn eval<'py>(&self, py: Python<'py>, t: PyReadonlyArray1<'py, f64>, #[pyo3(from_py_with = crate::order_arg)] order: usize) -> PyResult<Bound<'py, PyArray3<f64>>> {
+        guard(|| {
+            let m = t.as_array().len();
+            let dims = (order.min(3) + 1, m, 3);
+            let ts = times(&t)?;
+            let flat = zeros(&[dims.0, m, 3])?;
+            let mut out = numpy::ndarray::Array3::from_shape_vec(dims, flat).map_err(|e| PyValueError::new_err(e.to_string()))?;
+            let inner = &self.inner;
+            crate::chunked(
+                m,
+                inner.work_per_point(),
+                |r| {
+                    let off = r.start;
+                    inner
+                        .for_each_position(&ts[r], order, &mut |i, k| {
+                            for (d, v) in [k.position, k.velocity, k.acceleration, k.jerk].iter().enumerate().take(order + 1) {
+                                out.slice_mut(numpy::ndarray::s![d, off + i, ..]).assign(&numpy::ndarray::aview1(&[v.x, v.y, v.z]));
+                            }
+                        })
+                        .map_err(|e| crate::shift_time_index(e, off))
+                },
+                err,
+            )?;
+            Ok(out.into_pyarray(py))
+        })
     }
 }
 
 /// B-spline position curve on knots (scipy's `BSpline(knots, points, order − 1)`).
 #[pyfunction]
-pub fn position_bspline_knots(points: PyReadonlyArray2<'_, f64>, order: usize, knots: PyReadonlyArray1<'_, f64>) -> PyResult<NativePosition> {
-    let c = PositionBSpline::new(order, &times(&knots), &vec3s(&points, "positions")?).map_err(err)?;
-    Ok(NativePosition { inner: Box::new(c) })
+pub fn position_bspline_knots(points: PyReadonlyArray2<'_, f64>, #[pyo3(from_py_with = crate::order_arg)] order: usize, knots: PyReadonlyArray1<'_, f64>) -> PyResult<NativePosition> {
+    guard(|| {
+        let c = PositionBSpline::new(order, &times(&knots)?, &vec3s(&points, "positions")?).map_err(err)?;
+        Ok(NativePosition { inner: Box::new(c) })
+    })
 }
 
 /// Uniform B-spline position curve with reflected phantom ends over `[t0, t0 + n·dt]`.
 #[pyfunction]
 #[pyo3(signature = (points, order = 4, t0 = 0.0, dt = 1.0))]
-pub fn position_bspline_uniform(points: PyReadonlyArray2<'_, f64>, order: usize, t0: f64, dt: f64) -> PyResult<NativePosition> {
-    let c = UniformPositionBSpline::with_times(order, &vec3s(&points, "positions")?, t0, dt).map_err(err)?;
-    Ok(NativePosition { inner: Box::new(c) })
+pub fn position_bspline_uniform(points: PyReadonlyArray2<'_, f64>, #[pyo3(from_py_with = crate::order_arg)] order: usize, t0: f64, dt: f64) -> PyResult<NativePosition> {
+    guard(|| {
+        let c = UniformPositionBSpline::with_times(order, &vec3s(&points, "positions")?, t0, dt).map_err(err)?;
+        Ok(NativePosition { inner: Box::new(c) })
+    })
 }
 
 /// Bézier position curve over `[t0, t1]`.
 #[pyfunction]
 pub fn position_bezier(points: PyReadonlyArray2<'_, f64>, t0: f64, t1: f64) -> PyResult<NativePosition> {
-    let c = PositionBezier::bezier(&vec3s(&points, "positions")?, (t0, t1)).map_err(err)?;
-    Ok(NativePosition { inner: Box::new(c) })
+    guard(|| {
+        let c = PositionBezier::bezier(&vec3s(&points, "positions")?, (t0, t1)).map_err(err)?;
+        Ok(NativePosition { inner: Box::new(c) })
+    })
 }
 
 /// Piecewise cubic Hermite position curve (scipy's `CubicHermiteSpline`); `velocities=None`:
@@ -78,9 +103,11 @@ pub fn position_cubic_hermite(
     points: PyReadonlyArray2<'_, f64>,
     velocities: Option<PyReadonlyArray2<'_, f64>>,
 ) -> PyResult<NativePosition> {
-    let v = velocities.map(|v| vec3s(&v, "velocities")).transpose()?;
-    let c = PositionHermiteSpline::new(&times(&t), &vec3s(&points, "positions")?, v.as_deref()).map_err(err)?;
-    Ok(NativePosition { inner: Box::new(c) })
+    guard(|| {
+        let v = velocities.map(|v| vec3s(&v, "velocities")).transpose()?;
+        let c = PositionHermiteSpline::new(&times(&t)?, &vec3s(&points, "positions")?, v.as_deref()).map_err(err)?;
+        Ok(NativePosition { inner: Box::new(c) })
+    })
 }
 
 /// Interpolating B-spline position curve. `ends`: `"not-a-knot"` (scipy's `make_interp_spline`
@@ -90,30 +117,32 @@ pub fn position_cubic_hermite(
 pub fn position_interpolate(
     t: PyReadonlyArray1<'_, f64>,
     points: PyReadonlyArray2<'_, f64>,
-    order: usize,
+    #[pyo3(from_py_with = crate::order_arg)] order: usize,
     ends: &str,
     v_start: Option<PyReadonlyArray1<'_, f64>>,
     v_end: Option<PyReadonlyArray1<'_, f64>>,
 ) -> PyResult<NativePosition> {
-    let (ts, pts) = (times(&t), vec3s(&points, "positions")?);
-    let c = match ends {
-        "not-a-knot" => PositionBSpline::interpolate(order, &ts, &pts),
-        "natural" => PositionBSpline::interpolate_ends(&ts, &pts, order, EndCondition::Natural, EndCondition::Natural),
-        "clamped" => {
-            let (Some(a), Some(b)) = (v_start, v_end) else {
-                return Err(PyValueError::new_err("ends='clamped' needs v_start and v_end"));
-            };
-            let (a, b) = (EndCondition::Clamped(vec3(&a, "v_start")?), EndCondition::Clamped(vec3(&b, "v_end")?));
-            PositionBSpline::interpolate_ends(&ts, &pts, order, a, b)
+    guard(|| {
+        let (ts, pts) = (times(&t)?, vec3s(&points, "positions")?);
+        let c = match ends {
+            "not-a-knot" => PositionBSpline::interpolate(order, &ts, &pts),
+            "natural" => PositionBSpline::interpolate_ends(&ts, &pts, order, EndCondition::Natural, EndCondition::Natural),
+            "clamped" => {
+                let (Some(a), Some(b)) = (v_start, v_end) else {
+                    return Err(PyValueError::new_err("ends='clamped' needs v_start and v_end"));
+                };
+                let (a, b) = (EndCondition::Clamped(vec3(&a, "v_start")?), EndCondition::Clamped(vec3(&b, "v_end")?));
+                PositionBSpline::interpolate_ends(&ts, &pts, order, a, b)
+            }
+            _ => {
+                return Err(PyValueError::new_err(format!(
+                    "ends must be 'not-a-knot', 'natural' or 'clamped', got {ends:?}"
+                )))
+            }
         }
-        _ => {
-            return Err(PyValueError::new_err(format!(
-                "ends must be 'not-a-knot', 'natural' or 'clamped', got {ends:?}"
-            )))
-        }
-    }
-    .map_err(err)?;
-    Ok(NativePosition { inner: Box::new(c) })
+        .map_err(err)?;
+        Ok(NativePosition { inner: Box::new(c) })
+    })
 }
 
 /// A rigid motion (position + orientation over one domain).
@@ -140,37 +169,56 @@ impl NativeMotion {
     /// angular jerk]` truncated to order `order`; angular rates are physical, body frame unless
     /// `world`.
     #[pyo3(signature = (t, order = 0, world = false))]
-    fn kinematics<'py>(&self, py: Python<'py>, t: PyReadonlyArray1<'py, f64>, order: usize, world: bool) -> PyResult<Vec<Bound<'py, PyArray2<f64>>>> {
-        let ts = times(&t);
-        let m = ts.len();
-        let n = order.min(3);
-        let mut pos = Array2::<f64>::zeros((m, 3));
-        let mut q = Array2::<f64>::zeros((m, 4));
-        let mut rates: Vec<Array2<f64>> = (0..2 * n).map(|_| Array2::zeros((m, 3))).collect();
-        self.inner
-            .for_each_kinematics(&ts, order, &mut |i, k| {
-                put3(&mut pos, i, k.linear.position);
-                let a = if world { k.angular.to_world() } else { k.angular };
-                q.row_mut(i).assign(&numpy::ndarray::aview1(&a.q.to_xyzw()));
-                let lin = [k.linear.velocity, k.linear.acceleration, k.linear.jerk];
-                let ang = [a.omega, a.alpha, a.jerk];
-                for d in 0..n {
-                    put3(&mut rates[2 * d], i, lin[d]);
-                    put3(&mut rates[2 * d + 1], i, ang[d]);
-                }
-            })
-            .map_err(err)?;
-        let mut out = vec![pos.into_pyarray(py), q.into_pyarray(py)];
-        out.extend(rates.into_iter().map(|a| a.into_pyarray(py)));
-        Ok(out)
+    fn kinematics<'py>(&self, py: Python<'py>, t: PyReadonlyArray1<'py, f64>, #[pyo3(from_py_with = crate::order_arg)] order: usize, world: bool) -> PyResult<Vec<Bound<'py, PyArray2<f64>>>> {
+        guard(|| {
+            let m = t.as_array().len();
+            let n = order.min(3);
+            // Sizes first (all outputs together), then fallible allocations.
+            crate::checked_len(&[m, 7 + 6 * n], "output")?;
+            let ts = times(&t)?;
+            let arr = |w: usize| -> PyResult<Array2<f64>> {
+                Array2::from_shape_vec((m, w), zeros(&[m, w])?).map_err(|e| PyValueError::new_err(e.to_string()))
+            };
+            let mut pos = arr(3)?;
+            let mut q = arr(4)?;
+            let mut rates: Vec<Array2<f64>> = (0..2 * n).map(|_| arr(3)).collect::<PyResult<_>>()?;
+            let inner = &self.inner;
+            crate::chunked(
+                m,
+                inner.work_per_point(),
+                |r| {
+                    let off = r.start;
+                    inner
+                        .for_each_kinematics(&ts[r], order, &mut |i, k| {
+                            let i = off + i;
+                            put3(&mut pos, i, k.linear.position);
+                            let a = if world { k.angular.to_world() } else { k.angular };
+                            q.row_mut(i).assign(&numpy::ndarray::aview1(&a.q.to_xyzw()));
+                            let lin = [k.linear.velocity, k.linear.acceleration, k.linear.jerk];
+                            let ang = [a.omega, a.alpha, a.jerk];
+                            for d in 0..n {
+                                put3(&mut rates[2 * d], i, lin[d]);
+                                put3(&mut rates[2 * d + 1], i, ang[d]);
+                            }
+                        })
+                        .map_err(|e| crate::shift_time_index(e, off))
+                },
+                err,
+            )?;
+            let mut out = vec![pos.into_pyarray(py), q.into_pyarray(py)];
+            out.extend(rates.into_iter().map(|a| a.into_pyarray(py)));
+            Ok(out)
+        })
     }
 
     /// World positions `p(t) + R(t) x` of body points `points` (n, 3) at one time `t`.
     fn transform_points<'py>(&self, py: Python<'py>, t: f64, points: PyReadonlyArray2<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let pts = vec3s(&points, "points")?;
-        let mut out = vec![Vec3::ZERO; pts.len()];
-        self.inner.transform_points(t, &pts, &mut out).map_err(err)?;
-        Ok(rows3(out.into_iter()).into_pyarray(py))
+        guard(|| {
+            let pts = vec3s(&points, "points")?;
+            let mut out = vec![Vec3::ZERO; pts.len()];
+            self.inner.transform_points(t, &pts, &mut out).map_err(err)?;
+            Ok(rows3(out.into_iter()).into_pyarray(py))
+        })
     }
 
     fn __repr__(&self) -> String {
@@ -189,16 +237,18 @@ fn motion(m: RigidMotion) -> NativeMotion {
 pub fn motion_bspline_knots(
     positions: PyReadonlyArray2<'_, f64>,
     rotations: PyReadonlyArray2<'_, f64>,
-    order: usize,
+    #[pyo3(from_py_with = crate::order_arg)] order: usize,
     knots: PyReadonlyArray1<'_, f64>,
     form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
-    let o = options(form, extrapolate, keep_signs)?;
-    RigidMotion::bspline(order, &times(&knots), &vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, o)
-        .map(motion)
-        .map_err(err)
+    guard(|| {
+        let o = options(form, extrapolate, keep_signs)?;
+        RigidMotion::bspline(order, &times(&knots)?, &vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, o)
+            .map(motion)
+            .map_err(err)
+    })
 }
 
 /// Uniform B-spline motion with phantom ends, control pose `i` at `t0 + i·dt`.
@@ -208,17 +258,19 @@ pub fn motion_bspline_knots(
 pub fn motion_bspline_uniform(
     positions: PyReadonlyArray2<'_, f64>,
     rotations: PyReadonlyArray2<'_, f64>,
-    order: usize,
+    #[pyo3(from_py_with = crate::order_arg)] order: usize,
     t0: f64,
     dt: f64,
     form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
-    let o = options(form, extrapolate, keep_signs)?;
-    RigidMotion::uniform_bspline(order, &vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, t0, dt, o)
-        .map(motion)
-        .map_err(err)
+    guard(|| {
+        let o = options(form, extrapolate, keep_signs)?;
+        RigidMotion::uniform_bspline(order, &vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, t0, dt, o)
+            .map(motion)
+            .map_err(err)
+    })
 }
 
 /// Bézier motion over `[t0, t1]`.
@@ -234,10 +286,12 @@ pub fn motion_bezier(
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
-    let o = options(form, extrapolate, keep_signs)?;
-    RigidMotion::bezier(&vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, (t0, t1), o)
-        .map(motion)
-        .map_err(err)
+    guard(|| {
+        let o = options(form, extrapolate, keep_signs)?;
+        RigidMotion::bezier(&vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, (t0, t1), o)
+            .map(motion)
+            .map_err(err)
+    })
 }
 
 /// Hermite motion between two end states.
@@ -255,25 +309,27 @@ pub fn motion_hermite(
     omega_b: PyReadonlyArray1<'_, f64>,
     t0: f64,
     t1: f64,
-    revolutions: i32,
+    #[pyo3(from_py_with = crate::revolutions_arg)] revolutions: i32,
     form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
-    let o = options(form, extrapolate, keep_signs)?;
-    let a = MotionEnd {
-        position: vec3(&p_a, "p_a")?,
-        rotation: quat1(&q_a, "q_a")?,
-        velocity: vec3(&v_a, "v_a")?,
-        omega: vec3(&omega_a, "omega_a")?,
-    };
-    let b = MotionEnd {
-        position: vec3(&p_b, "p_b")?,
-        rotation: quat1(&q_b, "q_b")?,
-        velocity: vec3(&v_b, "v_b")?,
-        omega: vec3(&omega_b, "omega_b")?,
-    };
-    RigidMotion::hermite(&a, &b, (t0, t1), revolutions, o).map(motion).map_err(err)
+    guard(|| {
+        let o = options(form, extrapolate, keep_signs)?;
+        let a = MotionEnd {
+            position: vec3(&p_a, "p_a")?,
+            rotation: quat1(&q_a, "q_a")?,
+            velocity: vec3(&v_a, "v_a")?,
+            omega: vec3(&omega_a, "omega_a")?,
+        };
+        let b = MotionEnd {
+            position: vec3(&p_b, "p_b")?,
+            rotation: quat1(&q_b, "q_b")?,
+            velocity: vec3(&v_b, "v_b")?,
+            omega: vec3(&omega_b, "omega_b")?,
+        };
+        RigidMotion::hermite(&a, &b, (t0, t1), revolutions, o).map(motion).map_err(err)
+    })
 }
 
 /// Piecewise Hermite motion through keyframe poses; rates `None`: three-point estimates.
@@ -290,19 +346,21 @@ pub fn motion_hermite_spline(
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
-    let o = options(form, extrapolate, keep_signs)?;
-    let v = velocities.map(|v| vec3s(&v, "velocities")).transpose()?;
-    let w = omegas.map(|w| vec3s(&w, "angular_velocities")).transpose()?;
-    RigidMotion::hermite_spline(
-        &times(&t),
-        &vec3s(&positions, "positions")?,
-        v.as_deref(),
-        &quats(&rotations, "rotations")?,
-        w.as_deref(),
-        o,
-    )
-    .map(motion)
-    .map_err(err)
+    guard(|| {
+        let o = options(form, extrapolate, keep_signs)?;
+        let v = velocities.map(|v| vec3s(&v, "velocities")).transpose()?;
+        let w = omegas.map(|w| vec3s(&w, "angular_velocities")).transpose()?;
+        RigidMotion::hermite_spline(
+            &times(&t)?,
+            &vec3s(&positions, "positions")?,
+            v.as_deref(),
+            &quats(&rotations, "rotations")?,
+            w.as_deref(),
+            o,
+        )
+        .map(motion)
+        .map_err(err)
+    })
 }
 
 /// Reads an optional `(2, 3)` array of (start, end) rates.
@@ -324,22 +382,24 @@ pub fn motion_interpolate(
     t: PyReadonlyArray1<'_, f64>,
     positions: PyReadonlyArray2<'_, f64>,
     rotations: PyReadonlyArray2<'_, f64>,
-    order: usize,
+    #[pyo3(from_py_with = crate::order_arg)] order: usize,
     velocities: Option<PyReadonlyArray2<'_, f64>>,
     angular_velocities: Option<PyReadonlyArray2<'_, f64>>,
     form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
-    let o = options(form, extrapolate, keep_signs)?;
-    let (v, w) = (end_pair(velocities, "velocities")?, end_pair(angular_velocities, "angular_velocities")?);
-    let end = |i: usize| KeyframeEnd {
-        position: v.map_or(EndCondition::Natural, |v| EndCondition::Clamped(v[i])),
-        orientation: w.map_or(EndCondition::Natural, |w| EndCondition::Clamped(w[i])),
-    };
-    RigidMotion::interpolate_with(&times(&t), &vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, order, end(0), end(1), o)
-        .map(motion)
-        .map_err(err)
+    guard(|| {
+        let o = options(form, extrapolate, keep_signs)?;
+        let (v, w) = (end_pair(velocities, "velocities")?, end_pair(angular_velocities, "angular_velocities")?);
+        let end = |i: usize| KeyframeEnd {
+            position: v.map_or(EndCondition::Natural, |v| EndCondition::Clamped(v[i])),
+            orientation: w.map_or(EndCondition::Natural, |w| EndCondition::Clamped(w[i])),
+        };
+        RigidMotion::interpolate_with(&times(&t)?, &vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, order, end(0), end(1), o)
+            .map(motion)
+            .map_err(err)
+    })
 }
 
 /// `(vertices (V, 3), faces (F, 3))` as numpy arrays.
@@ -359,23 +419,25 @@ pub fn sweep<'py>(
     u: Option<PyReadonlyArray1<'py, f64>>,
     v: Option<PyReadonlyArray1<'py, f64>>,
 ) -> PyResult<MeshArrays<'py>> {
-    let p = profile.as_array();
-    if p.ncols() != 2 {
-        return Err(PyValueError::new_err(format!("profile must have shape (m, 2), got {:?}", p.shape())));
-    }
-    let prof: Vec<[f64; 2]> = p.rows().into_iter().map(|r| [r[0], r[1]]).collect();
-    let mut opts = SweepOptions { closed, caps, ..Default::default() };
-    if let Some(u) = u {
-        opts.u = vec3(&u, "u")?;
-    }
-    if let Some(v) = v {
-        opts.v = vec3(&v, "v")?;
-    }
-    let mesh = core_sweep(&motion.inner, &prof, &times(&t), opts).map_err(err)?;
-    let nf = mesh.faces.len();
-    let faces: Vec<i64> = mesh.faces.iter().flat_map(|f| f.map(i64::from)).collect();
-    let faces = Array2::from_shape_vec((nf, 3), faces).expect("F x 3");
-    Ok((rows3(mesh.vertices.into_iter()).into_pyarray(py), faces.into_pyarray(py)))
+    guard(|| {
+        let p = profile.as_array();
+        if p.ncols() != 2 {
+            return Err(PyValueError::new_err(format!("profile must have shape (m, 2), got {:?}", p.shape())));
+        }
+        let prof: Vec<[f64; 2]> = p.rows().into_iter().map(|r| [r[0], r[1]]).collect();
+        let mut opts = SweepOptions { closed, caps, ..Default::default() };
+        if let Some(u) = u {
+            opts.u = vec3(&u, "u")?;
+        }
+        if let Some(v) = v {
+            opts.v = vec3(&v, "v")?;
+        }
+        let mesh = core_sweep(&motion.inner, &prof, &times(&t)?, opts).map_err(err)?;
+        let nf = mesh.faces.len();
+        let faces: Vec<i64> = mesh.faces.iter().flat_map(|f| f.map(i64::from)).collect();
+        let faces = Array2::from_shape_vec((nf, 3), faces).expect("F x 3");
+        Ok((rows3(mesh.vertices.into_iter()).into_pyarray(py), faces.into_pyarray(py)))
+    })
 }
 
 /// Registers this module's classes and functions on `_native`.

@@ -102,18 +102,26 @@ pub fn sweep(motion: &RigidMotion, profile: &[[f64; 2]], times: &[f64], opts: Sw
         }
     }
     let (s, m) = (times.len(), prof.len());
-    if (s * m) as u64 > u32::MAX as u64 {
+    if s.checked_mul(m).map_or(true, |v| v as u64 > u32::MAX as u64) {
         return Err(Error::InvalidValue { arg: "samples", index: None, reason: "mesh too large for 32-bit indices" });
     }
+    // The whole mesh's memory (vertices, two triangles per quad, poses), checked before any of it
+    // is allocated; then each buffer is reserved fallibly.
+    let bytes = s * m * (24 + 24) + s * core::mem::size_of::<Pose>();
+    crate::error::check_available("samples", bytes)?;
+    let oom = |bytes: usize| Error::OutOfMemory { arg: "samples", bytes };
     let body: Vec<Vec3> = prof.iter().map(|p| opts.u * p[0] + opts.v * p[1]).collect();
-    let mut poses = vec![Pose::default(); s];
+    let mut poses = crate::error::try_vec("samples", s, Pose::default())?;
     motion.poses(times, &mut poses)?;
-    let mut vertices = Vec::with_capacity(s * m);
+    let mut vertices = Vec::new();
+    vertices.try_reserve_exact(s * m).map_err(|_| oom(s * m * 24))?;
     for pose in &poses {
         vertices.extend(body.iter().map(|&x| pose.transform_point(x)));
     }
     let cols = if opts.closed { m } else { m - 1 };
-    let mut faces = Vec::with_capacity(2 * (s - 1) * cols + if opts.caps { 2 * (m - 2) } else { 0 });
+    let nf = 2 * (s - 1) * cols + if opts.caps { 2 * (m - 2) } else { 0 };
+    let mut faces = Vec::new();
+    faces.try_reserve_exact(nf).map_err(|_| oom(nf * 12))?;
     let id = |i: usize, j: usize| (i * m + j % m) as u32;
     for i in 0..s - 1 {
         for j in 0..cols {

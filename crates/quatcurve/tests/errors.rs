@@ -302,3 +302,87 @@ fn derivative_orders_are_checked_in_the_core_naming_the_argument() {
     let g = Bezier::new(&q, (0.0, 1.0), CurveOptions { form: Form::Global, ..Default::default() }).unwrap();
     assert_eq!(g.jacobian(0.5, 3).unwrap_err(), Error::OrderOutOfRange { arg: "order", got: 3, min: 0, max: 2 });
 }
+
+/// Issue 16: spans and knot differences that cannot be represented are named errors, not NaN.
+#[test]
+fn unrepresentable_spans_and_knot_differences_are_named() {
+    let o = CurveOptions::default();
+    let span = |r: Result<(), Error>, want: &str| match r {
+        Err(Error::InvalidValue { arg, index: Some(_), reason }) => {
+            assert_eq!(arg, want);
+            assert!(reason.contains("not representable"), "{reason}");
+        }
+        other => panic!("{want}: {other:?}"),
+    };
+    span(BSpline::piecewise_slerp(&[0.0, 1e-310], &rots(2), o).map(|_| ()), "times");
+    span(Bezier::new(&rots(3), (0.0, 1e-300), o).map(|_| ()), "times");
+    span(Bezier::new(&rots(3), (-1e308, 1e308), o).map(|_| ()), "times");
+    span(BSpline::new(2, &[-1e308, -1e308, -1e307, 1e307, 1e308, 1e308], &rots(4), o).map(|_| ()), "knots");
+    span(UniformBSpline::with_times(4, &rots(5), 0.0, 1e-300, o).map(|_| ()), "dt");
+    // t0 = inf blames t0, not dt
+    assert_eq!(UniformBSpline::with_times(4, &rots(5), f64::INFINITY, 1.0, o).unwrap_err(), Error::NonFinite { arg: "t0", index: 0 });
+    // representable neighbours still build and give unit quaternions
+    let c = Bezier::new(&rots(3), (0.0, 1e-90), o).unwrap();
+    assert!((c.eval(5e-91).unwrap().norm() - 1.0).abs() < 1e-14);
+}
+
+/// Issue 16: rates whose turn over the span is not representable name the rate argument.
+#[test]
+fn huge_rates_name_their_argument() {
+    let o = CurveOptions::default();
+    let big = Vec3::new(1e160, 0.0, 0.0);
+    let e = Bezier::hermite(q(0.0), q(1.0), big, Vec3::ZERO, (0.0, 1.0), 0, o).unwrap_err();
+    assert!(matches!(e, Error::InvalidValue { arg: "omega_a", .. }), "{e:?}");
+    assert!(e.to_string().starts_with("omega_a[0]:"), "{e}");
+    let e = Bezier::hermite(q(0.0), q(1.0), Vec3::ZERO, big, (0.0, 1.0), 0, o).unwrap_err();
+    assert!(matches!(e, Error::InvalidValue { arg: "omega_b", .. }), "{e:?}");
+    let mut w = vec![Vec3::ZERO; 5];
+    w[2] = big;
+    let ts = [0.0, 1.0, 2.0, 3.0, 4.0];
+    let e = quatcurve::HermiteSpline::new(&ts, &rots(5), Some(&w), o).unwrap_err();
+    assert!(matches!(e, Error::InvalidValue { arg: "angular_velocities", index: Some(2), .. }), "{e:?}");
+    // a clamped end rate of 1e300 names the start condition, not "did not converge"
+    let e = BSpline::interpolate(&ts, &rots(5), 4, quatcurve::EndCondition::Clamped(Vec3::new(1e300, 0.0, 0.0)), quatcurve::EndCondition::Natural, o).unwrap_err();
+    assert!(matches!(e, Error::InvalidValue { arg: "start", .. }), "{e:?}");
+    // moderate rates (many turns) still build
+    assert!(Bezier::hermite(q(0.0), q(1.0), Vec3::new(1e6, 0.0, 0.0), Vec3::ZERO, (0.0, 1.0), 0, o).is_ok());
+}
+
+/// Issue 16: fit checks its sizes before allocating, and blames a huge gyro sample.
+#[test]
+fn fit_sizes_are_checked_first_and_gyro_samples_are_named() {
+    use quatcurve::{FitKnots, FitOptions};
+    let ts: Vec<f64> = (0..50).map(|i| i as f64 * 0.02).collect();
+    let ys: Vec<Quat> = ts.iter().map(|&t| q(t)).collect();
+    let plain = FitOptions::default();
+    for n in [1usize << 62, 1_000_000_000_000, usize::MAX] {
+        let e = BSpline::fit(&ts, &ys, FitKnots::NumControl(n), &plain).unwrap_err();
+        assert!(matches!(e, Error::TooFew { arg: "times", got: 50, .. }), "{e:?}");
+    }
+    let smooth = FitOptions { smoothing: 1.0, ..Default::default() };
+    let e = BSpline::fit(&ts, &ys, FitKnots::NumControl(10_000_000), &smooth).unwrap_err();
+    assert!(matches!(e, Error::InvalidValue { arg: "num_control", .. }), "{e:?}");
+    // at the bound it is accepted: 4 per sample + order
+    assert!(BSpline::fit(&ts, &ys, FitKnots::NumControl(60), &smooth).is_ok());
+    let mut w = vec![Vec3::ZERO; 50];
+    let gy = FitOptions { angular_velocities: Some(&w), ..Default::default() };
+    assert!(matches!(BSpline::fit(&ts, &ys, FitKnots::NumControl(101), &gy), Err(Error::InvalidValue { arg: "num_control", .. })));
+    w[7] = Vec3::new(1e300, 0.0, 0.0);
+    let gy = FitOptions { angular_velocities: Some(&w), ..Default::default() };
+    let e = BSpline::fit(&ts, &ys, FitKnots::NumControl(10), &gy).unwrap_err();
+    assert!(matches!(e, Error::InvalidValue { arg: "angular_velocities", index: Some(7), .. }), "{e:?}");
+}
+
+/// Issue 16: the fallible allocation helper names its argument instead of aborting.
+#[test]
+fn oversize_allocations_are_out_of_memory_errors() {
+    let e = quatcurve::error::try_vec("t", usize::MAX / 2, 0.0f64).unwrap_err();
+    assert_eq!(e, Error::OutOfMemory { arg: "t", bytes: usize::MAX });
+    let e = quatcurve::error::try_vec("t", 1usize << 50, 0u8).unwrap_err();
+    assert!(matches!(e, Error::OutOfMemory { arg: "t", .. }), "{e:?}");
+    assert!(e.to_string().starts_with("t: cannot allocate"), "{e}");
+    assert_eq!(quatcurve::error::try_vec("t", 3, 1.5).unwrap(), vec![1.5; 3]);
+    let b = quatcurve::BernsteinBasis::new(5, 0.0, 1.0).unwrap();
+    let ts = vec![0.5; 4];
+    assert!(quatcurve::dense_cumulative_values(&b, "t", &ts).is_ok());
+}

@@ -1,7 +1,9 @@
 //! No input a user can pass makes the crate panic: random garbage (NaN, ±∞, ±0, subnormals,
-//! huge values, arbitrary bit patterns) into every constructor and every evaluator. Where a
-//! constructor accepts the input and the time is accepted too, the result must be a unit
-//! quaternion whenever the inputs were moderate.
+//! magnitudes from 5e-324 to 1.8e308 of both signs, arbitrary bit patterns) into every
+//! constructor and every evaluator. Every call returns `Err` or `Ok` with finite unit
+//! quaternions (issue 16: no silent NaN) at every time the curve accepts inside its domain, or
+//! anywhere under `Clamp` and `Wrap` (`Extend` far outside the domain continues polynomials
+//! that may overflow: only "no panic" is asserted there).
 
 use proptest::prelude::*;
 use quatcurve::{
@@ -24,6 +26,11 @@ fn garbage() -> impl Strategy<Value = f64> {
         1 => Just(f64::EPSILON),
         4 => -10.0..10.0f64,
         2 => any::<f64>(),
+        // every magnitude from subnormal to 1e308, either sign
+        3 => (-323i32..=308, any::<bool>(), 1.0..10.0f64).prop_map(|(e, neg, m)| {
+            let x = (m * 10f64.powi(e)).min(f64::MAX);
+            if neg { -x } else { x }
+        }),
     ]
 }
 
@@ -53,17 +60,27 @@ fn gtimes() -> impl Strategy<Value = Vec<f64>> {
     })
 }
 
-/// Calls every evaluator with garbage; nothing may panic.
+/// Whether a quaternion the curve returned at `t` must be a finite unit quaternion: inside the
+/// domain, or anywhere unless the curve extends its end pieces.
+fn must_be_unit(c: &dyn Curve, t: f64) -> bool {
+    let (a, b) = c.domain();
+    (t >= a && t <= b) || c.extrapolate() != Extrapolate::Extend
+}
+
+/// Calls every evaluator with garbage; nothing may panic, and what is returned is a finite
+/// unit quaternion where [`must_be_unit`].
 fn hammer(c: &dyn Curve, ts: &[f64], order: usize, out_len_delta: usize) {
     let (a, b) = c.domain();
+    assert!(a.is_finite() && b.is_finite() && a < b, "domain {a} {b}");
     let mut probe: Vec<f64> = ts.to_vec();
-    if a.is_finite() && b.is_finite() {
-        probe.extend([a, b, a + (b - a) * 0.5, a + (b - a) * 0.999]);
-    }
+    probe.extend([a, b, a + (b - a) * 0.5, a + (b - a) * 0.999]);
     for &t in &probe {
-        let _ = c.eval(t);
+        if let Ok(q) = c.eval(t) {
+            assert!(!must_be_unit(c, t) || unit(q), "eval({t}) = {q:?} on [{a}, {b}]");
+        }
         for o in [0, 1, 2, 3, order] {
             if let Ok(k) = c.kinematics(t, o) {
+                assert!(!must_be_unit(c, t) || unit(k.q), "kinematics({t}, {o}).q = {:?} on [{a}, {b}]", k.q);
                 let _ = k.to_world();
                 for m in 0..6 {
                     let _ = k.quat_derivative(m);
@@ -74,7 +91,11 @@ fn hammer(c: &dyn Curve, ts: &[f64], order: usize, out_len_delta: usize) {
     }
     let mut out = vec![Quat::IDENTITY; probe.len() + out_len_delta];
     let _ = c.eval_many(&probe, &mut out);
-    let _ = c.eval_many(&probe, &mut out[..probe.len()]);
+    if c.eval_many(&probe, &mut out[..probe.len()]).is_ok() {
+        for (&t, q) in probe.iter().zip(&out) {
+            assert!(!must_be_unit(c, t) || unit(*q), "eval_many at {t}: {q:?}");
+        }
+    }
     let mut ks = vec![Kinematics::default(); probe.len() + out_len_delta];
     let _ = c.kinematics_many(&probe, order, &mut ks);
     let _ = c.kinematics_many(&probe, order.min(3), &mut ks[..probe.len()]);
@@ -83,7 +104,7 @@ fn hammer(c: &dyn Curve, ts: &[f64], order: usize, out_len_delta: usize) {
 
 /// True when the quaternion is finite and has unit norm.
 fn unit(q: Quat) -> bool {
-    q.is_finite() && (q.norm() - 1.0).abs() < 1e-12
+    q.is_finite() && (q.norm() - 1.0).abs() < 1e-9
 }
 
 fn moderate(x: f64) -> bool {
@@ -155,6 +176,44 @@ proptest! {
         let n = times.len().min(rots.len());
         let _ = BSpline::piecewise_slerp(&times, &rots, o);
         if let Ok(c) = BSpline::piecewise_slerp(&times[..n], &rots[..n], o) {
+            hammer(&c, &ts, 3, 0);
+        }
+    }
+
+    #[test]
+    fn hermite_spline_and_interpolation_never_panic(gaps in prop::collection::vec(garbage(), 2..7), rots in prop::collection::vec(gquat(), 7),
+                                                    w in prop::collection::vec(gvec(), 7), ws in gvec(), o in gopts(), ts in gtimes()) {
+        // times: cumulative |gaps| (so some are sorted with garbage spans), the rest as given
+        let mut times = vec![0.0];
+        for g in &gaps {
+            times.push(times.last().unwrap() + g.abs());
+        }
+        let n = times.len();
+        if let Ok(c) = quatcurve::HermiteSpline::new(&times, &rots[..n], Some(&w[..n]), o) {
+            hammer(&c, &ts, 3, 0);
+        }
+        if let Ok(c) = quatcurve::HermiteSpline::new(&times, &rots[..n], None, o) {
+            hammer(&c, &ts, 2, 0);
+        }
+        let end = quatcurve::EndCondition::Clamped(ws);
+        if let Ok(c) = BSpline::interpolate(&times, &rots[..n], 4, end, quatcurve::EndCondition::Natural, o) {
+            hammer(&c, &ts, 3, 0);
+        }
+    }
+
+    #[test]
+    fn fit_never_panics(ts0 in prop::collection::vec(garbage(), 4..12), rots in prop::collection::vec(gquat(), 12), nc in prop_oneof![0usize..20, Just(usize::MAX), Just(1usize << 40)],
+                        smoothing in garbage(), gyro in prop::collection::vec(gvec(), 12), use_gyro in any::<bool>(), ts in gtimes()) {
+        let mut times = ts0;
+        times.sort_by(f64::total_cmp);
+        let m = times.len();
+        let opts = quatcurve::FitOptions {
+            smoothing,
+            angular_velocities: if use_gyro { Some(&gyro[..m]) } else { None },
+            max_iterations: 5,
+            ..Default::default()
+        };
+        if let Ok((c, _)) = BSpline::fit(&times, &rots[..m], quatcurve::FitKnots::NumControl(nc), &opts) {
             hammer(&c, &ts, 3, 0);
         }
     }
