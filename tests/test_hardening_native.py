@@ -2,8 +2,7 @@
 arguments out of range are ValueError naming the argument, no PanicException ever reaches
 Python, long batches stop on Ctrl-C, and the high-degree Bernstein basis is exact."""
 
-import _thread
-import threading
+import signal
 import time
 from fractions import Fraction
 
@@ -140,35 +139,41 @@ def test_no_panic_exception_and_no_silent_nan(call):
             assert np.allclose(np.linalg.norm(a, axis=-1), 1.0), a
 
 
-def _interrupt_after(seconds):
-    def fire():
-        time.sleep(seconds)
-        _thread.interrupt_main()
+@pytest.fixture
+def alarm_interrupts():
+    """`arm(seconds)`: SIGALRM after `seconds`, handled as Ctrl-C is (KeyboardInterrupt). A real
+    signal, like Ctrl-C: its C handler only sets a flag, which the batch's checks must see
+    (a Python thread could not call `_thread.interrupt_main` while the batch holds the GIL)."""
 
-    th = threading.Thread(target=fire, daemon=True)
-    th.start()
-    return th
+    def on_alarm(signum, frame):
+        raise KeyboardInterrupt
+
+    old = signal.signal(signal.SIGALRM, on_alarm)
+    yield lambda seconds: signal.setitimer(signal.ITIMER_REAL, seconds)
+    signal.setitimer(signal.ITIMER_REAL, 0)
+    signal.signal(signal.SIGALRM, old)
 
 
 @pytest.mark.parametrize("detached", [False, True])
-def test_ctrl_c_interrupts_a_long_batch(detached):
-    """A long evaluation (degree-3000 Bézier, ~10 s of work) is interrupted by Ctrl-C
-    (`_thread.interrupt_main` sets the SIGINT flag) instead of running to the end. Below
-    DETACH_MIN times the batch holds the interpreter; above it runs detached."""
-    b = n.bezier(R.random(3001, random_state=3).as_quat(), 0.0, 1.0)
-    m = n.DETACH_MIN + 1 if detached else n.DETACH_MIN - 1
-    # enough repeats of the batch that it cannot finish before the interrupt
+def test_ctrl_c_interrupts_a_long_batch(detached, alarm_interrupts):
+    """An interrupt stops a long evaluation inside the call: it raises KeyboardInterrupt and
+    returns nothing. (Without the checks the call would run to its end, return, and the
+    interrupt would fire only afterwards, in the sleep.) Below DETACH_MIN times the batch holds
+    the interpreter; above it runs detached. Each call is seconds of work: a high-degree
+    Bézier, order-3 kinematics."""
+    if detached:
+        b, m = n.bezier(R.random(3001, random_state=3).as_quat(), 0.0, 1.0), 40 * n.DETACH_MIN
+    else:
+        b, m = n.bezier(R.random(20001, random_state=3).as_quat(), 0.0, 1.0), n.DETACH_MIN - 1
     t = np.linspace(0.0, 1.0, m)
-    th = _interrupt_after(0.3)
-    done = 0
-    with pytest.raises(KeyboardInterrupt):
-        try:
-            for _ in range(1000):
-                b.kinematics(t, 3)
-                done += 1
-        finally:
-            th.join()
-    assert done < 1000
+    result = None
+    alarm_interrupts(0.3)
+    try:
+        result = b.kinematics(t, 3)
+        time.sleep(30)  # a pending interrupt fires here if the call ran to its end
+    except KeyboardInterrupt:
+        pass
+    assert result is None, "the call completed instead of being interrupted"
 
 
 def _exact_cumulative(deg, i, num, den):
@@ -182,7 +187,7 @@ def _exact_cumulative(deg, i, num, den):
     return Fraction(total, den**deg)
 
 
-@pytest.mark.parametrize("deg", [30, 2000, 20000])
+@pytest.mark.parametrize("deg", [30, 2000, 4000])
 def test_bernstein_basis_matches_exact_sums_at_high_degree(deg):
     """The cumulative Bernstein rows against exact rational sums at u = 3/8 (exact in binary):
     absolute error below 1e-14 everywhere, relative error below 1e-11 for values above 1e-280

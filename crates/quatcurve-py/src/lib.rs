@@ -14,8 +14,16 @@
 //!   array from [`Curve::for_each_kinematics`]: no intermediate buffer (times are copied only if
 //!   the input is not C-contiguous). For batches of [`DETACH_MIN`] times or more the GIL is
 //!   released while the core runs.
+//!   Batches run in chunks of about [`WORK_PER_CHECK`] active factors (so a degree-30,000
+//!   Bézier checks as often as a cubic), with `Python::check_signals` between chunks: Ctrl-C
+//!   raises `KeyboardInterrupt` promptly ([`chunked`]).
 //! * Errors: `quatcurve::Error` → `ValueError` with the core's message (it names the argument
-//!   and the first bad index); a wrong type is a `TypeError` raised by PyO3's conversion.
+//!   and the first bad index), `Error::OutOfMemory` → `MemoryError`; a wrong type is a
+//!   `TypeError` raised by PyO3's conversion. Integer arguments go through [`count_arg`]
+//!   (`#[pyo3(from_py_with = ...)]`): a negative or too large count is a `ValueError` naming the
+//!   argument. Output sizes are checked before allocating ([`checked_len`], [`empty_array`]).
+//!   Every function and method body runs inside [`guard`]: a panic (a bug) becomes a
+//!   `RuntimeError` asking for a report, never a `PanicException`.
 //! * Quaternion arrays crossing this boundary are scalar-last `(x, y, z, w)` rows; the core's
 //!   `Quat` is `{w, x, y, z}`.
 

@@ -109,6 +109,15 @@ pub(crate) fn check_span(arg: &'static str, index: usize, h: f64, scale: f64) ->
     Ok(())
 }
 
+/// Checks that the range `h = last − first` of the values of `arg` (index `index`: the last)
+/// does not overflow (values near ±1e308 whose spread is not representable).
+pub(crate) fn check_range(arg: &'static str, index: usize, h: f64) -> Result<()> {
+    if !h.is_finite() {
+        return Err(Error::InvalidValue { arg, index: Some(index), reason: "the range from the first value overflows (not representable)" });
+    }
+    Ok(())
+}
+
 /// Checks a body rate `omega` (rad/s; argument `arg`, index `index`) over a span `h` (s):
 /// finite, and its angle `|Ω|·h/2` at most [`MAX_ANGLE`].
 pub(crate) fn check_rate(arg: &'static str, index: usize, omega: crate::quat::Vec3, h: f64) -> Result<()> {

@@ -2,7 +2,7 @@
 //! uniform fast path.
 
 use super::{ActiveSpan, CumulativeBasis};
-use crate::error::{check_span, check_times, Error, Result};
+use crate::error::{check_range, check_span, check_times, Error, Result};
 
 /// Largest supported order `k` (degree `k − 1`).
 pub const MAX_ORDER: usize = 16;
@@ -41,7 +41,7 @@ impl KnotBasis {
         check_times("knots", knots, false)?;
         // Knot differences (the spans, and t_{i+k−1} − t_i in the derivatives) must be
         // representable: none overflows, none is so small that (k−1)/Δ cubed overflows.
-        check_span("knots", knots.len() - 1, knots[knots.len() - 1] - knots[0], 1.0)?;
+        check_range("knots", knots.len() - 1, knots[knots.len() - 1] - knots[0])?;
         for i in 1..knots.len() {
             check_span("knots", i, knots[i] - knots[i - 1], (order - 1) as f64)?;
         }

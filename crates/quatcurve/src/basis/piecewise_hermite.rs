@@ -1,7 +1,7 @@
 //! Piecewise cubic Bernstein basis on keyframe intervals (the basis of [`crate::HermiteSpline`]).
 
 use super::{ActiveSpan, CumulativeBasis};
-use crate::error::{check_span, check_times, Error, Result};
+use crate::error::{check_range, check_span, check_times, Error, Result};
 
 /// Cumulative cubic Bernstein basis on each interval `[t_i, t_{i+1}]` of the keyframe times
 /// `t_0 < … < t_m`, three factors per interval: `3m + 1` control rotations (control `3i` sits at
@@ -20,7 +20,7 @@ impl PiecewiseHermiteBasis {
             return Err(Error::TooFew { arg: "times", got: times.len(), need: 2 });
         }
         check_times("times", times, true)?;
-        check_span("times", times.len() - 1, times[times.len() - 1] - times[0], 1.0)?;
+        check_range("times", times.len() - 1, times[times.len() - 1] - times[0])?;
         for i in 1..times.len() {
             check_span("times", i, times[i] - times[i - 1], 3.0)?;
         }
