@@ -79,6 +79,8 @@ def test_fit_control_counts_are_checked_before_allocating(kwargs, arg):
         (lambda: motion().kinematics(np.array([0.5]), -1), "order"),
         (lambda: n.position_bspline_uniform(np.zeros((6, 3)), -4), "order"),
         (lambda: n.callable_curve(lambda t, o=0: None, np.array([0.0, 1.0]), -1), "max_order"),
+        (lambda: curve().bench_rust_batch(np.array([0.5]), 0, -1), "repeats"),
+        (lambda: curve().bench_rust_batch(np.array([0.5]), 0, 10**18), "repeats"),
     ],
 )
 def test_integers_out_of_range_name_the_argument(call, arg):

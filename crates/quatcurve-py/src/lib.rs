@@ -549,6 +549,9 @@ impl NativeCurve {
                 "for_each" => true,
                 _ => return Err(PyValueError::new_err(format!("api must be 'many' or 'for_each', got {api:?}"))),
             };
+            if repeats > 10_000 {
+                return Err(PyValueError::new_err(format!("repeats = {repeats} is out of range [0, 10000]")));
+            }
             let ts = times(&t)?;
             let ts: &[f64] = &ts;
             let curve = self.curve();

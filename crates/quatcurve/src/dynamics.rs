@@ -199,8 +199,13 @@ pub fn integrate<C: Curve + ?Sized>(
     opts: &QuadratureOptions,
 ) -> Result<Integral> {
     check_order(order)?;
-    if !(opts.rel_tol > 0.0) || !(opts.abs_tol >= 0.0) {
-        return Err(Error::InvalidValue { arg: "opts", index: None, reason: "tolerances must be positive" });
+    // A relative tolerance below a few ulps cannot be met in doubles: the pieces would be halved
+    // to max_depth everywhere (seconds to hours of work) for nothing.
+    if !(opts.rel_tol >= 1e-15) || !opts.rel_tol.is_finite() {
+        return Err(Error::InvalidValue { arg: "rel_tol", index: None, reason: "must be finite and >= 1e-15 (tighter cannot be met in double precision)" });
+    }
+    if !(opts.abs_tol >= 0.0) || !opts.abs_tol.is_finite() {
+        return Err(Error::InvalidValue { arg: "abs_tol", index: None, reason: "must be finite and >= 0" });
     }
     let (x, w) = gauss_legendre(GL_POINTS);
     let rule = (&x[..], &w[..]);

@@ -386,3 +386,16 @@ fn oversize_allocations_are_out_of_memory_errors() {
     let ts = vec![0.5; 4];
     assert!(quatcurve::dense_cumulative_values(&b, "t", &ts).is_ok());
 }
+
+/// Issue 16: a quadrature tolerance that double precision cannot meet is refused up front
+/// (it halved every piece to the maximum depth: 18 s for rel_tol = 1e-310).
+#[test]
+fn unmeetable_quadrature_tolerances_are_named() {
+    use quatcurve::dynamics::{acceleration_energy, QuadratureOptions};
+    let c = UniformBSpline::new(4, &rots(6), CurveOptions::default()).unwrap();
+    for (rel, abs, arg) in [(1e-310, 0.0, "rel_tol"), (f64::NAN, 0.0, "rel_tol"), (1e-11, f64::INFINITY, "abs_tol"), (1e-11, -1.0, "abs_tol")] {
+        let e = acceleration_energy(&c, &QuadratureOptions { rel_tol: rel, abs_tol: abs, ..Default::default() }).unwrap_err();
+        assert!(matches!(e, Error::InvalidValue { arg: a, .. } if a == arg), "{e:?}");
+    }
+    assert!(acceleration_energy(&c, &QuadratureOptions { rel_tol: 1e-15, ..Default::default() }).is_ok());
+}
