@@ -15,7 +15,7 @@ use crate::error::{check_span, Error, Result};
 /// underflows before it is negligible), and the cumulative values are accumulated from the
 /// small end: `β̃_i = Σ_{j≥i} β_j` above the mode, `1 − Σ_{j<i} β_j` at and below it. Weights
 /// that underflow to 0 are dropped: by Hoeffding's bound `β_{j,d} ≤ exp(−2(j − du)²/d)`, only
-/// `|j − du| ≤ √(372.5·d)` can be non-zero, so at most `2√(372.5 n) + 14` factors are active at
+/// `|j − du| ≤ √(372.5·d)` can be non-zero, so at most `2√(372.5 n) + 16` factors are active at
 /// a time ([`CumulativeBasis::max_active`]); factors below them have `β̃ = 1` (folded into the
 /// prefix), factors above them `β̃ = 0`. Outside `[0, 1]` ([`crate::Extrapolate::Extend`]) the
 /// same weights of `p = |u|/(|u| + |1−u|)` are scaled by `(|u| + |1−u|)^d` with the signs of
@@ -112,7 +112,7 @@ impl CumulativeBasis for BernsteinBasis {
     }
 
     fn max_active(&self) -> usize {
-        (self.window + 6).min(self.degree)
+        (self.window + 8).min(self.degree)
     }
 
     fn locate(&self, _t: f64, _hint: usize) -> usize {
@@ -160,13 +160,14 @@ impl CumulativeBasis for BernsteinBasis {
                 let r = rows[k];
                 if j < r.lo || j >= r.lo + r.len { 0.0 } else { w[k * cap + j - r.lo] }
             };
-            // Active factors: those whose value is not exactly 1 or 0 or whose requested
-            // derivatives do not vanish (factor i reads row n − k at i − k ..= i − 1).
-            let lo_min = (0..=orders).map(|k| rows[k].lo).min().unwrap_or(0);
-            let hi_max = (0..=orders).map(|k| rows[k].lo + rows[k].len - 1 + k).max().unwrap_or(0);
-            let first = lo_min + 1;
-            // (the window bound makes the clamp to `max_active` a no-op up to weights ~1e-308)
-            let last = hi_max.min(n).min(first + self.max_active() - 1);
+            // Active factors: those whose value is not exactly 1 or 0, widened by 4 each way
+            // for the derivative rows (factor i reads row n − k at i − k ..= i − 1) — the same
+            // window for every order, so that the orientation is bit-identical whatever order is
+            // asked for (a factor with value 1 folded or multiplied in differs by rounding).
+            // Derivative weights beyond it are below ~1e-300 relative.
+            let r0 = rows[0];
+            let first = r0.lo.saturating_sub(3).max(1);
+            let last = (r0.lo + r0.len + 3).min(n).min(first + self.max_active() - 1);
             let count = (last + 1).saturating_sub(first);
             // Values: tail sums above the mode, 1 − head sums at and below it.
             let mut tail = 0.0;
