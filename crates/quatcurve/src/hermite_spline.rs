@@ -59,11 +59,6 @@ impl CumulativeCurve<PiecewiseHermiteBasis> {
                 if w.len() != times.len() {
                     return Err(Error::WrongCount { arg: "angular_velocities", got: w.len(), expected: times.len() });
                 }
-                // Finite, and each rate's turn over its longer neighbouring span representable.
-                for (i, v) in w.iter().enumerate() {
-                    let h = |j: usize| times.get(j + 1).zip(times.get(j)).map_or(0.0, |(b, a)| b - a);
-                    check_rate("angular_velocities", i, *v, h(i).max(if i > 0 { h(i - 1) } else { 0.0 }))?;
-                }
                 w.to_vec()
             }
             None => Vec::new(),
@@ -71,6 +66,13 @@ impl CumulativeCurve<PiecewiseHermiteBasis> {
         to_stored_form(opts.form, &mut keys, &mut rates);
         if angular_velocities.is_none() {
             rates = catmull_rom_velocities(times, &keys);
+        }
+        // Finite, and each rate's turn over its longer neighbouring span representable (the
+        // estimated ones too: a short span beside a huge one gives a rate that is not).
+        let arg = if angular_velocities.is_some() { "angular_velocities" } else { "times" };
+        let h = |j: usize| times.get(j + 1).zip(times.get(j)).map_or(0.0, |(b, a)| b - a);
+        for (i, v) in rates.iter().enumerate() {
+            check_rate(arg, i, *v, h(i).max(if i > 0 { h(i - 1) } else { 0.0 }))?;
         }
         let m = times.len() - 1;
         let mut controls = Vec::with_capacity(3 * m + 1);

@@ -242,6 +242,11 @@ impl UniformBasis {
             return Err(Error::InvalidValue { arg: "dt", index: None, reason: "t0 + n*dt overflows (not representable)" });
         }
         check_span("dt", 0, dt, (order - 1) as f64)?;
+        // Knots t0 + i·dt must be distinct doubles: dt below the spacing of doubles at t0 is not
+        // representable (the domain would collapse to a point).
+        if !(t0 + dt > t0) || !(t0 + (num_real_controls - 1) as f64 * dt > t0 + (num_real_controls - 2) as f64 * dt) {
+            return Err(Error::InvalidValue { arg: "dt", index: None, reason: "below the spacing of doubles at t0 (not representable)" });
+        }
         let k = order;
         let binom = |n: usize, r: usize| (0..r).fold(1.0, |acc: f64, j| acc * (n - j) as f64 / (j + 1) as f64);
         let fact: f64 = (1..k).map(|j| j as f64).product();
