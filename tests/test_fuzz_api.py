@@ -353,13 +353,6 @@ def test_fuzz_constructor(kind, data):
     BUILDERS[kind](data, False)
 
 
-@pytest.mark.xfail(strict=False, reason=(
-    "core (hard-core): spans and rates beyond float range are not all refused yet, e.g. "
-    "PiecewiseSlerp([0, 1e-310], ...) and HermiteSpline([0, 1e-310], ...) give NaN quaternions, "
-    "BSpline(knots=[0, 1e-300, ..]) and BSpline(dt=1e-300) give NaN rates, "
-    "BSpline.fit(num_control=2**62) raises PanicException, RigidMotion.bspline with extreme t0/dt says "
-    "'orientation: the orientation curve's domain differs' (no argument named), "
-    "SchlagBSpline(q, t0=1.0, dt=7e-197) has the empty domain (1.0, 1.0)"))
 @pytest.mark.parametrize("kind", sorted(BUILDERS))
 @settings(max_examples=max(5, settings.default.max_examples // 4), phases=[Phase.explicit, Phase.generate])
 @given(data=st.data())
