@@ -16,7 +16,7 @@ DEMO_CMD  = $(VENV)/bin/quatcurve paper --out $(DEMO_OUT) && \
             $(VENV)/bin/quatcurve eval examples/keyframes.json --curve slerp --samples 400 \
               --out $(DEMO_OUT)/slerp.csv --plot $(DEMO_OUT)/slerp.png
 
-.PHONY: all demo test build venv clean-venv
+.PHONY: all demo test fuzz build venv clean-venv
 
 all: test
 
@@ -32,10 +32,18 @@ venv: $(VENV)/.deps
 build: venv
 	VIRTUAL_ENV=$(CURDIR)/$(VENV) $(VENV)/bin/maturin develop --release
 
+# The property tests draw from a fixed seed here (the same cases every run); `make fuzz` is the long,
+# freshly seeded run of the same suites.
+PROPTEST_SEED := 20261216
+
 test: build
-	cargo test --workspace
+	PROPTEST_RNG_SEED=$(PROPTEST_SEED) cargo test --workspace
 	cargo test -p quatcurve --features rayon --test batch
 	$(PY) -m pytest -q tests/
+
+fuzz: build
+	PROPTEST_CASES=4096 cargo test -p quatcurve --release --test proptest_no_panic --test proptest_curves
+	QUATCURVE_FUZZ=long $(PY) -m pytest -q tests/test_fuzz_api.py tests/test_fuzz_files.py tests/test_fuzz_keyframes.py
 
 demo: build
 	mkdir -p $(DEMO_OUT)

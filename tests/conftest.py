@@ -42,13 +42,15 @@ def interior_times(c, m=9, margin=0.03):
 
 
 # -- hypothesis profiles for the fuzz suites (tests/test_fuzz_*.py) --------------------------------
-# "default" keeps the fuzz suite well under a minute; QUATCURVE_FUZZ=long runs 50x more examples.
+# "default" keeps the fuzz suite well under a minute and is deterministic (derandomize: the same
+# examples on every run, so `make test` cannot fail on a lucky draw); QUATCURVE_FUZZ=long runs 50x
+# more examples from a fresh random seed each time (`make fuzz`).
 import os  # noqa: E402
 
 from hypothesis import HealthCheck, settings  # noqa: E402
 
 settings.register_profile(
-    "default", max_examples=int(os.environ.get("QUATCURVE_FUZZ_EXAMPLES", 40)), deadline=None,
+    "default", max_examples=int(os.environ.get("QUATCURVE_FUZZ_EXAMPLES", 40)), deadline=None, derandomize=True,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much],
 )
 settings.register_profile(

@@ -290,12 +290,18 @@ pub(crate) fn resolve_time(domain: (f64, f64), extrapolate: Extrapolate, t: f64,
 }
 
 /// `a + (t − a) mod (b − a)` in `[a, b]` (the remainder taken non-negative; rounding kept inside).
+/// Where `t − a` overflows (t and a far apart near the float range), the remainders of `t` and `a`
+/// are taken first: both are exact, so their difference is `(t − a) mod (b − a)` up to one rounding.
 pub(crate) fn wrap_time(t: f64, a: f64, b: f64) -> f64 {
     let len = b - a;
     if !(len > 0.0) {
         return a;
     }
-    (a + (t - a).rem_euclid(len)).clamp(a, b)
+    let mut d = t - a;
+    if !d.is_finite() {
+        d = t.rem_euclid(len) - a.rem_euclid(len);
+    }
+    (a + d.rem_euclid(len)).clamp(a, b)
 }
 
 /// Derivative orders are 0..=3 (argument `order`).
@@ -716,6 +722,20 @@ impl<B: CumulativeBasis> Curve for CumulativeCurve<B> {
 mod tests {
     use super::*;
     use crate::{Bezier, UniformBSpline};
+
+    #[test]
+    fn wrap_time_survives_an_overflowing_difference() {
+        // t − a = 3.2e308 overflows; (t − a) mod 1e308 = 0.2e308, so the wrapped time is −1.3e308.
+        let (a, b, t) = (-1.5e308, -0.5e308, 1.7e308);
+        let w = wrap_time(t, a, b);
+        assert!(w.is_finite() && w >= a && w <= b, "{w}");
+        assert!((w - -1.3e308).abs() <= 1e-14 * 1.3e308, "{w}");
+        // the proptest's case: the widest domain there is, evaluated at the largest time
+        let w = wrap_time(f64::MAX, -f64::MAX, -1e-300);
+        assert!(w.is_finite() && w >= -f64::MAX && w <= -1e-300, "{w}");
+        // and the ordinary path is unchanged
+        assert_eq!(wrap_time(7.5, 1.0, 3.0), 1.5);
+    }
 
     fn rots() -> Vec<Quat> {
         (0..7)

@@ -116,7 +116,8 @@ fn piece_point(breaks: &[f64], pick: f64, frac: f64) -> (f64, f64) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+    // 128 cases unless PROPTEST_CASES says otherwise (`make fuzz`)
+    #![proptest_config(ProptestConfig { cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(128), ..ProptestConfig::default() })]
 
     #[test]
     fn bspline_on_random_knots((k, knots, rots) in bspline_input(), fr in form(),

@@ -112,7 +112,8 @@ fn moderate(x: f64) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+    // 128 cases unless PROPTEST_CASES says otherwise (`make fuzz`)
+    #![proptest_config(ProptestConfig { cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(128), ..ProptestConfig::default() })]
 
     #[test]
     fn bezier_never_panics(rots in prop::collection::vec(gquat(), 0..9), t0 in garbage(), t1 in garbage(),
