@@ -4,7 +4,7 @@
 use crate::basis::phantoms::uniform_phantoms;
 use crate::basis::{KnotBasis, UniformBasis};
 use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, CurveOptions};
-use crate::error::{check_range, check_span, check_times, Error, Result};
+use crate::error::{check_time_spans, check_times, Error, Result};
 use crate::quat::Quat;
 
 /// `q(t) = q_0 Π_{i=1..n} exp(ω_i B̃_{i,k}(t))` on arbitrary non-decreasing knots.
@@ -52,10 +52,7 @@ impl CumulativeCurve<KnotBasis> {
             return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: times.len() });
         }
         check_times("times", times, true)?;
-        check_range("times", times.len() - 1, times[times.len() - 1] - times[0])?;
-        for i in 1..times.len() {
-            check_span("times", i, times[i] - times[i - 1], 1.0)?;
-        }
+        check_time_spans("times", times, 1.0)?;
         let mut knots = Vec::with_capacity(times.len() + 2);
         knots.push(times[0]);
         knots.extend_from_slice(times);

@@ -109,6 +109,19 @@ pub(crate) fn check_span(arg: &'static str, index: usize, h: f64, scale: f64) ->
     Ok(())
 }
 
+/// Checks that sorted keyframe `times` (argument `arg`) span a representable range and that every
+/// interval is a representable span for derivatives of scale `scale` (the degree; interpolating
+/// knot vectors of odd order put knots at midpoints, so callers pass twice the degree there).
+pub(crate) fn check_time_spans(arg: &'static str, times: &[f64], scale: f64) -> Result<()> {
+    if let (Some(first), Some(last)) = (times.first(), times.last()) {
+        check_range(arg, times.len() - 1, last - first)?;
+    }
+    for i in 1..times.len() {
+        check_span(arg, i, times[i] - times[i - 1], scale)?;
+    }
+    Ok(())
+}
+
 /// Checks that the range `h = last − first` of the values of `arg` (index `index`: the last)
 /// does not overflow (values near ±1e308 whose spread is not representable).
 pub(crate) fn check_range(arg: &'static str, index: usize, h: f64) -> Result<()> {

@@ -35,7 +35,7 @@ use crate::solve::iterate::{solve, Settings};
 use crate::solve::{Kind, Row, System};
 use crate::basis::KnotBasis;
 use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, CurveOptions};
-use crate::error::{check_rate, check_times, Error, Result};
+use crate::error::{check_rate, check_time_spans, check_times, Error, Result};
 use crate::quat::{Quat, Vec3};
 use crate::threads::two_threads;
 
@@ -141,6 +141,7 @@ impl CumulativeCurve<KnotBasis> {
             return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: times.len() });
         }
         check_times("times", times, true)?;
+        check_time_spans("times", times, 2.0 * (order - 1) as f64)?;
         if !(opts.tolerance > 0.0) || !opts.tolerance.is_finite() {
             return Err(Error::InvalidValue { arg: "tolerance", index: None, reason: "must be positive and finite" });
         }

@@ -16,7 +16,7 @@
 
 use crate::basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, PiecewiseHermiteBasis, UniformBasis};
 use crate::curve::{check_order, resolve_time, Extrapolate};
-use crate::error::{check_times, Error, Result};
+use crate::error::{check_time_spans, check_times, Error, Result};
 use crate::interpolate::{end_conditions, interpolation_knot_vector, EndCondition};
 use crate::quat::Vec3;
 use crate::solve::band::BlockBand;
@@ -366,6 +366,7 @@ pub fn not_a_knot_knots(order: usize, times: &[f64]) -> Result<Vec<f64>> {
         return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 2, max: 16 });
     }
     check_times("times", times, true)?;
+    check_time_spans("times", times, 2.0 * (order - 1) as f64)?;
     let n = times.len();
     if n < order {
         return Err(Error::TooFew { arg: "times", got: n, need: order });
@@ -458,6 +459,7 @@ pub fn interpolation_knots(order: usize, times: &[f64]) -> Result<Vec<f64>> {
         return Err(Error::TooFew { arg: "times", got: times.len(), need: 2 });
     }
     check_times("times", times, true)?;
+    check_time_spans("times", times, 2.0 * (order - 1) as f64)?;
     Ok(interpolation_knot_vector(order, times, 0))
 }
 

@@ -137,7 +137,8 @@ def _mesh(path: str) -> Tuple[np.ndarray, np.ndarray]:
     try:
         verts, faces = read_mesh(path)
     except (OSError, ValueError, KeyError, IndexError, TypeError, struct.error) as e:
-        raise CliError(f"{path}: cannot read a mesh: {e}") from None
+        msg = str(e)  # the mesh readers' errors start with the path already
+        raise CliError(msg if msg.startswith(str(path)) else f"{path}: cannot read a mesh: {msg}") from None
     verts, faces = np.asarray(verts, dtype=float), np.asarray(faces)
     bad_v = np.nonzero(~np.isfinite(verts).all(axis=1))[0] if verts.ndim == 2 else [0]
     if len(bad_v):

@@ -228,10 +228,7 @@ def run(args: argparse.Namespace) -> int:
         kf = read_keyframes(args.file)
     except KeyframeError as e:
         raise CliError(str(e)) from None
-    curve = build_curve(kf, args)
-    a, b = curve.domain
-    if not np.isfinite(b - a):
-        raise CliError(str(kf.error(len(kf) - 1, "t", f"the time span {b:g} - ({a:g}) overflows")))
+    curve = build_curve(kf, args)  # the core refuses spans that overflow, naming times[i]
     t = sample_times(curve.domain, args.samples, args.dt)
     k = curve.kinematics(t, order=2, frame=args.rate_frame)
     written: List[str] = []
