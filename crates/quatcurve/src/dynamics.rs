@@ -116,7 +116,7 @@ pub struct Integral {
 }
 
 /// Gauss–Legendre nodes and weights on [−1, 1] (Newton on P_n, accurate to rounding).
-fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
+pub(crate) fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
     let (mut x, mut w) = (vec![0.0; n], vec![0.0; n]);
     for i in 0..n.div_ceil(2) {
         let mut z = (core::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();

@@ -100,6 +100,7 @@ pub mod bezier;
 pub mod bspline;
 pub mod curve;
 pub mod dynamics;
+pub mod energy;
 pub mod error;
 pub mod fit;
 pub mod hermite_spline;
@@ -124,6 +125,7 @@ pub use bspline::{BSpline, UniformBSpline};
 pub use curve::{check_derivative_order, normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extrapolate, Form, Kinematics};
 #[cfg(feature = "rayon")]
 pub use curve::{par_eval_many, par_kinematics_many};
+pub use energy::Energy;
 pub use error::{Error, Result};
 pub use fit::{FitKnots, FitOptions, FitReport};
 pub use hermite_spline::{catmull_rom_velocities, HermiteSpline};
