@@ -23,7 +23,8 @@
 //! `∂Ω̇/∂δ` directly, and for the torque `∂τ/∂δ = I ∂Ω̇/∂δ + ([Ω]× I − [IΩ]×) ∂Ω/∂δ`, so that
 //! the normal equations of any problem adding them stay banded.
 
-use crate::curve::{Curve, Kinematics};
+use crate::basis::CumulativeBasis;
+use crate::curve::{CumulativeCurve, Curve, Kinematics};
 use crate::dynamics::{gauss_legendre, torque, Inertia};
 use crate::error::{Error, Result};
 use crate::jacobian::Jacobian;
@@ -98,6 +99,33 @@ impl Energy {
     }
 }
 
+/// Calls `f(first, blocks, r, W_q)` for every node `(t_q, W_q)` of `nodes` (inside `curve`'s
+/// domain): the residual `r = r(t_q)` and its blocks `∂r/∂δ_a` for the controls `first, first + 1,
+/// …` (perturbations `c_i ← c_i Exp(δ_i)` of the curve's own controls: its stored form).
+pub(crate) fn for_each_residual<B: CumulativeBasis>(
+    curve: &CumulativeCurve<B>,
+    energy: &Energy,
+    nodes: &[(f64, f64)],
+    mut f: impl FnMut(usize, &[Mat3], Vec3, f64),
+) {
+    let mut jac = Jacobian::default();
+    let mut blocks = Vec::new();
+    let (mut hint, mut hint_k) = (0, 0);
+    for &(t, w) in nodes {
+        curve.jacobian_in::<2>(t, &mut hint, &mut jac);
+        let k = curve.kinematics_in_domain(t, 2, &mut hint_k);
+        blocks.resize(jac.blocks.len(), m3::ZERO);
+        energy.residual_blocks(&k, &jac, &mut blocks);
+        f(jac.first, &blocks, energy.residual(&k), w);
+    }
+}
+
+/// `Σ_q W_q |r(t_q)|²` over `nodes` (the quadrature sum of [`quadrature_energy`]).
+pub(crate) fn energy_sum<C: Curve + ?Sized>(curve: &C, energy: &Energy, nodes: &[(f64, f64)]) -> f64 {
+    let mut hint = 0;
+    nodes.iter().map(|&(t, w)| w * energy.residual(&curve.kinematics_in_domain(t, 2, &mut hint)).norm_squared()).sum()
+}
+
 /// Quadrature nodes `(t_q, W_q)`: `points`-point Gauss–Legendre on every piece between
 /// consecutive `breakpoints` (pieces of zero length skipped).
 pub(crate) fn span_nodes(breakpoints: &[f64], points: usize) -> Vec<(f64, f64)> {
@@ -132,11 +160,7 @@ pub fn quadrature_energy<C: Curve + ?Sized>(curve: &C, energy: &Energy, points_p
     if !(1..=64).contains(&points_per_span) {
         return Err(Error::OrderOutOfRange { arg: "points_per_span", got: points_per_span, min: 1, max: 64 });
     }
-    let mut hint = 0;
-    Ok(span_nodes(&curve.breakpoints(), points_per_span)
-        .iter()
-        .map(|&(t, w)| w * energy.residual(&curve.kinematics_in_domain(t, 2, &mut hint)).norm_squared())
-        .sum())
+    Ok(energy_sum(curve, energy, &span_nodes(&curve.breakpoints(), points_per_span)))
 }
 
 #[cfg(test)]

@@ -3,22 +3,29 @@
 //! [`BSpline::fit`] minimises, over the control rotations `c_i` of an order-`k` B-spline,
 //!
 //! ```text
-//! E = Σ_s w_s |Log(q(t_s)⁻¹ y_s)|²  +  g² Σ_s |Ω(t_s) − ω_s|²  +  λ Σ_i |φ_{i+1} − φ_i|²
+//! E = Σ_s w_s |Log(q(t_s)⁻¹ y_s)|²  +  g² Σ_s |Ω(t_s) − ω_s|²  +  λ ∫ |Ω̇|² dt
 //! ```
 //!
 //! (`Log` the physical rotation vector, radians; `Ω` the body angular velocity, rad/s; `ω_s` the
-//! optional gyro samples at the same times; `g` the gyro weight in seconds; `φ_i = Log(c_{i−1}⁻¹ c_i)`
-//! the control increments, so `λ` penalises a bending control polygon — a discrete second
-//! difference, as in P-splines). The problem's residual blocks (one per sample, one gyro block per
-//! sample, one bending block per interior control) are handed to the crate's solver
+//! optional gyro samples at the same times; `g` the gyro weight in seconds; `Ω̇` the body angular
+//! acceleration, the integral over the whole domain). **Units of λ**: with the weights `w_s`
+//! dimensionless every term is in rad², so `λ` is in s³ — `λ = 1 s³` makes an energy of
+//! `1 rad²/s³` cost like one sample off by 1 rad (as scipy's `make_smoothing_spline`, whose
+//! `lam ∫ f''²` has the same units). With [`FitOptions::energy`] = [`Energy::Torque`] the term is
+//! `λ ∫ |τ|² dt`, `τ = IΩ̇ + Ω × IΩ` (N·m), and `λ` is in rad²/(N²·m²·s). Across samples the
+//! term is the minimum-energy bridge: where there are none (a gap) the curve is the one of least
+//! energy between the fitted ends. The integral is the Gauss–Legendre sum of [`crate::energy`]
+//! on every knot span. The problem's residual blocks (one per sample, one gyro block per sample,
+//! one energy block per quadrature node) are handed to the crate's solver
 //! (Levenberg–Marquardt on the local perturbations `c_i ← c_i Exp(δ_i)` with the analytic
 //! [`crate::Jacobian`] blocks; block-banded normal equations of bandwidth `k − 1`, solved by
 //! block LU in O(n) per iteration).
 
-use crate::solve::band::{self as m3, Mat3};
+use crate::solve::band as m3;
 use crate::solve::iterate::{least_squares, LeastSquares, NormalEquations};
 use crate::solve::start::greville_start;
 use crate::basis::{CumulativeBasis, KnotBasis};
+use crate::energy::{energy_sum, for_each_residual, span_nodes, Energy};
 use crate::bspline::BSpline;
 use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, Curve, CurveOptions, Form};
 use crate::error::{check_times, Error, Result};
@@ -43,8 +50,12 @@ pub struct FitOptions<'a> {
     pub order: usize,
     /// Weights `w_s ≥ 0` of the orientation residuals (default all 1).
     pub weights: Option<&'a [f64]>,
-    /// Smoothing `λ ≥ 0` on the control increments (default 0), rad⁻² units of the cost.
+    /// Smoothing `λ ≥ 0` (default 0) on `∫|Ω̇|² dt`, in s³ (see the [module docs](crate::fit)
+    /// for the units; with [`FitOptions::energy`] torque, on `∫|τ|² dt`).
     pub smoothing: f64,
+    /// What the smoothing term integrates (default [`Energy::Acceleration`]); the torque needs the
+    /// local form.
+    pub energy: Energy,
     /// Body angular-velocity samples `ω_s` (rad/s) at the sample times, e.g. from a gyroscope.
     pub angular_velocities: Option<&'a [Vec3]>,
     /// Gyro weight `g` (seconds; default 1): a rate error of `1/g` rad/s costs like 1 rad.
@@ -63,6 +74,7 @@ impl Default for FitOptions<'_> {
             order: 4,
             weights: None,
             smoothing: 0.0,
+            energy: Energy::Acceleration,
             angular_velocities: None,
             gyro_weight: 1.0,
             max_iterations: 50,
@@ -94,6 +106,9 @@ struct Problem<'a> {
     gyro: Option<&'a [Vec3]>,
     g2: f64,
     lambda: f64,
+    energy: Energy,
+    /// the smoothing term's quadrature nodes (none without smoothing)
+    nodes: Vec<(f64, f64)>,
 }
 
 impl CumulativeCurve<KnotBasis> {
@@ -195,7 +210,8 @@ impl CumulativeCurve<KnotBasis> {
         if global && gyro.is_some() {
             gyro = Some(&gyro_stored);
         }
-        let pb = Problem { times, ys, w, gyro, g2: opts.gyro_weight * opts.gyro_weight, lambda: opts.smoothing };
+        let nodes = smoothing_nodes(&basis, opts)?;
+        let pb = Problem { times, ys, w, gyro, g2: opts.gyro_weight * opts.gyro_weight, lambda: opts.smoothing, energy: opts.energy, nodes };
         let start = greville_start(&basis, times, &pb.ys);
         let plain = CurveOptions { keep_signs: true, ..Default::default() };
         let state = (start.clone(), CumulativeCurve::from_rotations(basis.clone(), &start, plain)?);
@@ -221,6 +237,17 @@ impl CumulativeCurve<KnotBasis> {
     }
 }
 
+/// The smoothing term's quadrature nodes on every knot span of `basis` (none without smoothing),
+/// after checking the energy: a positive-definite inertia, and the local form for the torque
+/// (the fit runs on the stored form, whose body frame the global form's is not).
+fn smoothing_nodes(basis: &KnotBasis, opts: &FitOptions<'_>) -> Result<Vec<(f64, f64)>> {
+    opts.energy.check()?;
+    if matches!(opts.energy, Energy::Torque(_)) && opts.curve.form == Form::Global {
+        return Err(Error::InvalidValue { arg: "inertia", index: None, reason: "torque smoothing needs the local form" });
+    }
+    Ok(if opts.smoothing > 0.0 { span_nodes(&basis.breakpoints(), opts.energy.points_per_span(basis.order())) } else { Vec::new() })
+}
+
 /// Cost and its parts: (E, Σ w|r|², Σ|Ω − ω|²).
 fn cost(c: &BSpline, pb: &Problem) -> (f64, f64, f64) {
     let (mut eo, mut eg) = (0.0, 0.0);
@@ -235,11 +262,7 @@ fn cost(c: &BSpline, pb: &Problem) -> (f64, f64, f64) {
             eo += pb.w[s] * (q.conj() * pb.ys[s]).to_rotation_vector().norm_squared();
         }
     }
-    let phis = c.increments();
-    let mut es = 0.0;
-    for i in 1..phis.len() {
-        es += ((phis[i] - phis[i - 1]) * 2.0).norm_squared();
-    }
+    let es = if pb.lambda > 0.0 { energy_sum(c, &pb.energy, &pb.nodes) } else { 0.0 };
     (eo + pb.g2 * eg + pb.lambda * es, eo, eg)
 }
 
@@ -273,9 +296,10 @@ impl LeastSquares for Fit<'_, '_> {
     }
 
     /// The residual blocks: per sample `√w_s Log(q(t_s)⁻¹ y_s)` with `dr = −J_l⁻¹(r) dθ` and, with
-    /// gyro samples, `g (ω_s − Ω(t_s))`; per interior control the bending `√λ (φ_{i+1} − φ_i)`.
+    /// gyro samples, `g (ω_s − Ω(t_s))`; per quadrature node `√(λ W_q) r(t_q)` (`r = Ω̇` or `τ`,
+    /// [`crate::energy`]).
     fn normal_equations(&self, st: &Self::State, ne: &mut NormalEquations) {
-        let (pb, curve, n) = (self.pb, &st.1, self.unknowns());
+        let (pb, curve) = (self.pb, &st.1);
         let mut jac = Jacobian::default();
         let mut a = [m3::ZERO; 16];
         let mut hint = 0;
@@ -302,18 +326,13 @@ impl LeastSquares for Fit<'_, '_> {
             }
         }
         if pb.lambda > 0.0 {
-            // e_i = φ_{i+1} − φ_i, dφ_i = J_r⁻¹(φ_i) δ_i − J_r⁻¹(φ_i)ᵀ δ_{i−1}
-            let (_, axes, angles) = curve.raw_parts();
-            let jri: Vec<Mat3> = (0..n).map(|i| if i == 0 { m3::ZERO } else { jr_inv(axes[i], angles[i]) }).collect();
-            let phi = |i: usize| axes[i] * (2.0 * angles[i]);
-            for i in 1..n - 1 {
-                let e0 = phi(i + 1) - phi(i);
-                // e(δ) = e0 + B δ with B over controls i−1, i, i+1; residual model e0 − Aδ, A = −B
-                let bl = [jri[i], m3::sub(&m3::scale(&jri[i], -1.0), &m3::transpose(&jri[i + 1])), jri[i + 1]];
-                let bl = [m3::transpose(&bl[0]), bl[1], bl[2]];
-                let am = [m3::scale(&bl[0], -1.0), m3::scale(&bl[1], -1.0), m3::scale(&bl[2], -1.0)];
-                ne.add(i - 1, &am, e0, pb.lambda);
-            }
+            // residual r + B δ: the model e − A δ with A = −B
+            for_each_residual(curve, &pb.energy, &pb.nodes, |first, b, r, w| {
+                for (ai, bi) in b.iter().enumerate() {
+                    a[ai] = m3::scale(bi, -1.0);
+                }
+                ne.add(first, &a[..b.len()], r, pb.lambda * w);
+            });
         }
     }
 }

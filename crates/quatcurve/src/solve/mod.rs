@@ -12,7 +12,7 @@
 //!   `h^d (ω_target − d^{d−1}Ω/dt^{d−1}(t)) = 0` ([`Kind::Rate`]), described by a [`System`]
 //!   (which also maps controls to unknowns: closed curves repeat them);
 //! - *residual blocks* (least squares): `√w_s e_s(c)` with `e_s` such rows or any other function
-//!   of a few neighbouring controls (the fit's increment smoothing), assembled by the problem into
+//!   of a few neighbouring controls (the energy quadrature of [`crate::energy`]), assembled by the problem into
 //!   the banded normal equations through [`iterate::NormalEquations::add`]
 //!   ([`iterate::LeastSquares`]).
 //!
