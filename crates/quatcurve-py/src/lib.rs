@@ -604,6 +604,7 @@ fn bspline_fit<'py>(
         order,
         weights: w.as_deref(),
         smoothing,
+        energy: Default::default(),
         angular_velocities: gy.as_deref(),
         gyro_weight,
         max_iterations,
