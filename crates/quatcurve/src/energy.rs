@@ -10,7 +10,8 @@
 //! **Quadrature.** `n`-point Gauss–Legendre on every piece between the curve's break points (the
 //! knot spans of a B-spline, where the integrand is analytic): `E ≈ Σ_q W_q |r(t_q)|²`, `W_q` the
 //! rule's weight times the half-length of the piece, `r = Ω̇` or `τ`. For an order-`k` B-spline
-//! ([`Energy::points_per_span`]) `n = k` for the acceleration and `n = 2k − 2` for the torque.
+//! ([`Energy::points_per_span`]) `n = k` for the acceleration and `n = 2k − 2` for the torque
+//! (`k` for an isotropic inertia, whose torque is `aΩ̇`).
 //! About one axis `Ω̇` is a polynomial of degree `k − 3` on a span and `τ = IΩ̇ + ω²(a × Ia)` one of
 //! degree `2k − 4`, so the integrands have degrees `2k − 6` and `4k − 8`, and the rules (exact to
 //! degree `2n − 1`: `2k − 1` and `4k − 5`) integrate them exactly with margin; off one axis the
@@ -61,12 +62,14 @@ impl Energy {
         Ok(())
     }
 
-    /// Gauss–Legendre points per span for an order-`k` B-spline: `k` for the acceleration,
-    /// `2k − 2` for the torque (see the [module docs](self)).
+    /// Gauss–Legendre points per span for an order-`k` B-spline: `k` for the acceleration and
+    /// for the torque of an isotropic inertia `aI` (where `Ω × IΩ = 0` and `τ = aΩ̇`, so its
+    /// optimum is exactly the acceleration's), `2k − 2` for any other torque (see the
+    /// [module docs](self)).
     pub fn points_per_span(&self, order: usize) -> usize {
         match self {
-            Energy::Acceleration => order.max(2),
-            Energy::Torque(_) => (2 * order).saturating_sub(2).max(2),
+            Energy::Torque(i) if !is_isotropic(i) => (2 * order).saturating_sub(2).max(2),
+            _ => order.max(2),
         }
     }
 
@@ -97,6 +100,12 @@ impl Energy {
             }
         }
     }
+}
+
+/// Whether `I = aI₃` exactly (zero off-diagonal entries, equal diagonal ones).
+fn is_isotropic(i: &Inertia) -> bool {
+    let m = i.matrix();
+    m[0][1] == 0.0 && m[0][2] == 0.0 && m[1][2] == 0.0 && m[0][0] == m[1][1] && m[1][1] == m[2][2]
 }
 
 /// Calls `f(first, blocks, r, W_q)` for every node `(t_q, W_q)` of `nodes` (inside `curve`'s

@@ -78,12 +78,15 @@
 //! ## Architecture (each layer uses only the ones below it)
 //! ```text
 //! motion, sweep                 rigid motions (position + orientation), swept meshes
-//! interpolate, fit              the problems: keyframe rows and end conditions; residual blocks
+//! interpolate, fit,             the problems: keyframe rows and end conditions; residual blocks;
+//!   minimum_energy              energy quadrature blocks under keyframe constraints
 //! solve/                        one banded Newton / Levenberg–Marquardt solver (private):
-//!                               band (block LU, twisted), iterate, start, repair, state, rows
+//!                               band (block LU, twisted), iterate, start, repair, state, rows,
+//!                               constrained (SQP on the banded KKT system)
 //! bezier, bspline,              thin constructors over the engine; position: the same bases in R³
 //!   hermite_spline, position
-//! jacobian, dynamics, baselines d/d(controls); torque and energies of any Curve; comparison curves
+//! jacobian, dynamics, baselines d/d(controls); torque and energies of any Curve; comparison curves;
+//!   energy                      the energies as residual blocks (Gauss–Legendre per span)
 //! curve                         the one engine: CumulativeCurve, the rate recursion, Curve trait
 //! basis/                        cumulative bases: Bernstein, knot and uniform B-splines,
 //!                               piecewise Hermite; phantom ends
@@ -106,6 +109,7 @@ pub mod fit;
 pub mod hermite_spline;
 pub mod interpolate;
 pub mod jacobian;
+pub mod minimum_energy;
 pub mod motion;
 pub mod position;
 pub mod quat;
@@ -131,6 +135,7 @@ pub use fit::{FitKnots, FitOptions, FitReport};
 pub use hermite_spline::{catmull_rom_velocities, HermiteSpline};
 pub use interpolate::{EndCondition, InterpolateOptions, SolveReport};
 pub use jacobian::{CurveJacobian, Jacobian};
+pub use minimum_energy::{MinimumEnergyOptions, MinimumEnergyReport};
 pub use motion::{KeyframeEnd, MotionEnd, MotionKinematics, Pose, RigidMotion};
 pub use position::{PositionHermiteSpline, PositionBSpline, PositionBezier, PositionCurve, PositionKinematics, PositionPath, UniformPositionBSpline};
 pub use quat::{Quat, Vec3};

@@ -326,6 +326,17 @@ impl<T: Block> BlockBand<T> {
         *b = b.add(m);
     }
 
+    /// The product `A x` (before [`BlockBand::factor`]), `x` and the result in matrix order.
+    pub(crate) fn mul_vec(&self, x: &[Vec3]) -> Vec<Vec3> {
+        debug_assert_eq!(x.len(), self.len());
+        (0..self.len())
+            .map(|r| {
+                let row = &self.data[self.off[r]..self.off[r + 1]];
+                row.iter().zip(&x[self.lo[r]..=self.hi(r)]).fold(Vec3::ZERO, |y, (a, v)| y + a.apply(*v))
+            })
+            .collect()
+    }
+
     /// Diagonal block `(r, r)` (before [`BlockBand::factor`]; afterwards its inverse pivot).
     #[inline]
     pub(crate) fn diag_block(&self, r: usize) -> &T {

@@ -73,6 +73,7 @@
 //!
 
 pub(crate) mod band;
+pub(crate) mod constrained;
 pub(crate) mod iterate;
 pub(crate) mod repair;
 pub(crate) mod rows;

@@ -1,0 +1,345 @@
+//! Minimum-energy B-spline quaternion curves through timed keyframes
+//! (`BSpline::minimum_energy`): the paper's open problem, orientation curves of least torque.
+//!
+//! For keyframes `(t_j, r_j)`, `j = 0..m`, the curve is the order-`k` cumulative B-spline that
+//! passes through every keyframe (`Log(q(t_j)⁻¹ r_j) = 0`, to the tolerance) and minimises
+//!
+//! ```text
+//! ∫ |Ω̇|² dt      or      ∫ |τ|² dt,   τ = I Ω̇ + Ω × I Ω      ([`Energy`])
+//! ```
+//!
+//! over the space of B-splines with `K = knots_per_interval` equal spans between consecutive
+//! keyframes: `k`-fold end knots at `t_0`, `t_m`, simple interior knots at every keyframe time and
+//! at `t_j + (t_{j+1} − t_j) i/K`, `i = 1..K−1` (`mK + k − 1` controls); periodic curves continue
+//! those knots by the period on both sides (`mK` distinct controls). The energy is the
+//! Gauss–Legendre sum of [`crate::energy`] on every span.
+//!
+//! **Ends** ([`EndCondition`]): `Natural` imposes nothing — the variational problem's natural
+//! boundary conditions (about one axis `Ω̇ = 0`) come out of the minimisation; `Clamped(Ω)` the
+//! body angular velocity (rad/s) at that end; `Periodic` (both ends, first and last keyframe the
+//! same rotation) a closed curve, C^{k−2} across the seam.
+//!
+//! About one axis the acceleration optimum over cubics (`k = 4`) is the natural (or clamped)
+//! cubic spline of the angles, for every `K` (it lies in every one of these spaces), which is
+//! what [`BSpline::interpolate`](crate::BSpline::interpolate) gives with `K = 1`. Off one axis the
+//! optimum approaches the Riemannian cubic (Noakes, Heinzinger & Paden 1989) as `K` grows. With an
+//! isotropic inertia `aI` the torque is `a Ω̇`, so the torque optimum is the acceleration optimum.
+//!
+//! **Solver.** Equality-constrained Gauss–Newton (SQP, `solve/constrained.rs`) on the control
+//! perturbations `q_i ← q_i Exp(δ_i)`: the energy's quadrature residuals and the keyframe and
+//! end-rate constraints with their exact Jacobian blocks ([`crate::jacobian`]) form a banded KKT
+//! system, factored in O(n) per iteration. It starts from
+//! [`BSpline::interpolate`](crate::BSpline::interpolate)'s curve through the same keyframes with
+//! the same ends (its own controls when the spaces coincide, `K = 1` and even `k`; otherwise that
+//! curve sampled at the Greville abscissae of the finer knots).
+
+use crate::basis::{CumulativeBasis, KnotBasis};
+use crate::bspline::BSpline;
+use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extrapolate};
+use crate::energy::{energy_sum, for_each_residual, span_nodes, Energy};
+use crate::error::{check_times, Error, Result};
+use crate::interpolate::{EndCondition, InterpolateOptions};
+use crate::jacobian::{jr_inv, Jacobian};
+use crate::quat::{Quat, Vec3};
+use crate::solve::band::{self as m3, Mat3};
+use crate::solve::constrained::{constrained_least_squares, Constrained, ConstrainedSettings};
+
+/// Settings of [`BSpline::minimum_energy`](crate::BSpline::minimum_energy).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MinimumEnergyOptions {
+    /// What is minimised (default [`Energy::Acceleration`]).
+    pub energy: Energy,
+    /// B-spline order `k`, 3..=6 (default 4: the cubic); periodic curves need an even order.
+    pub order: usize,
+    /// Knot spans between consecutive keyframes, `K ≥ 1` (default 4).
+    pub knots_per_interval: usize,
+    /// SQP iterations at most (default 100).
+    pub max_iterations: usize,
+    /// Largest keyframe error accepted, radians (default 1e−12; also the clamped ends' rate
+    /// error times the mean keyframe spacing).
+    pub tolerance: f64,
+    /// Form and extrapolation of the result; keyframe signs never matter (rotations).
+    pub curve: CurveOptions,
+}
+
+impl Default for MinimumEnergyOptions {
+    fn default() -> Self {
+        MinimumEnergyOptions {
+            energy: Energy::Acceleration,
+            order: 4,
+            knots_per_interval: 4,
+            max_iterations: 100,
+            tolerance: 1e-12,
+            curve: CurveOptions::default(),
+        }
+    }
+}
+
+/// What [`BSpline::minimum_energy`](crate::BSpline::minimum_energy) did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MinimumEnergyReport {
+    /// The energy reached (the quadrature sum minimised: rad²/s³, or (N·m)²·s for the torque).
+    pub energy: f64,
+    /// The energy of the start (interpolation's curve, in the finer space when it differs).
+    pub start_energy: f64,
+    /// SQP iterations.
+    pub iterations: usize,
+    /// Largest keyframe error `|Log(q(t_j)⁻¹ r_j)|`, radians.
+    pub max_keyframe_error: f64,
+    /// Largest clamped-end rate error `|Ω(t) − Ω_end|`, rad/s (0 without clamped ends).
+    pub max_rate_error: f64,
+}
+
+impl CumulativeCurve<KnotBasis> {
+    /// The order-`k` B-spline through `rotations[j]` at `times[j]` (strictly increasing, at
+    /// least 2; 3 for periodic curves) of least energy, with end conditions `start`, `end`; see
+    /// the [module docs](crate::minimum_energy).
+    ///
+    /// ```
+    /// use quatcurve::{BSpline, Curve, EndCondition, MinimumEnergyOptions, Quat, Vec3};
+    /// let times = [0.0, 1.0, 2.5, 3.0];
+    /// let keys: Vec<Quat> = (0..4).map(|i| Quat::from_rotation_vector(
+    ///     Vec3::new(0.5 * i as f64, (i as f64).sin(), 0.2))).collect();
+    /// let (c, rep) = BSpline::minimum_energy(&times, &keys, EndCondition::Natural, EndCondition::Natural,
+    ///     &MinimumEnergyOptions::default()).unwrap();
+    /// assert!(rep.max_keyframe_error <= 1e-10 && rep.energy <= rep.start_energy);
+    /// assert!(c.eval(2.5).unwrap().dot(keys[2]).abs() > 1.0 - 1e-15);
+    /// ```
+    pub fn minimum_energy(
+        times: &[f64],
+        rotations: &[Quat],
+        start: EndCondition,
+        end: EndCondition,
+        opts: &MinimumEnergyOptions,
+    ) -> Result<(Self, MinimumEnergyReport)> {
+        let k = opts.order;
+        if !(3..=6).contains(&k) {
+            return Err(Error::OrderOutOfRange { arg: "order", got: k, min: 3, max: 6 });
+        }
+        let periodic = start == EndCondition::Periodic || end == EndCondition::Periodic;
+        let need = if periodic { 3 } else { 2 };
+        if times.len() < need {
+            return Err(Error::TooFew { arg: "times", got: times.len(), need });
+        }
+        if rotations.len() != times.len() {
+            return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: times.len() });
+        }
+        check_times("times", times, true)?;
+        if opts.knots_per_interval == 0 || opts.knots_per_interval > 1000 {
+            return Err(Error::OrderOutOfRange { arg: "knots_per_interval", got: opts.knots_per_interval, min: 1, max: 1000 });
+        }
+        if !(opts.tolerance > 0.0) || !opts.tolerance.is_finite() {
+            return Err(Error::InvalidValue { arg: "tolerance", index: None, reason: "must be positive and finite" });
+        }
+        opts.energy.check()?;
+        let keys = normalize_rotations("rotations", rotations, false)?;
+        // the start: interpolation through the same keyframes with the same ends (which also
+        // checks the end conditions and a periodic curve's keyframes and order)
+        let form_only = CurveOptions { extrapolate: Extrapolate::Error, keep_signs: false, ..opts.curve };
+        let io = InterpolateOptions { curve: form_only, ..Default::default() };
+        let (interp, _) = BSpline::interpolate_with(times, &keys, k, start, end, &io)?;
+        let pb = Problem::new(times, keys, k, opts, start, end, periodic)?;
+        let u0 = pb.start_controls(&interp);
+        let st = pb.state(u0)?;
+        let start_energy = pb.cost(&st);
+        let settings = ConstrainedSettings { max_iterations: opts.max_iterations, constraint_tol: opts.tolerance, rel_tol: 1e-10 };
+        let ((_, curve), rep) = constrained_least_squares(&pb, st, &settings)?;
+        let (key_err, rate_err) = pb.errors(&curve);
+        if !rep.converged || !(key_err <= opts.tolerance) {
+            return Err(Error::NoConvergence { what: "minimum-energy curve", iterations: rep.iterations, residual: rep.constraint_max });
+        }
+        let report = MinimumEnergyReport {
+            energy: rep.cost,
+            start_energy,
+            iterations: rep.iterations,
+            max_keyframe_error: key_err,
+            max_rate_error: rate_err,
+        };
+        Ok((curve.with_extrapolate(opts.curve.extrapolate), report))
+    }
+}
+
+/// The problem: the finer B-spline space, the energy's nodes, the keyframe and end-rate rows.
+struct Problem<'a> {
+    basis: KnotBasis,
+    energy: Energy,
+    nodes: Vec<(f64, f64)>,
+    times: &'a [f64],
+    keys: Vec<Quat>,
+    /// keyframe rows: `0..=m` (periodic: `0..m`, the last keyframe is the first)
+    n_keys: usize,
+    /// clamped ends: (time, body rate)
+    rates: Vec<(f64, Vec3)>,
+    /// the rate rows' weight: the mean keyframe spacing
+    h: f64,
+    /// distinct controls (periodic: `mK`, the last `k − 1` repeat the first)
+    nu: usize,
+    periodic: bool,
+    curve: CurveOptions,
+}
+
+impl<'a> Problem<'a> {
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        times: &'a [f64],
+        keys: Vec<Quat>,
+        k: usize,
+        opts: &MinimumEnergyOptions,
+        start: EndCondition,
+        end: EndCondition,
+        periodic: bool,
+    ) -> Result<Self> {
+        let m = times.len() - 1;
+        let kk = opts.knots_per_interval;
+        let mut fine = Vec::with_capacity(m * kk + 1);
+        for j in 0..m {
+            fine.extend((0..kk).map(|i| times[j] + (times[j + 1] - times[j]) * i as f64 / kk as f64));
+        }
+        fine.push(times[m]);
+        let spans = m * kk;
+        let (basis, nu) = if periodic {
+            let period = times[m] - times[0];
+            let n = spans + k - 1;
+            let knots: Vec<f64> = (0..n + k)
+                .map(|kn| {
+                    let i = kn as isize - (k as isize - 1);
+                    let (w, r) = (i.div_euclid(spans as isize), i.rem_euclid(spans as isize) as usize);
+                    fine[r] + period * w as f64
+                })
+                .collect();
+            (KnotBasis::new(k, &knots, n)?, spans)
+        } else {
+            let mut knots = vec![times[0]; k];
+            knots.extend_from_slice(&fine[1..spans]);
+            knots.extend(std::iter::repeat(times[m]).take(k));
+            let n = spans + k - 1;
+            (KnotBasis::new(k, &knots, n)?, n)
+        };
+        let nodes = span_nodes(&basis.breakpoints(), opts.energy.points_per_span(k));
+        let mut rates = Vec::new();
+        for (c, t) in [(start, times[0]), (end, times[m])] {
+            if let EndCondition::Clamped(w) = c {
+                rates.push((t, w));
+            }
+        }
+        let n_keys = if periodic { m } else { m + 1 };
+        let h = (times[m] - times[0]) / m as f64;
+        let curve = CurveOptions { extrapolate: Extrapolate::Error, keep_signs: false, ..opts.curve };
+        Ok(Problem { basis, energy: opts.energy, nodes, times, keys, n_keys, rates, h, nu, periodic, curve })
+    }
+
+    /// The unknown that control `i` is.
+    fn unknown_of(&self, i: usize) -> usize {
+        if self.periodic { i % self.nu } else { i }
+    }
+
+    /// The curve of the unknown controls `u`.
+    fn state(&self, u: Vec<Quat>) -> Result<(Vec<Quat>, BSpline)> {
+        let controls: Vec<Quat> = (0..self.basis.num_controls()).map(|i| u[self.unknown_of(i)]).collect();
+        let c = CumulativeCurve::from_rotations(self.basis.clone(), &controls, self.curve)?;
+        Ok((u, c))
+    }
+
+    /// The start's unknown controls from interpolation's curve: its own controls where the
+    /// spaces coincide, else the curve at the Greville abscissae of this basis.
+    fn start_controls(&self, interp: &BSpline) -> Vec<Quat> {
+        if interp.basis().knots() == self.basis.knots() {
+            return interp.control_rotations()[..self.nu].to_vec();
+        }
+        let (kn, k) = (self.basis.knots(), self.basis.order());
+        let (t0, t1) = self.basis.domain();
+        (0..self.nu)
+            .map(|i| {
+                let g = kn[i + 1..i + k].iter().sum::<f64>() / (k - 1) as f64;
+                let g = if self.periodic { t0 + (g - t0).rem_euclid(t1 - t0) } else { g.clamp(t0, t1) };
+                interp.eval_in_domain(g.clamp(t0, t1), &mut 0)
+            })
+            .collect()
+    }
+
+    /// The largest keyframe error (rad) and clamped-rate error (rad/s) of `c`.
+    fn errors(&self, c: &BSpline) -> (f64, f64) {
+        let key = (0..self.n_keys)
+            .map(|j| (c.eval_in_domain(self.times[j], &mut 0).conj() * self.keys[j]).to_rotation_vector().norm())
+            .fold(0.0, f64::max);
+        let rate = self.rates.iter().map(|&(t, w)| (c.kinematics_in_domain(t, 1, &mut 0).omega - w).norm()).fold(0.0, f64::max);
+        (key, rate)
+    }
+
+    /// Every constraint row at `c`: `f(j, first control, blocks, g)` (blocks only when `with_blocks`).
+    fn rows(&self, c: &BSpline, with_blocks: bool, f: &mut dyn FnMut(usize, usize, &[Mat3], Vec3)) {
+        let mut jac = Jacobian::default();
+        let mut blocks = Vec::new();
+        for j in 0..self.n_keys {
+            let t = self.times[j];
+            let q = c.jacobian_in::<0>(t, &mut 0, &mut jac);
+            let g = (q.conj() * self.keys[j]).to_rotation_vector();
+            if with_blocks {
+                // dg = −J_l⁻¹(g) dθ, J_l⁻¹ = J_r⁻¹ᵀ
+                let jl = m3::transpose(&jr_inv(g.normalized_or_zero(), 0.5 * g.norm()));
+                blocks.clear();
+                blocks.extend(jac.blocks.iter().map(|b| m3::scale(&m3::mul(&jl, &b[0]), -1.0)));
+            }
+            f(j, jac.first, &blocks, g);
+        }
+        for (r, &(t, w)) in self.rates.iter().enumerate() {
+            c.jacobian_in::<1>(t, &mut 0, &mut jac);
+            let omega = c.kinematics_in_domain(t, 1, &mut 0).omega;
+            if with_blocks {
+                blocks.clear();
+                blocks.extend(jac.blocks.iter().map(|b| m3::scale(&b[1], self.h)));
+            }
+            f(self.n_keys + r, jac.first, &blocks, (omega - w) * self.h);
+        }
+    }
+}
+
+impl Constrained for Problem<'_> {
+    type State = (Vec<Quat>, BSpline);
+
+    fn unknowns(&self) -> usize {
+        self.nu
+    }
+
+    fn constraints(&self) -> usize {
+        self.n_keys + self.rates.len()
+    }
+
+    fn rank(&self) -> Vec<usize> {
+        let m = self.nu;
+        (0..m).map(|s| if !self.periodic { s } else if 2 * s < m { 2 * s } else { 2 * (m - 1 - s) + 1 }).collect()
+    }
+
+    fn cost(&self, st: &Self::State) -> f64 {
+        energy_sum(&st.1, &self.energy, &self.nodes)
+    }
+
+    fn residuals(&self, st: &Self::State, f: &mut dyn FnMut(&[usize], &[Mat3], Vec3, f64)) {
+        let mut idx = Vec::new();
+        for_each_residual(&st.1, &self.energy, &self.nodes, |first, blocks, r, w| {
+            idx.clear();
+            idx.extend((first..first + blocks.len()).map(|i| self.unknown_of(i)));
+            f(&idx, blocks, r, w);
+        });
+    }
+
+    fn constraint_rows(&self, st: &Self::State, f: &mut dyn FnMut(usize, &[usize], &[Mat3], Vec3)) {
+        let mut idx = Vec::new();
+        self.rows(&st.1, true, &mut |j, first, blocks, g| {
+            idx.clear();
+            idx.extend((first..first + blocks.len()).map(|i| self.unknown_of(i)));
+            f(j, &idx, blocks, g);
+        });
+    }
+
+    fn constraint_values(&self, st: &Self::State) -> Vec<Vec3> {
+        let mut out = Vec::with_capacity(self.constraints());
+        self.rows(&st.1, false, &mut |_, _, _, g| out.push(g));
+        out
+    }
+
+    fn retract(&self, st: &Self::State, delta: &[Vec3]) -> Result<Self::State> {
+        let u = st.0.iter().zip(delta).map(|(q, d)| *q * Quat::from_rotation_vector(*d)).collect();
+        self.state(u)
+    }
+}

@@ -1,0 +1,258 @@
+//! Equality-constrained Gauss–Newton (SQP) on banded KKT systems: least-squares residual blocks
+//! subject to constraint rows (minimum-energy curves: the energy's quadrature residuals, the
+//! keyframes and end rates).
+//!
+//! **The problem** ([`Constrained`]): minimise `f = ½ Σ_b w_b |r_b|²` over the local perturbations
+//! `c_s ← c_s Exp(δ_s)` of the unknown controls subject to `g_j = 0` (3-vectors), each residual
+//! and constraint a function of a few neighbouring unknowns with Jacobian blocks `B_b = ∂r_b/∂δ`,
+//! `C_j = ∂g_j/∂δ`.
+//!
+//! **The step** (Gauss–Newton SQP): the KKT system of the linearised problem,
+//!
+//! ```text
+//! [ H   Cᵀ ] [ δ ]   [ −Σ w Bᵀ r ]
+//! [ C   0  ] [ ν ] = [ −g        ],     H = Σ w BᵀB,
+//! ```
+//!
+//! with the constraint rows scaled by `s = √(mean diag H)` (so both halves have entries of one
+//! size). Each multiplier `ν_j` is placed right after the last of its unknowns in the matrix
+//! order, so the matrix is banded (O(n) storage and work) and eliminating `ν_j` is a proper Schur
+//! complement. It is factored regularised, `H + μI` and `−εI` on the diagonal (`μ = ε = 10⁻¹²`
+//! × mean diag `H`): a symmetric quasi-definite matrix, which has an LU factorisation without
+//! pivoting in every symmetric order (Vanderbei 1995), so the band module's block LU applies;
+//! then up to three steps of iterative refinement against the exact (unregularised) matrix
+//! remove the regularisation's bias wherever the exact system is regular.
+//!
+//! **Globalisation**: each control's step is clipped to [`CLIP`](super::state::CLIP) radians and
+//! backtracked (halved, up to 30 times) on the exact-penalty merit `φ = f + ρ Σ_j |s g_j|` with
+//! `ρ = max(ρ, 2 max_j |ν_j|)`, Armijo's condition on its directional derivative
+//! `Σ w rᵀBδ − ρ Σ_j |s g_j|`. **Stops** when every constraint is within the tolerance and the
+//! step changed `f` by at most `rel_tol · f` (or moved no control by more than 1e−14 rad), or
+//! when no step lowers the merit with the constraints within the tolerance (the round-off floor).
+
+use super::band::{self as m3, BlockBand, Mat3};
+use super::state::clip;
+use crate::error::Result;
+use crate::quat::Vec3;
+
+/// A constrained least-squares problem on banded unknowns (see the [module docs](self)).
+pub(crate) trait Constrained {
+    /// The point being improved.
+    type State;
+    /// Number of unknown 3-vectors.
+    fn unknowns(&self) -> usize;
+    /// Number of constraint 3-vectors.
+    fn constraints(&self) -> usize;
+    /// The order of the unknowns in the matrix: `rank[s]` (a permutation; cyclic problems
+    /// interleave their ends so that the band stays narrow).
+    fn rank(&self) -> Vec<usize>;
+    /// `f·2 = Σ w |r|²`.
+    fn cost(&self, st: &Self::State) -> f64;
+    /// Calls `f(unknowns, blocks ∂r/∂δ, r, w)` for every residual block at `st` (an unknown
+    /// may appear twice in one block's list: the blocks add).
+    fn residuals(&self, st: &Self::State, f: &mut dyn FnMut(&[usize], &[Mat3], Vec3, f64));
+    /// Calls `f(j, unknowns, blocks ∂g_j/∂δ, g_j)` for every constraint at `st`.
+    fn constraint_rows(&self, st: &Self::State, f: &mut dyn FnMut(usize, &[usize], &[Mat3], Vec3));
+    /// The constraints' values at `st` (in order).
+    fn constraint_values(&self, st: &Self::State) -> Vec<Vec3>;
+    /// The state moved by `δ` (indexed by unknown): `c_s Exp(δ_s)`.
+    fn retract(&self, st: &Self::State, delta: &[Vec3]) -> Result<Self::State>;
+}
+
+/// Settings of [`constrained_least_squares`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ConstrainedSettings {
+    pub(crate) max_iterations: usize,
+    /// Largest constraint value accepted (the problem's units).
+    pub(crate) constraint_tol: f64,
+    /// Relative change of the cost below which a feasible point is a minimum.
+    pub(crate) rel_tol: f64,
+}
+
+/// What [`constrained_least_squares`] did.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ConstrainedReport {
+    /// SQP iterations (each one KKT factorisation).
+    pub(crate) iterations: usize,
+    pub(crate) converged: bool,
+    /// `Σ w |r|²` at the end.
+    pub(crate) cost: f64,
+    /// Largest constraint value `max_j |g_j|` at the end.
+    pub(crate) constraint_max: f64,
+}
+
+/// The matrix layout: each unknown's and each multiplier's position, and the profile.
+struct Layout {
+    pos_x: Vec<usize>,
+    pos_c: Vec<usize>,
+    rows: Vec<(usize, usize)>,
+}
+
+fn layout<P: Constrained>(p: &P, st: &P::State) -> Layout {
+    let (n, nc) = (p.unknowns(), p.constraints());
+    let rank = p.rank();
+    // every multiplier after the highest-ranked of its unknowns
+    let mut after = vec![0usize; nc];
+    let mut links: Vec<(usize, Vec<usize>)> = Vec::with_capacity(nc);
+    p.constraint_rows(st, &mut |j, idx, _, _| {
+        after[j] = idx.iter().map(|&u| rank[u]).max().unwrap_or(0);
+        links.push((j, idx.to_vec()));
+    });
+    // sort keys: (rank of the unknown, 0 for the unknown itself, 1 + j for its multipliers)
+    let mut keys: Vec<(usize, usize, bool, usize)> = (0..n).map(|s| (rank[s], 0, false, s)).collect();
+    keys.extend((0..nc).map(|j| (after[j], 1 + j, true, j)));
+    keys.sort_unstable();
+    let (mut pos_x, mut pos_c) = (vec![0; n], vec![0; nc]);
+    for (p_, &(_, _, is_c, i)) in keys.iter().enumerate() {
+        if is_c { pos_c[i] = p_ } else { pos_x[i] = p_ }
+    }
+    let total = n + nc;
+    let mut rows: Vec<(usize, usize)> = (0..total).map(|r| (r, r)).collect();
+    let mut link = |a: usize, b: usize| {
+        rows[a] = (rows[a].0.min(b), rows[a].1.max(b));
+        rows[b] = (rows[b].0.min(a), rows[b].1.max(a));
+    };
+    p.residuals(st, &mut |idx, _, _, _| {
+        for &a in idx {
+            for &b in idx {
+                link(pos_x[a], pos_x[b]);
+            }
+        }
+    });
+    for (j, idx) in &links {
+        for &a in idx {
+            link(pos_c[*j], pos_x[a]);
+        }
+    }
+    Layout { pos_x, pos_c, rows }
+}
+
+/// The merit `f + ρ Σ_j s|g_j|` and the largest `|g_j|`.
+fn merit<P: Constrained>(p: &P, st: &P::State, s: f64, rho: f64) -> (f64, f64, f64) {
+    let cost = p.cost(st);
+    let g = p.constraint_values(st);
+    let l1: f64 = g.iter().map(|v| v.norm()).sum();
+    let gmax = g.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    (0.5 * cost + rho * s * l1, cost, gmax)
+}
+
+/// Gauss–Newton SQP from `st` (see the [module docs](self)).
+pub(crate) fn constrained_least_squares<P: Constrained>(
+    p: &P,
+    mut st: P::State,
+    settings: &ConstrainedSettings,
+) -> Result<(P::State, ConstrainedReport)> {
+    let (n, nc) = (p.unknowns(), p.constraints());
+    let lay = layout(p, &st);
+    let total = n + nc;
+    let template: BlockBand = BlockBand::new(&lay.rows);
+    let (mut scale, mut reg) = (0.0f64, 0.0f64);
+    let mut rho = 0.0f64;
+    let mut report = ConstrainedReport { iterations: 0, converged: false, cost: p.cost(&st), constraint_max: f64::INFINITY };
+    while report.iterations < settings.max_iterations {
+        report.iterations += 1;
+        // assemble H and g, the unscaled constraint blocks, then scale
+        let mut a = template.clone();
+        let mut b = vec![Vec3::ZERO; total];
+        p.residuals(&st, &mut |idx, blocks, r, w| {
+            for (ia, ba) in idx.iter().zip(blocks) {
+                let pa = lay.pos_x[*ia];
+                b[pa] -= m3::mat_t_vec(ba, r) * w;
+                for (ib, bb) in idx.iter().zip(blocks) {
+                    a.add(pa, lay.pos_x[*ib], &m3::scale(&m3::mul_tn(ba, bb), w));
+                }
+            }
+        });
+        if scale == 0.0 {
+            let tr: f64 = (0..n).map(|s| {
+                let d = a.diag_block(lay.pos_x[s]);
+                d[0][0] + d[1][1] + d[2][2]
+            }).sum::<f64>() / (3 * n) as f64;
+            let tr = if tr > 0.0 && tr.is_finite() { tr } else { 1.0 };
+            (scale, reg) = (tr.sqrt(), 1e-12 * tr);
+        }
+        let mut gmax = 0.0f64;
+        let mut l1 = 0.0;
+        p.constraint_rows(&st, &mut |j, idx, blocks, g| {
+            let pc = lay.pos_c[j];
+            b[pc] = -(g * scale);
+            gmax = gmax.max(g.norm());
+            l1 += g.norm() * scale;
+            for (ia, ba) in idx.iter().zip(blocks) {
+                let sb = m3::scale(ba, scale);
+                a.add(pc, lay.pos_x[*ia], &sb);
+                a.add(lay.pos_x[*ia], pc, &m3::transpose(&sb));
+            }
+        });
+        let exact = a.clone();
+        for s in 0..n {
+            a.add(lay.pos_x[s], lay.pos_x[s], &m3::diag(reg));
+        }
+        for j in 0..nc {
+            a.add(lay.pos_c[j], lay.pos_c[j], &m3::diag(-reg));
+        }
+        a.factor("minimum-energy curve (KKT system)")?;
+        let mut x = b.clone();
+        a.solve(&mut x);
+        // iterative refinement against the exact matrix, while it helps
+        let norm = |v: &[Vec3]| v.iter().map(|v| v.norm_squared()).sum::<f64>().sqrt();
+        let mut res: Vec<Vec3> = exact.mul_vec(&x).iter().zip(&b).map(|(ax, b)| *b - *ax).collect();
+        let mut rn = norm(&res);
+        for _ in 0..3 {
+            if !(rn > 1e-15 * norm(&b)) {
+                break;
+            }
+            let mut dx = res.clone();
+            a.solve(&mut dx);
+            let xn: Vec<Vec3> = x.iter().zip(&dx).map(|(x, d)| *x + *d).collect();
+            let rnew: Vec<Vec3> = exact.mul_vec(&xn).iter().zip(&b).map(|(ax, b)| *b - *ax).collect();
+            let rnn = norm(&rnew);
+            if !(rnn < rn) {
+                break;
+            }
+            (x, res, rn) = (xn, rnew, rnn);
+        }
+        let mut delta: Vec<Vec3> = (0..n).map(|s| x[lay.pos_x[s]]).collect();
+        if !delta.iter().all(|d| d.is_finite()) {
+            break;
+        }
+        clip(&mut delta);
+        let numax = (0..nc).map(|j| x[lay.pos_c[j]].norm()).fold(0.0, f64::max);
+        rho = rho.max(2.0 * numax);
+        // the merit's directional derivative: ∇f·δ − ρ Σ s|g_j| (∇f = −b on the unknowns)
+        let slope: f64 = -(0..n).map(|s| b[lay.pos_x[s]].dot(delta[s])).sum::<f64>() - rho * l1;
+        let phi0 = 0.5 * report.cost + rho * l1;
+        report.constraint_max = gmax;
+        let step_max = delta.iter().map(|d| d.norm()).fold(0.0, f64::max);
+        let mut alpha = 1.0;
+        let mut accepted = None;
+        for _ in 0..30 {
+            let scaled: Vec<Vec3> = delta.iter().map(|d| *d * alpha).collect();
+            let next = p.retract(&st, &scaled)?;
+            let (phi, cost, gm) = merit(p, &next, scale, rho);
+            if phi.is_finite() && phi <= phi0 + 1e-4 * alpha * slope.min(0.0) {
+                accepted = Some((next, cost, gm));
+                break;
+            }
+            alpha *= 0.5;
+        }
+        match accepted {
+            Some((next, cost, gm)) => {
+                let change = (report.cost - cost).abs();
+                st = next;
+                report.cost = cost;
+                report.constraint_max = gm;
+                if gm <= settings.constraint_tol && (change <= settings.rel_tol * cost || step_max * alpha < 1e-14) {
+                    report.converged = true;
+                    break;
+                }
+            }
+            None => {
+                // no step lowers the merit: a minimum up to round-off, if feasible
+                report.converged = gmax <= settings.constraint_tol;
+                break;
+            }
+        }
+    }
+    Ok((st, report))
+}
