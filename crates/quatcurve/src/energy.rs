@@ -81,6 +81,21 @@ impl Energy {
         }
     }
 
+    /// The torque's gyroscopic curvature: the symmetric `S` with `rᵀ d²(Ω × IΩ) = dΩᵀ S dΩ`,
+    /// `S = I[r]× − [r]×I` at the residual `r` (`None` for the acceleration, linear in `Ω̇`). The
+    /// Hessian of `½ w|r|²` is then `w (BᵀB + (∂Ω/∂δ)ᵀ S ∂Ω/∂δ + …)`, the dots the curve's own
+    /// second derivatives, which Gauss–Newton leaves out.
+    pub(crate) fn gyroscopic_curvature(&self, r: Vec3) -> Option<Mat3> {
+        match self {
+            Energy::Torque(i) if !is_isotropic(i) => {
+                let im = i.matrix();
+                let rx = m3::skew(r);
+                Some(m3::sub(&m3::mul(&im, &rx), &m3::mul(&rx, &im)))
+            }
+            _ => None,
+        }
+    }
+
     /// `∂r/∂δ_a` for each active control of `jac` (computed to order 2 at the kinematics `k`)
     /// into `out[..jac.blocks.len()]`.
     pub(crate) fn residual_blocks(&self, k: &Kinematics, jac: &Jacobian, out: &mut [Mat3]) {
@@ -108,14 +123,15 @@ fn is_isotropic(i: &Inertia) -> bool {
     m[0][1] == 0.0 && m[0][2] == 0.0 && m[1][2] == 0.0 && m[0][0] == m[1][1] && m[1][1] == m[2][2]
 }
 
-/// Calls `f(first, blocks, r, W_q)` for every node `(t_q, W_q)` of `nodes` (inside `curve`'s
+/// Calls `f(first, blocks, r, W_q, jac)` for every node `(t_q, W_q)` of `nodes` (inside `curve`'s
 /// domain): the residual `r = r(t_q)` and its blocks `∂r/∂δ_a` for the controls `first, first + 1,
-/// …` (perturbations `c_i ← c_i Exp(δ_i)` of the curve's own controls: its stored form).
+/// …` (perturbations `c_i ← c_i Exp(δ_i)` of the curve's own controls: its stored form), with
+/// the curve's Jacobian there (orders 0..=2).
 pub(crate) fn for_each_residual<B: CumulativeBasis>(
     curve: &CumulativeCurve<B>,
     energy: &Energy,
     nodes: &[(f64, f64)],
-    mut f: impl FnMut(usize, &[Mat3], Vec3, f64),
+    mut f: impl FnMut(usize, &[Mat3], Vec3, f64, &Jacobian),
 ) {
     let mut jac = Jacobian::default();
     let mut blocks = Vec::new();
@@ -125,7 +141,7 @@ pub(crate) fn for_each_residual<B: CumulativeBasis>(
         let k = curve.kinematics_in_domain(t, 2, &mut hint_k);
         blocks.resize(jac.blocks.len(), m3::ZERO);
         energy.residual_blocks(&k, &jac, &mut blocks);
-        f(jac.first, &blocks, energy.residual(&k), w);
+        f(jac.first, &blocks, energy.residual(&k), w, &jac);
     }
 }
 

@@ -327,7 +327,7 @@ impl LeastSquares for Fit<'_, '_> {
         }
         if pb.lambda > 0.0 {
             // residual r + B δ: the model e − A δ with A = −B
-            for_each_residual(curve, &pb.energy, &pb.nodes, |first, b, r, w| {
+            for_each_residual(curve, &pb.energy, &pb.nodes, |first, b, r, w, _| {
                 for (ai, bi) in b.iter().enumerate() {
                     a[ai] = m3::scale(bi, -1.0);
                 }

@@ -314,12 +314,19 @@ impl Constrained for Problem<'_> {
         energy_sum(&st.1, &self.energy, &self.nodes)
     }
 
-    fn residuals(&self, st: &Self::State, f: &mut dyn FnMut(&[usize], &[Mat3], Vec3, f64)) {
-        let mut idx = Vec::new();
-        for_each_residual(&st.1, &self.energy, &self.nodes, |first, blocks, r, w| {
+    fn residuals(&self, st: &Self::State, f: &mut dyn FnMut(&[usize], &[Mat3], Vec3, f64, Option<(&[Mat3], &Mat3)>)) {
+        let (mut idx, mut rate_blocks) = (Vec::new(), Vec::new());
+        for_each_residual(&st.1, &self.energy, &self.nodes, |first, blocks, r, w, jac| {
             idx.clear();
             idx.extend((first..first + blocks.len()).map(|i| self.unknown_of(i)));
-            f(&idx, blocks, r, w);
+            match self.energy.gyroscopic_curvature(r) {
+                Some(s) => {
+                    rate_blocks.clear();
+                    rate_blocks.extend(jac.blocks.iter().map(|b| b[1]));
+                    f(&idx, blocks, r, w, Some((&rate_blocks, &s)));
+                }
+                None => f(&idx, blocks, r, w, None),
+            }
         });
     }
 

@@ -48,9 +48,10 @@ pub(crate) trait Constrained {
     fn rank(&self) -> Vec<usize>;
     /// `f·2 = Σ w |r|²`.
     fn cost(&self, st: &Self::State) -> f64;
-    /// Calls `f(unknowns, blocks ∂r/∂δ, r, w)` for every residual block at `st` (an unknown
-    /// may appear twice in one block's list: the blocks add).
-    fn residuals(&self, st: &Self::State, f: &mut dyn FnMut(&[usize], &[Mat3], Vec3, f64));
+    /// Calls `f(unknowns, blocks ∂r/∂δ, r, w, curvature)` for every residual block at `st` (an
+    /// unknown may appear twice in one block's list: the blocks add); `curvature = (G, S)` adds
+    /// `w GᵀSG` to the Hessian (a known part of `Σ r ∇²r`, [`Energy::gyroscopic_curvature`](crate::energy::Energy)).
+    fn residuals(&self, st: &Self::State, f: &mut dyn FnMut(&[usize], &[Mat3], Vec3, f64, Option<(&[Mat3], &Mat3)>));
     /// Calls `f(j, unknowns, blocks ∂g_j/∂δ, g_j)` for every constraint at `st`.
     fn constraint_rows(&self, st: &Self::State, f: &mut dyn FnMut(usize, &[usize], &[Mat3], Vec3));
     /// The constraints' values at `st` (in order).
@@ -112,7 +113,7 @@ fn layout<P: Constrained>(p: &P, st: &P::State) -> Layout {
         rows[a] = (rows[a].0.min(b), rows[a].1.max(b));
         rows[b] = (rows[b].0.min(a), rows[b].1.max(a));
     };
-    p.residuals(st, &mut |idx, _, _, _| {
+    p.residuals(st, &mut |idx, _, _, _, _| {
         for &a in idx {
             for &b in idx {
                 link(pos_x[a], pos_x[b]);
@@ -149,17 +150,27 @@ pub(crate) fn constrained_least_squares<P: Constrained>(
     let (mut scale, mut reg) = (0.0f64, 0.0f64);
     let mut rho = 0.0f64;
     let mut report = ConstrainedReport { iterations: 0, converged: false, cost: p.cost(&st), constraint_max: f64::INFINITY };
+    // with the problem's known curvature terms, until a step with them fails (then Gauss–Newton)
+    let mut second_order = true;
     while report.iterations < settings.max_iterations {
         report.iterations += 1;
         // assemble H and g, the unscaled constraint blocks, then scale
         let mut a = template.clone();
         let mut b = vec![Vec3::ZERO; total];
-        p.residuals(&st, &mut |idx, blocks, r, w| {
+        p.residuals(&st, &mut |idx, blocks, r, w, curvature| {
             for (ia, ba) in idx.iter().zip(blocks) {
                 let pa = lay.pos_x[*ia];
                 b[pa] -= m3::mat_t_vec(ba, r) * w;
                 for (ib, bb) in idx.iter().zip(blocks) {
                     a.add(pa, lay.pos_x[*ib], &m3::scale(&m3::mul_tn(ba, bb), w));
+                }
+            }
+            if let (true, Some((g, s))) = (second_order, curvature) {
+                for (ia, ga) in idx.iter().zip(g) {
+                    let sg = m3::mul_tn(ga, s);
+                    for (ib, gb) in idx.iter().zip(g) {
+                        a.add(lay.pos_x[*ia], lay.pos_x[*ib], &m3::scale(&m3::mul(&sg, gb), w));
+                    }
                 }
             }
         });
@@ -191,7 +202,13 @@ pub(crate) fn constrained_least_squares<P: Constrained>(
         for j in 0..nc {
             a.add(lay.pos_c[j], lay.pos_c[j], &m3::diag(-reg));
         }
-        a.factor("minimum-energy curve (KKT system)")?;
+        if let Err(e) = a.factor("minimum-energy curve (KKT system)") {
+            if second_order {
+                (second_order, report.iterations) = (false, report.iterations - 1);
+                continue;
+            }
+            return Err(e);
+        }
         let mut x = b.clone();
         a.solve(&mut x);
         // iterative refinement against the exact matrix, while it helps
@@ -222,15 +239,35 @@ pub(crate) fn constrained_least_squares<P: Constrained>(
         // the merit's directional derivative: ∇f·δ − ρ Σ s|g_j| (∇f = −b on the unknowns)
         let slope: f64 = -(0..n).map(|s| b[lay.pos_x[s]].dot(delta[s])).sum::<f64>() - rho * l1;
         let phi0 = 0.5 * report.cost + rho * l1;
+        if second_order && !(slope < 0.0) && gmax <= settings.constraint_tol {
+            // (not a descent direction with the curvature terms: retry without them)
+            (second_order, report.iterations) = (false, report.iterations - 1);
+            continue;
+        }
         report.constraint_max = gmax;
         let step_max = delta.iter().map(|d| d.norm()).fold(0.0, f64::max);
+        let try_step = |alpha: f64| -> Result<(P::State, (f64, f64, f64))> {
+            let scaled: Vec<Vec3> = delta.iter().map(|d| *d * alpha).collect();
+            let next = p.retract(&st, &scaled)?;
+            let m = merit(p, &next, scale, rho);
+            Ok((next, m))
+        };
         let mut alpha = 1.0;
         let mut accepted = None;
         for _ in 0..30 {
-            let scaled: Vec<Vec3> = delta.iter().map(|d| *d * alpha).collect();
-            let next = p.retract(&st, &scaled)?;
-            let (phi, cost, gm) = merit(p, &next, scale, rho);
+            let (mut next, (mut phi, mut cost, mut gm)) = try_step(alpha)?;
             if phi.is_finite() && phi <= phi0 + 1e-4 * alpha * slope.min(0.0) {
+                // A full step that gains less than half of what the slope promises overshoots
+                // (the Gauss–Newton model misses the residuals' curvature): the minimiser of
+                // the quadratic through φ(0), φ'(0), φ(1) is tried too, and the lower kept.
+                if alpha == 1.0 && slope < 0.0 && phi0 - phi < -0.5 * slope {
+                    let curv = phi - phi0 - slope;
+                    let a = (-slope / (2.0 * curv)).clamp(0.1, 0.9);
+                    let (n2, (p2, c2, g2)) = try_step(a)?;
+                    if p2.is_finite() && p2 < phi {
+                        (next, phi, cost, gm, alpha) = (n2, p2, c2, g2, a);
+                    }
+                }
                 accepted = Some((next, cost, gm));
                 break;
             }
@@ -246,6 +283,9 @@ pub(crate) fn constrained_least_squares<P: Constrained>(
                     report.converged = true;
                     break;
                 }
+            }
+            None if second_order => {
+                (second_order, report.iterations) = (false, report.iterations - 1);
             }
             None => {
                 // no step lowers the merit: a minimum up to round-off, if feasible
