@@ -12,7 +12,7 @@ from . import _native
 from ._convert import as_count, as_keyframes, as_points, as_quats, as_times, as_vec3
 from ._curve import Curve, _form_not_frame, _options
 
-__all__ = ["BSpline", "PiecewiseSlerp", "FitReport"]
+__all__ = ["BSpline", "PiecewiseSlerp", "FitReport", "MinimumEnergyReport"]
 
 ArrayLike = Any
 
@@ -27,6 +27,19 @@ class FitReport(NamedTuple):
     cost: float
     rms_orientation: float
     rms_angular_velocity: float
+
+
+class MinimumEnergyReport(NamedTuple):
+    """What :meth:`BSpline.minimum_energy` did: the ``energy`` reached (the Gauss–Legendre sum
+    minimised: rad²/s³, or (N·m)²·s for the torque), the ``start_energy`` (interpolation's curve),
+    SQP ``iterations``, the largest ``keyframe_error`` (rad) and clamped-end ``rate_error``
+    (rad/s)."""
+
+    energy: float
+    start_energy: float
+    iterations: int
+    keyframe_error: float
+    rate_error: float
 
 
 def _end(cond: Any, name: str) -> Tuple[str, list]:
@@ -179,9 +192,11 @@ class BSpline(Curve):
         """Least-squares B-spline through noisy orientation samples (and optional body angular
         velocity samples ``angular_velocities`` (n, 3), rad/s, e.g. a gyroscope, at the same times).
 
-        Minimises ``Σ w_s |Log(q(t_s)⁻¹ y_s)|² + gyro_weight² Σ |Ω(t_s) − ω_s|² + smoothing Σ_i
-        |φ_{i+1} − φ_i|²`` (``φ_i`` the control increments) by Levenberg–Marquardt with the analytic
-        Jacobians and banded normal equations. Give ``knots`` (``num_control + order`` values) or
+        Minimises ``Σ w_s |Log(q(t_s)⁻¹ y_s)|² + gyro_weight² Σ |Ω(t_s) − ω_s|² + smoothing ∫|Ω̇|² dt``
+        (the integral over the whole domain, Gauss–Legendre per knot span; ``smoothing`` in s³ with
+        dimensionless weights, as scipy's ``make_smoothing_spline``'s ``lam``; across a gap the curve
+        is the minimum-energy bridge) by Levenberg–Marquardt with the analytic Jacobians and banded
+        normal equations. Give ``knots`` (``num_control + order`` values) or
         ``num_control`` (clamped uniform knots over the sample times). Returns ``(curve, report)``.
 
         ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
@@ -209,6 +224,72 @@ class BSpline(Curve):
         )
         curve = _wrap_bspline(native, ctrl, k, o, {"form": opts["form"], "extrapolate": opts["extrapolate"]})
         return curve, FitReport(*stats)
+
+
+    @classmethod
+    @_form_not_frame
+    def minimum_energy(
+        cls,
+        times: ArrayLike,
+        rotations: Union[Rotation, ArrayLike],
+        energy: str = "acceleration",
+        inertia: Optional[ArrayLike] = None,
+        start: Any = "natural",
+        end: Any = "natural",
+        order: int = 4,
+        knots_per_interval: int = 4,
+        *,
+        form: str = "local",
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+        max_iterations: int = 100,
+        tolerance: float = 1e-12,
+        return_info: bool = False,
+    ) -> Any:
+        """The B-spline of ``order`` (3..6) through every keyframe (error ≤ ``tolerance`` rad)
+        of least energy: ``energy="acceleration"``, ``∫|Ω̇|² dt``, or ``"torque"``, ``∫|τ|² dt``
+        with ``τ = I Ω̇ + Ω × I Ω`` for ``inertia`` (3×3 symmetric positive definite, or 3
+        principal moments; kg·m²) — the paper's open problem.
+
+        The space: ``knots_per_interval`` equal knot spans between consecutive keyframes. Ends as
+        :meth:`interpolate`'s, but ``"natural"`` imposes nothing (the natural boundary conditions
+        come out of the minimisation), a rate ω (or ``("clamped", ω)``) the body angular velocity
+        (rad/s), ``"periodic"`` a closed curve. About one axis the acceleration optimum is the
+        natural cubic spline of the angles; with an isotropic inertia the torque optimum is the
+        acceleration optimum. Solved by equality-constrained Gauss–Newton (SQP) on banded KKT
+        systems, O(n) per iteration, from :meth:`interpolate`'s curve; raises ``ValueError`` ("did
+        not converge") when it does not reach the tolerance. ``return_info=True`` returns
+        ``(curve, MinimumEnergyReport)``.
+
+        >>> import numpy as np, quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0.5, 0, 2], [0, 0, 2.5]])
+        >>> c, rep = qc.BSpline.minimum_energy([0, 1, 2.5, 3], keys, return_info=True)
+        >>> float(np.abs((c([0, 1, 2.5, 3]) * keys.inv()).magnitude()).max()) < 1e-10
+        True
+        >>> rep.energy <= qc.dynamics.acceleration_energy(qc.BSpline.interpolate([0, 1, 2.5, 3], keys))
+        True
+        """
+        from .dynamics import _inertia
+
+        ts, q = as_keyframes(times, rotations, scalar_first)
+        if energy not in ("acceleration", "torque"):
+            raise ValueError(f"energy must be 'acceleration' or 'torque', got {energy!r}")
+        if energy == "torque" and inertia is None:
+            raise ValueError("inertia is required for energy='torque'")
+        if energy == "acceleration" and inertia is not None:
+            raise ValueError("inertia is only used with energy='torque'")
+        i = _inertia(inertia) if energy == "torque" else None
+        o = as_count(order, "order")
+        sk, sw = _end(start, "start")
+        ek, ew = _end(end, "end")
+        opts = _options(form, extrapolate, False)
+        native, ctrl, knots, stats = _native.bspline_minimum_energy(
+            ts, q, o, sk, sw, ek, ew, as_count(knots_per_interval, "knots_per_interval"), i,
+            as_count(max_iterations, "max_iterations"), float(tolerance), form=opts["form"], extrapolate=opts["extrapolate"],
+        )
+        out = _wrap_bspline(native, ctrl, knots, o, {"form": opts["form"], "extrapolate": opts["extrapolate"]})
+        return (out, MinimumEnergyReport(*stats)) if return_info else out
 
 
 class PiecewiseSlerp(BSpline):

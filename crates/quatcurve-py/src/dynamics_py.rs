@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use crate::{err, NativeCurve};
 use quatcurve::dynamics::{self, Inertia, QuadratureOptions};
 
-fn inertia(m: Option<PyReadonlyArray2<'_, f64>>) -> PyResult<Inertia> {
+pub(crate) fn inertia(m: Option<PyReadonlyArray2<'_, f64>>) -> PyResult<Inertia> {
     let Some(m) = m else { return Ok(Inertia::default()) };
     let a = m.as_array();
     if a.shape() != [3, 3] {

@@ -22,6 +22,7 @@
 mod baselines_py;
 mod callable_py;
 mod dynamics_py;
+mod energy_py;
 mod motion_py;
 
 use std::borrow::Cow;
@@ -663,6 +664,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     baselines_py::register(m)?;
     callable_py::register(m)?;
     dynamics_py::register(m)?;
+    energy_py::register(m)?;
     motion_py::register(m)?;
     m.add("DETACH_MIN", DETACH_MIN)?;
     Ok(())

@@ -2,9 +2,9 @@
 //! energy never above interpolation's, convergence as the knots refine, isotropic torque = the
 //! acceleration optimum, anisotropic torque strictly lower, ends, forms, and the errors.
 
-use quatcurve::dynamics::{acceleration_energy, torque_energy, Inertia, QuadratureOptions};
+use quatcurve::dynamics::{acceleration_energy, peak_torque, torque_energy, Inertia, QuadratureOptions};
 use quatcurve::energy::Energy;
-use quatcurve::{BSpline, Curve, CurveOptions, EndCondition, Error, Form, MinimumEnergyOptions, Quat, Vec3};
+use quatcurve::{BSpline, Bezier, Curve, CurveOptions, EndCondition, Error, Form, MinimumEnergyOptions, Quat, Vec3};
 
 struct Rng(u64);
 impl Rng {
@@ -245,4 +245,22 @@ fn errors_name_the_argument() {
     assert!(matches!(me(&ts, &qs, per, per, &MinimumEnergyOptions { order: 5, ..d }), Err(Error::InvalidValue { arg: "order", .. })));
     let w = EndCondition::Clamped(Vec3::new(f64::NAN, 0.0, 0.0));
     assert!(matches!(me(&ts, &qs, w, NAT, &d), Err(Error::NonFinite { arg: "start", .. })));
+}
+
+#[test]
+fn a_slew_between_two_attitudes_with_end_rates_takes_less_torque_than_the_hermite_segment() {
+    // the spacecraft case: rest-to-spin slew over 10 s, clamped body rates at both ends
+    let (qa, qb) = (Quat::IDENTITY, Quat::from_rotation_vector(Vec3::new(0.4, -1.1, 2.0)));
+    let (wa, wb) = (Vec3::ZERO, Vec3::new(0.1, 0.0, 0.3));
+    let ts = [0.0, 10.0];
+    let inertia = Inertia::diagonal(1200.0, 900.0, 400.0).unwrap();
+    let o = MinimumEnergyOptions { energy: Energy::Torque(inertia), knots_per_interval: 16, ..Default::default() };
+    let (c, rep) = BSpline::minimum_energy(&ts, &[qa, qb], EndCondition::Clamped(wa), EndCondition::Clamped(wb), &o).unwrap();
+    assert!(rep.max_keyframe_error <= 1e-10 && rep.max_rate_error <= 1e-9, "{rep:?}");
+    let h = Bezier::hermite(qa, qb, wa, wb, (0.0, 10.0), 0, Default::default()).unwrap();
+    let q = QuadratureOptions::default();
+    let (e_min, e_h) = (torque_energy(&c, &inertia, &q).unwrap().value, torque_energy(&h, &inertia, &q).unwrap().value);
+    let (p_min, p_h) = (peak_torque(&c, &inertia).unwrap().value, peak_torque(&h, &inertia).unwrap().value);
+    eprintln!("slew: ∫|τ|² {e_min:.4e} vs Hermite {e_h:.4e} ({:.3}); peak |τ| {p_min:.3} vs {p_h:.3} N·m", e_min / e_h);
+    assert!(e_min < e_h, "{e_min} vs {e_h}");
 }

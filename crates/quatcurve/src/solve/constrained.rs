@@ -255,7 +255,7 @@ pub(crate) fn constrained_least_squares<P: Constrained>(
         let mut alpha = 1.0;
         let mut accepted = None;
         for _ in 0..30 {
-            let (mut next, (mut phi, mut cost, mut gm)) = try_step(alpha)?;
+            let (mut next, (phi, mut cost, mut gm)) = try_step(alpha)?;
             if phi.is_finite() && phi <= phi0 + 1e-4 * alpha * slope.min(0.0) {
                 // A full step that gains less than half of what the slope promises overshoots
                 // (the Gauss–Newton model misses the residuals' curvature): the minimiser of
@@ -265,7 +265,7 @@ pub(crate) fn constrained_least_squares<P: Constrained>(
                     let a = (-slope / (2.0 * curv)).clamp(0.1, 0.9);
                     let (n2, (p2, c2, g2)) = try_step(a)?;
                     if p2.is_finite() && p2 < phi {
-                        (next, phi, cost, gm, alpha) = (n2, p2, c2, g2, a);
+                        (next, cost, gm, alpha) = (n2, c2, g2, a);
                     }
                 }
                 accepted = Some((next, cost, gm));
