@@ -97,13 +97,18 @@ impl CumulativeCurve<KnotBasis> {
     ///
     /// ```
     /// use quatcurve::{BSpline, Curve, EndCondition, MinimumEnergyOptions, Quat, Vec3};
+    /// use quatcurve::dynamics::{acceleration_energy, QuadratureOptions};
     /// let times = [0.0, 1.0, 2.5, 3.0];
     /// let keys: Vec<Quat> = (0..4).map(|i| Quat::from_rotation_vector(
     ///     Vec3::new(0.5 * i as f64, (i as f64).sin(), 0.2))).collect();
-    /// let (c, rep) = BSpline::minimum_energy(&times, &keys, EndCondition::Natural, EndCondition::Natural,
-    ///     &MinimumEnergyOptions::default()).unwrap();
-    /// assert!(rep.max_keyframe_error <= 1e-10 && rep.energy <= rep.start_energy);
+    /// let nat = EndCondition::Natural;
+    /// let (c, rep) = BSpline::minimum_energy(&times, &keys, nat, nat, &MinimumEnergyOptions::default()).unwrap();
+    /// assert!(rep.max_keyframe_error <= 1e-10);
     /// assert!(c.eval(2.5).unwrap().dot(keys[2]).abs() > 1.0 - 1e-15);
+    /// // no more energy than interpolation's curve through the same keyframes
+    /// let i = BSpline::interpolate(&times, &keys, 4, nat, nat, Default::default()).unwrap();
+    /// let q = QuadratureOptions::default();
+    /// assert!(acceleration_energy(&c, &q).unwrap().value <= acceleration_energy(&i, &q).unwrap().value);
     /// ```
     pub fn minimum_energy(
         times: &[f64],
