@@ -31,11 +31,13 @@
 //! system, factored in O(n) per iteration. It starts from
 //! [`BSpline::interpolate`](crate::BSpline::interpolate)'s curve through the same keyframes with
 //! the same ends (its own controls when the spaces coincide, `K = 1` and even `k`; otherwise that
-//! curve sampled at the Greville abscissae of the finer knots).
+//! curve sampled at the Greville abscissae of the finer knots); where interpolation does not
+//! converge, from the piecewise slerp through the keyframes sampled the same way.
 
 use crate::basis::{CumulativeBasis, KnotBasis};
 use crate::bspline::BSpline;
-use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extrapolate};
+use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extrapolate, Form};
+use crate::solve::state::increment_of;
 use crate::energy::{energy_sum, for_each_residual, span_nodes, Energy};
 use crate::error::{check_times, Error, Result};
 use crate::interpolate::{EndCondition, InterpolateOptions};
@@ -140,12 +142,20 @@ impl CumulativeCurve<KnotBasis> {
         let keys = normalize_rotations("rotations", rotations, false)?;
         // the start: interpolation through the same keyframes with the same ends (which also
         // checks the end conditions and a periodic curve's keyframes and order)
+        // (the start need not hit the keyframes exactly: 1e-9 rad; where interpolation fails, the
+        // piecewise slerp through the keyframes is the start)
+        check_ends(start, end)?;
         let form_only = CurveOptions { extrapolate: Extrapolate::Error, keep_signs: false, ..opts.curve };
-        let io = InterpolateOptions { curve: form_only, ..Default::default() };
-        let (interp, _) = BSpline::interpolate_with(times, &keys, k, start, end, &io)?;
-        let pb = Problem::new(times, keys, k, opts, start, end, periodic)?;
+        let io = InterpolateOptions { curve: form_only, tolerance: 1e-9, ..Default::default() };
+        let interp = match BSpline::interpolate_with(times, &keys, k, start, end, &io) {
+            Ok((c, _)) => c,
+            Err(Error::NoConvergence { .. }) => BSpline::piecewise_slerp(times, &keys, form_only)?,
+            Err(e) => return Err(e),
+        };
+        let mut pb = Problem::new(times, keys, k, opts, start, end, periodic)?;
         let u0 = pb.start_controls(&interp);
-        let st = pb.state(u0)?;
+        let same = interp.basis().knots() == pb.basis.knots();
+        let st = pb.state(u0, if same { Some(&interp) } else { None })?;
         let start_energy = pb.cost(&st);
         let settings = ConstrainedSettings { max_iterations: opts.max_iterations, constraint_tol: opts.tolerance, rel_tol: 1e-10 };
         let ((_, curve), rep) = constrained_least_squares(&pb, st, &settings)?;
@@ -164,6 +174,21 @@ impl CumulativeCurve<KnotBasis> {
     }
 }
 
+/// The end conditions' own checks (interpolation makes the same ones, but its failure to converge
+/// must not hide them): periodic at both ends or neither, finite clamped rates.
+fn check_ends(start: EndCondition, end: EndCondition) -> Result<()> {
+    for (c, arg) in [(start, "start"), (end, "end")] {
+        match c {
+            EndCondition::Periodic if start != end => {
+                return Err(Error::InvalidValue { arg, index: None, reason: "periodic must be given for both start and end" });
+            }
+            EndCondition::Clamped(w) if !w.is_finite() => return Err(Error::NonFinite { arg, index: 0 }),
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 /// The problem: the finer B-spline space, the energy's nodes, the keyframe and end-rate rows.
 struct Problem<'a> {
     basis: KnotBasis,
@@ -180,6 +205,8 @@ struct Problem<'a> {
     /// distinct controls (periodic: `mK`, the last `k − 1` repeat the first)
     nu: usize,
     periodic: bool,
+    /// periodic: control `i` is `wrap_sign^⌊i/nu⌋ u_{i mod nu}` (signs carried continuously)
+    wrap_sign: f64,
     curve: CurveOptions,
 }
 
@@ -229,8 +256,10 @@ impl<'a> Problem<'a> {
         }
         let n_keys = if periodic { m } else { m + 1 };
         let h = (times[m] - times[0]) / m as f64;
-        let curve = CurveOptions { extrapolate: Extrapolate::Error, keep_signs: false, ..opts.curve };
-        Ok(Problem { basis, energy: opts.energy, nodes, times, keys, n_keys, rates, h, nu, periodic, curve })
+        // keep_signs: the controls' signs are carried continuously from the start (so that
+        // increments past a quarter turn in S³ stay on their branch)
+        let curve = CurveOptions { extrapolate: Extrapolate::Error, keep_signs: true, ..opts.curve };
+        Ok(Problem { basis, energy: opts.energy, nodes, times, keys, n_keys, rates, h, nu, periodic, wrap_sign: 1.0, curve })
     }
 
     /// The unknown that control `i` is.
@@ -238,28 +267,58 @@ impl<'a> Problem<'a> {
         if self.periodic { i % self.nu } else { i }
     }
 
-    /// The curve of the unknown controls `u`.
-    fn state(&self, u: Vec<Quat>) -> Result<(Vec<Quat>, BSpline)> {
-        let controls: Vec<Quat> = (0..self.basis.num_controls()).map(|i| u[self.unknown_of(i)]).collect();
-        let c = CumulativeCurve::from_rotations(self.basis.clone(), &controls, self.curve)?;
-        Ok((u, c))
+    /// The curve of the unknown controls `u`, each increment (S³) on the branch nearest the one
+    /// of `near` (a curve on the same knots: the previous state, or interpolation's), so that
+    /// increments past half a turn stay on their branch.
+    fn state(&self, u: Vec<Quat>, near: Option<&BSpline>) -> Result<(Vec<Quat>, BSpline)> {
+        let sign = |i: usize| if self.periodic && (i / self.nu) % 2 == 1 { self.wrap_sign } else { 1.0 };
+        let controls: Vec<Quat> = (0..self.basis.num_controls()).map(|i| u[self.unknown_of(i)] * sign(i)).collect();
+        let hints = near.map(|c| c.increments());
+        let omegas: Vec<Vec3> = (1..controls.len())
+            .map(|i| {
+                let w = hints.as_ref().map_or(Vec3::ZERO, |h| h[i - 1]);
+                let (a, b) = (controls[i - 1], controls[i]);
+                let (axis, angle) = match self.curve.form {
+                    Form::Local => increment_of(a.conj() * b, w),
+                    Form::Global => increment_of(b * a.conj(), w),
+                };
+                axis * angle
+            })
+            .collect();
+        if let Some(i) = omegas.iter().position(|w| !w.is_finite()) {
+            return Err(Error::NonFinite { arg: "rotations", index: i });
+        }
+        Ok((u, CumulativeCurve::from_increments_unchecked(self.basis.clone(), &omegas, controls, self.curve)))
     }
 
-    /// The start's unknown controls from interpolation's curve: its own controls where the
-    /// spaces coincide, else the curve at the Greville abscissae of this basis.
-    fn start_controls(&self, interp: &BSpline) -> Vec<Quat> {
-        if interp.basis().knots() == self.basis.knots() {
-            return interp.control_rotations()[..self.nu].to_vec();
-        }
-        let (kn, k) = (self.basis.knots(), self.basis.order());
-        let (t0, t1) = self.basis.domain();
-        (0..self.nu)
-            .map(|i| {
+    /// The start's unknown controls from interpolation's curve (and the periodic wrap sign):
+    /// its own controls where the spaces coincide, else the curve at the Greville abscissae of
+    /// this basis.
+    fn start_controls(&mut self, interp: &BSpline) -> Vec<Quat> {
+        let same = interp.basis().knots() == self.basis.knots();
+        let u: Vec<Quat> = if same {
+            let c = interp.control_rotations();
+            if self.periodic {
+                self.wrap_sign = if c[self.nu].dot(c[0]) < 0.0 { -1.0 } else { 1.0 };
+            }
+            c[..self.nu].to_vec()
+        } else {
+            let (kn, k) = (self.basis.knots(), self.basis.order());
+            let (t0, t1) = self.basis.domain();
+            let mut u: Vec<Quat> = Vec::with_capacity(self.nu);
+            for i in 0..self.nu {
                 let g = kn[i + 1..i + k].iter().sum::<f64>() / (k - 1) as f64;
-                let g = if self.periodic { t0 + (g - t0).rem_euclid(t1 - t0) } else { g.clamp(t0, t1) };
-                interp.eval_in_domain(g.clamp(t0, t1), &mut 0)
-            })
-            .collect()
+                let g = if self.periodic { t0 + (g - t0).rem_euclid(t1 - t0) } else { g };
+                // (the curve's own quaternion: its sign is continuous along the curve, so the
+                // increments between samples stay on their branch)
+                u.push(interp.eval_in_domain(g.clamp(t0, t1), &mut 0));
+            }
+            if self.periodic {
+                self.wrap_sign = if u[0].dot(u[self.nu - 1]) < 0.0 { -1.0 } else { 1.0 };
+            }
+            u
+        };
+        u
     }
 
     /// The largest keyframe error (rad) and clamped-rate error (rad/s) of `c`.
@@ -352,6 +411,6 @@ impl Constrained for Problem<'_> {
 
     fn retract(&self, st: &Self::State, delta: &[Vec3]) -> Result<Self::State> {
         let u = st.0.iter().zip(delta).map(|(q, d)| *q * Quat::from_rotation_vector(*d)).collect();
-        self.state(u)
+        self.state(u, Some(&st.1))
     }
 }

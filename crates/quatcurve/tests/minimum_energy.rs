@@ -264,3 +264,44 @@ fn a_slew_between_two_attitudes_with_end_rates_takes_less_torque_than_the_hermit
     eprintln!("slew: ∫|τ|² {e_min:.4e} vs Hermite {e_h:.4e} ({:.3}); peak |τ| {p_min:.3} vs {p_h:.3} N·m", e_min / e_h);
     assert!(e_min < e_h, "{e_min} vs {e_h}");
 }
+
+#[test]
+fn hard_inputs_give_a_curve_through_the_keyframes_or_an_error_never_a_panic() {
+    // near-half-turn steps, very uneven spacing, every order and several K, open and periodic
+    let mut rng = Rng(2024);
+    let mut ok = 0;
+    for case in 0..24 {
+        let n = 3 + case % 5;
+        let mut t = 0.0;
+        let (mut ts, mut qs) = (Vec::new(), Vec::new());
+        let mut q = Quat::IDENTITY;
+        for j in 0..n {
+            ts.push(t);
+            qs.push(q);
+            t += if case % 3 == 0 && j % 2 == 0 { 1e-3 } else { rng.range(0.5, 50.0) };
+            let step = if case % 2 == 0 { 3.1 } else { 1.5 };
+            q = q * Quat::from_rotation_vector(rng.vec(1.0).normalized_or_zero() * step);
+        }
+        let periodic = case % 4 == 3;
+        if periodic {
+            let last = qs.len() - 1;
+            qs[last] = -qs[0];
+        }
+        let order = if periodic { [4, 6][case % 2] } else { 3 + case % 4 };
+        let ends = if periodic { (EndCondition::Periodic, EndCondition::Periodic) } else { (NAT, EndCondition::Clamped(Vec3::new(0.0, 0.0, 0.1))) };
+        let o = MinimumEnergyOptions { order, knots_per_interval: 1 + case % 3, max_iterations: 60, ..Default::default() };
+        match BSpline::minimum_energy(&ts, &qs, ends.0, ends.1, &o) {
+            Ok((c, rep)) => {
+                ok += 1;
+                assert!(rep.max_keyframe_error <= 1e-10 && rep.energy.is_finite(), "case {case}: {rep:?}");
+                for (t, q) in ts.iter().zip(&qs) {
+                    assert!(angle(c.eval(*t).unwrap(), *q) <= 1e-10, "case {case}");
+                }
+            }
+            Err(e) => {
+                assert!(matches!(e, Error::NoConvergence { .. }), "case {case}: {e}")
+            }
+        }
+    }
+    assert!(ok >= 12, "only {ok} of 24 converged");
+}
