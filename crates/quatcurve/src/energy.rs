@@ -167,9 +167,9 @@ pub(crate) fn span_nodes(breakpoints: &[f64], points: usize) -> Vec<(f64, f64)> 
     nodes
 }
 
-/// The energy as the solvers minimise it: `Σ_q W_q |r(t_q)|²` on the nodes of
-/// [`span_nodes`]`(curve.breakpoints(), points_per_span)` (see the [module docs](self)); units
-/// as [`Energy`]'s.
+/// The energy as the solvers minimise it: `Σ_q W_q |r(t_q)|²` on the nodes of the
+/// `points_per_span`-point Gauss–Legendre rule on every piece between `curve.breakpoints()` (see
+/// the [module docs](self)); units as [`Energy`]'s.
 ///
 /// ```
 /// use quatcurve::{BSpline, EndCondition, Quat, Vec3};

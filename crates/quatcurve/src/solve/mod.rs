@@ -26,18 +26,15 @@
 //! windows, and the last few rows polished locally.
 //!
 //! **Equality constraints with residuals** (minimum-energy curves: minimise `∫|Ω̇|²` at quadrature
-//! rows, residual blocks, subject to the keyframe rows, constraints) fit the same structure
-//! without a rewrite: the normal matrix `H = JᵀWJ + μD` of the residual blocks and the constraint
-//! rows `C` (a [`System`]'s rows, assembled as in the Newton path) form the KKT matrix
-//! `[[H, Cᵀ], [C, 0]]`, which stays banded when each constraint's multiplier (3 unknowns) is
-//! interleaved after the unknown it is the diagonal of ([`Row::diag`]); it is quasi-definite
-//! (`H` positive definite, `−C H⁻¹ Cᵀ` negative definite), so the band module's LU without
-//! pivoting factors it. The step is the same retraction `c_s Exp(δ_s)`, the merit the cost plus a
-//! penalty on the constraint rows, the repair the same windows. Concretely, a third entry point
-//! beside [`iterate::solve`] and [`iterate::least_squares`] takes a [`iterate::LeastSquares`]
-//! problem and a [`System`]: it builds [`iterate::NormalEquations`] as the fit does, adds the
-//! constraint rows' blocks ([`iterate::Rows::newton_row`]) and their transposes at the interleaved
-//! positions, and factors the result with [`band::BlockBand`]; neither existing path changes.
+//! rows, residual blocks, subject to the keyframe rows, constraints): the third entry point,
+//! [`constrained::constrained_least_squares`] over a [`constrained::Constrained`] problem, beside
+//! [`iterate::solve`] and [`iterate::least_squares`] (neither changed). Gauss–Newton SQP: the
+//! KKT matrix `[[H, Cᵀ], [C, 0]]` of the residual blocks' `H = Σ w BᵀB` and the constraint rows
+//! `C` is banded when each constraint's multiplier (3 unknowns) is placed right after the last of
+//! its unknowns; its constraint rows are scaled to `H`'s size and it is factored by the band
+//! module's LU without pivoting, regularised to a quasi-definite matrix (`+μI`, `−εI`, which
+//! factors in any symmetric order) and refined against the exact one. The step is the same
+//! retraction `c_s Exp(δ_s)`, clipped per control and backtracked on an exact-penalty merit.
 //!
 //! Parallel passes (two halves, bit-for-bit the same result) go through [`crate::threads`].
 //!
