@@ -125,7 +125,7 @@ fn is_isotropic(i: &Inertia) -> bool {
 
 /// Calls `f(first, blocks, r, W_q, jac)` for every node `(t_q, W_q)` of `nodes` (inside `curve`'s
 /// domain): the residual `r = r(t_q)` and its blocks `∂r/∂δ_a` for the controls `first, first + 1,
-/// …` (perturbations `c_i ← c_i Exp(δ_i)` of the curve's own controls: its stored form), with
+/// …` (perturbations `q_i ← q_i Exp(δ_i)` of the curve's control rotations, in its form), with
 /// the curve's Jacobian there (orders 0..=2).
 pub(crate) fn for_each_residual<B: CumulativeBasis>(
     curve: &CumulativeCurve<B>,
@@ -186,6 +186,36 @@ pub fn quadrature_energy<C: Curve + ?Sized>(curve: &C, energy: &Energy, points_p
         return Err(Error::OrderOutOfRange { arg: "points_per_span", got: points_per_span, min: 1, max: 64 });
     }
     Ok(energy_sum(curve, energy, &span_nodes(&curve.breakpoints(), points_per_span)))
+}
+
+/// The gradient of [`quadrature_energy`] with respect to the control rotations: for each control
+/// `q_i` the 3-vector `∂E/∂δ_i` under `q_i ← q_i Exp(δ_i)` (`δ_i` a physical rotation vector,
+/// body side, as [`crate::jacobian`]), `E = Σ_q W_q |r(t_q)|²`, so `2 Σ_q W_q (∂r/∂δ_i)ᵀ r(t_q)`
+/// — for users' own optimisers. Units: those of the energy per radian.
+///
+/// ```
+/// use quatcurve::{BSpline, Quat, Vec3};
+/// use quatcurve::energy::{energy_gradient, Energy};
+/// let q: Vec<Quat> = (0..6).map(|i| Quat::from_rotation_vector(Vec3::new(0.3 * i as f64, 0.1 * (i * i) as f64, 0.0))).collect();
+/// let knots = [0.0, 0.0, 0.0, 0.0, 1.0, 2.0, 3.0, 3.0, 3.0, 3.0];
+/// let c = BSpline::new(4, &knots, &q, Default::default()).unwrap();
+/// let g = energy_gradient(&c, &Energy::Acceleration, 4).unwrap();
+/// assert_eq!(g.len(), 6);
+/// ```
+pub fn energy_gradient<B: CumulativeBasis>(curve: &CumulativeCurve<B>, energy: &Energy, points_per_span: usize) -> Result<Vec<Vec3>> {
+    energy.check()?;
+    if !(1..=64).contains(&points_per_span) {
+        return Err(Error::OrderOutOfRange { arg: "points_per_span", got: points_per_span, min: 1, max: 64 });
+    }
+    let n = curve.basis().num_controls();
+    let nodes = span_nodes(&curve.breakpoints(), points_per_span);
+    let mut g = vec![Vec3::ZERO; n];
+    for_each_residual(curve, energy, &nodes, |first, blocks, r, w, _| {
+        for (a, b) in blocks.iter().enumerate() {
+            g[first + a] += m3::mat_t_vec(b, r) * (2.0 * w);
+        }
+    });
+    Ok(g)
 }
 
 #[cfg(test)]

@@ -83,3 +83,46 @@ fn too_few_points_are_not_exact_about_one_axis() {
     assert!((coarse - exact).abs() > 1e-6 * exact, "{coarse} vs {exact}");
     assert!(matches!(quadrature_energy(&c, &Energy::Acceleration, 0), Err(quatcurve::Error::OrderOutOfRange { .. })));
 }
+
+/// `energy_gradient` against central finite differences of `quadrature_energy` under
+/// `q_i ← q_i Exp(h e_j)`, both forms, acceleration and an anisotropic torque.
+#[test]
+fn energy_gradient_matches_finite_differences() {
+    use quatcurve::energy::energy_gradient;
+    use quatcurve::Form;
+    let inertia = Inertia::new([[3.0, 0.2, 0.0], [0.2, 1.5, -0.3], [0.0, -0.3, 0.8]]).unwrap();
+    let mut checked = 0;
+    for form in [Form::Local, Form::Global] {
+        let base = spline(4, None);
+        let qs = base.control_rotations();
+        let opts = CurveOptions { form, keep_signs: true, ..Default::default() };
+        let c = BSpline::new(4, base.basis().knots(), &qs, opts).unwrap();
+        for energy in [Energy::Acceleration, Energy::Torque(inertia)] {
+            let p = energy.points_per_span(4);
+            let g = energy_gradient(&c, &energy, p).unwrap();
+            assert_eq!(g.len(), qs.len());
+            for i in 0..qs.len() {
+                for col in 0..3 {
+                    let h = 1e-6;
+                    let e = |s: f64| {
+                        let mut d = Vec3::ZERO;
+                        match col {
+                            0 => d.x = h * s,
+                            1 => d.y = h * s,
+                            _ => d.z = h * s,
+                        }
+                        let mut qp = qs.clone();
+                        qp[i] = qp[i] * Quat::from_rotation_vector(d);
+                        let cp = BSpline::new(4, base.basis().knots(), &qp, opts).unwrap();
+                        quadrature_energy(&cp, &energy, p).unwrap()
+                    };
+                    let fd = (e(1.0) - e(-1.0)) / (2.0 * h);
+                    let an = [g[i].x, g[i].y, g[i].z][col];
+                    assert!((an - fd).abs() < 1e-5 * (1.0 + fd.abs()), "{form:?} {energy:?} control {i} col {col}: {an} vs {fd}");
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(checked, 2 * 2 * 9 * 3);
+}
