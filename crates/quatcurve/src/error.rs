@@ -28,6 +28,9 @@ pub enum Error {
     InvalidValue { arg: &'static str, index: Option<usize>, reason: &'static str },
     /// An iterative solver stopped before reaching its tolerance.
     NoConvergence { what: &'static str, iterations: usize, residual: f64 },
+    /// [`BSpline::fit`](crate::BSpline::fit) stopped before its tolerance (out of iterations);
+    /// the report of where it stopped (unless `FitOptions::allow_unconverged`).
+    FitNoConvergence(Box<crate::fit::FitReport>),
 }
 
 impl fmt::Display for Error {
@@ -54,6 +57,12 @@ impl fmt::Display for Error {
             Error::NoConvergence { what, iterations, residual } => {
                 write!(f, "{what} did not converge after {iterations} iterations (residual {residual:e})")
             }
+            Error::FitNoConvergence(ref r) => write!(
+                f,
+                "B-spline fit did not converge after {} iterations (cost {:e}, RMS orientation residual {:e} rad); \
+                 raise max_iterations or allow the unconverged result",
+                r.iterations, r.cost, r.rms_orientation
+            ),
         }
     }
 }

@@ -1,13 +1,16 @@
 //! Least-squares B-spline quaternion curves through noisy orientation (and gyro) samples.
 //!
-//! [`BSpline::fit`] minimises, over the control rotations `c_i` of an order-`k` B-spline,
+//! [`BSpline::fit`] minimises, over the control rotations `c_i` of an order-`k` B-spline (and
+//! optionally a constant gyro bias `b`),
 //!
 //! ```text
-//! E = Σ_s w_s |Log(q(t_s)⁻¹ y_s)|²  +  g² Σ_s |Ω(t_s) − ω_s|²  +  λ ∫ |Ω̇|² dt
+//! E = Σ_s C² ρ(w_s |Log(q(t_s)⁻¹ y_s)|² / C²)  +  g² Σ_j |Ω(u_j) + b − ω_j|²  +  λ ∫ |Ω̇|² dt
 //! ```
 //!
-//! (`Log` the physical rotation vector, radians; `Ω` the body angular velocity, rad/s; `ω_s` the
-//! optional gyro samples at the same times; `g` the gyro weight in seconds; `Ω̇` the body angular
+//! (`Log` the physical rotation vector, radians; `ρ` the robust [`Loss`] with scale `C`
+//! (radians), `ρ(z) = z` by default; `Ω` the body angular velocity, rad/s; `ω_j` the
+//! optional gyro samples at their times `u_j` (the sample times unless given); `b = 0` unless
+//! estimated; `g` the gyro weight in seconds; `Ω̇` the body angular
 //! acceleration, the integral over the whole domain). **Units of λ**: with the weights `w_s`
 //! dimensionless every term is in rad², so `λ` is in s³ — `λ = 1 s³` makes an energy of
 //! `1 rad²/s³` cost like one sample off by 1 rad (as scipy's `make_smoothing_spline`, whose
@@ -56,8 +59,23 @@ pub struct FitOptions<'a> {
     /// What the smoothing term integrates (default [`Energy::Acceleration`]); the torque needs the
     /// local form.
     pub energy: Energy,
-    /// Body angular-velocity samples `ω_s` (rad/s) at the sample times, e.g. from a gyroscope.
+    /// Body angular-velocity samples `ω_s` (rad/s), e.g. from a gyroscope: at the sample times,
+    /// or at [`FitOptions::gyro_times`].
     pub angular_velocities: Option<&'a [Vec3]>,
+    /// Times of the gyro samples when they are not the orientation samples' (an IMU at its own
+    /// rate; finite, non-decreasing, inside the knots' domain, one per angular velocity).
+    pub gyro_times: Option<&'a [f64]>,
+    /// Estimate a constant gyro bias `b` (rad/s): the gyro residuals become `ω_s − b − Ω(t_s)`;
+    /// `b` is reported in [`FitReport::gyro_bias`] (needs angular velocities).
+    pub estimate_gyro_bias: bool,
+    /// Robust loss on each orientation sample's residual (default [`Loss::Linear`]).
+    pub loss: Loss,
+    /// The loss's scale `C` (radians, > 0; default 1): residuals of norm below `C` count as
+    /// squares, larger ones less.
+    pub loss_scale: f64,
+    /// Return the curve (with `converged = false`) when the iteration stops before the
+    /// tolerance; by default that is [`Error::FitNoConvergence`] carrying the report.
+    pub allow_unconverged: bool,
     /// Gyro weight `g` (seconds; default 1): a rate error of `1/g` rad/s costs like 1 rad.
     pub gyro_weight: f64,
     /// Levenberg–Marquardt iterations at most (default 50).
@@ -76,6 +94,11 @@ impl Default for FitOptions<'_> {
             smoothing: 0.0,
             energy: Energy::Acceleration,
             angular_velocities: None,
+            gyro_times: None,
+            estimate_gyro_bias: false,
+            loss: Loss::Linear,
+            loss_scale: 1.0,
+            allow_unconverged: false,
             gyro_weight: 1.0,
             max_iterations: 50,
             tolerance: 1e-12,
@@ -95,15 +118,53 @@ pub struct FitReport {
     pub cost: f64,
     /// RMS orientation residual `sqrt(Σ w_s |Log(q(t_s)⁻¹ y_s)|² / Σ w_s)`, radians.
     pub rms_orientation: f64,
-    /// RMS angular-velocity residual `sqrt(mean |Ω(t_s) − ω_s|²)`, rad/s (0 without gyro samples).
+    /// RMS angular-velocity residual `sqrt(mean |Ω(t_s) + b − ω_s|²)`, rad/s (0 without gyro
+    /// samples).
     pub rms_angular_velocity: f64,
+    /// The estimated constant gyro bias `b` (rad/s, body frame; zero unless
+    /// [`FitOptions::estimate_gyro_bias`]).
+    pub gyro_bias: Vec3,
+}
+
+/// A robust loss `ρ` on a sample's squared residual, as `scipy.optimize.least_squares` defines
+/// it: the sample costs `C² ρ(w|r|²/C²)` (`r` its 3-vector orientation residual, `C` the
+/// [`FitOptions::loss_scale`]) in place of `w|r|²`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Loss {
+    /// `ρ(z) = z`: least squares.
+    #[default]
+    Linear,
+    /// `ρ(z) = z` for `z ≤ 1`, `2√z − 1` beyond.
+    Huber,
+    /// `ρ(z) = ln(1 + z)`.
+    Cauchy,
+}
+
+impl Loss {
+    /// `(ρ(z), ρ'(z))`.
+    pub fn rho(self, z: f64) -> (f64, f64) {
+        match self {
+            Loss::Linear => (z, 1.0),
+            Loss::Huber if z <= 1.0 => (z, 1.0),
+            Loss::Huber => {
+                let r = z.sqrt();
+                (2.0 * r - 1.0, 1.0 / r)
+            }
+            Loss::Cauchy => (z.ln_1p(), 1.0 / (1.0 + z)),
+        }
+    }
 }
 
 struct Problem<'a> {
     times: &'a [f64],
     ys: Vec<Quat>,
     w: Vec<f64>,
+    loss: Loss,
+    /// the loss scale squared, C²
+    c2: f64,
     gyro: Option<&'a [Vec3]>,
+    gyro_times: &'a [f64],
+    bias: bool,
     g2: f64,
     lambda: f64,
     energy: Energy,
@@ -195,8 +256,8 @@ impl CumulativeCurve<KnotBasis> {
         }
         let mut gyro = opts.angular_velocities;
         if let Some(g) = gyro {
-            if g.len() != times.len() {
-                return Err(Error::WrongCount { arg: "angular_velocities", got: g.len(), expected: times.len() });
+            if g.len() != opts.gyro_times.unwrap_or(times).len() {
+                return Err(Error::WrongCount { arg: "angular_velocities", got: g.len(), expected: opts.gyro_times.unwrap_or(times).len() });
             }
             if let Some(i) = g.iter().position(|v| !v.is_finite()) {
                 return Err(Error::NonFinite { arg: "angular_velocities", index: i });
@@ -211,12 +272,26 @@ impl CumulativeCurve<KnotBasis> {
             gyro = Some(&gyro_stored);
         }
         let nodes = smoothing_nodes(&basis, opts)?;
-        let pb = Problem { times, ys, w, gyro, g2: opts.gyro_weight * opts.gyro_weight, lambda: opts.smoothing, energy: opts.energy, nodes };
+        let gyro_times = check_gyro_and_loss(&basis, times, opts)?;
+        let pb = Problem {
+            times,
+            ys,
+            w,
+            loss: opts.loss,
+            c2: opts.loss_scale * opts.loss_scale,
+            gyro,
+            gyro_times,
+            bias: opts.estimate_gyro_bias,
+            g2: opts.gyro_weight * opts.gyro_weight,
+            lambda: opts.smoothing,
+            energy: opts.energy,
+            nodes,
+        };
         let start = greville_start(&basis, times, &pb.ys);
         let plain = CurveOptions { keep_signs: true, ..Default::default() };
-        let state = (start.clone(), CumulativeCurve::from_rotations(basis.clone(), &start, plain)?);
+        let state = (start.clone(), CumulativeCurve::from_rotations(basis.clone(), &start, plain)?, Vec3::ZERO);
         let fit = Fit { basis: &basis, pb: &pb };
-        let ((controls, _), done) = least_squares(&fit, state, opts.max_iterations, opts.tolerance)?;
+        let ((controls, _, bias), done) = least_squares(&fit, state, opts.max_iterations, opts.tolerance)?;
         let (e, eo, eg) = done.cost;
         let wsum: f64 = pb.w.iter().sum();
         let report = FitReport {
@@ -224,8 +299,12 @@ impl CumulativeCurve<KnotBasis> {
             converged: done.converged,
             cost: e,
             rms_orientation: if wsum > 0.0 { (eo / wsum).sqrt() } else { 0.0 },
-            rms_angular_velocity: if pb.gyro.is_some() { (eg / pb.times.len() as f64).sqrt() } else { 0.0 },
+            rms_angular_velocity: if pb.gyro.is_some() { (eg / pb.gyro_times.len().max(1) as f64).sqrt() } else { 0.0 },
+            gyro_bias: bias,
         };
+        if !report.converged && !opts.allow_unconverged {
+            return Err(Error::FitNoConvergence(Box::new(report)));
+        }
         let out = CurveOptions { keep_signs: true, ..opts.curve };
         let curve = if global {
             let inv: Vec<Quat> = controls.iter().map(|q| q.conj()).collect();
@@ -248,22 +327,52 @@ fn smoothing_nodes(basis: &KnotBasis, opts: &FitOptions<'_>) -> Result<Vec<(f64,
     Ok(if opts.smoothing > 0.0 { span_nodes(&basis.breakpoints(), opts.energy.points_per_span(basis.order())) } else { Vec::new() })
 }
 
-/// Cost and its parts: (E, Σ w|r|², Σ|Ω − ω|²).
-fn cost(c: &BSpline, pb: &Problem) -> (f64, f64, f64) {
-    let (mut eo, mut eg) = (0.0, 0.0);
+/// The gyro sample times (the orientation samples' unless [`FitOptions::gyro_times`]), after
+/// checking them, the bias option and the loss scale.
+fn check_gyro_and_loss<'a>(basis: &KnotBasis, times: &'a [f64], opts: &FitOptions<'a>) -> Result<&'a [f64]> {
+    if !(opts.loss_scale > 0.0) || !opts.loss_scale.is_finite() {
+        return Err(Error::InvalidValue { arg: "loss_scale", index: None, reason: "must be finite and > 0" });
+    }
+    if opts.angular_velocities.is_none() {
+        if opts.gyro_times.is_some() {
+            return Err(Error::InvalidValue { arg: "gyro_times", index: None, reason: "needs angular_velocities" });
+        }
+        if opts.estimate_gyro_bias {
+            return Err(Error::InvalidValue { arg: "estimate_gyro_bias", index: None, reason: "needs angular_velocities" });
+        }
+    }
+    if opts.estimate_gyro_bias && opts.curve.form == Form::Global {
+        // the stored form's rates are −R(q)Ω: a constant body bias would not be constant there
+        return Err(Error::InvalidValue { arg: "estimate_gyro_bias", index: None, reason: "needs the local form" });
+    }
+    let Some(gt) = opts.gyro_times else { return Ok(times) };
+    check_times("gyro_times", gt, false)?;
+    let (a, e) = basis.domain();
+    if let Some(i) = gt.iter().position(|&t| t < a || t > e) {
+        return Err(Error::OutOfDomain { arg: "gyro_times", index: i, t: gt[i], start: a, end: e });
+    }
+    Ok(gt)
+}
+
+/// Cost and its parts: (E, Σ w|r|², Σ|Ω + b − ω|²), `E = Σ C²ρ(w|r|²/C²) + g² Σ|Ω + b − ω|² +
+/// λ·energy`.
+fn cost(c: &BSpline, bias: Vec3, pb: &Problem) -> (f64, f64, f64) {
+    let (mut eo, mut erob, mut eg) = (0.0, 0.0, 0.0);
     let mut hint = 0;
     for (s, &t) in pb.times.iter().enumerate() {
-        if let Some(g) = pb.gyro {
-            let k = c.kinematics_in_domain(t, 1, &mut hint);
-            eo += pb.w[s] * (k.q.conj() * pb.ys[s]).to_rotation_vector().norm_squared();
-            eg += (k.omega - g[s]).norm_squared();
-        } else {
-            let q = c.eval_in_domain(t, &mut hint);
-            eo += pb.w[s] * (q.conj() * pb.ys[s]).to_rotation_vector().norm_squared();
+        let q = c.eval_in_domain(t, &mut hint);
+        let z = pb.w[s] * (q.conj() * pb.ys[s]).to_rotation_vector().norm_squared();
+        eo += z;
+        erob += if pb.loss == Loss::Linear { z } else { pb.c2 * pb.loss.rho(z / pb.c2).0 };
+    }
+    if let Some(g) = pb.gyro {
+        let mut hint = 0;
+        for (s, &t) in pb.gyro_times.iter().enumerate() {
+            eg += (c.kinematics_in_domain(t, 1, &mut hint).omega + bias - g[s]).norm_squared();
         }
     }
     let es = if pb.lambda > 0.0 { energy_sum(c, &pb.energy, &pb.nodes) } else { 0.0 };
-    (eo + pb.g2 * eg + pb.lambda * es, eo, eg)
+    (erob + pb.g2 * eg + pb.lambda * es, eo, eg)
 }
 
 /// The fit as a least-squares problem for the solver: the state is the control rotations with
@@ -274,7 +383,7 @@ struct Fit<'a, 'p> {
 }
 
 impl LeastSquares for Fit<'_, '_> {
-    type State = (Vec<Quat>, BSpline);
+    type State = (Vec<Quat>, BSpline, Vec3);
 
     fn unknowns(&self) -> usize {
         self.basis.num_controls()
@@ -284,28 +393,37 @@ impl LeastSquares for Fit<'_, '_> {
         self.basis.order() - 1
     }
 
+    fn has_border(&self) -> bool {
+        self.pb.bias
+    }
+
     fn cost(&self, st: &Self::State) -> (f64, f64, f64) {
-        cost(&st.1, self.pb)
+        cost(&st.1, st.2, self.pb)
     }
 
     fn retract(&self, st: &Self::State, delta: &[Vec3]) -> Result<Self::State> {
         let un: Vec<Quat> = st.0.iter().zip(delta).map(|(q, d)| *q * Quat::from_rotation_vector(*d)).collect();
         let plain = CurveOptions { keep_signs: true, ..Default::default() };
         let cn = CumulativeCurve::from_rotations(self.basis.clone(), &un, plain)?;
-        Ok((un, cn))
+        let bias = if self.pb.bias { st.2 + delta[un.len()] } else { st.2 };
+        Ok((un, cn, bias))
     }
 
-    /// The residual blocks: per sample `√w_s Log(q(t_s)⁻¹ y_s)` with `dr = −J_l⁻¹(r) dθ` and, with
-    /// gyro samples, `g (ω_s − Ω(t_s))`; per quadrature node `√(λ W_q) r(t_q)` (`r = Ω̇` or `τ`,
-    /// [`crate::energy`]).
+    /// The residual blocks: per sample `√w_s Log(q(t_s)⁻¹ y_s)` with `dr = −J_l⁻¹(r) dθ`, its
+    /// weight `w_s ρ'(w_s|r|²/C²)` (iteratively reweighted least squares: the gradient of the
+    /// robust cost exactly, its Hessian without the `ρ''` term, as Ceres does for `ρ'' < 0`); per
+    /// gyro sample `g (ω_s − b − Ω(t_s))` (the bias `b` the border unknown); per quadrature node
+    /// `√(λ W_q) r(t_q)` (`r = Ω̇` or `τ`, [`crate::energy`]).
     fn normal_equations(&self, st: &Self::State, ne: &mut NormalEquations) {
         let (pb, curve) = (self.pb, &st.1);
         let mut jac = Jacobian::default();
         let mut a = [m3::ZERO; 16];
         let mut hint = 0;
         for (s, &t) in pb.times.iter().enumerate() {
-            let order = if pb.gyro.is_some() { 1 } else { 0 };
-            let q = if order == 1 { curve.jacobian_in::<1>(t, &mut hint, &mut jac) } else { curve.jacobian_in::<0>(t, &mut hint, &mut jac) };
+            if pb.w[s] == 0.0 {
+                continue;
+            }
+            let q = curve.jacobian_in::<0>(t, &mut hint, &mut jac);
             let r = (q.conj() * pb.ys[s]).to_rotation_vector();
             // dr = −J_l⁻¹(r) dθ ; J_l⁻¹ = J_r⁻¹ᵀ
             let th = 0.5 * r.norm();
@@ -314,15 +432,18 @@ impl LeastSquares for Fit<'_, '_> {
             for (ai, b) in jac.blocks.iter().enumerate() {
                 a[ai] = m3::mul(&jl, &b[0]);
             }
-            if pb.w[s] > 0.0 {
-                ne.add(jac.first, &a[..cnt], r, pb.w[s]);
-            }
-            if let Some(g) = pb.gyro {
-                let kin = curve.kinematics_in_domain(t, 1, &mut hint.clone());
+            let irls = if pb.loss == Loss::Linear { 1.0 } else { pb.loss.rho(pb.w[s] * r.norm_squared() / pb.c2).1 };
+            ne.add(jac.first, &a[..cnt], r, pb.w[s] * irls);
+        }
+        if let Some(g) = pb.gyro {
+            let (mut hint, mut hint_k) = (0, 0);
+            for (s, &t) in pb.gyro_times.iter().enumerate() {
+                curve.jacobian_in::<1>(t, &mut hint, &mut jac);
+                let omega = curve.kinematics_in_domain(t, 1, &mut hint_k).omega;
                 for (ai, b) in jac.blocks.iter().enumerate() {
                     a[ai] = b[1];
                 }
-                ne.add(jac.first, &a[..cnt], g[s] - kin.omega, pb.g2);
+                ne.add_bordered(jac.first, &a[..jac.blocks.len()], &m3::diag(1.0), g[s] - st.2 - omega, pb.g2);
             }
         }
         if pb.lambda > 0.0 {

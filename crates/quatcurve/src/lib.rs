@@ -131,7 +131,7 @@ pub use curve::{check_derivative_order, normalize_rotations, CumulativeCurve, Cu
 pub use curve::{par_eval_many, par_kinematics_many};
 pub use energy::Energy;
 pub use error::{Error, Result};
-pub use fit::{FitKnots, FitOptions, FitReport};
+pub use fit::{FitKnots, FitOptions, FitReport, Loss};
 pub use hermite_spline::{catmull_rom_velocities, HermiteSpline};
 pub use interpolate::{EndCondition, InterpolateOptions, SolveReport};
 pub use jacobian::{CurveJacobian, Jacobian};

@@ -430,10 +430,21 @@ impl<'a> Solver<'a> {
 }
 
 /// The banded normal equations `H δ = g` of a least-squares problem's residual blocks
-/// (`H = Σ w AᵀA`, `g = Σ w Aᵀ e` for a block with residual `e` and linear model `e − A δ`).
+/// (`H = Σ w AᵀA`, `g = Σ w Aᵀ e` for a block with residual `e` and linear model `e − A δ`),
+/// optionally with a **border**: one dense 3-vector unknown `β` after the banded ones (a constant
+/// gyro bias), coupled to every banded unknown, `[[H, B], [Bᵀ, D]] [δ; δβ] = [g; g_β]`.
 pub(crate) struct NormalEquations {
     h: BlockBand,
     g: Vec<Vec3>,
+    border: Option<Border>,
+}
+
+/// The border of [`NormalEquations`]: `B` (one 3×3 block per banded unknown), `D`, `g_β`.
+#[derive(Clone)]
+struct Border {
+    b: Vec<Mat3>,
+    d: Mat3,
+    g: Vec3,
 }
 
 impl NormalEquations {
@@ -451,21 +462,65 @@ impl NormalEquations {
             }
         }
     }
+
+    /// [`NormalEquations::add`] for a block whose model `e − Σ_p a_p δ_{first+p} − a_β δβ` also
+    /// involves the border unknown (ignored, as `a_β = 0`, when the problem has no border).
+    pub(crate) fn add_bordered(&mut self, first: usize, a: &[Mat3], a_beta: &Mat3, e: Vec3, w: f64) {
+        self.add(first, a, e, w);
+        if let Some(bd) = self.border.as_mut() {
+            bd.g += m3::mat_t_vec(a_beta, e) * w;
+            bd.d = m3::add(&bd.d, &m3::scale(&m3::mul_tn(a_beta, a_beta), w));
+            for (p, ap) in a.iter().enumerate() {
+                bd.b[first + p] = m3::add(&bd.b[first + p], &m3::scale(&m3::mul_tn(ap, a_beta), w));
+            }
+        }
+    }
+}
+
+/// Solves the bordered system `[[H, B], [Bᵀ, D]] [δ; δβ] = [g; g_β]` with `H` factored (`hf`) by
+/// the Schur complement: `y = H⁻¹g`, `X = H⁻¹B` (three more band solves), `(D − BᵀX) δβ =
+/// g_β − Bᵀy`, `δ = y − X δβ` — O(n). Returns `δ` with `δβ` appended, or `None` when the
+/// complement is singular.
+fn solve_bordered(hf: &BlockBand, g: &[Vec3], bd: &Border) -> Option<Vec<Vec3>> {
+    let mut y = g.to_vec();
+    hf.solve(&mut y);
+    let mut x: [Vec<Vec3>; 3] = core::array::from_fn(|j| bd.b.iter().map(|m| Vec3::new(m[0][j], m[1][j], m[2][j])).collect());
+    for xj in x.iter_mut() {
+        hf.solve(xj);
+    }
+    let mut s = bd.d;
+    let mut rhs = bd.g;
+    for (i, bi) in bd.b.iter().enumerate() {
+        let xi = m3::transpose(&[[x[0][i].x, x[0][i].y, x[0][i].z], [x[1][i].x, x[1][i].y, x[1][i].z], [x[2][i].x, x[2][i].y, x[2][i].z]]);
+        s = m3::sub(&s, &m3::mul_tn(bi, &xi));
+        rhs -= m3::mat_t_vec(bi, y[i]);
+    }
+    let db = m3::mat_vec(&m3::inverse(&s)?, rhs);
+    for (i, yi) in y.iter_mut().enumerate() {
+        *yi -= x[0][i] * db.x + x[1][i] * db.y + x[2][i] * db.z;
+    }
+    y.push(db);
+    Some(y)
 }
 
 /// A least-squares problem of residual blocks on banded unknowns (see the [module docs](super)).
 pub(crate) trait LeastSquares {
     /// The point being improved (a curve and what it is made of).
     type State;
-    /// Number of unknown 3-vectors.
+    /// Number of banded unknown 3-vectors.
     fn unknowns(&self) -> usize;
+    /// Whether one dense 3-vector unknown follows the banded ones (see [`NormalEquations`]);
+    /// its step is then the last element of the `delta` handed to [`LeastSquares::retract`].
+    fn has_border(&self) -> bool {
+        false
+    }
     /// Half bandwidth of the normal matrix (blocks `(r, c)` with `|r − c|` above it are zero).
     fn bandwidth(&self) -> usize;
     /// The cost `E` and two parts the problem reports (orientation, rate).
     fn cost(&self, st: &Self::State) -> (f64, f64, f64);
     /// Adds every residual block at `st` to `ne` (zeroed).
     fn normal_equations(&self, st: &Self::State, ne: &mut NormalEquations);
-    /// The state moved by `δ`: `c_s Exp(δ_s)`.
+    /// The state moved by `δ`: `c_s Exp(δ_s)` (and the border unknown by `δ[n]`).
     fn retract(&self, st: &Self::State, delta: &[Vec3]) -> Result<Self::State>;
 }
 
@@ -478,7 +533,8 @@ pub(crate) struct LeastSquaresReport {
     pub(crate) cost: (f64, f64, f64),
 }
 
-/// Levenberg–Marquardt: `(H + μ diag(H) + 10⁻¹² μ I) δ = g` on the banded normal equations,
+/// Levenberg–Marquardt: `(H + μ diag(H) + 10⁻¹² μ I) δ = g` on the banded normal equations
+/// (bordered ones by [`solve_bordered`], the border damped alike),
 /// the step accepted when the cost does not grow (`μ ← max(μ/3, 10⁻¹⁵)`, the normal equations
 /// rebuilt), otherwise `μ ← 4μ`; `μ` starts at `10⁻⁶` × the mean diagonal of `H`. Stops when an
 /// accepted step lowers the cost by less than `tolerance` (relative), when no step lowers it
@@ -492,7 +548,8 @@ pub(crate) fn least_squares<P: LeastSquares>(
     let (n, bw) = (p.unknowns(), p.bandwidth());
     let mut cost = p.cost(&st);
     let rows: Vec<(usize, usize)> = (0..n).map(|r| (r.saturating_sub(bw), (r + bw).min(n - 1))).collect();
-    let mut ne = NormalEquations { h: BlockBand::new(&rows), g: vec![Vec3::ZERO; n] };
+    let border = p.has_border().then(|| Border { b: vec![m3::ZERO; n], d: m3::ZERO, g: Vec3::ZERO });
+    let mut ne = NormalEquations { h: BlockBand::new(&rows), g: vec![Vec3::ZERO; n], border };
     let mut mu = 0.0;
     let (mut iterations, mut converged, mut need_normal) = (0, false, true);
     let mut diag: Vec<Mat3> = vec![m3::ZERO; n];
@@ -500,6 +557,10 @@ pub(crate) fn least_squares<P: LeastSquares>(
         if need_normal {
             ne.h.clear();
             ne.g.iter_mut().for_each(|g| *g = Vec3::ZERO);
+            if let Some(bd) = ne.border.as_mut() {
+                bd.b.iter_mut().for_each(|b| *b = m3::ZERO);
+                (bd.d, bd.g) = (m3::ZERO, Vec3::ZERO);
+            }
             p.normal_equations(&st, &mut ne);
             for (r, d) in diag.iter_mut().enumerate() {
                 *d = *ne.h.diag_block(r);
@@ -518,9 +579,21 @@ pub(crate) fn least_squares<P: LeastSquares>(
             let damp = [[mu * d[0][0] + floor, 0.0, 0.0], [0.0, mu * d[1][1] + floor, 0.0], [0.0, 0.0, mu * d[2][2] + floor]];
             hm.add(r, r, &damp);
         }
-        let mut delta = ne.g.clone();
-        if hm.factor("B-spline fit (normal equations)").is_ok() {
+        let step = if hm.factor("B-spline fit (normal equations)").is_err() {
+            None
+        } else if let Some(bd) = &ne.border {
+            let mut bd = bd.clone();
+            let dd = bd.d;
+            for j in 0..3 {
+                bd.d[j][j] += mu * dd[j][j] + floor;
+            }
+            solve_bordered(&hm, &ne.g, &bd)
+        } else {
+            let mut delta = ne.g.clone();
             hm.solve(&mut delta);
+            Some(delta)
+        };
+        if let Some(delta) = step {
             let next = p.retract(&st, &delta)?;
             let c = p.cost(&next);
             if c.0.is_finite() && c.0 <= cost.0 {
