@@ -14,11 +14,11 @@ exact physical angular velocity, acceleration and jerk, evaluated by a Rust core
 """
 
 from ._bezier import Bezier, Hermite
-from ._bspline import BSpline, FitReport, MinimumEnergyReport, PiecewiseSlerp
+from ._bspline import BSpline, ConvergenceError, FitReport, MinimumEnergyReport, PiecewiseSlerp
 from ._curve import Curve, Kinematics
 from ._hermite_spline import HermiteSpline
 from .motion import MotionKinematics, PositionCurve, RigidMotion, sweep
 
-__all__ = ["Curve", "Kinematics", "Bezier", "Hermite", "BSpline", "PiecewiseSlerp", "HermiteSpline", "FitReport", "MinimumEnergyReport",
+__all__ = ["Curve", "Kinematics", "Bezier", "Hermite", "BSpline", "PiecewiseSlerp", "HermiteSpline", "FitReport", "MinimumEnergyReport", "ConvergenceError",
            "PositionCurve", "RigidMotion", "MotionKinematics", "sweep"]
 __version__ = "0.1.0"

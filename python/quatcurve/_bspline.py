@@ -12,21 +12,31 @@ from . import _native
 from ._convert import as_count, as_keyframes, as_points, as_quats, as_times, as_vec3
 from ._curve import Curve, _form_not_frame, _options
 
-__all__ = ["BSpline", "PiecewiseSlerp", "FitReport", "MinimumEnergyReport"]
+__all__ = ["BSpline", "PiecewiseSlerp", "FitReport", "MinimumEnergyReport", "ConvergenceError"]
+
+#: Raised when an iterative solver stops before its tolerance (a ``ValueError``); from
+#: :meth:`BSpline.fit` it carries ``.report``, the :class:`FitReport` of where it stopped.
+ConvergenceError = _native.ConvergenceError
 
 ArrayLike = Any
 
 
 class FitReport(NamedTuple):
     """What :meth:`BSpline.fit` did: Levenberg–Marquardt ``iterations``, ``converged``, final
-    ``cost``, ``rms_orientation`` (rad, weighted) and ``rms_angular_velocity`` (rad/s; 0 without
-    gyro samples)."""
+    ``cost`` (the robust one with a ``loss``), ``rms_orientation`` (rad, weighted, plain squares),
+    ``rms_angular_velocity`` (rad/s, after the bias; 0 without gyro samples) and ``gyro_bias``
+    (rad/s, body frame, shape (3,); zeros unless ``estimate_gyro_bias``)."""
 
     iterations: int
     converged: bool
     cost: float
     rms_orientation: float
     rms_angular_velocity: float
+    gyro_bias: np.ndarray
+
+
+def _fit_report(stats: tuple) -> FitReport:
+    return FitReport(*stats[:5], np.array(stats[5], dtype=np.float64))
 
 
 class MinimumEnergyReport(NamedTuple):
@@ -188,6 +198,13 @@ class BSpline(Curve):
         form: str = "local",
         extrapolate: str = "raise",
         scalar_first: bool = False,
+        energy: str = "acceleration",
+        inertia: Optional[ArrayLike] = None,
+        loss: str = "linear",
+        loss_scale: float = 1.0,
+        gyro_times: Optional[ArrayLike] = None,
+        estimate_gyro_bias: bool = False,
+        allow_unconverged: bool = False,
     ) -> Tuple["BSpline", FitReport]:
         """Least-squares B-spline through noisy orientation samples (and optional body angular
         velocity samples ``angular_velocities`` (n, 3), rad/s, e.g. a gyroscope, at the same times).
@@ -198,6 +215,22 @@ class BSpline(Curve):
         is the minimum-energy bridge) by Levenberg–Marquardt with the analytic Jacobians and banded
         normal equations. Give ``knots`` (``num_control + order`` values) or
         ``num_control`` (clamped uniform knots over the sample times). Returns ``(curve, report)``.
+
+        ``energy="torque"`` with ``inertia`` (3×3 or 3 principal moments, kg·m²; local form only)
+        makes the smoothing term ``smoothing ∫|τ|² dt``, ``τ = IΩ̇ + Ω × IΩ``.
+
+        ``loss`` ``"linear"`` (default), ``"huber"`` or ``"cauchy"`` with ``loss_scale`` C
+        (radians), as ``scipy.optimize.least_squares`` defines them: each sample's orientation
+        term becomes ``C² ρ(w_s|r_s|²/C²)`` (``r_s`` its 3-vector residual; the gyro and smoothing
+        terms stay squares), solved by iteratively reweighted Levenberg–Marquardt (weights ρ').
+
+        ``gyro_times``: the times of ``angular_velocities`` when they are not ``times`` (an IMU at
+        its own rate; inside the curve's domain). ``estimate_gyro_bias=True`` fits a constant body
+        bias b with the gyro residuals ``ω_j − b − Ω(u_j)``, reported as ``report.gyro_bias``.
+
+        When the iteration stops before ``tolerance`` (``max_iterations`` reached), raises
+        :class:`quatcurve.ConvergenceError` (a ``ValueError``) with ``.report``, unless
+        ``allow_unconverged=True``, which returns the curve with ``report.converged`` False.
 
         ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
         ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
@@ -218,12 +251,26 @@ class BSpline(Curve):
         g = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
         opts = _options(form, extrapolate, False)
         o = as_count(order, "order")
-        native, ctrl, k, stats = _native.bspline_fit(
-            ts, q, o, kn, nc, w, float(smoothing), g, float(gyro_weight), as_count(max_iterations, "max_iterations"),
-            float(tolerance), form=opts["form"], extrapolate=opts["extrapolate"],
-        )
+        if energy not in ("acceleration", "torque"):
+            raise ValueError(f"energy must be 'acceleration' or 'torque', got {energy!r}")
+        if (energy == "torque") != (inertia is not None):
+            raise ValueError("inertia is required for energy='torque' and only used with it")
+        from .dynamics import _inertia
+
+        gt = None if gyro_times is None else as_times(gyro_times, "gyro_times")
+        try:
+            native, ctrl, k, stats = _native.bspline_fit(
+                ts, q, o, kn, nc, w, float(smoothing), g, float(gyro_weight), as_count(max_iterations, "max_iterations"),
+                float(tolerance), form=opts["form"], extrapolate=opts["extrapolate"], inertia=_inertia(inertia),
+                loss=str(loss), loss_scale=float(loss_scale), gyro_times=gt,
+                estimate_gyro_bias=bool(estimate_gyro_bias), allow_unconverged=bool(allow_unconverged),
+            )
+        except ConvergenceError as e:
+            if isinstance(getattr(e, "report", None), tuple):
+                e.report = _fit_report(e.report)
+            raise
         curve = _wrap_bspline(native, ctrl, k, o, {"form": opts["form"], "extrapolate": opts["extrapolate"]})
-        return curve, FitReport(*stats)
+        return curve, _fit_report(stats)
 
 
     @classmethod
@@ -257,8 +304,9 @@ class BSpline(Curve):
         (rad/s), ``"periodic"`` a closed curve. About one axis the acceleration optimum is the
         natural cubic spline of the angles; with an isotropic inertia the torque optimum is the
         acceleration optimum. Solved by equality-constrained Gauss–Newton (SQP) on banded KKT
-        systems, O(n) per iteration, from :meth:`interpolate`'s curve; raises ``ValueError`` ("did
-        not converge") when it does not reach the tolerance. ``return_info=True`` returns
+        systems, O(n) per iteration, from :meth:`interpolate`'s curve; raises
+        :class:`quatcurve.ConvergenceError` (a ``ValueError``, "did not converge") when it does
+        not reach the tolerance. ``return_info=True`` returns
         ``(curve, MinimumEnergyReport)``.
 
         >>> import numpy as np, quatcurve as qc

@@ -6,7 +6,59 @@ use pyo3::prelude::*;
 
 use crate::{end_condition, err, maybe_detach, options, quat_rows, quats, NativeCurve};
 use quatcurve::energy::Energy;
-use quatcurve::{BSpline, MinimumEnergyOptions};
+use quatcurve::{BSpline, Error, FitOptions, FitReport, Loss, MinimumEnergyOptions};
+
+pyo3::create_exception!(
+    _native,
+    ConvergenceError,
+    pyo3::exceptions::PyValueError,
+    "An iterative solver stopped before its tolerance (a ValueError); a fit's carries `.report`."
+);
+
+/// The fit's report as the tuple `bspline_fit` returns: `(iterations, converged, cost,
+/// rms_orientation, rms_angular_velocity, gyro_bias)`.
+pub(crate) fn fit_stats(r: &FitReport) -> (usize, bool, f64, f64, f64, [f64; 3]) {
+    (r.iterations, r.converged, r.cost, r.rms_orientation, r.rms_angular_velocity, [r.gyro_bias.x, r.gyro_bias.y, r.gyro_bias.z])
+}
+
+/// A core error as a Python exception: non-convergence → [`ConvergenceError`] (a fit's with its
+/// report tuple as `.report`, which the Python layer turns into a `FitReport`), anything else
+/// as [`err`].
+pub(crate) fn fit_err(py: Python<'_>, e: Error) -> PyErr {
+    match &e {
+        Error::FitNoConvergence(r) => {
+            let pe = ConvergenceError::new_err(e.to_string());
+            // setting an attribute on a fresh exception instance cannot fail short of memory
+            let _ = pe.value(py).setattr("report", fit_stats(r));
+            pe
+        }
+        Error::NoConvergence { .. } => ConvergenceError::new_err(e.to_string()),
+        _ => err(e),
+    }
+}
+
+/// The fit options the smoothing, robust-loss and gyro arguments set: `inertia` (None: the
+/// acceleration energy; a 3×3 tensor: the torque), `loss` one of "linear", "huber", "cauchy".
+pub(crate) fn fit_options<'a>(
+    inertia: Option<PyReadonlyArray2<'_, f64>>,
+    loss: &str,
+    loss_scale: f64,
+    gyro_times: Option<&'a [f64]>,
+    estimate_gyro_bias: bool,
+    allow_unconverged: bool,
+) -> PyResult<FitOptions<'a>> {
+    let energy = match inertia {
+        Some(i) => Energy::Torque(crate::dynamics_py::inertia(Some(i))?),
+        None => Energy::Acceleration,
+    };
+    let loss = match loss {
+        "linear" => Loss::Linear,
+        "huber" => Loss::Huber,
+        "cauchy" => Loss::Cauchy,
+        _ => return Err(pyo3::exceptions::PyValueError::new_err(format!("loss must be one of ('linear', 'huber', 'cauchy'), got {loss:?}"))),
+    };
+    Ok(FitOptions { energy, loss, loss_scale, gyro_times, estimate_gyro_bias, allow_unconverged, ..Default::default() })
+}
 
 /// The B-spline through `rotations[j]` at `times[j]` of least `∫|Ω̇|²` (`inertia = None`) or
 /// `∫|τ|²` (`inertia` a 3×3 tensor), with `knots_per_interval` spans between keyframes and end
@@ -47,7 +99,7 @@ fn bspline_minimum_energy<'py>(
         curve: options(form, extrapolate, false)?,
     };
     let ts_ref: &[f64] = &ts;
-    let (c, rep) = maybe_detach(py, ts_ref.len(), || BSpline::minimum_energy(ts_ref, &q, s, e, &o)).map_err(err)?;
+    let (c, rep) = maybe_detach(py, ts_ref.len(), || BSpline::minimum_energy(ts_ref, &q, s, e, &o)).map_err(|e| fit_err(py, e))?;
     let (ctrl, knots) = (quat_rows(py, &c.control_rotations())?, numpy::PyArray1::from_slice(py, c.basis().knots()));
     let stats = (rep.energy, rep.start_energy, rep.iterations, rep.max_keyframe_error, rep.max_rate_error);
     Ok((NativeCurve::cumulative(c, "bspline_minimum_energy"), ctrl, knots, stats))
@@ -55,5 +107,6 @@ fn bspline_minimum_energy<'py>(
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bspline_minimum_energy, m)?)?;
+    m.add("ConvergenceError", m.py().get_type::<ConvergenceError>())?;
     Ok(())
 }

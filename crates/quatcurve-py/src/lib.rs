@@ -576,9 +576,9 @@ fn bspline_interpolate<'py>(
 
 /// Least-squares B-spline fit: `knots` (explicit) or `num_control` (clamped uniform).
 /// Returns `(curve, controls, knots, (iterations, converged, cost, rms_orientation,
-/// rms_angular_velocity))`.
+/// rms_angular_velocity, gyro_bias))`; the fit options as `energy_py::fit_options` reads them.
 #[pyfunction]
-#[pyo3(signature = (times, rotations, order, knots = None, num_control = 0, weights = None, smoothing = 0.0, angular_velocities = None, gyro_weight = 1.0, max_iterations = 50, tolerance = 1e-12, form = "local", extrapolate = "raise"))]
+#[pyo3(signature = (times, rotations, order, knots = None, num_control = 0, weights = None, smoothing = 0.0, angular_velocities = None, gyro_weight = 1.0, max_iterations = 50, tolerance = 1e-12, form = "local", extrapolate = "raise", inertia = None, loss = "linear", loss_scale = 1.0, gyro_times = None, estimate_gyro_bias = false, allow_unconverged = false))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn bspline_fit<'py>(
     py: Python<'py>,
@@ -595,31 +595,38 @@ fn bspline_fit<'py>(
     tolerance: f64,
     form: &str,
     extrapolate: &str,
-) -> PyResult<(NativeCurve, Bound<'py, PyArrayDyn<f64>>, Bound<'py, numpy::PyArray1<f64>>, (usize, bool, f64, f64, f64))> {
+    inertia: Option<PyReadonlyArray2<'py, f64>>,
+    loss: &str,
+    loss_scale: f64,
+    gyro_times: Option<PyReadonlyArray1<'py, f64>>,
+    estimate_gyro_bias: bool,
+    allow_unconverged: bool,
+) -> PyResult<(NativeCurve, Bound<'py, PyArrayDyn<f64>>, Bound<'py, numpy::PyArray1<f64>>, (usize, bool, f64, f64, f64, [f64; 3]))> {
     let q = quats(&rotations, "rotations")?;
     let ts = self::times(&times);
     let kn = knots.as_ref().map(|k| self::times(k).into_owned());
     let w = weights.as_ref().map(|w| self::times(w).into_owned());
     let gy = angular_velocities.as_ref().map(|a| vec3s(a, "angular_velocities")).transpose()?;
+    let gt = gyro_times.as_ref().map(|g| self::times(g).into_owned());
     let o = FitOptions {
         order,
         weights: w.as_deref(),
         smoothing,
-        energy: Default::default(),
         angular_velocities: gy.as_deref(),
         gyro_weight,
         max_iterations,
         tolerance,
         curve: options(form, extrapolate, false)?,
+        ..energy_py::fit_options(inertia, loss, loss_scale, gt.as_deref(), estimate_gyro_bias, allow_unconverged)?
     };
     let spec = match &kn {
         Some(k) => FitKnots::Knots(k),
         None => FitKnots::NumControl(num_control),
     };
     let ts_ref: &[f64] = &ts;
-    let (c, rep) = maybe_detach(py, ts_ref.len(), || BSpline::fit(ts_ref, &q, spec, &o)).map_err(err)?;
+    let (c, rep) = maybe_detach(py, ts_ref.len(), || BSpline::fit(ts_ref, &q, spec, &o)).map_err(|e| energy_py::fit_err(py, e))?;
     let (ctrl, knots) = (quat_rows(py, &c.control_rotations())?, numpy::PyArray1::from_slice(py, c.basis().knots()));
-    let stats = (rep.iterations, rep.converged, rep.cost, rep.rms_orientation, rep.rms_angular_velocity);
+    let stats = energy_py::fit_stats(&rep);
     Ok((NativeCurve::cumulative(c, "bspline_fit"), ctrl, knots, stats))
 }
 
