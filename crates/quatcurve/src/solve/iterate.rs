@@ -631,3 +631,54 @@ fn step_into(sys: &System, curve: &Work<'_>, delta: &[Vec3], lambda: f64, cn: &m
     let (old, axes, angles) = curve.raw_parts();
     complete(sys, cn, |s, a, b, _| increment_after(a, b, (old[s - 1], old[s]), axes[s], angles[s]));
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bordered solve leaves no residual in the whole system `[[H, B], [Bᵀ, D]] x = [g; g_β]`
+    /// (products from the assembled matrix, not the Schur complement), on a random symmetric
+    /// positive-definite banded `H` (bandwidth 2) with a dense border.
+    #[test]
+    fn bordered_solve_solves_the_whole_system() {
+        let (n, bw) = (7usize, 2usize);
+        let mut seed = 0x9e3779b97f4a7c15u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let rows: Vec<(usize, usize)> = (0..n).map(|r| (r.saturating_sub(bw), (r + bw).min(n - 1))).collect();
+        let mut ne = NormalEquations { h: BlockBand::new(&rows), g: vec![Vec3::ZERO; n], border: Some(Border { b: vec![m3::ZERO; n], d: m3::ZERO, g: Vec3::ZERO }) };
+        // residual blocks over 3 consecutive unknowns, some touching the border
+        for first in 0..n - 2 {
+            let a: Vec<Mat3> = (0..3).map(|_| core::array::from_fn(|_| core::array::from_fn(|_| rnd()))).collect();
+            let ab: Mat3 = core::array::from_fn(|_| core::array::from_fn(|_| rnd()));
+            let e = Vec3::new(rnd(), rnd(), rnd());
+            ne.add_bordered(first, &a, &ab, e, 1.0 + rnd());
+            // two blocks without the border (45 rows on 24 unknowns: a regular system)
+            for _ in 0..2 {
+                let a2: Vec<Mat3> = (0..3).map(|_| core::array::from_fn(|_| core::array::from_fn(|_| rnd()))).collect();
+                ne.add(first, &a2, Vec3::new(rnd(), rnd(), rnd()), 1.0);
+            }
+        }
+        let bd = ne.border.as_ref().unwrap();
+        let mut hf = ne.h.clone();
+        hf.factor("test").unwrap();
+        let got = solve_bordered(&hf, &ne.g, bd).unwrap();
+        assert_eq!(got.len(), n + 1);
+        // the full system's residual at the bordered solution
+        let db = got[n];
+        let hx = ne.h.mul_vec(&got[..n]);
+        let mut worst = 0.0f64;
+        let mut rb = m3::mat_vec(&bd.d, db) - bd.g;
+        for i in 0..n {
+            worst = worst.max((hx[i] + m3::mat_vec(&bd.b[i], db) - ne.g[i]).norm());
+            rb += m3::mat_t_vec(&bd.b[i], got[i]);
+        }
+        worst = worst.max(rb.norm());
+        let scale = ne.g.iter().map(|v| v.norm()).fold(bd.g.norm(), f64::max);
+        assert!(worst < 1e-12 * scale && db.norm() > 1e-3 * scale, "residual {worst}, bias step {db:?}");
+    }
+}
