@@ -125,3 +125,37 @@ def test_torque_smoothing_and_option_errors():
         qc.BSpline.fit(t, y, num_control=10, angular_velocities=np.zeros((5, 3)), gyro_times=[0, 1, 2, 9.0, 9.5])
     with pytest.raises(ValueError, match="estimate_gyro_bias"):
         qc.BSpline.fit(t, y, num_control=10, estimate_gyro_bias=True)
+
+
+@pytest.mark.parametrize("energy,inertia", [("acceleration", None), ("torque", [[2.0, 0.3, -0.1], [0.3, 1.0, 0.2], [-0.1, 0.2, 0.5]])])
+def test_energy_gradient_matches_finite_differences_of_the_energy(energy, inertia):
+    """Central differences of the library's adaptive energy integral (not the Gauss–Legendre sum
+    the gradient is of: they agree to ~1e-5 relative) under q_i ← q_i Exp(h e_j)."""
+    from quatcurve import dynamics
+
+    rng = np.random.default_rng(9)
+    ctrl = R.from_rotvec(np.cumsum(rng.normal(0, 0.4, (8, 3)), axis=0))
+    knots = np.r_[[0.0] * 4, [0.4, 0.9, 1.2, 1.7], [2.0] * 4]
+    c = qc.BSpline(ctrl, 4, knots, keep_signs=True)
+    g = dynamics.energy_gradient(c, energy, inertia)
+    assert g.shape == (8, 3)
+
+    def e(cc):
+        return dynamics.acceleration_energy(cc) if inertia is None else dynamics.torque_energy(cc, inertia)
+
+    h = 1e-5
+    fd = np.zeros((8, 3))
+    for i in range(8):
+        for j in range(3):
+            d = np.zeros(3)
+            d[j] = h
+            q = ctrl.as_quat()
+            qp, qm = q.copy(), q.copy()
+            qp[i] = (ctrl[i] * R.from_rotvec(d)).as_quat()
+            qm[i] = (ctrl[i] * R.from_rotvec(-d)).as_quat()
+            fd[i, j] = (e(qc.BSpline(R.from_quat(qp), 4, knots, keep_signs=True)) - e(qc.BSpline(R.from_quat(qm), 4, knots, keep_signs=True))) / (2 * h)
+    print("relative gradient error", np.abs(g - fd).max() / np.abs(fd).max())
+    assert np.abs(g - fd).max() < 2e-4 * np.abs(fd).max()  # measured 1.8e-5, 1.0e-5
+    assert np.abs(fd).max() > 1e-2
+    with pytest.raises(ValueError, match="explicit knots"):
+        dynamics.energy_gradient(qc.BSpline(ctrl))

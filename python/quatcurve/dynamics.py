@@ -37,6 +37,7 @@ __all__ = [
     "from_callable",
     "acceleration_energy",
     "torque_energy",
+    "energy_gradient",
     "peak_acceleration",
     "peak_torque",
     "torque",
@@ -121,6 +122,36 @@ def torque_energy(curve: Any, inertia: Optional[Any] = None, rel_tol: float = 1e
     """
     r = _native.torque_energy(_native_of(curve), _inertia(inertia), float(rel_tol))
     return r if full else r[0]
+
+
+def energy_gradient(curve: Any, energy: str = "acceleration", inertia: Optional[Any] = None) -> np.ndarray:
+    """The gradient of the curve's energy with respect to its control rotations, for your own
+    optimisers: row i is ``∂E/∂δ_i`` (shape ``(n, 3)``) under ``q_i ← q_i Exp(δ_i)`` (δ a body
+    rotation vector, rad), ``E`` the Gauss–Legendre sum the library's solvers minimise
+    (``energy="acceleration"``: ``∫|Ω̇|² dt``; ``"torque"``: ``∫|τ|² dt`` with ``inertia``),
+    per span the rule of :meth:`BSpline.minimum_energy` for the curve's order. Needs a
+    :class:`BSpline` on explicit knots (``fit``, ``interpolate``, ``minimum_energy``,
+    ``BSpline(..., knots=...)``; uniform-knot B-splines' phantom end controls are not free).
+
+    >>> import numpy as np, quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> keys = R.from_rotvec([[0, 0, 0], [0.5, 0, 0], [0.5, 0.5, 0], [0, 1, 0.5], [0, 1, 1]])
+    >>> c = qc.BSpline(keys, 4, [0, 0, 0, 0, 1, 2, 2, 2, 2])
+    >>> qc.dynamics.energy_gradient(c).shape
+    (5, 3)
+    """
+    if energy not in ("acceleration", "torque"):
+        raise ValueError(f"energy must be 'acceleration' or 'torque', got {energy!r}")
+    if (energy == "torque") != (inertia is not None):
+        raise ValueError("inertia is required for energy='torque' and only used with it")
+    from ._bspline import BSpline
+
+    if not isinstance(curve, BSpline) or curve._kwargs.get("knots") is None:
+        raise ValueError("energy_gradient needs a BSpline on explicit knots")
+    g = _native.energy_gradient(_native_of(curve), _inertia(inertia), int(curve.order))
+    if len(g) != len(curve._args[0]):  # (every control of explicit knots is active somewhere)
+        raise ValueError("energy_gradient needs a BSpline on explicit knots")
+    return g
 
 
 def peak_acceleration(curve: Any, samples: int = 64) -> Tuple[float, float]:

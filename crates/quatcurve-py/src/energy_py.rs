@@ -105,7 +105,33 @@ fn bspline_minimum_energy<'py>(
     Ok((NativeCurve::cumulative(c, "bspline_minimum_energy"), ctrl, knots, stats))
 }
 
+/// `∂E/∂δ_i` (shape `(n, 3)`) of the Gauss–Legendre energy (`inertia = None`: `∫|Ω̇|²`, else
+/// `∫|τ|²`) under `q_i ← q_i Exp(δ_i)`, for a curve with a control-rotation Jacobian; the rule of
+/// the solvers for a curve of this `order` (`Energy::points_per_span`).
+#[pyfunction]
+#[pyo3(signature = (curve, inertia = None, order = 4))]
+fn energy_gradient<'py>(
+    py: Python<'py>,
+    curve: &NativeCurve,
+    inertia: Option<PyReadonlyArray2<'py, f64>>,
+    order: usize,
+) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+    let jac = curve
+        .jac
+        .as_ref()
+        .ok_or_else(|| pyo3::exceptions::PyValueError::new_err(format!("{} curves have no control-rotation Jacobian", curve.kind)))?;
+    let energy = match inertia {
+        Some(i) => Energy::Torque(crate::dynamics_py::inertia(Some(i))?),
+        None => Energy::Acceleration,
+    };
+    let p = energy.points_per_span(order.clamp(2, 32));
+    let g = quatcurve::energy::energy_gradient_of(&*curve.inner, &**jac, &energy, p).map_err(err)?;
+    let rows: Vec<Vec<f64>> = g.iter().map(|v| vec![v.x, v.y, v.z]).collect();
+    numpy::PyArray2::from_vec2(py, &rows).map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(energy_gradient, m)?)?;
     m.add_function(wrap_pyfunction!(bspline_minimum_energy, m)?)?;
     m.add("ConvergenceError", m.py().get_type::<ConvergenceError>())?;
     Ok(())

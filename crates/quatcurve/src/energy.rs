@@ -218,6 +218,39 @@ pub fn energy_gradient<B: CumulativeBasis>(curve: &CumulativeCurve<B>, energy: &
     Ok(g)
 }
 
+/// [`energy_gradient`] of a curve seen through its two traits (as the bindings hold curves): its
+/// kinematics from `curve`, its control-rotation Jacobian from `jac` (the same curve); one entry
+/// per control up to the last active one.
+pub fn energy_gradient_of<C: Curve + ?Sized, J: crate::CurveJacobian + ?Sized>(
+    curve: &C,
+    jac: &J,
+    energy: &Energy,
+    points_per_span: usize,
+) -> Result<Vec<Vec3>> {
+    energy.check()?;
+    if !(1..=64).contains(&points_per_span) {
+        return Err(Error::OrderOutOfRange { arg: "points_per_span", got: points_per_span, min: 1, max: 64 });
+    }
+    let mut g: Vec<Vec3> = Vec::new();
+    let mut j = Jacobian::default();
+    let mut blocks = Vec::new();
+    let (mut hint, mut hint_k) = (0, 0);
+    for (t, w) in span_nodes(&curve.breakpoints(), points_per_span) {
+        jac.jacobian_into(t, 2, &mut hint, &mut j)?;
+        let k = curve.kinematics_in_domain(t, 2, &mut hint_k);
+        blocks.resize(j.blocks.len(), m3::ZERO);
+        energy.residual_blocks(&k, &j, &mut blocks);
+        let r = energy.residual(&k);
+        if g.len() < j.first + blocks.len() {
+            g.resize(j.first + blocks.len(), Vec3::ZERO);
+        }
+        for (a, b) in blocks.iter().enumerate() {
+            g[j.first + a] += m3::mat_t_vec(b, r) * (2.0 * w);
+        }
+    }
+    Ok(g)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
