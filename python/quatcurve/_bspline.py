@@ -9,24 +9,47 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import _numeric, as_count, as_flag, as_keyframes, as_points, as_quats, as_real, as_times, as_vec3
+from ._convert import _numeric, as_choice, as_count, as_flag, as_keyframes, as_points, as_quats, as_real, as_times, as_vec3
 from ._curve import Curve, _form_not_frame, _options
 
-__all__ = ["BSpline", "PiecewiseSlerp", "FitReport"]
+__all__ = ["BSpline", "PiecewiseSlerp", "FitReport", "MinimumEnergyReport", "ConvergenceError"]
+
+#: Raised when an iterative solver stops before its tolerance (a ``ValueError``); from
+#: :meth:`BSpline.fit` it carries ``.report``, the :class:`FitReport` of where it stopped.
+ConvergenceError = _native.ConvergenceError
 
 ArrayLike = Any
 
 
 class FitReport(NamedTuple):
     """What :meth:`BSpline.fit` did: Levenberg–Marquardt ``iterations``, ``converged``, final
-    ``cost``, ``rms_orientation`` (rad, weighted) and ``rms_angular_velocity`` (rad/s; 0 without
-    gyro samples)."""
+    ``cost`` (the robust one with a ``loss``), ``rms_orientation`` (rad, weighted, plain squares),
+    ``rms_angular_velocity`` (rad/s, after the bias; 0 without gyro samples) and ``gyro_bias``
+    (rad/s, body frame, shape (3,); zeros unless ``estimate_gyro_bias``)."""
 
     iterations: int
     converged: bool
     cost: float
     rms_orientation: float
     rms_angular_velocity: float
+    gyro_bias: np.ndarray
+
+
+def _fit_report(stats: tuple) -> FitReport:
+    return FitReport(*stats[:5], np.array(stats[5], dtype=np.float64))
+
+
+class MinimumEnergyReport(NamedTuple):
+    """What :meth:`BSpline.minimum_energy` did: the ``energy`` reached (the Gauss–Legendre sum
+    minimised: rad²/s³, or (N·m)²·s for the torque), the ``start_energy`` (interpolation's curve),
+    SQP ``iterations``, the largest ``keyframe_error`` (rad) and clamped-end ``rate_error``
+    (rad/s)."""
+
+    energy: float
+    start_energy: float
+    iterations: int
+    keyframe_error: float
+    rate_error: float
 
 
 def _end(cond: Any, name: str) -> Tuple[str, list]:
@@ -203,17 +226,42 @@ class BSpline(Curve):
         form: str = "local",
         extrapolate: str = "raise",
         scalar_first: bool = False,
+        energy: str = "acceleration",
+        inertia: Optional[ArrayLike] = None,
+        loss: str = "linear",
+        loss_scale: float = 1.0,
+        gyro_times: Optional[ArrayLike] = None,
+        estimate_gyro_bias: bool = False,
+        allow_unconverged: bool = False,
     ) -> Tuple["BSpline", FitReport]:
         """Least-squares B-spline through noisy orientation samples (and optional body angular
         velocity samples ``angular_velocities`` (n, 3), rad/s, e.g. a gyroscope, at the same times).
 
-        Minimises ``Σ w_s |Log(q(t_s)⁻¹ y_s)|² + gyro_weight² Σ |Ω(t_s) − ω_s|² + smoothing Σ_i
-        |φ_{i+1} − φ_i|²`` (``φ_i`` the control increments) by Levenberg–Marquardt with the analytic
-        Jacobians and banded normal equations. Give ``knots`` (``num_control + order`` values) or
+        Minimises ``Σ w_s |Log(q(t_s)⁻¹ y_s)|² + gyro_weight² Σ |Ω(t_s) − ω_s|² + smoothing ∫|Ω̇|² dt``
+        (the integral over the whole domain, Gauss–Legendre per knot span; ``smoothing`` in s³ with
+        dimensionless weights, as scipy's ``make_smoothing_spline``'s ``lam``; across a gap the curve
+        is the minimum-energy bridge) by Levenberg–Marquardt with the analytic Jacobians and banded
+        normal equations. Give ``knots`` (``num_control + order`` values) or
         ``num_control`` (clamped uniform knots over the sample times). ``weights``: one per sample,
         finite, ``>= 0``, not all zero; ``smoothing``, ``gyro_weight`` finite ``>= 0``;
         ``tolerance`` finite ``> 0``; ``max_iterations >= 1`` (``ValueError`` naming the argument and
         index otherwise). Returns ``(curve, report)``.
+
+        ``energy="torque"`` with ``inertia`` (3×3 or 3 principal moments, kg·m²; local form only)
+        makes the smoothing term ``smoothing ∫|τ|² dt``, ``τ = IΩ̇ + Ω × IΩ``.
+
+        ``loss`` ``"linear"`` (default), ``"huber"`` or ``"cauchy"`` with ``loss_scale`` C
+        (radians), as ``scipy.optimize.least_squares`` defines them: each sample's orientation
+        term becomes ``C² ρ(w_s|r_s|²/C²)`` (``r_s`` its 3-vector residual; the gyro and smoothing
+        terms stay squares), solved by iteratively reweighted Levenberg–Marquardt (weights ρ').
+
+        ``gyro_times``: the times of ``angular_velocities`` when they are not ``times`` (an IMU at
+        its own rate; inside the curve's domain). ``estimate_gyro_bias=True`` fits a constant body
+        bias b with the gyro residuals ``ω_j − b − Ω(u_j)``, reported as ``report.gyro_bias``.
+
+        When the iteration stops before ``tolerance`` (``max_iterations`` reached), raises
+        :class:`quatcurve.ConvergenceError` (a ``ValueError``) with ``.report``, unless
+        ``allow_unconverged=True``, which returns the curve with ``report.converged`` False.
 
         ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
         ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
@@ -236,13 +284,95 @@ class BSpline(Curve):
             raise TypeError(f"smoothing must be a number >= 0, got {smoothing!r:.40} (no automatic choice yet)")
         opts = _options(form, extrapolate, False)
         o = as_count(order, "order")
-        native, ctrl, k, stats = _native.bspline_fit(
-            ts, q, o, kn, nc, w, as_real(smoothing, "smoothing", 0.0), g, as_real(gyro_weight, "gyro_weight", 0.0),
-            _iterations(max_iterations), as_real(tolerance, "tolerance", 0.0, strict=True),
-            form=opts["form"], extrapolate=opts["extrapolate"],
-        )
+        energy = as_choice(energy, "energy", ("acceleration", "torque"))
+        if (energy == "torque") != (inertia is not None):
+            raise ValueError("inertia is required for energy='torque' and only used with it")
+        from .dynamics import _inertia
+
+        gt = None if gyro_times is None else as_times(gyro_times, "gyro_times")
+        try:
+            native, ctrl, k, stats = _native.bspline_fit(
+                ts, q, o, kn, nc, w, as_real(smoothing, "smoothing", 0.0), g, as_real(gyro_weight, "gyro_weight", 0.0),
+                _iterations(max_iterations), as_real(tolerance, "tolerance", 0.0, strict=True),
+                form=opts["form"], extrapolate=opts["extrapolate"], inertia=_inertia(inertia),
+                loss=as_choice(loss, "loss", ("linear", "huber", "cauchy")),
+                loss_scale=as_real(loss_scale, "loss_scale", 0.0, strict=True), gyro_times=gt,
+                estimate_gyro_bias=as_flag(estimate_gyro_bias, "estimate_gyro_bias"),
+                allow_unconverged=as_flag(allow_unconverged, "allow_unconverged"),
+            )
+        except ConvergenceError as e:
+            if isinstance(getattr(e, "report", None), tuple):
+                e.report = _fit_report(e.report)
+            raise
         curve = _wrap_bspline(native, ctrl, k, o, {"form": opts["form"], "extrapolate": opts["extrapolate"]})
-        return curve, FitReport(*stats)
+        return curve, _fit_report(stats)
+
+
+    @classmethod
+    @_form_not_frame
+    def minimum_energy(
+        cls,
+        times: ArrayLike,
+        rotations: Union[Rotation, ArrayLike],
+        energy: str = "acceleration",
+        inertia: Optional[ArrayLike] = None,
+        start: Any = "natural",
+        end: Any = "natural",
+        order: int = 4,
+        knots_per_interval: int = 4,
+        *,
+        form: str = "local",
+        extrapolate: str = "raise",
+        scalar_first: bool = False,
+        max_iterations: int = 100,
+        tolerance: float = 1e-12,
+        return_info: bool = False,
+    ) -> Any:
+        """The B-spline of ``order`` (3..6) through every keyframe (error ≤ ``tolerance`` rad)
+        of least energy: ``energy="acceleration"``, ``∫|Ω̇|² dt``, or ``"torque"``, ``∫|τ|² dt``
+        with ``τ = I Ω̇ + Ω × I Ω`` for ``inertia`` (3×3 symmetric positive definite, or 3
+        principal moments; kg·m²) — the paper's open problem.
+
+        The space: ``knots_per_interval`` equal knot spans between consecutive keyframes. Ends as
+        :meth:`interpolate`'s, but ``"natural"`` imposes nothing (the natural boundary conditions
+        come out of the minimisation), a rate ω (or ``("clamped", ω)``) the body angular velocity
+        (rad/s), ``"periodic"`` a closed curve. About one axis the acceleration optimum is the
+        natural cubic spline of the angles; with an isotropic inertia the torque optimum is the
+        acceleration optimum. Solved by equality-constrained Gauss–Newton (SQP) on banded KKT
+        systems, O(n) per iteration, from :meth:`interpolate`'s curve; raises
+        :class:`quatcurve.ConvergenceError` (a ``ValueError``, "did not converge") when it does
+        not reach the tolerance. ``return_info=True`` returns
+        ``(curve, MinimumEnergyReport)``.
+
+        >>> import numpy as np, quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0.5, 0, 2], [0, 0, 2.5]])
+        >>> c, rep = qc.BSpline.minimum_energy([0, 1, 2.5, 3], keys, return_info=True)
+        >>> float(np.abs((c([0, 1, 2.5, 3]) * keys.inv()).magnitude()).max()) < 1e-10
+        True
+        >>> rep.energy <= qc.dynamics.acceleration_energy(qc.BSpline.interpolate([0, 1, 2.5, 3], keys))
+        True
+        """
+        from .dynamics import _inertia
+
+        ts, q = as_keyframes(times, rotations, scalar_first)
+        if energy not in ("acceleration", "torque"):
+            raise ValueError(f"energy must be 'acceleration' or 'torque', got {energy!r}")
+        if energy == "torque" and inertia is None:
+            raise ValueError("inertia is required for energy='torque'")
+        if energy == "acceleration" and inertia is not None:
+            raise ValueError("inertia is only used with energy='torque'")
+        i = _inertia(inertia) if energy == "torque" else None
+        o = as_count(order, "order")
+        sk, sw = _end(start, "start")
+        ek, ew = _end(end, "end")
+        opts = _options(form, extrapolate, False)
+        native, ctrl, knots, stats = _native.bspline_minimum_energy(
+            ts, q, o, sk, sw, ek, ew, as_count(knots_per_interval, "knots_per_interval"), i,
+            as_count(max_iterations, "max_iterations"), float(tolerance), form=opts["form"], extrapolate=opts["extrapolate"],
+        )
+        out = _wrap_bspline(native, ctrl, knots, o, {"form": opts["form"], "extrapolate": opts["extrapolate"]})
+        return (out, MinimumEnergyReport(*stats)) if return_info else out
 
 
 class PiecewiseSlerp(BSpline):

@@ -31,6 +31,9 @@ pub enum Error {
     /// Memory for `arg` (at least `bytes` bytes; `usize::MAX`: more than can be addressed) could
     /// not be allocated. Python bindings raise `MemoryError`.
     OutOfMemory { arg: &'static str, bytes: usize },
+    /// [`BSpline::fit`](crate::BSpline::fit) stopped before its tolerance (out of iterations);
+    /// the report of where it stopped (unless `FitOptions::allow_unconverged`).
+    FitNoConvergence(Box<crate::fit::FitReport>),
 }
 
 impl fmt::Display for Error {
@@ -59,6 +62,12 @@ impl fmt::Display for Error {
             Error::NoConvergence { what, iterations, residual } => {
                 write!(f, "{what} did not converge after {iterations} iterations (residual {residual:e})")
             }
+            Error::FitNoConvergence(ref r) => write!(
+                f,
+                "B-spline fit did not converge after {} iterations (cost {:e}, RMS orientation residual {:e} rad); \
+                 raise max_iterations or allow the unconverged result",
+                r.iterations, r.cost, r.rms_orientation
+            ),
         }
     }
 }

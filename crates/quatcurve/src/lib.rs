@@ -78,12 +78,15 @@
 //! ## Architecture (each layer uses only the ones below it)
 //! ```text
 //! motion, sweep                 rigid motions (position + orientation), swept meshes
-//! interpolate, fit              the problems: keyframe rows and end conditions; residual blocks
+//! interpolate, fit,             the problems: keyframe rows and end conditions; residual blocks;
+//!   minimum_energy              energy quadrature blocks under keyframe constraints
 //! solve/                        one banded Newton / Levenberg–Marquardt solver (private):
-//!                               band (block LU, twisted), iterate, start, repair, state, rows
+//!                               band (block LU, twisted), iterate, start, repair, state, rows,
+//!                               constrained (SQP on the banded KKT system)
 //! bezier, bspline,              thin constructors over the engine; position: the same bases in R³
 //!   hermite_spline, position
-//! jacobian, dynamics, baselines d/d(controls); torque and energies of any Curve; comparison curves
+//! jacobian, dynamics, baselines d/d(controls); torque and energies of any Curve; comparison curves;
+//!   energy                      the energies as residual blocks (Gauss–Legendre per span)
 //! curve                         the one engine: CumulativeCurve, the rate recursion, Curve trait
 //! basis/                        cumulative bases: Bernstein, knot and uniform B-splines,
 //!                               piecewise Hermite; phantom ends
@@ -100,11 +103,13 @@ pub mod bezier;
 pub mod bspline;
 pub mod curve;
 pub mod dynamics;
+pub mod energy;
 pub mod error;
 pub mod fit;
 pub mod hermite_spline;
 pub mod interpolate;
 pub mod jacobian;
+pub mod minimum_energy;
 pub mod motion;
 pub mod position;
 pub mod quat;
@@ -124,11 +129,13 @@ pub use bspline::{BSpline, UniformBSpline};
 pub use curve::{check_derivative_order, normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extrapolate, Form, Kinematics};
 #[cfg(feature = "rayon")]
 pub use curve::{par_eval_many, par_kinematics_many};
+pub use energy::Energy;
 pub use error::{Error, Result};
-pub use fit::{FitKnots, FitOptions, FitReport};
+pub use fit::{FitKnots, FitOptions, FitReport, Loss};
 pub use hermite_spline::{catmull_rom_velocities, HermiteSpline};
 pub use interpolate::{EndCondition, InterpolateOptions, SolveReport};
 pub use jacobian::{CurveJacobian, Jacobian};
+pub use minimum_energy::{MinimumEnergyOptions, MinimumEnergyReport};
 pub use motion::{KeyframeEnd, MotionEnd, MotionKinematics, Pose, RigidMotion};
 pub use position::{PositionHermiteSpline, PositionBSpline, PositionBezier, PositionCurve, PositionKinematics, PositionPath, UniformPositionBSpline};
 pub use quat::{Quat, Vec3};
