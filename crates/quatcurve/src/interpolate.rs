@@ -129,22 +129,8 @@ impl CumulativeCurve<KnotBasis> {
         end: EndCondition,
         opts: &InterpolateOptions,
     ) -> Result<(Self, SolveReport)> {
-        if !(3..=6).contains(&order) {
-            return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 3, max: 6 });
-        }
+        check_keyframe_problem(times, rotations, order, [start, end], opts.tolerance, 1)?;
         let periodic = start == EndCondition::Periodic || end == EndCondition::Periodic;
-        let need = if periodic { 3 } else { 2 };
-        if times.len() < need {
-            return Err(Error::TooFew { arg: "times", got: times.len(), need });
-        }
-        if rotations.len() != times.len() {
-            return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: times.len() });
-        }
-        check_times("times", times, true)?;
-        check_time_spans("times", times, 2.0 * (order - 1) as f64)?;
-        if !(opts.tolerance > 0.0) || !opts.tolerance.is_finite() {
-            return Err(Error::InvalidValue { arg: "tolerance", index: None, reason: "must be positive and finite" });
-        }
         let mut keys = normalize_rotations("rotations", rotations, opts.curve.keep_signs)?;
         let mut conds = [start, end];
         for (c, arg) in conds.iter_mut().zip(["start", "end"]) {
@@ -280,4 +266,35 @@ fn periodic_system(times: &[f64], keys: &[Quat], k: usize) -> Result<System> {
     let half = k / 2 - 1;
     let rows = (0..m).map(|j| Row { t: times[j], diag: ((j + half) % m) as u32, kind: Kind::Key(j as u32) }).collect();
     Ok(System { basis, periodic: true, rows, targets: Vec::new(), n_unknowns: m, wrap_sign: s, par: false })
+}
+
+/// The checks every keyframe problem (interpolation, minimum energy) makes before it starts:
+/// `order` in 3..=6; at least 2 keyframes (3 when an end is periodic); one rotation per time;
+/// times finite and increasing, with spans representable when each keyframe interval holds
+/// `spans_per_interval` knot spans (midpoint knots of odd orders halve them again); `tolerance`
+/// positive and finite.
+pub(crate) fn check_keyframe_problem(
+    times: &[f64],
+    rotations: &[Quat],
+    order: usize,
+    ends: [EndCondition; 2],
+    tolerance: f64,
+    spans_per_interval: usize,
+) -> Result<()> {
+    if !(3..=6).contains(&order) {
+        return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 3, max: 6 });
+    }
+    let need = if ends.contains(&EndCondition::Periodic) { 3 } else { 2 };
+    if times.len() < need {
+        return Err(Error::TooFew { arg: "times", got: times.len(), need });
+    }
+    if rotations.len() != times.len() {
+        return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: times.len() });
+    }
+    check_times("times", times, true)?;
+    check_time_spans("times", times, (2 * (order - 1) * spans_per_interval.max(1)) as f64)?;
+    if !(tolerance > 0.0) || !tolerance.is_finite() {
+        return Err(Error::InvalidValue { arg: "tolerance", index: None, reason: "must be positive and finite" });
+    }
+    Ok(())
 }

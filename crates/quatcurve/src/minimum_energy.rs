@@ -39,8 +39,8 @@ use crate::bspline::BSpline;
 use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extrapolate, Form};
 use crate::solve::state::increment_of;
 use crate::energy::{energy_sum, for_each_residual, span_nodes, Energy};
-use crate::error::{check_times, Error, Result};
-use crate::interpolate::{EndCondition, InterpolateOptions};
+use crate::error::{Error, Result};
+use crate::interpolate::{check_keyframe_problem, EndCondition, InterpolateOptions};
 use crate::jacobian::{jr_inv, Jacobian};
 use crate::quat::{Quat, Vec3};
 use crate::solve::band::{self as m3, Mat3};
@@ -120,24 +120,11 @@ impl CumulativeCurve<KnotBasis> {
         opts: &MinimumEnergyOptions,
     ) -> Result<(Self, MinimumEnergyReport)> {
         let k = opts.order;
-        if !(3..=6).contains(&k) {
-            return Err(Error::OrderOutOfRange { arg: "order", got: k, min: 3, max: 6 });
-        }
-        let periodic = start == EndCondition::Periodic || end == EndCondition::Periodic;
-        let need = if periodic { 3 } else { 2 };
-        if times.len() < need {
-            return Err(Error::TooFew { arg: "times", got: times.len(), need });
-        }
-        if rotations.len() != times.len() {
-            return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: times.len() });
-        }
-        check_times("times", times, true)?;
         if opts.knots_per_interval == 0 || opts.knots_per_interval > 1000 {
             return Err(Error::OrderOutOfRange { arg: "knots_per_interval", got: opts.knots_per_interval, min: 1, max: 1000 });
         }
-        if !(opts.tolerance > 0.0) || !opts.tolerance.is_finite() {
-            return Err(Error::InvalidValue { arg: "tolerance", index: None, reason: "must be positive and finite" });
-        }
+        check_keyframe_problem(times, rotations, k, [start, end], opts.tolerance, opts.knots_per_interval)?;
+        let periodic = start == EndCondition::Periodic || end == EndCondition::Periodic;
         opts.energy.check()?;
         let keys = normalize_rotations("rotations", rotations, false)?;
         // the start: interpolation through the same keyframes with the same ends (which also

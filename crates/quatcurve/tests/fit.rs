@@ -2,29 +2,15 @@
 
 use quatcurve::{BSpline, Curve, CurveOptions, Error, FitKnots, FitOptions, Form, Quat, Vec3};
 
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let (a, b) = (self.uniform().max(1e-300), self.uniform());
-        (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
-    }
-    fn vec(&mut self, s: f64) -> Vec3 {
-        Vec3::new(self.normal(), self.normal(), self.normal()) * s
-    }
-}
+mod common;
+use common::Xorshift as Rng;
 
 fn truth(n: usize, form: Form) -> BSpline {
     let mut rng = Rng(12345);
     let mut q = Quat::IDENTITY;
     let qs: Vec<Quat> = (0..n)
         .map(|_| {
-            q = q * Quat::from_rotation_vector(rng.vec(0.4));
+            q = q * Quat::from_rotation_vector(rng.normal_vec3(0.4));
             q
         })
         .collect();
@@ -45,7 +31,7 @@ fn recovers_a_known_spline_within_the_noise() {
     let c0 = truth(15, Form::Local);
     let mut rng = Rng(99);
     let ts: Vec<f64> = (0..3000).map(|i| 10.0 * i as f64 / 2999.0).collect();
-    let ys: Vec<Quat> = ts.iter().map(|&t| c0.eval(t).unwrap() * Quat::from_rotation_vector(rng.vec(sigma))).collect();
+    let ys: Vec<Quat> = ts.iter().map(|&t| c0.eval(t).unwrap() * Quat::from_rotation_vector(rng.normal_vec3(sigma))).collect();
     let (c, rep) = BSpline::fit(&ts, &ys, FitKnots::NumControl(15), &FitOptions::default()).unwrap();
     assert!(rep.converged, "{rep:?}");
     // residual RMS is the noise level (|n| has RMS σ√3), the curve error far below it
@@ -65,8 +51,8 @@ fn gyro_samples_are_fitted_too() {
         let mut rng = Rng(7);
         let ts: Vec<f64> = (0..1500).map(|i| 10.0 * i as f64 / 1499.0).collect();
         let ks: Vec<_> = ts.iter().map(|&t| c0.kinematics(t, 1).unwrap()).collect();
-        let ys: Vec<Quat> = ks.iter().map(|k| k.q * Quat::from_rotation_vector(rng.vec(sigma))).collect();
-        let ws: Vec<Vec3> = ks.iter().map(|k| k.omega + rng.vec(sg)).collect();
+        let ys: Vec<Quat> = ks.iter().map(|k| k.q * Quat::from_rotation_vector(rng.normal_vec3(sigma))).collect();
+        let ws: Vec<Vec3> = ks.iter().map(|k| k.omega + rng.normal_vec3(sg)).collect();
         let o = FitOptions {
             angular_velocities: Some(&ws),
             gyro_weight: sigma / sg,
@@ -90,7 +76,7 @@ fn smoothing_straightens_the_control_polygon_and_weights_matter() {
     let c0 = truth(10, Form::Local);
     let mut rng = Rng(3);
     let ts: Vec<f64> = (0..400).map(|i| 10.0 * i as f64 / 399.0).collect();
-    let ys: Vec<Quat> = ts.iter().map(|&t| c0.eval(t).unwrap() * Quat::from_rotation_vector(rng.vec(0.05))).collect();
+    let ys: Vec<Quat> = ts.iter().map(|&t| c0.eval(t).unwrap() * Quat::from_rotation_vector(rng.normal_vec3(0.05))).collect();
     let bend = |c: &BSpline| {
         let p = c.increments();
         p.windows(2).map(|w| ((w[1] - w[0]) * 2.0).norm_squared()).sum::<f64>()

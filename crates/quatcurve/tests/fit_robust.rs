@@ -3,29 +3,15 @@
 
 use quatcurve::{BSpline, Curve, CurveOptions, Error, FitKnots, FitOptions, Form, Loss, Quat, Vec3};
 
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let (a, b) = (self.uniform().max(1e-300), self.uniform());
-        (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
-    }
-    fn vec(&mut self, s: f64) -> Vec3 {
-        Vec3::new(self.normal(), self.normal(), self.normal()) * s
-    }
-}
+mod common;
+use common::Xorshift as Rng;
 
 fn truth(n: usize) -> BSpline {
     let mut rng = Rng(12345);
     let mut q = Quat::IDENTITY;
     let qs: Vec<Quat> = (0..n)
         .map(|_| {
-            q = q * Quat::from_rotation_vector(rng.vec(0.4));
+            q = q * Quat::from_rotation_vector(rng.normal_vec3(0.4));
             q
         })
         .collect();
@@ -43,7 +29,7 @@ fn angle(a: Quat, b: Quat) -> f64 {
 fn samples(c0: &BSpline, n: usize, sigma: f64, seed: u64) -> (Vec<f64>, Vec<Quat>) {
     let mut rng = Rng(seed);
     let ts: Vec<f64> = (0..n).map(|i| 10.0 * i as f64 / (n - 1) as f64).collect();
-    let ys = ts.iter().map(|&t| c0.eval(t).unwrap() * Quat::from_rotation_vector(rng.vec(sigma))).collect();
+    let ys = ts.iter().map(|&t| c0.eval(t).unwrap() * Quat::from_rotation_vector(rng.normal_vec3(sigma))).collect();
     (ts, ys)
 }
 
@@ -93,7 +79,7 @@ fn robust_losses_ignore_a_noise_burst() {
     let (ts, mut ys) = samples(&c0, 2000, 0.01, 5);
     let mut rng = Rng(77);
     for y in ys.iter_mut().skip(1000).take(40) {
-        *y = *y * Quat::from_rotation_vector(rng.vec(1.0));
+        *y = *y * Quat::from_rotation_vector(rng.normal_vec3(1.0));
     }
     let burst = |c: &BSpline| {
         let (mut qe, mut we) = (0.0f64, 0.0f64);
@@ -130,7 +116,7 @@ fn gyro_at_its_own_rate_with_a_bias() {
     let mut rng = Rng(21);
     let gt: Vec<f64> = (0..1700).map(|j| 0.003 + j as f64 / 173.0).collect();
     let b = Vec3::new(0.05, -0.03, 0.02);
-    let ws: Vec<Vec3> = gt.iter().map(|&t| c0.kinematics(t, 1).unwrap().omega + b + rng.vec(0.02)).collect();
+    let ws: Vec<Vec3> = gt.iter().map(|&t| c0.kinematics(t, 1).unwrap().omega + b + rng.normal_vec3(0.02)).collect();
     let base = FitOptions { angular_velocities: Some(&ws), gyro_times: Some(&gt), gyro_weight: 0.5, ..Default::default() };
     let rate_err = |c: &BSpline| {
         gt.iter().step_by(7).map(|&t| (c.kinematics(t, 1).unwrap().omega - c0.kinematics(t, 1).unwrap().omega).norm()).fold(0.0, f64::max)

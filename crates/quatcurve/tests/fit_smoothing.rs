@@ -6,22 +6,8 @@ use quatcurve::dynamics::{acceleration_energy, Inertia, QuadratureOptions};
 use quatcurve::energy::{quadrature_energy, Energy};
 use quatcurve::{BSpline, Curve, CurveOptions, Error, FitKnots, FitOptions, Form, Quat, Vec3};
 
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let (a, b) = (self.uniform().max(1e-300), self.uniform());
-        (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
-    }
-    fn vec(&mut self, s: f64) -> Vec3 {
-        Vec3::new(self.normal(), self.normal(), self.normal()) * s
-    }
-}
+mod common;
+use common::Xorshift as Rng;
 
 /// Samples every `dt` on `[0, t_end]` except strictly inside `gap`, of `truth(t)` with noise
 /// `sigma` (rad).
@@ -29,7 +15,7 @@ fn samples(truth: &dyn Fn(f64) -> Quat, dt: f64, t_end: f64, gap: (f64, f64), si
     let mut rng = Rng(seed);
     let n = (t_end / dt).round() as usize;
     let ts: Vec<f64> = (0..=n).map(|i| i as f64 * dt).filter(|&t| t <= gap.0 + 1e-9 || t >= gap.1 - 1e-9).collect();
-    let ys = ts.iter().map(|&t| truth(t) * Quat::from_rotation_vector(rng.vec(sigma))).collect();
+    let ys = ts.iter().map(|&t| truth(t) * Quat::from_rotation_vector(rng.normal_vec3(sigma))).collect();
     (ts, ys)
 }
 

@@ -6,21 +6,8 @@ use quatcurve::dynamics::{acceleration_energy, peak_torque, torque_energy, Inert
 use quatcurve::energy::Energy;
 use quatcurve::{BSpline, Bezier, Curve, CurveOptions, EndCondition, Error, Form, MinimumEnergyOptions, Quat, Vec3};
 
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.uniform()
-    }
-    fn vec(&mut self, s: f64) -> Vec3 {
-        Vec3::new(self.range(-1.0, 1.0), self.range(-1.0, 1.0), self.range(-1.0, 1.0)) * s
-    }
-}
+mod common;
+use common::Xorshift as Rng;
 
 const NAT: EndCondition = EndCondition::Natural;
 
@@ -41,7 +28,7 @@ fn keyframes(rng: &mut Rng, n: usize, step: f64) -> (Vec<f64>, Vec<Quat>) {
         ts.push(t);
         qs.push(q);
         t += rng.range(0.5, 1.5);
-        q = q * Quat::from_rotation_vector(rng.vec(step / 3f64.sqrt()));
+        q = q * Quat::from_rotation_vector(rng.cube_vec3(step / 3f64.sqrt()));
     }
     (ts, qs)
 }
@@ -280,7 +267,7 @@ fn hard_inputs_give_a_curve_through_the_keyframes_or_an_error_never_a_panic() {
             qs.push(q);
             t += if case % 3 == 0 && j % 2 == 0 { 1e-3 } else { rng.range(0.5, 50.0) };
             let step = if case % 2 == 0 { 3.1 } else { 1.5 };
-            q = q * Quat::from_rotation_vector(rng.vec(1.0).normalized_or_zero() * step);
+            q = q * Quat::from_rotation_vector(rng.cube_vec3(1.0).normalized_or_zero() * step);
         }
         let periodic = case % 4 == 3;
         if periodic {

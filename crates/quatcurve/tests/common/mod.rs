@@ -12,6 +12,40 @@ use quatcurve::{
 };
 
 // ---------------------------------------------------------------------------------------------
+// Deterministic random numbers (xorshift64, the fit and minimum-energy tests' noise: their
+// tolerances were set on these streams).
+
+/// xorshift64 from the seed in `.0` (non-zero).
+pub struct Xorshift(pub u64);
+
+impl Xorshift {
+    /// Uniform in [0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Uniform in [a, b).
+    pub fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.uniform()
+    }
+    /// Standard normal (Box–Muller).
+    pub fn normal(&mut self) -> f64 {
+        let (a, b) = (self.uniform().max(1e-300), self.uniform());
+        (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
+    }
+    /// Three standard normals, times `s`.
+    pub fn normal_vec3(&mut self, s: f64) -> Vec3 {
+        Vec3::new(self.normal(), self.normal(), self.normal()) * s
+    }
+    /// Uniform in the cube [−s, s)³.
+    pub fn cube_vec3(&mut self, s: f64) -> Vec3 {
+        Vec3::new(self.range(-1.0, 1.0), self.range(-1.0, 1.0), self.range(-1.0, 1.0)) * s
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Deterministic random numbers (splitmix64).
 
 pub struct Rng(u64);
