@@ -18,6 +18,7 @@ from ._bspline import BSpline, ConvergenceError, FitReport, MinimumEnergyReport,
 from ._curve import Curve, Kinematics
 from ._hermite_spline import HermiteSpline
 from .motion import MotionKinematics, PositionCurve, RigidMotion, sweep
+from . import io  # noqa: E402  (quatcurve.io: trajectory files)
 
 __all__ = ["Curve", "Kinematics", "Bezier", "Hermite", "BSpline", "PiecewiseSlerp", "HermiteSpline", "FitReport", "MinimumEnergyReport", "ConvergenceError",
            "PositionCurve", "RigidMotion", "MotionKinematics", "sweep"]

@@ -364,23 +364,23 @@ def parse_keyframes(text: str, path: str = "<string>", fmt: Optional[str] = None
     return _parse_csv(text, path)
 
 
-def _read_text(path: str) -> str:
-    """The file's text (UTF-8, BOM dropped); refuses files over MAX_FILE_BYTES before reading."""
-    limit = f"the limit for keyframe files is {MAX_FILE_BYTES // 2**20} MiB"
+def _read_text(path: str, max_bytes: int = MAX_FILE_BYTES, kind: str = "keyframe") -> str:
+    """The file's text (UTF-8, BOM dropped); refuses files over ``max_bytes`` before reading."""
+    limit = f"the limit for {kind} files is {max_bytes // 2**20} MiB"
     try:
         with open(path, "rb") as f:
             st = os.fstat(f.fileno())
             if stat.S_ISDIR(st.st_mode):
                 raise KeyframeError(path, None, None, "cannot read: is a directory")
-            if stat.S_ISREG(st.st_mode) and st.st_size > MAX_FILE_BYTES:
+            if stat.S_ISREG(st.st_mode) and st.st_size > max_bytes:
                 raise KeyframeError(path, None, None, f"file too large ({st.st_size} bytes); {limit}")
-            data = f.read(MAX_FILE_BYTES + 1)
+            data = f.read(max_bytes + 1)
     except (OSError, ValueError) as e:  # ValueError: a NUL in the path
         if isinstance(e, KeyframeError):
             raise
         raise KeyframeError(path, None, None, f"cannot read: {getattr(e, 'strerror', None) or e}") from None
-    if len(data) > MAX_FILE_BYTES:
-        raise KeyframeError(path, None, None, f"more than {MAX_FILE_BYTES} bytes; {limit}")
+    if len(data) > max_bytes:
+        raise KeyframeError(path, None, None, f"more than {max_bytes} bytes; {limit}")
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as e:

@@ -1,0 +1,709 @@
+"""Trajectory files in and out: TUM, EuRoC, our CSV and JSON.
+
+A :class:`Trajectory` holds times, rotations (a scipy ``Rotation``), optional positions and any
+other columns of the file. Absolute time stamps (Unix epoch, 1.4·10⁹ s, whose float64 spacing is
+0.24 µs) never go through a float: the first stamp is kept exactly as an integer number of
+nanoseconds, ``offset_ns``, and ``times`` are the seconds since it (``times[0] == 0``), computed
+from the exact stamp differences. Writers put the absolute stamps back, exactly.
+
+Formats (``format=``):
+
+* ``"tum"`` — the TUM RGB-D benchmark's ``timestamp tx ty tz qx qy qz qw``: space-separated, seconds,
+  scalar-last quaternions, ``#`` comment lines.
+* ``"euroc"`` — the EuRoC MAV dataset's ground truth (``state_groundtruth_estimate0/data.csv``,
+  ``vicon0``, ``leica0``): one ``#timestamp [ns],p_RS_R_x [m],...,q_RS_w [],...`` header line,
+  integer nanosecond stamps, scalar-first quaternions ``q_RS_w, q_RS_x, q_RS_y, q_RS_z``, positions
+  ``p_RS_R_x..z`` when present; every other column (velocities, biases) is kept in
+  :attr:`Trajectory.columns` under its name without the unit (``v_RS_R_x``, ``b_w_RS_S_x``, ...).
+* ``"csv"`` — our keyframe CSV (:mod:`quatcurve.keyframes`): a header, ``t`` in seconds, the rotation
+  as ``qx,qy,qz,qw`` or ``rx,ry,rz`` or, with ``euler="zyx"`` (any scipy ``from_euler`` sequence),
+  three angle columns ``e1,e2,e3`` in the sequence's order (``euler_columns=`` to name them,
+  ``degrees=True`` for degrees); positions ``x,y,z`` when present; other columns kept.
+* ``"json"`` — our keyframe JSON (a list of objects with the CSV's keys). JSON numbers are read as
+  float64, so absolute times there are only as exact as a float (CSV, TUM and EuRoC stamps are
+  read exactly).
+* ``"auto"`` (default) — decided from the text: a ``#timestamp`` header or ``q_RS_w`` column →
+  EuRoC; ``[`` or ``{`` → JSON; comma-separated → CSV; space-separated numbers → TUM. A file that
+  fails in one format but looks like another says so in its error.
+
+Duplicate stamps (``duplicates=``): ``"raise"`` (default) — an error naming both lines;
+``"drop"`` keeps the first row of each stamp; ``"average"`` averages the rows of a stamp (rotations
+by scipy's ``Rotation.mean``, positions and other columns arithmetically). Stamps that go backwards
+are always an error. Every problem raises :class:`quatcurve.keyframes.KeyframeError` (a
+``ValueError``) whose message is ``FILE:LINE:COL: message``.
+
+>>> import os, tempfile, quatcurve as qc
+>>> p = os.path.join(tempfile.mkdtemp(), "gt.txt")
+>>> _ = open(p, "w").write("# timestamp tx ty tz qx qy qz qw\\n"
+...                        "1305031102.175304 1.3 0.6 1.6 0.66 0.62 -0.29 -0.32\\n"
+...                        "1305031102.211214 1.3 0.6 1.6 0.66 0.62 -0.29 -0.33\\n")
+>>> tr = qc.io.read_trajectory(p)
+>>> tr.offset_ns, tr.times.tolist()
+(1305031102175304000, [0.0, 0.03591])
+>>> tr.stamps_ns().tolist() == [1305031102175304000, 1305031102211214000]
+True
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import tempfile
+import warnings
+from dataclasses import dataclass, field
+from decimal import Decimal, InvalidOperation
+from typing import Any, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from ._convert import as_choice, as_flag, check_alloc
+from .keyframes import DECIMAL, KeyframeError, _read_text, parse_keyframes
+
+__all__ = ["Trajectory", "read_trajectory", "write_trajectory", "to_evo", "from_evo",
+           "FORMATS", "DUPLICATES", "MAX_TRAJECTORY_BYTES"]
+
+FORMATS = ("auto", "tum", "euroc", "csv", "json")
+DUPLICATES = ("raise", "drop", "average")
+#: Trajectory files larger than this are refused before they are read (about 10 million rows).
+MAX_TRAJECTORY_BYTES = 1 << 30
+NS = 10**9
+
+_EUROC_NAME = re.compile(r"\s*#?\s*([^\[\]]*?)\s*(?:\[[^\]]*\])?\s*")
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """Timed rotations with optional positions.
+
+    ``times`` (n,): seconds since the absolute time ``offset_ns`` (integer nanoseconds; 0 for
+    relative times), strictly increasing; ``rotations``: a ``Rotation`` of n; ``positions``
+    (n, 3) or None (metres, or the file's unit); ``columns``: other per-row columns by name.
+    Arrays are kept as read-only copies.
+
+    >>> import numpy as np
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> tr = Trajectory([0.0, 0.5], R.from_rotvec([[0, 0, 0], [0, 0, 1]]), offset_ns=10**18)
+    >>> tr.stamps_ns().tolist()
+    [1000000000000000000, 1000000000500000000]
+    """
+
+    times: np.ndarray
+    rotations: Rotation
+    positions: Optional[np.ndarray] = None
+    offset_ns: int = 0
+    columns: Dict[str, np.ndarray] = field(default_factory=dict)
+    #: exact nanoseconds since ``offset_ns`` when the stamps were read from text (else None)
+    _relative_ns: Optional[np.ndarray] = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        t = _frozen_float(self.times, "times", 1)
+        n = len(t)
+        if not np.isfinite(t).all():
+            raise ValueError(f"times[{int(np.argmin(np.isfinite(t)))}] is not finite")
+        bad = np.nonzero(np.diff(t) <= 0)[0]
+        if bad.size:
+            raise ValueError(f"times[{int(bad[0]) + 1}] = {t[bad[0] + 1]!r} is not after times[{int(bad[0])}] = {t[bad[0]]!r}")
+        rot = self.rotations if isinstance(self.rotations, Rotation) else Rotation.from_quat(np.asarray(self.rotations, float))
+        if rot.single or len(rot) != n:
+            raise ValueError(f"rotations must hold {n} rotations (one per time), got {1 if rot.single else len(rot)}")
+        pos = None
+        if self.positions is not None:
+            pos = _frozen_float(self.positions, "positions", 2)
+            if pos.shape != (n, 3):
+                raise ValueError(f"positions must have shape ({n}, 3), got {pos.shape}")
+            if not np.isfinite(pos).all():
+                raise ValueError(f"positions[{int(np.argmin(np.isfinite(pos).all(axis=1)))}] is not finite")
+        if isinstance(self.offset_ns, bool) or not isinstance(self.offset_ns, (int, np.integer)):
+            raise TypeError(f"offset_ns must be an integer number of nanoseconds, got {type(self.offset_ns).__name__}")
+        cols = {}
+        for name, v in dict(self.columns).items():
+            a = np.array(v, copy=True)
+            if a.shape[:1] != (n,):
+                raise ValueError(f"columns[{name!r}] must have {n} rows, got shape {a.shape}")
+            a.flags.writeable = False
+            cols[str(name)] = a
+        object.__setattr__(self, "times", t)
+        object.__setattr__(self, "rotations", Rotation.from_quat(rot.as_quat()))  # a copy of the user's
+        object.__setattr__(self, "positions", pos)
+        object.__setattr__(self, "offset_ns", int(self.offset_ns))
+        object.__setattr__(self, "columns", cols)
+
+    def __len__(self) -> int:
+        return len(self.times)
+
+    def __repr__(self) -> str:
+        span = f"{self.times[-1]:.6g} s" if len(self) else "empty"
+        extra = f", columns {sorted(self.columns)}" if self.columns else ""
+        return (f"<Trajectory of {len(self)} poses over {span} from {self.offset_ns} ns"
+                f"{', with positions' if self.positions is not None else ''}{extra}>")
+
+    def stamps_ns(self) -> np.ndarray:
+        """The absolute stamps, integer nanoseconds (int64): exact for stamps read from text;
+        otherwise ``offset_ns + round(times·10⁹)``."""
+        rel = self._relative_ns if self._relative_ns is not None else np.rint(self.times * NS).astype(np.int64)
+        return rel + np.int64(self.offset_ns)
+
+    def absolute_times(self) -> np.ndarray:
+        """Absolute times in seconds as float64 (for display and plotting: at Unix-epoch times a
+        float64 only resolves about 0.24 µs; compute with :attr:`times`)."""
+        return self.offset_ns / NS + self.times
+
+
+def _frozen_float(a: Any, name: str, ndim: int) -> np.ndarray:
+    arr = np.array(a, dtype=np.float64, copy=True)
+    if arr.ndim != ndim:
+        raise ValueError(f"{name} must be {ndim}-dimensional, got shape {arr.shape}")
+    arr.flags.writeable = False
+    return arr
+
+
+# ---------------------------------------------------------------------------------------------
+# Tables of text cells
+
+
+@dataclass
+class _Table:
+    """The data rows of a delimited file (``sep`` None: whitespace), each with ``width`` fields:
+    the rows' text and 1-based line numbers (for error positions) and the header's names."""
+
+    path: str
+    names: List[str]
+    raw: List[str]
+    lines: List[int]
+    sep: Optional[str]
+    width: int
+
+    def __len__(self) -> int:
+        return len(self.raw)
+
+    def fields(self, row: int) -> List[str]:
+        r = self.raw[row]
+        return r.split() if self.sep is None else [f.strip() for f in r.split(self.sep)]
+
+    def where(self, row: int, col: int) -> Tuple[str, int, int]:
+        """``(path, line, column)`` of field ``col`` of data row ``row``."""
+        raw = self.raw[row]
+        if self.sep is None:
+            spans = [m.start() + 1 for m in re.finditer(r"\S+", raw)]
+        else:
+            spans, pos = [], 1
+            for part in raw.split(self.sep):
+                spans.append(pos + len(part) - len(part.lstrip()))
+                pos += len(part) + 1
+        return self.path, self.lines[row], spans[min(col, len(spans) - 1)] if spans else 1
+
+    def error(self, row: int, col: int, message: str) -> KeyframeError:
+        return KeyframeError(*self.where(row, col), message)
+
+    def numbers(self) -> np.ndarray:
+        """Every field as a finite float64, shape (rows, width); plain decimals only (an error
+        names the first field that is not). One C-level parse of the whole table."""
+        body = "\n".join(self.raw)
+        if self.sep is not None:
+            body = body.replace(self.sep, " ")
+        check_alloc(len(self.raw) * self.width * 8, "a table of {} rows", len(self.raw))
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", DeprecationWarning)  # older numpy warns on trailing junk
+                vals = np.fromstring(body, dtype=np.float64, sep=" ") if body.strip() else np.zeros(0)
+        except ValueError:  # newer numpy: text it cannot parse
+            vals = np.zeros(0)
+        plain = vals.size == len(self.raw) * self.width and np.isfinite(vals).all()
+        if plain and not _NOT_NUMBER.search(body):  # (each field one number: the count matched)
+            return vals.reshape(len(self.raw), self.width)
+        for r in range(len(self.raw)):  # the slow path, only to name the first bad field
+            for c, f in enumerate(self.fields(r)):
+                name = self.names[c] if c < len(self.names) else f"field {c + 1}"
+                if not DECIMAL.fullmatch(f):
+                    kind = "is not finite" if f.strip().lower().lstrip("+-") in ("nan", "inf", "infinity") else "is not a number"
+                    raise self.error(r, c, f"{name} {kind}: {f[:40]!r}")
+                if not math.isfinite(float(f)):
+                    raise self.error(r, c, f"{name} is not finite: {f!r} (out of the float range)")
+        raise AssertionError("unreachable: a bad field was not found")  # pragma: no cover
+
+    def stamps_ns(self, col: int, unit_ns: int, what: str) -> np.ndarray:
+        """Field ``col`` of every row as exact integer nanoseconds (int64): decimal text times
+        ``unit_ns`` (``unit_ns == 1``: integers only), rounded half-even to the nanosecond
+        beyond nine decimals of a second."""
+        if self.sep is None:
+            text = [r.split(None, col + 1)[col] for r in self.raw]
+        else:
+            text = [r.split(self.sep, col + 1)[col].strip() for r in self.raw]
+        out = np.empty(len(text), dtype=np.int64)
+        for r, s in enumerate(text):
+            m = _SECONDS.fullmatch(s) if unit_ns == NS else _INTEGER.fullmatch(s)
+            if m is not None:  # the common forms, in integer arithmetic
+                v = int(s) if unit_ns == 1 else int(m.group(1) + (m.group(2) or "").ljust(9, "0"))
+            else:
+                if not DECIMAL.fullmatch(s):
+                    raise self.error(r, col, f"{what} is not a number: {s[:40]!r}")
+                if unit_ns == 1:
+                    raise self.error(r, col, f"{what} is not an integer number of nanoseconds: {s[:40]!r}")
+                try:
+                    v = int((Decimal(s) * unit_ns).to_integral_value())
+                except (InvalidOperation, OverflowError):
+                    v = 2**63
+            if not -(2**63) < v < 2**63:
+                raise self.error(r, col, f"{what} is out of range (beyond ±292 years in nanoseconds): {s[:40]!r}")
+            out[r] = v
+        return out
+
+
+_SECONDS = re.compile(r"([+-]?[0-9]+)(?:\.([0-9]{0,9}))?")
+_INTEGER = re.compile(r"[+-]?[0-9]+")
+_NOT_NUMBER = re.compile(r"[^0-9eE+.\- \t\n]")
+
+
+def _split_lines(text: str) -> List[Tuple[int, str]]:
+    """``(line number, text)`` of the non-blank, non-comment lines (LF or CRLF)."""
+    lines = text.split("\n")
+    if "\r" in text:
+        lines = [ln[:-1] if ln.endswith("\r") else ln for ln in lines]
+    return [(i, ln) for i, ln in enumerate(lines, start=1) if ln.strip() and not ln.lstrip().startswith("#")]
+
+
+def _table(path: str, text: str, rows: List[Tuple[int, str]], sep: Optional[str], width: int,
+           names: List[str]) -> _Table:
+    """The table of ``rows``, each of ``width`` fields (an error names the first row that has not)."""
+    raw = [r for _, r in rows]
+    t = _Table(path, names, raw, [n for n, _ in rows], sep, width)
+    counts = [len(r.split()) for r in raw] if sep is None else [r.count(sep) + 1 for r in raw]
+    if counts.count(width) != len(counts):
+        r = next(i for i, c in enumerate(counts) if c != width)
+        got = counts[r]
+        described = f"{width} fields ({','.join(names)})" if names else f"{width} fields"
+        raise t.error(r, min(got, width), f"expected {described}, got {got}{_hint(text, exclude=None)}")
+    return t
+
+
+# ---------------------------------------------------------------------------------------------
+# Format detection
+
+
+def _first_lines(text: str, k: int = 3) -> List[str]:
+    out = []
+    for line in text.split("\n"):
+        s = line.strip()
+        if s:
+            out.append(s)
+            if len(out) == k:
+                break
+    return out
+
+
+def _looks_euroc(first: str) -> bool:
+    low = first.lower()
+    return ("," in first and low.lstrip("#").strip().startswith("timestamp")) or "q_rs_w" in low
+
+
+def _sniff(text: str) -> str:
+    """The format the text looks like (see the module docs)."""
+    lines = _first_lines(text, 50)
+    if not lines:
+        return "csv"
+    if lines[0][:1] in ("[", "{"):
+        return "json"
+    if any(_looks_euroc(s) for s in lines[:1]):
+        return "euroc"
+    data = next((s for s in lines if not s.startswith("#")), "")
+    if "," in data:
+        return "csv"
+    if data and all(DECIMAL.fullmatch(f) for f in data.split()):
+        return "tum"
+    return "csv"
+
+
+def _hint(text: str, exclude: Optional[str]) -> str:
+    """``"; this looks like a F file: format='F'"`` when the text looks like another format."""
+    guess = _sniff(text)
+    if guess == exclude or exclude is None and guess == "csv":
+        return ""
+    names = {"tum": "a TUM file (space-separated 'timestamp tx ty tz qx qy qz qw')",
+             "euroc": "an EuRoC CSV file ('#timestamp [ns],p_RS_R_x [m],...')", "json": "a JSON file",
+             "csv": "a CSV file with a header line"}
+    return f"; this looks like {names[guess]}: format={guess!r}"
+
+
+# ---------------------------------------------------------------------------------------------
+# Readers, one per format: each gives (stamps_ns, quats (n, 4) scalar-last, positions or None,
+# columns, table-or-None for error positions)
+
+
+def _unit(quats: np.ndarray, t: Optional[_Table], cols: Sequence[int], blame: str) -> np.ndarray:
+    scale = np.abs(quats).max(axis=1) if len(quats) else np.zeros(0)
+    zero = np.nonzero(scale == 0)[0]
+    if zero.size:
+        r = int(zero[0])
+        if t is not None:
+            raise t.error(r, cols[0], f"zero quaternion {blame}")
+        raise ValueError(f"rotations[{r}]: zero quaternion {blame}")
+    q = quats / scale[:, None]
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+def _read_tum(path: str, text: str):
+    rows = _split_lines(text)
+    if not rows:
+        raise KeyframeError(path, 1, 1, "no poses: expected lines 'timestamp tx ty tz qx qy qz qw'" + _hint(text, "tum"))
+    first = rows[0][1]
+    if "," in first:
+        raise KeyframeError(path, rows[0][0], first.index(",") + 1,
+                            "a TUM file is space-separated, found ','" + _hint(text, "tum"))
+    names = ["timestamp", "tx", "ty", "tz", "qx", "qy", "qz", "qw"]
+    t = _table(path, text, rows, None, 8, names)
+    stamp = t.fields(0)[0]
+    if not DECIMAL.fullmatch(stamp):
+        raise t.error(0, 0, f"timestamp is not a number: {stamp[:40]!r}{_hint(text, 'tum')}")
+    ns = t.stamps_ns(0, NS, "timestamp")
+    v = t.numbers()
+    return ns, _unit(v[:, 4:8], t, [4, 5, 6, 7], "qx,qy,qz,qw"), v[:, 1:4], {}, t
+
+
+def _read_euroc(path: str, text: str):
+    lines = [(i, ln.rstrip("\r")) for i, ln in enumerate(text.split("\n"), start=1) if ln.strip()]
+    if not lines or not _looks_euroc(lines[0][1]):
+        at = lines[0][0] if lines else 1
+        raise KeyframeError(path, at, 1, "expected the EuRoC header line '#timestamp [ns],p_RS_R_x [m],...,q_RS_w [],...'"
+                            + _hint(text, "euroc"))
+    header_line, header = lines[0]
+    names = [_EUROC_NAME.fullmatch(f).group(1) for f in header.split(",")]
+    rows = [(i, ln) for i, ln in lines[1:] if not ln.strip().startswith("#")]
+    t = _table(path, text, rows, ",", len(names), names)
+    index = {n: j for j, n in enumerate(names)}
+    if "timestamp" not in index:
+        raise KeyframeError(path, header_line, 1, "the EuRoC header has no 'timestamp' column")
+    quat = _euroc_group(names, "q_", "wxyz")
+    if quat is None:
+        raise KeyframeError(path, header_line, 1, "no quaternion columns q_*_w, q_*_x, q_*_y, q_*_z in the EuRoC header "
+                            "(an IMU file has angular rates w_RS_S_*, not orientations)")
+    pos = _euroc_group(names, "p_", "xyz")
+    if not rows:
+        raise KeyframeError(path, header_line, 1, "no poses after the header")
+    ns = t.stamps_ns(index["timestamp"], 1, "timestamp")
+    used = [index["timestamp"]] + quat + (pos or [])
+    v = t.numbers()
+    q = _unit(v[:, [quat[1], quat[2], quat[3], quat[0]]], t, quat, "q_w,q_x,q_y,q_z")  # scalar-first in the file
+    p = v[:, pos] if pos else None
+    columns = {names[j]: v[:, j].copy() for j in range(len(names)) if j not in used}
+    return ns, q, p, columns, t
+
+
+def _euroc_group(names: List[str], prefix: str, axes: str) -> Optional[List[int]]:
+    """Indices of the first ``prefix<frame>_<axis>`` columns for every axis of ``axes``, in that order."""
+    for j, n in enumerate(names):
+        m = re.fullmatch(re.escape(prefix) + r"(\w+)_" + axes[0], n)
+        if m:
+            want = [f"{prefix}{m.group(1)}_{a}" for a in axes]
+            if all(w in names for w in want):
+                return [names.index(w) for w in want]
+    return None
+
+
+def _rotation_columns(names: List[str], euler: Optional[str], euler_columns: Optional[Sequence[str]]) -> Tuple[List[str], str]:
+    if euler is not None:
+        cols = list(euler_columns) if euler_columns is not None else ["e1", "e2", "e3"]
+        if len(cols) != 3:
+            raise ValueError(f"euler_columns must name 3 columns, got {len(cols)}")
+        return cols, "euler"
+    if all(c in names for c in ("qx", "qy", "qz", "qw")):
+        return ["qx", "qy", "qz", "qw"], "quat"
+    if all(c in names for c in ("rx", "ry", "rz")):
+        return ["rx", "ry", "rz"], "rotvec"
+    return [], ""
+
+
+def _rotations_from(v: np.ndarray, kind: str, euler: Optional[str], degrees: bool, t: Optional[_Table],
+                    cols: Sequence[int]) -> np.ndarray:
+    if kind == "quat":
+        return _unit(v, t, cols, "qx,qy,qz,qw")
+    with np.errstate(all="ignore"):
+        rot = Rotation.from_rotvec(v) if kind == "rotvec" else Rotation.from_euler(euler, v, degrees=degrees)
+        q = rot.as_quat() if len(v) else np.zeros((0, 4))
+    bad = np.nonzero(~np.isfinite(q).all(axis=1))[0]
+    if bad.size:
+        msg = "rotation vector rx,ry,rz is too large to convert to a quaternion"
+        raise t.error(int(bad[0]), cols[0], msg) if t is not None else ValueError(f"rotations[{int(bad[0])}]: {msg}")
+    return q
+
+
+def _read_csv(path: str, text: str, euler: Optional[str], degrees: bool, euler_columns: Optional[Sequence[str]]):
+    rows = _split_lines(text)
+    if not rows:
+        raise KeyframeError(path, 1, 1, "empty file: expected a header line such as t,qx,qy,qz,qw" + _hint(text, "csv"))
+    header_line, header = rows[0]
+    names = [f.strip() for f in header.split(",")]
+    if DECIMAL.fullmatch(re.split(r"[,\s]+", header.strip())[0]):
+        raise KeyframeError(path, header_line, 1, "no header line: the first line is data, expected column names "
+                            "such as t,qx,qy,qz,qw" + _hint(text, "csv"))
+    seen = set()
+    for j, n in enumerate(names):
+        if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", n):
+            raise KeyframeError(path, header_line, _Table(path, names, [header], [header_line], ",", len(names)).where(0, j)[2],
+                                f"bad column name {n[:40]!r} in the header")
+        if n in seen:
+            raise KeyframeError(path, header_line, 1, f"duplicate column {n!r} in the header")
+        seen.add(n)
+    if "t" not in names:
+        raise KeyframeError(path, header_line, 1, "missing column 't'")
+    rot_cols, kind = _rotation_columns(names, euler, euler_columns)
+    if not kind:
+        raise KeyframeError(path, header_line, 1, "need rotation columns qx,qy,qz,qw (quaternion) or rx,ry,rz "
+                            "(rotation vector), or Euler angles e1,e2,e3 with euler='zyx' (any scipy sequence)")
+    missing = [c for c in rot_cols if c not in names]
+    if missing:
+        raise KeyframeError(path, header_line, 1, f"missing column {missing[0]!r} (euler_columns)")
+    pos_cols = ["x", "y", "z"] if all(c in names for c in "xyz") else []
+    for group in (("x", "y", "z"), ("qx", "qy", "qz", "qw"), ("rx", "ry", "rz")):
+        present = [c for c in group if c in names]
+        if present and len(present) < len(group) and not (kind == "euler" and group != ("x", "y", "z")):
+            missing = next(c for c in group if c not in names)
+            raise KeyframeError(path, header_line, 1, f"incomplete columns {','.join(group)}: missing {missing!r}")
+    t = _table(path, text, rows[1:], ",", len(names), names)
+    if not len(t):
+        raise KeyframeError(path, header_line, 1, "no rows after the header")
+    index = {n: j for j, n in enumerate(names)}
+    ns = t.stamps_ns(index["t"], NS, "t")
+    rc = [index[c] for c in rot_cols]
+    pc = [index[c] for c in pos_cols]
+    v = t.numbers()
+    q = _rotations_from(v[:, rc], kind, euler, degrees, t, rc)
+    p = v[:, pc] if pc else None
+    columns = {n: v[:, j].copy() for j, n in enumerate(names) if j != index["t"] and j not in rc and j not in pc}
+    return ns, q, p, columns, t
+
+
+def _read_json(path: str, text: str, euler: Optional[str], degrees: bool, euler_columns: Optional[Sequence[str]]):
+    if euler is not None:
+        raise ValueError("euler: Euler-angle columns are read from CSV files; convert JSON keyframes with "
+                         "scipy's Rotation.from_euler")
+    k = parse_keyframes(text, path, "json")
+    ns = np.array([_float_ns(x) for x in k.t.tolist()], dtype=np.int64)
+    columns = {"wx": k.omega[:, 0], "wy": k.omega[:, 1], "wz": k.omega[:, 2]} if k.omega is not None else {}
+    return ns, k.quats, k.xyz, columns, k
+
+
+def _float_ns(x: float) -> int:
+    """The float ``x`` seconds as the nearest integer nanosecond (exactly, through its decimal value)."""
+    return int((Decimal(x) * NS).to_integral_value())
+
+
+def read_trajectory(path: Any, format: str = "auto", duplicates: str = "raise", *, euler: Optional[str] = None,
+                    degrees: bool = False, euler_columns: Optional[Sequence[str]] = None) -> Trajectory:
+    """Reads a trajectory file (formats, times and duplicates: the module docs).
+
+    Returns a :class:`Trajectory` with ``times`` in seconds since its exact ``offset_ns``.
+    Raises :class:`quatcurve.keyframes.KeyframeError` (``FILE:LINE:COL: message``) for a malformed
+    file, ``ValueError``/``TypeError`` for bad arguments.
+
+    >>> import os, tempfile
+    >>> p = os.path.join(tempfile.mkdtemp(), "k.csv")
+    >>> _ = open(p, "w").write("t,e1,e2,e3\\n0,0,0,0\\n1,90,0,0\\n")
+    >>> read_trajectory(p, euler="zyx", degrees=True).rotations[1].as_rotvec().round(6).tolist()
+    [0.0, 0.0, 1.570796]
+    """
+    fmt = as_choice(format, "format", FORMATS)
+    dup = as_choice(duplicates, "duplicates", DUPLICATES)
+    deg = as_flag(degrees, "degrees")
+    if euler is not None:
+        if not isinstance(euler, str):
+            raise TypeError(f"euler must be a scipy Euler sequence such as 'zyx', got {type(euler).__name__}")
+        try:
+            Rotation.from_euler(euler, [0.0, 0.0, 0.0])
+        except ValueError as e:
+            raise ValueError(f"euler: {e}") from None
+    p = os.fspath(path)
+    text = _read_text(p, MAX_TRAJECTORY_BYTES, "trajectory")
+    if fmt == "auto":
+        fmt = _sniff(text)
+    if fmt == "tum":
+        ns, q, pos, columns, where = _read_tum(p, text)
+    elif fmt == "euroc":
+        ns, q, pos, columns, where = _read_euroc(p, text)
+    elif fmt == "csv":
+        ns, q, pos, columns, where = _read_csv(p, text, euler, deg, euler_columns)
+    else:
+        ns, q, pos, columns, where = _read_json(p, text, euler, deg, euler_columns)
+    return _assemble(ns, q, pos, columns, where, dup)
+
+
+def _line_of(where: Any, r: int) -> Tuple[str, int, int]:
+    return where.where(r, 0) if isinstance(where, _Table) else where.where(r, "t")
+
+
+def _assemble(ns: np.ndarray, q: np.ndarray, pos: Optional[np.ndarray], columns: Dict[str, np.ndarray],
+              where: Any, dup: str) -> Trajectory:
+    d = np.diff(ns)
+    back = np.nonzero(d < 0)[0]
+    if back.size:
+        r = int(back[0]) + 1
+        path, line, col = _line_of(where, r)
+        prev = _line_of(where, r - 1)[1]
+        raise KeyframeError(path, line, col, f"time stamp goes backwards: before the one on line {prev}")
+    same = np.nonzero(d == 0)[0]
+    if same.size and dup == "raise":
+        r = int(same[0]) + 1
+        path, line, col = _line_of(where, r)
+        prev = _line_of(where, r - 1)[1]
+        raise KeyframeError(path, line, col, f"duplicate time stamp: the same as line {prev} "
+                            f"({same.size} duplicate{'s' if same.size > 1 else ''} in the file; "
+                            f"duplicates='drop' keeps the first, 'average' averages them)")
+    if same.size:
+        first = np.concatenate(([True], d != 0))
+        starts = np.nonzero(first)[0]
+        if dup == "drop":
+            keep = starts
+            q = q[keep]
+            pos = None if pos is None else pos[keep]
+            columns = {k: v[keep] for k, v in columns.items()}
+        else:
+            q, pos, columns = _average(starts, len(ns), q, pos, columns)
+        ns = ns[starts]
+    rel = ns - ns[0]
+    return Trajectory(rel / NS, Rotation.from_quat(q), pos, int(ns[0]), columns, _readonly(rel))
+
+
+def _readonly(a: np.ndarray) -> np.ndarray:
+    a = np.array(a, copy=True)
+    a.flags.writeable = False
+    return a
+
+
+def _average(starts: np.ndarray, n: int, q: np.ndarray, pos: Optional[np.ndarray], columns: Dict[str, np.ndarray]):
+    """Row groups ``[starts[i], starts[i+1])`` averaged (rotations by ``Rotation.mean``)."""
+    ends = np.append(starts[1:], n)
+    q_out = q[starts].copy()
+    for i in np.nonzero(ends - starts > 1)[0]:
+        a, b = starts[i], ends[i]
+        q_out[i] = Rotation.from_quat(q[a:b]).mean().as_quat()
+    counts = (ends - starts)[:, None]
+    pos_out = None if pos is None else np.add.reduceat(pos, starts, axis=0) / counts
+    cols = {k: np.add.reduceat(v, starts, axis=0) / counts[:, 0] for k, v in columns.items()}
+    return q_out, pos_out, cols
+
+
+# ---------------------------------------------------------------------------------------------
+# Writers
+
+
+def _stamp_text(ns: np.ndarray) -> List[str]:
+    """Absolute stamps as exact decimal seconds (nine decimals, trailing zeros dropped)."""
+    out = []
+    for v in ns.tolist():
+        sign = "-" if v < 0 else ""
+        s, f = divmod(abs(v), NS)
+        frac = f"{f:09d}".rstrip("0")
+        out.append(f"{sign}{s}.{frac}" if frac else f"{sign}{s}")
+    return out
+
+
+def _fmt(a: np.ndarray) -> List[List[str]]:
+    return [[repr(x) for x in row] for row in a.tolist()]
+
+
+def write_trajectory(path: Any, traj: Trajectory, format: str = "auto", *, euler: Optional[str] = None,
+                     degrees: bool = False) -> None:
+    """Writes ``traj`` (a :class:`Trajectory`) with absolute stamps, exactly as read.
+
+    ``format``: ``"tum"``, ``"euroc"``, ``"csv"``, ``"json"``, or ``"auto"`` from the suffix
+    (``.json`` → JSON, ``.csv`` → CSV, otherwise TUM). Numbers are written to round-trip
+    (shortest repr); the file is written whole or not at all (a temporary file renamed over
+    ``path``). TUM and EuRoC need positions (zeros are not invented: ``ValueError``). CSV writes
+    ``t,qx,qy,qz,qw[,x,y,z]`` plus ``traj.columns``, or ``t,e1,e2,e3`` with ``euler=`` (and
+    ``degrees=True``).
+
+    >>> import os, tempfile
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> p = os.path.join(tempfile.mkdtemp(), "out.csv")
+    >>> write_trajectory(p, Trajectory([0, 0.25], R.from_rotvec([[0, 0, 0], [0, 0, 1]]), offset_ns=7))
+    >>> print(open(p).read().splitlines()[2])
+    0.250000007,0.0,0.0,0.479425538604203,0.8775825618903728
+    """
+    if not isinstance(traj, Trajectory):
+        raise TypeError(f"traj must be a quatcurve.io.Trajectory, got {type(traj).__name__}")
+    fmt = as_choice(format, "format", FORMATS)
+    deg = as_flag(degrees, "degrees")
+    p = os.fspath(path)
+    if fmt == "auto":
+        low = p.lower()
+        fmt = "json" if low.endswith(".json") else "csv" if low.endswith(".csv") else "tum"
+    if euler is not None and fmt != "csv":
+        raise ValueError(f"euler: Euler-angle columns are written to CSV files only (format={fmt!r})")
+    if fmt in ("tum", "euroc") and traj.positions is None:
+        raise ValueError(f"traj has no positions, and a {fmt.upper()} file needs them (write format='csv' or 'json')")
+    ns = traj.stamps_ns()
+    q = traj.rotations.as_quat()
+    if fmt == "tum":
+        lines = ["# timestamp tx ty tz qx qy qz qw"]
+        body = np.hstack([traj.positions, q])
+        lines += [" ".join([s] + row) for s, row in zip(_stamp_text(ns), _fmt(body))]
+    elif fmt == "euroc":
+        names = ["#timestamp [ns]", "p_RS_R_x [m]", "p_RS_R_y [m]", "p_RS_R_z [m]",
+                 "q_RS_w []", "q_RS_x []", "q_RS_y []", "q_RS_z []"] + list(traj.columns)
+        extra = [np.asarray(v, float).reshape(len(traj), -1)[:, 0] for v in traj.columns.values()]
+        body = np.column_stack([traj.positions, q[:, [3, 0, 1, 2]]] + extra)
+        lines = [",".join(names)] + [",".join([str(s)] + row) for s, row in zip(ns.tolist(), _fmt(body))]
+    elif fmt == "csv":
+        if euler is not None:
+            names, rot = ["e1", "e2", "e3"], traj.rotations.as_euler(euler, degrees=deg)
+        else:
+            names, rot = ["qx", "qy", "qz", "qw"], q
+        cols = [rot]
+        if traj.positions is not None:
+            names += ["x", "y", "z"]
+            cols.append(traj.positions)
+        for k, v in traj.columns.items():
+            names.append(k)
+            cols.append(np.asarray(v, float).reshape(len(traj), -1)[:, :1])
+        lines = [",".join(["t"] + names)] + [",".join([s] + row) for s, row in zip(_stamp_text(ns), _fmt(np.hstack(cols)))]
+    else:
+        rows = []
+        t_abs = [float(Decimal(v) / NS) for v in ns.tolist()]
+        for i in range(len(traj)):
+            row = {"t": t_abs[i], "qx": q[i, 0], "qy": q[i, 1], "qz": q[i, 2], "qw": q[i, 3]}
+            if traj.positions is not None:
+                row.update(x=traj.positions[i, 0], y=traj.positions[i, 1], z=traj.positions[i, 2])
+            rows.append({k: float(v) for k, v in row.items()})
+        lines = [json.dumps(rows, indent=0)]
+    _write_atomic(p, "\n".join(lines) + "\n")
+
+
+def _write_atomic(path: str, text: str) -> None:
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".quatcurve-", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+# ---------------------------------------------------------------------------------------------
+# evo interop (optional: pip install quatcurve[evo])
+
+
+def to_evo(traj: Trajectory) -> Any:
+    """``traj`` as evo's ``PoseTrajectory3D`` (evo keeps float64 absolute seconds and scalar-first
+    quaternions; its stamps resolve about 0.24 µs at Unix-epoch times)."""
+    from evo.core.trajectory import PoseTrajectory3D
+
+    if traj.positions is None:
+        raise ValueError("traj has no positions, and evo's PoseTrajectory3D needs them")
+    return PoseTrajectory3D(positions_xyz=np.array(traj.positions), orientations_quat_wxyz=traj.rotations.as_quat(scalar_first=True),
+                            timestamps=traj.absolute_times())
+
+
+def from_evo(evo_traj: Any) -> Trajectory:
+    """An evo ``PoseTrajectory3D`` as a :class:`Trajectory` (stamps rounded to the nanosecond)."""
+    stamps = np.asarray(getattr(evo_traj, "timestamps"), float)
+    ns = np.array([_float_ns(x) for x in stamps.tolist()], dtype=np.int64)
+    q = np.asarray(evo_traj.orientations_quat_wxyz, float)[:, [1, 2, 3, 0]]
+    rel = ns - ns[0]
+    return Trajectory(rel / NS, Rotation.from_quat(q), np.asarray(evo_traj.positions_xyz, float), int(ns[0]), {}, _readonly(rel))
