@@ -62,7 +62,7 @@ from scipy.spatial.transform import Rotation
 from ._convert import as_choice, as_flag, check_alloc
 from .keyframes import DECIMAL, KeyframeError, _read_text, parse_keyframes
 
-__all__ = ["Trajectory", "read_trajectory", "write_trajectory", "to_evo", "from_evo",
+__all__ = ["Trajectory", "ImuSamples", "read_trajectory", "read_imu", "write_trajectory", "to_evo", "from_evo",
            "FORMATS", "DUPLICATES", "MAX_TRAJECTORY_BYTES"]
 
 FORMATS = ("auto", "tum", "euroc", "csv", "json")
@@ -97,6 +97,8 @@ class Trajectory:
     columns: Dict[str, np.ndarray] = field(default_factory=dict)
     #: exact nanoseconds since ``offset_ns`` when the stamps were read from text (else None)
     _relative_ns: Optional[np.ndarray] = field(default=None, repr=False)
+    #: ``(path, line of each row)`` for a trajectory read from a file (error positions)
+    _source: Optional[Tuple[str, np.ndarray]] = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         t = _frozen_float(self.times, "times", 1)
@@ -145,6 +147,17 @@ class Trajectory:
         otherwise ``offset_ns + round(times·10⁹)``."""
         rel = self._relative_ns if self._relative_ns is not None else np.rint(self.times * NS).astype(np.int64)
         return rel + np.int64(self.offset_ns)
+
+    def line_of(self, row: int) -> Optional[Tuple[str, int]]:
+        """``(path, line)`` of row ``row`` in the file it was read from (None if not read).
+
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> Trajectory([0, 1], R.identity(2)).line_of(1) is None
+        True
+        """
+        if self._source is None or not 0 <= row < len(self._source[1]):
+            return None
+        return self._source[0], int(self._source[1][row])
 
     def absolute_times(self) -> np.ndarray:
         """Absolute times in seconds as float64 (for display and plotting: at Unix-epoch times a
@@ -542,6 +555,7 @@ def _assemble(ns: np.ndarray, q: np.ndarray, pos: Optional[np.ndarray], columns:
         path, line, col = _line_of(where, r)
         prev = _line_of(where, r - 1)[1]
         raise KeyframeError(path, line, col, f"time stamp goes backwards: before the one on line {prev}")
+    lines = np.array(where.lines if isinstance(where, _Table) else [p["t"][0] for p in where.positions], dtype=np.int64)
     same = np.nonzero(d == 0)[0]
     if same.size and dup == "raise":
         r = int(same[0]) + 1
@@ -560,9 +574,10 @@ def _assemble(ns: np.ndarray, q: np.ndarray, pos: Optional[np.ndarray], columns:
             columns = {k: v[keep] for k, v in columns.items()}
         else:
             q, pos, columns = _average(starts, len(ns), q, pos, columns)
-        ns = ns[starts]
+        ns, lines = ns[starts], lines[starts]
     rel = ns - ns[0]
-    return Trajectory(rel / NS, Rotation.from_quat(q), pos, int(ns[0]), columns, _readonly(rel))
+    return Trajectory(rel / NS, Rotation.from_quat(q), pos, int(ns[0]), columns, _readonly(rel),
+                      (where.path, _readonly(lines)))
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
@@ -582,6 +597,73 @@ def _average(starts: np.ndarray, n: int, q: np.ndarray, pos: Optional[np.ndarray
     pos_out = None if pos is None else np.add.reduceat(pos, starts, axis=0) / counts
     cols = {k: np.add.reduceat(v, starts, axis=0) / counts[:, 0] for k, v in columns.items()}
     return q_out, pos_out, cols
+
+
+@dataclass(frozen=True, eq=False)
+class ImuSamples:
+    """Gyro (and accelerometer) samples: ``times`` (n,) seconds since ``offset_ns``, body angular
+    velocity ``angular_velocity`` (n, 3) rad/s, ``acceleration`` (n, 3) m/s² or None."""
+
+    times: np.ndarray
+    angular_velocity: np.ndarray
+    acceleration: Optional[np.ndarray]
+    offset_ns: int
+    _relative_ns: np.ndarray = field(repr=False)
+
+    def stamps_ns(self) -> np.ndarray:
+        """Absolute stamps, integer nanoseconds (exact)."""
+        return self._relative_ns + np.int64(self.offset_ns)
+
+
+def read_imu(path: Any, format: str = "auto") -> ImuSamples:
+    """Reads gyro samples: the EuRoC ``imu0/data.csv`` layout (``#timestamp [ns],w_RS_S_x
+    [rad s^-1],...,a_RS_S_x [m s^-2],...``; ``format="euroc"``) or a CSV with a header
+    ``t,wx,wy,wz[,ax,ay,az]`` (seconds; ``format="csv"``). Stamps must increase strictly.
+
+    >>> import os, tempfile
+    >>> p = os.path.join(tempfile.mkdtemp(), "imu.csv")
+    >>> _ = open(p, "w").write("#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1]\\n"
+    ...                        "1403636579758555392,0.1,0,0\\n1403636579763555392,0.2,0,0\\n")
+    >>> imu = read_imu(p)
+    >>> imu.times.tolist(), imu.angular_velocity[:, 0].tolist()
+    ([0.0, 0.005], [0.1, 0.2])
+    """
+    fmt = as_choice(format, "format", ("auto", "euroc", "csv"))
+    p = os.fspath(path)
+    text = _read_text(p, MAX_TRAJECTORY_BYTES, "IMU")
+    rows = _split_lines(text)
+    lines = [(i, ln.rstrip("\r")) for i, ln in enumerate(text.split("\n"), start=1) if ln.strip()]
+    if not lines:
+        raise KeyframeError(p, 1, 1, "empty file: expected an IMU header line")
+    header_line, header = lines[0]
+    if fmt == "auto":
+        fmt = "euroc" if _looks_euroc(header) else "csv"
+    if fmt == "euroc":
+        names = [_EUROC_NAME.fullmatch(f).group(1) for f in header.split(",")]
+        rows = [(i, ln) for i, ln in lines[1:] if not ln.strip().startswith("#")]
+        gyro, acc, stamp, unit = _euroc_group(names, "w_", "xyz"), _euroc_group(names, "a_", "xyz"), "timestamp", 1
+    else:
+        names = [f.strip() for f in header.split(",")]
+        rows = rows[1:]
+        gyro = [names.index(c) for c in ("wx", "wy", "wz")] if all(c in names for c in ("wx", "wy", "wz")) else None
+        acc = [names.index(c) for c in ("ax", "ay", "az")] if all(c in names for c in ("ax", "ay", "az")) else None
+        stamp, unit = "t", NS
+    if stamp not in names:
+        raise KeyframeError(p, header_line, 1, f"missing column {stamp!r} in the IMU header")
+    if gyro is None:
+        want = "w_RS_S_x, w_RS_S_y, w_RS_S_z" if fmt == "euroc" else "wx, wy, wz"
+        raise KeyframeError(p, header_line, 1, f"no gyro columns {want} in the IMU header")
+    t = _table(p, text, rows, ",", len(names), names)
+    if not len(t):
+        raise KeyframeError(p, header_line, 1, "no samples after the header")
+    ns = t.stamps_ns(names.index(stamp), unit, stamp)
+    bad = np.nonzero(np.diff(ns) <= 0)[0]
+    if bad.size:
+        r = int(bad[0]) + 1
+        raise t.error(r, names.index(stamp), f"IMU time stamps must increase strictly (line {t.lines[r - 1]} has the same or a later one)")
+    v = t.numbers()
+    rel = ns - ns[0]
+    return ImuSamples(rel / NS, v[:, gyro], v[:, acc] if acc else None, int(ns[0]), _readonly(rel))
 
 
 # ---------------------------------------------------------------------------------------------

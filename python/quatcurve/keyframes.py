@@ -364,8 +364,11 @@ def parse_keyframes(text: str, path: str = "<string>", fmt: Optional[str] = None
     return _parse_csv(text, path)
 
 
-def _read_text(path: str, max_bytes: int = MAX_FILE_BYTES, kind: str = "keyframe") -> str:
-    """The file's text (UTF-8, BOM dropped); refuses files over ``max_bytes`` before reading."""
+def _read_text(path: str, max_bytes: Optional[int] = None, kind: str = "keyframe") -> str:
+    """The file's text (UTF-8, BOM dropped); refuses files over ``max_bytes`` (default
+    :data:`MAX_FILE_BYTES`) before reading."""
+    if max_bytes is None:
+        max_bytes = MAX_FILE_BYTES
     limit = f"the limit for {kind} files is {max_bytes // 2**20} MiB"
     try:
         with open(path, "rb") as f:

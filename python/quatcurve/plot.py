@@ -11,7 +11,7 @@ from typing import Any, Optional, Sequence
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-__all__ = ["AXES", "sphere_points", "draw_sphere", "plot_curve"]
+__all__ = ["AXES", "sphere_points", "draw_sphere", "plot_curve", "plot_trajectory", "finite_difference_rates"]
 
 AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
@@ -93,5 +93,108 @@ def plot_curve(
     axr.set_xlabel("t")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def finite_difference_rates(times: np.ndarray, rotations: Rotation) -> tuple:
+    """Rates of sampled data by finite differences (for comparison with a curve's exact ones):
+    ``(t_mid, Ω, t_mid2, Ω̇)`` with ``Ω_i = Log(q_i⁻¹ q_{i+1}) / Δt_i`` (body, rad/s) at the
+    interval midpoints and ``Ω̇`` the differences of those (rad/s²) at their midpoints.
+
+    >>> t = np.array([0.0, 0.5, 1.0, 2.0])
+    >>> tm, w, tm2, a = finite_difference_rates(t, Rotation.from_rotvec(np.c_[0 * t, 0 * t, 2 * t]))
+    >>> w[:, 2].round(12).tolist(), a[:, 2].round(12).tolist()
+    ([2.0, 2.0, 2.0], [0.0, 0.0])
+    """
+    t = np.asarray(times, float)
+    dt = np.diff(t)
+    w = (rotations[:-1].inv() * rotations[1:]).as_rotvec() / dt[:, None]
+    tm = 0.5 * (t[1:] + t[:-1])
+    a = np.diff(w, axis=0) / np.diff(tm)[:, None]
+    return tm, w, 0.5 * (tm[1:] + tm[:-1]), a
+
+
+def _thin(n: int, at_most: int) -> np.ndarray:
+    """Indices of at most ``at_most`` of ``n`` points, evenly spread (first and last kept)."""
+    return np.unique(np.linspace(0, n - 1, min(n, at_most)).round().astype(int)) if n else np.zeros(0, int)
+
+
+def plot_trajectory(curve: Any, traj: Any, path: str, position: Any = None, residuals: Optional[np.ndarray] = None,
+                    title: Optional[str] = None, samples: int = 4000, axis: str = "x") -> str:
+    """Writes ``path``: a curve against the data it was built from (a :class:`quatcurve.io.Trajectory`):
+    per-axis body Ω (rad/s) and Ω̇ (rad/s²) over time with the data's finite-difference rates
+    overlaid (marked as such), the orientation residuals at the data (``residuals`` (n, 3), rad,
+    e.g. a fit's; default the curve's own misses), the path in 3-D when ``position`` (a position
+    curve) is given, and the image of body axis ``axis`` on the unit sphere. Long data (20,000
+    keys) stays readable: at most ``samples`` curve points and a thinned, small-marker data trace.
+
+    >>> import os, tempfile, quatcurve as qc
+    >>> t = np.linspace(0, 2, 50); keys = Rotation.from_rotvec(np.c_[np.sin(t), t, 0 * t])
+    >>> tr = qc.io.Trajectory(t, keys)
+    >>> p = plot_trajectory(qc.BSpline.interpolate(t, keys), tr, os.path.join(tempfile.mkdtemp(), "p.png"))
+    >>> os.path.getsize(p) > 10000
+    True
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ._convert import as_choice
+
+    a = AXES[as_choice(axis, "axis", tuple(AXES))]
+    ts = np.linspace(*curve.domain, max(2, min(int(samples), 10**6)))
+    k = curve.kinematics(ts, order=2)
+    td, rot = np.asarray(traj.times), traj.rotations
+    if residuals is None:
+        residuals = (curve(td).inv() * rot).as_rotvec()
+    tm, w, tm2, alpha = finite_difference_rates(td, rot) if len(td) > 2 else (td[:0],) * 4
+    fig = plt.figure(figsize=(11, 10))
+    gs = fig.add_gridspec(3, 2, height_ratios=[1, 1, 1.4])
+    for row, (vals, fd_t, fd, label) in enumerate([(k.omega, tm, w, r"$\Omega$ (rad/s, body)"),
+                                                    (k.alpha, tm2, alpha, r"$\dot\Omega$ (rad/s$^2$, body)")]):
+        ax = fig.add_subplot(gs[row, :])
+        keep = _thin(len(fd_t), 3000)
+        for j, name in enumerate("xyz"):
+            ax.plot(ts, vals[:, j], color=f"C{j}", linewidth=1.2, label=f"{name} (curve)")
+            if len(keep):
+                ax.plot(fd_t[keep], fd[keep, j], ".", color=f"C{j}", markersize=2, alpha=0.35,
+                        label=f"{name} (finite differences of the data)" if j == 0 else None)
+        lo, hi = float(vals.min()), float(vals.max())
+        pad = 0.25 * (hi - lo) + 1e-9 * max(1.0, abs(hi))
+        if len(keep) and (fd[keep].min() < lo - pad or fd[keep].max() > hi + pad):  # noisy data: the curve's range
+            ax.set_ylim(lo - pad, hi + pad)
+            ax.text(0.01, 0.03, "finite differences clipped to the curve's range", transform=ax.transAxes, fontsize=7)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+        ax.legend(loc="upper right", fontsize=7, ncol=4)
+        if row == 0 and title:
+            ax.set_title(title)
+    ax.set_xlabel("t (s since the first stamp)")
+    ax = fig.add_subplot(gs[2, 0])
+    keep = _thin(len(td), 6000)
+    ax.plot(td[keep], np.degrees(np.linalg.norm(residuals, axis=1))[keep], ".", markersize=2, color="C3")
+    ax.set_ylabel("orientation residual (deg)")
+    ax.set_xlabel("t (s)")
+    ax.grid(alpha=0.3)
+    if position is not None:
+        ax3 = fig.add_subplot(gs[2, 1], projection="3d")
+        p = position(ts)
+        ax3.plot(p[:, 0], p[:, 1], p[:, 2], color="C0", linewidth=1)
+        if traj.positions is not None:
+            pd = traj.positions[keep]
+            ax3.scatter(pd[:, 0], pd[:, 1], pd[:, 2], s=1, color="C3", depthshade=False)
+        ax3.set_title("path (positions)", fontsize=9)
+    else:
+        ax3 = fig.add_subplot(gs[2, 1], projection="3d")
+        draw_sphere(ax3, n=12)
+        pts = sphere_points(k.q, a)
+        ax3.plot(pts[:, 0], pts[:, 1], pts[:, 2], color="C0", linewidth=1)
+        d = sphere_points(rot[keep].as_quat(), a)
+        ax3.scatter(d[:, 0], d[:, 1], d[:, 2], s=1, color="C3", depthshade=False)
+        ax3.set_title(f"body axis {axis} on the unit sphere", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
     plt.close(fig)
     return path

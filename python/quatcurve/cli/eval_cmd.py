@@ -20,10 +20,16 @@ from ._output import atomic_output, check_finite, check_folder
 __all__ = ["register", "build_curve", "sample_times", "run"]
 
 CURVES = ("bspline", "bezier", "hermite", "slerp")
+#: ``--curve bspline`` without ``--knots``: steps within this fraction of the mean step count as uniform
+#: (200 Hz stamps with 0.3 µs of jitter are uniform; a dropped sample is not).
+UNIFORM_TOLERANCE = 1e-3
 
 DESCRIPTION = """\
 Read timed rotations from FILE (CSV or JSON), build a quaternion curve, sample it and write
 t, quaternion, angular velocity and angular acceleration as CSV.
+
+The rows are CONTROL POINTS here (the default B-spline does not pass through them); for a curve
+through every keyframe use 'quatcurve interpolate', for noisy samples 'quatcurve fit'.
 
 Input columns (CSV header or JSON keys, any order):
   t               time
@@ -34,8 +40,9 @@ JSON: a list of objects [{"t": 0, "qx": 0, ...}, ...] or {"keyframes": [...]}.
 
 How the rows are used by --curve:
   bspline  control rotations of a B-spline of --order (default 4, cubic). Without --knots the
-           times must be uniformly spaced: control i sits at t[i], phantom ends make the curve
-           start at the first and end at the last rotation. With --knots (len(rows)+order
+           times must be uniformly spaced (every step within 0.1% of the mean step): control i
+           sits at t[0] + i*dt, phantom ends make the curve start at the first and end at the
+           last rotation. With --knots (len(rows)+order
            values) the t column is not used.
   bezier   control rotations of one Bezier curve of degree len(rows)-1 over [t[0], t[-1]].
   hermite  exactly two rows: end rotations, end rates wx,wy,wz (default 0), --revolutions.
@@ -120,13 +127,17 @@ def build_curve(kf: Keyframes, args: argparse.Namespace) -> Curve:
         if args.curve == "bspline":
             if args.knots is not None:
                 return BSpline(q, order=args.order, knots=np.array(args.knots, dtype=float), form=args.form)
-            dt = t[1] - t[0]
-            if not dt > 0:
-                raise kf.error(1, "t", "times must be strictly increasing for a uniform B-spline")
-            bad = np.nonzero(~np.isclose(np.diff(t), dt, rtol=1e-9, atol=1e-12 * max(1.0, abs(dt))))[0]
+            steps = np.diff(t)
+            bad = np.nonzero(~(steps > 0))[0]
             if bad.size:
-                raise kf.error(int(bad[0]) + 1, "t",
-                               f"times are not uniformly spaced (dt = {dt:g}); pass --knots for a non-uniform B-spline")
+                raise kf.error(int(bad[0]) + 1, "t", "times must be strictly increasing for a uniform B-spline")
+            bad = np.nonzero(np.abs(steps - steps[0]) > UNIFORM_TOLERANCE * steps[0])[0]
+            if bad.size:
+                i = int(bad[0])
+                raise kf.error(i + 1, "t", f"times are not uniformly spaced: step {steps[i]:g} after steps of {steps[0]:g} "
+                               f"(tolerance {UNIFORM_TOLERANCE:g} of the step); the rows are control points of a uniform "
+                               "B-spline here: pass --knots, or use 'quatcurve interpolate' for a curve through keyframes")
+            dt = (t[-1] - t[0]) / (len(t) - 1)  # the mean step: jitter far below it is not a change of spacing
             return BSpline(q, order=args.order, t0=float(t[0]), dt=float(dt), form=args.form)
         if args.curve == "bezier":
             return Bezier(q, times=(t[0], t[-1]), form=args.form)
@@ -246,6 +257,7 @@ def run(args: argparse.Namespace) -> int:
         else:
             write_csv(None, t, k.q, k.omega, k.alpha)
     if written:
-        print(f"quatcurve eval: {len(t)} samples of {args.curve}; wrote {', '.join(written)}",
-              file=sys.stderr)
+        rows = "keyframes" if args.curve == "slerp" else "control points" if args.curve != "hermite" else "end states"
+        print(f"quatcurve eval: {len(t)} samples of {args.curve} (the {len(kf)} rows are its {rows}); "
+              f"wrote {', '.join(written)}", file=sys.stderr)
     return 0
