@@ -62,11 +62,32 @@ impl Jacobian {
 pub trait CurveJacobian {
     /// See [`CumulativeCurve::jacobian_into`].
     fn jacobian_into(&self, t: f64, order: usize, hint: &mut usize, out: &mut Jacobian) -> Result<()>;
+
+    /// See [`CumulativeCurve::jacobian_width`].
+    fn jacobian_width(&self) -> usize;
+
+    /// See [`CumulativeCurve::jacobian_controls`].
+    fn jacobian_controls(&self) -> usize;
+
+    /// See [`CumulativeCurve::jacobian_for_each`].
+    fn jacobian_for_each(&self, ts: &[f64], order: usize, f: &mut dyn FnMut(usize, &Jacobian)) -> Result<()>;
 }
 
 impl<B: CumulativeBasis> CurveJacobian for CumulativeCurve<B> {
     fn jacobian_into(&self, t: f64, order: usize, hint: &mut usize, out: &mut Jacobian) -> Result<()> {
         CumulativeCurve::jacobian_into(self, t, order, hint, out)
+    }
+
+    fn jacobian_width(&self) -> usize {
+        CumulativeCurve::jacobian_width(self)
+    }
+
+    fn jacobian_controls(&self) -> usize {
+        CumulativeCurve::jacobian_controls(self)
+    }
+
+    fn jacobian_for_each(&self, ts: &[f64], order: usize, f: &mut dyn FnMut(usize, &Jacobian)) -> Result<()> {
+        CumulativeCurve::jacobian_for_each(self, ts, order, f)
     }
 }
 
@@ -151,8 +172,47 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     /// zero; with `Extend` the blocks of the continued end span; with `Wrap` those at the wrapped
     /// time.
     pub fn jacobian_into(&self, t: f64, order: usize, hint: &mut usize, out: &mut Jacobian) -> Result<()> {
+        self.jacobian_at(t, 0, order, hint, out)
+    }
+
+    /// The number of control rotations the Jacobian indices run over (`0 .. jacobian_controls()`;
+    /// for uniform B-splines the phantom end rotations included).
+    pub fn jacobian_controls(&self) -> usize {
+        self.raw_parts().0.len()
+    }
+
+    /// The number of blocks [`CumulativeCurve::jacobian_for_each`] gives at every time: the most
+    /// controls any time can have active (`max_active + 1`, the stored prefix control included),
+    /// at most [`CumulativeCurve::jacobian_controls`].
+    pub fn jacobian_width(&self) -> usize {
+        (self.basis().max_active() + 1).min(self.jacobian_controls())
+    }
+
+    /// The Jacobian at every time of `ts`, handed to `f(i, jacobian)` in order, each with exactly
+    /// [`CumulativeCurve::jacobian_width`] blocks: where fewer controls are active (a Bézier curve
+    /// at its end, where the first factor has folded into the prefix) the index range is widened
+    /// to consecutive neighbouring controls with zero blocks, which is their exact derivative.
+    /// Every time is checked before `f` is called (errors name `t[i]`); the span search carries
+    /// over from one time to the next, so sorted times cost amortised O(1) search each.
+    pub fn jacobian_for_each(&self, ts: &[f64], order: usize, f: &mut dyn FnMut(usize, &Jacobian)) -> Result<()> {
         check_derivative_order(order, 0, if self.form() == Form::Local { 3 } else { 2 })?;
-        let (t, clamped) = self.resolve_time(t, 0)?;
+        for (i, &t) in ts.iter().enumerate() {
+            self.resolve_time(t, i)?;
+        }
+        let (width, n) = (self.jacobian_width(), self.jacobian_controls());
+        let (mut out, mut hint) = (Jacobian::default(), 0);
+        for (i, &t) in ts.iter().enumerate() {
+            self.jacobian_at(t, i, order, &mut hint, &mut out)?;
+            widen(&mut out, width, n);
+            f(i, &out);
+        }
+        Ok(())
+    }
+
+    /// [`CumulativeCurve::jacobian_into`] with `index`, the position of `t` named in errors.
+    fn jacobian_at(&self, t: f64, index: usize, order: usize, hint: &mut usize, out: &mut Jacobian) -> Result<()> {
+        check_derivative_order(order, 0, if self.form() == Form::Local { 3 } else { 2 })?;
+        let (t, clamped) = self.resolve_time(t, index)?;
         match order {
             0 => self.jacobian_in::<0>(t, hint, out),
             1 => self.jacobian_in::<1>(t, hint, out),
@@ -413,6 +473,19 @@ fn add_blocks<const ORDER: usize>(out: &mut Jacobian, j: usize, f: &Factor, delt
 /// Sizes `out` for the controls `first − 1 .. first + count` and zeroes their blocks up to
 /// `ORDER` (the others are left as they are: cheaper for the solvers, which read only those).
 #[inline(always)]
+/// Widens `out` to `width` consecutive controls within `0..n` (zero blocks for the added ones),
+/// keeping its own range inside.
+fn widen(out: &mut Jacobian, width: usize, n: usize) {
+    let have = out.blocks.len();
+    if have >= width {
+        return;
+    }
+    let first = out.first.min(n - width);
+    out.blocks.resize(width, [m3::ZERO; 4]);
+    out.blocks.rotate_right(out.first - first); // (the added blocks are all zero)
+    out.first = first;
+}
+
 fn reset_blocks<const ORDER: usize>(out: &mut Jacobian, first: usize, count: usize) {
     out.first = first - 1;
     out.blocks.resize(count + 1, [m3::ZERO; 4]);
@@ -592,5 +665,39 @@ mod tests {
             assert_eq!(a[0], b[0]);
             assert_eq!(a[1], m3::ZERO);
         }
+    }
+
+    #[test]
+    fn batch_jacobians_are_the_single_ones_widened_to_one_width() {
+        // A Bézier curve of degree ≥ 5 keeps only a window of factors at its ends (their basis
+        // functions are 0 or 1 there to rounding): the batch widens it with zero blocks for the
+        // others; elsewhere it equals the single-time Jacobian.
+        let qs = rots(7, 0.6);
+        let c = Bezier::new(&qs, (0.0, 1.0), Default::default()).unwrap();
+        let ts = [1.0, 0.0, 0.4, 1.0, 0.9];
+        let (w, n) = (c.jacobian_width(), c.jacobian_controls());
+        assert_eq!((w, n), (7, 7));
+        assert_eq!(c.jacobian(1.0, 2).unwrap().blocks.len(), 5, "the case the widening is for");
+        assert_eq!(c.jacobian(0.0, 2).unwrap().blocks.len(), 5);
+        let mut seen = 0;
+        c.jacobian_for_each(&ts, 2, &mut |i, j| {
+            seen += 1;
+            assert_eq!(j.blocks.len(), w);
+            let single = c.jacobian(ts[i], 2).unwrap();
+            for (a, idx) in j.indices().enumerate() {
+                match single.indices().position(|k| k == idx) {
+                    Some(b) => assert_eq!(j.blocks[a], single.blocks[b], "t={}", ts[i]),
+                    None => assert_eq!(j.blocks[a], [m3::ZERO; 4], "t={}", ts[i]),
+                }
+            }
+        })
+        .unwrap();
+        assert_eq!(seen, ts.len());
+        // every time is checked before any is handed out, and errors name t[i]
+        let mut calls = 0;
+        let e = c.jacobian_for_each(&[0.5, f64::NAN, 3.0], 1, &mut |_, _| calls += 1).unwrap_err();
+        assert_eq!((e, calls), (Error::NonFinite { arg: "t", index: 1 }, 0));
+        let e = c.jacobian_for_each(&[0.5, 0.2, 3.0], 1, &mut |_, _| calls += 1).unwrap_err();
+        assert!(matches!(e, Error::OutOfDomain { arg: "t", index: 2, .. }), "{e:?}");
     }
 }
