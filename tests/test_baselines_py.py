@@ -104,3 +104,62 @@ def test_scipy_rotation_spline_rates_are_body_frame():
         h = 1e-6
         body = (s(t).inv() * s(t + h)).as_rotvec() / h
         np.testing.assert_allclose(s(t, 1), body, atol=1e-4)
+
+
+# -- Schlag's B-spline at keyframe times ----------------------------------------------------------
+
+
+def test_schlag_interpolates_keyframes_at_non_uniform_times():
+    keys = walk(21, 7, 0.9)
+    times = np.array([0.0, 0.3, 1.5, 1.7, 3.0, 3.2, 5.0])
+    c = qb.SchlagBSpline(keys, times=times, interpolate=True)
+    assert c.domain == (0.0, 5.0)
+    err = (c(times).inv() * keys).magnitude()
+    assert err.max() <= 1e-9
+    # not merely the uniform spline re-timed: a uniform one misses the keyframes at these times
+    u = qb.SchlagBSpline(keys, t0=0.0, dt=5.0 / 6, interpolate=True)
+    assert (u(times).inv() * keys).magnitude().max() > 0.05
+    # C¹ with exact rates, as the uniform spline
+    for t in times[1:-1]:
+        np.testing.assert_allclose(c(t - 1e-9, 1), c(t + 1e-9, 1), atol=1e-6)
+    for t in (0.2, 1.6, 4.1):
+        np.testing.assert_allclose(c(t, 1), fd_body_rate(c, t), atol=1e-6)
+    from quatcurve import dynamics
+
+    np.testing.assert_array_equal(dynamics.breakpoints(c), times)
+    # pickling replays the times
+    back = pickle.loads(pickle.dumps(c))
+    np.testing.assert_array_equal(back.as_quat([0.1, 2.5]), c.as_quat([0.1, 2.5]))
+
+
+def test_schlag_with_uniform_times_is_todays_curve_exactly():
+    keys = walk(22, 6, 0.7)
+    times = 1.0 + 0.5 * np.arange(6)
+    for interpolate in (True, False):
+        a = qb.SchlagBSpline(keys, times=times, interpolate=interpolate)
+        b = qb.SchlagBSpline(keys, t0=1.0, dt=0.5, interpolate=interpolate)
+        t = np.linspace(1.0, 3.5, 41)
+        assert a.domain == b.domain
+        np.testing.assert_array_equal(a.as_quat(t), b.as_quat(t))
+        np.testing.assert_array_equal(a(t, 2), b(t, 2))
+    # controls (not interpolating) at non-uniform times still start and end at the end rotations
+    c = qb.SchlagBSpline(keys, times=[0.0, 0.2, 0.9, 1.0, 2.5, 3.0])
+    assert (c([0.0, 3.0]).inv() * keys[[0, -1]]).magnitude().max() < 1e-12
+
+
+def test_schlag_times_errors_name_the_index():
+    keys = walk(23, 4, 0.5)
+    with pytest.raises(ValueError, match=r"^times must be strictly increasing.*times\[2\]"):
+        qb.SchlagBSpline(keys, times=[0.0, 1.0, 1.0, 2.0], interpolate=True)
+    with pytest.raises(ValueError, match=r"times\[3\]"):
+        qb.SchlagBSpline(keys, times=[0.0, 1.0, 2.0, 1.5], interpolate=True)
+    with pytest.raises(ValueError, match=r"times\[1\] is not finite"):
+        qb.SchlagBSpline(keys, times=[0.0, np.nan, 2.0, 3.0])
+    with pytest.raises(ValueError, match="times has 3 elements"):
+        qb.SchlagBSpline(keys, times=[0.0, 1.0, 2.0])
+    with pytest.raises(ValueError, match=r"times\[3\].*beyond float range"):
+        qb.SchlagBSpline(keys, times=[0.0, 1.0, 2.0, 1.7e308])
+    with pytest.raises(ValueError, match="either times or t0/dt"):
+        qb.SchlagBSpline(keys, times=[0.0, 1.0, 2.0, 3.0], dt=0.5)
+    with pytest.raises(ValueError, match=r"times must be 1-D"):
+        qb.SchlagBSpline(keys, times=[[0.0, 1.0, 2.0, 3.0]])

@@ -135,8 +135,8 @@ def test_callable_errors_reach_python():
     from scipy.spatial.transform import RotationSpline
 
     s = RotationSpline([0.0, 1.0, 2.0], R.from_rotvec([[0, 0, 0], [0, 1, 0], [1, 1, 0]]))
-    with pytest.raises(ValueError, match="max_order"):
-        dynamics.joint_jumps(s)
+    with pytest.raises(ValueError, match="max_order"):  # without Ω̇ the jumps cannot be measured
+        dynamics.joint_jumps(dynamics.from_callable(s, max_order=1))
     with pytest.raises(ValueError, match=r"t\[1\] = 3 is outside the domain"):
         dynamics.torque(s, [0.5, 3.0])
 
@@ -156,7 +156,10 @@ def test_a_wrapped_callable_is_called_once_per_time():
     assert n > 0 and len(orientations) == len(set(orientations))
     assert dynamics.peak_acceleration(g) == first and len(calls) == n   # every time already seen
     s, ref = dynamics.summarize(g), dynamics.summarize(c)
-    assert all(a == pytest.approx(b, rel=1e-13) for a, b in zip(s, ref))
+    assert all(a == pytest.approx(b, rel=1e-13) for a, b in zip(s[:4], ref[:4]))
+    # the callable has no Ω̈: its jumps come from one-sided differences, the same to O(δ²)
+    assert s.max_omega_jump < 1e-8 and s.max_alpha_jump < 1e-5 and s.joint_impulse < 1e-7
+    assert (s.start_rate_miss, s.end_rate_miss) == (None, None)
 
 
 def test_a_callable_that_takes_arrays_is_called_once_per_batch():
@@ -180,3 +183,86 @@ def test_a_callable_that_takes_arrays_is_called_once_per_batch():
     assert tuple(fast) == tuple(slow)  # the same times, the same arithmetic, batched or not
     assert any(len(shape) == 1 and shape[0] > 1 for shape in arrays)
     assert len(arrays) * 5 < len(scalars)
+
+
+# -- honest summaries: jumps at joints and end-rate misses ----------------------------------------
+
+
+def test_piecewise_slerp_does_not_read_as_the_smoothest_curve():
+    keys = R.from_rotvec(np.random.default_rng(12).normal(size=(6, 3)))
+    times = np.array([0.0, 0.5, 1.5, 2.0, 3.5, 4.0])
+    I = np.diag([1.0, 2.0, 3.0])
+    slerp = dynamics.summarize(qc.PiecewiseSlerp(times, keys), I)
+    ours = dynamics.summarize(qc.BSpline.interpolate(times, keys), I)
+    assert slerp.acceleration_energy < 1e-20 < ours.acceleration_energy  # the energy alone would say slerp wins
+    # the exact jumps: Ω on piece k is 2 log(q_k⁻¹ q_{k+1}) / h_k, it changes at joint k
+    rates = [(keys[k].inv() * keys[k + 1]).as_rotvec() / (times[k + 1] - times[k]) for k in range(5)]
+    jumps = [rates[k] - rates[k - 1] for k in range(1, 5)]
+    assert slerp.max_omega_jump == pytest.approx(max(np.linalg.norm(j) for j in jumps), rel=1e-9)
+    assert slerp.joint_impulse == pytest.approx(sum(np.linalg.norm(I @ j) for j in jumps), rel=1e-9)
+    assert slerp.max_omega_jump > 1.0
+    assert ours.max_omega_jump < 1e-8 and ours.joint_impulse < 1e-7 and ours.max_alpha_jump < 1e-5
+    # squad on uniform times is C¹: no impulse, but Ω̇ steps at the keyframes
+    uniform = np.arange(6.0)
+    sq = dynamics.summarize(qb.Squad(uniform, keys), I)
+    assert sq.max_omega_jump < 1e-7 and sq.joint_impulse < 1e-6 and sq.max_alpha_jump > 1e-2
+    assert sq.max_alpha_jump == pytest.approx(dynamics.joint_jumps(qb.Squad(uniform, keys))[:, 2].max(), rel=1e-12)
+    # on non-uniform times its tangents (built for uniform spacing) make Ω jump: impulses, shown
+    sq = dynamics.summarize(qb.Squad(times, keys), I)
+    j = dynamics.joint_jumps(qb.Squad(times, keys))
+    assert sq.max_omega_jump == pytest.approx(j[:, 1].max(), rel=1e-12) and sq.max_omega_jump > 0.1
+
+
+def test_end_rate_misses():
+    keys = R.from_rotvec(np.random.default_rng(13).normal(size=(5, 3)))
+    times = np.arange(5.0)
+    wa, wb = np.array([0.3, -0.2, 0.5]), np.array([0.0, 0.1, 0.0])
+    clamped = qc.BSpline.interpolate(times, keys, start=("clamped", wa), end=("clamped", wb))
+    s = dynamics.summarize(clamped, start_rate=wa, end_rate=wb)
+    assert s.start_rate_miss < 1e-9 and s.end_rate_miss < 1e-9
+    natural = qc.BSpline.interpolate(times, keys)
+    s = dynamics.summarize(natural, start_rate=wa, end_rate=list(wb))
+    assert s.start_rate_miss == pytest.approx(np.linalg.norm(natural(0.0, 1) - wa), rel=1e-12)
+    assert s.end_rate_miss == pytest.approx(np.linalg.norm(natural(4.0, 1) - wb), rel=1e-12)
+    assert s.start_rate_miss > 0.1
+    only_end = dynamics.summarize(natural, end_rate=wb)
+    assert only_end.start_rate_miss is None and only_end.end_rate_miss == s.end_rate_miss
+    with pytest.raises(ValueError, match=r"start_rate must have shape \(3,\)"):
+        dynamics.summarize(natural, start_rate=[1.0, 2.0])
+    with pytest.raises(ValueError, match=r"end_rate\[2\] is not finite"):
+        dynamics.summarize(natural, end_rate=[0.0, 0.0, np.nan])
+    with pytest.raises(TypeError, match="end_rate must be a numeric array"):
+        dynamics.summarize(natural, end_rate="fast")
+
+
+def test_every_dynamics_function_takes_a_rotation_spline_directly():
+    from scipy.spatial.transform import RotationSpline
+
+    times = np.array([0.0, 0.8, 1.5, 2.6, 4.0])
+    keys = R.from_rotvec(np.random.default_rng(14).normal(size=(5, 3)))
+    s = RotationSpline(times, keys)
+    I = np.diag([1.0, 2.0, 3.0])
+    # the same numbers as through an explicit adaptor
+    f = dynamics.from_callable(lambda t, order=0: s(t, order), times)
+    assert dynamics.acceleration_energy(s) == dynamics.acceleration_energy(f)
+    assert dynamics.torque_energy(s, I) == dynamics.torque_energy(f, I)
+    assert dynamics.peak_acceleration(s) == dynamics.peak_acceleration(f)
+    assert dynamics.peak_torque(s, I) == dynamics.peak_torque(f, I)
+    np.testing.assert_array_equal(dynamics.torque(s, [0.3, 2.0], I), dynamics.torque(f, [0.3, 2.0], I))
+    np.testing.assert_array_equal(dynamics.breakpoints(s), times)
+    # joints: scipy's spline is C² (no jumps); the one-sided values agree with finite differences
+    jumps = dynamics.joint_jumps(s)
+    assert jumps.shape == (3, 5) and np.array_equal(jumps[:, 0], times[1:-1])
+    assert np.all(jumps[:, 1] < 1e-8) and np.all(jumps[:, 2] < 1e-5 * (1 + jumps[:, 4]))
+    at = dynamics.joint_jumps(s, at=[0.5, 1.5])
+    assert at.shape == (2, 5) and at[1, 2] < 1e-5 * (1 + at[1, 4])
+    summary = dynamics.summarize(s, I, end_rate=[0.0, 0.0, 0.0])
+    assert summary.acceleration_energy == dynamics.acceleration_energy(s)
+    assert summary.max_omega_jump == jumps[:, 1].max() and summary.max_alpha_jump == jumps[:, 2].max()
+    assert summary.end_rate_miss == pytest.approx(np.linalg.norm(s(4.0, 1)), rel=1e-12)
+    # a curve with real jumps, through the same adaptor without Ω̈: measured as our own curve
+    sq = qb.Squad(times, keys)
+    g = dynamics.from_callable(lambda t, order=0: sq(t, order), times)
+    np.testing.assert_allclose(dynamics.joint_jumps(g)[:, 2], dynamics.joint_jumps(sq)[:, 2], rtol=1e-5)
+    with pytest.raises(ValueError, match="BSpline on explicit knots"):
+        dynamics.energy_gradient(s)

@@ -127,7 +127,7 @@ def test_flags_take_booleans(flag, fn):
     (lambda: qc.BSpline(Q)(True), r"^t must be a numeric array, got dtype bool"),  # found by test_fuzz_api
     (lambda: qc.BSpline(Q > 0), r"^rotations must be a numeric array, got dtype bool"),
     (lambda: qb.ShoemakeSpline(T, Q, shortening="a"), r"^shortening must be a real number"),
-    (lambda: qc.BSpline(Q).jacobian(np.array([1.0])), r"^t must be a real number"),
+    (lambda: qc.BSpline(Q).jacobian(np.array([1.0]), sparse=1), r"^sparse must be True or False"),
     (lambda: qc.RigidMotion.bezier(P, Q, times=(0,)), r"^times must be \(t_start, t_end\)"),
 ])
 def test_choices_and_numbers_are_checked(fn, match):

@@ -17,7 +17,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import (as_choice, as_eval_times, as_flag, as_int, as_order, as_real, as_world, check_alloc,
+from ._convert import (as_choice, as_eval_times, as_flag, as_int, as_order, as_world, check_alloc,
                        frozen, reindex_t_error)
 
 __all__ = ["Curve", "Kinematics"]
@@ -218,24 +218,77 @@ class Curve:
         return Kinematics(*parts)
 
 
-    def jacobian(self, t: float, order: int = 2) -> Tuple[np.ndarray, np.ndarray]:
-        """Derivatives at time ``t`` w.r.t. a local perturbation of each active control rotation,
+    def jacobian(self, t: Times, order: int = 2, sparse: bool = False) -> Any:
+        """Derivatives at times ``t`` w.r.t. a local perturbation of each active control rotation,
         ``q_i ← q_i · exp(δ_i/2)`` (δ_i a physical rotation vector, body side).
 
-        Returns ``(indices, blocks)``: ``indices`` (m,) the active control indices, ``blocks``
-        (m, order + 1, 3, 3) with ``blocks[a, 0] = ∂θ/∂δ`` (θ the body rotation vector of the change
-        of q(t)), ``blocks[a, 1] = ∂Ω/∂δ`` (1/s), ``blocks[a, 2] = ∂Ω̇/∂δ`` (1/s²) and, local form
-        only, ``blocks[a, 3] = ∂Ω̈/∂δ``. For uniform B-splines the indices count the phantom end
-        rotations too. Only cumulative curves have it (``ValueError`` for the baselines).
+        Returns ``(indices, blocks)``: for a scalar ``t``, ``indices`` (m,) the active control
+        indices and ``blocks`` (m, order + 1, 3, 3) with ``blocks[a, 0] = ∂θ/∂δ`` (θ the body
+        rotation vector of the change of q(t)), ``blocks[a, 1] = ∂Ω/∂δ`` (1/s),
+        ``blocks[a, 2] = ∂Ω̇/∂δ`` (1/s²) and, local form only, ``blocks[a, 3] = ∂Ω̈/∂δ``.
+        For ``t`` an array of shape ``S`` (one native call): ``indices`` ``S + (k,)`` and
+        ``blocks`` ``S + (k, order + 1, 3, 3)`` with the same ``k`` at every time, the most
+        controls any time has active; where fewer are (a Bézier curve of degree ≥ 5 at its ends)
+        the range is widened to neighbouring controls with zero blocks (their exact derivative),
+        so a scalar time may give fewer than ``k``. For uniform B-splines the indices count the
+        phantom end rotations too. Only cumulative curves have it (``ValueError`` for the
+        baselines).
 
-        >>> import quatcurve as qc
+        ``sparse=True``: instead the whole Jacobian as a ``scipy.sparse.csr_array`` of shape
+        ``(N·(order + 1)·3, 3·n_controls)`` (N = ``t.size``, times in C order, n_controls the
+        number of control rotations the indices run over). Row ``(p·(order + 1) + d)·3 + i`` is
+        ∂(component i of derivative d at time p)/∂δ (d = 0: θ, 1: Ω, 2: Ω̇, 3: Ω̈); column
+        ``3·c + j`` is component j of δ_c. Each row stores ``3k`` entries (widened ones as
+        explicit zeros).
+
+        >>> import numpy as np, quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> c = qc.BSpline(R.from_rotvec([[0.1 * i, 0, 0.2] for i in range(6)]), knots=[0, 0, 0, 0, 1, 2, 3, 3, 3, 3])
         >>> idx, blocks = c.jacobian(1.5, 2)
         >>> idx.tolist(), blocks.shape
         ([1, 2, 3, 4], (4, 3, 3, 3))
+        >>> idx, blocks = c.jacobian(np.array([[0.5, 1.5, 2.5]]), 2)
+        >>> idx.shape, blocks.shape, idx[0, 1].tolist()
+        ((1, 3, 4), (1, 3, 4, 3, 3, 3), [1, 2, 3, 4])
+        >>> c.jacobian([0.5, 1.5], 1, sparse=True).shape   # 2 times · 2 derivatives · 3 rows, 6 controls · 3
+        (12, 18)
         """
-        return self._native.jacobian(as_real(t, "t"), as_int(order, "order"))
+        order = as_int(order, "order")
+        sparse = as_flag(sparse, "sparse")
+        if not sparse and isinstance(t, (float, int)) and not isinstance(t, bool):
+            return self._native.jacobian(float(t), order)
+        if not sparse and isinstance(t, np.ndarray) and t.ndim == 0 and np.issubdtype(t.dtype, np.number):
+            return self._native.jacobian(float(t), order)
+        k, n_controls = self._native.jacobian_shape()  # (also: ValueError for curves without Jacobians)
+        per = min(max(order, 0), 3) + 1  # (the core refuses other orders)
+        size = t.size if isinstance(t, np.ndarray) else None
+        if size is not None:  # before as_eval_times may copy t
+            check_alloc(8 * size * (per * 9 * k + 1), "jacobian: {} blocks of 3x3 at each of {} times", per * k, size)
+        ts, _ = as_eval_times(t)
+        check_alloc(8 * ts.size * per * 9 * k, "jacobian: {} blocks of 3x3 at each of {} times", per * k, ts.size)
+        try:
+            idx, blocks = self._native.jacobian_many(ts, order)
+        except ValueError as e:
+            raise reindex_t_error(e, ts.shape) from None
+        if not sparse:
+            return idx, blocks
+        return _sparse_jacobian(idx.reshape(ts.size, k), blocks.reshape(ts.size, k, per, 3, 3), n_controls)
+
+
+def _sparse_jacobian(idx: np.ndarray, blocks: np.ndarray, n_controls: int) -> Any:
+    """The CSR matrix of :meth:`Curve.jacobian` from ``idx`` (N, k) and ``blocks``
+    (N, k, order + 1, 3, 3): row ``(p, d, i)``, column ``(c, j)`` (C order)."""
+    import scipy.sparse as sp
+
+    n, k, per = blocks.shape[:3]
+    nnz = n * per * 3 * k * 3
+    check_alloc(8 * 3 * nnz, "jacobian: {} stored entries of the sparse matrix", nnz)
+    data = blocks.transpose(0, 2, 3, 1, 4).reshape(-1)  # (p, d, i, a, j)
+    cols = (3 * idx[:, None, None, :, None] + np.arange(3)).astype(np.int64)
+    cols = np.broadcast_to(cols, (n, per, 3, k, 3)).reshape(-1)
+    indptr = np.arange(0, nnz + 1, 3 * k, dtype=np.int64)
+    make = getattr(sp, "csr_array", None) or sp.csr_matrix  # (csr_array since scipy 1.8)
+    return make((data, cols, indptr), shape=(n * per * 3, 3 * n_controls))
 
 
 FORMS = ("local", "global")

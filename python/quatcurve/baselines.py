@@ -10,8 +10,8 @@ differences. Formulas: DESIGN.md §5 and ``quatcurve::baselines`` in the Rust do
 * :class:`ShoemakeSpline` — Shoemake's spline through keyframes (Bisect/Double control points,
   ``shortening`` default 1/3).
 * :class:`Squad` — squad through keyframes (reflected phantom ends).
-* :class:`SchlagBSpline` — Schlag's slerp de Boor uniform cubic B-spline (``interpolate=True``:
-  through keyframes at ``t0 + i·dt``).
+* :class:`SchlagBSpline` — Schlag's slerp de Boor cubic B-spline (``interpolate=True``:
+  through keyframes at ``t0 + i·dt`` or at ``times``, non-uniform knots).
 * Piecewise slerp is :class:`quatcurve.PiecewiseSlerp` (it is cumulative already).
 
 >>> import numpy as np, quatcurve.baselines as qb
@@ -31,7 +31,7 @@ from typing import Any, Sequence, Union
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_choice, as_count, as_flag, as_interval, as_keyframes, as_quats, as_real
+from ._convert import as_choice, as_count, as_flag, as_interval, as_keyframes, as_quats, as_real, as_times
 from ._curve import EXTRAPOLATE, Curve
 
 __all__ = ["SlerpBezier", "ShoemakeSpline", "Squad", "SchlagBSpline", "DEFAULT_SHORTENING"]
@@ -135,10 +135,19 @@ class Squad(Curve):
 
 
 class SchlagBSpline(Curve):
-    """Schlag's (1992) slerp de Boor uniform cubic B-spline, control rotation ``i`` at
-    ``t0 + i·dt`` with reflected phantom ends (starts at ``rotations[0]``, ends at
-    ``rotations[-1]``). ``interpolate=True``: ``rotations`` are keyframes at those times and the
-    control rotations are found by a fixed-point iteration (keyframe error ≤ ``tol`` rad).
+    """Schlag's (1992) slerp de Boor cubic B-spline, control rotation ``i`` at ``t0 + i·dt``
+    (uniform) or at ``times[i]`` (strictly increasing, one per rotation), with reflected phantom
+    ends (starts at ``rotations[0]``, ends at ``rotations[-1]``). ``interpolate=True``:
+    ``rotations`` are keyframes at those times and the control rotations are found by a
+    fixed-point iteration (keyframe error ≤ ``tol`` rad).
+
+    Non-uniform ``times`` use de Boor's non-uniform weights in Schlag's slerp recursion, knots
+    ``τ_i`` at the times (reflected beyond the ends, ``τ_{−1} = 2τ_0 − τ_1``, ...): on
+    ``[τ_i, τ_{i+1}]``, ``d_j^r = slerp(d_{j−1}^{r−1}, d_j^{r−1}, (t − τ_{j−2})/(τ_{j+2−r} − τ_{j−2}))``
+    for ``r = 1, 2, 3``, ``d_j^0 = p_j`` and ``q(t) = d_{i+2}^3`` (uniform times: Schlag's
+    ``(u+2)/3, …``; the Rust docs of ``quatcurve::baselines::SchlagBSpline`` spell it out).
+    Times uniform to 1e-12 of the domain give the uniform curve exactly. Give either ``times``
+    or ``t0``/``dt``.
 
     ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
     ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
@@ -149,6 +158,9 @@ class SchlagBSpline(Curve):
     >>> c = qb.SchlagBSpline(keys, interpolate=True)
     >>> bool(c([0, 1, 2, 3]).approx_equal(keys, atol=1e-9).all())
     True
+    >>> c = qb.SchlagBSpline(keys, times=[0, 0.2, 1.5, 2], interpolate=True)
+    >>> bool(c([0, 0.2, 1.5, 2]).approx_equal(keys, atol=1e-9).all()), c.domain
+    (True, (0.0, 2.0))
     """
 
     def __init__(
@@ -163,14 +175,18 @@ class SchlagBSpline(Curve):
         extrapolate: str = "raise",
         scalar_first: bool = False,
         keep_signs: bool = False,
+        times: Any = None,
     ) -> None:
         q = as_quats(rotations, "rotations", scalar_first)
         t0f, dtf = as_real(t0, "t0"), as_real(dt, "dt")
+        if times is not None and (t0f, dtf) != (0.0, 1.0):
+            raise ValueError("give either times or t0/dt, not both")
+        ts = None if times is None else as_times(times, "times")
         opts = _options(extrapolate, keep_signs)
         kw = {"t0": t0f, "dt": dtf, "interpolate": as_flag(interpolate, "interpolate"),
-              "tol": as_real(tol, "tol", 0.0, strict=True), "max_iter": as_count(max_iter, "max_iter")}
+              "tol": as_real(tol, "tol", 0.0, strict=True), "max_iter": as_count(max_iter, "max_iter"), "times": ts}
         try:
-            native = _native.schlag_bspline(q, t0f, dtf, kw["interpolate"], kw["tol"], kw["max_iter"], **opts)
+            native = _native.schlag_bspline(q, t0f, dtf, kw["interpolate"], kw["tol"], kw["max_iter"], times=ts, **opts)
         except ValueError as e:
             if "did not converge" not in str(e):
                 raise

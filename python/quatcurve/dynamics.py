@@ -12,8 +12,11 @@ Other curves: every function also takes a callable ``f`` with scipy's interface 
 ``Rotation``, ``f(t, 1)`` the body angular velocity Ω (rad/s), ``f(t, 2)`` the body angular
 acceleration Ω̇ (rad/s²) — such as ``scipy.spatial.transform.RotationSpline`` (whose rates are body
 frame: ``f(t, 1) = 2 q⁻¹ q'``, checked against finite differences in the test suite). Its break
-points are ``f.times`` (scipy's keyframe times) or given with :func:`from_callable`. The core calls
-``f`` at one time per call, so this is much slower than for our curves (it is for comparisons).
+points are ``f.times`` (scipy's keyframe times) or given with :func:`from_callable`. Every
+function here, :func:`summarize` and :func:`joint_jumps` included, takes such a callable directly
+(:func:`energy_gradient` excepted: it differentiates our own control rotations). The core calls
+``f`` once per order for each batch of times (time by time when it does not take arrays), so this
+is slower than for our curves (it is for comparisons).
 
 >>> import numpy as np, quatcurve as qc
 >>> from quatcurve import dynamics
@@ -63,7 +66,9 @@ def from_callable(f: Any, breakpoints: Optional[Any] = None, max_order: int = 2)
     """``f(t, order)`` (scipy ``RotationSpline``'s interface, see the module docs) as a curve for
     every function here. ``breakpoints``: the strictly increasing times where ``f``'s pieces join,
     domain ends included (default ``f.times``). ``max_order=3`` when ``f(t, 3)`` gives the body
-    angular jerk Ω̈ (rad/s³); :func:`joint_jumps` needs it.
+    angular jerk Ω̈ (rad/s³): :func:`joint_jumps` then corrects its one-sided values with it;
+    with the default 2 (scipy's splines) it extrapolates Ω̇ linearly from δ and 2δ inside each
+    piece instead (also error O(δ²)).
 
     >>> import numpy as np
     >>> from scipy.spatial.transform import Rotation as R, RotationSpline
@@ -211,22 +216,65 @@ def breakpoints(curve: Any) -> np.ndarray:
 
 
 class Summary(NamedTuple):
-    """Energies and peaks of one curve."""
+    """Energies, peaks, joint jumps and end-rate misses of one curve.
+
+    The energies and peaks see only the pieces between break points; the jumps say what happens
+    at the joints: a jump ``ΔΩ`` of the angular velocity is an impulsive torque (the angular
+    momentum ``I Ω`` changes by ``I ΔΩ`` at once), a jump of ``Ω̇`` a step in the torque. So
+    piecewise slerp, with ``∫|Ω̇|² dt = 0``, shows its ``max_omega_jump`` and ``joint_impulse``.
+
+    * ``acceleration_energy`` ``∫|Ω̇|² dt`` (rad²/s³), ``torque_energy`` ``∫|τ|² dt``
+      ((N·m)²·s), ``peak_acceleration`` ``max|Ω̇|`` (rad/s²), ``peak_torque`` ``max|τ|`` (N·m);
+    * ``max_omega_jump`` ``max_j |ΔΩ_j|`` (rad/s) and ``max_alpha_jump`` ``max_j |ΔΩ̇_j|``
+      (rad/s²) over the interior break points (0 without any; :func:`joint_jumps`),
+      ``joint_impulse`` ``Σ_j |I ΔΩ_j|`` (N·m·s);
+    * ``start_rate_miss`` ``|Ω(t_start) − start_rate|``, ``end_rate_miss``
+      ``|Ω(t_end) − end_rate|`` (rad/s, body frame) when those rates were asked for, else
+      ``None`` (a measure not taken, rather than a NaN that would flow into sums).
+    """
 
     acceleration_energy: float
     torque_energy: float
     peak_acceleration: float
     peak_torque: float
+    max_omega_jump: float = 0.0
+    max_alpha_jump: float = 0.0
+    joint_impulse: float = 0.0
+    start_rate_miss: Optional[float] = None
+    end_rate_miss: Optional[float] = None
 
 
-def summarize(curve: Any, inertia: Optional[Any] = None) -> Summary:
-    """All four measures of :class:`Summary` (a callable is wrapped once, so the measures share
-    its values at the times they have in common)."""
-    if not isinstance(getattr(curve, "_native", None), _native.NativeCurve):
-        curve = from_callable(curve)
-    return Summary(
-        acceleration_energy(curve),
-        torque_energy(curve, inertia),
-        peak_acceleration(curve)[0],
-        peak_torque(curve, inertia)[0],
-    )
+def _rate(rate: Optional[Any], name: str) -> Optional[np.ndarray]:
+    if rate is None:
+        return None
+    a = _numeric(rate, name)
+    if a.shape != (3,):
+        raise ValueError(f"{name} must have shape (3,) (a body angular velocity, rad/s), got {a.shape}")
+    return np.ascontiguousarray(a)
+
+
+def summarize(curve: Any, inertia: Optional[Any] = None, start_rate: Optional[Any] = None,
+              end_rate: Optional[Any] = None) -> Summary:
+    """Every measure of :class:`Summary` in one native call; ``start_rate``/``end_rate``: the
+    body angular velocities (rad/s) the curve was asked to have at its ends (e.g. a clamped
+    spline's or a slew's), whose misses it reports. A callable (scipy's ``RotationSpline``) is
+    wrapped once, so the measures share its values at the times they have in common.
+
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> c = qc.PiecewiseSlerp([0, 1, 2], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 3]]))
+    >>> s = summarize(c, inertia=[1, 1, 4], end_rate=[0, 0, 0])   # Ω = 1, then 2 rad/s about z
+    >>> s.acceleration_energy, round(s.max_omega_jump, 9), round(s.joint_impulse, 9)
+    (0.0, 1.0, 4.0)
+    >>> round(s.end_rate_miss, 9), s.start_rate_miss
+    (2.0, None)
+    """
+    native = _native_of(curve)
+    r = _native.summarize(native, _inertia(inertia), _rate(start_rate, "start_rate"), _rate(end_rate, "end_rate"))
+    s = Summary(*r)
+    for value, what in ((s.torque_energy, "torque energy"), (s.peak_torque, "peak torque"), (s.joint_impulse, "joint impulse")):
+        _finite(value, what, "inertia")
+    for value, what in ((s.acceleration_energy, "acceleration energy"), (s.max_omega_jump, "largest rate jump"),
+                        (s.max_alpha_jump, "largest acceleration jump")):
+        _finite(value, what, "curve")
+    return s

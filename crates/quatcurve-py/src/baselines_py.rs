@@ -49,10 +49,10 @@ fn squad(times: PyReadonlyArray1<'_, f64>, rotations: PyReadonlyArray2<'_, f64>,
     })
 }
 
-/// Schlag's slerp de Boor uniform cubic B-spline: control rotations at `t0 + i·dt`, or
-/// (`interpolate`) through keyframes at those times.
+/// Schlag's slerp de Boor cubic B-spline: control rotations at `t0 + i·dt` (or at `times`, the
+/// non-uniform construction), or (`interpolate`) through keyframes at those times.
 #[pyfunction]
-#[pyo3(signature = (rotations, t0 = 0.0, dt = 1.0, interpolate = false, tol = 1e-12, max_iter = 500, extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (rotations, t0 = 0.0, dt = 1.0, interpolate = false, tol = 1e-12, max_iter = 500, extrapolate = "raise", keep_signs = false, times = None))]
 #[allow(clippy::too_many_arguments)]
 fn schlag_bspline(
     rotations: PyReadonlyArray2<'_, f64>,
@@ -63,14 +63,17 @@ fn schlag_bspline(
     #[pyo3(from_py_with = crate::max_iter_arg)] max_iter: usize,
     extrapolate: &str,
     keep_signs: bool,
+    times: Option<PyReadonlyArray1<'_, f64>>,
 ) -> PyResult<NativeCurve> {
     guard(|| {
         let q = quats(&rotations, "rotations")?;
         let o = options("local", extrapolate, keep_signs)?;
-        let c = if interpolate {
-            SchlagBSpline::interpolate(&q, t0, dt, tol, max_iter, o)
-        } else {
-            SchlagBSpline::new(&q, t0, dt, o)
+        let ts = times.as_ref().map(|t| self::times(t)).transpose()?;
+        let c = match (ts, interpolate) {
+            (Some(ts), true) => SchlagBSpline::interpolate_times(&q, &ts, tol, max_iter, o),
+            (Some(ts), false) => SchlagBSpline::with_times(&q, &ts, o),
+            (None, true) => SchlagBSpline::interpolate(&q, t0, dt, tol, max_iter, o),
+            (None, false) => SchlagBSpline::new(&q, t0, dt, o),
         }
         .map_err(err)?;
         Ok(NativeCurve::new(c, "schlag_bspline"))

@@ -116,6 +116,10 @@ impl Curve for CallableCurve {
         self.breaks.clone()
     }
 
+    fn max_order(&self) -> usize {
+        self.max_order
+    }
+
     fn for_each_kinematics(&self, ts: &[f64], order: usize, f: &mut dyn FnMut(usize, &Kinematics)) -> quatcurve::Result<()> {
         quatcurve::check_derivative_order(order, 0, 3)?;
         let (a, b) = self.domain();

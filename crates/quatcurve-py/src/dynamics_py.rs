@@ -1,5 +1,5 @@
-//! Bindings of `quatcurve::dynamics`: torque, energies, peaks, joint jumps, break points of any
-//! native curve. Conversion and error mapping only.
+//! Bindings of `quatcurve::dynamics`: torque, energies, peaks, joint jumps, summaries, break points
+//! of any native curve. Conversion and error mapping only.
 
 use numpy::{PyArray1, PyArray2, PyArrayDyn, PyReadonlyArray2, PyReadonlyArrayDyn};
 use pyo3::exceptions::PyValueError;
@@ -120,6 +120,39 @@ fn joint_jumps<'py>(
     })
 }
 
+/// `quatcurve::dynamics::summarize_with_ends` → `(acceleration_energy, torque_energy,
+/// peak_acceleration, peak_torque, max_omega_jump, max_alpha_jump, joint_impulse,
+/// start_rate_miss, end_rate_miss)` (the misses `None` when that end's rate is not given).
+#[pyfunction]
+#[pyo3(signature = (curve, inertia = None, start_rate = None, end_rate = None))]
+#[allow(clippy::type_complexity)]
+fn summarize(
+    py: Python<'_>,
+    curve: PyRef<'_, NativeCurve>,
+    inertia: Option<PyReadonlyArray2<'_, f64>>,
+    start_rate: Option<numpy::PyReadonlyArray1<'_, f64>>,
+    end_rate: Option<numpy::PyReadonlyArray1<'_, f64>>,
+) -> PyResult<(f64, f64, f64, f64, f64, f64, f64, Option<f64>, Option<f64>)> {
+    guard(|| {
+        let i = self::inertia(inertia)?;
+        let a = start_rate.map(|r| crate::vec3(&r, "start_rate")).transpose()?;
+        let b = end_rate.map(|r| crate::vec3(&r, "end_rate")).transpose()?;
+        let c = curve.curve();
+        let s = curve.checked(py.detach(|| dynamics::summarize_with_ends(c, &i, a, b)))?;
+        Ok((
+            s.acceleration_energy,
+            s.torque_energy,
+            s.peak_acceleration,
+            s.peak_torque,
+            s.max_omega_jump,
+            s.max_alpha_jump,
+            s.joint_impulse,
+            s.start_rate_miss,
+            s.end_rate_miss,
+        ))
+    })
+}
+
 /// The curve's break points (domain ends included).
 #[pyfunction]
 fn breakpoints<'py>(py: Python<'py>, curve: PyRef<'py, NativeCurve>) -> Bound<'py, PyArray1<f64>> {
@@ -135,5 +168,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(torque, m)?)?;
     m.add_function(wrap_pyfunction!(joint_jumps, m)?)?;
     m.add_function(wrap_pyfunction!(breakpoints, m)?)?;
+    m.add_function(wrap_pyfunction!(summarize, m)?)?;
     Ok(())
 }

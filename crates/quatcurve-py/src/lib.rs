@@ -80,6 +80,9 @@ impl<C: Curve> Curve for Shared<C> {
     fn work_per_point(&self) -> usize {
         self.0.work_per_point()
     }
+    fn max_order(&self) -> usize {
+        self.0.max_order()
+    }
     fn for_each_kinematics(&self, ts: &[f64], order: usize, f: &mut dyn FnMut(usize, &Kinematics)) -> quatcurve::Result<()> {
         self.0.for_each_kinematics(ts, order, f)
     }
@@ -371,6 +374,11 @@ impl NativeCurve {
         &*self.inner
     }
 
+    /// The curve's Jacobians, or `ValueError` for curves that have none (the baselines).
+    fn jacobian_of(&self) -> PyResult<&DynJacobian> {
+        self.jac.as_deref().ok_or_else(|| PyValueError::new_err(format!("{} curves have no control-rotation Jacobian", self.kind)))
+    }
+
     /// Evaluates kinematics up to `order` at every time of `t` and hands each to `write(i, k, out)`
     /// where `out` is the row block of the output arrays; returns arrays of shape `t.shape + (w,)`
     /// for each width in `widths`.
@@ -601,12 +609,8 @@ impl NativeCurve {
         #[pyo3(from_py_with = crate::order_arg)] order: usize,
     ) -> PyResult<(Bound<'py, numpy::PyArray1<i64>>, Bound<'py, PyArrayDyn<f64>>)> {
         guard(|| {
-            let jc = self
-                .jac
-                .as_ref()
-                .ok_or_else(|| PyValueError::new_err(format!("{} curves have no control-rotation Jacobian", self.kind)))?;
             let mut out = Jacobian::default();
-            jc.jacobian_into(t, order, &mut 0, &mut out).map_err(err)?;
+            self.jacobian_of()?.jacobian_into(t, order, &mut 0, &mut out).map_err(err)?;
             let m = out.blocks.len();
             let mut flat = Vec::with_capacity(m * (order + 1) * 9);
             for b in &out.blocks {
@@ -618,6 +622,72 @@ impl NativeCurve {
             let blocks = numpy::PyArray1::from_vec(py, flat).reshape(vec![m, order + 1, 3, 3])?;
             Ok((numpy::PyArray1::from_vec(py, idx), blocks))
         })
+    }
+
+    /// Jacobian blocks at every time of `t` (any shape S), each widened to the curve's
+    /// `jacobian_width()` k (`quatcurve::CumulativeCurve::jacobian_for_each`): `(indices S + (k,),
+    /// blocks S + (k, order + 1, 3, 3))`. Errors name `t[i]` by flat index.
+    #[pyo3(signature = (t, order = 2))]
+    fn jacobian_many<'py>(
+        &self,
+        py: Python<'py>,
+        t: PyReadonlyArrayDyn<'py, f64>,
+        #[pyo3(from_py_with = crate::order_arg)] order: usize,
+    ) -> PyResult<(Bound<'py, PyArrayDyn<i64>>, Bound<'py, PyArrayDyn<f64>>)> {
+        guard(|| {
+            let jc = self.jacobian_of()?;
+            let k = jc.jacobian_width();
+            let mut idx_dims = t.shape().to_vec();
+            idx_dims.push(k);
+            let n_idx = checked_len(&idx_dims, "indices")?;
+            let mut blk_dims = idx_dims.clone();
+            blk_dims.extend([order + 1, 3, 3]);
+            checked_len(&blk_dims, "blocks")?;
+            let ts = times(&t)?;
+            // SAFETY: every element is written below (one Jacobian of k blocks per time) before
+            // the array is returned; on error it is dropped unread.
+            let blocks = unsafe { empty_array(py, blk_dims) }?;
+            // SAFETY: just created here, C-contiguous, not shared yet.
+            let flat = unsafe { blocks.as_slice_mut() }.map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+            let mut idx: Vec<i64> = Vec::new();
+            idx.try_reserve_exact(n_idx).map_err(|_| err(Error::OutOfMemory { arg: "indices", bytes: n_idx.saturating_mul(8) }))?;
+            let per = k * (order + 1) * 9;
+            let ts_ref: &[f64] = &ts;
+            let idx_ref = &mut idx;
+            maybe_detach(py, ts_ref.len(), move || {
+                chunked(
+                    ts_ref.len(),
+                    jc.jacobian_width().saturating_mul(order + 1),
+                    |r| {
+                        let off = r.start;
+                        jc.jacobian_for_each(&ts_ref[r], order, &mut |i, j| {
+                            let o = &mut flat[(off + i) * per..(off + i + 1) * per];
+                            let mut w = 0;
+                            for b in &j.blocks {
+                                for blk in b.iter().take(order + 1) {
+                                    for row in blk {
+                                        o[w..w + 3].copy_from_slice(row);
+                                        w += 3;
+                                    }
+                                }
+                            }
+                            idx_ref.extend(j.indices().map(|c| c as i64));
+                        })
+                        .map_err(|e| shift_time_index(e, off))
+                    },
+                    err,
+                )
+            })?;
+            let idx = numpy::PyArray1::from_vec(py, idx).reshape(idx_dims)?;
+            Ok((idx, blocks))
+        })
+    }
+
+    /// `(k, n)`: the blocks per time of `jacobian_many` and the number of control rotations the
+    /// Jacobian indices run over (phantom end rotations of uniform B-splines included).
+    fn jacobian_shape(&self) -> PyResult<(usize, usize)> {
+        let jc = self.jacobian_of()?;
+        Ok((jc.jacobian_width(), jc.jacobian_controls()))
     }
 
     fn __repr__(&self) -> String {

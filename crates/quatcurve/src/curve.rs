@@ -138,6 +138,13 @@ pub trait Curve {
         vec![a, b]
     }
 
+    /// The highest derivative order the curve gives (default 3, as every curve of the crate; an
+    /// adaptor over an outside function may give fewer). Measures that would ask for more adapt:
+    /// [`crate::dynamics::joint_jumps`] takes one-sided differences instead.
+    fn max_order(&self) -> usize {
+        3
+    }
+
     /// Rough work of one evaluation, in active factors (default 1; a cumulative curve: its
     /// basis' [`CumulativeBasis::max_active`]). Batch callers size their chunks by it, e.g. to
     /// check for interrupts every so much work rather than every so many points.

@@ -17,7 +17,12 @@
 //!   and golden-section refinement around the best sample;
 //! * joint continuity: the jump of `Ω` and `Ω̇` across each interior break point, from one-sided
 //!   values a small step `δ` inside each piece corrected to first order by the next derivative
-//!   (`Ω(t_k^±) ≈ Ω(t_k ± δ) ∓ δ Ω̇(t_k ± δ)`, error `O(δ²)`).
+//!   (`Ω(t_k^±) ≈ Ω(t_k ± δ) ∓ δ Ω̇(t_k ± δ)`, error `O(δ²)`); for a curve without `Ω̈`
+//!   ([`Curve::max_order`] 2, e.g. scipy's `RotationSpline` through the Python adaptor) `Ω̇`
+//!   is extrapolated linearly from `δ` and `2δ` inside instead (`2 Ω̇(t_k ± δ) − Ω̇(t_k ± 2δ)`,
+//!   also `O(δ²)`). A jump `ΔΩ` is an impulsive torque: the body's angular momentum `I Ω`
+//!   changes by `I ΔΩ` (N·m·s) in an instant, which no energy `∫|Ω̇|²` or `∫|τ|²` of the pieces
+//!   sees (piecewise slerp has `∫|Ω̇|² = 0`); [`summarize`] reports the jumps beside the energies.
 
 use crate::curve::{check_order, Curve, Kinematics};
 use crate::error::{Error, Result};
@@ -402,27 +407,70 @@ pub fn peak_torque<C: Curve + ?Sized>(c: &C, inertia: &Inertia) -> Result<Peak> 
     peak(c, 2, &|k| torque(k, inertia).norm(), PEAK_SAMPLES)
 }
 
-/// Energies and peaks of one curve.
+/// Energies, peaks, joint jumps and end-rate misses of one curve.
+///
+/// The energies and peaks see only the pieces between break points; the jumps say what happens
+/// at the joints between them: a jump `ΔΩ_j` is an impulsive torque (the angular momentum `I Ω`
+/// changes by `I ΔΩ_j` at once), a jump of `Ω̇` a step in the torque.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Summary {
-    /// `∫ |Ω̇|² dt`.
+    /// `∫ |Ω̇|² dt` (rad²/s³).
     pub acceleration_energy: f64,
-    /// `∫ |τ|² dt`.
+    /// `∫ |τ|² dt` ((N·m)²·s).
     pub torque_energy: f64,
-    /// `max |Ω̇|`.
+    /// `max |Ω̇|` (rad/s²).
     pub peak_acceleration: f64,
-    /// `max |τ|`.
+    /// `max |τ|` (N·m).
     pub peak_torque: f64,
+    /// `max_j |ΔΩ_j|` over the interior break points (rad/s; 0 without joints).
+    pub max_omega_jump: f64,
+    /// `max_j |ΔΩ̇_j|` (rad/s²).
+    pub max_alpha_jump: f64,
+    /// `Σ_j |I ΔΩ_j|`: the total impulsive torque at the joints (N·m·s).
+    pub joint_impulse: f64,
+    /// `|Ω(t_start) − ω_a|` for a requested start body rate `ω_a` (rad/s).
+    pub start_rate_miss: Option<f64>,
+    /// `|Ω(t_end) − ω_b|` for a requested end body rate `ω_b` (rad/s).
+    pub end_rate_miss: Option<f64>,
 }
 
-/// All four measures of [`Summary`] with default settings.
+/// Every measure of [`Summary`] with default settings, no end rates requested.
 pub fn summarize<C: Curve + ?Sized>(c: &C, inertia: &Inertia) -> Result<Summary> {
+    summarize_with_ends(c, inertia, None, None)
+}
+
+/// [`summarize`], plus how far the curve's body rate at each end is from a requested one
+/// (`start_rate`, `end_rate`: physical body rates, rad/s; `None`: not requested, the miss is
+/// `None`). The end rates are the one-sided rates at the domain ends.
+pub fn summarize_with_ends<C: Curve + ?Sized>(
+    c: &C,
+    inertia: &Inertia,
+    start_rate: Option<Vec3>,
+    end_rate: Option<Vec3>,
+) -> Result<Summary> {
+    for (arg, r) in [("start_rate", start_rate), ("end_rate", end_rate)] {
+        if let Some(r) = r {
+            if let Some(i) = [r.x, r.y, r.z].iter().position(|v| !v.is_finite()) {
+                return Err(Error::NonFinite { arg, index: i });
+            }
+        }
+    }
     let o = QuadratureOptions::default();
+    let jumps = joint_jumps(c);
+    let (a, b) = c.domain();
+    let miss = |t: f64, r: Option<Vec3>| -> Result<Option<f64>> {
+        r.map(|r| Ok((c.kinematics_in_domain(t, 1, &mut 0).omega - r).norm())).transpose()
+    };
     Ok(Summary {
         acceleration_energy: acceleration_energy(c, &o)?.value,
         torque_energy: torque_energy(c, inertia, &o)?.value,
         peak_acceleration: peak_acceleration(c)?.value,
         peak_torque: peak_torque(c, inertia)?.value,
+        max_omega_jump: jumps.iter().fold(0.0, |m, j| m.max(j.omega)),
+        max_alpha_jump: jumps.iter().fold(0.0, |m, j| m.max(j.alpha)),
+        joint_impulse: jumps.iter().map(|j| inertia.apply(j.delta_omega).norm()).sum(),
+        start_rate_miss: miss(a, start_rate)?,
+        end_rate_miss: miss(b, end_rate)?,
     })
 }
 
@@ -439,6 +487,8 @@ pub struct Jump {
     pub omega_scale: f64,
     /// `max(|Ω̇(t⁻)|, |Ω̇(t⁺)|)`, for scale.
     pub alpha_scale: f64,
+    /// `Ω(t⁺) − Ω(t⁻)` (rad/s, body frame): `I` times it is the impulsive torque (N·m·s).
+    pub delta_omega: Vec3,
 }
 
 /// One-sided limits of `Ω`, `Ω̇` at every interior break point (see the [module docs](self);
@@ -466,19 +516,29 @@ pub fn joint_jumps_at<C: Curve + ?Sized>(c: &C, at: &[f64]) -> Result<Vec<Jump>>
 fn jumps_between<C: Curve + ?Sized>(c: &C, bp: &[f64]) -> Vec<Jump> {
     let mut out = Vec::new();
     let mut hint = 0;
+    let with_jerk = c.max_order() >= 3;
+    // the one-sided (Ω, Ω̇) at t, from inside the piece on the side of `s` (±1)
+    let mut one_sided = |t: f64, d: f64, s: f64| {
+        let k = c.kinematics_in_domain(t + s * d, if with_jerk { 3 } else { 2 }, &mut hint);
+        let alpha = if with_jerk {
+            k.alpha - k.jerk * (s * d)
+        } else {
+            k.alpha * 2.0 - c.kinematics_in_domain(t + 2.0 * s * d, 2, &mut hint).alpha
+        };
+        (k.omega - k.alpha * (s * d), alpha)
+    };
     for i in 1..bp.len().saturating_sub(1) {
         let t = bp[i];
         let d = 1e-6 * (t - bp[i - 1]).min(bp[i + 1] - t);
-        let kl = c.kinematics_in_domain(t - d, 3, &mut hint);
-        let kr = c.kinematics_in_domain(t + d, 3, &mut hint);
-        let (wl, al) = (kl.omega + kl.alpha * d, kl.alpha + kl.jerk * d);
-        let (wr, ar) = (kr.omega - kr.alpha * d, kr.alpha - kr.jerk * d);
+        let (wl, al) = one_sided(t, d, -1.0);
+        let (wr, ar) = one_sided(t, d, 1.0);
         out.push(Jump {
             t,
             omega: (wr - wl).norm(),
             alpha: (ar - al).norm(),
             omega_scale: wl.norm().max(wr.norm()),
             alpha_scale: al.norm().max(ar.norm()),
+            delta_omega: wr - wl,
         });
     }
     out
@@ -496,5 +556,89 @@ mod tests {
             let exact = if p % 2 == 1 { 0.0 } else { 2.0 / (p as f64 + 1.0) };
             assert!((got - exact).abs() < 1e-14, "degree {p}: {got} vs {exact}");
         }
+    }
+
+    use crate::{BSpline, Extrapolate, Quat};
+
+    fn keys() -> (Vec<f64>, Vec<Quat>) {
+        let t = vec![0.0, 0.7, 1.5, 2.0, 3.1];
+        let q = (0..5).map(|i| Quat::from_rotation_vector(Vec3::new(0.5 * i as f64, 0.3 * (i as f64).cos(), 0.2 * (i * i) as f64 / 5.0))).collect();
+        (t, q)
+    }
+
+    /// A curve that hides its jerk (as scipy's `RotationSpline` through the Python adaptor).
+    struct NoJerk<C>(C);
+
+    impl<C: Curve> Curve for NoJerk<C> {
+        fn domain(&self) -> (f64, f64) {
+            self.0.domain()
+        }
+        fn extrapolate(&self) -> Extrapolate {
+            self.0.extrapolate()
+        }
+        fn breakpoints(&self) -> Vec<f64> {
+            self.0.breakpoints()
+        }
+        fn max_order(&self) -> usize {
+            2
+        }
+        fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> Kinematics {
+            assert!(order <= 2, "asked for order {order}");
+            self.0.kinematics_in_domain(t, order, hint)
+        }
+    }
+
+    #[test]
+    fn piecewise_slerp_has_no_energy_but_impulses_at_every_joint() {
+        let (t, q) = keys();
+        let c = BSpline::piecewise_slerp(&t, &q, Default::default()).unwrap();
+        let inertia = Inertia::diagonal(1.0, 2.0, 3.0).unwrap();
+        let s = summarize(&c, &inertia).unwrap();
+        assert!(s.acceleration_energy < 1e-20 && s.peak_acceleration < 1e-9, "{s:?}");
+        // the exact jumps: Ω on piece k is the constant 2·log(q_k⁻¹ q_{k+1})/h_k, and at joint k it
+        // changes in the frame at q_k
+        let rate = |k: usize| (q[k].conj() * q[k + 1]).log() * (2.0 / (t[k + 1] - t[k]));
+        let (mut max_jump, mut impulse) = (0.0f64, 0.0);
+        for k in 1..4 {
+            let d = rate(k) - rate(k - 1);
+            max_jump = max_jump.max(d.norm());
+            impulse += inertia.apply(d).norm();
+        }
+        assert!(max_jump > 0.5, "a real jump: {max_jump}");
+        assert!((s.max_omega_jump - max_jump).abs() < 1e-9 * max_jump, "{} vs {max_jump}", s.max_omega_jump);
+        assert!((s.joint_impulse - impulse).abs() < 1e-9 * impulse, "{} vs {impulse}", s.joint_impulse);
+        assert!(s.max_alpha_jump < 1e-6);
+        assert_eq!((s.start_rate_miss, s.end_rate_miss), (None, None));
+    }
+
+    #[test]
+    fn a_c2_spline_has_no_jumps_and_its_end_rate_misses_are_measured() {
+        let (t, q) = keys();
+        let w = Vec3::new(0.3, -0.2, 0.1);
+        let c = BSpline::interpolate(&t, &q, 4, crate::EndCondition::Clamped(w), crate::EndCondition::Natural, Default::default()).unwrap();
+        let s = summarize_with_ends(&c, &Inertia::default(), Some(w), Some(Vec3::ZERO)).unwrap();
+        assert!(s.max_omega_jump < 1e-7 && s.max_alpha_jump < 1e-5 && s.joint_impulse < 1e-6, "{s:?}");
+        assert!(s.start_rate_miss.unwrap() < 1e-9, "clamped start: {s:?}");
+        let end = c.kinematics(3.1, 1).unwrap().omega.norm();
+        assert!(end > 0.1 && (s.end_rate_miss.unwrap() - end).abs() < 1e-12, "natural end, asked for rest: {s:?}");
+        let e = summarize_with_ends(&c, &Inertia::default(), Some(Vec3::new(0.0, f64::NAN, 0.0)), None).unwrap_err();
+        assert_eq!(e, Error::NonFinite { arg: "start_rate", index: 1 });
+    }
+
+    #[test]
+    fn jumps_without_jerk_match_the_jerk_corrected_ones() {
+        // Schlag's spline is C¹: Ω̇ jumps at its knots; measured without Ω̈ the same to O(δ²)
+        let v = [[0.0, 0.0, 0.0], [1.2, 0.0, 0.0], [1.2, 1.2, 0.0], [0.0, 1.2, 1.2], [0.5, 0.0, 1.5]];
+        let q: Vec<Quat> = v.iter().map(|r| Quat::from_rotation_vector(Vec3::new(r[0], r[1], r[2]))).collect();
+        let c = crate::baselines::SchlagBSpline::new(&q, 0.0, 1.0, Default::default()).unwrap();
+        let (full, no_jerk) = (joint_jumps(&c), joint_jumps(&NoJerk(c.clone())));
+        assert_eq!(full.len(), 3);
+        for (a, b) in full.iter().zip(&no_jerk) {
+            assert!(a.alpha > 1e-3, "a real jump in Ω̇ at {}: {a:?}", a.t);
+            assert!((a.alpha - b.alpha).abs() < 1e-6 * (1.0 + a.alpha_scale), "{a:?} {b:?}");
+            assert!((a.omega - b.omega).abs() < 1e-8 * (1.0 + a.omega_scale), "{a:?} {b:?}");
+        }
+        let (s, r) = (summarize(&c, &Inertia::default()).unwrap(), summarize(&NoJerk(c), &Inertia::default()).unwrap());
+        assert!((s.max_alpha_jump - r.max_alpha_jump).abs() < 1e-6 * (1.0 + s.max_alpha_jump));
     }
 }

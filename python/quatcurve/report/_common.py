@@ -1,13 +1,12 @@
 """Shared helpers of the report sections: random control polygons, the interpolating spline
-used as "ours", measurements by quatcurve.dynamics, scipy RotationSpline's joint jumps, and
-matplotlib setup."""
+used as "ours", measurements by quatcurve.dynamics, and matplotlib setup."""
 
 from __future__ import annotations
 
-from typing import Any, Dict, Tuple
+from typing import Any, Dict
 
 import numpy as np
-from scipy.spatial.transform import Rotation, RotationSpline
+from scipy.spatial.transform import Rotation
 
 import quatcurve as qc
 from quatcurve import dynamics
@@ -43,28 +42,9 @@ def ours_spline(times: np.ndarray, keys: Rotation) -> qc.Curve:
 
 
 def measure(curve: Any, inertia: np.ndarray) -> Dict[str, float]:
-    """Energies and peaks of any curve by quatcurve.dynamics: ours, a baseline, or scipy's
-    RotationSpline (through its ``(t, order)`` interface, body-frame rates)."""
+    """Energies, peaks and joint jumps (max |ΔΩ|, max |ΔΩ̇|, Σ|IΔΩ|) of any curve by
+    quatcurve.dynamics: ours, a baseline, or scipy's RotationSpline (through its ``(t, order)``
+    interface, body-frame rates)."""
     s = dynamics.summarize(curve, inertia)
-    return {"E_alpha": s.acceleration_energy, "E_tau": s.torque_energy, "peak_alpha": s.peak_acceleration, "peak_tau": s.peak_torque}
-
-
-def _scipy_body(spline: RotationSpline, ts: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
-    """Body-frame Ω, Ω̇ of a scipy RotationSpline (what it returns)."""
-    return spline(ts, 1), spline(ts, 2)
-
-
-def scipy_jumps(spline: RotationSpline, times: np.ndarray) -> np.ndarray:
-    """``[t, |ΔΩ|, |ΔΩ̇|]`` at interior keyframes of a RotationSpline: one-sided limits
-    extrapolated linearly from values δ and 2δ inside each segment (δ = 1e-6), error O(δ²).
-    (``quatcurve.dynamics.joint_jumps`` corrects its one-sided values with the next derivative,
-    the angular jerk, which scipy's spline does not give.)"""
-    rows = []
-    for t in times[1:-1]:
-        d = 1e-6
-        ts = np.array([t - 2 * d, t - d, t + d, t + 2 * d])
-        w, a = _scipy_body(spline, ts)
-        wl, wr = 2 * w[1] - w[0], 2 * w[2] - w[3]
-        al, ar = 2 * a[1] - a[0], 2 * a[2] - a[3]
-        rows.append([t, float(np.linalg.norm(wr - wl)), float(np.linalg.norm(ar - al))])
-    return np.array(rows)
+    return {"E_alpha": s.acceleration_energy, "E_tau": s.torque_energy, "peak_alpha": s.peak_acceleration, "peak_tau": s.peak_torque,
+            "jump_omega": s.max_omega_jump, "jump_alpha": s.max_alpha_jump, "impulse": s.joint_impulse}

@@ -13,7 +13,7 @@ from quatcurve import dynamics
 from quatcurve.plot import draw_sphere, sphere_points
 
 from . import Context, Section, html_table, section
-from ._common import OURS_SPLINE_NOTE, ours_spline, pyplot, random_polygon, scipy_jumps
+from ._common import OURS_SPLINE_NOTE, ours_spline, pyplot, random_polygon
 
 #: a joint counts as continuous in a quantity when its jump is below this, relative to 1 + scale
 CONTINUITY_TOL = 1e-6
@@ -37,11 +37,8 @@ def continuity_rows(seed: int = 7, n: int = 8, step: float = 1.0):
     for name, c in curves.items():
         j = dynamics.joint_jumps(c, at=times[1:-1])  # every curve here joins at the keyframes
         rows.append(_row(name, j[:, 1], j[:, 2], j[:, 3], j[:, 4]))
-    s = RotationSpline(times, keys)
-    j = scipy_jumps(s, times)
-    w = np.linalg.norm(s(times[1:-1], 1), axis=1)
-    a = np.linalg.norm(s(times[1:-1], 2), axis=1)
-    rows.append(_row("scipy RotationSpline", j[:, 1], j[:, 2], w, a))
+    j = dynamics.joint_jumps(RotationSpline(times, keys))  # its joints are its times (no Ω̈: one-sided differences)
+    rows.append(_row("scipy RotationSpline", j[:, 1], j[:, 2], j[:, 3], j[:, 4]))
     return rows
 
 

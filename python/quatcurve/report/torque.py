@@ -61,6 +61,9 @@ def bezier_trials(ctx: Context, steps: Dict[str, float]) -> List[List[object]]:
 
 
 SPLINES = ("shoemake", "squad", "schlag", "scipy")
+# joint jumps (after the measures in each trial row): an energy between joints does not see them
+JUMPS = ("jump_omega", "jump_alpha", "impulse")
+JUMP_NAMES = {"jump_omega": "max|ΔΩ| (rad/s)", "jump_alpha": "max|ΔΩ̇| (rad/s²)", "impulse": "Σ|IΔΩ| (N·m·s)"}
 
 
 def spline_trials(ctx: Context, steps: Dict[str, float]) -> List[List[object]]:
@@ -75,7 +78,7 @@ def spline_trials(ctx: Context, steps: Dict[str, float]) -> List[List[object]]:
             try:
                 ours = measure(ours_spline(times, keys), INERTIA)
             except ValueError:
-                ours = {m: float("nan") for m in MEASURES}
+                ours = {m: float("nan") for m in MEASURES + JUMPS}
             for comp in SPLINES:
                 try:
                     if comp == "shoemake":
@@ -83,12 +86,13 @@ def spline_trials(ctx: Context, steps: Dict[str, float]) -> List[List[object]]:
                     elif comp == "squad":
                         r = measure(qb.Squad(times, keys), INERTIA)
                     elif comp == "schlag":
-                        r = measure(qb.SchlagBSpline(keys, interpolate=True), INERTIA)
+                        r = measure(qb.SchlagBSpline(keys, times=times, interpolate=True), INERTIA)
                     else:
                         r = measure(RotationSpline(times, keys), INERTIA)
                 except ValueError:
-                    r = {m: float("nan") for m in MEASURES}
-                rows.append([name, step, seed, comp] + [ours[m] for m in MEASURES] + [r[m] for m in MEASURES])
+                    r = {m: float("nan") for m in MEASURES + JUMPS}
+                rows.append([name, step, seed, comp] + [ours[m] for m in MEASURES] + [r[m] for m in MEASURES]
+                            + [ours[m] for m in JUMPS] + [r[m] for m in JUMPS])
     return rows
 
 
@@ -183,8 +187,12 @@ def torque_bezier(ctx: Context) -> Section:
 def torque_splines(ctx: Context) -> Section:
     steps = QUICK_STEPS if ctx.quick else STEPS
     rows = spline_trials(ctx, steps)
-    header = ["step", "step_rad", "seed", "competitor"] + [f"ours_{m}" for m in MEASURES] + [f"theirs_{m}" for m in MEASURES]
+    header = (["step", "step_rad", "seed", "competitor"] + [f"ours_{m}" for m in MEASURES] + [f"theirs_{m}" for m in MEASURES]
+              + [f"ours_{m}" for m in JUMPS] + [f"theirs_{m}" for m in JUMPS])
     raw = ctx.write_csv("torque_splines_trials.csv", header, rows)
+    jumps = _jump_table(rows, steps)
+    jh = ["step", "step (rad)", "curve", "trials"] + [f"median {JUMP_NAMES[m]}" for m in JUMPS]
+    jcsv = ctx.write_csv("torque_splines_joints.csv", jh, jumps)
     summary = []
     for name, step in steps.items():
         for comp in SPLINES:
@@ -223,8 +231,27 @@ def torque_splines(ctx: Context) -> Section:
         f"(no convergence) are left out: ours {ours_failed}, competitors {fails}.</p>"
         + html_table(sh, summary, scsv)
         + '<div class="claim"><p>In words (computed from the table):</p><ul>' + "".join(statements) + "</ul></div>"
+        + "<p>At the keyframes (the joints) the energies above see nothing: a jump ΔΩ of the angular velocity "
+        "is an impulsive torque (the angular momentum IΩ changes by IΔΩ at once), a jump of Ω̇ a step in the "
+        "torque. Medians over the same trials (<code>dynamics.summarize</code>; numbers at rounding level mean none):</p>"
+        + html_table(jh, jumps, jcsv)
     )
-    return Section(html, [raw, scsv])
+    return Section(html, [raw, scsv, jcsv])
+
+
+def _jump_table(rows: List[List[object]], steps: Dict[str, float]) -> List[List[object]]:
+    """Per step and curve (ours, then each competitor): trials and the median of each joint jump."""
+    ours_at, theirs_at = 4 + 2 * len(MEASURES), 4 + 2 * len(MEASURES) + len(JUMPS)
+    out = []
+    for name, step in steps.items():
+        sel = [r for r in rows if r[0] == name]
+        ours = {r[2]: r[ours_at:theirs_at] for r in sel}  # one per trial (seed)
+        groups = [("ours", list(ours.values()))] + [(c, [r[theirs_at:] for r in sel if r[3] == c]) for c in SPLINES]
+        for curve, vals in groups:
+            a = np.array(vals, dtype=float).reshape(-1, len(JUMPS))
+            ok = a[np.isfinite(a).all(axis=1)]
+            out.append([name, step, curve, int(len(ok))] + [float(np.median(ok[:, j])) if len(ok) else float("nan") for j in range(len(JUMPS))])
+    return out
 
 
 def _pct(ratio: float) -> str:
