@@ -160,6 +160,14 @@ def check_curve(c, extra_times=()):
         d = call(c.quat_derivative, t, 2)
         if d is not None:
             assert d.shape == shape + (4,) and np.isfinite(d).all()
+        if not type(c).__module__.endswith("baselines"):  # cumulative curves have Jacobians
+            j = call(c.jacobian, t, 2)
+            if j is not None and shape != ():
+                idx, blocks = j
+                assert idx.shape[:-1] == shape and blocks.shape == idx.shape + (3, 3, 3)
+                sp = call(c.jacobian, t, 1, sparse=True)
+                if sp is not None:
+                    assert sp.shape[0] == int(np.prod(shape)) * 6 and sp.shape[1] % 3 == 0
 
 
 def construct(fn, *args, **kwargs):
@@ -253,7 +261,7 @@ def build_hermite_spline(data, x):
 def build_baseline(data, x):
     q = data.draw(quats(2, 8, x))
     n = len(q) if hasattr(q, "__len__") else 2
-    kind = data.draw(st.sampled_from(["bezier", "shoemake", "squad", "schlag"]))
+    kind = data.draw(st.sampled_from(["bezier", "shoemake", "squad", "schlag", "schlag_times"]))
     extrapolate = data.draw(extrapolates)
     if kind == "bezier":
         construct(qb.SlerpBezier, q, times=data.draw(st.tuples(reals(x), reals(x))), extrapolate=extrapolate)
@@ -262,9 +270,12 @@ def build_baseline(data, x):
         construct(qb.ShoemakeSpline, data.draw(times_for(n, x)), q, shortening, extrapolate=extrapolate)
     elif kind == "squad":
         construct(qb.Squad, data.draw(times_for(n, x)), q, extrapolate=extrapolate)
-    else:
+    elif kind == "schlag":
         construct(qb.SchlagBSpline, q, t0=data.draw(reals(x)), dt=data.draw(reals(x)),
                   interpolate=data.draw(flags), extrapolate=extrapolate)
+    else:
+        construct(qb.SchlagBSpline, q, times=data.draw(times_for(n, x)), interpolate=data.draw(flags),
+                  extrapolate=extrapolate)
 
 
 def build_position_curve(data, x):
