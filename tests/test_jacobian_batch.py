@@ -159,3 +159,15 @@ def test_errors_name_the_time_and_the_argument():
     t = np.array([0.5, 1.5])
     c.jacobian(t, 2, sparse=True)
     assert t.tolist() == [0.5, 1.5]
+
+
+def test_a_single_time_is_checked_as_before():
+    c = qc.BSpline(CTRL, knots=KNOTS)
+    with pytest.raises(ValueError, match=r"^t is not finite"):
+        c.jacobian(float("nan"))
+    with pytest.raises(TypeError, match=r"^t must be a real number"):
+        c.jacobian("0.5")
+    with pytest.raises(TypeError, match=r"^t must be a real number"):
+        c.jacobian(np.array(1 + 2j))
+    with pytest.raises(ValueError, match=r"outside the domain"):
+        c.jacobian(np.float32(4.0))

@@ -17,7 +17,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import (as_choice, as_eval_times, as_flag, as_int, as_order, as_world, check_alloc,
+from ._convert import (as_choice, as_eval_times, as_flag, as_int, as_order, as_real, as_world, check_alloc,
                        frozen, reindex_t_error)
 
 __all__ = ["Curve", "Kinematics"]
@@ -255,10 +255,9 @@ class Curve:
         """
         order = as_int(order, "order")
         sparse = as_flag(sparse, "sparse")
-        if not sparse and isinstance(t, (float, int)) and not isinstance(t, bool):
-            return self._native.jacobian(float(t), order)
-        if not sparse and isinstance(t, np.ndarray) and t.ndim == 0 and np.issubdtype(t.dtype, np.number):
-            return self._native.jacobian(float(t), order)
+        scalar = not isinstance(t, (list, tuple, np.ndarray)) or (isinstance(t, np.ndarray) and t.ndim == 0)
+        if scalar and not sparse:  # one time: the single-time result (and checks) as ever
+            return self._native.jacobian(as_real(t, "t"), order)
         k, n_controls = self._native.jacobian_shape()  # (also: ValueError for curves without Jacobians)
         per = min(max(order, 0), 3) + 1  # (the core refuses other orders)
         size = t.size if isinstance(t, np.ndarray) else None
