@@ -8,8 +8,9 @@ differences. Formulas: DESIGN.md §5 and ``quatcurve::baselines`` in the Rust do
 
 * :class:`SlerpBezier` — Shoemake's de Casteljau Bézier with slerp (any number of controls).
 * :class:`ShoemakeSpline` — Shoemake's spline through keyframes (Bisect/Double control points,
-  ``shortening`` default 1/3).
-* :class:`Squad` — squad through keyframes (reflected phantom ends).
+  ``shortening`` default 1/3; optional end body rates ``start_rate``, ``end_rate``).
+* :class:`Squad` — squad through keyframes (reflected phantom ends, or the end body rates
+  ``start_rate``, ``end_rate``).
 * :class:`SchlagBSpline` — Schlag's slerp de Boor uniform cubic B-spline (``interpolate=True``:
   through keyframes at ``t0 + i·dt``).
 * Piecewise slerp is :class:`quatcurve.PiecewiseSlerp` (it is cumulative already).
@@ -31,7 +32,7 @@ from typing import Any, Sequence, Union
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import as_choice, as_count, as_flag, as_interval, as_keyframes, as_quats, as_real
+from ._convert import as_choice, as_count, as_flag, as_interval, as_keyframes, as_quats, as_real, as_vec3
 from ._curve import EXTRAPOLATE, Curve
 
 __all__ = ["SlerpBezier", "ShoemakeSpline", "Squad", "SchlagBSpline", "DEFAULT_SHORTENING"]
@@ -45,6 +46,11 @@ DEFAULT_SHORTENING = 1.0 / 3.0
 def _options(extrapolate: Any, keep_signs: Any) -> dict:
     """The baselines' construction options (always the local form; the bindings check the names)."""
     return {"extrapolate": as_choice(extrapolate, "extrapolate", EXTRAPOLATE), "keep_signs": as_flag(keep_signs, "keep_signs")}
+
+
+def _end_rates(start_rate: Any, end_rate: Any) -> dict:
+    """``start_rate`` / ``end_rate``: ``None`` (the default end) or a body rate, shape (3,), rad/s."""
+    return {name: None if w is None else as_vec3(w, name) for name, w in (("start_rate", start_rate), ("end_rate", end_rate))}
 
 
 class SlerpBezier(Curve):
@@ -80,6 +86,14 @@ class ShoemakeSpline(Curve):
     q_{i+1})``, ``a_i = slerp(q_i, Bisect(Double(q_{i−1}, q_i), q_{i+1}), shortening)``,
     ``b_i = Double(a_i, q_i)``; reflected phantom ends. C¹ at uniform times.
 
+    ``start_rate`` / ``end_rate`` (body rates Ω, rad/s, shape (3,)): the end segment's inner
+    control is set so that the curve leaves ``rotations[0]`` (reaches ``rotations[-1]``) at that
+    rate. The cubic slerp Bézier ``(b_0, b_1, b_2, b_3)`` over a segment of length ``h`` has
+    ``q'(t_0) = (3/h) b_0 log(b_0⁻¹ b_1)`` (S³ log; each de Casteljau level adds one
+    ``log(b_0⁻¹ b_1)``), and ``q' = ½ q Ω``, so ``a_0 = q_0 exp(h_0 Ω_0/6)`` and
+    ``b_n = q_n exp(−h_{n−1} Ω_n/6)`` — in rotation vectors ``q_0 · Rotation.from_rotvec(h_0 Ω_0/3)``
+    (a ``ValueError`` naming the argument when ``|h Ω|/6 ≥ π``).
+
     ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
     ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
 
@@ -96,6 +110,8 @@ class ShoemakeSpline(Curve):
         rotations: Union[Rotation, ArrayLike],
         shortening: float = DEFAULT_SHORTENING,
         *,
+        start_rate: Any = None,
+        end_rate: Any = None,
         extrapolate: str = "raise",
         scalar_first: bool = False,
         keep_signs: bool = False,
@@ -103,12 +119,21 @@ class ShoemakeSpline(Curve):
         ts, q = as_keyframes(times, rotations, scalar_first)
         s = as_real(shortening, "shortening")
         opts = _options(extrapolate, keep_signs)
+        rates = _end_rates(start_rate, end_rate)
         self.shortening = s
-        super().__init__(_native.shoemake_spline(ts, q, s, **opts), (ts, q, s), opts)
+        super().__init__(_native.shoemake_spline(ts, q, s, **opts, **rates), (ts, q, s), {**opts, **rates})
 
 
 class Squad(Curve):
     """Squad through keyframes: ``slerp(slerp(q_i, q_{i+1}, u), slerp(s_i, s_{i+1}, u), 2u(1−u))``.
+
+    ``start_rate`` / ``end_rate`` (body rates Ω, rad/s, shape (3,)): the end inner point is set so
+    that the curve leaves ``rotations[0]`` (reaches ``rotations[-1]``) at that rate. At ``u = 0``
+    the blend ``2u(1−u)`` has slope 2, so ``q_0⁻¹ dq/du = L_0 + 2 log(q_0⁻¹ s_0)`` with
+    ``L_0 = log(q_0⁻¹ q_1)`` (S³); with ``q' = ½ q Ω`` over a segment of length ``h_0`` that is
+    ``s_0 = q_0 exp(h_0 Ω_0/4 − L_0/2)``, and at the end (slope −2)
+    ``s_n = q_n exp(L_{n−1}/2 − h_{n−1} Ω_n/4)`` (a ``ValueError`` naming the argument when that
+    exponent reaches π).
 
     ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
     ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
@@ -125,13 +150,16 @@ class Squad(Curve):
         times: ArrayLike,
         rotations: Union[Rotation, ArrayLike],
         *,
+        start_rate: Any = None,
+        end_rate: Any = None,
         extrapolate: str = "raise",
         scalar_first: bool = False,
         keep_signs: bool = False,
     ) -> None:
         ts, q = as_keyframes(times, rotations, scalar_first)
         opts = _options(extrapolate, keep_signs)
-        super().__init__(_native.squad(ts, q, **opts), (ts, q), opts)
+        rates = _end_rates(start_rate, end_rate)
+        super().__init__(_native.squad(ts, q, **opts, **rates), (ts, q), {**opts, **rates})
 
 
 class SchlagBSpline(Curve):

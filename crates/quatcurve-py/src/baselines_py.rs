@@ -4,8 +4,8 @@
 use numpy::{PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-use crate::{err, guard, options, quats, times, NativeCurve};
-use quatcurve::baselines::{SchlagBSpline, ShoemakeSpline, SlerpBezier, Squad};
+use crate::{err, guard, options, quats, times, vec3, NativeCurve};
+use quatcurve::baselines::{EndRates, SchlagBSpline, ShoemakeSpline, SlerpBezier, Squad};
 use quatcurve::{BernsteinBasis, CumulativeBasis, KnotBasis};
 
 /// Shoemake's slerp de Casteljau Bézier over `[t0, t1]` (baseline).
@@ -19,32 +19,53 @@ fn slerp_bezier(rotations: PyReadonlyArray2<'_, f64>, t0: f64, t1: f64, extrapol
     })
 }
 
-/// Shoemake's spline through keyframes with Bisect/Double control points, `shortening` in (0, 1].
+/// The optional end body rates `start_rate`, `end_rate` (each shape (3,), rad/s).
+fn end_rates(start: Option<PyReadonlyArray1<'_, f64>>, end: Option<PyReadonlyArray1<'_, f64>>) -> PyResult<EndRates> {
+    Ok(EndRates {
+        start: start.map(|a| vec3(&a, "start_rate")).transpose()?,
+        end: end.map(|a| vec3(&a, "end_rate")).transpose()?,
+    })
+}
+
+/// Shoemake's spline through keyframes with Bisect/Double control points, `shortening` in (0, 1],
+/// optional end body rates.
 #[pyfunction]
-#[pyo3(signature = (times, rotations, shortening = 1.0 / 3.0, extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (times, rotations, shortening = 1.0 / 3.0, extrapolate = "raise", keep_signs = false, start_rate = None, end_rate = None))]
+#[allow(clippy::too_many_arguments)]
 fn shoemake_spline(
     times: PyReadonlyArray1<'_, f64>,
     rotations: PyReadonlyArray2<'_, f64>,
     shortening: f64,
     extrapolate: &str,
     keep_signs: bool,
+    start_rate: Option<PyReadonlyArray1<'_, f64>>,
+    end_rate: Option<PyReadonlyArray1<'_, f64>>,
 ) -> PyResult<NativeCurve> {
     guard(|| {
         let q = quats(&rotations, "rotations")?;
         let ts = self::times(&times)?;
-        let c = ShoemakeSpline::with_shortening(&ts, &q, shortening, options("local", extrapolate, keep_signs)?).map_err(err)?;
+        let rates = end_rates(start_rate, end_rate)?;
+        let c = ShoemakeSpline::with_end_rates(&ts, &q, shortening, rates, options("local", extrapolate, keep_signs)?).map_err(err)?;
         Ok(NativeCurve::new(c, "shoemake_spline"))
     })
 }
 
-/// Squad through keyframes (baseline).
+/// Squad through keyframes (baseline), optional end body rates.
 #[pyfunction]
-#[pyo3(signature = (times, rotations, extrapolate = "raise", keep_signs = false))]
-fn squad(times: PyReadonlyArray1<'_, f64>, rotations: PyReadonlyArray2<'_, f64>, extrapolate: &str, keep_signs: bool) -> PyResult<NativeCurve> {
+#[pyo3(signature = (times, rotations, extrapolate = "raise", keep_signs = false, start_rate = None, end_rate = None))]
+fn squad(
+    times: PyReadonlyArray1<'_, f64>,
+    rotations: PyReadonlyArray2<'_, f64>,
+    extrapolate: &str,
+    keep_signs: bool,
+    start_rate: Option<PyReadonlyArray1<'_, f64>>,
+    end_rate: Option<PyReadonlyArray1<'_, f64>>,
+) -> PyResult<NativeCurve> {
     guard(|| {
         let q = quats(&rotations, "rotations")?;
         let ts = self::times(&times)?;
-        let c = Squad::new(&ts, &q, options("local", extrapolate, keep_signs)?).map_err(err)?;
+        let rates = end_rates(start_rate, end_rate)?;
+        let c = Squad::with_end_rates(&ts, &q, rates, options("local", extrapolate, keep_signs)?).map_err(err)?;
         Ok(NativeCurve::new(c, "squad"))
     })
 }

@@ -58,7 +58,36 @@ pub use squad::Squad;
 
 use crate::curve::Kinematics;
 use crate::error::{check_times, Error, Result};
+use crate::quat::Vec3;
 use jet::{Jet, QJet};
+
+/// Body angular velocities Ω (physical, rad/s) imposed at the first and last keyframe of a
+/// [`ShoemakeSpline`] or [`Squad`] (`None`: the reflected-phantom default). The inner control
+/// rotation of the end segment is then set from the rate: the spacecraft slew, two attitudes
+/// with given end rates.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EndRates {
+    /// Ω at the first keyframe (rad/s, body frame).
+    pub start: Option<Vec3>,
+    /// Ω at the last keyframe (rad/s, body frame).
+    pub end: Option<Vec3>,
+}
+
+/// Checks an end rate's S³ step `v` (argument `arg`): the rate finite, and `|v| < π` so that
+/// `log(exp(v)) = v` and the curve built from `exp(v)` has the rate asked for.
+fn check_end_step(arg: &'static str, omega: Vec3, v: Vec3) -> Result<()> {
+    if let Some(i) = [omega.x, omega.y, omega.z].iter().position(|c| !c.is_finite()) {
+        return Err(Error::NonFinite { arg, index: i });
+    }
+    if !(v.norm() < core::f64::consts::PI) {
+        return Err(Error::InvalidValue {
+            arg,
+            index: None,
+            reason: "too fast for the end segment: its inner control rotation would be half a turn of S³ or more away",
+        });
+    }
+    Ok(())
+}
 
 /// Keyframe times of a piecewise baseline and its extrapolation setting: the domain, the break
 /// points and the segment search shared by [`ShoemakeSpline`] and [`Squad`].

@@ -1,7 +1,7 @@
 //! Shoemake's slerp de Casteljau Bézier curve and his spline through keyframes (baselines).
 
 use super::jet::{Jet, QJet};
-use super::{check_keyframes, segment_parameter, to_kinematics, Segments};
+use super::{check_end_step, check_keyframes, segment_parameter, to_kinematics, EndRates, Segments};
 use crate::basis::phantoms::reflected_ends;
 use crate::curve::{normalize_rotations, Curve, CurveOptions, Extrapolate, Kinematics};
 use crate::error::{Error, Result};
@@ -117,6 +117,12 @@ impl Curve for SlerpBezier {
 /// `a_0 = slerp(q_0, q_1, s)`. C¹ at uniform keyframe times; the angular acceleration jumps at
 /// the keyframes. Tangents are not rescaled for non-uniform times (as in the original).
 ///
+/// End rates ([`ShoemakeSpline::with_end_rates`]): the slerp Bézier of degree 3 leaves `b_0` with
+/// S³ rate `3 log(b_0⁻¹ b_1)` per unit `u` (each of the three de Casteljau levels contributes one
+/// `log(b_0⁻¹ b_1)`), so the physical body rate `Ω_0` (`q' = ½ q Ω`, segment length `h_0`) asks
+/// for `a_0 = q_0 exp(h_0 Ω_0/6)`, and `Ω_n` at the end for `b_n = q_n exp(−h_{n−1} Ω_n/6)`
+/// (S³ exp; in rotation vectors, `h Ω/3`).
+///
 /// ```
 /// use quatcurve::baselines::ShoemakeSpline;
 /// use quatcurve::{Curve, Quat, Vec3};
@@ -139,6 +145,14 @@ impl ShoemakeSpline {
 
     /// The spline with shortening `s ∈ (0, 1]`.
     pub fn with_shortening(times: &[f64], rotations: &[Quat], shortening: f64, opts: CurveOptions) -> Result<Self> {
+        Self::with_end_rates(times, rotations, shortening, EndRates::default(), opts)
+    }
+
+    /// The spline with shortening `s` and the body rates `rates` (rad/s) at the ends where given:
+    /// the end segments' inner controls `a_0`, `b_n` are set from them (formula in the type's
+    /// docs); the others as in [`ShoemakeSpline::with_shortening`]. An end rate that is not
+    /// finite, or so fast that `|h Ω|/6 ≥ π`, is an error.
+    pub fn with_end_rates(times: &[f64], rotations: &[Quat], shortening: f64, rates: EndRates, opts: CurveOptions) -> Result<Self> {
         check_keyframes(times, rotations.len())?;
         if !(shortening > 0.0 && shortening <= 1.0) {
             return Err(Error::InvalidValue { arg: "shortening", index: None, reason: "must be in (0, 1]" });
@@ -149,13 +163,23 @@ impl ShoemakeSpline {
         let ext = reflected_ends(&q); // ext[i + 1] = q_i
         let prev = |i: usize| ext[i];
         let next = |i: usize| ext[i + 2];
-        let a: Vec<Quat> = (0..=n)
+        let mut a: Vec<Quat> = (0..=n)
             .map(|i| {
                 let full = bisect(double(prev(i), q[i]), next(i));
                 q[i].slerp(full, shortening).try_normalize().unwrap_or(q[i])
             })
             .collect();
-        let b: Vec<Quat> = (0..=n).map(|i| double(a[i], q[i]).try_normalize().unwrap_or(q[i])).collect();
+        let mut b: Vec<Quat> = (0..=n).map(|i| double(a[i], q[i]).try_normalize().unwrap_or(q[i])).collect();
+        if let Some(w) = rates.start {
+            let v = w * ((times[1] - times[0]) / 6.0);
+            check_end_step("start_rate", w, v)?;
+            a[0] = q[0] * Quat::exp(v);
+        }
+        if let Some(w) = rates.end {
+            let v = w * (-(times[n] - times[n - 1]) / 6.0);
+            check_end_step("end_rate", w, v)?;
+            b[n] = q[n] * Quat::exp(v);
+        }
         let segments = (0..n).map(|i| [q[i], a[i], b[i + 1], q[i + 1]]).collect();
         Ok(ShoemakeSpline { seg: Segments { times: times.to_vec(), extrapolate: opts.extrapolate }, segments, shortening })
     }
