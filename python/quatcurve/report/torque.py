@@ -16,10 +16,10 @@ quartiles. The paper's words are then checked against the numbers.
 
 from __future__ import annotations
 
-from typing import Dict, List
+from typing import Dict, Iterator, List, Optional, Tuple
 
 import numpy as np
-from scipy.spatial.transform import RotationSpline
+from scipy.spatial.transform import Rotation, RotationSpline
 
 import quatcurve as qc
 from quatcurve import baselines as qb
@@ -63,32 +63,38 @@ def bezier_trials(ctx: Context, steps: Dict[str, float]) -> List[List[object]]:
 SPLINES = ("shoemake", "squad", "schlag", "scipy")
 
 
+def keyframe_trials(ctx: Context, steps: Dict[str, float], trials: Optional[int] = None) -> Iterator[Tuple[str, float, int, Rotation]]:
+    """The keyframes of the spline experiment: per step size and trial (the first ``trials``,
+    default ``ctx.trials``), ``(step name, step, seed, keys)``, ``N_KEYS`` keys at t = 0, 1, …"""
+    for si, (name, step) in enumerate(steps.items()):
+        for k in range(ctx.trials if trials is None else min(trials, ctx.trials)):
+            seed = ctx.seed + 50_000 + 1000 * si + k
+            yield name, step, seed, random_polygon(np.random.default_rng(seed), N_KEYS, step)
+
+
 def spline_trials(ctx: Context, steps: Dict[str, float]) -> List[List[object]]:
     """Per trial and competitor: step name, step, seed, competitor, ours and theirs per measure
     (NaN where the competitor could not be built, e.g. no convergence)."""
     rows = []
     times = np.arange(N_KEYS, dtype=float)
-    for si, (name, step) in enumerate(steps.items()):
-        for k in range(ctx.trials):
-            seed = ctx.seed + 50_000 + 1000 * si + k
-            keys = random_polygon(np.random.default_rng(seed), N_KEYS, step)
+    for name, step, seed, keys in keyframe_trials(ctx, steps):
+        try:
+            ours = measure(ours_spline(times, keys), INERTIA)
+        except ValueError:
+            ours = {m: float("nan") for m in MEASURES}
+        for comp in SPLINES:
             try:
-                ours = measure(ours_spline(times, keys), INERTIA)
+                if comp == "shoemake":
+                    r = measure(qb.ShoemakeSpline(times, keys), INERTIA)
+                elif comp == "squad":
+                    r = measure(qb.Squad(times, keys), INERTIA)
+                elif comp == "schlag":
+                    r = measure(qb.SchlagBSpline(keys, interpolate=True), INERTIA)
+                else:
+                    r = measure(RotationSpline(times, keys), INERTIA)
             except ValueError:
-                ours = {m: float("nan") for m in MEASURES}
-            for comp in SPLINES:
-                try:
-                    if comp == "shoemake":
-                        r = measure(qb.ShoemakeSpline(times, keys), INERTIA)
-                    elif comp == "squad":
-                        r = measure(qb.Squad(times, keys), INERTIA)
-                    elif comp == "schlag":
-                        r = measure(qb.SchlagBSpline(keys, interpolate=True), INERTIA)
-                    else:
-                        r = measure(RotationSpline(times, keys), INERTIA)
-                except ValueError:
-                    r = {m: float("nan") for m in MEASURES}
-                rows.append([name, step, seed, comp] + [ours[m] for m in MEASURES] + [r[m] for m in MEASURES])
+                r = {m: float("nan") for m in MEASURES}
+            rows.append([name, step, seed, comp] + [ours[m] for m in MEASURES] + [r[m] for m in MEASURES])
     return rows
 
 
