@@ -76,3 +76,65 @@ def test_a_registered_section_appears(tmp_path):
 def test_bad_trials_is_a_usage_error(tmp_path, capsys):
     assert main(["paper", "--out", str(tmp_path), "--trials", "0"]) == 2
     assert "--trials" in capsys.readouterr().err
+
+
+# ---------- the minimum-torque section (issue 17, item 5) ----------
+
+MT_TITLE = "Minimum-torque curves (the paper's open problem)"
+
+
+def test_minimum_torque_section_is_in_the_report(quick_report):
+    page = (quick_report / "index.html").read_text(encoding="utf-8")
+    start = page.index(f">{MT_TITLE}</h2>".replace("'", "&#x27;"))
+    body = page[start:page.index("<h2", start)]
+    for name in ("minimum_torque_trials.csv", "minimum_torque_summary.csv", "minimum_torque_refinement.csv",
+                 "minimum_torque_slew.csv", "minimum_torque_slew.png"):
+        assert name in body
+        assert os.path.getsize(quick_report / name) > 0
+    assert 'class="fail"' not in body
+
+
+def test_minimum_energy_rows_are_lowest_on_every_trial(quick_report):
+    rows = _rows(quick_report / "minimum_torque_trials.csv")
+    seeds = {r["seed"] for r in rows}
+    methods = {r["method"] for r in rows}
+    assert len(seeds) >= 4 and {"interpolate", "Shoemake", "squad", "scipy"} <= methods
+    for s in seeds:
+        by = {r["method"]: r for r in rows if r["seed"] == s}
+        acc = float(by["min-acceleration"]["E_alpha"])
+        tor = float(by["min-torque"]["E_tau"])
+        for m, r in by.items():
+            assert acc <= float(r["E_alpha"]) * (1 + 1e-9), (s, m)
+            assert tor <= float(r["E_tau"]) * (1 + 1e-9), (s, m)
+        # our B-splines are C²: no jump of Ω or Ω̇ at the keyframes; squad's Ω̇ jumps
+        for m in ("min-acceleration", "min-torque"):
+            assert float(by[m]["jump_omega"]) < 1e-9 and float(by[m]["jump_alpha"]) < 1e-9
+        assert float(by["squad"]["jump_alpha"]) > 1e-3
+    summary = _rows(quick_report / "minimum_torque_summary.csv")
+    frac = "fraction of trials not below either optimum"
+    assert all(float(r[frac]) == 1.0 for r in summary)
+
+
+def test_refinement_column_is_monotone(quick_report):
+    rows = _rows(quick_report / "minimum_torque_refinement.csv")
+    assert rows[0]["knots_per_interval"] == "interpolate"
+    assert [r["knots_per_interval"] for r in rows[1:]] == ["1", "2", "4", "8", "16"]
+    for col in ("∫|Ω̇|² of min-acceleration (rad²/s³)", "∫|τ|² of min-torque ((N·m)²·s)"):
+        e = [float(r[col]) for r in rows]
+        # interpolate's curve lies in the kpi = 1 space; each space contains the previous one
+        assert all(b <= a * (1 + 1e-9) for a, b in zip(e, e[1:])), (col, e)
+        assert e[-1] < e[1]   # refining does lower it here (not a flat column)
+
+
+def test_slew_table_meets_the_ends_and_min_torque_is_lowest(quick_report):
+    rows = _rows(quick_report / "minimum_torque_slew.csv")
+    slews = {r["slew"] for r in rows}
+    assert slews == {"direct", "two waypoints"}
+    for s in slews:
+        by = {r["method"]: r for r in rows if r["slew"] == s}
+        assert set(by) == {"min-torque", "min-acceleration", "Hermite", "Shoemake", "squad"}
+        best = float(by["min-torque"]["∫|τ|² ((N·m)²·s)"])
+        for m, r in by.items():
+            assert float(r["end-rate miss (rad/s)"]) <= 1e-9 and float(r["attitude miss (rad)"]) <= 1e-9, (s, m)
+            if m != "min-torque":
+                assert best < float(r["∫|τ|² ((N·m)²·s)"]), (s, m)

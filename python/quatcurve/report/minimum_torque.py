@@ -29,7 +29,7 @@ from ._common import pyplot, scipy_jumps
 from ._slew import SLEW_METHODS, Slew, slew_curves, slew_rows
 from .torque import INERTIA, N_KEYS, QUICK_STEPS, STEPS, keyframe_trials
 
-#: trials per step size of part 1 (scipy's spline is measured through Python calls: ~0.3 s each; this keeps the section at a few seconds)
+#: trials per step size of part 1 (scipy's spline is measured through Python calls, ~0.3 s per trial: this keeps the section at a few seconds)
 MAX_TRIALS = 5
 #: the curves of part 1, in table order
 METHODS = ("min-acceleration", "min-torque", "interpolate", "Shoemake", "squad", "scipy")
@@ -63,9 +63,10 @@ def keyframe_rows(ctx: Context, steps: Dict[str, float]) -> List[List[object]]:
         for m in METHODS:
             try:
                 c = _curve(m, times, keys)
-                s = dynamics.summarize(c, INERTIA)
                 j = scipy_jumps(c, times) if m == "scipy" else dynamics.joint_jumps(c)
-                vals = [s.acceleration_energy, s.torque_energy, s.peak_torque, float(j[:, 1].max()), float(j[:, 2].max())]
+                c = dynamics.from_callable(c) if m == "scipy" else c   # wrapped once for the three measures
+                vals = [dynamics.acceleration_energy(c), dynamics.torque_energy(c, INERTIA), dynamics.peak_torque(c, INERTIA)[0],
+                        float(j[:, 1].max()), float(j[:, 2].max())]
             except ValueError:
                 vals = [float("nan")] * len(TRIAL_MEASURES)
             rows.append([name, step, seed, m] + vals)
