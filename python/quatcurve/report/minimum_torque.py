@@ -122,6 +122,22 @@ def spacecraft_slews() -> Dict[str, Slew]:
     }
 
 
+def _slew_claim(label: str, rows: List[List[object]], best: str, ratio: Dict[str, float]) -> str:
+    """One sentence per slew from its table rows (name, ∫|τ|², peak, ∫|Ω̇|², |ΔΩ|, |ΔΩ̇|, ...)."""
+    others = ", ".join(f"{m} ×{ratio[m]:.3f}" for m in SLEW_METHODS if m != "min-torque")
+    peak = min(rows, key=lambda r: r[3])
+    jumps = [r[1] for r in rows if r[5] > 1e-6]
+    out = f"<li>{label}: least ∫|τ|² by <b>{best}</b>; ∫|τ|² of the others relative to the minimum-torque curve: {others}. "
+    out += f"Lowest peak |τ|: {peak[1]} ({peak[3]:.3g} N·m)" + ("." if peak[1] == "min-torque" else "; the optimum minimises ∫|τ|², not the peak.")
+    steps = [r[1] for r in rows if r[5] <= 1e-6 and r[6] > 1e-6]
+    if steps:
+        out += f" Ω̇ jumps at the waypoints for {', '.join(steps)} (C¹): a step in the torque."
+    if jumps:
+        out += (f" The body rate jumps at the waypoints for {', '.join(jumps)} (uneven leg times: these are C¹ only at "
+                "uniform times), an impulsive torque that ∫|τ|² leaves out.")
+    return out + "</li>"
+
+
 def _slew_figure(ctx: Context, slews: Dict[str, Slew], name: str) -> None:
     plt = pyplot()
     fig, axes = plt.subplots(1, len(slews), figsize=(11, 3.6))
@@ -171,11 +187,7 @@ def minimum_torque(ctx: Context) -> Section:
     worst_miss = max(max(r[7], r[8]) for r in srows)
     ratios = {label: {r[1]: r[2] / next(x for x in srows if x[0] == label and x[1] == "min-torque")[2] for r in srows if r[0] == label}
               for label in slews}
-    lines = "".join(
-        f"<li>{label}: least ∫|τ|² by <b>{best[label]}</b>; the others need "
-        + ", ".join(f"{m} ×{ratios[label][m]:.2f}" for m in SLEW_METHODS if m != "min-torque") + ".</li>"
-        for label in slews
-    )
+    lines = "".join(_slew_claim(label, [r for r in srows if r[0] == label], best[label], ratios[label]) for label in slews)
     s0 = slews["direct"]
     html = (
         "<p>The paper ends by asking for orientation curves that minimise torque. "
@@ -192,8 +204,9 @@ def minimum_torque(ctx: Context) -> Section:
         f"Curves that could not be built: {', '.join(failed) or 'none'}.</p>"
         + html_table(sh, summary, scsv)
         + f"<h3>Refinement</h3><p>One trial ({name} steps, {step} rad, seed {seed}): the optimum over finer spline spaces. "
-        "The spaces are nested (each knot vector refines the previous), so the energies cannot rise; they converge toward the "
-        "Riemannian cubic (Noakes, Heinzinger &amp; Paden 1989), the optimum over all C² curves. Relative excess of ∫|Ω̇|² over "
+        "The spaces are nested (each knot vector refines the previous), so the energies cannot rise; the acceleration column "
+        "converges toward the Riemannian cubic (Noakes, Heinzinger &amp; Paden 1989), the least ∫|Ω̇|² over all curves through "
+        "the keyframes, and the torque column toward the least ∫|τ|². Relative excess of ∫|Ω̇|² over "
         f"the finest space: " + ", ".join(f"kpi {k}: {d:.2e}" for k, d in zip(REFINEMENT, drop)) + ".</p>"
         + html_table(rh, ref, rcsv)
         + "<h3>A slew</h3><p>The spacecraft case: body inertia "
@@ -203,12 +216,12 @@ def minimum_torque(ctx: Context) -> Section:
         "at the end; then the same through two waypoints. Every method is built to meet those ends: the minimum-energy "
         "B-splines with <code>start=(\"clamped\", Ω₀), end=(\"clamped\", Ωₙ)</code>; the cumulative Hermite "
         "(<code>qc.Hermite</code>, with waypoints <code>qc.HermiteSpline</code> with its own interior rates); Shoemake's "
-        "slerp Bézier with inner controls b₁ = q₀·Exp(hΩ₀/3), b₂ = q₁·Exp(−hΩ₁/3) (rotation vectors; its end rate is "
-        "(2/h)·3·log(b₀⁻¹b₁) in S³ units), with waypoints Shoemake's spline with those end controls; squad with end inner "
+        "slerp Bézier with inner controls b₁ = q₀·Exp(hΩ₀/3), b₂ = q₁·Exp(−hΩ₁/3) (Exp of a rotation vector; the curve "
+        "leaves b₀ at Ω = (6/h)·log(b₀⁻¹b₁), log on S³, as each of the three de Casteljau levels adds one log), with waypoints Shoemake's spline with those end controls; squad with end inner "
         "points s₀ = q₀ exp(hΩ₀/4 − L₀/2), sₙ = qₙ exp(Lₙ₋₁/2 − hΩₙ/4) (S³, L the log of the end segment). "
         f"Largest end-rate or attitude miss of any method: {worst_miss:.1e}.</p>"
         + html_table(th, srows, tcsv)
-        + f'<div class="claim"><ul>{lines}</ul><p>Peak |τ| is not what the optimum minimises: compare its column.</p></div>'
+        + f'<div class="claim"><p>Computed from the table:</p><ul>{lines}</ul></div>'
         + '<figure><img src="minimum_torque_slew.png" alt="torque of the slews"><figcaption>|τ(t)| of each method on the '
         "two slews (dotted: waypoint times).</figcaption></figure>"
     )
