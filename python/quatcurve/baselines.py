@@ -102,6 +102,10 @@ class ShoemakeSpline(Curve):
     >>> keys = R.from_rotvec([[0, 0, 0], [0.5, 0, 0], [0.5, 0.5, 0]])
     >>> bool(qb.ShoemakeSpline([0, 1, 2], keys)(1.0).approx_equal(keys[1]))
     True
+    >>> c = qb.ShoemakeSpline([0, 1, 2], keys, start_rate=[0, 0, 0], end_rate=[0, 0.4, 0])
+    >>> c.angular_velocity([0, 2]).round(12) + 0.0   # (+ 0.0: no signed zeros)
+    array([[0. , 0. , 0. ],
+           [0. , 0.4, 0. ]])
     """
 
     def __init__(
@@ -143,6 +147,10 @@ class Squad(Curve):
     >>> c = qb.Squad([0, 1, 2], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
     >>> c.angular_velocity(0.5).round(9)   # keyframes on one geodesic: constant rate
     array([0., 0., 1.])
+    >>> s = qb.Squad([0, 2], R.from_rotvec([[0, 0, 0], [0, 0, 1]]), start_rate=[0.3, 0, 0], end_rate=[0, 0.2, 0.5])
+    >>> s.angular_velocity([0, 2]).round(12)
+    array([[0.3, 0. , 0. ],
+           [0. , 0.2, 0.5]])
     """
 
     def __init__(
