@@ -122,6 +122,19 @@ def spacecraft_slews() -> Dict[str, Slew]:
     }
 
 
+#: a long slew with fast end rates where the optimum found is only local (tests/test_slew.py
+#: keeps it as an open case): inertia diag(1, 2, 3)
+LONG_SLEW = Slew(np.array([0.0, 18.0]), Rotation.from_rotvec([[-1.05, 0.93, 1.8], [2.37, -0.75, -0.89]]),
+                 np.array([0.27, -0.33, 0.15]), np.array([-0.37, -0.25, 0.08]), np.diag([1.0, 2.0, 3.0]))
+
+
+def _turned(curve: Any, s: Slew, samples: int = 2001) -> float:
+    """``∫|Ω| dt`` (rad) over the slew, by the trapezoid rule on ``samples`` times."""
+    t = np.linspace(s.times[0], s.times[-1], samples)
+    w = np.linalg.norm(curve(t, 1), axis=1)
+    return float(np.sum(0.5 * (w[1:] + w[:-1]) * np.diff(t)))
+
+
 def _slew_claim(label: str, rows: List[List[object]], best: str, ratio: Dict[str, float]) -> str:
     """One sentence per slew from its table rows (name, ∫|τ|², peak, ∫|Ω̇|², |ΔΩ|, |ΔΩ̇|, ...)."""
     others = ", ".join(f"{m} ×{ratio[m]:.3f}" for m in SLEW_METHODS if m != "min-torque")
@@ -140,7 +153,7 @@ def _slew_claim(label: str, rows: List[List[object]], best: str, ratio: Dict[str
 
 def _slew_figure(ctx: Context, slews: Dict[str, Slew], name: str) -> None:
     plt = pyplot()
-    fig, axes = plt.subplots(1, len(slews), figsize=(11, 3.6))
+    fig, axes = plt.subplots(1, len(slews), figsize=(5.5 * len(slews), 3.6))
     for ax, (label, s) in zip(np.atleast_1d(axes), slews.items()):
         t = np.linspace(s.times[0], s.times[-1], 601)
         for m, c in slew_curves(s).items():
@@ -149,7 +162,7 @@ def _slew_figure(ctx: Context, slews: Dict[str, Slew], name: str) -> None:
             ax.axvline(tk, color="k", lw=0.5, ls=":")
         ax.set_xlabel("t (s)")
         ax.set_ylabel("|τ| (N·m)")
-        ax.set_title(f"slew, {label}")
+        ax.set_title(f"slew: {label}", fontsize=10)
         ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(ctx.path(name), dpi=110)
@@ -177,7 +190,7 @@ def minimum_torque(ctx: Context) -> Section:
     finest = ref[-1]
     drop = [(r[1] - finest[1]) / finest[1] for r in ref[1:-1]]
     # 3. the slews
-    slews = spacecraft_slews()
+    slews = {**spacecraft_slews(), "long slew with fast ends (local optimum)": LONG_SLEW}
     th = ["slew", "method", "∫|τ|² ((N·m)²·s)", "peak |τ| (N·m)", "∫|Ω̇|² (rad²/s³)", "largest |ΔΩ| at a joint (rad/s)",
           "largest |ΔΩ̇| at a joint (rad/s²)", "end-rate miss (rad/s)", "attitude miss (rad)"]
     srows = [[label, *r] for label, s in slews.items() for r in slew_rows(s)]
@@ -189,6 +202,7 @@ def minimum_torque(ctx: Context) -> Section:
               for label in slews}
     lines = "".join(_slew_claim(label, [r for r in srows if r[0] == label], best[label], ratios[label]) for label in slews)
     s0 = slews["direct"]
+    turned = {m: _turned(c, LONG_SLEW) for m, c in slew_curves(LONG_SLEW).items()}
     html = (
         "<p>The paper ends by asking for orientation curves that minimise torque. "
         "<code>qc.BSpline.minimum_energy(times, keys, energy=\"acceleration\"|\"torque\", inertia=I)</code> "
@@ -213,7 +227,11 @@ def minimum_torque(ctx: Context) -> Section:
         + "[" + "; ".join(", ".join(f"{v:g}" for v in row) for row in SPACECRAFT_INERTIA) + "] kg·m² (products of inertia), "
         f"from the identity to 150° about (1, 2, 2)/3 in {s0.times[-1]:g} s, body rate "
         f"({', '.join(f'{v:g}' for v in s0.start_rate)}) rad/s at the start and ({', '.join(f'{v:g}' for v in s0.end_rate)}) rad/s "
-        "at the end; then the same through two waypoints. Every method is built to meet those ends: the minimum-energy "
+        "at the end; then the same through two waypoints; last, a long slew with fast end rates (inertia diag(1, 2, 3), "
+        f"{LONG_SLEW.times[-1]:g} s, |Ω₀| = {np.linalg.norm(LONG_SLEW.start_rate):.2f} rad/s) where the optimum is only local: "
+        f"the solver starts from <code>interpolate</code>'s curve and stops in its basin (the curve found turns ∫|Ω|dt = "
+        f"{turned['min-torque']:.2f} rad, Shoemake's {turned['Shoemake']:.2f} rad) — an open problem of the method, kept as a "
+        "test. Every method is built to meet those ends: the minimum-energy "
         "B-splines with <code>start=(\"clamped\", Ω₀), end=(\"clamped\", Ωₙ)</code>; the cumulative Hermite "
         "(<code>qc.Hermite</code>, with waypoints <code>qc.HermiteSpline</code> with its own interior rates); Shoemake's "
         "slerp Bézier with inner controls b₁ = q₀·Exp(hΩ₀/3), b₂ = q₁·Exp(−hΩ₁/3) (Exp of a rotation vector; the curve "
@@ -223,6 +241,6 @@ def minimum_torque(ctx: Context) -> Section:
         + html_table(th, srows, tcsv)
         + f'<div class="claim"><p>Computed from the table:</p><ul>{lines}</ul></div>'
         + '<figure><img src="minimum_torque_slew.png" alt="torque of the slews"><figcaption>|τ(t)| of each method on the '
-        "two slews (dotted: waypoint times).</figcaption></figure>"
+        "slews (dotted: waypoint times).</figcaption></figure>"
     )
     return Section(html, [raw, scsv, rcsv, tcsv, "minimum_torque_slew.png"])
