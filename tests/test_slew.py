@@ -12,6 +12,7 @@ import quatcurve as qc
 from quatcurve import baselines as qb
 from quatcurve import dynamics
 from quatcurve.report._slew import SLEW_METHODS, Slew, measure_slew, random_slew, slew_curves
+from quatcurve.report.minimum_torque import LONG_SLEW
 
 #: principal moments 1, 2, 3 kg·m², and a spacecraft-like tensor with products of inertia
 INERTIAS = {
@@ -114,11 +115,9 @@ def test_slew_measures_report_a_miss_when_there_is_one():
     assert measure_slew(qc.Hermite(s.rotations[0], s.rotations[1], s.start_rate, s.end_rate, times=tuple(s.times)), off).attitude_miss == pytest.approx(0.01)
 
 
-#: a long slew with fast end rates (found by a sweep of 40 random slews, 3 of which lost to a
-#: classical curve): interpolate's curve, the solver's start, winds the long way (path angle
-#: ∫|Ω| dt ≈ 7.5 rad against Shoemake's 5.3) and the SQP stops in that basin
-LONG_SLEW = Slew(np.array([0.0, 18.0]), R.from_rotvec([[-1.05, 0.93, 1.8], [2.37, -0.75, -0.89]]),
-                 np.array([0.27, -0.33, 0.15]), np.array([-0.37, -0.25, 0.08]), np.diag([1.0, 2.0, 3.0]))
+# LONG_SLEW (report/minimum_torque.py): a long slew with fast end rates, found by a sweep of 40 random
+# slews (3 lost to a classical curve); interpolate's curve, the solver's start, turns the long way
+# (∫|Ω| dt ≈ 7.6 rad against Shoemake's 5.3) and the SQP stops in that basin.
 
 
 @pytest.mark.xfail(strict=True, reason="open (issue 17): minimum_energy is a local method started from interpolate's "
@@ -130,7 +129,7 @@ def test_minimum_torque_is_the_least_in_its_own_space_on_a_long_slew():
     best = qc.BSpline.minimum_energy(s.times, s.rotations, "torque", s.inertia, knots_per_interval=8, **ends)
     # a competitor in the same spline space (8 equal spans) through the same attitudes with the same end rates:
     # the torque optimum that also passes Shoemake's mid-slew attitude
-    mid = np.array([0.0, 9.0, 18.0])
+    mid = np.array([s.times[0], s.times.mean(), s.times[-1]])
     other = qc.BSpline.minimum_energy(mid, slew_curves(s)["Shoemake"](mid), "torque", s.inertia, knots_per_interval=4, **ends)
     assert np.array_equal(dynamics.breakpoints(best), dynamics.breakpoints(other))
     assert measure_slew(other, s).end_rate_miss < 1e-9 and measure_slew(other, s).attitude_miss < 1e-9
