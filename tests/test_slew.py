@@ -134,3 +134,16 @@ def test_minimum_torque_is_the_least_in_its_own_space_on_a_long_slew():
     assert np.array_equal(dynamics.breakpoints(best), dynamics.breakpoints(other))
     assert measure_slew(other, s).end_rate_miss < 1e-9 and measure_slew(other, s).attitude_miss < 1e-9
     assert dynamics.torque_energy(best, s.inertia) <= dynamics.torque_energy(other, s.inertia) * (1 + 1e-9)
+
+
+@pytest.mark.xfail(strict=True, reason="open (issue 17): on this slew minimum_energy (kpi 2) returns a curve of more "
+                   "∫|τ|² than its own start, interpolate's curve (report energy 0.38455 > start_energy 0.38397)")
+def test_minimum_torque_never_ends_above_its_start():
+    times = np.array([0.0, 17.81573609180145])
+    keys = R.from_rotvec([[-1.0487772034367955, 0.92601136722069, 1.7963538909052748],
+                          [2.372356084108451, -0.754836961753727, -0.886144694407355]])
+    w0 = np.array([0.2728901861583717, -0.3309527630918143, 0.1516211576848378])
+    w1 = np.array([-0.37400650331170554, -0.24665292109496545, 0.07917848541882823])
+    _, rep = qc.BSpline.minimum_energy(times, keys, "torque", np.diag([1.0, 2.0, 3.0]), start=("clamped", w0),
+                                       end=("clamped", w1), knots_per_interval=2, return_info=True)
+    assert rep.energy <= rep.start_energy
