@@ -249,19 +249,27 @@ fn open_system(times: &[f64], k: usize, start: EndCondition, end: EndCondition) 
     })
 }
 
-fn periodic_system(times: &[f64], keys: &[Quat], k: usize) -> Result<System> {
+/// The knots of periodic interpolation with order `k` through `times` (`m + 1 ≥ 2` of them,
+/// strictly increasing): `m + 2k − 1` knots, knot `kk` at `τ(kk − (k−1))` with
+/// `τ(i) = t_{i mod m} + T·⌊i/m⌋`, `T = t_m − t_0` (the keyframe times continued periodically), for
+/// `m + k − 1` controls of which the last `k − 1` repeat the first. Shared by the orientation and
+/// the position interpolation.
+pub(crate) fn periodic_knot_vector(k: usize, times: &[f64]) -> Vec<f64> {
     let m = times.len() - 1;
-    let n = m + k - 1;
     let period = times[m] - times[0];
-    // knot kk is τ(kk − (k−1)) with τ(i) = t_{i mod m} + T·⌊i/m⌋ (the times continued periodically)
-    let knots: Vec<f64> = (0..n + k)
+    (0..m + 2 * k - 1)
         .map(|kk| {
             let i = kk as isize - (k as isize - 1);
             let (w, r) = (i.div_euclid(m as isize), i.rem_euclid(m as isize) as usize);
             times[r] + period * w as f64
         })
-        .collect();
-    let basis = KnotBasis::new(k, &knots, n)?;
+        .collect()
+}
+
+fn periodic_system(times: &[f64], keys: &[Quat], k: usize) -> Result<System> {
+    let m = times.len() - 1;
+    let n = m + k - 1;
+    let basis = KnotBasis::new(k, &periodic_knot_vector(k, times), n)?;
     let s: f64 = if keys[0].dot(keys[m]) < 0.0 { -1.0 } else { 1.0 };
     let half = k / 2 - 1;
     let rows = (0..m).map(|j| Row { t: times[j], diag: ((j + half) % m) as u32, kind: Kind::Key(j as u32) }).collect();

@@ -240,8 +240,11 @@ impl RigidMotion {
     /// SO(3) (paper Fig. 10), both on the same knots
     /// ([`interpolation_knots`](crate::position::interpolation_knots): `k`-fold ends,
     /// interior knots at the keyframe times for even `k`, at the midpoints for odd `k`), C^{k−2},
-    /// with the end conditions `start`, `end` for each half. Periodic orientation ends are
-    /// refused (the position half has no periodic form).
+    /// with the end conditions `start`, `end` for each half. A half that is periodic (both ends
+    /// [`EndCondition::Periodic`]; even orders, last keyframe pose the same as the first) is
+    /// closed on the periodic knots instead (the times continued by the period:
+    /// [`PositionCurve::interpolate_periodic`] and the periodic `BSpline::interpolate`), C^{k−2}
+    /// across the seam.
     pub fn interpolate_with(
         times: &[f64],
         positions: &[Vec3],
@@ -251,11 +254,6 @@ impl RigidMotion {
         end: KeyframeEnd,
         opts: CurveOptions,
     ) -> Result<Self> {
-        for (arg, e) in [("start", start), ("end", end)] {
-            if e.orientation == EndCondition::Periodic {
-                return Err(Error::InvalidValue { arg, index: None, reason: "periodic ends are not supported for motions" });
-            }
-        }
         if !(3..=6).contains(&order) {
             return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 3, max: 6 });
         }
@@ -391,8 +389,10 @@ mod tests {
             let ka = m.kinematics(0.0, 1).unwrap();
             assert!((ka.linear.velocity - v).norm() < 1e-9 && (ka.angular.omega - w).norm() < 1e-9, "k={k}");
         }
-        let per = KeyframeEnd { orientation: EndCondition::Periodic, ..Default::default() };
-        assert!(RigidMotion::interpolate_with(&t, &p, &q, 4, per, per, Default::default()).is_err());
+        // periodic needs a closed keyframe sequence and both ends
+        let per = KeyframeEnd { position: EndCondition::Periodic, orientation: EndCondition::Periodic };
+        assert!(matches!(RigidMotion::interpolate_with(&t, &p, &q, 4, per, per, Default::default()), Err(Error::InvalidValue { arg: "positions", index: Some(5), .. })));
+        assert!(matches!(RigidMotion::interpolate_with(&t, &p, &q, 4, per, e, Default::default()), Err(Error::InvalidValue { arg: "start", .. })));
         // 2 and 3 keyframes work too
         for n in [2, 3] {
             let m = RigidMotion::interpolate(&t[..n], &p[..n], &q[..n], Default::default()).unwrap();

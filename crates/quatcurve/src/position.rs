@@ -17,7 +17,8 @@
 use crate::basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, PiecewiseHermiteBasis, UniformBasis};
 use crate::curve::{check_order, resolve_time, Extrapolate};
 use crate::error::{check_time_spans, check_times, Error, Result};
-use crate::interpolate::{end_conditions, interpolation_knot_vector, EndCondition};
+use crate::energy::span_nodes;
+use crate::interpolate::{end_conditions, interpolation_knot_vector, periodic_knot_vector, EndCondition};
 use crate::quat::Vec3;
 use crate::solve::band::BlockBand;
 use crate::solve::rows::plain_weights;
@@ -97,6 +98,21 @@ pub trait PositionPath {
 }
 
 impl<P: PositionPath + ?Sized> PositionPath for Box<P> {
+    fn domain(&self) -> (f64, f64) {
+        (**self).domain()
+    }
+    fn extrapolate(&self) -> Extrapolate {
+        (**self).extrapolate()
+    }
+    fn kinematics_in_domain(&self, t: f64, order: usize, hint: &mut usize) -> PositionKinematics {
+        (**self).kinematics_in_domain(t, order, hint)
+    }
+    fn work_per_point(&self) -> usize {
+        (**self).work_per_point()
+    }
+}
+
+impl<P: PositionPath + ?Sized> PositionPath for std::sync::Arc<P> {
     fn domain(&self) -> (f64, f64) {
         (**self).domain()
     }
@@ -392,21 +408,36 @@ struct Condition {
 /// them; a pivot below 1e-12 (relative) names the condition's time as failing Schoenberg–Whitney.
 fn solve_conditions<B: CumulativeBasis>(basis: &B, conds: &[Condition]) -> Result<Vec<Vec3>> {
     let n = conds.len();
+    solve_mapped(basis, conds, n, |i| (i < n).then_some(i), |r| r)
+}
+
+/// [`solve_conditions`] on an `n × n` matrix with maps: control `i` of the basis is matrix column
+/// `col(i)` (`None`: none), condition `r` is matrix row `diag(r)`. Returns the solution by column.
+fn solve_mapped<B: CumulativeBasis>(
+    basis: &B,
+    conds: &[Condition],
+    n: usize,
+    col: impl Fn(usize) -> Option<usize>,
+    diag: impl Fn(usize) -> usize,
+) -> Result<Vec<Vec3>> {
     let mut buf = vec![[0.0f64; 4]; basis.max_active().max(1)];
     let mut hint = 0;
-    let mut rows: Vec<Vec<(usize, f64)>> = Vec::with_capacity(n);
-    let mut rhs: Vec<Vec3> = Vec::with_capacity(n);
-    for c in conds {
+    let mut rows: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
+    let mut rhs: Vec<Vec3> = vec![Vec3::ZERO; n];
+    let mut source = vec![0; n];
+    for (r, c) in conds.iter().enumerate() {
         hint = basis.locate(c.t, hint);
         let ActiveSpan { first, count } = basis.eval(hint, c.t, c.deriv, &mut buf);
         let row: Vec<(usize, f64)> =
-            plain_weights(first, count, c.deriv, |a| buf[a][c.deriv]).filter(|&(i, _)| i < n).collect();
+            plain_weights(first, count, c.deriv, |a| buf[a][c.deriv]).filter_map(|(i, v)| col(i).map(|u| (u, v))).collect();
         let scale = row.iter().fold(0.0f64, |m, (_, v)| m.max(v.abs()));
         if !(scale > 0.0) || !scale.is_finite() {
             return Err(singular(c.source));
         }
-        rows.push(row.into_iter().map(|(i, v)| (i, v / scale)).collect());
-        rhs.push(c.value / scale);
+        let d = diag(r);
+        rows[d] = row.into_iter().map(|(i, v)| (i, v / scale)).collect();
+        rhs[d] = c.value / scale;
+        source[d] = c.source;
     }
     let profile: Vec<(usize, usize)> =
         rows.iter().enumerate().map(|(r, row)| row.iter().fold((r, r), |(lo, hi), &(i, _)| (lo.min(i), hi.max(i)))).collect();
@@ -416,15 +447,15 @@ fn solve_conditions<B: CumulativeBasis>(basis: &B, conds: &[Condition]) -> Resul
             a.add(r, i, &v);
         }
     }
-    for (r, c) in conds.iter().enumerate() {
+    for r in 0..n {
         // (the stored pivot is its inverse)
         if a.factor_row(r, "B-spline interpolation (collocation matrix)").is_err() || !(a.diag_block(r).abs() < 1e12) {
-            return Err(singular(c.source));
+            return Err(singular(source[r]));
         }
     }
     a.solve(&mut rhs);
     if let Some(i) = rhs.iter().position(|v| !v.is_finite()) {
-        return Err(singular(conds[i].source));
+        return Err(singular(source[i]));
     }
     Ok(rhs)
 }
@@ -466,7 +497,7 @@ pub fn interpolation_knots(order: usize, times: &[f64]) -> Result<Vec<f64>> {
 impl PositionCurve<KnotBasis> {
     /// The order-`k` (2..=6) B-spline through `points[j]` at `times[j]` (strictly increasing, ≥ 2) on
     /// [`interpolation_knots`] with `e = ⌊(k−1)/2⌋` end conditions per end ([`EndCondition`]:
-    /// natural or clamped to a velocity; periodic ends are refused) —
+    /// natural or clamped to a velocity; periodic for both: [`PositionCurve::interpolate_periodic`]) —
     /// the R³ twin of the quaternion `BSpline::interpolate`. For `k = 4` and natural ends this is
     /// the natural cubic spline (scipy's `make_interp_spline(times, points, 3, bc_type="natural")`).
     /// C^{k−2}. Solved as one banded linear system.
@@ -495,11 +526,14 @@ impl PositionCurve<KnotBasis> {
             return Err(Error::WrongCount { arg: "positions", got: points.len(), expected: times.len() });
         }
         check_points("positions", points)?;
-        for (arg, c) in [("start", start), ("end", end)] {
+        for (arg, c, other) in [("start", start, end), ("end", end, start)] {
             match c {
                 EndCondition::Clamped(v) => check_points(arg, &[v])?,
+                EndCondition::Periodic if other == EndCondition::Periodic => {
+                    return Self::interpolate_periodic(times, points, order);
+                }
                 EndCondition::Periodic => {
-                    return Err(Error::InvalidValue { arg, index: None, reason: "periodic ends are not supported for positions" });
+                    return Err(Error::InvalidValue { arg, index: None, reason: "periodic must be given for both start and end" });
                 }
                 EndCondition::Natural => {}
             }
@@ -517,6 +551,186 @@ impl PositionCurve<KnotBasis> {
         let basis = KnotBasis::new(order, &knots, conds.len())?;
         let ctrl = solve_conditions(&basis, &conds)?;
         Self::from_points(basis, &ctrl)
+    }
+}
+
+impl PositionCurve<KnotBasis> {
+    /// The closed B-spline of even order `k` (2, 4 or 6) through `points[j]` at `times[j]`
+    /// (strictly increasing, ≥ 3), `j = 0..m`, with `points[m]` the same as `points[0]` (to 1e-9
+    /// of the points' spread; the curve passes through `points[0]` at both ends): C^{k−2} across
+    /// the seam, `p^{(d)}(t_0) = p^{(d)}(t_m)` for `d ≤ k − 2`. The knots are those of the periodic
+    /// orientation interpolation (the times continued by the period `T = t_m − t_0`, `m + k − 1`
+    /// controls, the last `k − 1` repeating the first); the cyclic collocation system is
+    /// interleaved (`0, m−1, 1, m−2, …`) into a band and solved in O(m k²). The curve of scipy's
+    /// `make_interp_spline(times, points, k − 1, bc_type="periodic")`.
+    ///
+    /// ```
+    /// use quatcurve::{PositionBSpline, PositionPath, Vec3};
+    /// let t = [0.0, 1.0, 2.5, 3.0, 4.0];
+    /// let p = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.5], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]].map(Vec3::from_array);
+    /// let c = PositionBSpline::interpolate_periodic(&t, &p, 4).unwrap();
+    /// let (a, b) = (c.position_kinematics(0.0, 2).unwrap(), c.position_kinematics(4.0, 2).unwrap());
+    /// assert!((a.velocity - b.velocity).norm() < 1e-9 && (a.acceleration - b.acceleration).norm() < 1e-9);
+    /// ```
+    pub fn interpolate_periodic(times: &[f64], points: &[Vec3], order: usize) -> Result<Self> {
+        if !(2..=6).contains(&order) {
+            return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 2, max: 6 });
+        }
+        if order % 2 == 1 {
+            return Err(Error::InvalidValue { arg: "order", index: None, reason: "periodic interpolation needs an even order (2, 4 or 6)" });
+        }
+        if times.len() < 3 {
+            return Err(Error::TooFew { arg: "times", got: times.len(), need: 3 });
+        }
+        check_times("times", times, true)?;
+        check_time_spans("times", times, 2.0 * (order - 1) as f64)?;
+        if points.len() != times.len() {
+            return Err(Error::WrongCount { arg: "positions", got: points.len(), expected: times.len() });
+        }
+        check_points("positions", points)?;
+        let m = times.len() - 1;
+        let spread = points.iter().fold(0.0f64, |s, p| s.max((*p - points[0]).norm()));
+        if (points[m] - points[0]).norm() > 1e-9 * spread {
+            return Err(Error::InvalidValue {
+                arg: "positions",
+                index: Some(m),
+                reason: "periodic: the last position must be the same as the first",
+            });
+        }
+        let n = m + order - 1;
+        let basis = KnotBasis::new(order, &periodic_knot_vector(order, times), n)?;
+        // unknown u (control u, u + m, ...) at matrix position pos(u): the cyclic band as a band
+        let pos = |u: usize| if 2 * u < m { 2 * u } else { 2 * (m - 1 - u) + 1 };
+        let half = order / 2 - 1;
+        let conds: Vec<Condition> =
+            (0..m).map(|j| Condition { t: times[j], deriv: 0, value: points[j], source: j }).collect();
+        let x = solve_mapped(&basis, &conds, m, |i| Some(pos(i % m)), |r| pos((r + half) % m))?;
+        let ctrl: Vec<Vec3> = (0..n).map(|i| x[pos(i % m)]).collect();
+        Self::from_points(basis, &ctrl)
+    }
+
+    /// The least-squares B-spline of order `k` on `knots` (`n + k` values, `n` control points)
+    /// through samples `points[s]` at `times[s]` (finite, non-decreasing, inside the knots'
+    /// domain): the control points minimising
+    ///
+    /// `Σ_s w_s |p(t_s) − y_s|² + λ ∫ |p''(t)|² dt`
+    ///
+    /// (weights `w_s ≥ 0`, default 1, not all zero; `λ = smoothing ≥ 0`; the integral over the whole
+    /// domain, exact: Gauss–Legendre with `max(k − 2, 1)` nodes per knot span, where `|p''|²` is a
+    /// polynomial of degree `2k − 6`). The problem is linear: the normal equations
+    /// `(Bᵀ W B + λ G) c = Bᵀ W y` (`G` the Gram matrix of the second derivatives) are symmetric,
+    /// positive definite when the samples and the smoothing determine every control, and banded
+    /// (bandwidth `k − 1`): banded LU without pivoting, O(n k²). `λ` is in time³ with
+    /// dimensionless weights, the units of [`BSpline::fit`](crate::BSpline::fit)'s smoothing, so a
+    /// motion can smooth both halves with one `λ`. With `λ = 0` it is scipy's
+    /// `make_lsq_spline(times, points, knots, k − 1, w=√w)`. Returns the curve and the weighted RMS
+    /// residual `sqrt(Σ w_s |p(t_s) − y_s|² / Σ w_s)` (length).
+    ///
+    /// ```
+    /// use quatcurve::{PositionBSpline, PositionPath, Vec3};
+    /// let ts: Vec<f64> = (0..50).map(|i| i as f64 * 0.1).collect();
+    /// let ys: Vec<Vec3> = ts.iter().map(|&t| Vec3::new(t, t * t, 1.0)).collect();
+    /// let knots = [0.0, 0.0, 0.0, 0.0, 2.0, 4.9, 4.9, 4.9, 4.9];
+    /// let (c, rms) = PositionBSpline::fit(4, &knots, &ts, &ys, None, 0.0).unwrap();
+    /// assert!(rms < 1e-12 && (c.position(1.0).unwrap() - Vec3::new(1.0, 1.0, 1.0)).norm() < 1e-12);
+    /// ```
+    pub fn fit(order: usize, knots: &[f64], times: &[f64], points: &[Vec3], weights: Option<&[f64]>, smoothing: f64) -> Result<(Self, f64)> {
+        if !(2..=16).contains(&order) {
+            return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 2, max: 16 });
+        }
+        if knots.len() <= order {
+            return Err(Error::TooFew { arg: "knots", got: knots.len(), need: 2 * order });
+        }
+        let n = knots.len() - order;
+        let basis = KnotBasis::new(order, knots, n)?;
+        check_times("times", times, false)?;
+        if points.len() != times.len() {
+            return Err(Error::WrongCount { arg: "positions", got: points.len(), expected: times.len() });
+        }
+        check_points("positions", points)?;
+        let (a, b) = basis.domain();
+        if let Some(i) = times.iter().position(|&t| t < a || t > b) {
+            return Err(Error::OutOfDomain { arg: "times", index: i, t: times[i], start: a, end: b });
+        }
+        let w = match weights {
+            Some(w) if w.len() != times.len() => return Err(Error::WrongCount { arg: "weights", got: w.len(), expected: times.len() }),
+            Some(w) => {
+                if let Some(i) = w.iter().position(|v| !v.is_finite()) {
+                    return Err(Error::NonFinite { arg: "weights", index: i });
+                }
+                if let Some(i) = w.iter().position(|&v| v < 0.0) {
+                    return Err(Error::InvalidValue { arg: "weights", index: Some(i), reason: "must be >= 0" });
+                }
+                w
+            }
+            None => &[][..],
+        };
+        let weight = |s: usize| if w.is_empty() { 1.0 } else { w[s] };
+        let wsum: f64 = (0..times.len()).map(weight).sum();
+        if !(wsum > 0.0) || !wsum.is_finite() {
+            return Err(Error::InvalidValue { arg: "weights", index: None, reason: "must not be all zero (and their sum finite)" });
+        }
+        if !(smoothing >= 0.0) || !smoothing.is_finite() {
+            return Err(Error::InvalidValue { arg: "smoothing", index: None, reason: "must be finite and >= 0" });
+        }
+        let bw = order - 1;
+        let profile: Vec<(usize, usize)> = (0..n).map(|r| (r.saturating_sub(bw), (r + bw).min(n - 1))).collect();
+        let mut ata: BlockBand<f64> = BlockBand::new(&profile);
+        let mut rhs = vec![Vec3::ZERO; n];
+        let mut buf = vec![[0.0f64; 4]; basis.max_active().max(1)];
+        let mut row: Vec<(usize, f64)> = Vec::with_capacity(order);
+        let mut hint = 0;
+        // adds `weight · r rᵀ` (and `weight · r y` to the right-hand side) for the basis row of
+        // derivative `d` at `t`
+        let mut add_row = |t: f64, d: usize, weight: f64, y: Vec3, ata: &mut BlockBand<f64>, rhs: &mut [Vec3]| {
+            hint = basis.locate(t, hint);
+            let ActiveSpan { first, count } = basis.eval(hint, t, d, &mut buf);
+            row.clear();
+            row.extend(plain_weights(first, count, d, |a| buf[a][d]).filter(|&(i, _)| i < n));
+            for &(i, bi) in &row {
+                rhs[i] += y * (weight * bi);
+                for &(j, bj) in &row {
+                    ata.add(i, j, &(weight * bi * bj));
+                }
+            }
+        };
+        for (s, (&t, &y)) in times.iter().zip(points).enumerate() {
+            if weight(s) > 0.0 {
+                add_row(t, 0, weight(s), y, &mut ata, &mut rhs);
+            }
+        }
+        if smoothing > 0.0 && order > 2 {
+            for (t, wq) in span_nodes(&basis.breakpoints(), (order - 2).max(1)) {
+                add_row(t, 2, smoothing * wq, Vec3::ZERO, &mut ata, &mut rhs);
+            }
+        }
+        for r in 0..n {
+            let d = *ata.diag_block(r);
+            // (the stored pivot is its inverse) a pivot below 1e-12 of its diagonal entry is
+            // round-off: the data and the smoothing do not determine this control
+            let ok = ata.factor_row(r, "position fit").is_ok() && {
+                let inv = *ata.diag_block(r);
+                d > 0.0 && inv > 0.0 && inv * d < 1e12
+            };
+            if !ok {
+                return Err(Error::InvalidValue {
+                    arg: "times",
+                    index: None,
+                    reason: "the samples do not determine every control point (a knot span without enough weighted \
+                             samples); give smoothing > 0 or fewer control points",
+                });
+            }
+        }
+        ata.solve(&mut rhs);
+        if rhs.iter().any(|v| !v.is_finite()) {
+            return Err(Error::InvalidValue { arg: "positions", index: None, reason: "too large: the fitted control points overflow" });
+        }
+        let c = Self::from_points(basis, &rhs)?;
+        let mut hint = 0;
+        let sq: f64 = times.iter().zip(points).enumerate()
+            .map(|(s, (&t, &y))| weight(s) * (c.kinematics_in_domain(t, 0, &mut hint).position - y).norm_squared())
+            .sum();
+        Ok((c, (sq / wsum).sqrt()))
     }
 }
 
