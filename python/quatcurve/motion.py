@@ -56,7 +56,7 @@ from ._convert import (
 )
 from ._curve import _form_not_frame, _options
 
-__all__ = ["PositionCurve", "RigidMotion", "MotionKinematics", "sweep"]
+__all__ = ["PositionCurve", "RigidMotion", "MotionKinematics", "MotionFitReport", "sweep"]
 
 ArrayLike = Any
 
@@ -104,7 +104,13 @@ def _run(method: Any, t: ArrayLike, *args: Any, width: int = 7) -> Tuple[Any, Tu
 
 def _make(cls: type, fn: str, *args: Any, **kwargs: Any) -> Any:
     """``cls`` around ``_native.<fn>(*args, **kwargs)``, remembering the call for pickling."""
-    obj = cls(getattr(_native, fn)(*args, **kwargs))
+    return _wrap(cls, getattr(_native, fn)(*args, **kwargs), fn, *args, **kwargs)
+
+
+def _wrap(cls: type, native: Any, fn: str, *args: Any, **kwargs: Any) -> Any:
+    """``cls`` around ``native``, which ``_native.<fn>(*args, **kwargs)`` rebuilds (pickling)."""
+    obj = cls.__new__(cls)
+    obj._native = native
     obj._recipe = (fn, frozen(args), frozen(kwargs))  # copies: the user may change their arrays later
     return obj
 
@@ -132,6 +138,40 @@ def _points(points: ArrayLike, times: Optional[np.ndarray] = None) -> np.ndarray
     if times is not None and len(times) != len(p):
         raise ValueError(f"points has {len(p)} elements, expected {len(times)} (one per time)")
     return p
+
+
+def _motion_end(cond: Any, name: str) -> list:
+    """One end of :meth:`RigidMotion.interpolate`: ``[(position kind, v), (orientation kind, ω)]``."""
+    from ._bspline import _end
+
+    zero = [0.0, 0.0, 0.0]
+    if isinstance(cond, (tuple, list)) and len(cond) == 3 and isinstance(cond[0], str):
+        if cond[0] != "clamped":
+            raise ValueError(f"{name} must be 'natural', 'periodic', omega, ('clamped', omega) or "
+                             f"('clamped', omega, velocity), got {cond!r:.60}")
+        w, v = cond[1], cond[2]
+        rot = ("natural", zero) if w is None else ("clamped", [float(x) for x in as_vec3(w, f"{name} angular velocity")])
+        pos = ("natural", zero) if v is None else ("clamped", [float(x) for x in as_vec3(v, f"{name} velocity")])
+        return [pos, rot]
+    kind, w = _end(cond, name)
+    return [(kind if kind != "clamped" else "natural", zero), (kind, w)]
+
+
+class MotionFitReport(NamedTuple):
+    """What :meth:`RigidMotion.fit` did: the orientation fit's report (``orientation``, a
+    :class:`quatcurve.FitReport`, whose fields also read directly: ``report.converged``,
+    ``report.rms_orientation``, ...), ``rms_position`` (weighted RMS position residual,
+    ``sqrt(Σ w_s |p(t_s) − y_s|² / Σ w_s)``, length) and ``position_smoothing`` (the λ of the
+    positions' ``∫|p''|² dt``)."""
+
+    orientation: Any
+    rms_position: float
+    position_smoothing: float
+
+    def __getattr__(self, name: str) -> Any:
+        if name.startswith("__"):
+            raise AttributeError(name)
+        return getattr(self.orientation, name)
 
 
 class PositionCurve(_Picklable):
@@ -188,12 +228,14 @@ class PositionCurve(_Picklable):
         ``ends="not-a-knot"``: scipy's ``make_interp_spline(times, points, order-1)``;
         ``"natural"``: zero acceleration at the ends (``bc_type="natural"`` for the cubic), knots at
         the keyframe times as the quaternion ``BSpline.interpolate``; ``"clamped"``: end
-        ``velocities=(v_start, v_end)``.
+        ``velocities=(v_start, v_end)``; ``"periodic"`` (even orders; the last point the same as the
+        first): closed, C^(order-2) across the seam, on the periodic ``BSpline.interpolate``'s knots
+        (``bc_type="periodic"``).
         """
         va, vb = (None, None) if velocities is None else (as_vec3(velocities[0], "v_start"), as_vec3(velocities[1], "v_end"))
         ts = as_times(times, "times")
         return _make(cls, "position_interpolate", ts, _points(points, ts),
-                     as_count(order, "order"), as_choice(ends, "ends", ("not-a-knot", "natural", "clamped")), va, vb)
+                     as_count(order, "order"), as_choice(ends, "ends", ("not-a-knot", "natural", "clamped", "periodic")), va, vb)
 
     @property
     def domain(self) -> Tuple[float, float]:
@@ -210,12 +252,51 @@ class PositionCurve(_Picklable):
 class RigidMotion(_Picklable):
     """A rigid motion ``(p(t), q(t))``: a position curve and an orientation curve on one domain.
 
-    Build with :meth:`bspline`, :meth:`bezier`, :meth:`hermite`, :meth:`hermite_spline` or
-    :meth:`interpolate`. ``m(t)`` returns ``(positions, Rotation)``.
+    ``RigidMotion(position_curve, orientation_curve)`` joins any :class:`PositionCurve` with any
+    orientation curve of the package (a :class:`quatcurve.Curve`: ``Bezier``, ``Hermite``,
+    ``BSpline`` and the results of its ``interpolate``, ``fit`` and ``minimum_energy``,
+    ``PiecewiseSlerp``, ``HermiteSpline``, the baselines) whose domain is the same (to 1e-12
+    relative; ``ValueError`` naming ``orientation_curve`` otherwise). The curves are shared, not
+    copied (they are immutable); the motion pickles as the two curves. Or build both halves at once
+    with :meth:`bspline`, :meth:`bezier`, :meth:`hermite`, :meth:`hermite_spline`,
+    :meth:`interpolate` or :meth:`fit`. ``m(t)`` returns ``(positions, Rotation)``.
+
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> p = qc.PositionCurve.interpolate([0, 1, 2], [[0, 0, 0], [1, 0, 0], [1, 1, 0]], order=3)
+    >>> q = qc.BSpline.interpolate([0, 1, 2], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 1, 1]]))
+    >>> m = qc.RigidMotion(p, q)
+    >>> m.pose(1.0)[0].round(12), m.orientation_curve is q
+    (array([1., 0., 0.]), True)
     """
 
-    def __init__(self, native: "_native.NativeMotion") -> None:
-        self._native = native
+    def __init__(self, position_curve: PositionCurve, orientation_curve: Any) -> None:
+        from ._curve import Curve
+
+        if not isinstance(position_curve, PositionCurve):
+            raise TypeError(f"position_curve must be a quatcurve.PositionCurve, got {type(position_curve).__name__}")
+        if not isinstance(orientation_curve, Curve):
+            raise TypeError(f"orientation_curve must be a quatcurve curve (Bezier, BSpline, ...), got "
+                            f"{type(orientation_curve).__name__}")
+        self._native = _native.motion_from_curves(position_curve._native, orientation_curve._native)
+        self._parts = (position_curve, orientation_curve)
+
+    def __reduce__(self):
+        parts = getattr(self, "_parts", None)
+        return (type(self), parts) if parts is not None else super().__reduce__()
+
+    @property
+    def position_curve(self) -> Optional[PositionCurve]:
+        """The :class:`PositionCurve` this motion was built from (by ``RigidMotion(p, q)`` or
+        :meth:`fit`); ``None`` for the other constructors, whose halves live in the native object."""
+        parts = getattr(self, "_parts", None)
+        return None if parts is None else parts[0]
+
+    @property
+    def orientation_curve(self) -> Any:
+        """The orientation curve this motion was built from (see :attr:`position_curve`)."""
+        parts = getattr(self, "_parts", None)
+        return None if parts is None else parts[1]
 
     # -- constructors -------------------------------------------------------------------------
     @classmethod
@@ -299,29 +380,141 @@ class RigidMotion(_Picklable):
     @classmethod
     @_form_not_frame
     def interpolate(cls, times: ArrayLike, positions: ArrayLike, rotations: Any, order: int = 4,
+                    start: Any = "natural", end: Any = "natural", *,
                     velocities: Optional[ArrayLike] = None, angular_velocities: Optional[ArrayLike] = None,
                     form: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
                     scalar_first: bool = False) -> "RigidMotion":
         """The B-spline motion of order ``order`` (3..6) through keyframe poses at ``times`` (paper
         Fig. 10): the interpolating B-spline in R³ and ``BSpline.interpolate`` in SO(3) on the same
-        knots (keyframe times, ``order``-fold ends), C^(order-2). Ends are natural (zero linear and
-        angular acceleration) unless ``velocities`` / ``angular_velocities`` give the (start, end)
-        linear velocities (world) / body angular velocities (rad/s) as ``(2, 3)`` arrays.
+        knots (``order``-fold ends, interior knots at the keyframe times for even orders, at their
+        midpoints for odd ones), C^(order-2).
+
+        End conditions ``start`` / ``end``, those of :meth:`quatcurve.BSpline.interpolate` for
+        both halves:
+
+        - ``"natural"`` (default): zero linear and angular acceleration (orders 5–6: and jerk);
+        - ``"periodic"`` (both ends; even orders; the last keyframe pose the same as the first):
+          a closed motion, positions, velocities, accelerations, Ω and Ω̇ equal at the seam;
+        - ω (a 3-vector) or ``("clamped", ω)``: the body angular velocity (rad/s) at that end, the
+          position half natural;
+        - ``("clamped", ω, v)``: body angular velocity ω and linear velocity v (world frame,
+          length/time); either may be ``None`` for a natural end of that half.
+
+        ``velocities`` / ``angular_velocities``: the (start, end) linear / body angular velocities
+        as ``(2, 3)`` arrays (the same as clamping both ends; not together with a rate given in
+        ``start``/``end`` for the same half, nor with periodic ends).
 
         ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
-        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
+        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`; ``"wrap"`` suits
+        periodic motions).
+
+        >>> import numpy as np, quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> t = [0, 1, 2, 3]
+        >>> p = [[1, 0, 0], [0, 1, 0], [-1, 0, 0], [1, 0, 0]]
+        >>> r = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 1, 0], [0, 0, 0]])
+        >>> m = qc.RigidMotion.interpolate(t, p, r, start="periodic", end="periodic")
+        >>> k0, k3 = m.kinematics(0.0, 2), m.kinematics(3.0, 2)
+        >>> bool(np.allclose(k0.velocity, k3.velocity) and np.allclose(k0.alpha, k3.alpha))
+        True
+        >>> m = qc.RigidMotion.interpolate(t, p, r, start=("clamped", [0, 0, 1], [0, 2, 0]))
+        >>> m.velocity(0.0).round(12), m.angular_velocity(0.0).round(12)
+        (array([0., 2., 0.]), array([0., 0., 1.]))
         """
-        v = None if velocities is None else as_points(velocities, "velocities")
-        w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
+        ends = [_motion_end(start, "start"), _motion_end(end, "end")]
+        for arg, given, half in (("velocities", velocities, 0), ("angular_velocities", angular_velocities, 1)):
+            if given is None:
+                continue
+            rates = as_points(given, arg)
+            if rates.shape[0] != 2:
+                raise ValueError(f"{arg} must have shape (2, 3) (start, end), got {rates.shape}")
+            for e, name, rate in zip(ends, ("start", "end"), rates):
+                if e[half][0] == "periodic":
+                    raise ValueError(f"{arg}: not used with periodic ends")
+                if e[half][0] == "clamped":
+                    raise ValueError(f"{arg}: the {name} rate of this half is also given in {name}=; give it once")
+                e[half] = ("clamped", [float(x) for x in rate])
+        (sp, sv), (sr, sw) = ends[0]
+        (ep, ev), (er, ew) = ends[1]
         try:
             return _make(cls, "motion_interpolate", as_times(times, "times"), as_points(positions, "positions"),
-                         as_quats(rotations, "rotations", scalar_first), as_count(order, "order"), v, w,
-                         **_options(form, extrapolate, keep_signs))
+                         as_quats(rotations, "rotations", scalar_first), as_count(order, "order"),
+                         sp, sv, sr, sw, ep, ev, er, ew, **_options(form, extrapolate, keep_signs))
         except ValueError as e:
             if "did not converge" not in str(e):
                 raise
             raise ValueError(f"times, rotations: no interpolating motion found ({e}); very uneven time steps "
                              "or large turns between keyframes make it hard") from None
+
+    @classmethod
+    def fit(cls, times: ArrayLike, positions: ArrayLike, rotations: Any, num_control: Optional[int] = None,
+            dt: Optional[float] = None, order: int = 4, smoothing: Any = 0.0, weights: Optional[ArrayLike] = None, *,
+            knots: Optional[ArrayLike] = None, position_smoothing: Optional[float] = None,
+            scalar_first: bool = False, **orientation_options: Any) -> Tuple["RigidMotion", "MotionFitReport"]:
+        """Least-squares motion through noisy pose samples: ``BSpline.fit`` for the orientations
+        and, on the same knots, the linear least-squares B-spline for the positions.
+
+        The positions minimise ``Σ w_s |p(t_s) − y_s|² + λ ∫|p''|² dt`` (the integral over the
+        whole domain, exact) — the orientation fit's terms with the rotation residual replaced by
+        the position residual, so ``smoothing`` λ has the same units (s³ with dimensionless
+        weights). Knots: exactly one of ``num_control`` (clamped uniform knots over the sample
+        times, as ``BSpline.fit``), ``dt`` (the same with knot spacing at most ``dt``:
+        ``ceil((t_last − t_first)/dt)`` spans) or ``knots``. ``weights`` (one per sample) weight
+        both halves. ``position_smoothing``: λ for the positions when it should differ from the
+        orientations' (position and rotation noise are in different units); by default the
+        orientations' ``smoothing`` — or, with ``smoothing="auto"``, the λ the orientation fit
+        chose (``report.smoothing``).
+
+        Every other keyword goes to :meth:`quatcurve.BSpline.fit` unchanged (``angular_velocities``,
+        ``gyro_weight``, ``gyro_times``, ``estimate_gyro_bias``, ``loss``, ``loss_scale``,
+        ``energy``, ``inertia``, ``max_iterations``, ``tolerance``, ``allow_unconverged``, ``form``,
+        ``extrapolate``, ...); its errors (``ConvergenceError`` included) are raised as they are.
+        Returns ``(motion, report)``: a :class:`MotionFitReport`, the orientation fit's report
+        (its fields read through it: ``report.converged``, ``report.rms_orientation``, ...) plus
+        ``rms_position`` (length, weighted RMS) and ``position_smoothing`` (the λ used). The
+        motion's :attr:`orientation_curve` is the fitted ``BSpline``.
+
+        >>> import numpy as np, quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> t = np.linspace(0, 2, 200)
+        >>> m, rep = qc.RigidMotion.fit(t, np.c_[t, t ** 2, 0 * t], R.from_rotvec(np.c_[np.sin(t), t, 0 * t]), num_control=8)
+        >>> rep.converged, rep.rms_position < 1e-12, rep.rms_orientation < 1e-3
+        (True, True, True)
+        """
+        from ._bspline import BSpline, _weights
+
+        ts = as_times(times, "times")
+        p = as_points(positions, "positions")
+        if p.shape[0] != ts.shape[0]:
+            raise ValueError(f"positions has {p.shape[0]} rows, expected {ts.shape[0]} (one per time)")
+        if sum(x is not None for x in (num_control, dt, knots)) != 1:
+            raise ValueError("give exactly one of num_control, dt and knots")
+        o = as_count(order, "order")
+        if dt is not None:
+            step = as_real(dt, "dt", 0.0, strict=True)
+            if ts.size < 2:
+                raise ValueError(f"times has {ts.size} elements, at least 2 are needed")
+            spans = max(1, int(np.ceil((float(ts[-1]) - float(ts[0])) / step * (1 - 1e-12))))
+            if spans > 4 * ts.size + o:
+                raise ValueError(f"dt = {step!r} gives {spans} knot spans for {ts.size} samples (at most 4 per sample)")
+            num_control = spans + o - 1
+        w = None if weights is None else _weights(weights, len(ts))
+        curve, report = BSpline.fit(ts, rotations, knots=knots, num_control=num_control, weights=w, smoothing=smoothing,
+                                    order=o, scalar_first=scalar_first, **orientation_options)[:2]
+        if position_smoothing is not None:
+            lam = as_real(position_smoothing, "position_smoothing", 0.0)
+        elif isinstance(smoothing, str):
+            lam = getattr(report, "smoothing", None)
+            if lam is None:
+                raise ValueError(f"smoothing={smoothing!r}: the orientation fit reported no chosen smoothing "
+                                 "(report.smoothing); give position_smoothing=λ")
+            lam = float(lam)
+        else:
+            lam = as_real(smoothing, "smoothing", 0.0)
+        kn = curve._kwargs["knots"]
+        native, ctrl, rms = _native.position_fit(ts, p, o, kn, w, lam)
+        position = _wrap(PositionCurve, native, "position_bspline_knots", ctrl, o, kn)
+        return cls(position, curve), MotionFitReport(report, float(rms), lam)
 
     # -- evaluation ---------------------------------------------------------------------------
     @property

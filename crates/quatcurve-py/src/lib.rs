@@ -3,7 +3,7 @@
 //!
 //! # The pattern (extend it this way)
 //!
-//! * One Python class, [`NativeCurve`], holds any core curve as `Box<dyn Curve + Send + Sync>`.
+//! * One Python class, [`NativeCurve`], holds any core curve as `Arc<dyn Curve + Send + Sync>`.
 //!   A new curve kind needs **only a constructor**: a `#[pyfunction]` that converts its
 //!   arguments (see [`quats`], [`options`], [`times`]), calls the core constructor, maps the
 //!   error with [`err`] and returns `NativeCurve::new(curve)`. Register it in [`_native`].
@@ -58,10 +58,10 @@ pub type DynCurve = dyn Curve + Send + Sync;
 /// The Jacobian side of a cumulative core curve.
 pub type DynJacobian = dyn CurveJacobian + Send + Sync;
 
-/// A cumulative curve shared between the `Curve` and the `CurveJacobian` trait objects.
-struct Shared<C>(Arc<C>);
+/// A core curve shared with another owner (a `RigidMotion` holding a `NativeCurve`'s curve).
+pub(crate) struct Shared<C: ?Sized>(pub(crate) Arc<C>);
 
-impl<C: Curve> Curve for Shared<C> {
+impl<C: Curve + ?Sized> Curve for Shared<C> {
     fn domain(&self) -> (f64, f64) {
         self.0.domain()
     }
@@ -332,7 +332,7 @@ pub fn extrapolation(name: &str) -> PyResult<Extrapolate> {
 /// `quatcurve` wrap it.
 #[pyclass(frozen, module = "quatcurve._native")]
 pub struct NativeCurve {
-    inner: Box<DynCurve>,
+    inner: Arc<DynCurve>,
     kind: &'static str,
     jac: Option<Arc<DynJacobian>>,
     /// Set for a Python callable seen as a curve: where its calls leave their errors.
@@ -342,13 +342,13 @@ pub struct NativeCurve {
 impl NativeCurve {
     /// Wraps a core curve; `kind` shows in `repr`.
     pub fn new(curve: impl Curve + Send + Sync + 'static, kind: &'static str) -> Self {
-        NativeCurve { inner: Box::new(curve), kind, jac: None, callable: None }
+        NativeCurve { inner: Arc::new(curve), kind, jac: None, callable: None }
     }
 
     /// Wraps a Python callable seen as a curve (see `callable_py`).
     pub(crate) fn callable(curve: callable_py::CallableCurve) -> Self {
         let a = Arc::new(curve);
-        NativeCurve { inner: Box::new(Shared(a.clone())), kind: "callable", jac: None, callable: Some(a) }
+        NativeCurve { inner: a.clone(), kind: "callable", jac: None, callable: Some(a) }
     }
 
     /// `Err` with the first error a Python callable curve raised during the last core call,
@@ -363,12 +363,18 @@ impl NativeCurve {
     /// Wraps a cumulative core curve: like [`NativeCurve::new`], plus its Jacobians.
     pub fn cumulative<C: Curve + CurveJacobian + Send + Sync + 'static>(curve: C, kind: &'static str) -> Self {
         let a = Arc::new(curve);
-        NativeCurve { inner: Box::new(Shared(a.clone())), kind, jac: Some(a), callable: None }
+        NativeCurve { inner: a.clone(), kind, jac: Some(a), callable: None }
     }
 
     /// The wrapped core curve.
     pub fn curve(&self) -> &DynCurve {
         &*self.inner
+    }
+
+    /// The wrapped core curve, shared (for a `RigidMotion`); `None` for a Python callable, whose
+    /// calls need this object to report their errors.
+    pub(crate) fn shared(&self) -> Option<Shared<DynCurve>> {
+        self.callable.is_none().then(|| Shared(self.inner.clone()))
     }
 
     /// Evaluates kinematics up to `order` at every time of `t` and hands each to `write(i, k, out)`
@@ -733,7 +739,7 @@ fn piecewise_slerp(
     })
 }
 
-fn end_condition(kind: &str, w: [f64; 3], arg: &str) -> PyResult<EndCondition> {
+pub(crate) fn end_condition(kind: &str, w: [f64; 3], arg: &str) -> PyResult<EndCondition> {
     match kind {
         "natural" => Ok(EndCondition::Natural),
         "periodic" => Ok(EndCondition::Periodic),

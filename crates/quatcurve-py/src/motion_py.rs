@@ -10,7 +10,9 @@ use quatcurve::position::{PositionBSpline, PositionBezier, PositionHermiteSpline
 use quatcurve::sweep::{sweep as core_sweep, SweepOptions};
 use quatcurve::{EndCondition, KeyframeEnd, MotionEnd, RigidMotion, UniformPositionBSpline, Vec3};
 
-use crate::{err, guard, options, quat1, quats, times, vec3, vec3s};
+use std::sync::Arc;
+
+use crate::{end_condition, err, guard, options, quat1, quats, times, vec3, vec3s, NativeCurve};
 
 /// A zeroed buffer for an output of shape `dims`, allocated fallibly (`MemoryError`).
 fn zeros(dims: &[usize]) -> PyResult<Vec<f64>> {
@@ -27,7 +29,7 @@ fn rows3(v: impl ExactSizeIterator<Item = Vec3>) -> Array2<f64> {
 /// Any core position curve.
 #[pyclass(frozen, module = "quatcurve._native")]
 pub struct NativePosition {
-    inner: Box<dyn PositionPath + Send + Sync>,
+    inner: Arc<dyn PositionPath + Send + Sync>,
 }
 
 #[pymethods]
@@ -71,7 +73,7 @@ impl NativePosition {
 pub fn position_bspline_knots(points: PyReadonlyArray2<'_, f64>, #[pyo3(from_py_with = crate::order_arg)] order: usize, knots: PyReadonlyArray1<'_, f64>) -> PyResult<NativePosition> {
     guard(|| {
         let c = PositionBSpline::new(order, &times(&knots)?, &vec3s(&points, "positions")?).map_err(err)?;
-        Ok(NativePosition { inner: Box::new(c) })
+        Ok(NativePosition { inner: Arc::new(c) })
     })
 }
 
@@ -81,7 +83,7 @@ pub fn position_bspline_knots(points: PyReadonlyArray2<'_, f64>, #[pyo3(from_py_
 pub fn position_bspline_uniform(points: PyReadonlyArray2<'_, f64>, #[pyo3(from_py_with = crate::order_arg)] order: usize, t0: f64, dt: f64) -> PyResult<NativePosition> {
     guard(|| {
         let c = UniformPositionBSpline::with_times(order, &vec3s(&points, "positions")?, t0, dt).map_err(err)?;
-        Ok(NativePosition { inner: Box::new(c) })
+        Ok(NativePosition { inner: Arc::new(c) })
     })
 }
 
@@ -90,7 +92,7 @@ pub fn position_bspline_uniform(points: PyReadonlyArray2<'_, f64>, #[pyo3(from_p
 pub fn position_bezier(points: PyReadonlyArray2<'_, f64>, t0: f64, t1: f64) -> PyResult<NativePosition> {
     guard(|| {
         let c = PositionBezier::bezier(&vec3s(&points, "positions")?, (t0, t1)).map_err(err)?;
-        Ok(NativePosition { inner: Box::new(c) })
+        Ok(NativePosition { inner: Arc::new(c) })
     })
 }
 
@@ -106,12 +108,13 @@ pub fn position_cubic_hermite(
     guard(|| {
         let v = velocities.map(|v| vec3s(&v, "velocities")).transpose()?;
         let c = PositionHermiteSpline::new(&times(&t)?, &vec3s(&points, "positions")?, v.as_deref()).map_err(err)?;
-        Ok(NativePosition { inner: Box::new(c) })
+        Ok(NativePosition { inner: Arc::new(c) })
     })
 }
 
 /// Interpolating B-spline position curve. `ends`: `"not-a-knot"` (scipy's `make_interp_spline`
-/// default), `"natural"` (zero acceleration) or `"clamped"` (velocities `v_start`, `v_end`).
+/// default), `"natural"` (zero acceleration), `"clamped"` (velocities `v_start`, `v_end`) or
+/// `"periodic"` (closed: last point the same as the first).
 #[pyfunction]
 #[pyo3(signature = (t, points, order = 4, ends = "not-a-knot", v_start = None, v_end = None))]
 pub fn position_interpolate(
@@ -127,6 +130,7 @@ pub fn position_interpolate(
         let c = match ends {
             "not-a-knot" => PositionBSpline::interpolate(order, &ts, &pts),
             "natural" => PositionBSpline::interpolate_ends(&ts, &pts, order, EndCondition::Natural, EndCondition::Natural),
+            "periodic" => PositionBSpline::interpolate_periodic(&ts, &pts, order),
             "clamped" => {
                 let (Some(a), Some(b)) = (v_start, v_end) else {
                     return Err(PyValueError::new_err("ends='clamped' needs v_start and v_end"));
@@ -136,12 +140,12 @@ pub fn position_interpolate(
             }
             _ => {
                 return Err(PyValueError::new_err(format!(
-                    "ends must be 'not-a-knot', 'natural' or 'clamped', got {ends:?}"
+                    "ends must be 'not-a-knot', 'natural', 'clamped' or 'periodic', got {ends:?}"
                 )))
             }
         }
         .map_err(err)?;
-        Ok(NativePosition { inner: Box::new(c) })
+        Ok(NativePosition { inner: Arc::new(c) })
     })
 }
 
@@ -363,42 +367,78 @@ pub fn motion_hermite_spline(
     })
 }
 
-/// Reads an optional `(2, 3)` array of (start, end) rates.
-fn end_pair(a: Option<PyReadonlyArray2<'_, f64>>, arg: &str) -> PyResult<Option<[Vec3; 2]>> {
-    let Some(a) = a else { return Ok(None) };
-    let v = vec3s(&a, arg)?;
-    if v.len() != 2 {
-        return Err(PyValueError::new_err(format!("{arg} must have shape (2, 3) (start, end), got {} rows", v.len())));
-    }
-    Ok(Some([v[0], v[1]]))
-}
-
-/// The B-spline motion through keyframe poses (natural ends unless end `velocities` /
-/// `angular_velocities`, each `(2, 3)` = (start, end), are given).
+/// The B-spline motion through keyframe poses with an end condition per end and half:
+/// `*_p` for the positions (`"natural"`, `"clamped"` with velocity `*_v`, `"periodic"`), `*_r`
+/// for the orientations (the same with body angular velocity `*_w`, rad/s).
 #[pyfunction]
-#[pyo3(signature = (t, positions, rotations, order = 4, velocities = None, angular_velocities = None, form = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (t, positions, rotations, order, start_p, start_v, start_r, start_w, end_p, end_v, end_r, end_w, form = "local", extrapolate = "raise", keep_signs = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn motion_interpolate(
     t: PyReadonlyArray1<'_, f64>,
     positions: PyReadonlyArray2<'_, f64>,
     rotations: PyReadonlyArray2<'_, f64>,
     #[pyo3(from_py_with = crate::order_arg)] order: usize,
-    velocities: Option<PyReadonlyArray2<'_, f64>>,
-    angular_velocities: Option<PyReadonlyArray2<'_, f64>>,
+    start_p: &str,
+    start_v: [f64; 3],
+    start_r: &str,
+    start_w: [f64; 3],
+    end_p: &str,
+    end_v: [f64; 3],
+    end_r: &str,
+    end_w: [f64; 3],
     form: &str,
     extrapolate: &str,
     keep_signs: bool,
 ) -> PyResult<NativeMotion> {
     guard(|| {
         let o = options(form, extrapolate, keep_signs)?;
-        let (v, w) = (end_pair(velocities, "velocities")?, end_pair(angular_velocities, "angular_velocities")?);
-        let end = |i: usize| KeyframeEnd {
-            position: v.map_or(EndCondition::Natural, |v| EndCondition::Clamped(v[i])),
-            orientation: w.map_or(EndCondition::Natural, |w| EndCondition::Clamped(w[i])),
-        };
-        RigidMotion::interpolate_with(&times(&t)?, &vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, order, end(0), end(1), o)
+        let start = KeyframeEnd { position: end_condition(start_p, start_v, "start")?, orientation: end_condition(start_r, start_w, "start")? };
+        let end = KeyframeEnd { position: end_condition(end_p, end_v, "end")?, orientation: end_condition(end_r, end_w, "end")? };
+        RigidMotion::interpolate_with(&times(&t)?, &vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, order, start, end, o)
             .map(motion)
             .map_err(err)
+    })
+}
+
+/// The motion of a position curve and an orientation curve over the same domain (the curves are
+/// shared, not copied; a Python callable seen as a curve is refused).
+#[pyfunction]
+pub fn motion_from_curves(position: &NativePosition, orientation: &NativeCurve) -> PyResult<NativeMotion> {
+    guard(|| {
+        let Some(q) = orientation.shared() else {
+            return Err(PyValueError::new_err("orientation_curve: a Python callable cannot be part of a RigidMotion"));
+        };
+        let (a, b) = (position.inner.domain(), orientation.curve().domain());
+        RigidMotion::new(position.inner.clone(), q).map(motion).map_err(|e| match e {
+            quatcurve::Error::InvalidValue { arg: "orientation", .. } => PyValueError::new_err(format!(
+                "orientation_curve: its domain ({}, {}) differs from position_curve's ({}, {})",
+                b.0, b.1, a.0, a.1
+            )),
+            e => err(e),
+        })
+    })
+}
+
+/// Least-squares B-spline position curve of `order` on `knots` through `points` at `t`
+/// (`weights` one per sample or `None`; `smoothing` λ on `∫|p''|² dt`): `(curve, controls (n, 3),
+/// rms)`.
+#[pyfunction]
+#[pyo3(signature = (t, points, order, knots, weights = None, smoothing = 0.0))]
+pub fn position_fit<'py>(
+    py: Python<'py>,
+    t: PyReadonlyArray1<'py, f64>,
+    points: PyReadonlyArray2<'py, f64>,
+    #[pyo3(from_py_with = crate::order_arg)] order: usize,
+    knots: PyReadonlyArray1<'py, f64>,
+    weights: Option<PyReadonlyArray1<'py, f64>>,
+    smoothing: f64,
+) -> PyResult<(NativePosition, Bound<'py, PyArray2<f64>>, f64)> {
+    guard(|| {
+        let w = weights.as_ref().map(times).transpose()?;
+        let (ts, pts, kn) = (times(&t)?, vec3s(&points, "positions")?, times(&knots)?);
+        let (c, rms) = PositionBSpline::fit(order, &kn, &ts, &pts, w.as_deref(), smoothing).map_err(err)?;
+        let ctrl = rows3(c.control_points().iter().copied()).into_pyarray(py);
+        Ok((NativePosition { inner: Arc::new(c) }, ctrl, rms))
     })
 }
 
@@ -455,6 +495,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(motion_hermite, m)?)?;
     m.add_function(wrap_pyfunction!(motion_hermite_spline, m)?)?;
     m.add_function(wrap_pyfunction!(motion_interpolate, m)?)?;
+    m.add_function(wrap_pyfunction!(motion_from_curves, m)?)?;
+    m.add_function(wrap_pyfunction!(position_fit, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
     Ok(())
 }
