@@ -411,7 +411,7 @@ pub fn motion_from_curves(position: &NativePosition, orientation: &NativeCurve) 
         let (a, b) = (position.inner.domain(), orientation.curve().domain());
         RigidMotion::new(position.inner.clone(), q).map(motion).map_err(|e| match e {
             quatcurve::Error::InvalidValue { arg: "orientation", .. } => PyValueError::new_err(format!(
-                "orientation_curve: its domain ({}, {}) differs from position_curve's ({}, {})",
+                "orientation_curve: its domain ({:?}, {:?}) differs from position_curve's ({:?}, {:?})",
                 b.0, b.1, a.0, a.1
             )),
             e => err(e),

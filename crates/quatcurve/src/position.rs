@@ -86,12 +86,12 @@ pub trait PositionPath {
         for (i, &t) in ts.iter().enumerate() {
             self.resolve_time(t, i)?;
         }
-        let (a, b) = self.domain();
         let mut hint = 0;
         for (i, &t) in ts.iter().enumerate() {
-            let tc = t.clamp(a, b);
+            // (the time to evaluate at: clamped, extended or wrapped as `extrapolate` says)
+            let (tc, clamped) = self.resolve_time(t, i)?;
             let k = self.kinematics_in_domain(tc, order, &mut hint);
-            f(i, &if tc != t { PositionKinematics { position: k.position, ..Default::default() } } else { k });
+            f(i, &if clamped { PositionKinematics { position: k.position, ..Default::default() } } else { k });
         }
         Ok(())
     }
@@ -976,6 +976,23 @@ mod tests {
         let cp = c.control_points();
         assert!((cp[0] - (p[0] * 2.0 - p[1])).norm() < 1e-12);
         assert!((cp[cp.len() - 1] - (p[6] * 2.0 - p[5])).norm() < 1e-12);
+    }
+
+    #[test]
+    fn batches_wrap_and_extend_like_single_calls() {
+        // (batches used to clamp every outside time, whatever `extrapolate` said)
+        let c = PositionBezier::bezier(&pts(4), (0.0, 2.0)).unwrap();
+        for e in [Extrapolate::Wrap, Extrapolate::Extend, Extrapolate::Clamp] {
+            let c = c.clone().with_extrapolate(e);
+            let ts = [-0.7, 0.5, 2.6, 5.1];
+            let mut got = Vec::new();
+            c.for_each_position(&ts, 2, &mut |_, k| got.push(*k)).unwrap();
+            for (t, k) in ts.iter().zip(&got) {
+                assert_eq!(*k, c.position_kinematics(*t, 2).unwrap(), "{e:?} t={t}");
+            }
+        }
+        let w = c.clone().with_extrapolate(Extrapolate::Wrap);
+        assert!((w.position(2.6).unwrap() - c.position(0.6).unwrap()).norm() < 1e-14);
     }
 
     #[test]
