@@ -4,7 +4,12 @@ The position curves use the same cumulative bases as the quaternion curves
 (``p = p_0 + Σ Δp_i B̃_i``): Bézier, Hermite, B-splines of any order and knots, the uniform
 B-spline with reflected phantom ends (``p_{-1} = 2 p_0 − p_1`` for the cubic, the twin of the
 quaternion default ``q_{-1} = q_0 q_1⁻¹ q_0``), and not-a-knot interpolation (scipy's
-``make_interp_spline``). All numbers come from the Rust core.
+``make_interp_spline``), natural, clamped and periodic ends, and least squares with the smoothing
+``λ ∫|p''|² dt``. A :class:`RigidMotion` joins any position curve with any orientation curve on the
+same domain (``RigidMotion(position_curve, orientation_curve)``), or builds both halves on one
+basis: through keyframe poses (:meth:`RigidMotion.interpolate`, the end conditions of
+``BSpline.interpolate``), fitted to noisy poses on shared knots (:meth:`RigidMotion.fit`), or
+from control poses. All numbers come from the Rust core.
 
 Conventions: positions and linear rates are world frame (length, length/time, ...); angular rates
 are physical (rad/s, ...) and body frame unless ``frame="world"``. A pose ``(p, R)`` maps a body

@@ -43,7 +43,8 @@ use crate::threads::two_threads;
 /// orientation ([`BSpline::interpolate`](crate::BSpline::interpolate); rates are body angular
 /// velocities, rad/s) or of a position curve
 /// ([`PositionBSpline::interpolate_ends`](crate::PositionBSpline::interpolate_ends); rates are
-/// velocities, length/time, and for `Clamped` the acceleration; `Periodic` is refused there).
+/// velocities, length/time, and for `Clamped` the acceleration; `Periodic` closes it on the same
+/// periodic knots, [`PositionBSpline::interpolate_periodic`](crate::PositionBSpline::interpolate_periodic)).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum EndCondition {
     /// Zero body angular acceleration `Ω̇` at the end (orders 5, 6: and zero angular jerk); for
