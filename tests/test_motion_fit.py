@@ -71,12 +71,18 @@ def test_motion_from_any_two_curves_evaluates_both_and_pickles():
 def test_motion_from_curves_refuses_other_domains_and_types():
     t, p, r = _keyframes(5)
     pos = qc.PositionCurve.interpolate(t, p)
-    with pytest.raises(ValueError, match=r"orientation_curve: its domain \(0.0, 1.0\) differs from position_curve's"):
+    with pytest.raises(ValueError, match=r"orientation_curve: its domain \(0\.0, 1\.0\) differs from position_curve's \(0\.0, "):
         qc.RigidMotion(pos, qc.Bezier(r[:3]))
     with pytest.raises(TypeError, match="position_curve must be a quatcurve.PositionCurve"):
         qc.RigidMotion(p, qc.PiecewiseSlerp(t, r))
     with pytest.raises(TypeError, match="orientation_curve must be a quatcurve curve"):
         qc.RigidMotion(pos, r)
+    from scipy.spatial.transform import RotationSpline
+
+    from quatcurve import dynamics
+
+    with pytest.raises(TypeError, match="orientation_curve must be a quatcurve curve"):  # a Python callable
+        qc.RigidMotion(pos, dynamics.from_callable(RotationSpline(t, r)))
     # the classmethods still build (and pickle) as before
     m = qc.RigidMotion.bspline(p, r)
     assert m.position_curve is None
