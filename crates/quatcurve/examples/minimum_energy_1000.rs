@@ -1,13 +1,24 @@
-//! Times `BSpline::minimum_energy` through 1,000 random keyframes with `knots_per_interval = 4`
-//! (acceleration and an anisotropic torque), median of 3 runs, beside `BSpline::interpolate`
-//! through the same keyframes: `cargo run --release --example minimum_energy_1000`.
+//! Times `BSpline::minimum_energy` through 1,000 keyframes with `knots_per_interval = 4`
+//! (acceleration, a diagonal and a non-diagonal anisotropic torque) on three inputs, median of 3
+//! runs, beside `BSpline::interpolate` through the same keyframes:
+//! `cargo run --release --example minimum_energy_1000 [case] [energy] [runs]`
+//! (case: `walk`, `uneven`, `turn` or `all`; energy: `acceleration`, `diag`, `full` or `all`).
+//!
+//! The inputs (the same as `benches/minimum_energy.rs` and `benchmarks/bench_minimum_energy.py`):
+//! * `walk`: a random walk, steps of `50° u^2.64` (`u` uniform: median 8°, at most 50°) about
+//!   uniform axes, keyframes every 0.5–1.5 s;
+//! * `uneven`: the same walk with keyframe spacings `0.2 · 25^(u^1.9)` s: from 0.2× to 5× their
+//!   mean (≈ 1 s);
+//! * `turn`: the walk with one 170° step at keyframe 500 and every keyframe from 700 on negated
+//!   (the same rotations, the other sign).
 
-use quatcurve::dynamics::{acceleration_energy, Inertia, QuadratureOptions};
+use quatcurve::dynamics::Inertia;
 use quatcurve::energy::Energy;
 use quatcurve::{BSpline, EndCondition, MinimumEnergyOptions, Quat, Vec3};
 use std::time::Instant;
 
-fn main() {
+/// The keyframes of `case` (see the module docs).
+fn keyframes(case: &str, n: usize) -> (Vec<f64>, Vec<Quat>) {
     let mut seed = 0x2545_f491_4f6c_dd1du64;
     let mut uniform = move || {
         seed ^= seed << 13;
@@ -15,47 +26,74 @@ fn main() {
         seed ^= seed << 17;
         (seed >> 11) as f64 / (1u64 << 53) as f64
     };
-    let n = 1000;
     let (mut ts, mut qs) = (Vec::with_capacity(n), Vec::with_capacity(n));
     let (mut t, mut q) = (0.0, Quat::IDENTITY);
-    for _ in 0..n {
+    for j in 0..n {
         ts.push(t);
-        qs.push(q);
-        t += 0.5 + uniform();
-        q = q * Quat::from_rotation_vector(Vec3::new(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5) * 1.2);
+        qs.push(if case == "turn" && j >= 700 { -q } else { q });
+        let (a, b) = (uniform(), uniform());
+        t += if case == "uneven" { 0.2 * 25f64.powf(a.powf(1.9)) } else { 0.5 + a };
+        let z = 2.0 * uniform() - 1.0;
+        let phi = 2.0 * std::f64::consts::PI * uniform();
+        let axis = Vec3::new((1.0 - z * z).sqrt() * phi.cos(), (1.0 - z * z).sqrt() * phi.sin(), z);
+        let step = if case == "turn" && j == 499 { 170f64.to_radians() } else { 50f64.to_radians() * b.powf(2.64) };
+        q = q * Quat::from_rotation_vector(axis * step);
     }
+    (ts, qs)
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let case = args.get(1).map_or("all", String::as_str);
+    let which = args.get(2).map_or("all", String::as_str);
+    let runs: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(3);
     let nat = EndCondition::Natural;
     let median = |f: &mut dyn FnMut() -> f64| {
-        let mut v: Vec<f64> = (0..3).map(|_| f()).collect();
+        let mut v: Vec<f64> = (0..runs).map(|_| f()).collect();
         v.sort_by(f64::total_cmp);
-        v[1]
+        v[v.len() / 2]
     };
-    let interp_s = median(&mut || {
-        let t0 = Instant::now();
-        let c = BSpline::interpolate(&ts, &qs, 4, nat, nat, Default::default()).unwrap();
-        std::hint::black_box(c);
-        t0.elapsed().as_secs_f64()
-    });
-    let interp = BSpline::interpolate(&ts, &qs, 4, nat, nat, Default::default()).unwrap();
-    let e_interp = acceleration_energy(&interp, &QuadratureOptions::default()).unwrap().value;
-    println!("interpolate: {:.1} ms, ∫|Ω̇|² = {e_interp:.6e}", 1e3 * interp_s);
-    let inertia = Inertia::diagonal(3.0, 1.0, 0.2).unwrap();
-    for (name, energy) in [("acceleration", Energy::Acceleration), ("torque diag(3, 1, 0.2)", Energy::Torque(inertia))] {
-        // (the torque converges linearly: Gauss–Newton with the gyroscopic curvature only)
-        let o = MinimumEnergyOptions { energy, knots_per_interval: 4, max_iterations: 1000, ..Default::default() };
-        let mut last = None;
-        let s = median(&mut || {
+    let energies = [
+        ("acceleration", Energy::Acceleration),
+        ("diag", Energy::Torque(Inertia::diagonal(1.0, 2.0, 3.0).unwrap())),
+        ("full", Energy::Torque(Inertia::new([[2.0, 0.3, -0.1], [0.3, 1.0, 0.2], [-0.1, 0.2, 0.5]]).unwrap())),
+    ];
+    for c in ["walk", "uneven", "turn"] {
+        if case != "all" && case != c {
+            continue;
+        }
+        let (ts, qs) = keyframes(c, 1000);
+        let interp_s = median(&mut || {
             let t0 = Instant::now();
-            let r = BSpline::minimum_energy(&ts, &qs, nat, nat, &o).unwrap();
-            let dt = t0.elapsed().as_secs_f64();
-            last = Some(r);
-            dt
+            let c = BSpline::interpolate(&ts, &qs, 4, nat, nat, Default::default()).unwrap();
+            std::hint::black_box(c);
+            t0.elapsed().as_secs_f64()
         });
-        let (c, rep) = last.unwrap();
-        let e = acceleration_energy(&c, &QuadratureOptions::default()).unwrap().value;
-        println!(
-            "minimum_energy ({name}), K = 4: median {:.1} ms, {} iterations, key error {:.1e} rad, energy {:.6e} (start {:.6e}), ∫|Ω̇|² = {e:.6e} ({:.4} × interpolate's)",
-            1e3 * s, rep.iterations, rep.max_keyframe_error, rep.energy, rep.start_energy, e / e_interp
-        );
+        println!("{c}: interpolate {:.1} ms", 1e3 * interp_s);
+        for (name, energy) in energies {
+            if which != "all" && which != name {
+                continue;
+            }
+            let o = MinimumEnergyOptions { energy, knots_per_interval: 4, ..Default::default() };
+            let mut last = None;
+            let s = median(&mut || {
+                let t0 = Instant::now();
+                let r = BSpline::minimum_energy(&ts, &qs, nat, nat, &o);
+                let dt = t0.elapsed().as_secs_f64();
+                last = Some(r);
+                dt
+            });
+            match last.unwrap() {
+                Ok((_, rep)) => println!(
+                    "  {name}: median {:.1} ms, {} iterations, key error {:.1e} rad, energy {:.9e} (start {:.6e})",
+                    1e3 * s,
+                    rep.iterations,
+                    rep.max_keyframe_error,
+                    rep.energy,
+                    rep.start_energy
+                ),
+                Err(e) => println!("  {name}: {:.1} ms, error {e}", 1e3 * s),
+            }
+        }
     }
 }
