@@ -105,3 +105,44 @@ def test_fit_smoothing_bridges_a_gap_without_overshoot():
     assert rates[1:-1].max() <= max(rates[0], rates[-1]) * 1.01
     with pytest.raises(ValueError, match="smoothing"):
         qc.BSpline.fit(t, y, num_control=20, smoothing=-1.0)
+
+
+def projected_gradient(c, times, energy, inertia):
+    """(|P g|, |g|): the energy gradient w.r.t. the controls (dynamics.energy_gradient, the sum
+    the solver minimises) and its part off the keyframe constraints' row space (least squares
+    g ≈ Cᵀν, C the orientation Jacobian blocks ∂θ/∂δ at every keyframe time): zero at a
+    constrained stationary point."""
+    g = qc.dynamics.energy_gradient(c, energy=energy, inertia=inertia).ravel()
+    rows = []
+    for t in times:
+        idx, blocks = c.jacobian(float(t), 0)
+        row = np.zeros((3, g.size))
+        for i, b in zip(idx, blocks):
+            if 3 * i < g.size:
+                row[:, 3 * i : 3 * i + 3] += b[0]
+        rows.append(row)
+    ct = np.vstack(rows).T
+    nu = np.linalg.lstsq(ct, g, rcond=None)[0]
+    return np.linalg.norm(g - ct @ nu), np.linalg.norm(g)
+
+
+@pytest.mark.parametrize("knots_per_interval", [1, 3])
+def test_the_torque_optimum_is_a_constrained_stationary_point(knots_per_interval):
+    # (so that a stopping rule cannot stop early unnoticed: the energy gradient lies in the
+    # span of the keyframe constraints' gradients)
+    t, keys = walk(7, 1.0, 9)
+    inertia = np.array([[2.0, 0.3, -0.1], [0.3, 1.0, 0.2], [-0.1, 0.2, 0.5]])
+    c = qc.BSpline.minimum_energy(t, keys, energy="torque", inertia=inertia, knots_per_interval=knots_per_interval)
+    p, g = projected_gradient(c, t, "torque", inertia)
+    assert p <= 1e-5 * g, (p, g)  # (measured 4e-9 for K = 1, 6e-7 for K = 3)
+    if knots_per_interval == 1:
+        # the same space as interpolation's: its curve through the same keyframes is not stationary
+        i = qc.BSpline.interpolate(t, keys)
+        pi, gi = projected_gradient(i, t, "torque", inertia)
+        assert pi > 1e-2 * gi, (pi, gi)
+
+
+def test_minimum_energy_that_does_not_converge_raises():
+    t, keys = walk(7, 1.0, 9)
+    with pytest.raises(qc.ConvergenceError, match="did not converge"):
+        qc.BSpline.minimum_energy(t, keys, energy="torque", inertia=[1.0, 2.0, 3.0], max_iterations=1)
