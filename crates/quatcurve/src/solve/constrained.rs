@@ -23,7 +23,7 @@
 //! then up to three steps of iterative refinement against the exact (unregularised) matrix
 //! remove the regularisation's bias wherever the exact system is regular.
 //!
-//! **Globalisation**: each control's step is clipped to [`CLIP`](super::state::CLIP) radians and
+//! **Globalisation**: each control's step is clipped to [`STEP_CLIP`] radians and
 //! backtracked (halved, up to 30 times) on the exact-penalty merit `φ = f + ρ Σ_j |s g_j|` with
 //! `ρ = max(ρ, 2 max_j |ν_j|)`, Armijo's condition on its directional derivative
 //! `Σ w rᵀBδ − ρ Σ_j |s g_j|`. **Stops** when every constraint is within the tolerance and the
@@ -31,7 +31,6 @@
 //! when no step lowers the merit with the constraints within the tolerance (the round-off floor).
 
 use super::band::{self as m3, BlockBand, Mat3};
-use super::state::clip;
 use crate::error::Result;
 use crate::quat::Vec3;
 
@@ -80,6 +79,22 @@ pub(crate) struct ConstrainedReport {
     pub(crate) cost: f64,
     /// Largest constraint value `max_j |g_j|` at the end.
     pub(crate) constraint_max: f64,
+}
+
+/// Per-control trust region of an SQP step (radians): no control turns by more than this in one
+/// step. Wider than the unconstrained solvers' [`CLIP`](super::state::CLIP): a step shortened
+/// control by control no longer solves the linearised constraints, and where the optimum lies
+/// far from the start (uneven keyframe spacings) a tight clip turns every step into a partial one.
+pub(crate) const STEP_CLIP: f64 = 2.0;
+
+/// Each control's step shortened to at most [`STEP_CLIP`].
+fn clip(delta: &mut [Vec3]) {
+    for d in delta.iter_mut() {
+        let n = d.norm();
+        if n > STEP_CLIP {
+            *d = *d * (STEP_CLIP / n);
+        }
+    }
 }
 
 /// The matrix layout: each unknown's and each multiplier's position, and the profile.
