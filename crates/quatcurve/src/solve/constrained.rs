@@ -143,6 +143,41 @@ fn layout<P: Constrained>(p: &P, st: &P::State) -> Layout {
     Layout { pos_x, pos_c, rows }
 }
 
+/// The Gauss–Newton (and curvature) blocks of consecutive residuals on the same unknowns:
+/// `local[x·m + y]`, `y ≥ x`, for the unknowns `idx` (`m` of them).
+#[derive(Default)]
+struct SpanSum {
+    idx: Vec<usize>,
+    local: Vec<Mat3>,
+}
+
+impl SpanSum {
+    /// Flushes the sum when `idx` differs from the unknowns being summed, then sums on `idx`.
+    fn start(&mut self, idx: &[usize], a: &mut BlockBand, pos: &[usize]) {
+        if self.idx.as_slice() != idx {
+            self.flush(a, pos);
+            self.idx.extend_from_slice(idx);
+            self.local.resize(idx.len() * idx.len(), m3::ZERO);
+        }
+    }
+
+    /// Adds the sum (and the transposes of its off-diagonal blocks) into `a`; empties it.
+    fn flush(&mut self, a: &mut BlockBand, pos: &[usize]) {
+        let m = self.idx.len();
+        for x in 0..m {
+            for y in x..m {
+                let blk = &self.local[x * m + y];
+                a.add(pos[self.idx[x]], pos[self.idx[y]], blk);
+                if y > x {
+                    a.add(pos[self.idx[y]], pos[self.idx[x]], &m3::transpose(blk));
+                }
+            }
+        }
+        self.idx.clear();
+        self.local.clear();
+    }
+}
+
 /// The merit `f + ρ Σ_j s|g_j|` and the largest `|g_j|`.
 fn merit<P: Constrained>(p: &P, st: &P::State, s: f64, rho: f64) -> (f64, f64, f64) {
     let cost = p.cost(st);
@@ -172,23 +207,30 @@ pub(crate) fn constrained_least_squares<P: Constrained>(
         // assemble H and g, the unscaled constraint blocks, then scale
         let mut a = template.clone();
         let mut b = vec![Vec3::ZERO; total];
+        // consecutive residual blocks on the same unknowns (the nodes of one span) add into one
+        // local matrix (its upper block triangle: the matrix is symmetric), flushed to the band
+        // when the unknowns change
+        let mut acc = SpanSum::default();
         p.residuals(&st, &mut |idx, blocks, r, w, curvature| {
-            for (ia, ba) in idx.iter().zip(blocks) {
-                let pa = lay.pos_x[*ia];
-                b[pa] -= m3::mat_t_vec(ba, r) * w;
-                for (ib, bb) in idx.iter().zip(blocks) {
-                    a.add(pa, lay.pos_x[*ib], &m3::scale(&m3::mul_tn(ba, bb), w));
+            acc.start(idx, &mut a, &lay.pos_x);
+            let m = idx.len();
+            for (x, (ia, ba)) in idx.iter().zip(blocks).enumerate() {
+                let wa = m3::scale(ba, w);
+                b[lay.pos_x[*ia]] -= m3::mat_t_vec(&wa, r);
+                for (y, bb) in blocks.iter().enumerate().skip(x) {
+                    acc.local[x * m + y] = m3::add(&acc.local[x * m + y], &m3::mul_tn(&wa, bb));
                 }
             }
             if let (true, Some((g, s))) = (second_order, curvature) {
-                for (ia, ga) in idx.iter().zip(g) {
-                    let sg = m3::mul_tn(ga, s);
-                    for (ib, gb) in idx.iter().zip(g) {
-                        a.add(lay.pos_x[*ia], lay.pos_x[*ib], &m3::scale(&m3::mul(&sg, gb), w));
+                for (x, ga) in g.iter().enumerate() {
+                    let sg = m3::scale(&m3::mul_tn(ga, s), w);
+                    for (y, gb) in g.iter().enumerate().skip(x) {
+                        acc.local[x * m + y] = m3::add(&acc.local[x * m + y], &m3::mul(&sg, gb));
                     }
                 }
             }
         });
+        acc.flush(&mut a, &lay.pos_x);
         if scale == 0.0 {
             let tr: f64 = (0..n).map(|s| {
                 let d = a.diag_block(lay.pos_x[s]);
