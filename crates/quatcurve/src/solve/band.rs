@@ -17,7 +17,6 @@ use std::sync::Arc;
 pub use crate::Mat3;
 
 pub(crate) const ZERO: Mat3 = [[0.0; 3]; 3];
-#[cfg(test)]
 pub(crate) const IDENTITY: Mat3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
 #[inline(always)]
@@ -298,7 +297,7 @@ impl<T: Block> BlockBand<T> {
 
     /// Last stored column of row `r`.
     #[inline(always)]
-    fn hi(&self, r: usize) -> usize {
+    pub(crate) fn hi(&self, r: usize) -> usize {
         self.lo[r] + (self.off[r + 1] - self.off[r]) - 1
     }
 
@@ -310,6 +309,13 @@ impl<T: Block> BlockBand<T> {
     /// Sets every entry to zero (keeps the profile).
     pub(crate) fn clear(&mut self) {
         self.data.iter_mut().for_each(|b| *b = T::ZERO);
+    }
+
+    /// Row `r`'s stored blocks from its diagonal on (columns `r ..= hi_r`): after
+    /// [`BlockBand::factor`], the inverse pivot `D_r⁻¹` and then `U_rc`.
+    #[inline]
+    pub(crate) fn upper_row(&self, r: usize) -> &[T] {
+        &self.data[self.off[r] + r - self.lo[r]..self.off[r + 1]]
     }
 
     /// Whether block `(r, c)` is inside the stored profile.
@@ -370,7 +376,7 @@ impl<T: Block> BlockBand<T> {
     }
 
     /// Block `(r, c)`, zero outside the stored profile.
-    fn get(&self, r: usize, c: usize) -> T {
+    pub(crate) fn get(&self, r: usize, c: usize) -> T {
         if self.contains(r, c) { self.data[self.off[r] + c - self.lo[r]] } else { T::ZERO }
     }
 
@@ -416,6 +422,18 @@ impl<T: Block> BlockBand<T> {
             }
             x[at(r)] = self.data[off_r + r - lo_r].apply(y);
         }
+    }
+}
+
+impl BlockBand<Mat3> {
+    /// `self + s·other` for a matrix of the same profile (before either is factored).
+    pub(crate) fn plus_scaled(&self, other: &BlockBand<Mat3>, s: f64) -> BlockBand<Mat3> {
+        debug_assert!(self.lo == other.lo && self.off == other.off);
+        let mut out = self.clone();
+        for (a, b) in out.data.iter_mut().zip(&other.data) {
+            *a = add(a, &scale(b, s));
+        }
+        out
     }
 }
 

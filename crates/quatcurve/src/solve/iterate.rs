@@ -433,24 +433,47 @@ impl<'a> Solver<'a> {
 /// (`H = Σ w AᵀA`, `g = Σ w Aᵀ e` for a block with residual `e` and linear model `e − A δ`),
 /// optionally with a **border**: one dense 3-vector unknown `β` after the banded ones (a constant
 /// gyro bias), coupled to every banded unknown, `[[H, B], [Bᵀ, D]] [δ; δβ] = [g; g_β]`.
+/// It also sums `Σ w |e|²`, the blocks' weighted squares at the point of assembly.
 pub(crate) struct NormalEquations {
-    h: BlockBand,
-    g: Vec<Vec3>,
-    border: Option<Border>,
+    pub(super) h: BlockBand,
+    pub(super) g: Vec<Vec3>,
+    pub(super) border: Option<Border>,
+    /// `Σ w |e|²` of the blocks added
+    pub(super) e2: f64,
 }
 
 /// The border of [`NormalEquations`]: `B` (one 3×3 block per banded unknown), `D`, `g_β`.
 #[derive(Clone)]
-struct Border {
-    b: Vec<Mat3>,
-    d: Mat3,
-    g: Vec3,
+pub(super) struct Border {
+    pub(super) b: Vec<Mat3>,
+    pub(super) d: Mat3,
+    pub(super) g: Vec3,
 }
 
 impl NormalEquations {
+    /// Zero normal equations for `n` banded unknowns of half bandwidth `bw` (with a border when
+    /// `border`).
+    pub(crate) fn new(n: usize, bw: usize, border: bool) -> Self {
+        let rows: Vec<(usize, usize)> = (0..n).map(|r| (r.saturating_sub(bw), (r + bw).min(n - 1))).collect();
+        let border = border.then(|| Border { b: vec![m3::ZERO; n], d: m3::ZERO, g: Vec3::ZERO });
+        NormalEquations { h: BlockBand::new(&rows), g: vec![Vec3::ZERO; n], border, e2: 0.0 }
+    }
+
+    /// Sets everything to zero (keeps the profile).
+    pub(crate) fn clear(&mut self) {
+        self.h.clear();
+        self.g.iter_mut().for_each(|g| *g = Vec3::ZERO);
+        if let Some(bd) = self.border.as_mut() {
+            bd.b.iter_mut().for_each(|b| *b = m3::ZERO);
+            (bd.d, bd.g) = (m3::ZERO, Vec3::ZERO);
+        }
+        self.e2 = 0.0;
+    }
+
     /// Adds the residual block `e` with weight `w` whose model `e − Σ_p a_p δ_{first+p}` involves
     /// the unknowns `first, first + 1, …` (within the bandwidth of each other).
     pub(crate) fn add(&mut self, first: usize, a: &[Mat3], e: Vec3, w: f64) {
+        self.e2 += w * e.norm_squared();
         for (p, ap) in a.iter().enumerate() {
             self.g[first + p] += m3::mat_t_vec(ap, e) * w;
             for (q, aq) in a.iter().enumerate().skip(p) {
@@ -481,26 +504,36 @@ impl NormalEquations {
 /// the Schur complement: `y = H⁻¹g`, `X = H⁻¹B` (three more band solves), `(D − BᵀX) δβ =
 /// g_β − Bᵀy`, `δ = y − X δβ` — O(n). Returns `δ` with `δβ` appended, or `None` when the
 /// complement is singular.
-fn solve_bordered(hf: &BlockBand, g: &[Vec3], bd: &Border) -> Option<Vec<Vec3>> {
+pub(super) fn solve_bordered(hf: &BlockBand, g: &[Vec3], bd: &Border) -> Option<Vec<Vec3>> {
+    let (x, s_inv) = bordered_parts(hf, bd)?;
     let mut y = g.to_vec();
     hf.solve(&mut y);
-    let mut x: [Vec<Vec3>; 3] = core::array::from_fn(|j| bd.b.iter().map(|m| Vec3::new(m[0][j], m[1][j], m[2][j])).collect());
-    for xj in x.iter_mut() {
-        hf.solve(xj);
-    }
-    let mut s = bd.d;
     let mut rhs = bd.g;
     for (i, bi) in bd.b.iter().enumerate() {
-        let xi = m3::transpose(&[[x[0][i].x, x[0][i].y, x[0][i].z], [x[1][i].x, x[1][i].y, x[1][i].z], [x[2][i].x, x[2][i].y, x[2][i].z]]);
-        s = m3::sub(&s, &m3::mul_tn(bi, &xi));
         rhs -= m3::mat_t_vec(bi, y[i]);
     }
-    let db = m3::mat_vec(&m3::inverse(&s)?, rhs);
+    let db = m3::mat_vec(&s_inv, rhs);
     for (i, yi) in y.iter_mut().enumerate() {
         *yi -= x[0][i] * db.x + x[1][i] * db.y + x[2][i] * db.z;
     }
     y.push(db);
     Some(y)
+}
+
+/// The parts of the bordered system's inverse that [`solve_bordered`] and the hat matrix's trace
+/// ([`super::gcv`]) use: `X = H⁻¹B` (its three columns, `H` factored in `hf`) and the inverse of
+/// the Schur complement `S = D − BᵀX`; `None` when `S` is singular.
+pub(super) fn bordered_parts(hf: &BlockBand, bd: &Border) -> Option<([Vec<Vec3>; 3], Mat3)> {
+    let mut x: [Vec<Vec3>; 3] = core::array::from_fn(|j| bd.b.iter().map(|m| Vec3::new(m[0][j], m[1][j], m[2][j])).collect());
+    for xj in x.iter_mut() {
+        hf.solve(xj);
+    }
+    let mut s = bd.d;
+    for (i, bi) in bd.b.iter().enumerate() {
+        let xi = m3::transpose(&[[x[0][i].x, x[0][i].y, x[0][i].z], [x[1][i].x, x[1][i].y, x[1][i].z], [x[2][i].x, x[2][i].y, x[2][i].z]]);
+        s = m3::sub(&s, &m3::mul_tn(bi, &xi));
+    }
+    Some((x, m3::inverse(&s)?))
 }
 
 /// A least-squares problem of residual blocks on banded unknowns (see the [module docs](super)).
@@ -547,20 +580,13 @@ pub(crate) fn least_squares<P: LeastSquares>(
 ) -> Result<(P::State, LeastSquaresReport)> {
     let (n, bw) = (p.unknowns(), p.bandwidth());
     let mut cost = p.cost(&st);
-    let rows: Vec<(usize, usize)> = (0..n).map(|r| (r.saturating_sub(bw), (r + bw).min(n - 1))).collect();
-    let border = p.has_border().then(|| Border { b: vec![m3::ZERO; n], d: m3::ZERO, g: Vec3::ZERO });
-    let mut ne = NormalEquations { h: BlockBand::new(&rows), g: vec![Vec3::ZERO; n], border };
+    let mut ne = NormalEquations::new(n, bw, p.has_border());
     let mut mu = 0.0;
     let (mut iterations, mut converged, mut need_normal) = (0, false, true);
     let mut diag: Vec<Mat3> = vec![m3::ZERO; n];
     while iterations < max_iterations {
         if need_normal {
-            ne.h.clear();
-            ne.g.iter_mut().for_each(|g| *g = Vec3::ZERO);
-            if let Some(bd) = ne.border.as_mut() {
-                bd.b.iter_mut().for_each(|b| *b = m3::ZERO);
-                (bd.d, bd.g) = (m3::ZERO, Vec3::ZERO);
-            }
+            ne.clear();
             p.normal_equations(&st, &mut ne);
             for (r, d) in diag.iter_mut().enumerate() {
                 *d = *ne.h.diag_block(r);
@@ -649,8 +675,7 @@ mod tests {
             seed ^= seed << 17;
             (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
-        let rows: Vec<(usize, usize)> = (0..n).map(|r| (r.saturating_sub(bw), (r + bw).min(n - 1))).collect();
-        let mut ne = NormalEquations { h: BlockBand::new(&rows), g: vec![Vec3::ZERO; n], border: Some(Border { b: vec![m3::ZERO; n], d: m3::ZERO, g: Vec3::ZERO }) };
+        let mut ne = NormalEquations::new(n, bw, true);
         // residual blocks over 3 consecutive unknowns, some touching the border
         for first in 0..n - 2 {
             let a: Vec<Mat3> = (0..3).map(|_| core::array::from_fn(|_| core::array::from_fn(|_| rnd()))).collect();

@@ -71,9 +71,11 @@
 
 pub(crate) mod band;
 pub(crate) mod constrained;
+pub(crate) mod gcv;
 pub(crate) mod iterate;
 pub(crate) mod repair;
 pub(crate) mod rows;
+pub(crate) mod selected_inverse;
 pub(crate) mod start;
 pub(crate) mod state;
 
