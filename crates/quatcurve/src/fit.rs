@@ -25,6 +25,7 @@
 //! block LU in O(n) per iteration).
 
 use crate::solve::band as m3;
+use crate::solve::gcv::LinearModel;
 use crate::solve::iterate::{least_squares, LeastSquares, NormalEquations};
 use crate::solve::start::greville_start;
 use crate::basis::{CumulativeBasis, KnotBasis};
@@ -56,6 +57,10 @@ pub struct FitOptions<'a> {
     /// Smoothing `λ ≥ 0` (default 0) on `∫|Ω̇|² dt`, in s³ (see the [module docs](crate::fit)
     /// for the units; with [`FitOptions::energy`] torque, on `∫|τ|² dt`).
     pub smoothing: f64,
+    /// Choose `λ` by generalised cross-validation (as scipy's `make_smoothing_spline` with
+    /// `lam=None`; see [`BSpline::fit`]); [`FitOptions::smoothing`] must then be 0. Needs at least
+    /// 5 orientation samples and an order ≥ 3 (an order-2 curve has `Ω̇ = 0`).
+    pub auto_smoothing: bool,
     /// What the smoothing term integrates (default [`Energy::Acceleration`]); the torque needs the
     /// local form.
     pub energy: Energy,
@@ -92,6 +97,7 @@ impl Default for FitOptions<'_> {
             order: 4,
             weights: None,
             smoothing: 0.0,
+            auto_smoothing: false,
             energy: Energy::Acceleration,
             angular_velocities: None,
             gyro_times: None,
@@ -124,6 +130,16 @@ pub struct FitReport {
     /// The estimated constant gyro bias `b` (rad/s, body frame; zero unless
     /// [`FitOptions::estimate_gyro_bias`]).
     pub gyro_bias: Vec3,
+    /// The smoothing weight `λ` used (s³ for the acceleration): the given one, or the one chosen
+    /// by [`FitOptions::auto_smoothing`].
+    pub smoothing: f64,
+    /// The effective degrees of freedom `tr H` of the fit (the hat matrix of the problem
+    /// linearised at the result: see [`BSpline::fit`]); at `λ = 0` the number of scalar
+    /// unknowns `N` (taken, not computed).
+    pub effective_dof: f64,
+    /// The generalised cross-validation score `m · RSS / (m − tr H)²` at the result (`m` the
+    /// scalar data residuals, `RSS` their weighted squares; `+∞` when `m ≤ tr H`).
+    pub gcv: f64,
 }
 
 /// A robust loss `ρ` on a sample's squared residual, as `scipy.optimize.least_squares` defines
@@ -170,7 +186,7 @@ fn check_fit_sizes(times: &[f64], knots: FitKnots<'_>, opts: &FitOptions<'_>) ->
         FitKnots::Knots(kn) => ("knots", kn.len().saturating_sub(k)),
         FitKnots::NumControl(n) => ("num_control", n),
     };
-    if opts.smoothing > 0.0 {
+    if opts.smoothing > 0.0 || opts.auto_smoothing {
         if n > m.saturating_mul(4).saturating_add(k) {
             let reason = "more than 4 control rotations per sample (+ order): the data and the smoothing cannot determine them";
             return Err(Error::InvalidValue { arg, index: None, reason });
@@ -206,7 +222,6 @@ struct Problem<'a> {
     gyro_times: &'a [f64],
     bias: bool,
     g2: f64,
-    lambda: f64,
     energy: Energy,
     /// the smoothing term's quadrature nodes (none without smoothing)
     nodes: Vec<(f64, f64)>,
@@ -270,7 +285,8 @@ impl CumulativeCurve<KnotBasis> {
             }
         };
         let n = basis.num_controls();
-        if times.len() < n && opts.smoothing == 0.0 && opts.angular_velocities.is_none() {
+        let smoothed = opts.smoothing > 0.0 || opts.auto_smoothing;
+        if times.len() < n && !smoothed && opts.angular_velocities.is_none() {
             return Err(Error::TooFew { arg: "times", got: times.len(), need: n });
         }
         let mut ys = normalize_rotations("rotations", rotations, false)?;
@@ -291,6 +307,17 @@ impl CumulativeCurve<KnotBasis> {
         };
         if !(opts.smoothing >= 0.0) || !opts.smoothing.is_finite() {
             return Err(Error::InvalidValue { arg: "smoothing", index: None, reason: "must be finite and >= 0" });
+        }
+        if opts.auto_smoothing {
+            if opts.smoothing != 0.0 {
+                return Err(Error::InvalidValue { arg: "smoothing", index: None, reason: "give a value or auto_smoothing, not both" });
+            }
+            if times.len() < GCV_MIN_SAMPLES {
+                return Err(Error::TooFew { arg: "times", got: times.len(), need: GCV_MIN_SAMPLES });
+            }
+            if k < 3 {
+                return Err(Error::InvalidValue { arg: "smoothing", index: None, reason: "auto needs order >= 3 (an order-2 curve has no angular acceleration to smooth)" });
+            }
         }
         if !(opts.gyro_weight >= 0.0) || !opts.gyro_weight.is_finite() {
             return Err(Error::InvalidValue { arg: "gyro_weight", index: None, reason: "must be finite and >= 0" });
@@ -324,24 +351,33 @@ impl CumulativeCurve<KnotBasis> {
             gyro_times,
             bias: opts.estimate_gyro_bias,
             g2: opts.gyro_weight * opts.gyro_weight,
-            lambda: opts.smoothing,
             energy: opts.energy,
             nodes,
         };
         let start = greville_start(&basis, times, &pb.ys);
         let plain = CurveOptions { keep_signs: true, ..Default::default() };
         let state = (start.clone(), CumulativeCurve::from_rotations(basis.clone(), &start, plain)?, Vec3::ZERO);
-        let fit = Fit { basis: &basis, pb: &pb };
-        let ((controls, _, bias), done) = least_squares(&fit, state, opts.max_iterations, opts.tolerance)?;
+        let (state, lambda, rounds) = if opts.auto_smoothing {
+            choose_smoothing(&basis, &pb, state, opts)?
+        } else {
+            (state, opts.smoothing, 0)
+        };
+        let fit = Fit { basis: &basis, pb: &pb, lambda };
+        let (state, done) = least_squares(&fit, state, opts.max_iterations, opts.tolerance)?;
+        let (effective_dof, gcv) = fit.hat(&state);
+        let (controls, _, bias) = state;
         let (e, eo, eg) = done.cost;
         let wsum: f64 = pb.w.iter().sum();
         let report = FitReport {
-            iterations: done.iterations,
+            iterations: rounds + done.iterations,
             converged: done.converged,
             cost: e,
             rms_orientation: if wsum > 0.0 { (eo / wsum).sqrt() } else { 0.0 },
             rms_angular_velocity: if pb.gyro.is_some() { (eg / pb.gyro_times.len().max(1) as f64).sqrt() } else { 0.0 },
             gyro_bias: bias,
+            smoothing: lambda,
+            effective_dof,
+            gcv,
         };
         if !report.converged && !opts.allow_unconverged {
             return Err(Error::FitNoConvergence(Box::new(report)));
@@ -365,7 +401,7 @@ fn smoothing_nodes(basis: &KnotBasis, opts: &FitOptions<'_>) -> Result<Vec<(f64,
     if matches!(opts.energy, Energy::Torque(_)) && opts.curve.form == Form::Global {
         return Err(Error::InvalidValue { arg: "inertia", index: None, reason: "torque smoothing needs the local form" });
     }
-    Ok(if opts.smoothing > 0.0 { span_nodes(&basis.breakpoints(), opts.energy.points_per_span(basis.order())) } else { Vec::new() })
+    Ok(if opts.smoothing > 0.0 || opts.auto_smoothing { span_nodes(&basis.breakpoints(), opts.energy.points_per_span(basis.order())) } else { Vec::new() })
 }
 
 /// The gyro sample times (the orientation samples' unless [`FitOptions::gyro_times`]), after
@@ -397,7 +433,7 @@ fn check_gyro_and_loss<'a>(basis: &KnotBasis, times: &'a [f64], opts: &FitOption
 
 /// Cost and its parts: (E, Σ w|r|², Σ|Ω + b − ω|²), `E = Σ C²ρ(w|r|²/C²) + g² Σ|Ω + b − ω|² +
 /// λ·energy`.
-fn cost(c: &BSpline, bias: Vec3, pb: &Problem) -> (f64, f64, f64) {
+fn cost(c: &BSpline, bias: Vec3, pb: &Problem, lambda: f64) -> (f64, f64, f64) {
     let (mut eo, mut erob, mut eg) = (0.0, 0.0, 0.0);
     let mut hint = 0;
     for (s, &t) in pb.times.iter().enumerate() {
@@ -412,8 +448,8 @@ fn cost(c: &BSpline, bias: Vec3, pb: &Problem) -> (f64, f64, f64) {
             eg += (c.kinematics_in_domain(t, 1, &mut hint).omega + bias - g[s]).norm_squared();
         }
     }
-    let es = if pb.lambda > 0.0 { energy_sum(c, &pb.energy, &pb.nodes) } else { 0.0 };
-    (erob + pb.g2 * eg + pb.lambda * es, eo, eg)
+    let es = if lambda > 0.0 { energy_sum(c, &pb.energy, &pb.nodes) } else { 0.0 };
+    (erob + pb.g2 * eg + lambda * es, eo, eg)
 }
 
 /// The fit as a least-squares problem for the solver: the state is the control rotations with
@@ -421,10 +457,15 @@ fn cost(c: &BSpline, bias: Vec3, pb: &Problem) -> (f64, f64, f64) {
 struct Fit<'a, 'p> {
     basis: &'a KnotBasis,
     pb: &'a Problem<'p>,
+    /// the smoothing weight λ
+    lambda: f64,
 }
 
+/// The fit's point: the control rotations, their curve and the gyro bias.
+type FitState = (Vec<Quat>, BSpline, Vec3);
+
 impl LeastSquares for Fit<'_, '_> {
-    type State = (Vec<Quat>, BSpline, Vec3);
+    type State = FitState;
 
     fn unknowns(&self) -> usize {
         self.basis.num_controls()
@@ -439,7 +480,7 @@ impl LeastSquares for Fit<'_, '_> {
     }
 
     fn cost(&self, st: &Self::State) -> (f64, f64, f64) {
-        cost(&st.1, st.2, self.pb)
+        cost(&st.1, st.2, self.pb, self.lambda)
     }
 
     fn retract(&self, st: &Self::State, delta: &[Vec3]) -> Result<Self::State> {
@@ -456,6 +497,14 @@ impl LeastSquares for Fit<'_, '_> {
     /// gyro sample `g (ω_s − b − Ω(t_s))` (the bias `b` the border unknown); per quadrature node
     /// `√(λ W_q) r(t_q)` (`r = Ω̇` or `τ`, [`crate::energy`]).
     fn normal_equations(&self, st: &Self::State, ne: &mut NormalEquations) {
+        self.add_data(st, ne);
+        self.add_energy(st, ne, self.lambda);
+    }
+}
+
+impl Fit<'_, '_> {
+    /// The data blocks of [`LeastSquares::normal_equations`]: orientation and gyro samples.
+    fn add_data(&self, st: &FitState, ne: &mut NormalEquations) {
         let (pb, curve) = (self.pb, &st.1);
         let mut jac = Jacobian::default();
         let mut a = [m3::ZERO; 16];
@@ -487,14 +536,143 @@ impl LeastSquares for Fit<'_, '_> {
                 ne.add_bordered(jac.first, &a[..jac.blocks.len()], &m3::diag(1.0), g[s] - st.2 - omega, pb.g2);
             }
         }
-        if pb.lambda > 0.0 {
+    }
+
+    /// The energy blocks of [`LeastSquares::normal_equations`] at weight `lambda` (none at 0).
+    fn add_energy(&self, st: &FitState, ne: &mut NormalEquations, lambda: f64) {
+        if lambda > 0.0 {
+            let mut a = [m3::ZERO; 16];
             // residual r + B δ: the model e − A δ with A = −B
-            for_each_residual(curve, &pb.energy, &pb.nodes, |first, b, r, w, _| {
+            for_each_residual(&st.1, &self.pb.energy, &self.pb.nodes, |first, b, r, w, _| {
                 for (ai, bi) in b.iter().enumerate() {
                     a[ai] = m3::scale(bi, -1.0);
                 }
-                ne.add(first, &a[..b.len()], r, pb.lambda * w);
+                ne.add(first, &a[..b.len()], r, lambda * w);
             });
         }
     }
+
+    /// The problem linearised at `st`: its data and (unit-weight) energy normal equations.
+    fn linearised(&self, st: &FitState) -> (NormalEquations, NormalEquations) {
+        let (n, bw) = (self.unknowns(), self.bandwidth());
+        let (mut data, mut energy) = (NormalEquations::new(n, bw, self.pb.bias), NormalEquations::new(n, bw, false));
+        self.add_data(st, &mut data);
+        self.add_energy(st, &mut energy, 1.0);
+        (data, energy)
+    }
+
+    /// `N`, the scalar unknowns, and `m`, the scalar data residuals (3 per orientation sample
+    /// of non-zero weight, 3 per gyro sample with a non-zero gyro weight).
+    fn counts(&self) -> (usize, usize) {
+        let n = 3 * self.unknowns() + if self.pb.bias { 3 } else { 0 };
+        let gyro = if self.pb.gyro.is_some() && self.pb.g2 > 0.0 { self.pb.gyro_times.len() } else { 0 };
+        (n, 3 * (self.pb.w.iter().filter(|&&w| w > 0.0).count() + gyro))
+    }
+
+    /// `(tr H, GCV)` at `st`, a solution for `self.lambda` (see [`crate::solve::gcv`]; with a
+    /// robust loss the data blocks carry their IRLS weights there). At `λ = 0`, `tr H = N`
+    /// (the data determine every unknown) and only the residual sum is computed.
+    fn hat(&self, st: &FitState) -> (f64, f64) {
+        let (n, m) = self.counts();
+        let (dof, rss) = if self.lambda > 0.0 {
+            let (data, energy) = self.linearised(st);
+            let model = LinearModel { data: &data, energy: &energy, unknowns: n, residuals: m };
+            let p = model.at(self.lambda);
+            (p.dof, data.weighted_squares())
+        } else {
+            let mut data = NormalEquations::new(self.unknowns(), self.bandwidth(), self.pb.bias);
+            self.add_data(st, &mut data);
+            (n as f64, data.weighted_squares())
+        };
+        let gcv = if (m as f64) > dof { m as f64 * rss / ((m as f64 - dof) * (m as f64 - dof)) } else { f64::INFINITY };
+        (dof, gcv)
+    }
+}
+
+/// Orientation samples that [`FitOptions::auto_smoothing`] needs at least (as scipy's
+/// `make_smoothing_spline`).
+const GCV_MIN_SAMPLES: usize = 5;
+/// Gauss–Newton rounds of [`choose_smoothing`] at most.
+const GCV_ROUNDS: usize = 8;
+/// Decades below and above `tr A / tr P` (at the start) that the search covers.
+const GCV_RANGE: (f64, f64) = (-14.0, 4.0);
+
+/// `λ` by generalised cross-validation, and the point it was chosen at: Gauss–Newton rounds, each
+/// linearising the problem at the current point, choosing `λ` as the minimiser of the linear
+/// model's GCV score ([`LinearModel`]: one band factorisation, selected inverse and solve per
+/// trial `λ`) and taking that model's step at that `λ` (halved up to 4 times until the cost at
+/// `λ` does not grow; if none does, Levenberg–Marquardt at `λ` moves the point instead), until
+/// `λ` moves by less than 0.01 decades and the step lowers the cost by less than `10⁻⁶`
+/// (relative), or [`GCV_ROUNDS`] rounds. At its end `λ` is the minimiser of the score linearised
+/// at (nearly) its own solution, which [`BSpline::fit`] then polishes. The search covers
+/// [`GCV_RANGE`] decades about `tr A / tr P` at the start, so that `λ` scales with the data:
+/// time scaled by `c` scales it by `c³` (acceleration). Returns the point, `λ` and the rounds
+/// (counted as iterations).
+fn choose_smoothing(
+    basis: &KnotBasis,
+    pb: &Problem<'_>,
+    mut st: FitState,
+    opts: &FitOptions<'_>,
+) -> Result<(FitState, f64, usize)> {
+    let probe = Fit { basis, pb, lambda: 0.0 };
+    let (n, m) = probe.counts();
+    let mut range: Option<(f64, f64)> = None;
+    let mut prev: Option<f64> = None;
+    let mut lambda = 0.0;
+    let mut rounds = 0;
+    while rounds < GCV_ROUNDS {
+        rounds += 1;
+        let (data, energy) = probe.linearised(&st);
+        let model = LinearModel { data: &data, energy: &energy, unknowns: n, residuals: m };
+        let (lo, hi) = match range {
+            Some(r) => r,
+            None => {
+                let s = model.scale();
+                if !s.is_finite() {
+                    return Err(Error::InvalidValue { arg: "smoothing", index: None, reason: "auto: the data or the energy term is zero at the start" });
+                }
+                let r = (s.log10() + GCV_RANGE.0, s.log10() + GCV_RANGE.1);
+                range = Some(r);
+                r
+            }
+        };
+        let pt = match prev {
+            None => model.minimise(lo, hi),
+            Some(x) => model.minimise_near(x, lo, hi),
+        };
+        let Some(pt) = pt else {
+            return Err(Error::NoConvergence { what: "smoothing='auto' (no finite GCV score)", iterations: rounds, residual: f64::NAN });
+        };
+        lambda = pt.lambda;
+        let fit = Fit { basis, pb, lambda };
+        let c0 = fit.cost(&st).0;
+        let mut moved = None;
+        let mut t = 1.0;
+        for _ in 0..5 {
+            let step: Vec<Vec3> = pt.delta.iter().map(|d| *d * t).collect();
+            let next = fit.retract(&st, &step)?;
+            let c = fit.cost(&next).0;
+            if c.is_finite() && c <= c0 {
+                moved = Some((next, c));
+                break;
+            }
+            t *= 0.5;
+        }
+        let (next, c) = match moved {
+            Some(x) => x,
+            None => {
+                let (next, rep) = least_squares(&fit, st.clone(), opts.max_iterations, 1e-6)?;
+                rounds += rep.iterations;
+                (next, rep.cost.0)
+            }
+        };
+        let x = lambda.log10();
+        let settled = prev.is_some_and(|p| (p - x).abs() < 0.01) && (c0 - c) <= 1e-6 * c0;
+        st = next;
+        prev = Some(x);
+        if settled {
+            break;
+        }
+    }
+    Ok((st, lambda, rounds))
 }

@@ -50,6 +50,7 @@ pub(crate) struct GcvPoint {
     /// `tr H(λ)`, the effective degrees of freedom
     pub(crate) dof: f64,
     /// the data residual sum after the step, `RSS(λ)`
+    #[cfg_attr(not(test), allow(dead_code))]
     pub(crate) rss: f64,
     /// the step `δ` (the border's appended)
     pub(crate) delta: Vec<Vec3>,

@@ -459,6 +459,11 @@ impl NormalEquations {
         NormalEquations { h: BlockBand::new(&rows), g: vec![Vec3::ZERO; n], border, e2: 0.0 }
     }
 
+    /// `Σ w |e|²` of the blocks added since the last [`NormalEquations::clear`].
+    pub(crate) fn weighted_squares(&self) -> f64 {
+        self.e2
+    }
+
     /// Sets everything to zero (keeps the profile).
     pub(crate) fn clear(&mut self) {
         self.h.clear();

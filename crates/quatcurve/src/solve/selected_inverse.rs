@@ -62,6 +62,7 @@ impl SelectedInverse {
     }
 
     /// Block `(i, j)` of `M⁻¹` (`|i − j|` within the band of the lower-numbered row).
+    #[cfg(test)]
     pub(crate) fn get(&self, i: usize, j: usize) -> Mat3 {
         if i <= j { self.z[self.off[i] + j - i] } else { m3::transpose(&self.z[self.off[j] + i - j]) }
     }
