@@ -3,6 +3,7 @@ least-squares fitting, and the piecewise slerp (the order-2 B-spline, paper §4.
 
 from __future__ import annotations
 
+import numbers
 from typing import Any, NamedTuple, Optional, Tuple, Union
 
 import numpy as np
@@ -22,10 +23,15 @@ ArrayLike = Any
 
 
 class FitReport(NamedTuple):
-    """What :meth:`BSpline.fit` did: Levenberg–Marquardt ``iterations``, ``converged``, final
-    ``cost`` (the robust one with a ``loss``), ``rms_orientation`` (rad, weighted, plain squares),
-    ``rms_angular_velocity`` (rad/s, after the bias; 0 without gyro samples) and ``gyro_bias``
-    (rad/s, body frame, shape (3,); zeros unless ``estimate_gyro_bias``)."""
+    """What :meth:`BSpline.fit` did: ``iterations`` (Levenberg–Marquardt steps, and with
+    ``smoothing="auto"`` the Gauss–Newton rounds that chose λ), ``converged``, final ``cost``
+    (the robust one with a ``loss``), ``rms_orientation`` (rad, weighted, plain squares),
+    ``rms_angular_velocity`` (rad/s, after the bias; 0 without gyro samples), ``gyro_bias``
+    (rad/s, body frame, shape (3,); zeros unless ``estimate_gyro_bias``), ``smoothing`` (the λ
+    used: given or chosen; s³ for the acceleration energy), ``effective_dof`` (tr H, the trace of
+    the hat matrix linearised at the result; the number of scalar unknowns at λ = 0) and ``gcv``
+    (the generalised cross-validation score ``m·RSS/(m − tr H)²`` there; ``inf`` when
+    ``m <= tr H``)."""
 
     iterations: int
     converged: bool
@@ -33,10 +39,24 @@ class FitReport(NamedTuple):
     rms_orientation: float
     rms_angular_velocity: float
     gyro_bias: np.ndarray
+    smoothing: float
+    effective_dof: float
+    gcv: float
 
 
 def _fit_report(stats: tuple) -> FitReport:
-    return FitReport(*stats[:5], np.array(stats[5], dtype=np.float64))
+    return FitReport(*stats[:5], np.array(stats[5], dtype=np.float64), *stats[6:9])
+
+
+def _smoothing(smoothing: Any) -> Tuple[float, bool]:
+    """``(λ, auto)`` from :meth:`BSpline.fit`'s ``smoothing``: a real ``>= 0`` or ``"auto"``."""
+    if isinstance(smoothing, str):
+        if smoothing != "auto":
+            raise ValueError(f"smoothing must be a number >= 0 or 'auto', got {smoothing!r:.40}")
+        return 0.0, True
+    if isinstance(smoothing, (bool, np.bool_)) or not isinstance(smoothing, (numbers.Real, np.ndarray)):
+        raise TypeError(f"smoothing must be a number >= 0 or 'auto', got {type(smoothing).__name__}")
+    return as_real(smoothing, "smoothing", 0.0), False
 
 
 class MinimumEnergyReport(NamedTuple):
@@ -216,7 +236,7 @@ class BSpline(Curve):
         knots: Optional[ArrayLike] = None,
         num_control: Optional[int] = None,
         weights: Optional[ArrayLike] = None,
-        smoothing: float = 0.0,
+        smoothing: Union[float, str] = 0.0,
         angular_velocities: Optional[ArrayLike] = None,
         *,
         order: int = 4,
@@ -243,12 +263,28 @@ class BSpline(Curve):
         is the minimum-energy bridge) by Levenberg–Marquardt with the analytic Jacobians and banded
         normal equations. Give ``knots`` (``num_control + order`` values) or
         ``num_control`` (clamped uniform knots over the sample times). ``weights``: one per sample,
-        finite, ``>= 0``, not all zero; ``smoothing``, ``gyro_weight`` finite ``>= 0``;
+        finite, ``>= 0``, not all zero; ``smoothing`` finite ``>= 0`` or ``"auto"`` (another
+        string: ``ValueError``; another type: ``TypeError``); ``gyro_weight`` finite ``>= 0``;
         ``tolerance`` finite ``> 0``; ``max_iterations >= 1`` (``ValueError`` naming the argument and
         index otherwise). Returns ``(curve, report)``.
 
-        ``energy="torque"`` with ``inertia`` (3×3 or 3 principal moments, kg·m²; local form only)
-        makes the smoothing term ``smoothing ∫|τ|² dt``, ``τ = IΩ̇ + Ω × IΩ``.
+        ``smoothing="auto"`` chooses λ by generalised cross-validation, as scipy's
+        ``make_smoothing_spline(lam=None)``: it minimises ``GCV(λ) = m·RSS(λ)/(m − tr H(λ))²``
+        (``m`` scalar data residuals, 3 per orientation sample of non-zero weight and 3 per gyro
+        sample; ``RSS`` their weighted squares; ``H`` the hat matrix of the problem linearised at
+        the fit, ``tr H = tr((JᵀWJ + λP)⁻¹JᵀWJ)``, ``J`` the data Jacobian, ``P`` the energy
+        term's Gauss–Newton matrix; with a robust ``loss`` ``W`` holds the IRLS weights at the
+        fit) over ``log λ`` in ``[1e-8 s, s n⁴]``, ``s = tr(JᵀWJ)/tr(P)`` at the start and ``n``
+        the controls (so λ scales with the time unit: times ×c give λ ×c³). Gauss–Newton rounds each choose λ
+        on the linearised problem (one banded factorisation and selected inverse per trial λ) and
+        take that model's step, until λ settles; a final Levenberg–Marquardt solve at that λ
+        polishes. Needs at least 5 samples and ``order >= 3``. The report gives ``smoothing``
+        (λ), ``effective_dof`` (tr H) and ``gcv``, for a given λ as well (one more assembly of the
+        normal equations at the result).
+
+        ``energy="torque"`` with ``inertia`` (3×3 or 3 principal moments, kg·m²; local form only:
+        ``form="global"`` raises ``ValueError`` naming ``inertia``) makes the smoothing term
+        ``smoothing ∫|τ|² dt``, ``τ = IΩ̇ + Ω × IΩ``, λ in rad²/(N²·m²·s).
 
         ``loss`` ``"linear"`` (default), ``"huber"`` or ``"cauchy"`` with ``loss_scale`` C
         (radians), as ``scipy.optimize.least_squares`` defines them: each sample's orientation
@@ -280,8 +316,7 @@ class BSpline(Curve):
         nc = 0 if num_control is None else as_count(num_control, "num_control")
         w = None if weights is None else _weights(weights, len(ts))
         g = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
-        if isinstance(smoothing, str):
-            raise TypeError(f"smoothing must be a number >= 0, got {smoothing!r:.40} (no automatic choice yet)")
+        lam, auto = _smoothing(smoothing)
         opts = _options(form, extrapolate, False)
         o = as_count(order, "order")
         energy = as_choice(energy, "energy", ("acceleration", "torque"))
@@ -292,13 +327,13 @@ class BSpline(Curve):
         gt = None if gyro_times is None else as_times(gyro_times, "gyro_times")
         try:
             native, ctrl, k, stats = _native.bspline_fit(
-                ts, q, o, kn, nc, w, as_real(smoothing, "smoothing", 0.0), g, as_real(gyro_weight, "gyro_weight", 0.0),
+                ts, q, o, kn, nc, w, lam, g, as_real(gyro_weight, "gyro_weight", 0.0),
                 _iterations(max_iterations), as_real(tolerance, "tolerance", 0.0, strict=True),
                 form=opts["form"], extrapolate=opts["extrapolate"], inertia=_inertia(inertia),
                 loss=as_choice(loss, "loss", ("linear", "huber", "cauchy")),
                 loss_scale=as_real(loss_scale, "loss_scale", 0.0, strict=True), gyro_times=gt,
                 estimate_gyro_bias=as_flag(estimate_gyro_bias, "estimate_gyro_bias"),
-                allow_unconverged=as_flag(allow_unconverged, "allow_unconverged"),
+                allow_unconverged=as_flag(allow_unconverged, "allow_unconverged"), auto_smoothing=auto,
             )
         except ConvergenceError as e:
             if isinstance(getattr(e, "report", None), tuple):

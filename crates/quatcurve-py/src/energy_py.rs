@@ -16,8 +16,8 @@ pyo3::create_exception!(
 );
 
 /// The fit's report as the tuple `bspline_fit` returns: `(iterations, converged, cost,
-/// rms_orientation, rms_angular_velocity, gyro_bias)`.
-pub(crate) fn fit_stats(r: &FitReport) -> (usize, bool, f64, f64, f64, [f64; 3]) {
+/// rms_orientation, rms_angular_velocity, gyro_bias, smoothing, effective_dof, gcv)`.
+pub(crate) fn fit_stats(r: &FitReport) -> FitStats {
     (
         r.iterations,
         r.converged,
@@ -25,8 +25,14 @@ pub(crate) fn fit_stats(r: &FitReport) -> (usize, bool, f64, f64, f64, [f64; 3])
         r.rms_orientation,
         r.rms_angular_velocity,
         [r.gyro_bias.x, r.gyro_bias.y, r.gyro_bias.z],
+        r.smoothing,
+        r.effective_dof,
+        r.gcv,
     )
 }
+
+/// A [`FitReport`] as the Python layer reads it (`FitReport(*stats)`, the bias as an array).
+pub(crate) type FitStats = (usize, bool, f64, f64, f64, [f64; 3], f64, f64, f64);
 
 /// A core error as a Python exception: non-convergence → [`ConvergenceError`] (a fit's with its
 /// report tuple as `.report`, which the Python layer turns into a `FitReport`), anything else

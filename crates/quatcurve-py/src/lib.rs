@@ -782,10 +782,12 @@ fn bspline_interpolate<'py>(
 }
 
 /// Least-squares B-spline fit: `knots` (explicit) or `num_control` (clamped uniform).
+/// `auto_smoothing`: λ by generalised cross-validation (`smoothing` then 0).
 /// Returns `(curve, controls, knots, (iterations, converged, cost, rms_orientation,
-/// rms_angular_velocity, gyro_bias))`; the fit options as `energy_py::fit_options` reads them.
+/// rms_angular_velocity, gyro_bias, smoothing, effective_dof, gcv))`; the fit options as
+/// `energy_py::fit_options` reads them.
 #[pyfunction]
-#[pyo3(signature = (times, rotations, order, knots = None, num_control = 0, weights = None, smoothing = 0.0, angular_velocities = None, gyro_weight = 1.0, max_iterations = 50, tolerance = 1e-12, form = "local", extrapolate = "raise", inertia = None, loss = "linear", loss_scale = 1.0, gyro_times = None, estimate_gyro_bias = false, allow_unconverged = false))]
+#[pyo3(signature = (times, rotations, order, knots = None, num_control = 0, weights = None, smoothing = 0.0, angular_velocities = None, gyro_weight = 1.0, max_iterations = 50, tolerance = 1e-12, form = "local", extrapolate = "raise", inertia = None, loss = "linear", loss_scale = 1.0, gyro_times = None, estimate_gyro_bias = false, allow_unconverged = false, auto_smoothing = false))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn bspline_fit<'py>(
     py: Python<'py>,
@@ -808,7 +810,8 @@ fn bspline_fit<'py>(
     gyro_times: Option<PyReadonlyArray1<'py, f64>>,
     estimate_gyro_bias: bool,
     allow_unconverged: bool,
-) -> PyResult<(NativeCurve, Bound<'py, PyArrayDyn<f64>>, Bound<'py, numpy::PyArray1<f64>>, (usize, bool, f64, f64, f64, [f64; 3]))> {
+    auto_smoothing: bool,
+) -> PyResult<(NativeCurve, Bound<'py, PyArrayDyn<f64>>, Bound<'py, numpy::PyArray1<f64>>, energy_py::FitStats)> {
     guard(|| {
         let q = quats(&rotations, "rotations")?;
         let ts = self::times(&times)?;
@@ -820,6 +823,7 @@ fn bspline_fit<'py>(
             order,
             weights: w.as_deref(),
             smoothing,
+            auto_smoothing,
             angular_velocities: gy.as_deref(),
             gyro_weight,
             max_iterations,

@@ -23,6 +23,25 @@
 //! (Levenberg–Marquardt on the local perturbations `c_i ← c_i Exp(δ_i)` with the analytic
 //! [`crate::Jacobian`] blocks; block-banded normal equations of bandwidth `k − 1`, solved by
 //! block LU in O(n) per iteration).
+//!
+//! **Choosing λ** ([`FitOptions::auto_smoothing`]) by generalised cross-validation, as scipy's
+//! `make_smoothing_spline(lam=None)`: the minimiser over `log λ` of
+//! `GCV(λ) = m · RSS(λ) / (m − tr H(λ))²`, `m` the scalar data residuals (3 per orientation
+//! sample of non-zero weight, 3 per gyro sample), `RSS` their weighted squares and
+//! `tr H = tr((JᵀWJ + λP)⁻¹ JᵀWJ)` the effective degrees of freedom of the problem linearised at
+//! the fit (`J` the data Jacobian, `P` the energy term's Gauss–Newton matrix; with a robust loss
+//! `W` holds the IRLS weights `w_s ρ'` there, and `RSS` is `Σ w_s ρ' |r_s|²`), from the band of the
+//! inverse only ([`crate::solve::gcv`]). The search runs on the linearised problem, inside
+//! Gauss–Newton rounds: each round linearises at the current point (one assembly), minimises the
+//! linear model's score (a band factorisation, selected inverse and solve per trial λ: a few
+//! milliseconds for thousands of controls, against one assembly over all samples per nonlinear
+//! iteration) and takes that model's step at its λ; when λ has settled (0.01 decades) the
+//! Levenberg–Marquardt solve at that λ polishes. So the choice costs about as many assemblies as
+//! one fit, where a search over nonlinear fits would cost one fit per trial λ; and at the end λ
+//! minimises the score linearised at its own solution. The search range is `[10⁻⁸ s, s n⁴]`,
+//! `s = tr(JᵀWJ)/tr(P)` at the start and `n` the controls, so the choice scales with the data
+//! (time ×c: λ ×c³).
+//! The report gives the λ used, `tr H` and the score for a given λ too (one more assembly).
 
 use crate::solve::band as m3;
 use crate::solve::gcv::LinearModel;
@@ -35,6 +54,7 @@ use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, Curve, 
 use crate::error::{check_times, Error, Result};
 use crate::jacobian::{jr_inv, Jacobian};
 use crate::quat::{Quat, Vec3};
+use crate::threads::{join, two_threads};
 
 /// The knots of a fitted B-spline.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -55,10 +75,11 @@ pub struct FitOptions<'a> {
     /// Weights `w_s ≥ 0` of the orientation residuals (default all 1).
     pub weights: Option<&'a [f64]>,
     /// Smoothing `λ ≥ 0` (default 0) on `∫|Ω̇|² dt`, in s³ (see the [module docs](crate::fit)
-    /// for the units; with [`FitOptions::energy`] torque, on `∫|τ|² dt`).
+    /// for the units; with [`FitOptions::energy`] torque, on `∫|τ|² dt`); or chosen by
+    /// [`FitOptions::auto_smoothing`].
     pub smoothing: f64,
     /// Choose `λ` by generalised cross-validation (as scipy's `make_smoothing_spline` with
-    /// `lam=None`; see [`BSpline::fit`]); [`FitOptions::smoothing`] must then be 0. Needs at least
+    /// `lam=None`; see the [module docs](crate::fit)); [`FitOptions::smoothing`] must then be 0. Needs at least
     /// 5 orientation samples and an order ≥ 3 (an order-2 curve has `Ω̇ = 0`).
     pub auto_smoothing: bool,
     /// What the smoothing term integrates (default [`Energy::Acceleration`]); the torque needs the
@@ -134,7 +155,7 @@ pub struct FitReport {
     /// by [`FitOptions::auto_smoothing`].
     pub smoothing: f64,
     /// The effective degrees of freedom `tr H` of the fit (the hat matrix of the problem
-    /// linearised at the result: see [`BSpline::fit`]); at `λ = 0` the number of scalar
+    /// linearised at the result: see the [module docs](crate::fit)); at `λ = 0` the number of scalar
     /// unknowns `N` (taken, not computed).
     pub effective_dof: f64,
     /// The generalised cross-validation score `m · RSS / (m − tr H)²` at the result (`m` the
@@ -225,6 +246,8 @@ struct Problem<'a> {
     energy: Energy,
     /// the smoothing term's quadrature nodes (none without smoothing)
     nodes: Vec<(f64, f64)>,
+    /// whether the data and energy passes run on two threads ([`crate::threads::two_threads`])
+    par: bool,
 }
 
 impl CumulativeCurve<KnotBasis> {
@@ -352,6 +375,7 @@ impl CumulativeCurve<KnotBasis> {
             bias: opts.estimate_gyro_bias,
             g2: opts.gyro_weight * opts.gyro_weight,
             energy: opts.energy,
+            par: two_threads(times.len() + nodes.len() + opts.angular_velocities.map_or(0, <[Vec3]>::len)),
             nodes,
         };
         let start = greville_start(&basis, times, &pb.ys);
@@ -434,6 +458,13 @@ fn check_gyro_and_loss<'a>(basis: &KnotBasis, times: &'a [f64], opts: &FitOption
 /// Cost and its parts: (E, Σ w|r|², Σ|Ω + b − ω|²), `E = Σ C²ρ(w|r|²/C²) + g² Σ|Ω + b − ω|² +
 /// λ·energy`.
 fn cost(c: &BSpline, bias: Vec3, pb: &Problem, lambda: f64) -> (f64, f64, f64) {
+    let energy = || if lambda > 0.0 { energy_sum(c, &pb.energy, &pb.nodes) } else { 0.0 };
+    let ((erob, eo, eg), es) = join(pb.par, || data_cost(c, bias, pb), energy);
+    (erob + pb.g2 * eg + lambda * es, eo, eg)
+}
+
+/// The data part of [`cost`]: (Σ C²ρ(w|r|²/C²), Σ w|r|², Σ|Ω + b − ω|²).
+fn data_cost(c: &BSpline, bias: Vec3, pb: &Problem) -> (f64, f64, f64) {
     let (mut eo, mut erob, mut eg) = (0.0, 0.0, 0.0);
     let mut hint = 0;
     for (s, &t) in pb.times.iter().enumerate() {
@@ -448,8 +479,7 @@ fn cost(c: &BSpline, bias: Vec3, pb: &Problem, lambda: f64) -> (f64, f64, f64) {
             eg += (c.kinematics_in_domain(t, 1, &mut hint).omega + bias - g[s]).norm_squared();
         }
     }
-    let es = if lambda > 0.0 { energy_sum(c, &pb.energy, &pb.nodes) } else { 0.0 };
-    (erob + pb.g2 * eg + lambda * es, eo, eg)
+    (erob, eo, eg)
 }
 
 /// The fit as a least-squares problem for the solver: the state is the control rotations with
@@ -496,9 +526,15 @@ impl LeastSquares for Fit<'_, '_> {
     /// robust cost exactly, its Hessian without the `ρ''` term, as Ceres does for `ρ'' < 0`); per
     /// gyro sample `g (ω_s − b − Ω(t_s))` (the bias `b` the border unknown); per quadrature node
     /// `√(λ W_q) r(t_q)` (`r = Ω̇` or `τ`, [`crate::energy`]).
+    /// (The data blocks into `ne`, the energy blocks into their own matrix, on two threads for
+    /// large problems, then added: the same sums either way.)
     fn normal_equations(&self, st: &Self::State, ne: &mut NormalEquations) {
-        self.add_data(st, ne);
-        self.add_energy(st, ne, self.lambda);
+        if self.lambda > 0.0 {
+            let (_, energy) = join(self.pb.par, || self.add_data(st, ne), || self.energy_part(st, self.lambda));
+            ne.absorb(&energy);
+        } else {
+            self.add_data(st, ne);
+        }
     }
 }
 
@@ -552,13 +588,22 @@ impl Fit<'_, '_> {
         }
     }
 
-    /// The problem linearised at `st`: its data and (unit-weight) energy normal equations.
+    /// The energy blocks at weight `lambda` in normal equations of their own.
+    fn energy_part(&self, st: &FitState, lambda: f64) -> NormalEquations {
+        let mut energy = NormalEquations::new(self.unknowns(), self.bandwidth(), false);
+        self.add_energy(st, &mut energy, lambda);
+        energy
+    }
+
+    /// The problem linearised at `st`: its data and (unit-weight) energy normal equations (on
+    /// two threads for large problems).
     fn linearised(&self, st: &FitState) -> (NormalEquations, NormalEquations) {
-        let (n, bw) = (self.unknowns(), self.bandwidth());
-        let (mut data, mut energy) = (NormalEquations::new(n, bw, self.pb.bias), NormalEquations::new(n, bw, false));
-        self.add_data(st, &mut data);
-        self.add_energy(st, &mut energy, 1.0);
-        (data, energy)
+        let data = || {
+            let mut data = NormalEquations::new(self.unknowns(), self.bandwidth(), self.pb.bias);
+            self.add_data(st, &mut data);
+            data
+        };
+        join(self.pb.par, data, || self.energy_part(st, 1.0))
     }
 
     /// `N`, the scalar unknowns, and `m`, the scalar data residuals (3 per orientation sample
@@ -594,8 +639,12 @@ impl Fit<'_, '_> {
 const GCV_MIN_SAMPLES: usize = 5;
 /// Gauss–Newton rounds of [`choose_smoothing`] at most.
 const GCV_ROUNDS: usize = 8;
-/// Decades below and above `tr A / tr P` (at the start) that the search covers.
-const GCV_RANGE: (f64, f64) = (-14.0, 4.0);
+/// Decades below `s = tr A / tr P` (at the start) where the search starts: `λ/s` is about
+/// `(b/h)⁴` for a smoothing length `b` on knots `h` apart (equivalent-kernel scaling), so `10⁻⁸ s`
+/// smooths over 1% of a knot span, where no smoothing is left to choose (and below which the
+/// trace of the near-singular `M⁻¹` loses its digits). The top is `s n⁴` (`n` controls): `b` the
+/// whole domain, where only the energy's null space (constant rates) is left.
+const GCV_BELOW: f64 = 8.0;
 
 /// `λ` by generalised cross-validation, and the point it was chosen at: Gauss–Newton rounds, each
 /// linearising the problem at the current point, choosing `λ` as the minimiser of the linear
@@ -604,10 +653,10 @@ const GCV_RANGE: (f64, f64) = (-14.0, 4.0);
 /// `λ` does not grow; if none does, Levenberg–Marquardt at `λ` moves the point instead), until
 /// `λ` moves by less than 0.01 decades and the step lowers the cost by less than `10⁻⁶`
 /// (relative), or [`GCV_ROUNDS`] rounds. At its end `λ` is the minimiser of the score linearised
-/// at (nearly) its own solution, which [`BSpline::fit`] then polishes. The search covers
-/// [`GCV_RANGE`] decades about `tr A / tr P` at the start, so that `λ` scales with the data:
-/// time scaled by `c` scales it by `c³` (acceleration). Returns the point, `λ` and the rounds
-/// (counted as iterations).
+/// at (nearly) its own solution, which [`BSpline::fit`] then polishes. The range is relative to
+/// the data, so that `λ` scales with them: time scaled by `c` scales it by `c³` (acceleration). Returns the point, `λ` and the rounds
+/// (counted as iterations). The search covers `[10⁻⁸ s, s n⁴]`, `s = tr A / tr P` at the start
+/// ([`GCV_BELOW`]).
 fn choose_smoothing(
     basis: &KnotBasis,
     pb: &Problem<'_>,
@@ -631,7 +680,7 @@ fn choose_smoothing(
                 if !s.is_finite() {
                     return Err(Error::InvalidValue { arg: "smoothing", index: None, reason: "auto: the data or the energy term is zero at the start" });
                 }
-                let r = (s.log10() + GCV_RANGE.0, s.log10() + GCV_RANGE.1);
+                let r = (s.log10() - GCV_BELOW, s.log10() + 4.0 * (probe.unknowns().max(10) as f64).log10());
                 range = Some(r);
                 r
             }
@@ -645,7 +694,9 @@ fn choose_smoothing(
         };
         lambda = pt.lambda;
         let fit = Fit { basis, pb, lambda };
-        let c0 = fit.cost(&st).0;
+        // the cost at `st`: from the assembled sums for least squares (Σ w|e|² of the data, of
+        // the energy at unit weight), evaluated for a robust loss
+        let c0 = if pb.loss == Loss::Linear { data.weighted_squares() + lambda * energy.weighted_squares() } else { fit.cost(&st).0 };
         let mut moved = None;
         let mut t = 1.0;
         for _ in 0..5 {

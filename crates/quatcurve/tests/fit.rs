@@ -71,20 +71,19 @@ fn gyro_samples_are_fitted_too() {
     }
 }
 
+/// The smoothing term is `λ ∫|Ω̇|² dt`: a large λ halves the fitted curve's angular-acceleration
+/// energy (at the price of a larger residual), and zero weights drop samples.
 #[test]
-fn smoothing_straightens_the_control_polygon_and_weights_matter() {
+fn smoothing_lowers_the_acceleration_energy_and_weights_matter() {
     let c0 = truth(10, Form::Local);
     let mut rng = Rng(3);
     let ts: Vec<f64> = (0..400).map(|i| 10.0 * i as f64 / 399.0).collect();
     let ys: Vec<Quat> = ts.iter().map(|&t| c0.eval(t).unwrap() * Quat::from_rotation_vector(rng.normal_vec3(0.05))).collect();
-    let bend = |c: &BSpline| {
-        let p = c.increments();
-        p.windows(2).map(|w| ((w[1] - w[0]) * 2.0).norm_squared()).sum::<f64>()
-    };
+    let energy = |c: &BSpline| quatcurve::energy::quadrature_energy(c, &quatcurve::Energy::Acceleration, 4).unwrap();
     let (plain, r0) = BSpline::fit(&ts, &ys, FitKnots::NumControl(30), &FitOptions::default()).unwrap();
     let o = FitOptions { smoothing: 10.0, ..Default::default() };
     let (smooth, r1) = BSpline::fit(&ts, &ys, FitKnots::NumControl(30), &o).unwrap();
-    assert!(bend(&smooth) < 0.5 * bend(&plain), "{} vs {}", bend(&smooth), bend(&plain));
+    assert!(energy(&smooth) < 0.5 * energy(&plain), "{} vs {}", energy(&smooth), energy(&plain));
     assert!(r1.rms_orientation > r0.rms_orientation);
     // zero weight on the second half: only the first half is fitted
     let w: Vec<f64> = ts.iter().map(|&t| if t < 5.0 { 1.0 } else { 0.0 }).collect();

@@ -426,6 +426,14 @@ impl<T: Block> BlockBand<T> {
 }
 
 impl BlockBand<Mat3> {
+    /// `self += other` for a matrix of the same profile (before either is factored).
+    pub(crate) fn add_all(&mut self, other: &BlockBand<Mat3>) {
+        debug_assert!(self.lo == other.lo && self.off == other.off);
+        for (a, b) in self.data.iter_mut().zip(&other.data) {
+            *a = add(a, b);
+        }
+    }
+
     /// `self + s·other` for a matrix of the same profile (before either is factored).
     pub(crate) fn plus_scaled(&self, other: &BlockBand<Mat3>, s: f64) -> BlockBand<Mat3> {
         debug_assert!(self.lo == other.lo && self.off == other.off);

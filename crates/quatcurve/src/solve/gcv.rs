@@ -21,7 +21,7 @@
 //! **The search** ([`LinearModel::minimise`]) is over `x = log₁₀ λ`: a grid of whole decades over
 //! the given range (GCV curves can have more than one local minimum), then Brent's method
 //! (golden section with parabolic steps) inside the best grid point's two neighbours, to
-//! `0.002` decades; or, from a previous choice `x₀` ([`LinearModel::minimise_near`]), a bracket
+//! `0.005` decades; or, from a previous choice `x₀` ([`LinearModel::minimise_near`]), a bracket
 //! grown from `x₀ ± 0.5` in half decades before the same refinement. Each score is one band
 //! factorisation, one selected inverse and one solve: O(n b²).
 
@@ -59,7 +59,7 @@ pub(crate) struct GcvPoint {
 /// Decades on either side of the previous choice that [`LinearModel::minimise_near`] starts from.
 const NEAR: f64 = 0.5;
 /// The resolution of the search, decades.
-const X_TOL: f64 = 0.002;
+const X_TOL: f64 = 0.005;
 
 impl LinearModel<'_> {
     /// `tr A / tr P` (both traces of the assembled matrices): the weight at which the energy
@@ -316,9 +316,9 @@ mod tests {
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .unwrap()
             .0;
-        assert!((best.lambda.log10() - gx).abs() <= 0.011, "search {} vs grid {gx}", best.lambda.log10());
+        assert!((best.lambda.log10() - gx).abs() <= 0.02, "search {} vs grid {gx}", best.lambda.log10());
         assert!(gx > -3.9 && gx < 2.9, "the minimum must be inside the range: {gx}");
         let near = model.minimise_near(gx + 0.8, -4.0, 3.0).unwrap();
-        assert!((near.lambda.log10() - gx).abs() <= 0.011, "near search {} vs grid {gx}", near.lambda.log10());
+        assert!((near.lambda.log10() - gx).abs() <= 0.02, "near search {} vs grid {gx}", near.lambda.log10());
     }
 }

@@ -464,6 +464,13 @@ impl NormalEquations {
         self.e2
     }
 
+    /// Adds `other` (of the same profile, without a border) to these normal equations.
+    pub(crate) fn absorb(&mut self, other: &NormalEquations) {
+        self.h.add_all(&other.h);
+        self.g.iter_mut().zip(&other.g).for_each(|(a, b)| *a += *b);
+        self.e2 += other.e2;
+    }
+
     /// Sets everything to zero (keeps the profile).
     pub(crate) fn clear(&mut self) {
         self.h.clear();
