@@ -36,6 +36,11 @@
 //! factors in any symmetric order) and refined against the exact one. The step is the same
 //! retraction `c_s Exp(δ_s)`, clipped per control and backtracked on an exact-penalty merit.
 //!
+//! **Choosing a smoothing weight** ([`gcv`]): generalised cross-validation on a least-squares
+//! problem linearised at a point (its data and energy normal equations kept apart), the hat
+//! matrix's trace from the band of the inverse only ([`selected_inverse`], Takahashi's
+//! recurrence on [`band::BlockBand`]'s factor), O(n) per trial weight; [`crate::fit`] runs it.
+//!
 //! Parallel passes (two halves, bit-for-bit the same result) go through [`crate::threads`].
 //!
 //! **Square systems in detail** (interpolation). In the commutative (single-axis) case the
