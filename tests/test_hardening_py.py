@@ -150,7 +150,7 @@ RF = Rotation.from_rotvec(np.c_[np.sin(TF), TF, 0 * TF])
     ({"weights": np.ones((20, 2))}, r"^weights must have shape \(40,\)"),
     ({"max_iterations": 0}, r"^max_iterations = 0 is out of range"),
     ({"max_iterations": 2**70}, r"^max_iterations = \d+ is out of range \(too large\)"),
-    ({"smoothing": "auto"}, r"^smoothing must be a number"),
+    ({"smoothing": "nonsense"}, r"^smoothing must be a number >= 0 or .auto."),  # "auto" is GCV (tests/test_fit_auto.py)
     ({"smoothing": float("nan")}, r"^smoothing is not finite"),
     ({"gyro_weight": -1.0}, r"^gyro_weight = -1.0 is out of range"),
 ])
