@@ -189,3 +189,36 @@ def test_eval_says_rows_are_control_points_and_tolerates_stamp_jitter(tmp_path, 
     p.write_text("t,rx,ry,rz\n" + "".join(f"{x!r},0,0,{0.1 * i}\n" for i, x in enumerate(t.tolist())))
     assert main(["eval", str(p)]) == 2
     assert f"{p}:22:1: times are not uniformly spaced" in capsys.readouterr().err
+
+
+def test_glb_output_and_the_plot(tmp_path, keys_tum, capsys):
+    from quatcurve import export
+
+    p, t, rot, pos, ns = keys_tum
+    glb = tmp_path / "o.glb"
+    png = tmp_path / "o.png"
+    assert main(["interpolate", str(p), "--out", str(glb), "--plot", str(png)]) == 0
+    back = export.read_gltf_animation(glb)
+    tr = qc.io.read_trajectory(p)
+    c = qc.BSpline.interpolate(tr.times, tr.rotations)
+    m = qc.motion.PositionCurve.interpolate(tr.times, tr.positions, ends="natural")
+    assert np.abs((R.from_quat(back.quats).inv() * c(back.times)).magnitude()).max() < 1e-6  # float32 in the file
+    assert np.abs(back.positions - m(back.times)).max() < 1e-5
+    assert png.stat().st_size > 20000
+    k = tmp_path / "k.csv"  # orientation only: the node stays at the origin
+    k.write_text("t,rx,ry,rz\n0,0,0,0\n1,0,0,1\n2,0,1,1\n")
+    assert main(["interpolate", str(k), "--out", str(tmp_path / "k.glb")]) == 0
+    assert np.abs(export.read_gltf_animation(tmp_path / "k.glb").positions).max() == 0
+
+
+def test_fit_fits_positions_on_the_same_knots(tmp_path, capsys):
+    gt = _mocap(tmp_path)
+    out = tmp_path / "o.csv"
+    assert main(["fit", str(gt), "--dt", "0.1", "--smoothing", "1e-3", "--out", str(out)]) == 0
+    assert "position rms" in capsys.readouterr().err
+    names, data, _ = _read_csv(out)
+    tr = qc.io.read_trajectory(gt)
+    motion, rep = qc.RigidMotion.fit(tr.times, tr.positions, tr.rotations, num_control=163, smoothing=1e-3)
+    col = {n: data[:, i] for i, n in enumerate(names)}
+    assert np.allclose(np.c_[col["x"], col["y"], col["z"]], motion.position(tr.times), atol=1e-12)
+    assert np.allclose(np.c_[col["vx"], col["vy"], col["vz"]], motion.velocity(tr.times), atol=1e-9)

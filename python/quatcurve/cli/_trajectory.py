@@ -249,8 +249,9 @@ def write_output(out: Optional[str], fmt: str, traj: io.Trajectory, res: Result,
             from ..export import write_gltf_animation
             from ..motion import PositionCurve, RigidMotion
 
-            position = res.position if res.position is not None else PositionCurve.bspline(np.zeros((2, 3)), order=2,
-                                                                                         knots=[*res.curve.domain[:1]] * 2 + [res.curve.domain[1]] * 2)
+            a, b = res.curve.domain
+            position = res.position if res.position is not None else PositionCurve.bspline(
+                np.zeros((2, 3)), order=2, knots=[a, a, b, b])  # orientation only: the node stays at the origin
             write_gltf_animation(tmp, RigidMotion(position, res.curve))
         else:
             io.write_trajectory(tmp, tr, format=fmt)

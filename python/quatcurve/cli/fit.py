@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from .. import BSpline, ConvergenceError, io
+from .. import BSpline, ConvergenceError, RigidMotion, io
 from . import CliError
 from ._args import _float, integer, positive_float
 from ._trajectory import Result, add_input_options, add_output_options, add_sampling_options, run_files
@@ -109,8 +109,13 @@ def build(traj: io.Trajectory, args: argparse.Namespace) -> Result:
         gt, gw = _gyro(args.gyro, traj, (a, b))
         kw.update(angular_velocities=gw, gyro_times=gt, gyro_weight=args.gyro_weight,
                   estimate_gyro_bias=args.estimate_gyro_bias)
+    position = None
     try:
-        curve, rep = BSpline.fit(traj.times, traj.rotations, **kw)
+        if traj.positions is not None:  # both halves on the same knots, the same smoothing
+            motion, rep = RigidMotion.fit(traj.times, traj.positions, traj.rotations, **kw)
+            curve, position = motion.orientation_curve, motion.position_curve
+        else:
+            curve, rep = BSpline.fit(traj.times, traj.rotations, **kw)
     except ConvergenceError as e:
         raise CliError(locate_row(traj, f"{e} (--allow-unconverged writes it anyway, --max-iterations to go on)")) from None
     except ValueError as e:
@@ -124,7 +129,9 @@ def build(traj: io.Trajectory, args: argparse.Namespace) -> Result:
         note += f", gyro bias {np.round(np.asarray(rep.gyro_bias), 6).tolist()} rad/s"
     if not rep.converged:
         note += " (NOT converged)"
-    return Result(curve, None, note, residuals)
+    if position is not None:
+        note += f", position rms {rep.rms_position:.3g}"
+    return Result(curve, position, note, residuals)
 
 
 def run(args: argparse.Namespace) -> int:
