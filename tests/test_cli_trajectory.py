@@ -171,10 +171,11 @@ def test_fit_with_a_gyro_file_at_its_own_rate_estimates_the_bias(tmp_path, capsy
 
 def test_fit_that_does_not_converge_is_an_error(tmp_path, capsys):
     gt = _mocap(tmp_path)
-    assert main(["fit", str(gt), "--dt", "0.02", "--max-iterations", "1", "--out", str(tmp_path / "o.csv")]) == 2
+    assert main(["fit", str(gt), "--dt", "0.02", "--smoothing", "1e-4", "--max-iterations", "1",
+                 "--out", str(tmp_path / "o.csv")]) == 2
     err = capsys.readouterr().err
     assert "--allow-unconverged" in err and not (tmp_path / "o.csv").exists()
-    assert main(["fit", str(gt), "--dt", "0.02", "--max-iterations", "1", "--allow-unconverged",
+    assert main(["fit", str(gt), "--dt", "0.02", "--smoothing", "1e-4", "--max-iterations", "1", "--allow-unconverged",
                  "--samples", "5"]) == 0
     assert "NOT converged" in capsys.readouterr().err
 
@@ -202,8 +203,9 @@ def test_glb_output_and_the_plot(tmp_path, keys_tum, capsys):
     tr = qc.io.read_trajectory(p)
     c = qc.BSpline.interpolate(tr.times, tr.rotations)
     m = qc.motion.PositionCurve.interpolate(tr.times, tr.positions, ends="natural")
-    assert np.abs((R.from_quat(back.quats).inv() * c(back.times)).magnitude()).max() < 1e-6  # float32 in the file
-    assert np.abs(back.positions - m(back.times)).max() < 1e-5
+    bt = np.minimum(back.times, c.domain[1])  # float32 times in the file: the last may round past the end
+    assert np.abs((R.from_quat(back.quats).inv() * c(bt)).magnitude()).max() < 1e-6
+    assert np.abs(back.positions - m(bt)).max() < 1e-5
     assert png.stat().st_size > 20000
     k = tmp_path / "k.csv"  # orientation only: the node stays at the origin
     k.write_text("t,rx,ry,rz\n0,0,0,0\n1,0,0,1\n2,0,1,1\n")

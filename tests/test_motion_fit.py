@@ -279,16 +279,10 @@ def test_auto_smoothing_uses_the_orientation_fits_choice():
     assert rep.position_smoothing == lam
 
 
-def test_auto_smoothing_without_a_reported_lambda_is_a_clear_error(monkeypatch):
+def test_auto_smoothing_uses_the_orientation_fits_gcv_choice():
     t, p, r = _samples(100)
-    real = qc.BSpline.fit.__func__
-
-    def fake(cls, *args, smoothing=0.0, **kw):  # an orientation fit that accepts "auto" but reports no λ
-        return real(cls, *args, smoothing=0.0 if isinstance(smoothing, str) else smoothing, **kw)
-
-    monkeypatch.setattr(qc.BSpline, "fit", classmethod(fake))
-    with pytest.raises(ValueError, match=r"smoothing='auto': the orientation fit reported no chosen smoothing"):
-        qc.RigidMotion.fit(t, p, r, num_control=10, smoothing="auto")
+    m, rep = qc.RigidMotion.fit(t, p, r, num_control=10, smoothing="auto")
+    assert rep.position_smoothing == rep.orientation.smoothing > 0
     m, rep = qc.RigidMotion.fit(t, p, r, num_control=10, smoothing="auto", position_smoothing=0.5)
     assert rep.position_smoothing == 0.5
 

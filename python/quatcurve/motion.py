@@ -508,12 +508,8 @@ class RigidMotion(_Picklable):
                                     order=o, scalar_first=scalar_first, **orientation_options)[:2]
         if position_smoothing is not None:
             lam = as_real(position_smoothing, "position_smoothing", 0.0)
-        elif isinstance(smoothing, str):
-            lam = getattr(report, "smoothing", None)
-            if lam is None:
-                raise ValueError(f"smoothing={smoothing!r}: the orientation fit reported no chosen smoothing "
-                                 "(report.smoothing); give position_smoothing=λ")
-            lam = float(lam)
+        elif isinstance(smoothing, str):  # "auto": the λ the orientation fit chose by GCV
+            lam = float(report.smoothing)
         else:
             lam = as_real(smoothing, "smoothing", 0.0)
         kn = curve._kwargs["knots"]

@@ -20,7 +20,8 @@ DESCRIPTION = """\
 Read orientation samples from FILE (TUM, EuRoC ground truth, CSV or JSON: see quatcurve.io) and
 fit a B-spline of --order (default 4, cubic) with a control every --dt seconds (or --num-control
 N): least squares on the orientation residuals, plus --smoothing LAMBDA times the integral of
-|dOmega/dt|^2 dt (LAMBDA in s^3; 'auto' chooses it by generalised cross-validation), optionally
+|dOmega/dt|^2 dt (LAMBDA in s^3; 'auto', the default, chooses it by generalised cross-validation);
+positions, when the file has them, on the same knots with the same LAMBDA on |p''|^2; optionally
 with gyro samples at their own rate (--gyro IMU.csv: EuRoC imu0/data.csv or a CSV t,wx,wy,wz) and
 a robust loss for outliers. Samples are written at the file's own stamps by default, or --samples
 N, --sample-dt DT, --at TIMES (outputs: see 'quatcurve interpolate --help').
@@ -64,8 +65,9 @@ def register(subparsers: Any) -> None:
     g.add_argument("--dt", type=positive_float(), help="control spacing (seconds)")
     g.add_argument("--num-control", type=integer(2, 10**7), metavar="N", help="number of control rotations")
     p.add_argument("--order", type=integer(2, 8), default=4, help="B-spline order (default: 4, cubic)")
-    p.add_argument("--smoothing", type=smoothing_arg, default=0.0, metavar="LAMBDA|auto",
-                   help="weight of the integral of |dOmega/dt|^2 dt (s^3), or auto (GCV); default 0")
+    p.add_argument("--smoothing", type=smoothing_arg, default="auto", metavar="LAMBDA|auto",
+                   help="weight of the integral of |dOmega/dt|^2 dt (s^3; positions: of |p''|^2 dt), or auto: "
+                        "chosen by generalised cross-validation (default)")
     p.add_argument("--loss", choices=("linear", "huber", "cauchy"), default="linear",
                    help="robust loss on the orientation residuals (scipy.optimize.least_squares' meaning)")
     p.add_argument("--loss-scale", type=positive_float(), default=1.0, metavar="C", help="loss scale (rad)")
