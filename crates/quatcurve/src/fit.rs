@@ -139,7 +139,8 @@ impl Default for FitOptions<'_> {
 pub struct FitReport {
     /// Levenberg–Marquardt iterations (accepted or rejected steps).
     pub iterations: usize,
-    /// Whether the relative cost decrease fell below the tolerance.
+    /// Whether the relative cost decrease fell below the tolerance (or a step moved no control
+    /// by more than 1e-14 rad: exact data).
     pub converged: bool,
     /// Final cost `E`.
     pub cost: f64,

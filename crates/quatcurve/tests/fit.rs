@@ -117,3 +117,17 @@ fn bad_input_is_an_error() {
     let kn = [1.0, 1.0, 1.0, 1.0, 2.0, 3.0, 3.0, 3.0, 3.0];
     assert!(matches!(BSpline::fit(&ts, &ys, FitKnots::Knots(&kn), &d), Err(Error::OutOfDomain { arg: "times", index: 0, .. })));
 }
+
+#[test]
+fn exact_data_converges_in_a_few_iterations() {
+    // Samples taken from a curve of the fitted space: the cost falls by large factors toward 0,
+    // so the relative-decrease rule alone would never stop; the round-off step rule does.
+    let knots: Vec<f64> = [0.0, 0.0, 0.0, 0.0, 0.5, 1.0, 1.5, 2.0, 2.0, 2.0, 2.0].to_vec();
+    let ctrl: Vec<Quat> = (0..7).map(|i| Quat::from_rotation_vector(Vec3::new((i as f64).sin(), 0.3 * i as f64, 0.1))).collect();
+    let truth = BSpline::new(4, &knots, &ctrl, Default::default()).unwrap();
+    let ts: Vec<f64> = (0..200).map(|i| 2.0 * i as f64 / 199.0).collect();
+    let ys: Vec<Quat> = ts.iter().map(|&t| truth.eval(t).unwrap()).collect();
+    let (_, rep) = BSpline::fit(&ts, &ys, FitKnots::Knots(&knots), &FitOptions::default()).unwrap();
+    assert!(rep.converged && rep.iterations <= 25, "{rep:?}");
+    assert!(rep.rms_orientation < 1e-13, "{rep:?}");
+}

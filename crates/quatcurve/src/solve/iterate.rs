@@ -584,6 +584,10 @@ pub(crate) struct LeastSquaresReport {
 /// rebuilt), otherwise `μ ← 4μ`; `μ` starts at `10⁻⁶` × the mean diagonal of `H`. Stops when an
 /// accepted step lowers the cost by less than `tolerance` (relative), when no step lowers it
 /// (`μ > 10²⁰`: a minimum up to round-off) or after `max_iterations` steps.
+/// An accepted least-squares step no larger than this (rad per control, and the unknowns' own
+/// units for bordered ones) ends the iteration as converged.
+const STEP_AT_ROUND_OFF: f64 = 1e-14;
+
 pub(crate) fn least_squares<P: LeastSquares>(
     p: &P,
     mut st: P::State,
@@ -636,10 +640,13 @@ pub(crate) fn least_squares<P: LeastSquares>(
             let c = p.cost(&next);
             if c.0.is_finite() && c.0 <= cost.0 {
                 let rel = (cost.0 - c.0) / cost.0.max(1e-300);
+                // A step that moves no unknown by more than round-off: converged, even when the cost
+                // still falls by large factors (exact data, whose cost tends to 0).
+                let round_off = delta.iter().all(|d| d.norm() <= STEP_AT_ROUND_OFF);
                 (st, cost) = (next, c);
                 mu = (mu / 3.0).max(1e-15);
                 need_normal = true;
-                if rel < tolerance || cost.0 == 0.0 {
+                if rel < tolerance || cost.0 == 0.0 || round_off {
                     converged = true;
                     break;
                 }
