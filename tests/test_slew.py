@@ -120,13 +120,14 @@ def test_slew_measures_report_a_miss_when_there_is_one():
 # (∫|Ω| dt ≈ 7.6 rad against Shoemake's 5.3) and the SQP stops in that basin.
 
 
-@pytest.mark.xfail(strict=True, reason="open (issue 17): minimum_energy is a local method started from interpolate's "
-                   "curve; on this slew it stops at ∫|τ|² 0.30 (kpi 8) where a curve of the same space meeting the same "
-                   "constraints has 0.11")
 def test_minimum_torque_is_the_least_in_its_own_space_on_a_long_slew():
+    # (issue 17) from interpolate's curve alone the SQP stopped at ∫|τ|² 0.30 (kpi 8); the second
+    # start, the cumulative Hermite spline with the same ends, reaches 0.052 (the competitor below: 0.11)
     s = LONG_SLEW
     ends = {"start": ("clamped", s.start_rate), "end": ("clamped", s.end_rate)}
-    best = qc.BSpline.minimum_energy(s.times, s.rotations, "torque", s.inertia, knots_per_interval=8, **ends)
+    best, rep = qc.BSpline.minimum_energy(s.times, s.rotations, "torque", s.inertia, knots_per_interval=8,
+                                          return_info=True, **ends)
+    assert rep.starts == 2 and rep.chosen_start == 1
     # a competitor in the same spline space (8 equal spans) through the same attitudes with the same end rates:
     # the torque optimum that also passes Shoemake's mid-slew attitude
     mid = np.array([s.times[0], s.times.mean(), s.times[-1]])
@@ -136,9 +137,11 @@ def test_minimum_torque_is_the_least_in_its_own_space_on_a_long_slew():
     assert dynamics.torque_energy(best, s.inertia) <= dynamics.torque_energy(other, s.inertia) * (1 + 1e-9)
 
 
-@pytest.mark.xfail(strict=True, reason="open (issue 17): on this slew minimum_energy (kpi 2) returns a curve of more "
-                   "∫|τ|² than its own start, interpolate's curve (report energy 0.38455 > start_energy 0.38397)")
 def test_minimum_torque_never_ends_above_its_start():
+    # (issue 17) the start, interpolate's curve sampled into the finer space, missed the end rates:
+    # its energy (0.38397) was not one of a curve of the problem, and the result (0.38455) was above
+    # it; the start is now made to meet the constraints first (0.610 here) and the SQP returns its
+    # feasible iterate of least energy (0.1039, from the Hermite start)
     times = np.array([0.0, 17.81573609180145])
     keys = R.from_rotvec([[-1.0487772034367955, 0.92601136722069, 1.7963538909052748],
                           [2.372356084108451, -0.754836961753727, -0.886144694407355]])
@@ -147,3 +150,4 @@ def test_minimum_torque_never_ends_above_its_start():
     _, rep = qc.BSpline.minimum_energy(times, keys, "torque", np.diag([1.0, 2.0, 3.0]), start=("clamped", w0),
                                        end=("clamped", w1), knots_per_interval=2, return_info=True)
     assert rep.energy <= rep.start_energy
+    assert rep.keyframe_error <= 1e-12 and rep.rate_error <= 1e-12

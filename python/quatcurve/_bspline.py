@@ -62,14 +62,18 @@ def _smoothing(smoothing: Any) -> Tuple[float, bool]:
 class MinimumEnergyReport(NamedTuple):
     """What :meth:`BSpline.minimum_energy` did: the ``energy`` reached (the Gauss–Legendre sum
     minimised: rad²/s³, or (N·m)²·s for the torque), the ``start_energy`` (interpolation's curve),
-    SQP ``iterations``, the largest ``keyframe_error`` (rad) and clamped-end ``rate_error``
-    (rad/s)."""
+    SQP ``iterations`` (all starts), the largest ``keyframe_error`` (rad) and clamped-end
+    ``rate_error`` (rad/s), the number of ``starts`` solved from (2 for the torque on open curves:
+    interpolation's curve and the cumulative Hermite spline with the same ends) and the
+    ``chosen_start`` returned (0 interpolation's, 1 Hermite's: the lower energy)."""
 
     energy: float
     start_energy: float
     iterations: int
     keyframe_error: float
     rate_error: float
+    starts: int
+    chosen_start: int
 
 
 def _end(cond: Any, name: str) -> Tuple[str, list]:
@@ -374,7 +378,10 @@ class BSpline(Curve):
         (rad/s), ``"periodic"`` a closed curve. About one axis the acceleration optimum is the
         natural cubic spline of the angles; with an isotropic inertia the torque optimum is the
         acceleration optimum. Solved by equality-constrained Gauss–Newton (SQP) on banded KKT
-        systems, O(n) per iteration, from :meth:`interpolate`'s curve; raises
+        systems, O(n) per iteration, from :meth:`interpolate`'s curve (made to meet the keyframes
+        and end rates first; the result never has more energy than it) and, for the torque on open
+        curves, also from the cumulative Hermite spline with the same ends (a local method: the
+        lower of the two is returned, ``MinimumEnergyReport.chosen_start``); raises
         :class:`quatcurve.ConvergenceError` (a ``ValueError``, "did not converge") when it does
         not reach the tolerance. ``return_info=True`` returns
         ``(curve, MinimumEnergyReport)``.

@@ -88,7 +88,7 @@ pub(crate) fn fit_options<'a>(
 /// The B-spline through `rotations[j]` at `times[j]` of least `∫|Ω̇|²` (`inertia = None`) or
 /// `∫|τ|²` (`inertia` a 3×3 tensor), with `knots_per_interval` spans between keyframes and end
 /// conditions as `bspline_interpolate`'s. Returns `(curve, controls, knots, (energy,
-/// start_energy, iterations, max_keyframe_error, max_rate_error))`.
+/// start_energy, iterations, max_keyframe_error, max_rate_error, starts, chosen_start))`.
 #[pyfunction]
 #[pyo3(signature = (times, rotations, order, start, start_w, end, end_w, knots_per_interval = 4, inertia = None, max_iterations = 100, tolerance = 1e-12, form = "local", extrapolate = "raise"))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
@@ -111,7 +111,7 @@ fn bspline_minimum_energy<'py>(
     NativeCurve,
     Bound<'py, PyArrayDyn<f64>>,
     Bound<'py, numpy::PyArray1<f64>>,
-    (f64, f64, usize, f64, f64),
+    (f64, f64, usize, f64, f64, usize, usize),
 )> {
     crate::guard(|| {
         let q = quats(&rotations, "rotations")?;
@@ -141,6 +141,8 @@ fn bspline_minimum_energy<'py>(
             rep.iterations,
             rep.max_keyframe_error,
             rep.max_rate_error,
+            rep.starts,
+            rep.chosen_start,
         );
         Ok((NativeCurve::cumulative(c, "bspline_minimum_energy"), ctrl, knots, stats))
     })

@@ -32,7 +32,13 @@
 //! [`BSpline::interpolate`](crate::BSpline::interpolate)'s curve through the same keyframes with
 //! the same ends (its own controls when the spaces coincide, `K = 1` and even `k`; otherwise that
 //! curve sampled at the Greville abscissae of the finer knots); where interpolation does not
-//! converge, from the piecewise slerp through the keyframes sampled the same way.
+//! converge, from the piecewise slerp through the keyframes sampled the same way. A start that
+//! misses the constraints (a sampled one) is first made to meet them (restoration: the same KKT
+//! system without the energy's gradient), and the SQP returns its feasible iterate of least
+//! energy, so the result never has more energy than the feasible start. For the torque on open
+//! curves it also starts from the cumulative Hermite spline with the same ends (sampled the same
+//! way; a local method from interpolation's curve alone can stop in a poor basin when the end
+//! rates are fast) and returns the lower of the two.
 
 use crate::basis::{CumulativeBasis, KnotBasis};
 use crate::bspline::BSpline;
@@ -40,6 +46,7 @@ use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Ex
 use crate::solve::state::increment_of;
 use crate::energy::{energy_sum, for_each_residual, span_nodes, Energy};
 use crate::error::{Error, Result};
+use crate::hermite_spline::{catmull_rom_velocities, HermiteSpline};
 use crate::interpolate::{check_keyframe_problem, EndCondition, InterpolateOptions};
 use crate::jacobian::{jr_inv, Jacobian};
 use crate::quat::{Quat, Vec3};
@@ -82,7 +89,9 @@ impl Default for MinimumEnergyOptions {
 pub struct MinimumEnergyReport {
     /// The energy reached (the quadrature sum minimised: rad²/s³, or (N·m)²·s for the torque).
     pub energy: f64,
-    /// The energy of the start (interpolation's curve, in the finer space when it differs).
+    /// The energy of the start: interpolation's curve (in the finer space when it differs),
+    /// first made to meet the keyframes and end rates (the least change in the energy's Gauss–Newton
+    /// metric); the returned energy is never above it.
     pub start_energy: f64,
     /// SQP iterations.
     pub iterations: usize,
@@ -90,6 +99,11 @@ pub struct MinimumEnergyReport {
     pub max_keyframe_error: f64,
     /// Largest clamped-end rate error `|Ω(t) − Ω_end|`, rad/s (0 without clamped ends).
     pub max_rate_error: f64,
+    /// Starts solved from: 1, or 2 for the torque on open curves (interpolation's curve, then
+    /// the cumulative Hermite spline with the same ends, [`HermiteSpline`]).
+    pub starts: usize,
+    /// The start whose result is returned (the least energy): 0 interpolation's, 1 Hermite's.
+    pub chosen_start: usize,
 }
 
 impl CumulativeCurve<KnotBasis> {
@@ -142,23 +156,88 @@ impl CumulativeCurve<KnotBasis> {
         let mut pb = Problem::new(times, keys, k, opts, start, end, periodic)?;
         let u0 = pb.start_controls(&interp);
         let same = interp.basis().knots() == pb.basis.knots();
-        let st = pb.state(u0, if same { Some(&interp) } else { None })?;
-        let start_energy = pb.cost(&st);
-        let settings = ConstrainedSettings { max_iterations: opts.max_iterations, constraint_tol: opts.tolerance, rel_tol: 1e-10 };
-        let ((_, curve), rep) = constrained_least_squares(&pb, st, &settings)?;
-        let (key_err, rate_err) = pb.errors(&curve);
-        if !rep.converged || !(key_err <= opts.tolerance) {
-            return Err(Error::NoConvergence { what: "minimum-energy curve", iterations: rep.iterations, residual: rep.constraint_max });
+        let mut starts = vec![pb.state(u0, if same { Some(&interp) } else { None })?];
+        // the second start (torque, open curves): the cumulative Hermite spline with the same
+        // ends, whose path the classic slews follow (skipped where its rates are not representable)
+        if opts.energy != Energy::Acceleration && !periodic {
+            if let Some(u) = hermite_start(times, &pb.keys, start, end, form_only).map(|h| pb.greville_samples(&h)) {
+                starts.extend(pb.state(u, None).ok());
+            }
         }
-        let report = MinimumEnergyReport {
-            energy: rep.cost,
-            start_energy,
-            iterations: rep.iterations,
-            max_keyframe_error: key_err,
-            max_rate_error: rate_err,
+        let settings = ConstrainedSettings {
+            max_iterations: opts.max_iterations,
+            constraint_tol: opts.tolerance,
+            rel_tol: 1e-10,
+            restore_only: false,
         };
-        Ok((curve.with_extrapolate(opts.curve.extrapolate), report))
+        let restore = ConstrainedSettings { restore_only: true, ..settings };
+        let tried = starts.len();
+        let (mut best, mut first_failure, mut start_energy, mut iterations) = (None, None, f64::NAN, 0);
+        for (i, st) in starts.into_iter().enumerate() {
+            // made feasible first (the least change in the energy's metric), so that the start's
+            // energy is one of a curve meeting the constraints and the result never exceeds it
+            let (st, r0) = constrained_least_squares(&pb, st.clone(), &restore).unwrap_or((st, restore_failed()));
+            iterations += r0.iterations;
+            if i == 0 {
+                start_energy = pb.cost(&st);
+            }
+            let ((_, curve), rep) = match constrained_least_squares(&pb, st, &settings) {
+                Ok(x) => x,
+                Err(e) => {
+                    first_failure.get_or_insert(e);
+                    continue;
+                }
+            };
+            iterations += rep.iterations;
+            let (key_err, rate_err) = pb.errors(&curve);
+            if !rep.converged || !(key_err <= opts.tolerance) {
+                first_failure.get_or_insert(Error::NoConvergence {
+                    what: "minimum-energy curve",
+                    iterations: rep.iterations,
+                    residual: rep.constraint_max,
+                });
+                continue;
+            }
+            if best.as_ref().map_or(true, |(_, r): &(BSpline, MinimumEnergyReport)| rep.cost < r.energy) {
+                let report = MinimumEnergyReport {
+                    energy: rep.cost,
+                    start_energy,
+                    iterations: 0,
+                    max_keyframe_error: key_err,
+                    max_rate_error: rate_err,
+                    starts: tried,
+                    chosen_start: i,
+                };
+                best = Some((curve, report));
+            }
+        }
+        match best {
+            Some((curve, report)) => {
+                let report = MinimumEnergyReport { iterations, start_energy, ..report };
+                Ok((curve.with_extrapolate(opts.curve.extrapolate), report))
+            }
+            None => Err(first_failure.unwrap_or(Error::NoConvergence { what: "minimum-energy curve", iterations, residual: f64::NAN })),
+        }
     }
+}
+
+/// A restoration that did not run (an error building a step): the start is used as it is.
+fn restore_failed() -> crate::solve::constrained::ConstrainedReport {
+    crate::solve::constrained::ConstrainedReport { iterations: 0, converged: false, cost: f64::NAN, constraint_max: f64::NAN }
+}
+
+/// The cumulative Hermite spline through the keyframes (paper §5.2) with the clamped end rates
+/// and Catmull-Rom rates elsewhere ([`catmull_rom_velocities`]), or `None` where those rates are
+/// not representable on their spans.
+fn hermite_start(times: &[f64], keys: &[Quat], start: EndCondition, end: EndCondition, form: CurveOptions) -> Option<HermiteSpline> {
+    let mut rates = catmull_rom_velocities(times, keys);
+    let m = rates.len() - 1;
+    for (c, i) in [(start, 0), (end, m)] {
+        if let EndCondition::Clamped(w) = c {
+            rates[i] = w;
+        }
+    }
+    HermiteSpline::new(times, keys, Some(&rates), form).ok()
 }
 
 /// The end conditions' own checks (interpolation makes the same ones, but its failure to converge
@@ -290,22 +369,28 @@ impl<'a> Problem<'a> {
             }
             c[..self.nu].to_vec()
         } else {
-            let (kn, k) = (self.basis.knots(), self.basis.order());
-            let (t0, t1) = self.basis.domain();
-            let mut u: Vec<Quat> = Vec::with_capacity(self.nu);
-            for i in 0..self.nu {
-                let g = kn[i + 1..i + k].iter().sum::<f64>() / (k - 1) as f64;
-                let g = if self.periodic { t0 + (g - t0).rem_euclid(t1 - t0) } else { g };
-                // (the curve's own quaternion: its sign is continuous along the curve, so the
-                // increments between samples stay on their branch)
-                u.push(interp.eval_in_domain(g.clamp(t0, t1), &mut 0));
-            }
+            let u = self.greville_samples(interp);
             if self.periodic {
                 self.wrap_sign = if u[0].dot(u[self.nu - 1]) < 0.0 { -1.0 } else { 1.0 };
             }
             u
         };
         u
+    }
+
+    /// The curve `c` (same domain) at the Greville abscissae of this basis, one per unknown.
+    fn greville_samples<B: CumulativeBasis>(&self, c: &CumulativeCurve<B>) -> Vec<Quat> {
+        let (kn, k) = (self.basis.knots(), self.basis.order());
+        let (t0, t1) = self.basis.domain();
+        (0..self.nu)
+            .map(|i| {
+                let g = kn[i + 1..i + k].iter().sum::<f64>() / (k - 1) as f64;
+                let g = if self.periodic { t0 + (g - t0).rem_euclid(t1 - t0) } else { g };
+                // (the curve's own quaternion: its sign is continuous along the curve, so the
+                // increments between samples stay on their branch)
+                c.eval_in_domain(g.clamp(t0, t1), &mut 0)
+            })
+            .collect()
     }
 
     /// The largest keyframe error (rad) and clamped-rate error (rad/s) of `c`.

@@ -292,3 +292,32 @@ fn hard_inputs_give_a_curve_through_the_keyframes_or_an_error_never_a_panic() {
     }
     assert!(ok >= 12, "only {ok} of 24 converged");
 }
+
+#[test]
+fn a_fast_slew_reaches_below_the_hermite_segment_and_never_ends_above_its_start() {
+    // (issue 17) LONG_SLEW of the report: from interpolation's curve alone the SQP stopped at
+    // ∫|τ|² ≈ 0.30 (K = 8), twice the Hermite segment's (0.152); the Hermite start reaches ≈ 0.052
+    let (qa, qb) = (Quat::from_rotation_vector(Vec3::new(-1.05, 0.93, 1.8)), Quat::from_rotation_vector(Vec3::new(2.37, -0.75, -0.89)));
+    let (wa, wb) = (Vec3::new(0.27, -0.33, 0.15), Vec3::new(-0.37, -0.25, 0.08));
+    let ts = [0.0, 18.0];
+    let inertia = Inertia::diagonal(1.0, 2.0, 3.0).unwrap();
+    let q = QuadratureOptions::default();
+    let h = Bezier::hermite(qa, qb, wa, wb, (0.0, 18.0), 0, Default::default()).unwrap();
+    let e_h = torque_energy(&h, &inertia, &q).unwrap().value;
+    for k_per in [2, 8] {
+        let o = MinimumEnergyOptions { energy: Energy::Torque(inertia), knots_per_interval: k_per, ..Default::default() };
+        let (c, rep) = BSpline::minimum_energy(&ts, &[qa, qb], EndCondition::Clamped(wa), EndCondition::Clamped(wb), &o).unwrap();
+        eprintln!("K={k_per}: {rep:?}, Hermite segment {e_h:.5}");
+        assert!(rep.max_keyframe_error <= 1e-12 && rep.max_rate_error <= 1e-12, "{rep:?}");
+        assert!(rep.energy <= rep.start_energy, "{rep:?}");
+        assert_eq!(rep.starts, 2);
+        if k_per == 8 {
+            assert!(torque_energy(&c, &inertia, &q).unwrap().value < e_h, "{rep:?} vs {e_h}");
+        }
+    }
+    // the acceleration has one start
+    let o = MinimumEnergyOptions { knots_per_interval: 2, ..Default::default() };
+    let (_, rep) = BSpline::minimum_energy(&ts, &[qa, qb], EndCondition::Clamped(wa), EndCondition::Clamped(wb), &o).unwrap();
+    assert_eq!((rep.starts, rep.chosen_start), (1, 0));
+    assert!(rep.energy <= rep.start_energy, "{rep:?}");
+}

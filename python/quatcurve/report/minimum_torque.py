@@ -25,7 +25,7 @@ from quatcurve import baselines as qb
 from quatcurve import dynamics
 
 from . import Context, Section, html_table, section
-from ._common import pyplot, scipy_jumps
+from ._common import pyplot
 from ._slew import SLEW_METHODS, Slew, slew_curves, slew_rows
 from .torque import INERTIA, N_KEYS, QUICK_STEPS, STEPS, keyframe_trials
 
@@ -63,7 +63,7 @@ def keyframe_rows(ctx: Context, steps: Dict[str, float]) -> List[List[object]]:
         for m in METHODS:
             try:
                 c = _curve(m, times, keys)
-                j = scipy_jumps(c, times) if m == "scipy" else dynamics.joint_jumps(c)
+                j = dynamics.joint_jumps(c)  # (scipy's spline: its joints are its times, one-sided differences)
                 c = dynamics.from_callable(c) if m == "scipy" else c   # wrapped once for the three measures
                 vals = [dynamics.acceleration_energy(c), dynamics.torque_energy(c, INERTIA), dynamics.peak_torque(c, INERTIA)[0],
                         float(j[:, 1].max()), float(j[:, 2].max())]

@@ -29,6 +29,9 @@
 //! `Σ w rᵀBδ − ρ Σ_j |s g_j|`. **Stops** when every constraint is within the tolerance and the
 //! step changed `f` by at most `rel_tol · f` (or moved no control by more than 1e−14 rad), or
 //! when no step lowers the merit with the constraints within the tolerance (the round-off floor).
+//! **Returns** the feasible iterate of least `f` met (the start included), so the result never
+//! costs more than a feasible start; an infeasible start is first made feasible by the
+//! restoration mode (`restore_only`: the same KKT system without the gradient of `f`).
 
 use super::band::{self as m3, BlockBand, Mat3};
 use crate::error::Result;
@@ -67,6 +70,10 @@ pub(crate) struct ConstrainedSettings {
     pub(crate) constraint_tol: f64,
     /// Relative change of the cost below which a feasible point is a minimum.
     pub(crate) rel_tol: f64,
+    /// Feasibility restoration only: the step solves the same KKT system without the cost's
+    /// gradient (the least `δᵀHδ` change meeting the linearised constraints), the merit is
+    /// `Σ_j s|g_j|`, and it stops as soon as every constraint is within the tolerance.
+    pub(crate) restore_only: bool,
 }
 
 /// What [`constrained_least_squares`] did.
@@ -178,21 +185,30 @@ impl SpanSum {
     }
 }
 
-/// The merit `f + ρ Σ_j s|g_j|` and the largest `|g_j|`.
-fn merit<P: Constrained>(p: &P, st: &P::State, s: f64, rho: f64) -> (f64, f64, f64) {
+/// The merit `wf·f + ρ Σ_j s|g_j|` (`wf = ½`, or 0 when restoring feasibility), the cost and
+/// the largest `|g_j|`.
+fn merit<P: Constrained>(p: &P, st: &P::State, s: f64, rho: f64, wf: f64) -> (f64, f64, f64) {
     let cost = p.cost(st);
     let g = p.constraint_values(st);
     let l1: f64 = g.iter().map(|v| v.norm()).sum();
     let gmax = g.iter().map(|v| v.norm()).fold(0.0, f64::max);
-    (0.5 * cost + rho * s * l1, cost, gmax)
+    (wf * cost + rho * s * l1, cost, gmax)
 }
 
-/// Gauss–Newton SQP from `st` (see the [module docs](self)).
+/// Gauss–Newton SQP from `st` (see the [module docs](self)). Returns the feasible iterate
+/// (every constraint within the tolerance) of least cost met on the way — the start included
+/// when it is feasible — wherever one was met, else the last iterate: the merit's descent bounds
+/// `f + 2ρ Σ s|g|`, not `f`, and `ρ` grows, so a later iterate can cost a little more.
 pub(crate) fn constrained_least_squares<P: Constrained>(
     p: &P,
     mut st: P::State,
     settings: &ConstrainedSettings,
-) -> Result<(P::State, ConstrainedReport)> {
+) -> Result<(P::State, ConstrainedReport)>
+where
+    P::State: Clone,
+{
+    let restore = settings.restore_only;
+    let wf = if restore { 0.0 } else { 0.5 };
     let (n, nc) = (p.unknowns(), p.constraints());
     let lay = layout(p, &st);
     let total = n + nc;
@@ -200,8 +216,17 @@ pub(crate) fn constrained_least_squares<P: Constrained>(
     let (mut scale, mut reg) = (0.0f64, 0.0f64);
     let mut rho = 0.0f64;
     let mut report = ConstrainedReport { iterations: 0, converged: false, cost: p.cost(&st), constraint_max: f64::INFINITY };
+    let g0 = p.constraint_values(&st).iter().map(|v| v.norm()).fold(0.0, f64::max);
+    // the feasible iterate of least cost so far: (state, cost, largest |g|)
+    let mut best: Option<(P::State, f64, f64)> =
+        if g0 <= settings.constraint_tol && report.cost.is_finite() { Some((st.clone(), report.cost, g0)) } else { None };
+    if restore && best.is_some() {
+        report.constraint_max = g0;
+        report.converged = true;
+        return Ok((st, report));
+    }
     // with the problem's known curvature terms, until a step with them fails (then Gauss–Newton)
-    let mut second_order = true;
+    let mut second_order = !restore;
     while report.iterations < settings.max_iterations {
         report.iterations += 1;
         // assemble H and g, the unscaled constraint blocks, then scale
@@ -216,7 +241,9 @@ pub(crate) fn constrained_least_squares<P: Constrained>(
             let m = idx.len();
             for (x, (ia, ba)) in idx.iter().zip(blocks).enumerate() {
                 let wa = m3::scale(ba, w);
-                b[lay.pos_x[*ia]] -= m3::mat_t_vec(&wa, r);
+                if !restore {
+                    b[lay.pos_x[*ia]] -= m3::mat_t_vec(&wa, r);
+                }
                 for (y, bb) in blocks.iter().enumerate().skip(x) {
                     acc.local[x * m + y] = m3::add(&acc.local[x * m + y], &m3::mul_tn(&wa, bb));
                 }
@@ -292,10 +319,10 @@ pub(crate) fn constrained_least_squares<P: Constrained>(
         }
         clip(&mut delta);
         let numax = (0..nc).map(|j| x[lay.pos_c[j]].norm()).fold(0.0, f64::max);
-        rho = rho.max(2.0 * numax);
+        rho = if restore { 1.0 } else { rho.max(2.0 * numax) };
         // the merit's directional derivative: ∇f·δ − ρ Σ s|g_j| (∇f = −b on the unknowns)
         let slope: f64 = -(0..n).map(|s| b[lay.pos_x[s]].dot(delta[s])).sum::<f64>() - rho * l1;
-        let phi0 = 0.5 * report.cost + rho * l1;
+        let phi0 = wf * report.cost + rho * l1;
         if second_order && !(slope < 0.0) && gmax <= settings.constraint_tol {
             // (not a descent direction with the curvature terms: retry without them)
             (second_order, report.iterations) = (false, report.iterations - 1);
@@ -306,7 +333,7 @@ pub(crate) fn constrained_least_squares<P: Constrained>(
         let try_step = |alpha: f64| -> Result<(P::State, (f64, f64, f64))> {
             let scaled: Vec<Vec3> = delta.iter().map(|d| *d * alpha).collect();
             let next = p.retract(&st, &scaled)?;
-            let m = merit(p, &next, scale, rho);
+            let m = merit(p, &next, scale, rho, wf);
             Ok((next, m))
         };
         let mut alpha = 1.0;
@@ -336,7 +363,12 @@ pub(crate) fn constrained_least_squares<P: Constrained>(
                 st = next;
                 report.cost = cost;
                 report.constraint_max = gm;
-                if gm <= settings.constraint_tol && (change <= settings.rel_tol * cost || step_max * alpha < 1e-14) {
+                if gm <= settings.constraint_tol && best.as_ref().map_or(true, |b| cost < b.1) {
+                    best = Some((st.clone(), cost, gm));
+                }
+                if gm <= settings.constraint_tol
+                    && (restore || change <= settings.rel_tol * cost || step_max * alpha < 1e-14)
+                {
                     report.converged = true;
                     break;
                 }
@@ -349,6 +381,11 @@ pub(crate) fn constrained_least_squares<P: Constrained>(
                 report.converged = gmax <= settings.constraint_tol;
                 break;
             }
+        }
+    }
+    if let Some((b, cost, gm)) = best {
+        if !(report.constraint_max <= settings.constraint_tol) || cost < report.cost {
+            (st, report.cost, report.constraint_max) = (b, cost, gm);
         }
     }
     Ok((st, report))
