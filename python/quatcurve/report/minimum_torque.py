@@ -122,8 +122,8 @@ def spacecraft_slews() -> Dict[str, Slew]:
     }
 
 
-#: a long slew with fast end rates where the optimum found is only local (tests/test_slew.py
-#: keeps it as an open case): inertia diag(1, 2, 3)
+#: a long slew with fast end rates where the start from interpolate's curve reaches only a poor local
+#: optimum and the second start (the clamped cumulative Hermite) the good one: inertia diag(1, 2, 3)
 LONG_SLEW = Slew(np.array([0.0, 18.0]), Rotation.from_rotvec([[-1.05, 0.93, 1.8], [2.37, -0.75, -0.89]]),
                  np.array([0.27, -0.33, 0.15]), np.array([-0.37, -0.25, 0.08]), np.diag([1.0, 2.0, 3.0]))
 
@@ -190,7 +190,7 @@ def minimum_torque(ctx: Context) -> Section:
     finest = ref[-1]
     drop = [(r[1] - finest[1]) / finest[1] for r in ref[1:-1]]
     # 3. the slews
-    slews = {**spacecraft_slews(), "long slew with fast ends (local optimum)": LONG_SLEW}
+    slews = {**spacecraft_slews(), "long slew with fast ends": LONG_SLEW}
     th = ["slew", "method", "∫|τ|² ((N·m)²·s)", "peak |τ| (N·m)", "∫|Ω̇|² (rad²/s³)", "largest |ΔΩ| at a joint (rad/s)",
           "largest |ΔΩ̇| at a joint (rad/s²)", "end-rate miss (rad/s)", "attitude miss (rad)"]
     srows = [[label, *r] for label, s in slews.items() for r in slew_rows(s)]
@@ -228,10 +228,12 @@ def minimum_torque(ctx: Context) -> Section:
         f"from the identity to 150° about (1, 2, 2)/3 in {s0.times[-1]:g} s, body rate "
         f"({', '.join(f'{v:g}' for v in s0.start_rate)}) rad/s at the start and ({', '.join(f'{v:g}' for v in s0.end_rate)}) rad/s "
         "at the end; then the same through two waypoints; last, a long slew with fast end rates (inertia diag(1, 2, 3), "
-        f"{LONG_SLEW.times[-1]:g} s, |Ω₀| = {np.linalg.norm(LONG_SLEW.start_rate):.2f} rad/s) where the optimum is only local: "
-        f"the solver starts from <code>interpolate</code>'s curve and stops in its basin (the curve found turns ∫|Ω|dt = "
-        f"{turned['min-torque']:.2f} rad, Shoemake's {turned['Shoemake']:.2f} rad) — an open problem of the method, kept as a "
-        "test. Every method is built to meet those ends: the minimum-energy "
+        f"{LONG_SLEW.times[-1]:g} s, |Ω₀| = {np.linalg.norm(LONG_SLEW.start_rate):.2f} rad/s). The problem is not convex: "
+        "from <code>interpolate</code>'s curve alone the solver stops in a poor basin there (several times "
+        "Shoemake's ∫|τ|²), so for torque on open curves it also starts from the clamped cumulative Hermite spline and keeps the "
+        f"lower optimum (the report's <code>chosen_start</code>; the curve found turns ∫|Ω|dt = {turned['min-torque']:.2f} rad, "
+        f"Shoemake's {turned['Shoemake']:.2f} rad). Two starts are not a proof of a global optimum. "
+        "Every method is built to meet those ends: the minimum-energy "
         "B-splines with <code>start=(\"clamped\", Ω₀), end=(\"clamped\", Ωₙ)</code>; the cumulative Hermite "
         "(<code>qc.Hermite</code>, with waypoints <code>qc.HermiteSpline</code> with its own interior rates); Shoemake's "
         "slerp Bézier with inner controls b₁ = q₀·Exp(hΩ₀/3), b₂ = q₁·Exp(−hΩ₁/3) (Exp of a rotation vector; the curve "
