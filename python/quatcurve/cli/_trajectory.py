@@ -117,37 +117,39 @@ def read_input(path: str, args: argparse.Namespace) -> io.Trajectory:
         raise CliError(f"{path}: {e}") from None
 
 
-def _read_stamps(path: str, unit_ns: int) -> Tuple[np.ndarray, List[int]]:
-    """The first field of every line of ``path`` as integer ns (``unit_ns`` per unit), with the
-    lines; ``#`` comments, blank lines and one non-numeric header line are skipped."""
+def _read_stamps(path: str, unit_ns: int) -> Tuple[List[int], List[int]]:
+    """The first field of every line of ``path`` as exact integer ns (``unit_ns`` per unit of the
+    file), with the lines; ``#`` comments, blank lines and one non-numeric header line first are
+    skipped."""
+    from decimal import Decimal, InvalidOperation
+
     from ..keyframes import _read_text
 
     try:
         text = _read_text(path, io.MAX_TRAJECTORY_BYTES, "time stamp")
     except KeyframeError as e:
         raise CliError(f"--at: {e}") from None
-    out, lines = [], []
+    stamps: List[int] = []
+    lines: List[int] = []
+    header_seen = False
     for i, line in enumerate(text.split("\n"), start=1):
         s = line.strip()
         if not s or s.startswith("#"):
             continue
         first = s.replace(",", " ").split()[0]
         if not DECIMAL.fullmatch(first):
-            if not out and not lines:
-                lines.append(-i)  # the header line
+            if not stamps and not header_seen:
+                header_seen = True
                 continue
             raise CliError(f"{path}:{i}:1: --at: not a time stamp: {first[:40]!r}")
         try:
-            from decimal import Decimal
-
-            out.append(int((Decimal(first) * unit_ns).to_integral_value()))
-        except Exception:
+            stamps.append(int((Decimal(first) * unit_ns).to_integral_value()))
+        except (InvalidOperation, OverflowError):
             raise CliError(f"{path}:{i}:1: --at: time stamp out of range: {first[:40]!r}") from None
         lines.append(i)
-    lines = [ln for ln in lines if ln > 0]
-    if len(out) < 1:
+    if not stamps:
         raise CliError(f"{path}: --at: no time stamps")
-    return np.array(out, dtype=object), lines
+    return stamps, lines
 
 
 def sample_times(traj: io.Trajectory, domain: Tuple[float, float], args: argparse.Namespace,
@@ -157,15 +159,16 @@ def sample_times(traj: io.Trajectory, domain: Tuple[float, float], args: argpars
     a, b = domain
     if args.at is not None:
         ns, lines = _read_stamps(args.at, 1 if euroc else io.NS)
-        rel = [int(v) - traj.offset_ns for v in ns]
-        t = np.array([r / io.NS for r in rel], dtype=float)
+        t = np.array([(v - traj.offset_ns) / io.NS for v in ns], dtype=float)  # exact integers, one rounding
         for j in range(len(t)):
             if not a <= t[j] <= b:
                 raise CliError(f"{args.at}:{lines[j]}:1: --at: time {t[j]:.9g} s after the first stamp is outside "
                                f"the curve's domain [{a:g}, {b:.9g}]")
             if j and not t[j] > t[j - 1]:
                 raise CliError(f"{args.at}:{lines[j]}:1: --at: time stamps must be strictly increasing")
-        return t, np.array([int(v) for v in ns], dtype=np.int64)
+        if not all(-(2**63) < v < 2**63 for v in ns):
+            raise CliError(f"{args.at}: --at: a time stamp is out of range")
+        return t, np.array(ns, dtype=np.int64)
     if args.samples is not None:
         t = np.linspace(a, b, args.samples)
     elif args.sample_dt is not None:
