@@ -4,22 +4,10 @@
 use quatcurve::{BSpline, Curve, CurveOptions, Error, FitKnots, FitOptions, Form, Loss, Quat, Vec3};
 
 mod common;
-use common::Xorshift as Rng;
+use common::{fit_truth, Xorshift as Rng};
 
 fn truth(n: usize) -> BSpline {
-    let mut rng = Rng(12345);
-    let mut q = Quat::IDENTITY;
-    let qs: Vec<Quat> = (0..n)
-        .map(|_| {
-            q = q * Quat::from_rotation_vector(rng.normal_vec3(0.4));
-            q
-        })
-        .collect();
-    let k = 4;
-    let mut kn = vec![0.0; k];
-    kn.extend((1..n - k + 1).map(|j| 10.0 * j as f64 / (n - k + 1) as f64));
-    kn.extend(vec![10.0; k]);
-    BSpline::new(k, &kn, &qs, CurveOptions::default()).unwrap()
+    fit_truth(n, Form::Local)
 }
 
 fn angle(a: Quat, b: Quat) -> f64 {

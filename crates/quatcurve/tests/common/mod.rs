@@ -12,6 +12,27 @@ use quatcurve::{
 };
 
 // ---------------------------------------------------------------------------------------------
+// The fit tests' known curve.
+
+/// The cubic B-spline the fit tests recover: `n` controls a random walk of 0.4 rad normal steps
+/// (seed 12345), clamped uniform knots on `[0, 10]`, construction form `form`.
+pub fn fit_truth(n: usize, form: Form) -> BSpline {
+    let mut rng = Xorshift(12345);
+    let mut q = Quat::IDENTITY;
+    let qs: Vec<Quat> = (0..n)
+        .map(|_| {
+            q = q * Quat::from_rotation_vector(rng.normal_vec3(0.4));
+            q
+        })
+        .collect();
+    let k = 4;
+    let mut kn = vec![0.0; k];
+    kn.extend((1..n - k + 1).map(|j| 10.0 * j as f64 / (n - k + 1) as f64));
+    kn.extend(vec![10.0; k]);
+    BSpline::new(k, &kn, &qs, CurveOptions { form, ..Default::default() }).unwrap()
+}
+
+// ---------------------------------------------------------------------------------------------
 // Deterministic random numbers (xorshift64, the fit and minimum-energy tests' noise: their
 // tolerances were set on these streams).
 
