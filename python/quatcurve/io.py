@@ -62,7 +62,7 @@ from scipy.spatial.transform import Rotation
 from ._convert import as_choice, as_flag, check_alloc
 from .keyframes import DECIMAL, KeyframeError, _read_text, parse_keyframes
 
-__all__ = ["Trajectory", "ImuSamples", "read_trajectory", "read_imu", "write_trajectory", "to_evo", "from_evo",
+__all__ = ["Trajectory", "ImuSamples", "read_trajectory", "read_imu", "write_trajectory", "stamp_ns", "to_evo", "from_evo",
            "FORMATS", "DUPLICATES", "MAX_TRAJECTORY_BYTES"]
 
 FORMATS = ("auto", "tum", "euroc", "csv", "json")
@@ -246,26 +246,44 @@ class _Table:
         else:
             text = [r.split(self.sep, col + 1)[col].strip() for r in self.raw]
         out = np.empty(len(text), dtype=np.int64)
-        for r, s in enumerate(text):
-            m = _SECONDS.fullmatch(s) if unit_ns == NS else _INTEGER.fullmatch(s)
-            if m is not None:  # the common forms, in integer arithmetic
-                v = int(s) if unit_ns == 1 else int(m.group(1) + (m.group(2) or "").ljust(9, "0"))
-            else:
-                if not DECIMAL.fullmatch(s):
-                    raise self.error(r, col, f"{what} is not a number: {s[:40]!r}")
-                if unit_ns == 1:
-                    raise self.error(r, col, f"{what} is not an integer number of nanoseconds: {s[:40]!r}")
-                try:
-                    v = int((Decimal(s) * unit_ns).to_integral_value())
-                except (InvalidOperation, OverflowError):
-                    v = 2**63
-            if not -(2**63) < v < 2**63:
-                raise self.error(r, col, f"{what} is out of range (beyond ±292 years in nanoseconds): {s[:40]!r}")
-            out[r] = v
+        for r, field_text in enumerate(text):
+            try:
+                out[r] = stamp_ns(field_text, unit_ns)
+            except ValueError as e:
+                raise self.error(r, col, f"{what} {e}") from None
         return out
 
 
-_SECONDS = re.compile(r"([+-]?[0-9]+)(?:\.([0-9]{0,9}))?")
+def stamp_ns(text: str, unit_ns: int) -> int:
+    """A time stamp's decimal ``text`` in units of ``unit_ns`` nanoseconds (``NS``: seconds; 1:
+    integer nanoseconds only) as exact integer nanoseconds, rounded half-even beyond the
+    nanosecond; ``ValueError`` (its message a predicate: "is not a number: ...") otherwise.
+
+    >>> stamp_ns("1403636579.758555392", NS), stamp_ns("-0.5", NS), stamp_ns("17", 1)
+    (1403636579758555392, -500000000, 17)
+    """
+    m = _SECONDS.fullmatch(text) if unit_ns == NS else _INTEGER.fullmatch(text)
+    if m is not None:  # the common forms, in integer arithmetic
+        if unit_ns == 1:
+            v = int(text)
+        else:
+            sign, whole, frac = m.group(1), m.group(2), m.group(3) or ""
+            v = int(whole + frac.ljust(9, "0")) * (-1 if sign == "-" else 1)
+    else:
+        if not DECIMAL.fullmatch(text):
+            raise ValueError(f"is not a number: {text[:40]!r}")
+        if unit_ns == 1:
+            raise ValueError(f"is not an integer number of nanoseconds: {text[:40]!r}")
+        try:
+            v = int((Decimal(text) * unit_ns).to_integral_value())
+        except (InvalidOperation, OverflowError):
+            v = 2**63
+    if not -(2**63) < v < 2**63:
+        raise ValueError(f"is out of range (beyond ±292 years in nanoseconds): {text[:40]!r}")
+    return v
+
+
+_SECONDS = re.compile(r"([+-]?)([0-9]+)(?:\.([0-9]{0,9}))?")
 _INTEGER = re.compile(r"[+-]?[0-9]+")
 _NOT_NUMBER = re.compile(r"[^0-9eE+.\- \t\n]")
 

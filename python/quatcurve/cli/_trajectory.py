@@ -121,8 +121,6 @@ def _read_stamps(path: str, unit_ns: int) -> Tuple[List[int], List[int]]:
     """The first field of every line of ``path`` as exact integer ns (``unit_ns`` per unit of the
     file), with the lines; ``#`` comments, blank lines and one non-numeric header line first are
     skipped."""
-    from decimal import Decimal, InvalidOperation
-
     from ..keyframes import _read_text
 
     try:
@@ -137,15 +135,13 @@ def _read_stamps(path: str, unit_ns: int) -> Tuple[List[int], List[int]]:
         if not s or s.startswith("#"):
             continue
         first = s.replace(",", " ").split()[0]
-        if not DECIMAL.fullmatch(first):
-            if not stamps and not header_seen:
-                header_seen = True
-                continue
-            raise CliError(f"{path}:{i}:1: --at: not a time stamp: {first[:40]!r}")
+        if not DECIMAL.fullmatch(first) and not stamps and not header_seen:
+            header_seen = True
+            continue
         try:
-            stamps.append(int((Decimal(first) * unit_ns).to_integral_value()))
-        except (InvalidOperation, OverflowError):
-            raise CliError(f"{path}:{i}:1: --at: time stamp out of range: {first[:40]!r}") from None
+            stamps.append(io.stamp_ns(first, unit_ns))
+        except ValueError as e:
+            raise CliError(f"{path}:{i}:1: --at: the time stamp {e}") from None
         lines.append(i)
     if not stamps:
         raise CliError(f"{path}: --at: no time stamps")
@@ -166,8 +162,6 @@ def sample_times(traj: io.Trajectory, domain: Tuple[float, float], args: argpars
                                f"the curve's domain [{a:g}, {b:.9g}]")
             if j and not t[j] > t[j - 1]:
                 raise CliError(f"{args.at}:{lines[j]}:1: --at: time stamps must be strictly increasing")
-        if not all(-(2**63) < v < 2**63 for v in ns):
-            raise CliError(f"{args.at}: --at: a time stamp is out of range")
         return t, np.array(ns, dtype=np.int64)
     if args.samples is not None:
         t = np.linspace(a, b, args.samples)
