@@ -373,3 +373,23 @@ def test_motion_kinematics_has_the_curve_fields_plus_the_position_half():
     k1 = m.kinematics(tt[0], 1, scalar_first=True)
     assert k1.q.shape == (4,) and k1.alpha is None and k1.acceleration is None and k1.linear_jerk is None
     np.testing.assert_allclose(k1.q, c.as_quat(tt[0], scalar_first=True), atol=1e-12)
+
+
+def test_interpolate_solver_settings_and_report():
+    """RigidMotion.interpolate takes BSpline.interpolate's max_iterations, tolerance, return_info."""
+    t = np.array([0.0, 0.4, 1.9, 2.0, 3.5])
+    p = np.c_[t, np.sin(t), t ** 2]
+    r = Rotation.from_rotvec(np.c_[0.9 * t, np.cos(t), 0.3 * t])
+    m, (iters, err) = qc.RigidMotion.interpolate(t, p, r, return_info=True)
+    _, (iq, eq) = qc.BSpline.interpolate(t, r, return_info=True)
+    assert (iters, err) == (iq, eq) and err <= 1e-12
+    assert np.abs((m.pose(t)[1] * r.inv()).magnitude()).max() <= 1e-12
+    with pytest.raises(ValueError, match="max_iterations = 1"):
+        qc.RigidMotion.interpolate(t, p, r, max_iterations=1, tolerance=1e-15)
+    with pytest.raises(ValueError, match="tolerance"):
+        qc.RigidMotion.interpolate(t, p, r, tolerance=-1.0)
+    import pickle
+
+    m2 = pickle.loads(pickle.dumps(m))
+    np.testing.assert_array_equal(m2.acceleration(t), m.acceleration(t))
+    assert qc.MotionFitReport is qc.motion.MotionFitReport

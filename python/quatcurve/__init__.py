@@ -17,9 +17,9 @@ from ._bezier import Bezier, Hermite
 from ._bspline import BSpline, ConvergenceError, FitReport, MinimumEnergyReport, PiecewiseSlerp
 from ._curve import Curve, Kinematics
 from ._hermite_spline import HermiteSpline
-from .motion import MotionKinematics, PositionCurve, RigidMotion, sweep
+from .motion import MotionFitReport, MotionKinematics, PositionCurve, RigidMotion, sweep
 from . import io  # noqa: E402  (quatcurve.io: trajectory files)
 
 __all__ = ["Curve", "Kinematics", "Bezier", "Hermite", "BSpline", "PiecewiseSlerp", "HermiteSpline", "FitReport", "MinimumEnergyReport", "ConvergenceError",
-           "PositionCurve", "RigidMotion", "MotionKinematics", "sweep"]
+           "PositionCurve", "RigidMotion", "MotionKinematics", "MotionFitReport", "sweep"]
 __version__ = "0.1.0"

@@ -114,12 +114,13 @@ def _weights(weights: Any, n: int) -> np.ndarray:
     return np.ascontiguousarray(w)
 
 
-def _wrap_bspline(native: Any, controls: np.ndarray, knots: np.ndarray, order: int, opts: dict) -> "BSpline":
-    """A :class:`BSpline` around a solved native curve; pickling replays ``BSpline(controls,
-    order, knots, keep_signs=True)``."""
+def _wrap_bspline(native: Any, controls: np.ndarray, knots: np.ndarray, order: int, opts: dict, t0: float = 0.0) -> "BSpline":
+    """A :class:`BSpline` around a solved native curve (``knots`` measured from ``t0``); pickling
+    replays ``BSpline(controls, order, knots, t0=t0, keep_signs=True)``."""
     obj = BSpline.__new__(BSpline)
     obj.order = order
-    Curve.__init__(obj, native, (controls,), {"order": order, "knots": knots, **opts, "keep_signs": True})
+    origin = {"t0": float(t0)} if t0 != 0.0 else {}
+    Curve.__init__(obj, native, (controls,), {"order": order, "knots": knots, **origin, **opts, "keep_signs": True})
     return obj
 
 
@@ -128,9 +129,14 @@ class BSpline(Curve):
 
     ``knots=None`` (default): uniform knots, control rotation ``i`` at ``t0 + i·dt``, phantom
     end rotations so the curve starts at ``rotations[0]`` and ends at ``rotations[-1]``; domain
-    ``[t0, t0 + n·dt]``. With ``knots`` (``len(rotations) + order`` non-decreasing values) the
-    domain is ``[knots[order − 1], knots[n + 1]]``. C^{k−2}; moving one control rotation changes
-    the curve only on k knot spans.
+    ``[t0, t0 + n·dt]``. With ``knots`` (``len(rotations) + order`` non-decreasing values, measured
+    from the time ``t0``, default 0) the domain is ``t0 + [knots[order − 1], knots[n + 1]]``.
+    C^{k−2}; moving one control rotation changes the curve only on k knot spans.
+
+    Far-off absolute times (Unix seconds, about 1.4·10⁹ s, where doubles are 0.24 µs apart) lose
+    nothing: ``interpolate`` and ``fit`` solve on the times relative to the first one and keep it
+    as the curve's ``t0``, so the curve is the one built on relative times (to the bit), evaluated
+    at the same instants (``t − t0`` is exact for times within a factor of two of ``t0``).
 
     ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
     ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
@@ -167,9 +173,9 @@ class BSpline(Curve):
             native = _native.bspline_uniform(q, order, t0f, dtf, **opts)
             kwargs = {"order": order, "t0": t0f, "dt": dtf, **opts}
         else:
-            k = as_times(knots, "knots")
-            native = _native.bspline_knots(q, order, k, **opts)
-            kwargs = {"order": order, "knots": k, **opts}
+            k, t0f = as_times(knots, "knots"), as_real(t0, "t0")
+            native = _native.bspline_knots(q, order, k, t0f, **opts)
+            kwargs = {"order": order, "knots": k, **({"t0": t0f} if t0f != 0.0 else {}), **opts}
         self.order = order
         super().__init__(native, (q,), kwargs)
 
@@ -222,13 +228,13 @@ class BSpline(Curve):
         opts = _options(form, extrapolate, keep_signs)
         iterations, tol = _iterations(max_iterations), as_real(tolerance, "tolerance", 0.0, strict=True)
         try:
-            native, ctrl, knots, iters, err = _native.bspline_interpolate(
+            native, ctrl, knots, iters, err, t0 = _native.bspline_interpolate(
                 ts, q, order, sk, sw, ek, ew, iterations, tol, **opts)
         except ValueError as e:
             if "did not converge" not in str(e):
                 raise
             raise ValueError(f"{e} (max_iterations = {iterations}, tolerance = {tol!r})") from None
-        out = _wrap_bspline(native, ctrl, knots, order, {k: v for k, v in opts.items() if k != "keep_signs"})
+        out = _wrap_bspline(native, ctrl, knots, order, {k: v for k, v in opts.items() if k != "keep_signs"}, t0)
         return (out, (iters, err)) if as_flag(return_info, "return_info") else out
 
     @classmethod
@@ -330,7 +336,7 @@ class BSpline(Curve):
 
         gt = None if gyro_times is None else as_times(gyro_times, "gyro_times")
         try:
-            native, ctrl, k, stats = _native.bspline_fit(
+            native, ctrl, k, stats, t0 = _native.bspline_fit(
                 ts, q, o, kn, nc, w, lam, g, as_real(gyro_weight, "gyro_weight", 0.0),
                 _iterations(max_iterations), as_real(tolerance, "tolerance", 0.0, strict=True),
                 form=opts["form"], extrapolate=opts["extrapolate"], inertia=_inertia(inertia),
@@ -343,7 +349,7 @@ class BSpline(Curve):
             if isinstance(getattr(e, "report", None), tuple):
                 e.report = _fit_report(e.report)
             raise
-        curve = _wrap_bspline(native, ctrl, k, o, {"form": opts["form"], "extrapolate": opts["extrapolate"]})
+        curve = _wrap_bspline(native, ctrl, k, o, {"form": opts["form"], "extrapolate": opts["extrapolate"]}, t0)
         return curve, _fit_report(stats)
 
 

@@ -99,6 +99,8 @@ class Trajectory:
     _relative_ns: Optional[np.ndarray] = field(default=None, repr=False)
     #: ``(path, line of each row)`` for a trajectory read from a file (error positions)
     _source: Optional[Tuple[str, np.ndarray]] = field(default=None, repr=False)
+    #: the format the file was read as (``"tum"``, ``"euroc"``, ...; None when not read from a file)
+    _format: Optional[str] = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         t = _frozen_float(self.times, "times", 1)
@@ -557,7 +559,7 @@ def read_trajectory(path: Any, format: str = "auto", duplicates: str = "raise", 
         ns, q, pos, columns, where = _read_csv(p, text, euler, deg, euler_columns)
     else:
         ns, q, pos, columns, where = _read_json(p, text, euler, deg, euler_columns)
-    return _assemble(ns, q, pos, columns, where, dup)
+    return _assemble(ns, q, pos, columns, where, dup, fmt)
 
 
 def _line_of(where: Any, r: int) -> Tuple[str, int, int]:
@@ -565,7 +567,7 @@ def _line_of(where: Any, r: int) -> Tuple[str, int, int]:
 
 
 def _assemble(ns: np.ndarray, q: np.ndarray, pos: Optional[np.ndarray], columns: Dict[str, np.ndarray],
-              where: Any, dup: str) -> Trajectory:
+              where: Any, dup: str, fmt: str) -> Trajectory:
     d = np.diff(ns)
     back = np.nonzero(d < 0)[0]
     if back.size:
@@ -595,7 +597,7 @@ def _assemble(ns: np.ndarray, q: np.ndarray, pos: Optional[np.ndarray], columns:
         ns, lines = ns[starts], lines[starts]
     rel = ns - ns[0]
     return Trajectory(rel / NS, Rotation.from_quat(q), pos, int(ns[0]), columns, _readonly(rel),
-                      (where.path, _readonly(lines)))
+                      (where.path, _readonly(lines)), fmt)
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:

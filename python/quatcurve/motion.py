@@ -108,8 +108,10 @@ def _run(method: Any, t: ArrayLike, *args: Any, width: int = 7) -> Tuple[Any, Tu
 
 
 def _make(cls: type, fn: str, *args: Any, **kwargs: Any) -> Any:
-    """``cls`` around ``_native.<fn>(*args, **kwargs)``, remembering the call for pickling."""
-    return _wrap(cls, getattr(_native, fn)(*args, **kwargs), fn, *args, **kwargs)
+    """``cls`` around ``_native.<fn>(*args, **kwargs)`` (the first item when it returns a tuple: the
+    object and its solver's report), remembering the call for pickling."""
+    out = getattr(_native, fn)(*args, **kwargs)
+    return _wrap(cls, out[0] if isinstance(out, tuple) else out, fn, *args, **kwargs)
 
 
 def _wrap(cls: type, native: Any, fn: str, *args: Any, **kwargs: Any) -> Any:
@@ -388,7 +390,8 @@ class RigidMotion(_Picklable):
                     start: Any = "natural", end: Any = "natural", *,
                     velocities: Optional[ArrayLike] = None, angular_velocities: Optional[ArrayLike] = None,
                     form: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
-                    scalar_first: bool = False) -> "RigidMotion":
+                    scalar_first: bool = False, max_iterations: int = 50, tolerance: float = 1e-12,
+                    return_info: bool = False) -> Any:
         """The B-spline motion of order ``order`` (3..6) through keyframe poses at ``times`` (paper
         Fig. 10): the interpolating B-spline in R³ and ``BSpline.interpolate`` in SO(3) on the same
         knots (``order``-fold ends, interior knots at the keyframe times for even orders, at their
@@ -412,6 +415,10 @@ class RigidMotion(_Picklable):
         ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
         ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`; ``"wrap"`` suits
         periodic motions).
+
+        ``max_iterations``, ``tolerance`` (rad) and ``return_info`` are the orientation solver's, as
+        in :meth:`quatcurve.BSpline.interpolate` (the position half is a linear solve):
+        ``return_info=True`` returns ``(motion, (iterations, max_keyframe_error))``.
 
         >>> import numpy as np, quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
@@ -441,15 +448,23 @@ class RigidMotion(_Picklable):
                 e[half] = ("clamped", [float(x) for x in rate])
         (sp, sv), (sr, sw) = ends[0]
         (ep, ev), (er, ew) = ends[1]
+        from ._bspline import _iterations
+
+        args = (as_times(times, "times"), as_points(positions, "positions"), as_quats(rotations, "rotations", scalar_first),
+                as_count(order, "order"), sp, sv, sr, sw, ep, ev, er, ew, _iterations(max_iterations),
+                as_real(tolerance, "tolerance", 0.0, strict=True))
+        info = as_flag(return_info, "return_info")
+        opts = _options(form, extrapolate, keep_signs)
         try:
-            return _make(cls, "motion_interpolate", as_times(times, "times"), as_points(positions, "positions"),
-                         as_quats(rotations, "rotations", scalar_first), as_count(order, "order"),
-                         sp, sv, sr, sw, ep, ev, er, ew, **_options(form, extrapolate, keep_signs))
+            native, iterations, error = _native.motion_interpolate(*args, **opts)
         except ValueError as e:
             if "did not converge" not in str(e):
                 raise
-            raise ValueError(f"times, rotations: no interpolating motion found ({e}); very uneven time steps "
-                             "or large turns between keyframes make it hard") from None
+            raise ValueError(f"times, rotations: no interpolating motion found ({e}; max_iterations = {args[12]}, "
+                             f"tolerance = {args[13]!r}); very uneven time steps or large turns between keyframes "
+                             "make it hard") from None
+        m = _wrap(cls, native, "motion_interpolate", *args, **opts)
+        return (m, (iterations, error)) if info else m
 
     @classmethod
     def fit(cls, times: ArrayLike, positions: ArrayLike, rotations: Any, num_control: Optional[int] = None,
@@ -512,9 +527,9 @@ class RigidMotion(_Picklable):
             lam = float(report.smoothing)
         else:
             lam = as_real(smoothing, "smoothing", 0.0)
-        kn = curve._kwargs["knots"]
-        native, ctrl, rms = _native.position_fit(ts, p, o, kn, w, lam)
-        position = _wrap(PositionCurve, native, "position_bspline_knots", ctrl, o, kn)
+        kn, t0 = curve._kwargs["knots"], curve._kwargs.get("t0", 0.0)  # (knots measured from t0)
+        native, ctrl, rms = _native.position_fit(ts, p, o, kn, w, lam, t0)
+        position = _wrap(PositionCurve, native, "position_bspline_knots", ctrl, o, kn, t0)
         return cls(position, curve), MotionFitReport(report, float(rms), lam)
 
     # -- evaluation ---------------------------------------------------------------------------

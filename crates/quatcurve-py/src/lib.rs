@@ -45,7 +45,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyInt, PyTuple};
 use quatcurve::{
     BSpline, Bezier, Curve, CurveJacobian, CurveOptions, EndCondition, Error, Extrapolate, FitKnots, FitOptions,
-    Form, HermiteSpline, InterpolateOptions, Jacobian, Kinematics, Quat, UniformBSpline,
+    Form, HermiteSpline, InterpolateOptions, Jacobian, Kinematics, Quat, TimeOrigin, UniformBSpline,
     Vec3,
 };
 
@@ -233,7 +233,7 @@ pub unsafe fn empty_array<'py>(py: Python<'py>, dims: Vec<usize>) -> PyResult<Bo
 }
 
 /// Runs `f` with the GIL released when the batch has `n ≥ DETACH_MIN` elements.
-fn maybe_detach<T: Ungil, F: Ungil + FnOnce() -> T>(py: Python<'_>, n: usize, f: F) -> T {
+pub(crate) fn maybe_detach<T: Ungil, F: Ungil + FnOnce() -> T>(py: Python<'_>, n: usize, f: F) -> T {
     if n >= DETACH_MIN {
         py.detach(f)
     } else {
@@ -772,14 +772,15 @@ fn bspline_uniform(
     })
 }
 
-/// B-spline of `order` on explicit non-decreasing `knots` (`len(rotations) + order` of them),
-/// domain `[knots[order−1], knots[n+1]]` (paper §5.3).
+/// B-spline of `order` on explicit non-decreasing `knots` (`len(rotations) + order` of them)
+/// measured from the time `t0`, domain `t0 + [knots[order−1], knots[n+1]]` (paper §5.3).
 #[pyfunction]
-#[pyo3(signature = (rotations, order, knots, form = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (rotations, order, knots, t0 = 0.0, form = "local", extrapolate = "raise", keep_signs = false))]
 fn bspline_knots(
     rotations: PyReadonlyArray2<'_, f64>,
     #[pyo3(from_py_with = crate::order_arg)] order: usize,
     knots: PyReadonlyArray1<'_, f64>,
+    t0: f64,
     form: &str,
     extrapolate: &str,
     keep_signs: bool,
@@ -787,6 +788,7 @@ fn bspline_knots(
     guard(|| {
         let q = quats(&rotations, "rotations")?;
         let c = BSpline::new(order, &times(&knots)?, &q, options(form, extrapolate, keep_signs)?).map_err(err)?;
+        let c = if t0 == 0.0 { c } else { c.with_time_origin(t0).map_err(err)? };
         Ok(NativeCurve::cumulative(c, "bspline_knots"))
     })
 }
@@ -844,7 +846,7 @@ fn bspline_interpolate<'py>(
     form: &str,
     extrapolate: &str,
     keep_signs: bool,
-) -> PyResult<(NativeCurve, Bound<'py, PyArrayDyn<f64>>, Bound<'py, numpy::PyArray1<f64>>, usize, f64)> {
+) -> PyResult<(NativeCurve, Bound<'py, PyArrayDyn<f64>>, Bound<'py, numpy::PyArray1<f64>>, usize, f64, f64)> {
     guard(|| {
         let q = quats(&rotations, "rotations")?;
         let ts = self::times(&times)?;
@@ -853,7 +855,8 @@ fn bspline_interpolate<'py>(
         let ts_ref: &[f64] = &ts;
         let (c, rep) = maybe_detach(py, ts_ref.len(), || BSpline::interpolate_with(ts_ref, &q, order, s, e, &o)).map_err(err)?;
         let (ctrl, knots) = (quat_rows(py, &c.control_rotations())?, numpy::PyArray1::from_slice(py, c.basis().knots()));
-        Ok((NativeCurve::cumulative(c, "bspline_interpolate"), ctrl, knots, rep.iterations, rep.max_keyframe_error))
+        let origin = c.basis().origin();
+        Ok((NativeCurve::cumulative(c, "bspline_interpolate"), ctrl, knots, rep.iterations, rep.max_keyframe_error, origin))
     })
 }
 
@@ -887,7 +890,7 @@ fn bspline_fit<'py>(
     estimate_gyro_bias: bool,
     allow_unconverged: bool,
     auto_smoothing: bool,
-) -> PyResult<(NativeCurve, Bound<'py, PyArrayDyn<f64>>, Bound<'py, numpy::PyArray1<f64>>, energy_py::FitStats)> {
+) -> PyResult<(NativeCurve, Bound<'py, PyArrayDyn<f64>>, Bound<'py, numpy::PyArray1<f64>>, energy_py::FitStats, f64)> {
     guard(|| {
         let q = quats(&rotations, "rotations")?;
         let ts = self::times(&times)?;
@@ -914,7 +917,8 @@ fn bspline_fit<'py>(
         let ts_ref: &[f64] = &ts;
         let (c, rep) = maybe_detach(py, ts_ref.len(), || BSpline::fit(ts_ref, &q, spec, &o)).map_err(|e| energy_py::fit_err(py, e))?;
         let (ctrl, knots) = (quat_rows(py, &c.control_rotations())?, numpy::PyArray1::from_slice(py, c.basis().knots()));
-        Ok((NativeCurve::cumulative(c, "bspline_fit"), ctrl, knots, energy_py::fit_stats(&rep)))
+        let origin = c.basis().origin();
+        Ok((NativeCurve::cumulative(c, "bspline_fit"), ctrl, knots, energy_py::fit_stats(&rep), origin))
     })
 }
 

@@ -8,11 +8,11 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use quatcurve::position::{PositionBSpline, PositionBezier, PositionHermiteSpline, PositionPath};
 use quatcurve::sweep::{sweep as core_sweep, SweepOptions};
-use quatcurve::{EndCondition, KeyframeEnd, MotionEnd, RigidMotion, UniformPositionBSpline, Vec3};
+use quatcurve::{EndCondition, InterpolateOptions, KeyframeEnd, TimeOrigin, MotionEnd, RigidMotion, UniformPositionBSpline, Vec3};
 
 use std::sync::Arc;
 
-use crate::{end_condition, err, guard, options, quat1, quats, times, vec3, vec3s, NativeCurve};
+use crate::{end_condition, err, guard, maybe_detach, options, quat1, quats, times, vec3, vec3s, NativeCurve};
 
 /// A zeroed buffer for an output of shape `dims`, allocated fallibly (`MemoryError`).
 fn zeros(dims: &[usize]) -> PyResult<Vec<f64>> {
@@ -68,11 +68,14 @@ impl NativePosition {
     }
 }
 
-/// B-spline position curve on knots (scipy's `BSpline(knots, points, order − 1)`).
+/// B-spline position curve on knots measured from `t0` (scipy's `BSpline(knots, points, order − 1)`
+/// shifted by `t0`).
 #[pyfunction]
-pub fn position_bspline_knots(points: PyReadonlyArray2<'_, f64>, #[pyo3(from_py_with = crate::order_arg)] order: usize, knots: PyReadonlyArray1<'_, f64>) -> PyResult<NativePosition> {
+#[pyo3(signature = (points, order, knots, t0 = 0.0))]
+pub fn position_bspline_knots(points: PyReadonlyArray2<'_, f64>, #[pyo3(from_py_with = crate::order_arg)] order: usize, knots: PyReadonlyArray1<'_, f64>, t0: f64) -> PyResult<NativePosition> {
     guard(|| {
         let c = PositionBSpline::new(order, &times(&knots)?, &vec3s(&points, "positions")?).map_err(err)?;
+        let c = if t0 == 0.0 { c } else { c.with_time_origin(t0).map_err(err)? };
         Ok(NativePosition { inner: Arc::new(c) })
     })
 }
@@ -371,9 +374,10 @@ pub fn motion_hermite_spline(
 /// `*_p` for the positions (`"natural"`, `"clamped"` with velocity `*_v`, `"periodic"`), `*_r`
 /// for the orientations (the same with body angular velocity `*_w`, rad/s).
 #[pyfunction]
-#[pyo3(signature = (t, positions, rotations, order, start_p, start_v, start_r, start_w, end_p, end_v, end_r, end_w, form = "local", extrapolate = "raise", keep_signs = false))]
+#[pyo3(signature = (t, positions, rotations, order, start_p, start_v, start_r, start_w, end_p, end_v, end_r, end_w, max_iterations = 50, tolerance = 1e-12, form = "local", extrapolate = "raise", keep_signs = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn motion_interpolate(
+    py: Python<'_>,
     t: PyReadonlyArray1<'_, f64>,
     positions: PyReadonlyArray2<'_, f64>,
     rotations: PyReadonlyArray2<'_, f64>,
@@ -386,17 +390,19 @@ pub fn motion_interpolate(
     end_v: [f64; 3],
     end_r: &str,
     end_w: [f64; 3],
+    #[pyo3(from_py_with = crate::max_iterations_arg)] max_iterations: usize,
+    tolerance: f64,
     form: &str,
     extrapolate: &str,
     keep_signs: bool,
-) -> PyResult<NativeMotion> {
+) -> PyResult<(NativeMotion, usize, f64)> {
     guard(|| {
-        let o = options(form, extrapolate, keep_signs)?;
+        let o = InterpolateOptions { curve: options(form, extrapolate, keep_signs)?, max_iterations, tolerance, ..Default::default() };
         let start = KeyframeEnd { position: end_condition(start_p, start_v, "start")?, orientation: end_condition(start_r, start_w, "start")? };
         let end = KeyframeEnd { position: end_condition(end_p, end_v, "end")?, orientation: end_condition(end_r, end_w, "end")? };
-        RigidMotion::interpolate_with(&times(&t)?, &vec3s(&positions, "positions")?, &quats(&rotations, "rotations")?, order, start, end, o)
-            .map(motion)
-            .map_err(err)
+        let (ts, ps, qs) = (times(&t)?, vec3s(&positions, "positions")?, quats(&rotations, "rotations")?);
+        let (m, rep) = maybe_detach(py, ts.len(), || RigidMotion::interpolate_with(&ts, &ps, &qs, order, start, end, &o)).map_err(err)?;
+        Ok((motion(m), rep.iterations, rep.max_keyframe_error))
     })
 }
 
@@ -419,11 +425,11 @@ pub fn motion_from_curves(position: &NativePosition, orientation: &NativeCurve) 
     })
 }
 
-/// Least-squares B-spline position curve of `order` on `knots` through `points` at `t`
-/// (`weights` one per sample or `None`; `smoothing` λ on `∫|p''|² dt`): `(curve, controls (n, 3),
-/// rms)`.
+/// Least-squares B-spline position curve of `order` on `knots` (measured from `t0`) through
+/// `points` at `t` (`weights` one per sample or `None`; `smoothing` λ on `∫|p''|² dt`): `(curve,
+/// controls (n, 3), rms)`.
 #[pyfunction]
-#[pyo3(signature = (t, points, order, knots, weights = None, smoothing = 0.0))]
+#[pyo3(signature = (t, points, order, knots, weights = None, smoothing = 0.0, t0 = 0.0))]
 pub fn position_fit<'py>(
     py: Python<'py>,
     t: PyReadonlyArray1<'py, f64>,
@@ -432,11 +438,13 @@ pub fn position_fit<'py>(
     knots: PyReadonlyArray1<'py, f64>,
     weights: Option<PyReadonlyArray1<'py, f64>>,
     smoothing: f64,
+    t0: f64,
 ) -> PyResult<(NativePosition, Bound<'py, PyArray2<f64>>, f64)> {
     guard(|| {
         let w = weights.as_ref().map(times).transpose()?;
         let (ts, pts, kn) = (times(&t)?, vec3s(&points, "positions")?, times(&knots)?);
-        let (c, rms) = PositionBSpline::fit(order, &kn, &ts, &pts, w.as_deref(), smoothing).map_err(err)?;
+        let (c, rms) =
+            maybe_detach(py, ts.len(), || PositionBSpline::fit_from(t0, order, &kn, &ts, &pts, w.as_deref(), smoothing)).map_err(err)?;
         let ctrl = rows3(c.control_points().iter().copied()).into_pyarray(py);
         Ok((NativePosition { inner: Arc::new(c) }, ctrl, rms))
     })

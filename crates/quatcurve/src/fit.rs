@@ -53,6 +53,7 @@ use crate::bspline::BSpline;
 use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, Curve, CurveOptions, Form};
 use crate::error::{check_times, Error, Result};
 use crate::jacobian::{jr_inv, Jacobian};
+use crate::origin::relative;
 use crate::quat::{Quat, Vec3};
 use crate::threads::{join, two_threads};
 
@@ -263,7 +264,32 @@ impl CumulativeCurve<KnotBasis> {
     /// assert!(rep.rms_orientation < 1e-3);
     /// assert_eq!(c.domain(), (0.0, 1.99));
     /// ```
+    ///
+    /// Far-off absolute times (Unix seconds) are fitted relative to the first one and the curve's
+    /// knots measured from it ([`KnotBasis::with_origin`]): the result is the fit of the relative
+    /// times, exactly.
     pub fn fit(
+        times: &[f64],
+        rotations: &[Quat],
+        knots: FitKnots<'_>,
+        opts: &FitOptions<'_>,
+    ) -> Result<(Self, FitReport)> {
+        let given = match knots {
+            FitKnots::Knots(kn) => kn,
+            FitKnots::NumControl(_) => &[],
+        };
+        crate::origin::solve_relative(times, &[given, opts.gyro_times.unwrap_or(&[])], |ts, t0| {
+            if t0 == 0.0 {
+                return Self::fit_relative(ts, rotations, knots, opts);
+            }
+            let (kn, gt) = (relative(given, t0), opts.gyro_times.map(|g| relative(g, t0)));
+            let knots = if let FitKnots::Knots(_) = knots { FitKnots::Knots(&kn) } else { knots };
+            Self::fit_relative(ts, rotations, knots, &FitOptions { gyro_times: gt.as_deref(), ..*opts })
+        })
+    }
+
+    /// [`fit`](Self::fit) on the times as given.
+    fn fit_relative(
         times: &[f64],
         rotations: &[Quat],
         knots: FitKnots<'_>,

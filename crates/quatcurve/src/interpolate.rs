@@ -122,7 +122,22 @@ impl CumulativeCurve<KnotBasis> {
     }
 
     /// [`BSpline::interpolate`](crate::BSpline::interpolate) with solver settings; also returns a [`SolveReport`].
+    ///
+    /// Far-off absolute times (Unix seconds) are solved relative to the first one and the knots
+    /// measured from it ([`KnotBasis::with_origin`]): the curve through the relative times, exactly.
     pub fn interpolate_with(
+        times: &[f64],
+        rotations: &[Quat],
+        order: usize,
+        start: EndCondition,
+        end: EndCondition,
+        opts: &InterpolateOptions,
+    ) -> Result<(Self, SolveReport)> {
+        crate::origin::solve_relative(times, &[], |ts, _| Self::interpolate_relative(ts, rotations, order, start, end, opts))
+    }
+
+    /// [`interpolate_with`](Self::interpolate_with) on the times as given.
+    fn interpolate_relative(
         times: &[f64],
         rotations: &[Quat],
         order: usize,

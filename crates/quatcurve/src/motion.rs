@@ -23,7 +23,7 @@
 
 use crate::basis::{BernsteinBasis, CumulativeBasis, KnotBasis};
 use crate::hermite_spline::HermiteSpline;
-use crate::interpolate::EndCondition;
+use crate::interpolate::{EndCondition, InterpolateOptions, SolveReport};
 use crate::curve::{CumulativeCurve, Curve, CurveOptions, Kinematics};
 use crate::error::{Error, Result};
 use crate::position::{
@@ -232,7 +232,8 @@ impl RigidMotion {
     /// (zero linear and zero angular acceleration at both ends), C².
     pub fn interpolate(times: &[f64], positions: &[Vec3], rotations: &[Quat], opts: CurveOptions) -> Result<Self> {
         let natural = KeyframeEnd::default();
-        Self::interpolate_with(times, positions, rotations, 4, natural, natural, opts)
+        let o = InterpolateOptions { curve: opts, ..Default::default() };
+        Self::interpolate_with(times, positions, rotations, 4, natural, natural, &o).map(|(m, _)| m)
     }
 
     /// The order-`k` (3..=6) B-spline motion through keyframe poses: position
@@ -244,7 +245,8 @@ impl RigidMotion {
     /// [`EndCondition::Periodic`]; even orders, last keyframe pose the same as the first) is
     /// closed on the periodic knots instead (the times continued by the period:
     /// [`PositionCurve::interpolate_periodic`] and the periodic `BSpline::interpolate`), C^{k−2}
-    /// across the seam.
+    /// across the seam. `opts` holds the orientation solver's settings (the position half is a
+    /// linear solve); the [`SolveReport`] is the orientation half's.
     pub fn interpolate_with(
         times: &[f64],
         positions: &[Vec3],
@@ -252,8 +254,8 @@ impl RigidMotion {
         order: usize,
         start: KeyframeEnd,
         end: KeyframeEnd,
-        opts: CurveOptions,
-    ) -> Result<Self> {
+        opts: &InterpolateOptions,
+    ) -> Result<(Self, SolveReport)> {
         if !(3..=6).contains(&order) {
             return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 3, max: 6 });
         }
@@ -261,9 +263,9 @@ impl RigidMotion {
             return Err(Error::WrongCount { arg: "rotations", got: rotations.len(), expected: times.len() });
         }
         let p = PositionCurve::interpolate_ends(times, positions, order, start.position, end.position)?
-            .with_extrapolate(opts.extrapolate);
-        let q = CumulativeCurve::interpolate(times, rotations, order, start.orientation, end.orientation, opts)?;
-        Self::new(p, q)
+            .with_extrapolate(opts.curve.extrapolate);
+        let (q, report) = CumulativeCurve::interpolate_with(times, rotations, order, start.orientation, end.orientation, opts)?;
+        Ok((Self::new(p, q)?, report))
     }
 
     /// Rough work of one evaluation (position and orientation; see [`Curve::work_per_point`]).
@@ -385,14 +387,14 @@ mod tests {
         let v = Vec3::new(1.0, 2.0, 0.0);
         let e = KeyframeEnd { position: EndCondition::Clamped(v), orientation: EndCondition::Clamped(w) };
         for k in 3..=6 {
-            let m = RigidMotion::interpolate_with(&t, &p, &q, k, e, e, Default::default()).unwrap();
+            let m = RigidMotion::interpolate_with(&t, &p, &q, k, e, e, &Default::default()).unwrap().0;
             let ka = m.kinematics(0.0, 1).unwrap();
             assert!((ka.linear.velocity - v).norm() < 1e-9 && (ka.angular.omega - w).norm() < 1e-9, "k={k}");
         }
         // periodic needs a closed keyframe sequence and both ends
         let per = KeyframeEnd { position: EndCondition::Periodic, orientation: EndCondition::Periodic };
-        assert!(matches!(RigidMotion::interpolate_with(&t, &p, &q, 4, per, per, Default::default()), Err(Error::InvalidValue { arg: "positions", index: Some(5), .. })));
-        assert!(matches!(RigidMotion::interpolate_with(&t, &p, &q, 4, per, e, Default::default()), Err(Error::InvalidValue { arg: "start", .. })));
+        assert!(matches!(RigidMotion::interpolate_with(&t, &p, &q, 4, per, per, &Default::default()), Err(Error::InvalidValue { arg: "positions", index: Some(5), .. })));
+        assert!(matches!(RigidMotion::interpolate_with(&t, &p, &q, 4, per, e, &Default::default()), Err(Error::InvalidValue { arg: "start", .. })));
         // 2 and 3 keyframes work too
         for n in [2, 3] {
             let m = RigidMotion::interpolate(&t[..n], &p[..n], &q[..n], Default::default()).unwrap();

@@ -18,6 +18,7 @@ use crate::basis::{ActiveSpan, BernsteinBasis, CumulativeBasis, KnotBasis, Piece
 use crate::curve::{check_order, resolve_time, Extrapolate};
 use crate::error::{check_time_spans, check_times, Error, Result};
 use crate::energy::span_nodes;
+use crate::origin::{relative, TimeOrigin};
 use crate::interpolate::{end_conditions, interpolation_knot_vector, periodic_knot_vector, EndCondition};
 use crate::quat::Vec3;
 use crate::solve::band::BlockBand;
@@ -144,6 +145,13 @@ pub type PositionBSpline = PositionCurve<KnotBasis>;
 pub type UniformPositionBSpline = PositionCurve<UniformBasis>;
 /// Piecewise cubic Hermite curve in R³ (the twin of [`HermiteSpline`](crate::HermiteSpline)).
 pub type PositionHermiteSpline = PositionCurve<PiecewiseHermiteBasis>;
+
+impl TimeOrigin for PositionBSpline {
+    fn with_time_origin(mut self, origin: f64) -> Result<Self> {
+        self.basis = self.basis.with_origin(origin)?;
+        Ok(self)
+    }
+}
 
 /// Checks that every point is finite.
 pub(crate) fn check_points(arg: &'static str, points: &[Vec3]) -> Result<()> {
@@ -517,6 +525,18 @@ impl PositionCurve<KnotBasis> {
         start: EndCondition,
         end: EndCondition,
     ) -> Result<Self> {
+        // (far-off absolute times: solved relative to the first, as `fit`)
+        crate::origin::solve_relative(times, &[], |ts, _| Self::interpolate_ends_relative(ts, points, order, start, end).map(|c| (c, ())))
+            .map(|(c, _)| c)
+    }
+
+    fn interpolate_ends_relative(
+        times: &[f64],
+        points: &[Vec3],
+        order: usize,
+        start: EndCondition,
+        end: EndCondition,
+    ) -> Result<Self> {
         if !(2..=6).contains(&order) {
             // e = ⌊(k−1)/2⌋ end conditions need derivatives up to e + 1 ≤ 3.
             return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 2, max: 6 });
@@ -573,6 +593,11 @@ impl PositionCurve<KnotBasis> {
     /// assert!((a.velocity - b.velocity).norm() < 1e-9 && (a.acceleration - b.acceleration).norm() < 1e-9);
     /// ```
     pub fn interpolate_periodic(times: &[f64], points: &[Vec3], order: usize) -> Result<Self> {
+        crate::origin::solve_relative(times, &[], |ts, _| Self::interpolate_periodic_relative(ts, points, order).map(|c| (c, ())))
+            .map(|(c, _)| c)
+    }
+
+    fn interpolate_periodic_relative(times: &[f64], points: &[Vec3], order: usize) -> Result<Self> {
         if !(2..=6).contains(&order) {
             return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 2, max: 6 });
         }
@@ -634,7 +659,20 @@ impl PositionCurve<KnotBasis> {
     /// let (c, rms) = PositionBSpline::fit(4, &knots, &ts, &ys, None, 0.0).unwrap();
     /// assert!(rms < 1e-12 && (c.position(1.0).unwrap() - Vec3::new(1.0, 1.0, 1.0)).norm() < 1e-12);
     /// ```
+    ///
+    /// Far-off absolute times (Unix seconds) are fitted relative to the first one, the knots then
+    /// measured from it ([`KnotBasis::with_origin`]).
     pub fn fit(order: usize, knots: &[f64], times: &[f64], points: &[Vec3], weights: Option<&[f64]>, smoothing: f64) -> Result<(Self, f64)> {
+        crate::origin::solve_relative(times, &[knots], |ts, t0| Self::fit_relative(order, &relative(knots, t0), ts, points, weights, smoothing))
+    }
+
+    /// [`fit`](Self::fit) on `knots` measured from `origin` (an orientation curve's
+    /// [`KnotBasis::origin`], so that both halves of a motion share one basis), at absolute `times`.
+    pub fn fit_from(origin: f64, order: usize, knots: &[f64], times: &[f64], points: &[Vec3], weights: Option<&[f64]>, smoothing: f64) -> Result<(Self, f64)> {
+        crate::origin::solve_from(origin, times, |ts| Self::fit_relative(order, knots, ts, points, weights, smoothing))
+    }
+
+    fn fit_relative(order: usize, knots: &[f64], times: &[f64], points: &[Vec3], weights: Option<&[f64]>, smoothing: f64) -> Result<(Self, f64)> {
         if !(2..=16).contains(&order) {
             return Err(Error::OrderOutOfRange { arg: "order", got: order, min: 2, max: 16 });
         }

@@ -83,7 +83,7 @@ fn periodic_motion_closes_both_halves() {
     q.push(q[0]);
     let per = KeyframeEnd { position: EndCondition::Periodic, orientation: EndCondition::Periodic };
     for k in [4, 6] {
-        let m = RigidMotion::interpolate_with(&t, &p, &q, k, per, per, Default::default()).unwrap();
+        let m = RigidMotion::interpolate_with(&t, &p, &q, k, per, per, &Default::default()).unwrap().0;
         for j in 0..t.len() {
             let pose = m.pose(t[j]).unwrap();
             assert!((pose.position - p[j]).norm() < 1e-10 && pose.rotation.dot(q[j]).abs() > 1.0 - 1e-12, "k={k} j={j}");

@@ -268,7 +268,7 @@ def _one(build: Callable[[io.Trajectory, argparse.Namespace], Result], path: str
     out = _target(path, args, fmt)
     traj = read_input(path, args)
     res = build(traj, args)
-    t, stamps = sample_times(traj, res.curve.domain, args, euroc=args.format == "euroc" or _is_euroc(path, args))
+    t, stamps = sample_times(traj, res.curve.domain, args, euroc=traj._format == "euroc")
     note = write_output(out, fmt, traj, res, t, stamps, args)
     if args.plot is not None:
         from ..plot import plot_trajectory
@@ -278,17 +278,6 @@ def _one(build: Callable[[io.Trajectory, argparse.Namespace], Result], path: str
                             title=f"{prog} {os.path.basename(path)}")
     wrote = f"; wrote {out}" if out else ""
     return f"{prog}: {path}: {res.summary}, {len(t)} samples{note}{wrote}"
-
-
-def _is_euroc(path: str, args: argparse.Namespace) -> bool:
-    if args.format != "auto":
-        return args.format == "euroc"
-    try:
-        with open(path, encoding="utf-8-sig", errors="replace") as f:
-            first = f.readline()
-    except OSError:
-        return False
-    return io._looks_euroc(first.strip())
 
 
 def run_files(args: argparse.Namespace, build: Callable[[io.Trajectory, argparse.Namespace], Result], prog: str) -> int:

@@ -19,6 +19,7 @@ pub const MAX_ORDER: usize = 16;
 pub struct KnotBasis {
     order: usize,
     knots: Vec<f64>,
+    origin: f64,
     first_span: usize,
     last_span: usize,
 }
@@ -68,7 +69,36 @@ impl KnotBasis {
         }
         let first_span = (order - 1..=n).find(|&l| knots[l] < knots[l + 1]).unwrap_or(order - 1);
         let last_span = (order - 1..=n).rev().find(|&l| knots[l] < knots[l + 1]).unwrap_or(n);
-        Ok(KnotBasis { order, knots: knots.to_vec(), first_span, last_span })
+        Ok(KnotBasis { order, knots: knots.to_vec(), origin: 0.0, first_span, last_span })
+    }
+
+    /// The same basis with its knots measured from the time `origin`: at time `t` it is the basis
+    /// of [`knots`](Self::knots) at `t − origin`, so its domain is `origin +` the knots' one.
+    ///
+    /// Far from zero (Unix times, about 1.4·10⁹ s, where doubles are 0.24 µs apart), knots held
+    /// relative to an origin keep their spacing exact, and `t − origin` is exact for `t` within a
+    /// factor of two of `origin`: the curve is the one built on relative times, evaluated at the
+    /// same instants. The solvers that place knots between given times (`BSpline::fit`,
+    /// `interpolate`, `minimum_energy`) build on times relative to the first one this way.
+    ///
+    /// ```
+    /// use quatcurve::{CumulativeBasis, KnotBasis};
+    /// let b = KnotBasis::new(2, &[0.0, 0.0, 0.1, 0.1], 2).unwrap().with_origin(1.4e9).unwrap();
+    /// assert_eq!(b.domain(), (1.4e9, 1.4e9 + 0.1));
+    /// assert_eq!(b.knots()[2], 0.1); // (1.4e9 + 0.1 itself is not a double)
+    /// ```
+    pub fn with_origin(mut self, origin: f64) -> Result<Self> {
+        let last = self.knots[self.knots.len() - 1];
+        if !origin.is_finite() || !(origin + self.knots[0]).is_finite() || !(origin + last).is_finite() {
+            return Err(Error::NonFinite { arg: "t0", index: 0 });
+        }
+        self.origin = origin;
+        Ok(self)
+    }
+
+    /// The time the knots are measured from ([`with_origin`](Self::with_origin); 0 by default).
+    pub fn origin(&self) -> f64 {
+        self.origin
     }
 
     /// The order `k`.
@@ -76,7 +106,7 @@ impl KnotBasis {
         self.order
     }
 
-    /// The knots `t_0 ..= t_{n+k}`.
+    /// The knots `t_0 ..= t_{n+k}`, measured from [`origin`](Self::origin).
     pub fn knots(&self) -> &[f64] {
         &self.knots
     }
@@ -147,8 +177,12 @@ impl KnotBasis {
 
 impl CumulativeBasis for KnotBasis {
     fn breakpoints(&self) -> Vec<f64> {
-        let (a, b) = self.domain();
-        super::knots_in_domain(&self.knots, a, b)
+        let (a, b) = (self.knots[self.order - 1], self.knots[self.num_controls()]);
+        let mut bp = super::knots_in_domain(&self.knots, a, b);
+        if self.origin != 0.0 {
+            bp.iter_mut().for_each(|t| *t += self.origin);
+        }
+        bp
     }
 
     fn num_controls(&self) -> usize {
@@ -156,7 +190,7 @@ impl CumulativeBasis for KnotBasis {
     }
 
     fn domain(&self) -> (f64, f64) {
-        (self.knots[self.order - 1], self.knots[self.num_controls()])
+        (self.origin + self.knots[self.order - 1], self.origin + self.knots[self.num_controls()])
     }
 
     fn max_active(&self) -> usize {
@@ -164,6 +198,7 @@ impl CumulativeBasis for KnotBasis {
     }
 
     fn locate(&self, t: f64, hint: usize) -> usize {
+        let t = t - self.origin;
         let kn = &self.knots;
         let (lo, hi) = (self.first_span, self.last_span);
         if hint >= lo && hint <= hi {
@@ -187,6 +222,7 @@ impl CumulativeBasis for KnotBasis {
 
     #[inline]
     fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
+        let t = t - self.origin;
         // Constant orders for the common cases: small scratch, unrolled loops.
         match self.order {
             2 => self.eval_sized::<2>(span, t, order, out),
