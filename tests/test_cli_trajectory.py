@@ -224,3 +224,22 @@ def test_fit_fits_positions_on_the_same_knots(tmp_path, capsys):
     col = {n: data[:, i] for i, n in enumerate(names)}
     assert np.allclose(np.c_[col["x"], col["y"], col["z"]], motion.position(tr.times), atol=1e-12)
     assert np.allclose(np.c_[col["vx"], col["vy"], col["vz"]], motion.velocity(tr.times), atol=1e-9)
+
+
+@pytest.mark.parametrize("fmt", ["auto", "euroc"])
+def test_euroc_input_reads_at_stamps_as_integer_ns(tmp_path, keys_tum, fmt):
+    """A EuRoC trajectory (sniffed or named) takes --at stamps in integer ns, as its camera lists."""
+    p, t, rot, pos, ns = keys_tum
+    tr = qc.io.read_trajectory(p)
+    e = tmp_path / "gt.csv"
+    qc.io.write_trajectory(e, tr, format="euroc")
+    at = tmp_path / "data.csv"
+    stamps = [int(ns[0]) + 1_000_000_123, int(ns[0]) + 2_500_000_000]
+    at.write_text("#timestamp [ns],filename\n" + "".join(f"{v},{v}.png\n" for v in stamps))
+    out = tmp_path / "at.csv"
+    assert main(["interpolate", str(e), "--format", fmt, "--at", str(at), "--out", str(out)]) == 0
+    names, data, text = _read_csv(out)
+    c = qc.BSpline.interpolate(tr.times, tr.rotations)
+    rel = np.array([v - int(ns[0]) for v in stamps]) / 1e9
+    assert np.allclose(data[:, names.index("wx"):names.index("wx") + 3], c(rel, 1), rtol=1e-12, atol=1e-12)
+    assert len(text) == 2
