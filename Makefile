@@ -16,7 +16,7 @@ DEMO_CMD  = $(VENV)/bin/quatcurve paper --out $(DEMO_OUT) && \
             $(VENV)/bin/quatcurve eval examples/keyframes.json --curve slerp --samples 400 \
               --out $(DEMO_OUT)/slerp.csv --plot $(DEMO_OUT)/slerp.png
 
-.PHONY: all demo test fuzz build venv clean-venv
+.PHONY: all demo test fuzz build venv web chromium clean-venv
 
 all: test
 
@@ -28,15 +28,36 @@ $(VENV)/.deps: requirements-dev.txt
 
 venv: $(VENV)/.deps
 
+# The JavaScript tools of web/package-lock.json (the Khronos glTF validator the tests run on every
+# glTF file they write; three.js and esbuild for the viewer page), installed by npm ci only when
+# the lockfile changes; then three.js + web/viewer.js bundled into the package for `quatcurve view`.
+WEB_STAMP := web/node_modules/.npm-ci-done
+VIEWER_JS := python/quatcurve/_viewer/viewer.js
+
+$(WEB_STAMP): web/package-lock.json web/package.json
+	@command -v npm >/dev/null || { echo "make: npm not found: the tests need node and npm (Debian: apt-get install nodejs npm)" >&2; exit 1; }
+	cd web && npm ci --ignore-scripts --no-audit --no-fund
+	touch $@
+
+$(VIEWER_JS): web/viewer.js $(WEB_STAMP)
+	mkdir -p $(dir $@)
+	web/node_modules/.bin/esbuild web/viewer.js --bundle --minify --format=iife --target=es2020 --outfile=$@
+
+web: $(VIEWER_JS)
+
+# Headless Chromium for tests/test_viewer.py (Debian's package; installed when missing).
+chromium:
+	command -v chromium >/dev/null || (apt-get update && apt-get install -y chromium)
+
 # Release build of the Rust extension, installed (editable Python sources) into the venv.
-build: venv
+build: venv web
 	VIRTUAL_ENV=$(CURDIR)/$(VENV) $(VENV)/bin/maturin develop --release
 
 # The property tests draw from a fixed seed here (the same cases every run); `make fuzz` is the long,
 # freshly seeded run of the same suites.
 PROPTEST_SEED := 20261216
 
-test: build
+test: build chromium
 	PROPTEST_RNG_SEED=$(PROPTEST_SEED) cargo test --workspace
 	cargo test -p quatcurve --features rayon --test batch
 	$(PY) -m pytest -q tests/

@@ -58,3 +58,47 @@ settings.register_profile(
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much],
 )
 settings.load_profile("long" if os.environ.get("QUATCURVE_FUZZ") == "long" else "default")
+
+
+# -- every glTF file a test writes passes the Khronos glTF validator ------------------------------
+# After each test that passed, every .gltf/.glb under its tmp_path is validated (one node process
+# for all of them; none when the test wrote none); any error or warning fails the test (infos and
+# hints are allowed; tests/gltf_validator.py lists the codes ignored: none). A test that writes
+# broken glTF on purpose says so: @pytest.mark.invalid_gltf (all its files) or
+# @pytest.mark.invalid_gltf("bad*.gltf", ...) (files whose path under tmp_path matches a pattern).
+# Files written elsewhere (tempfile.mkdtemp in the hypothesis suites) are not seen here.
+import fnmatch  # noqa: E402
+
+import gltf_validator  # noqa: E402
+
+
+def pytest_configure(config):
+    config.addinivalue_line(
+        "markers", "invalid_gltf(*patterns): the test writes glTF files that are broken on purpose; the "
+                   "validator skips them (all, or those whose path under tmp_path matches a pattern)")
+
+
+def _gltf_files_to_validate(item):
+    tmp = getattr(item, "funcargs", {}).get("tmp_path")
+    if tmp is None or not tmp.is_dir():
+        return []
+    files = sorted(p for p in tmp.rglob("*") if p.suffix.lower() in (".gltf", ".glb") and p.is_file())
+    marker = item.get_closest_marker("invalid_gltf")
+    if marker is not None:
+        if not marker.args:
+            return []
+        files = [p for p in files if not any(fnmatch.fnmatch(p.relative_to(tmp).as_posix(), pat)
+                                             for pat in marker.args)]
+    return files
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_call(item):
+    result = yield  # a test that failed already is not validated
+    files = _gltf_files_to_validate(item)
+    if files:
+        found = gltf_validator.problems(gltf_validator.validate(files))
+        if found:
+            pytest.fail(f"the Khronos glTF validator rejects {len(found)} issue(s) in the files this test "
+                        "wrote:\n  " + "\n  ".join(found), pytrace=False)
+    return result

@@ -142,6 +142,7 @@ FILE_CASES = [
 ]
 
 
+@pytest.mark.invalid_gltf("garbage.glb")  # a damaged GLB header, on purpose
 @pytest.mark.parametrize("name,content,cmd,pattern", FILE_CASES, ids=[f"{c[2][0]}-{c[0]}" for c in FILE_CASES])
 def test_damaged_files_name_the_position_status_2(tmp_path, capfd, monkeypatch, name, content, cmd, pattern):
     monkeypatch.chdir(tmp_path)

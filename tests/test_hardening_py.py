@@ -285,6 +285,7 @@ DAMAGE = [
 ]
 
 
+@pytest.mark.invalid_gltf  # damaged on purpose
 @pytest.mark.parametrize("what,edit,match", DAMAGE, ids=[d[0] for d in DAMAGE])
 def test_damaged_gltf_is_a_value_error_naming_file_and_field(tmp_path, what, edit, match):
     path = _gltf(tmp_path, edit)
@@ -311,6 +312,7 @@ def test_relative_buffer_uri_inside_the_folder_is_read(tmp_path):
     assert len(k.times) == 6 and np.allclose(k.times, np.linspace(0, 4, 6), atol=1e-6)
 
 
+@pytest.mark.invalid_gltf("short.glb", "length.glb", "chunk.glb", "version.glb", "json.glb")  # a.glb is checked
 def test_damaged_glb_headers(tmp_path):
     good = tmp_path / "a.glb"
     ex.write_gltf_animation(good, MOTION, times=[0, 1, 2])
@@ -329,6 +331,7 @@ def test_damaged_glb_headers(tmp_path):
 
 
 # -- meshes ---------------------------------------------------------------------------------------
+@pytest.mark.invalid_gltf("m.gltf")  # faces pointing past the vertices, on purpose
 def test_mesh_faces_pointing_at_missing_vertices_are_refused(tmp_path):
     v, f = ex.box_mesh()
     obj = tmp_path / "m.obj"
