@@ -65,7 +65,7 @@ def test_errors_and_warnings_are_found(tmp_path):
 @pytest.mark.invalid_gltf("outside/*")  # buffers out of reach on purpose
 @pytest.mark.parametrize("uri,readable", [("sub/data%25.bin", True), ("../data.bin", False),
                                           ("%2e%2e/data.bin", False), ("/ABS/data.bin", False),
-                                          ("file:///ABS/data.bin", False)])
+                                          ("file:///ABS/data.bin", False), ("link.bin", False)])
 def test_external_buffers_only_from_the_files_folder(tmp_path, uri, readable):
     path = animation(tmp_path)
     doc = json.loads(path.read_text())
@@ -74,6 +74,7 @@ def test_external_buffers_only_from_the_files_folder(tmp_path, uri, readable):
     (tmp_path / "sub" / "data%.bin").write_bytes(raw)
     (tmp_path / "data.bin").write_bytes(raw)  # present, but outside the glTF file's folder below
     (tmp_path / "outside").mkdir()
+    (tmp_path / "outside" / "link.bin").symlink_to(tmp_path / "data.bin")  # inside, leading out
     doc["buffers"][0]["uri"] = uri.replace("/ABS", str(tmp_path))
     target = tmp_path / ("outside/a.gltf" if not readable else "a.gltf")
     target.write_text(json.dumps(doc))

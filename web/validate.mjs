@@ -7,23 +7,24 @@
 //
 // Several files in one process (the validator takes ~0.3 s to load). External resources (buffers,
 // images by URI) are read only from inside the file's own folder: no absolute paths, no `..`, no
-// scheme; anything else is refused and shows up as the validator's own loading error. A file that
+// scheme, no symbolic link leading out; anything else is refused and shows up as the validator's own loading error. A file that
 // cannot be read or parsed at all is reported with `fatal` set and counts as one error.
 // Exit status 0 when the reports were printed (whatever they say), 2 on bad usage.
-import { readFile } from "node:fs/promises";
+import { readFile, realpath } from "node:fs/promises";
 import path from "node:path";
 import validator from "gltf-validator";
 
 function confinedLoader(file) {
   const folder = path.dirname(path.resolve(file));
+  const inside = (dir, p) => !path.relative(dir, p).split(path.sep).includes("..");
   return async (uri) => {
     const rel = decodeURIComponent(uri);
     const target = path.resolve(folder, rel);
-    if (/^[a-z][a-z0-9+.-]*:/i.test(uri) || path.isAbsolute(rel) ||
-        path.relative(folder, target).split(path.sep).includes("..")) {
-      throw new Error(`refused external resource ${JSON.stringify(uri)}: outside ${folder}`);
-    }
-    return new Uint8Array(await readFile(target));
+    const refuse = () => { throw new Error(`refused external resource ${JSON.stringify(uri)}: outside ${folder}`); };
+    if (/^[a-z][a-z0-9+.-]*:/i.test(uri) || path.isAbsolute(rel) || !inside(folder, target)) refuse();
+    const real = await realpath(target);  // a symbolic link must not lead out either
+    if (!inside(await realpath(folder), real)) refuse();
+    return new Uint8Array(await readFile(real));
   };
 }
 

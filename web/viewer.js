@@ -1,6 +1,6 @@
 // The page of `quatcurve view`: plays the glTF 2.0 binary embedded in the page (base64, element
 // #glb) with three.js — GLTFLoader, AnimationMixer, OrbitControls. Bundled with three.js by
-// `make viewer` (esbuild) into python/quatcurve/_viewer/viewer.js, which the page inlines: nothing
+// `make build` (esbuild) into python/quatcurve/_viewer/viewer.js, which the page inlines: nothing
 // is fetched when the page is viewed, so the one HTML file works from file://.
 //
 // Query parameters (the test hook; also handy for a still):
