@@ -3,9 +3,11 @@
 - Meshes (e.g. from :func:`quatcurve.sweep`): Wavefront OBJ, PLY (ASCII or binary), glTF 2.0
   (``.glb`` binary or ``.gltf`` with the buffer embedded) — :func:`write_mesh` picks by suffix,
   :func:`read_mesh` reads all three back (:mod:`quatcurve._mesh_read`: untrusted files checked).
-- Animation: :func:`write_gltf_animation` writes a motion as a glTF 2.0 animation of one node
-  that carries a mesh (translation + rotation channels, sampled, ``LINEAR``), then reads the file
-  back and checks it; :func:`read_gltf_animation` reads the keyframes of a glTF animation
+- Animation: :func:`write_gltf_animation` writes an orientation curve, a rigid motion or an
+  animation clip as a glTF 2.0 animation, ``LINEAR`` or ``CUBICSPLINE`` keys placed adaptively
+  to a tolerance, into a new file (a node with a mesh) or into a copy of an existing model
+  (targeting its named nodes; :mod:`quatcurve._gltf_animation`); :func:`read_gltf_animation`
+  reads the keyframes of a glTF animation
   (any glTF file: ``LINEAR``/``STEP``/``CUBICSPLINE`` samplers, float or normalised rotations).
 - CSV: :func:`write_motion_csv` samples a motion like ``quatcurve eval`` does (one pose and its
   rates per row, ``t,x,y,z,qx,qy,qz,qw,vx,vy,vz,wx,wy,wz``); :func:`write_poses_csv` writes
@@ -14,8 +16,9 @@
 
 glTF stores floats in single precision: poses read back agree with the written ones to the
 float32 rounding (≈ 6e-8 relative; 1e-6 absolute for coordinates up to about 10).
-Writes with the maintained `pygltflib` package; reads with :mod:`quatcurve._gltf_read` (every
-count, offset and URI of the file checked before use; ``ValueError`` naming the file and field).
+Writes with :mod:`quatcurve._gltf_write` (the JSON document and its binary data); reads with
+:mod:`quatcurve._gltf_read` (every count, offset and URI of the file checked before use;
+``ValueError`` naming the file and field).
 """
 
 from __future__ import annotations
@@ -26,7 +29,9 @@ from typing import Any, Dict, List, NamedTuple, Optional, Tuple, Union
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from ._gltf_animation import MAX_ANIMATION_SAMPLES, ExportedChannel, GltfExport, write_gltf_animation
 from ._gltf_read import GltfDocument
+from ._gltf_write import GltfWriter
 from ._mesh_read import read_gltf_mesh, read_obj, read_ply
 
 __all__ = [
@@ -37,6 +42,8 @@ __all__ = [
     "write_glb",
     "box_mesh",
     "write_gltf_animation",
+    "GltfExport",
+    "ExportedChannel",
     "read_gltf_animation",
     "GltfKeyframes",
     "write_motion_csv",
@@ -104,68 +111,18 @@ def write_ply(path: PathLike, vertices: Any, faces: Any, binary: bool = True) ->
 # --------------------------------------------------------------------------------------------
 # glTF 2.0
 # --------------------------------------------------------------------------------------------
-def _gltf():
-    import pygltflib  # deferred: only the glTF functions need it
-
-    return pygltflib
-
-
-class _Blob:
-    """Builds the single binary buffer and its buffer views / accessors."""
-
-    def __init__(self, g: Any, G: Any) -> None:
-        self.g, self.G, self.data = g, G, bytearray()
-
-    def add(self, arr: np.ndarray, type_: str, component: int, target: Optional[int] = None,
-            minmax: bool = False) -> int:
-        while len(self.data) % 4:
-            self.data.append(0)
-        raw = arr.tobytes()
-        G = self.G
-        self.g.bufferViews.append(G.BufferView(buffer=0, byteOffset=len(self.data), byteLength=len(raw), target=target))
-        self.data += raw
-        acc = G.Accessor(bufferView=len(self.g.bufferViews) - 1, componentType=component, count=len(arr), type=type_)
-        if minmax:
-            flat = arr.reshape(len(arr), -1)
-            acc.min = [float(x) for x in flat.min(axis=0)]
-            acc.max = [float(x) for x in flat.max(axis=0)]
-        self.g.accessors.append(acc)
-        return len(self.g.accessors) - 1
-
-
-def _new_gltf(vertices: np.ndarray, faces: np.ndarray, name: str):
-    G = _gltf()
-    g = G.GLTF2(asset=G.Asset(version="2.0", generator="quatcurve"))
-    blob = _Blob(g, G)
-    pos = blob.add(vertices.astype("<f4"), G.VEC3, G.FLOAT, G.ARRAY_BUFFER, minmax=True)
-    idx = blob.add(faces.astype("<u4").reshape(-1), G.SCALAR, G.UNSIGNED_INT, G.ELEMENT_ARRAY_BUFFER, minmax=True)
-    g.meshes.append(G.Mesh(name=name, primitives=[G.Primitive(attributes=G.Attributes(POSITION=pos), indices=idx,
-                                                              mode=G.TRIANGLES)]))
-    g.nodes.append(G.Node(name=name, mesh=0))
-    g.scenes.append(G.Scene(nodes=[0]))
-    g.scene = 0
-    return g, blob
-
-
-def _save_gltf(g: Any, blob: _Blob, path: Path) -> Path:
-    G = _gltf()
-    g.buffers.append(G.Buffer(byteLength=len(blob.data)))
-    g.set_binary_blob(bytes(blob.data))
-    if path.suffix.lower() == ".gltf":
-        g.convert_buffers(G.BufferFormat.DATAURI)
-        g.save_json(str(path))
-    else:
-        g.save_binary(str(path))
-    return path
-
-
 def write_glb(path: PathLike, vertices: Any, faces: Any, name: str = "sweep") -> Path:
     """A glTF 2.0 file with one mesh node (float32 positions, uint32 indices, triangle winding
     kept: glTF front faces are counter-clockwise, as :func:`quatcurve.sweep` documents).
     ``.glb`` suffix: binary; ``.gltf``: JSON with the buffer embedded as a data URI."""
+    from ._gltf_animation import add_mesh
+
     v, f = _mesh_arrays(vertices, faces)
-    g, blob = _new_gltf(v, f, name)
-    return _save_gltf(g, blob, Path(path))
+    path = Path(path)
+    w = GltfWriter.new(path.suffix.lower() != ".gltf")
+    node = w.add("nodes", {"name": name, "mesh": add_mesh(w, v, f, name)})
+    w.doc["scenes"], w.doc["scene"] = [{"nodes": [node]}], 0
+    return w.save(path)
 
 
 def write_mesh(path: PathLike, vertices: Any, faces: Any) -> Path:
@@ -223,109 +180,6 @@ class GltfKeyframes(NamedTuple):
     def rotations(self) -> Rotation:
         """The keyframe orientations ``quats`` (scalar-last) as one ``Rotation``."""
         return Rotation.from_quat(self.quats)
-
-
-#: At most this many samples are written by :func:`write_gltf_animation` when it chooses the
-#: times (about 28 MB of glTF); a finer ``max_step_deg`` or ``fps`` is refused, not allocated.
-MAX_ANIMATION_SAMPLES = 1_000_000
-
-
-def _auto_times(motion: Any, fps: float, max_step_deg: float) -> np.ndarray:
-    """At least ``fps`` samples per time unit, refined until consecutive orientations differ by at
-    most ``max_step_deg`` degrees; ``ValueError`` before allocating more than
-    ``MAX_ANIMATION_SAMPLES`` samples."""
-    a, b = motion.domain
-
-    def checked(n: float, why: str) -> int:
-        if not n <= MAX_ANIMATION_SAMPLES:
-            raise ValueError(f"{why} needs {n:.3g} samples over the domain [{a:g}, {b:g}], more than "
-                             f"MAX_ANIMATION_SAMPLES = {MAX_ANIMATION_SAMPLES:,}: choose a coarser value or give times")
-        return int(n)
-
-    n = checked(max(2.0, np.ceil((b - a) * fps) + 1), f"fps = {fps!r}")
-    for _ in range(12):
-        t = np.linspace(a, b, n)
-        r = Rotation.from_quat(motion.as_quat(t))
-        step = np.degrees((r[:-1].inv() * r[1:]).magnitude().max(initial=0.0))
-        if step <= max_step_deg:
-            return t
-        n = checked(n * min(8.0, 1.2 * step / max_step_deg) + 1, f"max_step_deg = {max_step_deg!r}")
-    raise ValueError(f"max_step_deg = {max_step_deg!r}: steps of {step:.3g} degrees remain at {n} samples; "
-                     "raise max_step_deg or give times")
-
-
-def _check_float32(times: np.ndarray, positions: np.ndarray) -> None:
-    """glTF stores single precision: the times must stay finite and strictly increasing, the
-    positions finite, once rounded to float32 (``ValueError`` naming the index)."""
-    with np.errstate(over="ignore"):
-        t32, p32 = times.astype("<f4"), positions.astype("<f4")
-    bad = ~np.isfinite(t32)
-    if bad.any():
-        raise ValueError(f"times[{int(np.argmax(bad))}] = {times[bad][0]!r} is beyond float32 range (glTF stores float32)")
-    same = np.diff(t32) <= 0
-    if same.any():
-        i = int(np.argmax(same)) + 1
-        raise ValueError(f"times[{i}] and times[{i - 1}] are equal in float32 (glTF stores single precision): "
-                         "space the times further apart")
-    bad = ~np.isfinite(p32).all(axis=1)
-    if bad.any():
-        raise ValueError(f"the position at times[{int(np.argmax(bad))}] is beyond float32 range (glTF stores float32)")
-
-
-def write_gltf_animation(path: PathLike, motion: Any, times: Optional[Any] = None, fps: float = 30.0,
-                         mesh: Optional[Tuple[Any, Any]] = None, name: str = "body",
-                         max_step_deg: float = 20.0) -> GltfKeyframes:
-    """Writes ``motion`` (a :class:`quatcurve.RigidMotion`) as a glTF 2.0 animation.
-
-    One node named ``name`` carries ``mesh`` (``(vertices, faces)`` in body coordinates; default
-    :func:`box_mesh`) and is animated by two ``LINEAR`` samplers over the same times: translation
-    ``p(t)`` and rotation ``q(t)`` (scalar-last, as glTF wants). ``times`` default: at least
-    ``fps`` per time unit, refined until consecutive samples differ by at most ``max_step_deg``
-    degrees (viewers slerp between samples, so fast spins need dense samples). The times are
-    shifted so the animation starts at 0 s when the domain starts below 0 (glTF needs times ≥ 0).
-    The file is read back and compared with what was written; returns the keyframes written.
-    """
-    from ._convert import as_real, as_sorted
-    from .motion import RigidMotion
-
-    if not isinstance(motion, RigidMotion):
-        raise TypeError(f"motion must be a quatcurve.RigidMotion, got {type(motion).__name__}")
-    path = Path(path)
-    fps = as_real(fps, "fps", 0.0, strict=True)
-    max_step_deg = as_real(max_step_deg, "max_step_deg", 0.0, strict=True)
-    t = _auto_times(motion, fps, max_step_deg) if times is None else as_sorted(times, "times")
-    if len(t) < 2:
-        raise ValueError(f"times has {len(t)} element, at least 2 are needed")
-    try:
-        p, r = motion.pose(t)
-    except ValueError as e:  # the core names the evaluation times t[i]
-        msg = str(e)
-        raise ValueError("times" + msg[1:] if msg.startswith("t[") else msg) from None
-    q = r.as_quat()
-    # Keep consecutive quaternions in one hemisphere so LINEAR (slerp) takes the short way.
-    flips = np.cumprod(np.where(np.einsum("ij,ij->i", q[1:], q[:-1]) < 0, -1.0, 1.0))
-    q[1:] *= flips[:, None]
-    tt = t - min(0.0, float(t[0]))
-    _check_float32(tt, p)
-    v, f = box_mesh() if mesh is None else _mesh_arrays(*mesh)
-    g, blob = _new_gltf(v, f, name)
-    G = _gltf()
-    ti = blob.add(tt.astype("<f4"), G.SCALAR, G.FLOAT, minmax=True)
-    tr = blob.add(p.astype("<f4"), G.VEC3, G.FLOAT)
-    ro = blob.add(q.astype("<f4"), G.VEC4, G.FLOAT)
-    g.animations.append(G.Animation(
-        name=f"{name}_motion",
-        samplers=[G.AnimationSampler(input=ti, output=tr, interpolation=G.ANIM_LINEAR),
-                  G.AnimationSampler(input=ti, output=ro, interpolation=G.ANIM_LINEAR)],
-        channels=[G.AnimationChannel(sampler=0, target=G.AnimationChannelTarget(node=0, path="translation")),
-                  G.AnimationChannel(sampler=1, target=G.AnimationChannelTarget(node=0, path="rotation"))]))
-    _save_gltf(g, blob, path)
-    back = read_gltf_animation(path)
-    scale = 1.0 + np.abs(p).max(initial=0.0)
-    if (len(back.times) != len(t) or np.abs(back.times - tt).max() > 1e-6 * (1 + abs(tt[-1]))
-            or np.abs(back.positions - p).max() > 1e-6 * scale or np.abs(back.quats - q).max() > 1e-6):
-        raise RuntimeError(f"{path}: the animation read back differs from what was written")
-    return GltfKeyframes(tt, p, q, 0, name)
 
 
 def read_gltf_animation(path: PathLike, animation: int = 0, node: Optional[Union[int, str]] = None) -> GltfKeyframes:
