@@ -259,7 +259,7 @@ def _bisect(ch: _Channels, intervals: np.ndarray, max_keys: int, tolerances: Dic
     stuck = (mid <= tau[intervals]) | (mid >= tau[intervals + 1])
     if stuck.any():
         i = int(intervals[np.argmax(stuck)])
-        raise ValueError(f"tolerance: the keys at file times {tau[i]!r} and {tau[i + 1]!r} s are neighbours in "
+        raise ValueError(f"tolerance: the keys at file times {float(tau[i])!r} and {float(tau[i + 1])!r} s are neighbours in "
                          f"float32 (glTF stores float32 times) and the curve still strays more than "
                          f"{_describe(tolerances)} between them: raise tolerance")
     if len(tau) + len(mid) > max_keys:
