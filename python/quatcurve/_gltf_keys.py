@@ -51,7 +51,7 @@ def quat_rate(q: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """``dq/dt = ½ q ⊗ (Ω, 0)`` for scalar-last unit quaternions ``q`` (n, 4) and body angular
     velocities ``Ω`` (n, 3) in rad/s.
 
-    >>> quat_rate(np.array([[0.0, 0, 0, 1]]), np.array([[0.0, 0, 2]]))
+    >>> quat_rate(np.array([[0.0, 0, 0, 1]]), np.array([[0.0, 0, 2]])) + 0.0  # 2 rad/s about z
     array([[0., 0., 1., 0.]])
     """
     v, w = q[:, :3], q[:, 3:]
@@ -62,8 +62,8 @@ def slerp(v0: np.ndarray, v1: np.ndarray, s: np.ndarray) -> np.ndarray:
     """The spec's slerp of unit quaternions ``v0``, ``v1`` (n, 4) at fractions ``s`` (n,), the
     sign of ``v0·v1`` folded in (the short way); plain lerp, normalised, when ``a < 1e-7``.
 
-    >>> q = slerp(np.array([[0.0, 0, 0, 1]]), np.array([[0.0, 0, -1, 0]]), np.array([0.5]))
-    >>> np.round(q, 6)  # v1 = -(a half turn about z): the short way is +90° about z
+    >>> h = np.sqrt(0.5)  # v1 = -(90° about z): the short way, halfway, is +45° about z
+    >>> np.round(slerp(np.array([[0.0, 0, 0, 1]]), np.array([[0.0, 0, -h, -h]]), np.array([0.5])), 6)
     array([[0.      , 0.      , 0.382683, 0.92388 ]])
     """
     d = np.einsum("ij,ij->i", v0, v1)
@@ -96,7 +96,7 @@ def rotation_angle(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     """Angle (rad) of the rotation between quaternions ``p`` (any norm > 0) and unit ``q``
     (n, 4), either sign: ``2 atan2(|vec(p̄ q)|, |p·q|)``.
 
-    >>> float(rotation_angle(np.array([[0.0, 0, 0, 2]]), np.array([[0.0, 0, -np.sin(0.1), -np.cos(0.1)]]))[0])
+    >>> round(float(rotation_angle(np.array([[0.0, 0, 0, 2]]), np.array([[0.0, 0, -np.sin(0.1), -np.cos(0.1)]]))[0]), 12)
     0.2
     """
     p = p / np.linalg.norm(p, axis=1, keepdims=True)
