@@ -34,6 +34,8 @@ MIN_TOLERANCE = 1e-6
 _F32_RELATIVE = 8 * 2.0 ** -24
 #: Keys of the first grid when neither ``times``, ``fps`` nor ``max_step_deg`` is given.
 _INITIAL_KEYS = 5
+#: Times at which a motion's positions are sampled for the scale of ``position_tolerance``.
+_SCALE_SAMPLES = 257
 _CLIP_PATHS = {"rotation": 4, "translation": 3, "scale": 3}
 _CLIP_INTERPOLATIONS = ("STEP", "LINEAR", "CUBICSPLINE")
 
@@ -361,8 +363,8 @@ def write_gltf_animation(path: PathLike, source: Any, interpolation: str = "LINE
     the source, checked at 16 points per interval against ``tolerance / 1.25`` and confirmed at
     64 (:mod:`quatcurve._gltf_keys`); translations likewise to ``position_tolerance`` (default
     ``tolerance × L``, L the larger of the positions' bounding-box diagonal and their largest
-    norm, 1 if all are zero: float32 holds coordinates to a relative precision). The first keys
-    are 5 equally spaced ones; ``fps`` asks for at least that many per time unit and
+    norm over 257 times, 1 if all are zero: float32 holds coordinates to a relative
+    precision). The first keys are 5 equally spaced ones; ``fps`` asks for at least that many per time unit and
     ``max_step_deg`` for at most that turn between neighbours. ``times`` instead fixes the keys
     (no refinement; the worst error is measured and reported). Rotation keys are sign-continuous
     (each in the hemisphere of the one before, tangents flipped with their key): the spec's
@@ -436,10 +438,12 @@ def write_gltf_animation(path: PathLike, source: Any, interpolation: str = "LINE
         initial = uniform_times(src.domain, shift, _INITIAL_KEYS)
     ends = src.evaluate(np.array([a, b]), False)
     if "translation" in src.kinds:
-        probe = src.evaluate(np.clip(initial + shift, a, b), False)["translation"][0]
-        if not np.isfinite(probe.astype("<f4")).all():
-            i = int(np.argmax(~np.isfinite(probe.astype("<f4")).all(axis=1)))
-            raise ValueError(f"the position at times[{i}] is beyond float32 range (glTF stores float32)")
+        keyed = src.evaluate(np.clip(initial + shift, a, b), False)["translation"][0]
+        with np.errstate(over="ignore"):
+            bad = ~np.isfinite(keyed.astype("<f4")).all(axis=1)
+        if bad.any():
+            raise ValueError(f"the position at times[{int(np.argmax(bad))}] is beyond float32 range (glTF stores float32)")
+        probe = np.vstack([keyed, src.evaluate(np.linspace(a, b, _SCALE_SAMPLES), False)["translation"][0]])
         norm = float(np.linalg.norm(probe, axis=1).max())
         scale = max(float(np.linalg.norm(probe.max(axis=0) - probe.min(axis=0))), norm) or 1.0
         ptol = tolerance * scale if position_tolerance is None else as_real(position_tolerance, "position_tolerance",
