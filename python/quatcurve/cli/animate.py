@@ -37,7 +37,7 @@ spaced), phantom ends.
 
 The glTF node carries a mesh (--mesh OBJ/PLY/GLB in body coordinates, default a box) and is
 animated by sampled translation + rotation channels (LINEAR), at least --fps samples per time
-unit and dense enough that consecutive rotations differ by at most 20 degrees. The file is read
+unit and dense enough that a viewer's slerp stays within 1e-4 rad of the motion. The file is read
 back and checked. --csv also writes the sampled motion (t,x,y,z,qx,qy,qz,qw,vx,vy,vz,wx,wy,wz).
 
 At most 1000000 glTF samples and 1000 GIF frames. Errors: one line on stderr, exit status 2
@@ -161,7 +161,7 @@ def _write_gltf(out: str, motion: Any, fps: float, mesh: Tuple[np.ndarray, np.nd
     check_finite("the sampled motion", k.times, k.positions, k.quats)
     if len(k.times) > MAX_SAMPLES:
         raise CliError(f"quatcurve animate: the motion turns too fast for {MAX_SAMPLES} glTF samples "
-                       "(at most 20 degrees between samples)")
+                       "(keys within 1e-4 rad of it)")
     return len(k.times)
 
 
