@@ -9,7 +9,7 @@ import base64
 import json
 import struct
 from pathlib import Path
-from typing import Any, List, NamedTuple
+from typing import List, NamedTuple
 
 import numpy as np
 import pygltflib
