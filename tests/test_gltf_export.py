@@ -202,6 +202,28 @@ def test_slerp_keys_across_a_170_degree_turn_follow_the_curve(tmp_path):
     assert res.max_error <= TOL and worst_angle(long_way, samplers(out)[0]) <= TOL
 
 
+def test_piecewise_slerp_exports_its_own_keys_with_one_sided_tangents(tmp_path):
+    """Keyframes with slerp between them (corners at every key): LINEAR keys are exactly the
+    keyframes; CUBICSPLINE keys there carry the left and right derivatives."""
+    c = qc.PiecewiseSlerp(KEY_TIMES, keyframe_quats())
+    out = tmp_path / "p.glb"
+    res = ex.write_gltf_animation(out, c, "LINEAR")
+    (s,) = samplers(out)
+    np.testing.assert_array_equal(s.times, KEY_TIMES.astype("<f4"))
+    assert res.keys == 8 and res.max_error < 1e-6 and worst_angle(c, s) < 1e-6
+    res = ex.write_gltf_animation(out, c, "CUBICSPLINE")
+    (s,) = samplers(out)
+    assert set(KEY_TIMES.astype("<f4")) <= set(s.times.astype("<f4")) and worst_angle(c, s) <= TOL
+    k = int(np.flatnonzero(s.times == np.float32(1.1))[0])
+    sign = np.sign(s.output[k, 1] @ c.as_quat(1.1))
+    h = 1e-7  # one-sided differences on each side of the keyframe at t = 1.1
+    left = (c.as_quat(1.1) - c.as_quat(1.1 - h)) / h * sign
+    right = (c.as_quat(1.1 + h) - c.as_quat(1.1)) / h * sign
+    assert np.abs(left - right).max() > 0.1  # a corner
+    np.testing.assert_allclose(s.output[k, 0], left, atol=1e-5)
+    np.testing.assert_allclose(s.output[k, 2], right, atol=1e-5)
+
+
 def test_sign_flips_of_a_scipy_style_curve_are_made_continuous(tmp_path):
     """A scipy RotationSpline whose quaternions come back with a random sign at every time (q or
     -q: the same rotations) exports sign-continuous keys, and the spec's curve follows it."""

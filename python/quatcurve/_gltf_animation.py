@@ -112,6 +112,17 @@ class _Source(NamedTuple):
     kinds: List[str]  # "translation" and/or "rotation", in channel order
     domain: Tuple[float, float]
     evaluate: Callable[[np.ndarray, bool], Dict[str, Tuple[np.ndarray, Optional[np.ndarray]]]]
+    corners: np.ndarray  # interior times where the angular velocity jumps (known for our curves)
+
+
+def _corners(curve: Any) -> np.ndarray:
+    """Interior break points of one of our curves where Ω jumps (more than 1e-9 of its size)."""
+    from .dynamics import joint_jumps
+
+    if curve is None:
+        return np.zeros(0)
+    j = joint_jumps(curve)
+    return j[j[:, 1] > 1e-9 * (1.0 + j[:, 3]), 0] if len(j) else np.zeros(0)
 
 
 def _is_clip(x: Any) -> bool:
@@ -128,12 +139,12 @@ def _curve_source(source: Any) -> _Source:
             return {"translation": (k.position, k.velocity),
                     "rotation": (k.q, quat_rate(k.q, k.omega) if tangents else None)}
 
-        return _Source(["translation", "rotation"], _domain(source.domain), motion)
+        return _Source(["translation", "rotation"], _domain(source.domain), motion, _corners(source.orientation_curve))
     if isinstance(source, Curve):
         def curve(t: np.ndarray, tangents: bool) -> Dict[str, Tuple[np.ndarray, Optional[np.ndarray]]]:
             return {"rotation": (source.as_quat(t), source.quat_derivative(t, 1) if tangents else None)}
 
-        return _Source(["rotation"], _domain(source.domain), curve)
+        return _Source(["rotation"], _domain(source.domain), curve, _corners(source))
     if callable(source) and (hasattr(source, "domain") or hasattr(source, "times")):
         # scipy-style: source(t) -> Rotation, source(t, 1) -> body angular velocity (rad/s)
         dom = source.domain if hasattr(source, "domain") else (np.asarray(source.times)[0], np.asarray(source.times)[-1])
@@ -146,7 +157,7 @@ def _curve_source(source: Any) -> _Source:
             rate = np.asarray(source(t, 1), dtype=float).reshape(-1, 3) if tangents else None
             return {"rotation": (q, quat_rate(q / np.linalg.norm(q, axis=1, keepdims=True), rate) if tangents else None)}
 
-        return _Source(["rotation"], _domain(dom), scipy_like)
+        return _Source(["rotation"], _domain(dom), scipy_like, np.zeros(0))
     raise TypeError("source must be an orientation curve (quatcurve.Curve, or a callable c(t) -> Rotation, "
                     "c(t, 1) -> body angular velocity with a domain or times), a quatcurve.RigidMotion or an "
                     f"animation clip, got {type(source).__name__}")
@@ -364,7 +375,10 @@ def write_gltf_animation(path: PathLike, source: Any, interpolation: str = "LINE
     64 (:mod:`quatcurve._gltf_keys`); translations likewise to ``position_tolerance`` (default
     ``tolerance × L``, L the larger of the positions' bounding-box diagonal and their largest
     norm over 257 times, 1 if all are zero: float32 holds coordinates to a relative
-    precision). The first keys are 5 equally spaced ones; ``fps`` asks for at least that many per time unit and
+    precision). The first keys are one at every corner of our curves (where Ω jumps, e.g. the
+    keyframes of a ``PiecewiseSlerp``: in- and out-tangents there are the one-sided derivatives,
+    and a piecewise slerp exports LINEAR as its own keys) and the ends, or, with fewer than 3
+    corners, 5 equally spaced keys and the corners; ``fps`` asks for at least that many per time unit and
     ``max_step_deg`` for at most that turn between neighbours. ``times`` instead fixes the keys
     (no refinement; the worst error is measured and reported). Rotation keys are sign-continuous
     (each in the hemisphere of the one before, tangents flipped with their key): the spec's
@@ -434,6 +448,8 @@ def write_gltf_animation(path: PathLike, source: Any, interpolation: str = "LINE
         f = 0.0 if fps is None else as_real(fps, "fps", 0.0, strict=True)
         step = np.inf if max_step_deg is None else as_real(max_step_deg, "max_step_deg", 0.0, strict=True)
         initial = _file_times(_auto_times(src, f, step), shift, "times")
+    elif len(src.corners) >= _INITIAL_KEYS - 2:  # the corners (and ends) are the first keys
+        initial = _file_times(np.array([a, b]), shift, "times")
     else:
         initial = uniform_times(src.domain, shift, _INITIAL_KEYS)
     ends = src.evaluate(np.array([a, b]), False)
@@ -457,7 +473,7 @@ def write_gltf_animation(path: PathLike, source: Any, interpolation: str = "LINE
     tolerances = None if times is not None else {"rotation": tolerance, "translation": ptol}
     keys = place_keys(src.evaluate, src.kinds, src.domain, initial, shift, cubic,
                       None if tolerances is None else {k: tolerances[k] for k in src.kinds},
-                      MAX_ANIMATION_SAMPLES, loops)
+                      MAX_ANIMATION_SAMPLES, loops, None if times is not None else src.corners)
 
     if target is None:
         w = GltfWriter.new(out.suffix.lower() == ".glb")

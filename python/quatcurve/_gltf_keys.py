@@ -20,6 +20,8 @@ curve strays from ours by more than the tolerance (checked at ``CHECKS`` points 
 against ``tolerance / SAFETY``, then confirmed at ``FINAL_CHECKS`` points against
 ``tolerance``). Whether an interval is split depends only on its two end keys, so splitting
 all failing intervals per round gives the same keys as splitting the worst one at a time.
+Corners of the curve (times where its derivative jumps) get keys of their own whose in- and
+out-tangents are the one-sided derivatives.
 Keys sit at float32 times with float32 values, as the file stores them, and the errors are
 measured on those stored numbers. Angles are rotation angles (rad) between the spec's
 rotation and ours; translation errors are distances.
@@ -43,6 +45,8 @@ FINAL_CHECKS = 64
 #: the channel is a loop and its last key is written equal to its first (below float32's
 #: resolution of unit quaternions, ≈ 6e-8, so no stored number moves by more than rounding).
 LOOP_TOLERANCE = 1e-7
+#: One-sided tangents at a corner t are the derivatives at t ∓ CORNER_STEP·max(1, |t|).
+CORNER_STEP = 1e-9
 
 Evaluate = Callable[[np.ndarray, bool], Dict[str, Tuple[np.ndarray, Optional[np.ndarray]]]]
 
@@ -107,8 +111,9 @@ def rotation_angle(p: np.ndarray, q: np.ndarray) -> np.ndarray:
 
 class Keys(NamedTuple):
     """Keys of one or more channels over shared times: ``times`` (n,) (float32 values as float64,
-    file time), ``values[kind]`` (n, w) and, for ``CUBICSPLINE``, ``tangents[kind]`` (n, w)
-    (dq/dt, dp/dt; rotation keys sign-continuous, tangents with their key's sign) and
+    file time), ``values[kind]`` (n, w) and, for ``CUBICSPLINE``, ``tangents[kind]`` (n, 2, w),
+    the in- and out-tangent (dq/dt, dp/dt from the left and from the right: they differ only at
+    corners; rotation keys sign-continuous, tangents with their key's sign) and
     ``max_error[kind]`` (rad or distance, the confirming check's worst)."""
 
     times: np.ndarray
@@ -124,7 +129,7 @@ class Keys(NamedTuple):
         if self.tangents is None:
             return v
         d = self.tangents[kind]
-        a, b = d.copy(), d.copy()
+        a, b = d[:, 0].copy(), d[:, 1].copy()
         a[0] = 0.0
         b[-1] = 0.0
         return np.stack([a, v, b], axis=1)
@@ -135,8 +140,8 @@ def _f32(a: np.ndarray) -> np.ndarray:
 
 
 class _Channels:
-    """The keys being refined: sorted float32 times, their curve values and tangents (float32,
-    the curve's own sign), the loop snaps."""
+    """The keys being refined: sorted float32 times, their curve values and in/out tangents
+    (float32, the curve's own sign), the loop snaps."""
 
     def __init__(self, evaluate: Evaluate, kinds: Sequence[str], domain: Tuple[float, float], shift: float,
                  cubic: bool, loops: Dict[str, bool]) -> None:
@@ -144,24 +149,39 @@ class _Channels:
         self.loops = loops
         self.times = np.zeros(0)
         self.values: Dict[str, np.ndarray] = {k: np.zeros((0, 4 if k == "rotation" else 3)) for k in kinds}
-        self.tangents: Dict[str, np.ndarray] = {k: v.copy() for k, v in self.values.items()}
+        self.tangents: Dict[str, np.ndarray] = {k: np.zeros((0, 2, v.shape[1])) for k, v in self.values.items()}
 
     def curve_time(self, tau: np.ndarray) -> np.ndarray:
         return np.clip(tau + self.shift, *self.domain)
 
-    def add(self, tau: np.ndarray) -> None:
-        """Evaluates keys at file times ``tau`` (float32 values) and merges them in."""
-        got = self.evaluate(self.curve_time(tau), self.cubic)
+    def add(self, tau: np.ndarray, corners: Optional[np.ndarray] = None) -> None:
+        """Evaluates keys at file times ``tau`` (float32 values) and merges them in. ``corners``
+        (same length, NaN for none): the curve time of a corner (a jump of the derivative) the
+        key stands for; its in-tangent is then taken just before the corner, its out-tangent
+        just after (``CORNER_STEP`` relative to the time, far from any other break point)."""
+        u = self.curve_time(tau)
+        got = self.evaluate(u, self.cubic)
         times = np.concatenate([self.times, tau])
         order = np.argsort(times, kind="stable")
         self.times = times[order]
+        if self.cubic:
+            d_in = {k: got[k][1] for k in self.kinds}
+            d_out = dict(d_in)
+            at = np.zeros(len(tau), dtype=bool) if corners is None else np.isfinite(corners)
+            if at.any():
+                c = corners[at]
+                step = CORNER_STEP * np.maximum(1.0, np.abs(c))
+                left = self.evaluate(np.clip(np.minimum(u[at], c) - step, *self.domain), True)
+                right = self.evaluate(np.clip(np.maximum(u[at], c) + step, *self.domain), True)
+                for k in self.kinds:
+                    d_in[k], d_out[k] = d_in[k].copy(), d_out[k].copy()
+                    d_in[k][at], d_out[k][at] = left[k][1], right[k][1]
         for k in self.kinds:
-            v, d = got[k]
-            if k == "rotation":
-                n = np.linalg.norm(v, axis=1, keepdims=True)
-                v, d = v / n, (d / n if d is not None else None)
-            self.values[k] = np.concatenate([self.values[k], _f32(v)])[order]
+            v = got[k][0]
+            n = np.linalg.norm(v, axis=1, keepdims=True) if k == "rotation" else 1.0
+            self.values[k] = np.concatenate([self.values[k], _f32(v / n)])[order]
             if self.cubic:
+                d = np.stack([d_in[k] / n, d_out[k] / n], axis=1)
                 self.tangents[k] = np.concatenate([self.tangents[k], _f32(d)])[order]
         self._snap_loops()
 
@@ -190,13 +210,13 @@ class _Channels:
                 ours = ours / np.linalg.norm(ours, axis=1, keepdims=True)
                 if self.cubic:
                     sign = np.where(np.einsum("ij,ij->i", v0, v1) < 0, -1.0, 1.0)[:, None]
-                    spec = hermite(v0, self.tangents[k][i0], sign * v1, sign * self.tangents[k][i1], tds, ss)
+                    spec = hermite(v0, self.tangents[k][i0, 1], sign * v1, sign * self.tangents[k][i1, 0], tds, ss)
                 else:
                     spec = slerp(v0, v1, ss)
                 e = rotation_angle(spec, ours)
             else:
                 if self.cubic:
-                    spec = hermite(v0, self.tangents[k][i0], v1, self.tangents[k][i1], tds, ss)
+                    spec = hermite(v0, self.tangents[k][i0, 1], v1, self.tangents[k][i1, 0], tds, ss)
                 else:
                     spec = (1.0 - ss)[:, None] * v0 + ss[:, None] * v1
                 e = np.linalg.norm(spec - ours, axis=1)
@@ -211,24 +231,41 @@ class _Channels:
             flips = np.cumprod(np.where(np.einsum("ij,ij->i", q[1:], q[:-1]) < 0, -1.0, 1.0))
             q[1:] *= flips[:, None]
             if tangents is not None:
-                tangents["rotation"][1:] *= flips[:, None]
+                tangents["rotation"][1:] *= flips[:, None, None]
         return Keys(self.times.copy(), values, tangents, max_error)
 
 
 def place_keys(evaluate: Evaluate, kinds: Sequence[str], domain: Tuple[float, float], initial: np.ndarray,
                shift: float, cubic: bool, tolerances: Optional[Dict[str, float]], max_keys: int,
-               loops: Dict[str, bool]) -> Keys:
+               loops: Dict[str, bool], corners: Optional[np.ndarray] = None) -> Keys:
     """Keys for channels ``kinds`` ("rotation" and/or "translation") of a curve on ``domain``.
 
     ``evaluate(t, with_tangents)`` gives, per kind, values (m, w) and (when asked) d/dt (m, w) at
     curve times ``t``. ``initial``: the first key times (file time, float32 values, strictly
     increasing; file time + ``shift`` = curve time, clamped to the domain). ``tolerances``:
     per kind, the largest error allowed (``None``: keep the initial keys, only measure).
+    ``corners``: interior curve times where the derivative jumps; each gets a key (at its
+    float32 time) with one-sided tangents, so neither interpolation has to chase the corner.
     ``ValueError`` when more than ``max_keys`` keys would be needed or an interval cannot be
     halved in float32.
     """
     ch = _Channels(evaluate, kinds, domain, shift, cubic, loops)
-    ch.add(initial)
+    at = np.full(len(initial), np.nan)
+    if corners is not None and len(corners):
+        ct = _f32(np.asarray(corners, dtype=float) - shift)
+        keep = (ct > initial[0]) & (ct < initial[-1])
+        ct, cc = ct[keep], np.asarray(corners, dtype=float)[keep]
+        both = np.concatenate([initial, ct])
+        tags = np.concatenate([at, cc])
+        order = np.argsort(both, kind="stable")
+        both, tags = both[order], tags[order]
+        first = np.r_[True, np.diff(both) > 0]  # one key per float32 time; a corner wins its time
+        group = np.cumsum(first) - 1
+        merged = np.full(group[-1] + 1, np.nan)
+        has = np.isfinite(tags)
+        merged[group[has]] = tags[has]
+        initial, at = both[first], merged
+    ch.add(initial, at)
     pending = np.arange(len(ch.times) - 1)
     while True:
         if tolerances is not None and len(pending):
