@@ -14,7 +14,7 @@ from typing import Any, Callable, Dict, List, NamedTuple, Optional, Sequence, Tu
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from ._gltf_keys import ends_agree, place_keys, quat_rate, uniform_times
+from ._gltf_keys import ends_agree, place_keys, quat_rate
 from ._gltf_write import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, UNSIGNED_INT, GltfWriter, check_written, relative_uris
 
 __all__ = ["write_gltf_animation", "GltfExport", "ExportedChannel", "MAX_ANIMATION_SAMPLES", "INTERPOLATIONS",
@@ -212,6 +212,16 @@ def _file_times(t: np.ndarray, shift: float, name: str) -> np.ndarray:
         i = int(np.argmax(same)) + 1
         raise ValueError(f"{name}[{i}] and {name}[{i - 1}] are equal in float32 (glTF stores single precision): "
                          "space the times further apart")
+    return t32.astype(np.float64)
+
+
+def _grid(t: np.ndarray, shift: float, domain: Tuple[float, float]) -> np.ndarray:
+    """Chosen curve times ``t`` as distinct float32 file times (at least the two ends)."""
+    with np.errstate(over="ignore"):
+        t32 = np.unique((t - shift).astype("<f4"))
+    if len(t32) < 2 or not np.isfinite(t32).all():
+        raise ValueError(f"source: its domain [{domain[0]!r}, {domain[1]!r}] is not two distinct finite float32 "
+                         "times after the shift to start at 0 (glTF stores float32 times)")
     return t32.astype(np.float64)
 
 
@@ -447,11 +457,11 @@ def write_gltf_animation(path: PathLike, source: Any, interpolation: str = "LINE
     elif fps is not None or max_step_deg is not None:
         f = 0.0 if fps is None else as_real(fps, "fps", 0.0, strict=True)
         step = np.inf if max_step_deg is None else as_real(max_step_deg, "max_step_deg", 0.0, strict=True)
-        initial = _file_times(_auto_times(src, f, step), shift, "times")
+        initial = _grid(_auto_times(src, f, step), shift, src.domain)
     elif len(src.corners) >= _INITIAL_KEYS - 2:  # the corners (and ends) are the first keys
-        initial = _file_times(np.array([a, b]), shift, "times")
+        initial = _grid(np.array([a, b]), shift, src.domain)
     else:
-        initial = uniform_times(src.domain, shift, _INITIAL_KEYS)
+        initial = _grid(np.linspace(a, b, _INITIAL_KEYS), shift, src.domain)
     ends = src.evaluate(np.array([a, b]), False)
     if "translation" in src.kinds:
         keyed = src.evaluate(np.clip(initial + shift, a, b), False)["translation"][0]

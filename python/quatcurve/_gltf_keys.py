@@ -33,7 +33,7 @@ from typing import Callable, Dict, NamedTuple, Optional, Sequence, Tuple
 
 import numpy as np
 
-__all__ = ["slerp", "hermite", "rotation_angle", "place_keys", "Keys", "quat_rate", "uniform_times", "ends_agree"]
+__all__ = ["slerp", "hermite", "rotation_angle", "place_keys", "Keys", "quat_rate", "ends_agree"]
 
 #: Interior check points per interval while refining, and the margin below the tolerance they
 #: must meet (sampling a smooth error bump at 16 points underestimates its peak by far less).
@@ -309,12 +309,6 @@ def _bisect(ch: _Channels, intervals: np.ndarray, max_keys: int, tolerances: Dic
 
 def _describe(tolerances: Dict[str, float]) -> str:
     return " and ".join(f"{v:.3g} {'rad' if k == 'rotation' else '(position units)'}" for k, v in tolerances.items())
-
-
-def uniform_times(domain: Tuple[float, float], shift: float, count: int) -> np.ndarray:
-    """``count`` equally spaced file times over ``domain`` (float32, strictly increasing)."""
-    a, b = domain
-    return _f32(np.linspace(a, b, count) - shift)
 
 
 def ends_agree(first: np.ndarray, last: np.ndarray, kind: str, scale: float = 1.0) -> bool:
