@@ -476,7 +476,7 @@ class ClipChannel(NamedTuple):  # the interface quatcurve.AnimationClip provides
     values: np.ndarray
 
 
-class Rest(NamedTuple):
+class Rest(NamedTuple):  # quatcurve.clip.RestTransform (stand-in)
     translation: np.ndarray
     rotation: np.ndarray
     scale: np.ndarray
@@ -487,9 +487,9 @@ class StandInClip:
 
     def __init__(self):
         self.nodes = ["hips", "spine", "head"]
-        self.parents = [-1, 0, 1]
-        self.rest = Rest(np.array([[0, 1, 0], [0, 0.5, 0], [0, 0.3, 0.0]]), np.tile([0, 0, 0, 1.0], (3, 1)),
-                         np.ones((3, 3)))
+        self.parents = np.array([-1, 0, 1])
+        self.rest = [Rest(np.array(t, float), np.array([0, 0, 0, 1.0]), np.ones(3))
+                     for t in ([0, 1, 0], [0, 0.5, 0], [0, 0.3, 0])]
         q = Rotation.from_rotvec([[0, 0, 0], [0, 0.4, 0], [0.3, 0.4, 0], [0, 0, 0.2]]).as_quat()
         tangents = np.random.default_rng(1).normal(size=(4, 4)) * 0.1
         cubic = np.stack([tangents, q, -tangents], axis=1)
@@ -524,6 +524,26 @@ def test_clip_standalone_is_written_as_it_is(tmp_path, suffix):
     # translation and scale channels share the times [0, 0.5, 1]: one input accessor
     anim = g.animations[0]
     assert anim.samplers[0].input == anim.samplers[3].input != anim.samplers[1].input
+
+
+def test_clip_round_trip_through_animation_clip(tmp_path):
+    """Export and import (quatcurve.AnimationClip, issue 19 part 1): the same channels, and the
+    same world poses of every joint."""
+    if not hasattr(qc, "AnimationClip"):
+        pytest.skip("quatcurve.AnimationClip (issue 19 part 1) is not on this branch yet")
+    s = StandInClip()
+    clip = qc.AnimationClip.from_channels(s.nodes, s.parents, s.rest, s.channels)
+    out = tmp_path / "round.glb"
+    ex.write_gltf_animation(out, clip)
+    back = qc.AnimationClip.read(out)
+    assert list(back.nodes) == s.nodes and list(back.parents) == list(s.parents)
+    for a, b in zip(sorted(clip.channels, key=lambda c: (c.node, c.path)), sorted(back.channels, key=lambda c: (c.node, c.path))):
+        assert (a.node, a.path, a.interpolation) == (b.node, b.path, b.interpolation)
+        np.testing.assert_array_equal(np.asarray(b.times), np.asarray(a.times, dtype="<f4"))
+        np.testing.assert_array_equal(np.asarray(b.values), np.asarray(a.values, dtype="<f4"))
+    t = np.linspace(0, 1.4, 57)
+    for x, y in zip(clip.world_poses(t), back.world_poses(t)):
+        np.testing.assert_allclose(np.asarray(y), np.asarray(x), atol=1e-6)
 
 
 def test_clip_onto_a_model_by_name_and_by_mapping(tmp_path):

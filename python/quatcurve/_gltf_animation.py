@@ -311,12 +311,8 @@ def add_mesh(w: GltfWriter, vertices: np.ndarray, faces: np.ndarray, name: str) 
 # Clips
 # --------------------------------------------------------------------------------------------
 def _rest_of(clip: Any, i: int) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-    rest = clip.rest
-    if all(hasattr(rest, a) for a in ("translation", "rotation", "scale")):
-        parts = (rest.translation[i], rest.rotation[i], rest.scale[i])
-    else:
-        r = rest[i]
-        parts = (r.translation, r.rotation, r.scale) if hasattr(r, "translation") else tuple(r)
+    r = clip.rest[i]  # (translation, rotation, scale), as quatcurve.clip.RestTransform
+    parts = (r.translation, r.rotation, r.scale) if hasattr(r, "translation") else tuple(r)
     t, q, s = (np.asarray(p, dtype=float).reshape(-1) for p in parts)
     if t.shape != (3,) or q.shape != (4,) or s.shape != (3,) or not all(np.isfinite(p).all() for p in (t, q, s)):
         raise ValueError(f"source: clip.rest[{i}] must be a finite translation (3,), rotation (4,) and scale (3,)")
