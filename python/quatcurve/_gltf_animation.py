@@ -225,6 +225,44 @@ def _grid(t: np.ndarray, shift: float, domain: Tuple[float, float]) -> np.ndarra
     return t32.astype(np.float64)
 
 
+def _first_keys(src: _Source, shift: float, times: Optional[Any], fps: Optional[float],
+                max_step_deg: Optional[float]) -> np.ndarray:
+    """The first key times (float32 file times): ``times`` as given, or a grid by ``fps`` /
+    ``max_step_deg``, or the ends when the curve has corners (they get keys of their own), else
+    ``_INITIAL_KEYS`` equally spaced ones."""
+    from ._convert import as_real, as_sorted
+
+    a, b = src.domain
+    if times is not None:
+        t = as_sorted(times, "times")
+        if len(t) < 2:
+            raise ValueError(f"times has {len(t)} element, at least 2 are needed")
+        _check_times_in_domain(src, t)
+        return _file_times(t, shift, "times")
+    if fps is not None or max_step_deg is not None:
+        f = 0.0 if fps is None else as_real(fps, "fps", 0.0, strict=True)
+        step = np.inf if max_step_deg is None else as_real(max_step_deg, "max_step_deg", 0.0, strict=True)
+        return _grid(_auto_times(src, f, step), shift, src.domain)
+    if len(src.corners) >= _INITIAL_KEYS - 2:
+        return _grid(np.array([a, b]), shift, src.domain)
+    return _grid(np.linspace(a, b, _INITIAL_KEYS), shift, src.domain)
+
+
+def _position_scale(src: _Source, keyed: np.ndarray) -> Tuple[float, float]:
+    """``(L, largest |p|)`` of a motion's positions at the first keys' curve times ``keyed`` and
+    ``_SCALE_SAMPLES`` equally spaced times: L the larger of the bounding-box diagonal and the
+    largest norm (1 if all are zero). ``ValueError`` for a position beyond float32."""
+    a, b = src.domain
+    p = src.evaluate(np.clip(keyed, a, b), False)["translation"][0]
+    with np.errstate(over="ignore"):
+        bad = ~np.isfinite(p.astype("<f4")).all(axis=1)
+    if bad.any():
+        raise ValueError(f"the position at times[{int(np.argmax(bad))}] is beyond float32 range (glTF stores float32)")
+    probe = np.vstack([p, src.evaluate(np.linspace(a, b, _SCALE_SAMPLES), False)["translation"][0]])
+    norm = float(np.linalg.norm(probe, axis=1).max())
+    return max(float(np.linalg.norm(probe.max(axis=0) - probe.min(axis=0))), norm) or 1.0, norm
+
+
 def _check_times_in_domain(src: _Source, t: np.ndarray) -> None:
     try:
         src.evaluate(t, False)
@@ -428,7 +466,7 @@ def write_gltf_animation(path: PathLike, source: Any, interpolation: str = "LINE
     >>> cub.keys < lin.keys, cub.max_error <= 1e-4, lin.max_error <= 1e-4
     (True, True, True)
     """
-    from ._convert import as_choice, as_real, as_sorted
+    from ._convert import as_choice, as_real
 
     out = Path(path)
     if out.suffix.lower() not in (".gltf", ".glb"):
@@ -444,37 +482,16 @@ def write_gltf_animation(path: PathLike, source: Any, interpolation: str = "LINE
     cubic = interpolation == "CUBICSPLINE"
     a, b = src.domain
     shift = min(0.0, a)  # file time = curve time - shift (glTF times start at 0 or later)
-    if times is not None:
-        t = as_sorted(times, "times")
-        if len(t) < 2:
-            raise ValueError(f"times has {len(t)} element, at least 2 are needed")
-        _check_times_in_domain(src, t)
-        initial = _file_times(t, shift, "times")
-    elif fps is not None or max_step_deg is not None:
-        f = 0.0 if fps is None else as_real(fps, "fps", 0.0, strict=True)
-        step = np.inf if max_step_deg is None else as_real(max_step_deg, "max_step_deg", 0.0, strict=True)
-        initial = _grid(_auto_times(src, f, step), shift, src.domain)
-    elif len(src.corners) >= _INITIAL_KEYS - 2:  # the corners (and ends) are the first keys
-        initial = _grid(np.array([a, b]), shift, src.domain)
-    else:
-        initial = _grid(np.linspace(a, b, _INITIAL_KEYS), shift, src.domain)
+    initial = _first_keys(src, shift, times, fps, max_step_deg)
     ends = src.evaluate(np.array([a, b]), False)
+    scale, ptol = 1.0, None
     if "translation" in src.kinds:
-        keyed = src.evaluate(np.clip(initial + shift, a, b), False)["translation"][0]
-        with np.errstate(over="ignore"):
-            bad = ~np.isfinite(keyed.astype("<f4")).all(axis=1)
-        if bad.any():
-            raise ValueError(f"the position at times[{int(np.argmax(bad))}] is beyond float32 range (glTF stores float32)")
-        probe = np.vstack([keyed, src.evaluate(np.linspace(a, b, _SCALE_SAMPLES), False)["translation"][0]])
-        norm = float(np.linalg.norm(probe, axis=1).max())
-        scale = max(float(np.linalg.norm(probe.max(axis=0) - probe.min(axis=0))), norm) or 1.0
+        scale, norm = _position_scale(src, initial + shift)
         ptol = tolerance * scale if position_tolerance is None else as_real(position_tolerance, "position_tolerance",
                                                                               0.0, strict=True)
         if ptol < _F32_RELATIVE * norm:
             raise ValueError(f"position_tolerance = {ptol!r} is below what float32 keeps of coordinates up to {norm:.3g} "
                              f"(at least {_F32_RELATIVE * norm:.3g})")
-    else:
-        scale, ptol = 1.0, None
     loops = {k: ends_agree(ends[k][0][0], ends[k][0][1], k, scale) for k in src.kinds}
     tolerances = None if times is not None else {"rotation": tolerance, "translation": ptol}
     keys = place_keys(src.evaluate, src.kinds, src.domain, initial, shift, cubic,
