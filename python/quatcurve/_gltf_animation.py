@@ -63,7 +63,8 @@ class GltfExport(NamedTuple):
     channels; ``max_error``, the worst rotation angle (rad) between the file's rotation (as the
     spec interpolates it) and the source's, and ``max_position_error`` the worst translation
     distance (``None`` without that channel; for a clip both are the largest change float32
-    storage made to a value, 0 for a clip read from glTF); ``interpolation``; ``channels``
+    storage made to a value, 0 for a clip read from glTF); ``interpolation`` (a clip's channels'
+    one interpolation, or ``"mixed"``); ``channels``
     (:class:`ExportedChannel`); ``name``, the name of the first animated node.
 
     ``times``, ``positions`` (``None`` without a translation channel) and ``quats`` are the keys
