@@ -531,8 +531,10 @@ def test_clip_round_trip_through_animation_clip(tmp_path):
     same world poses of every joint."""
     if not hasattr(qc, "AnimationClip"):
         pytest.skip("quatcurve.AnimationClip (issue 19 part 1) is not on this branch yet")
-    s = StandInClip()
-    clip = qc.AnimationClip.from_channels(s.nodes, s.parents, s.rest, s.channels)
+    s = StandInClip()  # in float32, as a file holds it: then the poses agree even at STEP times
+    f32 = [ClipChannel(c.node, c.path, c.interpolation, *(np.asarray(x, "<f4").astype(float) for x in (c.times, c.values)))
+           for c in s.channels]
+    clip = qc.AnimationClip.from_channels(s.nodes, s.parents, s.rest, f32)
     out = tmp_path / "round.glb"
     ex.write_gltf_animation(out, clip)
     back = qc.AnimationClip.read(out)
@@ -541,9 +543,9 @@ def test_clip_round_trip_through_animation_clip(tmp_path):
         assert (a.node, a.path, a.interpolation) == (b.node, b.path, b.interpolation)
         np.testing.assert_array_equal(np.asarray(b.times), np.asarray(a.times, dtype="<f4"))
         np.testing.assert_array_equal(np.asarray(b.values), np.asarray(a.values, dtype="<f4"))
-    t = np.linspace(0, 1.4, 57)
+    t = np.concatenate([np.linspace(0, 1.4, 57), *(c.times for c in f32)])
     for x, y in zip(clip.world_poses(t), back.world_poses(t)):
-        np.testing.assert_allclose(np.asarray(y), np.asarray(x), atol=1e-6)
+        np.testing.assert_allclose(np.asarray(y), np.asarray(x), atol=1e-12)
 
 
 def test_clip_onto_a_model_by_name_and_by_mapping(tmp_path):
