@@ -55,7 +55,6 @@ use crate::error::{check_times, Error, Result};
 use crate::jacobian::{jr_inv, Jacobian};
 use crate::origin::relative;
 use crate::quat::{Quat, Vec3};
-use crate::threads::{join, two_threads};
 
 /// The knots of a fitted B-spline.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -248,8 +247,6 @@ struct Problem<'a> {
     energy: Energy,
     /// the smoothing term's quadrature nodes (none without smoothing)
     nodes: Vec<(f64, f64)>,
-    /// whether the data and energy passes run on two threads ([`crate::threads::two_threads`])
-    par: bool,
 }
 
 impl CumulativeCurve<KnotBasis> {
@@ -402,7 +399,6 @@ impl CumulativeCurve<KnotBasis> {
             bias: opts.estimate_gyro_bias,
             g2: opts.gyro_weight * opts.gyro_weight,
             energy: opts.energy,
-            par: two_threads(times.len() + nodes.len() + opts.angular_velocities.map_or(0, <[Vec3]>::len)),
             nodes,
         };
         let start = greville_start(&basis, times, &pb.ys);
@@ -485,8 +481,8 @@ fn check_gyro_and_loss<'a>(basis: &KnotBasis, times: &'a [f64], opts: &FitOption
 /// Cost and its parts: (E, Σ w|r|², Σ|Ω + b − ω|²), `E = Σ C²ρ(w|r|²/C²) + g² Σ|Ω + b − ω|² +
 /// λ·energy`.
 fn cost(c: &BSpline, bias: Vec3, pb: &Problem, lambda: f64) -> (f64, f64, f64) {
-    let energy = || if lambda > 0.0 { energy_sum(c, &pb.energy, &pb.nodes) } else { 0.0 };
-    let ((erob, eo, eg), es) = join(pb.par, || data_cost(c, bias, pb), energy);
+    let es = if lambda > 0.0 { energy_sum(c, &pb.energy, &pb.nodes) } else { 0.0 };
+    let (erob, eo, eg) = data_cost(c, bias, pb);
     (erob + pb.g2 * eg + lambda * es, eo, eg)
 }
 
@@ -553,14 +549,11 @@ impl LeastSquares for Fit<'_, '_> {
     /// robust cost exactly, its Hessian without the `ρ''` term, as Ceres does for `ρ'' < 0`); per
     /// gyro sample `g (ω_s − b − Ω(t_s))` (the bias `b` the border unknown); per quadrature node
     /// `√(λ W_q) r(t_q)` (`r = Ω̇` or `τ`, [`crate::energy`]).
-    /// (The data blocks into `ne`, the energy blocks into their own matrix, on two threads for
-    /// large problems, then added: the same sums either way.)
+    /// (The data blocks into `ne`, the energy blocks into their own matrix, then added.)
     fn normal_equations(&self, st: &Self::State, ne: &mut NormalEquations) {
+        self.add_data(st, ne);
         if self.lambda > 0.0 {
-            let (_, energy) = join(self.pb.par, || self.add_data(st, ne), || self.energy_part(st, self.lambda));
-            ne.absorb(&energy);
-        } else {
-            self.add_data(st, ne);
+            ne.absorb(&self.energy_part(st, self.lambda));
         }
     }
 }
@@ -622,15 +615,11 @@ impl Fit<'_, '_> {
         energy
     }
 
-    /// The problem linearised at `st`: its data and (unit-weight) energy normal equations (on
-    /// two threads for large problems).
+    /// The problem linearised at `st`: its data and (unit-weight) energy normal equations.
     fn linearised(&self, st: &FitState) -> (NormalEquations, NormalEquations) {
-        let data = || {
-            let mut data = NormalEquations::new(self.unknowns(), self.bandwidth(), self.pb.bias);
-            self.add_data(st, &mut data);
-            data
-        };
-        join(self.pb.par, data, || self.energy_part(st, 1.0))
+        let mut data = NormalEquations::new(self.unknowns(), self.bandwidth(), self.pb.bias);
+        self.add_data(st, &mut data);
+        (data, self.energy_part(st, 1.0))
     }
 
     /// `N`, the scalar unknowns, and `m`, the scalar data residuals (3 per orientation sample
