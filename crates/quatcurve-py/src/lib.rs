@@ -29,6 +29,7 @@
 
 mod baselines_py;
 mod callable_py;
+mod clip_py;
 mod dynamics_py;
 mod energy_py;
 mod motion_py;
@@ -960,6 +961,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(hermite_spline, m)?)?;
     baselines_py::register(m)?;
     callable_py::register(m)?;
+    clip_py::register(m)?;
     dynamics_py::register(m)?;
     energy_py::register(m)?;
     motion_py::register(m)?;

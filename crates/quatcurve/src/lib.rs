@@ -101,6 +101,7 @@ pub mod baselines;
 pub mod basis;
 pub mod bezier;
 pub mod bspline;
+pub mod clip;
 pub mod curve;
 pub mod dynamics;
 pub mod energy;
