@@ -19,7 +19,9 @@ from ._curve import Curve, Kinematics
 from ._hermite_spline import HermiteSpline
 from .motion import MotionKinematics, PositionCurve, RigidMotion, sweep
 from . import io  # noqa: E402  (quatcurve.io: trajectory files)
+from .clip import AnimationClip, ClipChannel  # glTF animation clips (quatcurve.clip)
 
 __all__ = ["Curve", "Kinematics", "Bezier", "Hermite", "BSpline", "PiecewiseSlerp", "HermiteSpline", "FitReport", "MinimumEnergyReport", "ConvergenceError",
            "PositionCurve", "RigidMotion", "MotionKinematics", "sweep"]
+__all__ += ["AnimationClip", "ClipChannel"]
 __version__ = "0.1.0"

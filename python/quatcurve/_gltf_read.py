@@ -10,7 +10,9 @@ paths and any other scheme (``http:``, ``file:``) are refused, so reading never 
 network. Float components must be finite. Every failure is a ``ValueError`` whose message starts
 with the file's path and names the object and field (``accessors[3].count``).
 
-Used by :mod:`quatcurve.export` (meshes, animation keyframes); self-contained (numpy only).
+Used by :mod:`quatcurve.export` (meshes, animation keyframes) and :mod:`quatcurve.clip` (the node
+hierarchy and animation channels, every index checked and named by its JSON path such as
+``animations[0].samplers[2].input``); self-contained (numpy; scipy to decompose a node matrix).
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ import re
 import struct
 import urllib.parse
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Union
+from typing import Any, Dict, List, NamedTuple, Optional, Tuple, Union
 
 import numpy as np
 
@@ -263,3 +265,189 @@ class GltfDocument:
         elif normalized:
             a = np.maximum(a / _NORMALISED.get(ctype, 1.0), -1.0) if ctype in _NORMALISED else a
         return a
+
+
+# --------------------------------------------------------------------------------------------
+# Node hierarchy and animation channels (read by quatcurve.clip)
+# --------------------------------------------------------------------------------------------
+#: The channel paths that animate a node's transform (``weights``, morph targets, and
+#: ``pointer``, KHR_animation_pointer, are skipped).
+TRS_PATHS = ("translation", "rotation", "scale")
+#: The glTF sampler interpolations.
+INTERPOLATIONS = ("STEP", "LINEAR", "CUBICSPLINE")
+#: How far from 1 the norm of a rotation (a key value or a node's rest rotation) may be in a file
+#: (float32 and normalised 8-bit storage round to well within this).
+ROTATION_NORM_TOLERANCE = 1e-2
+#: How far from orthonormal a node matrix's rotation part may be (JSON decimals round it).
+MATRIX_TOLERANCE = 1e-4
+_FLOAT = 5126
+
+
+class AnimatedChannel(NamedTuple):
+    """One channel of an animation as stored: ``times`` (k,), ``values`` (k, w) or for
+    ``CUBICSPLINE`` (k, 3, w) = [in-tangent, value, out-tangent]; ``sampler`` is the JSON path of its
+    sampler (``animations[0].samplers[2]``), for messages."""
+
+    node: int
+    path: str
+    interpolation: str
+    times: np.ndarray
+    values: np.ndarray
+    sampler: str
+
+
+def _numbers(doc: "GltfDocument", obj: Dict[str, Any], field: str, where: str, n: int) -> Optional[np.ndarray]:
+    """``obj[field]`` as ``n`` finite numbers (``None`` when absent)."""
+    if field not in obj:
+        return None
+    v = obj[field]
+    ok = isinstance(v, list) and len(v) == n and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in v)
+    a = np.asarray(v, dtype=float) if ok else None
+    if a is None or not np.isfinite(a).all():
+        raise doc.error(f"{where}.{field} must be {n} finite numbers, got {v!r:.80}")
+    return a
+
+
+def _check_unit(doc: "GltfDocument", q: np.ndarray, where: str) -> None:
+    """Rows of ``q`` must have a norm within ``ROTATION_NORM_TOLERANCE`` of 1 (``where[i]`` names a bad one)."""
+    norm = np.linalg.norm(q, axis=-1)
+    off = ~(np.abs(norm - 1.0) <= ROTATION_NORM_TOLERANCE)
+    if off.any():
+        i = int(np.argmax(off))
+        raise doc.error(f"{where}[{i}] has norm {norm[i]:.6g}, not a unit quaternion "
+                        f"(|norm - 1| > {ROTATION_NORM_TOLERANCE})")
+
+
+def _decompose(doc: "GltfDocument", m: np.ndarray, where: str) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A node ``matrix`` (16 numbers, column-major) as translation, rotation (x, y, z, w) and scale;
+    it must be a TRS (no shear, no projection), as the spec requires."""
+    from scipy.spatial.transform import Rotation
+
+    M = m.reshape(4, 4).T
+    if np.abs(M[3] - [0.0, 0.0, 0.0, 1.0]).max() > MATRIX_TOLERANCE:
+        raise doc.error(f"{where}.matrix has last row {M[3].tolist()}, not (0, 0, 0, 1): not a TRS transform")
+    L = M[:3, :3]
+    scale = np.linalg.norm(L, axis=0)
+    if not (scale > 0).all():
+        raise doc.error(f"{where}.matrix has a zero column (scale 0): its rotation cannot be recovered")
+    if np.linalg.det(L) < 0:
+        scale[0] = -scale[0]
+    R = L / scale
+    if np.abs(R.T @ R - np.eye(3)).max() > MATRIX_TOLERANCE:
+        raise doc.error(f"{where}.matrix has shear (its columns are not orthogonal): not a TRS transform")
+    return M[:3, 3].copy(), Rotation.from_matrix(R).as_quat(), scale
+
+
+def _hierarchy(doc: "GltfDocument") -> Tuple[List[str], np.ndarray, np.ndarray]:
+    """Every node: names (``node{i}`` when unnamed), parents (−1 for roots; a node listed as the
+    child of two nodes is refused) and rest transforms as rows ``(translation, rotation x y z w,
+    scale)`` of shape (n, 10), from ``translation``/``rotation``/``scale`` or a ``matrix``."""
+    nodes = doc.array("nodes")
+    n = len(nodes)
+    names, parents = [], np.full(n, -1, dtype=np.int64)
+    rest = np.zeros((n, 10))
+    rest[:, 6:10] = [1.0, 1.0, 1.0, 1.0]
+    for i in range(n):
+        node = doc.item("nodes", i)
+        where = f"nodes[{i}]"
+        name = node.get("name")
+        names.append(name if isinstance(name, str) else f"node{i}")
+        kids = node.get("children", [])
+        if not isinstance(kids, list):
+            raise doc.error(f"{where}.children must be an array of node indices")
+        for j, c in enumerate(kids):
+            doc.item("nodes", c, f"{where}.children[{j}]")
+            if parents[c] != -1:
+                raise doc.error(f"{where}.children[{j}] = {c}: nodes[{c}] is already a child of nodes[{parents[c]}] "
+                                "(a node has at most one parent)")
+            parents[c] = i
+        m = _numbers(doc, node, "matrix", where, 16)
+        if m is not None:
+            if any(k in node for k in TRS_PATHS):
+                raise doc.error(f"{where} has both a matrix and translation/rotation/scale")
+            t, r, s = _decompose(doc, m, where)
+        else:
+            t, r, s = (_numbers(doc, node, k, where, w) for k, w in (("translation", 3), ("rotation", 4), ("scale", 3)))
+            if r is not None:
+                _check_unit(doc, r[None, :], f"{where}.rotation")
+        for a, lo, hi in ((t, 0, 3), (r, 3, 7), (s, 7, 10)):
+            if a is not None:
+                rest[i, lo:hi] = a
+    return names, parents, rest
+
+
+def _animation(doc: "GltfDocument", animation: Any) -> Tuple[Optional[str], List[AnimatedChannel]]:
+    """The name and node channels (translation, rotation, scale) of animation ``animation``, every
+    reference and accessor checked and named by its JSON path; the values of the times and keys
+    (order, counts against the interpolation) are the core's to check, named by the caller."""
+    anims = doc.array("animations")
+    if isinstance(animation, bool) or not isinstance(animation, (int, np.integer)) or not 0 <= animation < len(anims):
+        raise ValueError(f"animation = {animation!r}: {doc.path} has {len(anims)} animation(s)")
+    a = int(animation)
+    anim = doc.item("animations", a)
+    where = f"animations[{a}]"
+    samplers, channels = anim.get("samplers", []), anim.get("channels", [])
+    for key, v in (("samplers", samplers), ("channels", channels)):
+        if not isinstance(v, list):
+            raise doc.error(f"{where}.{key} must be an array")
+    data: Dict[int, np.ndarray] = {}  # accessors read once (samplers share their inputs)
+
+    def accessor(index: Any, field: str, kinds: Tuple[str, ...], rotation: bool) -> np.ndarray:
+        acc = doc.item("accessors", index, field)
+        ok = acc.get("type") in kinds and (acc.get("componentType") == _FLOAT or (
+            rotation and acc.get("normalized", False) and acc.get("componentType") in _NORMALISED))
+        if not ok:
+            want = "float or normalized integer" if rotation else "float"
+            raise doc.error(f"{field}: accessors[{index}] must be {' or '.join(kinds)} of {want} components, got "
+                            f"{acc.get('type')} of componentType {acc.get('componentType')}")
+        if index not in data:
+            data[index] = doc.accessor(index, field)
+        return data[index]
+
+    out: List[AnimatedChannel] = []
+    seen: Dict[Tuple[int, str], int] = {}
+    for c, ch in enumerate(channels):
+        cw = f"{where}.channels[{c}]"
+        if not isinstance(ch, dict) or not isinstance(ch.get("target"), dict):
+            raise doc.error(f"{cw} must be an object with a target object")
+        target = ch["target"]
+        path = target.get("path")
+        if path in ("weights", "pointer"):
+            continue
+        if path not in TRS_PATHS:
+            raise doc.error(f"{cw}.target.path = {path!r:.40} is not 'translation', 'rotation', 'scale' or 'weights'")
+        if "node" not in target:  # the spec: such a channel is ignored
+            continue
+        node = target["node"]
+        doc.item("nodes", node, f"{cw}.target.node")
+        if (node, path) in seen:
+            raise doc.error(f"{cw} animates nodes[{node}].{path}, as {where}.channels[{seen[node, path]}] does "
+                            "(a target is animated at most once per animation)")
+        seen[node, path] = c
+        s = ch.get("sampler")
+        if isinstance(s, bool) or not isinstance(s, int) or not 0 <= s < len(samplers):
+            raise doc.error(f"{cw}.sampler = {s!r:.20} is not an index into {where}.samplers (it has {len(samplers)})")
+        smp = samplers[s]
+        sw = f"{where}.samplers[{s}]"
+        if not isinstance(smp, dict):
+            raise doc.error(f"{sw} must be an object")
+        interp = smp.get("interpolation", "LINEAR")
+        if interp not in INTERPOLATIONS:
+            raise doc.error(f"{sw}.interpolation = {interp!r:.40} is not 'STEP', 'LINEAR' or 'CUBICSPLINE'")
+        times = accessor(smp.get("input"), f"{sw}.input", ("SCALAR",), False)[:, 0]
+        rot = path == "rotation"
+        w = 4 if rot else 3
+        values = accessor(smp.get("output"), f"{sw}.output", ("VEC4",) if rot else ("VEC3",), rot)
+        per_key = 3 if interp == "CUBICSPLINE" else 1
+        if len(values) != per_key * len(times):
+            how = f"3 (in-tangent, value, out-tangent) x {len(times)}" if per_key == 3 else f"{len(times)}"
+            raise doc.error(f"{sw}.output has {len(values)} elements; {interp} needs {how} = {per_key * len(times)} "
+                            f"for the {len(times)} keys of {sw}.input")
+        values = values.reshape(len(times), 3, w) if per_key == 3 else values
+        if rot:
+            _check_unit(doc, values[:, 1] if per_key == 3 else values, f"{sw}.output (key values)")
+        out.append(AnimatedChannel(int(node), path, interp, times, values, sw))
+    if not out:
+        raise doc.error(f"{where} has no translation, rotation or scale channel")
+    name = anim.get("name")
+    return (name if isinstance(name, str) else None), out

@@ -213,7 +213,8 @@ impl NativeClip {
         guard(|| {
             let n = self.inner.node_count();
             let ts = times(&t)?;
-            let tails: Vec<&[usize]> = if matrices { vec![&[n, 4, 4]] } else { vec![&[n, 3], &[n, 4]] };
+            let (mat, pos, rot) = ([n, 4, 4], [n, 3], [n, 4]);
+            let tails: Vec<&[usize]> = if matrices { vec![&mat[..]] } else { vec![&pos[..], &rot[..]] };
             let out = outputs(py, ts.len(), &tails)?;
             let mut o = slices(&out)?;
             let clip = &self.inner;
