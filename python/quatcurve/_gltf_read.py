@@ -310,7 +310,7 @@ def _numbers(doc: "GltfDocument", obj: Dict[str, Any], field: str, where: str, n
 
 def _check_unit(doc: "GltfDocument", q: np.ndarray, where: str) -> None:
     """Rows of ``q`` must have a norm within ``ROTATION_NORM_TOLERANCE`` of 1 (``where[i]`` names a bad one)."""
-    norm = np.linalg.norm(q, axis=-1)
+    norm = np.sqrt(np.einsum("...i,...i->...", q, q))
     off = ~(np.abs(norm - 1.0) <= ROTATION_NORM_TOLERANCE)
     if off.any():
         i = int(np.argmax(off))

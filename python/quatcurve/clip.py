@@ -83,6 +83,12 @@ _IDENTITY_REST = np.array([0.0, 0, 0, 0, 0, 0, 1, 1, 1, 1])
 _PARENT_INDEX = re.compile(r"^parents\[(\d+)\]")
 
 
+def _read_only(a: np.ndarray) -> np.ndarray:
+    """``a`` (an array the reader made, nobody else holds) made read-only, without a copy."""
+    a.setflags(write=False)
+    return a
+
+
 def _rest_rows(rest: Any, n: int) -> np.ndarray:
     """``rest`` (``None`` or n triples ``(translation, rotation, scale)``) as rows (n, 10)."""
     rows = np.tile(_IDENTITY_REST, (n, 1))
@@ -215,7 +221,7 @@ class AnimationClip:
             except ValueError as e:  # the core names times (the input) or values (the output)
                 field = "output" if str(e).startswith("values") else "input"
                 raise doc.error(f"{ch.sampler}.{field}: {e}") from None
-            chans.append(ClipChannel(ch.node, ch.path, ch.interpolation, frozen(ch.times), frozen(ch.values)))
+            chans.append(ClipChannel(ch.node, ch.path, ch.interpolation, _read_only(ch.times), _read_only(ch.values)))
         try:
             native = _native.clip_new(parents, rows, natives)
         except ValueError as e:

@@ -145,6 +145,9 @@ pub struct Channel {
     /// One entry per key, or three (`a_k, v_k, b_k`) for `CUBICSPLINE`; 3-vectors padded with 0.
     /// `STEP`/`LINEAR` rotation keys are normalised.
     values: Vec<[f64; 4]>,
+    /// `LINEAR` rotations, per segment: `[a, s, cos a / sin a, 1 / sin a]` (`[a, s, 0, 0]` below
+    /// `a = 1e-9`, where the weights are `1 − u, u`), so a sample costs one `sin_cos`.
+    slerp: Vec<[f64; 4]>,
 }
 
 /// Where a time falls among a channel's keys.
@@ -193,7 +196,12 @@ impl Channel {
                 }
             }
         }
-        Ok(Channel { node, property, interpolation, times: times.to_vec(), values: rows })
+        let slerp = if property == Property::Rotation && interpolation == Interpolation::Linear {
+            rows.windows(2).map(|w| slerp_segment(w[0], w[1])).collect()
+        } else {
+            Vec::new()
+        };
+        Ok(Channel { node, property, interpolation, times: times.to_vec(), values: rows, slerp })
     }
 
     /// The animated node.
@@ -271,7 +279,7 @@ impl Channel {
         let td = self.times[k + 1] - self.times[k];
         let mut s = match (self.interpolation, rot) {
             (Interpolation::Linear, false) => linear_vec(self.values[k], self.values[k + 1], u, td),
-            (Interpolation::Linear, true) => slerp_spec(self.values[k], self.values[k + 1], u, td),
+            (Interpolation::Linear, true) => slerp_spec(self.values[k], self.values[k + 1], self.slerp[k], u, td, order),
             (_, false) => {
                 let [p, d1, d2] = hermite(&self.values[3 * k..3 * k + 6], u, td);
                 Sample { value: p, d1: head(d1), d2: head(d2) }
@@ -299,17 +307,43 @@ fn linear_vec(a: [f64; 4], b: [f64; 4], u: f64, td: f64) -> Sample {
     Sample { value, d1: d, d2: Vec3::ZERO }
 }
 
-/// The spec's slerp between unit keys `a`, `b` (see the module doc) and its constant body rate.
-fn slerp_spec(a: [f64; 4], b: [f64; 4], u: f64, td: f64) -> Sample {
+/// The constants of the spec's slerp between unit keys `a`, `b`: `[a, s, cot a, 1/sin a]`, with
+/// the angle `a = arccos|a·b|` taken as `atan2(|vec r|, r_w)` of `r = a⁻¹ · s b` (accurate at
+/// every angle) and `s` the sign of `a·b` (`+1` for 0).
+fn slerp_segment(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
     let (qa, qb) = (Quat::from_xyzw(a), Quat::from_xyzw(b));
     let s = if qa.dot(qb) < 0.0 { -1.0 } else { 1.0 };
-    // r = v_k⁻¹ · s v_{k+1}: scalar part |v_k·v_{k+1}|, vector part of norm sin a.
     let r = qa.conj() * (qb * s);
     let sin_a = r.vec().norm();
     let ang = sin_a.atan2(r.w);
-    let (wa, wb) = if ang < 1e-9 { (1.0 - u, u) } else { ((ang * (1.0 - u)).sin() / ang.sin(), (ang * u).sin() / ang.sin()) };
+    if ang < 1e-9 {
+        [ang, s, 0.0, 0.0]
+    } else {
+        [ang, s, r.w / sin_a, 1.0 / sin_a]
+    }
+}
+
+/// The spec's slerp (module doc) with the segment constants `seg` of [`slerp_segment`]:
+/// `sin(a(1 − u))/sin a = cos(au) − cot a · sin(au)`; the body rate `2 log(a⁻¹ s b)/t_d` when
+/// `order > 0`.
+fn slerp_spec(a: [f64; 4], b: [f64; 4], seg: [f64; 4], u: f64, td: f64, order: usize) -> Sample {
+    let (qa, qb) = (Quat::from_xyzw(a), Quat::from_xyzw(b));
+    let [ang, s, cot, inv_sin] = seg;
+    let (wa, wb) = if inv_sin == 0.0 {
+        (1.0 - u, u)
+    } else {
+        let (sn, cs) = crate::trig::sin_cos(ang * u);
+        (cs - cot * sn, sn * inv_sin)
+    };
     let q = qa * wa + qb * (s * wb);
-    let omega = if sin_a > 0.0 { r.vec() * (2.0 * ang / (sin_a * td)) } else { Vec3::ZERO };
+    let mut omega = Vec3::ZERO;
+    if order > 0 {
+        let r = qa.conj() * (qb * s);
+        let sin_a = r.vec().norm();
+        if sin_a > 0.0 {
+            omega = r.vec() * (2.0 * ang / (sin_a * td));
+        }
+    }
     Sample { value: q.to_xyzw(), d1: omega, d2: Vec3::ZERO }
 }
 
