@@ -513,14 +513,11 @@ impl Clip {
     /// A time that is not finite, or a `CUBICSPLINE` rotation that interpolates to a zero
     /// quaternion (`t[i]`).
     pub fn for_each_local(&self, ts: &[f64], f: &mut dyn FnMut(usize, &[Transform])) -> Result<()> {
-        check_finite(ts)?;
-        let mut local = self.rest.clone();
-        let mut hints = vec![0usize; self.channels.len()];
-        for (i, &t) in ts.iter().enumerate() {
-            self.locals_at(t, &mut local, &mut hints).ok_or_else(|| zero_rotation(i))?;
-            f(i, &local);
-        }
-        Ok(())
+        self.for_each_block(ts, &mut |start, rows| {
+            for (r, local) in rows.chunks_exact(self.node_count().max(1)).enumerate() {
+                f(start + r, local);
+            }
+        })
     }
 
     /// The world poses of all nodes (in node order) at every time of `ts`, handed to
@@ -529,48 +526,75 @@ impl Clip {
     /// # Errors
     /// As [`Clip::for_each_local`].
     pub fn for_each_world(&self, ts: &[f64], f: &mut dyn FnMut(usize, &[WorldPose])) -> Result<()> {
-        check_finite(ts)?;
-        let mut local = self.rest.clone();
-        let mut hints = vec![0usize; self.channels.len()];
         let mut world = vec![WorldPose { position: Vec3::ZERO, rotation: Quat::IDENTITY, linear: [[0.0; 3]; 3] }; self.node_count()];
-        for (i, &t) in ts.iter().enumerate() {
-            self.locals_at(t, &mut local, &mut hints).ok_or_else(|| zero_rotation(i))?;
-            for &j in &self.order {
-                let l = &local[j];
-                let m = l.rotation.to_rotation_matrix();
-                let s = l.scale.to_array();
-                let lin: Mat3 = core::array::from_fn(|r| core::array::from_fn(|c| m[r][c] * s[c]));
-                world[j] = match self.parents[j] {
-                    None => WorldPose { position: l.translation, rotation: l.rotation, linear: lin },
-                    Some(p) => {
-                        let wp = world[p];
-                        WorldPose {
-                            position: wp.position + mat_vec(&wp.linear, l.translation),
-                            rotation: wp.rotation * l.rotation,
-                            linear: mat_mul(&wp.linear, &lin),
-                        }
-                    }
-                };
+        self.for_each_block(ts, &mut |start, rows| {
+            for (r, local) in rows.chunks_exact(self.node_count().max(1)).enumerate() {
+                self.compose(local, &mut world);
+                f(start + r, &world);
             }
-            f(i, &world);
+        })
+    }
+
+    /// World poses from local transforms, parents first.
+    fn compose(&self, local: &[Transform], world: &mut [WorldPose]) {
+        for &j in &self.order {
+            let l = &local[j];
+            let m = l.rotation.to_rotation_matrix();
+            let s = l.scale.to_array();
+            let lin: Mat3 = core::array::from_fn(|r| core::array::from_fn(|c| m[r][c] * s[c]));
+            world[j] = match self.parents[j] {
+                None => WorldPose { position: l.translation, rotation: l.rotation, linear: lin },
+                Some(p) => {
+                    let wp = world[p];
+                    WorldPose {
+                        position: wp.position + mat_vec(&wp.linear, l.translation),
+                        rotation: wp.rotation * l.rotation,
+                        linear: mat_mul(&wp.linear, &lin),
+                    }
+                }
+            };
+        }
+    }
+
+    /// The local transforms at blocks of [`BLOCK`] times, channel by channel within a block (each
+    /// channel's keys stay in cache), handed to `f(first index, rows)` with `rows` the block's
+    /// transforms, `node_count` per time. Properties without a channel keep their rest values.
+    fn for_each_block(&self, ts: &[f64], f: &mut dyn FnMut(usize, &[Transform])) -> Result<()> {
+        check_finite(ts)?;
+        let n = self.node_count();
+        let mut rows = Vec::with_capacity(BLOCK.min(ts.len()) * n);
+        for _ in 0..BLOCK.min(ts.len()) {
+            rows.extend_from_slice(&self.rest);
+        }
+        let mut hints = vec![0usize; self.channels.len()];
+        for (b, block) in ts.chunks(BLOCK).enumerate() {
+            let mut bad = usize::MAX; // first time of the block with a zero CUBICSPLINE rotation
+            for (ch, hint) in self.channels.iter().zip(hints.iter_mut()) {
+                for (r, &t) in block.iter().enumerate() {
+                    let Some(v) = ch.sample(t, 0, hint) else {
+                        bad = bad.min(r);
+                        break;
+                    };
+                    let l = &mut rows[r * n + ch.node];
+                    let v = v.value;
+                    match ch.property {
+                        Property::Translation => l.translation = Vec3::new(v[0], v[1], v[2]),
+                        Property::Rotation => l.rotation = Quat::from_xyzw(v),
+                        Property::Scale => l.scale = Vec3::new(v[0], v[1], v[2]),
+                    }
+                }
+            }
+            if bad != usize::MAX {
+                return Err(zero_rotation(b * BLOCK + bad));
+            }
+            f(b * BLOCK, &rows[..block.len() * n]);
         }
         Ok(())
     }
-
-    /// Writes the animated properties at time `t` into `local` (rest values elsewhere stay).
-    fn locals_at(&self, t: f64, local: &mut [Transform], hints: &mut [usize]) -> Option<()> {
-        for (ch, hint) in self.channels.iter().zip(hints.iter_mut()) {
-            let v = ch.sample(t, 0, hint)?.value;
-            let l = &mut local[ch.node];
-            match ch.property {
-                Property::Translation => l.translation = Vec3::new(v[0], v[1], v[2]),
-                Property::Rotation => l.rotation = Quat::from_xyzw(v),
-                Property::Scale => l.scale = Vec3::new(v[0], v[1], v[2]),
-            }
-        }
-        Some(())
-    }
 }
+
+/// Times per block of [`Clip::for_each_block`].
+const BLOCK: usize = 64;
 
 fn pad(v: Vec3) -> [f64; 4] {
     [v.x, v.y, v.z, 0.0]
