@@ -19,7 +19,8 @@ from ._curve import Curve, Kinematics
 from ._hermite_spline import HermiteSpline
 from .motion import MotionFitReport, MotionKinematics, PositionCurve, RigidMotion, sweep
 from . import io  # noqa: E402  (quatcurve.io: trajectory files)
+from .clip import AnimationClip, ClipChannel  # glTF animation clips (quatcurve.clip)
 
 __all__ = ["Curve", "Kinematics", "Bezier", "Hermite", "BSpline", "PiecewiseSlerp", "HermiteSpline", "FitReport", "MinimumEnergyReport", "ConvergenceError",
-           "PositionCurve", "RigidMotion", "MotionKinematics", "MotionFitReport", "sweep"]
+           "PositionCurve", "RigidMotion", "MotionKinematics", "MotionFitReport", "sweep", "AnimationClip", "ClipChannel"]
 __version__ = "0.1.0"
