@@ -16,7 +16,8 @@ from ._curve import Curve, _form_not_frame, _options
 __all__ = ["BSpline", "PiecewiseSlerp", "FitReport", "MinimumEnergyReport", "ConvergenceError"]
 
 #: Raised when an iterative solver stops before its tolerance (a ``ValueError``); from
-#: :meth:`BSpline.fit` it carries ``.report``, the :class:`FitReport` of where it stopped.
+#: :meth:`BSpline.fit` it carries ``.report``, the :class:`FitReport` of where it stopped, and
+#: from :meth:`BSpline.minimum_energy` its :class:`MinimumEnergyReport`.
 ConvergenceError = _native.ConvergenceError
 
 ArrayLike = Any
@@ -383,7 +384,8 @@ class BSpline(Curve):
         curves, also from the cumulative Hermite spline with the same ends (a local method: the
         lower of the two is returned, ``MinimumEnergyReport.chosen_start``); raises
         :class:`quatcurve.ConvergenceError` (a ``ValueError``, "did not converge") when it does
-        not reach the tolerance. ``return_info=True`` returns
+        not reach the tolerance, with ``.report`` the :class:`MinimumEnergyReport` of the attempt
+        that ended with the least energy (``iterations``: all starts'). ``return_info=True`` returns
         ``(curve, MinimumEnergyReport)``.
 
         >>> import numpy as np, quatcurve as qc
@@ -409,10 +411,15 @@ class BSpline(Curve):
         sk, sw = _end(start, "start")
         ek, ew = _end(end, "end")
         opts = _options(form, extrapolate, False)
-        native, ctrl, knots, stats = _native.bspline_minimum_energy(
-            ts, q, o, sk, sw, ek, ew, as_count(knots_per_interval, "knots_per_interval"), i,
-            as_count(max_iterations, "max_iterations"), float(tolerance), form=opts["form"], extrapolate=opts["extrapolate"],
-        )
+        try:
+            native, ctrl, knots, stats = _native.bspline_minimum_energy(
+                ts, q, o, sk, sw, ek, ew, as_count(knots_per_interval, "knots_per_interval"), i,
+                as_count(max_iterations, "max_iterations"), float(tolerance), form=opts["form"], extrapolate=opts["extrapolate"],
+            )
+        except ConvergenceError as e:
+            if isinstance(getattr(e, "report", None), tuple):
+                e.report = MinimumEnergyReport(*e.report)
+            raise
         out = _wrap_bspline(native, ctrl, knots, o, {"form": opts["form"], "extrapolate": opts["extrapolate"]})
         return (out, MinimumEnergyReport(*stats)) if return_info else out
 

@@ -6,13 +6,13 @@ use pyo3::prelude::*;
 
 use crate::{end_condition, err, maybe_detach, options, quat_rows, quats, NativeCurve};
 use quatcurve::energy::Energy;
-use quatcurve::{BSpline, Error, FitOptions, FitReport, Loss, MinimumEnergyOptions};
+use quatcurve::{BSpline, Error, FitOptions, FitReport, Loss, MinimumEnergyOptions, MinimumEnergyReport};
 
 pyo3::create_exception!(
     _native,
     ConvergenceError,
     pyo3::exceptions::PyValueError,
-    "An iterative solver stopped before its tolerance (a ValueError); a fit's carries `.report`."
+    "An iterative solver stopped before its tolerance (a ValueError); a fit's and a minimum-energy curve's carry `.report`."
 );
 
 /// The fit's report as the tuple `bspline_fit` returns: `(iterations, converged, cost,
@@ -34,9 +34,9 @@ pub(crate) fn fit_stats(r: &FitReport) -> FitStats {
 /// A [`FitReport`] as the Python layer reads it (`FitReport(*stats)`, the bias as an array).
 pub(crate) type FitStats = (usize, bool, f64, f64, f64, [f64; 3], f64, f64, f64);
 
-/// A core error as a Python exception: non-convergence → [`ConvergenceError`] (a fit's with its
-/// report tuple as `.report`, which the Python layer turns into a `FitReport`), anything else
-/// as [`err`].
+/// A core error as a Python exception: non-convergence → [`ConvergenceError`] (a fit's and a
+/// minimum-energy curve's with their report tuple as `.report`, which the Python layer turns into
+/// a `FitReport` / `MinimumEnergyReport`), anything else as [`err`].
 pub(crate) fn fit_err(py: Python<'_>, e: Error) -> PyErr {
     match &e {
         Error::FitNoConvergence(r) => {
@@ -45,9 +45,20 @@ pub(crate) fn fit_err(py: Python<'_>, e: Error) -> PyErr {
             let _ = pe.value(py).setattr("report", fit_stats(r));
             pe
         }
+        Error::MinimumEnergyNoConvergence(r) => {
+            let pe = ConvergenceError::new_err(e.to_string());
+            let _ = pe.value(py).setattr("report", minimum_energy_stats(r));
+            pe
+        }
         Error::NoConvergence { .. } => ConvergenceError::new_err(e.to_string()),
         _ => err(e),
     }
+}
+
+/// A [`MinimumEnergyReport`] as the tuple `bspline_minimum_energy` returns: `(energy,
+/// start_energy, iterations, max_keyframe_error, max_rate_error, starts, chosen_start)`.
+fn minimum_energy_stats(r: &MinimumEnergyReport) -> (f64, f64, usize, f64, f64, usize, usize) {
+    (r.energy, r.start_energy, r.iterations, r.max_keyframe_error, r.max_rate_error, r.starts, r.chosen_start)
 }
 
 /// The fit options the smoothing, robust-loss and gyro arguments set: `inertia` (None: the
@@ -135,16 +146,7 @@ fn bspline_minimum_energy<'py>(
             quat_rows(py, &c.control_rotations())?,
             numpy::PyArray1::from_slice(py, c.basis().knots()),
         );
-        let stats = (
-            rep.energy,
-            rep.start_energy,
-            rep.iterations,
-            rep.max_keyframe_error,
-            rep.max_rate_error,
-            rep.starts,
-            rep.chosen_start,
-        );
-        Ok((NativeCurve::cumulative(c, "bspline_minimum_energy"), ctrl, knots, stats))
+        Ok((NativeCurve::cumulative(c, "bspline_minimum_energy"), ctrl, knots, minimum_energy_stats(&rep)))
     })
 }
 

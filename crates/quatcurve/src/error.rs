@@ -34,6 +34,10 @@ pub enum Error {
     /// [`BSpline::fit`](crate::BSpline::fit) stopped before its tolerance (out of iterations);
     /// the report of where it stopped (unless `FitOptions::allow_unconverged`).
     FitNoConvergence(Box<crate::fit::FitReport>),
+    /// [`BSpline::minimum_energy`](crate::BSpline::minimum_energy) reached no curve meeting its
+    /// tolerance (out of iterations, or the keyframe error above the tolerance) from any start;
+    /// the report of the attempt that ended with the least energy.
+    MinimumEnergyNoConvergence(Box<crate::minimum_energy::MinimumEnergyReport>),
 }
 
 impl fmt::Display for Error {
@@ -67,6 +71,12 @@ impl fmt::Display for Error {
                 "B-spline fit did not converge after {} iterations (cost {:e}, RMS orientation residual {:e} rad); \
                  raise max_iterations or allow the unconverged result",
                 r.iterations, r.cost, r.rms_orientation
+            ),
+            Error::MinimumEnergyNoConvergence(ref r) => write!(
+                f,
+                "minimum-energy curve did not converge after {} iterations (energy {:e}, keyframe error {:e} rad); \
+                 raise max_iterations or the tolerance",
+                r.iterations, r.energy, r.max_keyframe_error
             ),
         }
     }

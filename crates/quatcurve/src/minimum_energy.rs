@@ -109,7 +109,9 @@ pub struct MinimumEnergyReport {
 impl CumulativeCurve<KnotBasis> {
     /// The order-`k` B-spline through `rotations[j]` at `times[j]` (strictly increasing, at
     /// least 2; 3 for periodic curves) of least energy, with end conditions `start`, `end`; see
-    /// the [module docs](crate::minimum_energy).
+    /// the [module docs](crate::minimum_energy). When no start reaches the tolerance within
+    /// `max_iterations`: [`Error::MinimumEnergyNoConvergence`] with the report of the attempt
+    /// that ended with the least energy (its `iterations` those of all starts).
     ///
     /// ```
     /// use quatcurve::{BSpline, Curve, EndCondition, MinimumEnergyOptions, Quat, Vec3};
@@ -172,7 +174,11 @@ impl CumulativeCurve<KnotBasis> {
         };
         let restore = ConstrainedSettings { restore_only: true, ..settings };
         let tried = starts.len();
-        let (mut best, mut first_failure, mut start_energy, mut iterations) = (None, None, f64::NAN, 0);
+        // the converged result of least energy, and (for the error when none converges) the
+        // unconverged attempt of least energy or the first error met
+        let (mut best, mut unconverged, mut first_error): (Option<(BSpline, MinimumEnergyReport)>, Option<MinimumEnergyReport>, Option<Error>) =
+            (None, None, None);
+        let (mut start_energy, mut iterations) = (f64::NAN, 0);
         for (i, st) in starts.into_iter().enumerate() {
             // made feasible first (the least change in the energy's metric), so that the start's
             // energy is one of a curve meeting the constraints and the result never exceeds it
@@ -184,39 +190,40 @@ impl CumulativeCurve<KnotBasis> {
             let ((_, curve), rep) = match constrained_least_squares(&pb, st, &settings) {
                 Ok(x) => x,
                 Err(e) => {
-                    first_failure.get_or_insert(e);
+                    first_error.get_or_insert(e);
                     continue;
                 }
             };
             iterations += rep.iterations;
             let (key_err, rate_err) = pb.errors(&curve);
+            let report = MinimumEnergyReport {
+                energy: rep.cost,
+                start_energy,
+                iterations: 0,
+                max_keyframe_error: key_err,
+                max_rate_error: rate_err,
+                starts: tried,
+                chosen_start: i,
+            };
             if !rep.converged || !(key_err <= opts.tolerance) {
-                first_failure.get_or_insert(Error::NoConvergence {
-                    what: "minimum-energy curve",
-                    iterations: rep.iterations,
-                    residual: rep.constraint_max,
-                });
+                if unconverged.map_or(true, |u: MinimumEnergyReport| !(u.energy <= report.energy)) {
+                    unconverged = Some(report);
+                }
                 continue;
             }
-            if best.as_ref().map_or(true, |(_, r): &(BSpline, MinimumEnergyReport)| rep.cost < r.energy) {
-                let report = MinimumEnergyReport {
-                    energy: rep.cost,
-                    start_energy,
-                    iterations: 0,
-                    max_keyframe_error: key_err,
-                    max_rate_error: rate_err,
-                    starts: tried,
-                    chosen_start: i,
-                };
+            if best.as_ref().map_or(true, |(_, r)| rep.cost < r.energy) {
                 best = Some((curve, report));
             }
         }
-        match best {
-            Some((curve, report)) => {
+        match (best, unconverged, first_error) {
+            (Some((curve, report)), _, _) => {
                 let report = MinimumEnergyReport { iterations, start_energy, ..report };
                 Ok((curve.with_extrapolate(opts.curve.extrapolate), report))
             }
-            None => Err(first_failure.unwrap_or(Error::NoConvergence { what: "minimum-energy curve", iterations, residual: f64::NAN })),
+            (None, Some(report), _) => {
+                Err(Error::MinimumEnergyNoConvergence(Box::new(MinimumEnergyReport { iterations, start_energy, ..report })))
+            }
+            (None, None, e) => Err(e.unwrap_or(Error::NoConvergence { what: "minimum-energy curve", iterations, residual: f64::NAN })),
         }
     }
 }

@@ -286,7 +286,7 @@ fn hard_inputs_give_a_curve_through_the_keyframes_or_an_error_never_a_panic() {
                 }
             }
             Err(e) => {
-                assert!(matches!(e, Error::NoConvergence { .. }), "case {case}: {e}")
+                assert!(matches!(e, Error::NoConvergence { .. } | Error::MinimumEnergyNoConvergence(_)), "case {case}: {e}")
             }
         }
     }
@@ -320,4 +320,29 @@ fn a_fast_slew_reaches_below_the_hermite_segment_and_never_ends_above_its_start(
     let (_, rep) = BSpline::minimum_energy(&ts, &[qa, qb], EndCondition::Clamped(wa), EndCondition::Clamped(wb), &o).unwrap();
     assert_eq!((rep.starts, rep.chosen_start), (1, 0));
     assert!(rep.energy <= rep.start_energy, "{rep:?}");
+}
+
+#[test]
+fn out_of_iterations_it_raises_with_the_report_of_its_best_attempt() {
+    // (issue 17) torque on an open curve: two starts, each a restoration and an SQP run of at
+    // most `max_iterations` steps; 3 steps are too few to reach the tolerance from either
+    let mut rng = Rng(9);
+    let (ts, qs) = keyframes(&mut rng, 7, 1.0);
+    let energy = Energy::Torque(Inertia::diagonal(1.0, 2.0, 3.0).unwrap());
+    let o = MinimumEnergyOptions { energy, max_iterations: 3, ..opts(4) };
+    let e = BSpline::minimum_energy(&ts, &qs, NAT, NAT, &o).unwrap_err();
+    assert!(e.to_string().contains("did not converge"), "{e}");
+    let Error::MinimumEnergyNoConvergence(rep) = &e else { panic!("{e:?}") };
+    assert_eq!(rep.starts, 2, "{rep:?}");
+    assert!(rep.chosen_start < 2, "{rep:?}");
+    // every start ran its SQP to the limit (a restoration may stop early, feasible)
+    assert!(rep.iterations >= 2 * 3 && rep.iterations <= 2 * (3 + 3), "{rep:?}");
+    assert!(rep.energy.is_finite() && rep.energy > 0.0 && rep.start_energy.is_finite(), "{rep:?}");
+    // the attempt's keyframe error is the one of a curve near the keyframes, but above what the
+    // converged run reaches, whose energy is lower (the optimum)
+    let (_, done) = BSpline::minimum_energy(&ts, &qs, NAT, NAT, &MinimumEnergyOptions { max_iterations: 100, ..o }).unwrap();
+    assert!(rep.max_keyframe_error < 1e-2, "{rep:?}");
+    assert!(done.energy < rep.energy, "{done:?} vs {rep:?}");
+    // with the same iterations allowed, the message reports the attempt's numbers
+    assert!(e.to_string().contains(&format!("after {} iterations", rep.iterations)), "{e}");
 }

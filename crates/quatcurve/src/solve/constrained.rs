@@ -94,14 +94,151 @@ pub(crate) struct ConstrainedReport {
 /// far from the start (uneven keyframe spacings) a tight clip turns every step into a partial one.
 pub(crate) const STEP_CLIP: f64 = 2.0;
 
-/// Each control's step shortened to at most [`STEP_CLIP`].
-fn clip(delta: &mut [Vec3]) {
+/// Each control's step shortened to at most [`STEP_CLIP`]; whether any was.
+fn clip(delta: &mut [Vec3]) -> bool {
+    let mut clipped = false;
     for d in delta.iter_mut() {
         let n = d.norm();
         if n > STEP_CLIP {
             *d = *d * (STEP_CLIP / n);
+            clipped = true;
         }
     }
+    clipped
+}
+
+/// Anderson acceleration (type II, memory [`ANDERSON_MEMORY`]) of the SQP as a fixed-point
+/// iteration `x ← x + F(x)`, `F(x)` the full Gauss–Newton step: from the last differences
+/// `ΔF_i = F_{i+1} − F_i` and steps taken `ΔX_i`, the step `F_k − Σ γ_i (ΔX_i + ΔF_i)` with
+/// `γ = argmin |F_k − Σ γ_i ΔF_i|` (Walker & Ni 2011). A linear iteration `F = −M⁻¹∇L` with the
+/// Gauss–Newton `M` converges at the rate of `I − M⁻¹∇²L`'s largest eigenvalue, which the missing
+/// `Σ r ∇²r + Σ ν ∇²g` keep near 1 where the residuals are large; the mixing is a Krylov
+/// (GMRES-like) acceleration of it that needs no second derivatives and no more than one merit
+/// evaluation per step. The vectors are taken as they are in each iterate's own perturbation
+/// coordinates (their transport to the current iterate is a second-order change, small once
+/// the steps are).
+#[derive(Default)]
+struct Anderson {
+    /// The previous full step `F_{k−1}` and the step taken from that iterate.
+    prev: Option<(Vec<Vec3>, Vec<Vec3>)>,
+    /// `(ΔF_i, ΔX_i)`, oldest first.
+    hist: Vec<(Vec<Vec3>, Vec<Vec3>)>,
+}
+
+/// Past steps the mixing of [`Anderson`] uses.
+const ANDERSON_MEMORY: usize = 5;
+
+/// The plain iteration's contraction `|F_k| / |F_{k−1}|` below which no mixed step is tried:
+/// where Gauss–Newton already converges fast (small residual curvature), the mixed step, which
+/// meets the linearised constraints only to first order, would cost a step more.
+const ANDERSON_FAST: f64 = 0.25;
+
+fn dot(a: &[Vec3], b: &[Vec3]) -> f64 {
+    a.iter().zip(b).map(|(a, b)| a.dot(*b)).sum()
+}
+
+impl Anderson {
+    fn reset(&mut self) {
+        self.prev = None;
+        self.hist.clear();
+    }
+
+    /// Records `f`, the full step at the current iterate, and returns the mixed step (`None`
+    /// without history or when the least-squares problem is singular).
+    fn step(&mut self, f: &[Vec3]) -> Option<Vec<Vec3>> {
+        let mut fast = false;
+        if let Some((fp, xp)) = self.prev.take() {
+            fast = dot(f, f) < ANDERSON_FAST * ANDERSON_FAST * dot(&fp, &fp);
+            let df: Vec<Vec3> = f.iter().zip(&fp).map(|(a, b)| *a - *b).collect();
+            if self.hist.len() == ANDERSON_MEMORY {
+                self.hist.remove(0);
+            }
+            self.hist.push((df, xp));
+        }
+        self.prev = Some((f.to_vec(), Vec::new()));
+        let m = self.hist.len();
+        if m == 0 || fast {
+            return None;
+        }
+        // normal equations of min |f − ΔF γ| (m ≤ 5), lightly regularised
+        let mut a = vec![0.0; m * m];
+        let mut b = vec![0.0; m];
+        for i in 0..m {
+            b[i] = dot(&self.hist[i].0, f);
+            for j in 0..=i {
+                let v = dot(&self.hist[i].0, &self.hist[j].0);
+                a[i * m + j] = v;
+                a[j * m + i] = v;
+            }
+        }
+        let tr: f64 = (0..m).map(|i| a[i * m + i]).sum();
+        if !(tr > 0.0 && tr.is_finite()) {
+            return None;
+        }
+        for i in 0..m {
+            a[i * m + i] += 1e-12 * tr;
+        }
+        let g = cholesky_solve(&mut a, &mut b, m)?;
+        let mut out = f.to_vec();
+        for (gi, (df, dx)) in g.iter().zip(&self.hist) {
+            for (o, (a, b)) in out.iter_mut().zip(df.iter().zip(dx)) {
+                *o -= (*a + *b) * *gi;
+            }
+        }
+        out.iter().all(|v| v.is_finite()).then_some(out)
+    }
+
+    /// After a rejected mixed step: the history restarts from its newest pair (so that it grows
+    /// again rather than retrying one that failed).
+    fn rejected(&mut self) {
+        let keep = self.hist.len().saturating_sub(1);
+        self.hist.drain(..keep);
+    }
+
+    /// The step taken from the current iterate (after [`Anderson::step`]).
+    fn taken(&mut self, step: &[Vec3]) {
+        if let Some((_, x)) = self.prev.as_mut() {
+            *x = step.to_vec();
+        }
+    }
+}
+
+/// Solves the symmetric positive-definite `a x = b` (`m × m`, row-major) in place; `None` if a
+/// pivot is not positive.
+fn cholesky_solve(a: &mut [f64], b: &mut [f64], m: usize) -> Option<Vec<f64>> {
+    for j in 0..m {
+        let mut d = a[j * m + j];
+        for k in 0..j {
+            d -= a[j * m + k] * a[j * m + k];
+        }
+        if !(d > 0.0) {
+            return None;
+        }
+        let d = d.sqrt();
+        a[j * m + j] = d;
+        for i in j + 1..m {
+            let mut v = a[i * m + j];
+            for k in 0..j {
+                v -= a[i * m + k] * a[j * m + k];
+            }
+            a[i * m + j] = v / d;
+        }
+    }
+    for i in 0..m {
+        let mut v = b[i];
+        for k in 0..i {
+            v -= a[i * m + k] * b[k];
+        }
+        b[i] = v / a[i * m + i];
+    }
+    for i in (0..m).rev() {
+        let mut v = b[i];
+        for k in i + 1..m {
+            v -= a[k * m + i] * b[k];
+        }
+        b[i] = v / a[i * m + i];
+    }
+    Some(b.to_vec())
 }
 
 /// The matrix layout: each unknown's and each multiplier's position, and the profile.
@@ -227,6 +364,8 @@ where
     }
     // with the problem's known curvature terms, until a step with them fails (then Gauss–Newton)
     let mut second_order = !restore;
+    let mut anderson = Anderson::default();
+    let use_anderson = !restore;
     while report.iterations < settings.max_iterations {
         report.iterations += 1;
         // assemble H and g, the unscaled constraint blocks, then scale
@@ -289,6 +428,7 @@ where
         if let Err(e) = a.factor("minimum-energy curve (KKT system)") {
             if second_order {
                 (second_order, report.iterations) = (false, report.iterations - 1);
+                anderson.reset();
                 continue;
             }
             return Err(e);
@@ -317,15 +457,18 @@ where
         if !delta.iter().all(|d| d.is_finite()) {
             break;
         }
-        clip(&mut delta);
+        let full = delta.clone();
+        let clipped = clip(&mut delta);
         let numax = (0..nc).map(|j| x[lay.pos_c[j]].norm()).fold(0.0, f64::max);
         rho = if restore { 1.0 } else { rho.max(2.0 * numax) };
         // the merit's directional derivative: ∇f·δ − ρ Σ s|g_j| (∇f = −b on the unknowns)
-        let slope: f64 = -(0..n).map(|s| b[lay.pos_x[s]].dot(delta[s])).sum::<f64>() - rho * l1;
+        let pred: f64 = (0..n).map(|s| b[lay.pos_x[s]].dot(delta[s])).sum::<f64>();
+        let slope: f64 = -pred - rho * l1;
         let phi0 = wf * report.cost + rho * l1;
         if second_order && !(slope < 0.0) && gmax <= settings.constraint_tol {
             // (not a descent direction with the curvature terms: retry without them)
             (second_order, report.iterations) = (false, report.iterations - 1);
+            anderson.reset();
             continue;
         }
         report.constraint_max = gmax;
@@ -338,7 +481,31 @@ where
         };
         let mut alpha = 1.0;
         let mut accepted = None;
-        for _ in 0..30 {
+        let mut mixed_step = None;
+        // the mixed step first, kept when it decreases the merit as much as Armijo asks of the
+        // plain step (else the history restarts from its newest pair and the plain step is
+        // line-searched)
+        let mixed = if use_anderson && !clipped && slope < 0.0 { anderson.step(&full) } else { None };
+        if clipped || !use_anderson {
+            anderson.reset();
+        }
+        if let Some(d) = mixed {
+            if d.iter().all(|v| v.norm() <= STEP_CLIP) {
+                let next = p.retract(&st, &d)?;
+                let (phi, cost, gm) = merit(p, &next, scale, rho, wf);
+                if phi.is_finite() && phi <= phi0 + 1e-4 * slope {
+                    accepted = Some((next, cost, gm));
+                    mixed_step = Some(d);
+                }
+            }
+            if mixed_step.is_none() {
+                anderson.rejected();
+            }
+        }
+        if let Some(d) = &mixed_step {
+            anderson.taken(d);
+        } else {
+            for _ in 0..30 {
             let (mut next, (phi, mut cost, mut gm)) = try_step(alpha)?;
             if phi.is_finite() && phi <= phi0 + 1e-4 * alpha * slope.min(0.0) {
                 // A full step that gains less than half of what the slope promises overshoots
@@ -357,6 +524,12 @@ where
             }
             alpha *= 0.5;
         }
+            if accepted.is_some() {
+                let taken: Vec<Vec3> = delta.iter().map(|d| *d * alpha).collect();
+                anderson.taken(&taken);
+            }
+        }
+        let step_max = mixed_step.as_ref().map_or(step_max, |d| d.iter().map(|d| d.norm()).fold(0.0, f64::max));
         match accepted {
             Some((next, cost, gm)) => {
                 let change = (report.cost - cost).abs();
@@ -366,15 +539,17 @@ where
                 if gm <= settings.constraint_tol && best.as_ref().map_or(true, |b| cost < b.1) {
                     best = Some((st.clone(), cost, gm));
                 }
-                if gm <= settings.constraint_tol
-                    && (restore || change <= settings.rel_tol * cost || step_max * alpha < 1e-14)
-                {
+                // (a mixed step's small change says nothing about the plain step's: that one's
+                // predicted decrease must be small too)
+                let small = change <= settings.rel_tol * cost && (mixed_step.is_none() || pred.abs() <= settings.rel_tol * cost);
+                if gm <= settings.constraint_tol && (restore || small || step_max * alpha < 1e-14) {
                     report.converged = true;
                     break;
                 }
             }
             None if second_order => {
                 (second_order, report.iterations) = (false, report.iterations - 1);
+                anderson.reset();
             }
             None => {
                 // no step lowers the merit: a minimum up to round-off, if feasible
