@@ -144,5 +144,17 @@ def test_the_torque_optimum_is_a_constrained_stationary_point(knots_per_interval
 
 def test_minimum_energy_that_does_not_converge_raises():
     t, keys = walk(7, 1.0, 9)
-    with pytest.raises(qc.ConvergenceError, match="did not converge"):
+    with pytest.raises(qc.ConvergenceError, match="did not converge") as info:
         qc.BSpline.minimum_energy(t, keys, energy="torque", inertia=[1.0, 2.0, 3.0], max_iterations=1)
+    # the report of the attempt that ended with the least energy: two starts (torque, open
+    # curve), each a restoration and an SQP run of at most one step
+    rep = info.value.report
+    assert isinstance(rep, qc.MinimumEnergyReport), rep
+    assert rep.starts == 2 and rep.chosen_start in (0, 1), rep
+    assert 2 <= rep.iterations <= 4, rep
+    assert f"after {rep.iterations} iterations" in str(info.value)
+    assert np.isfinite(rep.energy) and rep.energy > 0 and np.isfinite(rep.start_energy), rep
+    assert rep.keyframe_error < 1e-2, rep
+    # the converged curve through the same keyframes has less energy than the one-step attempt
+    _, done = qc.BSpline.minimum_energy(t, keys, energy="torque", inertia=[1.0, 2.0, 3.0], return_info=True)
+    assert done.energy < rep.energy, (done, rep)

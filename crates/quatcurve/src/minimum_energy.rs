@@ -28,7 +28,8 @@
 //! **Solver.** Equality-constrained Gauss–Newton (SQP, `solve/constrained.rs`) on the control
 //! perturbations `q_i ← q_i Exp(δ_i)`: the energy's quadrature residuals and the keyframe and
 //! end-rate constraints with their exact Jacobian blocks ([`crate::jacobian`]) form a banded KKT
-//! system, factored in O(n) per iteration. It starts from
+//! system, factored in O(n) per iteration, its steps Anderson-mixed (the residuals are not small
+//! at the optimum, so plain Gauss–Newton converges only linearly). It starts from
 //! [`BSpline::interpolate`](crate::BSpline::interpolate)'s curve through the same keyframes with
 //! the same ends (its own controls when the spaces coincide, `K = 1` and even `k`; otherwise that
 //! curve sampled at the Greville abscissae of the finer knots); where interpolation does not
