@@ -50,6 +50,27 @@ def test_shapes(curve):
     assert curve.kinematics(t2, order=0).omega is None
 
 
+def test_call_rotation_is_the_quaternions_themselves_and_its_own(curve):
+    """``c(t)`` is built without scipy's normalising copy: it must be the very rotation
+    ``Rotation.from_quat`` makes of ``c.as_quat(t)`` (sign included, unit to an ulp), for a scalar,
+    a 1-D and an N-d ``t``, and no later call may change a returned ``Rotation``."""
+    a, b = curve.domain
+    for t in (0.3 * a + 0.7 * b, np.linspace(a, b, 7), np.linspace(a, b, 6).reshape(2, 3)):
+        r = curve(t)
+        q = curve.as_quat(t).reshape(-1, 4)
+        ref = Rotation.from_quat(q)
+        got = r.as_quat().reshape(-1, 4)
+        assert np.array_equal(got, q)  # the core's quaternions, as they are
+        assert np.allclose(got, ref.as_quat().reshape(-1, 4), rtol=0, atol=4e-16)
+        assert np.abs(np.linalg.norm(got, axis=1) - 1.0).max() < 4e-16
+        assert r.single == np.isscalar(t)
+    r1 = curve(np.linspace(a, b, 5))
+    before = r1.as_quat().copy()
+    curve(np.linspace(b, a, 5)), curve(0.5 * (a + b))  # fresh outputs: r1 holds its own array
+    assert np.array_equal(r1.as_quat(), before)
+    assert np.allclose((r1 * r1.inv()).magnitude(), 0.0, atol=1e-15)
+
+
 def test_time_inputs_of_any_kind(curve):
     a, b = curve.domain
     t = np.linspace(a, b, 21)

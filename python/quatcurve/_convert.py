@@ -40,6 +40,7 @@ __all__ = [
     "as_flag",
     "as_real",
     "as_world",
+    "as_rotation",
     "check_alloc",
     "frozen",
     "reindex_t_error",
@@ -255,6 +256,8 @@ def as_order(order: Any) -> int:
     >>> as_order(2)
     2
     """
+    if order.__class__ is int and 0 <= order:  # the common case, at every evaluation
+        return order
     return as_count(order, "order")
 
 
@@ -370,6 +373,20 @@ def check_alloc(nbytes: int, what: str, *args: Any) -> None:
     if avail is not None and nbytes > avail:
         raise MemoryError(f"{what.format(*args)} would need {float(nbytes):.3g} bytes, more than the free memory "
                           f"({float(avail):.3g} bytes)")
+
+
+def as_rotation(q: np.ndarray) -> Rotation:
+    """The ``Rotation`` of unit quaternions ``q`` (scalar-last, ``(4,)`` or ``(n, 4)``, float64,
+    C-contiguous) that the core has just returned: kept as they are, without scipy's normalising
+    copy. ``Rotation(q, normalize=False, copy=False)`` is scipy's documented constructor (the
+    ``from_*`` methods go through it); it stores ``q`` itself, so ``q`` must be an array nobody
+    else holds. ``Rotation.from_quat`` would divide every row by its norm (already 1 to within
+    an ulp) into a new array: about 20 ns per rotation (``benchmarks/bench_python.py``).
+
+    >>> as_rotation(np.array([0.0, 0.0, 0.6, 0.8])).as_quat()
+    array([0. , 0. , 0.6, 0.8])
+    """
+    return Rotation(q, normalize=False, copy=False)
 
 
 def as_world(frame: Any) -> bool:

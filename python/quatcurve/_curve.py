@@ -17,8 +17,8 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import (as_choice, as_eval_times, as_flag, as_int, as_order, as_real, as_world, check_alloc,
-                       frozen, reindex_t_error)
+from ._convert import (as_choice, as_eval_times, as_flag, as_int, as_order, as_real, as_rotation, as_world,
+                       check_alloc, frozen, reindex_t_error)
 
 __all__ = ["Curve", "Kinematics"]
 
@@ -104,6 +104,8 @@ class Curve:
     def _run(self, method: Callable[..., np.ndarray], t: Times, *args: Any, width: int = 4) -> Tuple[Any, bool]:
         """``method(ts, *args)`` and whether ``t`` was a scalar; ``width`` floats per time are
         about to be allocated (checked against the free memory first)."""
+        if t.__class__ is float:  # one time (the commonest call): nothing to check, copy or reindex
+            return method(np.asarray(t), *args), True
         given = isinstance(t, np.ndarray)
         if given:  # before as_eval_times may copy t
             check_alloc(8 * (width + 1) * t.size, "t: {} values at each of {} times", width, t.size)
@@ -138,7 +140,7 @@ class Curve:
         order = as_order(order)
         if order == 0:
             q, scalar = self._run(self._native.eval, t, False)
-            return Rotation.from_quat(q if scalar else q.reshape(-1, 4))
+            return as_rotation(q if scalar else q.reshape(-1, 4))
         return self._rate(t, order, "body")
 
     def as_quat(self, t: Times, scalar_first: bool = False) -> np.ndarray:
