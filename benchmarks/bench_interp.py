@@ -1,6 +1,6 @@
 """Construction speed of quatcurve's keyframe splines against scipy's RotationSpline.
 
-The same keyframes for both, on four inputs:
+The same keyframes for both, on three inputs (and a fourth on request, ``--inputs ...,heavy``):
 
 * "walk": 100,000 keyframes, non-uniform times ``dt ∈ [0.3, 0.7]``, steps with components uniform
   in ±0.5 rad (≤ 50°, median ≈ 28°; as in the Rust criterion bench);
@@ -8,21 +8,22 @@ The same keyframes for both, on four inputs:
   (≤ 50°, median 8°);
 * "motion capture": 20,000 poses at 300 Hz with a 12 s gap in the middle, the body rate a smooth
   few rad/s with spikes of 50 rad/s (10 ms wide, one every 2 s), 0.005 rad measurement noise;
-* "heavy": 100,000 keyframes, normally distributed steps (mean ≈ 53°, largest ≈ 177°).
+* "heavy" (not by default): 100,000 keyframes, normally distributed steps (mean ≈ 53°, largest
+  ≈ 177°).
 
 ``qc.BSpline.interpolate(times, keys)`` (C2 cubic, natural ends, keyframe error <= 1e-12 rad),
 ``qc.HermiteSpline(times, keys)`` and ``scipy.spatial.transform.RotationSpline(times, keys)``.
 Also fits 10,000 noisy samples with 1,000 control rotations (``qc.BSpline.fit``).
 
 For each input: the cold first call (a fresh process: nothing warm, no pages reused), its peak
-memory (the growth of the process's peak resident set during that call, per keyframe), then warm
+memory (how far the process's resident set grows during that call, per keyframe; Linux), then warm
 medians. Ours and scipy's are timed in ``--rounds`` alternating rounds (``--repeats`` runs of
 ours, then ``--repeats // 3`` of scipy's, each round's ratio from its two medians) and the median
 of the rounds' ratios is reported with their range, so that a burst of load on the (shared,
 2-core) machine moves one round's ratio rather than the result. Targets: interpolate >= 15x
 faster than RotationSpline construction on "walk", "small steps" and "motion capture".
 
-    python benchmarks/bench_interp.py [--n 100000] [--repeats 9] [--rounds 3] [--inputs walk,mocap]
+    python benchmarks/bench_interp.py [--n 100000] [--repeats 9] [--rounds 3] [--inputs walk,small,mocap]
 """
 
 from __future__ import annotations
@@ -32,7 +33,6 @@ import json
 import statistics
 import subprocess
 import sys
-import time
 
 import numpy as np
 from bench_python import median_time  # the script's own folder is on sys.path
@@ -108,16 +108,18 @@ def mocap(rng: np.random.Generator, rate: float = 300.0, poses: int = 20_000, ga
 
 
 def cold(name: str, n: int) -> dict:
-    """The first call in a fresh process: seconds, and the growth of the peak resident set (bytes)."""
+    """The first call in a fresh process: seconds, and the growth of the resident set at its peak
+    during the call (bytes; Linux: the peak is reset before the call through /proc/self/clear_refs)."""
     code = (
-        "import json, resource, sys, time, numpy as np\n"
+        "import json, re, sys, time\n"
         "sys.path.insert(0, sys.argv[1])\n"
         "import bench_interp as b, quatcurve as qc\n"
         "t, q, _ = b.inputs(sys.argv[2], int(sys.argv[3]))\n"
-        "r0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
+        "kb = lambda key: int(re.search(key + r':\\s+(\\d+)', open('/proc/self/status').read()).group(1))\n"
+        "open('/proc/self/clear_refs', 'w').write('5')\n"
+        "r0 = kb('VmRSS')\n"
         "t0 = time.perf_counter(); qc.BSpline.interpolate(t, q); s = time.perf_counter() - t0\n"
-        "r1 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
-        "print(json.dumps({'seconds': s, 'peak_growth': 1024 * (r1 - r0), 'n': len(t)}))\n"
+        "print(json.dumps({'seconds': s, 'peak_growth': 1024 * (kb('VmHWM') - r0), 'n': len(t)}))\n"
     )
     folder = __file__.rsplit("/", 1)[0] if "/" in __file__ else "."
     out = subprocess.run([sys.executable, "-c", code, folder, name, str(n)], capture_output=True, text=True, check=True)
@@ -129,7 +131,7 @@ def main() -> None:
     ap.add_argument("--n", type=int, default=100_000)
     ap.add_argument("--repeats", type=int, default=9)
     ap.add_argument("--rounds", type=int, default=3)
-    ap.add_argument("--inputs", default="walk,small,mocap,heavy")
+    ap.add_argument("--inputs", default="walk,small,mocap")
     ap.add_argument("--no-fit", action="store_true", help="skip the fit benchmark")
     args = ap.parse_args()
     for name in args.inputs.split(","):
