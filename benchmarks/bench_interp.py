@@ -23,7 +23,7 @@ of the rounds' ratios is reported with their range, so that a burst of load on t
 2-core) machine moves one round's ratio rather than the result. Targets: interpolate >= 15x
 faster than RotationSpline construction on "walk", "small steps" and "motion capture".
 
-    python benchmarks/bench_interp.py [--n 100000] [--repeats 9] [--rounds 3] [--inputs walk,small,mocap]
+    python benchmarks/bench_interp.py [--n 100000] [--repeats 9] [--rounds 3] [--inputs walk,small,mocap] [--clock cpu]
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ import subprocess
 import sys
 
 import numpy as np
-from bench_python import median_time  # the script's own folder is on sys.path
+from bench_python import median_time, set_clock  # the script's own folder is on sys.path
 from scipy.spatial.transform import Rotation, RotationSpline
 
 import quatcurve as qc
@@ -133,7 +133,10 @@ def main() -> None:
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--inputs", default="walk,small,mocap")
     ap.add_argument("--no-fit", action="store_true", help="skip the fit benchmark")
+    ap.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                    help="cpu: this process's CPU time, both of the solver's threads summed (against us)")
     args = ap.parse_args()
+    set_clock(args.clock)
     for name in args.inputs.split(","):
         times, q, what = inputs(name, args.n)
         keys = Rotation.from_quat(q)
@@ -149,7 +152,7 @@ def main() -> None:
         t_qc, t_h, t_sp = (statistics.median(r[i] for r in rounds) for i in range(3))
         ratios = sorted(r[2] / r[0] for r in rounds)
         ratios_h = sorted(r[2] / r[1] for r in rounds)
-        print(f"[{name}: {what}] ({args.rounds} rounds, medians):")
+        print(f"[{name}: {what}] ({args.rounds} rounds, medians, {args.clock} clock):")
         print(f"  BSpline.interpolate    {t_qc * 1e3:9.2f} ms  (Newton iterations {iters}, max keyframe error {hit:.1e} rad)")
         print(f"  HermiteSpline          {t_h * 1e3:9.2f} ms")
         print(f"  scipy RotationSpline   {t_sp * 1e3:9.2f} ms")

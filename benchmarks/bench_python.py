@@ -19,7 +19,7 @@ Prints medians and ratios. Targets: Python <= 1.3x Rust; kinematics >= 10x and t
 >= 15x faster than scipy; ``c(t)`` within 10 ns per point of ``c.as_quat(t)``; under 2 µs per
 call for one time (of quatcurve's own work).
 
-    python benchmarks/bench_python.py [--n-times 1000000] [--n-controls 1000] [--repeats 7]
+    python benchmarks/bench_python.py [--n-times 1000000] [--n-controls 1000] [--repeats 7] [--clock cpu]
 """
 
 from __future__ import annotations
@@ -35,13 +35,26 @@ from scipy.spatial.transform import Rotation, RotationSpline
 import quatcurve as qc
 
 
+#: The clock of :func:`median_time`: wall-clock by default; ``--clock cpu`` takes this process's CPU
+#: time (``time.process_time``, all threads), which does not count the time spent waiting for a
+#: core, so that ratios on a loaded machine are not decided by which call was preempted (a call
+#: shorter than a time slice mostly is not, a long one is).
+CLOCK = time.perf_counter
+
+
 def median_time(fn, repeats: int) -> float:
     out = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = CLOCK()
         fn()
-        out.append(time.perf_counter() - t0)
+        out.append(CLOCK() - t0)
     return statistics.median(out)
+
+
+def set_clock(name: str) -> None:
+    """``"wall"`` or ``"cpu"`` for :data:`CLOCK`."""
+    global CLOCK
+    CLOCK = {"wall": time.perf_counter, "cpu": time.process_time}[name]
 
 
 def main() -> None:
@@ -51,7 +64,10 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--scipy-repeats", type=int, default=3)
     ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                    help="what median_time measures (cpu: this process's CPU time, for a loaded machine)")
     args = ap.parse_args()
+    set_clock(args.clock)
 
     rng = np.random.default_rng(0)
     n = args.n_controls
@@ -67,7 +83,7 @@ def main() -> None:
     r = args.repeats
 
     print(f"uniform cubic B-spline, {n} control rotations, {args.n_times:,} sorted times; "
-          f"medians of {r} runs")
+          f"medians of {r} runs ({args.clock} clock)")
     rows = []
 
     # Python and Rust runs alternate, so load on the machine affects both alike.
@@ -75,10 +91,17 @@ def main() -> None:
                                  ("orientation + Ω + Ω̇", 2, lambda: c.kinematics(t, 2))]:
         py, many, each = [], [], []
         py_call()  # warm-up
+
+        def rust(api: str, order: int = order) -> float:
+            """The Rust batch's own (wall-clock) time, or its CPU time as this process saw it."""
+            if args.clock == "wall":
+                return c._native.bench_rust_batch(t, order, 1, api)[0]
+            return median_time(lambda: c._native.bench_rust_batch(t, order, 1, api), 1)
+
         for _ in range(r):
             py.append(median_time(py_call, 1))
-            many.append(c._native.bench_rust_batch(t, order, 1, "many")[0])
-            each.append(c._native.bench_rust_batch(t, order, 1, "for_each")[0])
+            many.append(rust("many"))
+            each.append(rust("for_each"))
         py, many, each = (statistics.median(x) for x in (py, many, each))
         ref = min(many, each)
         rows.append((name, py, ref))
