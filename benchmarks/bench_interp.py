@@ -108,7 +108,7 @@ def mocap(rng: np.random.Generator, rate: float = 300.0, poses: int = 20_000, ga
 
 
 def cold(name: str, n: int) -> dict:
-    """The first call in a fresh process: seconds, and the growth of the resident set at its peak
+    """The first call in a fresh process: seconds (``wall``, ``cpu``: its CPU time), and the growth of the resident set at its peak
     during the call (bytes; Linux: the peak is reset before the call through /proc/self/clear_refs)."""
     code = (
         "import json, re, sys, time\n"
@@ -118,8 +118,9 @@ def cold(name: str, n: int) -> dict:
         "kb = lambda key: int(re.search(key + r':\\s+(\\d+)', open('/proc/self/status').read()).group(1))\n"
         "open('/proc/self/clear_refs', 'w').write('5')\n"
         "r0 = kb('VmRSS')\n"
-        "t0 = time.perf_counter(); qc.BSpline.interpolate(t, q); s = time.perf_counter() - t0\n"
-        "print(json.dumps({'seconds': s, 'peak_growth': 1024 * (kb('VmHWM') - r0), 'n': len(t)}))\n"
+        "t0, c0 = time.perf_counter(), time.process_time(); qc.BSpline.interpolate(t, q)\n"
+        "s, c = time.perf_counter() - t0, time.process_time() - c0\n"
+        "print(json.dumps({'wall': s, 'cpu': c, 'peak_growth': 1024 * (kb('VmHWM') - r0), 'n': len(t)}))\n"
     )
     folder = __file__.rsplit("/", 1)[0] if "/" in __file__ else "."
     out = subprocess.run([sys.executable, "-c", code, folder, name, str(n)], capture_output=True, text=True, check=True)
@@ -159,7 +160,8 @@ def main() -> None:
         print(f"  ratio RotationSpline / BSpline.interpolate = {statistics.median(ratios):.1f}x   "
               f"(rounds {ratios[0]:.1f}x .. {ratios[-1]:.1f}x; target >= 15x)")
         print(f"  ratio RotationSpline / HermiteSpline       = {statistics.median(ratios_h):.1f}x")
-        print(f"  cold first call (a fresh process): {first['seconds'] * 1e3:.1f} ms ({t_sp / first['seconds']:.1f}x "
+        t1 = first[args.clock]
+        print(f"  cold first call (a fresh process): {t1 * 1e3:.1f} ms ({t_sp / t1:.1f}x "
               f"faster than scipy's warm median); peak memory {first['peak_growth'] / first['n']:.0f} bytes per keyframe")
 
     if args.no_fit:
