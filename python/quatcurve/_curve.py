@@ -141,7 +141,7 @@ class Curve:
         if order == 0:
             q, scalar = self._run(self._native.eval, t, False)
             return as_rotation(q if scalar else q.reshape(-1, 4))
-        return self._rate(t, order, "body")
+        return self._run(self._native.derivative, t, order, False, width=3)[0]  # (body frame)
 
     def as_quat(self, t: Times, scalar_first: bool = False) -> np.ndarray:
         """Unit quaternions q(t), shape ``t.shape + (4,)``, scalar-last unless ``scalar_first``.
