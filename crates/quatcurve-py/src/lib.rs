@@ -452,6 +452,16 @@ fn put_quat(out: &mut [f64], i: usize, q: Quat, scalar_first: bool) {
     }
 }
 
+/// The rate of derivative order `d` (1: Ω, 2: Ω̇, 3 and above: Ω̈) of `k`.
+#[inline(always)]
+fn rate(k: &Kinematics, d: usize) -> Vec3 {
+    match d {
+        1 => k.omega,
+        2 => k.alpha,
+        _ => k.jerk,
+    }
+}
+
 #[inline(always)]
 pub(crate) fn put_vec(out: &mut [f64], i: usize, v: Vec3) {
     out[3 * i..3 * i + 3].copy_from_slice(&[v.x, v.y, v.z]);
@@ -495,8 +505,12 @@ impl NativeCurve {
                 return Err(err(Error::OrderOutOfRange { arg: "order", got: 0, min: 1, max: 3 }));
             }
             let mut v = self.batch(py, &t, order, &[3], move |i, k, o| {
-                let k = if world { k.to_world() } else { *k };
-                put_vec(o[0], i, [k.omega, k.alpha, k.jerk][order - 1]);
+                // (body rates by reference: copying the whole `Kinematics` and an array of its
+                // rates per point took this closure to 12% of the samples of `c(t), c(t, 1),
+                // c(t, 2)` under perf, 2% now; c(t, 1) 71 -> 61 ns per point, bench_python.py)
+                let kw;
+                let k = if world { kw = k.to_world(); &kw } else { k };
+                put_vec(o[0], i, rate(k, order));
             })?;
             Ok(v.remove(0))
         })
@@ -517,10 +531,11 @@ impl NativeCurve {
             let widths = [4, 3, 3, 3];
             // order > 3: the core refuses it before any write
             let v = self.batch(py, &t, order, &widths[..=order.min(3)], move |i, k, o| {
-                let k = if world { k.to_world() } else { *k };
+                let kw;
+                let k = if world { kw = k.to_world(); &kw } else { k };
                 put_quat(o[0], i, k.q, scalar_first);
-                for (j, v) in [k.omega, k.alpha, k.jerk].into_iter().enumerate().take(order) {
-                    put_vec(o[j + 1], i, v);
+                for d in 1..=order.min(3) {
+                    put_vec(o[d], i, rate(k, d));
                 }
             })?;
             PyTuple::new(py, v)
