@@ -95,3 +95,10 @@ def test_an_out_of_domain_error_names_the_absolute_time():
     with pytest.raises(ValueError, match=r"times\[\d+\]") as e:
         qc.BSpline.fit(ab, rot, knots=knots)
     assert "1403636580" in str(e.value)
+
+
+def test_minimum_energy_at_unix_times():
+    ab, rel, rot = _data(40, 4.0)
+    ca = qc.BSpline.minimum_energy(ab, rot, knots_per_interval=3)
+    cr = qc.BSpline.minimum_energy(rel, rot, knots_per_interval=3)
+    _same(ca, cr, ab, rel)

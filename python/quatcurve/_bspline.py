@@ -135,8 +135,8 @@ class BSpline(Curve):
     C^{k−2}; moving one control rotation changes the curve only on k knot spans.
 
     Far-off absolute times (Unix seconds, about 1.4·10⁹ s, where doubles are 0.24 µs apart) lose
-    nothing: ``interpolate`` and ``fit`` solve on the times relative to the first one and keep it
-    as the curve's ``t0``, so the curve is the one built on relative times (to the bit), evaluated
+    nothing: ``interpolate``, ``fit`` and ``minimum_energy`` solve on the times relative to the first
+    one and keep it as the curve's ``t0``, so the curve is the one built on relative times (to the bit), evaluated
     at the same instants (``t − t0`` is exact for times within a factor of two of ``t0``).
 
     ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
@@ -418,7 +418,7 @@ class BSpline(Curve):
         ek, ew = _end(end, "end")
         opts = _options(form, extrapolate, False)
         try:
-            native, ctrl, knots, stats = _native.bspline_minimum_energy(
+            native, ctrl, knots, stats, t0 = _native.bspline_minimum_energy(
                 ts, q, o, sk, sw, ek, ew, as_count(knots_per_interval, "knots_per_interval"), i,
                 as_count(max_iterations, "max_iterations"), float(tolerance), form=opts["form"], extrapolate=opts["extrapolate"],
             )
@@ -426,7 +426,7 @@ class BSpline(Curve):
             if isinstance(getattr(e, "report", None), tuple):
                 e.report = MinimumEnergyReport(*e.report)
             raise
-        out = _wrap_bspline(native, ctrl, knots, o, {"form": opts["form"], "extrapolate": opts["extrapolate"]})
+        out = _wrap_bspline(native, ctrl, knots, o, {"form": opts["form"], "extrapolate": opts["extrapolate"]}, t0)
         return (out, MinimumEnergyReport(*stats)) if return_info else out
 
 

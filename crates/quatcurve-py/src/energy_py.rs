@@ -123,6 +123,7 @@ fn bspline_minimum_energy<'py>(
     Bound<'py, PyArrayDyn<f64>>,
     Bound<'py, numpy::PyArray1<f64>>,
     (f64, f64, usize, f64, f64, usize, usize),
+    f64,
 )> {
     crate::guard(|| {
         let q = quats(&rotations, "rotations")?;
@@ -146,7 +147,8 @@ fn bspline_minimum_energy<'py>(
             quat_rows(py, &c.control_rotations())?,
             numpy::PyArray1::from_slice(py, c.basis().knots()),
         );
-        Ok((NativeCurve::cumulative(c, "bspline_minimum_energy"), ctrl, knots, minimum_energy_stats(&rep)))
+        let origin = c.basis().origin();
+        Ok((NativeCurve::cumulative(c, "bspline_minimum_energy"), ctrl, knots, minimum_energy_stats(&rep), origin))
     })
 }
 

@@ -129,7 +129,21 @@ impl CumulativeCurve<KnotBasis> {
     /// let q = QuadratureOptions::default();
     /// assert!(acceleration_energy(&c, &q).unwrap().value <= acceleration_energy(&i, &q).unwrap().value);
     /// ```
+    ///
+    /// Far-off absolute times (Unix seconds) are solved relative to the first one and the knots
+    /// measured from it ([`KnotBasis::with_origin`]): the curve through the relative times, exactly.
     pub fn minimum_energy(
+        times: &[f64],
+        rotations: &[Quat],
+        start: EndCondition,
+        end: EndCondition,
+        opts: &MinimumEnergyOptions,
+    ) -> Result<(Self, MinimumEnergyReport)> {
+        crate::origin::solve_relative(times, &[], |ts, _| Self::minimum_energy_relative(ts, rotations, start, end, opts))
+    }
+
+    /// [`minimum_energy`](Self::minimum_energy) on the times as given.
+    fn minimum_energy_relative(
         times: &[f64],
         rotations: &[Quat],
         start: EndCondition,

@@ -88,3 +88,14 @@ fn an_out_of_domain_error_names_the_absolute_time() {
         e => panic!("{e}"),
     }
 }
+
+#[test]
+fn minimum_energy_at_unix_times_is_that_of_relative_times() {
+    let (rel0, ys) = samples(40, 4.0);
+    let (abs, rel) = absolute(&rel0);
+    let o = quatcurve::MinimumEnergyOptions { knots_per_interval: 3, ..Default::default() };
+    let nat = EndCondition::Natural;
+    let (a, _) = BSpline::minimum_energy(&abs, &ys, nat, nat, &o).unwrap();
+    let (b, _) = BSpline::minimum_energy(&rel, &ys, nat, nat, &o).unwrap();
+    same_curve(&a, &b, &abs, &rel);
+}
