@@ -386,11 +386,13 @@ def _set(attr_path, value):
     (_set("accessors.0.type", "VEC2"), r"samplers\[0\]\.input: accessors\[0\] must be SCALAR"),
     (_set("nodes.0.children", [0]), r"nodes\[0\] is its own ancestor"),
 ])
+@pytest.mark.invalid_gltf
 def test_bad_files_raise_naming_the_json_path(tmp_path, suffix, mutate, message):
     with pytest.raises(ValueError, match=message):
         qc.AnimationClip.read(_simple(tmp_path, suffix, mutate))
 
 
+@pytest.mark.invalid_gltf
 def test_bad_keys_raise_naming_the_sampler(tmp_path):
     with pytest.raises(ValueError, match=r"animations\[0\]\.samplers\[0\]\.input: times must be strictly increasing: times\[2\] <= times\[1\]"):
         qc.AnimationClip.read(_simple(tmp_path, times=(0.0, 1.0, 1.0, 2.0)))
@@ -421,6 +423,7 @@ def test_bad_keys_raise_naming_the_sampler(tmp_path):
         qc.AnimationClip.read(_simple(tmp_path), animation=2)
 
 
+@pytest.mark.invalid_gltf("bad*")
 def test_weights_channels_are_skipped_and_an_animation_without_trs_is_refused(tmp_path):
     p = _simple(tmp_path, mutate=_set("animations.0.channels.0.target.path", "weights"))
     with pytest.raises(ValueError, match=r"animations\[0\] has no translation, rotation or scale channel"):

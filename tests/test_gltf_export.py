@@ -576,6 +576,7 @@ def test_clip_node_missing_from_the_model(tmp_path):
 
 
 # -- errors name the argument ----------------------------------------------------------------------
+@pytest.mark.invalid_gltf("damaged*")
 def test_errors_name_the_argument(tmp_path, head_turn, monkeypatch):
     model = build_model(tmp_path / "model.glb")
     out = tmp_path / "e.glb"
