@@ -1,21 +1,31 @@
-//! Batch evaluation benchmarks (issue 2): 1,000 control rotations, 1,000,000 sorted times.
-//! Run `cargo bench -p quatcurve`; per-point time = reported time / 1e6.
+//! Batch evaluation benchmarks (issues 2 and 20): 1,000 control rotations, 1,000,000 sorted times,
+//! one thread. Run `cargo bench -p quatcurve --bench eval`; per-point time = reported time / 1e6
+//! (criterion also prints the throughput in points per second).
+//!
+//! Each B-spline group has, next to the batch paths (`eval_many`, `kinematics_many`), a
+//! `reference/…` entry: the plain loop of one `eval_in_domain` / `kinematics_in_domain` call per
+//! time, so the ratio of the batch path to the per-point path is seen in one run.
 
-use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
-use quatcurve::{Bezier, Curve, Kinematics, Quat, UniformBSpline, Vec3};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use quatcurve::{BSpline, Bezier, Curve, Kinematics, Quat, UniformBSpline, Vec3};
 use std::hint::black_box;
+use std::time::Duration;
 
 const POINTS: usize = 1_000_000;
 
-fn rotations(n: usize) -> Vec<Quat> {
-    // deterministic pseudo-random walk with ~0.3 rad steps
-    let mut s = 0x9E3779B97F4A7C15u64;
-    let mut next = || {
+/// Deterministic xorshift numbers in [−0.5, 0.5).
+fn uniform_stream(mut s: u64) -> impl FnMut() -> f64 {
+    move || {
         s ^= s << 13;
         s ^= s >> 7;
         s ^= s << 17;
         (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    }
+}
+
+fn rotations(n: usize) -> Vec<Quat> {
+    // deterministic pseudo-random walk with ~0.3 rad steps
+    let mut next = uniform_stream(0x9E3779B97F4A7C15);
     let mut q = Quat::IDENTITY;
     (0..n)
         .map(|_| {
@@ -25,26 +35,56 @@ fn rotations(n: usize) -> Vec<Quat> {
         .collect()
 }
 
+/// Clamped knots for `n` controls of order `k`, interior gaps uniform in [0.5, 1.5).
+fn nonuniform_knots(k: usize, n: usize) -> Vec<f64> {
+    let mut next = uniform_stream(0x2545F4914F6CDD1D);
+    let mut knots = vec![0.0; k];
+    let mut t = 0.0;
+    for _ in 0..n - k + 1 {
+        t += 1.0 + next();
+        knots.push(t);
+    }
+    knots.extend(std::iter::repeat(t).take(k - 1));
+    knots
+}
+
 fn times(a: f64, b: f64) -> Vec<f64> {
     (0..POINTS).map(|i| a + (b - a) * i as f64 / (POINTS - 1) as f64).collect()
 }
 
-fn bench_curve<C: Curve>(c: &mut Criterion, name: &str, curve: &C) {
+const ORDERS: [(usize, &str); 3] = [(0, "orientation"), (2, "orientation+omega+alpha"), (3, "orientation+omega+alpha+jerk")];
+
+fn bench_curve<C: Curve>(c: &mut Criterion, name: &str, curve: &C, reference: bool) {
     let (a, b) = curve.domain();
     let ts = times(a, b);
     let mut g = c.benchmark_group(name);
     g.throughput(Throughput::Elements(POINTS as u64));
-    g.sample_size(10);
+    g.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
     let mut qs = vec![Quat::IDENTITY; POINTS];
-    g.bench_function("orientation", |bch| bch.iter(|| curve.eval_many(black_box(&ts), &mut qs).unwrap()));
     let mut ks = vec![Kinematics::default(); POINTS];
-    for (order, label) in [(2, "orientation+omega+alpha"), (3, "orientation+omega+alpha+jerk")] {
-        g.bench_function(label, |bch| {
-            bch.iter_batched_ref(
-                || (),
-                |_| curve.kinematics_many(black_box(&ts), order, &mut ks).unwrap(),
-                BatchSize::PerIteration,
-            )
+    for (order, label) in ORDERS {
+        if order == 0 {
+            g.bench_function(label, |bch| bch.iter(|| curve.eval_many(black_box(&ts), &mut qs).unwrap()));
+        } else {
+            g.bench_function(label, |bch| bch.iter(|| curve.kinematics_many(black_box(&ts), order, &mut ks).unwrap()));
+        }
+        if !reference {
+            continue;
+        }
+        // The per-point path: one call per time, the span hint carried along.
+        g.bench_function(format!("reference/{label}"), |bch| {
+            bch.iter(|| {
+                let mut hint = 0;
+                if order == 0 {
+                    for (o, &t) in qs.iter_mut().zip(black_box(&ts)) {
+                        *o = curve.eval_in_domain(t, &mut hint);
+                    }
+                } else {
+                    for (o, &t) in ks.iter_mut().zip(black_box(&ts)) {
+                        *o = curve.kinematics_in_domain(t, order, &mut hint);
+                    }
+                }
+            })
         });
     }
     g.finish();
@@ -53,11 +93,17 @@ fn bench_curve<C: Curve>(c: &mut Criterion, name: &str, curve: &C) {
 fn benches(c: &mut Criterion) {
     let q = rotations(1000);
     let uniform = UniformBSpline::new(4, &q, Default::default()).unwrap();
-    bench_curve(c, "uniform_cubic_bspline_1000", &uniform);
+    bench_curve(c, "uniform_cubic_bspline_1000", &uniform, true);
+    let nonuniform = BSpline::new(4, &nonuniform_knots(4, q.len()), &q, Default::default()).unwrap();
+    bench_curve(c, "nonuniform_cubic_bspline_1000", &nonuniform, true);
+    for k in [5, 6] {
+        let c5 = UniformBSpline::new(k, &q, Default::default()).unwrap();
+        bench_curve(c, &format!("uniform_order{k}_bspline_1000"), &c5, true);
+    }
     let bez = Bezier::new(&q[..4], (0.0, 1.0), Default::default()).unwrap();
-    bench_curve(c, "bezier_cubic", &bez);
+    bench_curve(c, "bezier_cubic", &bez, false);
     let her = Bezier::hermite(q[0], q[1], Vec3::new(1.0, 2.0, 3.0), Vec3::new(-2.0, 0.5, 1.0), (0.0, 1.0), 1, Default::default()).unwrap();
-    bench_curve(c, "hermite", &her);
+    bench_curve(c, "hermite", &her, false);
 }
 
 criterion_group!(benches_group, benches);
