@@ -2,7 +2,7 @@
 file or into a copy of an existing model (:func:`write_gltf_animation`, re-exported by
 :mod:`quatcurve.export`).
 
-Key placement and the spec's interpolation formulas: :mod:`quatcurve._gltf_keys`; the file
+Key placement (against the spec's curve as the core's clip sampler draws it): :mod:`quatcurve._gltf_keys`; the file
 assembly (append-only copies of existing files): :mod:`quatcurve._gltf_write`.
 """
 

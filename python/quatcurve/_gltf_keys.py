@@ -1,7 +1,8 @@
-"""Keys of glTF animation channels that follow a curve to a tolerance, and the glTF 2.0 spec's
-interpolation of keys (its Appendix C, "Animation Sampler Interpolation Modes"), written out.
+"""Keys of glTF animation channels that follow a curve to a tolerance.
 
-The spec's curves between keys ``t_k < t_c < t_{k+1}``, ``t_d = t_{k+1} - t_k``, ``s = (t_c - t_k) / t_d``:
+The spec's curve of the keys is the one a reader draws, evaluated by the core's sampler
+(:class:`quatcurve.AnimationClip`, glTF 2.0 Appendix C); between keys ``t_k < t_c < t_{k+1}``,
+``t_d = t_{k+1} - t_k``, ``s = (t_c - t_k) / t_d``:
 
 - ``LINEAR`` translation: ``(1 - s) v_k + s v_{k+1}``.
 - ``LINEAR`` rotation (slerp): ``a = arccos |v_k·v_{k+1}|``, ``σ = sign(v_k·v_{k+1})``,
@@ -33,7 +34,7 @@ from typing import Callable, Dict, NamedTuple, Optional, Sequence, Tuple
 
 import numpy as np
 
-__all__ = ["slerp", "hermite", "rotation_angle", "place_keys", "Keys", "quat_rate", "ends_agree"]
+__all__ = ["rotation_angle", "place_keys", "Keys", "quat_rate", "ends_agree"]
 
 #: Interior check points per interval while refining, and the margin below the tolerance they
 #: must meet (sampling a smooth error bump at 16 points underestimates its peak by far less).
@@ -60,40 +61,6 @@ def quat_rate(q: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """
     v, w = q[:, :3], q[:, 3:]
     return 0.5 * np.hstack([w * omega + np.cross(v, omega), -np.einsum("ij,ij->i", v, omega)[:, None]])
-
-
-def slerp(v0: np.ndarray, v1: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """The spec's slerp of unit quaternions ``v0``, ``v1`` (n, 4) at fractions ``s`` (n,), the
-    sign of ``v0·v1`` folded in (the short way); plain lerp, normalised, when ``a < 1e-7``.
-
-    >>> h = np.sqrt(0.5)  # v1 = -(90° about z): the short way, halfway, is +45° about z
-    >>> np.round(slerp(np.array([[0.0, 0, 0, 1]]), np.array([[0.0, 0, -h, -h]]), np.array([0.5])), 6)
-    array([[0.      , 0.      , 0.382683, 0.92388 ]])
-    """
-    d = np.einsum("ij,ij->i", v0, v1)
-    sign = np.where(d < 0, -1.0, 1.0)
-    a = np.arccos(np.clip(np.abs(d), 0.0, 1.0))
-    small = a < 1e-7
-    sa = np.where(small, 1.0, np.sin(a))
-    w0 = np.where(small, 1.0 - s, np.sin(a * (1.0 - s)) / sa)
-    w1 = np.where(small, s, np.sin(a * s) / sa) * sign
-    out = w0[:, None] * v0 + w1[:, None] * v1
-    return out / np.linalg.norm(out, axis=1, keepdims=True)
-
-
-def hermite(v0: np.ndarray, b0: np.ndarray, v1: np.ndarray, a1: np.ndarray, td: np.ndarray,
-            s: np.ndarray) -> np.ndarray:
-    """The spec's cubic Hermite (component-wise, not normalised): values ``v0``, ``v1``, the out-
-    tangent ``b0`` of the first key and the in-tangent ``a1`` of the second (per unit time),
-    interval lengths ``td`` (n,), fractions ``s`` (n,).
-
-    >>> hermite(np.array([[0.0]]), np.array([[1.0]]), np.array([[1.0]]), np.array([[1.0]]),
-    ...         np.array([1.0]), np.array([0.25]))  # the line x = s, exactly
-    array([[0.25]])
-    """
-    s2, s3 = s * s, s * s * s
-    h00, h10, h01, h11 = 2 * s3 - 3 * s2 + 1, td * (s3 - 2 * s2 + s), -2 * s3 + 3 * s2, td * (s3 - s2)
-    return h00[:, None] * v0 + h10[:, None] * b0 + h01[:, None] * v1 + h11[:, None] * a1
 
 
 def rotation_angle(p: np.ndarray, q: np.ndarray) -> np.ndarray:
@@ -198,30 +165,30 @@ class _Channels:
         s = np.arange(1, m + 1) / (m + 1.0)
         t0, td = tau[intervals], tau[intervals + 1] - tau[intervals]
         tc = (t0[:, None] + s[None, :] * td[:, None]).reshape(-1)
-        ss = np.tile(s, len(intervals))
-        tds = np.repeat(td, m)
         truth = self.evaluate(self.curve_time(tc), False)
-        i0, i1 = np.repeat(intervals, m), np.repeat(intervals + 1, m)
         out = {}
         for k in self.kinds:
-            v0, v1 = self.values[k][i0], self.values[k][i1]
             ours = truth[k][0]
+            spec = self.spec_curve(k, tc)
             if k == "rotation":
-                ours = ours / np.linalg.norm(ours, axis=1, keepdims=True)
-                if self.cubic:
-                    sign = np.where(np.einsum("ij,ij->i", v0, v1) < 0, -1.0, 1.0)[:, None]
-                    spec = hermite(v0, self.tangents[k][i0, 1], sign * v1, sign * self.tangents[k][i1, 0], tds, ss)
-                else:
-                    spec = slerp(v0, v1, ss)
-                e = rotation_angle(spec, ours)
+                e = rotation_angle(spec, ours / np.linalg.norm(ours, axis=1, keepdims=True))
             else:
-                if self.cubic:
-                    spec = hermite(v0, self.tangents[k][i0, 1], v1, self.tangents[k][i1, 0], tds, ss)
-                else:
-                    spec = (1.0 - ss)[:, None] * v0 + ss[:, None] * v1
                 e = np.linalg.norm(spec - ours, axis=1)
             out[k] = e.reshape(len(intervals), m).max(axis=1)
         return out
+
+    def spec_curve(self, kind: str, tau: np.ndarray) -> np.ndarray:
+        """The glTF curve of the keys so far at file times ``tau``, as a reader evaluates it: the
+        core's sampler (:class:`quatcurve.AnimationClip`), not a second copy of the spec's formulas."""
+        from .clip import AnimationClip, ClipChannel
+
+        values = self.values[kind]
+        if self.cubic:
+            d = self.tangents[kind]
+            values = np.stack([d[:, 0], values, d[:, 1]], axis=1)
+        interp = "CUBICSPLINE" if self.cubic else "LINEAR"
+        clip = AnimationClip.from_channels(["node"], [-1], None, [ClipChannel(0, kind, interp, self.times, values)])
+        return clip.local_rotation(tau, 0).as_quat() if kind == "rotation" else clip.local_translation(tau, 0)
 
     def keys(self, max_error: Dict[str, float]) -> Keys:
         values = {k: v.copy() for k, v in self.values.items()}
