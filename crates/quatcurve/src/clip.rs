@@ -52,6 +52,7 @@
 
 use crate::error::{Error, Result};
 use crate::quat::{Quat, Vec3};
+use crate::solve::band::{mat_vec, mul};
 use crate::Mat3;
 
 /// How a channel interpolates between keys (the glTF sampler's `interpolation`).
@@ -549,7 +550,7 @@ impl Clip {
                     WorldPose {
                         position: wp.position + mat_vec(&wp.linear, l.translation),
                         rotation: wp.rotation * l.rotation,
-                        linear: mat_mul(&wp.linear, &lin),
+                        linear: mul(&wp.linear, &lin),
                     }
                 }
             };
@@ -645,18 +646,6 @@ fn topological(parents: &[Option<usize>]) -> Result<Vec<usize>> {
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by_key(|&i| depth[i]);
     Ok(order)
-}
-
-fn mat_vec(m: &Mat3, v: Vec3) -> Vec3 {
-    Vec3::new(
-        m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z,
-        m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
-        m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z,
-    )
-}
-
-fn mat_mul(a: &Mat3, b: &Mat3) -> Mat3 {
-    core::array::from_fn(|r| core::array::from_fn(|c| a[r][0] * b[0][c] + a[r][1] * b[1][c] + a[r][2] * b[2][c]))
 }
 
 #[cfg(test)]
