@@ -40,11 +40,7 @@ pub(crate) fn absolute_error(e: Error, origin: f64) -> Error {
 /// `solve(times, 0)` when the times need no origin ([`origin_of`] with `others`), else
 /// `solve(times − t0, t0)` (the closure shifts `others` itself), with the curve's knots then
 /// measured from `t0` and errors in absolute times.
-pub(crate) fn solve_relative<C: TimeOrigin, R>(
-    times: &[f64],
-    others: &[&[f64]],
-    solve: impl FnOnce(&[f64], f64) -> Result<(C, R)>,
-) -> Result<(C, R)> {
+pub(crate) fn solve_relative<T: TimeOrigin>(times: &[f64], others: &[&[f64]], solve: impl FnOnce(&[f64], f64) -> Result<T>) -> Result<T> {
     match origin_of(times, others) {
         Some(t0) => solve_from(t0, times, |ts| solve(ts, t0)),
         None => solve(times, 0.0),
@@ -53,12 +49,11 @@ pub(crate) fn solve_relative<C: TimeOrigin, R>(
 
 /// `solve(times − origin)` with the curve's knots then measured from `origin` and errors in
 /// absolute times (`origin` from [`origin_of`], or 0: nothing to shift).
-pub(crate) fn solve_from<C: TimeOrigin, R>(origin: f64, times: &[f64], solve: impl FnOnce(&[f64]) -> Result<(C, R)>) -> Result<(C, R)> {
+pub(crate) fn solve_from<T: TimeOrigin>(origin: f64, times: &[f64], solve: impl FnOnce(&[f64]) -> Result<T>) -> Result<T> {
     if origin == 0.0 {
         return solve(times);
     }
-    let (c, r) = solve(&relative(times, origin)).map_err(|e| absolute_error(e, origin))?;
-    Ok((c.with_time_origin(origin)?, r))
+    solve(&relative(times, origin)).map_err(|e| absolute_error(e, origin))?.with_time_origin(origin)
 }
 
 /// A curve on knots that can be measured from another time origin.
@@ -66,6 +61,13 @@ pub trait TimeOrigin: Sized {
     /// The same curve with its knots measured from `origin` ([`KnotBasis::with_origin`]): its
     /// value at `t` is this curve's at `t − origin`.
     fn with_time_origin(self, origin: f64) -> Result<Self>;
+}
+
+/// A solver's curve and its report: the curve measured from `origin`.
+impl<C: TimeOrigin, R> TimeOrigin for (C, R) {
+    fn with_time_origin(self, origin: f64) -> Result<Self> {
+        Ok((self.0.with_time_origin(origin)?, self.1))
+    }
 }
 
 impl TimeOrigin for CumulativeCurve<KnotBasis> {

@@ -526,8 +526,7 @@ impl PositionCurve<KnotBasis> {
         end: EndCondition,
     ) -> Result<Self> {
         // (far-off absolute times: solved relative to the first, as `fit`)
-        crate::origin::solve_relative(times, &[], |ts, _| Self::interpolate_ends_relative(ts, points, order, start, end).map(|c| (c, ())))
-            .map(|(c, _)| c)
+        crate::origin::solve_relative(times, &[], |ts, _| Self::interpolate_ends_relative(ts, points, order, start, end))
     }
 
     fn interpolate_ends_relative(
@@ -593,8 +592,7 @@ impl PositionCurve<KnotBasis> {
     /// assert!((a.velocity - b.velocity).norm() < 1e-9 && (a.acceleration - b.acceleration).norm() < 1e-9);
     /// ```
     pub fn interpolate_periodic(times: &[f64], points: &[Vec3], order: usize) -> Result<Self> {
-        crate::origin::solve_relative(times, &[], |ts, _| Self::interpolate_periodic_relative(ts, points, order).map(|c| (c, ())))
-            .map(|(c, _)| c)
+        crate::origin::solve_relative(times, &[], |ts, _| Self::interpolate_periodic_relative(ts, points, order))
     }
 
     fn interpolate_periodic_relative(times: &[f64], points: &[Vec3], order: usize) -> Result<Self> {
