@@ -281,12 +281,16 @@ impl PositionCurve<KnotBasis> {
     /// increasing, at least `k` of them) on the not-a-knot knots of [`not_a_knot_knots`]: the
     /// same curve as scipy's `make_interp_spline(times, points, k − 1)`. The collocation system
     /// `Σ_j c_j B_j(t_i) = p_i` is banded and solved by banded Gaussian elimination, O(n k²).
+    /// Far-off absolute times (Unix seconds) are solved relative to the first one, so the midpoint
+    /// knots of odd orders do not round ([`KnotBasis::with_origin`]).
     pub fn interpolate(order: usize, times: &[f64], points: &[Vec3]) -> Result<Self> {
         if times.len() != points.len() {
             return Err(Error::WrongCount { arg: "positions", got: points.len(), expected: times.len() });
         }
-        let knots = not_a_knot_knots(order, times)?;
-        Self::interpolate_with_knots(order, &knots, times, points)
+        crate::origin::solve_relative(times, &[], |ts, _| {
+            let knots = not_a_knot_knots(order, ts)?;
+            Self::interpolate_with_knots(order, &knots, ts, points)
+        })
     }
 
     /// The B-spline of order `k` on `knots` through `points[i]` at `times[i]` (as many times as

@@ -99,3 +99,19 @@ fn minimum_energy_at_unix_times_is_that_of_relative_times() {
     let (b, _) = BSpline::minimum_energy(&rel, &ys, nat, nat, &o).unwrap();
     same_curve(&a, &b, &abs, &rel);
 }
+
+#[test]
+fn not_a_knot_position_interpolation_at_unix_times_is_that_of_relative_times() {
+    let (rel0, _) = samples(200, 100.0);
+    let (abs, rel) = absolute(&rel0);
+    let ps: Vec<Vec3> = rel.iter().map(|&t| Vec3::new((3.0 * t).sin(), t * t, (2.0 * t).cos())).collect();
+    for order in [3, 4, 5] {
+        let a = PositionBSpline::interpolate(order, &abs, &ps).unwrap();
+        let b = PositionBSpline::interpolate(order, &rel, &ps).unwrap();
+        assert_eq!(a.basis().origin(), abs[0]);
+        for (ta, tr) in abs.iter().zip(&rel).step_by(3) {
+            let (ka, kb) = (a.position_kinematics(*ta, 2).unwrap(), b.position_kinematics(*tr, 2).unwrap());
+            assert_eq!((ka.position, ka.velocity, ka.acceleration), (kb.position, kb.velocity, kb.acceleration), "order {order} at {ta}");
+        }
+    }
+}
