@@ -31,9 +31,29 @@ F = TypeVar("F", bound=Callable[..., Any])
 class Kinematics(NamedTuple):
     """Orientation and physical angular rates at many times (``None`` beyond the order asked).
 
-    ``q``: quaternions ``t.shape + (4,)``; ``omega`` (rad/s), ``alpha`` (rad/s²), ``jerk``
-    (rad/s³): ``t.shape + (3,)``, in the frame asked for. A rigid motion's
+    Returned by :meth:`quatcurve.Curve.kinematics`. A rigid motion's
     :class:`quatcurve.MotionKinematics` starts with the same four fields.
+
+    Parameters
+    ----------
+    q : ndarray
+        Unit quaternions, shape ``t.shape + (4,)``, scalar-last unless ``scalar_first=True`` was
+        asked for; the sign is the curve's own (continuous in t).
+    omega : ndarray or None
+        Angular velocity Ω (rad/s), shape ``t.shape + (3,)``, in the frame asked for;
+        ``None`` for ``order < 1``.
+    alpha : ndarray or None
+        Angular acceleration Ω̇ (rad/s²), shape ``t.shape + (3,)``; ``None`` for ``order < 2``.
+    jerk : ndarray or None
+        Angular jerk Ω̈ (rad/s³), shape ``t.shape + (3,)``; ``None`` for ``order < 3``.
+
+    See Also
+    --------
+    quatcurve.Curve.kinematics : What returns it.
+
+    Examples
+    --------
+    A slerp from the identity to a quarter turn about z in 1 s turns at π/2 rad/s:
 
     >>> import quatcurve as qc
     >>> k = qc.PiecewiseSlerp([0, 1], [[0, 0, 0, 1], [0, 0, 1, 1]]).kinematics([0.5], 1)
@@ -54,15 +74,40 @@ def _rebuild(cls: type, args: tuple, kwargs: dict) -> "Curve":
 class Curve:
     """A unit-quaternion curve q(t) on ``domain`` with exact physical angular rates.
 
-    Not built directly: use :class:`Bezier`, :class:`Hermite`, :class:`BSpline` or
-    :class:`PiecewiseSlerp`. Angular rates are physical (rad/s, rad/s², rad/s³),
-    ``Ω = 2 q⁻¹ q'``, body frame unless ``frame="world"`` (``Ω_world = R(q) Ω``).
+    The base class of every orientation curve of the package; not built directly: use
+    :class:`quatcurve.Bezier`, :class:`quatcurve.Hermite`, :class:`quatcurve.BSpline`,
+    :class:`quatcurve.PiecewiseSlerp`, :class:`quatcurve.HermiteSpline` or a baseline of
+    :mod:`quatcurve.baselines`. Every curve evaluates orientations (``c(t)``, :meth:`as_quat`),
+    physical angular rates (:meth:`angular_velocity`, :meth:`angular_acceleration`,
+    :meth:`angular_jerk`, all at once with :meth:`kinematics`), quaternion derivatives
+    (:meth:`quat_derivative`) and, for the cumulative curves, Jacobians with respect to the
+    control rotations (:meth:`jacobian`). Curves are immutable and pickle.
+
+    Angular rates are physical (rad/s, rad/s², rad/s³, per the curve's time unit),
+    ``Ω = 2 q⁻¹ q'``, in the body frame unless ``frame="world"`` (``Ω_world = R(q) Ω``).
 
     Every constructor takes ``extrapolate``, what a time outside ``domain`` gives: ``"raise"``
     (default) raises ``ValueError`` naming ``t[i]``; ``"clamp"`` holds the end orientation with zero
     rates; ``"extend"`` continues the end spans (their polynomials, as scipy's ``RotationSpline``
     does); ``"wrap"`` repeats the curve with period ``t_end − t_start`` (for periodic curves).
 
+    Parameters
+    ----------
+    native : NativeCurve
+        The curve built by the Rust core (for subclass authors: a subclass's ``__init__``
+        converts its arguments with ``quatcurve._convert`` and builds it).
+    args : tuple
+        The canonical positional constructor arguments of the subclass (copied; pickling
+        replays ``type(self)(*args, **kwargs)``).
+    kwargs : dict
+        The canonical keyword constructor arguments (copied).
+
+    See Also
+    --------
+    quatcurve.RigidMotion : An orientation curve joined with a position curve.
+
+    Examples
+    --------
     >>> import numpy as np, quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
     >>> c = qc.BSpline(R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2], [0, 0, 3]]))
@@ -70,8 +115,21 @@ class Curve:
     (0.0, 3.0)
     >>> c(1.5).as_rotvec().round(6)
     array([0. , 0. , 1.5])
-    >>> c(np.linspace(0, 3, 5), 1).shape
-    (5, 3)
+    >>> c(np.linspace(0, 3, 4), 1).round(12)   # body angular velocity, rad/s
+    array([[0., 0., 1.],
+           [0., 0., 1.],
+           [0., 0., 1.],
+           [0., 0., 1.]])
+
+    A time outside the domain raises unless the curve extrapolates:
+
+    >>> c(3.5)
+    Traceback (most recent call last):
+    ...
+    ValueError: t[0] = 3.5 is outside the domain [0, 3]
+    >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2], [0, 0, 3]])
+    >>> qc.BSpline(keys, extrapolate="clamp").angular_velocity(3.5)
+    array([0., 0., 0.])
     """
 
     _native: "_native.NativeCurve"
@@ -92,8 +150,10 @@ class Curve:
 
     @property
     def domain(self) -> Tuple[float, float]:
-        """``(t_start, t_end)`` in the curve's time units.
+        """``(t_start, t_end)``, the times the curve is defined on, in the curve's time unit.
 
+        Examples
+        --------
         >>> import quatcurve as qc
         >>> qc.Bezier([[0, 0, 0, 1], [0, 0, 1, 1]], times=(2, 4)).domain
         (2.0, 4.0)
@@ -121,13 +181,45 @@ class Curve:
         return self._run(self._native.derivative, t, order, as_world(frame), width=3)[0]
 
     def __call__(self, t: Times, order: int = 0) -> Union[Rotation, np.ndarray]:
-        """Orientation (order 0) as a ``Rotation``, else the ``order``-th body angular rate.
+        """Evaluate the orientation (``order=0``) or the ``order``-th body angular rate.
 
-        ``c(t)``: a single ``Rotation`` for a scalar ``t``, a stacked one for an array
-        (N-d ``t`` is flattened). ``c(t, 1)``: body angular velocity Ω (rad/s), ``c(t, 2)``:
-        angular acceleration Ω̇ (rad/s²), ``c(t, 3)``: angular jerk Ω̈ (rad/s³), each of shape
-        ``t.shape + (3,)``.
+        ``c(t)`` is the orientation as a ``Rotation``: a single one for a scalar ``t``, a stacked
+        one for an array (an N-d ``t`` is flattened). ``c(t, 1)`` is the body angular velocity
+        Ω (rad/s), ``c(t, 2)`` the angular acceleration Ω̇ (rad/s²) and ``c(t, 3)`` the angular
+        jerk Ω̈ (rad/s³), as :meth:`angular_velocity`, :meth:`angular_acceleration` and
+        :meth:`angular_jerk` give them in the body frame.
 
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the curve's time unit: a scalar or an array of any shape. Inside
+            :attr:`~quatcurve.Curve.domain` unless the curve was built with an ``extrapolate``
+            other than ``'raise'``.
+        order : int, optional
+            0 (default) for the orientation, 1, 2 or 3 for a body angular rate.
+
+        Returns
+        -------
+        scipy.spatial.transform.Rotation or ndarray
+            ``order=0``: the orientations (``len(t.ravel())`` of them for an array ``t``).
+            Otherwise the rate, shape ``t.shape + (3,)``, in rad/s^order.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or lies outside the domain of a curve built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``). Also for an empty ``t``. If ``order`` is not 0..3 (a ``TypeError`` if it is
+            not an integer).
+        TypeError
+            If ``t`` is not numeric.
+
+        See Also
+        --------
+        quatcurve.Curve.kinematics : The orientation and all rates up to an order in one pass.
+
+        Examples
+        --------
         >>> import quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> c = qc.PiecewiseSlerp([0, 2], R.from_rotvec([[0, 0, 0], [1, 0, 0]]))
@@ -144,10 +236,38 @@ class Curve:
         return self._run(self._native.derivative, t, order, False, width=3)[0]  # (body frame)
 
     def as_quat(self, t: Times, scalar_first: bool = False) -> np.ndarray:
-        """Unit quaternions q(t), shape ``t.shape + (4,)``, scalar-last unless ``scalar_first``.
+        """Evaluate the unit quaternions q(t) as an array.
 
-        The sign is the curve's own (continuous in t), not scipy's canonical one.
+        The sign is the curve's own (continuous in t), not scipy's canonical one (``c(t)``, a
+        ``Rotation``, may flip it).
 
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the curve's time unit: a scalar or an array of any shape. Inside
+            :attr:`~quatcurve.Curve.domain` unless the curve was built with an ``extrapolate``
+            other than ``'raise'``.
+        scalar_first : bool, optional
+            Return ``(w, x, y, z)`` instead of the default scalar-last ``(x, y, z, w)``.
+
+        Returns
+        -------
+        ndarray
+            Shape ``t.shape + (4,)``.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or lies outside the domain of a curve built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for
+            an N-d ``t``). Also for an empty ``t``.
+        TypeError
+            If ``t`` is not numeric.
+        TypeError
+            If ``scalar_first`` is not a bool.
+
+        Examples
+        --------
         >>> import quatcurve as qc
         >>> c = qc.Bezier([[0, 0, 0, 1], [0, 0, 1, 0]])
         >>> c.as_quat(0.5, scalar_first=True).round(6)
@@ -156,8 +276,42 @@ class Curve:
         return self._run(self._native.eval, t, as_flag(scalar_first, "scalar_first"))[0]
 
     def angular_velocity(self, t: Times, frame: str = "body") -> np.ndarray:
-        """Angular velocity Ω (rad/s), ``t.shape + (3,)``; ``frame="world"`` gives R(q) Ω.
+        """Evaluate the angular velocity Ω (rad/s).
 
+        ``Ω = 2 q⁻¹ q'`` in the body frame; ``frame="world"`` gives ``R(q) Ω``.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the curve's time unit: a scalar or an array of any shape. Inside
+            :attr:`~quatcurve.Curve.domain` unless the curve was built with an ``extrapolate``
+            other than ``'raise'``.
+        frame : {'body', 'world'}, optional
+            Frame of the returned vectors: ``'body'`` (default, as scipy's ``RotationSpline``)
+            or ``'world'``.
+
+        Returns
+        -------
+        ndarray
+            Shape ``t.shape + (3,)``, rad per time unit.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or lies outside the domain of a curve built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``). Also for an empty ``t``. If ``frame`` is not ``'body'`` or ``'world'``.
+        TypeError
+            If ``t`` is not numeric.
+
+        See Also
+        --------
+        quatcurve.Curve.angular_acceleration : Ω̇ (rad/s²).
+        quatcurve.Curve.angular_jerk : Ω̈ (rad/s³).
+        quatcurve.Curve.kinematics : The orientation and all rates in one pass.
+
+        Examples
+        --------
         >>> import quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> c = qc.PiecewiseSlerp([0, 1], R.from_rotvec([[0, 0, 0], [0, 0, 3]]))
@@ -167,36 +321,143 @@ class Curve:
         return self._rate(t, 1, frame)
 
     def angular_acceleration(self, t: Times, frame: str = "body") -> np.ndarray:
-        """Angular acceleration Ω̇ (rad/s²), ``t.shape + (3,)``; world frame: R(q) Ω̇.
+        """Evaluate the angular acceleration Ω̇ (rad/s²).
+
+        The time derivative of the body angular velocity; ``frame="world"`` gives ``R(q) Ω̇``
+        (the derivative of the world angular velocity, since ``d/dt(R Ω) = R Ω̇``).
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the curve's time unit: a scalar or an array of any shape. Inside
+            :attr:`~quatcurve.Curve.domain` unless the curve was built with an ``extrapolate``
+            other than ``'raise'``.
+        frame : {'body', 'world'}, optional
+            Frame of the returned vectors: ``'body'`` (default, as scipy's ``RotationSpline``)
+            or ``'world'``.
+
+        Returns
+        -------
+        ndarray
+            Shape ``t.shape + (3,)``, rad per time unit squared.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or lies outside the domain of a curve built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``). Also for an empty ``t``. If ``frame`` is not ``'body'`` or ``'world'``.
+        TypeError
+            If ``t`` is not numeric.
+
+        See Also
+        --------
+        quatcurve.Curve.angular_velocity : Ω (rad/s).
+        quatcurve.Curve.angular_jerk : Ω̈ (rad/s³).
+        quatcurve.Curve.kinematics : The orientation and all rates in one pass.
+
+        Examples
+        --------
+        A quadratic Bézier about z whose angle is ``t²`` has a constant Ω̇ = 2 rad/s²:
 
         >>> import quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> c = qc.Bezier(R.from_rotvec([[0, 0, 0], [0, 0, 0], [0, 0, 1]]))
-        >>> c.angular_acceleration(0.3).round(12)  # angle t², Ω̇ = 2 rad/s² about z
+        >>> c.angular_acceleration(0.3).round(12)
         array([0., 0., 2.])
         """
         return self._rate(t, 2, frame)
 
     def angular_jerk(self, t: Times, frame: str = "body") -> np.ndarray:
-        """Angular jerk Ω̈ (rad/s³), ``t.shape + (3,)``; world frame: R(q)(Ω̈ + Ω × Ω̇).
+        """Evaluate the angular jerk Ω̈ (rad/s³).
+
+        The second time derivative of the body angular velocity; ``frame="world"`` gives
+        ``R(q)(Ω̈ + Ω × Ω̇)``, the second derivative of the world angular velocity.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the curve's time unit: a scalar or an array of any shape. Inside
+            :attr:`~quatcurve.Curve.domain` unless the curve was built with an ``extrapolate``
+            other than ``'raise'``.
+        frame : {'body', 'world'}, optional
+            Frame of the returned vectors: ``'body'`` (default, as scipy's ``RotationSpline``)
+            or ``'world'``.
+
+        Returns
+        -------
+        ndarray
+            Shape ``t.shape + (3,)``, rad per time unit cubed.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or lies outside the domain of a curve built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``). Also for an empty ``t``. If ``frame`` is not ``'body'`` or ``'world'``.
+        TypeError
+            If ``t`` is not numeric.
+
+        See Also
+        --------
+        quatcurve.Curve.angular_velocity : Ω (rad/s).
+        quatcurve.Curve.angular_acceleration : Ω̇ (rad/s²).
+        quatcurve.Curve.kinematics : The orientation and all rates in one pass.
+
+        Examples
+        --------
+        A cubic Bézier about z whose angle is ``t³`` has a constant Ω̈ = 6 rad/s³:
 
         >>> import quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> c = qc.Bezier(R.from_rotvec([[0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 0, 1]]))
-        >>> c.angular_jerk(0.5).round(12)  # angle t³, Ω̈ = 6 rad/s³ about z
+        >>> c.angular_jerk(0.5).round(12)
         array([0., 0., 6.])
         """
         return self._rate(t, 3, frame)
 
     def quat_derivative(self, t: Times, order: int = 1, scalar_first: bool = False) -> np.ndarray:
-        """``d^k q / dt^k`` of the unit quaternion itself (k = ``order``, 0..3), ``t.shape + (4,)``.
+        """Evaluate ``d^k q / dt^k``, the derivatives of the unit quaternion itself.
 
-        ``q' = q ω`` with ``ω = Ω/2`` (quaternion product), and so on.
+        ``q' = q ω`` with ``ω = Ω/2`` (quaternion product, Ω the body angular velocity),
+        ``q'' = q (ω² + ω̇)`` and so on; useful to compare with other quaternion libraries. For
+        physical rates use :meth:`angular_velocity` and its siblings instead.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the curve's time unit: a scalar or an array of any shape. Inside
+            :attr:`~quatcurve.Curve.domain` unless the curve was built with an ``extrapolate``
+            other than ``'raise'``.
+        order : int, optional
+            The derivative order k, 0..3 (default 1; 0 gives q itself).
+        scalar_first : bool, optional
+            Return ``(w, x, y, z)`` instead of the default scalar-last ``(x, y, z, w)``.
+
+        Returns
+        -------
+        ndarray
+            Shape ``t.shape + (4,)``, per time unit to the k.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or lies outside the domain of a curve built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``). Also for an empty ``t``. If ``order`` is not 0..3 (a ``TypeError`` if it is
+            not an integer).
+        TypeError
+            If ``t`` is not numeric.
+
+        Examples
+        --------
+        A turn about z at 2 rad/s: at angle 0, ``q = (0, 0, sin(θ/2), cos(θ/2))`` has
+        ``q' = (0, 0, cos(0)·θ'/2, 0) = (0, 0, 1, 0)``:
 
         >>> import quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> c = qc.PiecewiseSlerp([0, 1], R.from_rotvec([[0, 0, 0], [0, 0, 2]]))
-        >>> c.quat_derivative(0.0, 1).round(12)  # q' = (0, 0, sin' , cos') at angle 0
+        >>> c.quat_derivative(0.0, 1).round(12)
         array([0., 0., 1., 0.])
         """
         order = as_order(order)
@@ -205,14 +466,51 @@ class Curve:
     def kinematics(
         self, t: Times, order: int = 2, frame: str = "body", scalar_first: bool = False
     ) -> Kinematics:
-        """Orientation and rates up to ``order`` in one pass (faster than separate calls).
+        """Evaluate the orientation and the angular rates up to ``order`` in one pass.
 
-        >>> import quatcurve as qc
+        Faster than separate calls (one span search and one product of exponentials per time).
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the curve's time unit: a scalar or an array of any shape. Inside
+            :attr:`~quatcurve.Curve.domain` unless the curve was built with an ``extrapolate``
+            other than ``'raise'``.
+        order : int, optional
+            The highest rate returned, 0..3 (default 2: Ω and Ω̇); the fields beyond it are
+            ``None``.
+        frame : {'body', 'world'}, optional
+            Frame of the returned vectors: ``'body'`` (default, as scipy's ``RotationSpline``)
+            or ``'world'``.
+        scalar_first : bool, optional
+            Return the quaternions ``(w, x, y, z)`` instead of scalar-last ``(x, y, z, w)``.
+
+        Returns
+        -------
+        Kinematics
+            A :class:`quatcurve.Kinematics`: ``q`` (``t.shape + (4,)``), ``omega`` (rad/s),
+            ``alpha`` (rad/s²), ``jerk`` (rad/s³), each ``t.shape + (3,)`` or ``None``.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or lies outside the domain of a curve built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``). Also for an empty ``t``. If ``order`` is not 0..3 or ``frame`` is not
+            ``'body'`` or ``'world'``.
+        TypeError
+            If ``t`` is not numeric.
+
+        Examples
+        --------
+        >>> import numpy as np, quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> c = qc.BSpline(R.from_rotvec([[0, 0, 0], [0, 1, 0], [1, 1, 0], [1, 0, 0]]))
         >>> k = c.kinematics([0.5, 1.0, 2.5], order=2)
         >>> k.q.shape, k.omega.shape, k.alpha.shape, k.jerk
         ((3, 4), (3, 3), (3, 3), None)
+        >>> bool(np.allclose(k.omega, c.angular_velocity([0.5, 1.0, 2.5])))
+        True
         """
         order = as_order(order)
         parts = self._run(self._native.kinematics, t, order, as_world(frame), as_flag(scalar_first, "scalar_first"),
@@ -221,34 +519,87 @@ class Curve:
 
 
     def jacobian(self, t: Times, order: int = 2, sparse: bool = False) -> Any:
-        """Derivatives at times ``t`` w.r.t. a local perturbation of each active control rotation,
-        ``q_i ← q_i · exp(δ_i/2)`` (δ_i a physical rotation vector, body side).
+        """Compute the derivatives of the curve with respect to its control rotations.
 
-        Returns ``(indices, blocks)``: for a scalar ``t``, ``indices`` (m,) the active control
-        indices and ``blocks`` (m, order + 1, 3, 3) with ``blocks[a, 0] = ∂θ/∂δ`` (θ the body
-        rotation vector of the change of q(t)), ``blocks[a, 1] = ∂Ω/∂δ`` (1/s),
-        ``blocks[a, 2] = ∂Ω̇/∂δ`` (1/s²) and, local form only, ``blocks[a, 3] = ∂Ω̈/∂δ``.
-        For ``t`` an array of shape ``S`` (one native call): ``indices`` ``S + (k,)`` and
-        ``blocks`` ``S + (k, order + 1, 3, 3)`` with the same ``k`` at every time, the most
-        controls any time has active; where fewer are (a Bézier curve of degree ≥ 5 at its ends)
-        the range is widened to neighbouring controls with zero blocks (their exact derivative),
-        so a scalar time may give fewer than ``k``. For uniform B-splines the indices count the
-        phantom end rotations too. Only cumulative curves have it (``ValueError`` for the
-        baselines).
+        Each active control rotation is perturbed locally, ``q_i ← q_i · exp(δ_i/2)`` (δ_i a
+        physical rotation vector, body side, rad); the result holds, at each time, the
+        derivatives of the rotation (θ, the body rotation vector of the change of q(t)) and of
+        the angular rates with respect to each δ_i. Used by fitting and optimisation
+        (Gauss–Newton, Levenberg–Marquardt) on the control rotations.
 
-        ``sparse=True``: instead the whole Jacobian as a ``scipy.sparse.csr_array`` of shape
-        ``(N·(order + 1)·3, 3·n_controls)`` (N = ``t.size``, times in C order, n_controls the
-        number of control rotations the indices run over). Row ``(p·(order + 1) + d)·3 + i`` is
-        ∂(component i of derivative d at time p)/∂δ (d = 0: θ, 1: Ω, 2: Ω̇, 3: Ω̈); column
-        ``3·c + j`` is component j of δ_c. Each row stores ``3k`` entries (widened ones as
-        explicit zeros).
+        Only cumulative curves have it; the baselines of :mod:`quatcurve.baselines` raise
+        ``ValueError``.
 
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the curve's time unit: a scalar or an array of any shape. Inside
+            :attr:`~quatcurve.Curve.domain` unless the curve was built with an ``extrapolate``
+            other than ``'raise'``.
+        order : int, optional
+            The highest rate differentiated (default 2): 0..3 in the local form, 0..2 in the
+            global form. The blocks hold ``order + 1`` derivatives (θ, Ω, Ω̇, Ω̈).
+        sparse : bool, optional
+            Return the whole Jacobian as one sparse matrix (below) instead of
+            ``(indices, blocks)``.
+
+        Returns
+        -------
+        indices : ndarray of int
+            ``sparse=False``. For a scalar ``t``: shape ``(m,)``, the active control indices.
+            For ``t`` an array of shape ``S`` (one native call): shape ``S + (k,)`` with the
+            same ``k`` at every time, the most controls any time has active; where fewer are
+            (a Bézier curve of degree ≥ 5 at its ends) the range is widened to neighbouring
+            controls with zero blocks (their exact derivative), so a scalar time may give fewer
+            than ``k``. For uniform B-splines the indices count the phantom end rotations too.
+        blocks : ndarray
+            ``sparse=False``. Shape ``(m, order + 1, 3, 3)`` for a scalar ``t``,
+            ``S + (k, order + 1, 3, 3)`` for an array: ``blocks[a, 0] = ∂θ/∂δ``
+            (dimensionless), ``blocks[a, 1] = ∂Ω/∂δ`` (1/s), ``blocks[a, 2] = ∂Ω̇/∂δ`` (1/s²)
+            and, local form only, ``blocks[a, 3] = ∂Ω̈/∂δ`` (1/s³), for control ``indices[a]``.
+        jacobian : scipy.sparse.csr_array
+            ``sparse=True`` (instead of the two above). Shape
+            ``(N·(order + 1)·3, 3·n_controls)``, N = ``t.size`` (times in C order), n_controls
+            the number of control rotations the indices run over. Row
+            ``(p·(order + 1) + d)·3 + i`` is ∂(component i of derivative d at time p)/∂δ
+            (d = 0: θ, 1: Ω, 2: Ω̇, 3: Ω̈); column ``3·c + j`` is component j of δ_c. Each row
+            stores ``3k`` entries (widened ones as explicit zeros).
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or lies outside the domain of a curve built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``). Also for an empty ``t``. If ``order`` is out of range (``TypeError`` if not
+            an integer), or the curve has no control-rotation Jacobian (the baselines).
+        TypeError
+            If ``t`` is not numeric.
+        MemoryError
+            If the result would need more than the free memory (checked before allocating).
+
+        Examples
+        --------
         >>> import numpy as np, quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> c = qc.BSpline(R.from_rotvec([[0.1 * i, 0, 0.2] for i in range(6)]), knots=[0, 0, 0, 0, 1, 2, 3, 3, 3, 3])
         >>> idx, blocks = c.jacobian(1.5, 2)
         >>> idx.tolist(), blocks.shape
         ([1, 2, 3, 4], (4, 3, 3, 3))
+
+        The blocks are true derivatives: perturbing control 2 by a small δ changes Ω(1.5) by
+        about ``blocks[1, 1] @ δ``:
+
+        >>> d = np.array([0.0, 1e-6, 0.0])
+        >>> ctrl = R.from_rotvec([[0.1 * i, 0, 0.2] for i in range(6)])
+        >>> moved = ctrl.as_quat()
+        >>> moved[2] = (ctrl[2] * R.from_rotvec(d)).as_quat()
+        >>> c2 = qc.BSpline(moved, knots=[0, 0, 0, 0, 1, 2, 3, 3, 3, 3])
+        >>> fd = (c2.angular_velocity(1.5) - c.angular_velocity(1.5)) / 1e-6
+        >>> bool(np.allclose(fd, blocks[1, 1] @ [0, 1, 0], atol=1e-5))
+        True
+
+        Many times at once, and the sparse form:
+
         >>> idx, blocks = c.jacobian(np.array([[0.5, 1.5, 2.5]]), 2)
         >>> idx.shape, blocks.shape, idx[0, 1].tolist()
         ((1, 3, 4), (1, 3, 4, 3, 3, 3), [1, 2, 3, 4])
