@@ -30,8 +30,8 @@ class Bezier(Curve):
     Parameters
     ----------
     rotations : scipy.spatial.transform.Rotation or array_like, shape (n + 1, 4)
-        The n + 1 control rotations, at least 2: a ``Rotation`` or quaternions (scalar-last unless ``scalar_first``), finite and
-        non-zero (normalised).
+        The n + 1 control rotations, at least 2: a ``Rotation`` or quaternions (scalar-last unless
+        ``scalar_first``), finite and non-zero (normalised).
     times : (float, float), optional
         The time interval ``(t0, t1)``, ``t0 < t1``, that ``u ∈ [0, 1]`` maps onto; default
         ``(0, 1)``. Rates are per unit of these times.
@@ -45,7 +45,7 @@ class Bezier(Curve):
         the end orientation with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
         curve repeated with its period (see :class:`quatcurve.Curve`).
     scalar_first : bool, optional
-        Quaternion arrays given are ``(w, x, y, z)`` instead of the default scalar-last ``(x, y, z, w)``.
+        Quaternions given are ``(w, x, y, z)``, not the default scalar-last ``(x, y, z, w)``.
     keep_signs : bool, optional
         Keep the quaternion signs as given. By default each rotation is sign-aligned with its
         predecessor (``q_{i−1} · q_i ≥ 0``: the shorter way in SO(3)).
@@ -135,7 +135,7 @@ class Hermite(Bezier):
         the end orientation with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
         curve repeated with its period (see :class:`quatcurve.Curve`).
     scalar_first : bool, optional
-        Quaternion arrays given are ``(w, x, y, z)`` instead of the default scalar-last ``(x, y, z, w)``.
+        Quaternions given are ``(w, x, y, z)``, not the default scalar-last ``(x, y, z, w)``.
     keep_signs : bool, optional
         Keep the quaternion signs as given. By default each rotation is sign-aligned with its
         predecessor (``q_{i−1} · q_i ≥ 0``: the shorter way in SO(3)).

@@ -15,24 +15,92 @@ from ._curve import Curve, _form_not_frame, _options
 
 __all__ = ["BSpline", "PiecewiseSlerp", "FitReport", "MinimumEnergyReport", "ConvergenceError"]
 
-#: Raised when an iterative solver stops before its tolerance (a ``ValueError``); from
-#: :meth:`BSpline.fit` it carries ``.report``, the :class:`FitReport` of where it stopped, and
-#: from :meth:`BSpline.minimum_energy` its :class:`MinimumEnergyReport`.
 ConvergenceError = _native.ConvergenceError
+ConvergenceError.__doc__ = """An iterative solver stopped before its tolerance (a ``ValueError``).
+
+    Raised by :meth:`quatcurve.BSpline.fit` (and :meth:`quatcurve.RigidMotion.fit`) when
+    ``max_iterations`` is reached before ``tolerance`` and ``allow_unconverged`` is False, and by
+    :meth:`quatcurve.BSpline.minimum_energy` when the keyframes are not met to the tolerance.
+    Being a ``ValueError``, ``except ValueError`` catches it too.
+
+    Attributes
+    ----------
+    report : FitReport or MinimumEnergyReport
+        Where the solver stopped: from :meth:`quatcurve.BSpline.fit` the
+        :class:`quatcurve.FitReport` of the last iterate (``converged`` False), from
+        :meth:`quatcurve.BSpline.minimum_energy` the :class:`quatcurve.MinimumEnergyReport` of the
+        attempt that ended with the least energy.
+
+    See Also
+    --------
+    quatcurve.FitReport : A fit's report.
+    quatcurve.MinimumEnergyReport : A minimum-energy solve's report.
+
+    Examples
+    --------
+    >>> import numpy as np, quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> t = np.linspace(0, 2, 50)
+    >>> y = R.from_rotvec(np.c_[np.sin(t), t, 0 * t])
+    >>> try:
+    ...     qc.BSpline.fit(t, y, num_control=8, max_iterations=1)
+    ... except qc.ConvergenceError as e:
+    ...     print(e.report.converged, e.report.iterations)
+    False 1
+    >>> issubclass(qc.ConvergenceError, ValueError)
+    True
+    """
+__test__ = {"ConvergenceError": ConvergenceError.__doc__}  # (the native type's docstring: doctest would not find it)
 
 ArrayLike = Any
 
 
 class FitReport(NamedTuple):
-    """What :meth:`BSpline.fit` did: ``iterations`` (Levenberg–Marquardt steps, and with
-    ``smoothing="auto"`` the Gauss–Newton rounds that chose λ), ``converged``, final ``cost``
-    (the robust one with a ``loss``), ``rms_orientation`` (rad, weighted, plain squares),
-    ``rms_angular_velocity`` (rad/s, after the bias; 0 without gyro samples), ``gyro_bias``
-    (rad/s, body frame, shape (3,); zeros unless ``estimate_gyro_bias``), ``smoothing`` (the λ
-    used: given or chosen; s³ for the acceleration energy), ``effective_dof`` (tr H, the trace of
-    the hat matrix linearised at the result; the number of scalar unknowns at λ = 0) and ``gcv``
-    (the generalised cross-validation score ``m·RSS/(m − tr H)²`` there; ``inf`` when
-    ``m <= tr H``)."""
+    """What :meth:`quatcurve.BSpline.fit` did: iterations, convergence, residuals and smoothing.
+
+    A named tuple; the fields below read as attributes (``report.converged``) and unpack.
+
+    Parameters
+    ----------
+    iterations : int
+        Levenberg–Marquardt steps, and with ``smoothing="auto"`` the Gauss–Newton rounds that
+        chose λ.
+    converged : bool
+        Whether the iteration reached ``tolerance`` (False only with ``allow_unconverged=True``
+        or on :attr:`quatcurve.ConvergenceError.report`).
+    cost : float
+        The final cost minimised (the robust one with a ``loss``).
+    rms_orientation : float
+        RMS orientation residual (rad), weighted, plain squares.
+    rms_angular_velocity : float
+        RMS angular velocity residual (rad/s), after the bias; 0 without gyro samples.
+    gyro_bias : ndarray, shape (3,)
+        The estimated gyro bias (rad/s, body frame); zeros unless ``estimate_gyro_bias``.
+    smoothing : float
+        The λ used: given or chosen (s³ for the acceleration energy).
+    effective_dof : float
+        ``tr H``, the trace of the hat matrix linearised at the result; the number of scalar
+        unknowns at λ = 0.
+    gcv : float
+        The generalised cross-validation score ``m·RSS/(m − tr H)²`` there; ``inf`` when
+        ``m <= tr H``.
+
+    See Also
+    --------
+    quatcurve.BSpline.fit : What returns it.
+    quatcurve.MotionFitReport : A rigid motion fit's report, which wraps one.
+
+    Examples
+    --------
+    >>> import numpy as np, quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> t = np.linspace(0, 2, 100)
+    >>> c, rep = qc.BSpline.fit(t, R.from_rotvec(np.c_[np.sin(t), t, 0 * t]), num_control=6)
+    >>> rep.converged, rep.effective_dof   # 6 controls of 3 unknowns each
+    (True, 18.0)
+    >>> bool(rep.rms_orientation < 1e-3), rep.gyro_bias
+    (True, array([0., 0., 0.]))
+    """
 
     iterations: int
     converged: bool
@@ -61,12 +129,42 @@ def _smoothing(smoothing: Any) -> Tuple[float, bool]:
 
 
 class MinimumEnergyReport(NamedTuple):
-    """What :meth:`BSpline.minimum_energy` did: the ``energy`` reached (the Gauss–Legendre sum
-    minimised: rad²/s³, or (N·m)²·s for the torque), the ``start_energy`` (interpolation's curve),
-    SQP ``iterations`` (all starts), the largest ``keyframe_error`` (rad) and clamped-end
-    ``rate_error`` (rad/s), the number of ``starts`` solved from (2 for the torque on open curves:
-    interpolation's curve and the cumulative Hermite spline with the same ends) and the
-    ``chosen_start`` returned (0 interpolation's, 1 Hermite's: the lower energy)."""
+    """What :meth:`quatcurve.BSpline.minimum_energy` did: the energy reached and how.
+
+    A named tuple; the fields below read as attributes and unpack.
+
+    Parameters
+    ----------
+    energy : float
+        The energy reached, the Gauss–Legendre sum minimised: rad²/s³ for the acceleration,
+        (N·m)²·s for the torque.
+    start_energy : float
+        The same sum for the start (interpolation's curve).
+    iterations : int
+        SQP iterations, all starts together.
+    keyframe_error : float
+        The largest keyframe error (rad).
+    rate_error : float
+        The largest clamped-end rate error (rad/s).
+    starts : int
+        The number of starts solved from (2 for the torque on open curves: interpolation's
+        curve and the cumulative Hermite spline with the same ends).
+    chosen_start : int
+        The start whose result is returned (0 interpolation's, 1 Hermite's: the lower energy).
+
+    See Also
+    --------
+    quatcurve.BSpline.minimum_energy : What returns it.
+
+    Examples
+    --------
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0.5, 0, 2], [0, 0, 2.5]])
+    >>> c, rep = qc.BSpline.minimum_energy([0, 1, 2.5, 3], keys, return_info=True)
+    >>> bool(rep.energy < rep.start_energy), bool(rep.keyframe_error < 1e-12), rep.starts
+    (True, True, 1)
+    """
 
     energy: float
     start_energy: float
@@ -126,30 +224,99 @@ def _wrap_bspline(native: Any, controls: np.ndarray, knots: np.ndarray, order: i
 
 
 class BSpline(Curve):
-    """B-spline quaternion curve of ``order`` k (degree k − 1), paper §5.3 and appendix.
+    """B-spline quaternion curve of ``order`` k (degree k − 1) on control rotations (paper §5.3).
+
+    The cumulative B-spline ``q(t) = q_0 Π exp(ω_i B̃_{i,k}(t))``, ``ω_i = log(q_{i−1}⁻¹ q_i)``,
+    with ``B̃_{i,k} = Σ_{j≥i} B_{j,k}`` the cumulative basis (paper appendix). It is
+    C^{k−2}; moving one control rotation changes the curve only on k knot spans. The control
+    rotations are not on the curve (except at clamped ends): to pass through keyframes use
+    :meth:`interpolate`, to fit noisy samples :meth:`fit`, for the smoothest curve through
+    keyframes :meth:`minimum_energy`.
 
     ``knots=None`` (default): uniform knots, control rotation ``i`` at ``t0 + i·dt``, phantom
-    end rotations so the curve starts at ``rotations[0]`` and ends at ``rotations[-1]``; domain
-    ``[t0, t0 + n·dt]``. With ``knots`` (``len(rotations) + order`` non-decreasing values, measured
-    from the time ``t0``, default 0) the domain is ``t0 + [knots[order − 1], knots[n + 1]]``.
-    C^{k−2}; moving one control rotation changes the curve only on k knot spans.
+    end rotations (``q_{−1} = q_0 q_1⁻¹ q_0`` for the cubic) so the curve starts at
+    ``rotations[0]`` and ends at ``rotations[-1]``; domain ``[t0, t0 + (n − 1)·dt]`` for n
+    rotations. With ``knots`` (``len(rotations) + order`` non-decreasing values, measured from the
+    time ``t0``, default 0) the domain is ``t0 + [knots[order − 1], knots[n]]``.
 
+    Parameters
+    ----------
+    rotations : scipy.spatial.transform.Rotation or array_like, shape (n, 4)
+        The n control rotations (at least 2 for uniform knots, at least ``order`` with ``knots``): a
+        ``Rotation`` or quaternions (scalar-last unless ``scalar_first``), finite and non-zero
+        (normalised).
+    order : int, optional
+        The order k, 2..16 (default 4, cubic). Order 2 is the piecewise slerp.
+    knots : array_like, shape (n + order,), optional
+        Non-decreasing knots, measured from ``t0``; ``None`` (default): uniform, as above.
+    t0 : float, optional
+        The time of control rotation 0 (uniform knots), or the origin the knots are measured
+        from; default 0.
+    dt : float, optional
+        The uniform knot spacing (``> 0``, finite), default 1; ignored with ``knots``.
+    form : {'local', 'global'}, optional
+        The construction form of the product: ``'local'`` (default), ``q_0 Π exp(ω_i B̃_i)`` with
+        ``ω_i = log(q_{i−1}⁻¹ q_i)``; ``'global'``, the mirror ``(Π exp(ω_i B̃_i)) q_0`` (factors in
+        reverse order) with ``ω_i = log(q_i q_{i−1}⁻¹)``. Not to be confused with ``frame``, the
+        frame of returned rates (``frame=`` here raises ``TypeError``).
+    extrapolate : {'raise', 'clamp', 'extend', 'wrap'}, optional
+        What a time outside the domain gives: ``'raise'`` (default) a ``ValueError``, ``'clamp'``
+        the end orientation with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
+        curve repeated with its period (see :class:`quatcurve.Curve`).
+    scalar_first : bool, optional
+        Quaternions given are ``(w, x, y, z)``, not the default scalar-last ``(x, y, z, w)``.
+    keep_signs : bool, optional
+        Keep the quaternion signs as given. By default each rotation is sign-aligned with its
+        predecessor (``q_{i−1} · q_i ≥ 0``: the shorter way in SO(3)).
+
+    Attributes
+    ----------
+    order : int
+        The order k.
+
+    Raises
+    ------
+    ValueError
+        If a quaternion is not finite or is zero, a shape or count is wrong, times are not finite or
+        not increasing, or an option is not one of its choices; the message names the argument and
+        the first offending index. Also if ``order`` is outside 2..16, ``knots`` has not
+        ``n + order`` values or decreases, or ``dt`` is not positive.
+    TypeError
+        If an argument has the wrong type (a flag that is not a bool, a count that is not an
+        integer), or ``frame=`` is given (the construction form is ``form=``).
+
+    See Also
+    --------
+    quatcurve.BSpline.interpolate : The B-spline through keyframes.
+    quatcurve.BSpline.fit : The least-squares B-spline through noisy samples.
+    quatcurve.BSpline.minimum_energy : The least-energy B-spline through keyframes.
+    quatcurve.baselines.SchlagBSpline : Schlag's slerp de Boor B-spline, for comparison.
+
+    Notes
+    -----
     Far-off absolute times (Unix seconds, about 1.4·10⁹ s, where doubles are 0.24 µs apart) lose
-    nothing: ``interpolate``, ``fit`` and ``minimum_energy`` solve on the times relative to the first
-    one and keep it as the curve's ``t0``, so the curve is the one built on relative times (to the bit), evaluated
-    at the same instants (``t − t0`` is exact for times within a factor of two of ``t0``).
+    nothing: :meth:`interpolate`, :meth:`fit` and :meth:`minimum_energy` solve on the times
+    relative to the first one and keep it as the curve's ``t0``, so the curve is the one built on
+    relative times (to the bit), evaluated at the same instants (``t − t0`` is exact for times
+    within a factor of two of ``t0``).
 
-    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
-    ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
-
+    Examples
+    --------
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
     >>> keys = R.from_rotvec([[0.2 * i, 0, 0.1] for i in range(5)])
     >>> qc.BSpline(keys, dt=0.5).domain
     (0.0, 2.0)
     >>> c = qc.BSpline(keys, order=4, knots=[0, 0, 0, 0, 0.7, 2, 2, 2, 2])
-    >>> bool(abs((c(2.0) * keys[4].inv()).magnitude()) < 1e-12)
-    True
+    >>> c.domain, bool(abs((c(2.0) * keys[4].inv()).magnitude()) < 1e-12)   # clamped: ends at the last control
+    ((0.0, 2.0), True)
+
+    About one axis a uniform cubic B-spline is the scalar one: at a knot,
+    ``θ = (θ_{i−1} + 4 θ_i + θ_{i+1})/6``:
+
+    >>> c = qc.BSpline(R.from_rotvec([[0, 0, 0], [0, 0, 0.6], [0, 0, 0.6], [0, 0, 1.5]]))
+    >>> round(float(c(1.0).as_rotvec()[2]), 12)   # (0 + 4·0.6 + 0.6)/6
+    0.5
     """
 
     @_form_not_frame
@@ -198,28 +365,108 @@ class BSpline(Curve):
         tolerance: float = 1e-12,
         return_info: bool = False,
     ) -> Any:
-        """The B-spline of ``order`` (3..6) through ``rotations[j]`` at ``times[j]`` (C^{order−2}).
+        """The B-spline of ``order`` (3..6) through keyframes ``rotations[j]`` at ``times[j]``.
 
-        Knots: ``order``-fold at the ends, interior knots at the keyframe times (even order) or their
-        midpoints (odd order); periodic curves continue the times by the period. End conditions
-        ``start``/``end``: ``"natural"`` (zero angular acceleration; orders 5–6 also zero jerk),
-        a body angular velocity ω (rad/s) or ``("clamped", ω)`` (orders 5–6 also Ω̇ = 0), or
-        ``"periodic"`` for both (first and last keyframes the same rotation; even orders). Solved by
-        Newton's method on the keyframe residuals with the analytic Jacobians (O(n) per iteration);
-        keyframe error ≤ ``tolerance`` rad or ``ValueError`` ("did not converge"). Keyframes take
-        the short way between neighbours unless ``keep_signs``. ``return_info=True`` returns
-        ``(curve, (iterations, max_keyframe_error))``.
+        The interpolating curve is C^{order−2}: C² for the default cubic. Knots: ``order``-fold
+        at the ends, interior knots at the keyframe times (even order) or their midpoints (odd
+        order); periodic curves continue the times by the period. Solved by Newton's method on
+        the keyframe residuals with the analytic Jacobians (O(n) per iteration) until the
+        keyframe error is at most ``tolerance`` rad. Keyframes take the short way between
+        neighbours unless ``keep_signs``.
 
-        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
-        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
+        Parameters
+        ----------
+        times : array_like, shape (n,)
+            Keyframe times, finite and strictly increasing, at least 2. Far-off absolute
+            times are solved relative to the first (see :class:`quatcurve.BSpline`).
+        rotations : scipy.spatial.transform.Rotation or array_like, shape (n, 4)
+            The keyframe rotations, one per time: a ``Rotation`` or quaternions (scalar-last unless
+            ``scalar_first``), finite and non-zero (normalised).
+        order : int, optional
+            The order, 3..6 (default 4, cubic).
+        start : str or array_like or tuple, optional
+            The end condition at the first keyframe: ``'natural'``
+            (default: zero angular acceleration; orders 5–6 also zero jerk), a body angular velocity ω
+            (a 3-vector, rad/s) or ``('clamped', ω)`` (orders 5–6 also Ω̇ = 0), or ``'periodic'``
+            (given for both ends).
+        end : str or array_like or tuple, optional
+            The end condition at the last keyframe: ``'natural'``
+            (default: zero angular acceleration; orders 5–6 also zero jerk), a body angular velocity ω
+            (a 3-vector, rad/s) or ``('clamped', ω)`` (orders 5–6 also Ω̇ = 0), or ``'periodic'``
+            (given for both ends).
+        keep_signs : bool, optional
+            Keep the quaternion signs as given. By default each rotation is sign-aligned with its
+            predecessor (``q_{i−1} · q_i ≥ 0``: the shorter way in SO(3)).
+        form : {'local', 'global'}, optional
+            The construction form of the product: ``'local'`` (default), ``q_0 Π exp(ω_i B̃_i)`` with
+            ``ω_i = log(q_{i−1}⁻¹ q_i)``; ``'global'``, the mirror ``(Π exp(ω_i B̃_i)) q_0`` (factors in
+            reverse order) with ``ω_i = log(q_i q_{i−1}⁻¹)``. Not to be confused with ``frame``, the
+            frame of returned rates (``frame=`` here raises ``TypeError``).
+        extrapolate : {'raise', 'clamp', 'extend', 'wrap'}, optional
+            What a time outside the domain gives: ``'raise'`` (default) a ``ValueError``, ``'clamp'``
+            the end orientation with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
+            curve repeated with its period (see :class:`quatcurve.Curve`).
+        scalar_first : bool, optional
+            Quaternions given are ``(w, x, y, z)``, not the default scalar-last ``(x, y, z, w)``.
+        max_iterations : int, optional
+            The most Newton iterations (``>= 1``), default 50.
+        tolerance : float, optional
+            The keyframe error to reach (rad, ``> 0``), default 1e-12.
+        return_info : bool, optional
+            Also return ``(iterations, max_keyframe_error)``.
 
+        Returns
+        -------
+        curve : BSpline
+            The interpolating :class:`quatcurve.BSpline`.
+        info : tuple of (int, float)
+            Only with ``return_info=True``: the Newton iterations and the largest keyframe
+            error (rad).
+
+        Raises
+        ------
+        ValueError
+            If the keyframes are bad (see :class:`quatcurve.BSpline`), ``order`` is outside
+            3..6, an end condition is not one of the forms above, ``'periodic'`` is given for
+            one end only, with an odd order, or with a last keyframe that is not the first
+            rotation; if ``max_iterations < 1`` or ``tolerance <= 0``; or if Newton's method
+            does not reach ``tolerance`` ("did not converge"; a plain ``ValueError``, not a
+            :class:`quatcurve.ConvergenceError`).
+        TypeError
+            If a flag is not a bool, a count not an integer, or ``frame=`` is given.
+
+        See Also
+        --------
+        quatcurve.BSpline.minimum_energy : The least-energy curve through the same keyframes.
+        quatcurve.HermiteSpline : A local C¹ interpolation.
+        quatcurve.RigidMotion.interpolate : The same with positions.
+
+        Examples
+        --------
         >>> import numpy as np, quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0.5, 0, 2], [0, 0, 2.5]])
         >>> c = qc.BSpline.interpolate([0, 1, 2.5, 3], keys)
         >>> float(np.abs((c([0, 1, 2.5, 3]) * keys.inv()).magnitude()).max()) < 1e-12
         True
-        >>> float(np.abs(c.angular_acceleration([0.0, 3.0])).max()) < 1e-9
+        >>> float(np.abs(c.angular_acceleration([0.0, 3.0])).max()) < 1e-9   # natural ends
+        True
+
+        Clamped ends (body rates, rad/s), and the solver's report:
+
+        >>> c, (iterations, error) = qc.BSpline.interpolate([0, 1, 2.5, 3], keys, start=[0, 0, 1],
+        ...                                                 end=("clamped", [0, 0, 0]), return_info=True)
+        >>> c.angular_velocity([0.0, 3.0]).round(9) + 0.0, bool(error < 1e-12)
+        (array([[0., 0., 1.],
+               [0., 0., 0.]]), True)
+
+        A closed curve (the last keyframe the first rotation), evaluated beyond its period:
+
+        >>> loop = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 1, 1], [1, 0, 0], [0, 0, 0]])
+        >>> c = qc.BSpline.interpolate([0, 1, 2, 3, 4], loop, start="periodic", end="periodic", extrapolate="wrap")
+        >>> bool(np.allclose(c.angular_acceleration(0.0), c.angular_acceleration(4.0)))
+        True
+        >>> bool(c(5.0).approx_equal(loop[1]))
         True
         """
         ts, q = as_keyframes(times, rotations, scalar_first)
@@ -265,20 +512,124 @@ class BSpline(Curve):
         estimate_gyro_bias: bool = False,
         allow_unconverged: bool = False,
     ) -> Tuple["BSpline", FitReport]:
-        """Least-squares B-spline through noisy orientation samples (and optional body angular
-        velocity samples ``angular_velocities`` (n, 3), rad/s, e.g. a gyroscope, at the same times).
+        """Fit a least-squares B-spline to noisy orientation samples (and optional gyro samples).
 
-        Minimises ``Σ w_s |Log(q(t_s)⁻¹ y_s)|² + gyro_weight² Σ |Ω(t_s) − ω_s|² + smoothing ∫|Ω̇|² dt``
-        (the integral over the whole domain, Gauss–Legendre per knot span; ``smoothing`` in s³ with
-        dimensionless weights, as scipy's ``make_smoothing_spline``'s ``lam``; across a gap the curve
-        is the minimum-energy bridge) by Levenberg–Marquardt with the analytic Jacobians and banded
-        normal equations. Give ``knots`` (``num_control + order`` values) or
-        ``num_control`` (clamped uniform knots over the sample times). ``weights``: one per sample,
-        finite, ``>= 0``, not all zero; ``smoothing`` finite ``>= 0`` or ``"auto"`` (another
-        string: ``ValueError``; another type: ``TypeError``); ``gyro_weight`` finite ``>= 0``;
-        ``tolerance`` finite ``> 0``; ``max_iterations >= 1`` (``ValueError`` naming the argument and
-        index otherwise). Returns ``(curve, report)``.
+        Minimises
 
+        .. math::
+
+            \\sum_s w_s \\lvert \\operatorname{Log}(q(t_s)^{-1} y_s) \\rvert^2
+            + g^2 \\sum_s \\lvert \\Omega(t_s) - \\omega_s \\rvert^2
+            + \\lambda \\int \\lvert \\dot\\Omega \\rvert^2 \\, dt
+
+        (``g`` = ``gyro_weight``, λ = ``smoothing``; the integral over the whole domain,
+        Gauss–Legendre per knot span; λ in s³ with dimensionless weights, as scipy's
+        ``make_smoothing_spline``'s ``lam``; across a gap in the samples the curve is the
+        minimum-energy bridge) by Levenberg–Marquardt with the analytic Jacobians and banded
+        normal equations. Give ``knots`` (``num_control + order`` values) or ``num_control``
+        (clamped uniform knots over the sample times).
+
+        Parameters
+        ----------
+        times : array_like, shape (m,)
+            Sample times, finite and strictly increasing. Far-off absolute times are solved
+            relative to the first (see :class:`quatcurve.BSpline`).
+        rotations : scipy.spatial.transform.Rotation or array_like, shape (m, 4)
+            The orientation samples y_s, one per time: a ``Rotation`` or quaternions (scalar-last
+            unless ``scalar_first``), finite and non-zero (normalised).
+        knots : array_like, optional
+            The knots (non-decreasing, ``num_control + order`` values); give this or
+            ``num_control``.
+        num_control : int, optional
+            The number of control rotations, at least ``order``, on clamped uniform knots over
+            the sample times; give this or ``knots``.
+        weights : array_like, shape (m,), optional
+            One dimensionless weight per sample, finite, ``>= 0``, not all zero; default all 1.
+        smoothing : float or 'auto', optional
+            The weight λ ``>= 0`` of the energy term (default 0: none; units above), or ``'auto'``
+            to choose it by generalised cross-validation (see Notes).
+        angular_velocities : array_like, shape (m, 3), optional
+            Body angular velocity samples ω_s (rad/s), e.g. a gyroscope, at ``times`` (or at
+            ``gyro_times``).
+        order : int, optional
+            The B-spline order (default 4, cubic; ``>= 3`` for ``smoothing='auto'``).
+        gyro_weight : float, optional
+            The weight g (finite, ``>= 0``, default 1) of the gyro residuals, in s: it scales
+            their rad/s to the rad of the orientation residuals.
+        max_iterations : int, optional
+            The most Levenberg–Marquardt iterations (``>= 1``), default 50.
+        tolerance : float, optional
+            The convergence tolerance (finite, ``> 0``), default 1e-12.
+        form : {'local', 'global'}, optional
+            The construction form of the product: ``'local'`` (default), ``q_0 Π exp(ω_i B̃_i)`` with
+            ``ω_i = log(q_{i−1}⁻¹ q_i)``; ``'global'``, the mirror ``(Π exp(ω_i B̃_i)) q_0`` (factors in
+            reverse order) with ``ω_i = log(q_i q_{i−1}⁻¹)``. Not to be confused with ``frame``, the
+            frame of returned rates (``frame=`` here raises ``TypeError``).
+        extrapolate : {'raise', 'clamp', 'extend', 'wrap'}, optional
+            What a time outside the domain gives: ``'raise'`` (default) a ``ValueError``, ``'clamp'``
+            the end orientation with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
+            curve repeated with its period (see :class:`quatcurve.Curve`).
+        scalar_first : bool, optional
+            Quaternions given are ``(w, x, y, z)``, not the default scalar-last ``(x, y, z, w)``.
+        energy : {'acceleration', 'torque'}, optional
+            The smoothing term: ``'acceleration'`` (default) ``λ ∫|Ω̇|² dt``; ``'torque'``
+            ``λ ∫|τ|² dt`` with ``τ = IΩ̇ + Ω × IΩ`` (λ in rad²/(N²·m²·s)).
+        inertia : array_like, optional
+            The inertia tensor for ``energy='torque'`` (only then): 3×3 symmetric positive
+            definite, or 3 principal moments, kg·m². Local form only.
+        loss : {'linear', 'huber', 'cauchy'}, optional
+            The robust loss ρ of the orientation terms, as ``scipy.optimize.least_squares``
+            defines them: each sample's term becomes ``C² ρ(w_s|r_s|²/C²)`` (``r_s`` its
+            3-vector residual; the gyro and smoothing terms stay squares), solved by
+            iteratively reweighted Levenberg–Marquardt (weights ρ'). Default ``'linear'``
+            (plain least squares).
+        loss_scale : float, optional
+            The scale C of the loss (rad, ``> 0``), default 1.
+        gyro_times : array_like, optional
+            The times of ``angular_velocities`` when they are not ``times`` (an IMU at its own
+            rate); inside the curve's domain.
+        estimate_gyro_bias : bool, optional
+            Fit a constant body bias b too, with gyro residuals ``ω_j − b − Ω(u_j)``; reported
+            as ``report.gyro_bias``. Needs ``angular_velocities``.
+        allow_unconverged : bool, optional
+            Return the curve with ``report.converged`` False instead of raising
+            :class:`quatcurve.ConvergenceError` when ``max_iterations`` is reached.
+
+        Returns
+        -------
+        curve : BSpline
+            The fitted :class:`quatcurve.BSpline`.
+        report : FitReport
+            A :class:`quatcurve.FitReport`: iterations, convergence, RMS residuals (rad,
+            rad/s), the gyro bias, λ, ``effective_dof`` and ``gcv``.
+
+        Raises
+        ------
+        ValueError
+            If both or neither of ``knots`` and ``num_control`` are given, ``num_control`` is
+            less than ``order``, the samples are bad (naming the argument and index), a weight is
+            negative or not finite or all are zero, ``smoothing`` is negative or a string other
+            than ``'auto'``, ``gyro_weight < 0``, ``tolerance <= 0``, ``max_iterations < 1``,
+            ``inertia`` is given without ``energy='torque'`` or missing with it or used with
+            ``form='global'`` (naming ``inertia``), ``angular_velocities`` has the wrong
+            count, a gyro time is outside the domain, ``estimate_gyro_bias`` has no gyro
+            samples, ``smoothing='auto'`` has fewer than 5 samples, or an option is not one of
+            its choices.
+        ConvergenceError
+            If the iteration stops before ``tolerance`` (``max_iterations`` reached) and
+            ``allow_unconverged`` is False; its ``.report`` is the :class:`quatcurve.FitReport`
+            of where it stopped. (A ``ValueError`` subclass.)
+        TypeError
+            If ``smoothing`` is neither a number nor a string, a flag is not a bool, a count
+            is not an integer, or ``frame=`` is given.
+
+        See Also
+        --------
+        quatcurve.RigidMotion.fit : The same for poses (positions too).
+        quatcurve.BSpline.interpolate : Through keyframes exactly.
+
+        Notes
+        -----
         ``smoothing="auto"`` chooses λ by generalised cross-validation, as scipy's
         ``make_smoothing_spline(lam=None)``: it minimises ``GCV(λ) = m·RSS(λ)/(m − tr H(λ))²``
         (``m`` scalar data residuals, 3 per orientation sample of non-zero weight and 3 per gyro
@@ -286,38 +637,34 @@ class BSpline(Curve):
         the fit, ``tr H = tr((JᵀWJ + λP)⁻¹JᵀWJ)``, ``J`` the data Jacobian, ``P`` the energy
         term's Gauss–Newton matrix; with a robust ``loss`` ``W`` holds the IRLS weights at the
         fit) over ``log λ`` in ``[1e-8 s, s n⁴]``, ``s = tr(JᵀWJ)/tr(P)`` at the start and ``n``
-        the controls (so λ scales with the time unit: times ×c give λ ×c³). Gauss–Newton rounds each choose λ
-        on the linearised problem (one banded factorisation and selected inverse per trial λ) and
-        take that model's step, until λ settles; a final Levenberg–Marquardt solve at that λ
-        polishes. Needs at least 5 samples and ``order >= 3``. The report gives ``smoothing``
-        (λ), ``effective_dof`` (tr H) and ``gcv``, for a given λ as well (one more assembly of the
-        normal equations at the result).
+        the controls (so λ scales with the time unit: times ×c give λ ×c³). Gauss–Newton rounds
+        each choose λ on the linearised problem (one banded factorisation and selected inverse
+        per trial λ) and take that model's step, until λ settles; a final Levenberg–Marquardt
+        solve at that λ polishes. Needs at least 5 samples and ``order >= 3``. The report gives
+        ``smoothing`` (λ), ``effective_dof`` (tr H) and ``gcv``, for a given λ as well (one more
+        assembly of the normal equations at the result).
 
-        ``energy="torque"`` with ``inertia`` (3×3 or 3 principal moments, kg·m²; local form only:
-        ``form="global"`` raises ``ValueError`` naming ``inertia``) makes the smoothing term
-        ``smoothing ∫|τ|² dt``, ``τ = IΩ̇ + Ω × IΩ``, λ in rad²/(N²·m²·s).
-
-        ``loss`` ``"linear"`` (default), ``"huber"`` or ``"cauchy"`` with ``loss_scale`` C
-        (radians), as ``scipy.optimize.least_squares`` defines them: each sample's orientation
-        term becomes ``C² ρ(w_s|r_s|²/C²)`` (``r_s`` its 3-vector residual; the gyro and smoothing
-        terms stay squares), solved by iteratively reweighted Levenberg–Marquardt (weights ρ').
-
-        ``gyro_times``: the times of ``angular_velocities`` when they are not ``times`` (an IMU at
-        its own rate; inside the curve's domain). ``estimate_gyro_bias=True`` fits a constant body
-        bias b with the gyro residuals ``ω_j − b − Ω(u_j)``, reported as ``report.gyro_bias``.
-
-        When the iteration stops before ``tolerance`` (``max_iterations`` reached), raises
-        :class:`quatcurve.ConvergenceError` (a ``ValueError``) with ``.report``, unless
-        ``allow_unconverged=True``, which returns the curve with ``report.converged`` False.
-
-        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
-        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
+        Examples
+        --------
+        Noise-free samples of a smooth motion are fitted closely by 10 control rotations:
 
         >>> import numpy as np, quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> t = np.linspace(0, 2, 400)
         >>> c, rep = qc.BSpline.fit(t, R.from_rotvec(np.c_[np.sin(t), t, 0 * t]), num_control=10)
-        >>> rep.converged, rep.rms_orientation < 1e-3
+        >>> rep.converged, bool(rep.rms_orientation < 1e-3)
+        (True, True)
+
+        With noise (0.01 rad per axis) and λ chosen by cross-validation, the curve is nearer
+        the truth than the samples are:
+
+        >>> rng = np.random.default_rng(0)
+        >>> t = np.linspace(0, 4, 200)
+        >>> truth = R.from_rotvec(np.c_[np.sin(t), 0.5 * t, 0 * t])
+        >>> noisy = truth * R.from_rotvec(rng.normal(scale=0.01, size=(200, 3)))
+        >>> c, rep = qc.BSpline.fit(t, noisy, num_control=12, smoothing="auto")
+        >>> err = np.sqrt(np.mean((c(t) * truth.inv()).magnitude() ** 2))
+        >>> bool(err < 0.5 * rep.rms_orientation), bool(rep.smoothing > 0)
         (True, True)
         """
         ts, q = as_keyframes(times, rotations, scalar_first)
@@ -374,26 +721,89 @@ class BSpline(Curve):
         tolerance: float = 1e-12,
         return_info: bool = False,
     ) -> Any:
-        """The B-spline of ``order`` (3..6) through every keyframe (error ≤ ``tolerance`` rad)
-        of least energy: ``energy="acceleration"``, ``∫|Ω̇|² dt``, or ``"torque"``, ``∫|τ|² dt``
-        with ``τ = I Ω̇ + Ω × I Ω`` for ``inertia`` (3×3 symmetric positive definite, or 3
-        principal moments; kg·m²) — the paper's open problem.
+        """The least-energy B-spline through keyframes: least angular acceleration or torque.
 
-        The space: ``knots_per_interval`` equal knot spans between consecutive keyframes. Ends as
-        :meth:`interpolate`'s, but ``"natural"`` imposes nothing (the natural boundary conditions
-        come out of the minimisation), a rate ω (or ``("clamped", ω)``) the body angular velocity
-        (rad/s), ``"periodic"`` a closed curve. About one axis the acceleration optimum is the
-        natural cubic spline of the angles; with an isotropic inertia the torque optimum is the
-        acceleration optimum. Solved by equality-constrained Gauss–Newton (SQP) on banded KKT
-        systems, O(n) per iteration, from :meth:`interpolate`'s curve (made to meet the keyframes
-        and end rates first; the result never has more energy than it) and, for the torque on open
-        curves, also from the cumulative Hermite spline with the same ends (a local method: the
-        lower of the two is returned, ``MinimumEnergyReport.chosen_start``); raises
-        :class:`quatcurve.ConvergenceError` (a ``ValueError``, "did not converge") when it does
-        not reach the tolerance, with ``.report`` the :class:`MinimumEnergyReport` of the attempt
-        that ended with the least energy (``iterations``: all starts'). ``return_info=True`` returns
-        ``(curve, MinimumEnergyReport)``.
+        Among B-splines of ``order`` (3..6) through every keyframe (error ≤ ``tolerance`` rad),
+        the one of least energy: ``energy="acceleration"``, ``∫|Ω̇|² dt``, or ``"torque"``,
+        ``∫|τ|² dt`` with ``τ = I Ω̇ + Ω × I Ω`` for ``inertia`` — the paper's open problem.
+        About one axis the acceleration optimum is the natural cubic spline of the angles; with
+        an isotropic inertia the torque optimum is the acceleration optimum.
 
+        The space: ``knots_per_interval`` equal knot spans between consecutive keyframes.
+        Solved by equality-constrained Gauss–Newton (SQP) on banded KKT systems, O(n) per
+        iteration, from :meth:`interpolate`'s curve (made to meet the keyframes and end rates
+        first; the result never has more energy than it) and, for the torque on open curves,
+        also from the cumulative Hermite spline with the same ends (a local method: the lower
+        of the two is returned, ``MinimumEnergyReport.chosen_start``).
+
+        Parameters
+        ----------
+        times : array_like, shape (n,)
+            Keyframe times, finite and strictly increasing, at least 2.
+        rotations : scipy.spatial.transform.Rotation or array_like, shape (n, 4)
+            The keyframe rotations, one per time: a ``Rotation`` or quaternions (scalar-last unless
+            ``scalar_first``), finite and non-zero (normalised).
+        energy : {'acceleration', 'torque'}, optional
+            The energy minimised (default ``'acceleration'``).
+        inertia : array_like, optional
+            For ``energy='torque'`` only: 3×3 symmetric positive definite, or 3 principal
+            moments (kg·m²).
+        start, end : str or array_like or tuple, optional
+            End conditions as :meth:`interpolate`'s, except that ``'natural'`` (default)
+            imposes nothing (the natural boundary conditions come out of the minimisation); a
+            rate ω (or ``('clamped', ω)``) is the body angular velocity (rad/s), ``'periodic'``
+            a closed curve.
+        order : int, optional
+            The order, 3..6 (default 4).
+        knots_per_interval : int, optional
+            Knot spans between consecutive keyframes, 1..1000 (default 4).
+        form : {'local', 'global'}, optional
+            The construction form of the product: ``'local'`` (default), ``q_0 Π exp(ω_i B̃_i)`` with
+            ``ω_i = log(q_{i−1}⁻¹ q_i)``; ``'global'``, the mirror ``(Π exp(ω_i B̃_i)) q_0`` (factors in
+            reverse order) with ``ω_i = log(q_i q_{i−1}⁻¹)``. Not to be confused with ``frame``, the
+            frame of returned rates (``frame=`` here raises ``TypeError``).
+        extrapolate : {'raise', 'clamp', 'extend', 'wrap'}, optional
+            What a time outside the domain gives: ``'raise'`` (default) a ``ValueError``, ``'clamp'``
+            the end orientation with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
+            curve repeated with its period (see :class:`quatcurve.Curve`).
+        scalar_first : bool, optional
+            Quaternions given are ``(w, x, y, z)``, not the default scalar-last ``(x, y, z, w)``.
+        max_iterations : int, optional
+            The most SQP iterations (default 100).
+        tolerance : float, optional
+            The keyframe error to reach (rad, ``> 0``), default 1e-12.
+        return_info : bool, optional
+            Also return the :class:`quatcurve.MinimumEnergyReport`.
+
+        Returns
+        -------
+        curve : BSpline
+            The least-energy :class:`quatcurve.BSpline`.
+        report : MinimumEnergyReport
+            Only with ``return_info=True``: the energy reached, the start's, iterations,
+            keyframe and rate errors, starts.
+
+        Raises
+        ------
+        ValueError
+            If the keyframes or end conditions are bad (as :meth:`interpolate`), ``energy`` is
+            not one of its choices, ``inertia`` is missing for the torque or given for the
+            acceleration or not positive definite, ``order`` is outside 3..6,
+            ``knots_per_interval`` outside 1..1000, or ``tolerance`` not positive and finite.
+        ConvergenceError
+            If the keyframes are not met to ``tolerance`` ("did not converge"); its ``.report``
+            is the :class:`quatcurve.MinimumEnergyReport` of the attempt that ended with the
+            least energy (``iterations``: all starts'). (A ``ValueError`` subclass.)
+        TypeError
+            If a count is not an integer or ``frame=`` is given.
+
+        See Also
+        --------
+        quatcurve.BSpline.interpolate : The interpolating curve it starts from.
+        quatcurve.dynamics.acceleration_energy : The energy of any curve.
+
+        Examples
+        --------
         >>> import numpy as np, quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0.5, 0, 2], [0, 0, 2.5]])
@@ -402,6 +812,13 @@ class BSpline(Curve):
         True
         >>> rep.energy <= qc.dynamics.acceleration_energy(qc.BSpline.interpolate([0, 1, 2.5, 3], keys))
         True
+
+        The least torque for a body with unequal principal moments (kg·m²):
+
+        >>> c, rep = qc.BSpline.minimum_energy([0, 1, 2.5, 3], keys, energy="torque", inertia=[1, 2, 3],
+        ...                                    return_info=True)
+        >>> rep.starts, bool(rep.energy <= rep.start_energy)
+        (2, True)
         """
         from .dynamics import _inertia
 
@@ -431,21 +848,65 @@ class BSpline(Curve):
 
 
 class PiecewiseSlerp(BSpline):
-    """Piecewise slerp through ``rotations[i]`` at strictly increasing ``times[i]`` (paper §4.1):
-    on ``[t_{i−1}, t_i]``, ``q(t) = q_{i−1} exp(ω_i s)``, s the local fraction.
+    """Piecewise slerp through keyframes (paper §4.1): the order-2 B-spline, C⁰.
 
-    It *is* the order-2 :class:`BSpline` (``isinstance(c, BSpline)``, ``c.order == 2``) on the knots
-    ``(t_0, t_0, t_1, ..., t_n, t_n)``, built from keyframes instead of control rotations and knots.
-    Pickling replays ``PiecewiseSlerp(times, rotations)``.
+    Through ``rotations[i]`` at strictly increasing ``times[i]``: on ``[t_{i−1}, t_i]``,
+    ``q(t) = q_{i−1} exp(ω_i s)``, ``s`` the local fraction, ``ω_i = log(q_{i−1}⁻¹ q_i)``;
+    constant angular velocity on each piece, jumps at the keyframes (angular acceleration 0
+    inside the pieces).
 
-    ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
-    ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
+    It *is* the order-2 :class:`quatcurve.BSpline` (``isinstance(c, BSpline)``,
+    ``c.order == 2``) on the knots ``(t_0, t_0, t_1, ..., t_n, t_n)``, built from keyframes
+    instead of control rotations and knots. Pickling replays ``PiecewiseSlerp(times, rotations)``.
 
+    Parameters
+    ----------
+    times : array_like, shape (n,)
+        Keyframe times, finite and strictly increasing, at least 2.
+    rotations : scipy.spatial.transform.Rotation or array_like, shape (n, 4)
+        The keyframe rotations, one per time: a ``Rotation`` or quaternions (scalar-last unless
+        ``scalar_first``), finite and non-zero (normalised).
+    form : {'local', 'global'}, optional
+        The construction form of the product: ``'local'`` (default), ``q_0 Π exp(ω_i B̃_i)`` with
+        ``ω_i = log(q_{i−1}⁻¹ q_i)``; ``'global'``, the mirror ``(Π exp(ω_i B̃_i)) q_0`` (factors in
+        reverse order) with ``ω_i = log(q_i q_{i−1}⁻¹)``. Not to be confused with ``frame``, the
+        frame of returned rates (``frame=`` here raises ``TypeError``).
+    extrapolate : {'raise', 'clamp', 'extend', 'wrap'}, optional
+        What a time outside the domain gives: ``'raise'`` (default) a ``ValueError``, ``'clamp'``
+        the end orientation with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
+        curve repeated with its period (see :class:`quatcurve.Curve`).
+    scalar_first : bool, optional
+        Quaternions given are ``(w, x, y, z)``, not the default scalar-last ``(x, y, z, w)``.
+    keep_signs : bool, optional
+        Keep the quaternion signs as given. By default each rotation is sign-aligned with its
+        predecessor (``q_{i−1} · q_i ≥ 0``: the shorter way in SO(3)).
+
+    Raises
+    ------
+    ValueError
+        If a quaternion is not finite or is zero, a shape or count is wrong, times are not finite
+        or not increasing, or an option is not one of its choices; the message names the argument
+        and the first offending index.
+    TypeError
+        If an argument has the wrong type (a flag that is not a bool, a count that is not an
+        integer), or ``frame=`` is given (the construction form is ``form=``).
+
+    See Also
+    --------
+    quatcurve.HermiteSpline : C¹ through the same keyframes.
+    quatcurve.BSpline.interpolate : C² through the same keyframes.
+
+    Examples
+    --------
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
     >>> c = qc.PiecewiseSlerp([0, 1, 3], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 0]]))
-    >>> c.angular_velocity(2.0).round(12)
+    >>> c(0.5).as_rotvec().round(12)
+    array([0. , 0. , 0.5])
+    >>> c.angular_velocity(2.0).round(12)   # back by 1 rad in 2 s
     array([ 0. ,  0. , -0.5])
+    >>> c.order, isinstance(c, qc.BSpline)
+    (2, True)
     """
 
     @_form_not_frame

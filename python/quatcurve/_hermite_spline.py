@@ -35,8 +35,8 @@ class HermiteSpline(Curve):
     times : array_like, shape (n,)
         Keyframe times, finite and strictly increasing, at least 2.
     rotations : scipy.spatial.transform.Rotation or array_like, shape (n, 4)
-        The keyframe rotations, one per time: a ``Rotation`` or quaternions (scalar-last unless ``scalar_first``), finite and
-        non-zero (normalised).
+        The keyframe rotations, one per time: a ``Rotation`` or quaternions (scalar-last unless
+        ``scalar_first``), finite and non-zero (normalised).
     angular_velocities : array_like, shape (n, 3), optional
         The body angular velocity Ω (rad/s, per unit of ``times``) at every keyframe; ``None``
         (default): the estimate above.
@@ -50,7 +50,7 @@ class HermiteSpline(Curve):
         the end orientation with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
         curve repeated with its period (see :class:`quatcurve.Curve`).
     scalar_first : bool, optional
-        Quaternion arrays given are ``(w, x, y, z)`` instead of the default scalar-last ``(x, y, z, w)``.
+        Quaternions given are ``(w, x, y, z)``, not the default scalar-last ``(x, y, z, w)``.
     keep_signs : bool, optional
         Keep the quaternion signs as given. By default each rotation is sign-aligned with its
         predecessor (``q_{i−1} · q_i ≥ 0``: the shorter way in SO(3)).
