@@ -69,10 +69,41 @@ ArrayLike = Any
 class MotionKinematics(NamedTuple):
     """Pose and rates of a rigid motion at many times (``None`` beyond the order asked).
 
-    The orientation fields are those of :class:`quatcurve.Kinematics`: ``q`` (quaternions
-    ``t.shape + (4,)``), ``omega`` (rad/s), ``alpha`` (rad/s²), ``jerk`` (rad/s³), body frame
-    unless ``frame="world"``. Then the position half, world frame: ``position`` (always given),
-    ``velocity``, ``acceleration`` and ``linear_jerk`` (length/time^k), ``t.shape + (3,)``.
+    Returned by :meth:`quatcurve.RigidMotion.kinematics`. The orientation fields come first and
+    are those of :class:`quatcurve.Kinematics`; then the position half, world frame.
+
+    Parameters
+    ----------
+    q : ndarray
+        Orientation quaternions, ``t.shape + (4,)``, scalar-last unless ``scalar_first=True``.
+    omega : ndarray or None
+        Angular velocity Ω (rad/s), ``t.shape + (3,)``, body frame unless ``frame="world"``.
+    alpha : ndarray or None
+        Angular acceleration Ω̇ (rad/s²), ``t.shape + (3,)``.
+    jerk : ndarray or None
+        Angular jerk Ω̈ (rad/s³), ``t.shape + (3,)``.
+    position : ndarray
+        Positions p(t), world frame (length), ``t.shape + (3,)``; always given.
+    velocity : ndarray or None
+        Linear velocity p′(t), world frame (length/time), ``t.shape + (3,)``.
+    acceleration : ndarray or None
+        Linear acceleration p″(t) (length/time²), ``t.shape + (3,)``.
+    linear_jerk : ndarray or None
+        Linear jerk, the third derivative of p(t) (length/time³), ``t.shape + (3,)``.
+
+    See Also
+    --------
+    quatcurve.RigidMotion.kinematics : What returns it.
+
+    Examples
+    --------
+    A motion along x at 1 length/s turning a quarter turn about z in 1 s:
+
+    >>> import quatcurve as qc
+    >>> m = qc.RigidMotion.bezier([[0, 0, 0], [1, 0, 0]], [[0, 0, 0, 1], [0, 0, 1, 1]])
+    >>> k = m.kinematics(0.5, order=1)
+    >>> k.position, k.velocity, k.omega.round(8), k.alpha is None
+    (array([0.5, 0. , 0. ]), array([1., 0., 0.]), array([0.        , 0.        , 1.57079633]), True)
     """
 
     q: np.ndarray
@@ -165,11 +196,36 @@ def _motion_end(cond: Any, name: str) -> list:
 
 
 class MotionFitReport(NamedTuple):
-    """What :meth:`RigidMotion.fit` did: the orientation fit's report (``orientation``, a
-    :class:`quatcurve.FitReport`, whose fields also read directly: ``report.converged``,
-    ``report.rms_orientation``, ...), ``rms_position`` (weighted RMS position residual,
-    ``sqrt(Σ w_s |p(t_s) − y_s|² / Σ w_s)``, length) and ``position_smoothing`` (the λ of the
-    positions' ``∫|p''|² dt``)."""
+    """What :meth:`quatcurve.RigidMotion.fit` did: the orientation fit's report and the positions'.
+
+    A named tuple. The orientation fit's fields also read directly through it
+    (``report.converged``, ``report.rms_orientation``, ``report.smoothing``, ...: those of
+    :class:`quatcurve.FitReport`).
+
+    Parameters
+    ----------
+    orientation : FitReport
+        The orientation fit's :class:`quatcurve.FitReport`.
+    rms_position : float
+        The weighted RMS position residual, ``sqrt(Σ w_s |p(t_s) − y_s|² / Σ w_s)`` (length).
+    position_smoothing : float
+        The λ of the positions' ``∫|p''|² dt`` (s³ with dimensionless weights).
+
+    See Also
+    --------
+    quatcurve.RigidMotion.fit : What returns it.
+
+    Examples
+    --------
+    >>> import numpy as np, quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> t = np.linspace(0, 2, 100)
+    >>> m, rep = qc.RigidMotion.fit(t, np.c_[t, t ** 2, 0 * t], R.from_rotvec(np.c_[t, 0 * t, 0 * t]), num_control=6)
+    >>> bool(rep.rms_position < 1e-12), rep.position_smoothing, rep.converged   # a cubic holds t²
+    (True, 0.0, True)
+    >>> rep.orientation.iterations == rep.iterations
+    True
+    """
 
     orientation: Any
     rms_position: float
@@ -182,11 +238,33 @@ class MotionFitReport(NamedTuple):
 
 
 class PositionCurve(_Picklable):
-    """A curve p(t) in R³ on a cumulative basis; ``c(t, order)`` gives ``t.shape + (3,)``.
+    """A curve p(t) in R³ on the same cumulative bases as the quaternion curves.
 
+    ``p(t) = p_0 + Σ Δp_i B̃_i(t)`` (``Δp_i = p_i − p_{i−1}``): Bézier, Hermite, B-splines of any
+    order and knots (the uniform B-spline with reflected phantom ends, ``p_{−1} = 2 p_0 − p_1``
+    for the cubic, the twin of the quaternion default ``q_{−1} = q_0 q_1⁻¹ q_0``), piecewise
+    cubic Hermite, and interpolation. ``c(t, order)`` gives positions (world frame, length) or
+    their time derivatives. The position half of a :class:`quatcurve.RigidMotion`.
+
+    Not built directly: use :meth:`bspline`, :meth:`bezier`, :meth:`hermite`,
+    :meth:`cubic_hermite` or :meth:`interpolate`.
+
+    Parameters
+    ----------
+    native : NativePosition
+        The position curve built by the Rust core (the constructors make it).
+
+    See Also
+    --------
+    quatcurve.RigidMotion : A position curve and an orientation curve on one domain.
+
+    Examples
+    --------
     >>> import quatcurve as qc
     >>> c = qc.PositionCurve.cubic_hermite([0, 1], [[0, 0, 0], [1, 0, 0]], [[0, 1, 0], [0, 1, 0]])
-    >>> c(1.0, 1).round(12)
+    >>> c.domain
+    (0.0, 1.0)
+    >>> c(1.0, 1).round(12)   # the velocity asked for at t = 1
     array([0., 1., 0.])
     """
 
@@ -196,9 +274,53 @@ class PositionCurve(_Picklable):
     @classmethod
     def bspline(cls, points: ArrayLike, order: int = 4, knots: Optional[ArrayLike] = None,
                 t0: float = 0.0, dt: float = 1.0) -> "PositionCurve":
-        """B-spline of order ``order`` on ``knots`` (scipy's ``BSpline(knots, points, order-1)``);
-        ``knots=None``: uniform, point ``i`` at ``t0 + i·dt``, phantom ends (starts at ``points[0]``,
-        ends at ``points[-1]``)."""
+        """Build the B-spline of ``order`` on control points ``points``.
+
+        With ``knots``, scipy's ``BSpline(knots, points, order - 1)``; ``knots=None``: uniform,
+        point ``i`` at ``t0 + i·dt``, phantom ends so the curve starts at ``points[0]`` and ends
+        at ``points[-1]``.
+
+        Parameters
+        ----------
+        points : array_like, shape (n, 3)
+            Control points (finite), at least 2 (at least ``order`` with ``knots``).
+        order : int, optional
+            The order k (degree k − 1), default 4 (cubic).
+        knots : array_like, shape (n + order,), optional
+            Non-decreasing knots; ``None`` (default) for uniform ones.
+        t0 : float, optional
+            The time of point 0 with uniform knots (default 0).
+        dt : float, optional
+            The uniform knot spacing (``> 0``), default 1.
+
+        Returns
+        -------
+        PositionCurve
+            The curve; domain ``[t0, t0 + (n − 1)·dt]`` for uniform knots,
+            ``[knots[order − 1], knots[n]]`` otherwise.
+
+        Raises
+        ------
+        ValueError
+            If ``points`` is not ``(n, 3)`` or not finite (naming the row), has too few points,
+            ``knots`` has not ``n + order`` values or decreases, ``order`` is out of range, or
+            ``dt`` is not positive.
+        TypeError
+            If ``order`` is not an integer.
+
+        Examples
+        --------
+        >>> import numpy as np, quatcurve as qc
+        >>> from scipy.interpolate import BSpline
+        >>> pts = [[0, 0, 0], [1, 2, 0], [2, 2, 1], [3, 0, 1], [4, 1, 0]]
+        >>> knots = [0, 0, 0, 0, 1, 2, 2, 2, 2]
+        >>> c = qc.PositionCurve.bspline(pts, knots=knots)
+        >>> t = np.linspace(0, 2, 5)
+        >>> bool(np.allclose(c(t), BSpline(np.array(knots, float), np.array(pts, float), 3)(t)))
+        True
+        >>> qc.PositionCurve.bspline(pts, dt=0.5).domain   # uniform: through the end points
+        (0.0, 2.0)
+        """
         p = _points(points)
         if knots is None:
             return _make(cls, "position_bspline_uniform", p, as_count(order, "order"), as_real(t0, "t0"), as_real(dt, "dt"))
@@ -209,20 +331,111 @@ class PositionCurve(_Picklable):
 
     @classmethod
     def bezier(cls, points: ArrayLike, times: Tuple[float, float] = (0.0, 1.0)) -> "PositionCurve":
-        """Bézier curve of degree ``len(points) − 1`` over ``times``."""
+        """Build the Bézier curve of degree ``len(points) − 1`` over ``times``.
+
+        Parameters
+        ----------
+        points : array_like, shape (n + 1, 3)
+            Control points (finite), at least 2.
+        times : (float, float), optional
+            The interval ``(t0, t1)``, ``t0 < t1``; default ``(0, 1)``.
+
+        Returns
+        -------
+        PositionCurve
+            The curve, from ``points[0]`` at ``t0`` to ``points[-1]`` at ``t1``.
+
+        Raises
+        ------
+        ValueError
+            If ``points`` is not ``(n, 3)``, not finite or has fewer than 2 points, or
+            ``times`` is not two increasing finite times.
+
+        Examples
+        --------
+        A quadratic: at the middle, ``(p_0 + 2 p_1 + p_2)/4``; at the start, velocity
+        ``2 (p_1 − p_0)/(t1 − t0)``:
+
+        >>> import quatcurve as qc
+        >>> c = qc.PositionCurve.bezier([[0, 0, 0], [2, 2, 0], [4, 0, 0]], times=(0, 2))
+        >>> c(1.0), c(0.0, 1)
+        (array([2., 1., 0.]), array([2., 2., 0.]))
+        """
         return _make(cls, "position_bezier", _points(points), *as_interval(times))
 
     @classmethod
     def hermite(cls, p_a: ArrayLike, p_b: ArrayLike, v_a: ArrayLike, v_b: ArrayLike,
                 times: Tuple[float, float] = (0.0, 1.0)) -> "PositionCurve":
-        """Cubic Hermite segment with end positions and velocities."""
+        """Build the cubic Hermite segment with given end positions and velocities.
+
+        Parameters
+        ----------
+        p_a, p_b : array_like, shape (3,)
+            The positions at ``times[0]`` and ``times[1]`` (world frame, length).
+        v_a, v_b : array_like, shape (3,)
+            The velocities there (length per time unit).
+        times : (float, float), optional
+            The interval ``(t0, t1)``, ``t0 < t1``; default ``(0, 1)``.
+
+        Returns
+        -------
+        PositionCurve
+            The cubic segment.
+
+        Raises
+        ------
+        ValueError
+            If a point or velocity is not a finite 3-vector (naming it), or ``times`` is not two
+            increasing finite times.
+
+        See Also
+        --------
+        quatcurve.Hermite : The orientation twin.
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> c = qc.PositionCurve.hermite([0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 1, 0], times=(0, 2))
+        >>> c([0.0, 2.0], 1)
+        array([[0., 1., 0.],
+               [0., 1., 0.]])
+        """
         return cls.cubic_hermite(as_interval(times), [as_vec3(p_a, "p_a"), as_vec3(p_b, "p_b")],
                                  [as_vec3(v_a, "v_a"), as_vec3(v_b, "v_b")])
 
     @classmethod
     def cubic_hermite(cls, times: ArrayLike, points: ArrayLike, velocities: Optional[ArrayLike] = None) -> "PositionCurve":
-        """Piecewise cubic Hermite (scipy's ``CubicHermiteSpline``), C¹; ``velocities=None``:
-        three-point estimates (exact for quadratics; chord slopes at the ends)."""
+        """Build the piecewise cubic Hermite curve through points (scipy's ``CubicHermiteSpline``), C¹.
+
+        Parameters
+        ----------
+        times : array_like, shape (n,)
+            Knot times, finite and strictly increasing, at least 2.
+        points : array_like, shape (n, 3)
+            The positions at ``times`` (finite).
+        velocities : array_like, shape (n, 3), optional
+            The velocities at ``times``; ``None`` (default): three-point estimates (exact for
+            quadratics at the interior points; chord slopes at the ends).
+
+        Returns
+        -------
+        PositionCurve
+            The curve, on ``[times[0], times[-1]]``.
+
+        Raises
+        ------
+        ValueError
+            If ``times`` is not increasing or finite, ``points`` or ``velocities`` has the wrong
+            shape or count or is not finite (naming the row).
+
+        Examples
+        --------
+        >>> import numpy as np, quatcurve as qc
+        >>> t = np.array([0.0, 1.0, 2.5, 3.0])
+        >>> c = qc.PositionCurve.cubic_hermite(t, np.c_[t ** 2, 0 * t, 0 * t])
+        >>> c(t, 1)[:, 0]   # the estimates: 2t inside, chord slopes at the ends
+        array([1. , 2. , 5. , 5.5])
+        """
         v = None if velocities is None else as_points(velocities, "velocities")
         ts = as_times(times, "times")
         return _make(cls, "position_cubic_hermite", ts, _points(points, ts), v)
@@ -230,14 +443,54 @@ class PositionCurve(_Picklable):
     @classmethod
     def interpolate(cls, times: ArrayLike, points: ArrayLike, order: int = 4, ends: str = "not-a-knot",
                     velocities: Optional[Tuple[ArrayLike, ArrayLike]] = None) -> "PositionCurve":
-        """Interpolating B-spline of order ``order`` through ``points`` at ``times``.
+        """Build the interpolating B-spline of ``order`` through ``points`` at ``times``.
 
-        ``ends="not-a-knot"``: scipy's ``make_interp_spline(times, points, order-1)``;
-        ``"natural"``: zero acceleration at the ends (``bc_type="natural"`` for the cubic), knots at
-        the keyframe times as the quaternion ``BSpline.interpolate``; ``"clamped"``: end
-        ``velocities=(v_start, v_end)``; ``"periodic"`` (even orders; the last point the same as the
-        first): closed, C^(order-2) across the seam, on the periodic ``BSpline.interpolate``'s knots
-        (``bc_type="periodic"``).
+        Parameters
+        ----------
+        times : array_like, shape (n,)
+            Times, finite and strictly increasing (at least ``order`` for not-a-knot ends).
+        points : array_like, shape (n, 3)
+            The positions at ``times`` (finite).
+        order : int, optional
+            The order (degree + 1), default 4 (cubic).
+        ends : {'not-a-knot', 'natural', 'clamped', 'periodic'}, optional
+            ``'not-a-knot'`` (default): scipy's ``make_interp_spline(times, points, order - 1)``;
+            ``'natural'``: zero acceleration at the ends (``bc_type="natural"`` for the cubic),
+            knots at the keyframe times as the quaternion :meth:`quatcurve.BSpline.interpolate`;
+            ``'clamped'``: the end ``velocities``; ``'periodic'`` (even orders; the last point
+            the same as the first): closed, C^(order−2) across the seam, on the periodic
+            :meth:`quatcurve.BSpline.interpolate`'s knots (``bc_type="periodic"``).
+        velocities : (array_like, array_like), optional
+            ``(v_start, v_end)``, the end velocities (length per time unit) for
+            ``ends='clamped'``.
+
+        Returns
+        -------
+        PositionCurve
+            The interpolating curve, on ``[times[0], times[-1]]``.
+
+        Raises
+        ------
+        ValueError
+            If ``times`` or ``points`` are bad (naming the argument and index), there are too
+            few for ``order``, ``ends`` is not one of its choices, ``'clamped'`` has no
+            ``velocities``, or ``'periodic'`` has an odd order or a last point not the first.
+        TypeError
+            If ``order`` is not an integer.
+
+        Examples
+        --------
+        >>> import numpy as np, quatcurve as qc
+        >>> from scipy.interpolate import make_interp_spline
+        >>> t = np.array([0, 1, 2.5, 3, 4.2])
+        >>> p = np.c_[np.sin(t), np.cos(t), t]
+        >>> c = qc.PositionCurve.interpolate(t, p)
+        >>> tt = np.linspace(0, 4.2, 9)
+        >>> bool(np.allclose(c(tt), make_interp_spline(t, p, 3)(tt)))
+        True
+        >>> c = qc.PositionCurve.interpolate(t, p, ends="clamped", velocities=([1, 0, 0], [0, 0, 1]))
+        >>> c(4.2, 1).round(12) + 0.0
+        array([0., 0., 1.])
         """
         va, vb = (None, None) if velocities is None else (as_vec3(velocities[0], "v_start"), as_vec3(velocities[1], "v_end"))
         ts = as_times(times, "times")
@@ -246,11 +499,52 @@ class PositionCurve(_Picklable):
 
     @property
     def domain(self) -> Tuple[float, float]:
-        """``(t_start, t_end)``."""
+        """``(t_start, t_end)``, the times the curve is defined on.
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> qc.PositionCurve.bezier([[0, 0, 0], [1, 0, 0]], times=(2, 5)).domain
+        (2.0, 5.0)
+        """
         return self._native.domain()
 
     def __call__(self, t: ArrayLike, order: int = 0) -> np.ndarray:
-        """Position (order 0) or its ``order``-th time derivative, ``t.shape + (3,)``."""
+        """Evaluate the position (``order=0``) or its ``order``-th time derivative.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the motion's time unit: a scalar or an array of any shape, inside the domain
+            (or as the motion's ``extrapolate`` allows).
+        order : int, optional
+            0 (default) position, 1 velocity, 2 acceleration, 3 jerk.
+
+        Returns
+        -------
+        ndarray
+            Shape ``t.shape + (3,)``, world frame, length per time unit to the ``order``.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or outside the domain of a motion built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``). If ``order`` is not 0..3 (a ``TypeError`` if not an integer).
+        TypeError
+            If ``t`` is not numeric.
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> c = qc.PositionCurve.bezier([[0, 0, 0], [1, 0, 0], [1, 1, 0]])
+        >>> c([0.0, 0.5, 1.0])
+        array([[0.  , 0.  , 0.  ],
+               [0.75, 0.25, 0.  ],
+               [1.  , 1.  , 0.  ]])
+        >>> c(0.5, 2)   # a quadratic: constant acceleration 2 (p_0 − 2 p_1 + p_2)
+        array([-2.,  2.,  0.])
+        """
         o = as_order(order)
         out, shape = _run(self._native.eval, t, o, width=3 * (min(o, 3) + 1))
         return out[o].reshape(shape + (3,))
@@ -259,15 +553,40 @@ class PositionCurve(_Picklable):
 class RigidMotion(_Picklable):
     """A rigid motion ``(p(t), q(t))``: a position curve and an orientation curve on one domain.
 
-    ``RigidMotion(position_curve, orientation_curve)`` joins any :class:`PositionCurve` with any
-    orientation curve of the package (a :class:`quatcurve.Curve`: ``Bezier``, ``Hermite``,
-    ``BSpline`` and the results of its ``interpolate``, ``fit`` and ``minimum_energy``,
-    ``PiecewiseSlerp``, ``HermiteSpline``, the baselines) whose domain is the same (to 1e-12
-    relative; ``ValueError`` naming ``orientation_curve`` otherwise). The curves are shared, not
-    copied (they are immutable); the motion pickles as the two curves. Or build both halves at once
-    with :meth:`bspline`, :meth:`bezier`, :meth:`hermite`, :meth:`hermite_spline`,
-    :meth:`interpolate` or :meth:`fit`. ``m(t)`` returns ``(positions, Rotation)``.
+    A pose ``(p, R)`` maps a body point ``x`` to the world point ``p + R x``. Positions and linear
+    rates are world frame (length, length/time, ...); angular rates are physical (rad/s, ...) and
+    body frame unless ``frame="world"``.
 
+    ``RigidMotion(position_curve, orientation_curve)`` joins any :class:`quatcurve.PositionCurve`
+    with any orientation curve of the package (a :class:`quatcurve.Curve`: ``Bezier``,
+    ``Hermite``, ``BSpline`` and the results of its ``interpolate``, ``fit`` and
+    ``minimum_energy``, ``PiecewiseSlerp``, ``HermiteSpline``, the baselines) whose domain is the
+    same. The curves are shared, not copied (they are immutable); the motion pickles as the two
+    curves. Or build both halves at once on one basis with :meth:`bspline`, :meth:`bezier`,
+    :meth:`hermite`, :meth:`hermite_spline`, :meth:`interpolate` or :meth:`fit`. ``m(t)`` returns
+    ``(positions, Rotation)``.
+
+    Parameters
+    ----------
+    position_curve : PositionCurve
+        The position half.
+    orientation_curve : Curve
+        The orientation half, on the same domain as ``position_curve`` (to 1e-12 relative).
+
+    Raises
+    ------
+    ValueError
+        If the domains differ (naming ``orientation_curve``).
+    TypeError
+        If ``position_curve`` is not a :class:`quatcurve.PositionCurve` or ``orientation_curve``
+        not a :class:`quatcurve.Curve`.
+
+    See Also
+    --------
+    quatcurve.sweep : The surface a 2-D profile sweeps along a motion.
+
+    Examples
+    --------
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
     >>> p = qc.PositionCurve.interpolate([0, 1, 2], [[0, 0, 0], [1, 0, 0], [1, 1, 0]], order=3)
@@ -275,6 +594,10 @@ class RigidMotion(_Picklable):
     >>> m = qc.RigidMotion(p, q)
     >>> m.pose(1.0)[0].round(12), m.orientation_curve is q
     (array([1., 0., 0.]), True)
+    >>> qc.RigidMotion(p, qc.BSpline(R.from_rotvec([[0, 0, 0], [0, 0, 1]])))
+    Traceback (most recent call last):
+    ...
+    ValueError: orientation_curve: its domain (0.0, 1.0) differs from position_curve's (0.0, 2.0)
     """
 
     def __init__(self, position_curve: PositionCurve, orientation_curve: Any) -> None:
@@ -294,14 +617,38 @@ class RigidMotion(_Picklable):
 
     @property
     def position_curve(self) -> Optional[PositionCurve]:
-        """The :class:`PositionCurve` this motion was built from (by ``RigidMotion(p, q)`` or
-        :meth:`fit`); ``None`` for the other constructors, whose halves live in the native object."""
+        """The :class:`quatcurve.PositionCurve` this motion was built from, or ``None``.
+
+        Set by ``RigidMotion(p, q)`` and :meth:`fit`; ``None`` for the other constructors, whose
+        halves live in the native object.
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> p = qc.PositionCurve.bezier([[0, 0, 0], [1, 0, 0]])
+        >>> qc.RigidMotion(p, qc.Bezier([[0, 0, 0, 1], [0, 0, 1, 1]])).position_curve is p
+        True
+        >>> qc.RigidMotion.bezier([[0, 0, 0], [1, 0, 0]], [[0, 0, 0, 1], [0, 0, 1, 1]]).position_curve is None
+        True
+        """
         parts = getattr(self, "_parts", None)
         return None if parts is None else parts[0]
 
     @property
     def orientation_curve(self) -> Any:
-        """The orientation curve this motion was built from (see :attr:`position_curve`)."""
+        """The orientation curve (a :class:`quatcurve.Curve`) this motion was built from, or ``None``.
+
+        Set as :attr:`position_curve` is; after :meth:`fit`, the fitted :class:`quatcurve.BSpline`.
+
+        Examples
+        --------
+        >>> import numpy as np, quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> t = np.linspace(0, 1, 20)
+        >>> m, rep = qc.RigidMotion.fit(t, np.c_[t, 0 * t, 0 * t], R.from_rotvec(np.c_[0 * t, 0 * t, t]), num_control=4)
+        >>> type(m.orientation_curve).__name__
+        'BSpline'
+        """
         parts = getattr(self, "_parts", None)
         return None if parts is None else parts[1]
 
@@ -311,12 +658,69 @@ class RigidMotion(_Picklable):
     def bspline(cls, positions: ArrayLike, rotations: Any, order: int = 4, knots: Optional[ArrayLike] = None,
                 t0: float = 0.0, dt: float = 1.0, form: str = "local", extrapolate: str = "raise",
                 keep_signs: bool = False, scalar_first: bool = False) -> "RigidMotion":
-        """B-spline motion with control poses ``(positions[i], rotations[i])`` on ``knots``;
-        ``knots=None``: uniform, pose ``i`` at ``t0 + i·dt``, phantom ends so the motion starts at
-        pose 0 and ends at pose n (both halves: ``p_{-1} = 2p_0 − p_1``, ``q_{-1} = q_0 q_1⁻¹ q_0``).
+        """Build the B-spline motion with control poses ``(positions[i], rotations[i])``.
 
-        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
-        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
+        Both halves on the same knots: a :meth:`quatcurve.PositionCurve.bspline` and a
+        :class:`quatcurve.BSpline`. ``knots=None``: uniform, pose ``i`` at ``t0 + i·dt``, phantom
+        ends so the motion starts at pose 0 and ends at the last pose (both halves:
+        ``p_{−1} = 2p_0 − p_1``, ``q_{−1} = q_0 q_1⁻¹ q_0``).
+
+        Parameters
+        ----------
+        positions : array_like, shape (n, 3)
+            Control positions (world frame, length).
+        rotations : scipy.spatial.transform.Rotation or array_like, shape (n, 4)
+            Control rotations, one per position: a ``Rotation`` or quaternions (scalar-last unless
+            ``scalar_first``), finite and non-zero (normalised).
+        order : int, optional
+            The order (default 4, cubic).
+        knots : array_like, shape (n + order,), optional
+            Non-decreasing knots; ``None`` (default) for uniform ones.
+        t0 : float, optional
+            The time of pose 0 with uniform knots (default 0).
+        dt : float, optional
+            The uniform knot spacing (``> 0``), default 1.
+        form : {'local', 'global'}, optional
+            The construction form of the product: ``'local'`` (default), ``q_0 Π exp(ω_i B̃_i)`` with
+            ``ω_i = log(q_{i−1}⁻¹ q_i)``; ``'global'``, the mirror ``(Π exp(ω_i B̃_i)) q_0`` (factors in
+            reverse order) with ``ω_i = log(q_i q_{i−1}⁻¹)``. Not to be confused with ``frame``, the
+            frame of returned rates (``frame=`` here raises ``TypeError``).
+        extrapolate : {'raise', 'clamp', 'extend', 'wrap'}, optional
+            What a time outside the domain gives: ``'raise'`` (default) a ``ValueError``, ``'clamp'``
+            the end orientation with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
+            curve repeated with its period (see :class:`quatcurve.Curve`).
+        keep_signs : bool, optional
+            Keep the quaternion signs as given. By default each rotation is sign-aligned with its
+            predecessor (``q_{i−1} · q_i ≥ 0``: the shorter way in SO(3)).
+        scalar_first : bool, optional
+            Quaternions given are ``(w, x, y, z)``, not the default scalar-last ``(x, y, z, w)``.
+
+        Returns
+        -------
+        RigidMotion
+            The motion.
+
+        Raises
+        ------
+        ValueError
+            If a quaternion is not finite or is zero, a shape or count is wrong, times are not finite
+            or not increasing, or an option is not one of its choices; the message names the argument
+            and the first offending index.
+        TypeError
+            If an argument has the wrong type (a flag that is not a bool, a count that is not an
+            integer), or ``frame=`` is given (the construction form is ``form=``).
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 1, 0], [3, 1, 1]],
+        ...                            R.from_rotvec([[0, 0, 0], [0, 0, 0.5], [0, 0.5, 0.5], [0, 1, 1]]))
+        >>> m.domain
+        (0.0, 3.0)
+        >>> p, r = m.pose(3.0)   # ends at the last control pose
+        >>> p.round(12), r.as_rotvec().round(12) + 0.0
+        (array([3., 1., 1.]), array([0., 1., 1.]))
         """
         p = as_points(positions, "positions")
         q = as_quats(rotations, "rotations", scalar_first)
@@ -331,10 +735,56 @@ class RigidMotion(_Picklable):
     def bezier(cls, positions: ArrayLike, rotations: Any, times: Tuple[float, float] = (0.0, 1.0),
                form: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
                scalar_first: bool = False) -> "RigidMotion":
-        """Bézier motion of degree ``n`` (n + 1 control poses) over ``times``.
+        """Build the Bézier motion of degree ``n`` from ``n + 1`` control poses over ``times``.
 
-        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
-        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
+        Both halves on the Bernstein basis: :meth:`quatcurve.PositionCurve.bezier` and
+        :class:`quatcurve.Bezier`.
+
+        Parameters
+        ----------
+        positions : array_like, shape (n + 1, 3)
+            Control positions (world frame, length).
+        rotations : scipy.spatial.transform.Rotation or array_like, shape (n + 1, 4)
+            Control rotations, one per position: a ``Rotation`` or quaternions (scalar-last unless
+            ``scalar_first``), finite and non-zero (normalised).
+        times : (float, float), optional
+            The interval ``(t0, t1)``, ``t0 < t1``; default ``(0, 1)``.
+        form : {'local', 'global'}, optional
+            The construction form of the product: ``'local'`` (default), ``q_0 Π exp(ω_i B̃_i)`` with
+            ``ω_i = log(q_{i−1}⁻¹ q_i)``; ``'global'``, the mirror ``(Π exp(ω_i B̃_i)) q_0`` (factors in
+            reverse order) with ``ω_i = log(q_i q_{i−1}⁻¹)``. Not to be confused with ``frame``, the
+            frame of returned rates (``frame=`` here raises ``TypeError``).
+        extrapolate : {'raise', 'clamp', 'extend', 'wrap'}, optional
+            What a time outside the domain gives: ``'raise'`` (default) a ``ValueError``, ``'clamp'``
+            the end orientation with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
+            curve repeated with its period (see :class:`quatcurve.Curve`).
+        keep_signs : bool, optional
+            Keep the quaternion signs as given. By default each rotation is sign-aligned with its
+            predecessor (``q_{i−1} · q_i ≥ 0``: the shorter way in SO(3)).
+        scalar_first : bool, optional
+            Quaternions given are ``(w, x, y, z)``, not the default scalar-last ``(x, y, z, w)``.
+
+        Returns
+        -------
+        RigidMotion
+            The motion, from the first control pose to the last.
+
+        Raises
+        ------
+        ValueError
+            If a quaternion is not finite or is zero, a shape or count is wrong, times are not finite
+            or not increasing, or an option is not one of its choices; the message names the argument
+            and the first offending index.
+        TypeError
+            If an argument has the wrong type (a flag that is not a bool, a count that is not an
+            integer), or ``frame=`` is given (the construction form is ``form=``).
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> m = qc.RigidMotion.bezier([[0, 0, 0], [1, 0, 0]], [[0, 0, 0, 1], [0, 0, 1, 1]], times=(0, 2))
+        >>> m.velocity(1.0), m.angular_velocity(1.0).round(8)   # 1 length in 2 s; a quarter turn in 2 s
+        (array([0.5, 0. , 0. ]), array([0.        , 0.        , 0.78539816]))
         """
         return _make(cls, "motion_bezier", as_points(positions, "positions"), as_quats(rotations, "rotations", scalar_first),
                      *as_interval(times), **_options(form, extrapolate, keep_signs))
@@ -344,12 +794,67 @@ class RigidMotion(_Picklable):
     def hermite(cls, positions: ArrayLike, rotations: Any, velocities: ArrayLike, angular_velocities: ArrayLike,
                 times: Tuple[float, float] = (0.0, 1.0), revolutions: int = 0, form: str = "local",
                 extrapolate: str = "raise", keep_signs: bool = False, scalar_first: bool = False) -> "RigidMotion":
-        """Hermite motion between two end states: ``positions``, ``velocities`` (world) and
-        ``angular_velocities`` (body, rad/s) are ``(2, 3)``, ``rotations`` two rotations;
-        ``revolutions`` extra whole turns of the orientation (paper §5.2).
+        """Build the cubic Hermite motion between two end states (paper §5.2 for the orientation).
 
-        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
-        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
+        Parameters
+        ----------
+        positions : array_like, shape (2, 3)
+            Start and end positions (world frame, length).
+        rotations : scipy.spatial.transform.Rotation or array_like, shape (2, 4)
+            Start and end orientations.
+        velocities : array_like, shape (2, 3)
+            Start and end linear velocities (world frame, length per time unit).
+        angular_velocities : array_like, shape (2, 3)
+            Start and end body angular velocities (rad per time unit).
+        times : (float, float), optional
+            The interval ``(t0, t1)``, ``t0 < t1``; default ``(0, 1)``.
+        revolutions : int, optional
+            Extra whole turns of the orientation (as :class:`quatcurve.Hermite`'s), default 0.
+        form : {'local', 'global'}, optional
+            The construction form of the product: ``'local'`` (default), ``q_0 Π exp(ω_i B̃_i)`` with
+            ``ω_i = log(q_{i−1}⁻¹ q_i)``; ``'global'``, the mirror ``(Π exp(ω_i B̃_i)) q_0`` (factors in
+            reverse order) with ``ω_i = log(q_i q_{i−1}⁻¹)``. Not to be confused with ``frame``, the
+            frame of returned rates (``frame=`` here raises ``TypeError``).
+        extrapolate : {'raise', 'clamp', 'extend', 'wrap'}, optional
+            What a time outside the domain gives: ``'raise'`` (default) a ``ValueError``, ``'clamp'``
+            the end orientation with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
+            curve repeated with its period (see :class:`quatcurve.Curve`).
+        keep_signs : bool, optional
+            Keep the quaternion signs as given. By default each rotation is sign-aligned with its
+            predecessor (``q_{i−1} · q_i ≥ 0``: the shorter way in SO(3)).
+        scalar_first : bool, optional
+            Quaternions given are ``(w, x, y, z)``, not the default scalar-last ``(x, y, z, w)``.
+
+        Returns
+        -------
+        RigidMotion
+            The motion, meeting the four end conditions.
+
+        Raises
+        ------
+        ValueError
+            If a quaternion is not finite or is zero, a shape or count is wrong, times are not
+            finite or not increasing, or an option is not one of its choices; the message names the
+            argument and the first offending index. If an array does not hold 2 rows (naming it), or
+            ``revolutions`` is beyond ``±(2³¹ − 1)``.
+        TypeError
+            If an argument has the wrong type (a flag that is not a bool, a count that is not an
+            integer), or ``frame=`` is given (the construction form is ``form=``).
+
+        See Also
+        --------
+        quatcurve.Hermite : The orientation half alone.
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> m = qc.RigidMotion.hermite([[0, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1]]),
+        ...                            [[1, 0, 0], [1, 0, 0]], [[0, 0, 1], [0, 0, 1]], times=(0, 2))
+        >>> m.velocity([0.0, 2.0]), m.angular_velocity([0.0, 2.0])
+        (array([[1., 0., 0.],
+               [1., 0., 0.]]), array([[0., 0., 1.],
+               [0., 0., 1.]]))
         """
         p = as_points(positions, "positions")
         v = as_points(velocities, "velocities")
@@ -372,12 +877,64 @@ class RigidMotion(_Picklable):
                        velocities: Optional[ArrayLike] = None, angular_velocities: Optional[ArrayLike] = None,
                        form: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
                        scalar_first: bool = False) -> "RigidMotion":
-        """Piecewise cubic Hermite motion through keyframe poses (C¹), both halves on one
-        piecewise Hermite basis: linear ``velocities`` (world) and body ``angular_velocities``
-        (rad/s) at every keyframe, ``(n, 3)`` each; ``None``: three-point estimates.
+        """Build the piecewise cubic Hermite motion through keyframe poses (C¹).
 
-        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
-        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`).
+        Both halves on one piecewise Hermite basis: :meth:`quatcurve.PositionCurve.cubic_hermite`
+        and :class:`quatcurve.HermiteSpline`.
+
+        Parameters
+        ----------
+        times : array_like, shape (n,)
+            Keyframe times, finite and strictly increasing, at least 2.
+        positions : array_like, shape (n, 3)
+            Keyframe positions (world frame, length).
+        rotations : scipy.spatial.transform.Rotation or array_like, shape (n, 4)
+            Keyframe rotations, one per time: a ``Rotation`` or quaternions (scalar-last unless
+            ``scalar_first``), finite and non-zero (normalised).
+        velocities : array_like, shape (n, 3), optional
+            Linear velocities at the keyframes (world frame, length per time unit); ``None``
+            (default): three-point estimates.
+        angular_velocities : array_like, shape (n, 3), optional
+            Body angular velocities at the keyframes (rad per time unit); ``None`` (default):
+            the estimate of :class:`quatcurve.HermiteSpline`.
+        form : {'local', 'global'}, optional
+            The construction form of the product: ``'local'`` (default), ``q_0 Π exp(ω_i B̃_i)`` with
+            ``ω_i = log(q_{i−1}⁻¹ q_i)``; ``'global'``, the mirror ``(Π exp(ω_i B̃_i)) q_0`` (factors in
+            reverse order) with ``ω_i = log(q_i q_{i−1}⁻¹)``. Not to be confused with ``frame``, the
+            frame of returned rates (``frame=`` here raises ``TypeError``).
+        extrapolate : {'raise', 'clamp', 'extend', 'wrap'}, optional
+            What a time outside the domain gives: ``'raise'`` (default) a ``ValueError``, ``'clamp'``
+            the end orientation with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
+            curve repeated with its period (see :class:`quatcurve.Curve`).
+        keep_signs : bool, optional
+            Keep the quaternion signs as given. By default each rotation is sign-aligned with its
+            predecessor (``q_{i−1} · q_i ≥ 0``: the shorter way in SO(3)).
+        scalar_first : bool, optional
+            Quaternions given are ``(w, x, y, z)``, not the default scalar-last ``(x, y, z, w)``.
+
+        Returns
+        -------
+        RigidMotion
+            The motion through the keyframe poses.
+
+        Raises
+        ------
+        ValueError
+            If a quaternion is not finite or is zero, a shape or count is wrong, times are not finite
+            or not increasing, or an option is not one of its choices; the message names the argument
+            and the first offending index.
+        TypeError
+            If an argument has the wrong type (a flag that is not a bool, a count that is not an
+            integer), or ``frame=`` is given (the construction form is ``form=``).
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> m = qc.RigidMotion.hermite_spline([0, 1, 2], [[0, 0, 0], [1, 0, 0], [2, 1, 0]],
+        ...                                   R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 3]]))
+        >>> m.velocity(1.0), m.angular_velocity(1.0).round(12)   # the mean of the chords either side
+        (array([1. , 0.5, 0. ]), array([0. , 0. , 1.5]))
         """
         v = None if velocities is None else as_points(velocities, "velocities")
         w = None if angular_velocities is None else as_points(angular_velocities, "angular_velocities")
@@ -392,34 +949,87 @@ class RigidMotion(_Picklable):
                     form: str = "local", extrapolate: str = "raise", keep_signs: bool = False,
                     scalar_first: bool = False, max_iterations: int = 50, tolerance: float = 1e-12,
                     return_info: bool = False) -> Any:
-        """The B-spline motion of order ``order`` (3..6) through keyframe poses at ``times`` (paper
-        Fig. 10): the interpolating B-spline in R³ and ``BSpline.interpolate`` in SO(3) on the same
-        knots (``order``-fold ends, interior knots at the keyframe times for even orders, at their
-        midpoints for odd ones), C^(order-2).
+        """Build the B-spline motion of ``order`` (3..6) through keyframe poses at ``times``.
 
-        End conditions ``start`` / ``end``, those of :meth:`quatcurve.BSpline.interpolate` for
-        both halves:
+        The interpolating B-spline in R³ and :meth:`quatcurve.BSpline.interpolate` in SO(3) on the
+        same knots (paper Fig. 10): ``order``-fold ends, interior knots at the keyframe times for
+        even orders, at their midpoints for odd ones; C^(order−2).
 
-        - ``"natural"`` (default): zero linear and angular acceleration (orders 5–6: and jerk);
-        - ``"periodic"`` (both ends; even orders; the last keyframe pose the same as the first):
-          a closed motion, positions, velocities, accelerations, Ω and Ω̇ equal at the seam;
-        - ω (a 3-vector) or ``("clamped", ω)``: the body angular velocity (rad/s) at that end, the
-          position half natural;
-        - ``("clamped", ω, v)``: body angular velocity ω and linear velocity v (world frame,
-          length/time); either may be ``None`` for a natural end of that half.
+        Parameters
+        ----------
+        times : array_like, shape (n,)
+            Keyframe times, finite and strictly increasing, at least 2.
+        positions : array_like, shape (n, 3)
+            Keyframe positions (world frame, length).
+        rotations : scipy.spatial.transform.Rotation or array_like, shape (n, 4)
+            Keyframe rotations, one per time: a ``Rotation`` or quaternions (scalar-last unless
+            ``scalar_first``), finite and non-zero (normalised).
+        order : int, optional
+            The order, 3..6 (default 4, cubic).
+        start, end : str or array_like or tuple, optional
+            End conditions for both halves, those of :meth:`quatcurve.BSpline.interpolate`:
 
-        ``velocities`` / ``angular_velocities``: the (start, end) linear / body angular velocities
-        as ``(2, 3)`` arrays (the same as clamping both ends; not together with a rate given in
-        ``start``/``end`` for the same half, nor with periodic ends).
+            - ``'natural'`` (default): zero linear and angular acceleration (orders 5–6: and
+              jerk);
+            - ``'periodic'`` (both ends; even orders; the last keyframe pose the same as the
+              first): a closed motion, positions, velocities, accelerations, Ω and Ω̇ equal at
+              the seam;
+            - ω (a 3-vector) or ``('clamped', ω)``: the body angular velocity (rad/s) at that end,
+              the position half natural;
+            - ``('clamped', ω, v)``: body angular velocity ω and linear velocity v (world frame,
+              length/time); either may be ``None`` for a natural end of that half.
+        velocities, angular_velocities : array_like, shape (2, 3), optional
+            The (start, end) linear / body angular velocities (the same as clamping both ends;
+            not together with a rate given in ``start``/``end`` for the same half, nor with
+            periodic ends).
+        form : {'local', 'global'}, optional
+            The construction form of the product: ``'local'`` (default), ``q_0 Π exp(ω_i B̃_i)`` with
+            ``ω_i = log(q_{i−1}⁻¹ q_i)``; ``'global'``, the mirror ``(Π exp(ω_i B̃_i)) q_0`` (factors in
+            reverse order) with ``ω_i = log(q_i q_{i−1}⁻¹)``. Not to be confused with ``frame``, the
+            frame of returned rates (``frame=`` here raises ``TypeError``).
+        extrapolate : {'raise', 'clamp', 'extend', 'wrap'}, optional
+            What a time outside the domain gives: ``'raise'`` (default) a ``ValueError``,
+            ``'clamp'`` the end orientation with zero rates, ``'extend'`` the end spans continued,
+            ``'wrap'`` the curve repeated with its period (see :class:`quatcurve.Curve`). ``'wrap'``
+            suits periodic motions.
+        keep_signs : bool, optional
+            Keep the quaternion signs as given. By default each rotation is sign-aligned with its
+            predecessor (``q_{i−1} · q_i ≥ 0``: the shorter way in SO(3)).
+        scalar_first : bool, optional
+            Quaternions given are ``(w, x, y, z)``, not the default scalar-last ``(x, y, z, w)``.
+        max_iterations : int, optional
+            The orientation solver's most Newton iterations (``>= 1``), default 50 (the position
+            half is a linear solve).
+        tolerance : float, optional
+            The orientation keyframe error to reach (rad, ``> 0``), default 1e-12.
+        return_info : bool, optional
+            Also return ``(iterations, max_keyframe_error)`` of the orientation solve.
 
-        ``extrapolate``, for a time outside ``domain``: ``"raise"`` (default), ``"clamp"``,
-        ``"extend"`` or ``"wrap"`` (what each gives: :class:`quatcurve.Curve`; ``"wrap"`` suits
-        periodic motions).
+        Returns
+        -------
+        motion : RigidMotion
+            The interpolating motion.
+        info : tuple of (int, float)
+            Only with ``return_info=True``.
 
-        ``max_iterations``, ``tolerance`` (rad) and ``return_info`` are the orientation solver's, as
-        in :meth:`quatcurve.BSpline.interpolate` (the position half is a linear solve):
-        ``return_info=True`` returns ``(motion, (iterations, max_keyframe_error))``.
+        Raises
+        ------
+        ValueError
+            If the keyframes are bad (naming the argument and index), an end condition is not one
+            of the forms above, a rate is given twice or with periodic ends, ``velocities`` /
+            ``angular_velocities`` is not ``(2, 3)``, or the orientation solve does not reach
+            ``tolerance`` (a plain ``ValueError`` naming ``times, rotations``; very uneven time
+            steps or large turns between keyframes make it hard).
+        TypeError
+            If a flag is not a bool, a count not an integer, or ``frame=`` is given.
 
+        See Also
+        --------
+        quatcurve.BSpline.interpolate : The orientation half alone.
+        quatcurve.PositionCurve.interpolate : The position half alone.
+
+        Examples
+        --------
         >>> import numpy as np, quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> t = [0, 1, 2, 3]
@@ -471,35 +1081,101 @@ class RigidMotion(_Picklable):
             dt: Optional[float] = None, order: int = 4, smoothing: Any = 0.0, weights: Optional[ArrayLike] = None, *,
             knots: Optional[ArrayLike] = None, position_smoothing: Optional[float] = None,
             scalar_first: bool = False, **orientation_options: Any) -> Tuple["RigidMotion", "MotionFitReport"]:
-        """Least-squares motion through noisy pose samples: ``BSpline.fit`` for the orientations
-        and, on the same knots, the linear least-squares B-spline for the positions.
+        """Fit a least-squares motion to noisy pose samples, both halves on shared knots.
 
-        The positions minimise ``Σ w_s |p(t_s) − y_s|² + λ ∫|p''|² dt`` (the integral over the
-        whole domain, exact) — the orientation fit's terms with the rotation residual replaced by
-        the position residual, so ``smoothing`` λ has the same units (s³ with dimensionless
-        weights). Knots: exactly one of ``num_control`` (clamped uniform knots over the sample
-        times, as ``BSpline.fit``), ``dt`` (the same with knot spacing at most ``dt``:
-        ``ceil((t_last − t_first)/dt)`` spans) or ``knots``. ``weights`` (one per sample) weight
-        both halves. ``position_smoothing``: λ for the positions when it should differ from the
-        orientations' (position and rotation noise are in different units); by default the
-        orientations' ``smoothing`` — or, with ``smoothing="auto"``, the λ the orientation fit
-        chose (``report.smoothing``).
+        :meth:`quatcurve.BSpline.fit` for the orientations and, on the same knots, the linear
+        least-squares B-spline for the positions, which minimises
+        ``Σ w_s |p(t_s) − y_s|² + λ ∫|p''|² dt`` (the integral over the whole domain, exact) —
+        the orientation fit's terms with the rotation residual replaced by the position residual,
+        so ``smoothing`` λ has the same units (s³ with dimensionless weights).
 
-        Every other keyword goes to :meth:`quatcurve.BSpline.fit` unchanged (``angular_velocities``,
-        ``gyro_weight``, ``gyro_times``, ``estimate_gyro_bias``, ``loss``, ``loss_scale``,
-        ``energy``, ``inertia``, ``max_iterations``, ``tolerance``, ``allow_unconverged``, ``form``,
-        ``extrapolate``, ...); its errors (``ConvergenceError`` included) are raised as they are.
-        Returns ``(motion, report)``: a :class:`MotionFitReport`, the orientation fit's report
-        (its fields read through it: ``report.converged``, ``report.rms_orientation``, ...) plus
-        ``rms_position`` (length, weighted RMS) and ``position_smoothing`` (the λ used). The
-        motion's :attr:`orientation_curve` is the fitted ``BSpline``.
+        Parameters
+        ----------
+        times : array_like, shape (m,)
+            Sample times, finite and strictly increasing.
+        positions : array_like, shape (m, 3)
+            Position samples (world frame, length), one per time.
+        rotations : scipy.spatial.transform.Rotation or array_like, shape (m, 4)
+            Orientation samples, one per time: a ``Rotation`` or quaternions (scalar-last unless
+            ``scalar_first``), finite and non-zero (normalised).
+        num_control : int, optional
+            The number of control poses on clamped uniform knots over the sample times (as
+            :meth:`quatcurve.BSpline.fit`). Give exactly one of ``num_control``, ``dt`` and
+            ``knots``.
+        dt : float, optional
+            The same with knot spacing at most ``dt`` (``> 0``): ``ceil((t_last − t_first)/dt)``
+            spans, at most 4 per sample.
+        order : int, optional
+            The B-spline order (default 4, cubic).
+        smoothing : float or 'auto', optional
+            The λ of the orientations (and, by default, the positions); ``'auto'``: chosen by
+            generalised cross-validation on the orientations (see :meth:`quatcurve.BSpline.fit`).
+            Default 0.
+        weights : array_like, shape (m,), optional
+            One weight per sample (finite, ``>= 0``, not all zero), for both halves.
+        knots : array_like, optional
+            Explicit knots (``num_control + order`` values).
+        position_smoothing : float, optional
+            The λ of the positions (``>= 0``) when it should differ from the orientations' (position
+            and rotation noise are in different units); by default the orientations'
+            ``smoothing`` — or, with ``smoothing='auto'``, the λ the orientation fit chose
+            (``report.smoothing``).
+        scalar_first : bool, optional
+            Quaternions given are ``(w, x, y, z)``, not the default scalar-last ``(x, y, z, w)``.
+        **orientation_options
+            Every other keyword goes to :meth:`quatcurve.BSpline.fit` unchanged
+            (``angular_velocities``, ``gyro_weight``, ``gyro_times``, ``estimate_gyro_bias``,
+            ``loss``, ``loss_scale``, ``energy``, ``inertia``, ``max_iterations``, ``tolerance``,
+            ``allow_unconverged``, ``form``, ``extrapolate``, ...).
 
+        Returns
+        -------
+        motion : RigidMotion
+            The fitted motion; its :attr:`orientation_curve` is the fitted
+            :class:`quatcurve.BSpline`, its :attr:`position_curve` the fitted positions.
+        report : MotionFitReport
+            The orientation fit's :class:`quatcurve.FitReport` (its fields read through:
+            ``report.converged``, ``report.rms_orientation``, ...) plus ``rms_position``
+            (length, weighted RMS) and ``position_smoothing`` (the λ used).
+
+        Raises
+        ------
+        ValueError
+            If not exactly one of ``num_control``, ``dt`` and ``knots`` is given, ``positions``
+            has not one row per time, ``dt`` gives more than 4 knot spans per sample, a weight is
+            bad, or :meth:`quatcurve.BSpline.fit` refuses its arguments (its errors are raised as
+            they are).
+        ConvergenceError
+            If the orientation fit stops before its tolerance (unless ``allow_unconverged``).
+        TypeError
+            For an unknown keyword (from :meth:`quatcurve.BSpline.fit`) or a wrong type.
+
+        See Also
+        --------
+        quatcurve.BSpline.fit : The orientation half, with every option explained.
+
+        Examples
+        --------
         >>> import numpy as np, quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> t = np.linspace(0, 2, 200)
         >>> m, rep = qc.RigidMotion.fit(t, np.c_[t, t ** 2, 0 * t], R.from_rotvec(np.c_[np.sin(t), t, 0 * t]), num_control=8)
-        >>> rep.converged, rep.rms_position < 1e-12, rep.rms_orientation < 1e-3
+        >>> rep.converged, bool(rep.rms_position < 1e-12), bool(rep.rms_orientation < 1e-3)
         (True, True, True)
+
+        Noisy poses of a helix (0.02 length, 0.01 rad per axis), knots every 0.5 s, λ chosen
+        for the orientations and given for the positions: the fitted positions are nearer the
+        truth than the samples:
+
+        >>> rng = np.random.default_rng(0)
+        >>> t = np.linspace(0, 4, 200)
+        >>> truth = np.c_[np.cos(t), np.sin(t), 0.2 * t]
+        >>> y = truth + rng.normal(scale=0.02, size=truth.shape)
+        >>> r = R.from_rotvec(np.c_[0 * t, 0 * t, t]) * R.from_rotvec(rng.normal(scale=0.01, size=(200, 3)))
+        >>> m, rep = qc.RigidMotion.fit(t, y, r, dt=0.5, smoothing="auto", position_smoothing=1e-3)
+        >>> err = np.sqrt(np.mean(np.sum((m.position(t) - truth) ** 2, axis=1)))
+        >>> bool(err < 0.5 * rep.rms_position), rep.position_smoothing
+        (True, 0.001)
         """
         from ._bspline import BSpline, _weights
 
@@ -535,7 +1211,14 @@ class RigidMotion(_Picklable):
     # -- evaluation ---------------------------------------------------------------------------
     @property
     def domain(self) -> Tuple[float, float]:
-        """``(t_start, t_end)``."""
+        """``(t_start, t_end)``, the times the motion is defined on.
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> qc.RigidMotion.bezier([[0, 0, 0], [1, 0, 0]], [[0, 0, 0, 1], [0, 0, 1, 1]], times=(1, 3)).domain
+        (1.0, 3.0)
+        """
         return self._native.domain()
 
     def __repr__(self) -> str:
@@ -543,10 +1226,38 @@ class RigidMotion(_Picklable):
 
     def kinematics(self, t: ArrayLike, order: int = 2, frame: str = "body",
                    scalar_first: bool = False) -> MotionKinematics:
-        """Pose and rates up to ``order`` (0..3) in one pass: a :class:`MotionKinematics` with the
-        fields of :class:`quatcurve.Kinematics` (``q``, ``omega``, ``alpha``, ``jerk``) plus
-        ``position``, ``velocity``, ``acceleration``, ``linear_jerk`` (``None`` beyond ``order``).
+        """Evaluate the pose and the rates up to ``order`` (0..3) in one pass.
 
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the motion's time unit: a scalar or an array of any shape, inside the domain
+            (or as the motion's ``extrapolate`` allows).
+        order : int, optional
+            The highest derivative returned, 0..3 (default 2); the fields beyond it are ``None``.
+        frame : {'body', 'world'}, optional
+            Frame of the angular rates: ``'body'`` (default) or ``'world'`` (``R(q) Ω``).
+        scalar_first : bool, optional
+            Return the quaternions ``(w, x, y, z)`` instead of scalar-last ``(x, y, z, w)``.
+
+        Returns
+        -------
+        MotionKinematics
+            A :class:`quatcurve.MotionKinematics` with the fields of :class:`quatcurve.Kinematics`
+            (``q``, ``omega``, ``alpha``, ``jerk``) plus ``position``, ``velocity``,
+            ``acceleration``, ``linear_jerk`` (world frame), each ``t.shape + (3,)`` or ``None``.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or outside the domain of a motion built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``). If ``order`` is not 0..3 or ``frame`` not ``'body'`` or ``'world'``.
+        TypeError
+            If ``t`` is not numeric.
+
+        Examples
+        --------
         >>> import quatcurve as qc
         >>> m = qc.RigidMotion.bezier([[0, 0, 0], [1, 0, 0]], [[0, 0, 0, 1], [0, 0, 1, 1]])
         >>> k = m.kinematics([0.0, 1.0], order=1)
@@ -563,39 +1274,292 @@ class RigidMotion(_Picklable):
         return MotionKinematics(out[1], *ang, out[0], *lin)
 
     def pose(self, t: ArrayLike) -> Tuple[np.ndarray, Rotation]:
-        """Positions ``t.shape + (3,)`` and orientations (a ``Rotation``) at ``t``."""
+        """Evaluate the poses: positions and orientations at ``t`` (also ``m(t)``).
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the motion's time unit: a scalar or an array of any shape, inside the domain
+            (or as the motion's ``extrapolate`` allows).
+
+        Returns
+        -------
+        positions : ndarray
+            Shape ``t.shape + (3,)``, world frame.
+        rotations : scipy.spatial.transform.Rotation
+            The orientations (a single one for a scalar ``t``).
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or outside the domain of a motion built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``).
+        TypeError
+            If ``t`` is not numeric.
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+        >>> p, r = m(1.0)
+        >>> p, r.as_rotvec()
+        (array([1., 0., 0.]), array([0., 0., 1.]))
+        """
         k = self.kinematics(t, 0)
         return k.position, Rotation.from_quat(k.q)
 
     __call__ = pose
 
     def position(self, t: ArrayLike) -> np.ndarray:
-        """Positions ``t.shape + (3,)``."""
+        """Evaluate the positions p(t) (world frame).
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the motion's time unit: a scalar or an array of any shape, inside the domain
+            (or as the motion's ``extrapolate`` allows).
+
+        Returns
+        -------
+        ndarray
+            Shape ``t.shape + (3,)``, length.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or outside the domain of a motion built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``).
+        TypeError
+            If ``t`` is not numeric.
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+        >>> m.position([0.0, 0.5, 2.0]).round(12)
+        array([[0. , 0. , 0. ],
+               [0.5, 0. , 0. ],
+               [2. , 0. , 0. ]])
+        """
         return self.kinematics(t, 0).position
 
     def as_quat(self, t: ArrayLike, scalar_first: bool = False) -> np.ndarray:
-        """Orientation quaternions ``t.shape + (4,)`` (continuous in t, not sign-canonicalised)."""
+        """Evaluate the orientation quaternions (continuous in t, not sign-canonicalised).
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the motion's time unit: a scalar or an array of any shape, inside the domain
+            (or as the motion's ``extrapolate`` allows).
+        scalar_first : bool, optional
+            Return ``(w, x, y, z)`` instead of the default scalar-last ``(x, y, z, w)``.
+
+        Returns
+        -------
+        ndarray
+            Shape ``t.shape + (4,)``.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or outside the domain of a motion built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``).
+        TypeError
+            If ``t`` is not numeric.
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+        >>> m.as_quat(1.0, scalar_first=True).round(8)   # 1 rad about z
+        array([0.87758256, 0.        , 0.        , 0.47942554])
+        """
         return self.kinematics(t, 0, scalar_first=scalar_first).q
 
     def velocity(self, t: ArrayLike) -> np.ndarray:
-        """Linear velocity (world frame), ``t.shape + (3,)``."""
+        """Evaluate the linear velocity p′(t) (world frame, length per time unit).
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the motion's time unit: a scalar or an array of any shape, inside the domain
+            (or as the motion's ``extrapolate`` allows).
+
+        Returns
+        -------
+        ndarray
+            Shape ``t.shape + (3,)``.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or outside the domain of a motion built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``).
+        TypeError
+            If ``t`` is not numeric.
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+        >>> m.velocity(0.5)
+        array([1., 0., 0.])
+        """
         return self.kinematics(t, 1).velocity
 
     def acceleration(self, t: ArrayLike) -> np.ndarray:
-        """Linear acceleration (world frame), ``t.shape + (3,)``."""
+        """Evaluate the linear acceleration p″(t) (world frame, length per time unit squared).
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the motion's time unit: a scalar or an array of any shape, inside the domain
+            (or as the motion's ``extrapolate`` allows).
+
+        Returns
+        -------
+        ndarray
+            Shape ``t.shape + (3,)``.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or outside the domain of a motion built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``).
+        TypeError
+            If ``t`` is not numeric.
+
+        Examples
+        --------
+        A quadratic Bézier path accelerates at ``2 (p_0 − 2 p_1 + p_2)/h²``:
+
+        >>> import quatcurve as qc
+        >>> m = qc.RigidMotion.bezier([[0, 0, 0], [0, 0, 0], [1, 0, 0]], [[0, 0, 0, 1]] * 3)
+        >>> m.acceleration([0.0, 1.0])
+        array([[2., 0., 0.],
+               [2., 0., 0.]])
+        """
         return self.kinematics(t, 2).acceleration
 
     def angular_velocity(self, t: ArrayLike, frame: str = "body") -> np.ndarray:
-        """Angular velocity (rad/s), body frame unless ``frame="world"``."""
+        """Evaluate the angular velocity Ω (rad/s), body frame unless ``frame="world"``.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the motion's time unit: a scalar or an array of any shape, inside the domain
+            (or as the motion's ``extrapolate`` allows).
+        frame : {'body', 'world'}, optional
+            Frame of the angular rates: ``'body'`` (default) or ``'world'`` (``R(q) Ω``).
+
+        Returns
+        -------
+        ndarray
+            Shape ``t.shape + (3,)``, rad per time unit.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or outside the domain of a motion built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``). If ``frame`` is not ``'body'`` or ``'world'``.
+        TypeError
+            If ``t`` is not numeric.
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+        >>> m.angular_velocity(0.5).round(12)
+        array([0., 0., 1.])
+        """
         return self.kinematics(t, 1, frame).omega
 
     def angular_acceleration(self, t: ArrayLike, frame: str = "body") -> np.ndarray:
-        """Angular acceleration (rad/s²), body frame unless ``frame="world"``."""
+        """Evaluate the angular acceleration Ω̇ (rad/s²), body frame unless ``frame="world"``.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the motion's time unit: a scalar or an array of any shape, inside the domain
+            (or as the motion's ``extrapolate`` allows).
+        frame : {'body', 'world'}, optional
+            Frame of the angular rates: ``'body'`` (default) or ``'world'`` (``R(q) Ω``).
+
+        Returns
+        -------
+        ndarray
+            Shape ``t.shape + (3,)``, rad per time unit squared.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or outside the domain of a motion built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``). If ``frame`` is not ``'body'`` or ``'world'``.
+        TypeError
+            If ``t`` is not numeric.
+
+        Examples
+        --------
+        About one axis the angle of a quadratic Bézier is ``t²`` here, so Ω̇ = 2 rad/s²:
+
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> m = qc.RigidMotion.bezier([[0, 0, 0]] * 3, R.from_rotvec([[0, 0, 0], [0, 0, 0], [0, 0, 1]]))
+        >>> m.angular_acceleration(0.5).round(12)
+        array([0., 0., 2.])
+        """
         return self.kinematics(t, 2, frame).alpha
 
     def transform_points(self, t: ArrayLike, points: ArrayLike) -> np.ndarray:
-        """World positions ``p(t) + R(t) x`` of body points ``points`` (n, 3): ``(n, 3)`` for a
-        scalar ``t``, ``t.shape + (n, 3)`` otherwise."""
+        """Map body points to the world at times ``t``: ``p(t) + R(t) x``.
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times, in the motion's time unit: a scalar or an array of any shape, inside the domain
+            (or as the motion's ``extrapolate`` allows).
+        points : array_like, shape (n, 3)
+            Points ``x`` fixed in the body (finite).
+
+        Returns
+        -------
+        ndarray
+            World points: shape ``(n, 3)`` for a scalar ``t``, ``t.shape + (n, 3)`` otherwise.
+
+        Raises
+        ------
+        ValueError
+            If a time is not finite, or outside the domain of a motion built with
+            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
+            N-d ``t``). If ``points`` is not ``(n, 3)`` or not finite (naming the row).
+        TypeError
+            If ``t`` is not numeric.
+        MemoryError
+            If the result would need more than the free memory.
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+        >>> m.transform_points(1.0, [[1, 0, 0], [0, 1, 0]]).round(6)   # at p = (1, 0, 0), 1 rad about z
+        array([[1.540302, 0.841471, 0.      ],
+               [0.158529, 0.540302, 0.      ]])
+        >>> m.transform_points([0.5, 1.5, 2.0], [[0, 0, 0], [1, 0, 0]]).shape
+        (3, 2, 3)
+        """
         pts = as_points(points, "points")
         flat, shape = _eval_times(t)
         check_alloc(24 * flat.size * len(pts), "{} points at each of {} times", len(pts), flat.size)
@@ -604,7 +1568,45 @@ class RigidMotion(_Picklable):
         return out.reshape(shape + pts.shape)
 
     def transform_frame(self, t: float, position: ArrayLike, rotation: Any) -> Tuple[np.ndarray, Rotation]:
-        """World pose at time ``t`` of a frame fixed in the body at ``(position, rotation)``."""
+        """Compute the world pose at time ``t`` of a frame fixed in the body.
+
+        A frame at ``(position, rotation)`` in body coordinates (a sensor, a tool) is at
+        ``(p(t) + R(t) position, R(t) rotation)`` in the world.
+
+        Parameters
+        ----------
+        t : float
+            One time, inside the domain.
+        position : array_like, shape (3,)
+            The frame's origin in body coordinates.
+        rotation : scipy.spatial.transform.Rotation or array_like, shape (4,)
+            The frame's orientation in the body: a single ``Rotation`` or a scalar-last
+            quaternion.
+
+        Returns
+        -------
+        position : ndarray, shape (3,)
+            The frame's origin in the world.
+        rotation : scipy.spatial.transform.Rotation
+            The frame's orientation in the world, ``R(t) · rotation``.
+
+        Raises
+        ------
+        ValueError
+            If ``t`` is not finite or outside the domain, ``position`` is not a finite 3-vector,
+            or ``rotation`` is not a single rotation.
+        TypeError
+            If ``t`` is not a real number (an array, say).
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+        >>> p, r = m.transform_frame(2.0, [0, 1, 0], R.from_rotvec([0, 0, 1]))
+        >>> p.round(6), r.as_rotvec().round(12)   # the frame turned by 2 + 1 rad about z
+        (array([ 1.090703, -0.416147,  0.      ]), array([0., 0., 3.]))
+        """
         t = as_real(t, "t")
         p = self.transform_points(t, as_vec3(position, "position")[None, :])[0]
         if isinstance(rotation, Rotation) and not rotation.single:
@@ -613,8 +1615,40 @@ class RigidMotion(_Picklable):
         return p, self.pose(t)[1] * r
 
     def sample(self, samples: Union[int, ArrayLike] = 100) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(times, positions (m, 3), quats (m, 4) scalar-last)`` at ``samples`` equally spaced
-        times over the domain (or at the given times)."""
+        """Sample the motion: times, positions and quaternions over the domain.
+
+        Parameters
+        ----------
+        samples : int or array_like, optional
+            A count (``>= 2``, default 100) of equally spaced times over the domain, both ends
+            included, or the times themselves (finite, strictly increasing).
+
+        Returns
+        -------
+        times : ndarray, shape (m,)
+            The sample times.
+        positions : ndarray, shape (m, 3)
+            The positions there (world frame).
+        quats : ndarray, shape (m, 4)
+            The orientations there, scalar-last.
+
+        Raises
+        ------
+        ValueError
+            If ``samples`` is a count below 2 (or not an integer), or times that are not finite,
+            strictly increasing or inside the domain.
+        MemoryError
+            If the samples would need more than the free memory.
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+        >>> t, p, q = m.sample(3)
+        >>> t, p[:, 0].round(12), q.shape
+        (array([0., 1., 2.]), array([0., 1., 2.]), (3, 4))
+        """
         t = _sample_times(self.domain, samples)
         k = self.kinematics(t, 0)
         return t, k.position, k.q
@@ -636,16 +1670,75 @@ def _sample_times(domain: Tuple[float, float], samples: Union[int, ArrayLike], w
 
 def sweep(motion: RigidMotion, profile: ArrayLike, samples: Union[int, ArrayLike] = 64, closed: bool = True,
           caps: bool = False, plane: Optional[Tuple[ArrayLike, ArrayLike]] = None) -> Tuple[np.ndarray, np.ndarray]:
-    """Sweeps the 2-D ``profile`` (m, 2) along ``motion`` → ``(vertices (s·m, 3), faces (F, 3) int64)``.
+    """Sweep a 2-D profile along a rigid motion into a triangle mesh.
 
     Profile point ``(a, b)`` is the body point ``a·u + b·v`` (``plane=(u, v)``, default body x and
     y). Vertex ``i·m + j`` is profile point ``j`` at sample ``i``; the quad between samples i, i+1
-    and points j, j+1 gives triangles ``[(i,j), (i,j+1), (i+1,j+1)]`` and ``[(i,j), (i+1,j+1), (i+1,j)]``,
-    so a counter-clockwise profile moving along ``+R(u × v)`` has outward normals. ``closed``
-    (default) wraps the profile into a tube (do not repeat the first point): every edge is shared by
-    two faces in opposite directions except the two end loops, Euler characteristic 0; ``caps``
-    triangulates the end loops (ear clipping) into a closed, consistently oriented surface with
-    Euler characteristic 2. ``samples``: a count of equally spaced times or the times themselves.
+    and points j, j+1 gives triangles ``[(i,j), (i,j+1), (i+1,j+1)]`` and
+    ``[(i,j), (i+1,j+1), (i+1,j)]``, so a counter-clockwise profile moving along ``+R(u × v)`` has
+    outward normals.
+
+    Parameters
+    ----------
+    motion : RigidMotion
+        The :class:`quatcurve.RigidMotion` to sweep along.
+    profile : array_like, shape (m, 2)
+        The profile points (finite), in the ``plane``; do not repeat the first point to close it.
+    samples : int or array_like, optional
+        A count (``>= 2``, default 64) of equally spaced times over the domain, or the times
+        themselves (finite, strictly increasing).
+    closed : bool, optional
+        Wrap the profile into a tube (default): every edge is shared by two faces in opposite
+        directions except the two end loops, Euler characteristic 0. ``False``: a ribbon.
+    caps : bool, optional
+        Triangulate the end loops (ear clipping) into a closed, consistently oriented surface
+        with Euler characteristic 2.
+    plane : (array_like, array_like), optional
+        The body vectors ``(u, v)`` (finite, non-zero, not parallel) the profile's two
+        coordinates run along; default the body x and y axes.
+
+    Returns
+    -------
+    vertices : ndarray, shape (s·m, 3)
+        World positions, ``s`` samples of ``m`` profile points.
+    faces : ndarray of int64, shape (F, 3)
+        Triangles as vertex indices: ``F = 2 (s − 1) m`` for a tube, ``2 (s − 1)(m − 1)`` for a
+        ribbon, plus ``2 (m − 2)`` with caps.
+
+    Raises
+    ------
+    ValueError
+        If ``profile`` is not ``(m, 2)`` or not finite, a profile point repeats its predecessor
+        (cyclically when ``closed``), a closed profile lies on one line, ``plane`` is degenerate,
+        ``samples`` is bad, or a swept vertex is not finite (profile or positions too large).
+    TypeError
+        If ``motion`` is not a :class:`quatcurve.RigidMotion` or a flag is not a bool.
+    MemoryError
+        If the mesh would need more than the free memory.
+
+    Examples
+    --------
+    A square tube along a straight motion that turns a quarter turn about its path:
+
+    >>> import numpy as np, quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> m = qc.RigidMotion.bezier([[0, 0, 0], [0, 0, 2]], R.from_rotvec([[0, 0, 0], [0, 0, np.pi / 2]]))
+    >>> square = [[1, 0], [0, 1], [-1, 0], [0, -1]]
+    >>> v, f = qc.sweep(m, square, samples=5)
+    >>> v.shape, f.shape, f.dtype
+    ((20, 3), (32, 3), dtype('int64'))
+    >>> v[-4:].round(12) + 0.0   # the last loop: turned by π/2, at z = 2
+    array([[ 0.,  1.,  2.],
+           [-1.,  0.,  2.],
+           [ 0., -1.,  2.],
+           [ 1.,  0.,  2.]])
+
+    With caps the surface is closed, Euler characteristic V − E + F = 2:
+
+    >>> v, f = qc.sweep(m, square, samples=5, caps=True)
+    >>> edges = {tuple(sorted(e)) for tri in f.tolist() for e in zip(tri, tri[1:] + tri[:1])}
+    >>> len(v) - len(edges) + len(f)
+    2
     """
     if not isinstance(motion, RigidMotion):
         raise TypeError(f"motion must be a RigidMotion, got {type(motion).__name__}")
