@@ -1,5 +1,6 @@
 # make demo : build everything into .venv and run the main job on the example data
-# make test : cargo tests of the workspace + the pytest suite
+# make test : cargo tests of the workspace + the pytest suite (after building the docs)
+# make docs : the documentation site into docs/_build/html (open docs/_build/html/index.html)
 # Needs only python3 (with venv) and cargo; dependencies come from the package registries.
 
 PYTHON ?= python3
@@ -16,7 +17,7 @@ DEMO_CMD  = $(VENV)/bin/quatcurve paper --out $(DEMO_OUT) && \
             $(VENV)/bin/quatcurve eval examples/keyframes.json --curve slerp --samples 400 \
               --out $(DEMO_OUT)/slerp.csv --plot $(DEMO_OUT)/slerp.png
 
-.PHONY: all demo test fuzz build venv web chromium clean-venv
+.PHONY: all demo test fuzz build venv web chromium clean-venv docs
 
 all: test
 
@@ -57,7 +58,7 @@ build: venv web
 # freshly seeded run of the same suites.
 PROPTEST_SEED := 20261216
 
-test: build chromium
+test: build chromium docs
 	PROPTEST_RNG_SEED=$(PROPTEST_SEED) cargo test --workspace
 	cargo test -p quatcurve --features rayon --test batch
 	$(PY) -m pytest -q tests/
@@ -70,6 +71,18 @@ demo: build
 	mkdir -p $(DEMO_OUT)
 	$(DEMO_CMD)
 	@echo "demo outputs written to: $(CURDIR)/$(DEMO_OUT) (open $(CURDIR)/$(DEMO_OUT)/index.html)"
+
+# The documentation site: Sphinx (warnings are errors: numpydoc validation, broken references,
+# failing gallery examples; -E: every page is read again, so no warning hides in a cached page),
+# then the Rust crate's cargo doc copied in as rust/ (linked from the site).
+DOCS_HTML := docs/_build/html
+CARGO_DOC := $(or $(CARGO_TARGET_DIR),target)/doc
+
+docs: build
+	cargo doc -p quatcurve --no-deps
+	$(PY) -m sphinx -E -W --keep-going -b html docs $(DOCS_HTML)
+	rm -rf $(DOCS_HTML)/rust && cp -r $(CARGO_DOC) $(DOCS_HTML)/rust
+	@echo "docs written to: $(CURDIR)/$(DOCS_HTML)/index.html"
 
 clean-venv:
 	rm -rf $(VENV)

@@ -1,0 +1,275 @@
+"""Sphinx configuration of the quatcurve documentation site (``make docs``).
+
+The site is built offline and read offline: no intersphinx inventories are fetched, MathJax is
+served from the site's own ``_static`` (the npm package pinned in ``web/package-lock.json``), and
+the theme (furo) ships its fonts and scripts. Warnings are errors (``sphinx-build -W``): numpydoc
+validation of every public docstring with the rule set of ``check_docstrings.py``, broken
+cross-references to our own names (``nitpicky``), and failing gallery examples.
+
+The API reference pages are written from the public modules' ``__all__`` each build
+(:func:`write_api_pages`), so a new public name gets its page without editing this folder.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import os
+import sys
+from pathlib import Path
+
+DOCS = Path(__file__).resolve().parent
+ROOT = DOCS.parent
+sys.path.insert(0, str(DOCS))
+
+from check_docstrings import EXCLUDED_CHECKS, MODULES  # noqa: E402  (the one rule set)
+
+import quatcurve  # noqa: E402
+
+project = "quatcurve"
+author = "the quatcurve developers"
+copyright = "2026, the quatcurve developers"
+release = version = getattr(quatcurve, "__version__", "")
+
+extensions = [
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.mathjax",
+    "numpydoc",
+    "sphinx_gallery.gen_gallery",
+    "matplotlib.sphinxext.plot_directive",
+]
+
+exclude_patterns = ["_build", "gallery/README.rst", "**/GALLERY_HEADER.rst"]
+templates_path = ["_templates"]
+# `name` (numpydoc: a parameter) is emphasis, never a reference; references use explicit roles,
+# which are all checked (nitpicky).
+
+# --- HTML: a self-contained theme; MathJax from the pinned npm package, copied into _static ------
+html_theme = "furo"
+html_title = "quatcurve"
+html_static_path = ["_static"]
+html_css_files = ["quatcurve.css"]
+html_extra_path = []  # the Rust docs and the paper report are copied in by `make docs`
+html_show_sourcelink = False
+html_copy_source = False
+
+MATHJAX = ROOT / "web" / "node_modules" / "mathjax" / "es5" / "tex-svg-full.js"
+if not MATHJAX.is_file():
+    raise RuntimeError(f"{MATHJAX} is missing: run `make web` (npm ci in web/) first")
+html_static_path.append(str(MATHJAX))
+# SVG output: the glyphs are drawn as paths, so no web font is fetched; "-full" bundles every TeX
+# extension, so nothing is loaded on demand either.
+mathjax_path = "tex-svg-full.js"
+
+# --- cross-references: ours are checked, the outside world's are not fetched --------------------
+nitpicky = True
+_EXTERNAL = r"(numpy|np|scipy|typing|collections|pathlib|os|io|matplotlib|mpl_toolkits|dask|evo|pygltflib|PIL|argparse|dataclasses|enum|abc|concurrent)"
+nitpick_ignore_regex = [
+    (r"py:.*", _EXTERNAL + r"(\..*)?"),
+    (r"py:.*", r"(int|float|complex|str|bytes|bool|list|tuple|dict|set|frozenset|object|type|callable|None|"
+               r"Ellipsis|slice|range|memoryview|bytearray|Exception|ValueError|TypeError|OSError|"
+               r"KeyError|IndexError|RuntimeError|FileNotFoundError|NotImplementedError|PathLike|"
+               r"ArrayLike|NDArray|Rotation|RotationSpline|Slerp|ndarray|csr_array|Axes|Figure|"
+               r"Any|Optional|Union|Sequence|Iterable|Iterator|Mapping|Callable|Tuple|List|Dict|"
+               r"Literal|NamedTuple|array_like|array-like|path-like|file-like|scalar)"),
+]
+
+# --- autodoc / autosummary / numpydoc ------------------------------------------------------------
+autosummary_generate = True
+autosummary_ignore_module_all = False
+autodoc_typehints = "none"  # numpydoc: the types are in the Parameters sections
+autodoc_member_order = "bysource"
+autodoc_inherit_docstrings = True
+
+numpydoc_show_class_members = False  # the class template lists the members (autodoc :members:)
+numpydoc_xref_param_type = False
+numpydoc_validation_checks = {"all"} | EXCLUDED_CHECKS
+
+# --- sphinx-gallery: docs/gallery/plot_*.py, executed each build into auto_examples/ -------------
+sphinx_gallery_conf = {
+    "examples_dirs": "gallery",
+    "gallery_dirs": "auto_examples",
+    "filename_pattern": r"/plot_",
+    "run_stale_examples": True,  # every example runs every build: a library change that breaks one fails the build
+    "within_subsection_order": "FileNameSortKey",
+    "remove_config_comments": True,
+    "download_all_examples": False,
+    "show_memory": False,
+    "reset_modules": ("matplotlib",),
+    "image_scrapers": ("matplotlib",),
+    "reference_url": {"quatcurve": None},  # links into this site only: nothing fetched
+    "doc_module": ("quatcurve",),
+    "backreferences_dir": "api/backreferences",
+    "copyfile_regex": r".*\.(csv|txt|json)$",
+}
+
+# --- the plot directive (figures of the concept pages, drawn at build time) ----------------------
+plot_include_source = False
+plot_html_show_source_link = False
+plot_html_show_formats = False
+plot_formats = [("png", 110)]
+plot_rcparams = {"figure.autolayout": True}
+plot_working_directory = str(ROOT)  # the pages' code may read examples/
+
+
+def _names(mod_name: str):
+    mod = importlib.import_module(mod_name)
+    return mod, list(getattr(mod, "__all__", []))
+
+
+def write_api_pages() -> None:
+    """Writes ``api/modules/<module>.rst`` for every public module of ``check_docstrings.MODULES``.
+
+    Each page shows the module docstring and one table of its ``__all__``: a page per function or
+    class (autosummary stubs in ``api/generated``), except names the package ``quatcurve`` itself
+    exports, which link to their ``quatcurve.<name>`` page (one page per object). Constants are
+    listed with their values on the module page.
+    """
+    top = {id(getattr(quatcurve, n)) for n in quatcurve.__all__}
+    out = DOCS / "api" / "modules"
+    out.mkdir(parents=True, exist_ok=True)
+    wanted = set()
+    for mod_name in MODULES:
+        mod, names = _names(mod_name)
+        own, reexported, constants = [], [], []
+        for n in names:
+            obj = getattr(mod, n)
+            if not (inspect.isclass(obj) or inspect.isroutine(obj)):
+                constants.append(n)
+            elif mod_name != "quatcurve" and id(obj) in top:
+                reexported.append(n)
+            else:
+                own.append(n)
+        title = f"``{mod_name}``"
+        lines = [f".. _api-{mod_name}:", "", title, "=" * len(title), "",
+                 f".. automodule:: {mod_name}", "   :no-members:", "", f".. currentmodule:: {mod_name}", ""]
+        if own:
+            lines += [".. autosummary::", "   :toctree: ../generated", "   :nosignatures:", ""]
+            lines += [f"   {n}" for n in own] + [""]
+        if reexported:
+            lines += ["Also exported by the package itself (documented there):", "",
+                      ".. autosummary::", "   :nosignatures:", ""]
+            lines += [f"   quatcurve.{n}" for n in reexported] + [""]
+        if constants:
+            lines += ["Constants", "---------", ""]
+            for n in constants:
+                lines += [f".. autodata:: {mod_name}.{n}", ""]
+        path = out / f"{mod_name}.rst"
+        wanted.add(path.name)
+        text = "\n".join(lines)
+        if not path.is_file() or path.read_text() != text:
+            path.write_text(text)
+    for stale in out.glob("*.rst"):
+        if stale.name not in wanted:
+            stale.unlink()
+
+
+write_api_pages()
+
+
+def _not_validated() -> set:
+    """What check_docstrings.py does not check either: module constants (documented in their
+    module's docstring or a ``#:`` comment) and the members of NamedTuple classes (documented in
+    the class docstring). Anchored regexes for ``numpydoc_validation_exclude``."""
+    out = set()
+    for mod_name in MODULES:
+        mod, public = _names(mod_name)
+        for n in public:
+            obj = getattr(mod, n)
+            name = f"{mod_name}.{n}".replace(".", r"\.")
+            if not (inspect.isclass(obj) or inspect.isroutine(obj)):
+                out.add(f"^{name}$")
+            elif inspect.isclass(obj) and issubclass(obj, tuple) and hasattr(obj, "_fields"):
+                out.add(f"^{name}\\.")
+    return out
+
+
+numpydoc_validation_exclude = _not_validated()
+
+
+def _no_type_docstring(app, what, name, obj, options, lines):
+    """A constant without a ``#:`` comment gets no text, not the docstring of its type
+    ("Built-in immutable sequence...")."""
+    if what in ("data", "attribute") and lines and inspect.cleandoc(type(obj).__doc__ or "") == "\n".join(lines).strip():
+        lines[:] = []
+
+
+def _data_fields(cls: type) -> set:
+    """Names of a class's data fields: NamedTuple and dataclass fields, annotations, and the
+    names its docstring lists under Attributes or Parameters."""
+    from numpydoc.docscrape import ClassDoc
+
+    names = set(getattr(cls, "_fields", ())) | set(getattr(cls, "__dataclass_fields__", {}))
+    names |= set(getattr(cls, "__annotations__", {}))
+    try:
+        doc = ClassDoc(cls, config={"show_class_members": False})
+        names |= {p.name for section in ("Attributes", "Parameters") for p in doc[section]}
+    except Exception:  # a docstring numpydoc cannot parse: its own warning says so
+        pass
+    return {n for n in names if not n.startswith("_")}
+
+
+def _skip_member(app, what, name, obj, skip, options):
+    """The fields of NamedTuples and dataclasses are described in their class docstring (as
+    check_docstrings.py expects), not one by one: Python's "Alias for field number N" is not shown.
+    ``:attr:`` references to them link to the class (:func:`_resolve_in_package`)."""
+    if type(obj).__name__ == "_tuplegetter":
+        return True
+    return None
+
+
+def _public_bases(app, name, obj, options, bases):
+    """Private helper bases (``_Picklable``) are not part of the API: not shown, not linked."""
+    bases[:] = [b for b in bases if not getattr(b, "__name__", "").startswith("_")]
+
+
+def _resolve_in_package(app, env, node, contnode):
+    """A reference written inside a quatcurve module by a short name (``:class:`BSpline``` in
+    ``quatcurve.dynamics``, ``:meth:`RigidMotion.fit``` in ``quatcurve.motion``) resolves when
+    exactly one documented object ends with that name; otherwise the warning stands."""
+    if node.get("refdomain") != "py" or node.get("refspecific"):
+        return None
+    if not (node.get("py:module") or "").startswith("quatcurve"):
+        return None
+    target = node["reftarget"]
+    domain = env.get_domain("py")
+    if node["reftype"] in ("attr", "obj"):
+        found = _field_reference(app, env, node, contnode, domain, target)
+        if found is not None:
+            return found
+    types = domain.objtypes_for_role(node["reftype"]) or []
+    matches = {name for name, entry in domain.objects.items()
+               if name.endswith("." + target) and entry.objtype in types and not entry.aliased}
+    if len(matches) != 1:
+        return None
+    return domain.resolve_xref(env, node["refdoc"], app.builder, node["reftype"], matches.pop(), node, contnode)
+
+
+def _field_reference(app, env, node, contnode, domain, target):
+    """``:attr:`times``` inside ``Trajectory``'s docstrings, or ``:attr:`Trajectory.columns```
+    anywhere in the package: a data field of a documented class links to the class's page."""
+    owner, _, attr = target.rpartition(".")
+    if owner:
+        classes = [n for n, e in domain.objects.items() if e.objtype in ("class", "exception")
+                   and not e.aliased and (n == owner or n.endswith("." + owner))]
+    else:
+        context = ".".join(p for p in (node.get("py:module"), node.get("py:class")) if p)
+        classes = [context] if context in domain.objects else []
+    if len(classes) != 1:
+        return None
+    mod_name, _, cls_name = classes[0].rpartition(".")
+    try:
+        cls = getattr(importlib.import_module(mod_name), cls_name)
+    except (ImportError, AttributeError):
+        return None
+    if attr not in _data_fields(cls):
+        return None
+    return domain.resolve_xref(env, node["refdoc"], app.builder, "class", classes[0], node, contnode)
+
+
+def setup(app):
+    app.connect("autodoc-skip-member", _skip_member)
+    app.connect("autodoc-process-docstring", _no_type_docstring, priority=400)  # before numpydoc
+    app.connect("autodoc-process-bases", _public_bases)
+    app.connect("missing-reference", _resolve_in_package)
