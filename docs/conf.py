@@ -87,6 +87,16 @@ numpydoc_xref_param_type = False
 numpydoc_validation_checks = {"all"} | EXCLUDED_CHECKS
 
 # --- sphinx-gallery: docs/gallery/plot_*.py, executed each build into auto_examples/ -------------
+# A checkout without the gallery's sources (a branch from before it) still builds: a stub page
+# stands in for the gallery, and the API pages have no "Examples using" lists.
+GALLERY = any((DOCS / "gallery" / f).is_file() for f in ("README.rst", "README.txt", "GALLERY_HEADER.rst"))
+if not GALLERY:
+    extensions.remove("sphinx_gallery.gen_gallery")
+    (DOCS / "sg_execution_times.rst").unlink(missing_ok=True)  # a previous gallery build's
+    (DOCS / "auto_examples").mkdir(exist_ok=True)
+    (DOCS / "auto_examples" / "index.rst").write_text(
+        "Gallery\n=======\n\nThis checkout has no gallery sources (``docs/gallery/``).\n")
+autosummary_context = {"gallery": GALLERY}
 sphinx_gallery_conf = {
     "examples_dirs": "gallery",
     "gallery_dirs": "auto_examples",
