@@ -308,7 +308,7 @@ class BSpline(Curve):
     >>> qc.BSpline(keys, dt=0.5).domain
     (0.0, 2.0)
     >>> c = qc.BSpline(keys, order=4, knots=[0, 0, 0, 0, 0.7, 2, 2, 2, 2])
-    >>> c.domain, bool(abs((c(2.0) * keys[4].inv()).magnitude()) < 1e-12)   # clamped: ends at the last control
+    >>> c.domain, bool(abs((c(2.0) * keys[4].inv()).magnitude()) < 1e-12)   # ends at the last control
     ((0.0, 2.0), True)
 
     About one axis a uniform cubic B-spline is the scalar one: at a knot,
@@ -454,8 +454,8 @@ class BSpline(Curve):
 
         Clamped ends (body rates, rad/s), and the solver's report:
 
-        >>> c, (iterations, error) = qc.BSpline.interpolate([0, 1, 2.5, 3], keys, start=[0, 0, 1],
-        ...                                                 end=("clamped", [0, 0, 0]), return_info=True)
+        >>> c, (iterations, error) = qc.BSpline.interpolate(
+        ...     [0, 1, 2.5, 3], keys, start=[0, 0, 1], end=("clamped", [0, 0, 0]), return_info=True)
         >>> c.angular_velocity([0.0, 3.0]).round(9) + 0.0, bool(error < 1e-12)
         (array([[0., 0., 1.],
                [0., 0., 0.]]), True)
@@ -463,7 +463,8 @@ class BSpline(Curve):
         A closed curve (the last keyframe the first rotation), evaluated beyond its period:
 
         >>> loop = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 1, 1], [1, 0, 0], [0, 0, 0]])
-        >>> c = qc.BSpline.interpolate([0, 1, 2, 3, 4], loop, start="periodic", end="periodic", extrapolate="wrap")
+        >>> c = qc.BSpline.interpolate([0, 1, 2, 3, 4], loop, start="periodic", end="periodic",
+        ...                            extrapolate="wrap")
         >>> bool(np.allclose(c.angular_acceleration(0.0), c.angular_acceleration(4.0)))
         True
         >>> bool(c(5.0).approx_equal(loop[1]))

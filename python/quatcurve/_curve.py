@@ -581,7 +581,8 @@ class Curve:
         --------
         >>> import numpy as np, quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
-        >>> c = qc.BSpline(R.from_rotvec([[0.1 * i, 0, 0.2] for i in range(6)]), knots=[0, 0, 0, 0, 1, 2, 3, 3, 3, 3])
+        >>> ctrl = R.from_rotvec([[0.1 * i, 0, 0.2] for i in range(6)])
+        >>> c = qc.BSpline(ctrl, knots=[0, 0, 0, 0, 1, 2, 3, 3, 3, 3])
         >>> idx, blocks = c.jacobian(1.5, 2)
         >>> idx.tolist(), blocks.shape
         ([1, 2, 3, 4], (4, 3, 3, 3))
@@ -590,7 +591,6 @@ class Curve:
         about ``blocks[1, 1] @ δ``:
 
         >>> d = np.array([0.0, 1e-6, 0.0])
-        >>> ctrl = R.from_rotvec([[0.1 * i, 0, 0.2] for i in range(6)])
         >>> moved = ctrl.as_quat()
         >>> moved[2] = (ctrl[2] * R.from_rotvec(d)).as_quat()
         >>> c2 = qc.BSpline(moved, knots=[0, 0, 0, 0, 1, 2, 3, 3, 3, 3])

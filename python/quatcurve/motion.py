@@ -220,7 +220,8 @@ class MotionFitReport(NamedTuple):
     >>> import numpy as np, quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
     >>> t = np.linspace(0, 2, 100)
-    >>> m, rep = qc.RigidMotion.fit(t, np.c_[t, t ** 2, 0 * t], R.from_rotvec(np.c_[t, 0 * t, 0 * t]), num_control=6)
+    >>> r = R.from_rotvec(np.c_[t, 0 * t, 0 * t])
+    >>> m, rep = qc.RigidMotion.fit(t, np.c_[t, t ** 2, 0 * t], r, num_control=6)
     >>> bool(rep.rms_position < 1e-12), rep.position_smoothing, rep.converged   # a cubic holds t²
     (True, 0.0, True)
     >>> rep.orientation.iterations == rep.iterations
@@ -628,7 +629,8 @@ class RigidMotion(_Picklable):
         >>> p = qc.PositionCurve.bezier([[0, 0, 0], [1, 0, 0]])
         >>> qc.RigidMotion(p, qc.Bezier([[0, 0, 0, 1], [0, 0, 1, 1]])).position_curve is p
         True
-        >>> qc.RigidMotion.bezier([[0, 0, 0], [1, 0, 0]], [[0, 0, 0, 1], [0, 0, 1, 1]]).position_curve is None
+        >>> m = qc.RigidMotion.bezier([[0, 0, 0], [1, 0, 0]], [[0, 0, 0, 1], [0, 0, 1, 1]])
+        >>> m.position_curve is None
         True
         """
         parts = getattr(self, "_parts", None)
@@ -645,7 +647,8 @@ class RigidMotion(_Picklable):
         >>> import numpy as np, quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> t = np.linspace(0, 1, 20)
-        >>> m, rep = qc.RigidMotion.fit(t, np.c_[t, 0 * t, 0 * t], R.from_rotvec(np.c_[0 * t, 0 * t, t]), num_control=4)
+        >>> turn = R.from_rotvec(np.c_[0 * t, 0 * t, t])
+        >>> m, rep = qc.RigidMotion.fit(t, np.c_[t, 0 * t, 0 * t], turn, num_control=4)
         >>> type(m.orientation_curve).__name__
         'BSpline'
         """
@@ -1159,7 +1162,8 @@ class RigidMotion(_Picklable):
         >>> import numpy as np, quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> t = np.linspace(0, 2, 200)
-        >>> m, rep = qc.RigidMotion.fit(t, np.c_[t, t ** 2, 0 * t], R.from_rotvec(np.c_[np.sin(t), t, 0 * t]), num_control=8)
+        >>> r = R.from_rotvec(np.c_[np.sin(t), t, 0 * t])
+        >>> m, rep = qc.RigidMotion.fit(t, np.c_[t, t ** 2, 0 * t], r, num_control=8)
         >>> rep.converged, bool(rep.rms_position < 1e-12), bool(rep.rms_orientation < 1e-3)
         (True, True, True)
 
@@ -1171,7 +1175,8 @@ class RigidMotion(_Picklable):
         >>> t = np.linspace(0, 4, 200)
         >>> truth = np.c_[np.cos(t), np.sin(t), 0.2 * t]
         >>> y = truth + rng.normal(scale=0.02, size=truth.shape)
-        >>> r = R.from_rotvec(np.c_[0 * t, 0 * t, t]) * R.from_rotvec(rng.normal(scale=0.01, size=(200, 3)))
+        >>> noise = R.from_rotvec(rng.normal(scale=0.01, size=(200, 3)))
+        >>> r = R.from_rotvec(np.c_[0 * t, 0 * t, t]) * noise
         >>> m, rep = qc.RigidMotion.fit(t, y, r, dt=0.5, smoothing="auto", position_smoothing=1e-3)
         >>> err = np.sqrt(np.mean(np.sum((m.position(t) - truth) ** 2, axis=1)))
         >>> bool(err < 0.5 * rep.rms_position), rep.position_smoothing
@@ -1302,7 +1307,8 @@ class RigidMotion(_Picklable):
         --------
         >>> import quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
-        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+        >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]])   # 1 rad/s about z
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], keys)   # 1 length/s along x
         >>> p, r = m(1.0)
         >>> p, r.as_rotvec()
         (array([1., 0., 0.]), array([0., 0., 1.]))
@@ -1339,7 +1345,8 @@ class RigidMotion(_Picklable):
         --------
         >>> import quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
-        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+        >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]])   # 1 rad/s about z
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], keys)   # 1 length/s along x
         >>> m.position([0.0, 0.5, 2.0]).round(12)
         array([[0. , 0. , 0. ],
                [0.5, 0. , 0. ],
@@ -1376,7 +1383,8 @@ class RigidMotion(_Picklable):
         --------
         >>> import quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
-        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+        >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]])   # 1 rad/s about z
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], keys)   # 1 length/s along x
         >>> m.as_quat(1.0, scalar_first=True).round(8)   # 1 rad about z
         array([0.87758256, 0.        , 0.        , 0.47942554])
         """
@@ -1409,7 +1417,8 @@ class RigidMotion(_Picklable):
         --------
         >>> import quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
-        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+        >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]])   # 1 rad/s about z
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], keys)   # 1 length/s along x
         >>> m.velocity(0.5)
         array([1., 0., 0.])
         """
@@ -1479,7 +1488,8 @@ class RigidMotion(_Picklable):
         --------
         >>> import quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
-        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+        >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]])   # 1 rad/s about z
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], keys)   # 1 length/s along x
         >>> m.angular_velocity(0.5).round(12)
         array([0., 0., 1.])
         """
@@ -1553,7 +1563,8 @@ class RigidMotion(_Picklable):
         --------
         >>> import quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
-        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+        >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]])   # 1 rad/s about z
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], keys)   # 1 length/s along x
         >>> m.transform_points(1.0, [[1, 0, 0], [0, 1, 0]]).round(6)   # at p = (1, 0, 0), 1 rad about z
         array([[1.540302, 0.841471, 0.      ],
                [0.158529, 0.540302, 0.      ]])
@@ -1602,7 +1613,8 @@ class RigidMotion(_Picklable):
         --------
         >>> import quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
-        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+        >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]])   # 1 rad/s about z
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], keys)   # 1 length/s along x
         >>> p, r = m.transform_frame(2.0, [0, 1, 0], R.from_rotvec([0, 0, 1]))
         >>> p.round(6), r.as_rotvec().round(12)   # the frame turned by 2 + 1 rad about z
         (array([ 1.090703, -0.416147,  0.      ]), array([0., 0., 3.]))
@@ -1644,7 +1656,8 @@ class RigidMotion(_Picklable):
         --------
         >>> import quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
-        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+        >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]])   # 1 rad/s about z
+        >>> m = qc.RigidMotion.bspline([[0, 0, 0], [1, 0, 0], [2, 0, 0]], keys)   # 1 length/s along x
         >>> t, p, q = m.sample(3)
         >>> t, p[:, 0].round(12), q.shape
         (array([0., 1., 2.]), array([0., 1., 2.]), (3, 4))
