@@ -690,7 +690,7 @@ class RigidMotion(_Picklable):
             frame of returned rates (``frame=`` here raises ``TypeError``).
         extrapolate : {'raise', 'clamp', 'extend', 'wrap'}, optional
             What a time outside the domain gives: ``'raise'`` (default) a ``ValueError``, ``'clamp'``
-            the end orientation with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
+            the end pose with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
             curve repeated with its period (see :class:`quatcurve.Curve`).
         keep_signs : bool, optional
             Keep the quaternion signs as given. By default each rotation is sign-aligned with its
@@ -759,7 +759,7 @@ class RigidMotion(_Picklable):
             frame of returned rates (``frame=`` here raises ``TypeError``).
         extrapolate : {'raise', 'clamp', 'extend', 'wrap'}, optional
             What a time outside the domain gives: ``'raise'`` (default) a ``ValueError``, ``'clamp'``
-            the end orientation with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
+            the end pose with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
             curve repeated with its period (see :class:`quatcurve.Curve`).
         keep_signs : bool, optional
             Keep the quaternion signs as given. By default each rotation is sign-aligned with its
@@ -820,7 +820,7 @@ class RigidMotion(_Picklable):
             frame of returned rates (``frame=`` here raises ``TypeError``).
         extrapolate : {'raise', 'clamp', 'extend', 'wrap'}, optional
             What a time outside the domain gives: ``'raise'`` (default) a ``ValueError``, ``'clamp'``
-            the end orientation with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
+            the end pose with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
             curve repeated with its period (see :class:`quatcurve.Curve`).
         keep_signs : bool, optional
             Keep the quaternion signs as given. By default each rotation is sign-aligned with its
@@ -907,7 +907,7 @@ class RigidMotion(_Picklable):
             frame of returned rates (``frame=`` here raises ``TypeError``).
         extrapolate : {'raise', 'clamp', 'extend', 'wrap'}, optional
             What a time outside the domain gives: ``'raise'`` (default) a ``ValueError``, ``'clamp'``
-            the end orientation with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
+            the end pose with zero rates, ``'extend'`` the end spans continued, ``'wrap'`` the
             curve repeated with its period (see :class:`quatcurve.Curve`).
         keep_signs : bool, optional
             Keep the quaternion signs as given. By default each rotation is sign-aligned with its
@@ -992,7 +992,7 @@ class RigidMotion(_Picklable):
             frame of returned rates (``frame=`` here raises ``TypeError``).
         extrapolate : {'raise', 'clamp', 'extend', 'wrap'}, optional
             What a time outside the domain gives: ``'raise'`` (default) a ``ValueError``,
-            ``'clamp'`` the end orientation with zero rates, ``'extend'`` the end spans continued,
+            ``'clamp'`` the end pose with zero rates, ``'extend'`` the end spans continued,
             ``'wrap'`` the curve repeated with its period (see :class:`quatcurve.Curve`). ``'wrap'``
             suits periodic motions.
         keep_signs : bool, optional
