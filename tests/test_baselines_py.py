@@ -169,5 +169,5 @@ def test_schlag_times_without_a_solution_raise_the_named_error():
     # 2.9 rad between keyframes 0.3 s apart, then 0.74 rad over 1.2 s: with control steps the
     # short way round no control polygon hits them (scipy's least_squares stalls at 0.8 rad too)
     keys = R.from_rotvec(np.cumsum(np.random.default_rng(2).normal(size=(7, 3)) * 0.9, axis=0))
-    with pytest.raises(ValueError, match=r"did not converge.*max_iter = 500, tol = 1e-12"):
+    with pytest.raises(qc.ConvergenceError, match=r"did not converge.*max_iter = 500, tol = 1e-12"):
         qb.SchlagBSpline(keys, times=[0.0, 0.3, 1.5, 1.7, 3.0, 3.2, 5.0], interpolate=True)

@@ -160,7 +160,7 @@ def test_fit_checks_its_numbers(kw, match):
 
 
 def test_interpolate_non_convergence_names_the_iteration_budget():
-    with pytest.raises(ValueError, match=r"did not converge.*max_iterations = 1"):
+    with pytest.raises(qc.ConvergenceError, match=r"did not converge.*max_iterations = 1"):
         qc.BSpline.interpolate([0, 0.001, 0.002], Q[:3], 3, max_iterations=1)
 
 
@@ -400,7 +400,7 @@ def test_obj_face_index_beyond_int64_is_a_value_error(tmp_path):
 def test_schlag_non_convergence_names_its_iteration_budget():
     """Found by test_fuzz_api (long run): the message named no argument."""
     keys = Rotation.from_rotvec([[0, 0, 0], [3.0, 0, 0], [0, 3.0, 0], [0, 0, 3.0], [3.0, 0, 0]])
-    with pytest.raises(ValueError, match=r"did not converge.*\(max_iter = 2, tol = 1e-12\)"):
+    with pytest.raises(qc.ConvergenceError, match=r"did not converge.*\(max_iter = 2, tol = 1e-12\)"):
         qb.SchlagBSpline(keys, interpolate=True, max_iter=2)
 
 
@@ -419,7 +419,34 @@ def test_motion_interpolation_failure_names_its_arguments():
     t = [-1, 0.001, 0.002, 0.003]
     try:
         m = qc.RigidMotion.interpolate(t, np.zeros((4, 3)), q, 3)
-    except ValueError as e:
+    except qc.ConvergenceError as e:
         assert str(e).startswith("times, rotations: no interpolating motion found")
     else:  # once the core converges here: it must pass through the keyframes
         assert Rotation.from_quat(m.as_quat(t)).approx_equal(Rotation.from_quat(q), atol=1e-9).all()
+
+
+def test_every_solver_that_stops_short_raises_convergence_error():
+    """Interpolation (and the Schlag baseline and rigid motions through it) raise the library's
+    non-convergence error, as fit and minimum_energy do (a ValueError subclass, so ``except
+    ValueError`` still catches it)."""
+    t = np.arange(8.0)
+    keys = Rotation.from_rotvec(np.cumsum(np.random.default_rng(4).normal(size=(8, 3)) * 1.2, axis=0))
+    with pytest.raises(qc.ConvergenceError, match="did not converge"):
+        qc.BSpline.interpolate(t, keys, max_iterations=1)
+    with pytest.raises(qc.ConvergenceError, match="no interpolating motion found"):
+        qc.RigidMotion.interpolate(t, np.zeros((8, 3)), keys, max_iterations=1)
+    assert issubclass(qc.ConvergenceError, ValueError)
+
+
+@pytest.mark.parametrize("kw, error, match", [
+    ({"max_iterations": 0}, ValueError, r"^max_iterations = 0 is out of range"),
+    ({"tolerance": "a"}, (ValueError, TypeError), r"^tolerance"),
+    ({"tolerance": 0.0}, ValueError, r"^tolerance"),
+    ({"return_info": "no"}, TypeError, r"^return_info must be True or False"),
+])
+def test_minimum_energy_checks_its_solver_arguments_as_interpolate_does(kw, error, match):
+    keys = Rotation.from_rotvec([[0, 0, 0], [0, 0, 1], [0.5, 0, 2], [0, 0, 2.5]])
+    with pytest.raises(error, match=match):
+        qc.BSpline.minimum_energy([0, 1, 2.5, 3], keys, **kw)
+    with pytest.raises(error, match=match):
+        qc.BSpline.interpolate([0, 1, 2.5, 3], keys, **kw)

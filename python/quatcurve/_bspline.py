@@ -479,10 +479,8 @@ class BSpline(Curve):
         try:
             native, ctrl, knots, iters, err, t0 = _native.bspline_interpolate(
                 ts, q, order, sk, sw, ek, ew, iterations, tol, **opts)
-        except ValueError as e:
-            if "did not converge" not in str(e):
-                raise
-            raise ValueError(f"{e} (max_iterations = {iterations}, tolerance = {tol!r})") from None
+        except ConvergenceError as e:
+            raise ConvergenceError(f"{e} (max_iterations = {iterations}, tolerance = {tol!r})") from None
         out = _wrap_bspline(native, ctrl, knots, order, {k: v for k, v in opts.items() if k != "keep_signs"}, t0)
         return (out, (iters, err)) if as_flag(return_info, "return_info") else out
 
@@ -838,14 +836,15 @@ class BSpline(Curve):
         try:
             native, ctrl, knots, stats, t0 = _native.bspline_minimum_energy(
                 ts, q, o, sk, sw, ek, ew, as_count(knots_per_interval, "knots_per_interval"), i,
-                as_count(max_iterations, "max_iterations"), float(tolerance), form=opts["form"], extrapolate=opts["extrapolate"],
+                _iterations(max_iterations), as_real(tolerance, "tolerance", 0.0, strict=True),
+                form=opts["form"], extrapolate=opts["extrapolate"],
             )
         except ConvergenceError as e:
             if isinstance(getattr(e, "report", None), tuple):
                 e.report = MinimumEnergyReport(*e.report)
             raise
         out = _wrap_bspline(native, ctrl, knots, o, {"form": opts["form"], "extrapolate": opts["extrapolate"]}, t0)
-        return (out, MinimumEnergyReport(*stats)) if return_info else out
+        return (out, MinimumEnergyReport(*stats)) if as_flag(return_info, "return_info") else out
 
 
 class PiecewiseSlerp(BSpline):

@@ -397,8 +397,6 @@ class SchlagBSpline(Curve):
               "tol": as_real(tol, "tol", 0.0, strict=True), "max_iter": as_count(max_iter, "max_iter"), "times": ts}
         try:
             native = _native.schlag_bspline(q, t0f, dtf, kw["interpolate"], kw["tol"], kw["max_iter"], times=ts, **opts)
-        except ValueError as e:
-            if "did not converge" not in str(e):
-                raise
-            raise ValueError(f"{e} (max_iter = {kw['max_iter']}, tol = {kw['tol']!r})") from None
+        except _native.ConvergenceError as e:
+            raise _native.ConvergenceError(f"{e} (max_iter = {kw['max_iter']}, tol = {kw['tol']!r})") from None
         super().__init__(native, (q,), {**kw, **opts})

@@ -1070,10 +1070,8 @@ class RigidMotion(_Picklable):
         opts = _options(form, extrapolate, keep_signs)
         try:
             native, iterations, error = _native.motion_interpolate(*args, **opts)
-        except ValueError as e:
-            if "did not converge" not in str(e):
-                raise
-            raise ValueError(f"times, rotations: no interpolating motion found ({e}; max_iterations = {args[12]}, "
+        except _native.ConvergenceError as e:
+            raise _native.ConvergenceError(f"times, rotations: no interpolating motion found ({e}; max_iterations = {args[12]}, "
                              f"tolerance = {args[13]!r}); very uneven time steps or large turns between keyframes "
                              "make it hard") from None
         m = _wrap(cls, native, "motion_interpolate", *args, **opts)

@@ -34,9 +34,10 @@ pub(crate) fn fit_stats(r: &FitReport) -> FitStats {
 /// A [`FitReport`] as the Python layer reads it (`FitReport(*stats)`, the bias as an array).
 pub(crate) type FitStats = (usize, bool, f64, f64, f64, [f64; 3], f64, f64, f64);
 
-/// A core error as a Python exception: non-convergence → [`ConvergenceError`] (a fit's and a
-/// minimum-energy curve's with their report tuple as `.report`, which the Python layer turns into
-/// a `FitReport` / `MinimumEnergyReport`), anything else as [`err`].
+/// A core error as a Python exception: a fit's and a minimum-energy curve's non-convergence →
+/// [`ConvergenceError`] with their report tuple as `.report` (which the Python layer turns into
+/// a `FitReport` / `MinimumEnergyReport`), anything else as [`err`] (which maps the other
+/// solvers' non-convergence to a `ConvergenceError` too).
 pub(crate) fn fit_err(py: Python<'_>, e: Error) -> PyErr {
     match &e {
         Error::FitNoConvergence(r) => {
@@ -50,7 +51,6 @@ pub(crate) fn fit_err(py: Python<'_>, e: Error) -> PyErr {
             let _ = pe.value(py).setattr("report", minimum_energy_stats(r));
             pe
         }
-        Error::NoConvergence { .. } => ConvergenceError::new_err(e.to_string()),
         _ => err(e),
     }
 }

@@ -90,10 +90,12 @@ impl<C: Curve + ?Sized> Curve for Shared<C> {
 }
 
 /// Maps a core error to `ValueError` carrying the core's message unchanged
-/// ([`Error::OutOfMemory`]: `MemoryError`).
+/// ([`Error::OutOfMemory`]: `MemoryError`; [`Error::NoConvergence`]: `ConvergenceError`, a
+/// `ValueError`).
 pub fn err(e: Error) -> PyErr {
     match e {
         Error::OutOfMemory { .. } => PyMemoryError::new_err(e.to_string()),
+        Error::NoConvergence { .. } => energy_py::ConvergenceError::new_err(e.to_string()),
         _ => PyValueError::new_err(e.to_string()),
     }
 }
