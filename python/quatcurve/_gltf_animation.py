@@ -41,10 +41,39 @@ _CLIP_INTERPOLATIONS = ("STEP", "LINEAR", "CUBICSPLINE")
 
 
 class ExportedChannel(NamedTuple):
-    """One channel as written: target ``node`` (index in the file), ``path`` (``"rotation"``,
-    ``"translation"``, ``"scale"``), ``interpolation``, ``times`` (k,) as stored (float32 values,
-    file time) and ``output`` as stored: (k, w) or, for ``CUBICSPLINE``, (k, 3, w) rows
-    ``[in-tangent, value, out-tangent]``."""
+    """One animation channel as :func:`quatcurve.export.write_gltf_animation` wrote it.
+
+    A named tuple; the arrays hold the float32 values the file stores (as float64). Its
+    ``values`` property gives the key values (k, w): `output` itself, or the middle rows of a
+    ``CUBICSPLINE`` output.
+
+    Parameters
+    ----------
+    node : int
+        The index of the target node in the file.
+    path : {"rotation", "translation", "scale"}
+        The animated property.
+    interpolation : {"STEP", "LINEAR", "CUBICSPLINE"}
+        The sampler's interpolation.
+    times : ndarray, shape (k,)
+        Key times as stored: file time (s, starting at 0 or later), float32 values.
+    output : ndarray, shape (k, w) or (k, 3, w)
+        Key values as stored, w = 4 for rotations (unit quaternions, scalar-last) and 3
+        otherwise; for ``CUBICSPLINE`` rows ``[in-tangent, value, out-tangent]`` per key
+        (tangents per second).
+
+    See Also
+    --------
+    GltfExport : What the writer returns, with these channels.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from quatcurve.export import ExportedChannel
+    >>> out = np.zeros((2, 3, 3)); out[:, 1] = [[0, 0, 0], [1, 0, 0]]
+    >>> ExportedChannel(0, "translation", "CUBICSPLINE", np.array([0.0, 1.0]), out).values.tolist()
+    [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
+    """
 
     node: int
     path: str
@@ -54,21 +83,59 @@ class ExportedChannel(NamedTuple):
 
     @property
     def values(self) -> np.ndarray:
-        """The key values (k, w) (the middle row of a ``CUBICSPLINE`` output)."""
+        """The key values (k, w): `output`, or the middle rows of a ``CUBICSPLINE`` output."""
         return self.output[:, 1] if self.output.ndim == 3 else self.output
 
 
 class GltfExport(NamedTuple):
-    """What :func:`write_gltf_animation` wrote: ``path``; ``keys``, the number of keys over all
-    channels; ``max_error``, the worst rotation angle (rad) between the file's rotation (as the
-    spec interpolates it) and the source's, and ``max_position_error`` the worst translation
-    distance (``None`` without that channel; for a clip both are the largest change float32
-    storage made to a value, 0 for a clip read from glTF); ``interpolation`` (a clip's channels'
-    one interpolation, or ``"mixed"``); ``channels``
-    (:class:`ExportedChannel`); ``name``, the name of the first animated node.
+    """What :func:`quatcurve.export.write_gltf_animation` wrote, and how close it is to the source.
 
-    ``times``, ``positions`` (``None`` without a translation channel) and ``quats`` are the keys
-    of the first animated node, as :class:`quatcurve.export.GltfKeyframes` has them.
+    A named tuple. Its properties give the keys of the first animated node, as
+    :class:`quatcurve.export.GltfKeyframes` has them: ``node`` (its index in the file),
+    ``times`` (of its rotation channel, else of its first channel), ``quats`` (k, 4) and
+    ``positions`` (k, 3) (each ``None`` without that channel).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file written.
+    keys : int
+        The number of keys over all channels.
+    max_error : float
+        The worst rotation angle (rad) between the file's rotation, as the glTF specification
+        interpolates it, and the source's, measured on the stored float32 keys. For a clip: the
+        largest change float32 storage made to a rotation value (0 for a clip read from glTF).
+    max_position_error : float or None
+        The worst translation distance (the positions' unit) likewise; ``None`` without a
+        translation channel. For a clip: the largest change float32 storage made to a
+        translation or scale value.
+    interpolation : str
+        ``"LINEAR"`` or ``"CUBICSPLINE"``; for a clip its channels' one interpolation
+        (``"STEP"`` too), or ``"mixed"``.
+    channels : tuple of ExportedChannel
+        Every channel written, in the file's order.
+    name : str or None
+        The name of the first animated node.
+
+    See Also
+    --------
+    quatcurve.export.read_gltf_animation : Read the keys back from the file.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> from quatcurve.export import write_gltf_animation
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> m = qc.RigidMotion.interpolate([0, 1, 2], [[0, 0, 0], [1, 0, 0], [1, 1, 0]],
+    ...                                R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+    >>> out = write_gltf_animation(os.path.join(tmp.name, "m.glb"), m)
+    >>> [c.path for c in out.channels], out.keys == 2 * len(out.times)
+    (['translation', 'rotation'], True)
+    >>> out.max_error <= 1e-4, out.positions[-1].tolist()
+    (True, [1.0, 1.0, 0.0])
+    >>> tmp.cleanup()
     """
 
     path: Path
@@ -85,17 +152,17 @@ class GltfExport(NamedTuple):
 
     @property
     def node(self) -> int:
-        """The file index of the first animated node."""
+        """The index in the file of the first animated node."""
         return self.channels[0].node
 
     @property
     def times(self) -> np.ndarray:
-        """Key times of the first animated node's rotation channel (else its first channel)."""
+        """Key times (k,) of the first animated node's rotation channel (else its first channel)."""
         return (self._channel("rotation") or self.channels[0]).times
 
     @property
     def quats(self) -> Optional[np.ndarray]:
-        """Rotation key values (k, 4) scalar-last of the first animated node."""
+        """Rotation key values (k, 4), scalar-last, of the first animated node (``None`` without one)."""
         c = self._channel("rotation")
         return None if c is None else c.values
 
@@ -398,74 +465,161 @@ def write_gltf_animation(path: PathLike, source: Any, interpolation: str = "LINE
                          times: Optional[Any] = None, fps: Optional[float] = None,
                          max_step_deg: Optional[float] = None, mesh: Optional[Tuple[Any, Any]] = None,
                          name: str = "body", animation_name: Optional[str] = None) -> GltfExport:
-    """Writes ``source`` as a glTF 2.0 animation (``.glb`` binary or ``.gltf`` JSON, by suffix).
+    """Write a curve, a rigid motion or an animation clip as a glTF 2.0 animation.
 
-    ``source``:
+    Curves and motions are sampled into keys placed adaptively: keys are added until the curve
+    the file describes, as the glTF specification interpolates it, is within `tolerance` of the
+    source everywhere. Clips are written as they are. The output is a new file (a node carrying
+    a mesh) or a copy of an existing model with one new animation targeting its nodes. The file
+    is read back and compared with what was meant before the function returns.
 
-    - an orientation curve — any :class:`quatcurve.Curve`, or a scipy-style callable
-      (``c(t)`` a ``Rotation``, ``c(t, 1)`` the body angular velocity in rad/s, with ``domain``
-      or ``times``, as ``scipy.spatial.transform.RotationSpline``): one ``rotation`` channel;
-    - a :class:`quatcurve.RigidMotion`: ``translation`` and ``rotation`` channels on shared times;
-    - an animation clip (``nodes``, ``parents``, ``rest``, ``channels`` of ``node``, ``path``,
-      ``interpolation``, ``times``, ``values``, as :class:`quatcurve.AnimationClip` has them):
-      every channel written as it is — same keys, same interpolation (``STEP`` too), so nothing
-      is resampled (``interpolation``/``tolerance`` do not apply).
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file to write: ``.glb`` (binary) or ``.gltf`` (JSON, buffers embedded); with a
+        `target`, the target's suffix.
+    source : quatcurve.Curve or callable or quatcurve.RigidMotion or quatcurve.AnimationClip
+        What to animate:
 
-    Curves and motions get keys chosen for ``interpolation``: ``"LINEAR"`` (slerp for
-    rotations) or ``"CUBICSPLINE"`` (the spec's cubic Hermite, in/out tangents the source's exact
-    derivative ``dq/dt`` = ½ q ⊗ (Ω, 0) and ``dp/dt`` per unit time, rotations normalised after).
-    Keys are added by bisecting every interval on which the spec's curve strays more than
-    ``tolerance`` (rad, the rotation angle between the file's rotation and the source's) from
-    the source, checked at 16 points per interval against ``tolerance / 1.25`` and confirmed at
-    64 (:mod:`quatcurve._gltf_keys`); translations likewise to ``position_tolerance`` (default
-    ``tolerance × L``, L the larger of the positions' bounding-box diagonal and their largest
-    norm over 257 times, 1 if all are zero: float32 holds coordinates to a relative
-    precision). The first keys are one at every corner of our curves (where Ω jumps, e.g. the
-    keyframes of a ``PiecewiseSlerp``: in- and out-tangents there are the one-sided derivatives,
-    and a piecewise slerp exports LINEAR as its own keys) and the ends, or, with fewer than 3
-    corners, 5 equally spaced keys and the corners; ``fps`` asks for at least that many per time unit and
-    ``max_step_deg`` for at most that turn between neighbours. ``times`` instead fixes the keys
-    (no refinement; the worst error is measured and reported). Rotation keys are sign-continuous
-    (each in the hemisphere of the one before, tangents flipped with their key): the spec's
-    slerp takes the short way whatever the signs (it folds in the sign of the dot product), but
-    its ``CUBICSPLINE`` is component-wise and needs it, and approximate slerps (nlerp) do too.
-    A curve whose ends are one pose (within 1e-7 rad; 1e-7 L for positions) is a loop: its last
-    key is written equal to its first, in the channel's own sign, so a player repeating the
-    animation shows no seam.
+        - an orientation curve, any :class:`quatcurve.Curve`, or a scipy-style callable
+          (``c(t)`` a ``Rotation``, ``c(t, 1)`` the body angular velocity in rad/s, with a
+          ``domain`` or ``times`` attribute, as ``scipy.spatial.transform.RotationSpline``):
+          one ``rotation`` channel;
+        - a :class:`quatcurve.RigidMotion`: ``translation`` and ``rotation`` channels on
+          shared times;
+        - an animation clip (``nodes``, ``parents``, ``rest`` and ``channels`` of ``node``,
+          ``path``, ``interpolation``, ``times``, ``values``, as
+          :class:`quatcurve.AnimationClip` has them): every channel written as it is, with the
+          same keys and interpolation (``STEP`` too), nothing resampled; `interpolation`,
+          `tolerance`, `position_tolerance`, `times`, `fps` and `max_step_deg` do not apply.
+    interpolation : {"LINEAR", "CUBICSPLINE"}, optional
+        The keys' interpolation for a curve or motion: ``"LINEAR"`` (default; slerp for
+        rotations) or ``"CUBICSPLINE"`` (the specification's cubic Hermite, with the source's
+        exact derivatives as tangents; usually far fewer keys).
+    tolerance : float, optional
+        The largest rotation error allowed (rad): the angle of the rotation between the file's
+        orientation and the source's (default 1e-4; at least ``MIN_TOLERANCE`` = 1e-6, what
+        float32 rotation keys resolve).
+    target : str or pathlib.Path or tuple, optional
+        ``None`` (default): a new file. ``(model, node)``: a copy of the existing ``model``
+        (``.gltf``/``.glb``) with a new animation of its node ``node`` (name or index; a bone
+        of a skinned model animates its local rotation relative to its parent). For a clip,
+        ``model`` maps the clip's nodes onto the model's by name, and ``(model, {clip node:
+        model node})`` maps only the given ones (by name or index).
+    position_tolerance : float, optional
+        The largest translation error allowed (the positions' unit). Default ``tolerance × L``,
+        L the larger of the positions' bounding-box diagonal and their largest norm over 257
+        times (1 if all are zero); it must be at least ``8 · 2⁻²⁴`` times the largest coordinate
+        norm (what float32 keeps).
+    times : array_like, optional
+        Fixed key times (strictly increasing, inside the source's domain, at least 2): no
+        refinement; the worst error is measured and reported.
+    fps : float, optional
+        Start from at least this many keys per time unit (then refine to `tolerance`).
+    max_step_deg : float, optional
+        Start from keys at most this many degrees of turn apart (then refine to `tolerance`).
+    mesh : tuple of (array_like, array_like), optional
+        ``(vertices (n, 3), faces (m, 3))`` in body coordinates for the new file's node(s)
+        (default :func:`quatcurve.export.box_mesh`). Not used with a `target`.
+    name : str, optional
+        The name of the new file's node for a curve or motion (default ``"body"``).
+    animation_name : str, optional
+        The animation's name (default ``"<node name>_motion"``, or the clip's name, or
+        ``"clip"``).
 
-    ``target=None``: a new file, one node named ``name`` carrying ``mesh`` (``(vertices,
-    faces)`` in body coordinates, default :func:`quatcurve.export.box_mesh`) — a clip gets one such
-    node per clip node with its rest pose and the clip's hierarchy. ``target=(model, node)``: a
-    copy of the existing ``model`` (.gltf/.glb, the output's suffix) with one new animation
-    targeting ``node`` (name or index; a bone of a skinned model animates its local rotation
-    relative to its parent); for a clip ``target=model`` maps the clip's nodes onto the model's
-    by name, and ``target=(model, {clip node: model node})`` maps (only) the given ones. The
-    rest of the model is kept: existing JSON objects unchanged (a ``.glb``'s
-    ``buffers[0].byteLength`` grows as new data is appended after its bytes; a ``.gltf`` gets a
-    new embedded buffer), existing bytes, images and extensions untouched; files the model
-    refers to must stay beside it (``ValueError`` if ``path`` is in another folder). Nothing but
-    ``path`` is written.
+    Returns
+    -------
+    GltfExport
+        The path, the number of keys, the worst rotation and position errors measured on the
+        stored keys, the channels written (:class:`ExportedChannel`), and the keys of the first
+        animated node (``times``, ``quats``, ``positions``).
 
-    glTF stores float32: times must stay finite and strictly increasing once rounded
-    (``ValueError`` naming the index), and times are shifted to start at 0 when the domain starts
-    below 0 (glTF times are ≥ 0). Keys sit at float32 times (relative spacing 6e-8: 6 µs at
-    t = 100 s) and are evaluated there, and the errors are measured on the stored float32 keys,
-    so float32 is inside ``max_error``; a viewer evaluating in float32 adds rounding of about
-    1e-7 rad. An interval that cannot be halved in float32 (very long times, very tight
-    tolerance) is a ``ValueError`` naming ``tolerance``. The file is read back with
-    :mod:`quatcurve._gltf_read` and compared with what was meant.
+    Raises
+    ------
+    ValueError
+        If `path` does not end in ``.gltf``/``.glb`` (or not in the target's suffix); an
+        option is out of range (`interpolation`, `tolerance` below ``MIN_TOLERANCE``,
+        `position_tolerance` below float32 resolution, `fps`/`max_step_deg` that need more
+        than ``MAX_ANIMATION_SAMPLES`` = 1,000,000 keys); `times` has fewer than 2 entries, is
+        not strictly increasing, leaves the domain, or has two entries equal in float32
+        (``times[i]``); an interval cannot be halved in float32 (very long times, very tight
+        tolerance; names `tolerance`); the source's domain is not finite or a position is
+        beyond float32 range; a clip is malformed (``source: clip.channels[c]...``); or the
+        target is not an existing ``.gltf``/``.glb`` file, lacks the named node (or has two of
+        that name, or the node has a ``matrix``), refers to files beside it while `path` is in
+        another folder, or is damaged (``target: ...``).
+    TypeError
+        If `source` is none of the kinds above, or `target` is not a path or a
+        ``(path, nodes)`` pair.
+    OSError
+        If the file cannot be written.
 
-    Returns a :class:`GltfExport` (``keys``, ``max_error``, the channels written; ``times``,
-    ``positions``, ``quats`` of the first node).
+    See Also
+    --------
+    quatcurve.export.read_gltf_animation : Read one node's keys back.
+    quatcurve.AnimationClip.read : Read every channel, evaluated as glTF does.
+    quatcurve.viewer.write_viewer : An HTML page that plays the ``.glb``.
 
-    >>> import os, tempfile, quatcurve as qc
+    Notes
+    -----
+    **Key placement.** ``CUBICSPLINE`` tangents are the source's exact derivatives per unit
+    time, ``dq/dt = ½ q ⊗ (Ω, 0)`` and ``dp/dt``; the spec's cubic is normalised after for
+    rotations. Keys are added by bisecting every interval on which the spec's curve strays more
+    than `tolerance` from the source, checked at 16 points per interval against
+    ``tolerance / 1.25`` and confirmed at 64; translations likewise to `position_tolerance`.
+    The first keys are one at every corner of our curves (times where Ω jumps, such as the
+    keyframes of a :class:`quatcurve.PiecewiseSlerp`, where the in- and out-tangents are the
+    one-sided derivatives) and the ends; with fewer than 3 corners, 5 equally spaced keys and
+    the corners. So a piecewise slerp of at least 5 keyframes exports ``LINEAR`` as its own
+    keys. `fps` and `max_step_deg` replace those first keys by a grid.
+
+    **Signs and loops.** Rotation keys are sign-continuous (each in the hemisphere of the one
+    before, tangents flipped with their key): the spec's slerp takes the short way whatever the
+    signs, but its ``CUBICSPLINE`` is component-wise and needs it, and approximate slerps
+    (nlerp) in players do too. A source whose ends are one pose (within 1e-7 rad; 1e-7 L for
+    positions) is a loop: its last key is written equal to its first, in the channel's own
+    sign, so a player repeating the animation shows no seam.
+
+    **A copy of a model.** The rest of the model is kept: existing JSON objects unchanged (a
+    ``.glb``'s ``buffers[0].byteLength`` grows as new data is appended after its bytes; a
+    ``.gltf`` gets a new embedded buffer), existing bytes, images and extensions untouched.
+    Files the model refers to must stay beside it. Nothing but `path` is written. A new file
+    for a clip gets one node per clip node, with its rest pose, the clip's hierarchy and the
+    mesh.
+
+    **float32.** glTF stores single precision. Times are shifted to start at 0 when the domain
+    starts below 0 (glTF times are ≥ 0). Keys sit at float32 times (relative spacing 6e-8:
+    6 µs at t = 100 s) and are evaluated there, and the errors are measured on the stored
+    float32 keys, so float32 is inside ``max_error``; a viewer evaluating in float32 adds
+    rounding of about 1e-7 rad.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
+    >>> from quatcurve.export import write_gltf_animation
+    >>> tmp = tempfile.TemporaryDirectory()
     >>> c = qc.BSpline.interpolate([0, 1, 2], R.from_rotvec([[0, 0, 0], [0, 0, 1.5], [1, 0, 1.5]]))
-    >>> out = os.path.join(tempfile.mkdtemp(), "turn.glb")
+    >>> out = os.path.join(tmp.name, "turn.glb")
     >>> lin = write_gltf_animation(out, c, "LINEAR")
     >>> cub = write_gltf_animation(out, c, "CUBICSPLINE")
-    >>> cub.keys < lin.keys, cub.max_error <= 1e-4, lin.max_error <= 1e-4
-    (True, True, True)
+    >>> lin.keys, cub.keys                  # keys each needs for 1e-4 rad
+    (109, 9)
+    >>> bool(lin.max_error <= 1e-4 and cub.max_error <= 1e-4)
+    True
+
+    A rigid motion animates translation and rotation on shared key times; an existing model's
+    node can carry it (here the box of a file written first):
+
+    >>> from quatcurve.export import box_mesh, write_glb
+    >>> model = write_glb(os.path.join(tmp.name, "model.glb"), *box_mesh(), name="lid")
+    >>> m = qc.RigidMotion.interpolate([0, 1, 2], [[0, 0, 0], [1, 0, 0], [1, 1, 0]],
+    ...                                R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
+    >>> moved = write_gltf_animation(os.path.join(tmp.name, "moved.glb"), m, target=(model, "lid"))
+    >>> moved.name, [c.path for c in moved.channels]
+    ('lid', ['translation', 'rotation'])
+    >>> tmp.cleanup()
     """
     from ._convert import as_choice, as_real
 
