@@ -1,5 +1,7 @@
-"""Rigid-body dynamics along any curve: ours, :mod:`quatcurve.baselines`, or any callable with
-scipy's ``RotationSpline`` interface ``f(t, order)``.
+"""Rigid-body dynamics along an orientation curve: torque, energies, peaks and joint jumps.
+
+The curve is one of ours, one of :mod:`quatcurve.baselines`, or any callable with scipy's
+``RotationSpline`` interface ``f(t, order)``.
 
 Body frame, physical units: torque ``τ = I Ω̇ + Ω × (I Ω)`` for an inertia tensor ``I`` (3×3,
 body frame; default the identity), energies ``∫|Ω̇|² dt`` and ``∫|τ|² dt`` by adaptive
@@ -63,13 +65,42 @@ class _Callable:
 
 
 def from_callable(f: Any, breakpoints: Optional[Any] = None, max_order: int = 2) -> Any:
-    """``f(t, order)`` (scipy ``RotationSpline``'s interface, see the module docs) as a curve for
-    every function here. ``breakpoints``: the strictly increasing times where ``f``'s pieces join,
-    domain ends included (default ``f.times``). ``max_order=3`` when ``f(t, 3)`` gives the body
-    angular jerk Ω̈ (rad/s³): :func:`joint_jumps` then corrects its one-sided values with it;
-    with the default 2 (scipy's splines) it extrapolates Ω̇ linearly from δ and 2δ inside each
-    piece instead (also error O(δ²)).
+    """Wrap a callable with scipy's ``RotationSpline`` interface as a curve for this module.
 
+    ``f(t)`` gives a ``Rotation``, ``f(t, 1)`` the body angular velocity Ω (rad/s), ``f(t, 2)``
+    the body angular acceleration Ω̇ (rad/s²). Every function here wraps a callable itself;
+    wrap it once yourself to give its break points, or to share one wrapper among several
+    calls.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(t, order)`` as above (for example ``scipy.spatial.transform.RotationSpline``).
+    breakpoints : array_like, optional
+        The strictly increasing times where `f`'s pieces join, domain ends included (default
+        ``f.times``, scipy's keyframe times).
+    max_order : int, optional
+        The highest order `f` gives (default 2, as scipy's splines). With 3, ``f(t, 3)`` is the
+        body angular jerk Ω̈ (rad/s³) and :func:`joint_jumps` corrects its one-sided values
+        with it; with 2 it extrapolates Ω̇ linearly from δ and 2δ inside each piece instead
+        (also error O(δ²)).
+
+    Returns
+    -------
+    object
+        The wrapped curve, accepted as ``curve`` by every function of this module (a curve
+        already wrapped is returned as it is).
+
+    Raises
+    ------
+    TypeError
+        If `f` is not callable, or has no ``times`` and no `breakpoints` are given.
+    ValueError
+        If `breakpoints` is not strictly increasing (``breakpoints[i]``) or `max_order` is
+        negative.
+
+    Examples
+    --------
     >>> import numpy as np
     >>> from scipy.spatial.transform import Rotation as R, RotationSpline
     >>> s = RotationSpline([0, 1, 2], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 2]]))
@@ -117,15 +148,95 @@ def _finite(value: float, what: str, blame: str) -> None:
 
 
 def acceleration_energy(curve: Any, rel_tol: float = 1e-11, full: bool = False) -> Any:
-    """``∫|Ω̇|² dt`` (rad²/s³) over the domain; ``full=True``: ``(value, error_estimate, evaluations)``."""
+    """The acceleration energy ``∫|Ω̇|² dt`` of a curve over its domain (rad²/s³).
+
+    Ω̇ is the body angular acceleration. The integral is taken by adaptive Gauss–Legendre
+    quadrature on each piece between the curve's break points, so jumps at the joints cost
+    nothing (see :func:`joint_jumps` for them).
+
+    Parameters
+    ----------
+    curve : quatcurve.Curve or callable
+        One of our curves, a curve of :mod:`quatcurve.baselines`, or a callable ``f(t, order)``
+        with scipy's ``RotationSpline`` interface (see :func:`from_callable`).
+    rel_tol : float, optional
+        The relative tolerance of each piece's quadrature (default 1e-11; > 0).
+    full : bool, optional
+        Return the error estimate and the number of evaluations too.
+
+    Returns
+    -------
+    float or tuple
+        The energy, or with `full` ``(value, error_estimate, evaluations)``.
+
+    Raises
+    ------
+    ValueError
+        If `rel_tol` is not positive, or the energy overflows float range (naming ``curve``).
+    TypeError
+        If `curve` is not a curve or a callable.
+
+    See Also
+    --------
+    torque_energy : With an inertia tensor.
+    quatcurve.BSpline.minimum_energy : The curve that minimises it.
+
+    Examples
+    --------
+    A rotation about z by the angle ``t²`` has Ω̇ = 2 rad/s², so 4 over 1 s:
+
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> from quatcurve import dynamics
+    >>> c = qc.Bezier(R.from_rotvec([[0, 0, 0], [0, 0, 0], [0, 0, 1]]))
+    >>> value, error, evaluations = dynamics.acceleration_energy(c, full=True)
+    >>> round(value, 12), error < 1e-10
+    (4.0, True)
+    """
     r = _native.acceleration_energy(_native_of(curve), as_real(rel_tol, "rel_tol", 0.0, strict=True))
     _finite(r[0], "acceleration energy", "curve")
     return r if as_flag(full, "full") else r[0]
 
 
 def torque_energy(curve: Any, inertia: Optional[Any] = None, rel_tol: float = 1e-11, full: bool = False) -> Any:
-    """``∫|τ|² dt`` with ``τ = I Ω̇ + Ω × (I Ω)``; ``inertia`` 3×3 or 3 principal moments.
+    """The torque energy ``∫|τ|² dt`` of a rigid body following a curve ((N·m)²·s).
 
+    ``τ = I Ω̇ + Ω × (I Ω)`` is the body-frame torque (Euler's equations) for the inertia
+    tensor ``I``, integrated as :func:`acceleration_energy` does.
+
+    Parameters
+    ----------
+    curve : quatcurve.Curve or callable
+        One of our curves, a curve of :mod:`quatcurve.baselines`, or a callable ``f(t, order)``
+        with scipy's ``RotationSpline`` interface (see :func:`from_callable`).
+    inertia : array_like, shape (3, 3) or (3,), optional
+        The inertia tensor in the body frame (kg·m²), or its three principal moments; default
+        the identity.
+    rel_tol : float, optional
+        The relative tolerance of each piece's quadrature (default 1e-11; > 0).
+    full : bool, optional
+        Return the error estimate and the number of evaluations too.
+
+    Returns
+    -------
+    float or tuple
+        The energy, or with `full` ``(value, error_estimate, evaluations)``.
+
+    Raises
+    ------
+    ValueError
+        If `inertia` is not (3, 3) or (3,) or not finite, `rel_tol` is not positive, or the
+        energy overflows float range (naming ``inertia``).
+    TypeError
+        If `curve` is not a curve or a callable.
+
+    See Also
+    --------
+    torque : The torque itself.
+    peak_torque : Its largest magnitude.
+
+    Examples
+    --------
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
     >>> c = qc.Bezier(R.from_rotvec([[0, 0, 0], [0, 0, 0], [0, 0, 1]]))
@@ -138,20 +249,58 @@ def torque_energy(curve: Any, inertia: Optional[Any] = None, rel_tol: float = 1e
 
 
 def energy_gradient(curve: Any, energy: str = "acceleration", inertia: Optional[Any] = None) -> np.ndarray:
-    """The gradient of the curve's energy with respect to its control rotations, for your own
-    optimisers: row i is ``∂E/∂δ_i`` (shape ``(n, 3)``) under ``q_i ← q_i Exp(δ_i)`` (δ a body
-    rotation vector, rad), ``E`` the Gauss–Legendre sum the library's solvers minimise
-    (``energy="acceleration"``: ``∫|Ω̇|² dt``; ``"torque"``: ``∫|τ|² dt`` with ``inertia``),
-    per span the rule of :meth:`BSpline.minimum_energy` for the curve's order. Needs a
-    :class:`BSpline` on explicit knots (``fit``, ``interpolate``, ``minimum_energy``,
-    ``BSpline(..., knots=...)``; uniform-knot B-splines' phantom end controls are not free).
+    """The gradient of a B-spline's energy with respect to its control rotations.
+
+    For your own optimisers: row i is ``∂E/∂δ_i`` under the body perturbation
+    ``q_i ← q_i Exp(δ_i)`` of control i (δ a rotation vector, rad). ``E`` is the Gauss–Legendre
+    sum the library's solvers minimise, per span the rule of
+    :meth:`quatcurve.BSpline.minimum_energy` for the curve's order: ``∫|Ω̇|² dt`` or
+    ``∫|τ|² dt``.
+
+    Parameters
+    ----------
+    curve : quatcurve.BSpline
+        A B-spline on explicit knots (from ``fit``, ``interpolate``, ``minimum_energy`` or
+        ``BSpline(..., knots=...)``; the phantom end controls of uniform-knot B-splines are not
+        free).
+    energy : {"acceleration", "torque"}, optional
+        ``"acceleration"`` (default): ``∫|Ω̇|² dt``; ``"torque"``: ``∫|τ|² dt`` with `inertia`.
+    inertia : array_like, shape (3, 3) or (3,), optional
+        The body-frame inertia tensor or its principal moments; required for (and only used
+        with) ``energy="torque"``.
+
+    Returns
+    -------
+    ndarray, shape (n, 3)
+        ``∂E/∂δ_i`` for the n control rotations (energy units per rad).
+
+    Raises
+    ------
+    ValueError
+        If `curve` is not a :class:`quatcurve.BSpline` on explicit knots, `energy` is not one
+        of the choices, or `inertia` is given without ``energy="torque"`` or missing with it.
+
+    See Also
+    --------
+    acceleration_energy : The energy by adaptive quadrature.
+
+    Examples
+    --------
+    The gradient against a finite difference of the energy:
 
     >>> import numpy as np, quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
     >>> keys = R.from_rotvec([[0, 0, 0], [0.5, 0, 0], [0.5, 0.5, 0], [0, 1, 0.5], [0, 1, 1]])
-    >>> c = qc.BSpline(keys, 4, [0, 0, 0, 0, 1, 2, 2, 2, 2])
-    >>> qc.dynamics.energy_gradient(c).shape
+    >>> knots = [0, 0, 0, 0, 1, 2, 2, 2, 2]
+    >>> g = qc.dynamics.energy_gradient(qc.BSpline(keys, 4, knots))
+    >>> g.shape
     (5, 3)
+    >>> h = 1e-6
+    >>> moved = R.concatenate([keys[:2], keys[2] * R.from_rotvec([h, 0, 0]), keys[3:]])
+    >>> e0 = qc.dynamics.acceleration_energy(qc.BSpline(keys, 4, knots))
+    >>> e1 = qc.dynamics.acceleration_energy(qc.BSpline(moved, 4, knots))
+    >>> round(float(g[2, 0]), 3), round((e1 - e0) / h, 3)
+    (-0.242, -0.242)
     """
     if energy not in ("acceleration", "torque"):
         raise ValueError(f"energy must be 'acceleration' or 'torque', got {energy!r}")
@@ -168,19 +317,149 @@ def energy_gradient(curve: Any, energy: str = "acceleration", inertia: Optional[
 
 
 def peak_acceleration(curve: Any, samples: int = 64) -> Tuple[float, float]:
-    """``(max|Ω̇|, t)`` (rad/s²)."""
+    """The largest body angular acceleration ``max|Ω̇|`` of a curve, and where.
+
+    Found by dense sampling of every piece between break points, then golden-section
+    refinement around the best samples.
+
+    Parameters
+    ----------
+    curve : quatcurve.Curve or callable
+        One of our curves, a curve of :mod:`quatcurve.baselines`, or a callable ``f(t, order)``
+        with scipy's ``RotationSpline`` interface (see :func:`from_callable`).
+    samples : int, optional
+        Samples per piece before refinement (default 64; at least 2).
+
+    Returns
+    -------
+    peak : float
+        ``max|Ω̇|`` (rad/s²).
+    t : float
+        A time where it is reached.
+
+    Raises
+    ------
+    ValueError
+        If `samples` is below 2.
+
+    See Also
+    --------
+    peak_torque : With an inertia tensor.
+
+    Examples
+    --------
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> from quatcurve import dynamics
+    >>> c = qc.Bezier(R.from_rotvec([[0, 0, 0], [0, 0, 0], [0, 0, 1]]))   # angle t²
+    >>> peak, t = dynamics.peak_acceleration(c)
+    >>> round(peak, 12)
+    2.0
+    """
     return _native.peak_acceleration(_native_of(curve), as_count(samples, "samples"))
 
 
 def peak_torque(curve: Any, inertia: Optional[Any] = None, samples: int = 64) -> Tuple[float, float]:
-    """``(max|τ|, t)``."""
+    """The largest torque magnitude ``max|τ|`` along a curve, and where.
+
+    ``τ = I Ω̇ + Ω × (I Ω)`` (body frame), searched as :func:`peak_acceleration` does.
+
+    Parameters
+    ----------
+    curve : quatcurve.Curve or callable
+        One of our curves, a curve of :mod:`quatcurve.baselines`, or a callable ``f(t, order)``
+        with scipy's ``RotationSpline`` interface (see :func:`from_callable`).
+    inertia : array_like, shape (3, 3) or (3,), optional
+        The inertia tensor in the body frame (kg·m²), or its three principal moments; default
+        the identity.
+    samples : int, optional
+        Samples per piece before refinement (default 64; at least 2).
+
+    Returns
+    -------
+    peak : float
+        ``max|τ|`` (N·m).
+    t : float
+        A time where it is reached.
+
+    Raises
+    ------
+    ValueError
+        If `inertia` is not (3, 3) or (3,) or not finite, `samples` is below 2, or the torque
+        overflows float range (naming ``inertia``).
+
+    See Also
+    --------
+    torque : The torque at given times.
+
+    Examples
+    --------
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> from quatcurve import dynamics
+    >>> c = qc.Bezier(R.from_rotvec([[0, 0, 0], [0, 0, 0], [0, 0, 1]]))   # Ω̇ = 2 about z
+    >>> peak, t = dynamics.peak_torque(c, inertia=[1, 1, 3])
+    >>> round(peak, 12)
+    6.0
+    """
     r = _native.peak_torque(_native_of(curve), _inertia(inertia), as_count(samples, "samples"))
     _finite(r[0], "peak torque", "inertia")
     return r
 
 
 def torque(curve: Any, t: Any, inertia: Optional[Any] = None, frame: str = "body") -> np.ndarray:
-    """Torque at times ``t``: ``t.shape + (3,)``, body frame or ``frame="world"`` (``R τ``)."""
+    """The torque that makes a rigid body follow a curve, at given times.
+
+    ``τ = I Ω̇ + Ω × (I Ω)`` (Euler's equations) in the body frame, with Ω and Ω̇ the body
+    angular velocity and acceleration and ``I`` the body-frame inertia tensor; in the world
+    frame ``R τ``.
+
+    Parameters
+    ----------
+    curve : quatcurve.Curve or callable
+        One of our curves, a curve of :mod:`quatcurve.baselines`, or a callable ``f(t, order)``
+        with scipy's ``RotationSpline`` interface (see :func:`from_callable`).
+    t : float or array_like
+        Times inside the curve's domain, of any shape.
+    inertia : array_like, shape (3, 3) or (3,), optional
+        The inertia tensor in the body frame (kg·m²), or its three principal moments; default
+        the identity.
+    frame : {"body", "world"}, optional
+        The frame of the result (default ``"body"``).
+
+    Returns
+    -------
+    ndarray, shape ``t.shape + (3,)``
+        The torque (N·m).
+
+    Raises
+    ------
+    ValueError
+        If a time is not finite or outside the domain (``t[i]``), `inertia` is not (3, 3) or
+        (3,) or not finite, `frame` is not one of the choices, or the torque overflows float
+        range (naming ``inertia``).
+
+    See Also
+    --------
+    torque_energy : Its integral ``∫|τ|² dt``.
+
+    Examples
+    --------
+    The torque against Euler's equations written out:
+
+    >>> import numpy as np, quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> from quatcurve import dynamics
+    >>> c = qc.Bezier(R.from_rotvec([[0, 0, 0], [0.5, 0, 0], [0.5, 0.5, 0.3]]))
+    >>> I = np.diag([1.0, 2.0, 3.0])
+    >>> tau = dynamics.torque(c, [0.25, 0.5], inertia=I)
+    >>> k = c.kinematics(np.array([0.25, 0.5]), 2)
+    >>> euler = k.alpha @ I + np.cross(k.omega, k.omega @ I)
+    >>> bool(np.allclose(tau, euler, rtol=1e-12, atol=0))
+    True
+    >>> bool(np.allclose(dynamics.torque(c, 0.5, I, frame="world"), c(0.5).apply(tau[1])))
+    True
+    """
     world = as_world(frame)
     ts, _ = as_eval_times(t)
     try:
@@ -194,9 +473,39 @@ def torque(curve: Any, t: Any, inertia: Optional[Any] = None, frame: str = "body
 
 
 def joint_jumps(curve: Any, at: Optional[Any] = None) -> np.ndarray:
-    """One row per joint: ``[t, |ΔΩ|, |ΔΩ̇|, max|Ω|, max|Ω̇|]`` (one-sided limits). Joints are the
-    curve's interior break points, or the times ``at`` (strictly increasing, inside the domain).
+    """The jumps of the angular velocity and acceleration at a curve's joints.
 
+    At each joint the one-sided limits of Ω and Ω̇ (body frame) are compared: a jump ``ΔΩ`` is
+    an impulsive torque (the angular momentum changes by ``I ΔΩ`` at once), a jump of Ω̇ a step
+    in the torque.
+
+    Parameters
+    ----------
+    curve : quatcurve.Curve or callable
+        One of our curves, a curve of :mod:`quatcurve.baselines`, or a callable ``f(t, order)``
+        with scipy's ``RotationSpline`` interface (see :func:`from_callable`).
+    at : array_like, optional
+        The joints: strictly increasing times inside the domain (default the curve's interior
+        break points).
+
+    Returns
+    -------
+    ndarray, shape (joints, 5)
+        One row per joint ``[t, |ΔΩ|, |ΔΩ̇|, max|Ω|, max|Ω̇|]`` (rad/s, rad/s²; the maxima of
+        the two one-sided values, a scale for the jumps).
+
+    Raises
+    ------
+    ValueError
+        If `at` is not strictly increasing or leaves the domain (``at[i]``).
+
+    See Also
+    --------
+    breakpoints : The joints and ends.
+    summarize : The largest jumps with the energies.
+
+    Examples
+    --------
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
     >>> c = qc.PiecewiseSlerp([0, 1, 2], R.from_rotvec([[0, 0, 0], [0, 0, 1], [1, 0, 1]]))
@@ -211,26 +520,78 @@ def joint_jumps(curve: Any, at: Optional[Any] = None) -> np.ndarray:
 
 
 def breakpoints(curve: Any) -> np.ndarray:
-    """The times where the curve's pieces join, domain ends included."""
+    """The times where a curve's pieces join, domain ends included.
+
+    Parameters
+    ----------
+    curve : quatcurve.Curve or callable
+        One of our curves, a curve of :mod:`quatcurve.baselines`, or a callable ``f(t, order)``
+        with scipy's ``RotationSpline`` interface (see :func:`from_callable`).
+
+    Returns
+    -------
+    ndarray, shape (pieces + 1,)
+        Increasing times.
+
+    Raises
+    ------
+    TypeError
+        If `curve` is not a curve or a callable.
+
+    Examples
+    --------
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> from quatcurve import dynamics
+    >>> c = qc.PiecewiseSlerp([0, 1, 3], R.from_rotvec([[0, 0, 0], [0, 0, 1], [1, 0, 1]]))
+    >>> dynamics.breakpoints(c).tolist()
+    [0.0, 1.0, 3.0]
+    """
     return _native.breakpoints(_native_of(curve))
 
 
 class Summary(NamedTuple):
-    """Energies, peaks, joint jumps and end-rate misses of one curve.
+    """Energies, peaks, joint jumps and end-rate misses of one curve, as :func:`summarize` returns them.
 
-    The energies and peaks see only the pieces between break points; the jumps say what happens
-    at the joints: a jump ``ΔΩ`` of the angular velocity is an impulsive torque (the angular
-    momentum ``I Ω`` changes by ``I ΔΩ`` at once), a jump of ``Ω̇`` a step in the torque. So
-    piecewise slerp, with ``∫|Ω̇|² dt = 0``, shows its ``max_omega_jump`` and ``joint_impulse``.
+    A named tuple. The energies and peaks see only the pieces between break points; the jumps
+    say what happens at the joints: a jump ``ΔΩ`` of the angular velocity is an impulsive torque
+    (the angular momentum ``I Ω`` changes by ``I ΔΩ`` at once), a jump of ``Ω̇`` a step in the
+    torque. So piecewise slerp, with ``∫|Ω̇|² dt = 0``, shows its ``max_omega_jump`` and
+    ``joint_impulse``.
 
-    * ``acceleration_energy`` ``∫|Ω̇|² dt`` (rad²/s³), ``torque_energy`` ``∫|τ|² dt``
-      ((N·m)²·s), ``peak_acceleration`` ``max|Ω̇|`` (rad/s²), ``peak_torque`` ``max|τ|`` (N·m);
-    * ``max_omega_jump`` ``max_j |ΔΩ_j|`` (rad/s) and ``max_alpha_jump`` ``max_j |ΔΩ̇_j|``
-      (rad/s²) over the interior break points (0 without any; :func:`joint_jumps`),
-      ``joint_impulse`` ``Σ_j |I ΔΩ_j|`` (N·m·s);
-    * ``start_rate_miss`` ``|Ω(t_start) − start_rate|``, ``end_rate_miss``
-      ``|Ω(t_end) − end_rate|`` (rad/s, body frame) when those rates were asked for, else
-      ``None`` (a measure not taken, rather than a NaN that would flow into sums).
+    Parameters
+    ----------
+    acceleration_energy : float
+        ``∫|Ω̇|² dt`` (rad²/s³).
+    torque_energy : float
+        ``∫|τ|² dt`` ((N·m)²·s).
+    peak_acceleration : float
+        ``max|Ω̇|`` (rad/s²).
+    peak_torque : float
+        ``max|τ|`` (N·m).
+    max_omega_jump : float, optional
+        ``max_j |ΔΩ_j|`` (rad/s) over the interior break points (0 without any;
+        :func:`joint_jumps`).
+    max_alpha_jump : float, optional
+        ``max_j |ΔΩ̇_j|`` (rad/s²) likewise.
+    joint_impulse : float, optional
+        ``Σ_j |I ΔΩ_j|`` (N·m·s).
+    start_rate_miss : float or None, optional
+        ``|Ω(t_start) − start_rate|`` (rad/s, body frame) when a start rate was asked for, else
+        ``None`` (a measure not taken, rather than a NaN that would flow into sums).
+    end_rate_miss : float or None, optional
+        ``|Ω(t_end) − end_rate|`` likewise.
+
+    See Also
+    --------
+    summarize : Makes one.
+
+    Examples
+    --------
+    >>> from quatcurve.dynamics import Summary
+    >>> s = Summary(4.0, 36.0, 2.0, 6.0)
+    >>> s.joint_impulse, s.end_rate_miss
+    (0.0, None)
     """
 
     acceleration_energy: float
@@ -255,11 +616,44 @@ def _rate(rate: Optional[Any], name: str) -> Optional[np.ndarray]:
 
 def summarize(curve: Any, inertia: Optional[Any] = None, start_rate: Optional[Any] = None,
               end_rate: Optional[Any] = None) -> Summary:
-    """Every measure of :class:`Summary` in one native call; ``start_rate``/``end_rate``: the
-    body angular velocities (rad/s) the curve was asked to have at its ends (e.g. a clamped
-    spline's or a slew's), whose misses it reports. A callable (scipy's ``RotationSpline``) is
-    wrapped once, so the measures share its values at the times they have in common.
+    """Every measure of :class:`Summary` for one curve, in one call.
 
+    A callable (scipy's ``RotationSpline``) is wrapped once, so the measures share its values
+    at the times they have in common.
+
+    Parameters
+    ----------
+    curve : quatcurve.Curve or callable
+        One of our curves, a curve of :mod:`quatcurve.baselines`, or a callable ``f(t, order)``
+        with scipy's ``RotationSpline`` interface (see :func:`from_callable`).
+    inertia : array_like, shape (3, 3) or (3,), optional
+        The inertia tensor in the body frame (kg·m²), or its three principal moments; default
+        the identity.
+    start_rate, end_rate : array_like, shape (3,), optional
+        The body angular velocities (rad/s) the curve was asked to have at its ends (for
+        example a clamped spline's or a slew's), whose misses are reported.
+
+    Returns
+    -------
+    Summary
+        Energies, peaks, joint jumps and, when asked for, the end-rate misses.
+
+    Raises
+    ------
+    ValueError
+        If `inertia` is not (3, 3) or (3,) or not finite, `start_rate` or `end_rate` is not
+        (3,) or not finite, or a measure overflows float range (naming ``inertia`` or
+        ``curve``).
+    TypeError
+        If `curve` is not a curve or a callable.
+
+    See Also
+    --------
+    acceleration_energy : The energy alone, with its error estimate.
+    joint_jumps : The jumps at every joint.
+
+    Examples
+    --------
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
     >>> c = qc.PiecewiseSlerp([0, 1, 2], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 0, 3]]))
