@@ -1,4 +1,8 @@
-"""Trajectory files in and out: TUM, EuRoC, our CSV and JSON.
+"""Trajectory files in and out: TUM, EuRoC, our CSV and JSON, and gyro samples.
+
+:func:`read_trajectory` and :func:`write_trajectory` read and write timed orientations (and
+positions) in four formats, :func:`read_imu` reads gyro and accelerometer samples, and
+:func:`to_evo` / :func:`from_evo` convert to and from the evo package's trajectories.
 
 A :class:`Trajectory` holds times, rotations (a scipy ``Rotation``), optional positions and any
 other columns of the file. Absolute time stamps (Unix epoch, 1.4·10⁹ s, whose float64 spacing is
@@ -32,8 +36,13 @@ by scipy's ``Rotation.mean``, positions and other columns arithmetically). Stamp
 are always an error. Every problem raises :class:`quatcurve.keyframes.KeyframeError` (a
 ``ValueError``) whose message is ``FILE:LINE:COL: message``.
 
+Constants: ``FORMATS`` (the choices of ``format=``), ``DUPLICATES`` (of ``duplicates=``),
+``MAX_TRAJECTORY_BYTES`` (files larger than this, 1 GiB, about 10 million rows, are refused
+before they are read).
+
 >>> import os, tempfile, quatcurve as qc
->>> p = os.path.join(tempfile.mkdtemp(), "gt.txt")
+>>> tmp = tempfile.TemporaryDirectory()
+>>> p = os.path.join(tmp.name, "gt.txt")
 >>> _ = open(p, "w").write("# timestamp tx ty tz qx qy qz qw\\n"
 ...                        "1305031102.175304 1.3 0.6 1.6 0.66 0.62 -0.29 -0.32\\n"
 ...                        "1305031102.211214 1.3 0.6 1.6 0.66 0.62 -0.29 -0.33\\n")
@@ -42,6 +51,7 @@ are always an error. Every problem raises :class:`quatcurve.keyframes.KeyframeEr
 (1305031102175304000, [0.0, 0.03591])
 >>> tr.stamps_ns().tolist() == [1305031102175304000, 1305031102211214000]
 True
+>>> tmp.cleanup()
 """
 
 from __future__ import annotations
@@ -76,18 +86,59 @@ _EUROC_NAME = re.compile(r"\s*#?\s*([^\[\]]*?)\s*(?:\[[^\]]*\])?\s*")
 
 @dataclass(frozen=True, eq=False)
 class Trajectory:
-    """Timed rotations with optional positions.
+    """Timed rotations with optional positions and other columns, as read from a file.
 
-    ``times`` (n,): seconds since the absolute time ``offset_ns`` (integer nanoseconds; 0 for
-    relative times), strictly increasing; ``rotations``: a ``Rotation`` of n; ``positions``
-    (n, 3) or None (metres, or the file's unit); ``columns``: other per-row columns by name.
-    Arrays are kept as read-only copies.
+    A frozen dataclass; the arrays are kept as read-only copies (the caller's are never
+    modified), and ``len(traj)`` is the number of poses. :func:`read_trajectory` makes one
+    from a file and :func:`write_trajectory` writes one.
 
+    Parameters
+    ----------
+    times : array_like, shape (n,)
+        Seconds since the absolute time `offset_ns`, finite and strictly increasing (a file's
+        trajectory has ``times[0] == 0``).
+    rotations : scipy.spatial.transform.Rotation or array_like, shape (n, 4)
+        One rotation per time (a ``Rotation`` of n, or scalar-last quaternions, normalised), as
+        the file gives it (TUM and EuRoC files give the rotation from the body frame to the
+        world frame).
+    positions : array_like, shape (n, 3), optional
+        Positions (metres, or the file's unit), finite.
+    offset_ns : int, optional
+        The absolute time of ``times == 0``, integer nanoseconds (default 0: relative times).
+    columns : dict of str to array_like, optional
+        Other per-row columns by name (each with n rows), such as EuRoC's velocities and biases.
+    _relative_ns, _source, _format : optional
+        Set by the readers (the exact stamps in nanoseconds since `offset_ns`, the file and
+        line of each row, the format read); leave them out.
+
+    Raises
+    ------
+    ValueError
+        If `times` is not 1-D, not finite (``times[i]``) or not strictly increasing
+        (``times[i] ... is not after times[i-1]``), `rotations` does not hold one rotation per
+        time, `positions` is not (n, 3) or not finite (``positions[i]``), or a column does not
+        have n rows (``columns['name']``).
+    TypeError
+        If `offset_ns` is not an integer.
+
+    See Also
+    --------
+    read_trajectory : Read one from a file.
+
+    Examples
+    --------
     >>> import numpy as np
     >>> from scipy.spatial.transform import Rotation as R
+    >>> from quatcurve.io import Trajectory
     >>> tr = Trajectory([0.0, 0.5], R.from_rotvec([[0, 0, 0], [0, 0, 1]]), offset_ns=10**18)
-    >>> tr.stamps_ns().tolist()
+    >>> tr
+    <Trajectory of 2 poses over 0.5 s from 1000000000000000000 ns>
+    >>> tr.stamps_ns().tolist()       # exact absolute stamps
     [1000000000000000000, 1000000000500000000]
+    >>> Trajectory([0.0, 0.5], R.identity(3))
+    Traceback (most recent call last):
+    ...
+    ValueError: rotations must hold 2 rotations (one per time), got 3
     """
 
     times: np.ndarray
@@ -145,25 +196,81 @@ class Trajectory:
                 f"{', with positions' if self.positions is not None else ''}{extra}>")
 
     def stamps_ns(self) -> np.ndarray:
-        """The absolute stamps, integer nanoseconds (int64): exact for stamps read from text;
-        otherwise ``offset_ns + round(times·10⁹)``."""
+        """The absolute time stamps as integer nanoseconds.
+
+        Exact for stamps read from text; otherwise ``offset_ns + round(times·10⁹)``.
+
+        Returns
+        -------
+        ndarray of int64, shape (n,)
+            The stamps (ns; Unix epoch for most datasets).
+
+        See Also
+        --------
+        absolute_times : The same as float64 seconds, for display.
+
+        Examples
+        --------
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> from quatcurve.io import Trajectory
+        >>> tr = Trajectory([0.0, 0.005], R.identity(2), offset_ns=1403636579758555392)
+        >>> tr.stamps_ns().tolist()      # beyond float64's 0.24 µs at this epoch time
+        [1403636579758555392, 1403636579763555392]
+        """
         rel = self._relative_ns if self._relative_ns is not None else np.rint(self.times * NS).astype(np.int64)
         return rel + np.int64(self.offset_ns)
 
     def line_of(self, row: int) -> Optional[Tuple[str, int]]:
-        """``(path, line)`` of row ``row`` in the file it was read from (None if not read).
+        """Where a row of the trajectory came from in the file it was read from.
 
+        Parameters
+        ----------
+        row : int
+            A row index (0-based).
+
+        Returns
+        -------
+        tuple of (str, int) or None
+            ``(path, line)`` (1-based line), or ``None`` for a trajectory not read from a file or
+            a row out of range.
+
+        Examples
+        --------
+        >>> import os, tempfile
         >>> from scipy.spatial.transform import Rotation as R
+        >>> from quatcurve.io import Trajectory, read_trajectory
+        >>> tmp = tempfile.TemporaryDirectory()
+        >>> path = os.path.join(tmp.name, "k.csv")
+        >>> _ = open(path, "w").write("t,rx,ry,rz\\n# a comment\\n0,0,0,0\\n1,0,0,1\\n")
+        >>> line = read_trajectory(path).line_of(1)
+        >>> os.path.basename(line[0]), line[1]
+        ('k.csv', 4)
         >>> Trajectory([0, 1], R.identity(2)).line_of(1) is None
         True
+        >>> tmp.cleanup()
         """
         if self._source is None or not 0 <= row < len(self._source[1]):
             return None
         return self._source[0], int(self._source[1][row])
 
     def absolute_times(self) -> np.ndarray:
-        """Absolute times in seconds as float64 (for display and plotting: at Unix-epoch times a
-        float64 only resolves about 0.24 µs; compute with :attr:`times`)."""
+        """The absolute times in seconds as float64, for display and plotting.
+
+        At Unix-epoch times a float64 resolves only about 0.24 µs: compute with the relative
+        ``times`` (or :meth:`stamps_ns`) instead.
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            ``offset_ns / 10⁹ + times`` (s).
+
+        Examples
+        --------
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> from quatcurve.io import Trajectory
+        >>> Trajectory([0.0, 0.5], R.identity(2), offset_ns=10**9).absolute_times().tolist()
+        [1.0, 1.5]
+        """
         return self.offset_ns / NS + self.times
 
 
@@ -257,12 +364,41 @@ class _Table:
 
 
 def stamp_ns(text: str, unit_ns: int) -> int:
-    """A time stamp's decimal ``text`` in units of ``unit_ns`` nanoseconds (``NS``: seconds; 1:
-    integer nanoseconds only) as exact integer nanoseconds, rounded half-even beyond the
-    nanosecond; ``ValueError`` (its message a predicate: "is not a number: ...") otherwise.
+    """Convert a decimal time stamp to exact integer nanoseconds, never through a float.
 
-    >>> stamp_ns("1403636579.758555392", NS), stamp_ns("-0.5", NS), stamp_ns("17", 1)
+    Digits beyond the nanosecond are rounded half-even.
+
+    Parameters
+    ----------
+    text : str
+        A plain decimal number (sign, digits, optional point and exponent).
+    unit_ns : int
+        The unit of `text` in nanoseconds: ``10**9`` (``quatcurve.io.NS``) for seconds, or 1 for
+        integer nanoseconds (then `text` must be an integer).
+
+    Returns
+    -------
+    int
+        The stamp in nanoseconds, within ±2⁶³ (about ±292 years).
+
+    Raises
+    ------
+    ValueError
+        If `text` is not a number, not an integer when ``unit_ns == 1``, or out of range; the
+        message is a predicate (``"is not a number: 'abc'"``) for the caller to prefix with the
+        field's name.
+
+    Examples
+    --------
+    >>> from quatcurve.io import stamp_ns
+    >>> stamp_ns("1403636579.758555392", 10**9), stamp_ns("-0.5", 10**9), stamp_ns("17", 1)
     (1403636579758555392, -500000000, 17)
+    >>> stamp_ns("0.0000000025", 10**9)      # 2.5 ns, half-even
+    2
+    >>> stamp_ns("1e3", 1)
+    Traceback (most recent call last):
+    ...
+    ValueError: is not an integer number of nanoseconds: '1e3'
     """
     m = _SECONDS.fullmatch(text) if unit_ns == NS else _INTEGER.fullmatch(text)
     if m is not None:  # the common forms, in integer arithmetic
@@ -525,17 +661,76 @@ def _float_ns(x: float) -> int:
 
 def read_trajectory(path: Any, format: str = "auto", duplicates: str = "raise", *, euler: Optional[str] = None,
                     degrees: bool = False, euler_columns: Optional[Sequence[str]] = None) -> Trajectory:
-    """Reads a trajectory file (formats, times and duplicates: the module docs).
+    """Read a trajectory file: TUM, EuRoC, our keyframe CSV or JSON.
 
-    Returns a :class:`Trajectory` with ``times`` in seconds since its exact ``offset_ns``.
-    Raises :class:`quatcurve.keyframes.KeyframeError` (``FILE:LINE:COL: message``) for a malformed
-    file, ``ValueError``/``TypeError`` for bad arguments.
+    The formats, their detection, the exact time stamps and the handling of duplicate stamps
+    are described in :mod:`quatcurve.io`. Files larger than ``MAX_TRAJECTORY_BYTES`` (1 GiB)
+    are refused before they are read.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    format : {"auto", "tum", "euroc", "csv", "json"}, optional
+        The format; ``"auto"`` (default) decides from the text.
+    duplicates : {"raise", "drop", "average"}, optional
+        What to do with rows that share a stamp: an error naming both lines (default), keep
+        the first, or average them (rotations by ``Rotation.mean``).
+    euler : str, optional
+        For CSV: read the rotation from three Euler-angle columns in this scipy ``from_euler``
+        sequence (such as ``"zyx"``, or ``"ZYX"`` for intrinsic rotations).
+    degrees : bool, optional
+        The Euler angles are in degrees (default radians).
+    euler_columns : sequence of 3 str, optional
+        The Euler-angle columns' names, in the sequence's order (default ``e1, e2, e3``).
+
+    Returns
+    -------
+    Trajectory
+        ``times`` in seconds since the exact first stamp ``offset_ns``, the rotations,
+        positions when the file has them, and the file's other columns.
+
+    Raises
+    ------
+    quatcurve.keyframes.KeyframeError
+        A ``ValueError`` whose message is ``FILE:LINE:COL: message`` (``FILE: message`` for the
+        file as a whole) if the file cannot be read, is too large or not UTF-8, is malformed
+        (a missing or incomplete column group, a field that is not a finite number, a row of
+        the wrong length, a zero quaternion), or its stamps go backwards or repeat (with
+        ``duplicates="raise"``). A file that looks like another format says so in the message.
+    ValueError
+        If `format`, `duplicates` or `euler` is not a valid choice, or `euler` is given for a
+        JSON file.
+    TypeError
+        If `euler` is not a str.
+
+    See Also
+    --------
+    write_trajectory : The reverse.
+    read_imu : Gyro samples.
+    quatcurve.BSpline.fit : A smooth curve through noisy orientations.
+
+    Examples
+    --------
     >>> import os, tempfile
-    >>> p = os.path.join(tempfile.mkdtemp(), "k.csv")
-    >>> _ = open(p, "w").write("t,e1,e2,e3\\n0,0,0,0\\n1,90,0,0\\n")
-    >>> read_trajectory(p, euler="zyx", degrees=True).rotations[1].as_rotvec().round(6).tolist()
+    >>> from quatcurve.io import read_trajectory
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> path = os.path.join(tmp.name, "k.csv")
+    >>> _ = open(path, "w").write("t,e1,e2,e3\\n0,0,0,0\\n1,90,0,0\\n")
+    >>> tr = read_trajectory(path, euler="zyx", degrees=True)
+    >>> tr.rotations[1].as_rotvec().round(6).tolist()     # 90° about z
     [0.0, 0.0, 1.570796]
+
+    A repeated stamp is an error naming both lines, unless asked otherwise:
+
+    >>> _ = open(path, "w").write("t,rx,ry,rz\\n0,0,0,0\\n0,0,0,0.2\\n1,0,0,1\\n")
+    >>> read_trajectory(path)
+    Traceback (most recent call last):
+    ...
+    quatcurve.keyframes.KeyframeError: ...k.csv:3:1: duplicate time stamp: the same as line 2 (1 duplicate in the file; duplicates='drop' keeps the first, 'average' averages them)
+    >>> read_trajectory(path, duplicates="average").rotations[0].as_rotvec().round(6).tolist()
+    [0.0, 0.0, 0.1]
+    >>> tmp.cleanup()
     """
     fmt = as_choice(format, "format", FORMATS)
     dup = as_choice(duplicates, "duplicates", DUPLICATES)
@@ -621,8 +816,36 @@ def _average(starts: np.ndarray, n: int, q: np.ndarray, pos: Optional[np.ndarray
 
 @dataclass(frozen=True, eq=False)
 class ImuSamples:
-    """Gyro (and accelerometer) samples: ``times`` (n,) seconds since ``offset_ns``, body angular
-    velocity ``angular_velocity`` (n, 3) rad/s, ``acceleration`` (n, 3) m/s² or None."""
+    """Gyro (and accelerometer) samples, as :func:`read_imu` returns them.
+
+    A frozen dataclass.
+
+    Parameters
+    ----------
+    times : ndarray, shape (n,)
+        Seconds since the absolute time `offset_ns`, strictly increasing (``times[0] == 0``).
+    angular_velocity : ndarray, shape (n, 3)
+        Body angular velocity (rad/s), the gyro's reading in the sensor frame.
+    acceleration : ndarray, shape (n, 3) or None
+        Accelerometer readings (m/s²), when the file has them.
+    offset_ns : int
+        The absolute time of the first sample, integer nanoseconds.
+    _relative_ns : ndarray of int64, shape (n,)
+        The exact stamps in nanoseconds since `offset_ns`, as read.
+
+    See Also
+    --------
+    quatcurve.BSpline.fit : Fits orientations with gyro samples.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from quatcurve.io import ImuSamples
+    >>> imu = ImuSamples(np.array([0.0, 0.005]), np.array([[0.1, 0, 0], [0.2, 0, 0]]), None,
+    ...                  10**18, np.array([0, 5_000_000]))
+    >>> imu.stamps_ns().tolist()
+    [1000000000000000000, 1000000000005000000]
+    """
 
     times: np.ndarray
     angular_velocity: np.ndarray
@@ -631,22 +854,70 @@ class ImuSamples:
     _relative_ns: np.ndarray = field(repr=False)
 
     def stamps_ns(self) -> np.ndarray:
-        """Absolute stamps, integer nanoseconds (exact)."""
+        """The absolute time stamps as integer nanoseconds (exact, as read).
+
+        Returns
+        -------
+        ndarray of int64, shape (n,)
+            ``offset_ns`` plus the exact relative stamps.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from quatcurve.io import ImuSamples
+        >>> imu = ImuSamples(np.array([0.0, 0.005]), np.zeros((2, 3)), None, 7, np.array([0, 5_000_000]))
+        >>> imu.stamps_ns().tolist()
+        [7, 5000007]
+        """
         return self._relative_ns + np.int64(self.offset_ns)
 
 
 def read_imu(path: Any, format: str = "auto") -> ImuSamples:
-    """Reads gyro samples: the EuRoC ``imu0/data.csv`` layout (``#timestamp [ns],w_RS_S_x
-    [rad s^-1],...,a_RS_S_x [m s^-2],...``; ``format="euroc"``) or a CSV with a header
-    ``t,wx,wy,wz[,ax,ay,az]`` (seconds; ``format="csv"``). Stamps must increase strictly.
+    """Read gyro (and accelerometer) samples from an EuRoC IMU file or a CSV file.
 
+    Two layouts: the EuRoC ``imu0/data.csv`` one (``#timestamp [ns],w_RS_S_x [rad s^-1],...,
+    a_RS_S_x [m s^-2],...``: integer nanosecond stamps, body angular velocity, then
+    acceleration), or a CSV with a header ``t,wx,wy,wz[,ax,ay,az]`` (``t`` in seconds). Stamps
+    are read exactly (as :func:`read_trajectory` does) and must increase strictly.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file (at most ``MAX_TRAJECTORY_BYTES``).
+    format : {"auto", "euroc", "csv"}, optional
+        The layout; ``"auto"`` (default) decides from the header line.
+
+    Returns
+    -------
+    ImuSamples
+        ``times`` since the first stamp ``offset_ns``, ``angular_velocity`` (rad/s) and
+        ``acceleration`` (m/s², or ``None``).
+
+    Raises
+    ------
+    quatcurve.keyframes.KeyframeError
+        A ``ValueError`` whose message is ``FILE:LINE:COL: message`` if the file cannot be read,
+        is empty, lacks the stamp or gyro columns, has a field that is not a finite number or
+        a row of the wrong length, or its stamps do not increase strictly.
+    ValueError
+        If `format` is not one of the choices.
+
+    See Also
+    --------
+    read_trajectory : Orientations.
+
+    Examples
+    --------
     >>> import os, tempfile
-    >>> p = os.path.join(tempfile.mkdtemp(), "imu.csv")
+    >>> from quatcurve.io import read_imu
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> p = os.path.join(tmp.name, "imu.csv")
     >>> _ = open(p, "w").write("#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1]\\n"
     ...                        "1403636579758555392,0.1,0,0\\n1403636579763555392,0.2,0,0\\n")
     >>> imu = read_imu(p)
-    >>> imu.times.tolist(), imu.angular_velocity[:, 0].tolist()
-    ([0.0, 0.005], [0.1, 0.2])
+    >>> imu.offset_ns, imu.times.tolist(), imu.angular_velocity[:, 0].tolist()
+    (1403636579758555392, [0.0, 0.005], [0.1, 0.2])
+    >>> tmp.cleanup()
     """
     fmt = as_choice(format, "format", ("auto", "euroc", "csv"))
     p = os.fspath(path)
@@ -707,21 +978,65 @@ def _fmt(a: np.ndarray) -> List[List[str]]:
 
 def write_trajectory(path: Any, traj: Trajectory, format: str = "auto", *, euler: Optional[str] = None,
                      degrees: bool = False) -> None:
-    """Writes ``traj`` (a :class:`Trajectory`) with absolute stamps, exactly as read.
+    """Write a trajectory file with its absolute stamps, exactly as read.
 
-    ``format``: ``"tum"``, ``"euroc"``, ``"csv"``, ``"json"``, or ``"auto"`` from the suffix
-    (``.json`` → JSON, ``.csv`` → CSV, otherwise TUM). Numbers are written to round-trip
-    (shortest repr); the file is written whole or not at all (a temporary file renamed over
-    ``path``). TUM and EuRoC need positions (zeros are not invented: ``ValueError``). CSV writes
-    ``t,qx,qy,qz,qw[,x,y,z]`` plus ``traj.columns``, or ``t,e1,e2,e3`` with ``euler=`` (and
-    ``degrees=True``).
+    Stamps are written from the exact integer nanoseconds (:meth:`Trajectory.stamps_ns`), and
+    numbers as the shortest decimals that read back to the same float64 (JSON stamps are
+    float64 seconds, as exact as a float). The file is written whole or not at all: a
+    temporary file in the same folder is renamed over `path`.
 
+    Layouts: TUM ``timestamp tx ty tz qx qy qz qw``; EuRoC ``#timestamp [ns],p_RS_R_x
+    [m],...,q_RS_w [],...`` (scalar-first) plus ``traj.columns``; CSV ``t,qx,qy,qz,qw[,x,y,z]``
+    plus ``traj.columns``, or ``t,e1,e2,e3[,...]`` with `euler`; JSON a list of objects with the
+    CSV's keys.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write (replaced if it exists).
+    traj : Trajectory
+        The trajectory.
+    format : {"auto", "tum", "euroc", "csv", "json"}, optional
+        The format; ``"auto"`` (default) by the suffix: ``.json`` JSON, ``.csv`` CSV, otherwise
+        TUM.
+    euler : str, optional
+        For CSV: write the rotation as Euler angles ``e1,e2,e3`` in this scipy ``as_euler``
+        sequence (such as ``"zyx"``).
+    degrees : bool, optional
+        Write the Euler angles in degrees (default radians).
+
+    Raises
+    ------
+    ValueError
+        If `format` is not one of the choices, `euler` is given for another format than CSV,
+        or a TUM or EuRoC file is asked for a trajectory without positions (zeros are not
+        invented).
+    TypeError
+        If `traj` is not a :class:`Trajectory`.
+    OSError
+        If the file cannot be written (nothing is left behind).
+
+    See Also
+    --------
+    read_trajectory : The reverse.
+
+    Examples
+    --------
     >>> import os, tempfile
     >>> from scipy.spatial.transform import Rotation as R
-    >>> p = os.path.join(tempfile.mkdtemp(), "out.csv")
-    >>> write_trajectory(p, Trajectory([0, 0.25], R.from_rotvec([[0, 0, 0], [0, 0, 1]]), offset_ns=7))
-    >>> print(open(p).read().splitlines()[2])
-    0.250000007,0.0,0.0,0.479425538604203,0.8775825618903728
+    >>> from quatcurve.io import Trajectory, read_trajectory, write_trajectory
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> p = os.path.join(tmp.name, "out.csv")
+    >>> tr = Trajectory([0, 0.25], R.from_rotvec([[0, 0, 0], [0, 0, 1]]), offset_ns=1403636579758555392)
+    >>> write_trajectory(p, tr)
+    >>> print(open(p).read())
+    t,qx,qy,qz,qw
+    1403636579.758555392,0.0,0.0,0.0,1.0
+    1403636580.008555392,0.0,0.0,0.479425538604203,0.8775825618903728
+    <BLANKLINE>
+    >>> bool((read_trajectory(p).stamps_ns() == tr.stamps_ns()).all())   # exact
+    True
+    >>> tmp.cleanup()
     """
     if not isinstance(traj, Trajectory):
         raise TypeError(f"traj must be a quatcurve.io.Trajectory, got {type(traj).__name__}")
@@ -792,8 +1107,42 @@ def _write_atomic(path: str, text: str) -> None:
 
 
 def to_evo(traj: Trajectory) -> Any:
-    """``traj`` as evo's ``PoseTrajectory3D`` (evo keeps float64 absolute seconds and scalar-first
-    quaternions; its stamps resolve about 0.24 µs at Unix-epoch times)."""
+    """Convert a trajectory to the evo package's ``PoseTrajectory3D``.
+
+    evo keeps float64 absolute seconds and scalar-first quaternions; its stamps resolve only
+    about 0.24 µs at Unix-epoch times. Needs the optional ``evo`` package
+    (``pip install quatcurve[evo]``).
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A trajectory with positions.
+
+    Returns
+    -------
+    evo.core.trajectory.PoseTrajectory3D
+        The same poses, stamps as ``traj.absolute_times()``.
+
+    Raises
+    ------
+    ValueError
+        If `traj` has no positions (evo needs them).
+    ImportError
+        If evo is not installed.
+
+    See Also
+    --------
+    from_evo : The reverse.
+
+    Examples
+    --------
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> from quatcurve.io import Trajectory, to_evo
+    >>> tr = Trajectory([0, 1], R.from_rotvec([[0, 0, 0], [0, 0, 1]]), [[0, 0, 0], [1, 0, 0]], 10**9)
+    >>> e = to_evo(tr)
+    >>> e.timestamps.tolist(), e.orientations_quat_wxyz[1].round(6).tolist()   # scalar first
+    ([1.0, 2.0], [0.877583, 0.0, 0.0, 0.479426])
+    """
     from evo.core.trajectory import PoseTrajectory3D
 
     if traj.positions is None:
@@ -803,7 +1152,41 @@ def to_evo(traj: Trajectory) -> Any:
 
 
 def from_evo(evo_traj: Any) -> Trajectory:
-    """An evo ``PoseTrajectory3D`` as a :class:`Trajectory` (stamps rounded to the nanosecond)."""
+    """Convert an evo ``PoseTrajectory3D`` to a :class:`Trajectory`.
+
+    evo's float64 absolute stamps are rounded to the nearest nanosecond (through their exact
+    decimal value); at Unix-epoch times they carry only about 0.24 µs, so a round trip through
+    evo moves stamps by up to that much.
+
+    Parameters
+    ----------
+    evo_traj : evo.core.trajectory.PoseTrajectory3D
+        The trajectory (its ``timestamps``, ``positions_xyz`` and ``orientations_quat_wxyz``).
+
+    Returns
+    -------
+    Trajectory
+        ``offset_ns`` the first stamp, the positions and scalar-last rotations.
+
+    Raises
+    ------
+    ValueError
+        If the stamps do not increase strictly, or the poses are malformed (as
+        :class:`Trajectory` checks them).
+
+    See Also
+    --------
+    to_evo : The reverse.
+
+    Examples
+    --------
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> from quatcurve.io import Trajectory, from_evo, to_evo
+    >>> tr = Trajectory([0, 0.5], R.from_rotvec([[0, 0, 0], [0, 0, 1]]), [[0, 0, 0], [1, 0, 0]], 10**9)
+    >>> back = from_evo(to_evo(tr))
+    >>> back.stamps_ns().tolist(), back.rotations[1].as_rotvec().round(6).tolist()
+    ([1000000000, 1500000000], [0.0, 0.0, 1.0])
+    """
     stamps = np.asarray(getattr(evo_traj, "timestamps"), float)
     ns = np.array([_float_ns(x) for x in stamps.tolist()], dtype=np.int64)
     q = np.asarray(evo_traj.orientations_quat_wxyz, float)[:, [1, 2, 3, 0]]
