@@ -1,5 +1,9 @@
 """Reading timed rotations (keyframes or control rotations) from CSV or JSON files.
 
+:func:`read_keyframes` reads a file and :func:`parse_keyframes` a string into
+:class:`Keyframes`; the ``quatcurve`` command line and :func:`quatcurve.io.read_trajectory`
+(format ``"csv"``/``"json"``) read the same files.
+
 Columns (CSV header, or JSON object keys; any order, names case-sensitive):
 
 * ``t``: time;
@@ -17,6 +21,19 @@ blank lines and lines starting with ``#`` ignored. JSON: a list of objects
 the json module and files over :data:`MAX_FILE_BYTES` are refused (the size before reading). Every problem raises :class:`KeyframeError` (a ``ValueError``) whose message is
 ``FILE:LINE:COL: message`` naming the column (CSV) or the key path such as ``[3].qx`` (JSON);
 ``FILE: message`` for the file as a whole (cannot be opened, too large).
+
+Constants: ``DECIMAL`` (the regular expression of a plain decimal number), ``MAX_FILE_BYTES``
+(16 MiB, the largest keyframe file read, about 600,000 short rows), ``MAX_JSON_DEPTH`` (64,
+the deepest JSON nesting reported as such).
+
+>>> from quatcurve.keyframes import parse_keyframes
+>>> k = parse_keyframes("t,qx,qy,qz,qw,wx,wy,wz\\n0,0,0,0,2,0,0,0\\n1,0,0,1,1,0,0,1.5\\n", "k.csv")
+>>> k.quats.round(6).tolist(), k.omega[1].tolist()     # normalised; body rates (rad/s)
+([[0.0, 0.0, 0.0, 1.0], [0.0, 0.0, 0.707107, 0.707107]], [0.0, 0.0, 1.5])
+>>> parse_keyframes("t,qx,qy,qz\\n0,0,0,0\\n", "k.csv")
+Traceback (most recent call last):
+...
+quatcurve.keyframes.KeyframeError: k.csv:1:1: incomplete columns qx,qy,qz,qw: missing 'qw'
 """
 
 from __future__ import annotations
@@ -55,9 +72,26 @@ Position = Tuple[int, int]
 
 
 class KeyframeError(ValueError):
-    """A malformed keyframe file; ``str(e)`` is ``FILE:LINE:COL: message`` (``FILE: message``
-    when ``line`` is None: the file as a whole).
+    """A malformed keyframe or trajectory file, with the position of the problem.
 
+    A ``ValueError``; ``str(e)`` is ``FILE:LINE:COL: message``, or ``FILE: message`` when
+    `line` is ``None`` (the file as a whole). The parts are kept as the attributes ``path``,
+    ``line``, ``col`` and ``message``.
+
+    Parameters
+    ----------
+    path : str
+        The file.
+    line : int or None
+        The 1-based line, or ``None`` for the file as a whole.
+    col : int or None
+        The 1-based column (characters), or ``None`` with `line`.
+    message : str
+        What is wrong.
+
+    Examples
+    --------
+    >>> from quatcurve.keyframes import KeyframeError
     >>> str(KeyframeError("k.csv", 3, 5, "not a number: 'x'"))
     "k.csv:3:5: not a number: 'x'"
     >>> str(KeyframeError("k.csv", None, None, "cannot read: No such file or directory"))
@@ -72,10 +106,34 @@ class KeyframeError(ValueError):
 
 @dataclass
 class Keyframes:
-    """Rows read from a file: times ``t`` (n,), scalar-last unit quaternions ``quats`` (n, 4),
-    optional body angular velocities ``omega`` (n, 3), and where each row and column came from
-    (for error messages: :meth:`where`).
+    """The rows of a keyframe file, and where each value came from.
 
+    A dataclass, as :func:`read_keyframes` and :func:`parse_keyframes` return it; ``len(k)``
+    is the number of rows.
+
+    Parameters
+    ----------
+    path : str
+        The file's name (for messages).
+    t : ndarray, shape (n,)
+        Times, as the file gives them (not checked for order).
+    quats : ndarray, shape (n, 4)
+        Unit quaternions, scalar-last (normalised from ``qx,qy,qz,qw``, or converted from the
+        rotation vectors ``rx,ry,rz``).
+    omega : ndarray, shape (n, 3) or None
+        Body angular velocities ``wx,wy,wz`` (rad/s), when the file has them.
+    positions : list of dict
+        Per row, the ``(line, col)`` of each column used (for messages: :meth:`where`).
+    xyz : ndarray, shape (n, 3) or None, optional
+        Positions ``x,y,z``, when the file has them.
+
+    See Also
+    --------
+    quatcurve.io.read_trajectory : Exact absolute stamps and more formats.
+
+    Examples
+    --------
+    >>> from quatcurve.keyframes import parse_keyframes
     >>> k = parse_keyframes("t,rx,ry,rz\\n0,0,0,0\\n1,0,0,1.5\\n", "k.csv")
     >>> k.t, k.rotations()[1].as_rotvec().round(12)
     (array([0., 1.]), array([0. , 0. , 1.5]))
@@ -95,16 +153,39 @@ class Keyframes:
         return len(self.t)
 
     def rotations(self) -> Rotation:
-        """The rows' rotations as one stacked ``Rotation``.
+        """The rows' rotations as one ``Rotation``.
 
-        >>> len(parse_keyframes("t,rx,ry,rz\\n0,0,0,0\\n1,0,0,1\\n").rotations())
-        2
+        Returns
+        -------
+        scipy.spatial.transform.Rotation
+            The n rotations of `quats`.
+
+        Examples
+        --------
+        >>> from quatcurve.keyframes import parse_keyframes
+        >>> parse_keyframes("t,rx,ry,rz\\n0,0,0,0\\n1,0,0,1\\n").rotations().magnitude().tolist()
+        [0.0, 1.0]
         """
         return Rotation.from_quat(self.quats)
 
     def where(self, row: int, column: str = "t") -> Tuple[str, int, int]:
-        """``(path, line, col)`` of ``column`` in row ``row`` (0-based row index).
+        """Where a value of the file is: its file, line and column.
 
+        Parameters
+        ----------
+        row : int
+            The row (0-based; clamped to the rows present).
+        column : str, optional
+            The column name (default ``"t"``; a column not used gives the row's first one).
+
+        Returns
+        -------
+        tuple of (str, int, int)
+            ``(path, line, col)``, 1-based.
+
+        Examples
+        --------
+        >>> from quatcurve.keyframes import parse_keyframes
         >>> parse_keyframes("t,rx,ry,rz\\n0,0,0,0\\n1,0,0,1\\n", "k.csv").where(0, "ry")
         ('k.csv', 2, 5)
         """
@@ -113,8 +194,27 @@ class Keyframes:
         return self.path, line, col
 
     def error(self, row: int, column: str, message: str) -> KeyframeError:
-        """A :class:`KeyframeError` pointing at ``column`` of row ``row``.
+        """Make a :class:`KeyframeError` pointing at a value of the file.
 
+        For checks of your own on the values read (the error is returned, not raised).
+
+        Parameters
+        ----------
+        row : int
+            The row (0-based).
+        column : str
+            The column name.
+        message : str
+            What is wrong.
+
+        Returns
+        -------
+        KeyframeError
+            With the position of ``(row, column)``.
+
+        Examples
+        --------
+        >>> from quatcurve.keyframes import parse_keyframes
         >>> str(parse_keyframes("t,rx,ry,rz\\n0,0,0,0\\n", "k.csv").error(0, "t", "too early"))
         'k.csv:2:1: too early'
         """
@@ -339,9 +439,43 @@ def _parse_json(text: str, path: str) -> Keyframes:
 
 
 def parse_keyframes(text: str, path: str = "<string>", fmt: Optional[str] = None) -> Keyframes:
-    """Parses keyframe ``text``; ``fmt`` is ``"csv"`` or ``"json"`` (default: guessed from
-    ``path``'s suffix, else from the first character).
+    """Parse keyframes from a string of CSV or JSON text.
 
+    The format is described in :mod:`quatcurve.keyframes`; a leading byte-order mark is
+    skipped.
+
+    Parameters
+    ----------
+    text : str
+        The file's text.
+    path : str, optional
+        The name used in messages (default ``"<string>"``); its suffix chooses the format.
+    fmt : {"csv", "json"}, optional
+        The format; default by `path`'s suffix (``.csv``, ``.json``), else ``"json"`` when the
+        text starts with ``[`` or ``{`` and ``"csv"`` otherwise.
+
+    Returns
+    -------
+    Keyframes
+        The rows, with the position of every value.
+
+    Raises
+    ------
+    KeyframeError
+        A ``ValueError`` whose message is ``PATH:LINE:COL: message`` if the text is malformed:
+        a missing, duplicate or incomplete column group (or JSON key), a bad column name, a row
+        of the wrong length, a field that is not a finite plain decimal, a zero quaternion,
+        invalid or too deeply nested JSON, or no rows.
+
+    See Also
+    --------
+    read_keyframes : From a file.
+
+    Examples
+    --------
+    >>> from quatcurve.keyframes import parse_keyframes
+    >>> parse_keyframes('[{"t": 0, "rx": 0, "ry": 0, "rz": 0}, {"t": 2, "rx": 0, "ry": 0, "rz": 1}]').t
+    array([0., 2.])
     >>> parse_keyframes('[{"t": 0, "rx": 0, "ry": 0, "rz": 0}, {"t": 2, "rx": 1}]', "k.json")
     Traceback (most recent call last):
     ...
@@ -393,14 +527,45 @@ def _read_text(path: str, max_bytes: Optional[int] = None, kind: str = "keyframe
 
 
 def read_keyframes(path: str, fmt: Optional[str] = None) -> Keyframes:
-    """Reads a keyframe file (see the module docstring for the format).
+    """Read a keyframe file (CSV or JSON).
 
+    The format is described in :mod:`quatcurve.keyframes`. Files larger than
+    ``MAX_FILE_BYTES`` (16 MiB) are refused before they are read; the text must be UTF-8.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    fmt : {"csv", "json"}, optional
+        The format; default by the suffix, else by the first character.
+
+    Returns
+    -------
+    Keyframes
+        The rows, with the position of every value.
+
+    Raises
+    ------
+    KeyframeError
+        A ``ValueError`` whose message is ``FILE:LINE:COL: message`` for a malformed file (see
+        :func:`parse_keyframes`), or ``FILE: message`` if it cannot be read, is a directory or
+        is too large.
+
+    See Also
+    --------
+    quatcurve.io.read_trajectory : Trajectory files (TUM, EuRoC too) with exact stamps.
+
+    Examples
+    --------
     >>> import os, tempfile
-    >>> p = os.path.join(tempfile.mkdtemp(), "k.csv")
+    >>> from quatcurve.keyframes import read_keyframes
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> p = os.path.join(tmp.name, "k.csv")
     >>> _ = open(p, "w").write("t,qx,qy,qz,qw\\n0,0,0,0,2\\n1,0,0,1,1\\n")
-    >>> read_keyframes(p).quats.round(6)
+    >>> read_keyframes(p).quats.round(6)      # normalised
     array([[0.      , 0.      , 0.      , 1.      ],
            [0.      , 0.      , 0.707107, 0.707107]])
+    >>> tmp.cleanup()
     """
     path = os.fspath(path)
     return parse_keyframes(_read_text(path), path, fmt)
