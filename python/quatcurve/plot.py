@@ -1,7 +1,14 @@
-"""Figures in the style of the paper: a curve projected on the unit sphere (the image
-``R(q(t)) · a`` of a fixed body axis ``a``), with |Ω| and |Ω̇| over time below.
+"""Figures in the style of the paper: an orientation curve drawn on the unit sphere, with its rates.
 
-Uses matplotlib with the Agg backend (no display needed).
+A curve ``q(t)`` is shown as the path ``R(q(t)) · a`` that a fixed body axis ``a`` traces on
+the unit sphere (as in Kim, Kim & Shin's figures), with the magnitudes of the body angular
+velocity |Ω| (rad/s) and acceleration |Ω̇| (rad/s²) over time below: :func:`plot_curve`.
+:func:`plot_trajectory` compares a curve with the data it was built from (rates against the
+data's finite differences, residuals, the path). :func:`sphere_points`, :func:`draw_sphere` and
+:func:`finite_difference_rates` are the pieces, for figures of your own.
+
+The plotting functions write PNG files with matplotlib's Agg backend (no display needed).
+``AXES`` maps the names ``"x"``, ``"y"``, ``"z"`` to the body axes' unit vectors.
 """
 
 from __future__ import annotations
@@ -17,20 +24,64 @@ AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
 
 def sphere_points(quats: np.ndarray, axis: Sequence[float] = AXES["x"]) -> np.ndarray:
-    """``R(q) · axis`` for scalar-last quaternions ``quats`` (m, 4): points on the unit sphere.
+    """Rotate a body axis by each quaternion: the points ``R(q) · axis`` on the unit sphere.
 
-    >>> sphere_points(np.array([[0, 0, np.sin(np.pi / 4), np.cos(np.pi / 4)]])).round(12)
-    array([[0., 1., 0.]])
+    Parameters
+    ----------
+    quats : array_like, shape (m, 4)
+        Quaternions, scalar-last (normalised; non-zero).
+    axis : array_like, shape (3,), optional
+        The body axis (default x, ``(1, 0, 0)``); a unit vector gives points on the unit
+        sphere, others points on the sphere of its length.
+
+    Returns
+    -------
+    ndarray, shape (m, 3)
+        The rotated axis, world frame.
+
+    Raises
+    ------
+    ValueError
+        If a quaternion is zero.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from quatcurve.plot import sphere_points
+    >>> q = np.array([[0, 0, 0, 1], [0, 0, np.sin(np.pi / 4), np.cos(np.pi / 4)]])   # 0°, 90° about z
+    >>> sphere_points(q).round(12)
+    array([[1., 0., 0.],
+           [0., 1., 0.]])
     """
     return Rotation.from_quat(np.asarray(quats).reshape(-1, 4)).apply(np.asarray(axis, float))
 
 
 def draw_sphere(ax: Any, n: int = 18) -> None:
-    """A light wireframe unit sphere on the 3-D axes ``ax``.
+    """Draw a light wireframe unit sphere on 3-D axes, with equal aspect and labelled axes.
 
-    >>> import matplotlib; matplotlib.use("Agg")
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D
+        The axes (``fig.add_subplot(projection="3d")``).
+    n : int, optional
+        Latitude lines (default 18; twice as many longitude lines).
+
+    See Also
+    --------
+    sphere_points : Points to plot on it.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
     >>> import matplotlib.pyplot as plt
-    >>> fig = plt.figure(); draw_sphere(fig.add_subplot(projection="3d")); plt.close(fig)
+    >>> from quatcurve.plot import draw_sphere
+    >>> fig = plt.figure()
+    >>> ax = fig.add_subplot(projection="3d")
+    >>> draw_sphere(ax)
+    >>> [float(x) for x in ax.get_xlim()], ax.get_zlabel()
+    ([-1.05, 1.05], 'z')
+    >>> plt.close(fig)
     """
     u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 2 * n + 1), np.linspace(0, np.pi, n + 1))
     ax.plot_wireframe(np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v),
@@ -50,14 +101,61 @@ def plot_curve(
     title: Optional[str] = None,
     samples: int = 400,
 ) -> str:
-    """Writes ``path`` (PNG): the curve's image of body axis ``axis`` on the unit sphere, the
-    ``controls`` (scalar-last quaternions, marked), and |Ω| (rad/s), |Ω̇| (rad/s²) over ``t``.
+    """Plot a curve on the unit sphere with its rates, in the style of the paper, to a PNG file.
 
-    >>> import os, tempfile, quatcurve as qc
-    >>> c = qc.BSpline(Rotation.from_rotvec([[0, 0, 0], [0, 1, 0], [1, 1, 0], [1, 0, 1]]))
-    >>> p = plot_curve(c, os.path.join(tempfile.mkdtemp(), "c.png"), controls=c._args[0])
-    >>> os.path.getsize(p) > 10000
-    True
+    The figure (770 × 990 pixels) has the path of body axis `axis` on the unit sphere, the
+    `controls` marked on it, and below |Ω| (rad/s) and |Ω̇| (rad/s²), the magnitudes of the
+    body angular velocity and acceleration, over `t`.
+
+    Parameters
+    ----------
+    curve : quatcurve.Curve
+        The curve (anything with ``domain`` and ``kinematics(t, order=2)``).
+    path : str
+        The PNG file to write (overwritten if it exists).
+    t : array_like, optional
+        The times to draw (default `samples` equally spaced over the domain).
+    controls : array_like, shape (k, 4), optional
+        Control or key rotations to mark, scalar-last quaternions.
+    axis : {"x", "y", "z"}, optional
+        The body axis drawn on the sphere (default ``"x"``).
+    title : str, optional
+        The figure's title.
+    samples : int, optional
+        The number of times without `t` (default 400; 2 to 1,000,000).
+
+    Returns
+    -------
+    str
+        `path`.
+
+    Raises
+    ------
+    ValueError
+        If `axis` is not one of the choices, `samples` is out of range, or a time leaves the
+        domain (``t[i]``).
+    OSError
+        If the file cannot be written.
+
+    See Also
+    --------
+    plot_trajectory : A curve against its data.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import matplotlib.pyplot as plt
+    >>> import quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> from quatcurve.plot import plot_curve
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> controls = R.from_rotvec([[0, 0, 0], [0, 1, 0], [1, 1, 0], [1, 0, 1]])
+    >>> c = qc.BSpline(controls)
+    >>> path = plot_curve(c, os.path.join(tmp.name, "c.png"), controls=controls.as_quat(),
+    ...                   title="a cubic B-spline")
+    >>> plt.imread(path).shape            # height, width, RGBA
+    (990, 770, 4)
+    >>> tmp.cleanup()
     """
     import matplotlib
 
@@ -98,14 +196,45 @@ def plot_curve(
 
 
 def finite_difference_rates(times: np.ndarray, rotations: Rotation) -> tuple:
-    """Rates of sampled data by finite differences (for comparison with a curve's exact ones):
-    ``(t_mid, Ω, t_mid2, Ω̇)`` with ``Ω_i = Log(q_i⁻¹ q_{i+1}) / Δt_i`` (body, rad/s) at the
-    interval midpoints and ``Ω̇`` the differences of those (rad/s²) at their midpoints.
+    """Estimate the body rates of sampled rotations by finite differences.
 
-    >>> t = np.array([0.0, 0.5, 1.0, 2.0])
-    >>> tm, w, tm2, a = finite_difference_rates(t, Rotation.from_rotvec(np.c_[0 * t, 0 * t, 2 * t]))
-    >>> w[:, 2].round(12).tolist(), a[:, 2].round(12).tolist()
-    ([2.0, 2.0, 2.0], [0.0, 0.0])
+    For comparison with a curve's exact rates: ``Ω_i = Log(q_i⁻¹ q_{i+1}) / Δt_i`` (body
+    frame, rad/s) at the interval midpoints, and Ω̇ the differences of those (rad/s²) at their
+    midpoints. Both are second-order accurate at the midpoints for equal spacing.
+
+    Parameters
+    ----------
+    times : array_like, shape (n,)
+        Sample times, strictly increasing (s).
+    rotations : scipy.spatial.transform.Rotation
+        The n sampled rotations.
+
+    Returns
+    -------
+    t_mid : ndarray, shape (n - 1,)
+        The interval midpoints.
+    omega : ndarray, shape (n - 1, 3)
+        Body angular velocity at `t_mid` (rad/s).
+    t_mid2 : ndarray, shape (n - 2,)
+        The midpoints of `t_mid`.
+    alpha : ndarray, shape (n - 2, 3)
+        Body angular acceleration at `t_mid2` (rad/s²).
+
+    Notes
+    -----
+    The times are not checked: equal times give NaN rates.
+
+    Examples
+    --------
+    A rotation about z at the angle ``t²``: Ω = 2t and Ω̇ = 2, exactly at the midpoints:
+
+    >>> import numpy as np
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> from quatcurve.plot import finite_difference_rates
+    >>> t = np.array([0.0, 0.5, 1.0, 1.5])
+    >>> tm, w, tm2, a = finite_difference_rates(t, R.from_rotvec(np.c_[0 * t, 0 * t, t**2]))
+    >>> tm.tolist(), w[:, 2].round(12).tolist(), a[:, 2].round(12).tolist()
+    ([0.25, 0.75, 1.25], [0.5, 1.5, 2.5], [2.0, 2.0])
     """
     t = np.asarray(times, float)
     dt = np.diff(t)
@@ -122,19 +251,66 @@ def _thin(n: int, at_most: int) -> np.ndarray:
 
 def plot_trajectory(curve: Any, traj: Any, path: str, position: Any = None, residuals: Optional[np.ndarray] = None,
                     title: Optional[str] = None, samples: int = 4000, axis: str = "x") -> str:
-    """Writes ``path``: a curve against the data it was built from (a :class:`quatcurve.io.Trajectory`):
-    per-axis body Ω (rad/s) and Ω̇ (rad/s²) over time with the data's finite-difference rates
-    overlaid (marked as such), the orientation residuals at the data (``residuals`` (n, 3), rad,
-    e.g. a fit's; default the curve's own misses), the path in 3-D when ``position`` (a position
-    curve) is given, and the image of body axis ``axis`` on the unit sphere. Long data (20,000
-    keys) stays readable: at most ``samples`` curve points and a thinned, small-marker data trace.
+    """Plot a curve against the data it was built from, to a PNG file.
 
-    >>> import os, tempfile, quatcurve as qc
-    >>> t = np.linspace(0, 2, 50); keys = Rotation.from_rotvec(np.c_[np.sin(t), t, 0 * t])
-    >>> tr = qc.io.Trajectory(t, keys)
-    >>> p = plot_trajectory(qc.BSpline.interpolate(t, keys), tr, os.path.join(tempfile.mkdtemp(), "p.png"))
-    >>> os.path.getsize(p) > 10000
-    True
+    The figure (1100 × 1000 pixels) shows per-axis body Ω (rad/s) and Ω̇ (rad/s²) over time,
+    with the data's finite-difference rates (:func:`finite_difference_rates`) overlaid and
+    marked as such (clipped to the curve's range when noisy); the orientation residuals at the
+    data (deg); and the path in 3-D when `position` is given, else the image of body axis `axis`
+    on the unit sphere with the data's. Long data (20,000 keys) stays readable: at most
+    `samples` curve points and a thinned, small-marker data trace.
+
+    Parameters
+    ----------
+    curve : quatcurve.Curve
+        The orientation curve.
+    traj : quatcurve.io.Trajectory
+        The data (``times``, ``rotations``, and ``positions`` for the path).
+    path : str
+        The PNG file to write (overwritten if it exists).
+    position : quatcurve.PositionCurve, optional
+        A position curve ``p(t)`` to draw as the path, with the data's positions.
+    residuals : array_like, shape (n, 3), optional
+        Orientation residuals at the data as rotation vectors (rad), such as a fit's; default
+        the curve's own misses ``Log(q(t_i)⁻¹ q_i)``.
+    title : str, optional
+        The figure's title.
+    samples : int, optional
+        Curve points drawn (default 4000; clamped to 2 .. 1,000,000).
+    axis : {"x", "y", "z"}, optional
+        The body axis drawn on the sphere (default ``"x"``).
+
+    Returns
+    -------
+    str
+        `path`.
+
+    Raises
+    ------
+    ValueError
+        If `axis` is not one of the choices, or a data time lies outside the curve's domain
+        (``t[i]``).
+    OSError
+        If the file cannot be written.
+
+    See Also
+    --------
+    plot_curve : One curve in the paper's style.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import numpy as np, matplotlib.pyplot as plt, quatcurve as qc
+    >>> from scipy.spatial.transform import Rotation as R
+    >>> from quatcurve.plot import plot_trajectory
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> t = np.linspace(0, 2, 50)
+    >>> data = qc.io.Trajectory(t, R.from_rotvec(np.c_[np.sin(t), t, 0 * t]))
+    >>> curve = qc.BSpline.interpolate(data.times, data.rotations)
+    >>> path = plot_trajectory(curve, data, os.path.join(tmp.name, "fit.png"), title="interpolation")
+    >>> plt.imread(path).shape            # height, width, RGBA
+    (1000, 1100, 4)
+    >>> tmp.cleanup()
     """
     import matplotlib
 
