@@ -10,6 +10,10 @@ The page plays the first animation in a loop (play/pause, a time slider, orbit w
 ``PAGE.html?t=0.25`` shows time 0.25 s still, ``?clip=N`` another animation. It publishes the
 world and local pose of every node (``window.quatcurveView``, and as JSON in ``<pre id="state">``)
 for tests: see ``web/viewer.js``.
+
+Constants: ``VIEWER_SCRIPT`` (the path of the bundled script), ``MAX_VIEW_BYTES`` (256 MiB, the
+largest ``.glb`` embedded in a page: base64 makes the page 4/3 of it, and browsers hold it in
+memory several times while decoding).
 """
 
 from __future__ import annotations
@@ -75,12 +79,42 @@ def _script() -> str:
 
 
 def viewer_page(glb: bytes, title: str = "glTF") -> str:
-    """The HTML page playing the glTF binary ``glb`` (bytes of a ``.glb`` file; not checked here:
-    :func:`write_viewer` checks files). ``title`` is shown escaped.
+    """Make the self-contained HTML page that plays a glTF binary.
 
+    The bytes are embedded as base64 (76-character lines) in a ``<script
+    type="application/octet-stream">`` element and the bundled viewer script is inlined, so the
+    page fetches nothing.
+
+    Parameters
+    ----------
+    glb : bytes
+        The bytes of a ``.glb`` file (not checked here: :func:`write_viewer` checks files).
+    title : str, optional
+        The page's title, shown HTML-escaped (default ``"glTF"``).
+
+    Returns
+    -------
+    str
+        The HTML page.
+
+    Raises
+    ------
+    RuntimeError
+        If the bundled viewer script is missing (``make build`` bundles it) or cannot be
+        inlined.
+
+    See Also
+    --------
+    write_viewer : Check a file and write its page.
+
+    Examples
+    --------
+    >>> from quatcurve.viewer import viewer_page
     >>> page = viewer_page(b"glTF", title="<a & b>")
-    >>> "&lt;a &amp; b&gt; - quatcurve view" in page, "Z2xURg==" in page
-    (True, True)
+    >>> "<title>&lt;a &amp; b&gt; - quatcurve view</title>" in page   # the title, escaped
+    True
+    >>> "Z2xURg==" in page                                            # base64 of b"glTF"
+    True
     """
     b64 = base64.b64encode(glb).decode("ascii")
     lines = "\n".join(b64[i:i + 76] for i in range(0, len(b64), 76))
@@ -88,19 +122,57 @@ def viewer_page(glb: bytes, title: str = "glTF") -> str:
 
 
 def write_viewer(glb_path: Union[str, Path], out: Union[str, Path]) -> Path:
-    """Writes the page :func:`viewer_page` for the ``.glb`` file ``glb_path`` to ``out``.
+    """Check a ``.glb`` file and write the HTML page that plays it.
 
-    The file must be a glTF 2.0 binary whose container and JSON read (:class:`GltfDocument`
-    checks them), at most ``MAX_VIEW_BYTES``, with every buffer and image inside it (a URI other
-    than ``data:`` is refused: the page fetches nothing). ``ValueError`` naming the file otherwise.
+    The file must be a glTF 2.0 binary whose container and JSON read (chunk lengths checked
+    against the file's size), at most ``MAX_VIEW_BYTES`` (256 MiB), with every buffer and image
+    inside it: a URI other than ``data:`` is refused, as the page fetches nothing. The page is
+    :func:`viewer_page`'s, titled with the file's name; ``quatcurve view FILE.glb`` calls this
+    and opens it.
 
+    Parameters
+    ----------
+    glb_path : str or pathlib.Path
+        The ``.glb`` file.
+    out : str or pathlib.Path
+        The HTML file to write (overwritten if it exists).
+
+    Returns
+    -------
+    pathlib.Path
+        `out`.
+
+    Raises
+    ------
+    ValueError
+        If the file cannot be read, is not a glTF binary, is too large, is damaged, or refers
+        to a separate file (``buffers[i].uri`` or ``images[i].uri``); the message names the
+        file.
+    RuntimeError
+        If the bundled viewer script is missing.
+    OSError
+        If `out` cannot be written.
+
+    See Also
+    --------
+    quatcurve.export.write_gltf_animation : Write an animated ``.glb``.
+
+    Examples
+    --------
     >>> import os, tempfile
-    >>> d = tempfile.mkdtemp()
-    >>> _ = open(os.path.join(d, "a.glb"), "wb").write(b'{"asset": {"version": "2.0"}}')
-    >>> write_viewer(os.path.join(d, "a.glb"), os.path.join(d, "a.html"))
+    >>> from quatcurve.export import box_mesh, write_glb
+    >>> from quatcurve.viewer import write_viewer
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> box = write_glb(os.path.join(tmp.name, "box.glb"), *box_mesh())
+    >>> page = write_viewer(box, os.path.join(tmp.name, "box.html"))
+    >>> "<title>box.glb - quatcurve view</title>" in page.read_text(encoding="utf-8")
+    True
+    >>> gltf = write_glb(os.path.join(tmp.name, "box.gltf"), *box_mesh())   # JSON, not binary
+    >>> write_viewer(gltf, os.path.join(tmp.name, "gltf.html"))
     Traceback (most recent call last):
     ...
-    ValueError: ...a.glb: not a glTF binary (.glb): it does not start with 'glTF'
+    ValueError: ...box.gltf: not a glTF binary (.glb): it does not start with 'glTF'
+    >>> tmp.cleanup()
     """
     path = Path(glb_path)
     try:
