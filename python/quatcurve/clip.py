@@ -220,8 +220,10 @@ class AnimationClip:
 
     >>> import numpy as np, quatcurve as qc
     >>> s = np.sqrt(0.5)
-    >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0], [[0, 0, 0, 1], [0, 0, s, s]])
-    >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]), ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
+    >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0],   # 90° about z
+    ...                       [[0, 0, 0, 1], [0, 0, s, s]])
+    >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]),      # (translation, rotation, scale)
+    ...         ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
     >>> clip = qc.AnimationClip.from_channels(["arm", "hand"], [-1, 0], rest, [turn], name="wave")
     >>> clip
     AnimationClip('wave', 2 nodes, 1 channels, domain [0, 2] s)
@@ -257,9 +259,9 @@ class AnimationClip:
         parents : array_like of int, shape (n,)
             The parent index of each node, −1 for a root; the hierarchy must be a forest.
         rest : sequence of tuple or None
-            ``None``: the identity for every node; else per node ``(translation (3,), rotation
-            (4,) scalar-last or a ``Rotation``, scale (3,))``, finite, the rotation non-zero
-            (kept as given, not normalised).
+            ``None``: the identity for every node; else per node a tuple ``(translation,
+            rotation, scale)``: translation (3,), rotation (4,) scalar-last (or a ``Rotation``),
+            scale (3,), finite, the rotation non-zero (kept as given, not normalised).
         channels : sequence of ClipChannel
             At least one; :class:`ClipChannel` or 5-tuples ``(node, path, interpolation,
             times, values)``, at most one per node and path.
@@ -376,7 +378,8 @@ class AnimationClip:
         >>> from quatcurve.export import write_gltf_animation
         >>> tmp = tempfile.TemporaryDirectory()
         >>> s = np.sqrt(0.5)
-        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0], [[0, 0, 0, 1], [0, 0, s, s]])
+        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0],   # 90° about z
+        ...                       [[0, 0, 0, 1], [0, 0, s, s]])
         >>> clip = qc.AnimationClip.from_channels(["arm", "hand"], [-1, 0], None, [turn], name="wave")
         >>> out = write_gltf_animation(os.path.join(tmp.name, "wave.glb"), clip)
         >>> back = qc.AnimationClip.read(out.path)
@@ -418,8 +421,10 @@ class AnimationClip:
         --------
         >>> import numpy as np, quatcurve as qc
         >>> s = np.sqrt(0.5)
-        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0], [[0, 0, 0, 1], [0, 0, s, s]])
-        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]), ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
+        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0],   # 90° about z
+        ...                       [[0, 0, 0, 1], [0, 0, s, s]])
+        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]),      # (translation, rotation, scale)
+        ...         ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
         >>> clip = qc.AnimationClip.from_channels(["arm", "hand"], [-1, 0], rest, [turn])
         >>> clip.nodes
         ['arm', 'hand']
@@ -434,8 +439,10 @@ class AnimationClip:
         --------
         >>> import numpy as np, quatcurve as qc
         >>> s = np.sqrt(0.5)
-        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0], [[0, 0, 0, 1], [0, 0, s, s]])
-        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]), ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
+        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0],   # 90° about z
+        ...                       [[0, 0, 0, 1], [0, 0, s, s]])
+        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]),      # (translation, rotation, scale)
+        ...         ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
         >>> clip = qc.AnimationClip.from_channels(["arm", "hand"], [-1, 0], rest, [turn])
         >>> clip.parents.tolist()
         [-1, 0]
@@ -452,8 +459,10 @@ class AnimationClip:
         --------
         >>> import numpy as np, quatcurve as qc
         >>> s = np.sqrt(0.5)
-        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0], [[0, 0, 0, 1], [0, 0, s, s]])
-        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]), ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
+        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0],   # 90° about z
+        ...                       [[0, 0, 0, 1], [0, 0, s, s]])
+        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]),      # (translation, rotation, scale)
+        ...         ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
         >>> clip = qc.AnimationClip.from_channels(["arm", "hand"], [-1, 0], rest, [turn])
         >>> clip.domain
         (0.0, 2.0)
@@ -468,8 +477,10 @@ class AnimationClip:
         --------
         >>> import numpy as np, quatcurve as qc
         >>> s = np.sqrt(0.5)
-        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0], [[0, 0, 0, 1], [0, 0, s, s]])
-        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]), ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
+        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0],   # 90° about z
+        ...                       [[0, 0, 0, 1], [0, 0, s, s]])
+        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]),      # (translation, rotation, scale)
+        ...         ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
         >>> clip = qc.AnimationClip.from_channels(["arm", "hand"], [-1, 0], rest, [turn])
         >>> [(c.node, c.path, c.interpolation, len(c.times)) for c in clip.channels]
         [(0, 'rotation', 'LINEAR', 2)]
@@ -486,8 +497,10 @@ class AnimationClip:
         --------
         >>> import numpy as np, quatcurve as qc
         >>> s = np.sqrt(0.5)
-        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0], [[0, 0, 0, 1], [0, 0, s, s]])
-        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]), ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
+        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0],   # 90° about z
+        ...                       [[0, 0, 0, 1], [0, 0, s, s]])
+        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]),      # (translation, rotation, scale)
+        ...         ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
         >>> clip = qc.AnimationClip.from_channels(["arm", "hand"], [-1, 0], rest, [turn])
         >>> clip.rest[1].translation.tolist()
         [1.0, 0.0, 0.0]
@@ -519,8 +532,10 @@ class AnimationClip:
         --------
         >>> import numpy as np, quatcurve as qc
         >>> s = np.sqrt(0.5)
-        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0], [[0, 0, 0, 1], [0, 0, s, s]])
-        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]), ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
+        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0],   # 90° about z
+        ...                       [[0, 0, 0, 1], [0, 0, s, s]])
+        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]),      # (translation, rotation, scale)
+        ...         ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
         >>> clip = qc.AnimationClip.from_channels(["arm", "hand"], [-1, 0], rest, [turn])
         >>> clip.node_index("hand"), clip.node_index(0)
         (1, 0)
@@ -604,8 +619,10 @@ class AnimationClip:
         --------
         >>> import numpy as np, quatcurve as qc
         >>> s = np.sqrt(0.5)
-        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0], [[0, 0, 0, 1], [0, 0, s, s]])
-        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]), ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
+        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0],   # 90° about z
+        ...                       [[0, 0, 0, 1], [0, 0, s, s]])
+        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]),      # (translation, rotation, scale)
+        ...         ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
         >>> clip = qc.AnimationClip.from_channels(["arm", "hand"], [-1, 0], rest, [turn])
         >>> clip.local_rotation(1.0, "arm").as_rotvec().round(6).tolist()   # half of 90° about z
         [0.0, 0.0, 0.785398]
@@ -650,8 +667,10 @@ class AnimationClip:
         --------
         >>> import numpy as np, quatcurve as qc
         >>> s = np.sqrt(0.5)
-        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0], [[0, 0, 0, 1], [0, 0, s, s]])
-        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]), ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
+        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0],   # 90° about z
+        ...                       [[0, 0, 0, 1], [0, 0, s, s]])
+        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]),      # (translation, rotation, scale)
+        ...         ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
         >>> clip = qc.AnimationClip.from_channels(["arm", "hand"], [-1, 0], rest, [turn])
         >>> clip.local_translation([0.0, 2.0], "hand").tolist()   # not animated: the rest value
         [[1.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
@@ -730,8 +749,10 @@ class AnimationClip:
         --------
         >>> import numpy as np, quatcurve as qc
         >>> s = np.sqrt(0.5)
-        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0], [[0, 0, 0, 1], [0, 0, s, s]])
-        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]), ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
+        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0],   # 90° about z
+        ...                       [[0, 0, 0, 1], [0, 0, s, s]])
+        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]),      # (translation, rotation, scale)
+        ...         ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
         >>> clip = qc.AnimationClip.from_channels(["arm", "hand"], [-1, 0], rest, [turn])
         >>> translations, rotations, scales = clip.local_poses([0.0, 1.0, 2.0])
         >>> translations.shape, rotations.shape
@@ -779,8 +800,10 @@ class AnimationClip:
         --------
         >>> import numpy as np, quatcurve as qc
         >>> s = np.sqrt(0.5)
-        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0], [[0, 0, 0, 1], [0, 0, s, s]])
-        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]), ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
+        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0],   # 90° about z
+        ...                       [[0, 0, 0, 1], [0, 0, s, s]])
+        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]),      # (translation, rotation, scale)
+        ...         ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
         >>> clip = qc.AnimationClip.from_channels(["arm", "hand"], [-1, 0], rest, [turn])
         >>> positions, rotations = clip.world_poses([0.0, 2.0])
         >>> positions[:, 1].round(6).tolist()   # the hand, 1 along the arm's x, which turns to y
@@ -821,8 +844,10 @@ class AnimationClip:
         --------
         >>> import numpy as np, quatcurve as qc
         >>> s = np.sqrt(0.5)
-        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0], [[0, 0, 0, 1], [0, 0, s, s]])
-        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]), ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
+        >>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0],   # 90° about z
+        ...                       [[0, 0, 0, 1], [0, 0, s, s]])
+        >>> rest = [([0, 0, 0], [0, 0, 0, 1], [1, 1, 1]),      # (translation, rotation, scale)
+        ...         ([1, 0, 0], [0, 0, 0, 1], [1, 1, 1])]
         >>> clip = qc.AnimationClip.from_channels(["arm", "hand"], [-1, 0], rest, [turn])
         >>> clip.world_matrices(2.0)[1].round(6)   # the hand at the end: turned 90°, at (0, 1, 0)
         array([[ 0., -1.,  0.,  0.],

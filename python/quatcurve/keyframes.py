@@ -146,7 +146,7 @@ class Keyframes:
     quats: np.ndarray
     omega: Optional[np.ndarray]
     positions: List[Dict[str, Position]]
-    #: optional positions ``(n, 3)`` from columns ``x, y, z``
+    # optional positions (n, 3) from columns x, y, z (documented in the class docstring)
     xyz: Optional[np.ndarray] = None
 
     def __len__(self) -> int:

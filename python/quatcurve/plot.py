@@ -2,7 +2,7 @@
 
 A curve ``q(t)`` is shown as the path ``R(q(t)) · a`` that a fixed body axis ``a`` traces on
 the unit sphere (as in Kim, Kim & Shin's figures), with the magnitudes of the body angular
-velocity |Ω| (rad/s) and acceleration |Ω̇| (rad/s²) over time below: :func:`plot_curve`.
+velocity ``|Ω|`` (rad/s) and acceleration ``|Ω̇|`` (rad/s²) over time below: :func:`plot_curve`.
 :func:`plot_trajectory` compares a curve with the data it was built from (rates against the
 data's finite differences, residuals, the path). :func:`sphere_points`, :func:`draw_sphere` and
 :func:`finite_difference_rates` are the pieces, for figures of your own.
@@ -104,7 +104,7 @@ def plot_curve(
     """Plot a curve on the unit sphere with its rates, in the style of the paper, to a PNG file.
 
     The figure (770 × 990 pixels) has the path of body axis `axis` on the unit sphere, the
-    `controls` marked on it, and below |Ω| (rad/s) and |Ω̇| (rad/s²), the magnitudes of the
+    `controls` marked on it, and below ``|Ω|`` (rad/s) and ``|Ω̇|`` (rad/s²), the magnitudes of the
     body angular velocity and acceleration, over `t`.
 
     Parameters
