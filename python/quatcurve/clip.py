@@ -1,20 +1,34 @@
-"""Animation clips: the node channels of a glTF 2.0 animation, evaluated exactly as the glTF
-specification does (Appendix C), with rates, and the local and world poses of every node at once.
+r"""Animation clips: the node channels of a glTF 2.0 animation, evaluated as the specification does.
 
-:class:`AnimationClip` (also ``quatcurve.AnimationClip``) reads a ``.gltf``/``.glb`` file
-(:meth:`AnimationClip.read`) or is built from :class:`ClipChannel` lists
-(:meth:`AnimationClip.from_channels`); :func:`quatcurve.export.write_gltf_animation` writes one
-back. Quaternions are scalar-last ``(x, y, z, w)``, times in seconds. The samplers (glTF 2.0 Appendix C), with keys
-``t_1 < … < t_n``, ``t_d = t_{k+1} − t_k`` and ``u = (t − t_k)/t_d`` on ``t_k ≤ t < t_{k+1}``:
+Every channel is evaluated exactly as glTF 2.0 specifies (Appendix C), with exact rates, and
+the local and world poses of every node at once. :class:`AnimationClip` (also
+``quatcurve.AnimationClip``) reads a ``.gltf``/``.glb`` file (:meth:`AnimationClip.read`) or is
+built from :class:`ClipChannel` lists (:meth:`AnimationClip.from_channels`);
+:func:`quatcurve.export.write_gltf_animation` writes one back. Quaternions are scalar-last
+``(x, y, z, w)``, times in seconds.
 
-- ``STEP``: ``v = v_k``;
-- ``LINEAR``: ``v = (1 − u) v_k + u v_{k+1}``; rotations by the spec's slerp,
-  ``q = sin(a(1 − u))/sin a · v_k + s sin(a u)/sin a · v_{k+1}`` with ``a = arccos|v_k·v_{k+1}|``
-  and ``s = sign(v_k·v_{k+1})``: the short way. A negative dot product turns towards ``−v_{k+1}``
-  (the same rotation), so a ``q``/``−q`` pair holds still and keys more than 180° apart turn the
-  other way round;
-- ``CUBICSPLINE`` (per key in-tangent ``a_k``, value ``v_k``, out-tangent ``b_k``):
-  ``v = (2u³−3u²+1) v_k + t_d(u³−2u²+u) b_k + (−2u³+3u²) v_{k+1} + t_d(u³−u²) a_{k+1}``,
+The samplers, with keys :math:`t_1 < \dots < t_n`, :math:`t_d = t_{k+1} - t_k` and
+:math:`u = (t - t_k)/t_d` on :math:`t_k \le t < t_{k+1}`:
+
+- ``STEP``: :math:`v = v_k`;
+- ``LINEAR``: :math:`v = (1 - u)\,v_k + u\,v_{k+1}`; rotations by the spec's slerp
+
+  .. math::
+
+     q = \frac{\sin(a(1 - u))}{\sin a}\,v_k + s\,\frac{\sin(a u)}{\sin a}\,v_{k+1}
+
+  with :math:`a = \arccos|v_k \cdot v_{k+1}|` and :math:`s = \operatorname{sign}(v_k \cdot
+  v_{k+1})`: the short way. A negative dot product turns towards :math:`-v_{k+1}` (the same rotation),
+  so a :math:`q`/:math:`-q` pair holds still and keys more than 180° apart turn the other way
+  round;
+- ``CUBICSPLINE`` (per key in-tangent :math:`a_k`, value :math:`v_k`, out-tangent :math:`b_k`,
+  tangents per second):
+
+  .. math::
+
+     v = (2u^3 - 3u^2 + 1)\,v_k + t_d(u^3 - 2u^2 + u)\,b_k + (-2u^3 + 3u^2)\,v_{k+1}
+         + t_d(u^3 - u^2)\,a_{k+1},
+
   rotations normalised after.
 
 A key's own value is used at its time; before the first key and after the last a channel holds
@@ -23,9 +37,9 @@ channel hold the node's rest value. The evaluation of all nodes runs in the Rust
 (``quatcurve::clip``).
 
 >>> import numpy as np, quatcurve as qc
->>> turn = qc.ClipChannel(0, "rotation", "LINEAR", np.array([0.0, 2.0]),
-...                       np.array([[0, 0, 0, 1], [0, 0, np.sin(np.pi / 4), np.cos(np.pi / 4)]]))
->>> lift = qc.ClipChannel(1, "translation", "STEP", np.array([1.0]), np.array([[1.0, 0, 0]]))
+>>> s = np.sqrt(0.5)
+>>> turn = qc.ClipChannel(0, "rotation", "LINEAR", [0.0, 2.0], [[0, 0, 0, 1], [0, 0, s, s]])
+>>> lift = qc.ClipChannel(1, "translation", "STEP", [1.0], [[1.0, 0, 0]])
 >>> clip = qc.AnimationClip.from_channels(["arm", "hand"], [-1, 0], None, [turn, lift])
 >>> clip.local_rotation(1.0, "arm").as_rotvec().round(6).tolist()   # half of 90° about z
 [0.0, 0.0, 0.785398]

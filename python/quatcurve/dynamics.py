@@ -1,11 +1,18 @@
-"""Rigid-body dynamics along an orientation curve: torque, energies, peaks and joint jumps.
+r"""Rigid-body dynamics along an orientation curve: torque, energies, peaks and joint jumps.
 
 The curve is one of ours, one of :mod:`quatcurve.baselines`, or any callable with scipy's
 ``RotationSpline`` interface ``f(t, order)``.
 
-Body frame, physical units: torque ``τ = I Ω̇ + Ω × (I Ω)`` for an inertia tensor ``I`` (3×3,
-body frame; default the identity), energies ``∫|Ω̇|² dt`` and ``∫|τ|² dt`` by adaptive
-Gauss–Legendre quadrature per piece between the curve's break points (default relative
+Body frame, physical units: with Ω the body angular velocity (rad/s) and Ω̇ its derivative
+(rad/s²), the torque (Euler's equations) for an inertia tensor ``I`` (3×3, body frame, kg·m²;
+default the identity) is
+
+.. math::
+
+   \tau = I\,\dot\Omega + \Omega \times (I\,\Omega),
+
+the energies :math:`\int |\dot\Omega|^2\,dt` and :math:`\int |\tau|^2\,dt` are taken by
+adaptive Gauss–Legendre quadrature per piece between the curve's break points (default relative
 tolerance 1e-11 per piece; total accurate to well within 1e-8 relative), peaks ``max|Ω̇|`` and
 ``max|τ|`` by dense sampling plus golden-section refinement, and the jumps of ``Ω`` and ``Ω̇`` at
 the joints. All numbers come from ``quatcurve::dynamics`` in the Rust core.
