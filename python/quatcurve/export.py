@@ -337,7 +337,7 @@ def read_mesh(path: PathLike) -> Tuple[np.ndarray, np.ndarray]:
     do most files other tools write: OBJ ``v``/``f`` lines with 1-based or negative (relative)
     indices, ``v/vt/vn`` references and polygons (fanned into triangles; other lines ignored);
     PLY ``ascii``, ``binary_little_endian`` or ``binary_big_endian`` with ``x, y, z`` vertex
-    properties of any numeric type and a ``face`` list; the first primitive of the first mesh of
+    properties of any numeric type and a ``face`` list (polygons fanned); the first primitive of the first mesh of
     a ``.gltf``/``.glb`` file (``TRIANGLES``, with or without indices).
 
     The file is untrusted: declared counts and sizes are checked against the bytes present

@@ -1020,6 +1020,12 @@ def write_trajectory(path: Any, traj: Trajectory, format: str = "auto", *, euler
     --------
     read_trajectory : The reverse.
 
+    Notes
+    -----
+    TUM and JSON files carry no other columns: ``traj.columns`` are not written there. CSV and
+    EuRoC files write one number per row for each column (a column with several values per row
+    is written by its first value only).
+
     Examples
     --------
     >>> import os, tempfile
