@@ -335,7 +335,7 @@ def peak_acceleration(curve: Any, samples: int = 64) -> Tuple[float, float]:
         One of our curves, a curve of :mod:`quatcurve.baselines`, or a callable ``f(t, order)``
         with scipy's ``RotationSpline`` interface (see :func:`from_callable`).
     samples : int, optional
-        Samples per piece before refinement (default 64; at least 2).
+        Samples per piece before refinement (default 64; 2 to 1,000,000).
 
     Returns
     -------
@@ -347,7 +347,7 @@ def peak_acceleration(curve: Any, samples: int = 64) -> Tuple[float, float]:
     Raises
     ------
     ValueError
-        If `samples` is below 2.
+        If `samples` is below 2 or above 1,000,000.
 
     See Also
     --------
@@ -380,7 +380,7 @@ def peak_torque(curve: Any, inertia: Optional[Any] = None, samples: int = 64) ->
         The inertia tensor in the body frame (kg·m²), or its three principal moments; default
         the identity.
     samples : int, optional
-        Samples per piece before refinement (default 64; at least 2).
+        Samples per piece before refinement (default 64; 2 to 1,000,000).
 
     Returns
     -------
@@ -392,8 +392,8 @@ def peak_torque(curve: Any, inertia: Optional[Any] = None, samples: int = 64) ->
     Raises
     ------
     ValueError
-        If `inertia` is not (3, 3) or (3,) or not finite, `samples` is below 2, or the torque
-        overflows float range (naming ``inertia``).
+        If `inertia` is not (3, 3) or (3,) or not finite, `samples` is outside 2 to
+        1,000,000, or the torque overflows float range (naming ``inertia``).
 
     See Also
     --------
