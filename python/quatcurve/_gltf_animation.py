@@ -537,17 +537,21 @@ def write_gltf_animation(path: PathLike, source: Any, interpolation: str = "LINE
     Raises
     ------
     ValueError
-        If `path` does not end in ``.gltf``/``.glb`` (or not in the target's suffix); an
-        option is out of range (`interpolation`, `tolerance` below ``MIN_TOLERANCE``,
-        `position_tolerance` below float32 resolution, `fps`/`max_step_deg` that need more
-        than ``MAX_ANIMATION_SAMPLES`` = 1,000,000 keys); `times` has fewer than 2 entries, is
-        not strictly increasing, leaves the domain, or has two entries equal in float32
-        (``times[i]``); an interval cannot be halved in float32 (very long times, very tight
-        tolerance; names `tolerance`); the source's domain is not finite or a position is
-        beyond float32 range; a clip is malformed (``source: clip.channels[c]...``); or the
-        target is not an existing ``.gltf``/``.glb`` file, lacks the named node (or has two of
-        that name, or the node has a ``matrix``), refers to files beside it while `path` is in
-        another folder, or is damaged (``target: ...``).
+        Naming the argument (and the index, for times):
+
+        - `path` does not end in ``.gltf``/``.glb`` (or not in the target's suffix);
+        - `interpolation` is not a choice, `tolerance` is below ``MIN_TOLERANCE``,
+          `position_tolerance` is below float32 resolution, or `fps`/`max_step_deg` need more
+          than ``MAX_ANIMATION_SAMPLES`` (1,000,000) keys;
+        - `times` has fewer than 2 entries, is not strictly increasing, leaves the domain, or
+          has two entries equal in float32 (``times[i]``);
+        - an interval cannot be halved in float32 (very long times, very tight tolerance;
+          names `tolerance`), the source's domain is not finite, or a position is beyond
+          float32 range;
+        - a clip is malformed (``source: clip.channels[c]...``, ``clip.parents[i]``);
+        - the target is not an existing ``.gltf``/``.glb`` file, is damaged, lacks the named
+          node (or has two of that name, or the node has a ``matrix``), or refers to files
+          beside it while `path` is in another folder (``target: ...``).
     TypeError
         If `source` is none of the kinds above, or `target` is not a path or a
         ``(path, nodes)`` pair.

@@ -290,13 +290,16 @@ class AnimationClip:
         Raises
         ------
         ValueError
-            Naming the argument and the first offending index: `parents` of another length than
-            `nodes`, a parent that is not a node or a cycle (``parents[i]``); a rest entry that
-            is not ``(translation, rotation, scale)``, of the wrong shape, not finite or with a
-            zero rotation (``rest[i]``); no channels; a channel whose node is not a node, whose
-            path or interpolation is not one of the choices, whose times are empty, not finite
-            or not strictly increasing, whose values have the wrong shape, are not finite or
-            hold a zero rotation key (``channels[c]``); two channels for one node and path.
+            Naming the argument and the first offending index:
+
+            - `parents` of another length than `nodes`, a parent that is not a node, or a cycle
+              (``parents[i]``);
+            - a rest entry that is not ``(translation, rotation, scale)``, of the wrong shape,
+              not finite or with a zero rotation (``rest[i]``);
+            - no channels; a channel whose node is not a node, whose path or interpolation is
+              not one of the choices, whose times are empty, not finite or not strictly
+              increasing, or whose values have the wrong shape, are not finite or hold a zero
+              rotation key (``channels[c]``); two channels for one node and path.
         TypeError
             If `nodes` is not a sequence of str, `parents` is not a 1-D integer array, or a
             channel is not a 5-tuple.
