@@ -450,3 +450,38 @@ def test_minimum_energy_checks_its_solver_arguments_as_interpolate_does(kw, erro
         qc.BSpline.minimum_energy([0, 1, 2.5, 3], keys, **kw)
     with pytest.raises(error, match=match):
         qc.BSpline.interpolate([0, 1, 2.5, 3], keys, **kw)
+
+
+# -- the second review's cases (writers check what they write, errors name the argument) --------
+_T3, _P3, _Q3 = np.array([0.0, 1.0, 2.0]), np.zeros((3, 3)), np.tile([0.0, 0.0, 0.0, 1.0], (3, 1))
+
+
+def _with(a, index, value):
+    a = np.array(a, dtype=float)
+    a[index] = value
+    return a
+
+
+@pytest.mark.parametrize("args, match", [
+    ((_with(_T3, 1, np.nan), _P3, _Q3), r"^times\[1\] is not finite"),
+    ((_with(_T3, 2, np.inf), _P3, _Q3), r"^times\[2\] is not finite"),
+    ((_with(_T3, 2, 1.0), _P3, _Q3), r"^times must be strictly increasing: times\[2\] <= times\[1\]"),
+    ((_T3, _with(_P3, (1, 2), np.nan), _Q3), r"^positions\[1\] is not finite"),
+    ((_T3, _with(_P3, (2, 0), -np.inf), _Q3), r"^positions\[2\] is not finite"),
+    ((_T3, _P3, _with(_Q3, 1, 0.0)), r"^quats\[1\] is a zero quaternion"),
+    ((_T3, _P3, _with(_Q3, (2, 3), np.nan)), r"^quats\[2\] is not finite"),
+    ((np.zeros(0), np.zeros((0, 3)), np.zeros((0, 4))), r"^times is empty"),
+])
+def test_write_poses_csv_refuses_what_the_reader_would_refuse(tmp_path, args, match):
+    path = tmp_path / "k.csv"
+    with pytest.raises(ValueError, match=match):
+        ex.write_poses_csv(path, *args)
+    assert not path.exists()
+
+
+def test_write_poses_csv_round_trips_valid_poses(tmp_path):
+    q = Rotation.from_rotvec([[0, 0, 0], [0, 0.3, 0], [0.1, 0.2, 0.3]])
+    path = ex.write_poses_csv(tmp_path / "k.csv", _T3, P[:3], q)
+    t, p, qr = ex.read_motion_csv(path)
+    assert t.tolist() == _T3.tolist() and p.tolist() == P[:3].tolist()
+    assert np.abs(qr - q.as_quat()).max() < 1e-15

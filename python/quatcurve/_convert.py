@@ -26,6 +26,7 @@ from scipy.spatial.transform import Rotation
 __all__ = [
     "as_quats",
     "as_quat1",
+    "as_finite_quats",
     "as_vec3",
     "as_points",
     "as_times",
@@ -92,6 +93,25 @@ def as_quats(rotations: Any, name: str = "rotations", scalar_first: bool = False
     if scalar_first:
         arr = arr[:, [1, 2, 3, 0]]
     return np.ascontiguousarray(arr, dtype=np.float64)
+
+
+def as_finite_quats(rotations: Any, name: str = "rotations", scalar_first: bool = False) -> np.ndarray:
+    """:func:`as_quats`, finite and non-zero (checked here: for quaternions the core never sees,
+    such as those a writer puts in a file); ``ValueError`` names the first bad row.
+
+    >>> as_finite_quats([[0, 0, 0, 1], [0, 0, 0, 0]], "quats")
+    Traceback (most recent call last):
+    ...
+    ValueError: quats[1] is a zero quaternion
+    """
+    arr = as_quats(rotations, name, scalar_first)
+    bad = ~np.isfinite(arr).all(axis=1)
+    if bad.any():
+        raise ValueError(f"{name}[{_first(bad)}] is not finite (NaN or infinity)")
+    zero = ~arr.any(axis=1)
+    if zero.any():
+        raise ValueError(f"{name}[{_first(zero)}] is a zero quaternion")
+    return arr
 
 
 def as_quat1(rotation: Any, name: str, scalar_first: bool = False) -> np.ndarray:

@@ -756,7 +756,12 @@ def write_poses_csv(path: PathLike, times: Any, positions: Any, quats: Any) -> P
     Raises
     ------
     ValueError
-        If `times`, `positions` and `quats` do not have the same number of rows.
+        If `times` is empty, not 1-D, not finite or not strictly increasing (``times[i]``),
+        `positions` is not (n, 3) or not finite (``positions[i]``), `quats` is not (n, 4), not
+        finite or a zero quaternion (``quats[i]``), or the three do not have the same number of
+        rows: nothing is written that :func:`read_motion_csv` would refuse.
+    TypeError
+        If an argument is not numeric.
     OSError
         If the file cannot be written.
 
@@ -767,8 +772,7 @@ def write_poses_csv(path: PathLike, times: Any, positions: Any, quats: Any) -> P
 
     Notes
     -----
-    The values are written as given: no check that the times increase or that the numbers are
-    finite (the reader refuses such files).
+    The quaternions are written as given (any non-zero norm; the reader normalises them).
 
     Examples
     --------
@@ -788,9 +792,12 @@ def write_poses_csv(path: PathLike, times: Any, positions: Any, quats: Any) -> P
     ([0.0, 1.0], [[0.0, 0.0, 0.0], [1.0, 2.0, 3.0]], True)
     >>> tmp.cleanup()
     """
-    t = np.asarray(times, dtype=float).reshape(-1, 1)
-    p = np.asarray(positions, dtype=float).reshape(-1, 3)
-    q = quats.as_quat() if isinstance(quats, Rotation) else np.asarray(quats, dtype=float).reshape(-1, 4)
+    from ._convert import as_finite_quats, as_points, as_sorted
+
+    # Checked as read_motion_csv will (it refuses such a file): the errors name the argument.
+    t = as_sorted(times, "times")[:, None]
+    p = as_points(positions, "positions")
+    q = as_finite_quats(quats, "quats")
     if not (len(t) == len(p) == len(q)):
         raise ValueError(f"times, positions and quats must have the same length, got {len(t)}, {len(p)}, {len(q)}")
     path = Path(path)
