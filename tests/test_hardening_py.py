@@ -485,3 +485,18 @@ def test_write_poses_csv_round_trips_valid_poses(tmp_path):
     t, p, qr = ex.read_motion_csv(path)
     assert t.tolist() == _T3.tolist() and p.tolist() == P[:3].tolist()
     assert np.abs(qr - q.as_quat()).max() < 1e-15
+
+
+def test_write_motion_csv_names_times_for_a_time_outside_the_domain(tmp_path):
+    path = tmp_path / "m.csv"
+    with pytest.raises(ValueError, match=r"^times\[1\] = 9"):
+        ex.write_motion_csv(path, MOTION, [0.0, 9.0])
+    assert not path.exists()
+
+
+def test_motion_sample_and_sweep_name_samples_for_a_time_outside_the_domain():
+    """The times are the caller's ``samples`` argument, not the core's ``t`` or ``times``."""
+    with pytest.raises(ValueError, match=r"^samples\[1\] = 9 is outside the domain"):
+        MOTION.sample([0.0, 9.0])
+    with pytest.raises(ValueError, match=r"^samples\[1\] = 9 is outside the domain"):
+        qc.sweep(MOTION, [[0, 0], [1, 0], [0, 1]], samples=[0.0, 9.0])

@@ -45,6 +45,7 @@ __all__ = [
     "check_alloc",
     "frozen",
     "reindex_t_error",
+    "rename_t_error",
 ]
 
 
@@ -433,3 +434,16 @@ def reindex_t_error(e: ValueError, shape: Tuple[int, ...]) -> ValueError:
         return e
     idx = np.unravel_index(int(m.group(1)), shape)
     return ValueError("t[" + ", ".join(str(int(i)) for i in idx) + "]" + msg[m.end():])
+
+
+def rename_t_error(e: ValueError, name: str, core: str = "t") -> ValueError:
+    """The core names evaluation times ``t[i]`` (``core``); where the caller passed them as
+    another argument (``times``, ``samples``), say ``name[i]`` instead.
+
+    >>> str(rename_t_error(ValueError("t[1] = 9 is outside the domain [0, 1]"), "samples"))
+    'samples[1] = 9 is outside the domain [0, 1]'
+    """
+    msg = str(e)
+    if not re.match(re.escape(core) + r"\[\d", msg):
+        return e
+    return ValueError(name + msg[len(core):])

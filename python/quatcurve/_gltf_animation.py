@@ -14,6 +14,7 @@ from typing import Any, Callable, Dict, List, NamedTuple, Optional, Sequence, Tu
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from ._convert import rename_t_error
 from ._gltf_keys import ends_agree, place_keys, quat_rate
 from ._gltf_write import ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER, UNSIGNED_INT, GltfWriter, check_written, relative_uris
 
@@ -335,8 +336,7 @@ def _check_times_in_domain(src: _Source, t: np.ndarray) -> None:
     try:
         src.evaluate(t, False)
     except ValueError as e:  # the core names the evaluation times t[i]
-        msg = str(e)
-        raise ValueError("times" + msg[1:] if msg.startswith("t[") else msg) from None
+        raise rename_t_error(e, "times") from None
 
 
 # --------------------------------------------------------------------------------------------

@@ -687,8 +687,10 @@ def write_motion_csv(path: Optional[PathLike], motion: Any, times: Any, rates: b
     Raises
     ------
     ValueError
-        If `times` is not non-decreasing (``times[i]``) or leaves the domain (the message names
-        ``t[i]``), or `rates` or `rate_frame` is not one of its choices.
+        If `times` is empty, not finite, not non-decreasing or leaves the domain (the message
+        names ``times[i]``), or `rate_frame` is not one of its choices.
+    TypeError
+        If `rates` is not a bool.
     OSError
         If the file cannot be written.
 
@@ -712,12 +714,15 @@ def write_motion_csv(path: Optional[PathLike], motion: Any, times: Any, rates: b
     """
     import sys
 
-    from ._convert import as_choice, as_flag, as_sorted
+    from ._convert import as_choice, as_flag, as_sorted, rename_t_error
 
     rates = as_flag(rates, "rates")
     frame = as_choice(rate_frame, "rate_frame", ("body", "world"))
     t = as_sorted(np.asarray(times, dtype=float).reshape(-1), "times", strict=False)
-    k = motion.kinematics(t, order=1 if rates else 0, frame=frame)
+    try:
+        k = motion.kinematics(t, order=1 if rates else 0, frame=frame)
+    except ValueError as e:  # the core names the times t[i]
+        raise rename_t_error(e, "times") from None
     cols = [t[:, None], k.position, k.q]
     names = list(CSV_COLUMNS)
     if rates:

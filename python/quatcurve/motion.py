@@ -58,6 +58,7 @@ from ._convert import (
     check_alloc,
     frozen,
     reindex_t_error,
+    rename_t_error,
 )
 from ._curve import _form_not_frame, _options
 
@@ -1646,7 +1647,7 @@ class RigidMotion(_Picklable):
         ------
         ValueError
             If ``samples`` is a count below 2 (or not an integer), or times that are not finite,
-            strictly increasing or inside the domain.
+            strictly increasing or inside the domain (the message names ``samples[i]``).
         MemoryError
             If the samples would need more than the free memory.
 
@@ -1661,7 +1662,10 @@ class RigidMotion(_Picklable):
         (array([0., 1., 2.]), array([0., 1., 2.]), (3, 4))
         """
         t = _sample_times(self.domain, samples)
-        k = self.kinematics(t, 0)
+        try:
+            k = self.kinematics(t, 0)
+        except ValueError as e:  # the core names the times t[i]
+            raise rename_t_error(e, "samples") from None
         return t, k.position, k.q
 
 
@@ -1721,7 +1725,7 @@ def sweep(motion: RigidMotion, profile: ArrayLike, samples: Union[int, ArrayLike
     ValueError
         If ``profile`` is not ``(m, 2)`` or not finite, a profile point repeats its predecessor
         (cyclically when ``closed``), a closed profile lies on one line, ``plane`` is degenerate,
-        ``samples`` is bad, or a swept vertex is not finite (profile or positions too large).
+        ``samples`` is bad (a time outside the domain: ``samples[i]``), or a swept vertex is not finite (profile or positions too large).
     TypeError
         If ``motion`` is not a :class:`quatcurve.RigidMotion` or a flag is not a bool.
     MemoryError
@@ -1767,7 +1771,10 @@ def sweep(motion: RigidMotion, profile: ArrayLike, samples: Union[int, ArrayLike
         check_alloc(_SWEEP_BYTES_PER_VERTEX * n * len(prof), f"sweep with samples = {n} and {len(prof)} profile points")
     t = _sample_times(motion.domain, samples)
     check_alloc(_SWEEP_BYTES_PER_VERTEX * len(t) * len(prof), f"sweep at {len(t)} samples of {len(prof)} profile points")
-    verts, faces = _native.sweep(motion._native, prof, t, closed, caps, u, v)
+    try:
+        verts, faces = _native.sweep(motion._native, prof, t, closed, caps, u, v)
+    except ValueError as e:  # the core names the sample times times[i]
+        raise rename_t_error(e, "samples", core="times") from None
     bad = ~np.isfinite(verts).all(axis=1)
     if bad.any():
         i, j = divmod(int(np.argmax(bad)), len(prof))
