@@ -500,3 +500,25 @@ def test_motion_sample_and_sweep_name_samples_for_a_time_outside_the_domain():
         MOTION.sample([0.0, 9.0])
     with pytest.raises(ValueError, match=r"^samples\[1\] = 9 is outside the domain"):
         qc.sweep(MOTION, [[0, 0], [1, 0], [0, 1]], samples=[0.0, 9.0])
+
+
+@pytest.mark.parametrize("inertia, match", [
+    ([1.0, np.nan, 3.0], r"^inertia\[1\] is not finite"),           # the moments' index, not the matrix's
+    ([np.inf, 1.0, 3.0], r"^inertia\[0\] is not finite"),
+    (_with(np.eye(3), (1, 2), np.nan), r"^inertia\[1, 2\] is not finite"),
+    (_with(np.eye(3), (2, 0), 0.5), r"^inertia\[2, 0\] must be symmetric"),
+])
+def test_dynamics_names_the_inertia_index_the_caller_passed(inertia, match):
+    c = qc.BSpline(Q)
+    for call in (lambda: dynamics.torque_energy(c, inertia), lambda: dynamics.peak_torque(c, inertia),
+                 lambda: dynamics.torque(c, [0.5], inertia), lambda: dynamics.summarize(c, inertia)):
+        with pytest.raises(ValueError, match=match):
+            call()
+
+
+@pytest.mark.parametrize("samples", [0, 1, 10**6 + 1])
+def test_peak_samples_out_of_range_say_what_is_wrong_with_the_integer(samples):
+    c = qc.BSpline(Q)
+    for peak in (dynamics.peak_acceleration, lambda c, s: dynamics.peak_torque(c, None, s)):
+        with pytest.raises(ValueError, match=rf"^samples = {samples} is out of range \(must be 2 to 1,000,000"):
+            peak(c, samples)

@@ -138,14 +138,41 @@ def _native_of(curve: Any) -> "_native.NativeCurve":
 
 
 def _inertia(inertia: Optional[Any]) -> Optional[np.ndarray]:
+    """The inertia tensor (3, 3) from a tensor or its principal moments (3,). Finiteness and
+    symmetry are checked here, as the core checks them, because the core sees the 3×3 matrix and
+    names its row-major index: the message names the index the caller passed (``inertia[1]`` of
+    the moments, ``inertia[1, 0]`` of a tensor)."""
     if inertia is None:
         return None
     a = _numeric(inertia, "inertia")
-    if a.shape == (3,):
-        a = np.diag(a)
-    if a.shape != (3, 3):
+    if a.shape not in ((3,), (3, 3)):
         raise ValueError(f"inertia must have shape (3, 3) or (3,) (principal moments), got {a.shape}")
+    bad = ~np.isfinite(a)
+    if bad.any():
+        where = ", ".join(str(int(i)) for i in np.unravel_index(int(np.argmax(bad)), a.shape))
+        raise ValueError(f"inertia[{where}] is not finite (NaN or infinity)")
+    if a.shape == (3,):
+        return np.diag(a)
+    scale = float(np.abs(a).max())
+    asym = np.tril(np.abs(a - a.T) > 1e-12 * scale, -1)  # the core's test, first in row-major order
+    if asym.any():
+        i, j = np.unravel_index(int(np.argmax(asym)), a.shape)
+        raise ValueError(f"inertia[{int(i)}, {int(j)}] must be symmetric (inertia[{int(i)}, {int(j)}] = {float(a[i, j])!r}, "
+                         f"inertia[{int(j)}, {int(i)}] = {float(a[j, i])!r})")
     return np.ascontiguousarray(a)
+
+
+def _samples(samples: Any) -> int:
+    """The peaks' samples per piece, 2 to 1,000,000 (checked here: the core would say a count of
+    "elements" as if an array were too short)."""
+    n = as_count(samples, "samples")
+    if not 2 <= n <= _MAX_PEAK_SAMPLES:
+        raise ValueError(f"samples = {n} is out of range (must be 2 to {_MAX_PEAK_SAMPLES:,} per piece)")
+    return n
+
+
+#: The most samples per piece the peak functions take (the core's limit).
+_MAX_PEAK_SAMPLES = 10**6
 
 
 def _finite(value: float, what: str, blame: str) -> None:
@@ -232,8 +259,9 @@ def torque_energy(curve: Any, inertia: Optional[Any] = None, rel_tol: float = 1e
     Raises
     ------
     ValueError
-        If `inertia` is not (3, 3) or (3,) or not finite, `rel_tol` is not positive, or the
-        energy overflows float range (naming ``inertia``).
+        If `inertia` is not (3, 3) or (3,), not finite or not symmetric (naming the index as passed:
+        ``inertia[i]`` of the moments, ``inertia[i, j]`` of a tensor), `rel_tol` is not positive, or
+        the energy overflows float range (naming ``inertia``).
     TypeError
         If `curve` is not a curve or a callable.
 
@@ -347,7 +375,7 @@ def peak_acceleration(curve: Any, samples: int = 64) -> Tuple[float, float]:
     Raises
     ------
     ValueError
-        If `samples` is below 2 or above 1,000,000.
+        If `samples` is below 2 or above 1,000,000 (``samples = n is out of range``).
 
     See Also
     --------
@@ -363,7 +391,7 @@ def peak_acceleration(curve: Any, samples: int = 64) -> Tuple[float, float]:
     >>> round(peak, 12)
     2.0
     """
-    return _native.peak_acceleration(_native_of(curve), as_count(samples, "samples"))
+    return _native.peak_acceleration(_native_of(curve), _samples(samples))
 
 
 def peak_torque(curve: Any, inertia: Optional[Any] = None, samples: int = 64) -> Tuple[float, float]:
@@ -392,8 +420,10 @@ def peak_torque(curve: Any, inertia: Optional[Any] = None, samples: int = 64) ->
     Raises
     ------
     ValueError
-        If `inertia` is not (3, 3) or (3,) or not finite, `samples` is outside 2 to
-        1,000,000, or the torque overflows float range (naming ``inertia``).
+        If `inertia` is not (3, 3) or (3,), not finite or not symmetric (naming the index as passed:
+        ``inertia[i]`` of the moments, ``inertia[i, j]`` of a tensor), `samples` is outside 2 to
+        1,000,000 (``samples = n is out of range``), or the torque overflows float range (naming
+        ``inertia``).
 
     See Also
     --------
@@ -409,7 +439,7 @@ def peak_torque(curve: Any, inertia: Optional[Any] = None, samples: int = 64) ->
     >>> round(peak, 12)
     6.0
     """
-    r = _native.peak_torque(_native_of(curve), _inertia(inertia), as_count(samples, "samples"))
+    r = _native.peak_torque(_native_of(curve), _inertia(inertia), _samples(samples))
     _finite(r[0], "peak torque", "inertia")
     return r
 
@@ -442,9 +472,10 @@ def torque(curve: Any, t: Any, inertia: Optional[Any] = None, frame: str = "body
     Raises
     ------
     ValueError
-        If a time is not finite or outside the domain (``t[i]``), `inertia` is not (3, 3) or
-        (3,) or not finite, `frame` is not one of the choices, or the torque overflows float
-        range (naming ``inertia``).
+        If a time is not finite or outside the domain (``t[i]``), `inertia` is not (3, 3) or (3,),
+        not finite or not symmetric (naming the index as passed: ``inertia[i]`` of the moments,
+        ``inertia[i, j]`` of a tensor), `frame` is not one of the choices, or the torque overflows
+        float range (naming ``inertia``).
 
     See Also
     --------
@@ -648,8 +679,9 @@ def summarize(curve: Any, inertia: Optional[Any] = None, start_rate: Optional[An
     Raises
     ------
     ValueError
-        If `inertia` is not (3, 3) or (3,) or not finite, `start_rate` or `end_rate` is not
-        (3,) or not finite, or a measure overflows float range (naming ``inertia`` or
+        If `inertia` is not (3, 3) or (3,), not finite or not symmetric (naming the index as passed:
+        ``inertia[i]`` of the moments, ``inertia[i, j]`` of a tensor), `start_rate` or `end_rate` is
+        not (3,) or not finite, or a measure overflows float range (naming ``inertia`` or
         ``curve``).
     TypeError
         If `curve` is not a curve or a callable.
