@@ -522,3 +522,39 @@ def test_peak_samples_out_of_range_say_what_is_wrong_with_the_integer(samples):
     for peak in (dynamics.peak_acceleration, lambda c, s: dynamics.peak_torque(c, None, s)):
         with pytest.raises(ValueError, match=rf"^samples = {samples} is out of range \(must be 2 to 1,000,000"):
             peak(c, samples)
+
+
+_EMPTY_T = [
+    ("position_curve", lambda t: qc.PositionCurve.bspline(P)(t)),
+    ("position_curve_rate", lambda t: qc.PositionCurve.bspline(P)(t, 1)),
+    ("kinematics", lambda t: MOTION.kinematics(t)),
+    ("as_quat", lambda t: MOTION.as_quat(t)),
+    ("pose", lambda t: MOTION.pose(t)),
+    ("position", lambda t: MOTION.position(t)),
+    ("velocity", lambda t: MOTION.velocity(t)),
+    ("acceleration", lambda t: MOTION.acceleration(t)),
+    ("angular_velocity", lambda t: MOTION.angular_velocity(t)),
+    ("angular_acceleration", lambda t: MOTION.angular_acceleration(t)),
+    ("transform_points", lambda t: MOTION.transform_points(t, [[1.0, 0.0, 0.0]])),
+]
+
+
+@pytest.mark.parametrize("name, call", _EMPTY_T, ids=[n for n, _ in _EMPTY_T])
+@pytest.mark.parametrize("empty", [[], np.zeros((0,)), np.zeros((2, 0))], ids=["list", "1d", "2d"])
+def test_motions_refuse_an_empty_t_as_every_curve_does(name, call, empty):
+    with pytest.raises(ValueError, match=r"^t is empty"):
+        call(empty)
+    with pytest.raises(ValueError, match=r"^t is empty"):
+        qc.BSpline(Q).as_quat(empty)  # the contract (tests/test_errors.py)
+
+
+@pytest.mark.parametrize("kw, match", [
+    ({"ends": "natural", "velocities": ([1, 0, 0], [0, 0, 1])}, r"^velocities: only used with ends='clamped', got ends='natural'"),
+    ({"ends": "not-a-knot", "velocities": ([1, 0, 0], [0, 0, 1])}, r"^velocities: only used with ends='clamped'"),
+    ({"ends": "clamped"}, r"^velocities: ends='clamped' needs the end velocities"),
+    ({"ends": "clamped", "velocities": ([1, 0, 0], [0, np.nan, 0])}, r"^velocities\[1\] is not finite"),
+    ({"ends": "clamped", "velocities": [[1, 0, 0]]}, r"^velocities must have shape \(2, 3\)"),
+])
+def test_position_interpolate_never_ignores_velocities(kw, match):
+    with pytest.raises(ValueError, match=match):
+        qc.PositionCurve.interpolate(T, P, **kw)

@@ -119,7 +119,7 @@ class MotionKinematics(NamedTuple):
 
 def _eval_times(t: ArrayLike) -> Tuple[np.ndarray, Tuple[int, ...]]:
     """Evaluation times flattened (the native motion functions take 1-D times) and their shape."""
-    arr, _ = as_eval_times(t, allow_empty=True)
+    arr, _ = as_eval_times(t)  # an empty t is refused, as by every Curve
     return arr.reshape(-1), arr.shape
 
 
@@ -462,9 +462,9 @@ class PositionCurve(_Picklable):
             ``'clamped'``: the end ``velocities``; ``'periodic'`` (even orders; the last point
             the same as the first): closed, C^(order−2) across the seam, on the periodic
             :meth:`quatcurve.BSpline.interpolate`'s knots (``bc_type="periodic"``).
-        velocities : (array_like, array_like), optional
-            ``(v_start, v_end)``, the end velocities (length per time unit) for
-            ``ends='clamped'``.
+        velocities : array_like, shape (2, 3), optional
+            ``(v_start, v_end)``, the end velocities (length per time unit), required with
+            ``ends='clamped'`` and refused with the other ends.
 
         Returns
         -------
@@ -476,7 +476,9 @@ class PositionCurve(_Picklable):
         ValueError
             If ``times`` or ``points`` are bad (naming the argument and index), there are too
             few for ``order``, ``ends`` is not one of its choices, ``'clamped'`` has no
-            ``velocities``, or ``'periodic'`` has an odd order or a last point not the first.
+            ``velocities`` or ``velocities`` is not (2, 3) or not finite (``velocities[i]``),
+            ``velocities`` is given with other ends than ``'clamped'``, or ``'periodic'`` has
+            an odd order or a last point not the first.
         TypeError
             If ``order`` is not an integer.
 
@@ -494,10 +496,19 @@ class PositionCurve(_Picklable):
         >>> c(4.2, 1).round(12) + 0.0
         array([0., 0., 1.])
         """
-        va, vb = (None, None) if velocities is None else (as_vec3(velocities[0], "v_start"), as_vec3(velocities[1], "v_end"))
+        ends = as_choice(ends, "ends", ("not-a-knot", "natural", "clamped", "periodic"))
+        va = vb = None
+        if ends == "clamped":
+            if velocities is None:
+                raise ValueError("velocities: ends='clamped' needs the end velocities velocities=(v_start, v_end)")
+            v = as_points(velocities, "velocities")
+            if v.shape[0] != 2:
+                raise ValueError(f"velocities must have shape (2, 3) (v_start, v_end), got {v.shape}")
+            va, vb = v[0], v[1]
+        elif velocities is not None:  # never silently ignored
+            raise ValueError(f"velocities: only used with ends='clamped', got ends={ends!r}")
         ts = as_times(times, "times")
-        return _make(cls, "position_interpolate", ts, _points(points, ts),
-                     as_count(order, "order"), as_choice(ends, "ends", ("not-a-knot", "natural", "clamped", "periodic")), va, vb)
+        return _make(cls, "position_interpolate", ts, _points(points, ts), as_count(order, "order"), ends, va, vb)
 
     @property
     def domain(self) -> Tuple[float, float]:
@@ -530,9 +541,9 @@ class PositionCurve(_Picklable):
         Raises
         ------
         ValueError
-            If a time is not finite, or outside the domain of a motion built with
-            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
-            N-d ``t``). If ``order`` is not 0..3 (a ``TypeError`` if not an integer).
+            If a time is not finite, or outside the domain of a motion built with ``extrapolate='raise'``;
+            the message names the first one, ``t[i]`` (``t[i, j]`` for an N-d ``t``). Also for an empty
+            ``t``. If ``order`` is not 0..3 (a ``TypeError`` if not an integer).
         TypeError
             If ``t`` is not numeric.
 
@@ -1254,9 +1265,9 @@ class RigidMotion(_Picklable):
         Raises
         ------
         ValueError
-            If a time is not finite, or outside the domain of a motion built with
-            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
-            N-d ``t``). If ``order`` is not 0..3 or ``frame`` not ``'body'`` or ``'world'``.
+            If a time is not finite, or outside the domain of a motion built with ``extrapolate='raise'``;
+            the message names the first one, ``t[i]`` (``t[i, j]`` for an N-d ``t``). Also for an empty
+            ``t``. If ``order`` is not 0..3 or ``frame`` not ``'body'`` or ``'world'``.
         TypeError
             If ``t`` is not numeric.
 
@@ -1296,9 +1307,9 @@ class RigidMotion(_Picklable):
         Raises
         ------
         ValueError
-            If a time is not finite, or outside the domain of a motion built with
-            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
-            N-d ``t``).
+            If a time is not finite, or outside the domain of a motion built with ``extrapolate='raise'``;
+            the message names the first one, ``t[i]`` (``t[i, j]`` for an N-d ``t``). Also for an empty
+            ``t``.
         TypeError
             If ``t`` is not numeric.
 
@@ -1334,9 +1345,9 @@ class RigidMotion(_Picklable):
         Raises
         ------
         ValueError
-            If a time is not finite, or outside the domain of a motion built with
-            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
-            N-d ``t``).
+            If a time is not finite, or outside the domain of a motion built with ``extrapolate='raise'``;
+            the message names the first one, ``t[i]`` (``t[i, j]`` for an N-d ``t``). Also for an empty
+            ``t``.
         TypeError
             If ``t`` is not numeric.
 
@@ -1372,9 +1383,9 @@ class RigidMotion(_Picklable):
         Raises
         ------
         ValueError
-            If a time is not finite, or outside the domain of a motion built with
-            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
-            N-d ``t``).
+            If a time is not finite, or outside the domain of a motion built with ``extrapolate='raise'``;
+            the message names the first one, ``t[i]`` (``t[i, j]`` for an N-d ``t``). Also for an empty
+            ``t``.
         TypeError
             If ``t`` is not numeric.
 
@@ -1406,9 +1417,9 @@ class RigidMotion(_Picklable):
         Raises
         ------
         ValueError
-            If a time is not finite, or outside the domain of a motion built with
-            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
-            N-d ``t``).
+            If a time is not finite, or outside the domain of a motion built with ``extrapolate='raise'``;
+            the message names the first one, ``t[i]`` (``t[i, j]`` for an N-d ``t``). Also for an empty
+            ``t``.
         TypeError
             If ``t`` is not numeric.
 
@@ -1440,9 +1451,9 @@ class RigidMotion(_Picklable):
         Raises
         ------
         ValueError
-            If a time is not finite, or outside the domain of a motion built with
-            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
-            N-d ``t``).
+            If a time is not finite, or outside the domain of a motion built with ``extrapolate='raise'``;
+            the message names the first one, ``t[i]`` (``t[i, j]`` for an N-d ``t``). Also for an empty
+            ``t``.
         TypeError
             If ``t`` is not numeric.
 
@@ -1477,9 +1488,9 @@ class RigidMotion(_Picklable):
         Raises
         ------
         ValueError
-            If a time is not finite, or outside the domain of a motion built with
-            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
-            N-d ``t``). If ``frame`` is not ``'body'`` or ``'world'``.
+            If a time is not finite, or outside the domain of a motion built with ``extrapolate='raise'``;
+            the message names the first one, ``t[i]`` (``t[i, j]`` for an N-d ``t``). Also for an empty
+            ``t``. If ``frame`` is not ``'body'`` or ``'world'``.
         TypeError
             If ``t`` is not numeric.
 
@@ -1513,9 +1524,9 @@ class RigidMotion(_Picklable):
         Raises
         ------
         ValueError
-            If a time is not finite, or outside the domain of a motion built with
-            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
-            N-d ``t``). If ``frame`` is not ``'body'`` or ``'world'``.
+            If a time is not finite, or outside the domain of a motion built with ``extrapolate='raise'``;
+            the message names the first one, ``t[i]`` (``t[i, j]`` for an N-d ``t``). Also for an empty
+            ``t``. If ``frame`` is not ``'body'`` or ``'world'``.
         TypeError
             If ``t`` is not numeric.
 
@@ -1550,9 +1561,9 @@ class RigidMotion(_Picklable):
         Raises
         ------
         ValueError
-            If a time is not finite, or outside the domain of a motion built with
-            ``extrapolate='raise'``; the message names the first one, ``t[i]`` (``t[i, j]`` for an
-            N-d ``t``). If ``points`` is not ``(n, 3)`` or not finite (naming the row).
+            If a time is not finite, or outside the domain of a motion built with ``extrapolate='raise'``;
+            the message names the first one, ``t[i]`` (``t[i, j]`` for an N-d ``t``). Also for an empty
+            ``t``. If ``points`` is not ``(n, 3)`` or not finite (naming the row).
         TypeError
             If ``t`` is not numeric.
         MemoryError
