@@ -7,6 +7,7 @@ import base64
 import json
 import pickle
 import struct
+import warnings
 
 import numpy as np
 import pytest
@@ -558,3 +559,17 @@ def test_motions_refuse_an_empty_t_as_every_curve_does(name, call, empty):
 def test_position_interpolate_never_ignores_velocities(kw, match):
     with pytest.raises(ValueError, match=match):
         qc.PositionCurve.interpolate(T, P, **kw)
+
+
+def test_finite_difference_rates_refuses_repeated_times():
+    from quatcurve.plot import finite_difference_rates
+
+    rot = Rotation.from_rotvec(np.c_[np.zeros(4), np.zeros(4), np.arange(4.0)])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no RuntimeWarning and NaN: an error naming the time
+        with pytest.raises(ValueError, match=r"^times must be strictly increasing: times\[2\] <= times\[1\]"):
+            finite_difference_rates([0.0, 1.0, 1.0, 2.0], rot)
+        with pytest.raises(ValueError, match=r"^times\[3\] is not finite"):
+            finite_difference_rates([0.0, 1.0, 2.0, np.nan], rot)
+        with pytest.raises(ValueError, match=r"^rotations must be a Rotation of 3"):
+            finite_difference_rates([0.0, 1.0, 2.0], rot)

@@ -220,9 +220,14 @@ def finite_difference_rates(times: np.ndarray, rotations: Rotation) -> tuple:
     alpha : ndarray, shape (n - 2, 3)
         Body angular acceleration at `t_mid2` (rad/s²).
 
-    Notes
-    -----
-    The times are not checked: equal times give NaN rates.
+    Raises
+    ------
+    ValueError
+        If `times` is empty, not 1-D, not finite or not strictly increasing (naming the first
+        repeated or decreasing one, ``times[i]``), or `rotations` does not hold one rotation per
+        time.
+    TypeError
+        If `times` is not numeric.
 
     Examples
     --------
@@ -236,7 +241,12 @@ def finite_difference_rates(times: np.ndarray, rotations: Rotation) -> tuple:
     >>> tm.tolist(), w[:, 2].round(12).tolist(), a[:, 2].round(12).tolist()
     ([0.25, 0.75, 1.25], [0.5, 1.5, 2.5], [2.0, 2.0])
     """
-    t = np.asarray(times, float)
+    from ._convert import as_sorted
+
+    t = as_sorted(times, "times")  # a repeated time would divide by zero
+    if not isinstance(rotations, Rotation) or rotations.single or len(rotations) != len(t):
+        got = type(rotations).__name__ if not isinstance(rotations, Rotation) else 1 if rotations.single else len(rotations)
+        raise ValueError(f"rotations must be a Rotation of {len(t)} (one per time), got {got}")
     dt = np.diff(t)
     w = (rotations[:-1].inv() * rotations[1:]).as_rotvec() / dt[:, None]
     tm = 0.5 * (t[1:] + t[:-1])
