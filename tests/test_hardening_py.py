@@ -573,3 +573,52 @@ def test_finite_difference_rates_refuses_repeated_times():
             finite_difference_rates([0.0, 1.0, 2.0, np.nan], rot)
         with pytest.raises(ValueError, match=r"^rotations must be a Rotation of 3"):
             finite_difference_rates([0.0, 1.0, 2.0], rot)
+
+
+def test_plots_leave_the_backend_and_pyplot_alone(tmp_path):
+    """plot_curve and plot_trajectory draw on their own Figure: the process's backend (here pdf,
+    selected by the user) and pyplot's figure list are as they were (a library never changes
+    process-wide settings)."""
+    import subprocess
+    import sys
+
+    code = f"""
+import matplotlib
+matplotlib.use("pdf")
+import matplotlib.pyplot as plt
+import numpy as np, quatcurve as qc
+from scipy.spatial.transform import Rotation as R
+from quatcurve.plot import plot_curve, plot_trajectory
+from matplotlib.image import imread
+mine = plt.figure()
+t = np.linspace(0, 2, 20)
+data = qc.io.Trajectory(t, R.from_rotvec(np.c_[np.sin(t), t, 0 * t]), positions=np.c_[t, t, t])
+curve = qc.BSpline.interpolate(data.times, data.rotations)
+a = plot_curve(curve, {str(tmp_path / 'c.png')!r}, controls=data.rotations.as_quat())
+b = plot_trajectory(curve, data, {str(tmp_path / 't.png')!r},
+                    position=qc.PositionCurve.interpolate(t, data.positions))
+assert imread(a).shape == (990, 770, 4) and imread(b).shape == (1000, 1100, 4)
+print(matplotlib.get_backend(), plt.get_fignums(), plt.gcf() is mine)
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["pdf", "[1]", "True"]
+
+
+def test_no_library_module_selects_a_backend_or_uses_pyplot():
+    """plot and report (``quatcurve paper`` builds it, and ``report.build`` is public) draw on
+    their own Figure; nothing in the package calls ``matplotlib.use`` or imports pyplot (the CLI
+    included: it needs neither)."""
+    import re
+    from pathlib import Path
+
+    root = Path(qc.__file__).parent
+    found = []
+    for path in sorted(root.rglob("*.py")):
+        for i, line in enumerate(path.read_text().splitlines(), start=1):
+            code = line.split("#")[0]
+            if ">>>" in code:  # a user's example may pick a backend for their own session
+                continue
+            if re.search(r"matplotlib\.use\(|import matplotlib\.pyplot|from matplotlib import pyplot|\bplt\.", code):
+                found.append(f"{path.relative_to(root)}:{i}: {line.strip()}")
+    assert not found, "\n".join(found)

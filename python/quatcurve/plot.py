@@ -7,7 +7,9 @@ velocity ``|Ω|`` (rad/s) and acceleration ``|Ω̇|`` (rad/s²) over time below:
 data's finite differences, residuals, the path). :func:`sphere_points`, :func:`draw_sphere` and
 :func:`finite_difference_rates` are the pieces, for figures of your own.
 
-The plotting functions write PNG files with matplotlib's Agg backend (no display needed).
+The plotting functions write PNG files through matplotlib's object-oriented API (a
+``matplotlib.figure.Figure`` drawn on an Agg canvas): no display needed, and neither the selected
+backend nor pyplot's figures are touched.
 ``AXES`` maps the names ``"x"``, ``"y"``, ``"z"`` to the body axes' unit vectors.
 """
 
@@ -72,16 +74,13 @@ def draw_sphere(ax: Any, n: int = 18) -> None:
 
     Examples
     --------
-    >>> import matplotlib
-    >>> matplotlib.use("Agg")
-    >>> import matplotlib.pyplot as plt
+    >>> from matplotlib.figure import Figure
     >>> from quatcurve.plot import draw_sphere
-    >>> fig = plt.figure()
+    >>> fig = Figure()
     >>> ax = fig.add_subplot(projection="3d")
     >>> draw_sphere(ax)
     >>> [float(x) for x in ax.get_xlim()], ax.get_zlabel()
     ([-1.05, 1.05], 'z')
-    >>> plt.close(fig)
     """
     u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 2 * n + 1), np.linspace(0, np.pi, n + 1))
     ax.plot_wireframe(np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v),
@@ -90,6 +89,17 @@ def draw_sphere(ax: Any, n: int = 18) -> None:
     for s in "xyz":
         getattr(ax, f"set_{s}lim")(-1.05, 1.05)
         getattr(ax, f"set_{s}label")(s)
+
+
+def _figure(figsize: Any) -> Any:
+    """A matplotlib ``Figure`` on its own Agg canvas: saving it selects no backend and pyplot
+    never holds it (a library does not change process-wide settings)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=figsize)
+    FigureCanvasAgg(fig)
+    return fig
 
 
 def plot_curve(
@@ -144,7 +154,7 @@ def plot_curve(
     Examples
     --------
     >>> import os, tempfile
-    >>> import matplotlib.pyplot as plt
+    >>> from matplotlib.image import imread
     >>> import quatcurve as qc
     >>> from scipy.spatial.transform import Rotation as R
     >>> from quatcurve.plot import plot_curve
@@ -153,15 +163,10 @@ def plot_curve(
     >>> c = qc.BSpline(controls)
     >>> path = plot_curve(c, os.path.join(tmp.name, "c.png"), controls=controls.as_quat(),
     ...                   title="a cubic B-spline")
-    >>> plt.imread(path).shape            # height, width, RGBA
+    >>> imread(path).shape            # height, width, RGBA
     (990, 770, 4)
     >>> tmp.cleanup()
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     from ._convert import as_choice, as_count
 
     a = AXES[as_choice(axis, "axis", tuple(AXES))]
@@ -172,7 +177,7 @@ def plot_curve(
         t = np.linspace(*curve.domain, n)
     k = curve.kinematics(t, order=2)
     pts = sphere_points(k.q, a)
-    fig = plt.figure(figsize=(7, 9))
+    fig = _figure((7, 9))
     gs = fig.add_gridspec(3, 1, height_ratios=[3, 1, 1])
     ax = fig.add_subplot(gs[0], projection="3d")
     draw_sphere(ax)
@@ -191,7 +196,6 @@ def plot_curve(
     axr.set_xlabel("t")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 
@@ -310,7 +314,8 @@ def plot_trajectory(curve: Any, traj: Any, path: str, position: Any = None, resi
     Examples
     --------
     >>> import os, tempfile
-    >>> import numpy as np, matplotlib.pyplot as plt, quatcurve as qc
+    >>> import numpy as np, quatcurve as qc
+    >>> from matplotlib.image import imread
     >>> from scipy.spatial.transform import Rotation as R
     >>> from quatcurve.plot import plot_trajectory
     >>> tmp = tempfile.TemporaryDirectory()
@@ -318,15 +323,10 @@ def plot_trajectory(curve: Any, traj: Any, path: str, position: Any = None, resi
     >>> data = qc.io.Trajectory(t, R.from_rotvec(np.c_[np.sin(t), t, 0 * t]))
     >>> curve = qc.BSpline.interpolate(data.times, data.rotations)
     >>> path = plot_trajectory(curve, data, os.path.join(tmp.name, "fit.png"), title="interpolation")
-    >>> plt.imread(path).shape            # height, width, RGBA
+    >>> imread(path).shape            # height, width, RGBA
     (1000, 1100, 4)
     >>> tmp.cleanup()
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
     from ._convert import as_choice
 
     a = AXES[as_choice(axis, "axis", tuple(AXES))]
@@ -336,7 +336,7 @@ def plot_trajectory(curve: Any, traj: Any, path: str, position: Any = None, resi
     if residuals is None:
         residuals = (curve(td).inv() * rot).as_rotvec()
     tm, w, tm2, alpha = finite_difference_rates(td, rot) if len(td) > 2 else (td[:0],) * 4
-    fig = plt.figure(figsize=(11, 10))
+    fig = _figure((11, 10))
     gs = fig.add_gridspec(3, 2, height_ratios=[1, 1, 1.4])
     for row, (vals, fd_t, fd, label) in enumerate([(k.omega, tm, w, r"$\Omega$ (rad/s, body)"),
                                                     (k.alpha, tm2, alpha, r"$\dot\Omega$ (rad/s$^2$, body)")]):
@@ -382,5 +382,4 @@ def plot_trajectory(curve: Any, traj: Any, path: str, position: Any = None, resi
         ax3.set_title(f"body axis {axis} on the unit sphere", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
-    plt.close(fig)
     return path

@@ -1,5 +1,5 @@
 """Shared helpers of the report sections: random control polygons, the interpolating spline
-used as "ours", measurements by quatcurve.dynamics, and matplotlib setup."""
+used as "ours", measurements by quatcurve.dynamics, and matplotlib figures."""
 
 from __future__ import annotations
 
@@ -12,14 +12,13 @@ import quatcurve as qc
 from quatcurve import dynamics
 
 
-def pyplot():
-    """matplotlib.pyplot with the Agg backend."""
-    import matplotlib
+def figure(figsize: Any) -> Any:
+    """A matplotlib ``Figure`` on its own Agg canvas (:func:`quatcurve.plot._figure`): the report
+    selects no backend and leaves pyplot's figures alone, so building it from a program or a
+    notebook changes nothing there."""
+    from ..plot import _figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    return _figure(figsize)
 
 
 def random_polygon(rng: np.random.Generator, n: int, step: float) -> Rotation:

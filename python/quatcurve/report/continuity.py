@@ -13,7 +13,7 @@ from quatcurve import dynamics
 from quatcurve.plot import draw_sphere, sphere_points
 
 from . import Context, Section, html_table, section
-from ._common import OURS_SPLINE_NOTE, ours_spline, pyplot, random_polygon
+from ._common import OURS_SPLINE_NOTE, figure, ours_spline, random_polygon
 
 #: a joint counts as continuous in a quantity when its jump is below this, relative to 1 + scale
 CONTINUITY_TOL = 1e-6
@@ -68,7 +68,6 @@ def continuity(ctx: Context) -> Section:
 
 @section("A multi-revolution Hermite curve", order=45)
 def multi_revolution(ctx: Context) -> Section:
-    plt = pyplot()
     qa = Rotation.identity()
     qb_ = Rotation.from_rotvec([0.0, 0.9, 0.0])
     wa = np.array([0.0, 0.0, 25.0])
@@ -91,7 +90,7 @@ def multi_revolution(ctx: Context) -> Section:
         end = c.angular_velocity([0.0, 1.0])
         rows.append([name, travelled, travelled / (2 * np.pi), float(np.linalg.norm(end[0] - wa)), float(np.linalg.norm(end[1] - wb)),
                      float(dynamics.acceleration_energy(c))])
-    fig = plt.figure(figsize=(10, 4.5))
+    fig = figure((10, 4.5))
     ax = fig.add_subplot(1, 2, 1, projection="3d")
     draw_sphere(ax)
     for c, style, lab in ((ours, "b-", "ours (Hermite, 2 revs)"), (slerp, "r--", "slerp Bézier, same controls")):
@@ -107,7 +106,6 @@ def multi_revolution(ctx: Context) -> Section:
     ax2.legend()
     fig.tight_layout()
     fig.savefig(ctx.path("multi_revolution_hermite.png"), dpi=110)
-    plt.close(fig)
     header = ["curve", "∫|Ω|dt (rad)", "turns", "|Ω(0) − ω_a|", "|Ω(1) − ω_b|", "∫|Ω̇|²dt"]
     csv = ctx.write_csv("multi_revolution.csv", header, rows)
     html = (

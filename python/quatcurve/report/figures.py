@@ -10,7 +10,7 @@ from quatcurve import _native
 from quatcurve.plot import draw_sphere, sphere_points
 
 from . import Context, Section, html_table, section
-from ._common import pyplot
+from ._common import figure
 
 
 def _img(name: str, caption: str) -> str:
@@ -21,8 +21,8 @@ def _basis_figure(ctx: Context, name: str, t: np.ndarray, values: np.ndarray, fi
                   column: str, title: str, caption: str, figsize=(6, 3.4)) -> Section:
     """Plots columns ``first..`` of ``values`` over ``t`` (legend ``label.format(i)``) into
     ``name``.png and writes all columns to ``name``.csv."""
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=figsize)
+    fig = figure(figsize)
+    ax = fig.subplots()
     for i in range(first, values.shape[1]):
         ax.plot(t, values[:, i], label=label.format(i))
     ax.set_xlabel("t")
@@ -30,7 +30,6 @@ def _basis_figure(ctx: Context, name: str, t: np.ndarray, values: np.ndarray, fi
     ax.legend(fontsize=7, ncol=4)
     fig.tight_layout()
     fig.savefig(ctx.path(f"{name}.png"), dpi=110)
-    plt.close(fig)
     header = ["t"] + [f"{column}_{i}" for i in range(values.shape[1])]
     csv = ctx.write_csv(f"{name}.csv", header, np.column_stack([t, values]).tolist())
     return Section(_img(f"{name}.png", caption), [f"{name}.png", csv])
@@ -75,12 +74,11 @@ def figure5(ctx: Context) -> Section:
 
 @section("Figure 3: Hermite quaternion curves with different ω_b", order=13)
 def figure3(ctx: Context) -> Section:
-    plt = pyplot()
     qa = Rotation.identity()
     qb = Rotation.from_rotvec([0.0, 0.0, 1.6])
     wa = np.array([0.0, 2.5, 0.0])
     wbs = [np.array(v) for v in ([0.0, 2.5, 0.0], [2.5, 0.0, 0.0], [0.0, 0.0, 6.0], [-4.0, -2.0, 0.0], [0.0, -6.0, 3.0])]
-    fig = plt.figure(figsize=(6, 6))
+    fig = figure((6, 6))
     ax = fig.add_subplot(projection="3d")
     draw_sphere(ax)
     t = np.linspace(0.0, 1.0, 300)
@@ -98,7 +96,6 @@ def figure3(ctx: Context) -> Section:
     ax.set_title("Hermite curves q_a → q_b, ω_a fixed (image of the body x axis)")
     fig.tight_layout()
     fig.savefig(ctx.path("fig3_hermite.png"), dpi=110)
-    plt.close(fig)
     header = ["omega_b (rad/s)", "|Ω(0) − ω_a|", "|Ω(1) − ω_b|"]
     csv = ctx.write_csv("fig3_hermite_end_rates.csv", header, rows)
     return Section(
@@ -111,7 +108,6 @@ def figure3(ctx: Context) -> Section:
 
 @section("Figure 6: B-spline with six control rotations, local control", order=14)
 def figure6(ctx: Context) -> Section:
-    plt = pyplot()
     rv = np.array([[0.0, 0.0, 0.0], [0.0, 0.9, 0.3], [0.6, 1.2, 0.9], [1.3, 0.6, 1.5], [1.2, -0.4, 1.9], [0.5, -0.9, 2.4]])
     ctrl = Rotation.from_rotvec(rv)
     moved = rv.copy()
@@ -127,7 +123,7 @@ def figure6(ctx: Context) -> Section:
     lo, hi = l - 2.0, l + 2.0
     outside = (t < lo) | (t > hi)
     axis = np.array([0.3, 0.2, 1.0]) / np.linalg.norm([0.3, 0.2, 1.0])
-    fig = plt.figure(figsize=(6, 6))
+    fig = figure((6, 6))
     ax = fig.add_subplot(projection="3d")
     draw_sphere(ax)
     p1, p2 = sphere_points(q1, axis), sphere_points(q2, axis)
@@ -141,7 +137,6 @@ def figure6(ctx: Context) -> Section:
     ax.set_title("Cubic B-spline quaternion curve, six control rotations")
     fig.tight_layout()
     fig.savefig(ctx.path("fig6_bspline_local.png"), dpi=110)
-    plt.close(fig)
     rows = [[float(lo), float(hi), float(t[changed].min()), float(t[changed].max()), float(diff[outside].max())]]
     header = ["support start", "support end", "first changed t", "last changed t", "max |Δq| outside support"]
     csv = ctx.write_csv("fig6_local_control.csv", header, rows)

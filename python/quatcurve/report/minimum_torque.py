@@ -25,7 +25,7 @@ from quatcurve import baselines as qb
 from quatcurve import dynamics
 
 from . import Context, Section, html_table, section
-from ._common import pyplot
+from ._common import figure
 from ._slew import SLEW_METHODS, Slew, slew_curves, slew_rows
 from .torque import INERTIA, N_KEYS, QUICK_STEPS, STEPS, keyframe_trials
 
@@ -152,8 +152,8 @@ def _slew_claim(label: str, rows: List[List[object]], best: str, ratio: Dict[str
 
 
 def _slew_figure(ctx: Context, slews: Dict[str, Slew], name: str) -> None:
-    plt = pyplot()
-    fig, axes = plt.subplots(1, len(slews), figsize=(5.5 * len(slews), 3.6))
+    fig = figure((5.5 * len(slews), 3.6))
+    axes = fig.subplots(1, len(slews))
     for ax, (label, s) in zip(np.atleast_1d(axes), slews.items()):
         t = np.linspace(s.times[0], s.times[-1], 601)
         for m, c in slew_curves(s).items():
@@ -166,7 +166,6 @@ def _slew_figure(ctx: Context, slews: Dict[str, Slew], name: str) -> None:
         ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(ctx.path(name), dpi=110)
-    plt.close(fig)
 
 
 @section("Minimum-torque curves (the paper's open problem)", order=35)

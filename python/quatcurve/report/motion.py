@@ -24,7 +24,7 @@ from scipy.spatial.transform import Rotation
 from ..export import box_mesh, write_glb
 from ..motion import RigidMotion, sweep
 from . import Context, Section, html_table, section
-from ._common import pyplot
+from ._common import figure
 from .figures import _img
 
 __all__ = [
@@ -167,7 +167,6 @@ def _together(ax, parts, edge: str = "0.3", lw: float = 0.25) -> None:
 
 def _save(fig, path: Path, dpi: int = 110) -> Path:
     fig.savefig(path, dpi=dpi)
-    pyplot().close(fig)
     return path
 
 
@@ -180,15 +179,12 @@ def write_gif(path: PathLike, motion: RigidMotion, verts: np.ndarray, faces: np.
     """An animated GIF of the body ``(verts, faces)`` (body coordinates; faces may be polygons of
     any fixed size) moving along ``motion``: ``frames`` equally spaced times in real time, the
     last ``trail`` poses fading behind, the path dashed. matplotlib (Agg) draws, pillow writes."""
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from PIL import Image
 
-    plt = pyplot()
     a, b = motion.domain
     path_pts = motion.position(np.linspace(a, b, 400))
     reach = np.abs(verts).max() if len(verts) else 0.0
-    fig = plt.figure(figsize=(size, size))
-    FigureCanvasAgg(fig)
+    fig = figure((size, size))  # on its own Agg canvas: fig.canvas.buffer_rgba below
     ax = fig.add_subplot(projection="3d")
     fig.subplots_adjust(0, 0, 1, 1)
     ax.plot(*path_pts.T, color="0.6", lw=0.8, ls="--")
@@ -210,7 +206,6 @@ def write_gif(path: PathLike, motion: RigidMotion, verts: np.ndarray, faces: np.
         fig.canvas.draw()
         buf = np.asarray(fig.canvas.buffer_rgba())[..., :3]
         images.append(Image.fromarray(buf.copy()).quantize(colors=64))
-    plt.close(fig)
     path = Path(path)
     images[0].save(path, save_all=True, append_images=images[1:], duration=max(20, int(1000 * step)), loop=0)
     return path
@@ -219,7 +214,6 @@ def write_gif(path: PathLike, motion: RigidMotion, verts: np.ndarray, faces: np.
 def figure7_boomerang(outdir: PathLike, gif_frames: int = 40) -> List[Path]:
     """Figure 7: ``fig7_boomerang.png`` (strip of posed frames, spin rate and turns) and
     ``fig7_boomerang.gif`` (the animation)."""
-    plt = pyplot()
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
     m = boomerang_motion()
@@ -230,7 +224,7 @@ def figure7_boomerang(outdir: PathLike, gif_frames: int = 40) -> List[Path]:
     tt = np.linspace(a, b, 400)
     path = m.position(tt)
 
-    fig = plt.figure(figsize=(11, 4.6))
+    fig = figure((11, 4.6))
     ax = fig.add_subplot(1, 2, 1, projection="3d")
     ts = np.linspace(a, b, 21)
     polys = _posed_polys(m, ts, verts, face)
@@ -261,13 +255,12 @@ def figure7_boomerang(outdir: PathLike, gif_frames: int = 40) -> List[Path]:
 def figure8_bspline_motion(outdir: PathLike) -> List[Path]:
     """Figure 8: ``fig8_bspline_motion.png`` — the motion of :func:`six_pose_motion`, six control
     poses (dark) and the body along the motion (light)."""
-    plt = pyplot()
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
     m, p, r = six_pose_motion()
     v, quads = _box_quads()
     a, b = m.domain
-    fig = plt.figure(figsize=(8, 5.5))
+    fig = figure((8, 5.5))
     ax = fig.add_subplot(projection="3d")
     polys = _posed_polys(m, np.linspace(a, b, 22), v, quads)
     ctrl = np.einsum("nij,kj->nki", r.as_matrix(), v) + p[:, None, :]
@@ -287,13 +280,12 @@ def figure8_bspline_motion(outdir: PathLike) -> List[Path]:
 def figure9_sweep(outdir: PathLike, samples: int = 90) -> List[Path]:
     """Figure 9: ``fig9_sweep.png`` — the :func:`cross_section` swept along the motion of Figure 8
     (closed tube with end caps) — and the mesh as ``fig9_sweep.glb``."""
-    plt = pyplot()
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
     m, p, _ = six_pose_motion()
     verts, faces = sweep(m, cross_section(), samples, caps=True)
     glb = write_glb(out / "fig9_sweep.glb", verts, faces, name="fig9_sweep")
-    fig = plt.figure(figsize=(8, 5.5))
+    fig = figure((8, 5.5))
     ax = fig.add_subplot(projection="3d")
     tri = verts[faces]
     ax.add_collection3d(_poly3d(tri, _shade(tri, (0.9, 0.75, 0.45))))
@@ -308,13 +300,12 @@ def figure10_interpolation(outdir: PathLike) -> List[Path]:
     """Figure 10: ``fig10_interpolation.png`` — :meth:`RigidMotion.interpolate` (cubic B-spline
     interpolation in R³ and SO(3), natural ends) through the six keyframe poses of
     :func:`six_keyframes` (keyframes dark, in-betweens light)."""
-    plt = pyplot()
     out = Path(outdir)
     out.mkdir(parents=True, exist_ok=True)
     t, p, r = six_keyframes()
     m = RigidMotion.interpolate(t, p, r)
     v, quads = _box_quads()
-    fig = plt.figure(figsize=(8, 5.5))
+    fig = figure((8, 5.5))
     ax = fig.add_subplot(projection="3d")
     inb = np.setdiff1d(np.round(np.linspace(t[0], t[-1], 26), 9), np.round(t, 9))
     polys = _posed_polys(m, inb, v, quads)

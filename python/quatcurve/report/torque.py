@@ -25,7 +25,7 @@ import quatcurve as qc
 from quatcurve import baselines as qb
 
 from . import Context, Section, html_table, section
-from ._common import OURS_SPLINE_NOTE, measure, ours_spline, pyplot, random_polygon
+from ._common import OURS_SPLINE_NOTE, figure, measure, ours_spline, random_polygon
 
 #: physical angle (rad) between consecutive control rotations / keyframes
 STEPS = {"small": 0.2, "medium": 1.0, "large": 2.5}
@@ -159,8 +159,8 @@ def torque_bezier(ctx: Context) -> Section:
                             float(np.min(ratios[name][m])), float(np.max(ratios[name][m])), float(np.mean(np.abs(ratios[name][m] - 1) <= 0.05))])
     sh = ["step", "step (rad)", "measure", "trials", "median ours÷Shoemake", "Q1", "Q3", "min", "max", "fraction within ±5%"]
     scsv = ctx.write_csv("torque_bezier_summary.csv", sh, summary)
-    plt = pyplot()
-    fig, axes = plt.subplots(1, len(MEASURES), figsize=(11, 3.4))
+    fig = figure((11, 3.4))
+    axes = fig.subplots(1, len(MEASURES))
     for ax, m in zip(axes, MEASURES):
         ax.boxplot([ratios[n][m] for n in steps])
         ax.set_xticks(range(1, len(steps) + 1), [f"{n}\n{s} rad" for n, s in steps.items()])
@@ -169,7 +169,6 @@ def torque_bezier(ctx: Context) -> Section:
         ax.set_title(f"{PLOT_NAMES[m]}: ours ÷ Shoemake")
     fig.tight_layout()
     fig.savefig(ctx.path("torque_bezier.png"), dpi=110)
-    plt.close(fig)
     html = (
         "<p>Random cubic control polygons (4 control rotations, every step exactly the stated physical "
         f"angle about a random axis; in the “long way” setting consecutive control quaternions are more than π/2 apart on S³, "
