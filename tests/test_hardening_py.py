@@ -622,3 +622,20 @@ def test_no_library_module_selects_a_backend_or_uses_pyplot():
             if re.search(r"matplotlib\.use\(|import matplotlib\.pyplot|from matplotlib import pyplot|\bplt\.", code):
                 found.append(f"{path.relative_to(root)}:{i}: {line.strip()}")
     assert not found, "\n".join(found)
+
+
+def test_messages_show_numbers_as_plain_floats(tmp_path):
+    """numpy 2's repr of a scalar is ``np.float64(0.0)``: messages print numbers as floats."""
+    from quatcurve.io import Trajectory
+
+    with pytest.raises(ValueError) as e:
+        Trajectory(np.array([0.0, 0.0]), Rotation.identity(2))
+    assert str(e.value) == "times[1] = 0.0 is not after times[0] = 0.0"
+    m = qc.RigidMotion.bspline(np.zeros((4, 3)), Rotation.from_rotvec([[0, 0, 0.8]] * 4))
+    with pytest.raises(ValueError) as e:
+        qc.sweep(m, [[0, 0], [1.7e308, 0], [1.7e308, 1.7e308]], samples=np.int64(3))
+    assert "(t = 0.0)" in str(e.value) and "np." not in str(e.value)
+    far = qc.RigidMotion.bspline(P[:4], Q[:4], t0=0, dt=1e39)
+    with pytest.raises(ValueError) as e:
+        ex.write_gltf_animation(tmp_path / "a.glb", far, times=np.array([0.0, 1e39]))
+    assert str(e.value).startswith("times[1] = 1e+39 is beyond float32 range")

@@ -275,7 +275,7 @@ def _file_times(t: np.ndarray, shift: float, name: str) -> np.ndarray:
         t32 = (t - shift).astype("<f4")
     bad = ~np.isfinite(t32)
     if bad.any():
-        raise ValueError(f"{name}[{int(np.argmax(bad))}] = {t[bad][0]!r} is beyond float32 range (glTF stores float32)")
+        raise ValueError(f"{name}[{int(np.argmax(bad))}] = {float(t[bad][0])!r} is beyond float32 range (glTF stores float32)")
     same = np.diff(t32) <= 0
     if same.any():
         i = int(np.argmax(same)) + 1

@@ -160,7 +160,8 @@ class Trajectory:
             raise ValueError(f"times[{int(np.argmin(np.isfinite(t)))}] is not finite")
         bad = np.nonzero(np.diff(t) <= 0)[0]
         if bad.size:
-            raise ValueError(f"times[{int(bad[0]) + 1}] = {t[bad[0] + 1]!r} is not after times[{int(bad[0])}] = {t[bad[0]]!r}")
+            i = int(bad[0]) + 1  # plain floats: numpy 2's repr would say np.float64(0.0)
+            raise ValueError(f"times[{i}] = {float(t[i])!r} is not after times[{i - 1}] = {float(t[i - 1])!r}")
         rot = self.rotations if isinstance(self.rotations, Rotation) else Rotation.from_quat(np.asarray(self.rotations, float))
         if rot.single or len(rot) != n:
             raise ValueError(f"rotations must hold {n} rotations (one per time), got {1 if rot.single else len(rot)}")

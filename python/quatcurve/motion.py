@@ -1789,7 +1789,7 @@ def sweep(motion: RigidMotion, profile: ArrayLike, samples: Union[int, ArrayLike
     bad = ~np.isfinite(verts).all(axis=1)
     if bad.any():
         i, j = divmod(int(np.argmax(bad)), len(prof))
-        raise ValueError(f"the swept vertex of profile[{j}] at samples[{i}] (t = {t[i]!r}) is not finite: "
+        raise ValueError(f"the swept vertex of profile[{j}] at samples[{i}] (t = {float(t[i])!r}) is not finite: "
                          "profile or positions too large")
     return verts, faces
 
