@@ -250,3 +250,71 @@ def test_exact_stamps_beyond_float_precision(tmp_path):
     assert [ln.split(",")[0] for ln in out.read_text().splitlines()[1:]] == [
         "1403636579.758555392", "1403636579.758555393", "1403636580"]
     assert Decimal(out.read_text().splitlines()[2].split(",")[0]) * 10**9 == int(tr.stamps_ns()[1])
+
+
+# -- write_trajectory never drops a column silently ----------------------------------------------
+def _with_columns(columns, n=6):
+    t, rot, pos = _motion(n, 10.0, seed=5)
+    return Trajectory(t, rot, pos, offset_ns=EPOCH_NS, columns=columns)
+
+
+@pytest.mark.parametrize("fmt", ["euroc", "csv"])
+def test_write_trajectory_round_trips_every_column_csv_and_euroc_hold(tmp_path, fmt):
+    rng = np.random.default_rng(2)
+    cols = {"v_RS_R_x": rng.normal(size=6), "b_w": rng.normal(size=(6, 1)), "wx": rng.normal(size=6)}
+    tr = _with_columns(cols)
+    p = tmp_path / f"out.{fmt}"
+    write_trajectory(p, tr, format=fmt)
+    back = read_trajectory(p, format=fmt)
+    assert sorted(back.columns) == sorted(cols)
+    for k, v in cols.items():
+        assert np.array_equal(back.columns[k], np.ravel(v)), k  # exact: shortest round-trip decimals
+
+
+def test_write_trajectory_json_round_trips_angular_velocity_columns(tmp_path):
+    w = np.random.default_rng(3).normal(size=(6, 3))
+    tr = _with_columns({"wx": w[:, 0], "wy": w[:, 1], "wz": w[:, 2]})
+    write_trajectory(tmp_path / "k.json", tr)
+    back = read_trajectory(tmp_path / "k.json")
+    assert all(np.array_equal(back.columns[k], w[:, j]) for j, k in enumerate(("wx", "wy", "wz")))
+
+
+@pytest.mark.parametrize("fmt, columns, match", [
+    ("tum", {"v_x": np.zeros(6)}, r"^traj\.columns\['v_x'\]: a TUM file has no other columns"),
+    ("json", {"v_x": np.zeros(6)}, r"^traj\.columns\['v_x'\]: a JSON keyframe file keeps no other keys"),
+    ("json", {"wx": np.zeros(6)}, r"^traj\.columns\['wx'\]: a JSON keyframe file holds wx, wy, wz together"),
+    ("csv", {"acc": np.zeros((6, 3))}, r"^traj\.columns\['acc'\]: it has 3 values per row \(shape \(6, 3\)\)"),
+    ("euroc", {"acc": np.zeros((6, 2))}, r"^traj\.columns\['acc'\]: it has 2 values per row"),
+    ("csv", {"rx": np.zeros(6)}, r"^traj\.columns\['rx'\]: the CSV file has a column of its own by this name"),
+    ("euroc", {"timestamp": np.zeros(6)}, r"^traj\.columns\['timestamp'\]: the EUROC file has a column of its own"),
+    ("csv", {"a,b": np.zeros(6)}, r"^traj\.columns\['a,b'\]: not a column name the reader accepts"),
+])
+def test_write_trajectory_refuses_a_column_the_format_cannot_hold(tmp_path, fmt, columns, match):
+    p = tmp_path / "out.txt"
+    with pytest.raises(ValueError, match=match):
+        write_trajectory(p, _with_columns(columns), format=fmt)
+    assert not p.exists()
+    write_trajectory(p, _with_columns(columns), format=fmt, columns="drop")  # the explicit opt-in
+    back = read_trajectory(p, format=fmt)
+    assert not set(columns) & set(back.columns)
+    want = _with_columns(columns).stamps_ns()
+    if fmt == "json":  # JSON stamps are float64 seconds (0.24 µs apart at this epoch)
+        assert np.abs(back.stamps_ns() - want).max() < 500
+    else:
+        assert np.array_equal(back.stamps_ns(), want)
+
+
+def test_write_trajectory_drop_keeps_what_the_format_holds(tmp_path):
+    tr = _with_columns({"speed": np.arange(6.0), "acc": np.zeros((6, 3))})
+    write_trajectory(tmp_path / "k.csv", tr, columns="drop")
+    assert np.array_equal(read_trajectory(tmp_path / "k.csv").columns["speed"], np.arange(6.0))
+    assert "acc" not in read_trajectory(tmp_path / "k.csv").columns
+
+
+def test_write_trajectory_checks_column_values_and_choice(tmp_path):
+    p = tmp_path / "k.csv"
+    with pytest.raises(ValueError, match=r"^traj\.columns\['speed'\]\[2\] is not finite"):
+        write_trajectory(p, _with_columns({"speed": [0, 1, np.nan, 3, 4, 5]}))
+    with pytest.raises(ValueError, match=r"^columns must be one of \('raise', 'drop'\)"):
+        write_trajectory(p, _with_columns({}), columns="ignore")
+    assert not p.exists()

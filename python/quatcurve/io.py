@@ -37,6 +37,7 @@ are always an error. Every problem raises :class:`quatcurve.keyframes.KeyframeEr
 ``ValueError``) whose message is ``FILE:LINE:COL: message``.
 
 Constants: ``FORMATS`` (the choices of ``format=``), ``DUPLICATES`` (of ``duplicates=``),
+``COLUMNS`` (of :func:`write_trajectory`'s ``columns=``),
 ``MAX_TRAJECTORY_BYTES`` (files larger than this, 1 GiB, about 10 million rows, are refused
 before they are read).
 
@@ -73,7 +74,7 @@ from ._convert import as_choice, as_flag, check_alloc
 from .keyframes import DECIMAL, KeyframeError, _read_text, parse_keyframes
 
 __all__ = ["Trajectory", "ImuSamples", "read_trajectory", "read_imu", "write_trajectory", "stamp_ns", "to_evo", "from_evo",
-           "FORMATS", "DUPLICATES", "MAX_TRAJECTORY_BYTES"]
+           "FORMATS", "DUPLICATES", "COLUMNS", "MAX_TRAJECTORY_BYTES"]
 
 FORMATS = ("auto", "tum", "euroc", "csv", "json")
 DUPLICATES = ("raise", "drop", "average")
@@ -977,8 +978,62 @@ def _fmt(a: np.ndarray) -> List[List[str]]:
     return [[repr(x) for x in row] for row in a.tolist()]
 
 
+#: The choices of :func:`write_trajectory`'s ``columns=``.
+COLUMNS = ("raise", "drop")
+_COLUMN_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+#: Names the CSV reader gives a meaning (time, rotation, position groups): never an extra column.
+_CSV_NAMES = frozenset(("t", "x", "y", "z", "qx", "qy", "qz", "qw", "rx", "ry", "rz"))
+_OMEGA = ("wx", "wy", "wz")
+
+
+def _extra_columns(traj: Trajectory, fmt: str, taken: Sequence[str], mode: str) -> List[Tuple[str, np.ndarray]]:
+    """``traj.columns`` as ``(name, (n,) floats)`` for a file of format ``fmt``, whose own
+    columns are ``taken``: a column the format cannot hold so that :func:`read_trajectory` gives
+    it back is a ``ValueError`` naming it (``mode == "raise"``) or left out (``"drop"``); values
+    that are not finite are always an error (the reader refuses them)."""
+    out: List[Tuple[str, np.ndarray]] = []
+    refused: List[Tuple[str, str]] = []
+    for name, v in traj.columns.items():
+        where = f"traj.columns[{name!r}]"
+        try:
+            a = np.asarray(v, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise TypeError(f"{where} must be numeric, got dtype {np.asarray(v).dtype}") from None
+        if fmt == "tum":
+            why = "a TUM file has no other columns than the pose"
+        elif fmt == "json" and name not in _OMEGA:
+            why = "a JSON keyframe file keeps no other keys than wx, wy, wz (the reader ignores the rest)"
+        elif a.ndim > 2 or (a.ndim == 2 and a.shape[1] != 1):
+            why = (f"it has {int(np.prod(a.shape[1:]))} values per row (shape {a.shape}), and a {fmt.upper()} file "
+                   "holds one number per column: split it into columns of one value each")
+        elif not _COLUMN_NAME.fullmatch(name):
+            why = "not a column name the reader accepts (letters, digits and _, not starting with a digit)"
+        elif name in taken:
+            why = f"the {fmt.upper()} file has a column of its own by this name"
+        else:
+            why = ""
+        if why:
+            refused.append((name, why))
+            continue
+        a = a.reshape(len(traj))
+        bad = ~np.isfinite(a)
+        if bad.any():
+            raise ValueError(f"{where}[{int(np.argmax(bad))}] is not finite (NaN or infinity; the reader refuses it)")
+        out.append((name, a))
+    got = [n for n, _ in out if n in _OMEGA]
+    if fmt == "json" and 0 < len(got) < 3:  # the reader's angular velocity: all three or none
+        missing = [n for n in _OMEGA if n not in got]
+        refused += [(n, f"a JSON keyframe file holds wx, wy, wz together, and {missing[0]!r} is missing") for n in got]
+        out = [(n, a) for n, a in out if n not in _OMEGA]
+    if refused and mode == "raise":
+        name, why = refused[0]
+        raise ValueError(f"traj.columns[{name!r}]: {why}; nothing was written (give columns='drop' to write the file "
+                         f"without {'it' if len(refused) == 1 else f'the {len(refused)} columns it cannot hold'})")
+    return out
+
+
 def write_trajectory(path: Any, traj: Trajectory, format: str = "auto", *, euler: Optional[str] = None,
-                     degrees: bool = False) -> None:
+                     degrees: bool = False, columns: str = "raise") -> None:
     """Write a trajectory file with its absolute stamps, exactly as read.
 
     Stamps are written from the exact integer nanoseconds (:meth:`Trajectory.stamps_ns`), and
@@ -989,7 +1044,11 @@ def write_trajectory(path: Any, traj: Trajectory, format: str = "auto", *, euler
     Layouts: TUM ``timestamp tx ty tz qx qy qz qw``; EuRoC ``#timestamp [ns],p_RS_R_x
     [m],...,q_RS_w [],...`` (scalar-first) plus ``traj.columns``; CSV ``t,qx,qy,qz,qw[,x,y,z]``
     plus ``traj.columns``, or ``t,e1,e2,e3[,...]`` with `euler`; JSON a list of objects with the
-    CSV's keys.
+    CSV's keys, plus ``wx, wy, wz`` when ``traj.columns`` has them.
+
+    Nothing is dropped silently: every column of ``traj.columns`` is written, or, where the format
+    cannot hold it so that :func:`read_trajectory` gives it back, the call raises (or, with
+    ``columns="drop"``, writes the file without it).
 
     Parameters
     ----------
@@ -1005,15 +1064,20 @@ def write_trajectory(path: Any, traj: Trajectory, format: str = "auto", *, euler
         sequence (such as ``"zyx"``).
     degrees : bool, optional
         Write the Euler angles in degrees (default radians).
+    columns : {"raise", "drop"}, optional
+        What to do with a column of ``traj.columns`` the format cannot hold (see Notes):
+        ``"raise"`` (default) a ``ValueError`` naming it, ``"drop"`` write the file without it
+        (say, to convert a EuRoC file with velocities and biases to TUM).
 
     Raises
     ------
     ValueError
-        If `format` is not one of the choices, `euler` is given for another format than CSV,
-        or a TUM or EuRoC file is asked for a trajectory without positions (zeros are not
-        invented).
+        If `format` or `columns` is not one of the choices, `euler` is given for another format
+        than CSV, a TUM or EuRoC file is asked for a trajectory without positions (zeros are not
+        invented), a column cannot be held by the format (``traj.columns['name']``, unless
+        ``columns="drop"``), or a column's value is not finite (``traj.columns['name'][i]``).
     TypeError
-        If `traj` is not a :class:`Trajectory`.
+        If `traj` is not a :class:`Trajectory`, or a column is not numeric.
     OSError
         If the file cannot be written (nothing is left behind).
 
@@ -1023,9 +1087,13 @@ def write_trajectory(path: Any, traj: Trajectory, format: str = "auto", *, euler
 
     Notes
     -----
-    TUM and JSON files carry no other columns: ``traj.columns`` are not written there. CSV and
-    EuRoC files write one number per row for each column (a column with several values per row
-    is written by its first value only).
+    What each format holds of ``traj.columns`` (what :func:`read_trajectory` gives back): TUM
+    none; JSON only ``wx, wy, wz``, all three (the keyframe reader's angular velocity; other keys
+    are ignored by the reader); CSV and EuRoC any column of one number per row (shape (n,) or
+    (n, 1)) whose name is a plain identifier and not one of the file's own columns (for CSV
+    neither ``t``, ``x, y, z``, ``qx, qy, qz, qw`` nor ``rx, ry, rz``). A column of several
+    values per row is refused rather than split, as the reader would return the parts as
+    separate columns.
 
     Examples
     --------
@@ -1049,6 +1117,7 @@ def write_trajectory(path: Any, traj: Trajectory, format: str = "auto", *, euler
         raise TypeError(f"traj must be a quatcurve.io.Trajectory, got {type(traj).__name__}")
     fmt = as_choice(format, "format", FORMATS)
     deg = as_flag(degrees, "degrees")
+    mode = as_choice(columns, "columns", COLUMNS)
     p = os.fspath(path)
     if fmt == "auto":
         low = p.lower()
@@ -1060,14 +1129,16 @@ def write_trajectory(path: Any, traj: Trajectory, format: str = "auto", *, euler
     ns = traj.stamps_ns()
     q = traj.rotations.as_quat()
     if fmt == "tum":
+        _extra_columns(traj, fmt, (), mode)
         lines = ["# timestamp tx ty tz qx qy qz qw"]
         body = np.hstack([traj.positions, q])
         lines += [" ".join([s] + row) for s, row in zip(_stamp_text(ns), _fmt(body))]
     elif fmt == "euroc":
+        own = ["timestamp", "p_RS_R_x", "p_RS_R_y", "p_RS_R_z", "q_RS_w", "q_RS_x", "q_RS_y", "q_RS_z"]
+        extra = _extra_columns(traj, fmt, own, mode)
         names = ["#timestamp [ns]", "p_RS_R_x [m]", "p_RS_R_y [m]", "p_RS_R_z [m]",
-                 "q_RS_w []", "q_RS_x []", "q_RS_y []", "q_RS_z []"] + list(traj.columns)
-        extra = [np.asarray(v, float).reshape(len(traj), -1)[:, 0] for v in traj.columns.values()]
-        body = np.column_stack([traj.positions, q[:, [3, 0, 1, 2]]] + extra)
+                 "q_RS_w []", "q_RS_x []", "q_RS_y []", "q_RS_z []"] + [n for n, _ in extra]
+        body = np.column_stack([traj.positions, q[:, [3, 0, 1, 2]]] + [a for _, a in extra])
         lines = [",".join(names)] + [",".join([str(s)] + row) for s, row in zip(ns.tolist(), _fmt(body))]
     elif fmt == "csv":
         if euler is not None:
@@ -1078,17 +1149,19 @@ def write_trajectory(path: Any, traj: Trajectory, format: str = "auto", *, euler
         if traj.positions is not None:
             names += ["x", "y", "z"]
             cols.append(traj.positions)
-        for k, v in traj.columns.items():
+        for k, a in _extra_columns(traj, fmt, _CSV_NAMES | set(names), mode):
             names.append(k)
-            cols.append(np.asarray(v, float).reshape(len(traj), -1)[:, :1])
+            cols.append(a[:, None])
         lines = [",".join(["t"] + names)] + [",".join([s] + row) for s, row in zip(_stamp_text(ns), _fmt(np.hstack(cols)))]
     else:
         rows = []
+        extra = _extra_columns(traj, fmt, (), mode)
         t_abs = [float(Decimal(v) / NS) for v in ns.tolist()]
         for i in range(len(traj)):
             row = {"t": t_abs[i], "qx": q[i, 0], "qy": q[i, 1], "qz": q[i, 2], "qw": q[i, 3]}
             if traj.positions is not None:
                 row.update(x=traj.positions[i, 0], y=traj.positions[i, 1], z=traj.positions[i, 2])
+            row.update((k, a[i]) for k, a in extra)
             rows.append({k: float(v) for k, v in row.items()})
         lines = [json.dumps(rows, indent=0)]
     _write_atomic(p, "\n".join(lines) + "\n")
