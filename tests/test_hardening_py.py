@@ -639,3 +639,12 @@ def test_messages_show_numbers_as_plain_floats(tmp_path):
     with pytest.raises(ValueError) as e:
         ex.write_gltf_animation(tmp_path / "a.glb", far, times=np.array([0.0, 1e39]))
     assert str(e.value).startswith("times[1] = 1e+39 is beyond float32 range")
+
+
+def test_write_motion_csv_refuses_repeated_times_the_reader_would_refuse(tmp_path):
+    path = tmp_path / "m.csv"
+    with pytest.raises(ValueError, match=r"^times must be strictly increasing: times\[2\] <= times\[1\]"):
+        ex.write_motion_csv(path, MOTION, [0.0, 1.0, 1.0, 2.0])
+    assert not path.exists()
+    ex.write_motion_csv(path, MOTION, [0.0, 1.0, 2.0])
+    assert ex.read_motion_csv(path)[0].tolist() == [0.0, 1.0, 2.0]

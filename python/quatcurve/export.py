@@ -672,7 +672,8 @@ def write_motion_csv(path: Optional[PathLike], motion: Any, times: Any, rates: b
         The motion (anything with ``kinematics(t, order, frame)`` as :class:`quatcurve.RigidMotion`
         has it).
     times : array_like, shape (n,)
-        Sample times, non-decreasing, inside the motion's domain.
+        Sample times, strictly increasing (as :func:`read_motion_csv` reads them), inside the
+        motion's domain.
     rates : bool, optional
         Add the velocity and angular velocity columns (default ``True``).
     rate_frame : {"body", "world"}, optional
@@ -687,8 +688,8 @@ def write_motion_csv(path: Optional[PathLike], motion: Any, times: Any, rates: b
     Raises
     ------
     ValueError
-        If `times` is empty, not finite, not non-decreasing or leaves the domain (the message
-        names ``times[i]``), or `rate_frame` is not one of its choices.
+        If `times` is empty, not finite, not strictly increasing or leaves the domain (the
+        message names ``times[i]``), or `rate_frame` is not one of its choices.
     TypeError
         If `rates` is not a bool.
     OSError
@@ -718,7 +719,7 @@ def write_motion_csv(path: Optional[PathLike], motion: Any, times: Any, rates: b
 
     rates = as_flag(rates, "rates")
     frame = as_choice(rate_frame, "rate_frame", ("body", "world"))
-    t = as_sorted(np.asarray(times, dtype=float).reshape(-1), "times", strict=False)
+    t = as_sorted(np.asarray(times, dtype=float).reshape(-1), "times")  # as read_motion_csv will read them
     try:
         k = motion.kinematics(t, order=1 if rates else 0, frame=frame)
     except ValueError as e:  # the core names the times t[i]
