@@ -648,3 +648,18 @@ def test_write_motion_csv_refuses_repeated_times_the_reader_would_refuse(tmp_pat
     assert not path.exists()
     ex.write_motion_csv(path, MOTION, [0.0, 1.0, 2.0])
     assert ex.read_motion_csv(path)[0].tolist() == [0.0, 1.0, 2.0]
+
+
+@pytest.mark.parametrize("samples, error, match", [
+    (1, ValueError, r"^samples = 1 is out of range \[2, 1000000\]"),
+    (10**7, ValueError, r"^samples = 10000000 is out of range"),
+    (2.5, TypeError, r"^samples must be an int"),
+])
+def test_plot_trajectory_checks_samples_as_plot_curve_does(tmp_path, samples, error, match):
+    """Out of range is an error, not silently clamped (nor a float silently truncated)."""
+    from quatcurve.plot import plot_trajectory
+
+    data = qc.io.Trajectory(T, Rotation.from_quat(Q))
+    with pytest.raises(error, match=match):
+        plot_trajectory(qc.BSpline.interpolate(T, Q), data, str(tmp_path / "p.png"), samples=samples)
+    assert not (tmp_path / "p.png").exists()

@@ -91,6 +91,16 @@ def draw_sphere(ax: Any, n: int = 18) -> None:
         getattr(ax, f"set_{s}label")(s)
 
 
+def _samples(samples: Any) -> int:
+    """The number of curve points to draw, 2 to 1,000,000 (an error, never clamped)."""
+    from ._convert import as_count
+
+    n = as_count(samples, "samples")
+    if not 2 <= n <= 10**6:
+        raise ValueError(f"samples = {n} is out of range [2, 1000000]")
+    return n
+
+
 def _figure(figsize: Any) -> Any:
     """A matplotlib ``Figure`` on its own Agg canvas: saving it selects no backend and pyplot
     never holds it (a library does not change process-wide settings)."""
@@ -167,14 +177,11 @@ def plot_curve(
     (990, 770, 4)
     >>> tmp.cleanup()
     """
-    from ._convert import as_choice, as_count
+    from ._convert import as_choice
 
     a = AXES[as_choice(axis, "axis", tuple(AXES))]
     if t is None:
-        n = as_count(samples, "samples")
-        if not 2 <= n <= 10**6:
-            raise ValueError(f"samples = {n} is out of range [2, 1000000]")
-        t = np.linspace(*curve.domain, n)
+        t = np.linspace(*curve.domain, _samples(samples))
     k = curve.kinematics(t, order=2)
     pts = sphere_points(k.q, a)
     fig = _figure((7, 9))
@@ -290,7 +297,7 @@ def plot_trajectory(curve: Any, traj: Any, path: str, position: Any = None, resi
     title : str, optional
         The figure's title.
     samples : int, optional
-        Curve points drawn (default 4000; clamped to 2 .. 1,000,000).
+        Curve points drawn (default 4000; 2 to 1,000,000).
     axis : {"x", "y", "z"}, optional
         The body axis drawn on the sphere (default ``"x"``).
 
@@ -302,8 +309,10 @@ def plot_trajectory(curve: Any, traj: Any, path: str, position: Any = None, resi
     Raises
     ------
     ValueError
-        If `axis` is not one of the choices, or a data time lies outside the curve's domain
-        (``t[i]``).
+        If `axis` is not one of the choices, `samples` is out of range, or a data time lies
+        outside the curve's domain (``t[i]``).
+    TypeError
+        If `samples` is not an integer.
     OSError
         If the file cannot be written.
 
@@ -330,7 +339,7 @@ def plot_trajectory(curve: Any, traj: Any, path: str, position: Any = None, resi
     from ._convert import as_choice
 
     a = AXES[as_choice(axis, "axis", tuple(AXES))]
-    ts = np.linspace(*curve.domain, max(2, min(int(samples), 10**6)))
+    ts = np.linspace(*curve.domain, _samples(samples))
     k = curve.kinematics(ts, order=2)
     td, rot = np.asarray(traj.times), traj.rotations
     if residuals is None:
