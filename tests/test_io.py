@@ -318,3 +318,20 @@ def test_write_trajectory_checks_column_values_and_choice(tmp_path):
     with pytest.raises(ValueError, match=r"^columns must be one of \('raise', 'drop'\)"):
         write_trajectory(p, _with_columns({}), columns="ignore")
     assert not p.exists()
+
+
+@pytest.mark.parametrize("tr, name, match", [
+    (Trajectory([0.0, 1e-10], R.identity(2)), "k.csv", r"^traj\.times\[1\] and traj\.times\[0\] are the same stamp in nanoseconds"),
+    (Trajectory([0.0, 1e-9], R.identity(2), offset_ns=EPOCH_NS), "k.json",
+     r"^traj\.times\[1\] and traj\.times\[0\] are the same float64 absolute time in JSON"),
+    (Trajectory(np.zeros(0), R.identity(2)[:0]), "k.csv", r"^traj has no poses"),
+])
+def test_write_trajectory_refuses_what_read_trajectory_would_refuse(tmp_path, tr, name, match):
+    """Stamps that collide in the file (the reader: 'duplicate time stamp') or no poses at all
+    ('no rows'): an error before writing, naming the times."""
+    with pytest.raises(ValueError, match=match):
+        write_trajectory(tmp_path / name, tr)
+    assert not (tmp_path / name).exists()
+    if len(tr):  # the same times a nanosecond apart from the epoch's float resolution are fine in CSV
+        write_trajectory(tmp_path / "ok.csv", Trajectory([0.0, 1e-9], R.identity(2), offset_ns=EPOCH_NS))
+        assert read_trajectory(tmp_path / "ok.csv").stamps_ns().tolist() == [EPOCH_NS, EPOCH_NS + 1]

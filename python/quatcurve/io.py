@@ -1074,8 +1074,10 @@ def write_trajectory(path: Any, traj: Trajectory, format: str = "auto", *, euler
     ValueError
         If `format` or `columns` is not one of the choices, `euler` is given for another format
         than CSV, a TUM or EuRoC file is asked for a trajectory without positions (zeros are not
-        invented), a column cannot be held by the format (``traj.columns['name']``, unless
-        ``columns="drop"``), or a column's value is not finite (``traj.columns['name'][i]``).
+        invented), `traj` is empty, two stamps are the same in the file (``traj.times[i]``: closer
+        than a nanosecond, or than a float64 absolute time in JSON), a column cannot be held by
+        the format (``traj.columns['name']``, unless ``columns="drop"``), or a column's value is
+        not finite (``traj.columns['name'][i]``).
     TypeError
         If `traj` is not a :class:`Trajectory`, or a column is not numeric.
     OSError
@@ -1126,7 +1128,14 @@ def write_trajectory(path: Any, traj: Trajectory, format: str = "auto", *, euler
         raise ValueError(f"euler: Euler-angle columns are written to CSV files only (format={fmt!r})")
     if fmt in ("tum", "euroc") and traj.positions is None:
         raise ValueError(f"traj has no positions, and a {fmt.upper()} file needs them (write format='csv' or 'json')")
+    if not len(traj):
+        raise ValueError("traj has no poses, and a trajectory file needs at least one (the reader refuses an empty one)")
     ns = traj.stamps_ns()
+    same = np.diff(ns) <= 0
+    if same.any():  # times closer than half a nanosecond: the reader would refuse the duplicate
+        i = int(np.argmax(same)) + 1
+        raise ValueError(f"traj.times[{i}] and traj.times[{i - 1}] are the same stamp in nanoseconds ({int(ns[i])}), "
+                         "the resolution of trajectory files")
     q = traj.rotations.as_quat()
     if fmt == "tum":
         _extra_columns(traj, fmt, (), mode)
@@ -1157,6 +1166,12 @@ def write_trajectory(path: Any, traj: Trajectory, format: str = "auto", *, euler
         rows = []
         extra = _extra_columns(traj, fmt, (), mode)
         t_abs = [float(Decimal(v) / NS) for v in ns.tolist()]
+        same = np.diff(t_abs) <= 0
+        if same.any():  # JSON stamps are float64 seconds
+            i = int(np.argmax(same)) + 1
+            raise ValueError(f"traj.times[{i}] and traj.times[{i - 1}] are the same float64 absolute time in JSON "
+                             f"({t_abs[i]!r} s; stamps {int(ns[i - 1])} and {int(ns[i])} ns): write CSV, TUM or "
+                             "EuRoC, which keep exact stamps")
         for i in range(len(traj)):
             row = {"t": t_abs[i], "qx": q[i, 0], "qy": q[i, 1], "qz": q[i, 2], "qw": q[i, 3]}
             if traj.positions is not None:
@@ -1190,7 +1205,8 @@ def to_evo(traj: Trajectory) -> Any:
     """Convert a trajectory to the evo package's ``PoseTrajectory3D``.
 
     evo keeps float64 absolute seconds and scalar-first quaternions; its stamps resolve only
-    about 0.24 µs at Unix-epoch times. Needs the optional ``evo`` package
+    about 0.24 µs at Unix-epoch times. A ``PoseTrajectory3D`` holds poses only: ``traj.columns``
+    are not carried over (keep them from `traj`). Needs the optional ``evo`` package
     (``pip install quatcurve[evo]``).
 
     Parameters
