@@ -663,3 +663,21 @@ def test_plot_trajectory_checks_samples_as_plot_curve_does(tmp_path, samples, er
     with pytest.raises(error, match=match):
         plot_trajectory(qc.BSpline.interpolate(T, Q), data, str(tmp_path / "p.png"), samples=samples)
     assert not (tmp_path / "p.png").exists()
+
+
+def test_plot_inputs_are_checked_naming_the_argument(tmp_path):
+    from quatcurve.plot import plot_curve, plot_trajectory, sphere_points
+
+    with pytest.raises(ValueError, match=r"^quats\[1\] is a zero quaternion"):
+        sphere_points([[0, 0, 0, 1], [0, 0, 0, 0]])
+    with pytest.raises(ValueError, match=r"^quats\[1\] is not finite"):
+        sphere_points([[0, 0, 0, 1], [0, 0, np.nan, 1]])
+    c = qc.BSpline.interpolate(T, Q)
+    with pytest.raises(ValueError, match=r"^controls\[2\] is a zero quaternion"):
+        plot_curve(c, str(tmp_path / "c.png"), controls=_with(Q, 2, 0.0))
+    data = qc.io.Trajectory(T, Rotation.from_quat(Q))
+    with pytest.raises(ValueError, match=r"^residuals\[3\] is not finite"):
+        plot_trajectory(c, data, str(tmp_path / "t.png"), residuals=_with(np.zeros((5, 3)), (3, 1), np.nan))
+    with pytest.raises(ValueError, match=r"^residuals must have one row per data time \(5\), got 4"):
+        plot_trajectory(c, data, str(tmp_path / "t.png"), residuals=np.zeros((4, 3)))
+    assert not list(tmp_path.iterdir())

@@ -44,7 +44,8 @@ def sphere_points(quats: np.ndarray, axis: Sequence[float] = AXES["x"]) -> np.nd
     Raises
     ------
     ValueError
-        If a quaternion is zero.
+        If `quats` is not (m, 4), or a quaternion is not finite or zero (``quats[i]``), or
+        `axis` is not a finite 3-vector.
 
     Examples
     --------
@@ -55,7 +56,9 @@ def sphere_points(quats: np.ndarray, axis: Sequence[float] = AXES["x"]) -> np.nd
     array([[1., 0., 0.],
            [0., 1., 0.]])
     """
-    return Rotation.from_quat(np.asarray(quats).reshape(-1, 4)).apply(np.asarray(axis, float))
+    from ._convert import as_finite_quats, as_vec3
+
+    return Rotation.from_quat(as_finite_quats(quats, "quats")).apply(as_vec3(axis, "axis"))
 
 
 def draw_sphere(ax: Any, n: int = 18) -> None:
@@ -152,8 +155,8 @@ def plot_curve(
     Raises
     ------
     ValueError
-        If `axis` is not one of the choices, `samples` is out of range, or a time leaves the
-        domain (``t[i]``).
+        If `axis` is not one of the choices, `samples` is out of range, a time leaves the
+        domain (``t[i]``), or `controls` is not (k, 4), not finite or zero (``controls[i]``).
     OSError
         If the file cannot be written.
 
@@ -190,7 +193,9 @@ def plot_curve(
     draw_sphere(ax)
     ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], color="C0", linewidth=2, label=rf"$R(q(t))\,e_{axis}$")
     if controls is not None and len(controls):
-        c = sphere_points(np.asarray(controls), a)
+        from ._convert import as_finite_quats
+
+        c = sphere_points(as_finite_quats(controls, "controls"), a)
         ax.scatter(c[:, 0], c[:, 1], c[:, 2], color="C3", s=30, depthshade=False, label="control/key rotations")
     ax.legend(loc="upper left", fontsize=8)
     if title:
@@ -309,8 +314,9 @@ def plot_trajectory(curve: Any, traj: Any, path: str, position: Any = None, resi
     Raises
     ------
     ValueError
-        If `axis` is not one of the choices, `samples` is out of range, or a data time lies
-        outside the curve's domain (``t[i]``).
+        If `axis` is not one of the choices, `samples` is out of range, a data time lies
+        outside the curve's domain (``t[i]``), or `residuals` is not (n, 3) or not finite
+        (``residuals[i]``).
     TypeError
         If `samples` is not an integer.
     OSError
@@ -344,6 +350,12 @@ def plot_trajectory(curve: Any, traj: Any, path: str, position: Any = None, resi
     td, rot = np.asarray(traj.times), traj.rotations
     if residuals is None:
         residuals = (curve(td).inv() * rot).as_rotvec()
+    else:
+        from ._convert import as_points
+
+        residuals = as_points(residuals, "residuals")
+        if len(residuals) != len(td):
+            raise ValueError(f"residuals must have one row per data time ({len(td)}), got {len(residuals)}")
     tm, w, tm2, alpha = finite_difference_rates(td, rot) if len(td) > 2 else (td[:0],) * 4
     fig = _figure((11, 10))
     gs = fig.add_gridspec(3, 2, height_ratios=[1, 1, 1.4])
