@@ -681,3 +681,20 @@ def test_plot_inputs_are_checked_naming_the_argument(tmp_path):
     with pytest.raises(ValueError, match=r"^residuals must have one row per data time \(5\), got 4"):
         plot_trajectory(c, data, str(tmp_path / "t.png"), residuals=np.zeros((4, 3)))
     assert not list(tmp_path.iterdir())
+
+
+def test_mesh_writers_check_what_their_format_stores(tmp_path):
+    v, f = ex.box_mesh()
+    far = _with(v, (3, 1), 1e39)  # finite in float64, infinite in glTF's float32
+    for name in ("m.glb", "m.gltf"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # no overflow RuntimeWarning either
+            with pytest.raises(ValueError, match=r"^vertices\[3\] is beyond float32 range"):
+                ex.write_glb(tmp_path / name, far, f)
+    with pytest.raises(ValueError, match=r"^mesh\[0\]\[3\] is beyond float32 range"):
+        ex.write_gltf_animation(tmp_path / "a.glb", MOTION, mesh=(far, f))
+    assert not list(tmp_path.iterdir())
+    ex.write_ply(tmp_path / "m.ply", far, f)  # PLY and OBJ store float64: fine
+    assert ex.read_mesh(tmp_path / "m.ply")[0][3, 1] == 1e39
+    with pytest.raises(TypeError, match=r"^binary must be True or False, got str 'no'"):
+        ex.write_ply(tmp_path / "b.ply", v, f, binary="no")  # was: a binary file

@@ -401,7 +401,7 @@ def _node_index(w: GltfWriter, ref: Any, path: Path) -> int:
 def _box_mesh(w: GltfWriter, mesh: Optional[Tuple[Any, Any]], name: str) -> int:
     from .export import _mesh_arrays, box_mesh
 
-    v, f = box_mesh() if mesh is None else _mesh_arrays(*mesh)
+    v, f = box_mesh() if mesh is None else _mesh_arrays(*mesh, name="mesh[0]", float32=True)
     return add_mesh(w, v, f, name)
 
 
@@ -548,6 +548,8 @@ def write_gltf_animation(path: PathLike, source: Any, interpolation: str = "LINE
         - an interval cannot be halved in float32 (very long times, very tight tolerance;
           names `tolerance`), the source's domain is not finite, or a position is beyond
           float32 range;
+        - `mesh` is malformed, or a vertex is not finite or beyond float32 range
+          (``mesh[0][i]``);
         - a clip is malformed (``source: clip.channels[c]...``, ``clip.parents[i]``);
         - the target is not an existing ``.gltf``/``.glb`` file, is damaged, lacks the named
           node (or has two of that name, or the node has a ``matrix``), or refers to files

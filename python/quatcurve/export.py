@@ -67,16 +67,22 @@ __all__ = [
 PathLike = Union[str, Path]
 
 
-def _mesh_arrays(vertices: Any, faces: Any) -> Tuple[np.ndarray, np.ndarray]:
+def _mesh_arrays(vertices: Any, faces: Any, name: str = "vertices",
+                 float32: bool = False) -> Tuple[np.ndarray, np.ndarray]:
+    """Checked ``(vertices (n, 3) float64, faces (m, 3) int64)``; ``float32`` for a glTF file,
+    whose float32 positions must stay finite."""
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces)
     if v.ndim != 2 or v.shape[1] != 3:
-        raise ValueError(f"vertices must have shape (n, 3), got {v.shape}")
+        raise ValueError(f"{name} must have shape (n, 3), got {v.shape}")
     if f.ndim != 2 or f.shape[1] != 3 or (f.size and f.dtype.kind not in "iu"):
         raise ValueError(f"faces must be an integer array of shape (m, 3), got {f.shape} {f.dtype}")
     bad = ~np.isfinite(v).all(axis=1)
     if bad.any():
-        raise ValueError(f"vertices[{int(np.argmax(bad))}] is not finite (NaN or infinity)")
+        raise ValueError(f"{name}[{int(np.argmax(bad))}] is not finite (NaN or infinity)")
+    big = (np.abs(v) > np.finfo(np.float32).max).any(axis=1) if float32 else bad
+    if big.any():
+        raise ValueError(f"{name}[{int(np.argmax(big))}] is beyond float32 range (glTF stores float32)")
     out = (f < 0) | (f >= len(v))
     if out.any():
         raise ValueError(f"faces[{int(np.argmax(out.any(axis=1)))}] refers to a vertex that does not exist")
@@ -168,6 +174,8 @@ def write_ply(path: PathLike, vertices: Any, faces: Any, binary: bool = True) ->
     ValueError
         If `vertices` is not (n, 3) or has a non-finite row (``vertices[i]``), or `faces` is not
         an integer (m, 3) array or refers to a vertex that does not exist (``faces[j]``).
+    TypeError
+        If `binary` is not a bool.
     OSError
         If the file cannot be written.
 
@@ -190,7 +198,12 @@ def write_ply(path: PathLike, vertices: Any, faces: Any, binary: bool = True) ->
     True
     >>> tmp.cleanup()
     """
+    from ._convert import as_flag
+
+    binary = as_flag(binary, "binary")
     v, f = _mesh_arrays(vertices, faces)
+    if binary and len(v) > 2**31 - 1:  # the face records hold int32 indices
+        raise ValueError(f"vertices: {len(v)} vertices are more than a binary PLY's int32 indices reach")
     path = Path(path)
     fmt = "binary_little_endian" if binary else "ascii"
     header = (f"ply\nformat {fmt} 1.0\ncomment quatcurve sweep mesh\nelement vertex {len(v)}\n"
@@ -242,8 +255,9 @@ def write_glb(path: PathLike, vertices: Any, faces: Any, name: str = "sweep") ->
     Raises
     ------
     ValueError
-        If `vertices` is not (n, 3) or has a non-finite row (``vertices[i]``), or `faces` is not
-        an integer (m, 3) array or refers to a vertex that does not exist (``faces[j]``).
+        If `vertices` is not (n, 3) or has a row that is not finite or beyond float32 range
+        (``vertices[i]``), or `faces` is not an integer (m, 3) array or refers to a vertex that
+        does not exist (``faces[j]``).
     OSError
         If the file cannot be written.
 
@@ -265,7 +279,7 @@ def write_glb(path: PathLike, vertices: Any, faces: Any, name: str = "sweep") ->
     """
     from ._gltf_animation import add_mesh
 
-    v, f = _mesh_arrays(vertices, faces)
+    v, f = _mesh_arrays(vertices, faces, float32=True)
     path = Path(path)
     w = GltfWriter.new(path.suffix.lower() != ".gltf")
     node = w.add("nodes", {"name": name, "mesh": add_mesh(w, v, f, name)})
