@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import importlib
 import inspect
-import os
+import shutil
+import subprocess
 import sys
 from pathlib import Path
 
@@ -50,7 +51,7 @@ html_theme = "furo"
 html_title = "quatcurve"
 html_static_path = ["_static"]
 html_css_files = ["quatcurve.css"]
-html_extra_path = []  # the Rust docs and the paper report are copied in by `make docs`
+# The Rust docs are copied in as rust/ by `make docs`; the paper report as paper/ (below).
 html_show_sourcelink = False
 html_copy_source = False
 
@@ -106,6 +107,7 @@ sphinx_gallery_conf = {
     "remove_config_comments": True,
     "download_all_examples": False,
     "show_memory": False,
+    "write_computation_times": False,  # its pages load jQuery and DataTables from CDNs
     "reset_modules": ("matplotlib",),
     "image_scrapers": ("matplotlib",),
     "reference_url": {"quatcurve": None},  # links into this site only: nothing fetched
@@ -121,6 +123,45 @@ plot_html_show_formats = False
 plot_formats = [("png", 110)]
 plot_rcparams = {"figure.autolayout": True}
 plot_working_directory = str(ROOT)  # the pages' code may read examples/
+
+
+# --- the paper reproduction: `quatcurve paper --quick`, in a second process beside the build -----
+# Its report (index.html, figures, CSV tables) is copied into the site as paper/; paper.rst shows
+# its figures. It runs while sphinx-gallery executes the examples and the pages are read, and is
+# waited for before paper.rst is read (and before anything is written).
+PAPER_EXTRA = DOCS / "_build" / "paper_extra"
+PAPER_OUT = PAPER_EXTRA / "paper"
+PAPER_CMD = [sys.executable, "-m", "quatcurve.cli", "paper", "--quick", "--out", str(PAPER_OUT)]
+html_extra_path = [str(PAPER_EXTRA)]
+_paper = {}
+
+
+def _start_paper(app, config):
+    shutil.rmtree(PAPER_OUT, ignore_errors=True)
+    PAPER_EXTRA.mkdir(parents=True, exist_ok=True)
+    log = open(PAPER_EXTRA.parent / "paper.log", "w+")
+    _paper["log"] = log
+    _paper["proc"] = subprocess.Popen(PAPER_CMD, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT)
+
+
+def _wait_for_paper(*_):
+    proc = _paper.get("proc")
+    if proc is None or proc.returncode is not None:
+        return
+    status = proc.wait()
+    log = _paper["log"]
+    log.seek(0)
+    text = log.read()
+    log.close()
+    if status != 0:
+        from sphinx.errors import ExtensionError
+
+        raise ExtensionError(f"`{' '.join(PAPER_CMD[1:])}` failed (status {status}):\n{text[-3000:]}")
+
+
+def _paper_source(app, docname, source):
+    if docname == "paper":
+        _wait_for_paper()
 
 
 def _names(mod_name: str):
@@ -279,6 +320,9 @@ def _field_reference(app, env, node, contnode, domain, target):
 
 
 def setup(app):
+    app.connect("config-inited", _start_paper)
+    app.connect("source-read", _paper_source)
+    app.connect("env-updated", _wait_for_paper)
     app.connect("autodoc-skip-member", _skip_member)
     app.connect("autodoc-process-docstring", _no_type_docstring, priority=400)  # before numpydoc
     app.connect("autodoc-process-bases", _public_bases)
