@@ -296,7 +296,7 @@ def _site_pages(site: Path):
     pages = [site / "index.html", site / "auto_examples" / "index.html", site / "api" / "index.html",
              site / "paper.html", site / "rust.html", site / "development.html", site / "rust" / "quatcurve" / "index.html"]
     pages += sorted((site / "concepts").glob("*.html")) + sorted((site / "howto").glob("*.html"))
-    pages += [p for p in [site / "getting_started.html"]] + sorted((site / "auto_examples").glob("plot_*.html"))
+    pages += [site / "getting_started.html"]  # (the gallery examples: the thumbnail test below)
     modules = sorted((site / "api" / "modules").glob("*.html"))
     generated = sorted((site / "api" / "generated").glob("*.html"))
     pages += modules
