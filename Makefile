@@ -74,7 +74,8 @@ demo: build
 
 # The documentation site: Sphinx (warnings are errors: numpydoc validation, broken references,
 # failing gallery examples; -E: every page is read again, so no warning hides in a cached page),
-# then the Rust crate's cargo doc copied in as rust/ (linked from the site).
+# then the Rust crate's cargo doc copied in as rust/ (linked from the site; rust/index.html, which
+# rustdoc's own pages link to, forwards to the crate).
 DOCS_HTML := docs/_build/html
 CARGO_DOC := $(or $(CARGO_TARGET_DIR),target)/doc
 
@@ -82,6 +83,9 @@ docs: build
 	cargo doc -p quatcurve --no-deps
 	$(PY) -m sphinx -E -W --keep-going -b html docs $(DOCS_HTML)
 	rm -rf $(DOCS_HTML)/rust && cp -r $(CARGO_DOC) $(DOCS_HTML)/rust
+	printf '%s\n' '<!DOCTYPE html><meta charset="utf-8"><title>quatcurve (Rust)</title>' \
+	  '<meta http-equiv="refresh" content="0; url=quatcurve/index.html"><a href="quatcurve/index.html">quatcurve</a>' \
+	  > $(DOCS_HTML)/rust/index.html
 	@echo "docs written to: $(CURDIR)/$(DOCS_HTML)/index.html"
 
 clean-venv:

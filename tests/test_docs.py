@@ -59,10 +59,12 @@ class _Resources(HTMLParser):
 
     def __init__(self):
         super().__init__()
-        self.urls = []
+        self.urls, self.links = [], []
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
+        if tag == "a" and a.get("href"):
+            self.links.append(a["href"])
         for name, value in attrs:
             if value and (tag, name) in self.LOADS:
                 self.urls += [u.split()[0] for u in value.split(",")] if name == "srcset" else [value]
@@ -83,11 +85,11 @@ def _local_target(page: Path, url: str):
     return (page.parent / path).resolve() if path else None
 
 
-def test_the_site_loads_nothing_from_the_network_and_every_resource_exists(site):
+def test_the_site_loads_nothing_from_the_network_and_every_resource_and_link_exists(site):
     pages = sorted(site.rglob("*.html"))
     sheets = sorted(site.rglob("*.css"))
     assert len(pages) > 100 and any(p.parts[-3:] == ("rust", "quatcurve", "index.html") for p in pages)
-    remote, missing = [], []
+    remote, missing, broken = [], [], []
     for page in pages:
         parser = _Resources()
         parser.feed(page.read_text(encoding="utf-8", errors="replace"))
@@ -96,12 +98,17 @@ def test_the_site_loads_nothing_from_the_network_and_every_resource_exists(site)
                 remote.append(f"{page.relative_to(site)}: {url}")
             elif (target := _local_target(page, url)) is not None and not target.exists():
                 missing.append(f"{page.relative_to(site)}: {url}")
+        for url in parser.links:  # links into the site (the Rust docs, the paper report, ...)
+            if not REMOTE.match(url) and not re.match(r"^[a-z][a-z0-9+.-]*:", url, re.I):
+                if (target := _local_target(page, url)) is not None and not target.exists():
+                    broken.append(f"{page.relative_to(site)}: {url}")
     for sheet in sheets:
         for url in CSS_URL.findall(sheet.read_text(encoding="utf-8", errors="replace")):
             if REMOTE.match(url) or url.startswith(("http:", "https:")):
                 remote.append(f"{sheet.relative_to(site)}: {url}")
     assert remote == [], "resources loaded from the network:\n" + "\n".join(remote[:20])
     assert missing == [], "resources that are not in the site:\n" + "\n".join(missing[:20])
+    assert broken == [], "links to pages that are not in the site:\n" + "\n".join(broken[:20])
 
 
 def test_math_is_rendered_by_the_sites_own_mathjax(site):
