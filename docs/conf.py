@@ -12,6 +12,7 @@ The API reference pages are written from the public modules' ``__all__`` each bu
 
 from __future__ import annotations
 
+import builtins
 import importlib
 import inspect
 import shutil
@@ -45,6 +46,7 @@ exclude_patterns = ["_build", "gallery/README.rst", "**/GALLERY_HEADER.rst"]
 templates_path = ["_templates"]
 # `name` (numpydoc: a parameter) is emphasis, never a reference; references use explicit roles,
 # which are all checked (nitpicky).
+default_role = None
 
 # --- HTML: a self-contained theme; MathJax from the pinned npm package, copied into _static ------
 html_theme = "furo"
@@ -64,24 +66,21 @@ html_static_path.append(str(MATHJAX))
 mathjax_path = "tex-svg-full.js"
 
 # --- cross-references: ours are checked, the outside world's are not fetched --------------------
+# No intersphinx (it would fetch inventories): references to other packages' and Python's names
+# are not resolved, and not reported; every reference to a quatcurve name must resolve.
 nitpicky = True
-_EXTERNAL = r"(numpy|np|scipy|typing|collections|pathlib|os|io|matplotlib|mpl_toolkits|dask|evo|pygltflib|PIL|argparse|dataclasses|enum|abc|concurrent)"
+_EXTERNAL = ("numpy", "scipy", "typing", "collections", "pathlib", "os", "io", "matplotlib",
+             "mpl_toolkits", "dask", "distributed", "evo", "pygltflib", "PIL", "argparse", "dataclasses",
+             "enum", "abc", "concurrent", "builtins")
 nitpick_ignore_regex = [
-    (r"py:.*", _EXTERNAL + r"(\..*)?"),
-    (r"py:.*", r"(int|float|complex|str|bytes|bool|list|tuple|dict|set|frozenset|object|type|callable|None|"
-               r"Ellipsis|slice|range|memoryview|bytearray|Exception|ValueError|TypeError|OSError|"
-               r"KeyError|IndexError|RuntimeError|FileNotFoundError|NotImplementedError|PathLike|"
-               r"ArrayLike|NDArray|Rotation|RotationSpline|Slerp|ndarray|csr_array|Axes|Figure|"
-               r"Any|Optional|Union|Sequence|Iterable|Iterator|Mapping|Callable|Tuple|List|Dict|"
-               r"Literal|NamedTuple|array_like|array-like|path-like|file-like|scalar)"),
+    (r"py:.*", "(" + "|".join(_EXTERNAL) + r")(\..*)?"),
+    (r"py:.*", "(" + "|".join(n for n in dir(builtins) if not n.startswith("_")) + ")"),  # int, ValueError, ...
 ]
 
 # --- autodoc / autosummary / numpydoc ------------------------------------------------------------
 autosummary_generate = True
-autosummary_ignore_module_all = False
 autodoc_typehints = "none"  # numpydoc: the types are in the Parameters sections
 autodoc_member_order = "bysource"
-autodoc_inherit_docstrings = True
 
 numpydoc_show_class_members = False  # the class template lists the members (autodoc :members:)
 numpydoc_xref_param_type = False
@@ -113,7 +112,6 @@ sphinx_gallery_conf = {
     "reference_url": {"quatcurve": None},  # links into this site only: nothing fetched
     "doc_module": ("quatcurve",),
     "backreferences_dir": "api/backreferences",
-    "copyfile_regex": r".*\.(csv|txt|json)$",
 }
 
 # --- the plot directive (figures of the concept pages, drawn at build time) ----------------------
@@ -275,48 +273,93 @@ def _public_bases(app, name, obj, options, bases):
     bases[:] = [b for b in bases if not getattr(b, "__name__", "").startswith("_")]
 
 
+def _object_at(path: str):
+    """The Python object an import path names (a module, then attributes; class attributes as
+    stored, so a property is the property), or None."""
+    parts = path.split(".")
+    for i in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:i]))
+        except ImportError:
+            continue
+        try:
+            for name in parts[i:]:
+                obj = inspect.getattr_static(obj, name) if inspect.isclass(obj) else getattr(obj, name)
+        except AttributeError:
+            return None
+        return obj
+    return None
+
+
+_DOCUMENTED: dict = {}  # id(object) -> the names it is documented under (built on first use)
+
+
+def _names_of(domain, obj) -> list:
+    if not _DOCUMENTED:
+        for name, entry in domain.objects.items():
+            if not entry.aliased and (o := _object_at(name)) is not None:
+                _DOCUMENTED.setdefault(id(o), []).append(name)
+    return _DOCUMENTED.get(id(obj), [])
+
+
+def _qualname(obj) -> str:
+    return getattr(obj, "__qualname__", None) or getattr(getattr(obj, "fget", None), "__qualname__", "")
+
+
 def _resolve_in_package(app, env, node, contnode):
-    """A reference written inside a quatcurve module by a short name (``:class:`BSpline``` in
-    ``quatcurve.dynamics``, ``:meth:`RigidMotion.fit``` in ``quatcurve.motion``) resolves when
-    exactly one documented object ends with that name; otherwise the warning stands."""
+    """References to quatcurve's names that Sphinx's own lookup misses, resolved by the Python
+    object they name (so every way of naming a documented object works), or else not at all:
+
+    * a path through a re-export or a private module (``quatcurve.motion.RigidMotion.fit``,
+      ``quatcurve._bspline.BSpline``) or a short name in a module's docstrings
+      (``:class:`BSpline``` in ``quatcurve.dynamics``): the page of that object (for an
+      inherited method, its defining class's entry);
+    * a data field (``:attr:`Trajectory.columns```, ``:attr:`times``` in a method of
+      ``Trajectory``): the page of its class, when the class has that field;
+    * a short name in a module's docstrings that exactly one documented object ends with.
+    """
     if node.get("refdomain") != "py" or node.get("refspecific"):
         return None
-    if not (node.get("py:module") or "").startswith("quatcurve"):
+    target, module, cls = node["reftarget"], node.get("py:module") or "", node.get("py:class") or ""
+    if not (target.startswith("quatcurve") or module.startswith("quatcurve")):
         return None
-    target = node["reftarget"]
     domain = env.get_domain("py")
+    types = set(domain.objtypes_for_role(node["reftype"]) or [])
+
+    def link(name, role=node["reftype"]):
+        return domain.resolve_xref(env, node["refdoc"], app.builder, role, name, node, contnode)
+
+    paths = [p for p in (f"{module}.{cls}.{target}" if module and cls else "",
+                         f"{module}.{target}" if module else "", target) if p]
+    for path in paths:
+        obj = _object_at(path)
+        if obj is None:
+            continue
+        names = [n for n in _names_of(domain, obj) if domain.objects[n].objtype in types]
+        if len(names) > 1:
+            names = [n for n in names if n.endswith("." + _qualname(obj))] or names
+        if len(names) == 1:
+            return link(names[0])
     if node["reftype"] in ("attr", "obj"):
-        found = _field_reference(app, env, node, contnode, domain, target)
-        if found is not None:
-            return found
-    types = domain.objtypes_for_role(node["reftype"]) or []
-    matches = {name for name, entry in domain.objects.items()
-               if name.endswith("." + target) and entry.objtype in types and not entry.aliased}
-    if len(matches) != 1:
-        return None
-    return domain.resolve_xref(env, node["refdoc"], app.builder, node["reftype"], matches.pop(), node, contnode)
-
-
-def _field_reference(app, env, node, contnode, domain, target):
-    """``:attr:`times``` inside ``Trajectory``'s docstrings, or ``:attr:`Trajectory.columns```
-    anywhere in the package: a data field of a documented class links to the class's page."""
-    owner, _, attr = target.rpartition(".")
-    if owner:
-        classes = [n for n, e in domain.objects.items() if e.objtype in ("class", "exception")
-                   and not e.aliased and (n == owner or n.endswith("." + owner))]
-    else:
-        context = ".".join(p for p in (node.get("py:module"), node.get("py:class")) if p)
-        classes = [context] if context in domain.objects else []
-    if len(classes) != 1:
-        return None
-    mod_name, _, cls_name = classes[0].rpartition(".")
-    try:
-        cls = getattr(importlib.import_module(mod_name), cls_name)
-    except (ImportError, AttributeError):
-        return None
-    if attr not in _data_fields(cls):
-        return None
-    return domain.resolve_xref(env, node["refdoc"], app.builder, "class", classes[0], node, contnode)
+        for path in paths:
+            owner_path, _, field = path.rpartition(".")
+            owner = _object_at(owner_path) if owner_path else None
+            if inspect.isclass(owner) and field in _data_fields(owner):
+                names = _names_of(domain, owner)
+                if names:
+                    return link(sorted(names, key=len)[0], "class")
+        if "." in target:  # Trajectory.columns anywhere: the one documented class of that name
+            owner, _, field = target.rpartition(".")
+            classes = [n for n, e in domain.objects.items() if e.objtype in ("class", "exception")
+                       and not e.aliased and n.endswith("." + owner)]
+            if len(classes) == 1 and field in _data_fields(_object_at(classes[0])):
+                return link(classes[0], "class")
+    if module.startswith("quatcurve"):
+        matches = {n for n, e in domain.objects.items()
+                   if n.endswith("." + target) and e.objtype in types and not e.aliased}
+        if len(matches) == 1:
+            return link(matches.pop())
+    return None
 
 
 def setup(app):
