@@ -83,7 +83,7 @@ ax1.set_ylabel("|Ω| (rad/s)")
 ax1.legend(fontsize=8)
 ax2 = fig.add_subplot(2, 2, 4, sharex=ax1)
 ax2.plot(t, np.linalg.norm(kin.alpha, axis=1), "C0")
-ax2.set_ylabel("|Ω̇| (rad/s²)")
+ax2.set_ylabel(r"$|\dot\Omega|$ (rad/s²)")
 ax2.set_xlabel("t (s)")
 for a in (ax1, ax2):
     for tk in times:

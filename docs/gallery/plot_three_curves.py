@@ -78,7 +78,7 @@ for i, (name, c) in enumerate(curves.items()):
     a1.plot(t, np.linalg.norm(k.omega, axis=1), color=f"C{i}", label=name)
     a2.plot(t, np.linalg.norm(k.alpha, axis=1), color=f"C{i}")
 a1.set_ylabel("|Ω| (rad/s)")
-a2.set_ylabel("|Ω̇| (rad/s²)")
+a2.set_ylabel(r"$|\dot\Omega|$ (rad/s²)")
 a2.set_xlabel("t (s)")
 a1.legend(fontsize=8)
 for a in (a1, a2):
