@@ -52,7 +52,7 @@ print(f"{len(vertices)} vertices, {len(faces)} triangles")
 
 # %%
 # Vertex ``i·m + j`` is profile point ``j`` at sample time ``i`` (``m`` profile points): the same
-# point :meth:`RigidMotion.transform_points` gives for that body point at that time.
+# point :meth:`quatcurve.RigidMotion.transform_points` gives for that body point at that time.
 
 t_samples = np.linspace(*motion.domain, 120)
 body = np.column_stack([profile, np.zeros(len(profile))])

@@ -12,7 +12,7 @@ and compare with the piecewise slerp through the same keyframes, whose rate jump
 # %%
 # The keyframes
 # -------------
-# Rotations are :class:`scipy.spatial.transform.Rotation` objects (or ``(n, 4)`` scalar-last
+# Rotations are ``scipy.spatial.transform.Rotation`` objects (or ``(n, 4)`` scalar-last
 # quaternion arrays). We build each keyframe from the one before by a body-frame turn; the third
 # turn is 170° about the body z axis, and the time steps range from 0.3 s to 1.4 s.
 

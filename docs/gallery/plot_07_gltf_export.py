@@ -11,7 +11,7 @@ its poses with the motion's, and write a self-contained HTML page that plays the
 (:func:`quatcurve.viewer.write_viewer`).
 
 The files go to a fresh temporary folder, or to the folder given as the first argument:
-``python plot_gltf_export.py .`` keeps them in the current directory.
+``python plot_07_gltf_export.py .`` keeps them in the current directory.
 """
 
 import sys

@@ -2,7 +2,7 @@
 Migrating from scipy's RotationSpline
 =====================================
 
-:class:`scipy.spatial.transform.RotationSpline` and :meth:`quatcurve.BSpline.interpolate` do the
+``scipy.spatial.transform.RotationSpline`` and :meth:`quatcurve.BSpline.interpolate` do the
 same job: a C² curve through timed rotations, evaluated with its angular rate and acceleration.
 The calls line up one for one:
 
