@@ -37,7 +37,9 @@ print("angle between neighbours (deg):", np.degrees((keys[:-1].inv() * keys[1:])
 # ``BSpline.interpolate`` solves for the control rotations of a cubic B-spline (knots at the
 # keyframe times) that passes through every keyframe. The default ends are ``"natural"``: zero
 # angular acceleration at both ends. ``return_info=True`` also returns the Newton iterations and
-# the largest keyframe error (rad).
+# the largest keyframe error (rad). Neighbouring keyframes are joined the short way round: a turn
+# of 190° would be taken as 170° the other way (``keep_signs=True`` keeps the quaternion signs as
+# given instead).
 
 curve, (iterations, keyframe_error) = qc.BSpline.interpolate(times, keys, return_info=True)
 print(curve, f"- {iterations} Newton iterations, keyframe error {keyframe_error:.1e} rad")

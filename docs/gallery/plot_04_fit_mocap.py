@@ -55,6 +55,11 @@ def truth(t):
     return base(t) * nod, omega
 
 
+# (A check of that formula: central differences of the true orientation inside the nod.)
+tc = np.linspace(nod_a + 0.1, nod_b - 0.1, 5)
+fd = (truth(tc - 1e-5)[0].inv() * truth(tc + 1e-5)[0]).as_rotvec() / 2e-5
+print(f"true rate vs finite differences: {np.abs(fd - truth(tc)[1]).max():.1e} rad/s")
+
 rng = np.random.default_rng(2026)
 true_rot, _ = truth(t_cam)
 noise = np.radians(0.5)  # rad per axis
@@ -101,6 +106,7 @@ for name, (curve, report) in fits.items():
     print(f"{name:14s} {report.smoothing:9.2e} {report.effective_dof:6.1f} {report.rms_orientation:9.4f} rad"
           f" {report.rms_angular_velocity:9.4f}  {err[~in_gap].max():26.2f} {err[in_gap].max():10.2f}")
 print("gyro bias: true", bias, "estimated", fits["cauchy + gyro"][1].gyro_bias.round(4), "rad/s")
+print(f"simulated gyro noise: {0.01 * np.sqrt(3):.4f} rad/s rms (3 axes)")
 
 # %%
 # ``rms_orientation`` weighs every sample alike, the twelve outliers too (they alone make about
