@@ -27,6 +27,13 @@ import quatcurve as qc
 from quatcurve import export, viewer
 
 out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp(prefix="quatcurve-gltf-"))
+# sphinx_gallery_start_ignore
+# (Hidden on the page.) The documentation build runs this file from docs/gallery/ with no
+# argument: the files then go next to the generated page, docs/auto_examples/gltf_files/, which
+# the page links below (and the build copies into the site), not into the source folder.
+if len(sys.argv) == 1 and "sphinx_gallery" in sys.modules:
+    out = Path.cwd().parent / "auto_examples" / "gltf_files"
+# sphinx_gallery_end_ignore
 out.mkdir(parents=True, exist_ok=True)
 
 # %%
@@ -97,6 +104,11 @@ print(f"open {page.resolve()} in a browser ({page.stat().st_size / 1e6:.1f} MB; 
       "to see t = 1.5 s still)")
 
 # %%
+# The files this page's build wrote: :download:`the player page <gltf_files/hop_cubicspline.html>`
+# (download it, then open it in a browser) and the glTF files
+# :download:`hop_cubicspline.glb <gltf_files/hop_cubicspline.glb>` and
+# :download:`hop_linear.glb <gltf_files/hop_linear.glb>`, which any glTF viewer opens.
+#
 # A documentation page cannot run that player reliably, so here is a still instead: the box of
 # the file read back, drawn at nine times from the clip's world poses.
 
