@@ -112,6 +112,7 @@ print(f"open {page.resolve()} in a browser ({page.stat().st_size / 1e6:.1f} MB; 
 # A documentation page cannot run that player reliably, so here is a still instead: the box of
 # the file read back, drawn at nine times from the clip's world poses.
 
+# sphinx_gallery_thumbnail_number = 2
 clip = qc.AnimationClip.read(exports["CUBICSPLINE"].path)
 box_v, box_f = export.box_mesh()
 fig = plt.figure(figsize=(9, 4))
