@@ -24,12 +24,14 @@ import quatcurve as qc
 from quatcurve.plot import draw_sphere, sphere_points
 
 times = np.array([0.0, 0.5, 0.8, 2.0, 2.6, 4.0])  # seconds
-turns = np.radians([[30, 10, 0], [0, 25, 15], [0, 0, 170], [-40, 20, 0], [10, -30, 20]])  # rotation vectors
+# rotation vectors (deg) of the five turns
+turns = np.radians([[30, 10, 0], [0, 25, 15], [0, 0, 170], [-40, 20, 0], [10, -30, 20]])
 keys = [R.identity()]
 for turn in turns:
-    keys.append(keys[-1] * R.from_rotvec(turn))  # right-multiplied: a turn in the body frame
+    keys.append(keys[-1] * R.from_rotvec(turn))  # on the right: a body-frame turn
 keys = R.concatenate(keys)
-print("angle between neighbours (deg):", np.degrees((keys[:-1].inv() * keys[1:]).magnitude()).round(1))
+steps = (keys[:-1].inv() * keys[1:]).magnitude()
+print("angle between neighbours (deg):", np.degrees(steps).round(1))
 
 # %%
 # The interpolating spline
@@ -41,8 +43,8 @@ print("angle between neighbours (deg):", np.degrees((keys[:-1].inv() * keys[1:])
 # of 190° would be taken as 170° the other way (``keep_signs=True`` keeps the quaternion signs as
 # given instead).
 
-curve, (iterations, keyframe_error) = qc.BSpline.interpolate(times, keys, return_info=True)
-print(curve, f"- {iterations} Newton iterations, keyframe error {keyframe_error:.1e} rad")
+curve, (iterations, error) = qc.BSpline.interpolate(times, keys, return_info=True)
+print(curve, f"- {iterations} Newton iterations, keyframe error {error:.1e} rad")
 
 # The curve is a callable: c(t) a Rotation, c(t, 1) the body angular velocity Ω (rad/s),
 # c(t, 2) the body angular acceleration Ω̇ (rad/s²).
@@ -70,7 +72,8 @@ axis = np.array([1.0, 0.0, 1.0]) / np.sqrt(2)  # the body axis whose path we dra
 fig = plt.figure(figsize=(10, 4.8))
 ax = fig.add_subplot(1, 2, 1, projection="3d")
 draw_sphere(ax)
-for c, name, style in ((curve, "cubic B-spline", "C0-"), (slerp, "piecewise slerp", "C1--")):
+for c, name, style in ((curve, "cubic B-spline", "C0-"),
+                       (slerp, "piecewise slerp", "C1--")):
     p = sphere_points(c.as_quat(t), axis)  # the image R(q(t))·a of the body axis a
     ax.plot(*p.T, style, label=name)
 k = sphere_points(keys.as_quat(), axis)

@@ -30,12 +30,13 @@ key_times = np.arange(6.0)  # 0, 1, ..., 5 s
 
 curves = {
     "Bézier (degree 5)": qc.Bezier(rotations, times=(0.0, 5.0)),
-    "B-spline (cubic)": qc.BSpline(rotations, dt=1.0),  # control i at t = i, domain [0, 5]
+    "B-spline (cubic)": qc.BSpline(rotations, dt=1.0),  # control i at t = i
     "Hermite spline": qc.HermiteSpline(key_times, rotations),
 }
 for name, c in curves.items():
-    print(f"{name:18s} domain {c.domain}, "
-          f"distance from the rotations at their times: {np.degrees((c(key_times) * rotations.inv()).magnitude()).round(1)} deg")
+    miss = np.degrees((c(key_times) * rotations.inv()).magnitude())
+    print(f"{name:18s} domain {c.domain}, distance from the rotations at their times: "
+          f"{miss.round(1)} deg")
 
 # %%
 # A Hermite spline is a chain of Hermite segments
@@ -47,7 +48,8 @@ hs = curves["Hermite spline"]
 w = hs(key_times, 1)  # the estimated angular velocities at the keys
 piece = qc.Hermite(rotations[2], rotations[3], w[2], w[3], times=(2.0, 3.0))
 t_piece = np.linspace(2.0, 3.0, 50)
-print("segment [2, 3] vs the spline:", (piece(t_piece) * hs(t_piece).inv()).magnitude().max(), "rad")
+diff = (piece(t_piece) * hs(t_piece).inv()).magnitude()
+print("segment [2, 3] vs the spline:", diff.max(), "rad")
 
 # %%
 # On the sphere
@@ -60,7 +62,8 @@ ax = fig.add_subplot(projection="3d")
 draw_sphere(ax)
 for i, (name, c) in enumerate(curves.items()):
     ax.plot(*sphere_points(c.as_quat(t)).T, color=f"C{i}", lw=2, label=name)
-ax.scatter(*sphere_points(rotations.as_quat()).T, color="k", s=25, depthshade=False, label="the six rotations")
+ax.scatter(*sphere_points(rotations.as_quat()).T, color="k", s=25, depthshade=False,
+           label="the six rotations")
 ax.view_init(elev=15, azim=75)  # looking at the curves from outside the sphere
 ax.legend(loc="upper left", fontsize=8)
 plt.show()

@@ -24,14 +24,17 @@ from scipy.spatial.transform import Rotation as R
 import quatcurve as qc
 
 times = np.array([0.0, 1.0, 2.2, 3.0, 4.5, 6.0])  # s; the loop takes 6 s
-keys = R.from_rotvec([[0, 0, 0], [0.8, 0.2, 0], [0.9, 1.0, 0.4], [0.1, 1.3, 1.0], [-0.5, 0.4, 0.8],
-                      [0, 0, 0]])  # the last keyframe is the first again
+keys = R.from_rotvec([[0, 0, 0], [0.8, 0.2, 0], [0.9, 1.0, 0.4], [0.1, 1.3, 1.0],
+                      [-0.5, 0.4, 0.8], [0, 0, 0]])  # the last is the first again
 
 rest = [0.0, 0.0, 0.0]
+wrap = {"extrapolate": "wrap"}
 curves = {
-    "natural": qc.BSpline.interpolate(times, keys, extrapolate="wrap"),
-    "clamped at rest": qc.BSpline.interpolate(times, keys, start=rest, end=rest, extrapolate="wrap"),
-    "periodic": qc.BSpline.interpolate(times, keys, start="periodic", end="periodic", extrapolate="wrap"),
+    "natural": qc.BSpline.interpolate(times, keys, **wrap),
+    "clamped at rest": qc.BSpline.interpolate(times, keys, start=rest, end=rest,
+                                              **wrap),
+    "periodic": qc.BSpline.interpolate(times, keys, start="periodic", end="periodic",
+                                       **wrap),
 }
 
 # %%
@@ -42,12 +45,14 @@ curves = {
 ends = np.array([0.0, 6.0])
 for name, c in curves.items():
     w, a = c(ends, 1).round(3) + 0.0, c(ends, 2).round(3) + 0.0  # (+ 0.0: no "-0.")
-    print(f"{name}:\n  Ω(0) = {w[0]}, Ω(6) = {w[1]} rad/s\n  Ω̇(0) = {a[0]}, Ω̇(6) = {a[1]} rad/s²")
+    print(f"{name}:\n  Ω(0) = {w[0]}, Ω(6) = {w[1]} rad/s")
+    print(f"  Ω̇(0) = {a[0]}, Ω̇(6) = {a[1]} rad/s²")
 
 # %%
 # Clamped ends take any rate, not only zero (here the plain vector form of ``start``/``end``):
 
-spin = qc.BSpline.interpolate(times, keys, start=[0.5, 0.0, 0.0], end=("clamped", [0.0, 0.0, 1.0]))
+spin = qc.BSpline.interpolate(times, keys, start=[0.5, 0.0, 0.0],
+                              end=("clamped", [0.0, 0.0, 1.0]))
 print("Ω at the ends:", spin(ends, 1).round(12) + 0.0)
 
 # %%
@@ -62,8 +67,8 @@ fig, axes = plt.subplots(2, 3, sharex=True, sharey="row", figsize=(11, 5))
 for col, (name, c) in enumerate(curves.items()):
     k = c.kinematics(t, order=2)
     for j, axis in enumerate("xyz"):
-        axes[0, col].plot(t, k.omega[:, j], color=f"C{j}", label=rf"$\Omega_{axis}$")
-        axes[1, col].plot(t, k.alpha[:, j], color=f"C{j}", label=rf"$\dot\Omega_{axis}$")
+        axes[0, col].plot(t, k.omega[:, j], f"C{j}", label=rf"$\Omega_{axis}$")
+        axes[1, col].plot(t, k.alpha[:, j], f"C{j}", label=rf"$\dot\Omega_{axis}$")
     axes[0, col].set_title(name)
     for a in axes[:, col]:
         a.axvline(6.0, color="k", lw=0.8, ls=":")

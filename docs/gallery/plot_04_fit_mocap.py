@@ -28,11 +28,11 @@ import quatcurve as qc
 # The file ships in the repository's examples/ folder; this script lives in docs/gallery/.
 repo = Path(sys.argv[0]).resolve().parents[2]
 recording = qc.io.read_trajectory(repo / "examples" / "groundtruth.txt")
-t_cam = recording.times  # seconds since the first stamp (recording.offset_ns holds that stamp)
+t_cam = recording.times  # s since the first stamp (recording.offset_ns holds it)
 gap = np.argmax(np.diff(t_cam))
 gap_start, gap_end = t_cam[gap], t_cam[gap + 1]
 print(recording)
-print(f"dropout: {gap_start:.3f} s to {gap_end:.3f} s ({gap_end - gap_start:.2f} s without samples)")
+print(f"dropout: {gap_start:.3f} s to {gap_end:.3f} s ({gap_end - gap_start:.2f} s)")
 
 # %%
 # The truth and the simulated sensors
@@ -66,8 +66,10 @@ noise = np.radians(0.5)  # rad per axis
 measured = true_rot * R.from_rotvec(rng.normal(0.0, noise, (len(t_cam), 3)))
 burst = slice(480, 492)  # 0.1 s of swapped markers at t = 4 s: 20-40° off
 off = rng.normal(size=(12, 3))
-off *= np.radians(rng.uniform(20, 40, 12))[:, None] / np.linalg.norm(off, axis=1, keepdims=True)
-measured = R.concatenate([measured[:burst.start], measured[burst] * R.from_rotvec(off), measured[burst.stop:]])
+off /= np.linalg.norm(off, axis=1)[:, None]  # random axes, angles of 20-40°
+off *= np.radians(rng.uniform(20, 40, 12))[:, None]
+measured = R.concatenate([measured[:burst.start], measured[burst] * R.from_rotvec(off),
+                          measured[burst.stop:]])
 
 t_gyro = np.arange(0.0, t_cam[-1], 1 / 200)  # a 200 Hz gyro, its own clock
 bias = np.array([0.02, -0.015, 0.01])  # rad/s
@@ -80,10 +82,10 @@ gyro = truth(t_gyro)[1] + bias + rng.normal(0.0, 0.01, (len(t_gyro), 3))
 # (``loss="linear"``) lets the burst pull the curve; the Cauchy loss, with its scale a few times the
 # noise (``loss_scale``, radians), all but ignores it.
 
+options = {"num_control": 200, "smoothing": "auto", "loss_scale": 3 * noise}
 fits = {}
 for loss in ("linear", "cauchy"):
-    fits[loss] = qc.BSpline.fit(t_cam, measured, num_control=200, smoothing="auto", loss=loss,
-                                loss_scale=3 * noise)
+    fits[loss] = qc.BSpline.fit(t_cam, measured, loss=loss, **options)
 
 # %%
 # With the gyro
@@ -92,20 +94,22 @@ for loss in ("linear", "cauchy"):
 # the orientation residuals (radians): here the ratio of the two noise levels.
 # ``estimate_gyro_bias=True`` fits a constant body bias along with the curve.
 
-fits["cauchy + gyro"] = qc.BSpline.fit(t_cam, measured, num_control=200, smoothing="auto", loss="cauchy",
-                                       loss_scale=3 * noise, angular_velocities=gyro, gyro_times=t_gyro,
-                                       gyro_weight=noise / 0.01, estimate_gyro_bias=True)
+fits["cauchy + gyro"] = qc.BSpline.fit(
+    t_cam, measured, loss="cauchy", **options, angular_velocities=gyro,
+    gyro_times=t_gyro, gyro_weight=noise / 0.01, estimate_gyro_bias=True)
 
 t = np.linspace(0.0, t_cam[-1], 4001)
 true_t, true_w = truth(t)
-print(f"{'fit':14s} {'λ (s³)':>9s} {'dof':>6s} {'rms orient.':>11s} {'rms gyro':>9s}  "
-      f"{'worst error (deg): outside':>26s} {'in the gap':>10s}")
+print("fit              λ (s³)    dof  rms orient.  rms gyro   worst error (deg): "
+      "outside, in the gap")
 in_gap = (t > gap_start) & (t < gap_end)
-for name, (curve, report) in fits.items():
+for name, (curve, rep) in fits.items():
     err = np.degrees((curve(t).inv() * true_t).magnitude())
-    print(f"{name:14s} {report.smoothing:9.2e} {report.effective_dof:6.1f} {report.rms_orientation:9.4f} rad"
-          f" {report.rms_angular_velocity:9.4f}  {err[~in_gap].max():26.2f} {err[in_gap].max():10.2f}")
-print("gyro bias: true", bias, "estimated", fits["cauchy + gyro"][1].gyro_bias.round(4), "rad/s")
+    print(f"{name:14s} {rep.smoothing:9.2e} {rep.effective_dof:6.1f} "
+          f"{rep.rms_orientation:8.4f} rad {rep.rms_angular_velocity:9.4f}  "
+          f"{err[~in_gap].max():24.2f} {err[in_gap].max():11.2f}")
+estimated = fits["cauchy + gyro"][1].gyro_bias
+print("gyro bias: true", bias, "estimated", estimated.round(4), "rad/s")
 print(f"simulated gyro noise: {0.01 * np.sqrt(3):.4f} rad/s rms (3 axes)")
 
 # %%
@@ -133,7 +137,8 @@ for a in (a1, a2):
 a1.set_ylabel(r"$\Omega_x$ (rad/s, body)")
 a1.set_xlabel("t (s)")
 a1.legend(fontsize=8, ncol=2)
-a2.axvspan(t_cam[burst.start], t_cam[burst.stop], color="C3", alpha=0.3, label="outlier burst")
+a2.axvspan(t_cam[burst.start], t_cam[burst.stop], color="C3", alpha=0.3,
+           label="outlier burst")
 a2.set_ylabel("error vs truth (deg)")
 a2.set_xlabel("t (s)")
 a2.legend(fontsize=8, ncol=3, loc="upper right")

@@ -36,14 +36,17 @@ print(f"slew angle: {np.degrees((attitudes[0].inv() * attitudes[1]).magnitude())
 # ``knots_per_interval`` sets the size of the B-spline space searched; ``return_info=True`` gives
 # the solver's report.
 
-min_torque, report = qc.BSpline.minimum_energy(times, attitudes, energy="torque", inertia=inertia,
-                                               start=("clamped", start_rate), end=("clamped", end_rate),
-                                               knots_per_interval=8, return_info=True)
+ends = {"start": ("clamped", start_rate), "end": ("clamped", end_rate)}
+min_torque, report = qc.BSpline.minimum_energy(
+    times, attitudes, energy="torque", inertia=inertia, **ends, knots_per_interval=8,
+    return_info=True)
 print(report)
 curves = {
     "minimum torque": min_torque,
-    "Hermite": qc.Hermite(attitudes[0], attitudes[1], start_rate, end_rate, times=tuple(times)),
-    "Shoemake": baselines.ShoemakeSpline(times, attitudes, start_rate=start_rate, end_rate=end_rate),
+    "Hermite": qc.Hermite(attitudes[0], attitudes[1], start_rate, end_rate,
+                          times=times),
+    "Shoemake": baselines.ShoemakeSpline(times, attitudes, start_rate=start_rate,
+                                         end_rate=end_rate),
 }
 
 # %%
@@ -52,7 +55,8 @@ curves = {
 for name, c in curves.items():
     rate_miss = np.abs(c(times, 1) - [start_rate, end_rate]).max()
     attitude_miss = (c(times) * attitudes.inv()).magnitude().max()
-    print(f"{name:15s} end-rate miss {rate_miss:.1e} rad/s, attitude miss {attitude_miss:.1e} rad")
+    print(f"{name:15s} end-rate miss {rate_miss:.1e} rad/s, "
+          f"attitude miss {attitude_miss:.1e} rad")
 
 # %%
 # Torque along the slew
@@ -62,7 +66,8 @@ for name, c in curves.items():
 t = np.linspace(*times, 801)
 fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
 for i, (name, c) in enumerate(curves.items()):
-    a1.plot(t, np.linalg.norm(dynamics.torque(c, t, inertia), axis=1), color=f"C{i}", label=name)
+    tau = dynamics.torque(c, t, inertia)  # (len(t), 3), N·m, body frame
+    a1.plot(t, np.linalg.norm(tau, axis=1), color=f"C{i}", label=name)
     a2.plot(t, np.linalg.norm(c(t, 1), axis=1), color=f"C{i}")
 a1.set_ylabel("|τ| (N·m)")
 a2.set_ylabel("|Ω| (rad/s)")
@@ -90,6 +95,6 @@ for name, c in curves.items():
 # further, and it settles quickly:
 
 for k in (2, 4, 8, 16):
-    _, r = qc.BSpline.minimum_energy(times, attitudes, "torque", inertia, ("clamped", start_rate),
-                                     ("clamped", end_rate), knots_per_interval=k, return_info=True)
+    _, r = qc.BSpline.minimum_energy(times, attitudes, energy="torque", inertia=inertia,
+                                     **ends, knots_per_interval=k, return_info=True)
     print(f"knots_per_interval = {k:2d}: ∫|τ|² dt = {r.energy:.6f} (N·m)²·s")

@@ -24,12 +24,14 @@ import quatcurve as qc
 times = np.linspace(0.0, 3.0, 7)  # s
 angle = 1.6 * times  # position along the helix, rad
 positions = np.column_stack([2 * np.cos(angle), 2 * np.sin(angle), 0.8 * times])
-tangent = np.column_stack([-2 * np.sin(angle), 2 * np.cos(angle), np.full_like(angle, 0.8 / 1.6)])
+tangent = np.column_stack([-np.sin(angle), np.cos(angle), np.full_like(angle, 0.25)])
 z = tangent / np.linalg.norm(tangent, axis=1, keepdims=True)
 x = np.cross([0.0, 0.0, 1.0], z)
 x /= np.linalg.norm(x, axis=1, keepdims=True)
-frames = R.from_matrix(np.stack([x, np.cross(z, x), z], axis=2))  # columns: body x, y, z in the world
-rotations = frames * R.from_rotvec(np.radians(60.0) * times[:, None] * [0.0, 0.0, 1.0])  # roll about body z
+# columns: the body x, y and z axes in the world
+frames = R.from_matrix(np.stack([x, np.cross(z, x), z], axis=2))
+roll = R.from_rotvec(np.radians(60.0) * times[:, None] * [0, 0, 1.0])  # about body z
+rotations = frames * roll
 
 motion = qc.RigidMotion.interpolate(times, positions, rotations)
 print(motion, "domain", motion.domain)
@@ -57,7 +59,8 @@ print(f"{len(vertices)} vertices, {len(faces)} triangles")
 t_samples = np.linspace(*motion.domain, 120)
 body = np.column_stack([profile, np.zeros(len(profile))])
 direct = motion.transform_points(t_samples[37], body)
-print("sweep vs transform_points at sample 37:", np.abs(vertices[37 * 24:38 * 24] - direct).max())
+print("sweep vs transform_points at sample 37:",
+      np.abs(vertices[37 * 24:38 * 24] - direct).max())
 
 fig = plt.figure(figsize=(7, 6))
 ax = fig.add_subplot(projection="3d")

@@ -26,7 +26,10 @@ from scipy.spatial.transform import Rotation as R
 import quatcurve as qc
 from quatcurve import export, viewer
 
-out = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp(prefix="quatcurve-gltf-"))
+if len(sys.argv) > 1:
+    out = Path(sys.argv[1])
+else:
+    out = Path(tempfile.mkdtemp(prefix="quatcurve-gltf-"))
 # sphinx_gallery_start_ignore
 # (Hidden on the page.) The documentation build runs this file from docs/gallery/ with no
 # argument: the files then go next to the generated page, docs/auto_examples/gltf_files/, which
@@ -44,7 +47,8 @@ out.mkdir(parents=True, exist_ok=True)
 
 times = np.array([0.0, 1.0, 2.0, 3.0, 4.0])  # s
 positions = [[0, 0, 0], [1, 0, 0.8], [2, 0, 0.3], [3, 0, 0.9], [4, 0, 0]]
-rotations = R.from_euler("zx", [[0, 0], [20, 90], [45, 180], [70, 270], [90, 360]], degrees=True)
+angles = [[0, 0], [20, 90], [45, 180], [70, 270], [90, 360]]  # deg: z, then body x
+rotations = R.from_euler("zx", angles, degrees=True)
 motion = qc.RigidMotion.interpolate(times, positions, rotations)
 
 # %%
@@ -57,8 +61,8 @@ motion = qc.RigidMotion.interpolate(times, positions, rotations)
 exports = {}
 for interpolation in ("LINEAR", "CUBICSPLINE"):
     path = out / f"hop_{interpolation.lower()}.glb"
-    exports[interpolation] = export.write_gltf_animation(path, motion, interpolation, tolerance=1e-4)
-    e = exports[interpolation]
+    e = export.write_gltf_animation(path, motion, interpolation, tolerance=1e-4)
+    exports[interpolation] = e
     print(f"{path.name}: {e.keys} keys, worst rotation error {e.max_error:.1e} rad, "
           f"worst position error {e.max_position_error:.1e}")
 
@@ -77,9 +81,9 @@ for i, (interpolation, e) in enumerate(exports.items()):
     node = clip.nodes[0]  # the one animated node, named "body" by default
     angle = (clip.local_rotation(t, node).inv() * r_true).magnitude()
     dist = np.linalg.norm(clip.local_translation(t, node) - p_true, axis=1)
-    print(f"{interpolation:11s} nodes {clip.nodes}, domain {clip.domain}: worst angle {angle.max():.1e} rad, "
-          f"worst distance {dist.max():.1e}")
-    ax.semilogy(t, angle, color=f"C{i}", lw=0.8, label=f"{interpolation} ({e.keys} keys)")
+    print(f"{interpolation:11s} nodes {clip.nodes}, domain {clip.domain}: "
+          f"worst angle {angle.max():.1e} rad, worst distance {dist.max():.1e}")
+    ax.semilogy(t, angle, f"C{i}", lw=0.8, label=f"{interpolation} ({e.keys} keys)")
 ax.axhline(1e-4, color="k", ls="--", lw=0.8, label="tolerance")
 ax.set_xlabel("t (s)")
 ax.set_ylabel("rotation error (rad)")
@@ -100,8 +104,8 @@ plt.show()
 # WebGL. The command line does the same and opens the page: ``quatcurve view hop_cubicspline.glb``.
 
 page = viewer.write_viewer(exports["CUBICSPLINE"].path, out / "hop_cubicspline.html")
-print(f"open {page.resolve()} in a browser ({page.stat().st_size / 1e6:.1f} MB; add ?t=1.5 to the address "
-      "to see t = 1.5 s still)")
+print(f"open {page.resolve()} in a browser ({page.stat().st_size / 1e6:.1f} MB;")
+print("add ?t=1.5 to the address to see t = 1.5 s still)")
 
 # %%
 # The files this page's build wrote: :download:`the player page <gltf_files/hop_cubicspline.html>`
@@ -117,10 +121,13 @@ clip = qc.AnimationClip.read(exports["CUBICSPLINE"].path)
 box_v, box_f = export.box_mesh()
 fig = plt.figure(figsize=(9, 4))
 ax = fig.add_subplot(projection="3d")
-positions_w, quats_w = clip.world_poses(np.linspace(*clip.domain, 9))  # (times, nodes, 3), (times, nodes, 4)
+# shapes (times, nodes, 3) and (times, nodes, 4), scalar-last quaternions
+positions_w, quats_w = clip.world_poses(np.linspace(*clip.domain, 9))
 for i, (p, q) in enumerate(zip(positions_w[:, 0], quats_w[:, 0])):
     v = R.from_quat(q).apply(box_v) + p
-    ax.add_collection3d(Poly3DCollection(v[box_f], facecolor=plt.cm.viridis(i / 8), edgecolor="k", lw=0.2))
+    faces = Poly3DCollection(v[box_f], facecolor=plt.cm.viridis(i / 8), edgecolor="k",
+                             lw=0.2)
+    ax.add_collection3d(faces)
 ax.plot(*motion.position(t).T, "k", lw=0.8)
 ax.set_box_aspect((5.0, 1.2, 1.6), zoom=1.5)
 ax.set(xlim=(-0.6, 4.6), ylim=(-0.6, 0.6), zlim=(-0.5, 1.4), yticks=[])

@@ -33,7 +33,8 @@ import quatcurve as qc
 # Sixteen keyframes of a smooth tumble at uneven times (0.2 s to 0.6 s apart).
 rng = np.random.default_rng(7)
 times = np.concatenate([[0.0], np.cumsum(rng.uniform(0.2, 0.6, 15))])
-keys = R.from_rotvec(np.column_stack([np.sin(1.3 * times), 0.6 * np.cos(0.7 * times), 0.8 * np.sin(0.4 * times + 1)]))
+keys = R.from_rotvec(np.column_stack(
+    [np.sin(1.3 * times), 0.6 * np.cos(0.7 * times), 0.8 * np.sin(0.4 * times + 1)]))
 
 s = RotationSpline(times, keys)
 c = qc.BSpline.interpolate(times, keys)
@@ -53,8 +54,9 @@ print("keyframe misses (rad): scipy", (s(times) * keys.inv()).magnitude().max(),
 # ``Ω(t_0) = Log(q_0⁻¹ q_1)/(t_1 − t_0)``; ``BSpline.interpolate`` defaults to natural ends,
 # ``Ω̇ = 0``. Pass scipy's end rates as ``start``/``end`` to get its end condition:
 
-chord = (keys[[0, -2]].inv() * keys[[1, -1]]).as_rotvec() / np.diff(times)[[0, -1], None]
-print("scipy's end rates are the chord rates:", np.abs(s(times[[0, -1]], 1) - chord).max())
+ends = [0, -1]
+chord = (keys[[0, -2]].inv() * keys[[1, -1]]).as_rotvec() / np.diff(times)[ends, None]
+print("scipy's end rates are the chord rates:", np.abs(s(times[ends], 1) - chord).max())
 c_clamped = qc.BSpline.interpolate(times, keys, start=chord[0], end=chord[1])
 
 # %%
@@ -65,14 +67,16 @@ c_clamped = qc.BSpline.interpolate(times, keys, start=chord[0], end=chord[1])
 t = np.linspace(times[0], times[-1], 1500)
 s_rot, s_rate, s_acc = s(t), s(t, 1), s(t, 2)
 fig, axes = plt.subplots(3, 2, sharex=True, figsize=(10, 7))
-for col, (name, ours) in enumerate((("natural ends", c), ("scipy's end rates", c_clamped))):
+versions = {"natural ends": c, "scipy's end rates": c_clamped}
+for col, (name, ours) in enumerate(versions.items()):
     k = ours.kinematics(t, order=2)
     for j, axis in enumerate("xyz"):
         axes[0, col].plot(t, s_rate[:, j], f"C{j}", lw=3, alpha=0.35)
         axes[0, col].plot(t, k.omega[:, j], f"C{j}", lw=1, label=rf"$\Omega_{axis}$")
         axes[1, col].plot(t, s_acc[:, j], f"C{j}", lw=3, alpha=0.35)
         axes[1, col].plot(t, k.alpha[:, j], f"C{j}", lw=1)
-    axes[2, col].semilogy(t, np.degrees((s_rot.inv() * ours(t)).magnitude()), "k", lw=0.8)
+    angle = np.degrees((s_rot.inv() * ours(t)).magnitude())
+    axes[2, col].semilogy(t, angle, "k", lw=0.8)
     axes[2, col].set_ylim(1e-5, 1.0)
     axes[0, col].set_title(f"quatcurve with {name}")
     axes[2, col].set_xlabel("t (s)")
@@ -87,12 +91,15 @@ axes[0, 0].legend(fontsize=8, ncol=3)
 fig.tight_layout()
 plt.show()
 
-for name, ours in (("natural ends", c), ("scipy's end rates", c_clamped)):
-    inner = (t > times[2]) & (t < times[-3])  # away from the ends
-    print(f"{name:17s} largest difference: {np.degrees((s_rot.inv() * ours(t)).magnitude()).max():.3f}° in the "
-          f"orientation, {np.abs(s_rate - ours(t, 1)).max():.3f} rad/s in Ω, "
-          f"{np.abs(s_acc - ours(t, 2)).max():.2f} rad/s² in Ω̇ "
-          f"({np.abs(s_acc - ours(t, 2))[inner].max():.2f} away from the ends; |Ω̇| reaches {np.abs(s_acc).max():.1f})")
+inner = (t > times[2]) & (t < times[-3])  # away from the ends
+print(f"|Ω̇| reaches {np.abs(s_acc).max():.1f} rad/s²; the largest differences:")
+for name, ours in versions.items():
+    angle = np.degrees((s_rot.inv() * ours(t)).magnitude()).max()
+    d_acc = np.abs(s_acc - ours(t, 2))
+    print(f"{name:17s} {angle:.3f}° in the orientation, "
+          f"{np.abs(s_rate - ours(t, 1)).max():.3f} rad/s in Ω, "
+          f"{d_acc.max():.2f} rad/s² in Ω̇ "
+          f"({d_acc[inner].max():.2f} away from the ends)")
 
 # %%
 # Two more differences: outside its times scipy extrapolates the end pieces, where quatcurve
@@ -129,7 +136,8 @@ build = (median_time(lambda: RotationSpline(big_times, big_keys)),
 scipy_eval = median_time(lambda: (s(tt), s(tt, 1), s(tt, 2)))
 rows = {
     "build": build,
-    "c(t), c(t, 1), c(t, 2)": (scipy_eval, median_time(lambda: (c(tt), c(tt, 1), c(tt, 2)))),
+    "c(t), c(t, 1), c(t, 2)": (scipy_eval,
+                               median_time(lambda: (c(tt), c(tt, 1), c(tt, 2)))),
     "c.kinematics(t, 2)": (scipy_eval, median_time(lambda: c.kinematics(tt, 2))),
 }
 print(f"{'job':24s} {'scipy':>10s} {'quatcurve':>10s} {'ratio':>7s}")
