@@ -80,7 +80,7 @@ DOCS_HTML := docs/_build/html
 CARGO_DOC := $(or $(CARGO_TARGET_DIR),target)/doc
 
 docs: build
-	cargo doc -p quatcurve --no-deps
+	RUSTDOCFLAGS="-D warnings" cargo doc -p quatcurve --no-deps
 	$(PY) -m sphinx -E -W --keep-going -b html docs $(DOCS_HTML)
 	rm -rf $(DOCS_HTML)/rust && cp -r $(CARGO_DOC) $(DOCS_HTML)/rust
 	printf '%s\n' '<!DOCTYPE html><meta charset="utf-8"><title>quatcurve (Rust)</title>' \

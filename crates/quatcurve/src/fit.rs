@@ -31,7 +31,7 @@
 //! `tr H = tr((JᵀWJ + λP)⁻¹ JᵀWJ)` the effective degrees of freedom of the problem linearised at
 //! the fit (`J` the data Jacobian, `P` the energy term's Gauss–Newton matrix; with a robust loss
 //! `W` holds the IRLS weights `w_s ρ'` there, and `RSS` is `Σ w_s ρ' |r_s|²`), from the band of the
-//! inverse only ([`crate::solve::gcv`]). The search runs on the linearised problem, inside
+//! inverse only (the solver's `solve::gcv` module). The search runs on the linearised problem, inside
 //! Gauss–Newton rounds: each round linearises at the current point (one assembly), minimises the
 //! linear model's score (a band factorisation, selected inverse and solve per trial λ: a few
 //! milliseconds for thousands of controls, against one assembly over all samples per nonlinear
