@@ -135,10 +135,10 @@ pub(crate) fn for_each_residual<B: CumulativeBasis>(
 ) {
     let mut jac = Jacobian::default();
     let mut blocks = Vec::new();
-    let (mut hint, mut hint_k) = (0, 0);
+    let mut hint = 0;
     for &(t, w) in nodes {
-        curve.jacobian_in::<2>(t, &mut hint, &mut jac);
-        let k = curve.kinematics_in_domain(t, 2, &mut hint_k);
+        // (the rates come with the Jacobian: one evaluation of the curve per node)
+        let k = curve.jacobian_kinematics_in::<2>(t, &mut hint, &mut jac);
         blocks.resize(jac.blocks.len(), m3::ZERO);
         energy.residual_blocks(&k, &jac, &mut blocks);
         f(jac.first, &blocks, energy.residual(&k), w, &jac);
@@ -337,3 +337,4 @@ mod tests {
         assert!(Energy::Acceleration.check().is_ok());
     }
 }
+

@@ -232,6 +232,14 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     /// up to `ORDER` are written (those above hold whatever they held). Returns the orientation
     /// `q(t)`, which comes with it.
     pub(crate) fn jacobian_in<const ORDER: usize>(&self, t: f64, hint: &mut usize, out: &mut Jacobian) -> Quat {
+        self.jacobian_kinematics_in::<ORDER>(t, hint, out).q
+    }
+
+    /// [`jacobian_in`](Self::jacobian_in) returning the curve's kinematics at `t` up to
+    /// `min(ORDER, 2)` (the rates come with the blocks; `jerk` is zero), as
+    /// [`Curve::kinematics_in_domain`] gives them up to round-off: the solvers that need both
+    /// evaluate the curve once.
+    pub(crate) fn jacobian_kinematics_in<const ORDER: usize>(&self, t: f64, hint: &mut usize, out: &mut Jacobian) -> Kinematics {
         let m = self.basis().max_active();
         if ORDER == 0 {
             // orientation only: no factor scratch
@@ -240,11 +248,13 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         scratch_tiers!(m, Factor::default(), |buf, fs| self.jacobian_scratch::<ORDER>(t, hint, out, fs, buf))
     }
 
-    /// The orientation from the local product `p` of the active factors after `first − 1`.
+    /// The kinematics from the local product `p` of the active factors after `first − 1` and
+    /// its physical body rates `om`, `omd` (zero below the order computed).
     #[inline(always)]
-    fn orientation(&self, first: usize, p: Quat) -> Quat {
+    fn kinematics_of(&self, first: usize, p: Quat, om: Vec3, omd: Vec3) -> Kinematics {
         let q = self.raw_parts().0[first - 1] * p;
-        if self.form() == Form::Global { q.conj() } else { q }
+        let k = Kinematics { q, omega: om, alpha: omd, jerk: Vec3::ZERO };
+        if self.form() == Form::Global { inverse_kinematics::<2>(&k) } else { k }
     }
 
     #[inline(always)]
@@ -255,7 +265,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         out: &mut Jacobian,
         fs: &mut [Factor],
         buf: &mut [[f64; 4]],
-    ) -> Quat {
+    ) -> Kinematics {
         let basis = self.basis();
         let span = basis.locate(t, *hint);
         *hint = span;
@@ -295,7 +305,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         out.blocks[0][0] = m3::add(&out.blocks[0][0], &m3::transpose(&p.to_rotation_matrix()));
         if ORDER == 0 {
             self.global_fix::<0>(first, p, Vec3::ZERO, Vec3::ZERO, out);
-            return self.orientation(first, p);
+            return self.kinematics_of(first, p, Vec3::ZERO, Vec3::ZERO);
         }
         // Forward pass: the engine's rate recursion in the frame at t (no rotation between
         // factors), S³ units; each factor keeps the physical rates before it.
@@ -319,7 +329,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
             add_blocks::<ORDER>(out, j, f, delta, delta_dot);
         }
         self.global_fix::<ORDER>(first, p, om, omd, out);
-        self.orientation(first, p)
+        self.kinematics_of(first, p, om, if ORDER >= 2 { omd } else { Vec3::ZERO })
     }
 
     /// The global frame from the local blocks: `q = p⁻¹`, controls stored as `c_i = q_i⁻¹`.
@@ -632,6 +642,14 @@ mod tests {
                 for qj in [c.jacobian_in::<0>(t, &mut 0, &mut out), c.jacobian_in::<2>(t, &mut 0, &mut out)] {
                     assert!((qj - q).norm() < 1e-15, "t={t} {qj:?} {q:?}");
                 }
+                // and so are the rates (the energy's residual pass takes them from it too)
+                let k = c.kinematics(t, 2).unwrap();
+                let kj = c.jacobian_kinematics_in::<2>(t, &mut 0, &mut out);
+                assert!((kj.q - k.q).norm() < 1e-15, "t={t}");
+                assert!((kj.omega - k.omega).norm() < 1e-13 * (1.0 + k.omega.norm()), "t={t} {:?} {:?}", kj.omega, k.omega);
+                assert!((kj.alpha - k.alpha).norm() < 1e-13 * (1.0 + k.alpha.norm()), "t={t} {:?} {:?}", kj.alpha, k.alpha);
+                let k1 = c.jacobian_kinematics_in::<1>(t, &mut 0, &mut out);
+                assert!((k1.omega - k.omega).norm() < 1e-13 * (1.0 + k.omega.norm()) && k1.alpha == Vec3::ZERO, "t={t}");
             }
         }
     }
