@@ -13,7 +13,7 @@
 //!   (the same rotations, the other sign).
 
 use quatcurve::dynamics::Inertia;
-use quatcurve::energy::Energy;
+use quatcurve::energy::{quadrature_energy, Energy};
 use quatcurve::{BSpline, EndCondition, MinimumEnergyOptions};
 use std::time::Instant;
 
@@ -63,13 +63,14 @@ fn main() {
                 dt
             });
             match last.unwrap() {
-                Ok((_, rep)) => println!(
-                    "  {name}: median {:.1} ms, {} iterations, key error {:.1e} rad, energy {:.9e} (start {:.6e})",
+                Ok((c, rep)) => println!(
+                    "  {name}: median {:.1} ms, {} iterations, key error {:.1e} rad, energy {:.9e} (start {:.6e}; 12-point rule {:.9e})",
                     1e3 * s,
                     rep.iterations,
                     rep.max_keyframe_error,
                     rep.energy,
-                    rep.start_energy
+                    rep.start_energy,
+                    quadrature_energy(&c, &energy, 12).unwrap()
                 ),
                 Err(e) => println!("  {name}: {:.1} ms, error {e}", 1e3 * s),
             }
