@@ -10,16 +10,14 @@
 //! **Quadrature.** `n`-point Gauss–Legendre on every piece between the curve's break points (the
 //! knot spans of a B-spline, where the integrand is analytic): `E ≈ Σ_q W_q |r(t_q)|²`, `W_q` the
 //! rule's weight times the half-length of the piece, `r = Ω̇` or `τ`. For an order-`k` B-spline
-//! ([`Energy::points_per_span`]) `n = k` for the acceleration and `n = max(2k − 3, k + 1)` for
-//! the torque (`k` for an isotropic inertia, whose torque is `aΩ̇`).
+//! ([`Energy::points_per_span`]) `n = k` for the acceleration and `n = 2k − 2` for the torque
+//! (`k` for an isotropic inertia, whose torque is `aΩ̇`).
 //! About one axis `Ω̇` is a polynomial of degree `k − 3` on a span and `τ = IΩ̇ + ω²(a × Ia)` one of
 //! degree `2k − 4`, so the integrands have degrees `2k − 6` and `4k − 8`, and the rules (exact to
-//! degree `2n − 1`: `2k − 1`, and `4k − 7` or more) integrate them exactly — the torque's with the
-//! fewest points that do for `k ≥ 4` (the quadratic's gets one more: see below); off one axis the
+//! degree `2n − 1`: `2k − 1` and `4k − 5`) integrate them exactly with margin; off one axis the
 //! integrand is analytic on each span and the same rules agree with a fine Simpson rule to
-//! ~1e−5 relative for the acceleration and ~1e−6 for the torque (4 points for `k = 3`: 3 gave
-//! 1.4e−4) on spans turning by 0.7 rad per control, ~1e−14 and better about one axis
-//! (`tests/energy.rs`). The solvers minimise this sum itself.
+//! ~1e−5 relative on cubic spans turning by 0.7 rad per control, ~1e−14 and better about one
+//! axis (`tests/energy.rs`). The solvers minimise this sum itself.
 //!
 //! **Residual blocks.** Each node is one residual `√W_q r(t_q)` with its exact Jacobian blocks
 //! on the `k` active controls (perturbations `c_i ← c_i Exp(δ_i)`, [`crate::jacobian`]):
@@ -66,11 +64,11 @@ impl Energy {
 
     /// Gauss–Legendre points per span for an order-`k` B-spline: `k` for the acceleration and
     /// for the torque of an isotropic inertia `aI` (where `Ω × IΩ = 0` and `τ = aΩ̇`, so its
-    /// optimum is exactly the acceleration's), `max(2k − 3, k + 1)` for any other torque (5 for
-    /// the cubic; see the [module docs](self)).
+    /// optimum is exactly the acceleration's), `2k − 2` for any other torque (see the
+    /// [module docs](self)).
     pub fn points_per_span(&self, order: usize) -> usize {
         match self {
-            Energy::Torque(i) if !is_isotropic(i) => (2 * order).saturating_sub(3).max(order + 1),
+            Energy::Torque(i) if !is_isotropic(i) => (2 * order).saturating_sub(2).max(2),
             _ => order.max(2),
         }
     }
