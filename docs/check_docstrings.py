@@ -28,6 +28,24 @@ MODULES = ["quatcurve", "quatcurve.io", "quatcurve.export", "quatcurve.dynamics"
 #: everywhere). Shared with docs/conf.py.
 EXCLUDED_CHECKS = {"GL01", "GL02", "SA01", "ES01"}
 
+def object_at(path: str):
+    """The Python object an import path names (a module, then attributes; class attributes as
+    stored, so a property is the property), or None. Shared with docs/conf.py and the site tests."""
+    parts = path.split(".")
+    for i in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:i]))
+        except ImportError:
+            continue
+        try:
+            for name in parts[i:]:
+                obj = inspect.getattr_static(obj, name) if inspect.isclass(obj) else getattr(obj, name)
+        except AttributeError:
+            return None
+        return obj
+    return None
+
+
 def _members(cls: type, path: str) -> Iterator[str]:
     for name, value in vars(cls).items():
         if name.startswith("_") and name not in ("__call__",):

@@ -24,7 +24,7 @@ DOCS = Path(__file__).resolve().parent
 ROOT = DOCS.parent
 sys.path.insert(0, str(DOCS))
 
-from check_docstrings import EXCLUDED_CHECKS, MODULES  # noqa: E402  (the one rule set)
+from check_docstrings import EXCLUDED_CHECKS, MODULES, object_at as _object_at  # noqa: E402  (the one rule set)
 
 import quatcurve  # noqa: E402
 
@@ -271,24 +271,6 @@ def _skip_member(app, what, name, obj, skip, options):
 def _public_bases(app, name, obj, options, bases):
     """Private helper bases (``_Picklable``) are not part of the API: not shown, not linked."""
     bases[:] = [b for b in bases if not getattr(b, "__name__", "").startswith("_")]
-
-
-def _object_at(path: str):
-    """The Python object an import path names (a module, then attributes; class attributes as
-    stored, so a property is the property), or None."""
-    parts = path.split(".")
-    for i in range(len(parts), 0, -1):
-        try:
-            obj = importlib.import_module(".".join(parts[:i]))
-        except ImportError:
-            continue
-        try:
-            for name in parts[i:]:
-                obj = inspect.getattr_static(obj, name) if inspect.isclass(obj) else getattr(obj, name)
-        except AttributeError:
-            return None
-        return obj
-    return None
 
 
 _DOCUMENTED: dict = {}  # id(object) -> the names it is documented under (built on first use)

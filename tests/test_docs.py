@@ -17,7 +17,6 @@ the docs first.
 from __future__ import annotations
 
 import doctest
-import inspect
 import json
 import os
 import re
@@ -344,25 +343,6 @@ def test_the_gallery_shows_a_thumbnail_for_every_example(site, browser):
         assert found == [] and figures, (e.stem, found, info["images"])
 
 
-def _resolve(path: str):
-    """The object an import path names (a module, then attributes), or None."""
-    import importlib
-
-    parts = path.split(".")
-    for i in range(len(parts), 0, -1):
-        try:
-            obj = importlib.import_module(".".join(parts[:i]))
-        except ImportError:
-            continue
-        try:
-            for name in parts[i:]:
-                obj = inspect.getattr_static(obj, name) if inspect.isclass(obj) else getattr(obj, name)
-        except AttributeError:
-            return None
-        return obj
-    return None
-
-
 def test_the_api_reference_has_a_page_for_every_public_name(site):
     """Every name check_docstrings.py validates has an entry in the API pages: under its own path,
     or once under the package for a name the package re-exports (quatcurve.motion.RigidMotion is
@@ -371,15 +351,15 @@ def test_the_api_reference_has_a_page_for_every_public_name(site):
 
     sys.path.insert(0, str(DOCS))
     try:
-        from check_docstrings import public_names
+        from check_docstrings import object_at, public_names
     finally:
         sys.path.remove(str(DOCS))
     anchors = set()
     for page in (site / "api").rglob("*.html"):
         anchors.update(re.findall(r'<dt class="sig[^"]*" id="([^"]+)"', page.read_text()))
-    documented = {id(_resolve(a)) for a in anchors} - {id(None)}
+    documented = {id(object_at(a)) for a in anchors} - {id(None)}
     names = public_names()
-    missing = [n for n in names if n not in anchors and id(_resolve(n)) not in documented]
+    missing = [n for n in names if n not in anchors and id(object_at(n)) not in documented]
     assert len(names) > 100 and missing == [], missing
 
 

@@ -337,4 +337,3 @@ mod tests {
         assert!(Energy::Acceleration.check().is_ok());
     }
 }
-
