@@ -10,10 +10,10 @@ Uniform cubic B-spline, 1,000 control rotations, 1,000,000 sorted times:
    scipy users write it, three calls ``c(t)``, ``c(t, 1)``, ``c(t, 2)`` (timed in alternating
    rounds with scipy's; the ratio is the median of the rounds' ratios);
 4. ``c(t)`` (a ``Rotation``) against ``c.as_quat(t)`` (the array): the cost of the ``Rotation``;
-5. one time per call (a Python float): ``c(t)``, ``c(t, 1)``, ``c.as_quat(t)``, the native call
-   alone and scipy's own ``Rotation`` constructor for one quaternion (a floor of ``c(t)``), in
-   wall-clock and in CPU time (``time.process_time``: not counting time spent waiting for a core
-   on a loaded machine).
+5. one time per call (a Python float): ``c(t)``, ``c(t, 1)``, ``c.as_quat(t)``, the native calls
+   alone and scipy's own ``Rotation`` constructors for one quaternion (which ``c(t)`` does not
+   call: ``_convert.as_rotation``), in wall-clock and in CPU time (``time.process_time``: not
+   counting time spent waiting for a core on a loaded machine).
 
 Prints medians and ratios. Targets: Python <= 1.3x Rust; kinematics >= 10x and the three calls
 >= 15x faster than scipy; ``c(t)`` within 10 ns per point of ``c.as_quat(t)``; under 2 µs per
@@ -178,6 +178,7 @@ def one_time(c, t1: float, number: int = 10_000, repeats: int = 7) -> None:
         ("c(t, 2)", lambda: c(t1, 2)),
         ("c.as_quat(t)", lambda: c.as_quat(t1)),
         ("native eval alone (0-d array)", lambda: c._native.eval(t0, False)),
+        ("native eval_at alone (a float)", lambda: c._native.eval_at(t1)),
         ("scipy Rotation.from_quat(one q)", lambda: Rotation.from_quat(q1)),
         ("scipy Rotation(q, normalize=False, copy=False)", lambda: Rotation(q1, normalize=False, copy=False)),
     ]
@@ -186,7 +187,8 @@ def one_time(c, t1: float, number: int = 10_000, repeats: int = 7) -> None:
         wall = statistics.median(timeit.repeat(f, number=number, repeat=repeats)) / number
         cpu = statistics.median(timeit.Timer(f, timer=time.process_time).repeat(number=number, repeat=repeats)) / number
         print(f"    {name:48s} {wall * 1e6:6.2f} / {cpu * 1e6:6.2f} µs")
-    print("    (target: under 2 µs of quatcurve's own work; c(t) adds scipy's Rotation constructor)")
+    print("    (target: under 2 µs per call; c(t) assembles its Rotation as scipy's constructor would leave it,\n"
+          "     without calling it: quatcurve._convert.as_rotation)")
 
 if __name__ == "__main__":
     main()

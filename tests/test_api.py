@@ -71,6 +71,64 @@ def test_call_rotation_is_the_quaternions_themselves_and_its_own(curve):
     assert np.allclose((r1 * r1.inv()).magnitude(), 0.0, atol=1e-15)
 
 
+def test_call_rotation_is_what_scipys_constructor_makes(curve, monkeypatch):
+    """``c(t)`` assembles its ``Rotation`` without scipy's constructor (``_convert.as_rotation``):
+    it must be the instance ``Rotation(q, normalize=False, copy=False)`` makes of the same
+    quaternions, attribute for attribute, and behave as it does (products, inverses, matrices,
+    Euler angles, indexing, iteration, pickling); with the assembly unavailable (``None``, as on a
+    scipy whose internals differ) ``c(t)`` is the constructor's own result."""
+    from quatcurve import _convert
+
+    a, b = curve.domain
+    for t in (0.3 * a + 0.7 * b, np.linspace(a, b, 7)):
+        r = curve(t)
+        ref = Rotation(curve.as_quat(t).reshape(-1, 4) if np.ndim(t) else curve.as_quat(t), normalize=False, copy=False)
+        assert type(r) is Rotation and set(vars(r)) == set(vars(ref))
+        for k, v in vars(ref).items():
+            if isinstance(v, np.ndarray):
+                assert np.array_equal(vars(r)[k], v) and vars(r)[k].shape == v.shape, k
+            else:
+                assert vars(r)[k] is v or vars(r)[k] == v, k
+        assert r.single == ref.single
+        for f in (lambda x: x.as_quat(), lambda x: x.as_matrix(), lambda x: x.as_euler("zyx"),
+                  lambda x: (x * ref).as_quat(), lambda x: (ref * x).as_quat(), lambda x: x.inv().as_quat(),
+                  lambda x: x.apply([1.0, 2.0, 3.0]), lambda x: pickle.loads(pickle.dumps(x)).as_quat(),
+                  lambda x: x.mean().as_quat()):
+            assert np.array_equal(f(r), f(ref))
+        if not ref.single:
+            assert len(r) == len(ref) and np.array_equal(r[2:4].as_quat(), ref[2:4].as_quat())
+            assert all(np.array_equal(x.as_quat(), y.as_quat()) for x, y in zip(r, ref))
+    monkeypatch.setattr(_convert, "_ASSEMBLE", None)
+    for t in (0.5 * (a + b), np.linspace(a, b, 4)):
+        r = curve(t)
+        assert np.array_equal(r.as_quat(), curve.as_quat(t).reshape(r.as_quat().shape)) and r.single == np.isscalar(t)
+
+
+def test_rotation_assembly_refused_where_scipy_differs(monkeypatch):
+    """The assembly is checked against scipy's constructor when the package loads: a constructor
+    that sets one more attribute depending on the quaternions (copied from a template, it would be
+    wrong for other ones), or stores other quaternions, makes it refuse (``None``)."""
+    from quatcurve import _convert
+
+    assert _convert._rotation_assembler() is not None  # (this scipy: assembled)
+    init = Rotation.__init__
+
+    def with_extra(self, *args, **kwargs):
+        init(self, *args, **kwargs)
+        self._count = self._quat.shape[0]
+
+    monkeypatch.setattr(Rotation, "__init__", with_extra)
+    assert _convert._rotation_assembler() is None
+    monkeypatch.setattr(Rotation, "__init__", init)
+
+    def flipped(self, *args, **kwargs):
+        init(self, *args, **kwargs)
+        self._quat = -self._quat
+
+    monkeypatch.setattr(Rotation, "__init__", flipped)
+    assert _convert._rotation_assembler() is None
+
+
 def test_time_inputs_of_any_kind(curve):
     a, b = curve.domain
     t = np.linspace(a, b, 21)

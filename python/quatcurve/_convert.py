@@ -18,7 +18,7 @@ from __future__ import annotations
 import numbers
 import os
 import re
-from typing import Any, Optional, Tuple
+from typing import Any, Callable, Optional, Tuple
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -42,6 +42,7 @@ __all__ = [
     "as_real",
     "as_world",
     "as_rotation",
+    "as_single_rotation",
     "check_alloc",
     "frozen",
     "reindex_t_error",
@@ -399,15 +400,90 @@ def check_alloc(nbytes: int, what: str, *args: Any) -> None:
 def as_rotation(q: np.ndarray) -> Rotation:
     """The ``Rotation`` of unit quaternions ``q`` (scalar-last, ``(4,)`` or ``(n, 4)``, float64,
     C-contiguous) that the core has just returned: kept as they are, without scipy's normalising
-    copy. ``Rotation(q, normalize=False, copy=False)`` is scipy's documented constructor (the
-    ``from_*`` methods go through it); it stores ``q`` itself, so ``q`` must be an array nobody
-    else holds. ``Rotation.from_quat`` would divide every row by its norm (already 1 to within
-    an ulp) into a new array: about 20 ns per rotation (``benchmarks/bench_python.py``).
+    copy; ``q`` must be an array nobody else holds (it is stored, not copied).
+
+    scipy's documented constructor for that, ``Rotation(q, normalize=False, copy=False)``, spends
+    about 12 µs per call whatever the size (array-namespace dispatch, promotion, backend
+    selection; scipy 1.17), ten times the rest of ``c(t)`` for one time. So the ``Rotation`` is
+    assembled as that constructor would leave it (:func:`_rotation_assembler`, about 0.5 µs);
+    where that assembly does not reproduce the constructor exactly (another scipy version), the
+    constructor itself is called.
 
     >>> as_rotation(np.array([0.0, 0.0, 0.6, 0.8])).as_quat()
     array([0. , 0. , 0.6, 0.8])
     """
-    return Rotation(q, normalize=False, copy=False)
+    if _ASSEMBLE is None:
+        return Rotation(q, normalize=False, copy=False)
+    if q.ndim == 1:
+        return _ASSEMBLE(q.reshape(1, 4), True)
+    return _ASSEMBLE(q, False)
+
+
+def as_single_rotation(q: np.ndarray) -> Rotation:
+    """:func:`as_rotation` of the one quaternion in a ``(1, 4)`` array (what a single ``Rotation``
+    holds), without the reshape.
+
+    >>> as_single_rotation(np.array([[0.0, 0.0, 0.6, 0.8]])).as_quat()
+    array([0. , 0. , 0.6, 0.8])
+    """
+    if _ASSEMBLE is None:
+        return Rotation(q[0], normalize=False, copy=False)
+    return _ASSEMBLE(q, True)
+
+
+def _rotation_assembler() -> Optional[Callable[[np.ndarray, bool], Rotation]]:
+    """``make(q2, single)``: a ``Rotation`` holding the ``(n, 4)`` array ``q2`` (``single``: the
+    one rotation of a ``(1, 4)`` array), built by setting the attributes that
+    ``Rotation(q, normalize=False, copy=False)`` sets: ``_quat`` (the 2-d array), ``_single`` and
+    the rest copied from a rotation that constructor built (the array namespace and backend,
+    the same for every float64 NumPy array of ``ndim < 3``). Checked here, on a single rotation and
+    on a stack, to give the constructor's instance exactly (the same attributes with equal values,
+    the same quaternions, pickled state, ``single``, length, inverse and product); ``None`` (use
+    the constructor) where it does not or anything raises: scipy's attributes are its own and may
+    change between versions.
+    """
+    try:
+        q1 = np.array([0.0, 0.0, 0.6, 0.8])
+        qn = np.array([[0.0, 0.0, 0.6, 0.8], [0.48, 0.0, 0.64, 0.6]])  # (unit norms, exactly)
+        ref1 = Rotation(q1.copy(), normalize=False, copy=False)
+        template = tuple((k, v) for k, v in vars(ref1).items() if k not in ("_quat", "_single"))
+
+        def make(q2: np.ndarray, single: bool) -> Rotation:
+            r = Rotation.__new__(Rotation)
+            for k, v in template:  # (attribute by attribute: faster than through __dict__)
+                setattr(r, k, v)
+            r._quat = q2
+            r._single = single
+            return r
+
+        def same(a: Any, b: Any) -> bool:
+            if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+                return (type(a) is type(b) and a.shape == b.shape and a.dtype == b.dtype
+                        and a.flags.c_contiguous == b.flags.c_contiguous and bool(np.array_equal(a, b)))
+            return a is b or a == b
+
+        for ref, fast in [(ref1, make(q1.copy().reshape(1, 4), True)),
+                          (Rotation(qn.copy(), normalize=False, copy=False), make(qn.copy(), False))]:
+            va, vb = vars(fast), vars(ref)
+            if set(va) != set(vb) or not all(same(va[k], vb[k]) for k in vb):
+                return None
+            if fast.single != ref.single or not np.array_equal(fast.as_quat(), ref.as_quat()):
+                return None
+            fs, rs = fast.__getstate__(), ref.__getstate__()
+            if len(fs) != len(rs) or not all(same(a, b) for a, b in zip(fs, rs)):
+                return None
+            if not (np.array_equal((fast * ref).as_quat(), (ref * ref).as_quat())
+                    and np.array_equal(fast.inv().as_quat(), ref.inv().as_quat())):
+                return None
+            if not ref.single and len(fast) != len(ref):
+                return None
+        return make
+    except Exception:  # any change in scipy's internals: the documented constructor
+        return None
+
+
+#: :func:`_rotation_assembler` of the installed scipy (``None``: its documented constructor).
+_ASSEMBLE = _rotation_assembler()
 
 
 def as_world(frame: Any) -> bool:

@@ -17,7 +17,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from . import _native
-from ._convert import (as_choice, as_eval_times, as_flag, as_int, as_order, as_real, as_rotation, as_world,
+from ._convert import (as_choice, as_eval_times, as_flag, as_int, as_order, as_real, as_rotation, as_single_rotation, as_world,
                        check_alloc, frozen, reindex_t_error)
 
 __all__ = ["Curve", "Kinematics"]
@@ -178,6 +178,8 @@ class Curve:
             raise reindex_t_error(e, ts.shape) from None
 
     def _rate(self, t: Times, order: int, frame: str) -> np.ndarray:
+        if t.__class__ is float:  # one time: straight to the core
+            return self._native.derivative_at(t, order, as_world(frame))
         return self._run(self._native.derivative, t, order, as_world(frame), width=3)[0]
 
     def __call__(self, t: Times, order: int = 0) -> Union[Rotation, np.ndarray]:
@@ -229,6 +231,10 @@ class Curve:
         array([[0.5, 0. , 0. ],
                [0.5, 0. , 0. ]])
         """
+        if t.__class__ is float and order.__class__ is int and 0 <= order <= 3:  # one time (the commonest call)
+            if order == 0:
+                return as_single_rotation(self._native.eval_at(t, False, True))
+            return self._native.derivative_at(t, order, False)
         order = as_order(order)
         if order == 0:
             q, scalar = self._run(self._native.eval, t, False)
@@ -273,6 +279,8 @@ class Curve:
         >>> c.as_quat(0.5, scalar_first=True).round(6)
         array([0.707107, 0.      , 0.      , 0.707107])
         """
+        if t.__class__ is float:  # one time: straight to the core
+            return self._native.eval_at(t, as_flag(scalar_first, "scalar_first"))
         return self._run(self._native.eval, t, as_flag(scalar_first, "scalar_first"))[0]
 
     def angular_velocity(self, t: Times, frame: str = "body") -> np.ndarray:

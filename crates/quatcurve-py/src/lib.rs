@@ -235,6 +235,14 @@ pub unsafe fn empty_array<'py>(py: Python<'py>, dims: Vec<usize>) -> PyResult<Bo
     Ok(a.cast_into::<PyArrayDyn<f64>>()?)
 }
 
+/// A new array of shape `dims` (a few elements) filled by `fill`, which writes every element.
+fn small_array<'py>(py: Python<'py>, dims: Vec<usize>, fill: impl FnOnce(&mut [f64])) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+    // SAFETY: `fill` writes every element before the array is returned; nobody else holds it yet.
+    let a = unsafe { PyArrayDyn::<f64>::new(py, dims, false) };
+    fill(unsafe { a.as_slice_mut() }.map_err(|e| PyRuntimeError::new_err(e.to_string()))?);
+    Ok(a)
+}
+
 /// Runs `f` with the GIL released when the batch has `n ≥ DETACH_MIN` elements.
 pub(crate) fn maybe_detach<T: Ungil, F: Ungil + FnOnce() -> T>(py: Python<'_>, n: usize, f: F) -> T {
     if n >= DETACH_MIN {
@@ -445,6 +453,17 @@ impl NativeCurve {
     }
 }
 
+impl NativeCurve {
+    /// The kinematics up to `order` at the one time `t`, checked as the batches check theirs
+    /// (errors name `t[0]`).
+    fn one(&self, t: f64, order: usize) -> PyResult<Kinematics> {
+        let mut out = Kinematics::default();
+        let r = self.curve().for_each_kinematics(&[t], order, &mut |_, k| out = *k);
+        self.checked(r)?;
+        Ok(out)
+    }
+}
+
 #[inline(always)]
 fn put_quat(out: &mut [f64], i: usize, q: Quat, scalar_first: bool) {
     let o = &mut out[4 * i..4 * i + 4];
@@ -488,6 +507,36 @@ impl NativeCurve {
         guard(|| {
             let mut v = self.batch(py, &t, 0, &[4], move |i, k, o| put_quat(o[0], i, k.q, scalar_first))?;
             Ok(v.remove(0))
+        })
+    }
+
+    /// [`NativeCurve::eval`] at one time given as a float (the commonest call, without the
+    /// 0-d array and its borrow): shape `(4,)`, or `(1, 4)` when `stacked` (the array a single
+    /// `Rotation` holds).
+    #[pyo3(signature = (t, scalar_first = false, stacked = false))]
+    fn eval_at<'py>(&self, py: Python<'py>, t: f64, scalar_first: bool, stacked: bool) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        guard(|| {
+            let q = self.one(t, 0)?.q;
+            small_array(py, if stacked { vec![1, 4] } else { vec![4] }, |o| put_quat(o, 0, q, scalar_first))
+        })
+    }
+
+    /// [`NativeCurve::derivative`] at one time given as a float: shape `(3,)`.
+    #[pyo3(signature = (t, order, world = false))]
+    fn derivative_at<'py>(
+        &self,
+        py: Python<'py>,
+        t: f64,
+        #[pyo3(from_py_with = crate::order_arg)] order: usize,
+        world: bool,
+    ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        guard(|| {
+            if order == 0 {
+                return Err(err(Error::OrderOutOfRange { arg: "order", got: 0, min: 1, max: 3 }));
+            }
+            let k = self.one(t, order)?;
+            let v = rate(&if world { k.to_world() } else { k }, order);
+            small_array(py, vec![3], |o| put_vec(o, 0, v))
         })
     }
 
