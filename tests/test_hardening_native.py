@@ -79,6 +79,8 @@ def test_fit_control_counts_are_checked_before_allocating(kwargs, arg):
         (lambda: motion().kinematics(np.array([0.5]), -1), "order"),
         (lambda: n.position_bspline_uniform(np.zeros((6, 3)), -4), "order"),
         (lambda: n.callable_curve(lambda t, o=0: None, np.array([0.0, 1.0]), -1), "max_order"),
+        (lambda: curve().derivative_at(0.5, -1), "order"),
+        (lambda: curve().derivative_at(0.5, 0), "order"),
         (lambda: curve().bench_rust_batch(np.array([0.5]), 0, -1), "repeats"),
         (lambda: curve().bench_rust_batch(np.array([0.5]), 0, 10**18), "repeats"),
     ],
@@ -204,3 +206,32 @@ def test_bernstein_basis_matches_exact_sums_at_high_degree(deg):
         assert abs(Fraction(got) - exact) < Fraction(1, 10**14), (i, got, float(exact))
         if exact > Fraction(1, 10**280):
             assert abs(Fraction(got) - exact) / exact < Fraction(1, 10**11), (i, got, float(exact))
+
+
+def test_one_time_calls_are_the_batch_ones():
+    """``eval_at`` / ``derivative_at`` (a float time) give the batch's numbers for that time, bit
+    for bit, in its shapes (``stacked``: ``(1, 4)``), and its errors naming ``t[0]``, as does a
+    callable curve's own error."""
+    c = curve()
+    for t in (0.0, 0.37, 2.5, 5.0):
+        t0 = np.asarray(t)
+        for sf in (False, True):
+            assert np.array_equal(c.eval_at(t, sf), c.eval(t0, sf)) and c.eval_at(t, sf).shape == (4,)
+        assert c.eval_at(t, False, True).shape == (1, 4) and np.array_equal(c.eval_at(t, False, True)[0], c.eval(t0))
+        for order in (1, 2, 3):
+            for world in (False, True):
+                got = c.derivative_at(t, order, world)
+                assert got.shape == (3,) and np.array_equal(got, c.derivative(t0, order, world))
+    for bad, msg in [(np.nan, r"t\[0\] is not finite"), (7.5, r"t\[0\] = 7.5 is outside")]:
+        with pytest.raises(ValueError, match=msg):
+            c.eval_at(bad)
+        with pytest.raises(ValueError, match=msg):
+            c.derivative_at(bad, 1)
+    with pytest.raises(ValueError, match="order"):
+        c.derivative_at(0.5, 4)
+
+    def broken(t, order=0):
+        raise ZeroDivisionError("from the callable")
+
+    with pytest.raises(ZeroDivisionError, match="from the callable"):
+        n.callable_curve(broken, np.array([0.0, 1.0]), 2).eval_at(0.5)
