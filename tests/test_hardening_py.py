@@ -578,7 +578,7 @@ def test_finite_difference_rates_refuses_repeated_times():
 def test_plots_leave_the_backend_and_pyplot_alone(tmp_path):
     """plot_curve and plot_trajectory draw on their own Figure: the process's backend (here pdf,
     selected by the user) and pyplot's figure list are as they were (a library never changes
-    process-wide settings)."""
+    process-wide settings). Without a path they return that Figure and write nothing."""
     import subprocess
     import sys
 
@@ -598,11 +598,19 @@ a = plot_curve(curve, {str(tmp_path / 'c.png')!r}, controls=data.rotations.as_qu
 b = plot_trajectory(curve, data, {str(tmp_path / 't.png')!r},
                     position=qc.PositionCurve.interpolate(t, data.positions))
 assert imread(a).shape == (990, 770, 4) and imread(b).shape == (1000, 1100, 4)
+from matplotlib.figure import Figure
+fa, fb = plot_curve(curve), plot_trajectory(curve, data)   # no path: the figures, unsaved
+assert isinstance(fa, Figure) and isinstance(fb, Figure) and fa is not mine
+assert len(fa.axes) == 3 and len(fb.axes) == 4, (len(fa.axes), len(fb.axes))
+assert tuple(fa.get_size_inches()) == (7, 9) and tuple(fb.get_size_inches()) == (11, 10)
 print(matplotlib.get_backend(), plt.get_fignums(), plt.gcf() is mine)
 """
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    work = tmp_path / "cwd"
+    work.mkdir()
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, cwd=work)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["pdf", "[1]", "True"]
+    assert list(work.iterdir()) == []           # nothing saved without a path
 
 
 def test_no_library_module_selects_a_backend_or_uses_pyplot():

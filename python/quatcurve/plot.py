@@ -7,9 +7,10 @@ velocity ``|Ω|`` (rad/s) and acceleration ``|Ω̇|`` (rad/s²) over time below:
 data's finite differences, residuals, the path). :func:`sphere_points`, :func:`draw_sphere` and
 :func:`finite_difference_rates` are the pieces, for figures of your own.
 
-The plotting functions write PNG files through matplotlib's object-oriented API (a
-``matplotlib.figure.Figure`` drawn on an Agg canvas): no display needed, and neither the selected
-backend nor pyplot's figures are touched.
+The plotting functions draw through matplotlib's object-oriented API (a
+``matplotlib.figure.Figure`` on an Agg canvas) and write a PNG file, or return the figure when
+given no path: no display needed, and neither the selected backend nor pyplot's figures are
+touched.
 ``AXES`` maps the names ``"x"``, ``"y"``, ``"z"`` to the body axes' unit vectors.
 """
 
@@ -117,14 +118,14 @@ def _figure(figsize: Any) -> Any:
 
 def plot_curve(
     curve: Any,
-    path: str,
+    path: Optional[str] = None,
     t: Optional[np.ndarray] = None,
     controls: Optional[np.ndarray] = None,
     axis: str = "x",
     title: Optional[str] = None,
     samples: int = 400,
-) -> str:
-    """Plot a curve on the unit sphere with its rates, in the style of the paper, to a PNG file.
+) -> Any:
+    """Plot a curve on the unit sphere with its rates, in the style of the paper.
 
     The figure (770 × 990 pixels) has the path of body axis `axis` on the unit sphere, the
     `controls` marked on it, and below ``|Ω|`` (rad/s) and ``|Ω̇|`` (rad/s²), the magnitudes of the
@@ -134,8 +135,9 @@ def plot_curve(
     ----------
     curve : quatcurve.Curve
         The curve (anything with ``domain`` and ``kinematics(t, order=2)``).
-    path : str
-        The PNG file to write (overwritten if it exists).
+    path : str, optional
+        The PNG file to write (overwritten if it exists); without it the figure is returned
+        unsaved (for a notebook, or to draw on further).
     t : array_like, optional
         The times to draw (default `samples` equally spaced over the domain).
     controls : array_like, shape (k, 4), optional
@@ -149,8 +151,8 @@ def plot_curve(
 
     Returns
     -------
-    str
-        `path`.
+    str or matplotlib.figure.Figure
+        `path` when given, else the figure.
 
     Raises
     ------
@@ -179,6 +181,12 @@ def plot_curve(
     >>> imread(path).shape            # height, width, RGBA
     (990, 770, 4)
     >>> tmp.cleanup()
+
+    Without a path, the figure (a notebook shows it):
+
+    >>> fig = plot_curve(c)
+    >>> len(fig.axes), fig.axes[2].get_xlabel()
+    (3, 't')
     """
     from ._convert import as_choice
 
@@ -207,7 +215,14 @@ def plot_curve(
         axr.grid(alpha=0.3)
     axr.set_xlabel("t")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    return _save(fig, path, dpi=110)
+
+
+def _save(fig: Any, path: Optional[str], dpi: int) -> Any:
+    """``path`` after saving ``fig`` there as a PNG, or ``fig`` itself without a path."""
+    if path is None:
+        return fig
+    fig.savefig(path, dpi=dpi)
     return path
 
 
@@ -275,9 +290,10 @@ def _thin(n: int, at_most: int) -> np.ndarray:
     return np.unique(np.linspace(0, n - 1, min(n, at_most)).round().astype(int)) if n else np.zeros(0, int)
 
 
-def plot_trajectory(curve: Any, traj: Any, path: str, position: Any = None, residuals: Optional[np.ndarray] = None,
-                    title: Optional[str] = None, samples: int = 4000, axis: str = "x") -> str:
-    """Plot a curve against the data it was built from, to a PNG file.
+def plot_trajectory(curve: Any, traj: Any, path: Optional[str] = None, position: Any = None,
+                    residuals: Optional[np.ndarray] = None, title: Optional[str] = None, samples: int = 4000,
+                    axis: str = "x") -> Any:
+    """Plot a curve against the data it was built from.
 
     The figure (1100 × 1000 pixels) shows per-axis body Ω (rad/s) and Ω̇ (rad/s²) over time,
     with the data's finite-difference rates (:func:`finite_difference_rates`) overlaid and
@@ -292,8 +308,9 @@ def plot_trajectory(curve: Any, traj: Any, path: str, position: Any = None, resi
         The orientation curve.
     traj : quatcurve.io.Trajectory
         The data (``times``, ``rotations``, and ``positions`` for the path).
-    path : str
-        The PNG file to write (overwritten if it exists).
+    path : str, optional
+        The PNG file to write (overwritten if it exists); without it the figure is returned
+        unsaved.
     position : quatcurve.PositionCurve, optional
         A position curve ``p(t)`` to draw as the path, with the data's positions.
     residuals : array_like, shape (n, 3), optional
@@ -308,8 +325,8 @@ def plot_trajectory(curve: Any, traj: Any, path: str, position: Any = None, resi
 
     Returns
     -------
-    str
-        `path`.
+    str or matplotlib.figure.Figure
+        `path` when given, else the figure.
 
     Raises
     ------
@@ -402,5 +419,4 @@ def plot_trajectory(curve: Any, traj: Any, path: str, position: Any = None, resi
         ax3.scatter(d[:, 0], d[:, 1], d[:, 2], s=1, color="C3", depthshade=False)
         ax3.set_title(f"body axis {axis} on the unit sphere", fontsize=9)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    return path
+    return _save(fig, path, dpi=100)
