@@ -2,16 +2,81 @@
 //! one thread. Run `cargo bench -p quatcurve --bench eval`; per-point time = reported time / 1e6
 //! (criterion also prints the throughput in points per second).
 //!
+//! On Linux the time measured is the benchmark thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`),
+//! not the wall clock: on a shared, loaded machine the wall clock mostly measures the other
+//! processes (set `QUATCURVE_BENCH_WALL=1` to measure the wall clock instead).
+//!
 //! Each B-spline group has, next to the batch paths (`eval_many`, `kinematics_many`), a
 //! `reference/…` entry: the plain loop of one `eval_in_domain` / `kinematics_in_domain` call per
 //! time, so the ratio of the batch path to the per-point path is seen in one run.
 
+use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use quatcurve::{BSpline, Bezier, Curve, Kinematics, Quat, UniformBSpline, Vec3};
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 const POINTS: usize = 1_000_000;
+
+/// The calling thread's CPU time (Linux `clock_gettime(CLOCK_THREAD_CPUTIME_ID)`), or the wall
+/// clock elsewhere and when `QUATCURVE_BENCH_WALL` is set.
+struct ThreadTime {
+    wall: bool,
+    origin: Instant,
+}
+
+impl ThreadTime {
+    fn new() -> Self {
+        let wall = !cfg!(target_os = "linux") || std::env::var_os("QUATCURVE_BENCH_WALL").is_some();
+        ThreadTime { wall, origin: Instant::now() }
+    }
+
+    fn now(&self) -> Duration {
+        #[cfg(target_os = "linux")]
+        if !self.wall {
+            #[repr(C)]
+            struct Timespec {
+                sec: i64,
+                nsec: i64,
+            }
+            extern "C" {
+                fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+            }
+            const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+            let mut ts = Timespec { sec: 0, nsec: 0 };
+            // SAFETY: `ts` is a valid timespec (64-bit Linux layout) for the call to fill.
+            let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+            assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
+            return Duration::new(ts.sec as u64, ts.nsec as u32);
+        }
+        self.origin.elapsed()
+    }
+}
+
+static WALL: WallTime = WallTime;
+
+impl Measurement for ThreadTime {
+    type Intermediate = Duration;
+    type Value = Duration;
+    fn start(&self) -> Duration {
+        self.now()
+    }
+    fn end(&self, start: Duration) -> Duration {
+        self.now().saturating_sub(start)
+    }
+    fn add(&self, a: &Duration, b: &Duration) -> Duration {
+        *a + *b
+    }
+    fn zero(&self) -> Duration {
+        Duration::ZERO
+    }
+    fn to_f64(&self, v: &Duration) -> f64 {
+        v.as_nanos() as f64
+    }
+    fn formatter(&self) -> &dyn ValueFormatter {
+        WALL.formatter()
+    }
+}
 
 /// Deterministic xorshift numbers in [−0.5, 0.5).
 fn uniform_stream(mut s: u64) -> impl FnMut() -> f64 {
@@ -54,7 +119,7 @@ fn times(a: f64, b: f64) -> Vec<f64> {
 
 const ORDERS: [(usize, &str); 3] = [(0, "orientation"), (2, "orientation+omega+alpha"), (3, "orientation+omega+alpha+jerk")];
 
-fn bench_curve<C: Curve>(c: &mut Criterion, name: &str, curve: &C, reference: bool) {
+fn bench_curve<C: Curve>(c: &mut Criterion<ThreadTime>, name: &str, curve: &C, reference: bool) {
     let (a, b) = curve.domain();
     let ts = times(a, b);
     let mut g = c.benchmark_group(name);
@@ -90,7 +155,7 @@ fn bench_curve<C: Curve>(c: &mut Criterion, name: &str, curve: &C, reference: bo
     g.finish();
 }
 
-fn benches(c: &mut Criterion) {
+fn benches(c: &mut Criterion<ThreadTime>) {
     let q = rotations(1000);
     let uniform = UniformBSpline::new(4, &q, Default::default()).unwrap();
     bench_curve(c, "uniform_cubic_bspline_1000", &uniform, true);
@@ -106,5 +171,9 @@ fn benches(c: &mut Criterion) {
     bench_curve(c, "hermite", &her, false);
 }
 
-criterion_group!(benches_group, benches);
+criterion_group! {
+    name = benches_group;
+    config = Criterion::default().with_measurement(ThreadTime::new());
+    targets = benches
+}
 criterion_main!(benches_group);

@@ -19,9 +19,11 @@
 //! the constructors' inputs, `inverse_kinematics` for its results). Outside the domain the
 //! [`Extrapolate`] setting applies (`resolve_time`).
 
-use crate::basis::{ActiveSpan, CumulativeBasis};
+use crate::basis::{CumulativeBasis, LaneSpans};
 use crate::error::{Error, Result};
+use crate::lanes::{Lanes, Quats, Vec3s};
 use crate::quat::{Quat, Vec3};
+use crate::trig::sin_cos_lanes;
 
 /// Which way the product of exponentials is written.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -183,13 +185,7 @@ pub trait Curve {
     /// written.
     fn eval_many(&self, ts: &[f64], out: &mut [Quat]) -> Result<()> {
         check_batch(self, ts, out.len())?;
-        #[cfg(target_arch = "x86_64")]
-        if has_avx2_fma() {
-            // SAFETY: the CPU has AVX2 and FMA (detected at run time).
-            unsafe { eval_loop_avx2(self, ts, out) };
-            return Ok(());
-        }
-        eval_loop(self, ts, out);
+        with_cpu_features(|| eval_loop(self, ts, out));
         Ok(())
     }
 
@@ -206,20 +202,13 @@ pub trait Curve {
     fn for_each_kinematics(&self, ts: &[f64], order: usize, f: &mut dyn FnMut(usize, &Kinematics)) -> Result<()> {
         check_order(order)?;
         check_batch(self, ts, ts.len())?;
-        #[cfg(target_arch = "x86_64")]
-        if has_avx2_fma() {
-            // SAFETY: the CPU has AVX2 and FMA (detected at run time).
-            unsafe { kinematics_loop_avx2(self, ts, order, f) };
-            return Ok(());
-        }
-        kinematics_loop(self, ts, order, f);
+        with_cpu_features(|| kinematics_loop(self, ts, order, f));
         Ok(())
     }
 }
 
-// The batch loops, once for the baseline target and once compiled for AVX2 + FMA (chosen at run
-// time). Results are bit-identical: Rust never contracts `a*b + c` into an FMA, so only the
-// instruction encoding and register use change (~8% faster here). Times are already checked.
+// The default batch loops (curves other than the cumulative ones, which have their own lane
+// kernel), run through `with_cpu_features`. Times are already checked.
 
 #[inline(always)]
 fn eval_loop<C: Curve + ?Sized>(c: &C, ts: &[f64], out: &mut [Quat]) {
@@ -253,27 +242,27 @@ fn outside<C: Curve + ?Sized>(c: &C, t: f64) -> (f64, bool) {
     resolve_time((a, b), c.extrapolate(), t, 0).unwrap_or((t.clamp(a, b), true))
 }
 
-#[cfg(target_arch = "x86_64")]
-fn has_avx2_fma() -> bool {
-    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+/// Runs `f` compiled for AVX2 + FMA when the CPU has them (checked at run time), for the
+/// baseline target otherwise: the one place where the batch paths choose an instruction set.
+/// Everything `f` calls is `#[inline(always)]`, so the whole batch loop is compiled into the AVX2
+/// copy. Results are bit-identical either way: Rust never contracts `a*b + c` into an FMA, so
+/// only the instruction encoding and vector width change.
+#[inline(always)]
+fn with_cpu_features<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        #[target_feature(enable = "avx2,fma")]
+        fn avx2_fma<R>(f: impl FnOnce() -> R) -> R {
+            f()
+        }
+        // SAFETY: the CPU has AVX2 and FMA (detected just above).
+        return unsafe { avx2_fma(f) };
+    }
+    f()
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn eval_loop_avx2<C: Curve + ?Sized>(c: &C, ts: &[f64], out: &mut [Quat]) {
-    eval_loop(c, ts, out)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn kinematics_loop_avx2<C: Curve + ?Sized>(
-    c: &C,
-    ts: &[f64],
-    order: usize,
-    f: &mut dyn FnMut(usize, &Kinematics),
-) {
-    kinematics_loop(c, ts, order, f)
-}
+/// Times per lane group of the batch kernel: four `f64` fill one AVX2 register (two SSE2 ones).
+const LANES: usize = 4;
 
 /// Checks `t` (index `index` of argument `t`) against `domain = (a, b)` under `extrapolate`:
 /// inside, `Ok((t, false))`; outside, [`Extrapolate::Clamp`] gives `Ok((t.clamp(a, b), true))`,
@@ -382,8 +371,8 @@ pub fn par_kinematics_many<C: Curve + Sync + ?Sized>(
     Ok(())
 }
 
-/// One step of the rate recursion (S³ units, the [module docs](self)' formulas): the rates
-/// `(ω_j, ω'_j, ω''_j)` after factor `j` with increment `w = ω_j` (stored, fixed) and
+/// One step of the rate recursion (S³ units, the [module docs](self)' formulas), lane by lane:
+/// the rates `(ω_j, ω'_j, ω''_j)` after factor `j` with increment `w = ω_j` (stored, fixed) and
 /// `b = [B̃_j, B̃'_j, B̃''_j, B̃'''_j]`, from the previous rates `u`, `a`, `e` *already expressed in
 /// the frame they are added in* (the engine rotates them by `E_j⁻¹`; the Jacobians work in the
 /// frame at `t`, where no rotation is needed):
@@ -391,7 +380,13 @@ pub fn par_kinematics_many<C: Curve + Sync + ?Sized>(
 /// `ω'' = e + 4β'(a × w) + 2β''(u × w) + 4β'²((u × w) × w) + β'''w`.
 /// Orders above `ORDER` are passed through unchanged.
 #[inline(always)]
-pub(crate) fn rate_step<const ORDER: usize>(u: Vec3, a: Vec3, e: Vec3, w: Vec3, b: [f64; 4]) -> (Vec3, Vec3, Vec3) {
+fn rate_step_lanes<const ORDER: usize, const L: usize>(
+    u: Vec3s<L>,
+    a: Vec3s<L>,
+    e: Vec3s<L>,
+    w: Vec3s<L>,
+    b: [Lanes<L>; 4],
+) -> (Vec3s<L>, Vec3s<L>, Vec3s<L>) {
     let (b1, b2, b3) = (b[1], b[2], b[3]);
     let (mut wd, mut wdd) = (a, e);
     if ORDER >= 2 {
@@ -404,12 +399,23 @@ pub(crate) fn rate_step<const ORDER: usize>(u: Vec3, a: Vec3, e: Vec3, w: Vec3, 
     (u + w * b1, wd, wdd)
 }
 
-/// [`rate_step`] from rest (`u = a = e = 0`): `(β'w, β''w, β'''w)` up to `ORDER`, zero above.
+/// [`rate_step_lanes`] at one point (the Jacobians' form).
 #[inline(always)]
-pub(crate) fn rate_start<const ORDER: usize>(w: Vec3, b: [f64; 4]) -> (Vec3, Vec3, Vec3) {
-    let z = Vec3::ZERO;
+pub(crate) fn rate_step<const ORDER: usize>(u: Vec3, a: Vec3, e: Vec3, w: Vec3, b: [f64; 4]) -> (Vec3, Vec3, Vec3) {
+    let one = |v: Vec3| Vec3s::<1>::from_fn(|_| v);
+    let (w, wd, wdd) = rate_step_lanes::<ORDER, 1>(one(u), one(a), one(e), one(w), b.map(|x| Lanes([x])));
+    (w.lane(0), wd.lane(0), wdd.lane(0))
+}
+
+/// [`rate_step_lanes`] from rest (`u = a = e = 0`): `(β'w, β''w, β'''w)` up to `ORDER`, zero above.
+#[inline(always)]
+fn rate_start<const ORDER: usize, const L: usize>(w: Vec3s<L>, b: [Lanes<L>; 4]) -> (Vec3s<L>, Vec3s<L>, Vec3s<L>) {
+    let z = Vec3s::ZERO;
     (w * b[1], if ORDER >= 2 { w * b[2] } else { z }, if ORDER >= 3 { w * b[3] } else { z })
 }
+
+/// The local-form product and its body rates in S³ units (`q`, `ω`, `ω'`, `ω''`), lane by lane.
+type LaneProduct<const L: usize> = (Quats<L>, Vec3s<L>, Vec3s<L>, Vec3s<L>);
 
 /// A quaternion curve in cumulative form over any [`CumulativeBasis`].
 ///
@@ -589,72 +595,121 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         (1..self.axes.len()).map(|i| self.axes[i] * (self.angles[i] * sign)).collect()
     }
 
-    /// The local-form product and its body derivatives in S³ units (ω, ω', ω'').
+    /// The orientation and body kinematics up to `ORDER` at one time: the lane kernel with one
+    /// lane.
     #[inline(always)]
-    fn local_product<const ORDER: usize>(&self, t: f64, hint: &mut usize) -> (Quat, Vec3, Vec3, Vec3) {
+    fn kinematics_const<const ORDER: usize>(&self, t: f64, hint: &mut usize) -> Kinematics {
         // A scratch row per active factor (the tiers of `basis::with_scratch`).
-        crate::basis::scratch_tiers!(self.basis.max_active(), |buf| self.local_product_in::<ORDER>(t, hint, buf))
+        crate::basis::scratch_tiers!(self.basis.max_active(), [Lanes::<1>::ZERO; 4], |scalar, rows| {
+            let span = self.basis.locate(t, *hint);
+            *hint = span;
+            let p = self.product::<1, ORDER>([span], Lanes([t]), scalar, rows);
+            self.lane_kinematics::<1, ORDER>(&p, 0)
+        })
     }
 
+    /// The batch kernel: `sink(i, kinematics(ts[i]))` for every time (already checked), `L` times
+    /// at a time through [`CumulativeCurve::product`] (each lane locates its own span, the span
+    /// hint carried from lane to lane, so sorted times cost amortised O(1) search and unsorted
+    /// ones a binary search). The last group repeats its last time in the unused lanes. Clamped
+    /// times hold the end orientation with zero derivatives. No allocation for `max_active ≤ 16`.
     #[inline(always)]
-    fn local_product_in<const ORDER: usize>(
-        &self,
-        t: f64,
-        hint: &mut usize,
-        buf: &mut [[f64; 4]],
-    ) -> (Quat, Vec3, Vec3, Vec3) {
-        let span = self.basis.locate(t, *hint);
-        *hint = span;
-        let ActiveSpan { first, count } = self.basis.eval(span, t, ORDER, buf);
-        // Constant window lengths for the common bases let the factor loop unroll.
-        match count {
-            1 => self.fold::<ORDER>(first, &buf[..1]),
-            2 => self.fold::<ORDER>(first, &buf[..2]),
-            3 => self.fold::<ORDER>(first, &buf[..3]),
-            4 => self.fold::<ORDER>(first, &buf[..4]),
-            5 => self.fold::<ORDER>(first, &buf[..5]),
-            _ => self.fold::<ORDER>(first, &buf[..count]),
+    fn batch<const L: usize, const ORDER: usize>(&self, ts: &[f64], sink: &mut impl FnMut(usize, &Kinematics)) {
+        let (a, b) = self.basis.domain();
+        let mut hint = 0;
+        crate::basis::scratch_tiers!(self.basis.max_active(), [Lanes::<L>::ZERO; 4], |scalar, rows| {
+            for (g, group) in ts.chunks(L).enumerate() {
+                let (mut t, mut clamped, mut spans) = ([0.0; L], [false; L], [0; L]);
+                for l in 0..L {
+                    let tl = group[l.min(group.len() - 1)];
+                    (t[l], clamped[l]) = if tl >= a && tl <= b { (tl, false) } else { outside(self, tl) };
+                    hint = self.basis.locate(t[l], hint);
+                    spans[l] = hint;
+                }
+                let p = self.product::<L, ORDER>(spans, Lanes(t), scalar, rows);
+                for l in 0..group.len() {
+                    let k = self.lane_kinematics::<L, ORDER>(&p, l);
+                    sink(g * L + l, &if clamped[l] { Kinematics { q: k.q, ..Default::default() } } else { k });
+                }
+            }
+        })
+    }
+
+    /// [`CumulativeCurve::batch`] with the order as a constant, compiled for the CPU's
+    /// instruction set ([`with_cpu_features`]).
+    fn batch_any(&self, ts: &[f64], order: usize, sink: &mut impl FnMut(usize, &Kinematics)) {
+        match order {
+            0 => with_cpu_features(|| self.batch::<LANES, 0>(ts, sink)),
+            1 => with_cpu_features(|| self.batch::<LANES, 1>(ts, sink)),
+            2 => with_cpu_features(|| self.batch::<LANES, 2>(ts, sink)),
+            _ => with_cpu_features(|| self.batch::<LANES, 3>(ts, sink)),
         }
     }
 
-    /// Multiplies the active factors `first..first + bs.len()` onto `q_{first−1}`, carrying the
-    /// body velocity recursion (S³ units).
+    /// The product at `L` times (lane `l` at `t.0[l]` in span `spans[l]`): the basis rows, then
+    /// the fold with the window length as a constant for the common bases (the factor loop
+    /// unrolls).
     #[inline(always)]
-    fn fold<const ORDER: usize>(&self, first: usize, bs: &[[f64; 4]]) -> (Quat, Vec3, Vec3, Vec3) {
-        let mut q = self.controls[first - 1];
-        let (mut w, mut wd, mut wdd) = (Vec3::ZERO, Vec3::ZERO, Vec3::ZERO);
-        for (j, b) in bs.iter().enumerate() {
-            let i = first + j;
-            let (ax, th) = (self.axes[i], self.angles[i]);
-            let (s, c) = crate::trig::sin_cos(th * b[0]);
-            q = q * Quat::new(c, ax.x * s, ax.y * s, ax.z * s);
+    fn product<const L: usize, const ORDER: usize>(
+        &self,
+        spans: [usize; L],
+        t: Lanes<L>,
+        scalar: &mut [[f64; 4]],
+        rows: &mut [[Lanes<L>; 4]],
+    ) -> LaneProduct<L> {
+        let LaneSpans { first, count } = self.basis.eval_lanes(spans, t, ORDER, scalar, rows);
+        match count {
+            1 => self.fold::<L, ORDER>(first, &rows[..1]),
+            2 => self.fold::<L, ORDER>(first, &rows[..2]),
+            3 => self.fold::<L, ORDER>(first, &rows[..3]),
+            4 => self.fold::<L, ORDER>(first, &rows[..4]),
+            5 => self.fold::<L, ORDER>(first, &rows[..5]),
+            _ => self.fold::<L, ORDER>(first, &rows[..count]),
+        }
+    }
+
+    /// Multiplies the active factors `first[l] + j` (row `j` of `rows`) onto `q_{first[l]−1}`,
+    /// lane by lane, carrying the body velocity recursion (S³ units). Each lane gathers its own
+    /// controls, axes and angles; a row past a lane's window is zero (a factor `exp(0) = 1`; its
+    /// index is kept in range).
+    #[inline(always)]
+    fn fold<const L: usize, const ORDER: usize>(&self, first: [usize; L], rows: &[[Lanes<L>; 4]]) -> LaneProduct<L> {
+        let last = self.axes.len() - 1;
+        let mut q = Quats::from_fn(|l| self.controls[first[l] - 1]);
+        let (mut w, mut wd, mut wdd) = (Vec3s::ZERO, Vec3s::ZERO, Vec3s::ZERO);
+        for (j, b) in rows.iter().enumerate() {
+            let i: [usize; L] = core::array::from_fn(|l| (first[l] + j).min(last));
+            let ax = Vec3s::from_fn(|l| self.axes[i[l]]);
+            let th = Lanes::from_fn(|l| self.angles[i[l]]);
+            let (s, c) = sin_cos_lanes(th * b[0]);
+            q = q.mul_axis_angle(c, ax, s);
             if ORDER >= 1 && j == 0 {
                 // The running velocity is still zero.
-                (w, wd, wdd) = rate_start::<ORDER>(ax * th, *b);
+                (w, wd, wdd) = rate_start::<ORDER, L>(ax * th, *b);
             } else if ORDER >= 1 {
                 // Rotation by E⁻¹ = rotation about `ax` by −2φ: with cos 2φ = 1 − 2s², sin 2φ = 2sc,
                 // v ↦ v − 2sc (ax × v) + 2s² (ax × (ax × v)).
-                let rot = |v: Vec3| {
+                let (sc2, ss2) = (2.0 * s * c, 2.0 * s * s);
+                let rot = |v: Vec3s<L>| {
                     let x = ax.cross(v);
-                    v - x * (2.0 * s * c) + ax.cross(x) * (2.0 * s * s)
+                    v - x * sc2 + ax.cross(x) * ss2
                 };
                 let a = if ORDER >= 2 { rot(wd) } else { wd };
                 let e = if ORDER >= 3 { rot(wdd) } else { wdd };
-                (w, wd, wdd) = rate_step::<ORDER>(rot(w), a, e, ax * th, *b);
+                (w, wd, wdd) = rate_step_lanes::<ORDER, L>(rot(w), a, e, ax * th, *b);
             }
         }
         (q, w, wd, wdd)
     }
 
+    /// Lane `l` of a product as the curve's kinematics (physical units; a [`Form::Global`] curve
+    /// reads those of the inverse).
     #[inline(always)]
-    fn kinematics_const<const ORDER: usize>(&self, t: f64, hint: &mut usize) -> Kinematics {
-        let (p, w, wd, wdd) = self.local_product::<ORDER>(t, hint);
+    fn lane_kinematics<const L: usize, const ORDER: usize>(&self, p: &LaneProduct<L>, l: usize) -> Kinematics {
+        let k = Kinematics { q: p.0.lane(l), omega: p.1.lane(l) * 2.0, alpha: p.2.lane(l) * 2.0, jerk: p.3.lane(l) * 2.0 };
         match self.form {
-            Form::Local => Kinematics { q: p, omega: w * 2.0, alpha: wd * 2.0, jerk: wdd * 2.0 },
-            Form::Global => {
-                let p = Kinematics { q: p, omega: w * 2.0, alpha: wd * 2.0, jerk: wdd * 2.0 };
-                inverse_kinematics::<ORDER>(&p)
-            }
+            Form::Local => k,
+            Form::Global => inverse_kinematics::<ORDER>(&k),
         }
     }
 }
@@ -722,6 +777,28 @@ impl<B: CumulativeBasis> Curve for CumulativeCurve<B> {
             2 => self.kinematics_const::<2>(t, hint),
             _ => self.kinematics_const::<3>(t, hint),
         }
+    }
+
+    // The batch forms: the lane kernel (`batch`), bit for bit the per-point results.
+
+    fn eval_many(&self, ts: &[f64], out: &mut [Quat]) -> Result<()> {
+        check_batch(self, ts, out.len())?;
+        self.batch_any(ts, 0, &mut |i, k| out[i] = k.q);
+        Ok(())
+    }
+
+    fn kinematics_many(&self, ts: &[f64], order: usize, out: &mut [Kinematics]) -> Result<()> {
+        check_order(order)?;
+        check_batch(self, ts, out.len())?;
+        self.batch_any(ts, order, &mut |i, k| out[i] = *k);
+        Ok(())
+    }
+
+    fn for_each_kinematics(&self, ts: &[f64], order: usize, f: &mut dyn FnMut(usize, &Kinematics)) -> Result<()> {
+        check_order(order)?;
+        check_batch(self, ts, ts.len())?;
+        self.batch_any(ts, order, &mut |i, k| f(i, k));
+        Ok(())
     }
 }
 

@@ -110,6 +110,7 @@ pub mod fit;
 pub mod hermite_spline;
 pub mod interpolate;
 pub mod jacobian;
+pub mod lanes;
 pub mod minimum_energy;
 pub mod motion;
 mod origin;

@@ -1,15 +1,21 @@
-//! `sin_cos` for the engine's hot loop: Cody–Waite reduction by π/2 and the fdlibm minimax
-//! kernels on `[−π/4, π/4]` (error below 1 ulp there). Falls back to `f64::sin_cos` for
-//! `|x| ≥ 2^19·π/2`, where the two-part reduction would lose accuracy.
+//! `sin_cos` for the engine's hot loop, over lanes (the scalar form is the one-lane case):
+//! Cody–Waite reduction by π/2 and the fdlibm minimax kernels on `[−π/4, π/4]` (error below 1
+//! ulp there). Falls back to `f64::sin_cos` for `|x| ≥ 2^19·π/2`, where the two-part reduction
+//! would lose accuracy.
 
 #![allow(clippy::excessive_precision)] // fdlibm's constants, digit for digit
 
 const PIO2_HI: f64 = 1.570_796_326_734_125_614_17; // π/2 to 33 bits: n·PIO2_HI is exact for |n| < 2^20
 const PIO2_LO: f64 = 6.077_100_506_506_192_249_32e-11; // π/2 − PIO2_HI
 const TWO_OVER_PI: f64 = core::f64::consts::FRAC_2_PI;
+/// Below `2^19·π/2` the two-part reduction keeps the kernels' accuracy.
+const REDUCTION_LIMIT: f64 = 823_550.0;
 
+use crate::lanes::Lanes;
+
+/// The fdlibm kernels on `|r| ≤ π/4` (lane by lane).
 #[inline(always)]
-fn kernel(r: f64) -> (f64, f64) {
+fn kernel<const L: usize>(r: Lanes<L>) -> (Lanes<L>, Lanes<L>) {
     const S1: f64 = -1.666_666_666_666_663_243_48e-01;
     const S2: f64 = 8.333_333_333_322_489_461_24e-03;
     const S3: f64 = -1.984_126_982_985_794_931_34e-04;
@@ -30,7 +36,7 @@ fn kernel(r: f64) -> (f64, f64) {
     let pc = (C1 + z * C2) + z2 * (C3 + z * C4) + z4 * (C5 + z * C6);
     let s = r + r * z * ps;
     let p = z2 * pc;
-    let hz = 0.5 * z;
+    let hz = z * 0.5;
     let w = 1.0 - hz;
     let c = w + (((1.0 - w) - hz) + p);
     (s, c)
@@ -39,26 +45,49 @@ fn kernel(r: f64) -> (f64, f64) {
 /// `(sin x, cos x)`.
 #[inline(always)]
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
-    if x.abs() <= core::f64::consts::FRAC_PI_4 {
-        return kernel(x);
-    }
-    if !(x.abs() < 823_550.0) {
-        return x.sin_cos();
-    }
-    let n = (x * TWO_OVER_PI).round();
+    let (s, c) = sin_cos_lanes(Lanes([x]));
+    (s.0[0], c.0[0])
+}
+
+/// `(sin x, cos x)` lane by lane, branch-free for `|x| < 2^19·π/2` (NaN, infinities and larger
+/// arguments are handed to `f64::sin_cos` lane by lane). The quadrant `n = round(2x/π)` comes
+/// from adding `1.5·2^52`, which rounds `2x/π` to an integer (ties to even) into the low bits of
+/// the sum: no float-to-integer conversion, which four-wide AVX2 does not have. For
+/// `|x| ≤ π/4`, `n = 0` and the reduction is exact (`r = x`).
+#[inline(always)]
+pub(crate) fn sin_cos_lanes<const L: usize>(x: Lanes<L>) -> (Lanes<L>, Lanes<L>) {
+    const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
+    let shifted = x * TWO_OVER_PI + ROUND;
+    let n = shifted - ROUND;
     let r = (x - n * PIO2_HI) - n * PIO2_LO;
     let (s, c) = kernel(r);
-    match (n as i64) & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
+    // quadrant n mod 4: odd swaps sin and cos; sin negates in quadrants 2, 3, cos in 1, 2
+    let quadrant: [u64; L] = core::array::from_fn(|l| shifted.0[l].to_bits());
+    let odd: [bool; L] = core::array::from_fn(|l| quadrant[l] & 1 != 0);
+    let neg_sin: [bool; L] = core::array::from_fn(|l| quadrant[l] & 2 != 0);
+    let neg_cos: [bool; L] = core::array::from_fn(|l| quadrant[l].wrapping_add(1) & 2 != 0);
+    let (a, b) = (Lanes::select(odd, c, s), Lanes::select(odd, s, c));
+    let (mut sin, mut cos) = (Lanes::select(neg_sin, -a, a), Lanes::select(neg_cos, -b, b));
+    let reduced = x.abs().test(|v| v < REDUCTION_LIMIT);
+    if !reduced.iter().all(|&ok| ok) {
+        for l in 0..L {
+            if !reduced[l] {
+                (sin.0[l], cos.0[l]) = x.0[l].sin_cos();
+            }
+        }
     }
+    (sin, cos)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Largest |error| against `f64::sin_cos` of both results.
+    fn err(x: f64, (s, c): (f64, f64)) -> f64 {
+        let (s0, c0) = x.sin_cos();
+        (s - s0).abs().max((c - c0).abs())
+    }
 
     #[test]
     fn matches_std_to_a_few_ulp() {
@@ -66,15 +95,55 @@ mod tests {
         let mut x = -2000.0f64;
         while x < 2000.0 {
             for y in [x, x * 1e-3, x * 1e-6, x * 300.0] {
-                let (s, c) = sin_cos(y);
-                let (s0, c0) = y.sin_cos();
-                worst = worst.max((s - s0).abs()).max((c - c0).abs());
+                worst = worst.max(err(y, sin_cos(y)));
             }
             x += 0.0137;
         }
-        assert!(worst < 4e-16 * 1.0f64.max(1.0), "worst {worst}");
+        assert!(worst < 4e-16, "worst {worst}");
         assert!(sin_cos(f64::NAN).0.is_nan());
         let (s, c) = sin_cos(1e9);
         assert_eq!((s, c), 1e9f64.sin_cos());
+    }
+
+    /// Four lanes of mixed magnitudes and signs (the scalar test's grid, one lane per scale)
+    /// meet the same bound, and each lane is bit for bit the one-lane result; special values
+    /// (zeros, NaN, infinities, huge, subnormal, the reduction limit, quadrant edges) sit in
+    /// lanes next to ordinary ones.
+    #[test]
+    fn lanes_match_std_and_the_one_lane_path() {
+        let check = |xs: [f64; 4], worst: &mut f64| {
+            let (s, c) = sin_cos_lanes(Lanes(xs));
+            for l in 0..4 {
+                let one = sin_cos(xs[l]);
+                assert_eq!(s.0[l].to_bits(), one.0.to_bits(), "sin lane {l} of {xs:?}");
+                assert_eq!(c.0[l].to_bits(), one.1.to_bits(), "cos lane {l} of {xs:?}");
+                if xs[l].is_finite() {
+                    *worst = worst.max(err(xs[l], (s.0[l], c.0[l])));
+                } else {
+                    assert!(s.0[l].is_nan() && c.0[l].is_nan());
+                }
+            }
+        };
+        let mut worst: f64 = 0.0;
+        let mut x = -2000.0f64;
+        while x < 2000.0 {
+            check([x, x * 1e-3, -x * 1e-6, x * 300.0], &mut worst);
+            x += 0.0137;
+        }
+        let q = core::f64::consts::FRAC_PI_4;
+        let specials = [
+            [0.0, -0.0, f64::NAN, 1.0],
+            [f64::INFINITY, -2.5, f64::NEG_INFINITY, 1e9],
+            [-1e300, 5e-324, f64::MAX, -f64::MIN_POSITIVE],
+            [REDUCTION_LIMIT, -REDUCTION_LIMIT, 823_549.9, -823_549.9],
+            [q, -q, 3.0 * q, 5.0 * q],
+            [core::f64::consts::PI, -core::f64::consts::FRAC_PI_2, 2.0 * core::f64::consts::PI, 1e-300],
+        ];
+        for xs in specials {
+            check(xs, &mut worst);
+        }
+        assert!(worst < 4e-16, "worst {worst}");
+        // signed zeros survive: sin(−0) = −0
+        assert_eq!(sin_cos_lanes(Lanes([-0.0, 0.0])).0 .0.map(f64::to_bits), [(-0.0f64).to_bits(), 0]);
     }
 }

@@ -1,6 +1,7 @@
 //! Cumulative Bernstein basis (paper eq. 9).
 
-use super::{ActiveSpan, CumulativeBasis};
+use super::{ActiveSpan, CumulativeBasis, LaneSpans};
+use crate::lanes::Lanes;
 use crate::error::{check_span, Error, Result};
 
 /// Cumulative Bernstein basis of degree `n` over the time interval `[t0, t1]`:
@@ -119,6 +120,24 @@ impl CumulativeBasis for BernsteinBasis {
         0
     }
 
+    /// The cubic evaluates all lanes together; other degrees lane by lane.
+    #[inline(always)]
+    fn eval_lanes<const L: usize>(
+        &self,
+        spans: [usize; L],
+        t: Lanes<L>,
+        order: usize,
+        scalar: &mut [[f64; 4]],
+        out: &mut [[Lanes<L>; 4]],
+    ) -> LaneSpans<L> {
+        if self.degree != 3 {
+            return super::eval_lane_by_lane(self, spans, t, order, scalar, out);
+        }
+        let h = self.t1 - self.t0;
+        cubic_rows((t - self.t0) / h, Lanes::splat(h), |r, d, v| out[r][d] = v);
+        LaneSpans { first: [1; L], count: 3 }
+    }
+
     fn eval(&self, _span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
         let n = self.degree;
         let h = self.t1 - self.t0;
@@ -126,7 +145,7 @@ impl CumulativeBasis for BernsteinBasis {
         // (Extrapolate::Extend) the polynomials continue.
         let u = (t - self.t0) / h;
         if n == 3 {
-            cubic_rows(u, h, out);
+            cubic_rows(Lanes([u]), Lanes([h]), |r, d, v| out[r][d] = v.0[0]);
             return ActiveSpan { first: 1, count: 3 };
         }
         let cap = self.window;
@@ -218,14 +237,22 @@ fn with_rows<R>(cap: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
 }
 
 /// The cubic (Bézier and Hermite) cumulative Bernstein rows in closed form at `u ∈ [0, 1]` of a
-/// span of length `h`: `[B̃_j, dB̃_j/dt, d²B̃_j/dt², d³B̃_j/dt³]` for `j = 1, 2, 3`.
-#[inline]
-pub(super) fn cubic_rows(u: f64, h: f64, out: &mut [[f64; 4]]) {
+/// span of length `h` (lane by lane), handed to `put(j, d, value)`:
+/// `[B̃_j, dB̃_j/dt, d²B̃_j/dt², d³B̃_j/dt³]` for `j = 1, 2, 3` (rows 0, 1, 2).
+#[inline(always)]
+pub(super) fn cubic_rows<const L: usize>(u: Lanes<L>, h: Lanes<L>, mut put: impl FnMut(usize, usize, Lanes<L>)) {
     let v = 1.0 - u;
     let s = 1.0 / h;
-    out[0] = [1.0 - v * v * v, 3.0 * v * v * s, -6.0 * v * s * s, 6.0 * s * s * s];
-    out[1] = [u * u * (3.0 - 2.0 * u), 6.0 * u * v * s, (6.0 - 12.0 * u) * s * s, -12.0 * s * s * s];
-    out[2] = [u * u * u, 3.0 * u * u * s, 6.0 * u * s * s, 6.0 * s * s * s];
+    let rows = [
+        [1.0 - v * v * v, 3.0 * v * v * s, -6.0 * v * s * s, 6.0 * s * s * s],
+        [u * u * (3.0 - 2.0 * u), 6.0 * u * v * s, (6.0 - 12.0 * u) * s * s, -12.0 * s * s * s],
+        [u * u * u, 3.0 * u * u * s, 6.0 * u * s * s, 6.0 * s * s * s],
+    ];
+    for (j, row) in rows.into_iter().enumerate() {
+        for (d, x) in row.into_iter().enumerate() {
+            put(j, d, x);
+        }
+    }
 }
 
 #[cfg(test)]

@@ -1,8 +1,9 @@
 //! Cumulative B-spline bases (paper §5.3): any order `k ≥ 2`, any non-decreasing knots, and the
 //! uniform fast path.
 
-use super::{ActiveSpan, CumulativeBasis};
+use super::{ActiveSpan, CumulativeBasis, LaneSpans};
 use crate::error::{check_range, check_span, check_times, Error, Result};
+use crate::lanes::Lanes;
 
 /// Largest supported order `k` (degree `k − 1`).
 pub const MAX_ORDER: usize = 16;
@@ -111,8 +112,8 @@ impl KnotBasis {
         &self.knots
     }
 
-    /// [`CumulativeBasis::eval`] with scratch sized `K`: the order itself for the specialised
-    /// orders (loops unroll, nothing large to zero) or [`MAX_ORDER`] for the general path.
+    /// The active rows at `t`, lane by lane (each lane in its own span `spans[l]`, its knots
+    /// gathered), handed to `put(row, d, value)`; scratch sized `K`.
     ///
     /// Values: the triangular table of de Boor's recurrence (Piegl & Tiller A2.2/A2.3) gives
     /// every degree-`q` B-spline `N_{q}[s]` non-zero on span `l` (`s = 0..=q`, index `l−q+s`),
@@ -121,23 +122,30 @@ impl KnotBasis {
     /// B-spline derivative `N^{(m)}_q[s] = q (N^{(m−1)}_{q−1}[s−1]/Δ_{q,s−1} − N^{(m−1)}_{q−1}[s]/Δ_{q,s})`
     /// (`Δ` the knot difference of the support, terms with `Δ = 0` or `s` out of range dropped).
     #[inline(always)]
-    fn eval_sized<const K: usize>(&self, l: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
+    fn eval_sized<const K: usize, const L: usize>(
+        &self,
+        spans: [usize; L],
+        t: Lanes<L>,
+        order: usize,
+        mut put: impl FnMut(usize, usize, Lanes<L>),
+    ) -> LaneSpans<L> {
         let p = if K == MAX_ORDER { self.order - 1 } else { K - 1 };
         debug_assert!(p < K && p + 1 == self.order);
-        let u = &self.knots[l - p..=l + p]; // u[p + i] is knot l + i
+        // knot l + i of each lane's span l
+        let knot = |i: isize| Lanes::from_fn(|lane| self.knots[(spans[lane] as isize + i) as usize]);
         // ndu[s][q] (s ≤ q): N_q[s]; ndu[q][s] (s < q): the knot difference Δ_{q,s}; inv: 1/Δ or 0.
-        let mut ndu = [[0.0f64; K]; K];
-        let mut inv = [[0.0f64; K]; K];
-        let mut left = [0.0f64; K];
-        let mut right = [0.0f64; K];
-        ndu[0][0] = 1.0;
+        let mut ndu = [[Lanes::<L>::ZERO; K]; K];
+        let mut inv = [[Lanes::<L>::ZERO; K]; K];
+        let mut left = [Lanes::<L>::ZERO; K];
+        let mut right = [Lanes::<L>::ZERO; K];
+        ndu[0][0] = Lanes::splat(1.0);
         for j in 1..=p {
-            left[j] = t - u[p + 1 - j];
-            right[j] = u[p + j] - t;
-            let mut saved = 0.0;
+            left[j] = t - knot(1 - j as isize);
+            right[j] = knot(j as isize) - t;
+            let mut saved = Lanes::ZERO;
             for r in 0..j {
                 ndu[j][r] = right[r + 1] + left[j - r];
-                inv[j][r] = if ndu[j][r] != 0.0 { 1.0 / ndu[j][r] } else { 0.0 };
+                inv[j][r] = Lanes::select(ndu[j][r].test(|x| x != 0.0), 1.0 / ndu[j][r], Lanes::ZERO);
                 let temp = ndu[r][j - 1] * inv[j][r];
                 ndu[r][j] = saved + right[r + 1] * temp;
                 saved = left[j - r] * temp;
@@ -145,33 +153,59 @@ impl KnotBasis {
             ndu[j][j] = saved;
         }
         // B̃ of factor l−p+r is Σ_{j=r}^{p} N_p[j]; suffix sums for r = p down to 1.
-        let mut acc = 0.0;
+        let mut acc = Lanes::ZERO;
         for r in (1..=p).rev() {
-            acc += ndu[r][p];
-            out[r - 1] = [acc, 0.0, 0.0, 0.0];
+            acc = acc + ndu[r][p];
+            put(r - 1, 0, acc);
         }
         let nd = order.min(p).min(3);
         for d in 1..=nd {
             // g = (d−1)-th derivatives of the degree-(p−1) B-splines, built up from degree p−d.
             let q0 = p - d;
-            let mut g = [0.0f64; K];
+            let mut g = [Lanes::<L>::ZERO; K];
             for (s, gs) in g.iter_mut().enumerate().take(q0 + 1) {
                 *gs = ndu[s][q0];
             }
             for q in q0 + 1..p {
-                let mut ng = [0.0f64; K];
+                let mut ng = [Lanes::<L>::ZERO; K];
                 for s in 0..=q {
-                    let a = if s >= 1 { g[s - 1] * inv[q][s - 1] } else { 0.0 };
-                    let b = if s < q { g[s] * inv[q][s] } else { 0.0 };
+                    let a = if s >= 1 { g[s - 1] * inv[q][s - 1] } else { Lanes::ZERO };
+                    let b = if s < q { g[s] * inv[q][s] } else { Lanes::ZERO };
                     ng[s] = q as f64 * (a - b);
                 }
                 g = ng;
             }
             for r in 1..=p {
-                out[r - 1][d] = p as f64 * inv[p][r - 1] * g[r - 1];
+                put(r - 1, d, p as f64 * inv[p][r - 1] * g[r - 1]);
             }
         }
-        ActiveSpan { first: l + 1 - p, count: p }
+        // derivatives above the degree vanish
+        for d in nd + 1..=order.min(3) {
+            for r in 1..=p {
+                put(r - 1, d, Lanes::ZERO);
+            }
+        }
+        LaneSpans { first: spans.map(|l| l + 1 - p), count: p }
+    }
+
+    /// [`KnotBasis::eval_sized`] with scratch sized `K`: the order itself for the specialised
+    /// orders (loops unroll, nothing large to zero) or [`MAX_ORDER`] for the general path.
+    #[inline(always)]
+    fn eval_any<const L: usize>(
+        &self,
+        spans: [usize; L],
+        t: Lanes<L>,
+        order: usize,
+        put: impl FnMut(usize, usize, Lanes<L>),
+    ) -> LaneSpans<L> {
+        match self.order {
+            2 => self.eval_sized::<2, L>(spans, t, order, put),
+            3 => self.eval_sized::<3, L>(spans, t, order, put),
+            4 => self.eval_sized::<4, L>(spans, t, order, put),
+            5 => self.eval_sized::<5, L>(spans, t, order, put),
+            6 => self.eval_sized::<6, L>(spans, t, order, put),
+            _ => self.eval_sized::<MAX_ORDER, L>(spans, t, order, put),
+        }
     }
 }
 
@@ -223,15 +257,20 @@ impl CumulativeBasis for KnotBasis {
     #[inline]
     fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
         let t = t - self.origin;
-        // Constant orders for the common cases: small scratch, unrolled loops.
-        match self.order {
-            2 => self.eval_sized::<2>(span, t, order, out),
-            3 => self.eval_sized::<3>(span, t, order, out),
-            4 => self.eval_sized::<4>(span, t, order, out),
-            5 => self.eval_sized::<5>(span, t, order, out),
-            6 => self.eval_sized::<6>(span, t, order, out),
-            _ => self.eval_sized::<MAX_ORDER>(span, t, order, out),
-        }
+        let w = self.eval_any([span], Lanes([t]), order, |r, d, v| out[r][d] = v.0[0]);
+        ActiveSpan { first: w.first[0], count: w.count }
+    }
+
+    #[inline(always)]
+    fn eval_lanes<const L: usize>(
+        &self,
+        spans: [usize; L],
+        t: Lanes<L>,
+        order: usize,
+        _scalar: &mut [[f64; 4]],
+        out: &mut [[Lanes<L>; 4]],
+    ) -> LaneSpans<L> {
+        self.eval_any(spans, t - Lanes::splat(self.origin), order, |r, d, v| out[r][d] = v)
     }
 }
 
@@ -333,42 +372,60 @@ impl UniformBasis {
         (0..total).map(|j| self.t0 + self.dt * (j as f64 - self.shift)).collect()
     }
 
+    /// The active rows on the spans `spans` at `t` (lane by lane), handed to `put(row, d, value)`:
+    /// Horner's scheme on the stored coefficients (Estrin's for four of them), `K` the order for
+    /// the specialised orders (loops unroll) or [`MAX_ORDER`] for any other.
     #[inline(always)]
-    fn horner<const K: usize>(&self, u: f64, order: usize, out: &mut [[f64; 4]]) {
+    fn eval_with<const K: usize, const L: usize>(
+        &self,
+        spans: [usize; L],
+        t: Lanes<L>,
+        order: usize,
+        mut put: impl FnMut(usize, usize, Lanes<L>),
+    ) -> LaneSpans<L> {
+        let k = if K == MAX_ORDER { self.order } else { K };
+        let span = Lanes::from_fn(|l| spans[l] as f64);
+        let u = (t - self.t0) * self.inv_dt + self.shift - span;
         let inv = self.inv_dt;
         let scale = [1.0, inv, inv * inv, inv * inv * inv];
-        for (o, c) in out[..K - 1].iter_mut().zip(&self.coef[..K - 1]) {
+        for (r, c) in self.coef[..k - 1].iter().enumerate() {
             for d in 0..4 {
-                if d > order || d >= K {
+                if d > order || d >= k {
                     break;
                 }
                 let c = &c[d];
-                let acc = if K - d == 4 {
+                let acc = if k - d == 4 {
                     // Estrin for the cubic: shorter dependency chain than Horner.
                     (c[0] + u * c[1]) + (u * u) * (c[2] + u * c[3])
                 } else {
-                    let mut acc = 0.0;
-                    for e in (0..K - d).rev() {
+                    let mut acc = Lanes::ZERO;
+                    for e in (0..k - d).rev() {
                         acc = acc * u + c[e];
                     }
                     acc
                 };
-                o[d] = acc * scale[d];
+                put(r, d, acc * scale[d]);
             }
         }
+        LaneSpans { first: spans.map(|s| s + 2 - k), count: k - 1 }
     }
 
-    fn horner_dyn(&self, k: usize, u: f64, order: usize, out: &mut [[f64; 4]]) {
-        let inv = self.inv_dt;
-        let scale = [1.0, inv, inv * inv, inv * inv * inv];
-        for (o, c) in out.iter_mut().zip(&self.coef) {
-            for d in 0..=order.min(3) {
-                let mut acc = 0.0;
-                for e in (0..k - d).rev() {
-                    acc = acc * u + c[d][e];
-                }
-                o[d] = acc * scale[d];
-            }
+    /// [`UniformBasis::eval_with`] with the order as a constant for the common orders.
+    #[inline(always)]
+    fn eval_any<const L: usize>(
+        &self,
+        spans: [usize; L],
+        t: Lanes<L>,
+        order: usize,
+        put: impl FnMut(usize, usize, Lanes<L>),
+    ) -> LaneSpans<L> {
+        match self.order {
+            2 => self.eval_with::<2, L>(spans, t, order, put),
+            3 => self.eval_with::<3, L>(spans, t, order, put),
+            4 => self.eval_with::<4, L>(spans, t, order, put),
+            5 => self.eval_with::<5, L>(spans, t, order, put),
+            6 => self.eval_with::<6, L>(spans, t, order, put),
+            _ => self.eval_with::<MAX_ORDER, L>(spans, t, order, put),
         }
     }
 
@@ -405,17 +462,20 @@ impl CumulativeBasis for UniformBasis {
 
     #[inline(always)]
     fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
-        let u = (t - self.t0) * self.inv_dt + self.shift - span as f64;
-        // Constant k for the common orders lets the Horner loops unroll.
-        match self.order {
-            2 => self.horner::<2>(u, order, out),
-            3 => self.horner::<3>(u, order, out),
-            4 => self.horner::<4>(u, order, out),
-            5 => self.horner::<5>(u, order, out),
-            6 => self.horner::<6>(u, order, out),
-            k => self.horner_dyn(k, u, order, out),
-        }
-        ActiveSpan { first: span + 2 - self.order, count: self.order - 1 }
+        let w = self.eval_any([span], Lanes([t]), order, |r, d, v| out[r][d] = v.0[0]);
+        ActiveSpan { first: w.first[0], count: w.count }
+    }
+
+    #[inline(always)]
+    fn eval_lanes<const L: usize>(
+        &self,
+        spans: [usize; L],
+        t: Lanes<L>,
+        order: usize,
+        _scalar: &mut [[f64; 4]],
+        out: &mut [[Lanes<L>; 4]],
+    ) -> LaneSpans<L> {
+        self.eval_any(spans, t, order, |r, d, v| out[r][d] = v)
     }
 }
 

@@ -62,6 +62,8 @@ pub use bernstein::BernsteinBasis;
 pub use bspline::{KnotBasis, UniformBasis};
 pub use piecewise_hermite::PiecewiseHermiteBasis;
 
+use crate::lanes::Lanes;
+
 /// The scratch tiers, written out at the call site: `scratch_tiers!(m, |rows| body)` evaluates
 /// `body` with `rows` a zeroed scratch of at least `m` basis rows `[B̃, dB̃/dt, d²B̃/dt², d³B̃/dt³]`
 /// — on the stack, sized to the basis (4 or 16 rows: the zeroing shows up in profiles otherwise),
@@ -142,6 +144,44 @@ pub struct ActiveSpan {
     pub count: usize,
 }
 
+/// The active windows of `L` times at once, from [`CumulativeBasis::eval_lanes`]: lane `l`'s
+/// factors are `first[l] .. first[l] + count`. A lane whose own window is shorter has zero rows
+/// after it (factors `exp(0) = 1` that change nothing, exactly).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LaneSpans<const L: usize> {
+    /// Index of each lane's first active factor (`≥ 1`).
+    pub first: [usize; L],
+    /// Number of rows, the same for every lane.
+    pub count: usize,
+}
+
+/// [`CumulativeBasis::eval_lanes`] one lane at a time through [`CumulativeBasis::eval`] (into
+/// `scalar`, at least `max_active()` rows), transposed into `out`: the default, for bases that
+/// have no lane form of their own.
+#[inline(always)]
+pub fn eval_lane_by_lane<B: CumulativeBasis + ?Sized, const L: usize>(
+    basis: &B,
+    spans: [usize; L],
+    t: Lanes<L>,
+    order: usize,
+    scalar: &mut [[f64; 4]],
+    out: &mut [[Lanes<L>; 4]],
+) -> LaneSpans<L> {
+    let rows = basis.max_active().min(out.len());
+    let mut spans_out = LaneSpans { first: [1; L], count: 0 };
+    for l in 0..L {
+        let a = basis.eval(spans[l], t.0[l], order, scalar);
+        spans_out.first[l] = a.first;
+        spans_out.count = spans_out.count.max(a.count);
+        for (j, row) in out[..rows].iter_mut().enumerate() {
+            for d in 0..4 {
+                row[d].0[l] = if j < a.count { scalar[j][d] } else { 0.0 };
+            }
+        }
+    }
+    spans_out
+}
+
 /// A cumulative basis over a time domain. See the [module docs](self) for a user-defined example.
 pub trait CumulativeBasis {
     /// Number of control rotations `n + 1` (the curve has factors `ω_1 .. ω_n`).
@@ -165,6 +205,24 @@ pub trait CumulativeBasis {
     /// `out.len() ≥ max_active()`. Under [`crate::Extrapolate::Extend`] `t` may lie outside the
     /// span (beyond an end span): evaluate the span's polynomials there, unclamped.
     fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan;
+
+    /// [`CumulativeBasis::eval`] at `L` times at once (the batch paths' form): lane `l` at time
+    /// `t.0[l]` in span `spans[l]` (lanes may lie in different spans), `out[j][d]` holding lane
+    /// by lane derivative `d` of factor `first[l] + j` (`out.len() ≥ max_active()`); rows past a
+    /// lane's own window are zero. The default goes lane by lane through `eval`
+    /// ([`eval_lane_by_lane`], `scalar` its scratch of `max_active()` rows); the crate's bases
+    /// evaluate all lanes together, with the same rounding as `eval` in every lane.
+    #[inline(always)]
+    fn eval_lanes<const L: usize>(
+        &self,
+        spans: [usize; L],
+        t: Lanes<L>,
+        order: usize,
+        scalar: &mut [[f64; 4]],
+        out: &mut [[Lanes<L>; 4]],
+    ) -> LaneSpans<L> {
+        eval_lane_by_lane(self, spans, t, order, scalar, out)
+    }
 
     /// The times where the basis' polynomial pieces join, sorted and distinct, from the domain
     /// start to the domain end (default: just the ends; B-spline bases list their distinct knots
@@ -223,6 +281,17 @@ impl<B: CumulativeBasis + ?Sized> CumulativeBasis for &B {
     #[inline]
     fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
         (**self).eval(span, t, order, out)
+    }
+    #[inline(always)]
+    fn eval_lanes<const L: usize>(
+        &self,
+        spans: [usize; L],
+        t: Lanes<L>,
+        order: usize,
+        scalar: &mut [[f64; 4]],
+        out: &mut [[Lanes<L>; 4]],
+    ) -> LaneSpans<L> {
+        (**self).eval_lanes(spans, t, order, scalar, out)
     }
     fn breakpoints(&self) -> Vec<f64> {
         (**self).breakpoints()

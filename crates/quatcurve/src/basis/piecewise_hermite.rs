@@ -1,6 +1,7 @@
 //! Piecewise cubic Bernstein basis on keyframe intervals (the basis of [`crate::HermiteSpline`]).
 
-use super::{ActiveSpan, CumulativeBasis};
+use super::{ActiveSpan, CumulativeBasis, LaneSpans};
+use crate::lanes::Lanes;
 use crate::error::{check_range, check_span, check_times, Error, Result};
 
 /// Cumulative cubic Bernstein basis on each interval `[t_i, t_{i+1}]` of the keyframe times
@@ -33,6 +34,26 @@ impl PiecewiseHermiteBasis {
     }
 }
 
+impl PiecewiseHermiteBasis {
+    /// The rows at `t` lane by lane (each lane on its own interval `spans[l]`), handed to
+    /// `put(row, d, value)`.
+    #[inline(always)]
+    fn eval_lanes_with<const L: usize>(
+        &self,
+        spans: [usize; L],
+        t: Lanes<L>,
+        _order: usize,
+        put: impl FnMut(usize, usize, Lanes<L>),
+    ) -> LaneSpans<L> {
+        let t0 = Lanes::from_fn(|l| self.times[spans[l]]);
+        let h = Lanes::from_fn(|l| self.times[spans[l] + 1]) - t0;
+        // No clamp: u ∈ [0, 1] on the span (monotonic rounding); beyond the end spans
+        // (Extrapolate::Extend) the cubic continues.
+        super::bernstein::cubic_rows((t - t0) / h, h, put);
+        LaneSpans { first: spans.map(|s| 3 * s + 1), count: 3 }
+    }
+}
+
 impl CumulativeBasis for PiecewiseHermiteBasis {
     fn breakpoints(&self) -> Vec<f64> {
         self.times.clone()
@@ -54,13 +75,21 @@ impl CumulativeBasis for PiecewiseHermiteBasis {
         super::locate_segment(&self.times, t, hint)
     }
 
-    fn eval(&self, span: usize, t: f64, _order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
-        let (t0, t1) = (self.times[span], self.times[span + 1]);
-        let h = t1 - t0;
-        // No clamp: u ∈ [0, 1] on the span (monotonic rounding); beyond the end spans
-        // (Extrapolate::Extend) the cubic continues.
-        super::bernstein::cubic_rows((t - t0) / h, h, out);
-        ActiveSpan { first: 3 * span + 1, count: 3 }
+    fn eval(&self, span: usize, t: f64, order: usize, out: &mut [[f64; 4]]) -> ActiveSpan {
+        let w = self.eval_lanes_with([span], Lanes([t]), order, |r, d, v| out[r][d] = v.0[0]);
+        ActiveSpan { first: w.first[0], count: w.count }
+    }
+
+    #[inline(always)]
+    fn eval_lanes<const L: usize>(
+        &self,
+        spans: [usize; L],
+        t: Lanes<L>,
+        order: usize,
+        _scalar: &mut [[f64; 4]],
+        out: &mut [[Lanes<L>; 4]],
+    ) -> LaneSpans<L> {
+        self.eval_lanes_with(spans, t, order, |r, d, v| out[r][d] = v)
     }
 }
 
