@@ -10,6 +10,7 @@
 
 mod common;
 use common::*;
+use common::Rng;
 use proptest::prelude::*;
 use quatcurve::{
     ActiveSpan, BSpline, Bezier, CumulativeBasis, CumulativeCurve, Curve, CurveOptions, Extrapolate, Form, HermiteSpline,
@@ -53,18 +54,27 @@ fn random_curve(kind: usize, k: usize, form: Form, extrapolate: Extrapolate, rng
         }
         2 => Box::new(Bezier::new(&rots[..k], (rng.range(-1.0, 0.0), rng.range(0.5, 3.0)), opts).unwrap()),
         3 => {
-            let mut t = rng.range(-1.0, 1.0);
-            let times: Vec<f64> = (0..=n).map(|_| std::mem::replace(&mut t, t + rng.range(0.2, 1.5))).collect();
+            let times = increasing_times(n + 1, rng);
             Box::new(HermiteSpline::new(&times, &rots, None, opts).unwrap())
         }
         _ => {
-            let mut t = rng.range(-1.0, 1.0);
-            let times: Vec<f64> = (0..=n).map(|_| std::mem::replace(&mut t, t + rng.range(0.2, 1.5))).collect();
+            let times = increasing_times(n + 1, rng);
             Box::new(BSpline::piecewise_slerp(&times, &rots, opts).unwrap())
         }
     };
     let breaks = c.breakpoints();
     (c, breaks, format!("kind {kind} k {k} {form:?} {extrapolate:?}"))
+}
+
+/// `m` strictly increasing times with gaps in [0.2, 1.5).
+fn increasing_times(m: usize, rng: &mut Rng) -> Vec<f64> {
+    let mut t = rng.range(-1.0, 1.0);
+    (0..m)
+        .map(|_| {
+            t += rng.range(0.2, 1.5);
+            t
+        })
+        .collect()
 }
 
 /// Random times over (and, `outside`, beyond) the domain mixed with break points, of length `m`.
