@@ -19,7 +19,7 @@
 //! the constructors' inputs, `inverse_kinematics` for its results). Outside the domain the
 //! [`Extrapolate`] setting applies (`resolve_time`).
 
-use crate::basis::{CumulativeBasis, LaneSpans};
+use crate::basis::{ActiveSpan, CumulativeBasis, LaneSpans};
 use crate::error::{Error, Result};
 use crate::lanes::{Lanes, Quats, Vec3s};
 use crate::quat::{Quat, Vec3};
@@ -595,15 +595,16 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         (1..self.axes.len()).map(|i| self.axes[i] * (self.angles[i] * sign)).collect()
     }
 
-    /// The orientation and body kinematics up to `ORDER` at one time: the lane kernel with one
-    /// lane.
+    /// The orientation and body kinematics up to `ORDER` at one time: the basis' scalar rows
+    /// ([`CumulativeBasis::eval`], one scratch) folded by the lane kernel with one lane.
     #[inline(always)]
     fn kinematics_const<const ORDER: usize>(&self, t: f64, hint: &mut usize) -> Kinematics {
         // A scratch row per active factor (the tiers of `basis::with_scratch`).
-        crate::basis::scratch_tiers!(self.basis.max_active(), [Lanes::<1>::ZERO; 4], |scalar, rows| {
+        crate::basis::scratch_tiers!(self.basis.max_active(), |rows| {
             let span = self.basis.locate(t, *hint);
             *hint = span;
-            let p = self.product::<1, ORDER>([span], Lanes([t]), scalar, rows);
+            let ActiveSpan { first, count } = self.basis.eval(span, t, ORDER, rows);
+            let p = self.fold_any::<1, ORDER>([first], count, |j| rows[j].map(|x| Lanes([x])));
             self.lane_kinematics::<1, ORDER>(&p, 0)
         })
     }
@@ -626,7 +627,13 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
                     hint = self.basis.locate(t[l], hint);
                     spans[l] = hint;
                 }
-                let p = self.product::<L, ORDER>(spans, Lanes(t), scalar, rows);
+                // Sorted times mostly share a span: then the same call with the spans one value
+                // (the compiler sees it), so the per-lane gathers become one load and a broadcast.
+                let p = if spans.iter().all(|&s| s == spans[0]) {
+                    self.product::<L, ORDER>([spans[0]; L], Lanes(t), scalar, rows)
+                } else {
+                    self.product::<L, ORDER>(spans, Lanes(t), scalar, rows)
+                };
                 for l in 0..group.len() {
                     let k = self.lane_kinematics::<L, ORDER>(&p, l);
                     sink(g * L + l, &if clamped[l] { Kinematics { q: k.q, ..Default::default() } } else { k });
@@ -647,8 +654,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     }
 
     /// The product at `L` times (lane `l` at `t.0[l]` in span `spans[l]`): the basis rows, then
-    /// the fold with the window length as a constant for the common bases (the factor loop
-    /// unrolls).
+    /// the fold.
     #[inline(always)]
     fn product<const L: usize, const ORDER: usize>(
         &self,
@@ -658,26 +664,44 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         rows: &mut [[Lanes<L>; 4]],
     ) -> LaneProduct<L> {
         let LaneSpans { first, count } = self.basis.eval_lanes(spans, t, ORDER, scalar, rows);
+        self.fold_any::<L, ORDER>(first, count, |j| rows[j])
+    }
+
+    /// [`CumulativeCurve::fold`] with the window length as a constant for the common bases (the
+    /// factor loop unrolls).
+    #[inline(always)]
+    fn fold_any<const L: usize, const ORDER: usize>(
+        &self,
+        first: [usize; L],
+        count: usize,
+        row: impl Fn(usize) -> [Lanes<L>; 4],
+    ) -> LaneProduct<L> {
         match count {
-            1 => self.fold::<L, ORDER>(first, &rows[..1]),
-            2 => self.fold::<L, ORDER>(first, &rows[..2]),
-            3 => self.fold::<L, ORDER>(first, &rows[..3]),
-            4 => self.fold::<L, ORDER>(first, &rows[..4]),
-            5 => self.fold::<L, ORDER>(first, &rows[..5]),
-            _ => self.fold::<L, ORDER>(first, &rows[..count]),
+            1 => self.fold::<L, ORDER>(first, 1, row),
+            2 => self.fold::<L, ORDER>(first, 2, row),
+            3 => self.fold::<L, ORDER>(first, 3, row),
+            4 => self.fold::<L, ORDER>(first, 4, row),
+            5 => self.fold::<L, ORDER>(first, 5, row),
+            _ => self.fold::<L, ORDER>(first, count, row),
         }
     }
 
-    /// Multiplies the active factors `first[l] + j` (row `j` of `rows`) onto `q_{first[l]−1}`,
+    /// Multiplies the active factors `first[l] + j` (`row(j)`, `j < count`) onto `q_{first[l]−1}`,
     /// lane by lane, carrying the body velocity recursion (S³ units). Each lane gathers its own
     /// controls, axes and angles; a row past a lane's window is zero (a factor `exp(0) = 1`; its
     /// index is kept in range).
     #[inline(always)]
-    fn fold<const L: usize, const ORDER: usize>(&self, first: [usize; L], rows: &[[Lanes<L>; 4]]) -> LaneProduct<L> {
+    fn fold<const L: usize, const ORDER: usize>(
+        &self,
+        first: [usize; L],
+        count: usize,
+        row: impl Fn(usize) -> [Lanes<L>; 4],
+    ) -> LaneProduct<L> {
         let last = self.axes.len() - 1;
         let mut q = Quats::from_fn(|l| self.controls[first[l] - 1]);
         let (mut w, mut wd, mut wdd) = (Vec3s::ZERO, Vec3s::ZERO, Vec3s::ZERO);
-        for (j, b) in rows.iter().enumerate() {
+        for j in 0..count {
+            let b = &row(j);
             let i: [usize; L] = core::array::from_fn(|l| (first[l] + j).min(last));
             let ax = Vec3s::from_fn(|l| self.axes[i[l]]);
             let th = Lanes::from_fn(|l| self.angles[i[l]]);

@@ -57,6 +57,11 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
 #[inline(always)]
 pub(crate) fn sin_cos_lanes<const L: usize>(x: Lanes<L>) -> (Lanes<L>, Lanes<L>) {
     const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
+    // One lane (the per-point path): small angles skip the reduction, which is exact there
+    // (`r = x`), so the result is the same; lanes stay branch-free.
+    if L == 1 && x.0[0].abs() <= core::f64::consts::FRAC_PI_4 {
+        return kernel(x);
+    }
     let shifted = x * TWO_OVER_PI + ROUND;
     let n = shifted - ROUND;
     let r = (x - n * PIO2_HI) - n * PIO2_LO;
