@@ -629,7 +629,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
                 }
                 // Sorted times mostly share a span: then the same call with the spans one value
                 // (the compiler sees it), so the per-lane gathers become one load and a broadcast.
-                let p = if spans.iter().all(|&s| s == spans[0]) {
+                let p = if !cfg!(debug_assertions) && spans.iter().all(|&s| s == spans[0]) {
                     self.product::<L, ORDER>([spans[0]; L], Lanes(t), scalar, rows)
                 } else {
                     self.product::<L, ORDER>(spans, Lanes(t), scalar, rows)
@@ -676,6 +676,11 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         count: usize,
         row: impl Fn(usize) -> [Lanes<L>; 4],
     ) -> LaneProduct<L> {
+        // Unoptimised builds keep one copy: the unrolled copies' temporaries, each in its own
+        // stack slot there, overflow a test thread's stack.
+        if cfg!(debug_assertions) {
+            return self.fold::<L, ORDER>(first, count, row);
+        }
         match count {
             1 => self.fold::<L, ORDER>(first, 1, row),
             2 => self.fold::<L, ORDER>(first, 2, row),
