@@ -8,7 +8,9 @@
 //!
 //! Each B-spline group has, next to the batch paths (`eval_many`, `kinematics_many`), a
 //! `reference/…` entry: the plain loop of one `eval_in_domain` / `kinematics_in_domain` call per
-//! time, so the ratio of the batch path to the per-point path is seen in one run.
+//! time, so the ratio of the batch path to the per-point path is seen in one run. The
+//! `…_unsorted` group takes the same times shuffled (every group of four times spans several
+//! spans).
 
 use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
@@ -119,9 +121,22 @@ fn times(a: f64, b: f64) -> Vec<f64> {
 
 const ORDERS: [(usize, &str); 3] = [(0, "orientation"), (2, "orientation+omega+alpha"), (3, "orientation+omega+alpha+jerk")];
 
+/// The same times in a pseudo-random order (Fisher–Yates with the xorshift stream).
+fn shuffled(mut ts: Vec<f64>) -> Vec<f64> {
+    let mut next = uniform_stream(0x5DEECE66D);
+    for i in (1..ts.len()).rev() {
+        let j = (((next() + 0.5) * (i + 1) as f64) as usize).min(i);
+        ts.swap(i, j);
+    }
+    ts
+}
+
 fn bench_curve<C: Curve>(c: &mut Criterion<ThreadTime>, name: &str, curve: &C, reference: bool) {
     let (a, b) = curve.domain();
-    let ts = times(a, b);
+    bench_times(c, name, curve, &times(a, b), reference);
+}
+
+fn bench_times<C: Curve>(c: &mut Criterion<ThreadTime>, name: &str, curve: &C, ts: &[f64], reference: bool) {
     let mut g = c.benchmark_group(name);
     g.throughput(Throughput::Elements(POINTS as u64));
     g.sample_size(10).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
@@ -129,9 +144,9 @@ fn bench_curve<C: Curve>(c: &mut Criterion<ThreadTime>, name: &str, curve: &C, r
     let mut ks = vec![Kinematics::default(); POINTS];
     for (order, label) in ORDERS {
         if order == 0 {
-            g.bench_function(label, |bch| bch.iter(|| curve.eval_many(black_box(&ts), &mut qs).unwrap()));
+            g.bench_function(label, |bch| bch.iter(|| curve.eval_many(black_box(ts), &mut qs).unwrap()));
         } else {
-            g.bench_function(label, |bch| bch.iter(|| curve.kinematics_many(black_box(&ts), order, &mut ks).unwrap()));
+            g.bench_function(label, |bch| bch.iter(|| curve.kinematics_many(black_box(ts), order, &mut ks).unwrap()));
         }
         if !reference {
             continue;
@@ -141,11 +156,11 @@ fn bench_curve<C: Curve>(c: &mut Criterion<ThreadTime>, name: &str, curve: &C, r
             bch.iter(|| {
                 let mut hint = 0;
                 if order == 0 {
-                    for (o, &t) in qs.iter_mut().zip(black_box(&ts)) {
+                    for (o, &t) in qs.iter_mut().zip(black_box(ts)) {
                         *o = curve.eval_in_domain(t, &mut hint);
                     }
                 } else {
-                    for (o, &t) in ks.iter_mut().zip(black_box(&ts)) {
+                    for (o, &t) in ks.iter_mut().zip(black_box(ts)) {
                         *o = curve.kinematics_in_domain(t, order, &mut hint);
                     }
                 }
@@ -159,6 +174,9 @@ fn benches(c: &mut Criterion<ThreadTime>) {
     let q = rotations(1000);
     let uniform = UniformBSpline::new(4, &q, Default::default()).unwrap();
     bench_curve(c, "uniform_cubic_bspline_1000", &uniform, true);
+    // Unsorted times: lanes mostly in different spans (the batch goes time by time there).
+    let (a, b) = uniform.domain();
+    bench_times(c, "uniform_cubic_bspline_1000_unsorted", &uniform, &shuffled(times(a, b)), true);
     let nonuniform = BSpline::new(4, &nonuniform_knots(4, q.len()), &q, Default::default()).unwrap();
     bench_curve(c, "nonuniform_cubic_bspline_1000", &nonuniform, true);
     for k in [5, 6] {

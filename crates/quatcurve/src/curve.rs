@@ -185,7 +185,7 @@ pub trait Curve {
     /// written.
     fn eval_many(&self, ts: &[f64], out: &mut [Quat]) -> Result<()> {
         check_batch(self, ts, out.len())?;
-        with_cpu_features(|| eval_loop(self, ts, out));
+        with_cpu_features(#[inline(always)] || eval_loop(self, ts, out));
         Ok(())
     }
 
@@ -202,7 +202,7 @@ pub trait Curve {
     fn for_each_kinematics(&self, ts: &[f64], order: usize, f: &mut dyn FnMut(usize, &Kinematics)) -> Result<()> {
         check_order(order)?;
         check_batch(self, ts, ts.len())?;
-        with_cpu_features(|| kinematics_loop(self, ts, order, f));
+        with_cpu_features(#[inline(always)] || kinematics_loop(self, ts, order, f));
         Ok(())
     }
 }
@@ -244,9 +244,11 @@ fn outside<C: Curve + ?Sized>(c: &C, t: f64) -> (f64, bool) {
 
 /// Runs `f` compiled for AVX2 + FMA when the CPU has them (checked at run time), for the
 /// baseline target otherwise: the one place where the batch paths choose an instruction set.
-/// Everything `f` calls is `#[inline(always)]`, so the whole batch loop is compiled into the AVX2
-/// copy. Results are bit-identical either way: Rust never contracts `a*b + c` into an FMA, so
-/// only the instruction encoding and vector width change.
+/// `f` must be an `#[inline(always)]` closure and everything it calls `#[inline(always)]`, so the
+/// whole batch loop is compiled into the AVX2 copy (a closure left to the inliner's judgement is
+/// compiled once, for the baseline target, and only called from here). Results are
+/// bit-identical either way: Rust never contracts `a*b + c` into an FMA, so only the instruction
+/// encoding and vector width change.
 #[inline(always)]
 fn with_cpu_features<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
@@ -595,80 +597,99 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         (1..self.axes.len()).map(|i| self.axes[i] * (self.angles[i] * sign)).collect()
     }
 
-    /// The orientation and body kinematics up to `ORDER` at one time: the basis' scalar rows
-    /// ([`CumulativeBasis::eval`], one scratch) folded by the lane kernel with one lane.
+    /// The orientation and body kinematics up to `ORDER` at one time, with a scratch row per
+    /// active factor (the tiers of `basis::with_scratch`).
     #[inline(always)]
     fn kinematics_const<const ORDER: usize>(&self, t: f64, hint: &mut usize) -> Kinematics {
-        // A scratch row per active factor (the tiers of `basis::with_scratch`).
         crate::basis::scratch_tiers!(self.basis.max_active(), |rows| {
             let span = self.basis.locate(t, *hint);
             *hint = span;
-            let ActiveSpan { first, count } = self.basis.eval(span, t, ORDER, rows);
-            let p = self.fold_any::<1, ORDER>([first], count, |j| rows[j].map(|x| Lanes([x])));
-            self.lane_kinematics::<1, ORDER>(&p, 0)
+            self.point::<ORDER>(span, t, rows)
         })
     }
 
-    /// The batch kernel: `sink(i, kinematics(ts[i]))` for every time (already checked), `L` times
-    /// at a time through [`CumulativeCurve::product`] (each lane locates its own span, the span
-    /// hint carried from lane to lane, so sorted times cost amortised O(1) search and unsorted
-    /// ones a binary search). The last group repeats its last time in the unused lanes. Clamped
-    /// times hold the end orientation with zero derivatives. No allocation for `max_active ≤ 16`.
+    /// The kinematics at `t` in span `span`: the basis' scalar rows ([`CumulativeBasis::eval`]
+    /// into `rows`, at least `max_active()` of them) folded by the lane kernel with one lane.
     #[inline(always)]
-    fn batch<const L: usize, const ORDER: usize>(&self, ts: &[f64], sink: &mut impl FnMut(usize, &Kinematics)) {
+    fn point<const ORDER: usize>(&self, span: usize, t: f64, rows: &mut [[f64; 4]]) -> Kinematics {
+        let ActiveSpan { first, count } = self.basis.eval(span, t, ORDER, rows);
+        let p = self.fold_any::<1, ORDER>([first], count, |j| rows[j].map(|x| Lanes([x])));
+        self.lane_kinematics::<1, ORDER>(&p, 0)
+    }
+
+    /// The batch kernel: `sink(i, kinematics(ts[i]))` for every time (already checked), [`LANES`]
+    /// times at a time. Each time locates its span, the hint carried from time to time (sorted
+    /// times cost amortised O(1) search, unsorted ones a binary search). A group of times in one
+    /// span — nearly every group of sorted times — goes through the lane kernel
+    /// ([`CumulativeCurve::product`]) with that span as one value, so each control, axis and angle
+    /// is one load and a broadcast; a group across spans goes time by time through the one-lane
+    /// path ([`CumulativeCurve::point`]), as does a last group shorter than [`LANES`]. Clamped
+    /// times hold the end orientation with zero derivatives. No allocation for
+    /// `max_active ≤ 16`.
+    #[inline(always)]
+    fn batch<const ORDER: usize>(&self, ts: &[f64], sink: &mut impl FnMut(usize, &Kinematics)) {
+        const L: usize = LANES;
         let (a, b) = self.basis.domain();
+        let m = self.basis.max_active();
+        // One scratch for every basis (a runtime-sized slice, not one copy of the loop per size).
+        let (mut scalar_stack, mut rows_stack) = ([[0.0f64; 4]; 16], [[Lanes::<L>::ZERO; 4]; 16]);
+        let (mut scalar_heap, mut rows_heap) = (Vec::new(), Vec::new());
+        let (scalar, rows): (&mut [[f64; 4]], &mut [[Lanes<L>; 4]]) = if m <= 16 {
+            (&mut scalar_stack, &mut rows_stack)
+        } else {
+            scalar_heap.resize(m, [0.0; 4]);
+            rows_heap.resize(m, [Lanes::ZERO; 4]);
+            (&mut scalar_heap, &mut rows_heap)
+        };
         let mut hint = 0;
-        crate::basis::scratch_tiers!(self.basis.max_active(), [Lanes::<L>::ZERO; 4], |scalar, rows| {
-            for (g, group) in ts.chunks(L).enumerate() {
-                let (mut t, mut clamped, mut spans) = ([0.0; L], [false; L], [0; L]);
+        for (g, group) in ts.chunks(L).enumerate() {
+            let (mut t, mut clamped, mut spans) = ([0.0; L], [false; L], [0; L]);
+            for (l, &tl) in group.iter().enumerate() {
+                (t[l], clamped[l]) = if tl >= a && tl <= b { (tl, false) } else { outside(self, tl) };
+                hint = self.basis.locate(t[l], hint);
+                spans[l] = hint;
+            }
+            // Clamped times hold the end orientation with zero derivatives.
+            let held = |k: Kinematics, l: usize| if clamped[l] { Kinematics { q: k.q, ..Default::default() } } else { k };
+            if group.len() == L && spans.iter().all(|&s| s == hint) {
+                let p = self.product::<ORDER>(hint, Lanes(t), scalar, rows);
                 for l in 0..L {
-                    let tl = group[l.min(group.len() - 1)];
-                    (t[l], clamped[l]) = if tl >= a && tl <= b { (tl, false) } else { outside(self, tl) };
-                    hint = self.basis.locate(t[l], hint);
-                    spans[l] = hint;
+                    sink(g * L + l, &held(self.lane_kinematics::<L, ORDER>(&p, l), l));
                 }
-                // Sorted times mostly share a span: then the same call with the spans one value
-                // (the compiler sees it), so the per-lane gathers become one load and a broadcast.
-                let p = if !cfg!(debug_assertions) && spans.iter().all(|&s| s == spans[0]) {
-                    self.product::<L, ORDER>([spans[0]; L], Lanes(t), scalar, rows)
-                } else {
-                    self.product::<L, ORDER>(spans, Lanes(t), scalar, rows)
-                };
+            } else {
                 for l in 0..group.len() {
-                    let k = self.lane_kinematics::<L, ORDER>(&p, l);
-                    sink(g * L + l, &if clamped[l] { Kinematics { q: k.q, ..Default::default() } } else { k });
+                    sink(g * L + l, &held(self.point::<ORDER>(spans[l], t[l], scalar), l));
                 }
             }
-        })
+        }
     }
 
     /// [`CumulativeCurve::batch`] with the order as a constant, compiled for the CPU's
     /// instruction set ([`with_cpu_features`]).
     fn batch_any(&self, ts: &[f64], order: usize, sink: &mut impl FnMut(usize, &Kinematics)) {
         match order {
-            0 => with_cpu_features(|| self.batch::<LANES, 0>(ts, sink)),
-            1 => with_cpu_features(|| self.batch::<LANES, 1>(ts, sink)),
-            2 => with_cpu_features(|| self.batch::<LANES, 2>(ts, sink)),
-            _ => with_cpu_features(|| self.batch::<LANES, 3>(ts, sink)),
+            0 => with_cpu_features(#[inline(always)] || self.batch::<0>(ts, sink)),
+            1 => with_cpu_features(#[inline(always)] || self.batch::<1>(ts, sink)),
+            2 => with_cpu_features(#[inline(always)] || self.batch::<2>(ts, sink)),
+            _ => with_cpu_features(#[inline(always)] || self.batch::<3>(ts, sink)),
         }
     }
 
-    /// The product at `L` times (lane `l` at `t.0[l]` in span `spans[l]`): the basis rows, then
-    /// the fold.
+    /// The product at [`LANES`] times `t` in one span `span`: the basis rows, then the fold.
     #[inline(always)]
-    fn product<const L: usize, const ORDER: usize>(
+    fn product<const ORDER: usize>(
         &self,
-        spans: [usize; L],
-        t: Lanes<L>,
+        span: usize,
+        t: Lanes<LANES>,
         scalar: &mut [[f64; 4]],
-        rows: &mut [[Lanes<L>; 4]],
-    ) -> LaneProduct<L> {
-        let LaneSpans { first, count } = self.basis.eval_lanes(spans, t, ORDER, scalar, rows);
-        self.fold_any::<L, ORDER>(first, count, |j| rows[j])
+        rows: &mut [[Lanes<LANES>; 4]],
+    ) -> LaneProduct<LANES> {
+        let LaneSpans { first, count } = self.basis.eval_lanes([span; LANES], t, ORDER, scalar, rows);
+        self.fold_any::<LANES, ORDER>(first, count, |j| rows[j])
     }
 
-    /// [`CumulativeCurve::fold`] with the window length as a constant for the common bases (the
-    /// factor loop unrolls).
+    /// [`CumulativeCurve::fold`], with the window length a constant for the cubic bases' three
+    /// factors (the factor loop unrolls) in optimised builds.
     #[inline(always)]
     fn fold_any<const L: usize, const ORDER: usize>(
         &self,
@@ -676,19 +697,12 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         count: usize,
         row: impl Fn(usize) -> [Lanes<L>; 4],
     ) -> LaneProduct<L> {
-        // Unoptimised builds keep one copy: the unrolled copies' temporaries, each in its own
+        // Unoptimised builds keep one copy: the unrolled copy's temporaries, each in its own
         // stack slot there, overflow a test thread's stack.
-        if cfg!(debug_assertions) {
-            return self.fold::<L, ORDER>(first, count, row);
+        if !cfg!(debug_assertions) && count == 3 {
+            return self.fold::<L, ORDER>(first, 3, row);
         }
-        match count {
-            1 => self.fold::<L, ORDER>(first, 1, row),
-            2 => self.fold::<L, ORDER>(first, 2, row),
-            3 => self.fold::<L, ORDER>(first, 3, row),
-            4 => self.fold::<L, ORDER>(first, 4, row),
-            5 => self.fold::<L, ORDER>(first, 5, row),
-            _ => self.fold::<L, ORDER>(first, count, row),
-        }
+        self.fold::<L, ORDER>(first, count, row)
     }
 
     /// Multiplies the active factors `first[l] + j` (`row(j)`, `j < count`) onto `q_{first[l]−1}`,

@@ -45,13 +45,7 @@ impl<const L: usize> Lanes<L> {
     /// Lane by lane `if mask { a } else { b }`.
     #[inline(always)]
     pub fn select(mask: [bool; L], a: Self, b: Self) -> Self {
-        let mut r = b.0;
-        for l in 0..L {
-            if mask[l] {
-                r[l] = a.0[l];
-            }
-        }
-        Lanes(r)
+        Lanes(core::array::from_fn(|l| if mask[l] { a.0[l] } else { b.0[l] }))
     }
 
     /// Lane by lane `|x|`.
