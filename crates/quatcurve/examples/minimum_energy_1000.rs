@@ -64,11 +64,12 @@ fn main() {
             });
             match last.unwrap() {
                 Ok((c, rep)) => println!(
-                    "  {name}: median {:.1} ms, {} iterations, key error {:.1e} rad, energy {:.9e} (start {:.6e}; 12-point rule {:.9e})",
+                    "  {name}: median {:.1} ms, {} iterations, key error {:.1e} rad, energy {:.15e} (start {} chosen; interpolation's start {:.6e}; 12-point rule {:.9e})",
                     1e3 * s,
                     rep.iterations,
                     rep.max_keyframe_error,
                     rep.energy,
+                    rep.chosen_start,
                     rep.start_energy,
                     quadrature_energy(&c, &energy, 12).unwrap()
                 ),

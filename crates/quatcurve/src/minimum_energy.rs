@@ -39,7 +39,8 @@
 //! energy, so the result never has more energy than the feasible start. For the torque on open
 //! curves it also starts from the cumulative Hermite spline with the same ends (sampled the same
 //! way; a local method from interpolation's curve alone can stop in a poor basin when the end
-//! rates are fast) and returns the lower of the two.
+//! rates are fast) and returns the lower of the two; the second stops early once within
+//! 3e−3 rad (every control) of the first's optimum, on its way there.
 
 use crate::basis::{CumulativeBasis, KnotBasis};
 use crate::bspline::BSpline;
@@ -202,7 +203,7 @@ impl CumulativeCurve<KnotBasis> {
             if i == 0 {
                 start_energy = pb.cost(&st);
             }
-            let ((_, curve), rep) = match constrained_least_squares(&pb, st, &settings) {
+            let ((u, curve), rep) = match constrained_least_squares(&pb, st, &settings) {
                 Ok(x) => x,
                 Err(e) => {
                     first_error.get_or_insert(e);
@@ -210,6 +211,10 @@ impl CumulativeCurve<KnotBasis> {
                 }
             };
             iterations += rep.iterations;
+            if rep.merged {
+                // (on its way to an earlier start's optimum: that one is the result)
+                continue;
+            }
             let (key_err, rate_err) = pb.errors(&curve);
             let report = MinimumEnergyReport {
                 energy: rep.cost,
@@ -226,6 +231,7 @@ impl CumulativeCurve<KnotBasis> {
                 }
                 continue;
             }
+            pb.optima.push(u);
             if best.as_ref().map_or(true, |(_, r)| rep.cost < r.energy) {
                 best = Some((curve, report));
             }
@@ -245,7 +251,7 @@ impl CumulativeCurve<KnotBasis> {
 
 /// A restoration that did not run (an error building a step): the start is used as it is.
 fn restore_failed() -> crate::solve::constrained::ConstrainedReport {
-    crate::solve::constrained::ConstrainedReport { iterations: 0, converged: false, cost: f64::NAN, constraint_max: f64::NAN }
+    crate::solve::constrained::ConstrainedReport { iterations: 0, converged: false, cost: f64::NAN, constraint_max: f64::NAN, merged: false }
 }
 
 /// The cumulative Hermite spline through the keyframes (paper §5.2) with the clamped end rates
@@ -296,7 +302,18 @@ struct Problem<'a> {
     /// periodic: control `i` is `wrap_sign^⌊i/nu⌋ u_{i mod nu}` (signs carried continuously)
     wrap_sign: f64,
     curve: CurveOptions,
+    /// the unknown controls of the optima found from earlier starts
+    optima: Vec<Vec<Quat>>,
 }
+
+/// A start's iterate within this angle (radians) of an earlier start's optimum in every control
+/// stops ([`Problem::near_known_optimum`]): it is on its way there. (On the 1,000-keyframe
+/// inputs, `benches/minimum_energy.rs`, the second torque start comes within this of the first's
+/// optimum after about half its iterations, and ends within 5e−5 rad of it: 28 → 22 iterations for
+/// a non-diagonal torque on `walk`, 38 → 31 on `turn`, 20 → 16 and 19 → 15 for a diagonal one;
+/// where the second start's own end was the lower, the first's is above it by 2.4e−11 (`walk`,
+/// non-diagonal) and 1.4e−14 (`turn`, diagonal) relative: below the stopping test's 1e−10.)
+const MERGE_ANGLE: f64 = 3e-3;
 
 impl<'a> Problem<'a> {
     #[allow(clippy::too_many_arguments)]
@@ -347,7 +364,7 @@ impl<'a> Problem<'a> {
         // keep_signs: the controls' signs are carried continuously from the start (so that
         // increments past a quarter turn in S³ stay on their branch)
         let curve = CurveOptions { extrapolate: Extrapolate::Error, keep_signs: true, ..opts.curve };
-        Ok(Problem { basis, energy: opts.energy, nodes, times, keys, n_keys, rates, h, nu, periodic, wrap_sign: 1.0, curve })
+        Ok(Problem { basis, energy: opts.energy, nodes, times, keys, n_keys, rates, h, nu, periodic, wrap_sign: 1.0, curve, optima: Vec::new() })
     }
 
     /// The unknown that control `i` is.
@@ -501,6 +518,13 @@ impl Constrained for Problem<'_> {
         let mut out = Vec::with_capacity(self.constraints());
         self.rows(&st.1, false, &mut |_, _, _, g| out.push(g));
         out
+    }
+
+    /// Within [`MERGE_ANGLE`] of an earlier start's optimum in every control: `|a·b| ≥ cos(θ/2)`
+    /// for the unit quaternions (either sign).
+    fn near_known_optimum(&self, st: &Self::State) -> bool {
+        let c = (0.5 * MERGE_ANGLE).cos();
+        self.optima.iter().any(|o| o.iter().zip(&st.0).all(|(a, b)| a.dot(*b).abs() >= c))
     }
 
     fn retract(&self, st: &Self::State, delta: &[Vec3]) -> Result<Self::State> {

@@ -36,6 +36,8 @@
 //! step changed `f` by at most `rel_tol · f` (after a mixed step, the plain step's predicted
 //! change too) (or moved no control by more than 1e−14 rad), or
 //! when no step lowers the merit with the constraints within the tolerance (the round-off floor).
+//! Or stops, `merged`, where the problem says that the iterate is next to an optimum it knows
+//! (found from another start: [`Constrained::near_known_optimum`]).
 //! **Returns** the feasible iterate of least `f` met (the start included), so the result never
 //! costs more than a feasible start; an infeasible start is first made feasible by the
 //! restoration mode (`restore_only`: the same KKT system without the gradient of `f`).
@@ -67,6 +69,11 @@ pub(crate) trait Constrained {
     fn constraint_values(&self, st: &Self::State) -> Vec<Vec3>;
     /// The state moved by `δ` (indexed by unknown): `c_s Exp(δ_s)`.
     fn retract(&self, st: &Self::State, delta: &[Vec3]) -> Result<Self::State>;
+    /// Whether `st` is already next to an optimum found before (from another start), so that
+    /// the solve can stop there ([`ConstrainedReport::merged`]); never, by default.
+    fn near_known_optimum(&self, _st: &Self::State) -> bool {
+        false
+    }
 }
 
 /// Settings of [`constrained_least_squares`].
@@ -93,6 +100,9 @@ pub(crate) struct ConstrainedReport {
     pub(crate) cost: f64,
     /// Largest constraint value `max_j |g_j|` at the end.
     pub(crate) constraint_max: f64,
+    /// Stopped next to an optimum found before ([`Constrained::near_known_optimum`]), not
+    /// converged: the run adds nothing to that optimum.
+    pub(crate) merged: bool,
 }
 
 /// Per-control trust region of an SQP step (radians): no control turns by more than this in one
@@ -359,7 +369,7 @@ where
     let template: BlockBand = BlockBand::new(&lay.rows);
     let (mut scale, mut reg) = (0.0f64, 0.0f64);
     let mut rho = 0.0f64;
-    let mut report = ConstrainedReport { iterations: 0, converged: false, cost: p.cost(&st), constraint_max: f64::INFINITY };
+    let mut report = ConstrainedReport { iterations: 0, converged: false, cost: p.cost(&st), constraint_max: f64::INFINITY, merged: false };
     let g0 = p.constraint_values(&st).iter().map(|v| v.norm()).fold(0.0, f64::max);
     // the feasible iterate of least cost so far: (state, cost, largest |g|)
     let mut best: Option<(P::State, f64, f64)> =
@@ -549,6 +559,10 @@ where
                 // (a mixed step's small change says nothing about the plain step's: that one's
                 // predicted decrease must be small too)
                 let small = change <= settings.rel_tol * cost && (mixed_step.is_none() || pred.abs() <= settings.rel_tol * cost);
+                if !restore && p.near_known_optimum(&st) {
+                    report.merged = true;
+                    break;
+                }
                 if gm <= settings.constraint_tol && (restore || small || step_max * alpha < 1e-14) {
                     report.converged = true;
                     break;
