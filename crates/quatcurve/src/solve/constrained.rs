@@ -30,9 +30,11 @@
 //! non-diagonal torque, 35 → 19 for the acceleration with uneven spacings).
 //!
 //! **Globalisation**: each control's step is clipped to [`STEP_CLIP`] radians and
-//! backtracked (halved, up to 30 times) on the exact-penalty merit `φ = f + ρ Σ_j |s g_j|` with
-//! `ρ = max(ρ, 2 max_j |ν_j|)`, Armijo's condition on its directional derivative
-//! `Σ w rᵀBδ − ρ Σ_j |s g_j|`. **Stops** when every constraint is within the tolerance and the
+//! backtracked (halved, up to 30 times, from `min(1, 2α)`, `α` the last plain step's length:
+//! 153 → 134 iterations for a diagonal torque on 1,000 uneven keyframes, whose Gauss–Newton steps
+//! are 4–16 times too long for dozens of iterations) on the exact-penalty merit
+//! `φ = f + ρ Σ_j |s g_j|` with `ρ = max(ρ, 2 max_j |ν_j|)`, Armijo's condition on its
+//! directional derivative `Σ w rᵀBδ − ρ Σ_j |s g_j|`. **Stops** when every constraint is within the tolerance and the
 //! step changed `f` by at most `rel_tol · f` (after a mixed step, the plain step's predicted
 //! change too) (or moved no control by more than 1e−14 rad), or
 //! when no step lowers the merit with the constraints within the tolerance (the round-off floor).
@@ -383,6 +385,8 @@ where
     let mut second_order = !restore;
     let mut anderson = Anderson::default();
     let use_anderson = !restore;
+    // the step length of the last plain step accepted (1 after a mixed step)
+    let mut last_alpha = 1.0f64;
     while report.iterations < settings.max_iterations {
         report.iterations += 1;
         // assemble H and g, the unscaled constraint blocks, then scale
@@ -496,7 +500,10 @@ where
             let m = merit(p, &next, scale, rho, wf);
             Ok((next, m))
         };
-        let mut alpha = 1.0;
+        // (backtracking starts from twice the last plain step's length, at most the full step:
+        // where the Gauss–Newton step is many times too long, iteration after iteration, the
+        // halvings down to it are not repeated)
+        let mut alpha = (2.0 * last_alpha).min(1.0);
         let mut accepted = None;
         let mut mixed_step = None;
         // the mixed step first, kept when it decreases the merit as much as Armijo asks of the
@@ -521,6 +528,7 @@ where
         }
         if let Some(d) = &mixed_step {
             anderson.taken(d);
+            last_alpha = 1.0;
         } else {
             for _ in 0..30 {
                 let (mut next, (phi, mut cost, mut gm)) = try_step(alpha)?;
@@ -542,6 +550,7 @@ where
                 alpha *= 0.5;
             }
             if accepted.is_some() {
+                last_alpha = alpha;
                 let taken: Vec<Vec3> = delta.iter().map(|d| *d * alpha).collect();
                 anderson.taken(&taken);
             }
