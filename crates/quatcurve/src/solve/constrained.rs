@@ -30,12 +30,16 @@
 //! non-diagonal torque, 35 → 19 for the acceleration with uneven spacings).
 //!
 //! **Globalisation**: each control's step is clipped to [`STEP_CLIP`] radians and
-//! backtracked (halved, up to 30 times) on the exact-penalty merit `φ = f + ρ Σ_j |s g_j|` with
-//! `ρ = max(ρ, 2 max_j |ν_j|)`, Armijo's condition on its directional derivative
-//! `Σ w rᵀBδ − ρ Σ_j |s g_j|`. **Stops** when every constraint is within the tolerance and the
+//! backtracked (halved, up to 30 times, from `min(1, 2α)`, `α` the last plain step's length:
+//! 153 → 134 iterations for a diagonal torque on 1,000 uneven keyframes, whose Gauss–Newton steps
+//! are 4–16 times too long for dozens of iterations) on the exact-penalty merit
+//! `φ = f + ρ Σ_j |s g_j|` with `ρ = max(ρ, 2 max_j |ν_j|)`, Armijo's condition on its
+//! directional derivative `Σ w rᵀBδ − ρ Σ_j |s g_j|`. **Stops** when every constraint is within the tolerance and the
 //! step changed `f` by at most `rel_tol · f` (after a mixed step, the plain step's predicted
 //! change too) (or moved no control by more than 1e−14 rad), or
 //! when no step lowers the merit with the constraints within the tolerance (the round-off floor).
+//! Or stops, `merged`, where the problem says that the iterate is next to an optimum it knows
+//! (found from another start: [`Constrained::near_known_optimum`]).
 //! **Returns** the feasible iterate of least `f` met (the start included), so the result never
 //! costs more than a feasible start; an infeasible start is first made feasible by the
 //! restoration mode (`restore_only`: the same KKT system without the gradient of `f`).
@@ -67,6 +71,11 @@ pub(crate) trait Constrained {
     fn constraint_values(&self, st: &Self::State) -> Vec<Vec3>;
     /// The state moved by `δ` (indexed by unknown): `c_s Exp(δ_s)`.
     fn retract(&self, st: &Self::State, delta: &[Vec3]) -> Result<Self::State>;
+    /// Whether `st` is already next to an optimum found before (from another start), so that
+    /// the solve can stop there ([`ConstrainedReport::merged`]); never, by default.
+    fn near_known_optimum(&self, _st: &Self::State) -> bool {
+        false
+    }
 }
 
 /// Settings of [`constrained_least_squares`].
@@ -93,6 +102,9 @@ pub(crate) struct ConstrainedReport {
     pub(crate) cost: f64,
     /// Largest constraint value `max_j |g_j|` at the end.
     pub(crate) constraint_max: f64,
+    /// Stopped next to an optimum found before ([`Constrained::near_known_optimum`]), not
+    /// converged: the run adds nothing to that optimum.
+    pub(crate) merged: bool,
 }
 
 /// Per-control trust region of an SQP step (radians): no control turns by more than this in one
@@ -359,7 +371,7 @@ where
     let template: BlockBand = BlockBand::new(&lay.rows);
     let (mut scale, mut reg) = (0.0f64, 0.0f64);
     let mut rho = 0.0f64;
-    let mut report = ConstrainedReport { iterations: 0, converged: false, cost: p.cost(&st), constraint_max: f64::INFINITY };
+    let mut report = ConstrainedReport { iterations: 0, converged: false, cost: p.cost(&st), constraint_max: f64::INFINITY, merged: false };
     let g0 = p.constraint_values(&st).iter().map(|v| v.norm()).fold(0.0, f64::max);
     // the feasible iterate of least cost so far: (state, cost, largest |g|)
     let mut best: Option<(P::State, f64, f64)> =
@@ -373,6 +385,8 @@ where
     let mut second_order = !restore;
     let mut anderson = Anderson::default();
     let use_anderson = !restore;
+    // the step length of the last plain step accepted (1 after a mixed step)
+    let mut last_alpha = 1.0f64;
     while report.iterations < settings.max_iterations {
         report.iterations += 1;
         // assemble H and g, the unscaled constraint blocks, then scale
@@ -486,7 +500,10 @@ where
             let m = merit(p, &next, scale, rho, wf);
             Ok((next, m))
         };
-        let mut alpha = 1.0;
+        // (backtracking starts from twice the last plain step's length, at most the full step:
+        // where the Gauss–Newton step is many times too long, iteration after iteration, the
+        // halvings down to it are not repeated)
+        let mut alpha = (2.0 * last_alpha).min(1.0);
         let mut accepted = None;
         let mut mixed_step = None;
         // the mixed step first, kept when it decreases the merit as much as Armijo asks of the
@@ -511,6 +528,7 @@ where
         }
         if let Some(d) = &mixed_step {
             anderson.taken(d);
+            last_alpha = 1.0;
         } else {
             for _ in 0..30 {
                 let (mut next, (phi, mut cost, mut gm)) = try_step(alpha)?;
@@ -532,6 +550,7 @@ where
                 alpha *= 0.5;
             }
             if accepted.is_some() {
+                last_alpha = alpha;
                 let taken: Vec<Vec3> = delta.iter().map(|d| *d * alpha).collect();
                 anderson.taken(&taken);
             }
@@ -549,6 +568,10 @@ where
                 // (a mixed step's small change says nothing about the plain step's: that one's
                 // predicted decrease must be small too)
                 let small = change <= settings.rel_tol * cost && (mixed_step.is_none() || pred.abs() <= settings.rel_tol * cost);
+                if !restore && p.near_known_optimum(&st) {
+                    report.merged = true;
+                    break;
+                }
                 if gm <= settings.constraint_tol && (restore || small || step_max * alpha < 1e-14) {
                     report.converged = true;
                     break;
