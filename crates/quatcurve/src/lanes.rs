@@ -62,14 +62,14 @@ impl<const L: usize> Lanes<L> {
 }
 
 macro_rules! lane_op {
-    ($tr:ident, $f:ident, $op:tt) => {
+    ($tr:ident, $f:ident, $op:tt, $assign:tt) => {
         impl<const L: usize> $tr for Lanes<L> {
             type Output = Self;
             #[inline(always)]
             fn $f(self, o: Self) -> Self {
                 let mut r = self.0;
-                for l in 0..L {
-                    r[l] = r[l] $op o.0[l];
+                for (x, y) in r.iter_mut().zip(o.0) {
+                    *x $assign y;
                 }
                 Lanes(r)
             }
@@ -80,7 +80,7 @@ macro_rules! lane_op {
             fn $f(self, o: f64) -> Self {
                 let mut r = self.0;
                 for x in &mut r {
-                    *x = *x $op o;
+                    *x $assign o;
                 }
                 Lanes(r)
             }
@@ -88,6 +88,7 @@ macro_rules! lane_op {
         impl<const L: usize> $tr<Lanes<L>> for f64 {
             type Output = Lanes<L>;
             #[inline(always)]
+            #[allow(clippy::assign_op_pattern)] // `self op x`, the scalar on the left (for − and /)
             fn $f(self, o: Lanes<L>) -> Lanes<L> {
                 let mut r = o.0;
                 for x in &mut r {
@@ -98,10 +99,10 @@ macro_rules! lane_op {
         }
     };
 }
-lane_op!(Add, add, +);
-lane_op!(Sub, sub, -);
-lane_op!(Mul, mul, *);
-lane_op!(Div, div, /);
+lane_op!(Add, add, +, +=);
+lane_op!(Sub, sub, -, -=);
+lane_op!(Mul, mul, *, *=);
+lane_op!(Div, div, /, /=);
 
 impl<const L: usize> Neg for Lanes<L> {
     type Output = Self;

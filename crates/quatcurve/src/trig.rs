@@ -75,10 +75,8 @@ pub(crate) fn sin_cos_lanes<const L: usize>(x: Lanes<L>) -> (Lanes<L>, Lanes<L>)
     let (mut sin, mut cos) = (Lanes::select(neg_sin, -a, a), Lanes::select(neg_cos, -b, b));
     let reduced = x.abs().test(|v| v < REDUCTION_LIMIT);
     if !reduced.iter().all(|&ok| ok) {
-        for l in 0..L {
-            if !reduced[l] {
-                (sin.0[l], cos.0[l]) = x.0[l].sin_cos();
-            }
+        for (l, _) in reduced.iter().enumerate().filter(|(_, &ok)| !ok) {
+            (sin.0[l], cos.0[l]) = x.0[l].sin_cos();
         }
     }
     (sin, cos)
