@@ -145,6 +145,50 @@ pub(crate) fn for_each_residual<B: CumulativeBasis>(
     }
 }
 
+/// Quadrature nodes `(t_q, W_q)` of one basis with its rows there, evaluated once: a solve's
+/// nodes never move, so every iteration's Jacobians start from these rows
+/// ([`CumulativeCurve::jacobian_kinematics_rows`]) instead of locating and evaluating the basis.
+pub(crate) struct NodeRows {
+    pub(crate) nodes: Vec<(f64, f64)>,
+    /// Per node: the first active control and the range of its rows in `rows`.
+    first: Vec<(usize, usize, usize)>,
+    /// `B̃_j` and its first two derivatives for each active control of each node.
+    rows: Vec<[f64; 4]>,
+}
+
+impl NodeRows {
+    /// The rows of `basis` (orders 0..=2) at `nodes` (inside its domain).
+    pub(crate) fn new<B: CumulativeBasis>(basis: &B, nodes: Vec<(f64, f64)>) -> Self {
+        let mut buf = vec![[0.0f64; 4]; basis.max_active().max(1)];
+        let (mut first, mut rows) = (Vec::with_capacity(nodes.len()), Vec::new());
+        let mut hint = 0;
+        for &(t, _) in &nodes {
+            hint = basis.locate(t, hint);
+            let a = basis.eval(hint, t, 2, &mut buf);
+            first.push((a.first, rows.len(), rows.len() + a.count));
+            rows.extend_from_slice(&buf[..a.count]);
+        }
+        NodeRows { nodes, first, rows }
+    }
+
+    /// [`for_each_residual`] at these nodes for a curve on the same basis.
+    pub(crate) fn for_each_residual<B: CumulativeBasis>(
+        &self,
+        curve: &CumulativeCurve<B>,
+        energy: &Energy,
+        mut f: impl FnMut(usize, &[Mat3], Vec3, f64, &Jacobian),
+    ) {
+        let mut jac = Jacobian::default();
+        let mut blocks = Vec::new();
+        for (&(_, w), &(first, a, b)) in self.nodes.iter().zip(&self.first) {
+            let k = curve.jacobian_kinematics_rows::<2>(first, &self.rows[a..b], &mut jac);
+            blocks.resize(jac.blocks.len(), m3::ZERO);
+            energy.residual_blocks(&k, &jac, &mut blocks);
+            f(jac.first, &blocks, energy.residual(&k), w, &jac);
+        }
+    }
+}
+
 /// `Σ_q W_q |r(t_q)|²` over `nodes` (the quadrature sum of [`quadrature_energy`]).
 pub(crate) fn energy_sum<C: Curve + ?Sized>(curve: &C, energy: &Energy, nodes: &[(f64, f64)]) -> f64 {
     let mut hint = 0;

@@ -248,6 +248,15 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         scratch_tiers!(m, Factor::default(), |buf, fs| self.jacobian_scratch::<ORDER>(t, hint, out, fs, buf))
     }
 
+    /// [`jacobian_kinematics_in`](Self::jacobian_kinematics_in) (`ORDER ≥ 1`) from the basis rows
+    /// at the time, given: `rows[j]` for control `first + j`, as [`CumulativeBasis::eval`] writes
+    /// them (to `ORDER`) — for solvers that evaluate at the same times every iteration
+    /// ([`crate::energy::NodeRows`]). The same arithmetic, so the same results bit for bit.
+    pub(crate) fn jacobian_kinematics_rows<const ORDER: usize>(&self, first: usize, rows: &[[f64; 4]], out: &mut Jacobian) -> Kinematics {
+        let m = self.basis().max_active();
+        scratch_tiers!(m, Factor::default(), |_buf, fs| self.jacobian_of_rows::<ORDER>(first, rows.len(), out, fs, rows))
+    }
+
     /// The kinematics from the local product `p` of the active factors after `first − 1` and
     /// its physical body rates `om`, `omd` (zero below the order computed).
     #[inline(always)]
@@ -270,6 +279,20 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
         let span = basis.locate(t, *hint);
         *hint = span;
         let ActiveSpan { first, count } = basis.eval(span, t, ORDER, buf);
+        self.jacobian_of_rows::<ORDER>(first, count, out, fs, buf)
+    }
+
+    /// The Jacobian and kinematics from the basis rows `buf[..count]` of the active controls
+    /// `first ..` (the body of [`jacobian_scratch`](Self::jacobian_scratch)).
+    #[inline(always)]
+    fn jacobian_of_rows<const ORDER: usize>(
+        &self,
+        first: usize,
+        count: usize,
+        out: &mut Jacobian,
+        fs: &mut [Factor],
+        buf: &[[f64; 4]],
+    ) -> Kinematics {
         let (controls, axes, angles) = self.raw_parts();
         reset_blocks::<ORDER>(out, first, count);
         // Backward pass: G_j = S_jᵀ and the axes in the frame at t. Orientation blocks need nothing

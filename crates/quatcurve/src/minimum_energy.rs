@@ -46,7 +46,7 @@ use crate::basis::{CumulativeBasis, KnotBasis};
 use crate::bspline::BSpline;
 use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extrapolate, Form};
 use crate::solve::state::increment_of;
-use crate::energy::{energy_sum, for_each_residual, span_nodes, Energy};
+use crate::energy::{energy_sum, span_nodes, Energy, NodeRows};
 use crate::error::{Error, Result};
 use crate::hermite_spline::{catmull_rom_velocities, HermiteSpline};
 use crate::interpolate::{check_keyframe_problem, EndCondition, InterpolateOptions};
@@ -140,17 +140,22 @@ impl CumulativeCurve<KnotBasis> {
         end: EndCondition,
         opts: &MinimumEnergyOptions,
     ) -> Result<(Self, MinimumEnergyReport)> {
-        crate::origin::solve_relative(times, &[], |ts, _| Self::minimum_energy_relative(ts, rotations, start, end, opts))
+        crate::origin::solve_relative(times, &[], |ts, _| {
+            Self::minimum_energy_relative(ts, rotations, start, end, opts, MERGE_ANGLE).map(|(c, r, _)| (c, r))
+        })
     }
 
-    /// [`minimum_energy`](Self::minimum_energy) on the times as given.
+    /// [`minimum_energy`](Self::minimum_energy) on the times as given, a later start stopping
+    /// within `merge_angle` of an earlier start's optimum ([`MERGE_ANGLE`]); also the number of
+    /// starts that stopped so.
     fn minimum_energy_relative(
         times: &[f64],
         rotations: &[Quat],
         start: EndCondition,
         end: EndCondition,
         opts: &MinimumEnergyOptions,
-    ) -> Result<(Self, MinimumEnergyReport)> {
+        merge_angle: f64,
+    ) -> Result<(Self, MinimumEnergyReport, usize)> {
         let k = opts.order;
         if opts.knots_per_interval == 0 || opts.knots_per_interval > 1000 {
             return Err(Error::OrderOutOfRange { arg: "knots_per_interval", got: opts.knots_per_interval, min: 1, max: 1000 });
@@ -172,6 +177,7 @@ impl CumulativeCurve<KnotBasis> {
             Err(e) => return Err(e),
         };
         let mut pb = Problem::new(times, keys, k, opts, start, end, periodic)?;
+        pb.merge_angle = merge_angle;
         let u0 = pb.start_controls(&interp);
         let same = interp.basis().knots() == pb.basis.knots();
         let mut starts = vec![pb.state(u0, if same { Some(&interp) } else { None })?];
@@ -194,7 +200,7 @@ impl CumulativeCurve<KnotBasis> {
         // unconverged attempt of least energy or the first error met
         let (mut best, mut unconverged, mut first_error): (Option<(BSpline, MinimumEnergyReport)>, Option<MinimumEnergyReport>, Option<Error>) =
             (None, None, None);
-        let (mut start_energy, mut iterations) = (f64::NAN, 0);
+        let (mut start_energy, mut iterations, mut merged) = (f64::NAN, 0, 0);
         for (i, st) in starts.into_iter().enumerate() {
             // made feasible first (the least change in the energy's metric), so that the start's
             // energy is one of a curve meeting the constraints and the result never exceeds it
@@ -213,6 +219,7 @@ impl CumulativeCurve<KnotBasis> {
             iterations += rep.iterations;
             if rep.merged {
                 // (on its way to an earlier start's optimum: that one is the result)
+                merged += 1;
                 continue;
             }
             let (key_err, rate_err) = pb.errors(&curve);
@@ -239,7 +246,7 @@ impl CumulativeCurve<KnotBasis> {
         match (best, unconverged, first_error) {
             (Some((curve, report)), _, _) => {
                 let report = MinimumEnergyReport { iterations, start_energy, ..report };
-                Ok((curve.with_extrapolate(opts.curve.extrapolate), report))
+                Ok((curve.with_extrapolate(opts.curve.extrapolate), report, merged))
             }
             (None, Some(report), _) => {
                 Err(Error::MinimumEnergyNoConvergence(Box::new(MinimumEnergyReport { iterations, start_energy, ..report })))
@@ -287,7 +294,8 @@ fn check_ends(start: EndCondition, end: EndCondition) -> Result<()> {
 struct Problem<'a> {
     basis: KnotBasis,
     energy: Energy,
-    nodes: Vec<(f64, f64)>,
+    /// the energy's quadrature nodes with the basis rows there
+    nodes: NodeRows,
     times: &'a [f64],
     keys: Vec<Quat>,
     /// keyframe rows: `0..=m` (periodic: `0..m`, the last keyframe is the first)
@@ -304,6 +312,8 @@ struct Problem<'a> {
     curve: CurveOptions,
     /// the unknown controls of the optima found from earlier starts
     optima: Vec<Vec<Quat>>,
+    /// a later start stops within this angle of one of them (radians, [`MERGE_ANGLE`])
+    merge_angle: f64,
 }
 
 /// A start's iterate within this angle (radians) of an earlier start's optimum in every control
@@ -352,7 +362,7 @@ impl<'a> Problem<'a> {
             let n = spans + k - 1;
             (KnotBasis::new(k, &knots, n)?, n)
         };
-        let nodes = span_nodes(&basis.breakpoints(), opts.energy.points_per_span(k));
+        let nodes = NodeRows::new(&basis, span_nodes(&basis.breakpoints(), opts.energy.points_per_span(k)));
         let mut rates = Vec::new();
         for (c, t) in [(start, times[0]), (end, times[m])] {
             if let EndCondition::Clamped(w) = c {
@@ -364,7 +374,7 @@ impl<'a> Problem<'a> {
         // keep_signs: the controls' signs are carried continuously from the start (so that
         // increments past a quarter turn in S³ stay on their branch)
         let curve = CurveOptions { extrapolate: Extrapolate::Error, keep_signs: true, ..opts.curve };
-        Ok(Problem { basis, energy: opts.energy, nodes, times, keys, n_keys, rates, h, nu, periodic, wrap_sign: 1.0, curve, optima: Vec::new() })
+        Ok(Problem { basis, energy: opts.energy, nodes, times, keys, n_keys, rates, h, nu, periodic, wrap_sign: 1.0, curve, optima: Vec::new(), merge_angle: MERGE_ANGLE })
     }
 
     /// The unknown that control `i` is.
@@ -486,12 +496,12 @@ impl Constrained for Problem<'_> {
     }
 
     fn cost(&self, st: &Self::State) -> f64 {
-        energy_sum(&st.1, &self.energy, &self.nodes)
+        energy_sum(&st.1, &self.energy, &self.nodes.nodes)
     }
 
     fn residuals(&self, st: &Self::State, f: &mut dyn FnMut(&[usize], &[Mat3], Vec3, f64, Option<(&[Mat3], &Mat3)>)) {
         let (mut idx, mut rate_blocks) = (Vec::new(), Vec::new());
-        for_each_residual(&st.1, &self.energy, &self.nodes, |first, blocks, r, w, jac| {
+        self.nodes.for_each_residual(&st.1, &self.energy, |first: usize, blocks: &[Mat3], r: Vec3, w: f64, jac: &Jacobian| {
             idx.clear();
             idx.extend((first..first + blocks.len()).map(|i| self.unknown_of(i)));
             match self.energy.gyroscopic_curvature(r) {
@@ -520,15 +530,64 @@ impl Constrained for Problem<'_> {
         out
     }
 
-    /// Within [`MERGE_ANGLE`] of an earlier start's optimum in every control: `|a·b| ≥ cos(θ/2)`
-    /// for the unit quaternions (either sign).
+    /// Within `merge_angle` ([`MERGE_ANGLE`]) of an earlier start's optimum in every control:
+    /// `|a·b| ≥ cos(θ/2)` for the unit quaternions (either sign); never for a zero angle.
     fn near_known_optimum(&self, st: &Self::State) -> bool {
-        let c = (0.5 * MERGE_ANGLE).cos();
+        if self.merge_angle <= 0.0 {
+            return false;
+        }
+        let c = (0.5 * self.merge_angle).cos();
         self.optima.iter().any(|o| o.iter().zip(&st.0).all(|(a, b)| a.dot(*b).abs() >= c))
     }
 
     fn retract(&self, st: &Self::State, delta: &[Vec3]) -> Result<Self::State> {
         let u = st.0.iter().zip(delta).map(|(q, d)| *q * Quat::from_rotation_vector(*d)).collect();
         self.state(u, Some(&st.1))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::Inertia;
+
+    /// The merge rule ([`MERGE_ANGLE`]): a torque's second start (Hermite's) that stops next to
+    /// the first start's optimum costs iterations, not energy: the result is the one the unmerged
+    /// solve returns to the solver's own tolerance (1e−10 relative), and the merge is counted.
+    #[test]
+    fn merged_start_returns_the_unmerged_optimum() {
+        let n = 60;
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut ts, mut qs) = (Vec::new(), Vec::new());
+        let (mut t, mut q) = (0.0, Quat::IDENTITY);
+        for _ in 0..n {
+            ts.push(t);
+            qs.push(q);
+            t += 0.5 + uniform();
+            let axis = Vec3::new(uniform() - 0.5, uniform() - 0.5, uniform() - 0.5).normalized_or_zero();
+            q = q * Quat::from_rotation_vector(axis * (0.9 * uniform().powi(2)));
+        }
+        let nat = EndCondition::Natural;
+        for inertia in [Inertia::diagonal(1.0, 2.0, 3.0).unwrap(), Inertia::new([[2.0, 0.3, -0.1], [0.3, 1.0, 0.2], [-0.1, 0.2, 0.5]]).unwrap()] {
+            let o = MinimumEnergyOptions { energy: Energy::Torque(inertia), ..Default::default() };
+            let (cm, rm, merged) = BSpline::minimum_energy_relative(&ts, &qs, nat, nat, &o, MERGE_ANGLE).unwrap();
+            let (cu, ru, unmerged) = BSpline::minimum_energy_relative(&ts, &qs, nat, nat, &o, 0.0).unwrap();
+            assert_eq!((merged, unmerged), (1, 0), "{inertia:?}");
+            assert_eq!((rm.starts, rm.chosen_start), (2, 0));
+            assert!(rm.iterations < ru.iterations, "{} vs {}", rm.iterations, ru.iterations);
+            assert!((rm.energy - ru.energy).abs() <= 1e-10 * ru.energy, "{inertia:?}: {} vs {}", rm.energy, ru.energy);
+            // the two curves are the same optimum
+            let far = (0..=200).map(|i| {
+                let t = ts[n - 1] * i as f64 / 200.0;
+                (cm.eval(t).unwrap().conj() * cu.eval(t).unwrap()).to_rotation_vector().norm()
+            }).fold(0.0, f64::max);
+            assert!(far < MERGE_ANGLE, "{inertia:?}: {far}");
+        }
     }
 }
