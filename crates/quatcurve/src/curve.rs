@@ -250,7 +250,7 @@ fn outside<C: Curve + ?Sized>(c: &C, t: f64) -> (f64, bool) {
 /// bit-identical either way: Rust never contracts `a*b + c` into an FMA, so only the instruction
 /// encoding and vector width change.
 #[inline(always)]
-fn with_cpu_features<R>(f: impl FnOnce() -> R) -> R {
+pub(crate) fn with_cpu_features<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
         #[target_feature(enable = "avx2,fma")]

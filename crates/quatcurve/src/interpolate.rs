@@ -230,7 +230,7 @@ pub(crate) fn interpolation_knot_vector(k: usize, times: &[f64], r: usize) -> Ve
     knots
 }
 
-fn open_system(times: &[f64], k: usize, start: EndCondition, end: EndCondition) -> Result<System> {
+pub(crate) fn open_system(times: &[f64], k: usize, start: EndCondition, end: EndCondition) -> Result<System> {
     let m = times.len() - 1;
     let e = (k - 1) / 2;
     let n = m + 1 + 2 * e;

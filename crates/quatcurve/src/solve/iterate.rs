@@ -3,16 +3,22 @@
 
 use super::band::{self as m3, BlockBand, Mat3, TwistedBand};
 use super::repair::{POLISH_FROM, REPAIR_BAD};
-use super::rows::RowBasis;
+use super::rows::{RowBasis, RowSpan};
 use super::start::{scaled_keys, transport};
 use super::state::{clip, complete, increment_after};
 use super::{Kind, Row, System, Work};
 use crate::basis::{CumulativeBasis, KnotBasis};
-use crate::curve::{CumulativeCurve, Curve, Extrapolate, Form};
+use crate::curve::{with_cpu_features, CumulativeCurve, Curve, Extrapolate, Form};
+use crate::lanes::{Lanes, Quats, Vec3s};
+use crate::trig::sin_cos_lanes;
 use crate::error::{Error, Result};
 use crate::jacobian::Jacobian;
 use crate::quat::{Quat, Vec3};
 use crate::threads::{collect_halves, for_halves};
+
+/// Keyframe rows evaluated at once in a residual pass ([`Rows::residuals_part`]): four `f64`
+/// fill one AVX2 register.
+const RESIDUAL_LANES: usize = 4;
 
 /// After a step from a point this far off (keyframe error, radians) repairs are likely, so the
 /// Jacobian is not evaluated with the step's residuals: the repairs would move the point.
@@ -232,15 +238,57 @@ impl Rows<'_> {
     }
 
     /// Residuals of `curve` in matrix order into `f`, with [`Rows::measure`] (in the same pass:
-    /// each half measured where it was evaluated).
+    /// each half measured where it was evaluated). The keyframe rows go [`RESIDUAL_LANES`] at a
+    /// time ([`Rows::residuals_part`]), compiled for the CPU's instruction set.
     pub(crate) fn residuals(&self, curve: &Work<'_>, keys: &[Quat], rs: f64, f: &mut [Vec3]) -> (f64, f64, f64) {
         let (a, b) = for_halves(self.sys.par, f, |from, out| {
-            for (k, o) in out.iter_mut().enumerate() {
-                *o = self.residual(curve, from + k, None, keys, rs);
-            }
+            with_cpu_features(#[inline(always)] || self.residuals_part(curve, keys, rs, from, out));
             self.measure_part(from, out)
         });
         (a.0 + b.0, a.1.max(b.1).sqrt(), a.2.max(b.2).sqrt())
+    }
+
+    /// [`Rows::residual`] of the rows at positions `from ..` into `out`, bit for bit: each run of
+    /// [`RESIDUAL_LANES`] keyframe rows with the same number of active factors is evaluated at
+    /// once, the engine's orientation recursion `q = c_{first−1} Π (cos(θ_j B̃_j), sin(θ_j B̃_j) a_j)`
+    /// in lanes (one lane per row: [`sin_cos_lanes`], [`Quats::mul_axis_angle`], rounding as the
+    /// one-lane path), then `Log(q⁻¹ r_j)` row by row; other rows one at a time.
+    #[inline(always)]
+    fn residuals_part(&self, curve: &Work<'_>, keys: &[Quat], rs: f64, from: usize, out: &mut [Vec3]) {
+        const L: usize = RESIDUAL_LANES;
+        let (sys, rb) = (self.sys, self.rb);
+        let (controls, axes, angles) = curve.raw_parts();
+        let mut k = 0;
+        while k < out.len() {
+            if k + L <= out.len() {
+                let ri: [usize; L] = core::array::from_fn(|l| self.row_order[from + k + l]);
+                let sp: [RowSpan; L] = core::array::from_fn(|l| rb.spans[self.row_span[ri[l]] as usize]);
+                let key: [Option<u32>; L] = core::array::from_fn(|l| match sys.rows[ri[l]].kind {
+                    Kind::Key(j) => Some(j),
+                    Kind::Rate(..) => None,
+                });
+                let count = sp[0].count;
+                if key.iter().all(Option::is_some) && sp.iter().all(|s| s.count == count) {
+                    let mut q = Quats::<L>::from_fn(|l| controls[sp[l].first as usize - 1]);
+                    for j in 0..count as usize {
+                        let i = |l: usize| sp[l].first as usize + j;
+                        let ax = Vec3s::<L>::from_fn(|l| axes[i(l)]);
+                        let th = Lanes::<L>::from_fn(|l| angles[i(l)]);
+                        // B̃ of factor j (the layout of `RowBasis::value`)
+                        let b = Lanes::<L>::from_fn(|l| rb.vals[sp[l].off as usize + j * (sp[l].order as usize + 1)]);
+                        let (s, c) = sin_cos_lanes(th * b);
+                        q = q.mul_axis_angle(c, ax, s);
+                    }
+                    for (l, j) in key.into_iter().enumerate() {
+                        out[k + l] = (q.lane(l).conj() * keys[j.unwrap_or(0) as usize]).unit_to_rotation_vector();
+                    }
+                    k += L;
+                    continue;
+                }
+            }
+            out[k] = self.residual(curve, from + k, None, keys, rs);
+            k += 1;
+        }
     }
 
     /// Row `r` (matrix position) of the Newton matrix at `curve`, its block for unknown `u` in
@@ -680,6 +728,49 @@ fn step_into(sys: &System, curve: &Work<'_>, delta: &[Vec3], lambda: f64, cn: &m
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The residual pass ([`Rows::residuals`], keyframe rows in lanes) gives every row's
+    /// [`Rows::residual`] bit for bit: cubic and quintic curves (keyframes at knots and mid-span),
+    /// lane groups broken by the end-condition rows, and a row count not a multiple of the lanes.
+    #[test]
+    fn residual_pass_in_lanes_is_the_row_by_row_residual() {
+        use crate::interpolate::{open_system, EndCondition};
+        use super::super::state::{complete, increment_near};
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for (order, n) in [(4, 23usize), (4, 40), (5, 31), (6, 26)] {
+            let mut t = 0.0;
+            let times: Vec<f64> = (0..n).map(|_| { t += 0.6 + 0.5 * rnd(); t }).collect();
+            let mut q = Quat::IDENTITY;
+            let keys: Vec<Quat> = (0..n).map(|_| { q = q * Quat::from_rotation_vector(Vec3::new(rnd(), rnd(), rnd()) * 2.0); q }).collect();
+            let end = EndCondition::Clamped(Vec3::new(0.3, -0.2, 0.1));
+            let sys = open_system(&times, order, EndCondition::Natural, end).unwrap();
+            let rb = RowBasis::new(&sys.basis, &sys.rows, false);
+            let mut hint = 0;
+            let row_span: Vec<u32> = sys.rows.iter().map(|r| { hint = rb.locate(r.t, hint); hint as u32 }).collect();
+            let mut row_order: Vec<usize> = (0..sys.rows.len()).collect();
+            row_order.sort_by_key(|&i| sys.pos(sys.rows[i].diag()));
+            let rows = Rows { sys: &sys, rb: &rb, row_order, row_span, bandwidth: order, h: 0.7 };
+            // a state off the solution: controls near the keyframes, increments from them
+            let nc = sys.basis.num_controls();
+            let controls: Vec<Quat> = (0..nc).map(|s| keys[s.min(n - 1)] * Quat::from_rotation_vector(Vec3::new(rnd(), rnd(), rnd()))).collect();
+            let mut c = CumulativeCurve::solver_state(&rb, controls, vec![Vec3::ZERO; nc], vec![0.0; nc]);
+            complete(&sys, &mut c, |_, a, b, w| increment_near(a, b, w));
+            let mut f = vec![Vec3::ZERO; sys.n_unknowns];
+            rows.residuals(&c, &keys, 1.0, &mut f);
+            for (r, got) in f.iter().enumerate() {
+                let want = rows.residual(&c, r, None, &keys, 1.0);
+                let bits = |v: &Vec3| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
+                assert_eq!(bits(got), bits(&want), "order {order}, n {n}, row {r}: {got:?} vs {want:?}");
+                assert!(want.norm() > 1e-3, "order {order}, row {r}: not a test of anything");
+            }
+        }
+    }
 
     /// The bordered solve leaves no residual in the whole system `[[H, B], [Bᵀ, D]] x = [g; g_β]`
     /// (products from the assembled matrix, not the Schur complement), on a random symmetric
