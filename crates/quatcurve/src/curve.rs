@@ -417,7 +417,7 @@ fn rate_start<const ORDER: usize, const L: usize>(w: Vec3s<L>, b: [Lanes<L>; 4])
 }
 
 /// The local-form product and its body rates in S³ units (`q`, `ω`, `ω'`, `ω''`), lane by lane.
-type LaneProduct<const L: usize> = (Quats<L>, Vec3s<L>, Vec3s<L>, Vec3s<L>);
+pub(crate) type LaneProduct<const L: usize> = (Quats<L>, Vec3s<L>, Vec3s<L>, Vec3s<L>);
 
 /// A quaternion curve in cumulative form over any [`CumulativeBasis`].
 ///
@@ -691,7 +691,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     /// [`CumulativeCurve::fold`], with the window length a constant for the cubic bases' three
     /// factors (the factor loop unrolls) in optimised builds.
     #[inline(always)]
-    fn fold_any<const L: usize, const ORDER: usize>(
+    pub(crate) fn fold_any<const L: usize, const ORDER: usize>(
         &self,
         first: [usize; L],
         count: usize,

@@ -9,8 +9,7 @@ use super::state::{clip, complete, increment_after};
 use super::{Kind, Row, System, Work};
 use crate::basis::{CumulativeBasis, KnotBasis};
 use crate::curve::{with_cpu_features, CumulativeCurve, Curve, Extrapolate, Form};
-use crate::lanes::{Lanes, Quats, Vec3s};
-use crate::trig::sin_cos_lanes;
+use crate::lanes::Lanes;
 use crate::error::{Error, Result};
 use crate::jacobian::Jacobian;
 use crate::quat::{Quat, Vec3};
@@ -250,14 +249,13 @@ impl Rows<'_> {
 
     /// [`Rows::residual`] of the rows at positions `from ..` into `out`, bit for bit: each run of
     /// [`RESIDUAL_LANES`] keyframe rows with the same number of active factors is evaluated at
-    /// once, the engine's orientation recursion `q = c_{first−1} Π (cos(θ_j B̃_j), sin(θ_j B̃_j) a_j)`
-    /// in lanes (one lane per row: [`sin_cos_lanes`], [`Quats::mul_axis_angle`], rounding as the
-    /// one-lane path), then `Log(q⁻¹ r_j)` row by row; other rows one at a time.
+    /// once, by the engine's product `q = c_{first−1} Π exp(θ_j B̃_j a_j)` in lanes (one lane per
+    /// row, [`CumulativeCurve::fold_any`], rounding as the one-lane path), then `Log(q⁻¹ r_j)` row
+    /// by row; other rows one at a time.
     #[inline(always)]
     fn residuals_part(&self, curve: &Work<'_>, keys: &[Quat], rs: f64, from: usize, out: &mut [Vec3]) {
         const L: usize = RESIDUAL_LANES;
         let (sys, rb) = (self.sys, self.rb);
-        let (controls, axes, angles) = curve.raw_parts();
         let mut k = 0;
         while k < out.len() {
             if k + L <= out.len() {
@@ -269,16 +267,13 @@ impl Rows<'_> {
                 });
                 let count = sp[0].count;
                 if key.iter().all(Option::is_some) && sp.iter().all(|s| s.count == count) {
-                    let mut q = Quats::<L>::from_fn(|l| controls[sp[l].first as usize - 1]);
-                    for j in 0..count as usize {
-                        let i = |l: usize| sp[l].first as usize + j;
-                        let ax = Vec3s::<L>::from_fn(|l| axes[i(l)]);
-                        let th = Lanes::<L>::from_fn(|l| angles[i(l)]);
-                        // B̃ of factor j (the layout of `RowBasis::value`)
+                    let first = sp.map(|s| s.first as usize);
+                    // B̃ of factor j (the layout of `RowBasis::value`); no rates at order 0
+                    let row = |j: usize| {
                         let b = Lanes::<L>::from_fn(|l| rb.vals[sp[l].off as usize + j * (sp[l].order as usize + 1)]);
-                        let (s, c) = sin_cos_lanes(th * b);
-                        q = q.mul_axis_angle(c, ax, s);
-                    }
+                        [b, Lanes::ZERO, Lanes::ZERO, Lanes::ZERO]
+                    };
+                    let q = curve.fold_any::<L, 0>(first, count as usize, row).0;
                     for (l, j) in key.into_iter().enumerate() {
                         out[k + l] = (q.lane(l).conj() * keys[j.unwrap_or(0) as usize]).unit_to_rotation_vector();
                     }
