@@ -250,7 +250,7 @@ fn outside<C: Curve + ?Sized>(c: &C, t: f64) -> (f64, bool) {
 /// bit-identical either way: Rust never contracts `a*b + c` into an FMA, so only the instruction
 /// encoding and vector width change.
 #[inline(always)]
-fn with_cpu_features<R>(f: impl FnOnce() -> R) -> R {
+pub(crate) fn with_cpu_features<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
         #[target_feature(enable = "avx2,fma")]
@@ -417,7 +417,7 @@ fn rate_start<const ORDER: usize, const L: usize>(w: Vec3s<L>, b: [Lanes<L>; 4])
 }
 
 /// The local-form product and its body rates in S³ units (`q`, `ω`, `ω'`, `ω''`), lane by lane.
-type LaneProduct<const L: usize> = (Quats<L>, Vec3s<L>, Vec3s<L>, Vec3s<L>);
+pub(crate) type LaneProduct<const L: usize> = (Quats<L>, Vec3s<L>, Vec3s<L>, Vec3s<L>);
 
 /// A quaternion curve in cumulative form over any [`CumulativeBasis`].
 ///
@@ -691,7 +691,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
     /// [`CumulativeCurve::fold`], with the window length a constant for the cubic bases' three
     /// factors (the factor loop unrolls) in optimised builds.
     #[inline(always)]
-    fn fold_any<const L: usize, const ORDER: usize>(
+    pub(crate) fn fold_any<const L: usize, const ORDER: usize>(
         &self,
         first: [usize; L],
         count: usize,
