@@ -192,6 +192,8 @@ def test_native_layer_rejects_bad_input_without_panicking():
         (lambda: c.eval(np.array([0.0, 99.0])), ValueError),
         (lambda: c.derivative(np.array([0.0]), 0), ValueError),
         (lambda: c.derivative(np.array([0.0]), 7), ValueError),
+        (lambda: c.derivative_at(0.0, 0), ValueError),  # a rate starts at order 1
+        (lambda: c.derivative_at(0.0, 7), ValueError),
         (lambda: c.kinematics(np.array([0.0]), 4), ValueError),
         (lambda: c.quat_derivative(np.array([0.0]), 9), ValueError),
         (lambda: c.eval(np.array([1, 2])), TypeError),  # int array: the Python layer converts

@@ -169,6 +169,16 @@ count_args!(
     knots_per_interval_arg => "knots_per_interval",
 );
 
+/// `order` of a rate (`derivative`): a count (see [`count_arg`]) of at least 1. The core takes
+/// order 0 too (the orientation alone), but a rate starts at order 1; orders above 3 are the
+/// core's to refuse.
+pub(crate) fn rate_order_arg(o: &Bound<'_, PyAny>) -> PyResult<usize> {
+    match count_arg(o, "order")? {
+        0 => Err(err(Error::OrderOutOfRange { arg: "order", got: 0, min: 1, max: 3 })),
+        order => Ok(order),
+    }
+}
+
 /// `revolutions` as an `i32` (see [`i32_arg`]).
 pub(crate) fn revolutions_arg(o: &Bound<'_, PyAny>) -> PyResult<i32> {
     i32_arg(o, "revolutions")
@@ -527,13 +537,10 @@ impl NativeCurve {
         &self,
         py: Python<'py>,
         t: f64,
-        #[pyo3(from_py_with = crate::order_arg)] order: usize,
+        #[pyo3(from_py_with = crate::rate_order_arg)] order: usize,
         world: bool,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         guard(|| {
-            if order == 0 {
-                return Err(err(Error::OrderOutOfRange { arg: "order", got: 0, min: 1, max: 3 }));
-            }
             let k = self.one(t, order)?;
             let v = rate(&if world { k.to_world() } else { k }, order);
             small_array(py, vec![3], |o| put_vec(o, 0, v))
@@ -547,15 +554,10 @@ impl NativeCurve {
         &self,
         py: Python<'py>,
         t: PyReadonlyArrayDyn<'py, f64>,
-        #[pyo3(from_py_with = crate::order_arg)] order: usize,
+        #[pyo3(from_py_with = crate::rate_order_arg)] order: usize,
         world: bool,
     ) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         guard(|| {
-            if order == 0 {
-                // The core takes order 0 (orientation only); a rate starts at order 1. Orders above 3
-                // are the core's to refuse.
-                return Err(err(Error::OrderOutOfRange { arg: "order", got: 0, min: 1, max: 3 }));
-            }
             let mut v = self.batch(py, &t, order, &[3], move |i, k, o| {
                 // (body rates by reference: copying the whole `Kinematics` and an array of its
                 // rates per point took this closure to 12% of the samples of `c(t), c(t, 1),

@@ -23,7 +23,7 @@ use crate::basis::{ActiveSpan, CumulativeBasis, LaneSpans};
 use crate::error::{Error, Result};
 use crate::lanes::{Lanes, Quats, Vec3s};
 use crate::quat::{Quat, Vec3};
-use crate::trig::sin_cos_lanes;
+use crate::trig::{sin_cos_lanes, sin_cos_lanes_small_first};
 
 /// Which way the product of exponentials is written.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -724,7 +724,7 @@ impl<B: CumulativeBasis> CumulativeCurve<B> {
             let i: [usize; L] = core::array::from_fn(|l| (first[l] + j).min(last));
             let ax = Vec3s::from_fn(|l| self.axes[i[l]]);
             let th = Lanes::from_fn(|l| self.angles[i[l]]);
-            let (s, c) = sin_cos_lanes(th * b[0]);
+            let (s, c) = if ORDER == 0 { sin_cos_lanes_small_first(th * b[0]) } else { sin_cos_lanes(th * b[0]) };
             q = q.mul_axis_angle(c, ax, s);
             if ORDER >= 1 && j == 0 {
                 // The running velocity is still zero.

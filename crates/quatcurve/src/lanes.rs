@@ -54,6 +54,18 @@ impl<const L: usize> Lanes<L> {
         self.map(f64::abs)
     }
 
+    /// The lanes' bit patterns ([`f64::to_bits`]).
+    #[inline(always)]
+    pub fn to_bits(self) -> [u64; L] {
+        self.0.map(f64::to_bits)
+    }
+
+    /// Lane by lane the bits of `x` exclusive-or `bits` (with `bits = 1 << 63`, exactly `−x`).
+    #[inline(always)]
+    pub fn xor_bits(self, bits: [u64; L]) -> Self {
+        Lanes::from_fn(|l| f64::from_bits(self.0[l].to_bits() ^ bits[l]))
+    }
+
     /// Lane by lane `f(x)`: a mask.
     #[inline(always)]
     pub fn test(self, f: impl Fn(f64) -> bool) -> [bool; L] {

@@ -57,7 +57,7 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
 #[inline(always)]
 pub(crate) fn sin_cos_lanes<const L: usize>(x: Lanes<L>) -> (Lanes<L>, Lanes<L>) {
     const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
-    // One lane (the per-point path): small angles skip the reduction, which is exact there
+    // One lane (the per-point path): a small angle skips the reduction, which is exact there
     // (`r = x`), so the result is the same; lanes stay branch-free.
     if L == 1 && x.0[0].abs() <= core::f64::consts::FRAC_PI_4 {
         return kernel(x);
@@ -66,13 +66,14 @@ pub(crate) fn sin_cos_lanes<const L: usize>(x: Lanes<L>) -> (Lanes<L>, Lanes<L>)
     let n = shifted - ROUND;
     let r = (x - n * PIO2_HI) - n * PIO2_LO;
     let (s, c) = kernel(r);
-    // quadrant n mod 4: odd swaps sin and cos; sin negates in quadrants 2, 3, cos in 1, 2
-    let quadrant: [u64; L] = core::array::from_fn(|l| shifted.0[l].to_bits());
+    // quadrant n mod 4 (the low bits of `shifted`): odd swaps sin and cos; sin negates in
+    // quadrants 2, 3, cos in 1, 2 — by flipping the sign bit (exactly negation), as integer lane
+    // operations rather than per-lane branches
+    let quadrant = shifted.to_bits();
     let odd: [bool; L] = core::array::from_fn(|l| quadrant[l] & 1 != 0);
-    let neg_sin: [bool; L] = core::array::from_fn(|l| quadrant[l] & 2 != 0);
-    let neg_cos: [bool; L] = core::array::from_fn(|l| quadrant[l].wrapping_add(1) & 2 != 0);
     let (a, b) = (Lanes::select(odd, c, s), Lanes::select(odd, s, c));
-    let (mut sin, mut cos) = (Lanes::select(neg_sin, -a, a), Lanes::select(neg_cos, -b, b));
+    let mut sin = a.xor_bits(quadrant.map(|q| (q & 2) << 62));
+    let mut cos = b.xor_bits(quadrant.map(|q| (q.wrapping_add(1) & 2) << 62));
     let reduced = x.abs().test(|v| v < REDUCTION_LIMIT);
     if !reduced.iter().all(|&ok| ok) {
         for (l, _) in reduced.iter().enumerate().filter(|(_, &ok)| !ok) {
@@ -80,6 +81,18 @@ pub(crate) fn sin_cos_lanes<const L: usize>(x: Lanes<L>) -> (Lanes<L>, Lanes<L>)
         }
     }
     (sin, cos)
+}
+
+/// [`sin_cos_lanes`], bit for bit, skipping the reduction when every lane is within `±π/4`
+/// (exact there: `n = 0`, `r = x`). The orientation-only batch takes it: on steps under 45° (the
+/// eval bench) that made it 19% faster, while in the batch with rates the branch measured 5–8%
+/// slower, so those stay branch-free.
+#[inline(always)]
+pub(crate) fn sin_cos_lanes_small_first<const L: usize>(x: Lanes<L>) -> (Lanes<L>, Lanes<L>) {
+    if x.abs().test(|v| v <= core::f64::consts::FRAC_PI_4).iter().all(|&small| small) {
+        return kernel(x);
+    }
+    sin_cos_lanes(x)
 }
 
 #[cfg(test)]
@@ -116,6 +129,8 @@ mod tests {
     fn lanes_match_std_and_the_one_lane_path() {
         let check = |xs: [f64; 4], worst: &mut f64| {
             let (s, c) = sin_cos_lanes(Lanes(xs));
+            let (s1, c1) = sin_cos_lanes_small_first(Lanes(xs));
+            assert_eq!((s.0.map(f64::to_bits), c.0.map(f64::to_bits)), (s1.0.map(f64::to_bits), c1.0.map(f64::to_bits)), "{xs:?}");
             for l in 0..4 {
                 let one = sin_cos(xs[l]);
                 assert_eq!(s.0[l].to_bits(), one.0.to_bits(), "sin lane {l} of {xs:?}");
@@ -140,6 +155,8 @@ mod tests {
             [-1e300, 5e-324, f64::MAX, -f64::MIN_POSITIVE],
             [REDUCTION_LIMIT, -REDUCTION_LIMIT, 823_549.9, -823_549.9],
             [q, -q, 3.0 * q, 5.0 * q],
+            [q, -q, 0.3, -1e-300], // every lane small: sin_cos_lanes_small_first skips the reduction
+            [q, -q, 0.3, f64::from_bits(q.to_bits() + 1)],
             [core::f64::consts::PI, -core::f64::consts::FRAC_PI_2, 2.0 * core::f64::consts::PI, 1e-300],
         ];
         for xs in specials {
