@@ -123,28 +123,6 @@ fn is_isotropic(i: &Inertia) -> bool {
     m[0][1] == 0.0 && m[0][2] == 0.0 && m[1][2] == 0.0 && m[0][0] == m[1][1] && m[1][1] == m[2][2]
 }
 
-/// Calls `f(first, blocks, r, W_q, jac)` for every node `(t_q, W_q)` of `nodes` (inside `curve`'s
-/// domain): the residual `r = r(t_q)` and its blocks `∂r/∂δ_a` for the controls `first, first + 1,
-/// …` (perturbations `q_i ← q_i Exp(δ_i)` of the curve's control rotations, in its form), with
-/// the curve's Jacobian there (orders 0..=2).
-pub(crate) fn for_each_residual<B: CumulativeBasis>(
-    curve: &CumulativeCurve<B>,
-    energy: &Energy,
-    nodes: &[(f64, f64)],
-    mut f: impl FnMut(usize, &[Mat3], Vec3, f64, &Jacobian),
-) {
-    let mut jac = Jacobian::default();
-    let mut blocks = Vec::new();
-    let mut hint = 0;
-    for &(t, w) in nodes {
-        // (the rates come with the Jacobian: one evaluation of the curve per node)
-        let k = curve.jacobian_kinematics_in::<2>(t, &mut hint, &mut jac);
-        blocks.resize(jac.blocks.len(), m3::ZERO);
-        energy.residual_blocks(&k, &jac, &mut blocks);
-        f(jac.first, &blocks, energy.residual(&k), w, &jac);
-    }
-}
-
 /// Quadrature nodes `(t_q, W_q)` of one basis with its rows there, evaluated once: a solve's
 /// nodes never move, so every iteration's Jacobians start from these rows
 /// ([`CumulativeCurve::jacobian_kinematics_rows`]) instead of locating and evaluating the basis.
@@ -170,22 +148,26 @@ impl NodeRows {
         }
         NodeRows { nodes, first, rows }
     }
+}
 
-    /// [`for_each_residual`] at these nodes for a curve on the same basis.
-    pub(crate) fn for_each_residual<B: CumulativeBasis>(
-        &self,
-        curve: &CumulativeCurve<B>,
-        energy: &Energy,
-        mut f: impl FnMut(usize, &[Mat3], Vec3, f64, &Jacobian),
-    ) {
-        let mut jac = Jacobian::default();
-        let mut blocks = Vec::new();
-        for (&(_, w), &(first, a, b)) in self.nodes.iter().zip(&self.first) {
-            let k = curve.jacobian_kinematics_rows::<2>(first, &self.rows[a..b], &mut jac);
-            blocks.resize(jac.blocks.len(), m3::ZERO);
-            energy.residual_blocks(&k, &jac, &mut blocks);
-            f(jac.first, &blocks, energy.residual(&k), w, &jac);
-        }
+/// Calls `f(first, blocks, r, W_q, jac)` for every node `(t_q, W_q)` of `nodes` (rows of
+/// `curve`'s basis): the residual `r = r(t_q)` and its blocks `∂r/∂δ_a` for the controls `first,
+/// first + 1, …` (perturbations `q_i ← q_i Exp(δ_i)` of the curve's control rotations, in its
+/// form), with the curve's Jacobian there (orders 0..=2; the rates come with the Jacobian, one
+/// evaluation of the curve per node).
+pub(crate) fn for_each_residual<B: CumulativeBasis>(
+    curve: &CumulativeCurve<B>,
+    energy: &Energy,
+    nodes: &NodeRows,
+    mut f: impl FnMut(usize, &[Mat3], Vec3, f64, &Jacobian),
+) {
+    let mut jac = Jacobian::default();
+    let mut blocks = Vec::new();
+    for (&(_, w), &(first, a, b)) in nodes.nodes.iter().zip(&nodes.first) {
+        let k = curve.jacobian_kinematics_rows::<2>(first, &nodes.rows[a..b], &mut jac);
+        blocks.resize(jac.blocks.len(), m3::ZERO);
+        energy.residual_blocks(&k, &jac, &mut blocks);
+        f(jac.first, &blocks, energy.residual(&k), w, &jac);
     }
 }
 
@@ -252,7 +234,7 @@ pub fn energy_gradient<B: CumulativeBasis>(curve: &CumulativeCurve<B>, energy: &
         return Err(Error::OrderOutOfRange { arg: "points_per_span", got: points_per_span, min: 1, max: 64 });
     }
     let n = curve.basis().num_controls();
-    let nodes = span_nodes(&curve.breakpoints(), points_per_span);
+    let nodes = NodeRows::new(curve.basis(), span_nodes(&curve.breakpoints(), points_per_span));
     let mut g = vec![Vec3::ZERO; n];
     for_each_residual(curve, energy, &nodes, |first, blocks, r, w, _| {
         for (a, b) in blocks.iter().enumerate() {

@@ -48,7 +48,7 @@ use crate::solve::gcv::LinearModel;
 use crate::solve::iterate::{least_squares, LeastSquares, NormalEquations};
 use crate::solve::start::greville_start;
 use crate::basis::{CumulativeBasis, KnotBasis};
-use crate::energy::{energy_sum, for_each_residual, span_nodes, Energy};
+use crate::energy::{energy_sum, for_each_residual, span_nodes, Energy, NodeRows};
 use crate::bspline::BSpline;
 use crate::curve::{normalize_rotations, to_stored_form, CumulativeCurve, Curve, CurveOptions, Form};
 use crate::error::{check_times, Error, Result};
@@ -245,8 +245,8 @@ struct Problem<'a> {
     bias: bool,
     g2: f64,
     energy: Energy,
-    /// the smoothing term's quadrature nodes (none without smoothing)
-    nodes: Vec<(f64, f64)>,
+    /// the smoothing term's quadrature nodes with the basis rows there (none without smoothing)
+    nodes: NodeRows,
 }
 
 impl CumulativeCurve<KnotBasis> {
@@ -443,12 +443,14 @@ impl CumulativeCurve<KnotBasis> {
 /// The smoothing term's quadrature nodes on every knot span of `basis` (none without smoothing),
 /// after checking the energy: a positive-definite inertia, and the local form for the torque
 /// (the fit runs on the stored form, whose body frame the global form's is not).
-fn smoothing_nodes(basis: &KnotBasis, opts: &FitOptions<'_>) -> Result<Vec<(f64, f64)>> {
+fn smoothing_nodes(basis: &KnotBasis, opts: &FitOptions<'_>) -> Result<NodeRows> {
     opts.energy.check()?;
     if matches!(opts.energy, Energy::Torque(_)) && opts.curve.form == Form::Global {
         return Err(Error::InvalidValue { arg: "inertia", index: None, reason: "torque smoothing needs the local form" });
     }
-    Ok(if opts.smoothing > 0.0 || opts.auto_smoothing { span_nodes(&basis.breakpoints(), opts.energy.points_per_span(basis.order())) } else { Vec::new() })
+    let points = opts.energy.points_per_span(basis.order());
+    let nodes = if opts.smoothing > 0.0 || opts.auto_smoothing { span_nodes(&basis.breakpoints(), points) } else { Vec::new() };
+    Ok(NodeRows::new(basis, nodes))
 }
 
 /// The gyro sample times (the orientation samples' unless [`FitOptions::gyro_times`]), after
@@ -481,7 +483,7 @@ fn check_gyro_and_loss<'a>(basis: &KnotBasis, times: &'a [f64], opts: &FitOption
 /// Cost and its parts: (E, Σ w|r|², Σ|Ω + b − ω|²), `E = Σ C²ρ(w|r|²/C²) + g² Σ|Ω + b − ω|² +
 /// λ·energy`.
 fn cost(c: &BSpline, bias: Vec3, pb: &Problem, lambda: f64) -> (f64, f64, f64) {
-    let es = if lambda > 0.0 { energy_sum(c, &pb.energy, &pb.nodes) } else { 0.0 };
+    let es = if lambda > 0.0 { energy_sum(c, &pb.energy, &pb.nodes.nodes) } else { 0.0 };
     let (erob, eo, eg) = data_cost(c, bias, pb);
     (erob + pb.g2 * eg + lambda * es, eo, eg)
 }

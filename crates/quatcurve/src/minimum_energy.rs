@@ -46,7 +46,7 @@ use crate::basis::{CumulativeBasis, KnotBasis};
 use crate::bspline::BSpline;
 use crate::curve::{normalize_rotations, CumulativeCurve, Curve, CurveOptions, Extrapolate, Form};
 use crate::solve::state::increment_of;
-use crate::energy::{energy_sum, span_nodes, Energy, NodeRows};
+use crate::energy::{energy_sum, for_each_residual, span_nodes, Energy, NodeRows};
 use crate::error::{Error, Result};
 use crate::hermite_spline::{catmull_rom_velocities, HermiteSpline};
 use crate::interpolate::{check_keyframe_problem, EndCondition, InterpolateOptions};
@@ -501,7 +501,7 @@ impl Constrained for Problem<'_> {
 
     fn residuals(&self, st: &Self::State, f: &mut dyn FnMut(&[usize], &[Mat3], Vec3, f64, Option<(&[Mat3], &Mat3)>)) {
         let (mut idx, mut rate_blocks) = (Vec::new(), Vec::new());
-        self.nodes.for_each_residual(&st.1, &self.energy, |first: usize, blocks: &[Mat3], r: Vec3, w: f64, jac: &Jacobian| {
+        for_each_residual(&st.1, &self.energy, &self.nodes, |first: usize, blocks: &[Mat3], r: Vec3, w: f64, jac: &Jacobian| {
             idx.clear();
             idx.extend((first..first + blocks.len()).map(|i| self.unknown_of(i)));
             match self.energy.gyroscopic_curvature(r) {
