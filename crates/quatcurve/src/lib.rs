@@ -121,6 +121,26 @@ pub mod sweep;
 mod threads;
 mod trig;
 
+/// Reproducible pseudo-random numbers for unit tests (xorshift64, 53-bit mantissas).
+#[cfg(test)]
+pub(crate) mod test_rng {
+    /// Uniform numbers in `[0, 1)` from `seed` (non-zero).
+    pub(crate) fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// Uniform numbers in `[−½, ½)`: [`uniform`]`− ½`.
+    pub(crate) fn centered(seed: u64) -> impl FnMut() -> f64 {
+        let mut u = uniform(seed);
+        move || u() - 0.5
+    }
+}
+
 /// A 3×3 matrix, row-major (`m[row][column]`): the blocks of a [`Jacobian`].
 pub type Mat3 = [[f64; 3]; 3];
 

@@ -557,13 +557,7 @@ mod tests {
     #[test]
     fn merged_start_returns_the_unmerged_optimum() {
         let n = 60;
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut uniform = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::test_rng::uniform(0x2545_f491_4f6c_dd1du64);
         let (mut ts, mut qs) = (Vec::new(), Vec::new());
         let (mut t, mut q) = (0.0, Quat::IDENTITY);
         for _ in 0..n {

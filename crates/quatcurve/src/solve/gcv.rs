@@ -240,13 +240,7 @@ mod tests {
     #[test]
     fn score_and_search_match_a_dense_computation() {
         let n = 30;
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut rnd = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut rnd = crate::test_rng::centered(0x9e37_79b9_7f4a_7c15u64);
         let y: Vec<Vec3> = (0..n).map(|i| Vec3::new((0.2 * i as f64).sin() + rnd(), 0.05 * i as f64 + rnd(), rnd())).collect();
         let mut data = NormalEquations::new(n, 1, false);
         let mut energy = NormalEquations::new(n, 1, false);

@@ -731,13 +731,7 @@ mod tests {
     fn residual_pass_in_lanes_is_the_row_by_row_residual() {
         use crate::interpolate::{open_system, EndCondition};
         use super::super::state::{complete, increment_near};
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut rnd = crate::test_rng::centered(0x2545_f491_4f6c_dd1du64);
         for (order, n) in [(4, 23usize), (4, 40), (5, 31), (6, 26)] {
             let mut t = 0.0;
             let times: Vec<f64> = (0..n).map(|_| { t += 0.6 + 0.5 * rnd(); t }).collect();
@@ -773,13 +767,7 @@ mod tests {
     #[test]
     fn bordered_solve_solves_the_whole_system() {
         let (n, bw) = (7usize, 2usize);
-        let mut seed = 0x9e3779b97f4a7c15u64;
-        let mut rnd = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut rnd = crate::test_rng::centered(0x9e3779b97f4a7c15u64);
         let mut ne = NormalEquations::new(n, bw, true);
         // residual blocks over 3 consecutive unknowns, some touching the border
         for first in 0..n - 2 {

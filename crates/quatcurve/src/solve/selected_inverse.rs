@@ -112,13 +112,7 @@ mod tests {
     /// its trace product equals the dense `tr(M⁻¹ P)`.
     #[test]
     fn selected_inverse_matches_the_dense_inverse_in_the_band() {
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut rnd = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut rnd = crate::test_rng::centered(0x2545_f491_4f6c_dd1du64);
         for (n, w) in [(1usize, 1usize), (6, 2), (13, 4), (20, 3)] {
             let bw = w - 1;
             let rows: Vec<(usize, usize)> = (0..n).map(|r| (r.saturating_sub(bw), (r + bw).min(n - 1))).collect();

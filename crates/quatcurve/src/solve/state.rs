@@ -127,13 +127,7 @@ mod tests {
     /// angle that passes through zero (the axis flips).
     #[test]
     fn increment_after_agrees_with_increment_near() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = crate::test_rng::centered(0x9e37_79b9_7f4a_7c15u64);
         let mut fast = 0;
         for case in 0..4000 {
             let rv = |s: f64, next: &mut dyn FnMut() -> f64| Vec3::new(next(), next(), next()) * s;
