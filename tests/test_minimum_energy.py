@@ -150,7 +150,7 @@ def test_minimum_energy_that_does_not_converge_raises():
     # curve), each a restoration and an SQP run of at most one step
     rep = info.value.report
     assert isinstance(rep, qc.MinimumEnergyReport), rep
-    assert rep.starts == 2 and rep.chosen_start in (0, 1), rep
+    assert rep.starts == 2 and rep.chosen_start in (0, 1) and 0 <= rep.merged_starts < rep.starts, rep
     assert 2 <= rep.iterations <= 4, rep
     assert f"after {rep.iterations} iterations" in str(info.value)
     assert np.isfinite(rep.energy) and rep.energy > 0 and np.isfinite(rep.start_energy), rep

@@ -151,6 +151,9 @@ class MinimumEnergyReport(NamedTuple):
         curve and the cumulative Hermite spline with the same ends).
     chosen_start : int
         The start whose result is returned (0 interpolation's, 1 Hermite's: the lower energy).
+    merged_starts : int
+        Starts stopped early because they came within 3e-3 rad of an earlier start's optimum in
+        every control (that optimum is then their result).
 
     See Also
     --------
@@ -173,6 +176,7 @@ class MinimumEnergyReport(NamedTuple):
     rate_error: float
     starts: int
     chosen_start: int
+    merged_starts: int
 
 
 def _end(cond: Any, name: str) -> Tuple[str, list]:

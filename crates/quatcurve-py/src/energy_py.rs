@@ -55,10 +55,12 @@ pub(crate) fn fit_err(py: Python<'_>, e: Error) -> PyErr {
     }
 }
 
+type MinimumEnergyStats = (f64, f64, usize, f64, f64, usize, usize, usize);
+
 /// A [`MinimumEnergyReport`] as the tuple `bspline_minimum_energy` returns: `(energy,
-/// start_energy, iterations, max_keyframe_error, max_rate_error, starts, chosen_start)`.
-fn minimum_energy_stats(r: &MinimumEnergyReport) -> (f64, f64, usize, f64, f64, usize, usize) {
-    (r.energy, r.start_energy, r.iterations, r.max_keyframe_error, r.max_rate_error, r.starts, r.chosen_start)
+/// start_energy, iterations, max_keyframe_error, max_rate_error, starts, chosen_start, merged_starts)`.
+fn minimum_energy_stats(r: &MinimumEnergyReport) -> MinimumEnergyStats {
+    (r.energy, r.start_energy, r.iterations, r.max_keyframe_error, r.max_rate_error, r.starts, r.chosen_start, r.merged_starts)
 }
 
 /// The fit options the smoothing, robust-loss and gyro arguments set: `inertia` (None: the
@@ -99,7 +101,8 @@ pub(crate) fn fit_options<'a>(
 /// The B-spline through `rotations[j]` at `times[j]` of least `∫|Ω̇|²` (`inertia = None`) or
 /// `∫|τ|²` (`inertia` a 3×3 tensor), with `knots_per_interval` spans between keyframes and end
 /// conditions as `bspline_interpolate`'s. Returns `(curve, controls, knots, (energy,
-/// start_energy, iterations, max_keyframe_error, max_rate_error, starts, chosen_start))`.
+/// start_energy, iterations, max_keyframe_error, max_rate_error, starts, chosen_start,
+/// merged_starts))`.
 #[pyfunction]
 #[pyo3(signature = (times, rotations, order, start, start_w, end, end_w, knots_per_interval = 4, inertia = None, max_iterations = 100, tolerance = 1e-12, form = "local", extrapolate = "raise"))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
@@ -122,7 +125,7 @@ fn bspline_minimum_energy<'py>(
     NativeCurve,
     Bound<'py, PyArrayDyn<f64>>,
     Bound<'py, numpy::PyArray1<f64>>,
-    (f64, f64, usize, f64, f64, usize, usize),
+    MinimumEnergyStats,
     f64,
 )> {
     crate::guard(|| {

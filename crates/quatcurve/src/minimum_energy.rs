@@ -106,6 +106,9 @@ pub struct MinimumEnergyReport {
     pub starts: usize,
     /// The start whose result is returned (the least energy): 0 interpolation's, 1 Hermite's.
     pub chosen_start: usize,
+    /// Starts stopped early because they came within [`MERGE_ANGLE`] of an earlier start's
+    /// optimum in every control (that optimum is then their result).
+    pub merged_starts: usize,
 }
 
 impl CumulativeCurve<KnotBasis> {
@@ -141,13 +144,12 @@ impl CumulativeCurve<KnotBasis> {
         opts: &MinimumEnergyOptions,
     ) -> Result<(Self, MinimumEnergyReport)> {
         crate::origin::solve_relative(times, &[], |ts, _| {
-            Self::minimum_energy_relative(ts, rotations, start, end, opts, MERGE_ANGLE).map(|(c, r, _)| (c, r))
+            Self::minimum_energy_relative(ts, rotations, start, end, opts, MERGE_ANGLE)
         })
     }
 
     /// [`minimum_energy`](Self::minimum_energy) on the times as given, a later start stopping
-    /// within `merge_angle` of an earlier start's optimum ([`MERGE_ANGLE`]); also the number of
-    /// starts that stopped so.
+    /// within `merge_angle` of an earlier start's optimum ([`MERGE_ANGLE`]; 0: never).
     fn minimum_energy_relative(
         times: &[f64],
         rotations: &[Quat],
@@ -155,7 +157,7 @@ impl CumulativeCurve<KnotBasis> {
         end: EndCondition,
         opts: &MinimumEnergyOptions,
         merge_angle: f64,
-    ) -> Result<(Self, MinimumEnergyReport, usize)> {
+    ) -> Result<(Self, MinimumEnergyReport)> {
         let k = opts.order;
         if opts.knots_per_interval == 0 || opts.knots_per_interval > 1000 {
             return Err(Error::OrderOutOfRange { arg: "knots_per_interval", got: opts.knots_per_interval, min: 1, max: 1000 });
@@ -231,6 +233,7 @@ impl CumulativeCurve<KnotBasis> {
                 max_rate_error: rate_err,
                 starts: tried,
                 chosen_start: i,
+                merged_starts: 0,
             };
             if !rep.converged || !(key_err <= opts.tolerance) {
                 if unconverged.map_or(true, |u: MinimumEnergyReport| !(u.energy <= report.energy)) {
@@ -245,11 +248,11 @@ impl CumulativeCurve<KnotBasis> {
         }
         match (best, unconverged, first_error) {
             (Some((curve, report)), _, _) => {
-                let report = MinimumEnergyReport { iterations, start_energy, ..report };
-                Ok((curve.with_extrapolate(opts.curve.extrapolate), report, merged))
+                let report = MinimumEnergyReport { iterations, start_energy, merged_starts: merged, ..report };
+                Ok((curve.with_extrapolate(opts.curve.extrapolate), report))
             }
             (None, Some(report), _) => {
-                Err(Error::MinimumEnergyNoConvergence(Box::new(MinimumEnergyReport { iterations, start_energy, ..report })))
+                Err(Error::MinimumEnergyNoConvergence(Box::new(MinimumEnergyReport { iterations, start_energy, merged_starts: merged, ..report })))
             }
             (None, None, e) => Err(e.unwrap_or(Error::NoConvergence { what: "minimum-energy curve", iterations, residual: f64::NAN })),
         }
@@ -570,9 +573,9 @@ mod tests {
         let nat = EndCondition::Natural;
         for inertia in [Inertia::diagonal(1.0, 2.0, 3.0).unwrap(), Inertia::new([[2.0, 0.3, -0.1], [0.3, 1.0, 0.2], [-0.1, 0.2, 0.5]]).unwrap()] {
             let o = MinimumEnergyOptions { energy: Energy::Torque(inertia), ..Default::default() };
-            let (cm, rm, merged) = BSpline::minimum_energy_relative(&ts, &qs, nat, nat, &o, MERGE_ANGLE).unwrap();
-            let (cu, ru, unmerged) = BSpline::minimum_energy_relative(&ts, &qs, nat, nat, &o, 0.0).unwrap();
-            assert_eq!((merged, unmerged), (1, 0), "{inertia:?}");
+            let (cm, rm) = BSpline::minimum_energy_relative(&ts, &qs, nat, nat, &o, MERGE_ANGLE).unwrap();
+            let (cu, ru) = BSpline::minimum_energy_relative(&ts, &qs, nat, nat, &o, 0.0).unwrap();
+            assert_eq!((rm.merged_starts, ru.merged_starts), (1, 0), "{inertia:?}");
             assert_eq!((rm.starts, rm.chosen_start), (2, 0));
             assert!(rm.iterations < ru.iterations, "{} vs {}", rm.iterations, ru.iterations);
             assert!((rm.energy - ru.energy).abs() <= 1e-10 * ru.energy, "{inertia:?}: {} vs {}", rm.energy, ru.energy);
