@@ -3,7 +3,7 @@
 //! smoothing `λ ∫|p''|² dt`, alone and as the two halves of a rigid motion.
 
 use quatcurve::{
-    BSpline, Curve, EndCondition, Error, FitKnots, FitOptions, KeyframeEnd, PositionBSpline, PositionPath, Quat,
+    BSpline, EndCondition, Error, FitKnots, FitOptions, KeyframeEnd, PositionBSpline, PositionPath, Quat,
     RigidMotion, Vec3,
 };
 
