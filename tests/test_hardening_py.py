@@ -255,13 +255,13 @@ DAMAGE = [
     ("byteLength beyond bytes", lambda d: d["buffers"][0].update(byteLength=10**7),
      r"buffers\[0\]\.byteLength = 10000000, but only \d+ bytes are present|outside buffers\[0\]"),
     ("componentType 5130", lambda d: d["accessors"][_anim_accessor(d, "input")].update(componentType=5130),
-     r"accessors\[\d\]\.componentType = 5130 is not a glTF component type"),
+     r"accessors\[\d\] must be SCALAR of float components, got SCALAR of componentType 5130"),
     ("componentType []", lambda d: d["accessors"][_anim_accessor(d, "input")].update(componentType=[]),
-     r"accessors\[\d\]\.componentType = \[\] is not a glTF component type"),  # found by test_fuzz_files
+     r"accessors\[\d\] must be SCALAR of float components, got SCALAR of componentType \[\]"),  # found by test_fuzz_files
     ("type list", lambda d: d["accessors"][_anim_accessor(d, "input")].update(type=["SCALAR"]),
-     r"accessors\[\d\]\.type = \['SCALAR'\]"),
+     r"accessors\[\d\] must be SCALAR of float components, got \['SCALAR'\]"),
     ("type MAT9", lambda d: d["accessors"][_anim_accessor(d, "rotation")].update(type="MAT9"),
-     r"accessors\[\d\]\.type = 'MAT9'"),
+     r"accessors\[\d\] must be VEC4 of float or normalized integer components, got MAT9"),
     ("bufferView index", lambda d: d["accessors"][_anim_accessor(d, "input")].update(bufferView=99),
      r"accessors\[\d\]\.bufferView = 99 is not an index into bufferViews"),
     ("sampler index", lambda d: d["animations"][0]["channels"][0].update(sampler=7),
@@ -275,14 +275,14 @@ DAMAGE = [
     ("nan rotation", lambda d: _set_floats(d, _anim_accessor(d, "rotation"), [np.nan, 0, 0, 1]),
      r"accessors\[\d\]\[0\] is not finite"),
     ("zero rotation", lambda d: _set_floats(d, _anim_accessor(d, "rotation"), [0, 0, 0, 0]),
-     r"rotation key 0 of node 0 has norm 0, not a unit quaternion"),
+     r"samplers\[1\]\.output \(key values\)\[0\] has norm 0, not a unit quaternion"),
     ("half rotation", lambda d: _set_floats(d, _anim_accessor(d, "rotation"), [0, 0, 0, 0.5]),
-     r"rotation key 0 of node 0 has norm 0\.5"),
+     r"samplers\[1\]\.output \(key values\)\[0\] has norm 0\.5"),
     ("unsorted times", lambda d: _set_floats(d, _anim_accessor(d, "input"), [0, 2, 1]),
      r"input: times must be strictly increasing, time 1 \(2\.0\) <= time 0|time 2 \(1\.0\) <= time 1"),
     ("nan time", lambda d: _set_floats(d, _anim_accessor(d, "input"), [0, np.nan]), r"accessors\[\d\]\[1\] is not finite"),
     ("output count", lambda d: d["accessors"][_anim_accessor(d, "rotation")].update(count=3),
-     r"samplers\[1\]\.output holds 3 values of 4 components"),
+     r"samplers\[1\]\.output has 3 elements; LINEAR needs \d+ = \d+ for the \d+ keys"),
 ]
 
 
@@ -356,6 +356,25 @@ def test_mesh_faces_pointing_at_missing_vertices_are_refused(tmp_path):
     glb.write_text(json.dumps(doc))
     with pytest.raises(ValueError, match=r"m\.gltf: face \d+ refers to a vertex that does not exist \(4 vertices\)"):
         ex.read_mesh(glb)
+
+
+@pytest.mark.invalid_gltf("a.gltf")  # damaged on purpose
+@pytest.mark.parametrize("field,value,match", [
+    ("componentType", 5130, r"accessors\[0\]\.componentType = 5130 is not a glTF component type"),
+    ("componentType", [], r"accessors\[0\]\.componentType = \[\] is not a glTF component type"),
+    ("type", ["VEC3"], r"accessors\[0\]\.type = \['VEC3'\]"),
+    ("type", "MAT9", r"accessors\[0\]\.type = 'MAT9'"),
+])
+def test_accessor_that_is_not_gltf_is_named(tmp_path, field, value, match):
+    """The reader's own accessor checks (a type or component type glTF does not have), on a mesh."""
+    v, f = ex.box_mesh()
+    path = tmp_path / "a.gltf"
+    ex.write_glb(path, v, f)
+    doc = json.loads(path.read_text())
+    doc["accessors"][0][field] = value
+    path.write_text(json.dumps(doc))
+    with pytest.raises(ValueError, match=rf"^{__import__('re').escape(str(path))}: .*{match}"):
+        ex.read_mesh(path)
 
 
 def test_position_curve_and_dynamics_name_their_arguments():

@@ -43,7 +43,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from ._gltf_animation import MAX_ANIMATION_SAMPLES, ExportedChannel, GltfExport, write_gltf_animation
-from ._gltf_read import GltfDocument
+from ._gltf_read import ROTATION_NORM_TOLERANCE, AnimatedChannel, GltfDocument, _animation, _check_unit  # noqa: F401
 from ._gltf_write import GltfWriter
 from ._mesh_read import read_gltf_mesh, read_obj, read_ply
 
@@ -449,11 +449,6 @@ def box_mesh(size: Tuple[float, float, float] = (1.0, 0.4, 0.15)) -> Tuple[np.nd
     return v, np.array(f, dtype=np.int64)
 
 
-#: How far from 1 a rotation key's norm may be (float32 and normalised 8-bit storage round to
-#: well within this); keys within it are normalised, keys outside it make the file invalid.
-ROTATION_NORM_TOLERANCE = 1e-2
-
-
 class GltfKeyframes(NamedTuple):
     """The keyframes of one animated node of a glTF file, as :func:`read_gltf_animation` returns them.
 
@@ -540,7 +535,7 @@ def read_gltf_animation(path: PathLike, animation: int = 0, node: Optional[Union
         object, such as ``animations[0].samplers[1].input``), `animation` is not an index into
         the file's animations, `node` is not in the file or not animated, the times are not
         strictly increasing, the node's two channels use different times, or a rotation key is
-        not a unit quaternion (``rotation key i``).
+        not a unit quaternion (named by its sampler output and index).
     TypeError
         If `node` is neither an int nor a str.
 
@@ -572,28 +567,10 @@ def read_gltf_animation(path: PathLike, animation: int = 0, node: Optional[Union
     """
     path = Path(path)
     doc = GltfDocument(path)
-    anims = doc.array("animations")
-    if isinstance(animation, bool) or not isinstance(animation, (int, np.integer)) or not 0 <= animation < len(anims):
-        raise ValueError(f"animation = {animation!r}: {path} has {len(anims)} animation(s)")
-    anim = doc.item("animations", int(animation))
-    where = f"animations[{animation}]"
-    samplers, channels = anim.get("samplers", []), anim.get("channels", [])
-    if not isinstance(samplers, list) or not isinstance(channels, list):
-        raise doc.error(f"{where}.samplers and .channels must be arrays")
-    by_node: Dict[int, Dict[str, Tuple[int, Dict[str, Any]]]] = {}
-    for c, ch in enumerate(channels):
-        target = ch.get("target") if isinstance(ch, dict) else None
-        if not isinstance(target, dict):
-            raise doc.error(f"{where}.channels[{c}] has no target object")
-        nid, kind = target.get("node"), target.get("path")
-        if nid is None or kind not in ("translation", "rotation"):
-            continue
-        doc.item("nodes", nid, f"{where}.channels[{c}].target.node")
-        s_index = ch.get("sampler")
-        if isinstance(s_index, bool) or not isinstance(s_index, int) or not 0 <= s_index < len(samplers) \
-                or not isinstance(samplers[s_index], dict):
-            raise doc.error(f"{where}.channels[{c}].sampler = {s_index!r:.20} is not a sampler of the animation")
-        by_node.setdefault(nid, {})[kind] = (s_index, samplers[s_index])
+    by_node: Dict[int, Dict[str, AnimatedChannel]] = {}
+    for ch in _animation(doc, animation)[1]:
+        if ch.path != "scale":
+            by_node.setdefault(ch.node, {})[ch.path] = ch
     if not by_node:
         raise ValueError(f"{path}: animation {animation} has no translation or rotation channel")
     nodes = doc.array("nodes")
@@ -611,34 +588,21 @@ def read_gltf_animation(path: PathLike, animation: int = 0, node: Optional[Union
     if nid not in by_node:
         raise ValueError(f"node = {node!r} is not animated in animation {animation}")
     chans = by_node[nid]
-    for kind, (si, smp) in chans.items():
-        if smp.get("interpolation", "LINEAR") not in ("LINEAR", "STEP", "CUBICSPLINE"):
-            raise doc.error(f"{where}.samplers[{si}] (the {kind} sampler) has interpolation "
-                            f"{smp.get('interpolation')!r:.40}, not LINEAR, STEP or CUBICSPLINE")
-    ts = {k: doc.accessor(smp.get("input"), f"{where}.samplers[{si}].input") for k, (si, smp) in chans.items()}
     tref = None
-    for kind, tk in ts.items():
-        si = chans[kind][0]
-        if tk.shape[1] != 1:
-            raise doc.error(f"{where}.samplers[{si}].input must be SCALAR times, got {tk.shape[1]} components")
-        tk = tk[:, 0]
+    for ch in chans.values():
+        tk = ch.times
         wrong = np.diff(tk) <= 0
         if wrong.any():
             i = int(np.argmax(wrong)) + 1
-            raise doc.error(f"{where}.samplers[{si}].input: times must be strictly increasing, time {i} "
+            raise doc.error(f"{ch.sampler}.input: times must be strictly increasing, time {i} "
                             f"({float(tk[i])!r}) <= time {i - 1} ({float(tk[i - 1])!r})")
         if tref is not None and (len(tk) != len(tref) or np.abs(tk - tref).max() > 0):
             raise doc.error(f"the translation and rotation channels of node {nid} use different times")
         tref = tk
 
-    def values(kind: str, width: int) -> np.ndarray:
-        si, smp = chans[kind]
-        a = doc.accessor(smp.get("output"), f"{where}.samplers[{si}].output")
-        per_key = 3 if smp.get("interpolation") == "CUBICSPLINE" else 1
-        if a.shape != (per_key * len(tref), width):
-            raise doc.error(f"{where}.samplers[{si}].output holds {a.shape[0]} values of {a.shape[1]} components; "
-                            f"the {kind} of {len(tref)} keys needs {per_key * len(tref)} of {width}")
-        return a.reshape(len(tref), per_key, width)[:, per_key // 2]
+    def values(kind: str) -> np.ndarray:
+        ch = chans[kind]
+        return ch.values[:, 1] if ch.interpolation == "CUBICSPLINE" else ch.values
 
     def rest(field: str, default: List[float]) -> np.ndarray:
         v = nodes[nid].get(field, default)
@@ -648,14 +612,13 @@ def read_gltf_animation(path: PathLike, animation: int = 0, node: Optional[Union
             raise doc.error(f"nodes[{nid}].{field} must be {len(default)} finite numbers, got {v!r:.60}")
         return np.tile(a, (len(tref), 1))
 
-    pos = values("translation", 3) if "translation" in chans else rest("translation", [0.0, 0.0, 0.0])
-    quat = values("rotation", 4) if "rotation" in chans else rest("rotation", [0.0, 0.0, 0.0, 1.0])
+    pos = values("translation") if "translation" in chans else rest("translation", [0.0, 0.0, 0.0])
+    if "rotation" in chans:
+        quat = values("rotation")  # (keys checked to be unit by _animation)
+    else:
+        quat = rest("rotation", [0.0, 0.0, 0.0, 1.0])
+        _check_unit(doc, quat[:1], f"nodes[{nid}].rotation")
     norm = np.linalg.norm(quat, axis=1)
-    off = ~(np.abs(norm - 1.0) <= ROTATION_NORM_TOLERANCE)
-    if off.any():
-        i = int(np.argmax(off))
-        raise doc.error(f"rotation key {i} of node {nid} has norm {norm[i]:.6g}, not a unit quaternion "
-                        f"(|norm - 1| > {ROTATION_NORM_TOLERANCE})")
     name = nodes[nid].get("name")
     return GltfKeyframes(tref.copy(), pos, quat / norm[:, None], nid, name if isinstance(name, str) else None)
 
