@@ -128,6 +128,16 @@ def test_rotation_assembly_refused_where_scipy_differs(monkeypatch):
     monkeypatch.setattr(Rotation, "__init__", flipped)
     assert _convert._rotation_assembler() is None
 
+    def tagged(self, *args, **kwargs):  # one more attribute, the same for every rotation
+        init(self, *args, **kwargs)
+        self._tag = "same"
+
+    monkeypatch.setattr(Rotation, "__init__", tagged)
+    make = _convert._rotation_assembler()  # (the general assembly, attribute by attribute)
+    assert make is not None
+    r = make(np.array([[0.0, 0.6, 0.0, 0.8]]), True)
+    assert r._tag == "same" and r.single and np.array_equal(r.as_quat(), [0.0, 0.6, 0.0, 0.8])
+
 
 def test_time_inputs_of_any_kind(curve):
     a, b = curve.domain

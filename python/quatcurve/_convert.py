@@ -448,13 +448,27 @@ def _rotation_assembler() -> Optional[Callable[[np.ndarray, bool], Rotation]]:
         ref1 = Rotation(q1.copy(), normalize=False, copy=False)
         template = tuple((k, v) for k, v in vars(ref1).items() if k not in ("_quat", "_single"))
 
-        def make(q2: np.ndarray, single: bool) -> Rotation:
-            r = Rotation.__new__(Rotation)
-            for k, v in template:  # (attribute by attribute: faster than through __dict__)
-                setattr(r, k, v)
-            r._quat = q2
-            r._single = single
-            return r
+        new = Rotation.__new__
+        attrs = dict(template)
+        if sorted(attrs) == ["_backend", "_xp"]:  # scipy 1.15+
+            xp, backend = attrs["_xp"], attrs["_backend"]
+
+            def make(q2: np.ndarray, single: bool) -> Rotation:
+                # (named stores: 0.25 µs less per call than the loop below, scipy 1.17)
+                r = new(Rotation)
+                r._xp = xp
+                r._backend = backend
+                r._quat = q2
+                r._single = single
+                return r
+        else:
+            def make(q2: np.ndarray, single: bool) -> Rotation:
+                r = new(Rotation)
+                for k, v in template:  # (attribute by attribute: faster than through __dict__)
+                    setattr(r, k, v)
+                r._quat = q2
+                r._single = single
+                return r
 
         def same(a: Any, b: Any) -> bool:
             if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
