@@ -374,6 +374,35 @@ def test_hermite_is_a_bezier_and_piecewise_slerp_an_order_2_bspline():
         assert np.array_equal(c2.kinematics(tt, 3).jerk, c.kinematics(tt, 3).jerk)
 
 
+@pytest.mark.parametrize("form", ["local", "global"])
+def test_controls_and_knots_rebuild_the_curve(form):
+    """``BSpline(c.controls, c.order, c.knots, form=...)`` is the curve, for the solvers' curves
+    (times from 5 s: knots come back as times) and a piecewise slerp; uniform knots have none."""
+    keys = random_walk(7, seed=21)
+    times = 5.0 + np.array([0.0, 0.4, 1.0, 1.7, 2.0, 3.1, 3.5])
+    fit_t = np.linspace(5.0, 8.5, 60)
+    curves = [
+        qc.BSpline.interpolate(times, keys, form=form),
+        qc.BSpline.fit(fit_t, qc.BSpline.interpolate(times, keys)(fit_t), num_control=9, form=form),
+        qc.BSpline.minimum_energy(times, keys, form=form),
+        qc.PiecewiseSlerp(times, keys, form=form),
+    ]
+    for c in curves:
+        c = c[0] if isinstance(c, tuple) else c
+        assert len(c.knots) == len(c.controls) + c.order
+        assert c.knots[0] == c.domain[0] and c.knots[-1] == c.domain[1] and (np.diff(c.knots) >= 0).all()
+        b = qc.BSpline(c.controls, c.order, c.knots, form=form)
+        t = np.linspace(*c.domain, 41)
+        assert np.abs((b(t) * c(t).inv()).magnitude()).max() < 1e-12, type(c)
+        assert np.abs(b(t, 2) - c(t, 2)).max() < 1e-9 * (1 + np.abs(c(t, 2)).max())
+    u = qc.BSpline(keys, t0=2.0)
+    assert u.knots is None and np.allclose((u.controls * keys.inv()).magnitude(), 0, atol=1e-15)
+    # the gradient's rows are the controls': one per control
+    from quatcurve.dynamics import energy_gradient
+
+    assert energy_gradient(curves[0]).shape == (len(curves[0].controls), 3)
+
+
 def test_pickle_to_worker_process():
     import multiprocessing as mp
 

@@ -277,6 +277,10 @@ class BSpline(Curve):
     ----------
     order : int
         The order k.
+    controls : scipy.spatial.transform.Rotation
+        The control rotations (:attr:`controls`).
+    knots : ndarray or None
+        The knots as times, ``None`` for uniform knots (:attr:`knots`).
 
     Raises
     ------
@@ -350,6 +354,53 @@ class BSpline(Curve):
             kwargs = {"order": order, "knots": k, **({"t0": t0f} if t0f != 0.0 else {}), **opts}
         self.order = order
         super().__init__(native, (q,), kwargs)
+
+    @property
+    def controls(self) -> Rotation:
+        """The control rotations ``q_0 … q_n``, as a ``Rotation``.
+
+        Those given to the constructor (with uniform knots, without the phantom end rotations it
+        adds) or found by :meth:`interpolate`, :meth:`fit` or :meth:`minimum_energy`. The rows of
+        :func:`quatcurve.dynamics.energy_gradient` and the indices of
+        :meth:`~quatcurve.Curve.jacobian` (explicit knots) are these controls;
+        ``BSpline(c.controls, c.order, c.knots, form=...)`` is the same curve.
+
+        Examples
+        --------
+        A gradient step on the controls of a curve through keyframes lowers its energy:
+
+        >>> import quatcurve as qc
+        >>> from quatcurve.dynamics import acceleration_energy, energy_gradient
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> keys = R.from_rotvec([[0, 0, 0], [0.6, 0, 0], [0.6, 0.8, 0], [0, 1, 0.5], [0, 1, 1.5]])
+        >>> c = qc.BSpline.interpolate([0, 1, 2, 3, 4], keys)
+        >>> moved = c.controls * R.from_rotvec(-1e-3 * energy_gradient(c))   # q_i Exp(-s g_i)
+        >>> bool(acceleration_energy(qc.BSpline(moved, c.order, c.knots)) < acceleration_energy(c))
+        True
+        """
+        return Rotation.from_quat(self._args[0])
+
+    @property
+    def knots(self) -> Optional[np.ndarray]:
+        """The knots as times, ``len(controls) + order`` non-decreasing values (``None``: uniform).
+
+        Those given plus ``t0``, or those of :meth:`interpolate`, :meth:`fit` and
+        :meth:`minimum_energy`, whose knots are measured from the first time and come back as
+        times (rounded once). Uniform knots (``t0``, ``dt`` and phantom ends, see the class docs)
+        give ``None``.
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> keys = R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 1, 1], [1, 1, 1]])
+        >>> qc.BSpline.interpolate([10, 11, 12.5, 13], keys).knots.tolist()
+        [10.0, 10.0, 10.0, 10.0, 11.0, 12.5, 13.0, 13.0, 13.0, 13.0]
+        >>> qc.BSpline(keys).knots is None
+        True
+        """
+        k = self._kwargs.get("knots")
+        return None if k is None else np.asarray(k) + self._kwargs.get("t0", 0.0)
 
     @classmethod
     @_form_not_frame
@@ -929,3 +980,32 @@ class PiecewiseSlerp(BSpline):
         native = _native.piecewise_slerp(ts, q, **opts)
         self.order = 2
         Curve.__init__(self, native, (ts, q), opts)
+
+    @property
+    def controls(self) -> Rotation:
+        """The keyframe rotations, the order-2 B-spline's controls.
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> c = qc.PiecewiseSlerp([0, 1, 3], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 1, 1]]))
+        >>> c.controls.as_rotvec().round(12).tolist()
+        [[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 1.0]]
+        """
+        return Rotation.from_quat(self._args[1])
+
+    @property
+    def knots(self) -> np.ndarray:
+        """The keyframe times with the first and last repeated, the order-2 B-spline's knots.
+
+        Examples
+        --------
+        >>> import quatcurve as qc
+        >>> from scipy.spatial.transform import Rotation as R
+        >>> c = qc.PiecewiseSlerp([0, 1, 3], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 1, 1]]))
+        >>> c.knots.tolist()                      # BSpline(c.controls, 2, c.knots) is c
+        [0.0, 0.0, 1.0, 3.0, 3.0]
+        """
+        ts = self._args[0]
+        return np.concatenate([ts[:1], ts, ts[-1:]])

@@ -307,7 +307,8 @@ def energy_gradient(curve: Any, energy: str = "acceleration", inertia: Optional[
     Returns
     -------
     ndarray, shape (n, 3)
-        ``∂E/∂δ_i`` for the n control rotations (energy units per rad).
+        ``∂E/∂δ_i`` for the n control rotations ``curve.controls`` (energy units per rad): a
+        step is ``BSpline(curve.controls * Rotation.from_rotvec(-s * g), curve.order, curve.knots)``.
 
     Raises
     ------
