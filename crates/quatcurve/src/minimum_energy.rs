@@ -106,8 +106,8 @@ pub struct MinimumEnergyReport {
     pub starts: usize,
     /// The start whose result is returned (the least energy): 0 interpolation's, 1 Hermite's.
     pub chosen_start: usize,
-    /// Starts stopped early because they came within [`MERGE_ANGLE`] of an earlier start's
-    /// optimum in every control (that optimum is then their result).
+    /// Starts stopped early because they came within 3·10⁻³ rad of an earlier start's optimum
+    /// in every control (that optimum is then their result).
     pub merged_starts: usize,
 }
 
