@@ -30,11 +30,16 @@
 //! non-diagonal torque, 35 → 19 for the acceleration with uneven spacings).
 //!
 //! **Globalisation**: each control's step is clipped to [`STEP_CLIP`] radians and
-//! backtracked (halved, up to 30 times, from `min(1, 2α)`, `α` the last plain step's length:
-//! 153 → 134 iterations for a diagonal torque on 1,000 uneven keyframes, whose Gauss–Newton steps
-//! are 4–16 times too long for dozens of iterations) on the exact-penalty merit
+//! backtracked (halved, up to 30 times, from the full step) on the exact-penalty merit
 //! `φ = f + ρ Σ_j |s g_j|` with `ρ = max(ρ, 2 max_j |ν_j|)`, Armijo's condition on its
-//! directional derivative `Σ w rᵀBδ − ρ Σ_j |s g_j|`. **Stops** when every constraint is within the tolerance and the
+//! directional derivative `Σ w rᵀBδ − ρ Σ_j |s g_j|`. Every trial point (mixed steps too) gets
+//! the **second-order correction**: from `x + d`, the least change `d_c` (in the KKT metric, the
+//! same factor: one more back-substitution) with `C d_c = −g(x + d)`, and `x + d + d_c` is tested —
+//! the keyframe constraints curve, so a tangent step leaves them quadratically and the merit's
+//! `ρ|g|` rejects it however much `f` falls (the Maratos effect). On 1,000 uneven keyframes,
+//! where after feasibility the iterates cross dozens of iterations of negative curvature (the
+//! Lagrangian's curvature measured along the steps ≈ −0.06 of the Gauss–Newton model's), this
+//! takes a diagonal torque from 134 to 96 iterations and a non-diagonal one from 119 to 62. **Stops** when every constraint is within the tolerance and the
 //! step changed `f` by at most `rel_tol · f` (after a mixed step, the plain step's predicted
 //! change too) (or moved no control by more than 1e−14 rad), or
 //! when no step lowers the merit with the constraints within the tolerance (the round-off floor).
@@ -385,8 +390,6 @@ where
     let mut second_order = !restore;
     let mut anderson = Anderson::default();
     let use_anderson = !restore;
-    // the step length of the last plain step accepted (1 after a mixed step)
-    let mut last_alpha = 1.0f64;
     while report.iterations < settings.max_iterations {
         report.iterations += 1;
         // assemble H and g, the unscaled constraint blocks, then scale
@@ -494,16 +497,28 @@ where
         }
         report.constraint_max = gmax;
         let step_max = delta.iter().map(|d| d.norm()).fold(0.0, f64::max);
+        // the trial point of a step `d`: `x + d`, then (not when restoring) its second-order
+        // correction `d_c` with `C d_c = −g(x + d)`, the least change in the KKT metric
+        let trial = |d: &[Vec3]| -> Result<P::State> {
+            let next = p.retract(&st, d)?;
+            if restore {
+                return Ok(next);
+            }
+            let mut r = vec![Vec3::ZERO; total];
+            for (j, g) in p.constraint_values(&next).into_iter().enumerate() {
+                r[lay.pos_c[j]] = -(g * scale);
+            }
+            a.solve(&mut r);
+            let corrected: Vec<Vec3> = (0..n).map(|i| d[i] + r[lay.pos_x[i]]).collect();
+            if corrected.iter().all(|v| v.is_finite()) { p.retract(&st, &corrected) } else { Ok(next) }
+        };
         let try_step = |alpha: f64| -> Result<(P::State, (f64, f64, f64))> {
             let scaled: Vec<Vec3> = delta.iter().map(|d| *d * alpha).collect();
-            let next = p.retract(&st, &scaled)?;
+            let next = trial(&scaled)?;
             let m = merit(p, &next, scale, rho, wf);
             Ok((next, m))
         };
-        // (backtracking starts from twice the last plain step's length, at most the full step:
-        // where the Gauss–Newton step is many times too long, iteration after iteration, the
-        // halvings down to it are not repeated)
-        let mut alpha = (2.0 * last_alpha).min(1.0);
+        let mut alpha = 1.0;
         let mut accepted = None;
         let mut mixed_step = None;
         // the mixed step first, kept when it decreases the merit as much as Armijo asks of the
@@ -515,7 +530,7 @@ where
         }
         if let Some(d) = mixed {
             if d.iter().all(|v| v.norm() <= STEP_CLIP) {
-                let next = p.retract(&st, &d)?;
+                let next = trial(&d)?;
                 let (phi, cost, gm) = merit(p, &next, scale, rho, wf);
                 if phi.is_finite() && phi <= phi0 + 1e-4 * slope {
                     accepted = Some((next, cost, gm));
@@ -528,7 +543,6 @@ where
         }
         if let Some(d) = &mixed_step {
             anderson.taken(d);
-            last_alpha = 1.0;
         } else {
             for _ in 0..30 {
                 let (mut next, (phi, mut cost, mut gm)) = try_step(alpha)?;
@@ -550,7 +564,6 @@ where
                 alpha *= 0.5;
             }
             if accepted.is_some() {
-                last_alpha = alpha;
                 let taken: Vec<Vec3> = delta.iter().map(|d| *d * alpha).collect();
                 anderson.taken(&taken);
             }
