@@ -320,8 +320,9 @@ struct Problem<'a> {
 }
 
 /// A start's iterate within this angle (radians) of an earlier start's optimum in every control
-/// stops ([`Problem::near_known_optimum`]): it is on its way there. (On the 1,000-keyframe
-/// inputs, `benches/minimum_energy.rs`, the second torque start comes within this of the first's
+/// stops ([`Problem::near_known_optimum`]): it is on its way there. (Measured before the SQP's
+/// second-order correction, on the 1,000-keyframe inputs, `benches/minimum_energy.rs`: the second
+/// torque start comes within this of the first's
 /// optimum after about half its iterations, and ends within 5e−5 rad of it: 28 → 22 iterations for
 /// a non-diagonal torque on `walk`, 38 → 31 on `turn`, 20 → 16 and 19 → 15 for a diagonal one;
 /// where the second start's own end was the lower, the first's is above it by 2.4e−11 (`walk`,

@@ -26,8 +26,9 @@
 //! **Acceleration**: the energy's residuals are not small at the optimum, so Gauss–Newton,
 //! which leaves out `Σ r ∇²r` (and the constraints' `Σ ν ∇²g`), converges only linearly; before
 //! the plain step, the Anderson mixing of it with the last five (`Anderson`) is tried and kept
-//! when it passes the same Armijo test (measured on 1,000 keyframes: 52 → 28 iterations for a
-//! non-diagonal torque, 35 → 19 for the acceleration with uneven spacings).
+//! when it passes the same Armijo test (measured on 1,000 keyframes, before the second-order
+//! correction below: 52 → 28 iterations for a non-diagonal torque, 35 → 19 for the acceleration
+//! with uneven spacings).
 //!
 //! **Globalisation**: each control's step is clipped to [`STEP_CLIP`] radians and
 //! backtracked (halved, up to 30 times, from the full step) on the exact-penalty merit
@@ -39,8 +40,9 @@
 //! `ρ|g|` rejects it however much `f` falls (the Maratos effect). On 1,000 uneven keyframes,
 //! where after feasibility the iterates cross dozens of iterations of negative curvature (the
 //! Lagrangian's curvature measured along the steps ≈ −0.06 of the Gauss–Newton model's), this
-//! takes a diagonal torque from 134 to 96 iterations and a non-diagonal one from 119 to 62. **Stops** when every constraint is within the tolerance and the
-//! step changed `f` by at most `rel_tol · f` (after a mixed step, the plain step's predicted
+//! takes a diagonal torque from 134 to 96 iterations and a non-diagonal one from 119 to 62.
+//!
+//! **Stops** when every constraint is within the tolerance and the step changed `f` by at most `rel_tol · f` (after a mixed step, the plain step's predicted
 //! change too) (or moved no control by more than 1e−14 rad), or
 //! when no step lowers the merit with the constraints within the tolerance (the round-off floor).
 //! Or stops, `merged`, where the problem says that the iterate is next to an optimum it knows
