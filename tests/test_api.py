@@ -391,10 +391,22 @@ def test_controls_and_knots_rebuild_the_curve(form):
         c = c[0] if isinstance(c, tuple) else c
         assert len(c.knots) == len(c.controls) + c.order
         assert c.knots[0] == c.domain[0] and c.knots[-1] == c.domain[1] and (np.diff(c.knots) >= 0).all()
-        b = qc.BSpline(c.controls, c.order, c.knots, form=form)
+        b = qc.BSpline(c.controls, c.order, c.knots, form=form, keep_signs=True)
         t = np.linspace(*c.domain, 41)
         assert np.abs((b(t) * c(t).inv()).magnitude()).max() < 1e-12, type(c)
         assert np.abs(b(t, 2) - c(t, 2)).max() < 1e-9 * (1 + np.abs(c(t, 2)).max())
+    # signs as the curve uses them: a 170° step and a negated control, aligned unless kept
+    q = keys.as_quat()
+    q[3] = (Rotation.from_rotvec([0, 0, 2.97]) * keys[2]).as_quat()
+    q[5:] *= -1
+    knots = np.r_[[0.0] * 4, [1.0, 2.0, 3.0], [4.0] * 4]
+    for keep in (False, True):
+        c = qc.BSpline(q, 4, knots, keep_signs=keep)
+        b = qc.BSpline(c.controls, 4, c.knots, keep_signs=True)
+        t = np.linspace(0.0, 4.0, 41)
+        assert np.abs((b(t) * c(t).inv()).magnitude()).max() < 1e-12, keep
+        dots = np.einsum("ij,ij->i", c.controls.as_quat()[1:], c.controls.as_quat()[:-1])
+        assert (dots >= 0).all() != keep  # (kept: the flip at 5 stays)
     u = qc.BSpline(keys, t0=2.0)
     assert u.knots is None and np.allclose((u.controls * keys.inv()).magnitude(), 0, atol=1e-15)
     # the gradient's rows are the controls': one per control

@@ -217,6 +217,15 @@ def _weights(weights: Any, n: int) -> np.ndarray:
     return np.ascontiguousarray(w)
 
 
+def _used_signs(q: np.ndarray, kwargs: Any) -> Rotation:
+    """The control quaternions ``q`` (scalar-last) with the signs the core uses: as given with
+    ``keep_signs``, else each flipped to ``q_{i−1} · q_i ≥ 0`` with its (flipped) predecessor."""
+    if not kwargs.get("keep_signs", False) and len(q) > 1:
+        flip = np.where(np.einsum("ij,ij->i", q[1:], q[:-1]) < 0, -1.0, 1.0)
+        q = q * np.concatenate([[1.0], np.cumprod(flip)])[:, None]
+    return Rotation.from_quat(q)
+
+
 def _wrap_bspline(native: Any, controls: np.ndarray, knots: np.ndarray, order: int, opts: dict, t0: float = 0.0) -> "BSpline":
     """A :class:`BSpline` around a solved native curve (``knots`` measured from ``t0``); pickling
     replays ``BSpline(controls, order, knots, t0=t0, keep_signs=True)``."""
@@ -362,8 +371,9 @@ class BSpline(Curve):
         Those given to the constructor (with uniform knots, without the phantom end rotations it
         adds) or found by :meth:`interpolate`, :meth:`fit` or :meth:`minimum_energy`. The rows of
         :func:`quatcurve.dynamics.energy_gradient` and the indices of
-        :meth:`~quatcurve.Curve.jacobian` (explicit knots) are these controls;
-        ``BSpline(c.controls, c.order, c.knots, form=...)`` is the same curve.
+        :meth:`~quatcurve.Curve.jacobian` (explicit knots) are these controls, with the signs
+        the curve uses (each aligned with its predecessor unless built with ``keep_signs``), so
+        ``BSpline(c.controls, c.order, c.knots, form=..., keep_signs=True)`` is the same curve.
 
         Examples
         --------
@@ -378,7 +388,7 @@ class BSpline(Curve):
         >>> bool(acceleration_energy(qc.BSpline(moved, c.order, c.knots)) < acceleration_energy(c))
         True
         """
-        return Rotation.from_quat(self._args[0])
+        return _used_signs(self._args[0], self._kwargs)
 
     @property
     def knots(self) -> Optional[np.ndarray]:
@@ -993,7 +1003,7 @@ class PiecewiseSlerp(BSpline):
         >>> c.controls.as_rotvec().round(12).tolist()
         [[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 1.0]]
         """
-        return Rotation.from_quat(self._args[1])
+        return _used_signs(self._args[1], self._kwargs)
 
     @property
     def knots(self) -> np.ndarray:
@@ -1004,7 +1014,7 @@ class PiecewiseSlerp(BSpline):
         >>> import quatcurve as qc
         >>> from scipy.spatial.transform import Rotation as R
         >>> c = qc.PiecewiseSlerp([0, 1, 3], R.from_rotvec([[0, 0, 0], [0, 0, 1], [0, 1, 1]]))
-        >>> c.knots.tolist()                      # BSpline(c.controls, 2, c.knots) is c
+        >>> c.knots.tolist()                      # BSpline(c.controls, 2, c.knots, keep_signs=True) is c
         [0.0, 0.0, 1.0, 3.0, 3.0]
         """
         ts = self._args[0]
